@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(ehsctl VERSION 0.1.0 DESCRIPTION "Position control of electro-hydraulic actuators" LANGUAGES CXX)
+
+# Tests, benchmarks and install rules default on only when ehsctl is the top-level project
+# (fmt's convention), so that add_subdirectory(ehsctl) in another project stays quiet.
+set(EHS_TOP_LEVEL OFF)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(EHS_TOP_LEVEL ON)
+endif()
+option(EHS_BUILD_TESTS "Build the GoogleTest suite" ${EHS_TOP_LEVEL})
+option(EHS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(cmake/warnings.cmake)
+
+# ---------------------------------------------------------------- ehs::core
+# Model, control, reference, simulation and analysis. Standard library and header-only
+# Boost.Odeint only: no I/O, so that the part a user embeds carries no baggage.
+find_package(Boost 1.74 REQUIRED)
+
+add_library(ehs_core
+  ehs/core/validation.cpp
+  ehs/core/model/actuator.cpp
+  ehs/core/model/valve.cpp
+  ehs/core/control/robust_nn_backstepping.cpp
+  ehs/core/reference/sinusoid.cpp
+  ehs/core/sim/sim_config.cpp
+  ehs/core/sim/paper_scenario.cpp
+  ehs/core/analysis/metrics.cpp
+)
+add_library(ehs::core ALIAS ehs_core)
+target_include_directories(ehs_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(ehs_core PUBLIC cxx_std_20)
+target_link_libraries(ehs_core PUBLIC Boost::headers)
+ehs_set_warnings(ehs_core)
+set_target_properties(ehs_core PROPERTIES OUTPUT_NAME ehs_core EXPORT_NAME core)
+
+if(EHS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+

@@ -1,0 +1,77 @@
+#include "ehs/core/analysis/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace ehs {
+
+namespace {
+// Window edges are compared with a tolerance, since sample times are n·dt in floating point.
+constexpr double kEdgeTolS = 1e-9;
+}  // namespace
+
+MetricsAccumulator::MetricsAccumulator(std::vector<TimeWindow> windows) {
+  windows_.reserve(windows.size());
+  for (const auto& w : windows) windows_.push_back(WindowAcc{w});
+}
+
+void MetricsAccumulator::add(double t_s, double e_m, bool saturated) noexcept {
+  const double a = std::abs(e_m);
+  max_abs_ = std::max(max_abs_, a);
+  if (n_ == 0) {
+    t_first_ = t_s;
+    if (saturated) ++entries_;
+  } else {
+    const double h = t_s - t_prev_;
+    const double a_prev = std::abs(e_prev_);
+    int_e2_ += 0.5 * h * (e_prev_ * e_prev_ + e_m * e_m);
+    int_abs_ += 0.5 * h * (a_prev + a);
+    int_t_abs_ += 0.5 * h * (t_prev_ * a_prev + t_s * a);
+    t_sat_ += 0.5 * h * ((sat_prev_ ? 1.0 : 0.0) + (saturated ? 1.0 : 0.0));
+    if (saturated && !sat_prev_) ++entries_;
+  }
+  for (auto& w : windows_) {
+    if (t_s < w.w.t0_s - kEdgeTolS || t_s > w.w.t1_s + kEdgeTolS) continue;
+    w.max_abs = std::max(w.max_abs, a);
+    if (w.n == 0) {
+      w.t_first = t_s;
+    } else {
+      w.int_e2 += 0.5 * (t_s - t_prev_) * (e_prev_ * e_prev_ + e_m * e_m);
+    }
+    w.t_last = t_s;
+    ++w.n;
+  }
+  ++n_;
+  t_prev_ = t_s;
+  e_prev_ = e_m;
+  sat_prev_ = saturated;
+}
+
+Metrics MetricsAccumulator::result() const {
+  Metrics m;
+  m.samples = n_;
+  m.max_abs_error_m = max_abs_;
+  m.iae_m_s = int_abs_;
+  m.itae_m_s2 = int_t_abs_;
+  m.saturation_entries = entries_;
+  const double span = n_ > 1 ? t_prev_ - t_first_ : 0.0;
+  m.duration_s = span;
+  if (span > 0.0) {
+    m.rms_error_m = std::sqrt(int_e2_ / span);
+    m.saturation_time_fraction = t_sat_ / span;
+  } else if (n_ == 1) {
+    m.rms_error_m = std::abs(e_prev_);
+    m.saturation_time_fraction = sat_prev_ ? 1.0 : 0.0;
+  }
+  m.windows.reserve(windows_.size());
+  for (const auto& w : windows_) {
+    WindowMetrics wm{w.w.t0_s, w.w.t1_s, w.max_abs, 0.0, w.n};
+    const double ws = w.t_last - w.t_first;
+    wm.rms_error_m = ws > 0.0 ? std::sqrt(w.int_e2 / ws) : w.max_abs;
+    m.windows.push_back(wm);
+  }
+  return m;
+}
+
+}  // namespace ehs

@@ -1,0 +1,69 @@
+#pragma once
+/// \file What every position controller sees and produces, and the shape the simulation
+/// loops expect of it.
+///
+/// A controller is a pure law with explicit state (as Drake keeps a System apart from its
+/// Context): `evaluate()` maps a measurement, a reference sample and the controller's own
+/// continuous states to u and to those states' time derivatives. The continuous ("paper")
+/// loop integrates those states with the plant; `update()` is the stateful, sampled-data
+/// entry point that runs on a real valve.
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <string_view>
+
+#include "ehs/core/model/actuator.hpp"
+#include "ehs/core/reference/trajectory.hpp"
+
+namespace ehs {
+
+/// Sensor readings: the paper assumes y, ẏ and p_L are all measured (Section III).
+struct Measurement {
+  double y_m = 0.0;     ///< Displacement y [m].
+  double v_m_s = 0.0;   ///< Velocity ẏ [m/s].
+  double p_L_pa = 0.0;  ///< Load pressure p_L [Pa].
+};
+
+[[nodiscard]] inline Measurement measure(const State& x) noexcept {
+  return {x.y_m, x.v_m_s, x.p_L_pa};
+}
+
+[[nodiscard]] inline bool is_finite(const Measurement& m) noexcept {
+  return std::isfinite(m.y_m) && std::isfinite(m.v_m_s) && std::isfinite(m.p_L_pa);
+}
+[[nodiscard]] inline bool is_finite(const ReferenceSample& r) noexcept {
+  return std::isfinite(r.y_m) && std::isfinite(r.dy_m_s) && std::isfinite(r.ddy_m_s2) &&
+         std::isfinite(r.dddy_m_s3);
+}
+
+/// The signals a controller computes in one evaluation, kept for recording. Controllers
+/// without a given quantity leave it at 0.
+struct ControlSignals {
+  double u_m = 0.0;          ///< Commanded spool position u, before saturation [m].
+  double e_m = 0.0;          ///< Tracking error e = y_d − y, eq. (11) [m].
+  double r_m_s = 0.0;        ///< Filtered error r = ė + k_e e, eq. (12) [m/s].
+  double p_Ld_pa = 0.0;      ///< Virtual control p_Ld, eq. (18) [Pa].
+  double z_pa = 0.0;         ///< Backstepping error z = p_L − p_Ld, eq. (16) [Pa].
+  double v = 0.0;            ///< Bracket of eq. (25), v = θ_z0 u [√Pa·m].
+  double theta_z0 = 0.0;     ///< θ_z0 used to form u, eq. (3) / DESIGN.md §2 [√Pa].
+  double sigma = 0.0;        ///< NN activation σ(z), eq. (23) [–].
+  double delta_hat = 0.0;    ///< NN compensation δ̂ = ŵσ, eq. (26) [√Pa·m].
+  bool measurement_ok = true;  ///< false when the inputs were not finite (u is then held).
+};
+
+/// A controller usable by the simulation loops: a fixed-size vector of continuous states,
+/// a pure evaluate(), and the projection applied to those states after each step.
+template <class C>
+concept ContinuousController =
+    requires(const C& c, const Measurement& m, const ReferenceSample& ref,
+             const typename C::StateVector& xc, typename C::StateVector& dxc,
+             ControlSignals& out) {
+      { C::kNumStates } -> std::convertible_to<std::size_t>;
+      { c.initial_state() } -> std::same_as<typename C::StateVector>;
+      { c.evaluate(m, ref, xc, dxc, out) } noexcept;
+      { c.project(xc) } noexcept -> std::same_as<typename C::StateVector>;
+    };
+
+}  // namespace ehs

@@ -1,0 +1,137 @@
+#include "ehs/core/control/robust_nn_backstepping.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ehs/core/math/smooth_abs.hpp"
+#include "ehs/core/validation.hpp"
+
+namespace ehs {
+
+void RobustNnConfig::validate() const {
+  check::positive("controller.k_e", k_e);
+  check::positive("controller.k_r", k_r);
+  check::positive("controller.k_z", k_z);
+  check::positive("controller.gamma_w", gamma_w);
+  check::positive("controller.k_w", k_w);
+  check::positive("controller.rho_r", rho_r);
+  check::positive("controller.rho_z", rho_z);
+  check::positive("controller.eps_r", eps_r);
+  check::positive("controller.eps_z", eps_z);
+  check::positive("controller.xi", xi);
+  check::positive("controller.sigma_input_scale_per_pa", sigma_input_scale_per_pa);
+  if (std::isnan(weight_bound) || !(weight_bound > 0.0)) {
+    check::fail("controller.weight_bound", weight_bound, "must be > 0 (inf disables the projection)");
+  }
+  check::finite("controller.w_hat_initial", w_hat_initial);
+  if (std::abs(w_hat_initial) > weight_bound) {
+    check::fail("controller.w_hat_initial", w_hat_initial,
+                "must satisfy |w_hat_initial| <= weight_bound = " + check::format_value(weight_bound));
+  }
+  check::positive("controller.theta_floor_pa", theta_floor_pa);
+  check::positive("controller.supply_pressure_pa", supply_pressure_pa);
+}
+
+RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config) : c_(config) {
+  c_.validate();
+  reset();
+}
+
+double RobustNnBackstepping::virtual_pressure(double r_m_s) const noexcept {
+  // (18): p_Ld = k_r r + ρ_r² r / (ρ_r |r|_ξ + ε_r)
+  return c_.k_r * r_m_s +
+         c_.rho_r * c_.rho_r * r_m_s / (c_.rho_r * smooth_abs(r_m_s, c_.xi) + c_.eps_r);
+}
+
+double RobustNnBackstepping::robust_term(double z_pa) const noexcept {
+  // (25) without δ̂: −k_z z − ρ_z² z / (ρ_z |z| + ε_z)
+  return -c_.k_z * z_pa - c_.rho_z * c_.rho_z * z_pa / (c_.rho_z * std::abs(z_pa) + c_.eps_z);
+}
+
+double RobustNnBackstepping::activation(double z_pa) const noexcept {
+  return std::tanh(c_.sigma_input_scale_per_pa * z_pa);
+}
+
+double RobustNnBackstepping::weight_rate(double w_hat, double sigma, double z_pa) const noexcept {
+  // (27): dŵ/dt = −γ_w σ z − k_w γ_w |z| ŵ
+  const double rate = -c_.gamma_w * sigma * z_pa - c_.k_w * c_.gamma_w * std::abs(z_pa) * w_hat;
+  // Projection: at the boundary |ŵ| = w̄, drop the outward component.
+  if (std::abs(w_hat) >= c_.weight_bound && w_hat * rate > 0.0) return 0.0;
+  return rate;
+}
+
+double RobustNnBackstepping::theta_z0_for(double v, double p_L_pa) const noexcept {
+  const double s = c_.valve_law == ValveLaw::signed_load_pressure ? sgn(v) : 1.0;
+  return std::sqrt(std::max(c_.supply_pressure_pa - s * p_L_pa, c_.theta_floor_pa));
+}
+
+void RobustNnBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref,
+                                    const StateVector& xc, StateVector& dxc,
+                                    ControlSignals& out) const noexcept {
+  if (!is_finite(m) || !is_finite(ref) || !std::isfinite(xc[0])) {
+    out = ControlSignals{};
+    out.measurement_ok = false;
+    dxc[0] = 0.0;
+    return;
+  }
+  const double w_hat = xc[0];
+  const double e = ref.y_m - m.y_m;                      // (11)
+  const double e_dot = ref.dy_m_s - m.v_m_s;
+  const double r = e_dot + c_.k_e * e;                   // (12)
+  const double p_Ld = virtual_pressure(r);               // (18)
+  const double z = m.p_L_pa - p_Ld;                      // (16)
+  double sigma = 0.0;
+  double delta_hat = 0.0;
+  if (c_.nn_enabled) {
+    sigma = activation(z);
+    delta_hat = w_hat * sigma;                           // (26)
+    dxc[0] = weight_rate(w_hat, sigma, z);               // (27)
+  } else {
+    dxc[0] = 0.0;
+  }
+  const double v = robust_term(z) + delta_hat;           // bracket of (25)
+  const double th0 = theta_z0_for(v, m.p_L_pa);          // DESIGN.md §2
+  out.u_m = v / th0;                                     // (25)
+  out.e_m = e;
+  out.r_m_s = r;
+  out.p_Ld_pa = p_Ld;
+  out.z_pa = z;
+  out.v = v;
+  out.theta_z0 = th0;
+  out.sigma = sigma;
+  out.delta_hat = delta_hat;
+  out.measurement_ok = true;
+}
+
+RobustNnBackstepping::StateVector RobustNnBackstepping::project(
+    const StateVector& xc) const noexcept {
+  return {std::clamp(xc[0], -c_.weight_bound, c_.weight_bound)};
+}
+
+double RobustNnBackstepping::update(const Measurement& m, const ReferenceSample& ref,
+                                    double dt_s) noexcept {
+  StateVector rate{};
+  ControlSignals s;
+  evaluate(m, ref, state_, rate, s);
+  if (!s.measurement_ok || !std::isfinite(dt_s) || !(dt_s >= 0.0)) {
+    fault_ = true;
+    ++fault_count_;
+    last_.measurement_ok = false;
+    return held_u_m_;
+  }
+  state_ = project({state_[0] + dt_s * rate[0]});
+  last_ = s;
+  held_u_m_ = s.u_m;
+  fault_ = false;
+  return held_u_m_;
+}
+
+void RobustNnBackstepping::reset() noexcept {
+  state_ = initial_state();
+  last_ = ControlSignals{};
+  held_u_m_ = 0.0;
+  fault_ = false;
+  fault_count_ = 0;
+}
+
+}  // namespace ehs

@@ -1,0 +1,107 @@
+#pragma once
+/// \file The paper's controller: robust backstepping with a single-neuron NN saturation
+/// compensator, eqs. (11)-(27).
+///
+///   e = y_d − y                                              (11)
+///   r = ė + k_e e                                            (12)
+///   p_Ld = k_r r + ρ_r² r / (ρ_r |r|_ξ + ε_r)                (18)
+///   z = p_L − p_Ld                                           (16)
+///   v = −k_z z − ρ_z² z / (ρ_z |z| + ε_z) + δ̂,  u = v / θ_z0  (25)
+///   δ̂ = ŵ σ(z),  σ(z) = tanh(s_σ z)                          (26)
+///   dŵ/dt = −γ_w σ z − k_w γ_w |z| ŵ                         (27)
+///
+/// θ_z0 = √(p_s − sgn(u) p_L) > 0 makes sgn(u) = sgn(v), so θ_z0 is taken with sgn(v) and
+/// floored to keep u finite (DESIGN.md §2). The z multiplying σ in (27), and |z| there, stay
+/// in Pa; only σ's input is scaled by s_σ = 1e-5 /Pa (DESIGN.md §7).
+
+#include <array>
+#include <cstddef>
+#include <limits>
+
+#include "ehs/core/control/controller.hpp"
+
+namespace ehs {
+
+/// Gains and options of the paper's controller. Defaults are Section V's (DESIGN.md §8).
+struct RobustNnConfig {
+  double k_e = 1.0;        ///< k_e [1/s], > 0 (eq. 12).
+  double k_r = 8e7;        ///< k_r [Pa·s/m], > 0 (eq. 18).
+  double k_z = 1.5e-4;     ///< k_z [m·√Pa/Pa], > 0 (eq. 25).
+  double gamma_w = 1e-4;   ///< Adaptation gain γ_w, > 0 (eq. 27).
+  double k_w = 0.1;        ///< Leakage (σ-modification) gain k_w, > 0 (eq. 27).
+  double rho_r = 4e3;      ///< Bound ρ_r on |f_r| [Pa], > 0, constant (eq. 15).
+  double rho_z = 1.0;      ///< Bound ρ_z on |f_z|, > 0, constant (eq. 22).
+  double eps_r = 1e-3;     ///< ε_r, > 0 (eq. 18).
+  double eps_z = 1e-6;     ///< ε_z, > 0 (eq. 25).
+  double xi = 1e-6;        ///< ξ of |r|_ξ [(m/s)²], > 0; not given by the paper (DESIGN.md §3).
+  bool nn_enabled = true;  ///< false: δ̂ ≡ 0 and ŵ stays at its initial value (the paper's "without NN").
+  double sigma_input_scale_per_pa = 1e-5;  ///< s_σ in σ = tanh(s_σ z) [1/Pa], > 0.
+  /// Projection bound w̄ on |ŵ|; +inf (the paper's preset) disables the projection.
+  double weight_bound = std::numeric_limits<double>::infinity();
+  double w_hat_initial = 0.0;  ///< ŵ(0), finite, |ŵ(0)| ≤ w̄ (DESIGN.md §4: 0).
+  /// Floor on θ_z0's argument p_s − sgn(v) p_L [Pa], > 0; keeps u finite (DESIGN.md §2).
+  double theta_floor_pa = 1.0;
+  double supply_pressure_pa = 40e5;  ///< p_s the controller assumes [Pa], > 0.
+  ValveLaw valve_law = ValveLaw::signed_load_pressure;  ///< Form of θ_z0 (valve.hpp).
+
+  /// Throws std::invalid_argument naming the field, value and allowed range.
+  void validate() const;
+};
+
+class RobustNnBackstepping {
+ public:
+  static constexpr std::size_t kNumStates = 1;  ///< ŵ
+  using StateVector = std::array<double, kNumStates>;
+  static constexpr std::string_view kName = "robust_nn_backstepping";
+
+  /// Validates `config` (throws std::invalid_argument).
+  explicit RobustNnBackstepping(const RobustNnConfig& config);
+
+  [[nodiscard]] const RobustNnConfig& config() const noexcept { return c_; }
+  [[nodiscard]] StateVector initial_state() const noexcept { return {c_.w_hat_initial}; }
+
+  // ---- the equations, one function each ---------------------------------------------
+  /// Virtual control p_Ld = k_r r + ρ_r² r/(ρ_r |r|_ξ + ε_r), eq. (18)   [Pa].
+  [[nodiscard]] double virtual_pressure(double r_m_s) const noexcept;
+  /// Robust bracket without δ̂: −k_z z − ρ_z² z/(ρ_z |z| + ε_z), eq. (25).
+  [[nodiscard]] double robust_term(double z_pa) const noexcept;
+  /// σ(z) = tanh(s_σ z), Section V.
+  [[nodiscard]] double activation(double z_pa) const noexcept;
+  /// dŵ/dt of eq. (27), with the projection onto |ŵ| ≤ w̄ when w̄ is finite.
+  [[nodiscard]] double weight_rate(double w_hat, double sigma, double z_pa) const noexcept;
+  /// θ_z0 = √(max(p_s − sgn(v) p_L, floor)), DESIGN.md §2   [√Pa].
+  [[nodiscard]] double theta_z0_for(double v, double p_L_pa) const noexcept;
+
+  /// Pure continuous-time law. Writes u and every intermediate signal to `out` and dŵ/dt to
+  /// `dxc`. With non-finite inputs it sets out.measurement_ok = false, u = 0 and dŵ/dt = 0.
+  void evaluate(const Measurement& m, const ReferenceSample& ref, const StateVector& xc,
+                StateVector& dxc, ControlSignals& out) const noexcept;
+
+  /// Clamp ŵ into [−w̄, w̄] (the identity when the projection is off).
+  [[nodiscard]] StateVector project(const StateVector& xc) const noexcept;
+
+  // ---- stateful, sampled-data use (a real valve at 1-10 kHz) ----------------------------
+  /// One control period: computes u from the measurement, then advances ŵ by explicit Euler
+  /// over dt_s (ŵ ← Proj(ŵ + dt_s dŵ/dt)). noexcept and allocation-free.
+  /// Non-finite measurement, reference or dt: the last valid u is held, ŵ is frozen, and
+  /// fault() becomes true until the next valid update.
+  double update(const Measurement& m, const ReferenceSample& ref, double dt_s) noexcept;
+  /// Back to ŵ(0), u = 0, no fault.
+  void reset() noexcept;
+  [[nodiscard]] double w_hat() const noexcept { return state_[0]; }
+  [[nodiscard]] const ControlSignals& signals() const noexcept { return last_; }
+  [[nodiscard]] bool fault() const noexcept { return fault_; }
+  [[nodiscard]] std::size_t fault_count() const noexcept { return fault_count_; }
+
+ private:
+  RobustNnConfig c_;
+  StateVector state_{};
+  ControlSignals last_{};
+  double held_u_m_ = 0.0;
+  bool fault_ = false;
+  std::size_t fault_count_ = 0;
+};
+
+static_assert(ContinuousController<RobustNnBackstepping>);
+
+}  // namespace ehs

@@ -1,0 +1,31 @@
+#include "ehs/core/reference/sinusoid.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "ehs/core/validation.hpp"
+
+namespace ehs {
+
+void SinusoidParams::validate() const {
+  check::finite("reference.offset_m", offset_m);
+  check::finite("reference.amplitude_m", amplitude_m);
+  check::non_negative("reference.frequency_hz", frequency_hz);
+  check::finite("reference.phase_rad", phase_rad);
+}
+
+Sinusoid::Sinusoid(const SinusoidParams& params)
+    : p_(params), omega_rad_s_(2.0 * std::numbers::pi * params.frequency_hz) {
+  p_.validate();
+}
+
+ReferenceSample Sinusoid::sample(double t_s) const noexcept {
+  const double th = omega_rad_s_ * t_s + p_.phase_rad;
+  const double s = std::sin(th);
+  const double c = std::cos(th);
+  const double a = p_.amplitude_m;
+  const double w = omega_rad_s_;
+  return {p_.offset_m + a * s, a * w * c, -a * w * w * s, -a * w * w * w * c};
+}
+
+}  // namespace ehs

@@ -1,0 +1,33 @@
+#pragma once
+/// \file Sinusoidal reference y_d = c + a sin(2π f t + φ), with analytic derivatives.
+
+#include "ehs/core/reference/trajectory.hpp"
+
+namespace ehs {
+
+struct SinusoidParams {
+  double offset_m = 28e-3;           ///< c [m], finite. Paper: 28 mm.
+  double amplitude_m = 24.5e-3;      ///< a [m], finite. Paper: 24.5 mm.
+  double frequency_hz = 0.1;         ///< f [Hz], ≥ 0. Paper: 0.1 Hz.
+  double phase_rad = -1.5707963267948966;  ///< φ [rad], finite. Paper: −π/2.
+
+  /// Throws std::invalid_argument naming the field, value and allowed range.
+  void validate() const;
+};
+
+/// The paper's reference (DESIGN.md §5): y_d = 28 + 24.5 sin(2π·0.1·t − π/2) mm.
+class Sinusoid final : public Trajectory {
+ public:
+  explicit Sinusoid(const SinusoidParams& params);
+
+  /// y_d = c + a sin(θ), ẏ_d = aω cos θ, ÿ_d = −aω² sin θ, y_d⁽³⁾ = −aω³ cos θ, θ = ωt + φ.
+  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept override;
+
+  [[nodiscard]] const SinusoidParams& params() const noexcept { return p_; }
+
+ private:
+  SinusoidParams p_;
+  double omega_rad_s_;
+};
+
+}  // namespace ehs

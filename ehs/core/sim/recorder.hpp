@@ -1,0 +1,52 @@
+#pragma once
+/// \file What the loop reports at each integration step, and the decimating recorder that
+/// forwards every k-th step to a streaming sink. Nothing is buffered, so memory does not
+/// grow with the number of steps.
+
+#include <concepts>
+#include <cstddef>
+#include <utility>
+
+#include "ehs/core/control/controller.hpp"
+#include "ehs/core/model/actuator.hpp"
+#include "ehs/core/reference/trajectory.hpp"
+
+namespace ehs {
+
+/// The closed loop at one integration step t_n = n·dt.
+struct Sample {
+  std::size_t step = 0;     ///< n
+  double t_s = 0.0;         ///< t_n [s]
+  State x{};                ///< Plant state at t_n.
+  ReferenceSample ref{};    ///< y_d and derivatives at t_n.
+  ControlSignals signals{}; ///< Controller output in force at t_n (u before saturation).
+  double u_sat_m = 0.0;     ///< sat(u) applied to the valve [m].
+  double w_hat = 0.0;       ///< NN weight estimate ŵ at t_n.
+  bool saturated = false;   ///< u outside [u_l, u_u].
+};
+
+/// Anything that accepts samples: a CSV writer, a vector in a test, a null sink.
+template <class S>
+concept SampleSink = requires(S& s, const Sample& x) { s(x); };
+
+/// Forwards every `stride`-th step (steps 0, k, 2k, …) to `sink`.
+template <SampleSink Sink>
+class Recorder {
+ public:
+  Recorder(std::size_t stride, Sink& sink) noexcept : stride_(stride == 0 ? 1 : stride), sink_(sink) {}
+
+  void operator()(const Sample& s) {
+    if (s.step % stride_ == 0) sink_(s);
+  }
+
+ private:
+  std::size_t stride_;
+  Sink& sink_;
+};
+
+/// Discards every sample (benchmarks, allocation tests).
+struct NullSink {
+  void operator()(const Sample&) const noexcept {}
+};
+
+}  // namespace ehs

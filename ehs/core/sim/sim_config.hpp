@@ -1,0 +1,45 @@
+#pragma once
+/// \file How a closed loop is simulated: mode, step, horizon and output interval.
+
+#include <cstddef>
+#include <string_view>
+
+#include "ehs/core/model/actuator.hpp"
+
+namespace ehs {
+
+enum class SimMode {
+  /// The paper's: the controller is evaluated at every integrator stage and its states
+  /// (ŵ) are integrated with the plant by fixed-step RK4 (DESIGN.md §6).
+  continuous,
+  /// Realistic: the controller's update() runs every T_s with a zero-order hold on u; the
+  /// plant is integrated with fixed RK4 sub-steps of dt in between.
+  sampled,
+};
+
+[[nodiscard]] std::string_view to_string(SimMode mode) noexcept;
+/// "continuous" or "sampled"; throws std::invalid_argument listing both.
+[[nodiscard]] SimMode parse_sim_mode(std::string_view name);
+
+struct SimConfig {
+  SimMode mode = SimMode::continuous;
+  double dt_s = 1e-5;               ///< Integration step [s], > 0 (DESIGN.md §6).
+  double sample_time_s = 1e-3;      ///< Controller period T_s in sampled mode [s], a multiple of dt.
+  double duration_s = 40.0;         ///< Horizon [s], a multiple of dt (DESIGN.md §10).
+  double output_interval_s = 1e-3;  ///< Recording interval [s], a multiple of dt (DESIGN.md §10).
+  State initial_state{};            ///< y(0), ẏ(0), p_L(0) (DESIGN.md §4: all zero).
+  /// A run stops as diverged when a state is non-finite or |y| exceeds this [m], > 0.
+  double divergence_position_m = 10.0;
+
+  /// Throws std::invalid_argument naming the field, its value and the allowed range.
+  void validate() const;
+
+  [[nodiscard]] std::size_t num_steps() const noexcept;      ///< duration / dt
+  [[nodiscard]] std::size_t output_stride() const noexcept;  ///< output_interval / dt
+  [[nodiscard]] std::size_t substeps() const noexcept;       ///< T_s / dt (sampled mode)
+};
+
+/// round(a/b) when a/b is within 1e-6 (relative) of a positive integer, else 0.
+[[nodiscard]] std::size_t integer_ratio(double a, double b) noexcept;
+
+}  // namespace ehs

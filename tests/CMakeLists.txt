@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable for the unit and integration tests, mirroring ehs/.
+add_executable(ehs_tests
+  math/smooth_abs_test.cpp
+  model/valve_test.cpp
+  model/actuator_test.cpp
+  control/robust_nn_backstepping_test.cpp
+  reference/sinusoid_test.cpp
+  sim/rk4_order_test.cpp
+  sim/sim_config_test.cpp
+  sim/closed_loop_test.cpp
+  sim/independent_reference_test.cpp
+  analysis/metrics_test.cpp
+)
+target_link_libraries(ehs_tests PRIVATE ehs::core GTest::gtest_main)
+ehs_set_warnings(ehs_tests)
+gtest_discover_tests(ehs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Replaces the global operator new to count heap allocations, so it lives alone.
+add_executable(ehs_alloc_tests sim/allocation_test.cpp)
+target_link_libraries(ehs_alloc_tests PRIVATE ehs::core GTest::gtest_main)
+ehs_set_warnings(ehs_alloc_tests)
+gtest_discover_tests(ehs_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+

@@ -1,0 +1,80 @@
+#include "ehs/core/analysis/metrics.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+namespace ehs {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Metrics sine_metrics(std::size_t n) {
+  // e(t) = 1e-3 sin t over one period [0, 2π], n intervals.
+  MetricsAccumulator acc({{kPi / 2, kPi}, {0.0, kPi / 4}});
+  for (std::size_t i = 0; i <= n; ++i) {
+    const double t = 2 * kPi * static_cast<double>(i) / static_cast<double>(n);
+    acc.add(t, 1e-3 * std::sin(t), false);
+  }
+  return acc.result();
+}
+
+TEST(Metrics, SineByHand) {
+  const Metrics m = sine_metrics(200000);
+  // max |e| = 1e-3; RMS = 1e-3/√2; IAE = 1e-3·∫|sin| = 4e-3;
+  // ITAE = 1e-3·∫₀^{2π} t|sin t| dt = 1e-3·(π + 3π) = 4π·1e-3
+  //   (∫₀^π t sin t = π; ∫_π^{2π} −t sin t = [t cos t − sin t]_π^{2π} = 2π + π = 3π)
+  EXPECT_NEAR(m.max_abs_error_m, 1e-3, 1e-12);
+  EXPECT_NEAR(m.rms_error_m, 1e-3 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(m.iae_m_s, 4e-3, 1e-11);
+  EXPECT_NEAR(m.itae_m_s2, 4 * kPi * 1e-3, 1e-10);
+  EXPECT_NEAR(m.duration_s, 2 * kPi, 1e-12);
+  EXPECT_EQ(m.saturation_time_fraction, 0.0);
+  EXPECT_EQ(m.saturation_entries, 0u);
+  // Window [π/2, π]: max = 1e-3 (at π/2), RMS² = (2/π)∫_{π/2}^{π} sin² = (2/π)(π/4) = 1/2
+  ASSERT_EQ(m.windows.size(), 2u);
+  EXPECT_NEAR(m.windows[0].max_abs_error_m, 1e-3, 1e-12);
+  EXPECT_NEAR(m.windows[0].rms_error_m, 1e-3 / std::sqrt(2.0), 1e-9);
+  // Window [0, π/4]: max = sin(π/4)·1e-3; RMS² = (4/π)(π/8 − 1/4) = 1/2 − 1/π
+  EXPECT_NEAR(m.windows[1].max_abs_error_m, 1e-3 * std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(m.windows[1].rms_error_m, 1e-3 * std::sqrt(0.5 - 1 / kPi), 1e-9);
+}
+
+TEST(Metrics, TrapezoidConvergesAtSecondOrder) {
+  const double e1 = std::abs(sine_metrics(100).itae_m_s2 - 4 * kPi * 1e-3);
+  const double e2 = std::abs(sine_metrics(200).itae_m_s2 - 4 * kPi * 1e-3);
+  EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.1);
+}
+
+TEST(Metrics, SaturationTimeAndEntries) {
+  // u outside its limits on [1, 2) and [3, 3.5) of [0, 4], sampled every 1e-3 s:
+  // fraction = 1.5/4 = 0.375 (to one sample), entries = 2.
+  MetricsAccumulator acc;
+  for (int i = 0; i <= 4000; ++i) {
+    const double t = 1e-3 * i;
+    const bool sat = (t >= 1.0 && t < 2.0 - 1e-9) || (t >= 3.0 && t < 3.5 - 1e-9);
+    acc.add(t, 0.0, sat);
+  }
+  const Metrics m = acc.result();
+  EXPECT_NEAR(m.saturation_time_fraction, 0.375, 1e-3 / 4);
+  EXPECT_EQ(m.saturation_entries, 2u);
+}
+
+TEST(Metrics, StartingSaturatedCountsAsAnEntry) {
+  MetricsAccumulator acc;
+  acc.add(0.0, 0.0, true);
+  acc.add(1.0, 0.0, true);
+  EXPECT_EQ(acc.result().saturation_entries, 1u);
+  EXPECT_NEAR(acc.result().saturation_time_fraction, 1.0, 1e-15);
+}
+
+TEST(Metrics, EmptyIsZero) {
+  const Metrics m = MetricsAccumulator({{0.0, 1.0}}).result();
+  EXPECT_EQ(m.samples, 0u);
+  EXPECT_EQ(m.max_abs_error_m, 0.0);
+  EXPECT_EQ(m.windows[0].samples, 0u);
+}
+
+}  // namespace
+}  // namespace ehs

@@ -1,0 +1,150 @@
+#include "ehs/core/control/robust_nn_backstepping.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace ehs {
+namespace {
+
+const RobustNnConfig kPaper{};  // Section V gains, ξ = 1e-6
+
+TEST(VirtualPressure, Eq18ByHand) {
+  const RobustNnBackstepping c(kPaper);
+  // r = 1e-3 m/s: |r|_ξ = 1e-3(√2 − 1) = 4.1421356e-4
+  //   ρ_r|r|_ξ + ε_r = 4e3·4.1421356e-4 + 1e-3 = 1.6578542
+  //   p_Ld = 8e7·1e-3 + 1.6e7·1e-3/1.6578542 = 80000 + 9651.0293 = 89651.0293 Pa
+  EXPECT_NEAR(c.virtual_pressure(1e-3), 89651.02933801271, 1e-6);
+  EXPECT_NEAR(c.virtual_pressure(-1e-3), -89651.02933801271, 1e-6);
+  EXPECT_EQ(c.virtual_pressure(0.0), 0.0);
+  // Far from 0 the robust term tends to ρ_r sgn(r) = 4000 Pa:
+  // r = 1 m/s: 1.6e7/(4e3·(√(1+1e-6) − 1e-3) + 1e-3) = 4004.0 Pa (to 1e-3)
+  EXPECT_NEAR(c.virtual_pressure(1.0) - 8e7, 4004.0, 0.01);
+}
+
+TEST(ControlLaw, Eq25ForAGivenState) {
+  const RobustNnBackstepping c(kPaper);
+  // y = 10 mm, ẏ = 1 mm/s, p_L = 1e5 Pa; y_d = 12 mm, ẏ_d = 2 mm/s; ŵ = −2.
+  const Measurement m{0.010, 0.001, 1e5};
+  const ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
+  ControlSignals s;
+  RobustNnBackstepping::StateVector dw{};
+  c.evaluate(m, ref, {-2.0}, dw, s);
+  // (11) e = 0.012 − 0.010 = 0.002 m;  (12) r = (0.002 − 0.001) + 1·0.002 = 0.003 m/s
+  EXPECT_NEAR(s.e_m, 0.002, 1e-15);
+  EXPECT_NEAR(s.r_m_s, 0.003, 1e-15);
+  // (18) |r|_ξ = √(9e-6 + 1e-6) − 1e-3 = 2.1622777e-3
+  //      p_Ld = 2.4e5 + 4.8e4/(4e3·2.1622777e-3 + 1e-3) = 2.4e5 + 5549.0620 = 245549.0620 Pa
+  EXPECT_NEAR(s.p_Ld_pa, 245549.0619708724, 1e-6);
+  // (16) z = 1e5 − 245549.0620 = −145549.0620 Pa
+  EXPECT_NEAR(s.z_pa, -145549.0619708724, 1e-6);
+  // σ = tanh(1e-5·z) = tanh(−1.4554906) = −0.8967732;  (26) δ̂ = ŵσ = 1.7935465
+  EXPECT_NEAR(s.sigma, -0.8967732335873391, 1e-13);
+  EXPECT_NEAR(s.delta_hat, 1.7935464671746781, 1e-12);
+  // (25) bracket v = −k_z z − ρ_z² z/(ρ_z|z| + ε_z) + δ̂ = 21.8323593 + 1.0 + 1.7935465 = 24.6259058
+  EXPECT_NEAR(s.v, 24.625905762798666, 1e-10);
+  // v > 0 → θ_z0 = √(p_s − p_L) = √3.9e6 = 1974.8418;  u = 24.6259058/1974.8418 = 12.4698 mm
+  EXPECT_NEAR(s.theta_z0, 1974.84176581315, 1e-9);
+  EXPECT_NEAR(s.u_m, 0.01246981210803937, 1e-15);
+  // (27) dŵ/dt = −γ_w σ z − k_w γ_w |z| ŵ = −1e-4·(−0.8967732)(−145549.06) − 1e-5·145549.06·(−2)
+  //           = −13.0525 + 2.9110 = −10.1415 /s
+  EXPECT_NEAR(dw[0], -10.141469055504878, 1e-10);
+  EXPECT_TRUE(s.measurement_ok);
+}
+
+TEST(ControlLaw, SignOfUFollowsTheBracket) {
+  // DESIGN.md §2: θ_z0 > 0, so sgn(u) = sgn(v); with v < 0 the root uses p_s + p_L.
+  const RobustNnBackstepping c(kPaper);
+  const Measurement m{0.02, 0.0, 1e6};  // y above y_d, high load pressure → v < 0
+  const ReferenceSample ref{0.01, 0.0, 0.0, 0.0};
+  ControlSignals s;
+  RobustNnBackstepping::StateVector dw{};
+  c.evaluate(m, ref, {0.0}, dw, s);
+  EXPECT_LT(s.v, 0.0);
+  EXPECT_LT(s.u_m, 0.0);
+  EXPECT_NEAR(s.theta_z0, std::sqrt(40e5 + 1e6), 1e-9);
+}
+
+TEST(ControlLaw, ThetaFloorKeepsUFiniteBeyondSupplyPressure) {
+  const RobustNnBackstepping c(kPaper);
+  // p_L = 2 p_s with v > 0: p_s − p_L < 0 → floored at 1 Pa → θ_z0 = 1.
+  EXPECT_EQ(c.theta_z0_for(1.0, 80e5), 1.0);
+  const Measurement m{0.0, 0.0, 80e5};
+  ControlSignals s;
+  RobustNnBackstepping::StateVector dw{};
+  c.evaluate(m, ReferenceSample{0.5, 0, 0, 0}, {0.0}, dw, s);
+  EXPECT_TRUE(std::isfinite(s.u_m));
+}
+
+TEST(NeuralNetwork, OffMeansNoCompensationAndNoAdaptation) {
+  RobustNnConfig cfg = kPaper;
+  cfg.nn_enabled = false;
+  const RobustNnBackstepping c(cfg);
+  ControlSignals s;
+  RobustNnBackstepping::StateVector dw{123.0};
+  c.evaluate({0.010, 0.001, 1e5}, {0.012, 0.002, 0, 0}, {0.0}, dw, s);
+  EXPECT_EQ(s.delta_hat, 0.0);
+  EXPECT_EQ(dw[0], 0.0);
+  // Same bracket as above minus δ̂: 22.8323593
+  EXPECT_NEAR(s.v, 22.832359295623988, 1e-10);
+}
+
+TEST(NeuralNetwork, ProjectionHoldsTheBound) {
+  RobustNnConfig cfg = kPaper;
+  cfg.weight_bound = 3.0;
+  const RobustNnBackstepping c(cfg);
+  // At ŵ = −3 an outward (more negative) rate is dropped; an inward one is kept.
+  // raw rate (27) = −1e-4·(−0.9)(−1e5) − 1e-5·1e5·(−3) = −9 + 3 = −6 < 0: outward → 0
+  EXPECT_EQ(c.weight_rate(-3.0, -0.9, -1e5), 0.0);
+  // raw rate = −1e-4·0.1·1e4 − 1e-5·1e4·(−3) = −0.1 + 0.3 = 0.2 > 0: inward → kept
+  EXPECT_NEAR(c.weight_rate(-3.0, 0.1, 1e4), 0.2, 1e-12);
+  // Inside the bound the rate is untouched: same inputs at ŵ = −2 → −0.1 + 0.2 = 0.1
+  EXPECT_NEAR(c.weight_rate(-2.0, 0.1, 1e4), 0.1, 1e-12);
+  EXPECT_EQ(c.project({-7.0})[0], -3.0);
+  EXPECT_EQ(c.project({2.0})[0], 2.0);
+}
+
+TEST(Update, HoldsLastValidUOnNonFiniteMeasurement) {
+  RobustNnBackstepping c(kPaper);
+  const ReferenceSample ref{0.012, 0.002, 0, 0};
+  const double u1 = c.update({0.010, 0.001, 1e5}, ref, 1e-3);
+  const double w1 = c.w_hat();
+  EXPECT_FALSE(c.fault());
+  // ŵ advanced by one explicit Euler step from 0: dŵ/dt = −γ_w σ z = −1e-4·(−0.8967732)(−145549.06)
+  EXPECT_NEAR(w1, 1e-3 * (-1e-4 * -0.8967732335873391 * -145549.0619708724), 1e-12);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(c.update({nan, 0.001, 1e5}, ref, 1e-3), u1);
+  EXPECT_TRUE(c.fault());
+  EXPECT_EQ(c.w_hat(), w1);  // frozen
+  EXPECT_EQ(c.update({0.010, std::numeric_limits<double>::infinity(), 1e5}, ref, 1e-3), u1);
+  EXPECT_EQ(c.fault_count(), 2u);
+  EXPECT_EQ(c.update({0.010, 0.001, 1e5}, {nan, 0, 0, 0}, 1e-3), u1);  // bad reference too
+  (void)c.update({0.010, 0.001, 1e5}, ref, 1e-3);
+  EXPECT_FALSE(c.fault());
+  c.reset();
+  EXPECT_EQ(c.w_hat(), 0.0);
+  EXPECT_EQ(c.fault_count(), 0u);
+}
+
+TEST(Config, ValidateNamesTheField) {
+  RobustNnConfig cfg;
+  cfg.k_z = 0.0;
+  try {
+    cfg.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "controller.k_z = 0: must be finite and > 0");
+  }
+  RobustNnConfig w;
+  w.weight_bound = 1.0;
+  w.w_hat_initial = 2.0;
+  EXPECT_THROW(w.validate(), std::invalid_argument);
+  RobustNnConfig x;
+  x.xi = -1e-6;
+  EXPECT_THROW(RobustNnBackstepping{x}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ehs

@@ -1,0 +1,119 @@
+#include "ehs/core/sim/closed_loop.hpp"
+
+#include <algorithm>
+#include <iostream>
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/run.hpp"
+
+namespace ehs {
+namespace {
+
+/// Keeps what the tests compare.
+struct Trace {
+  std::vector<double> t, y, e, w_hat, delta_hat, u;
+  void operator()(const Sample& s) {
+    t.push_back(s.t_s);
+    y.push_back(s.x.y_m);
+    e.push_back(s.signals.e_m);
+    w_hat.push_back(s.w_hat);
+    delta_hat.push_back(s.signals.delta_hat);
+    u.push_back(s.signals.u_m);
+  }
+};
+
+/// The paper scenario cut to `duration_s`, without the [22, 23] s window.
+Scenario paper_for(double duration_s, bool nn = true) {
+  Scenario s = paper_scenario(nn);
+  s.sim.duration_s = duration_s;
+  s.windows.clear();
+  return s;
+}
+
+Trace run(Scenario s) {
+  Trace tr;
+  const auto out = run_scenario(s, tr);
+  EXPECT_EQ(out.sim.status, SimStatus::ok);
+  return tr;
+}
+
+double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double m = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+TEST(ClosedLoop, RecorderDecimatesToTheOutputInterval) {
+  const Scenario s = paper_for(1.0);
+  const Trace tr = run(s);
+  ASSERT_EQ(tr.t.size(), 1001u);  // t = 0, 1 ms, …, 1 s
+  for (std::size_t k = 0; k < tr.t.size(); ++k) EXPECT_NEAR(tr.t[k], 1e-3 * static_cast<double>(k), 1e-12);
+  EXPECT_EQ(tr.t.front(), 0.0);
+  // e(0) = y_d(0) − y(0) = 3.5 mm − 0
+  EXPECT_NEAR(tr.e.front(), 3.5e-3, 1e-15);
+}
+
+TEST(ClosedLoop, StepRefinementChangesYByLessThanOneMicrometre) {
+  // DESIGN.md §6: halving dt changes y(t) by well under 1 µm over the 40 s.
+  Scenario coarse = paper_scenario(true);
+  Scenario fine = coarse;
+  fine.sim.dt_s = 5e-6;
+  const Trace a = run(coarse), b = run(fine);
+  ASSERT_EQ(a.y.size(), 40001u);
+  const double d = max_abs_diff(a.y, b.y);
+  EXPECT_LT(d, 1e-6) << "max |y(dt=1e-5) − y(dt=5e-6)| = " << d << " m";
+  RecordProperty("max_dy_m", std::to_string(d));
+}
+
+TEST(ClosedLoop, WithoutNnTheWeightStaysZero) {
+  const Scenario s = paper_for(5.0, false);  // includes the first saturation near t = 2.5 s
+  const Trace tr = run(s);
+  EXPECT_TRUE(std::all_of(tr.w_hat.begin(), tr.w_hat.end(), [](double w) { return w == 0.0; }));
+  EXPECT_TRUE(std::all_of(tr.delta_hat.begin(), tr.delta_hat.end(), [](double d) { return d == 0.0; }));
+  // …and the case is not vacuous: the spool did saturate.
+  EXPECT_GT(*std::max_element(tr.u.begin(), tr.u.end()), 7.9e-3);
+}
+
+TEST(ClosedLoop, WithNnTheWeightAdapts) {
+  const Trace tr = run(paper_for(5.0));
+  // z < 0 while the valve cannot deliver enough flow → σz > 0 → ŵ decreases (eq. 27).
+  EXPECT_LT(*std::min_element(tr.w_hat.begin(), tr.w_hat.end()), -1.0);
+}
+
+TEST(ClosedLoop, SampledDataConvergesToContinuous) {
+  const Scenario c = paper_for(5.0);
+  const Trace ref = run(c);
+  std::vector<double> err;
+  for (double ts : {1e-3, 1e-4, 1e-5}) {
+    Scenario s = c;
+    s.sim.mode = SimMode::sampled;
+    s.sim.sample_time_s = ts;
+    err.push_back(max_abs_diff(run(s).y, ref.y));
+  }
+  // A zero-order hold is first order in T_s: each tenfold cut in T_s shrinks the gap.
+  EXPECT_LT(err[1], err[0] / 3.0) << err[0] << " " << err[1];
+  EXPECT_LT(err[2], err[1] / 3.0) << err[1] << " " << err[2];
+  std::cout << "max |y_sampled − y_continuous|: " << err[0] << " " << err[1] << " " << err[2] << "\n";
+  // Measured: 4.8 mm, 27 µm, 3.9 µm. At T_s = 1 ms the hold is slower than the loop itself
+  // (the r-loop pole is near A_p k_r/m ≈ 5400 /s), hence the jump between the first two.
+  EXPECT_LT(err[2], 1e-5) << "T_s = dt should agree with the continuous loop to < 10 µm";
+}
+
+TEST(ClosedLoop, DivergenceStopsTheRun) {
+  Scenario s = paper_for(5.0);
+  s.sim.divergence_position_m = 5e-3;  // the reference reaches 5 mm near t = 0.9 s
+  Trace tr;
+  const auto out = run_scenario(s, tr);
+  EXPECT_EQ(out.sim.status, SimStatus::diverged);
+  EXPECT_GT(out.sim.t_end_s, 0.5);
+  EXPECT_LT(out.sim.t_end_s, 5.0);
+  EXPECT_GT(std::abs(out.sim.final_state.y_m), 5e-3);
+}
+
+}  // namespace
+}  // namespace ehs
