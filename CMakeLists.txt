@@ -8,6 +8,8 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   set(EHS_TOP_LEVEL ON)
 endif()
 option(EHS_BUILD_TESTS "Build the GoogleTest suite" ${EHS_TOP_LEVEL})
+option(EHS_BUILD_APPS "Build the ehsctl program and the io library" ON)
+option(EHS_INSTALL "Generate install rules" ${EHS_TOP_LEVEL})
 option(EHS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -40,8 +42,37 @@ target_link_libraries(ehs_core PUBLIC Boost::headers)
 ehs_set_warnings(ehs_core)
 set_target_properties(ehs_core PROPERTIES OUTPUT_NAME ehs_core EXPORT_NAME core)
 
+# ---------------------------------------------------------------- ehs::io and ehsctl
+if(EHS_BUILD_APPS)
+  find_package(fmt REQUIRED)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(CLI11 REQUIRED)
+
+  add_library(ehs_io
+    ehs/io/atomic_file.cpp
+    ehs/io/csv_writer.cpp
+    ehs/io/summary.cpp
+  )
+  add_library(ehs::io ALIAS ehs_io)
+  target_link_libraries(ehs_io PUBLIC ehs::core fmt::fmt PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(ehs_io PRIVATE EHS_VERSION="${PROJECT_VERSION}")
+  ehs_set_warnings(ehs_io)
+  set_target_properties(ehs_io PROPERTIES EXPORT_NAME io)
+
+  add_executable(ehsctl
+    apps/ehsctl/main.cpp
+    apps/ehsctl/cmd_run.cpp
+  )
+  target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt)
+  target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")
+  ehs_set_warnings(ehsctl)
+endif()
+
 if(EHS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
 
+if(EHS_INSTALL)
+  include(cmake/install.cmake)
+endif()

@@ -24,3 +24,16 @@ target_link_libraries(ehs_alloc_tests PRIVATE ehs::core GTest::gtest_main)
 ehs_set_warnings(ehs_alloc_tests)
 gtest_discover_tests(ehs_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+if(TARGET ehs::io)
+  add_executable(ehs_io_tests io/atomic_file_test.cpp io/csv_writer_test.cpp io/summary_test.cpp)
+  target_link_libraries(ehs_io_tests PRIVATE ehs::io ehs::core GTest::gtest_main)
+  target_link_libraries(ehs_io_tests PRIVATE nlohmann_json::nlohmann_json)
+  ehs_set_warnings(ehs_io_tests)
+  gtest_discover_tests(ehs_io_tests DISCOVERY_TIMEOUT 60)
+
+  # The program as a user runs it: exit codes, files written, files not written.
+  add_test(NAME cli.run_and_errors
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ehsctl>
+                   ${PROJECT_SOURCE_DIR}/../shared/tools/check-contract)
+  set_tests_properties(cli.run_and_errors PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,23 @@
+#pragma once
+/// \file The subcommands of ehsctl, one file each. Each registers its options on the CLI11
+/// app and returns the callback that runs it; the callback returns the process exit code.
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace ehsctl {
+
+/// Exit codes shared by every subcommand.
+enum ExitCode : int {
+  kOk = 0,
+  kFailure = 1,    ///< I/O or internal failure.
+  kBadInput = 2,   ///< Invalid option, value or scenario.
+  kDiverged = 3,   ///< The simulation diverged (outputs say so).
+};
+
+using Command = std::function<int()>;
+
+Command add_run_command(CLI::App& app);
+
+}  // namespace ehsctl

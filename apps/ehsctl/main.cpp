@@ -1,0 +1,46 @@
+// ehsctl: position control of electro-hydraulic actuators, from the command line.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ehsctl " EHS_VERSION
+      " - position control of electro-hydraulic actuators.\n"
+      "Implements \"Robust Control of Electro-Hydraulic Systems Subject to Input Constraints\":\n"
+      "the third-order actuator model with spool saturation and the robust backstepping\n"
+      "controller with a neural-network saturation compensator.\n"
+      "Example: ehsctl run --out results/run   (the paper's Section V scenario)",
+      "ehsctl"};
+  app.set_version_flag("--version", EHS_VERSION);
+  app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 success, 1 I/O or internal failure, 2 invalid input, 3 the simulation diverged.\n"
+      "Run 'ehsctl SUBCOMMAND --help' for the options of each subcommand.");
+
+  const ehsctl::Command run = ehsctl::add_run_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return ehsctl::kBadInput;  // CLI11 would return its own code; ours is 2 for any bad input
+  }
+  try {
+    if (app.got_subcommand("run")) return run();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "ehsctl: error: {}\n", e.what());
+    return ehsctl::kFailure;
+  }
+  return ehsctl::kBadInput;
+}

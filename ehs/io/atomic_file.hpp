@@ -1,0 +1,41 @@
+#pragma once
+/// \file Atomic output files: written under a temporary name in the target's directory and
+/// renamed over the target only by commit(). A run that fails or is interrupted leaves no
+/// file that looks complete.
+
+#include <cstdio>
+#include <filesystem>
+#include <string_view>
+
+namespace ehs::io {
+
+class AtomicFile {
+ public:
+  /// Opens "<dir>/.<name>.tmp-<pid>" for writing; throws std::runtime_error naming the path.
+  explicit AtomicFile(std::filesystem::path target);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  /// Removes the temporary file unless commit() succeeded.
+  ~AtomicFile();
+
+  void write(std::string_view bytes);
+  /// Flushes, closes and renames onto the target; throws std::runtime_error on failure.
+  void commit();
+
+  [[nodiscard]] const std::filesystem::path& target() const noexcept { return target_; }
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  std::FILE* f_ = nullptr;
+  bool committed_ = false;
+};
+
+/// Writes `bytes` to `target` atomically.
+void write_file_atomically(const std::filesystem::path& target, std::string_view bytes);
+
+/// Creates `dir` if needed and proves it writable by creating and removing a probe file.
+/// Throws std::runtime_error naming the directory and the reason.
+void ensure_writable_directory(const std::filesystem::path& dir);
+
+}  // namespace ehs::io

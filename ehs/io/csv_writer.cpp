@@ -1,0 +1,51 @@
+#include "ehs/io/csv_writer.hpp"
+
+#include <array>
+#include <cmath>
+#include <iterator>
+#include <stdexcept>
+
+namespace ehs::io {
+
+namespace {
+constexpr std::size_t kFlushBytes = 1 << 16;
+}
+
+TimeseriesCsvWriter::TimeseriesCsvWriter(const std::filesystem::path& target) : file_(target) {
+  buf_.reserve(kFlushBytes + 1024);
+  fmt::format_to(std::back_inserter(buf_), "{}\n", kTimeseriesHeader);
+}
+
+void TimeseriesCsvWriter::operator()(const Sample& s) {
+  const std::array<double, 15> v{s.t_s,           s.x.y_m,           s.ref.y_m,
+                                 s.signals.e_m,   s.signals.u_m,     s.u_sat_m,
+                                 s.x.p_L_pa,      s.signals.p_Ld_pa, s.signals.z_pa,
+                                 s.signals.r_m_s, s.w_hat,           s.x.v_m_s,
+                                 s.signals.sigma, s.signals.delta_hat, s.signals.theta_z0};
+  for (double x : v) {
+    if (!std::isfinite(x)) {
+      throw std::runtime_error(fmt::format("non-finite value in {} at t = {} s; the run is not written",
+                                           file_.target().string(), s.t_s));
+    }
+  }
+  auto out = std::back_inserter(buf_);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) buf_.push_back(',');
+    fmt::format_to(out, "{}", v[i]);
+  }
+  buf_.push_back('\n');
+  ++rows_;
+  if (buf_.size() >= kFlushBytes) flush_buffer();
+}
+
+void TimeseriesCsvWriter::flush_buffer() {
+  file_.write(std::string_view(buf_.data(), buf_.size()));
+  buf_.clear();
+}
+
+void TimeseriesCsvWriter::commit() {
+  flush_buffer();
+  file_.commit();
+}
+
+}  // namespace ehs::io

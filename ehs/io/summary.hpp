@@ -1,0 +1,31 @@
+#pragma once
+/// \file summary.json (DESIGN.md "Output contract"): one entry per case with its metrics,
+/// plus the resolved scenario, so that a result file says how it was made.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/run.hpp"
+
+namespace ehs::io {
+
+struct CaseSummary {
+  std::string name;        ///< e.g. "proposed", "without_nn"
+  std::string controller;  ///< e.g. "robust_nn_backstepping"
+  Scenario scenario;
+  RunOutcome outcome;
+  std::string timeseries;  ///< Path of its timeseries.csv relative to summary.json.
+  double wall_time_s = 0.0;
+};
+
+[[nodiscard]] std::string_view to_string(SimStatus status) noexcept;
+
+/// The JSON text of summary.json for these cases.
+[[nodiscard]] std::string summary_json(const std::vector<CaseSummary>& cases);
+
+/// Writes summary_json(cases) to `path` atomically.
+void write_summary(const std::filesystem::path& path, const std::vector<CaseSummary>& cases);
+
+}  // namespace ehs::io

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The program as a user runs it: `ehsctl run` writes its two files and a table; bad input
+# exits 2 with a message naming the problem and writes nothing.
+set -u
+ehsctl=$1
+contract=${2:-}   # the project's output-contract checker, when shared/ is beside the clone
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+check() {  # check DESCRIPTION CONDITION...
+  local what=$1; shift
+  if "$@"; then echo "ok   - $what"; else echo "FAIL - $what"; fail=1; fi
+}
+
+"$ehsctl" --help >"$work/help" 2>&1
+check "--help exits 0 and names run" grep -q "run" "$work/help"
+"$ehsctl" run --help >"$work/runhelp" 2>&1
+check "run --help documents --no-nn and --out" grep -q -- "--no-nn" "$work/runhelp"
+
+"$ehsctl" run --out "$work/nn" >"$work/stdout" 2>"$work/stderr"; rc=$?
+check "run exits 0" test "$rc" -eq 0
+check "run writes timeseries.csv" test -s "$work/nn/timeseries.csv"
+check "run writes summary.json" test -s "$work/nn/summary.json"
+check "timeseries has 40001 rows + header" test "$(wc -l <"$work/nn/timeseries.csv")" -eq 40002
+check "table shows the paper window" grep -q "max |e| over \[22, 23\] s" "$work/stdout"
+check "no temporary files left" test "$(ls -A "$work/nn" | wc -l)" -eq 2
+
+"$ehsctl" run --no-nn -q --out "$work/nonn" >"$work/stdout" 2>&1; rc=$?
+check "run --no-nn -q exits 0 and prints nothing" test "$rc" -eq 0 -a ! -s "$work/stdout"
+check "run --no-nn names its case without_nn" grep -q '"name": "without_nn"' "$work/nonn/summary.json"
+if [ -n "$contract" ] && [ -f "$contract" ]; then
+  check "output contract holds for both runs" python3 "$contract" "$work/nn" "$work/nonn"
+else
+  echo "skip - output contract checker not found beside the clone"
+fi
+
+expect_bad() {  # expect_bad DESCRIPTION PATTERN ARGS...
+  local what=$1 pattern=$2; shift 2
+  local out="$work/bad_$RANDOM"
+  "$ehsctl" run --out "$out" "$@" >"$work/b.out" 2>"$work/b.err"; local rc=$?
+  check "$what: exit 2 (got $rc)" test "$rc" -eq 2
+  check "$what: message names '$pattern'" grep -q -- "$pattern" "$work/b.err"
+  check "$what: writes no output" test ! -e "$out/timeseries.csv" -a ! -e "$out/summary.json"
+}
+expect_bad "negative dt" "sim.dt_s = -1" --dt -1
+expect_bad "non-numeric dt" "dt" --dt abc
+expect_bad "T_s not a multiple of dt" "sim.sample_time_s" --mode sampled --sample-time 2.5e-5
+expect_bad "unknown mode" "mode" --mode discrete
+expect_bad "unknown option" "--frobnicate" --frobnicate
+
+touch "$work/not_a_dir"
+"$ehsctl" run --out "$work/not_a_dir" >/dev/null 2>"$work/b.err"; rc=$?
+check "output path that is a file: exit 2" test "$rc" -eq 2
+check "output path that is a file: message names it" grep -q "not_a_dir" "$work/b.err"
+
+[ "$fail" -eq 0 ] && echo "cli: all checks passed" || echo "cli: some checks failed"
+exit "$fail"

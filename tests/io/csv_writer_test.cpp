@@ -1,0 +1,84 @@
+#include "ehs/io/csv_writer.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace ehs::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream f(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(f, l);) out.push_back(l);
+  return out;
+}
+
+Sample sample_at(double t) {
+  Sample s;
+  s.t_s = t;
+  s.x = {0.001, 0.002, 12345.5};
+  s.ref.y_m = 0.0035;
+  s.signals.e_m = 0.0025;
+  s.signals.u_m = 0.01;
+  s.u_sat_m = 0.0079;
+  s.signals.p_Ld_pa = 2.5e5;
+  s.signals.z_pa = -1e5;
+  s.signals.r_m_s = 1e-3;
+  s.w_hat = -5.25;
+  return s;
+}
+
+TEST(TimeseriesCsv, HeaderHasTheContractColumnsFirst) {
+  EXPECT_TRUE(kTimeseriesHeader.starts_with("t,y,y_d,e,u,u_sat,p_L,p_Ld,z,r,w_hat,")) << kTimeseriesHeader;
+}
+
+TEST(TimeseriesCsv, WritesRowsThatReadBackExactly) {
+  const fs::path d = fs::temp_directory_path() / "ehs_csv_test";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  {
+    TimeseriesCsvWriter w(d / "ts.csv");
+    for (int i = 0; i < 5000; ++i) w(sample_at(1e-3 * i));  // crosses the 64 KiB flush
+    w.commit();
+    EXPECT_EQ(w.rows(), 5000u);
+  }
+  const auto ls = lines(d / "ts.csv");
+  ASSERT_EQ(ls.size(), 5001u);
+  EXPECT_EQ(ls[0], kTimeseriesHeader);
+  // Shortest round-trip text: 1e-3·3 prints as 0.003 and parses back to the same double.
+  EXPECT_EQ(ls[4].substr(0, ls[4].find(',')), "0.003");
+  EXPECT_EQ(std::stod(ls[4].substr(0, ls[4].find(','))), 1e-3 * 3);
+  EXPECT_NE(ls[1].find(",12345.5,"), std::string::npos);
+  EXPECT_NE(ls[1].find(",-5.25,"), std::string::npos);
+  std::size_t commas = 0;
+  for (char c : ls[1]) commas += c == ',';
+  EXPECT_EQ(commas, 14u);
+}
+
+TEST(TimeseriesCsv, NonFiniteValueThrowsAndLeavesNoFile) {
+  const fs::path d = fs::temp_directory_path() / "ehs_csv_nan";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  try {
+    TimeseriesCsvWriter w(d / "ts.csv");
+    w(sample_at(0.0));
+    Sample bad = sample_at(1e-3);
+    bad.x.p_L_pa = std::nan("");
+    w(bad);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("t = 0.001"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_empty(d));
+}
+
+}  // namespace
+}  // namespace ehs::io
