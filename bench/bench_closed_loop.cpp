@@ -1,0 +1,121 @@
+// Micro-benchmarks of the hot path: plant derivatives, the controller's evaluate()/update(),
+// and one closed-loop RK4 step, with Boost.Odeint's runge_kutta4 against a hand-written RK4
+// on the same right-hand side (the measurement behind the choice of stepper).
+#include <array>
+
+#include <benchmark/benchmark.h>
+
+#include "ehs/core/control/robust_nn_backstepping.hpp"
+#include "ehs/core/model/actuator.hpp"
+#include "ehs/core/reference/sinusoid.hpp"
+#include "ehs/core/sim/closed_loop.hpp"
+#include "ehs/core/sim/paper_scenario.hpp"
+
+namespace {
+
+const ehs::Scenario kPaper = ehs::paper_scenario(true);
+
+void BM_PlantDerivatives(benchmark::State& st) {
+  const ehs::Actuator plant(kPaper.plant);
+  ehs::State x{0.01, 0.01, 1e5};
+  ehs::StateDerivative d;
+  double u = 3e-3;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x);
+    benchmark::DoNotOptimize(u);
+    plant.derivatives(x, u, d);
+    benchmark::DoNotOptimize(d);
+  }
+}
+BENCHMARK(BM_PlantDerivatives);
+
+void BM_ControllerEvaluate(benchmark::State& st) {
+  const ehs::RobustNnBackstepping c(kPaper.controller);
+  ehs::Measurement m{0.01, 0.001, 1e5};
+  const ehs::ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
+  ehs::RobustNnBackstepping::StateVector xc{-2.0}, dxc{};
+  ehs::ControlSignals s;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(m);
+    c.evaluate(m, ref, xc, dxc, s);
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_ControllerEvaluate);
+
+void BM_ControllerUpdate(benchmark::State& st) {
+  ehs::RobustNnBackstepping c(kPaper.controller);
+  ehs::Measurement m{0.01, 0.001, 1e5};
+  const ehs::ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(m);
+    benchmark::DoNotOptimize(c.update(m, ref, 1e-4));
+  }
+}
+BENCHMARK(BM_ControllerUpdate);
+
+using Sys = ehs::detail::AugmentedSystem<ehs::RobustNnBackstepping, ehs::Sinusoid>;
+using X = Sys::X;
+
+struct Fixture {
+  ehs::Actuator plant{kPaper.plant};
+  ehs::RobustNnBackstepping ctrl{kPaper.controller};
+  ehs::Sinusoid ref{kPaper.reference};
+  Sys sys{&plant, &ctrl, &ref};
+};
+
+void BM_StepOdeintRk4(benchmark::State& st) {
+  Fixture f;
+  boost::numeric::odeint::runge_kutta4<X> stepper;
+  X x{0.0, 0.0, 0.0, 0.0}, k1;
+  ehs::ControlSignals sig;
+  ehs::ReferenceSample r;
+  double t = 0.0;
+  const double dt = 1e-5;
+  for (auto _ : st) {
+    f.sys.eval(x, k1, t, sig, r);
+    stepper.do_step(f.sys, x, k1, t, dt);
+    t += dt;
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_StepOdeintRk4);
+
+void BM_StepPlainRk4(benchmark::State& st) {
+  Fixture f;
+  X x{0.0, 0.0, 0.0, 0.0}, k1, k2, k3, k4, tmp;
+  ehs::ControlSignals sig;
+  ehs::ReferenceSample r;
+  double t = 0.0;
+  const double dt = 1e-5, h2 = 0.5 * dt;
+  for (auto _ : st) {
+    f.sys.eval(x, k1, t, sig, r);
+    for (std::size_t i = 0; i < x.size(); ++i) tmp[i] = x[i] + h2 * k1[i];
+    f.sys(tmp, k2, t + h2);
+    for (std::size_t i = 0; i < x.size(); ++i) tmp[i] = x[i] + h2 * k2[i];
+    f.sys(tmp, k3, t + h2);
+    for (std::size_t i = 0; i < x.size(); ++i) tmp[i] = x[i] + dt * k3[i];
+    f.sys(tmp, k4, t + dt);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    t += dt;
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_StepPlainRk4);
+
+// The whole loop (recorder to a null sink) over 1 s of the paper scenario: 1e5 steps.
+void BM_ContinuousLoopOneSecond(benchmark::State& st) {
+  Fixture f;
+  ehs::SimConfig cfg = kPaper.sim;
+  cfg.duration_s = 1.0;
+  for (auto _ : st) {
+    auto r = ehs::simulate_continuous(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{});
+    benchmark::DoNotOptimize(r);
+  }
+  st.SetItemsProcessed(static_cast<long>(st.iterations()) * 100000);
+}
+BENCHMARK(BM_ContinuousLoopOneSecond)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs the Debian packages ehsctl needs, when any is missing. Safe to run repeatedly.
+set -euo pipefail
+
+packages=(
+  cmake g++ make            # toolchain
+  libboost-dev              # Boost.Odeint (header-only)
+  libfmt-dev                # formatting
+  nlohmann-json3-dev        # summary.json
+  libcli11-dev              # the command line
+  libgtest-dev              # tests
+  libbenchmark-dev          # bench/
+  python3                   # the output-contract check in the tests
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "ehsctl: installing Debian packages: ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then sudo="sudo"; else
+    echo "ehsctl: need root (or sudo) to install: ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
