@@ -24,6 +24,22 @@ TEST(VirtualPressure, Eq18ByHand) {
   EXPECT_NEAR(c.virtual_pressure(1.0) - 8e7, 4004.0, 0.01);
 }
 
+TEST(VirtualPressure, RobustTermPeaksNearZeroBecauseOfXi) {
+  // g(r) = ρ_r² r/(ρ_r|r|_ξ + ε_r). For |r| ≪ √ξ = 1e-3, |r|_ξ ≈ r²/(2√ξ), so
+  // g ≈ ρ_r² r/(ρ_r r²/(2√ξ) + ε_r), maximal where ρ_r r²/(2√ξ) = ε_r:
+  //   r* = √(2√ξ ε_r/ρ_r) = √(2·1e-3·1e-3/4e3) = √5e-10 = 2.2361e-5 m/s
+  //   g(r*) = ρ_r² r*/(2 ε_r) = 1.6e7·2.2361e-5/2e-3 = 1.7889e5 Pa   (≫ ρ_r = 4e3 Pa)
+  const RobustNnBackstepping c(kPaper);
+  double best = 0.0, arg = 0.0;
+  for (double lr = -8.0; lr <= -2.0; lr += 1e-4) {
+    const double r = std::pow(10.0, lr);
+    const double g = c.virtual_pressure(r) - kPaper.k_r * r;
+    if (g > best) { best = g; arg = r; }
+  }
+  EXPECT_NEAR(best, 1.7889e5, 0.002 * 1.7889e5);
+  EXPECT_NEAR(arg, 2.2361e-5, 0.01 * 2.2361e-5);
+}
+
 TEST(ControlLaw, Eq25ForAGivenState) {
   const RobustNnBackstepping c(kPaper);
   // y = 10 mm, ẏ = 1 mm/s, p_L = 1e5 Pa; y_d = 12 mm, ẏ_d = 2 mm/s; ŵ = −2.

@@ -62,6 +62,9 @@ class RobustNnBackstepping {
 
   // ---- the equations, one function each ---------------------------------------------
   /// Virtual control p_Ld = k_r r + ρ_r² r/(ρ_r |r|_ξ + ε_r), eq. (18)   [Pa].
+  /// The robust part is not bounded by ρ_r: for |r| ≪ √ξ, |r|_ξ ≈ r²/(2√ξ) ≪ |r|, and the
+  /// term peaks at ρ_r² r*/(2ε_r) for r* = √(2√ξ ε_r/ρ_r). With the paper's ρ_r, ε_r and
+  /// ξ = 1e-6 that is 1.79e5 Pa at |r| = 2.24e-5 m/s, 45 times ρ_r.
   [[nodiscard]] double virtual_pressure(double r_m_s) const noexcept;
   /// Robust bracket without δ̂: −k_z z − ρ_z² z/(ρ_z |z| + ε_z), eq. (25).
   [[nodiscard]] double robust_term(double z_pa) const noexcept;
