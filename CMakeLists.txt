@@ -31,7 +31,7 @@ add_library(ehs_core
   ehs/core/control/robust_nn_backstepping.cpp
   ehs/core/reference/sinusoid.cpp
   ehs/core/sim/sim_config.cpp
-  ehs/core/sim/paper_scenario.cpp
+  ehs/core/sim/scenario.cpp
   ehs/core/analysis/metrics.cpp
 )
 add_library(ehs::core ALIAS ehs_core)

@@ -9,7 +9,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
-#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/scenario.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/csv_writer.hpp"
@@ -42,8 +42,12 @@ void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
   fmt::print("  {:<26}{:>10.4f} mm\n", "max |e|", m.max_abs_error_m * 1e3);
   for (const auto& w : m.windows) {
     const bool paper_window = w.t0_s == 22.0 && w.t1_s == 23.0;
-    fmt::print("  {:<26}{:>10.4f} mm{}\n", fmt::format("max |e| over [{}, {}] s", w.t0_s, w.t1_s),
-               w.max_abs_error_m * 1e3,
+    const std::string label = fmt::format("max |e| over [{}, {}] s", w.t0_s, w.t1_s);
+    if (w.samples == 0) {
+      fmt::print("  {:<26}{:>13}\n", label, "not reached");
+      continue;
+    }
+    fmt::print("  {:<26}{:>10.4f} mm{}\n", label, w.max_abs_error_m * 1e3,
                paper_window ? fmt::format("   (paper: {:.2f} mm)",
                                           (nn ? kPaperWindowErrorProposedM
                                               : kPaperWindowErrorWithoutNnM) * 1e3)
@@ -94,7 +98,9 @@ int run(const RunOptions& o) {
                (dir / "summary.json").string(), c.wall_time_s);
   }
   if (c.outcome.sim.status != ehs::SimStatus::ok) {
-    fmt::print(stderr, "ehsctl run: the simulation diverged at t = {} s (y = {} m, dy/dt = {} m/s, p_L = {} Pa)\n",
+    fmt::print(stderr,
+               "ehsctl run: the simulation diverged at t = {:.6g} s (y = {:.6g} m, dy/dt = {:.6g} m/s, "
+               "p_L = {:.6g} Pa); the outputs stop there and summary.json says \"diverged\"\n",
                c.outcome.sim.t_end_s, c.outcome.sim.final_state.y_m, c.outcome.sim.final_state.v_m_s,
                c.outcome.sim.final_state.p_L_pa);
     return kDiverged;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/scenario.hpp"
 #include "ehs/core/sim/run.hpp"
 
 namespace ehs::io {

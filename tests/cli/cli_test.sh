@@ -48,6 +48,11 @@ expect_bad "T_s not a multiple of dt" "sim.sample_time_s" --mode sampled --sampl
 expect_bad "unknown mode" "mode" --mode discrete
 expect_bad "unknown option" "--frobnicate" --frobnicate
 
+"$ehsctl" run --dt 1e-3 --out "$work/div" >/dev/null 2>"$work/div.err"; rc=$?
+check "a diverging run (dt = 1 ms) exits 3 (got $rc)" test "$rc" -eq 3
+check "a diverging run says when" grep -q "diverged at t = " "$work/div.err"
+check "a diverging run is marked in summary.json" grep -q '"status": "diverged"' "$work/div/summary.json"
+
 touch "$work/not_a_dir"
 "$ehsctl" run --out "$work/not_a_dir" >/dev/null 2>"$work/b.err"; rc=$?
 check "output path that is a file: exit 2" test "$rc" -eq 2

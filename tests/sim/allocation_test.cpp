@@ -11,7 +11,7 @@
 #include "ehs/core/control/robust_nn_backstepping.hpp"
 #include "ehs/core/reference/sinusoid.hpp"
 #include "ehs/core/sim/closed_loop.hpp"
-#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/scenario.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/scenario.hpp"
 #include "ehs/core/sim/run.hpp"
 
 namespace ehs {

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/scenario.hpp"
 
 namespace ehs {
 namespace {

@@ -8,7 +8,7 @@
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/reference/sinusoid.hpp"
 #include "ehs/core/sim/closed_loop.hpp"
-#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/scenario.hpp"
 #include "ehs/core/sim/recorder.hpp"
 
 namespace ehs {

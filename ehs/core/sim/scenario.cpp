@@ -1,4 +1,4 @@
-#include "ehs/core/sim/paper_scenario.hpp"
+#include "ehs/core/sim/scenario.hpp"
 
 #include <string>
 
