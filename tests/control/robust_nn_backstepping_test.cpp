@@ -137,6 +137,10 @@ TEST(Update, HoldsLastValidUOnNonFiniteMeasurement) {
   EXPECT_EQ(c.update({0.010, std::numeric_limits<double>::infinity(), 1e5}, ref, 1e-3), u1);
   EXPECT_EQ(c.fault_count(), 2u);
   EXPECT_EQ(c.update({0.010, 0.001, 1e5}, {nan, 0, 0, 0}, 1e-3), u1);  // bad reference too
+  // regression: a finite but enormous ẏ overflows p_Ld = k_r r to inf, and z/|z| to NaN;
+  // that gave u = NaN with no fault
+  EXPECT_EQ(c.update({0.0, -1e308, 0.0}, ref, 1e-3), u1);
+  EXPECT_TRUE(c.fault());
   (void)c.update({0.010, 0.001, 1e5}, ref, 1e-3);
   EXPECT_FALSE(c.fault());
   c.reset();

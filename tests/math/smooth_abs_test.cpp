@@ -22,6 +22,12 @@ TEST(SmoothAbs, HandValues) {
   EXPECT_EQ(smooth_abs(-0.3, kXi), smooth_abs(0.3, kXi));
 }
 
+TEST(SmoothAbs, FiniteForHugeArguments) {
+  // regression: r² overflowed to inf and inf/inf gave NaN for |r| ≳ 1.3e154
+  EXPECT_DOUBLE_EQ(smooth_abs(1e200, kXi), 1e200);
+  EXPECT_DOUBLE_EQ(smooth_abs(-1e300, kXi), 1e300);
+}
+
 TEST(SmoothAbs, LiesBetweenAbsMinusRootXiAndAbs) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> logr(-9.0, 1.0);

@@ -7,10 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "ehs/core/analysis/metrics.hpp"
-#include "ehs/core/control/robust_nn_backstepping.hpp"
 #include "ehs/core/reference/sinusoid.hpp"
-#include "ehs/core/sim/closed_loop.hpp"
+#include "ehs/core/sim/run.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
 namespace {
@@ -44,6 +42,12 @@ struct CountingScope {
   long count() const { return g_allocations.load(); }
 };
 
+/// Counts the samples it is given, allocating nothing.
+struct CountingSink {
+  long n = 0;
+  void operator()(const Sample&) noexcept { ++n; }
+};
+
 TEST(Allocations, CounterWorks) {
   // The counter must see an allocation, or the tests below prove nothing.
   CountingScope scope;
@@ -53,46 +57,35 @@ TEST(Allocations, CounterWorks) {
   EXPECT_EQ(scope.count(), 1);
 }
 
-TEST(Allocations, NoneDuringContinuousRun) {
-  Scenario s = paper_scenario(true);
-  s.sim.duration_s = 4.0;  // covers a saturation episode near t = 2.5 s
-  s.windows = {{2.0, 3.0}};
-  const Actuator plant(s.plant);
-  const RobustNnBackstepping ctrl(s.controller);
-  const Sinusoid ref(s.reference);
-  MetricsAccumulator metrics(s.windows);
-  NullSink sink;
-  Recorder<NullSink> rec(s.sim.output_stride(), sink);
-  long samples = 0;
+// The program's own path (ScenarioRunner: recorder + metrics), over the paper's whole 40 s.
+void expect_no_allocations(const Scenario& s) {
+  ScenarioRunner runner(s);
+  CountingSink sink;
   SimResult r;
   {
     CountingScope scope;
-    r = simulate_continuous(plant, ctrl, ref, s.sim, [&](const Sample& x) {
-      metrics.add(x.t_s, x.signals.e_m, x.saturated);
-      rec(x);
-      ++samples;
-    });
-    EXPECT_EQ(scope.count(), 0) << "heap allocations in the continuous loop";
+    r = runner.run(sink);
+    EXPECT_EQ(scope.count(), 0) << "heap allocations during the " << to_string(s.sim.mode) << " run";
   }
   EXPECT_EQ(r.status, SimStatus::ok);
-  EXPECT_EQ(samples, 400001);
+  EXPECT_EQ(sink.n, 40001);  // every 1 ms of 40 s
 }
 
-TEST(Allocations, NoneDuringSampledRunOrUpdate) {
+TEST(Allocations, NoneDuringTheContinuousPaperRun) { expect_no_allocations(paper_scenario(true)); }
+
+TEST(Allocations, NoneDuringTheSampledPaperRun) {
   Scenario s = paper_scenario(true);
-  s.sim.duration_s = 4.0;
-  s.windows = {{2.0, 3.0}};
   s.sim.mode = SimMode::sampled;
-  const Actuator plant(s.plant);
-  RobustNnBackstepping ctrl(s.controller);
-  const Sinusoid ref(s.reference);
-  {
-    CountingScope scope;
-    const auto r = simulate_sampled(plant, ctrl, ref, s.sim, NullSink{});
-    EXPECT_EQ(r.status, SimStatus::ok);
-    for (int i = 0; i < 1000; ++i) (void)ctrl.update({0.01, 0.0, 1e5}, ref.sample(0.001 * i), 1e-3);
-    EXPECT_EQ(scope.count(), 0) << "heap allocations in the sampled loop or update()";
-  }
+  s.sim.sample_time_s = 1e-4;
+  expect_no_allocations(s);
+}
+
+TEST(Allocations, NoneInUpdate) {
+  RobustNnBackstepping ctrl(paper_scenario(true).controller);
+  const Sinusoid ref(SinusoidParams{});
+  CountingScope scope;
+  for (int i = 0; i < 100000; ++i) (void)ctrl.update({0.01, 0.0, 1e5}, ref.sample(1e-4 * i), 1e-4);
+  EXPECT_EQ(scope.count(), 0);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ TEST(SimConfig, PaperDefaultsGiveIntegerCounts) {
   EXPECT_NO_THROW(c.validate());
   EXPECT_EQ(c.num_steps(), 4'000'000u);  // 40 s / 1e-5 s
   EXPECT_EQ(c.output_stride(), 100u);    // 1e-3 s / 1e-5 s
-  EXPECT_EQ(c.substeps(), 100u);
+  EXPECT_EQ(c.substeps(), 10u);         // T_s = 1e-4 s
 }
 
 TEST(SimConfig, IntegerRatio) {
@@ -24,6 +24,10 @@ TEST(SimConfig, IntegerRatio) {
   EXPECT_EQ(integer_ratio(1.5e-5, 1e-5), 0u);
   EXPECT_EQ(integer_ratio(1e-6, 1e-5), 0u);
   EXPECT_EQ(integer_ratio(1.0, 0.0), 0u);
+  // regression: with a tolerance relative to the count, any long horizon passed
+  // (40.000004 s / 1e-5 s = 4000000.4 steps must be rejected)
+  EXPECT_EQ(integer_ratio(40.000004, 1e-5), 0u);
+  EXPECT_EQ(integer_ratio(400.0, 1e-6), 400'000'000u);
 }
 
 TEST(SimConfig, RejectsInconsistentSteps) {

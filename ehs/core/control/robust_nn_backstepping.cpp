@@ -113,7 +113,10 @@ double RobustNnBackstepping::update(const Measurement& m, const ReferenceSample&
   StateVector rate{};
   ControlSignals s;
   evaluate(m, ref, state_, rate, s);
-  if (!s.measurement_ok || !std::isfinite(dt_s) || !(dt_s >= 0.0)) {
+  // Finite inputs can still give a non-finite law (e.g. |ẏ| near the double's range): the
+  // output is checked too, so update() never returns NaN.
+  if (!s.measurement_ok || !std::isfinite(s.u_m) || !std::isfinite(rate[0]) ||
+      !std::isfinite(dt_s) || !(dt_s >= 0.0)) {
     fault_ = true;
     ++fault_count_;
     last_.measurement_ok = false;

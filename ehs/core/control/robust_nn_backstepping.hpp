@@ -86,8 +86,8 @@ class RobustNnBackstepping {
   // ---- stateful, sampled-data use (a real valve at 1-10 kHz) ----------------------------
   /// One control period: computes u from the measurement, then advances ŵ by explicit Euler
   /// over dt_s (ŵ ← Proj(ŵ + dt_s dŵ/dt)). noexcept and allocation-free.
-  /// Non-finite measurement, reference or dt: the last valid u is held, ŵ is frozen, and
-  /// fault() becomes true until the next valid update.
+  /// Non-finite measurement, reference or dt, or a non-finite result: the last valid u is
+  /// held, ŵ is frozen, and fault() becomes true until the next valid update.
   double update(const Measurement& m, const ReferenceSample& ref, double dt_s) noexcept;
   /// Back to ŵ(0), u = 0, no fault.
   void reset() noexcept;

@@ -17,6 +17,8 @@ namespace ehs {
 /// (eq. 36): |r|_ξ(0) = 0 and |r| − √ξ ≤ |r|_ξ ≤ |r|; its derivative r/√(r² + ξ) is continuous.
 [[nodiscard]] inline double smooth_abs(double r, double xi) noexcept {
   const double r2 = r * r;
+  // For |r| > ~1e154, r² overflows; there |r|_ξ = |r| − √ξ to every digit.
+  if (r2 > 1e300) return std::abs(r) - std::sqrt(xi);
   return r2 / (std::sqrt(r2 + xi) + std::sqrt(xi));
 }
 

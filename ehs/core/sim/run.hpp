@@ -18,25 +18,55 @@ struct RunOutcome {
   Metrics metrics;
 };
 
+/// A validated scenario made into its plant, controller, reference and metric accumulator
+/// (all allocation happens here), ready to run once. run() itself allocates nothing beyond
+/// what the sink does.
+class ScenarioRunner {
+ public:
+  /// Validates `scenario` (std::invalid_argument on bad input) and builds its parts.
+  explicit ScenarioRunner(const Scenario& scenario)
+      : scenario_(validated(scenario)),
+        plant_(scenario_.plant),
+        controller_(scenario_.controller),
+        reference_(scenario_.reference),
+        metrics_(scenario_.windows) {}
+
+  /// Runs the loop of the scenario's mode; every output-interval sample goes to `sink`, and
+  /// every integration step to the metrics.
+  template <SampleSink Sink>
+  SimResult run(Sink& sink) {
+    Recorder<Sink> recorder(scenario_.sim.output_stride(), sink);
+    auto observe = [this, &recorder](const Sample& s) {
+      metrics_.add(s.t_s, s.signals.e_m, s.saturated);
+      recorder(s);
+    };
+    return scenario_.sim.mode == SimMode::continuous
+               ? simulate_continuous(plant_, controller_, reference_, scenario_.sim, observe)
+               : simulate_sampled(plant_, controller_, reference_, scenario_.sim, observe);
+  }
+
+  [[nodiscard]] Metrics metrics() const { return metrics_.result(); }
+
+ private:
+  static const Scenario& validated(const Scenario& s) {
+    s.validate();
+    return s;
+  }
+  Scenario scenario_;
+  Actuator plant_;
+  RobustNnBackstepping controller_;
+  Sinusoid reference_;
+  MetricsAccumulator metrics_;
+};
+
 /// Runs `scenario` (validated first: std::invalid_argument on bad input) and streams every
 /// output-interval sample to `sink`. Metrics use every integration step.
 template <SampleSink Sink>
 RunOutcome run_scenario(const Scenario& scenario, Sink& sink) {
-  scenario.validate();
-  const Actuator plant(scenario.plant);
-  RobustNnBackstepping controller(scenario.controller);
-  const Sinusoid reference(scenario.reference);
-  MetricsAccumulator metrics(scenario.windows);
-  Recorder<Sink> recorder(scenario.sim.output_stride(), sink);
-  auto observe = [&metrics, &recorder](const Sample& s) {
-    metrics.add(s.t_s, s.signals.e_m, s.saturated);
-    recorder(s);
-  };
+  ScenarioRunner runner(scenario);
   RunOutcome out;
-  out.sim = scenario.sim.mode == SimMode::continuous
-                ? simulate_continuous(plant, controller, reference, scenario.sim, observe)
-                : simulate_sampled(plant, controller, reference, scenario.sim, observe);
-  out.metrics = metrics.result();
+  out.sim = runner.run(sink);
+  out.metrics = runner.metrics();
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "ehs/core/sim/sim_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -23,7 +24,9 @@ std::size_t integer_ratio(double a, double b) noexcept {
   if (!(a > 0.0) || !(b > 0.0) || !std::isfinite(a / b)) return 0;
   const double q = a / b;
   const double n = std::round(q);
-  if (n < 1.0 || n > 1e15 || std::abs(q - n) > 1e-6 * n) return 0;
+  // The tolerance is a fraction of one step (1e-9 of the ratio, at least 1e-9), so that
+  // 40.000004 s is not taken for 4e6 steps of 1e-5 s, while 40/1e-5 = 3999999.9999999995 is.
+  if (n < 1.0 || n > 1e15 || std::abs(q - n) > 1e-9 * std::max(1.0, q)) return 0;
   return static_cast<std::size_t>(n);
 }
 

@@ -24,7 +24,10 @@ enum class SimMode {
 struct SimConfig {
   SimMode mode = SimMode::continuous;
   double dt_s = 1e-5;               ///< Integration step [s], > 0 (DESIGN.md §6).
-  double sample_time_s = 1e-3;      ///< Controller period T_s in sampled mode [s], a multiple of dt.
+  /// Controller period T_s in sampled mode [s], a multiple of dt. 1e-4 (10 kHz): the paper's
+  /// gains put closed-loop poles near 5e3-1e4 /s, and at T_s = 1 ms the loop chatters between
+  /// the spool limits (≈ 90 % of the time saturated).
+  double sample_time_s = 1e-4;
   double duration_s = 40.0;         ///< Horizon [s], a multiple of dt (DESIGN.md §10).
   double output_interval_s = 1e-3;  ///< Recording interval [s], a multiple of dt (DESIGN.md §10).
   State initial_state{};            ///< y(0), ẏ(0), p_L(0) (DESIGN.md §4: all zero).
@@ -39,7 +42,7 @@ struct SimConfig {
   [[nodiscard]] std::size_t substeps() const noexcept;       ///< T_s / dt (sampled mode)
 };
 
-/// round(a/b) when a/b is within 1e-6 (relative) of a positive integer, else 0.
+/// round(a/b) when a/b is within 1e-9·max(1, a/b) of a positive integer, else 0.
 [[nodiscard]] std::size_t integer_ratio(double a, double b) noexcept;
 
 }  // namespace ehs
