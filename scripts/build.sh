@@ -3,5 +3,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake --preset release >/dev/null
+# Warnings are errors under CI (CI=true) and in the debug/asan-ubsan presets; a user's
+# newer compiler with new warnings still builds the release.
+werror=OFF
+if [ "${CI:-}" = true ]; then werror=ON; fi
+cmake --preset release -DEHS_WARNINGS_AS_ERRORS="$werror" >/dev/null
 cmake --build --preset release -j "$(nproc)"

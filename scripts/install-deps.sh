@@ -32,5 +32,6 @@ if [ "$(id -u)" -ne 0 ]; then
     exit 1
   fi
 fi
-$sudo apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+$sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+# env inside sudo: sudo's env_reset would drop a variable set before it.
+$sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"

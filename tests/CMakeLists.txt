@@ -33,7 +33,15 @@ if(TARGET ehs::io)
 
   # The program as a user runs it: exit codes, files written, files not written.
   add_test(NAME cli.run_and_errors
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ehsctl>
-                   ${PROJECT_SOURCE_DIR}/../shared/tools/check-contract)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.run_and_errors PROPERTIES TIMEOUT 300)
+
+  # The project's output-contract checker lives in shared/ beside the clone, not in the
+  # repository; where it is absent this test reports "Skipped" (exit 77), not a pass.
+  set(EHS_CONTRACT_CHECKER "${PROJECT_SOURCE_DIR}/../shared/tools/check-contract"
+      CACHE FILEPATH "The output-contract checker (check-contract)")
+  add_test(NAME cli.output_contract
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract_test.sh $<TARGET_FILE:ehsctl>
+                   ${EHS_CONTRACT_CHECKER})
+  set_tests_properties(cli.output_contract PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()

@@ -24,7 +24,7 @@ struct RunOptions {
   bool no_nn = false;
   std::string mode = "continuous";
   double dt_s = 1e-5;
-  double sample_time_s = 1e-3;
+  double sample_time_s = 1e-4;
   bool quiet = false;
 };
 
@@ -61,6 +61,18 @@ void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
 int run(const RunOptions& o) {
   namespace fs = std::filesystem;
   ehs::Scenario s = ehs::paper_scenario(!o.no_nn);
+  // The options first, in the user's words; then the scenario's own validation.
+  if (o.out_dir.empty()) {
+    fmt::print(stderr, "ehsctl run: invalid input: --out must name a directory, got an empty string\n");
+    return kBadInput;
+  }
+  if (!(o.dt_s > 0.0) || ehs::integer_ratio(s.sim.output_interval_s, o.dt_s) == 0) {
+    fmt::print(stderr,
+               "ehsctl run: invalid input: --dt = {}: must be > 0 and divide the {} s output "
+               "interval (e.g. 1e-5, 5e-6)\n",
+               o.dt_s, s.sim.output_interval_s);
+    return kBadInput;
+  }
   try {
     s.sim.mode = ehs::parse_sim_mode(o.mode);
     s.sim.dt_s = o.dt_s;
@@ -85,12 +97,16 @@ int run(const RunOptions& o) {
   c.timeseries = "timeseries.csv";
   const auto t0 = std::chrono::steady_clock::now();
   {
+    // Both files are complete under temporary names before either is renamed, so a failure
+    // leaves the previous pair (or nothing), never a new CSV beside an old summary.
     ehs::io::TimeseriesCsvWriter csv(dir / "timeseries.csv");
     c.outcome = ehs::run_scenario(s, csv);
     c.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ehs::io::AtomicFile summary(dir / "summary.json");
+    summary.write(ehs::io::summary_json({c}));
     csv.commit();
+    summary.commit();
   }
-  ehs::io::write_summary(dir / "summary.json", {c});
 
   if (!o.quiet) {
     print_table(s, c);
@@ -125,7 +141,9 @@ Command add_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--dt", opts->dt_s, "Integration step [s]")->capture_default_str();
   cmd->add_option("--sample-time", opts->sample_time_s,
-                  "Controller period T_s in sampled mode [s], a multiple of --dt")
+                  "Controller period T_s in sampled mode [s], a multiple of --dt.\n"
+                  "The paper's gains need T_s <= 1e-4 s: at 1e-3 s the spool chatters\n"
+                  "between its limits")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   cmd->footer(

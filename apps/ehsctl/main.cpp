@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", EHS_VERSION);
   app.require_subcommand(1);
   app.footer(
-      "Exit codes: 0 success, 1 I/O or internal failure, 2 invalid input, 3 the simulation diverged.\n"
+      "Exit codes: 0 success, 1 write failure or internal error, 2 invalid input (or an unwritable\n"
+      "output directory), 3 the simulation diverged.\n"
       "Run 'ehsctl SUBCOMMAND --help' for the options of each subcommand.");
 
   const ehsctl::Command run = ehsctl::add_run_command(app);
@@ -32,6 +33,16 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RequiredError& e) {
+    // With no known subcommand, say which word was not one.
+    const bool has_word = argc > 1 && argv[1][0] != '-';
+    if (has_word) {
+      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run\n"
+                         "Run with --help for more information.\n", argv[1]);
+      return ehsctl::kBadInput;
+    }
+    app.exit(e);
+    return ehsctl::kBadInput;
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return ehsctl::kBadInput;  // CLI11 would return its own code; ours is 2 for any bad input

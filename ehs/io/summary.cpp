@@ -4,7 +4,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ehs/io/atomic_file.hpp"
 
 namespace ehs::io {
 
@@ -128,10 +127,6 @@ std::string summary_json(const std::vector<CaseSummary>& cases) {
   out["status"] = all_ok ? "ok" : "diverged";
   out["cases"] = std::move(arr);
   return out.dump(2) + "\n";
-}
-
-void write_summary(const std::filesystem::path& path, const std::vector<CaseSummary>& cases) {
-  write_file_atomically(path, summary_json(cases));
 }
 
 }  // namespace ehs::io

@@ -2,7 +2,6 @@
 /// \file summary.json (DESIGN.md "Output contract"): one entry per case with its metrics,
 /// plus the resolved scenario, so that a result file says how it was made.
 
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,8 +23,5 @@ struct CaseSummary {
 
 /// The JSON text of summary.json for these cases.
 [[nodiscard]] std::string summary_json(const std::vector<CaseSummary>& cases);
-
-/// Writes summary_json(cases) to `path` atomically.
-void write_summary(const std::filesystem::path& path, const std::vector<CaseSummary>& cases);
 
 }  // namespace ehs::io

@@ -3,7 +3,6 @@
 # exits 2 with a message naming the problem and writes nothing.
 set -u
 ehsctl=$1
-contract=${2:-}   # the project's output-contract checker, when shared/ is beside the clone
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail=0
@@ -28,11 +27,6 @@ check "no temporary files left" test "$(ls -A "$work/nn" | wc -l)" -eq 2
 "$ehsctl" run --no-nn -q --out "$work/nonn" >"$work/stdout" 2>&1; rc=$?
 check "run --no-nn -q exits 0 and prints nothing" test "$rc" -eq 0 -a ! -s "$work/stdout"
 check "run --no-nn names its case without_nn" grep -q '"name": "without_nn"' "$work/nonn/summary.json"
-if [ -n "$contract" ] && [ -f "$contract" ]; then
-  check "output contract holds for both runs" python3 "$contract" "$work/nn" "$work/nonn"
-else
-  echo "skip - output contract checker not found beside the clone"
-fi
 
 expect_bad() {  # expect_bad DESCRIPTION PATTERN ARGS...
   local what=$1 pattern=$2; shift 2
@@ -42,7 +36,8 @@ expect_bad() {  # expect_bad DESCRIPTION PATTERN ARGS...
   check "$what: message names '$pattern'" grep -q -- "$pattern" "$work/b.err"
   check "$what: writes no output" test ! -e "$out/timeseries.csv" -a ! -e "$out/summary.json"
 }
-expect_bad "negative dt" "sim.dt_s = -1" --dt -1
+expect_bad "negative dt" "--dt = -1" --dt -1
+expect_bad "dt that does not divide the output interval" "--dt = 0.01" --dt 1e-2
 expect_bad "non-numeric dt" "dt" --dt abc
 expect_bad "T_s not a multiple of dt" "sim.sample_time_s" --mode sampled --sample-time 2.5e-5
 expect_bad "unknown mode" "mode" --mode discrete
@@ -52,6 +47,14 @@ expect_bad "unknown option" "--frobnicate" --frobnicate
 check "a diverging run (dt = 1 ms) exits 3 (got $rc)" test "$rc" -eq 3
 check "a diverging run says when" grep -q "diverged at t = " "$work/div.err"
 check "a diverging run is marked in summary.json" grep -q '"status": "diverged"' "$work/div/summary.json"
+
+"$ehsctl" run --out "" >/dev/null 2>"$work/b.err"; rc=$?
+check "empty --out: exit 2 (got $rc)" test "$rc" -eq 2
+check "empty --out: message names --out" grep -q -- "--out must name a directory" "$work/b.err"
+
+"$ehsctl" bogus >/dev/null 2>"$work/b.err"; rc=$?
+check "unknown subcommand: exit 2 (got $rc)" test "$rc" -eq 2
+check "unknown subcommand: message names it" grep -q "unknown subcommand 'bogus'" "$work/b.err"
 
 touch "$work/not_a_dir"
 "$ehsctl" run --out "$work/not_a_dir" >/dev/null 2>"$work/b.err"; rc=$?

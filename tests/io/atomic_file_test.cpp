@@ -7,17 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.hpp"
+
 namespace ehs::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const char* name) {
-  const fs::path d = fs::temp_directory_path() / ("ehs_io_test_" + std::string(name));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using testing::TempDir;
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p);
@@ -27,7 +24,8 @@ std::string slurp(const fs::path& p) {
 }
 
 TEST(AtomicFile, CommitRenamesOntoTarget) {
-  const fs::path d = fresh_dir("commit");
+  const TempDir tmp;
+  const fs::path& d = tmp.path();
   {
     AtomicFile f(d / "out.txt");
     f.write("hello ");
@@ -40,7 +38,8 @@ TEST(AtomicFile, CommitRenamesOntoTarget) {
 }
 
 TEST(AtomicFile, AbandonedFileLeavesNothingAndKeepsTheOldTarget) {
-  const fs::path d = fresh_dir("abandon");
+  const TempDir tmp;
+  const fs::path& d = tmp.path();
   write_file_atomically(d / "out.txt", "old\n");
   {
     AtomicFile f(d / "out.txt");
@@ -60,7 +59,8 @@ TEST(AtomicFile, UnwritableDirectoryIsReportedWithItsPath) {
 }
 
 TEST(EnsureWritableDirectory, CreatesAndRejects) {
-  const fs::path d = fresh_dir("ensure") / "a" / "b";
+  const TempDir tmp;
+  const fs::path d = tmp.path() / "a" / "b";
   EXPECT_NO_THROW(ensure_writable_directory(d));
   EXPECT_TRUE(fs::is_directory(d));
   std::ofstream(d / "file") << "x";

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.hpp"
+
 namespace ehs::io {
 namespace {
 
@@ -41,9 +43,8 @@ TEST(TimeseriesCsv, HeaderHasTheContractColumnsFirst) {
 }
 
 TEST(TimeseriesCsv, WritesRowsThatReadBackExactly) {
-  const fs::path d = fs::temp_directory_path() / "ehs_csv_test";
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const testing::TempDir tmp;
+  const fs::path& d = tmp.path();
   {
     TimeseriesCsvWriter w(d / "ts.csv");
     for (int i = 0; i < 5000; ++i) w(sample_at(1e-3 * i));  // crosses the 64 KiB flush
@@ -64,9 +65,8 @@ TEST(TimeseriesCsv, WritesRowsThatReadBackExactly) {
 }
 
 TEST(TimeseriesCsv, NonFiniteValueThrowsAndLeavesNoFile) {
-  const fs::path d = fs::temp_directory_path() / "ehs_csv_nan";
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const testing::TempDir tmp;
+  const fs::path& d = tmp.path();
   try {
     TimeseriesCsvWriter w(d / "ts.csv");
     w(sample_at(0.0));

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Runs both cases of `ehsctl run` and holds their outputs against the project's output
+# contract checker. Exit 77 (CTest: skipped) when the checker is not present.
+set -u
+ehsctl=$1
+checker=$2
+if [ ! -f "$checker" ]; then
+  echo "skipped: the output-contract checker is not at $checker"
+  exit 77
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$ehsctl" run -q --out "$work/proposed" || exit 1
+"$ehsctl" run -q --no-nn --out "$work/without_nn" || exit 1
+python3 "$checker" "$work/proposed" "$work/without_nn"
