@@ -50,17 +50,25 @@ inline bool state_ok(const State& x, double y_limit_m) noexcept {
 }
 
 /// Starts the sample of step n at t = n·dt (t is never accumulated, so it carries no
-/// round-off drift). Returns false, with `res` marked diverged, when the state is unusable.
+/// round-off drift). Returns false, with `res` marked diverged at this step, when the
+/// state is unusable.
 inline bool begin_step(Sample& smp, SimResult& res, std::size_t n, double dt, const State& x,
                        const SimConfig& cfg) noexcept {
   smp.step = n;
   smp.t_s = static_cast<double>(n) * dt;
   smp.x = x;
-  res.t_end_s = smp.t_s;
-  res.final_state = x;
   if (state_ok(x, cfg.divergence_position_m)) return true;
   res.status = SimStatus::diverged;
+  res.t_end_s = smp.t_s;
+  res.final_state = x;
   return false;
+}
+
+/// Closes a run that reached the horizon: its end is the last sample reported.
+inline SimResult& end_run(SimResult& res, const Sample& last) noexcept {
+  res.t_end_s = last.t_s;
+  res.final_state = last.x;
+  return res;
 }
 
 /// Fills the saturation fields of a sample from its commanded u.
@@ -143,7 +151,7 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
     for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc[i];
     ++res.steps;
   }
-  return res;
+  return detail::end_run(res, smp);
 }
 
 /// Sampled-data mode. `controller` is stateful (its update() runs every T_s); it is reset
@@ -186,7 +194,7 @@ SimResult simulate_sampled(const Actuator& plant, Controller& controller, const 
     stepper.do_step(rhs, x, t, dt);
     ++res.steps;
   }
-  return res;
+  return detail::end_run(res, smp);
 }
 
 }  // namespace ehs
