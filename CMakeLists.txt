@@ -48,21 +48,28 @@ if(EHS_BUILD_APPS)
   find_package(fmt REQUIRED)
   find_package(nlohmann_json 3.10 REQUIRED)
   find_package(CLI11 REQUIRED)
+  find_package(tomlplusplus 3.3 REQUIRED)
 
   add_library(ehs_io
     ehs/io/atomic_file.cpp
     ehs/io/csv_writer.cpp
     ehs/io/summary.cpp
+    ehs/io/scenario_schema.cpp
+    ehs/io/scenario_file.cpp
+    ehs/io/paper_study.cpp
   )
   add_library(ehs::io ALIAS ehs_io)
-  target_link_libraries(ehs_io PUBLIC ehs::core fmt::fmt PRIVATE nlohmann_json::nlohmann_json)
+  target_link_libraries(ehs_io PUBLIC ehs::core fmt::fmt
+                        PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
   target_compile_definitions(ehs_io PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehs_io)
   set_target_properties(ehs_io PROPERTIES EXPORT_NAME io)
 
   add_executable(ehsctl
     apps/ehsctl/main.cpp
+    apps/ehsctl/scenario_options.cpp
     apps/ehsctl/cmd_run.cpp
+    apps/ehsctl/cmd_check.cpp
   )
   target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")

@@ -8,6 +8,8 @@ packages=(
   libfmt-dev                # formatting
   nlohmann-json3-dev        # summary.json
   libcli11-dev              # the command line
+  libtomlplusplus-dev       # scenario files
+  gnuplot-nox               # figures (pngcairo and svg terminals)
   libgtest-dev              # tests
   libbenchmark-dev          # bench/
   python3                   # the output-contract check in the tests

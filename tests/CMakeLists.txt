@@ -25,7 +25,9 @@ ehs_set_warnings(ehs_alloc_tests)
 gtest_discover_tests(ehs_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 if(TARGET ehs::io)
-  add_executable(ehs_io_tests io/atomic_file_test.cpp io/csv_writer_test.cpp io/summary_test.cpp)
+  add_executable(ehs_io_tests io/atomic_file_test.cpp io/csv_writer_test.cpp io/summary_test.cpp
+                              io/scenario_file_test.cpp)
+  target_compile_definitions(ehs_io_tests PRIVATE EHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(ehs_io_tests PRIVATE ehs::io ehs::core GTest::gtest_main)
   target_link_libraries(ehs_io_tests PRIVATE nlohmann_json::nlohmann_json)
   ehs_set_warnings(ehs_io_tests)
@@ -35,6 +37,12 @@ if(TARGET ehs::io)
   add_test(NAME cli.run_and_errors
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.run_and_errors PROPERTIES TIMEOUT 300)
+
+  # Scenario files: the shipped ones are valid; every malformed one is refused cleanly.
+  add_test(NAME cli.scenario_files
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_test.sh $<TARGET_FILE:ehsctl>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.scenario_files PROPERTIES TIMEOUT 600)
 
   # The project's output-contract checker lives in shared/ beside the clone, not in the
   # repository; where it is absent this test reports "Skipped" (exit 77), not a pass.

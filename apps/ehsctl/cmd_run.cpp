@@ -1,4 +1,4 @@
-// ehsctl run: the paper's Section V scenario, with or without the NN term.
+// ehsctl run: one scenario (a file, or the paper's Section V) with one controller.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -9,7 +9,8 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
-#include "ehs/core/sim/scenario.hpp"
+#include "ehs/io/paper_study.hpp"
+#include "scenario_options.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/csv_writer.hpp"
@@ -20,38 +21,32 @@ namespace ehsctl {
 namespace {
 
 struct RunOptions {
+  ScenarioOptions scenario;
   std::string out_dir = "results/run";
   bool no_nn = false;
-  std::string mode = "continuous";
-  double dt_s = 1e-5;
-  double sample_time_s = 1e-4;
+  std::string mode;
+  std::string dt_s;
+  std::string sample_time_s;
   bool quiet = false;
 };
 
-// The paper's reported maximum |e| over [22, 23] s (Section V) [m].
-constexpr double kPaperWindowErrorProposedM = 2.27e-3;
-constexpr double kPaperWindowErrorWithoutNnM = 2.83e-3;
-
 void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
   const auto& m = c.outcome.metrics;
-  const bool nn = s.controller.nn_enabled;
-  fmt::print("ehsctl run: paper scenario, {} ({}), {} mode, dt = {} s{}\n", c.name, c.controller,
-             ehs::to_string(s.sim.mode), s.sim.dt_s,
+  const std::optional<double> paper = ehs::io::paper_window_error_m(s);
+  fmt::print("ehsctl run: {} ({}{}), {} mode, dt = {} s{}\n", c.name, c.controller,
+             s.controller.nn_enabled ? "" : ", without NN", ehs::to_string(s.sim.mode), s.sim.dt_s,
              s.sim.mode == ehs::SimMode::sampled ? fmt::format(", T_s = {} s", s.sim.sample_time_s)
                                                  : std::string());
   fmt::print("  {:<26}{:>10.4f} mm\n", "max |e|", m.max_abs_error_m * 1e3);
   for (const auto& w : m.windows) {
-    const bool paper_window = w.t0_s == 22.0 && w.t1_s == 23.0;
     const std::string label = fmt::format("max |e| over [{}, {}] s", w.t0_s, w.t1_s);
     if (w.samples == 0) {
       fmt::print("  {:<26}{:>13}\n", label, "not reached");
       continue;
     }
+    const bool paper_window = paper && w.t0_s == ehs::io::kPaperWindow.t0_s && w.t1_s == ehs::io::kPaperWindow.t1_s;
     fmt::print("  {:<26}{:>10.4f} mm{}\n", label, w.max_abs_error_m * 1e3,
-               paper_window ? fmt::format("   (paper: {:.2f} mm)",
-                                          (nn ? kPaperWindowErrorProposedM
-                                              : kPaperWindowErrorWithoutNnM) * 1e3)
-                            : std::string());
+               paper_window ? fmt::format("   (paper: {:.2f} mm)", *paper * 1e3) : std::string());
   }
   fmt::print("  {:<26}{:>10.4f} mm\n", "RMS e", m.rms_error_m * 1e3);
   fmt::print("  {:<26}{:>10.2f} %   ({} entries)\n", "saturation time",
@@ -60,28 +55,22 @@ void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
 
 int run(const RunOptions& o) {
   namespace fs = std::filesystem;
-  ehs::Scenario s = ehs::paper_scenario(!o.no_nn);
-  // The options first, in the user's words; then the scenario's own validation.
   if (o.out_dir.empty()) {
-    fmt::print(stderr, "ehsctl run: invalid input: --out must name a directory, got an empty string\n");
+    print_bad_input("run", "--out must name a directory, got an empty string");
     return kBadInput;
   }
-  if (!(o.dt_s > 0.0) || ehs::integer_ratio(s.sim.output_interval_s, o.dt_s) == 0) {
-    fmt::print(stderr,
-               "ehsctl run: invalid input: --dt = {}: must be > 0 and divide the {} s output "
-               "interval (e.g. 1e-5, 5e-6)\n",
-               o.dt_s, s.sim.output_interval_s);
-    return kBadInput;
+  // The shorthand flags are overrides like --set, validated the same way.
+  std::vector<ehs::io::Override> shorthand;
+  if (o.no_nn) shorthand.emplace_back("controller.nn_enabled=false", "--no-nn");
+  if (!o.mode.empty()) shorthand.emplace_back("simulation.mode=" + o.mode, "--mode " + o.mode);
+  if (!o.dt_s.empty()) shorthand.emplace_back("simulation.dt_s=" + o.dt_s, "--dt " + o.dt_s);
+  if (!o.sample_time_s.empty()) {
+    shorthand.emplace_back("simulation.sample_time_s=" + o.sample_time_s, "--sample-time " + o.sample_time_s);
   }
-  try {
-    s.sim.mode = ehs::parse_sim_mode(o.mode);
-    s.sim.dt_s = o.dt_s;
-    s.sim.sample_time_s = o.sample_time_s;
-    s.validate();
-  } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "ehsctl run: invalid input: {}\n", e.what());
-    return kBadInput;
-  }
+  const auto resolved = resolve_scenario(o.scenario, "run", shorthand);
+  if (!resolved) return kBadInput;
+  const ehs::Scenario& s = *resolved;
+
   const fs::path dir(o.out_dir);
   try {
     ehs::io::ensure_writable_directory(dir);
@@ -114,11 +103,7 @@ int run(const RunOptions& o) {
                (dir / "summary.json").string(), c.wall_time_s);
   }
   if (c.outcome.sim.status != ehs::SimStatus::ok) {
-    fmt::print(stderr,
-               "ehsctl run: the simulation diverged at t = {:.6g} s (y = {:.6g} m, dy/dt = {:.6g} m/s, "
-               "p_L = {:.6g} Pa); the outputs stop there and summary.json says \"diverged\"\n",
-               c.outcome.sim.t_end_s, c.outcome.sim.final_state.y_m, c.outcome.sim.final_state.v_m_s,
-               c.outcome.sim.final_state.p_L_pa);
+    print_divergence("run", c);
     return kDiverged;
   }
   return kOk;
@@ -126,31 +111,44 @@ int run(const RunOptions& o) {
 
 }  // namespace
 
+void print_divergence(const std::string& command, const ehs::io::CaseSummary& c) {
+  const auto& sim = c.outcome.sim;
+  fmt::print(stderr,
+             "ehsctl {}: case {}: the simulation diverged at t = {:.6g} s (y = {:.6g} m, dy/dt = {:.6g} "
+             "m/s, p_L = {:.6g} Pa); its outputs stop there and summary.json says \"diverged\"\n",
+             command, c.name, sim.t_end_s, sim.final_state.y_m, sim.final_state.v_m_s,
+             sim.final_state.p_L_pa);
+}
+
 Command add_run_command(CLI::App& app) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand(
       "run",
-      "Run the paper's Section V scenario (40 s sinusoid, spool limit +-7.9 mm) and write\n"
-      "DIR/timeseries.csv (SI units) and DIR/summary.json.");
+      "Run one scenario and write DIR/timeseries.csv (SI units) and DIR/summary.json.\n"
+      "Without a scenario file: the paper's Section V (40 s sinusoid, spool limit +-7.9 mm).");
+  add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
-  cmd->add_flag("--no-nn", opts->no_nn, "Drop the NN compensation term (the paper's comparison case)");
+  cmd->add_flag("--no-nn", opts->no_nn,
+                "Drop the NN compensation term (the paper's comparison case);\n"
+                "same as --set controller.nn_enabled=false");
   cmd->add_option("--mode", opts->mode,
                   "continuous: the paper's (controller at every RK4 stage);\n"
-                  "sampled: controller every T_s with a zero-order hold")
-      ->check(CLI::IsMember({"continuous", "sampled"}))
-      ->capture_default_str();
-  cmd->add_option("--dt", opts->dt_s, "Integration step [s]")->capture_default_str();
+                  "sampled: controller every T_s with a zero-order hold.\n"
+                  "Same as --set simulation.mode=MODE")
+      ->check(CLI::IsMember({"continuous", "sampled"}));
+  cmd->add_option("--dt", opts->dt_s, "Integration step [s]; same as --set simulation.dt_s=DT")
+      ->check(CLI::Number);
   cmd->add_option("--sample-time", opts->sample_time_s,
                   "Controller period T_s in sampled mode [s], a multiple of --dt.\n"
                   "The paper's gains need T_s <= 1e-4 s: at 1e-3 s the spool chatters\n"
-                  "between its limits")
-      ->capture_default_str();
+                  "between its limits. Same as --set simulation.sample_time_s=TS")
+      ->check(CLI::Number);
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   cmd->footer(
       "Columns of timeseries.csv (SI): t [s], y, y_d, e [m], u, u_sat [m], p_L, p_Ld, z [Pa],\n"
       "r [m/s], w_hat [-], then y_dot [m/s], sigma [-], delta_hat, theta_z0 [sqrt(Pa)].\n"
-      "summary.json holds the metrics (max |e|, RMS, IAE, ITAE, saturation time, window\n"
-      "[22, 23] s) and the resolved scenario. Files are written atomically.");
+      "summary.json holds the metrics (max |e|, RMS, IAE, ITAE, saturation time, windows)\n"
+      "and the resolved scenario. Files are written atomically.");
   return [opts] { return run(*opts); };
 }
 

@@ -4,7 +4,11 @@
 
 #include <functional>
 
+#include <string>
+
 #include <CLI/CLI.hpp>
+
+#include "ehs/io/summary.hpp"
 
 namespace ehsctl {
 
@@ -19,5 +23,9 @@ enum ExitCode : int {
 using Command = std::function<int()>;
 
 Command add_run_command(CLI::App& app);
+Command add_check_command(CLI::App& app);
+
+/// Prints "ehsctl COMMAND: case NAME: the simulation diverged at t = ... (state)" to stderr.
+void print_divergence(const std::string& command, const ehs::io::CaseSummary& c);
 
 }  // namespace ehsctl

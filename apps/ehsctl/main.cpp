@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
       "Implements \"Robust Control of Electro-Hydraulic Systems Subject to Input Constraints\":\n"
       "the third-order actuator model with spool saturation and the robust backstepping\n"
       "controller with a neural-network saturation compensator.\n"
-      "Example: ehsctl run --out results/run   (the paper's Section V scenario)",
+      "Examples: ehsctl run --out results/run        (the paper's Section V scenario)\n"
+      "          ehsctl check scenarios/paper.toml   (validate a scenario file)",
       "ehsctl"};
   app.set_version_flag("--version", EHS_VERSION);
   app.require_subcommand(1);
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
       "Run 'ehsctl SUBCOMMAND --help' for the options of each subcommand.");
 
   const ehsctl::Command run = ehsctl::add_run_command(app);
+  const ehsctl::Command check = ehsctl::add_check_command(app);
 
   try {
     app.parse(argc, argv);
@@ -37,7 +39,7 @@ int main(int argc, char** argv) {
     // With no known subcommand, say which word was not one.
     const bool has_word = argc > 1 && argv[1][0] != '-';
     if (has_word) {
-      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run\n"
+      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check\n"
                          "Run with --help for more information.\n", argv[1]);
       return ehsctl::kBadInput;
     }
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("run")) return run();
+    if (app.got_subcommand("check")) return check();
   } catch (const std::exception& e) {
     fmt::print(stderr, "ehsctl: error: {}\n", e.what());
     return ehsctl::kFailure;

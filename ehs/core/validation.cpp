@@ -2,10 +2,32 @@
 
 #include <charconv>
 #include <cmath>
-#include <stdexcept>
 #include <string>
+#include <utility>
 
-namespace ehs::check {
+namespace ehs {
+
+namespace {
+std::string join(const std::vector<Problem>& problems) {
+  std::string out;
+  for (const auto& p : problems) {
+    if (!out.empty()) out += '\n';
+    out += p.message();
+  }
+  return out;
+}
+}  // namespace
+
+std::string Problem::message() const {
+  std::string msg = field;
+  msg.append(" = ").append(value).append(": ").append(allowed);
+  return msg;
+}
+
+ValidationError::ValidationError(std::vector<Problem> problems)
+    : std::invalid_argument(join(problems)), problems_(std::move(problems)) {}
+
+namespace check {
 
 std::string format_value(double v) {
   if (std::isnan(v)) return "nan";
@@ -15,22 +37,42 @@ std::string format_value(double v) {
   return std::string(buf, res.ptr);
 }
 
+void Problems::add(std::string_view field, double value, std::string_view allowed) {
+  add_text(field, format_value(value), allowed);
+}
+
+void Problems::add_text(std::string_view field, std::string_view value, std::string_view allowed) {
+  items_.push_back({std::string(field), std::string(value), std::string(allowed)});
+}
+
+bool Problems::finite(std::string_view field, double v) {
+  if (std::isfinite(v)) return true;
+  add(field, v, "must be a finite number");
+  return false;
+}
+
+bool Problems::positive(std::string_view field, double v) {
+  if (std::isfinite(v) && v > 0.0) return true;
+  add(field, v, "must be finite and > 0");
+  return false;
+}
+
+bool Problems::non_negative(std::string_view field, double v) {
+  if (std::isfinite(v) && v >= 0.0) return true;
+  add(field, v, "must be finite and >= 0");
+  return false;
+}
+
+void Problems::throw_if_any() const {
+  if (!items_.empty()) throw ValidationError(items_);
+}
+
 void fail(std::string_view field, double value, std::string_view allowed) {
-  std::string msg;
-  msg.append(field).append(" = ").append(format_value(value)).append(": ").append(allowed);
-  throw std::invalid_argument(msg);
+  Problems p;
+  p.add(field, value, allowed);
+  p.throw_if_any();
+  throw ValidationError({});  // not reached
 }
 
-void finite(std::string_view field, double v) {
-  if (!std::isfinite(v)) fail(field, v, "must be a finite number");
-}
-
-void positive(std::string_view field, double v) {
-  if (!std::isfinite(v) || !(v > 0.0)) fail(field, v, "must be finite and > 0");
-}
-
-void non_negative(std::string_view field, double v) {
-  if (!std::isfinite(v) || !(v >= 0.0)) fail(field, v, "must be finite and >= 0");
-}
-
-}  // namespace ehs::check
+}  // namespace check
+}  // namespace ehs

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ehs/io/scenario_schema.hpp"
 
 namespace ehs::io {
 
@@ -18,68 +19,30 @@ namespace {
 // JSON has no infinity: an unbounded value (e.g. no projection) is written as null.
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json to_json(const ActuatorParams& p) {
-  return {{"mass_kg", p.mass_kg},
-          {"damping_n_s_m", p.damping_n_s_m},
-          {"stiffness_n_m", p.stiffness_n_m},
-          {"piston_area_m2", p.piston_area_m2},
-          {"load_force_n", p.load_force_n},
-          {"bulk_modulus_pa", p.bulk_modulus_pa},
-          {"half_volume_m3", p.half_volume_m3},
-          {"leakage_m3_s_pa", p.leakage_m3_s_pa},
-          {"discharge_coeff", p.discharge_coeff},
-          {"area_gradient_m", p.area_gradient_m},
-          {"oil_density_kg_m3", p.oil_density_kg_m3},
-          {"supply_pressure_pa", p.supply_pressure_pa},
-          {"spool_lower_m", p.spool.lower_m},
-          {"spool_upper_m", p.spool.upper_m},
-          {"valve_law", std::string(to_string(p.valve_law))}};
-}
-
-json to_json(const RobustNnConfig& c) {
-  return {{"k_e", c.k_e},
-          {"k_r", c.k_r},
-          {"k_z", c.k_z},
-          {"gamma_w", c.gamma_w},
-          {"k_w", c.k_w},
-          {"rho_r", c.rho_r},
-          {"rho_z", c.rho_z},
-          {"eps_r", c.eps_r},
-          {"eps_z", c.eps_z},
-          {"xi", c.xi},
-          {"nn_enabled", c.nn_enabled},
-          {"sigma_input_scale_per_pa", c.sigma_input_scale_per_pa},
-          {"weight_bound", number_or_null(c.weight_bound)},
-          {"w_hat_initial", c.w_hat_initial},
-          {"theta_floor_pa", c.theta_floor_pa},
-          {"supply_pressure_pa", c.supply_pressure_pa},
-          {"valve_law", std::string(to_string(c.valve_law))}};
-}
-
+// The resolved scenario under the scenario file's own sections and keys (scenario_schema.hpp),
+// so that a summary can be read back as a scenario.
 json to_json(const Scenario& s) {
-  json windows = json::array();
-  for (const auto& w : s.windows) windows.push_back({{"t0", w.t0_s}, {"t1", w.t1_s}});
-  return {{"name", s.name},
-          {"plant", to_json(s.plant)},
-          {"controller", to_json(s.controller)},
-          {"reference",
-           {{"type", "sinusoid"},
-            {"offset_m", s.reference.offset_m},
-            {"amplitude_m", s.reference.amplitude_m},
-            {"frequency_hz", s.reference.frequency_hz},
-            {"phase_rad", s.reference.phase_rad}}},
-          {"sim",
-           {{"mode", std::string(to_string(s.sim.mode))},
-            {"integrator", "rk4"},
-            {"dt_s", s.sim.dt_s},
-            {"sample_time_s", s.sim.sample_time_s},
-            {"duration_s", s.sim.duration_s},
-            {"output_interval_s", s.sim.output_interval_s},
-            {"initial_state",
-             {{"y_m", s.sim.initial_state.y_m},
-              {"v_m_s", s.sim.initial_state.v_m_s},
-              {"p_L_pa", s.sim.initial_state.p_L_pa}}}}},
-          {"metrics", {{"windows", windows}}}};
+  json out = json::object();
+  for (const auto& f : scenario_fields()) {
+    const FieldValue v = f.get(s);
+    json value;
+    if (const auto* d = std::get_if<double>(&v)) {
+      value = number_or_null(*d);
+    } else if (const auto* b = std::get_if<bool>(&v)) {
+      value = *b;
+    } else if (const auto* t = std::get_if<std::string>(&v)) {
+      value = *t;
+    } else {
+      value = json::array();
+      for (const auto& w : std::get<std::vector<TimeWindow>>(v)) value.push_back({w.t0_s, w.t1_s});
+    }
+    if (f.section.empty()) {
+      out[std::string(f.key)] = std::move(value);
+    } else {
+      out[std::string(f.section)][std::string(f.key)] = std::move(value);
+    }
+  }
+  return out;
 }
 
 json to_json(const Metrics& m) {

@@ -5,11 +5,7 @@ set -u
 ehsctl=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-fail=0
-check() {  # check DESCRIPTION CONDITION...
-  local what=$1; shift
-  if "$@"; then echo "ok   - $what"; else echo "FAIL - $what"; fail=1; fi
-}
+source "$(dirname "$0")/lib.sh"
 
 "$ehsctl" --help >"$work/help" 2>&1
 check "--help exits 0 and names run" grep -q "run" "$work/help"
@@ -26,7 +22,7 @@ check "no temporary files left" test "$(ls -A "$work/nn" | wc -l)" -eq 2
 
 "$ehsctl" run --no-nn -q --out "$work/nonn" >"$work/stdout" 2>&1; rc=$?
 check "run --no-nn -q exits 0 and prints nothing" test "$rc" -eq 0 -a ! -s "$work/stdout"
-check "run --no-nn names its case without_nn" grep -q '"name": "without_nn"' "$work/nonn/summary.json"
+check "run --no-nn records nn_enabled = false" grep -q '"nn_enabled": false' "$work/nonn/summary.json"
 
 expect_bad() {  # expect_bad DESCRIPTION PATTERN ARGS...
   local what=$1 pattern=$2; shift 2
@@ -36,10 +32,11 @@ expect_bad() {  # expect_bad DESCRIPTION PATTERN ARGS...
   check "$what: message names '$pattern'" grep -q -- "$pattern" "$work/b.err"
   check "$what: writes no output" test ! -e "$out/timeseries.csv" -a ! -e "$out/summary.json"
 }
-expect_bad "negative dt" "--dt = -1" --dt -1
-expect_bad "dt that does not divide the output interval" "--dt = 0.01" --dt 1e-2
+expect_bad "negative dt" "--dt -1: simulation.dt_s = -1" --dt -1
+expect_bad "dt longer than the output interval" "simulation.output_interval_s" --dt 1e-2
+expect_bad "dt that does not divide the horizon" "simulation.duration_s" --dt 3e-5
 expect_bad "non-numeric dt" "dt" --dt abc
-expect_bad "T_s not a multiple of dt" "sim.sample_time_s" --mode sampled --sample-time 2.5e-5
+expect_bad "T_s not a multiple of dt" "simulation.sample_time_s" --mode sampled --sample-time 2.5e-5
 expect_bad "unknown mode" "mode" --mode discrete
 expect_bad "unknown option" "--frobnicate" --frobnicate
 
@@ -61,5 +58,4 @@ touch "$work/not_a_dir"
 check "output path that is a file: exit 2" test "$rc" -eq 2
 check "output path that is a file: message names it" grep -q "not_a_dir" "$work/b.err"
 
-[ "$fail" -eq 0 ] && echo "cli: all checks passed" || echo "cli: some checks failed"
-exit "$fail"
+finish cli

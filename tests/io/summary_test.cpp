@@ -38,7 +38,8 @@ TEST(Summary, FollowsTheOutputContract) {
   // The resolved scenario travels with the result; no projection is written as null.
   EXPECT_EQ(jc["scenario"]["controller"]["k_r"], 8e7);
   EXPECT_TRUE(jc["scenario"]["controller"]["weight_bound"].is_null());
-  EXPECT_EQ(jc["scenario"]["plant"]["valve_law"], "signed");
+  EXPECT_EQ(jc["scenario"]["valve"]["law"], "signed");
+  EXPECT_EQ(jc["scenario"]["metrics"]["windows_s"][0][1], 23.0);
 }
 
 TEST(Summary, DivergedCaseIsMarked) {

@@ -100,6 +100,26 @@ TEST(DeltaBar, IsThetaZ0TimesExcess) {
   EXPECT_EQ(delta_bar(kPaper, 0.0, 1e-3), 0.0);
 }
 
+TEST(ActuatorParams, ValidateReportsEveryProblemAtOnce) {
+  ActuatorParams p;
+  p.mass_kg = -1.0;
+  p.piston_area_m2 = 0.0;
+  p.spool.upper_m = std::nan("");
+  try {
+    p.validate();
+    FAIL() << "expected ValidationError";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.problems().size(), 3u);
+    EXPECT_EQ(e.problems()[0].field, "plant.mass_kg");
+    EXPECT_EQ(e.problems()[1].field, "plant.piston_area_m2");
+    EXPECT_EQ(e.problems()[2].message(), "valve.spool_upper_m = nan: must be finite and > 0");
+    EXPECT_EQ(std::string(e.what()),
+              "plant.mass_kg = -1: must be finite and > 0\n"
+              "plant.piston_area_m2 = 0: must be finite and > 0\n"
+              "valve.spool_upper_m = nan: must be finite and > 0");
+  }
+}
+
 TEST(ActuatorParams, ValidateNamesFieldValueAndRange) {
   ActuatorParams p;
   EXPECT_NO_THROW(p.validate());
@@ -108,7 +128,7 @@ TEST(ActuatorParams, ValidateNamesFieldValueAndRange) {
     p.validate();
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "actuator.mass_kg = -3: must be finite and > 0");
+    EXPECT_EQ(std::string(e.what()), "plant.mass_kg = -3: must be finite and > 0");
   }
   ActuatorParams q;
   q.leakage_m3_s_pa = std::nan("");

@@ -37,7 +37,7 @@ TEST(SimConfig, RejectsInconsistentSteps) {
     c.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("sim.output_interval_s = 1.5e-05"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("simulation.output_interval_s = 1.5e-05"), std::string::npos) << e.what();
   }
   SimConfig d;
   d.dt_s = -1.0;

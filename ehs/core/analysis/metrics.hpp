@@ -16,6 +16,7 @@ namespace ehs {
 struct TimeWindow {
   double t0_s = 0.0;  ///< Window start [s].
   double t1_s = 0.0;  ///< Window end [s], > t0.
+  friend bool operator==(const TimeWindow&, const TimeWindow&) = default;
 };
 
 struct WindowMetrics {

@@ -8,29 +8,33 @@
 
 namespace ehs {
 
-void RobustNnConfig::validate() const {
-  check::positive("controller.k_e", k_e);
-  check::positive("controller.k_r", k_r);
-  check::positive("controller.k_z", k_z);
-  check::positive("controller.gamma_w", gamma_w);
-  check::positive("controller.k_w", k_w);
-  check::positive("controller.rho_r", rho_r);
-  check::positive("controller.rho_z", rho_z);
-  check::positive("controller.eps_r", eps_r);
-  check::positive("controller.eps_z", eps_z);
-  check::positive("controller.xi", xi);
-  check::positive("controller.sigma_input_scale_per_pa", sigma_input_scale_per_pa);
-  if (std::isnan(weight_bound) || !(weight_bound > 0.0)) {
-    check::fail("controller.weight_bound", weight_bound, "must be > 0 (inf disables the projection)");
+void RobustNnConfig::validate(check::Problems& problems) const {
+  problems.positive("controller.k_e", k_e);
+  problems.positive("controller.k_r", k_r);
+  problems.positive("controller.k_z", k_z);
+  problems.positive("controller.gamma_w", gamma_w);
+  problems.positive("controller.k_w", k_w);
+  problems.positive("controller.rho_r", rho_r);
+  problems.positive("controller.rho_z", rho_z);
+  problems.positive("controller.eps_r", eps_r);
+  problems.positive("controller.eps_z", eps_z);
+  problems.positive("controller.xi", xi);
+  problems.positive("controller.sigma_input_scale_per_pa", sigma_input_scale_per_pa);
+  const bool bound_ok = !std::isnan(weight_bound) && weight_bound > 0.0;
+  if (!bound_ok) {
+    problems.add("controller.weight_bound", weight_bound, "must be > 0 (inf disables the projection)");
   }
-  check::finite("controller.w_hat_initial", w_hat_initial);
-  if (std::abs(w_hat_initial) > weight_bound) {
-    check::fail("controller.w_hat_initial", w_hat_initial,
-                "must satisfy |w_hat_initial| <= weight_bound = " + check::format_value(weight_bound));
+  if (problems.finite("controller.w_hat_initial", w_hat_initial) && bound_ok &&
+      std::abs(w_hat_initial) > weight_bound) {
+    problems.add("controller.w_hat_initial", w_hat_initial,
+                 "must satisfy |w_hat_initial| <= controller.weight_bound = " +
+                     check::format_value(weight_bound));
   }
-  check::positive("controller.theta_floor_pa", theta_floor_pa);
-  check::positive("controller.supply_pressure_pa", supply_pressure_pa);
+  problems.positive("controller.theta_floor_pa", theta_floor_pa);
+  problems.positive("controller.supply_pressure_pa", supply_pressure_pa);
 }
+
+void RobustNnConfig::validate() const { check::throw_if_invalid(*this); }
 
 RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config) : c_(config) {
   c_.validate();

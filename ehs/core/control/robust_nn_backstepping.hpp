@@ -20,6 +20,8 @@
 
 #include "ehs/core/control/controller.hpp"
 
+#include "ehs/core/validation.hpp"
+
 namespace ehs {
 
 /// Gains and options of the paper's controller. Defaults are Section V's (DESIGN.md §8).
@@ -44,7 +46,9 @@ struct RobustNnConfig {
   double supply_pressure_pa = 40e5;  ///< p_s the controller assumes [Pa], > 0.
   ValveLaw valve_law = ValveLaw::signed_load_pressure;  ///< Form of θ_z0 (valve.hpp).
 
-  /// Throws std::invalid_argument naming the field, value and allowed range.
+  /// Records every problem (field, value, allowed range) in `problems`.
+  void validate(check::Problems& problems) const;
+  /// Throws ValidationError (a std::invalid_argument) listing every problem.
   void validate() const;
 };
 

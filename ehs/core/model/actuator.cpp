@@ -6,26 +6,30 @@
 
 namespace ehs {
 
-void ActuatorParams::validate() const {
-  check::positive("actuator.mass_kg", mass_kg);
-  check::non_negative("actuator.damping_n_s_m", damping_n_s_m);
-  check::non_negative("actuator.stiffness_n_m", stiffness_n_m);
-  check::positive("actuator.piston_area_m2", piston_area_m2);
-  check::finite("actuator.load_force_n", load_force_n);
-  check::positive("actuator.bulk_modulus_pa", bulk_modulus_pa);
-  check::positive("actuator.half_volume_m3", half_volume_m3);
-  check::non_negative("actuator.leakage_m3_s_pa", leakage_m3_s_pa);
-  check::positive("actuator.discharge_coeff", discharge_coeff);
-  check::positive("actuator.area_gradient_m", area_gradient_m);
-  check::positive("actuator.oil_density_kg_m3", oil_density_kg_m3);
-  check::positive("actuator.supply_pressure_pa", supply_pressure_pa);
+void ActuatorParams::validate(check::Problems& problems) const {
+  problems.positive("plant.mass_kg", mass_kg);
+  problems.non_negative("plant.damping_n_s_m", damping_n_s_m);
+  problems.non_negative("plant.stiffness_n_m", stiffness_n_m);
+  problems.positive("plant.piston_area_m2", piston_area_m2);
+  problems.finite("plant.load_force_n", load_force_n);
+  problems.positive("plant.bulk_modulus_pa", bulk_modulus_pa);
+  problems.positive("plant.half_volume_m3", half_volume_m3);
+  problems.non_negative("plant.leakage_m3_s_pa", leakage_m3_s_pa);
+  problems.positive("plant.oil_density_kg_m3", oil_density_kg_m3);
+  problems.positive("plant.supply_pressure_pa", supply_pressure_pa);
+  problems.positive("valve.discharge_coeff", discharge_coeff);
+  problems.positive("valve.area_gradient_m", area_gradient_m);
   // The valve must be able to close: sgn(sat u) = sgn(u) only when u_l < 0 < u_u, which
   // eq. (9)'s θ_z0(p_L, u) relies on.
-  check::finite("actuator.spool.lower_m", spool.lower_m);
-  check::finite("actuator.spool.upper_m", spool.upper_m);
-  if (!(spool.lower_m < 0.0)) check::fail("actuator.spool.lower_m", spool.lower_m, "must be < 0");
-  if (!(spool.upper_m > 0.0)) check::fail("actuator.spool.upper_m", spool.upper_m, "must be > 0");
+  if (!(std::isfinite(spool.lower_m) && spool.lower_m < 0.0)) {
+    problems.add("valve.spool_lower_m", spool.lower_m, "must be finite and < 0");
+  }
+  if (!(std::isfinite(spool.upper_m) && spool.upper_m > 0.0)) {
+    problems.add("valve.spool_upper_m", spool.upper_m, "must be finite and > 0");
+  }
 }
+
+void ActuatorParams::validate() const { check::throw_if_invalid(*this); }
 
 Actuator::Actuator(const ActuatorParams& params) : p_(params) {
   p_.validate();

@@ -11,6 +11,8 @@
 
 #include "ehs/core/model/valve.hpp"
 
+#include "ehs/core/validation.hpp"
+
 namespace ehs {
 
 /// Plant description: Table I with the values of Section V, in SI units.
@@ -30,7 +32,9 @@ struct ActuatorParams {
   SpoolLimits spool{};                   ///< Spool travel u_l < 0 < u_u [m] (±7.9 mm).
   ValveLaw valve_law = ValveLaw::signed_load_pressure;  ///< DESIGN.md §1.
 
-  /// Throws std::invalid_argument naming the field, its value and the allowed range.
+  /// Records every problem (field, value, allowed range) in `problems`.
+  void validate(check::Problems& problems) const;
+  /// Throws ValidationError (a std::invalid_argument) listing every problem.
   void validate() const;
 };
 

@@ -3,6 +3,8 @@
 
 #include "ehs/core/reference/trajectory.hpp"
 
+#include "ehs/core/validation.hpp"
+
 namespace ehs {
 
 struct SinusoidParams {
@@ -11,7 +13,9 @@ struct SinusoidParams {
   double frequency_hz = 0.1;         ///< f [Hz], ≥ 0. Paper: 0.1 Hz.
   double phase_rad = -1.5707963267948966;  ///< φ [rad], finite. Paper: −π/2.
 
-  /// Throws std::invalid_argument naming the field, value and allowed range.
+  /// Records every problem (field, value, allowed range) in `problems`.
+  void validate(check::Problems& problems) const;
+  /// Throws ValidationError (a std::invalid_argument) listing every problem.
   void validate() const;
 };
 

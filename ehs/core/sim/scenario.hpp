@@ -11,6 +11,8 @@
 #include "ehs/core/reference/sinusoid.hpp"
 #include "ehs/core/sim/sim_config.hpp"
 
+#include "ehs/core/validation.hpp"
+
 namespace ehs {
 
 struct Scenario {
@@ -21,7 +23,9 @@ struct Scenario {
   SimConfig sim{};
   std::vector<TimeWindow> windows{{22.0, 23.0}};  ///< Metric windows [s] (DESIGN.md §10).
 
-  /// Validates every part and that each window lies inside [0, duration].
+  /// Records every problem (field, value, allowed range) in `problems`.
+  void validate(check::Problems& problems) const;
+  /// Throws ValidationError (a std::invalid_argument) listing every problem.
   void validate() const;
 };
 

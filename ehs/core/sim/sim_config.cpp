@@ -30,32 +30,46 @@ std::size_t integer_ratio(double a, double b) noexcept {
   return static_cast<std::size_t>(n);
 }
 
-void SimConfig::validate() const {
-  check::positive("sim.dt_s", dt_s);
-  check::positive("sim.duration_s", duration_s);
-  check::positive("sim.output_interval_s", output_interval_s);
-  check::positive("sim.sample_time_s", sample_time_s);
-  if (dt_s > duration_s) check::fail("sim.dt_s", dt_s, "must be <= sim.duration_s");
-  if (integer_ratio(duration_s, dt_s) == 0) {
-    check::fail("sim.duration_s", duration_s, "must be an integer multiple of sim.dt_s = " +
-                                                  check::format_value(dt_s));
+void SimConfig::validate(check::Problems& problems) const {
+  const bool dt_ok = problems.positive("simulation.dt_s", dt_s);
+  const bool duration_ok = problems.positive("simulation.duration_s", duration_s);
+  const bool output_ok = problems.positive("simulation.output_interval_s", output_interval_s);
+  const bool sample_ok = problems.positive("simulation.sample_time_s", sample_time_s);
+  const std::string multiple_of_dt =
+      "must be an integer multiple of simulation.dt_s = " + check::format_value(dt_s);
+  if (dt_ok && duration_ok) {
+    if (dt_s > duration_s) {
+      problems.add("simulation.dt_s", dt_s,
+                   "must be <= simulation.duration_s = " + check::format_value(duration_s));
+    } else if (integer_ratio(duration_s, dt_s) == 0) {
+      problems.add("simulation.duration_s", duration_s, multiple_of_dt);
+    } else if (num_steps() > 2'000'000'000u) {
+      problems.add("simulation.dt_s", dt_s,
+                   "gives more than 2e9 steps over simulation.duration_s; use a larger step");
+    }
   }
-  if (num_steps() > 2'000'000'000u) {
-    check::fail("sim.dt_s", dt_s, "gives more than 2e9 steps over sim.duration_s; use a larger step");
+  if (dt_ok && output_ok && integer_ratio(output_interval_s, dt_s) == 0) {
+    problems.add("simulation.output_interval_s", output_interval_s,
+                 output_interval_s < dt_s ? "must be >= simulation.dt_s = " + check::format_value(dt_s)
+                                          : multiple_of_dt);
   }
-  if (integer_ratio(output_interval_s, dt_s) == 0) {
-    check::fail("sim.output_interval_s", output_interval_s,
-                "must be an integer multiple of sim.dt_s = " + check::format_value(dt_s));
+  // T_s matters only in sampled mode: a continuous run with dt = 1 ms and the default
+  // T_s = 0.1 ms is fine.
+  if (dt_ok && sample_ok && mode == SimMode::sampled) {
+    if (sample_time_s < dt_s * (1.0 - 1e-9)) {
+      problems.add("simulation.sample_time_s", sample_time_s,
+                   "must be >= simulation.dt_s = " + check::format_value(dt_s));
+    } else if (integer_ratio(sample_time_s, dt_s) == 0) {
+      problems.add("simulation.sample_time_s", sample_time_s, multiple_of_dt);
+    }
   }
-  if (mode == SimMode::sampled && integer_ratio(sample_time_s, dt_s) == 0) {
-    check::fail("sim.sample_time_s", sample_time_s,
-                "must be an integer multiple of sim.dt_s = " + check::format_value(dt_s));
-  }
-  check::finite("sim.initial_state.y_m", initial_state.y_m);
-  check::finite("sim.initial_state.v_m_s", initial_state.v_m_s);
-  check::finite("sim.initial_state.p_L_pa", initial_state.p_L_pa);
-  check::positive("sim.divergence_position_m", divergence_position_m);
+  problems.finite("initial_state.y_m", initial_state.y_m);
+  problems.finite("initial_state.v_m_s", initial_state.v_m_s);
+  problems.finite("initial_state.p_L_pa", initial_state.p_L_pa);
+  problems.positive("simulation.divergence_position_m", divergence_position_m);
 }
+
+void SimConfig::validate() const { check::throw_if_invalid(*this); }
 
 std::size_t SimConfig::num_steps() const noexcept { return integer_ratio(duration_s, dt_s); }
 std::size_t SimConfig::output_stride() const noexcept {

@@ -6,6 +6,8 @@
 
 #include "ehs/core/model/actuator.hpp"
 
+#include "ehs/core/validation.hpp"
+
 namespace ehs {
 
 enum class SimMode {
@@ -34,7 +36,9 @@ struct SimConfig {
   /// A run stops as diverged when a state is non-finite or |y| exceeds this [m], > 0.
   double divergence_position_m = 10.0;
 
-  /// Throws std::invalid_argument naming the field, its value and the allowed range.
+  /// Records every problem (field, value, allowed range) in `problems`.
+  void validate(check::Problems& problems) const;
+  /// Throws ValidationError (a std::invalid_argument) listing every problem.
   void validate() const;
 
   [[nodiscard]] std::size_t num_steps() const noexcept;      ///< duration / dt

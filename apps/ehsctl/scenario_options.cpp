@@ -1,0 +1,46 @@
+#include "scenario_options.hpp"
+
+#include <cstdio>
+
+#include <fmt/core.h>
+
+#include "ehs/io/scenario_file.hpp"
+
+namespace ehsctl {
+
+void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_required) {
+  auto* file = cmd.add_option("scenario", opts.file,
+                              file_required ? "Scenario file (TOML); see docs/scenarios.md"
+                                            : "Scenario file (TOML); see docs/scenarios.md.\n"
+                                              "Without one, the paper's Section V scenario");
+  if (file_required) file->required();
+  cmd.add_option("--set", opts.sets,
+                 "Override one key, e.g. --set plant.mass_kg=3.5 --set simulation.mode=sampled;\n"
+                 "validated like the file. Repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+}
+
+void print_bad_input(const std::string& command, const std::string& text) {
+  fmt::print(stderr, "ehsctl {}: invalid input: {}\n", command, text);
+}
+
+std::optional<ehs::Scenario> resolve_scenario(const ScenarioOptions& opts, const std::string& command,
+                                              const std::vector<ehs::io::Override>& shorthand) {
+  std::vector<ehs::io::Override> sets = shorthand;
+  sets.insert(sets.end(), opts.sets.begin(), opts.sets.end());
+  try {
+    return opts.file.empty() ? ehs::io::builtin_scenario(sets) : ehs::io::load_scenario(opts.file, sets);
+  } catch (const ehs::io::ScenarioError& e) {
+    const auto& d = e.diagnostics();
+    if (d.size() == 1) {
+      fmt::print(stderr, "ehsctl {}: invalid scenario: {}\n", command, d.front().message());
+    } else {
+      fmt::print(stderr, "ehsctl {}: invalid scenario ({} problems):\n", command, d.size());
+      for (const auto& item : d) fmt::print(stderr, "  {}\n", item.message());
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace ehsctl

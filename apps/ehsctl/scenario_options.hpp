@@ -1,0 +1,34 @@
+#pragma once
+/// \file How a subcommand names its scenario: an optional SCENARIO.toml (the built-in paper
+/// scenario when absent) and any number of `--set section.key=value` overrides, validated
+/// like the file.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "ehs/core/sim/scenario.hpp"
+#include "ehs/io/scenario_file.hpp"
+
+namespace ehsctl {
+
+struct ScenarioOptions {
+  std::string file;                ///< "" for the built-in paper scenario
+  std::vector<std::string> sets;   ///< --set overrides, in order
+};
+
+/// Adds the SCENARIO positional and --set to `cmd`.
+void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_required = false);
+
+/// The resolved, validated scenario; std::nullopt after printing every problem to stderr as
+/// "ehsctl COMMAND: ..." lines (the caller exits with kBadInput).
+[[nodiscard]] std::optional<ehs::Scenario> resolve_scenario(const ScenarioOptions& opts,
+                                                           const std::string& command,
+                                                           const std::vector<ehs::io::Override>& shorthand = {});
+
+/// Prints a bad-input message "ehsctl COMMAND: invalid input: TEXT" to stderr.
+void print_bad_input(const std::string& command, const std::string& text);
+
+}  // namespace ehsctl

@@ -1,0 +1,522 @@
+#include "ehs/io/scenario_file.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include <fmt/core.h>
+#include <toml++/toml.h>
+
+#include "ehs/core/validation.hpp"
+#include "ehs/io/scenario_schema.hpp"
+
+namespace ehs::io {
+
+namespace {
+
+constexpr std::uintmax_t kMaxFileBytes = 1u << 20;  // a scenario is a small text file
+
+std::string join_lines(const std::vector<Diagnostic>& diagnostics) {
+  std::string out;
+  for (const auto& d : diagnostics) {
+    if (!out.empty()) out += '\n';
+    out += d.message();
+  }
+  return out;
+}
+
+std::string kind_text(const FieldSpec& f) {
+  switch (f.kind) {
+    case ValueKind::number:
+      return f.unit == "-" ? "must be a number" : fmt::format("must be a number in {}", f.unit);
+    case ValueKind::boolean: return "must be true or false";
+    case ValueKind::text: return "must be a string";
+    case ValueKind::choice: {
+      std::string s = "must be one of";
+      for (std::size_t i = 0; i < f.choices.size(); ++i) {
+        s += (i == 0 ? " \"" : ", \"");
+        s.append(f.choices[i]).append("\"");
+      }
+      return s;
+    }
+    case ValueKind::windows: return "must be an array of [t0, t1] pairs in s, e.g. [[22.0, 23.0]]";
+  }
+  return "has the wrong type";
+}
+
+// A node's value as the user wrote it, for messages.
+std::string node_text(const toml::node& n) {
+  std::ostringstream os;
+  if (n.is_table()) {
+    os << "{...}";
+  } else if (const auto* a = n.as_array()) {
+    os << *a;
+  } else if (const auto* s = n.as_string()) {
+    os << toml_text(FieldValue(std::string(s->get())));
+  } else if (const auto* d = n.as_floating_point()) {
+    os << check::format_value(d->get());
+  } else {
+    n.visit([&os](const auto& v) { os << v; });
+  }
+  std::string text = os.str();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+bool number_of(const toml::node* n, double& out) {
+  if (n == nullptr) return false;
+  if (const auto* d = n->as_floating_point()) {
+    out = d->get();
+    return true;
+  }
+  if (const auto* i = n->as_integer()) {
+    out = static_cast<double>(i->get());
+    return true;
+  }
+  return false;
+}
+
+// The node converted to the field's kind; false if it has the wrong type.
+bool convert(const FieldSpec& f, const toml::node& n, FieldValue& out) {
+  switch (f.kind) {
+    case ValueKind::number: {
+      double d = 0.0;
+      if (!number_of(&n, d)) return false;
+      out = d;
+      return true;
+    }
+    case ValueKind::boolean:
+      if (const auto* b = n.as_boolean()) {
+        out = b->get();
+        return true;
+      }
+      return false;
+    case ValueKind::text:
+    case ValueKind::choice:
+      if (const auto* s = n.as_string()) {
+        out = std::string(s->get());
+        return true;
+      }
+      return false;
+    case ValueKind::windows: {
+      const auto* arr = n.as_array();
+      if (arr == nullptr) return false;
+      std::vector<TimeWindow> windows;
+      for (const auto& item : *arr) {
+        const auto* pair = item.as_array();
+        if (pair == nullptr || pair->size() != 2) return false;
+        TimeWindow w;
+        if (!number_of(pair->get(0), w.t0_s) || !number_of(pair->get(1), w.t1_s)) return false;
+        windows.push_back(w);
+      }
+      out = std::move(windows);
+      return true;
+    }
+  }
+  return false;
+}
+
+// toml++ 3.3.0 (Debian 12) reaches __builtin_unreachable() when it tests some non-ASCII code
+// points for whitespace (U+00A1-U+0499, U+2C8E-U+3087, U+FB06-U+FEFE; marzer/tomlplusplus
+// issues #190 and #295, fixed upstream after 3.3.0). That is undefined behaviour on input a
+// user can type, so such characters are refused before toml++ sees them wherever it might test
+// them: everywhere but in comments and one-line strings, which is where a scenario can use
+// them. Returns the 1-based line and column of the first offending byte, or {0, 0}.
+std::pair<std::size_t, std::size_t> non_ascii_outside_text(std::string_view t, std::uint32_t& code_point) {
+  enum class In { code, comment, basic, literal, multi_basic, multi_literal } in = In::code;
+  std::size_t line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      if (in == In::comment || in == In::basic || in == In::literal) in = In::code;
+      continue;
+    }
+    const bool triple = i + 2 < t.size() && t[i + 1] == t[i] && t[i + 2] == t[i];
+    switch (in) {
+      case In::comment: continue;
+      case In::basic:
+        if (c == '\\' && i + 1 < t.size() && t[i + 1] != '\n') ++i;  // an escaped byte cannot end it
+        else if (c == '"') in = In::code;
+        continue;
+      case In::literal:
+        if (c == '\'') in = In::code;
+        continue;
+      case In::multi_basic:
+      case In::multi_literal:
+        if (in == In::multi_basic && c == '\\' && i + 1 < t.size() && t[i + 1] != '\n') {
+          ++i;
+          continue;
+        }
+        if (triple && c == (in == In::multi_basic ? '"' : '\'')) {
+          in = In::code;
+          i += 2;
+          continue;
+        }
+        break;
+      case In::code:
+        if (c == '#') in = In::comment;
+        else if (c == '"') in = triple ? In::multi_basic : In::basic;
+        else if (c == '\'') in = triple ? In::multi_literal : In::literal;
+        if (triple && (in == In::multi_basic || in == In::multi_literal)) i += 2;
+        break;
+    }
+    if (c >= 0x80) {
+      // Decode the code point for the message; an invalid sequence reports its first byte.
+      code_point = c;
+      const int extra = c >= 0xF0 ? 3 : c >= 0xE0 ? 2 : c >= 0xC0 ? 1 : 0;
+      if (extra > 0 && i + static_cast<std::size_t>(extra) < t.size()) {
+        std::uint32_t cp = c & (0x3Fu >> extra);
+        bool ok = true;
+        for (int k = 1; k <= extra; ++k) {
+          const auto b = static_cast<unsigned char>(t[i + static_cast<std::size_t>(k)]);
+          ok = ok && (b & 0xC0) == 0x80;
+          cp = (cp << 6) | (b & 0x3Fu);
+        }
+        if (ok) code_point = cp;
+      }
+      return {line, i - line_start + 1};
+    }
+  }
+  return {0, 0};
+}
+
+std::string location_of(std::string_view source, const toml::source_region& r) {
+  if (r.begin.line == 0) return std::string(source);
+  return fmt::format("{}:{}:{}", source, r.begin.line, r.begin.column);
+}
+
+// Gathers the scenario, what set each key, and every problem.
+class Builder {
+ public:
+  explicit Builder(std::string_view source) : source_(source), scenario_(paper_scenario(true)) {
+    scenario_.name = "paper";
+  }
+
+  void add_table(const toml::table& root) {
+    for (auto&& [k, node] : root) {
+      const std::string key(k.str());
+      const std::string where = location_of(source_, k.source());
+      if (const auto* section = node.as_table(); section != nullptr && is_section(key)) {
+        for (auto&& [k2, node2] : *section) {
+          apply(key, std::string(k2.str()), node2, location_of(source_, k2.source()));
+        }
+      } else if (is_section(key)) {
+        error(where, key, fmt::format("[{}] must be a table (a section), got {}", key, node_text(node)));
+      } else {
+        apply("", key, node, where);
+      }
+    }
+  }
+
+  void add_override(const Override& o) {
+    const std::string& text = o.assignment;
+    const std::string& where = o.origin;
+    override_order_.emplace(where, static_cast<long>(override_order_.size()));
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      error(where, "", "an override must read section.key=value, e.g. plant.mass_kg=3.5");
+      return;
+    }
+    const std::string path = text.substr(0, eq);
+    const std::string value = text.substr(eq + 1);
+    const auto dot = path.find('.');
+    const std::string section = dot == std::string::npos ? "" : path.substr(0, dot);
+    const std::string key = dot == std::string::npos ? path : path.substr(dot + 1);
+    if (!section.empty() && !is_section(section)) {
+      unknown_section(where, section);
+      return;
+    }
+    // The value is read as a TOML value (3.5, true, "x", [[22, 23]]); a bare word that is
+    // not TOML (sampled, signed) is taken as a string.
+    // Non-ASCII outside a string is never TOML, and toml++ must not see it (see
+    // non_ascii_outside_text), so such a value is a bare word too.
+    toml::table holder;
+    const std::string doc = "v = " + value;
+    std::uint32_t code_point = 0;
+    bool parsed = false;
+    if (non_ascii_outside_text(doc, code_point).first == 0) {
+      try {
+        holder = toml::parse(doc);
+        parsed = true;
+      } catch (const toml::parse_error&) {
+      }
+    }
+    if (!parsed) {
+      holder = toml::table{};
+      holder.insert_or_assign("v", value);
+    }
+    if (const toml::node* n = holder.get("v"); n != nullptr) apply(section, key, *n, where);
+  }
+
+  Scenario finish() {
+    // The controller's assumptions follow the plant unless the user set them (DESIGN.md §8:
+    // the controller knows the nominal plant).
+    if (set_keys_.count("controller.supply_pressure_pa") == 0) {
+      scenario_.controller.supply_pressure_pa = scenario_.plant.supply_pressure_pa;
+    }
+    if (set_keys_.count("controller.valve_law") == 0) {
+      scenario_.controller.valve_law = scenario_.plant.valve_law;
+    }
+    {
+      // Values are checked even when some keys were rejected above (those keep their
+      // defaults), so that one pass reports every problem of the file.
+      check::Problems problems;
+      scenario_.validate(problems);
+      for (const auto& p : problems.items()) {
+        std::string key = p.field.substr(0, p.field.find('['));
+        const auto it = where_set_.find(key);
+        const bool user_set = it != where_set_.end();
+        error(user_set ? it->second : std::string(source_), key,
+              user_set ? p.message() : p.message() + " (the default value)");
+      }
+    }
+    if (!diagnostics_.empty()) {
+      // toml++ iterates keys in name order; report in the order of the file.
+      std::stable_sort(diagnostics_.begin(), diagnostics_.end(), [this](const Diagnostic& a, const Diagnostic& b) {
+        return position(a.location) < position(b.location);
+      });
+      throw ScenarioError(diagnostics_);
+    }
+    return scenario_;
+  }
+
+  void error(std::string location, std::string key, std::string text) {
+    diagnostics_.push_back({std::move(location), std::move(key), std::move(text)});
+  }
+
+ private:
+  // (line, column) of a "file:line:column" location; file-level problems (no position) come
+  // after the file's lines, and overrides after those, in the order they were given.
+  std::pair<long, long> position(const std::string& location) const {
+    if (const auto it = override_order_.find(location); it != override_order_.end()) {
+      return {(1L << 41), it->second};
+    }
+    const auto last = location.rfind(':');
+    if (last == std::string::npos) return {1L << 40, 0};
+    const auto prev = location.rfind(':', last - 1);
+    if (prev == std::string::npos) return {1L << 40, 0};
+    try {
+      return {std::stol(location.substr(prev + 1, last - prev - 1)), std::stol(location.substr(last + 1))};
+    } catch (const std::exception&) {
+      return {1L << 40, 0};
+    }
+  }
+
+  static bool is_section(std::string_view name) {
+    for (const auto s : scenario_sections()) {
+      if (s == name) return true;
+    }
+    return false;
+  }
+
+  void unknown_section(const std::string& where, const std::string& section) {
+    const auto& sections = scenario_sections();
+    const std::string guess = closest_match(section, sections);
+    std::string list;
+    for (const auto s : sections) list.append(list.empty() ? "" : ", ").append(s);
+    error(where, section,
+          fmt::format("[{}]: unknown section{}; the sections are: {}", section,
+                      guess.empty() ? "" : fmt::format(" (did you mean [{}]?)", guess), list));
+  }
+
+  void unknown_key(const std::string& where, const std::string& section, const std::string& key) {
+    const std::string full = section.empty() ? key : section + "." + key;
+    if (section.empty()) {
+      // A section name used as a key, or a key put outside its section.
+      for (const auto& f : scenario_fields()) {
+        if (f.key == key && !f.section.empty()) {
+          error(where, full, fmt::format("{}: unknown top-level key; did you mean {} (key '{}' in [{}])?",
+                                         key, f.full_key(), key, f.section));
+          return;
+        }
+      }
+      unknown_section(where, key);
+      return;
+    }
+    std::vector<std::string_view> keys;
+    for (const auto& f : scenario_fields()) {
+      if (f.section == section) keys.push_back(f.key);
+    }
+    std::string hint;
+    for (const auto& f : scenario_fields()) {
+      if (f.key == key && f.section != section) {
+        hint = fmt::format(" (did you mean {}? '{}' belongs in [{}])", f.full_key(), key, f.section);
+        break;
+      }
+    }
+    if (hint.empty()) {
+      const std::string guess = closest_match(key, keys);
+      if (!guess.empty()) hint = fmt::format(" (did you mean {}.{}?)", section, guess);
+    }
+    if (!hint.empty()) {
+      error(where, full, fmt::format("{}: unknown key{}", full, hint));
+      return;
+    }
+    std::string list;
+    for (const auto k : keys) list.append(list.empty() ? "" : ", ").append(k);
+    error(where, full, fmt::format("{}: unknown key; the keys of [{}] are: {}", full, section, list));
+  }
+
+  void apply(const std::string& section, const std::string& key, const toml::node& node,
+             const std::string& where) {
+    const FieldSpec* f = find_field(section, key);
+    if (f == nullptr) {
+      unknown_key(where, section, key);
+      return;
+    }
+    const std::string full = f->full_key();
+    FieldValue value;
+    if (!convert(*f, node, value)) {
+      error(where, full, fmt::format("{} = {}: {}", full, node_text(node), kind_text(*f)));
+      return;
+    }
+    if (f->kind == ValueKind::choice) {
+      const auto& text = std::get<std::string>(value);
+      bool known = false;
+      for (const auto c : f->choices) known = known || c == text;
+      if (!known) {
+        const std::string guess = closest_match(text, f->choices);
+        error(where, full, fmt::format("{} = \"{}\": {}{}", full, text, kind_text(*f),
+                                       guess.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", guess)));
+        return;
+      }
+    }
+    f->set(scenario_, value);
+    set_keys_.insert(full);
+    where_set_[full] = where;
+  }
+
+  std::string source_;
+  Scenario scenario_;
+  std::set<std::string> set_keys_;
+  std::map<std::string, std::string> where_set_;
+  std::map<std::string, long> override_order_;
+  std::vector<Diagnostic> diagnostics_;
+};
+
+}  // namespace
+
+Override::Override(std::string assignment_text)
+    : assignment(std::move(assignment_text)), origin("--set " + assignment) {}
+
+Override::Override(std::string assignment_text, std::string origin_text)
+    : assignment(std::move(assignment_text)), origin(std::move(origin_text)) {}
+
+std::string Diagnostic::message() const { return location + ": " + text; }
+
+ScenarioError::ScenarioError(std::vector<Diagnostic> diagnostics)
+    : std::invalid_argument(join_lines(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+Scenario parse_scenario(std::string_view toml, std::string_view source,
+                        std::span<const Override> overrides, bool allow_empty) {
+  Builder b(source);
+  std::uint32_t code_point = 0;
+  if (const auto [line, column] = non_ascii_outside_text(toml, code_point); line != 0) {
+    throw ScenarioError({{fmt::format("{}:{}:{}", source, line, column), "",
+                          fmt::format("character U+{:04X} outside a comment or a one-line string; scenario "
+                                      "files are ASCII there (units are spelt in key names: _kg, _pa)",
+                                      code_point)}});
+  }
+  toml::table root;
+  try {
+    root = toml::parse(toml, source);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError({{location_of(source, e.source()), "",
+                          fmt::format("not a valid TOML file: {}", e.description())}});
+  }
+  if (root.empty() && !allow_empty) {
+    throw ScenarioError({{std::string(source), "",
+                          "the file holds no settings; a scenario needs at least one section such "
+                          "as [plant] (see scenarios/paper.toml)"}});
+  }
+  b.add_table(root);
+  for (const auto& o : overrides) b.add_override(o);
+  return b.finish();
+}
+
+Scenario builtin_scenario(std::span<const Override> overrides) {
+  return parse_scenario("", "built-in scenario", overrides, /*allow_empty=*/true);
+}
+
+Scenario load_scenario(const std::filesystem::path& file, std::span<const Override> overrides) {
+  namespace fs = std::filesystem;
+  const std::string name = file.string();
+  std::error_code ec;
+  const auto status = fs::status(file, ec);
+  if (ec || !fs::exists(status)) {
+    throw ScenarioError({{name, "", "cannot read the scenario file: no such file"}});
+  }
+  if (fs::is_directory(status)) {
+    throw ScenarioError({{name, "", "is a directory, not a scenario file"}});
+  }
+  if (fs::is_regular_file(status)) {
+    const auto size = fs::file_size(file, ec);
+    if (!ec && size > kMaxFileBytes) {
+      throw ScenarioError({{name, "", fmt::format("is {} bytes; a scenario file must be at most {} bytes",
+                                                  size, kMaxFileBytes)}});
+    }
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw ScenarioError({{name, "", fmt::format("cannot read the scenario file: {}", std::strerror(errno))}});
+  }
+  std::string text;
+  char buf[4096];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxFileBytes) {
+      throw ScenarioError({{name, "", fmt::format("a scenario file must be at most {} bytes", kMaxFileBytes)}});
+    }
+  }
+  return parse_scenario(text, name, overrides);
+}
+
+std::string to_toml(const Scenario& scenario) {
+  std::string out;
+  std::string_view section = "\x01";
+  for (const auto& f : scenario_fields()) {
+    if (f.section != section) {
+      section = f.section;
+      if (!section.empty()) out.append("\n[").append(section).append("]\n");
+    }
+    std::string line = fmt::format("{} = {}", f.key, toml_text(f.get(scenario)));
+    std::string comment = f.unit == "-" ? std::string() : fmt::format("[{}]", f.unit);
+    if (!f.allowed.empty()) comment.append(comment.empty() ? "" : " ").append(f.allowed);
+    if (!comment.empty()) line = fmt::format("{:<44}# {}", line + " ", comment);
+    out.append(line).append("\n");
+  }
+  return out;
+}
+
+}  // namespace ehs::io
+
+namespace ehs::io {
+
+std::string keys_markdown() {
+  const Scenario defaults = builtin_scenario();
+  std::string out = "| key | unit | default | allowed | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& f : scenario_fields()) {
+    std::string allowed(f.allowed);
+    if (f.kind == ValueKind::choice) {
+      for (std::size_t i = 0; i < f.choices.size(); ++i) {
+        allowed.append(i == 0 ? "" : ", ").append("`\"").append(f.choices[i]).append("\"`");
+      }
+    }
+    std::string doc(f.doc);
+    for (std::size_t pos = 0; (pos = doc.find('|', pos)) != std::string::npos; pos += 2) doc.replace(pos, 1, "\\|");
+    out += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", f.full_key(), f.unit, toml_text(f.get(defaults)),
+                       allowed, doc);
+  }
+  return out;
+}
+
+}  // namespace ehs::io

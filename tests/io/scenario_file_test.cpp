@@ -1,0 +1,244 @@
+#include "ehs/io/scenario_file.hpp"
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ehs/io/scenario_schema.hpp"
+#include "temp_dir.hpp"
+
+namespace ehs::io {
+namespace {
+
+const std::vector<std::string_view>& all_sections() {
+  static const std::vector<std::string_view> s = [] {
+    std::vector<std::string_view> v{""};
+    for (const auto x : scenario_sections()) v.push_back(x);
+    return v;
+  }();
+  return s;
+}
+
+bool identical(const Scenario& a, const Scenario& b) { return same_values(a, b, all_sections()); }
+
+std::vector<Diagnostic> diagnostics_of(std::string_view toml, std::vector<Override> sets = {}) {
+  try {
+    (void)parse_scenario(toml, "s.toml", sets);
+  } catch (const ScenarioError& e) {
+    return e.diagnostics();
+  }
+  return {};
+}
+
+void write(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+TEST(ScenarioFile, PaperTomlIsTheBuiltInScenarioExactly) {
+  const Scenario file = load_scenario(EHS_SOURCE_DIR "/scenarios/paper.toml");
+  EXPECT_TRUE(identical(file, builtin_scenario()));
+  // And the built-in is the core's paper scenario (names aside: "paper" vs "proposed").
+  Scenario core = paper_scenario(true);
+  core.name = file.name;
+  EXPECT_TRUE(identical(file, core));
+}
+
+TEST(ScenarioFile, MissingKeysTakeThePapersValues) {
+  const Scenario s = parse_scenario("[plant]\nmass_kg = 4.5\n", "s.toml");
+  EXPECT_EQ(s.plant.mass_kg, 4.5);
+  Scenario expected = builtin_scenario();
+  expected.plant.mass_kg = 4.5;
+  EXPECT_TRUE(identical(s, expected));
+}
+
+TEST(ScenarioFile, IntegersAreAcceptedForNumbers) {
+  const Scenario s = parse_scenario("[plant]\ndamping_n_s_m = 1800\n[metrics]\nwindows_s = [[1, 2], [3, 4.5]]\n", "s");
+  EXPECT_EQ(s.plant.damping_n_s_m, 1800.0);
+  ASSERT_EQ(s.windows.size(), 2u);
+  EXPECT_EQ(s.windows[1].t1_s, 4.5);
+}
+
+TEST(ScenarioFile, ControllerAssumptionsFollowThePlantUnlessSet) {
+  const Scenario s = parse_scenario("[plant]\nsupply_pressure_pa = 1e7\n[valve]\nlaw = \"unsigned\"\n", "s");
+  EXPECT_EQ(s.controller.supply_pressure_pa, 1e7);
+  EXPECT_EQ(s.controller.valve_law, ValveLaw::unsigned_load_pressure);
+  const Scenario t = parse_scenario("[plant]\nsupply_pressure_pa = 1e7\n[controller]\nsupply_pressure_pa = 9e6\n", "s");
+  EXPECT_EQ(t.plant.supply_pressure_pa, 1e7);
+  EXPECT_EQ(t.controller.supply_pressure_pa, 9e6);
+}
+
+TEST(ScenarioFile, ToTomlRoundTripsExactly) {
+  Scenario s = builtin_scenario();
+  s.name = "odd-values.1";
+  s.plant.mass_kg = 1.0 / 3.0;
+  s.plant.leakage_m3_s_pa = 2.5e-11;
+  s.controller.weight_bound = 12.5;
+  s.controller.nn_enabled = false;
+  s.sim.mode = SimMode::sampled;
+  s.windows = {{1.0, 2.0}, {0.1, 0.30000000000000004}};
+  const Scenario back = parse_scenario(to_toml(s), "round-trip");
+  EXPECT_TRUE(identical(s, back)) << to_toml(s);
+  EXPECT_EQ(back.plant.mass_kg, 1.0 / 3.0);  // bit for bit
+}
+
+TEST(ScenarioFile, EveryProblemIsReportedWithItsLine) {
+  const auto d = diagnostics_of(
+      "[plant]\n"
+      "mass_kg = -3\n"              // line 2: range
+      "mas_kg = 1\n"                // line 3: unknown key, a typo
+      "damping_n_s_m = \"x\"\n"     // line 4: type
+      "[simulation]\n"
+      "mode = \"fast\"\n"           // line 6: not a choice
+      "[metrics]\n"
+      "windows_s = [[22, 50]]\n");  // line 8: outside the 40 s horizon
+  ASSERT_EQ(d.size(), 5u);
+  EXPECT_EQ(d[0].location, "s.toml:2:1");
+  EXPECT_EQ(d[0].key, "plant.mass_kg");
+  EXPECT_EQ(d[0].text, "plant.mass_kg = -3: must be finite and > 0");
+  EXPECT_EQ(d[1].location, "s.toml:3:1");
+  EXPECT_NE(d[1].text.find("did you mean plant.mass_kg?"), std::string::npos) << d[1].text;
+  EXPECT_EQ(d[2].location, "s.toml:4:1");
+  EXPECT_EQ(d[2].text, "plant.damping_n_s_m = \"x\": must be a number in N·s/m");
+  EXPECT_EQ(d[3].location, "s.toml:6:1");
+  EXPECT_NE(d[3].text.find("must be one of \"continuous\", \"sampled\""), std::string::npos);
+  EXPECT_EQ(d[4].location, "s.toml:8:1");
+  EXPECT_NE(d[4].text.find("t1 <= simulation.duration_s = 40"), std::string::npos) << d[4].text;
+}
+
+TEST(ScenarioFile, AKeyInTheWrongSectionIsPointedToItsSection) {
+  const auto d = diagnostics_of("[simulation]\nmass_kg = 2\n");
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_NE(d[0].text.find("did you mean plant.mass_kg?"), std::string::npos) << d[0].text;
+  const auto top = diagnostics_of("dt_s = 1e-5\n");
+  ASSERT_EQ(top.size(), 1u);
+  EXPECT_NE(top[0].text.find("simulation.dt_s"), std::string::npos) << top[0].text;
+}
+
+TEST(ScenarioFile, UnknownSectionsAndChoicesGetSuggestions) {
+  const auto d = diagnostics_of("[simulaton]\ndt_s = 1e-5\n[simulation]\nmode = \"sampeld\"\n");
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NE(d[0].text.find("did you mean [simulation]?"), std::string::npos) << d[0].text;
+  EXPECT_NE(d[1].text.find("did you mean \"sampled\"?"), std::string::npos) << d[1].text;
+  // Far from every key: no guess, but the list of keys.
+  const auto far = diagnostics_of("[plant]\nzzzzzzzz = 1\n");
+  ASSERT_EQ(far.size(), 1u);
+  EXPECT_EQ(far[0].text.find("did you mean"), std::string::npos);
+  EXPECT_NE(far[0].text.find("the keys of [plant] are: mass_kg"), std::string::npos);
+}
+
+TEST(ScenarioFile, CrossFieldProblemsNameTheDefaultTheyClashWith) {
+  // dt = 3e-5 does not divide the default 40 s horizon nor the 1 ms output interval.
+  const auto d = diagnostics_of("[simulation]\ndt_s = 3e-5\n");
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].key, "simulation.duration_s");
+  EXPECT_EQ(d[0].location, "s.toml");
+  EXPECT_NE(d[0].text.find("(the default value)"), std::string::npos);
+  EXPECT_EQ(d[1].key, "simulation.output_interval_s");
+}
+
+TEST(ScenarioFile, NonTomlInputIsABadInputNotACrash) {
+  const std::vector<std::string> texts{"[plant\n", "mass_kg = \n", "a = 1\na = 2\n", std::string("\x00\xff\xfe", 3),
+                                      "[plant]\nmass_kg = 3.", "[[plant]]\nmass_kg = 3\n", "plant = 3\n"};
+  for (const auto& text : texts) {
+    const auto d = diagnostics_of(text);
+    EXPECT_FALSE(d.empty()) << "accepted: " << text;
+  }
+  const auto syntax = diagnostics_of("[plant]\nmass_kg = = 3\n");
+  ASSERT_EQ(syntax.size(), 1u);
+  EXPECT_EQ(syntax[0].location.rfind("s.toml:2:", 0), 0u) << syntax[0].location;
+  EXPECT_NE(syntax[0].text.find("not a valid TOML file"), std::string::npos);
+}
+
+TEST(ScenarioFile, AnEmptyFileIsAnError) {
+  for (const char* text : {"", "   \n\n", "# only a comment\n"}) {
+    const auto d = diagnostics_of(text);
+    ASSERT_EQ(d.size(), 1u) << "text: '" << text << "'";
+    EXPECT_NE(d[0].text.find("holds no settings"), std::string::npos);
+  }
+}
+
+TEST(ScenarioFile, NamesAreKeptToASafeAlphabet) {
+  EXPECT_EQ(diagnostics_of("name = \"../etc\"\n").size(), 1u);
+  EXPECT_EQ(diagnostics_of("name = \"\"\n").size(), 1u);
+  EXPECT_EQ(diagnostics_of("name = \"fast_sine-2.v1\"\n").size(), 0u);
+}
+
+TEST(ScenarioFile, OverridesAreValidatedLikeTheFile) {
+  const Scenario s = parse_scenario("[plant]\nmass_kg = 4.0\n", "s",
+                                    std::vector<Override>{"plant.mass_kg=5", "simulation.mode=sampled",
+                                                             "controller.nn_enabled=false",
+                                                             "metrics.windows_s=[[1,2]]", "name=\"x\""});
+  EXPECT_EQ(s.plant.mass_kg, 5.0);  // the override wins over the file
+  EXPECT_EQ(s.sim.mode, SimMode::sampled);
+  EXPECT_FALSE(s.controller.nn_enabled);
+  EXPECT_EQ(s.windows.at(0).t1_s, 2.0);
+  EXPECT_EQ(s.name, "x");
+  const auto d = diagnostics_of("[plant]\nmass_kg = 4.0\n", {"plant.mass_kg=-1", "plant.mas_kg=1", "nodot", "=3"});
+  ASSERT_EQ(d.size(), 4u);
+  EXPECT_EQ(d[0].location, "--set plant.mass_kg=-1");
+  EXPECT_EQ(d[0].text, "plant.mass_kg = -1: must be finite and > 0");
+  EXPECT_NE(d[1].text.find("did you mean plant.mass_kg?"), std::string::npos);
+  EXPECT_NE(d[3].text.find("section.key=value"), std::string::npos);
+}
+
+// Regressions from fuzzing (scripts/fuzz.sh): toml++ 3.3.0 reaches __builtin_unreachable()
+// on some non-ASCII code points, so they are refused before it sees them.
+TEST(ScenarioFile, NonAsciiOutsideStringsIsRefusedBeforeTheTomlParser) {
+  const auto after_value = diagnostics_of("[plant]\nmass_kg = 3 \xc2\xa7\n");
+  ASSERT_EQ(after_value.size(), 1u);
+  EXPECT_EQ(after_value[0].location, "s.toml:2:13");
+  EXPECT_NE(after_value[0].text.find("U+00A7"), std::string::npos) << after_value[0].text;
+  EXPECT_EQ(diagnostics_of("name = \"\"\"\\\n\xc2\xa7\"\"\"\n").size(), 1u);  // issue #190's input
+  EXPECT_EQ(diagnostics_of("\xcc\xaa").size(), 1u);                               // issue #295's input
+  // Comments and one-line strings may hold any text; the string is then judged as a value.
+  EXPECT_TRUE(diagnostics_of("# β_e, ρ, √Pa\n[plant] # § \nmass_kg = 3.0\n").empty());
+  const auto in_string = diagnostics_of("name = \"\xc2\xa7\"\n");
+  ASSERT_EQ(in_string.size(), 1u);
+  EXPECT_EQ(in_string[0].key, "name");
+  // An override is read the same way: not TOML, so a bare word, then judged by its key.
+  const auto o = diagnostics_of("[plant]\nmass_kg = 3.0\n", {"plant.mass_kg=3 \xc2\xa7", "name=\xc2\xa7"});
+  ASSERT_EQ(o.size(), 2u);
+  EXPECT_NE(o[0].text.find("must be a number"), std::string::npos) << o[0].text;
+  EXPECT_EQ(o[1].key, "name");
+}
+
+TEST(ScenarioFile, FilesThatCannotBeReadSayWhy) {
+  testing::TempDir dir;
+  auto message = [](const std::filesystem::path& p) {
+    try {
+      (void)load_scenario(p);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(dir.path() / "absent.toml").find("no such file"), std::string::npos);
+  EXPECT_NE(message(dir.path()).find("is a directory"), std::string::npos);
+  write(dir.path() / "big.toml", std::string(2u << 20, '#'));
+  EXPECT_NE(message(dir.path() / "big.toml").find("at most"), std::string::npos);
+  write(dir.path() / "ok.toml", "[plant]\nmass_kg = 2\n");
+  EXPECT_EQ(message(dir.path() / "ok.toml"), "");
+}
+
+TEST(ScenarioSchema, ClosestMatchTakesOnlyLikelyTypos) {
+  const std::vector<std::string_view> c{"mass_kg", "damping_n_s_m", "mode"};
+  EXPECT_EQ(closest_match("mas_kg", c), "mass_kg");
+  EXPECT_EQ(closest_match("mdoe", c), "mode");
+  EXPECT_EQ(closest_match("frequency", c), "");
+}
+
+TEST(ScenarioSchema, KeysAreUniqueAndEveryNumberHasAUnit) {
+  std::vector<std::string> seen;
+  for (const auto& f : scenario_fields()) {
+    const std::string k = f.full_key();
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), k), 0) << k;
+    seen.push_back(k);
+    EXPECT_FALSE(f.unit.empty()) << k;
+    EXPECT_FALSE(f.doc.empty()) << k;
+  }
+}
+
+}  // namespace
+}  // namespace ehs::io
