@@ -124,11 +124,13 @@ bool convert(const FieldSpec& f, const toml::node& n, FieldValue& out) {
 
 // toml++ 3.3.0 (Debian 12) reaches __builtin_unreachable() when it tests some non-ASCII code
 // points for whitespace (U+00A1-U+0499, U+2C8E-U+3087, U+FB06-U+FEFE; marzer/tomlplusplus
-// issues #190 and #295, fixed upstream after 3.3.0). That is undefined behaviour on input a
-// user can type, so such characters are refused before toml++ sees them wherever it might test
-// them: everywhere but in comments and one-line strings, which is where a scenario can use
-// them. Returns the 1-based line and column of the first offending byte, or {0, 0}.
-std::pair<std::size_t, std::size_t> non_ascii_outside_text(std::string_view t, std::uint32_t& code_point) {
+// issues #190 and #295, fixed upstream after 3.3.0). It does so while scanning ahead over a
+// value's characters, even past a quote that does not open a string, so the only safe place
+// for such text is a comment, which toml++ skips without classifying. Keys and values of a
+// scenario are ASCII anyway. Returns the 1-based line and column of the first non-ASCII byte
+// outside a comment (strings are tracked only so that a '#' inside one is not taken for a
+// comment), or {0, 0}.
+std::pair<std::size_t, std::size_t> non_ascii_outside_comments(std::string_view t, std::uint32_t& code_point) {
   enum class In { code, comment, basic, literal, multi_basic, multi_literal } in = In::code;
   std::size_t line = 1;
   std::size_t line_start = 0;
@@ -141,18 +143,19 @@ std::pair<std::size_t, std::size_t> non_ascii_outside_text(std::string_view t, s
       continue;
     }
     const bool triple = i + 2 < t.size() && t[i + 1] == t[i] && t[i + 2] == t[i];
+    if (in == In::comment) continue;
     switch (in) {
-      case In::comment: continue;
+      case In::comment: break;
       case In::basic:
-        if (c == '\\' && i + 1 < t.size() && t[i + 1] != '\n') ++i;  // an escaped byte cannot end it
+        if (c == '\\' && i + 1 < t.size() && (t[i + 1] == '"' || t[i + 1] == '\\')) ++i;  // \" and \\ do not end it
         else if (c == '"') in = In::code;
-        continue;
+        break;
       case In::literal:
         if (c == '\'') in = In::code;
-        continue;
+        break;
       case In::multi_basic:
       case In::multi_literal:
-        if (in == In::multi_basic && c == '\\' && i + 1 < t.size() && t[i + 1] != '\n') {
+        if (in == In::multi_basic && c == '\\' && i + 1 < t.size() && (t[i + 1] == '"' || t[i + 1] == '\\')) {
           ++i;
           continue;
         }
@@ -169,7 +172,7 @@ std::pair<std::size_t, std::size_t> non_ascii_outside_text(std::string_view t, s
         if (triple && (in == In::multi_basic || in == In::multi_literal)) i += 2;
         break;
     }
-    if (c >= 0x80) {
+    if (c >= 0x80 && in != In::comment) {
       // Decode the code point for the message; an invalid sequence reports its first byte.
       code_point = c;
       const int extra = c >= 0xF0 ? 3 : c >= 0xE0 ? 2 : c >= 0xC0 ? 1 : 0;
@@ -243,7 +246,7 @@ class Builder {
     const std::string doc = "v = " + value;
     std::uint32_t code_point = 0;
     bool parsed = false;
-    if (non_ascii_outside_text(doc, code_point).first == 0) {
+    if (non_ascii_outside_comments(doc, code_point).first == 0) {
       try {
         holder = toml::parse(doc);
         parsed = true;
@@ -420,10 +423,10 @@ Scenario parse_scenario(std::string_view toml, std::string_view source,
                         std::span<const Override> overrides, bool allow_empty) {
   Builder b(source);
   std::uint32_t code_point = 0;
-  if (const auto [line, column] = non_ascii_outside_text(toml, code_point); line != 0) {
+  if (const auto [line, column] = non_ascii_outside_comments(toml, code_point); line != 0) {
     throw ScenarioError({{fmt::format("{}:{}:{}", source, line, column), "",
-                          fmt::format("character U+{:04X} outside a comment or a one-line string; scenario "
-                                      "files are ASCII there (units are spelt in key names: _kg, _pa)",
+                          fmt::format("character U+{:04X} outside a comment; the keys and values of a "
+                                      "scenario are ASCII (units are spelt in key names: _kg, _pa)",
                                       code_point)}});
   }
   toml::table root;

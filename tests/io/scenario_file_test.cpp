@@ -192,11 +192,15 @@ TEST(ScenarioFile, NonAsciiOutsideStringsIsRefusedBeforeTheTomlParser) {
   EXPECT_NE(after_value[0].text.find("U+00A7"), std::string::npos) << after_value[0].text;
   EXPECT_EQ(diagnostics_of("name = \"\"\"\\\n\xc2\xa7\"\"\"\n").size(), 1u);  // issue #190's input
   EXPECT_EQ(diagnostics_of("\xcc\xaa").size(), 1u);                               // issue #295's input
-  // Comments and one-line strings may hold any text; the string is then judged as a value.
+  // Comments may hold any text, also after a string holding a '#'.
   EXPECT_TRUE(diagnostics_of("# β_e, ρ, √Pa\n[plant] # § \nmass_kg = 3.0\n").empty());
-  const auto in_string = diagnostics_of("name = \"\xc2\xa7\"\n");
-  ASSERT_EQ(in_string.size(), 1u);
-  EXPECT_EQ(in_string[0].key, "name");
+  const auto hash_in_string = diagnostics_of("name = \"a#\" # ß\n");
+  ASSERT_EQ(hash_in_string.size(), 1u);
+  EXPECT_EQ(hash_in_string[0].key, "name");  // judged as a name, not refused as text
+  EXPECT_EQ(diagnostics_of("name = \"\xc2\xa7\"\n").size(), 1u);
+  EXPECT_EQ(diagnostics_of("name = \"a\\\"#\xc2\xa7\"\n").size(), 1u);  // \" does not end the string
+  // toml++ scans a value's characters ahead past a quote that opens no string (fuzzing).
+  EXPECT_EQ(diagnostics_of("[plant]\nmass_kg = 5'x\xc6\xbe'\n").size(), 1u);
   // An override is read the same way: not TOML, so a bare word, then judged by its key.
   const auto o = diagnostics_of("[plant]\nmass_kg = 3.0\n", {"plant.mass_kg=3 \xc2\xa7", "name=\xc2\xa7"});
   ASSERT_EQ(o.size(), 2u);
