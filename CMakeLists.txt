@@ -33,6 +33,8 @@ add_library(ehs_core
   ehs/core/sim/sim_config.cpp
   ehs/core/sim/scenario.cpp
   ehs/core/analysis/metrics.cpp
+  ehs/core/analysis/stability.cpp
+  ehs/core/analysis/lumped_uncertainty.cpp
 )
 add_library(ehs::core ALIAS ehs_core)
 target_include_directories(ehs_core PUBLIC
@@ -57,9 +59,13 @@ if(EHS_BUILD_APPS)
     ehs/io/scenario_schema.cpp
     ehs/io/scenario_file.cpp
     ehs/io/paper_study.cpp
+    ehs/io/study.cpp
+    ehs/io/gnuplot.cpp
+    ehs/io/paper_figures.cpp
   )
   add_library(ehs::io ALIAS ehs_io)
-  target_link_libraries(ehs_io PUBLIC ehs::core fmt::fmt
+  find_package(Threads REQUIRED)
+  target_link_libraries(ehs_io PUBLIC ehs::core fmt::fmt Threads::Threads
                         PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
   target_compile_definitions(ehs_io PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehs_io)
@@ -70,8 +76,11 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/scenario_options.cpp
     apps/ehsctl/cmd_run.cpp
     apps/ehsctl/cmd_check.cpp
+    apps/ehsctl/cmd_reproduce.cpp
+    apps/ehsctl/cmd_sweep.cpp
+    apps/ehsctl/cmd_bounds.cpp
   )
-  target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt)
+  target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehsctl)
 endif()

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The main job: from a fresh clone, install, build, and run the paper's Section V study,
-# with the NN term (results/run) and without it (results/run-without-nn).
+# The main job: from a fresh clone, install, build, and reproduce the paper's numerical study
+# (Section V): both cases, Figures 1-7 and the error table, in results/paper/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-./build/release/ehsctl run --out results/run
+./build/release/ehsctl reproduce --out results/paper
 echo
-./build/release/ehsctl run --no-nn --out results/run-without-nn
+echo "Figures: results/paper/fig1.png ... fig7.png (and .svg); the table: results/paper/table.md"
+echo "How close to the paper, and why not closer: docs/reproduction.md"

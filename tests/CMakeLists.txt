@@ -13,6 +13,8 @@ add_executable(ehs_tests
   sim/closed_loop_test.cpp
   sim/independent_reference_test.cpp
   analysis/metrics_test.cpp
+  analysis/stability_test.cpp
+  analysis/lumped_uncertainty_test.cpp
 )
 target_link_libraries(ehs_tests PRIVATE ehs::core GTest::gtest_main)
 ehs_set_warnings(ehs_tests)
@@ -43,6 +45,11 @@ if(TARGET ehs::io)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_test.sh $<TARGET_FILE:ehsctl>
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.scenario_files PROPERTIES TIMEOUT 600)
+
+  # reproduce, sweep and bounds: files, figures, the paper's numbers within 20 %, bad input.
+  add_test(NAME cli.reproduce
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproduce_test.sh $<TARGET_FILE:ehsctl>)
+  set_tests_properties(cli.reproduce PROPERTIES TIMEOUT 900)
 
   # The project's output-contract checker lives in shared/ beside the clone, not in the
   # repository; where it is absent this test reports "Skipped" (exit 77), not a pass.

@@ -1,5 +1,4 @@
 // ehsctl run: one scenario (a file, or the paper's Section V) with one controller.
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -14,6 +13,7 @@
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/csv_writer.hpp"
+#include "ehs/io/study.hpp"
 #include "ehs/io/summary.hpp"
 
 namespace ehsctl {
@@ -79,23 +79,13 @@ int run(const RunOptions& o) {
     return kBadInput;
   }
 
-  ehs::io::CaseSummary c;
-  c.name = s.name;
-  c.controller = std::string(ehs::RobustNnBackstepping::kName);
-  c.scenario = s;
-  c.timeseries = "timeseries.csv";
-  const auto t0 = std::chrono::steady_clock::now();
-  {
-    // Both files are complete under temporary names before either is renamed, so a failure
-    // leaves the previous pair (or nothing), never a new CSV beside an old summary.
-    ehs::io::TimeseriesCsvWriter csv(dir / "timeseries.csv");
-    c.outcome = ehs::run_scenario(s, csv);
-    c.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ehs::io::AtomicFile summary(dir / "summary.json");
-    summary.write(ehs::io::summary_json({c}));
-    csv.commit();
-    summary.commit();
-  }
+  ehs::io::CaseSpec spec{s.name, s, dir / "timeseries.csv", "timeseries.csv"};
+  std::vector<ehs::io::CaseRun> runs;
+  runs.push_back(ehs::io::run_case(spec));
+  // Both files are complete under temporary names before either is renamed, so a failure
+  // leaves the previous pair (or nothing), never a new CSV beside an old summary.
+  ehs::io::commit_cases(runs, dir / "summary.json");
+  const ehs::io::CaseSummary& c = runs.front().summary;
 
   if (!o.quiet) {
     print_table(s, c);

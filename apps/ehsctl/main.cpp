@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
 
   const ehsctl::Command run = ehsctl::add_run_command(app);
   const ehsctl::Command check = ehsctl::add_check_command(app);
+  const ehsctl::Command reproduce = ehsctl::add_reproduce_command(app);
+  const ehsctl::Command sweep = ehsctl::add_sweep_command(app);
+  const ehsctl::Command bounds = ehsctl::add_bounds_command(app);
 
   try {
     app.parse(argc, argv);
@@ -39,7 +42,7 @@ int main(int argc, char** argv) {
     // With no known subcommand, say which word was not one.
     const bool has_word = argc > 1 && argv[1][0] != '-';
     if (has_word) {
-      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check\n"
+      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check, reproduce, sweep, bounds\n"
                          "Run with --help for more information.\n", argv[1]);
       return ehsctl::kBadInput;
     }
@@ -52,6 +55,9 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("run")) return run();
     if (app.got_subcommand("check")) return check();
+    if (app.got_subcommand("reproduce")) return reproduce();
+    if (app.got_subcommand("sweep")) return sweep();
+    if (app.got_subcommand("bounds")) return bounds();
   } catch (const std::exception& e) {
     fmt::print(stderr, "ehsctl: error: {}\n", e.what());
     return ehsctl::kFailure;

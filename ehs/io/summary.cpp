@@ -67,8 +67,12 @@ json to_json(const Metrics& m) {
 
 }  // namespace
 
-std::string summary_json(const std::vector<CaseSummary>& cases) {
+std::string summary_json(const std::vector<CaseSummary>& cases, const std::string& extra_json) {
   json out;
+  if (!extra_json.empty()) {
+    const json extra = json::parse(extra_json);  // named: items() of a temporary would dangle
+    for (const auto& [k, v] : extra.items()) out[k] = v;
+  }
   out["ehsctl_version"] = EHS_VERSION;
   bool all_ok = true;
   json arr = json::array();

@@ -21,7 +21,9 @@ struct CaseSummary {
 
 [[nodiscard]] std::string_view to_string(SimStatus status) noexcept;
 
-/// The JSON text of summary.json for these cases.
-[[nodiscard]] std::string summary_json(const std::vector<CaseSummary>& cases);
+/// The JSON text of summary.json for these cases. `extra_json`, when not empty, is a JSON
+/// object whose members are added at the top level (e.g. a comparison with the paper).
+[[nodiscard]] std::string summary_json(const std::vector<CaseSummary>& cases,
+                                       const std::string& extra_json = "");
 
 }  // namespace ehs::io

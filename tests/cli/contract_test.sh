@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs both cases of `ehsctl run` and holds their outputs against the project's output
+# Runs both cases of `ehsctl run`, and `ehsctl reproduce`, and holds their outputs against the project's output
 # contract checker. Exit 77 (CTest: skipped) when the checker is not present.
 set -u
 ehsctl=$1
@@ -12,4 +12,5 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$ehsctl" run -q --out "$work/proposed" || exit 1
 "$ehsctl" run -q --no-nn --out "$work/without_nn" || exit 1
-python3 "$checker" "$work/proposed" "$work/without_nn"
+"$ehsctl" reproduce -q --no-figures --out "$work/paper" || exit 1
+python3 "$checker" "$work/proposed" "$work/without_nn" "$work/paper"
