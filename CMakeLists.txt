@@ -62,6 +62,7 @@ if(EHS_BUILD_APPS)
     ehs/io/study.cpp
     ehs/io/gnuplot.cpp
     ehs/io/paper_figures.cpp
+    ehs/io/reproduce.cpp
   )
   add_library(ehs::io ALIAS ehs_io)
   find_package(Threads REQUIRED)
@@ -80,7 +81,7 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_sweep.cpp
     apps/ehsctl/cmd_bounds.cpp
   )
-  target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehsctl)
 endif()

@@ -1,0 +1,35 @@
+#pragma once
+/// \file The paper's numerical study (Section V) end to end, for `ehsctl reproduce` and the
+/// Python module: run "proposed" and "without_nn" from a base scenario, write both time
+/// series, summary.json (with a paper_comparison block), table.md and Figures 1-7.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ehs/core/sim/scenario.hpp"
+#include "ehs/io/summary.hpp"
+
+namespace ehs::io {
+
+struct ReproduceOptions {
+  std::filesystem::path out_dir = "results/paper";
+  bool figures = true;   ///< Draw fig1-fig7 with gnuplot.
+  unsigned threads = 2;  ///< Threads for the two cases.
+};
+
+struct Reproduction {
+  std::vector<CaseSummary> cases;  ///< proposed, without_nn
+  std::string table_markdown;      ///< The error table (also written to table.md).
+  std::vector<std::string> figures;  ///< Figure files written, relative to out_dir.
+  /// Why the figures are missing although asked for (gnuplot failed); the data are written.
+  std::string figure_error;
+};
+
+/// Runs the study. The output directory must be writable (ensure_writable_directory). Throws
+/// std::invalid_argument for an invalid scenario and std::runtime_error when a file cannot be
+/// written; a failure of gnuplot is reported in Reproduction::figure_error instead.
+[[nodiscard]] Reproduction reproduce(const Scenario& base, const ReproduceOptions& options);
+
+}  // namespace ehs::io
