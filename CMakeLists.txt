@@ -91,6 +91,17 @@ if(EHS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# ---------------------------------------------------------------- the Python module
+# `import ehsctl` over ehs::core and ehs::io (python/, docs/python.md). On by default when a
+# python3 with numpy, its headers and pybind11 are found (python/find_deps.cmake says what not).
+if(EHS_BUILD_APPS AND NOT (DEFINED CACHE{EHS_PYTHON} AND NOT EHS_PYTHON))
+  include(python/find_deps.cmake)
+endif()
+option(EHS_PYTHON "Build the Python module ehsctl (pybind11)" ${EHS_PYTHON_FOUND})
+if(EHS_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(EHS_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)

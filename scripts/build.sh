@@ -9,3 +9,5 @@ werror=OFF
 if [ "${CI:-}" = true ]; then werror=ON; fi
 cmake --preset release -DEHS_WARNINGS_AS_ERRORS="$werror" >/dev/null
 cmake --build --preset release -j "$(nproc)"
+# `import ehsctl` in a fresh shell: ehsctl.pth in python3's site-packages (docs/python.md).
+bash python/install_pth.sh build/release

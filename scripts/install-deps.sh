@@ -13,6 +13,9 @@ packages=(
   libgtest-dev              # tests
   libbenchmark-dev          # bench/
   python3                   # the output-contract check in the tests
+  python3-dev python3-numpy pybind11-dev python3-pybind11   # the Python module (python/)
+  python3-matplotlib        # examples/paper.py
+  python3-pytest            # tests/python
 )
 
 missing=()

@@ -1,0 +1,59 @@
+# The Python module `ehsctl` (docs/python.md): pybind11 bindings over ehs::core and ehs::io,
+# built as build/<preset>/python/ehsctl.<abi>.so. scripts/build.sh makes it importable
+# (python/install_pth.sh); PYTHONPATH=build/release/python works as well.
+if(NOT EHS_PYTHON_FOUND)
+  message(FATAL_ERROR "EHS_PYTHON is ON but ${EHS_PYTHON_MISSING} is missing; install it "
+                      "(scripts/install-deps.sh) or configure with -DEHS_PYTHON=OFF")
+endif()
+if(NOT TARGET ehs::io)
+  message(FATAL_ERROR "EHS_PYTHON needs the io library: configure with EHS_BUILD_APPS=ON")
+endif()
+
+# The module is a shared object, so the static libraries linked into it must be PIC.
+set_target_properties(ehs_core ehs_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+pybind11_add_module(ehsctl_python MODULE NO_EXTRAS  # no LTO: the work is in ehs::core
+  ehsctl_module.cpp
+  scenario_handle.cpp
+  python_values.cpp
+)
+set_target_properties(ehsctl_python PROPERTIES
+  OUTPUT_NAME ehsctl
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(ehsctl_python PRIVATE ehs::io ehs::core)
+target_compile_definitions(ehsctl_python PRIVATE EHS_VERSION="${PROJECT_VERSION}")
+ehs_set_warnings(ehsctl_python)
+
+# pytest over the built module (tests/python/), with the other tests. It drives the ehsctl
+# program of the same build to compare the two.
+if(EHS_BUILD_TESTS)
+  set(_ehs_pytest_env
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
+      "EHSCTL_CLI=$<TARGET_FILE:ehsctl>"
+      "PYTHONDONTWRITEBYTECODE=1")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    # An ASan-built module in an uninstrumented python3: the runtime must be loaded first, and
+    # libstdc++ with it (else ASan cannot intercept a C++ throw); what the interpreter still
+    # holds at exit is not a leak of ours.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE _ehs_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                    OUTPUT_VARIABLE _ehs_libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _ehs_pytest_env "LD_PRELOAD=${_ehs_libasan} ${_ehs_libstdcxx}"
+                                "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
+  endif()
+  if(EHS_PYTEST_FOUND)
+    add_test(NAME python.pytest
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${PROJECT_SOURCE_DIR}/tests/python)
+  else()
+    # Reported as "Skipped" (exit 77), not as a pass.
+    add_test(NAME python.pytest
+             COMMAND ${CMAKE_COMMAND} -E echo "pytest not found for ${Python3_EXECUTABLE} (Debian: python3-pytest)")
+    set_tests_properties(python.pytest PROPERTIES SKIP_REGULAR_EXPRESSION "pytest not found")
+  endif()
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "${_ehs_pytest_env}"
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+    TIMEOUT 900)
+endif()

@@ -1,0 +1,552 @@
+// The Python module `ehsctl`: scenarios, runs and the paper's study, over ehs::core and
+// ehs::io (docs/python.md). It adds no model or control code of its own: a run is
+// ehs::run_scenario with a sink that keeps the columns of timeseries.csv, and the study is
+// ehs::io::reproduce.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "column_sink.hpp"
+#include "ehs/core/sim/run.hpp"
+#include "ehs/io/atomic_file.hpp"
+#include "ehs/io/gnuplot.hpp"
+#include "ehs/io/reproduce.hpp"
+#include "ehs/io/scenario_file.hpp"
+#include "ehs/io/scenario_schema.hpp"
+#include "ehs/io/summary.hpp"
+#include "python_values.hpp"
+#include "scenario_handle.hpp"
+
+namespace py = pybind11;
+
+namespace ehs::bindings {
+
+namespace {
+
+// ------------------------------------------------------------------------------ errors
+
+// ehsctl.ScenarioError, a ValueError. Created once and kept for the life of the process (a
+// static py::object would be released after the interpreter is gone).
+PyObject* g_scenario_error = nullptr;
+
+// The message `ehsctl run` prints, without its "ehsctl run: " prefix.
+std::string scenario_error_message(const io::ScenarioError& e) {
+  const auto& d = e.diagnostics();
+  if (d.size() == 1) return "invalid scenario: " + d.front().message();
+  std::string out = "invalid scenario (" + std::to_string(d.size()) + " problems):";
+  for (const auto& item : d) out += "\n  " + item.message();
+  return out;
+}
+
+void raise_scenario_error(const io::ScenarioError& e) {
+  py::list diagnostics;
+  for (const auto& d : e.diagnostics()) {
+    py::dict item;
+    item["location"] = d.location;
+    item["key"] = d.key;
+    item["text"] = d.text;
+    diagnostics.append(item);
+  }
+  py::object err = py::reinterpret_borrow<py::object>(g_scenario_error)(scenario_error_message(e));
+  err.attr("diagnostics") = diagnostics;
+  PyErr_SetObject(g_scenario_error, err.ptr());
+}
+
+[[noreturn]] void raise(PyObject* type, const std::string& message) {
+  PyErr_SetString(type, message.c_str());
+  throw py::error_already_set();
+}
+
+// ------------------------------------------------------------------------------ scenarios
+
+const io::FieldSpec& field_by_full_key(const std::string& key) {
+  const auto dot = key.find('.');
+  const io::FieldSpec* f = dot == std::string::npos ? io::find_field("", key)
+                                                    : io::find_field(key.substr(0, dot), key.substr(dot + 1));
+  if (f == nullptr) {
+    std::vector<std::string> names;
+    for (const auto& spec : io::scenario_fields()) names.push_back(spec.full_key());
+    const std::vector<std::string_view> views(names.begin(), names.end());
+    const std::string guess = io::closest_match(key, views);
+    throw py::key_error(key + ": no such scenario key" +
+                        (guess.empty() ? std::string("; see ehsctl.scenario_keys()") : " (did you mean " + guess + "?)"));
+  }
+  return *f;
+}
+
+py::dict scenario_dict(const Scenario& s) {
+  py::dict out;
+  for (const auto& f : io::scenario_fields()) {
+    py::object value = to_python(f.get(s));
+    if (f.section.empty()) {
+      out[py::str(std::string(f.key))] = value;
+      continue;
+    }
+    const py::str section(std::string(f.section));
+    if (!out.contains(section)) out[section] = py::dict();
+    out[section].cast<py::dict>()[py::str(std::string(f.key))] = value;
+  }
+  return out;
+}
+
+bool same_scenario(const Scenario& a, const Scenario& b) {
+  for (const auto& f : io::scenario_fields()) {
+    if (f.get(a) != f.get(b)) return false;
+  }
+  return true;
+}
+
+std::string controller_name(const Scenario& s) {
+  return std::get<std::string>(io::find_field("controller", "type")->get(s));
+}
+
+std::string scenario_repr(const ScenarioHandle& h) {
+  const Scenario& s = h.scenario();
+  std::string out = "<ehsctl.Scenario '" + s.name + "': " + controller_name(s) + ", " +
+                    std::string(to_string(s.sim.mode)) + " mode, " + io::toml_text(io::FieldValue(s.sim.duration_s)) +
+                    " s, from " + h.source();
+  if (!h.overrides().empty()) out += " with " + std::to_string(h.overrides().size()) + " override(s)";
+  return out + ">";
+}
+
+// A Scenario, a path (str or os.PathLike), a dict of keys, or None (the paper's), with
+// `overrides` applied.
+ScenarioHandle to_scenario(py::handle obj, py::handle overrides) {
+  const auto ov = overrides_from(overrides, "overrides");
+  if (obj.is_none()) return ScenarioHandle::builtin(ov);
+  if (py::isinstance<ScenarioHandle>(obj)) {
+    const auto& h = obj.cast<const ScenarioHandle&>();
+    return ov.empty() ? h : h.with_overrides(ov);
+  }
+  if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
+    const py::object path = py::module_::import("os").attr("fspath")(obj);
+    if (!py::isinstance<py::str>(path)) raise(PyExc_TypeError, "a scenario path must be a str path");
+    return ScenarioHandle::file(path.cast<std::string>(), ov);
+  }
+  if (py::isinstance<py::dict>(obj)) {
+    auto all = overrides_from(obj, "dict");
+    all.insert(all.end(), ov.begin(), ov.end());
+    return ScenarioHandle::builtin(std::move(all));
+  }
+  raise(PyExc_TypeError, "a scenario is an ehsctl.Scenario, a path to a TOML file, a dict of keys or None "
+                         "(the paper's), got " + py::repr(obj).cast<std::string>());
+}
+
+// ------------------------------------------------------------------------------ runs
+
+// A numpy array owning `v`'s buffer: moved, not copied.
+py::array_t<double> to_numpy(std::vector<double>&& v) {
+  auto owned = std::make_unique<std::vector<double>>(std::move(v));
+  const py::capsule base(owned.get(), [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  std::vector<double>* data = owned.release();  // the capsule owns it now
+  return py::array_t<double>({static_cast<py::ssize_t>(data->size())}, {static_cast<py::ssize_t>(sizeof(double))},
+                             data->data(), base);
+}
+
+// Mirrors summary.json's "metrics" (ehs/io/summary.cpp), key for key.
+py::dict metrics_dict(const Metrics& m) {
+  py::list windows;
+  for (const auto& w : m.windows) {
+    py::dict d;
+    d["t0"] = w.t0_s;
+    d["t1"] = w.t1_s;
+    d["max_abs_error_m"] = w.max_abs_error_m;
+    d["rms_error_m"] = w.rms_error_m;
+    d["samples"] = w.samples;
+    windows.append(d);
+  }
+  py::dict out;
+  out["max_abs_error_m"] = m.max_abs_error_m;
+  out["rms_error_m"] = m.rms_error_m;
+  out["iae_m_s"] = m.iae_m_s;
+  out["itae_m_s2"] = m.itae_m_s2;
+  out["saturation_time_fraction"] = m.saturation_time_fraction;
+  out["saturation_entries"] = m.saturation_entries;
+  out["duration_s"] = m.duration_s;
+  out["samples"] = m.samples;
+  out["windows"] = windows;
+  return out;
+}
+
+// Forwards to a ColumnSink, and every kCheckRows rows takes the GIL for a moment to let
+// Ctrl-C (KeyboardInterrupt) stop the run.
+class InterruptibleSink {
+ public:
+  static constexpr std::size_t kCheckRows = 2048;
+  explicit InterruptibleSink(std::size_t expected_rows) : columns_(expected_rows) {}
+  void operator()(const Sample& s) {
+    columns_(s);
+    if (++rows_ % kCheckRows == 0) {
+      const py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+  }
+  ColumnSink& columns() noexcept { return columns_; }
+
+ private:
+  ColumnSink columns_;
+  std::size_t rows_ = 0;
+};
+
+std::size_t expected_rows(const SimConfig& sim) {
+  const double rows = std::floor(sim.duration_s / sim.output_interval_s) + 1.0;
+  constexpr double kMaxReserve = 1 << 24;  // beyond this, let the vectors grow
+  return static_cast<std::size_t>(std::min(rows, kMaxReserve));
+}
+
+struct RunResult {
+  ScenarioHandle scenario;
+  std::string controller;
+  py::dict columns;  // name → numpy array, in kTimeseriesHeader's order
+  py::dict metrics;
+  std::string status;
+  double t_end_s = 0.0;
+  std::size_t steps = 0;
+  double wall_time_s = 0.0;
+};
+
+RunResult run(py::handle scenario_obj, py::handle overrides) {
+  ScenarioHandle h = to_scenario(scenario_obj, overrides);
+  const Scenario s = h.scenario();
+  InterruptibleSink sink(expected_rows(s.sim));
+  RunOutcome outcome;
+  double wall = 0.0;
+  {
+    const py::gil_scoped_release no_gil;
+    const auto t0 = std::chrono::steady_clock::now();
+    outcome = run_scenario(s, sink);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  RunResult r{std::move(h), controller_name(s), {}, metrics_dict(outcome.metrics),
+              std::string(io::to_string(outcome.sim.status)), outcome.sim.t_end_s, outcome.sim.steps, wall};
+  const auto names = column_names();
+  auto& cols = sink.columns().columns();
+  for (std::size_t i = 0; i < kNumColumns; ++i) r.columns[py::str(std::string(names[i]))] = to_numpy(std::move(cols[i]));
+  return r;
+}
+
+// ------------------------------------------------------------------------------ the study
+
+struct ReproductionResult {
+  std::string out_dir;
+  py::dict cases;  // name → {controller, status, t_end_s, steps, wall_time_s, metrics}
+  std::string status;
+  std::string table_markdown;
+  py::list figures;  // paths of the figure files written
+  std::string figure_error;
+};
+
+ReproductionResult reproduce(const std::string& out_dir, py::handle scenario_obj, py::handle overrides, bool figures,
+                             unsigned threads) {
+  namespace fs = std::filesystem;
+  if (out_dir.empty()) raise(PyExc_ValueError, "out_dir must name a directory, got an empty string");
+  if (threads < 1 || threads > 2) raise(PyExc_ValueError, "threads must be 1 or 2, got " + std::to_string(threads));
+  const Scenario base = to_scenario(scenario_obj, overrides).scenario();
+  const fs::path dir(out_dir);
+  // As `ehsctl reproduce` does: refuse before running anything.
+  try {
+    io::ensure_writable_directory(dir / "proposed");
+    io::ensure_writable_directory(dir / "without_nn");
+  } catch (const std::runtime_error& e) {
+    raise(PyExc_OSError, e.what());
+  }
+  if (figures && !io::gnuplot_available()) {
+    raise(PyExc_RuntimeError, "gnuplot is not installed (Debian: gnuplot-nox; scripts/install-deps.sh installs it); "
+                              "install it or pass figures=False");
+  }
+  io::Reproduction rep;
+  {
+    const py::gil_scoped_release no_gil;
+    rep = io::reproduce(base, {dir, figures, threads});
+  }
+  ReproductionResult out;
+  out.out_dir = dir.string();
+  bool all_ok = true;
+  for (const auto& c : rep.cases) {
+    py::dict d;
+    d["controller"] = c.controller;
+    d["status"] = std::string(io::to_string(c.outcome.sim.status));
+    d["t_end_s"] = c.outcome.sim.t_end_s;
+    d["steps"] = c.outcome.sim.steps;
+    d["wall_time_s"] = c.wall_time_s;
+    d["metrics"] = metrics_dict(c.outcome.metrics);
+    out.cases[py::str(c.name)] = d;
+    all_ok = all_ok && c.outcome.sim.status == SimStatus::ok;
+  }
+  out.status = all_ok ? "ok" : "diverged";
+  out.table_markdown = rep.table_markdown;
+  for (const auto& f : rep.figures) out.figures.append((dir / f).string());
+  out.figure_error = rep.figure_error;
+  if (!out.figure_error.empty()) {
+    const std::string msg = "ehsctl.reproduce: the data are written, but not the figures: " + out.figure_error;
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------------------ catalogue
+
+// One line per controller; the names come from the schema's controller.type choices, so a
+// new controller is listed as soon as the schema knows it.
+std::string describe_controller(std::string_view name) {
+  if (name == "robust_nn_backstepping") {
+    return "the paper's robust backstepping controller, eqs. (11)-(25), with the single-neuron NN "
+           "saturation compensator of eqs. (26)-(27) (controller.nn_enabled = false drops it)";
+  }
+  return "(no description)";
+}
+
+py::dict controllers() {
+  py::dict out;
+  for (const auto c : io::find_field("controller", "type")->choices) {
+    out[py::str(std::string(c))] = describe_controller(c);
+  }
+  return out;
+}
+
+std::string_view kind_name(io::ValueKind k) {
+  switch (k) {
+    case io::ValueKind::number: return "number";
+    case io::ValueKind::boolean: return "boolean";
+    case io::ValueKind::choice: return "choice";
+    case io::ValueKind::text: return "text";
+    case io::ValueKind::windows: return "windows";
+  }
+  return "?";
+}
+
+py::list scenario_keys() {
+  const Scenario defaults = io::builtin_scenario();
+  py::list out;
+  for (const auto& f : io::scenario_fields()) {
+    py::dict d;
+    d["key"] = f.full_key();
+    d["kind"] = std::string(kind_name(f.kind));
+    d["unit"] = std::string(f.unit);
+    d["allowed"] = std::string(f.allowed);
+    py::list choices;
+    for (const auto c : f.choices) choices.append(std::string(c));
+    d["choices"] = choices;
+    d["default"] = to_python(f.get(defaults));
+    d["doc"] = std::string(f.doc);
+    out.append(d);
+  }
+  return out;
+}
+
+// Units of the columns (ehs/core/control/controller.hpp, ehs/core/model/actuator.hpp).
+std::string column_doc(std::string_view name) {
+  static const std::array<std::pair<std::string_view, std::string_view>, kNumColumns> docs{{
+      {"t", "time [s]"},
+      {"y", "piston position y [m]"},
+      {"y_d", "reference y_d [m]"},
+      {"e", "tracking error e = y_d - y [m]"},
+      {"u", "commanded spool position u, before saturation [m]"},
+      {"u_sat", "applied spool position sat(u) [m]"},
+      {"p_L", "load pressure p_L [Pa]"},
+      {"p_Ld", "virtual control p_Ld, eq. (18) [Pa]"},
+      {"z", "backstepping error z = p_L - p_Ld [Pa]"},
+      {"r", "filtered error r = de/dt + k_e e [m/s]"},
+      {"w_hat", "NN weight estimate w_hat, eq. (27)"},
+      {"y_dot", "piston velocity dy/dt [m/s]"},
+      {"sigma", "NN activation sigma(z) [-]"},
+      {"delta_hat", "NN compensation delta_hat = w_hat sigma(z), eq. (26)"},
+      {"theta_z0", "theta_z0 used to form u [sqrt(Pa)]"},
+  }};
+  for (const auto& [n, d] : docs) {
+    if (n == name) return std::string(d) + " (numpy float64, one value per output interval)";
+  }
+  return "column " + std::string(name) + " of timeseries.csv (numpy float64)";
+}
+
+}  // namespace
+
+}  // namespace ehs::bindings
+
+PYBIND11_MODULE(ehsctl, m) {
+  using namespace ehs::bindings;
+  namespace io = ehs::io;
+  m.doc() =
+      "Position control of electro-hydraulic actuators: the robust backstepping controller with an NN\n"
+      "saturation compensator, and the numerical study of its paper. The same library as the ehsctl\n"
+      "program: ehsctl.run() gives what `ehsctl run` writes, as numpy arrays. See docs/python.md.";
+  m.attr("__version__") = EHS_VERSION;
+
+  // numpy is needed for the results; say so at import rather than at the first run.
+  try {
+    py::module_::import("numpy");
+  } catch (py::error_already_set&) {
+    PyErr_Clear();
+    const std::string exe = py::module_::import("sys").attr("executable").cast<std::string>();
+    PyErr_SetString(PyExc_ImportError,
+                    ("ehsctl needs numpy, which " + exe +
+                     " cannot import (Debian: python3-numpy, for /usr/bin/python3; scripts/build.sh builds "
+                     "the module for the python3 that has it)").c_str());
+    throw py::error_already_set();
+  }
+
+  g_scenario_error = PyErr_NewExceptionWithDoc(
+      "ehsctl.ScenarioError",
+      "An invalid scenario: every problem, one per line, as `ehsctl check` prints them. A ValueError;\n"
+      "`diagnostics` lists them as dicts {location, key, text}.",
+      PyExc_ValueError, nullptr);
+  if (g_scenario_error == nullptr) throw py::error_already_set();
+  m.add_object("ScenarioError", py::handle(g_scenario_error));  // takes its own reference; ours is never released
+  py::register_local_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const io::ScenarioError& e) {
+      raise_scenario_error(e);
+    }
+  });
+
+  py::class_<ScenarioHandle>(m, "Scenario",
+                             "A validated scenario (docs/scenarios.md): plant, valve, controller, reference, "
+                             "initial state,\nsimulation and metric windows, SI units. Made by from_file(), "
+                             "from_dict(), from_toml() or paper();\nimmutable: with_overrides() makes a new one.")
+      .def_static(
+          "from_file",
+          [](py::object path, py::object overrides) {
+            if (!py::isinstance<py::str>(path) && !py::hasattr(path, "__fspath__")) {
+              raise(PyExc_TypeError, "from_file takes a path (str or os.PathLike), got " + py::repr(path).cast<std::string>());
+            }
+            return to_scenario(path, overrides);
+          },
+          py::arg("path"), py::arg("overrides") = py::none(),
+          "Reads a TOML scenario file; keys left out take the paper's values. `overrides` like "
+          "`ehsctl run FILE --set`:\n{'plant.mass_kg': 3.5}, {'plant': {'mass_kg': 3.5}} or "
+          "['plant.mass_kg=3.5']. Raises ScenarioError (a ValueError)\nlisting every problem "
+          "with its file:line:column or override.")
+      .def_static(
+          "from_dict",
+          [](py::dict d, py::object overrides) { return to_scenario(d, overrides); }, py::arg("values"),
+          py::arg("overrides") = py::none(),
+          "The paper's scenario with these keys set: {'plant': {'mass_kg': 3.5}, 'simulation.mode': 'sampled', "
+          "...}\n(nested by section, or dotted keys). to_dict() gives such a dict back.")
+      .def_static(
+          "from_toml",
+          [](const std::string& text, const std::string& source, py::object overrides) {
+            return ScenarioHandle::text(text, source, overrides_from(overrides, "overrides"));
+          },
+          py::arg("text"), py::arg("source") = "<string>", py::arg("overrides") = py::none(),
+          "Parses TOML text as a scenario file; `source` names it in messages.")
+      .def_static(
+          "paper", [](py::object overrides) { return to_scenario(py::none(), overrides); },
+          py::arg("overrides") = py::none(), "The paper's Section V scenario (what `ehsctl run` runs without a file).")
+      .def(
+          "with_overrides",
+          [](const ScenarioHandle& h, py::object overrides) {
+            return h.with_overrides(overrides_from(overrides, "overrides"));
+          },
+          py::arg("overrides"),
+          "A new scenario: this one's source and overrides, then these, resolved together (as more --set "
+          "flags;\na file is read again).")
+      .def("to_toml", [](const ScenarioHandle& h) { return io::to_toml(h.scenario()); },
+           "The whole resolved scenario as a TOML file (what `ehsctl check` prints).")
+      .def("to_dict", [](const ScenarioHandle& h) { return scenario_dict(h.scenario()); },
+           "Every key's value, nested by section: {'name': ..., 'plant': {'mass_kg': 3.0, ...}, ...}.")
+      .def(
+          "__getitem__",
+          [](const ScenarioHandle& h, const std::string& key) { return to_python(field_by_full_key(key).get(h.scenario())); },
+          py::arg("key"), "The value of 'section.key' (or 'name'), e.g. s['plant.mass_kg'] → 3.0.")
+      .def("__contains__",
+           [](const ScenarioHandle&, const std::string& key) {
+             const auto dot = key.find('.');
+             return (dot == std::string::npos ? io::find_field("", key)
+                                              : io::find_field(key.substr(0, dot), key.substr(dot + 1))) != nullptr;
+           })
+      .def("keys",
+           [](const ScenarioHandle&) {
+             py::list keys;
+             for (const auto& f : io::scenario_fields()) keys.append(f.full_key());
+             return keys;
+           },
+           "Every key, in file order.")
+      .def_property_readonly("name", [](const ScenarioHandle& h) { return h.scenario().name; })
+      .def_property_readonly("source", &ScenarioHandle::source,
+                             "'built-in', the file's path, or the source name given to from_toml().")
+      .def("__eq__",
+           [](const ScenarioHandle& a, py::object b) {
+             return py::isinstance<ScenarioHandle>(b) && same_scenario(a.scenario(), b.cast<const ScenarioHandle&>().scenario());
+           })
+      .def("__repr__", &scenario_repr);
+
+  auto result = py::class_<RunResult>(m, "Result",
+                                      "One run: its time series (numpy float64 arrays, the columns of "
+                                      "timeseries.csv, SI units),\nits metrics (summary.json's) and its status "
+                                      "('ok' or 'diverged').");
+  result.def_readonly("scenario", &RunResult::scenario, "The scenario that ran.")
+      .def_readonly("controller", &RunResult::controller)
+      .def_readonly("metrics", &RunResult::metrics,
+                    "max_abs_error_m, rms_error_m, iae_m_s, itae_m_s2, saturation_time_fraction, saturation_entries,\n"
+                    "duration_s, samples and windows = [{t0, t1, max_abs_error_m, rms_error_m, samples}],\n"
+                    "accumulated at every integration step (not only at the recorded samples).")
+      .def_readonly("status", &RunResult::status, "'ok', or 'diverged' (the series stop at t_end_s).")
+      .def_readonly("t_end_s", &RunResult::t_end_s, "Time of the last sample [s].")
+      .def_readonly("steps", &RunResult::steps, "Integration steps taken.")
+      .def_readonly("wall_time_s", &RunResult::wall_time_s, "Wall time of the simulation [s].")
+      .def_property_readonly(
+          "columns", [](const RunResult& r) { return py::tuple(r.columns.attr("keys")()); },
+          "The column names, as in timeseries.csv's header.")
+      .def(
+          "__getitem__", [](const RunResult& r, const std::string& name) -> py::object {
+            const py::str key(name);
+            if (!r.columns.contains(key)) {
+              throw py::key_error(name + ": no such column; the columns are " + std::string(io::kTimeseriesHeader));
+            }
+            return r.columns[key];
+          },
+          py::arg("column"))
+      .def("__repr__", [](const RunResult& r) {
+        const auto n = py::len(r.columns[py::str("t")]);
+        return "<ehsctl.Result '" + r.scenario.scenario().name + "': " + r.status + ", " + std::to_string(n) +
+               " samples to t = " + io::toml_text(io::FieldValue(r.t_end_s)) + " s>";
+      });
+  for (const auto name : column_names()) {
+    const std::string n(name);
+    result.def_property_readonly(
+        n.c_str(), [n](const RunResult& r) -> py::object { return r.columns[py::str(n)]; }, column_doc(name).c_str());
+  }
+
+  py::class_<ReproductionResult>(m, "Reproduction",
+                                 "The paper's study as ehsctl.reproduce() wrote it: both cases' metrics, the error "
+                                 "table, the figures.")
+      .def_readonly("out_dir", &ReproductionResult::out_dir)
+      .def_readonly("cases", &ReproductionResult::cases,
+                    "{'proposed': {...}, 'without_nn': {...}}, each {controller, status, t_end_s, steps, "
+                    "wall_time_s, metrics}.")
+      .def_readonly("status", &ReproductionResult::status, "'ok' when both cases reached the horizon.")
+      .def_readonly("table_markdown", &ReproductionResult::table_markdown, "The error table (also table.md).")
+      .def_readonly("figures", &ReproductionResult::figures, "Paths of the figure files written.")
+      .def_readonly("figure_error", &ReproductionResult::figure_error,
+                    "Why the figures are missing although asked for (gnuplot failed); '' otherwise.")
+      .def("__repr__", [](const ReproductionResult& r) {
+        return "<ehsctl.Reproduction in " + r.out_dir + ": " + r.status + ", " + std::to_string(py::len(r.figures)) +
+               " figure files>";
+      });
+
+  m.def("run", &run, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        "Runs one scenario, as `ehsctl run` does, and returns its Result. `scenario`: a Scenario, a path to\n"
+        "a TOML file, a dict of keys, or None for the paper's; `overrides` as in Scenario.from_file().\n"
+        "The GIL is released while it runs, so runs in threads run in parallel.");
+  m.def("reproduce", &reproduce, py::arg("out_dir") = "results/paper", py::arg("scenario") = py::none(),
+        py::arg("overrides") = py::none(), py::arg("figures") = true, py::arg("threads") = 2u,
+        "The paper's study, as `ehsctl reproduce --out OUT_DIR` does: runs 'proposed' and 'without_nn',\n"
+        "writes both timeseries.csv, summary.json, table.md and (figures=True, with gnuplot) Figures 1-7.\n"
+        "Raises OSError when out_dir cannot be written.");
+  m.def("controllers", &controllers, "The controllers (controller.type), each with one line on what it is.");
+  m.def("scenario_keys", &scenario_keys,
+        "Every scenario key: {key, kind, unit, allowed, choices, default, doc} (docs/scenarios.md).");
+}

@@ -1,0 +1,142 @@
+"""ehsctl.run() against `ehsctl run`: the same library, so the same numbers, bit for bit.
+
+timeseries.csv holds shortest round-trip decimal text, which Python's float() reads back to
+the very double written; summary.json (nlohmann-json) round-trips its doubles the same way.
+So the comparisons below are exact, not approximate.
+"""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from conftest import read_csv
+
+
+@pytest.fixture(scope="module")
+def cli_paper(cli, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli_paper")
+    cli("run", "scenarios/paper.toml", "--out", out, "-q")
+    header, columns = read_csv(out / "timeseries.csv")
+    with open(out / "summary.json") as f:
+        summary = json.load(f)
+    return header, columns, summary
+
+
+@pytest.fixture(scope="module")
+def py_paper(ehsctl):
+    return ehsctl.run("scenarios/paper.toml")
+
+
+def test_columns_are_the_csv_header(cli_paper, py_paper):
+    header, _, _ = cli_paper
+    assert list(py_paper.columns) == header
+    assert len(header) == 15
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["t", "y", "y_d", "e", "u", "u_sat", "p_L", "p_Ld", "z", "r", "w_hat",
+     "y_dot", "sigma", "delta_hat", "theta_z0"],
+)
+def test_every_column_equals_the_csv_exactly(cli_paper, py_paper, name):
+    _, columns, _ = cli_paper
+    a = getattr(py_paper, name)
+    assert isinstance(a, np.ndarray) and a.dtype == np.float64
+    assert a is py_paper[name] or np.array_equal(a, py_paper[name])
+    # 40 s at one row per millisecond, both ends included: 40 001 rows.
+    assert a.shape == (40001,)
+    assert np.array_equal(a, columns[name]), f"{name}: first difference at row {np.argmax(a != columns[name])}"
+
+
+def test_metrics_equal_summary_json_exactly(cli_paper, py_paper):
+    _, _, summary = cli_paper
+    case = summary["cases"][0]
+    assert py_paper.metrics == case["metrics"]
+    assert py_paper.status == case["status"] == "ok"
+    assert py_paper.t_end_s == case["t_end_s"] == 40.0
+    assert py_paper.steps == case["steps"]
+    assert py_paper.controller == case["controller"] == "robust_nn_backstepping"
+
+
+def test_series_hold_together(py_paper):
+    r = py_paper
+    # t_n = n·dt with n = 100·k (dt = 1e-5 s, a row per 1e-3 s), computed the loop's way.
+    assert np.array_equal(r.t, np.arange(40001, dtype=np.float64) * 100 * 1e-5)
+    # e = y_d − y (eq. 11) and u_sat = sat(u) with the paper's ±7.9 mm (eq. 8).
+    assert np.array_equal(r.e, r.y_d - r.y)
+    assert np.array_equal(r.u_sat, np.clip(r.u, -7.9e-3, 7.9e-3))
+    # y_d = 28 + 24.5 sin(2π·0.1·t − π/2) mm (DESIGN.md §5), and y(0) = 0.
+    assert np.allclose(r.y_d, 0.028 + 0.0245 * np.sin(2 * math.pi * 0.1 * r.t - math.pi / 2), rtol=0, atol=1e-15)
+    assert r.y[0] == 0.0 and r.e[0] == r.y_d[0]
+
+
+def test_metrics_agree_with_the_recorded_series(py_paper):
+    r, m = py_paper, py_paper.metrics
+    # The metrics see every integration step, the series every 100th: the series' maximum
+    # can only be smaller, and the largest error is the initial one, y_d(0) − y(0) = 3.5 mm.
+    assert m["max_abs_error_m"] == np.max(np.abs(r.e)) == abs(r.e[0])
+    assert m["max_abs_error_m"] == pytest.approx(3.5e-3, abs=1e-15)
+    (w,) = m["windows"]
+    inside = (r.t >= 22.0) & (r.t <= 23.0)
+    assert (w["t0"], w["t1"]) == (22.0, 23.0)
+    assert w["samples"] == 100001  # steps 2 200 000 … 2 300 000
+    assert np.max(np.abs(r.e[inside])) <= w["max_abs_error_m"] <= np.max(np.abs(r.e[inside])) * 1.01
+    # RMS from the samples by the trapezoidal rule, as the metrics do it from the steps.
+    e2 = r.e**2
+    rms = math.sqrt(np.sum((e2[1:] + e2[:-1]) / 2 * np.diff(r.t)) / 40.0)
+    assert m["rms_error_m"] == pytest.approx(rms, rel=1e-4)
+    assert m["samples"] == 4000001 and m["duration_s"] == 40.0
+    # Saturated rows: the fraction of time u is outside its limits, within a row's worth.
+    assert m["saturation_time_fraction"] == pytest.approx(np.mean(r.u != r.u_sat), abs=2e-3)
+
+
+def test_the_window_error_is_the_documented_one(py_paper):
+    # README.md: max |e| over [22, 23] s = 2.1254 mm with the paper's scenario.
+    assert py_paper.metrics["windows"][0]["max_abs_error_m"] * 1e3 == pytest.approx(2.1254, abs=5e-5)
+
+
+def test_arrays_own_their_memory(py_paper, ehsctl):
+    # Each array keeps its buffer alive by itself (no copy, no dangling pointer).
+    e = ehsctl.run(overrides={"simulation.duration_s": 0.01, "metrics.windows_s": []}).e
+    import gc
+
+    gc.collect()
+    assert e.shape == (11,) and np.isfinite(e).all()
+    assert e.flags["OWNDATA"] is False and e.base is not None
+
+
+def test_run_takes_a_scenario_a_path_a_dict_or_none(ehsctl, tmp_path):
+    short = {"simulation": {"duration_s": 0.05}, "metrics": {"windows_s": [[0.0, 0.05]]}}
+    a = ehsctl.run(short)
+    b = ehsctl.run(ehsctl.Scenario.from_dict(short))
+    c = ehsctl.run(None, overrides={"simulation.duration_s": 0.05, "metrics.windows_s": [(0, 0.05)]})
+    p = tmp_path / "short.toml"
+    p.write_text("[simulation]\nduration_s = 0.05\n[metrics]\nwindows_s = [[0.0, 0.05]]\n")
+    d = ehsctl.run(p)  # an os.PathLike
+    e = ehsctl.run(str(p))
+    for other in (b, c, d, e):
+        assert np.array_equal(a.y, other.y)
+        assert a.metrics == other.metrics
+    assert a.y.shape == (51,)
+    with pytest.raises(TypeError):
+        ehsctl.run(42)
+
+
+def test_a_diverged_run_says_so(ehsctl, cli, tmp_path):
+    # A tiny divergence limit: |y| exceeds 1 mm well before the end (y_d starts at 3.5 mm).
+    sets = {"simulation.divergence_position_m": 1e-3, "simulation.duration_s": 2.0,
+            "metrics.windows_s": [[0.0, 1.0]]}
+    r = ehsctl.run(overrides=sets)
+    assert r.status == "diverged"
+    assert 0 < r.t_end_s < 2.0
+    assert r.t[-1] <= r.t_end_s
+    p = cli("run", "--out", tmp_path, "-q", *[f"--set={k}={v}" for k, v in
+                                              [("simulation.divergence_position_m", "1e-3"),
+                                               ("simulation.duration_s", "2.0"),
+                                               ("metrics.windows_s", "[[0.0, 1.0]]")]], check=False)
+    assert p.returncode == 3
+    with open(tmp_path / "summary.json") as f:
+        case = json.load(f)["cases"][0]
+    assert case["status"] == "diverged" and case["t_end_s"] == r.t_end_s
+    assert case["metrics"] == r.metrics
