@@ -116,6 +116,25 @@ void BM_ContinuousLoopOneSecond(benchmark::State& st) {
 }
 BENCHMARK(BM_ContinuousLoopOneSecond)->Unit(benchmark::kMillisecond);
 
+// The whole 40 s paper run without output, on the fixed-step reference path and on the fast
+// path (Dormand-Prince 5(4), steps adapted; see docs/performance.md).
+void BM_PaperRun40s(benchmark::State& st, ehs::Integrator integrator) {
+  Fixture f;
+  ehs::SimConfig cfg = kPaper.sim;
+  cfg.integrator = integrator;
+  std::size_t steps = 0;
+  for (auto _ : st) {
+    auto r = integrator == ehs::Integrator::rk4
+                 ? ehs::simulate_continuous(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{})
+                 : ehs::simulate_continuous_dopri5(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{});
+    steps = r.steps;
+    benchmark::DoNotOptimize(r);
+  }
+  st.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK_CAPTURE(BM_PaperRun40s, rk4, ehs::Integrator::rk4)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PaperRun40s, dopri5, ehs::Integrator::dopri5)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace
 
 BENCHMARK_MAIN();

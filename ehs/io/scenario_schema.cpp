@@ -176,9 +176,12 @@ std::vector<FieldSpec> make_fields() {
                      {"continuous", "sampled"},
                      [](const Scenario& s) -> FieldValue { return std::string(to_string(s.sim.mode)); },
                      [](Scenario& s, const FieldValue& v) { s.sim.mode = parse_sim_mode(std::get<std::string>(v)); }));
-  f.push_back(choice("simulation", "integrator", "Fixed-step classical Runge-Kutta (DESIGN.md §6).", {"rk4"},
-                     [](const Scenario&) -> FieldValue { return std::string("rk4"); },
-                     [](Scenario&, const FieldValue&) {}));
+  f.push_back(choice("simulation", "integrator",
+                     "Continuous mode: \"rk4\", fixed-step classical Runge-Kutta at dt_s (DESIGN.md §6, the "
+                     "reference); \"dopri5\", Dormand-Prince 5(4) with error control (rel_tol), dt_s its smallest step.",
+                     {"rk4", "dopri5"},
+                     [](const Scenario& s) -> FieldValue { return std::string(to_string(s.sim.integrator)); },
+                     [](Scenario& s, const FieldValue& v) { s.sim.integrator = parse_integrator(std::get<std::string>(v)); }));
   f.push_back(number("simulation", "dt_s", "s", "> 0, divides duration_s and output_interval_s",
                      "Integration step.", [](Scenario& s) -> double& { return s.sim.dt_s; }));
   f.push_back(number("simulation", "sample_time_s", "s", ">= dt_s, a multiple of dt_s (sampled mode)",
@@ -189,6 +192,10 @@ std::vector<FieldSpec> make_fields() {
   f.push_back(number("simulation", "output_interval_s", "s", ">= dt_s, a multiple of dt_s",
                      "Interval between rows of timeseries.csv.",
                      [](Scenario& s) -> double& { return s.sim.output_interval_s; }));
+  f.push_back(number("simulation", "rel_tol", "-", "> 0 and < 1",
+                     "dopri5: relative tolerance of the local error; absolute ones are rel_tol times 0.01 m, "
+                     "0.01 m/s, 1e5 Pa and 1 (ŵ).",
+                     [](Scenario& s) -> double& { return s.sim.rel_tol; }));
   f.push_back(number("simulation", "divergence_position_m", "m", "> 0",
                      "The run stops as diverged when |y| exceeds this or a state is not finite.",
                      [](Scenario& s) -> double& { return s.sim.divergence_position_m; }));

@@ -166,5 +166,17 @@ TEST(Config, ValidateNamesTheField) {
   EXPECT_THROW(RobustNnBackstepping{x}, std::invalid_argument);
 }
 
+// σ is computed as 1 − 2/(e^{2x} + 1) for speed; it must stay within a few ulps of tanh in
+// absolute terms over the whole range of z, and saturate to ±1 without NaN.
+TEST(RobustNnBackstepping, ActivationIsTanhToTheLastBits) {
+  const RobustNnBackstepping c{RobustNnConfig{}};
+  for (double z = -2e6; z <= 2e6; z += 997.0) {
+    EXPECT_NEAR(c.activation(z), std::tanh(1e-5 * z), 4e-16) << z;
+  }
+  EXPECT_EQ(c.activation(1e300), 1.0);
+  EXPECT_EQ(c.activation(-1e300), -1.0);
+  EXPECT_EQ(c.activation(0.0), 0.0);
+}
+
 }  // namespace
 }  // namespace ehs

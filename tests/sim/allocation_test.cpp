@@ -73,6 +73,12 @@ void expect_no_allocations(const Scenario& s) {
 
 TEST(Allocations, NoneDuringTheContinuousPaperRun) { expect_no_allocations(paper_scenario(true)); }
 
+TEST(Allocations, NoneDuringTheDopri5PaperRun) {
+  Scenario s = paper_scenario(true);
+  s.sim.integrator = Integrator::dopri5;
+  expect_no_allocations(s);
+}
+
 TEST(Allocations, NoneDuringTheSampledPaperRun) {
   Scenario s = paper_scenario(true);
   s.sim.mode = SimMode::sampled;

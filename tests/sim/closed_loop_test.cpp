@@ -70,6 +70,50 @@ TEST(ClosedLoop, StepRefinementChangesYByLessThanOneMicrometre) {
   RecordProperty("max_dy_m", std::to_string(d));
 }
 
+// The fast path lands exactly on every output time, whatever its steps, so its CSV rows are
+// at the same times as the fixed-step path's.
+TEST(ClosedLoop, Dopri5ReportsExactlyTheOutputTimes) {
+  Scenario s = paper_for(1.0);
+  s.sim.integrator = Integrator::dopri5;
+  const Trace tr = run(s);
+  ASSERT_EQ(tr.t.size(), 1001u);
+  for (std::size_t k = 0; k < tr.t.size(); ++k) EXPECT_EQ(tr.t[k], 1e-3 * static_cast<double>(k)) << k;
+}
+
+// Accuracy of the fast path against a fine fixed-step solution, over the first 6 s: the
+// transient, the first saturation (2-3 s) and the first velocity reversal (4.8-5.2 s, where
+// the robust terms slide and the steps fall to their floor dt). Target of issue #5: 2 µm.
+TEST(ClosedLoop, Dopri5MatchesFineRk4WithinTwoMicrometres) {
+  Scenario fine = paper_for(6.0);
+  fine.sim.dt_s = 2e-6;
+  Scenario fast = paper_for(6.0);
+  fast.sim.integrator = Integrator::dopri5;
+  const Trace a = run(fine), b = run(fast);
+  ASSERT_EQ(a.y.size(), 6001u);
+  const double d = max_abs_diff(a.y, b.y);
+  EXPECT_LT(d, 2e-6) << "max |y_dopri5 − y_rk4(dt = 2e-6)| = " << d << " m";
+  // …and it is not vacuous: a coarse fixed step misses by far more.
+  Scenario coarse = paper_for(6.0);
+  coarse.sim.dt_s = 5e-5;
+  EXPECT_GT(max_abs_diff(a.y, run(coarse).y), 10.0 * d);
+}
+
+// The fast path takes far fewer steps than the fixed one where the loop is smooth: over the
+// saturated stretch [2, 3] s, fewer than 2000 steps where rk4 takes 1e5.
+TEST(ClosedLoop, Dopri5StepsAdaptToTheSolution) {
+  Scenario s = paper_for(3.0);
+  s.sim.integrator = Integrator::dopri5;
+  std::size_t in_window = 0;
+  auto count = [&in_window](const Sample& x) { in_window += (x.t_s > 2.0 && x.t_s <= 3.0) ? 1u : 0u; };
+  const Actuator plant(s.plant);
+  const RobustNnBackstepping ctrl(s.controller);
+  const Sinusoid ref(s.reference);
+  const auto res = simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count);
+  EXPECT_EQ(res.status, SimStatus::ok);
+  EXPECT_GE(in_window, 1000u);  // at least one step per output time
+  EXPECT_LT(in_window, 2000u);
+}
+
 TEST(ClosedLoop, WithoutNnTheWeightStaysZero) {
   const Scenario s = paper_for(5.0, false);  // includes the first saturation near t = 2.5 s
   const Trace tr = run(s);

@@ -53,7 +53,12 @@ double RobustNnBackstepping::robust_term(double z_pa) const noexcept {
 }
 
 double RobustNnBackstepping::activation(double z_pa) const noexcept {
-  return std::tanh(c_.sigma_input_scale_per_pa * z_pa);
+  // tanh(x) = 1 − 2/(e^{2x} + 1): one exp instead of glibc's expm1-based tanh, which was a
+  // fifth of a closed-loop step's time. Its error is absolute, ≤ 2e-16 (relative error grows
+  // as |x| → 0, where σ ≈ x is tiny anyway); e^{2x} = inf gives 1 and 0 gives −1, so no NaN
+  // for finite z.
+  const double x = c_.sigma_input_scale_per_pa * z_pa;
+  return 1.0 - 2.0 / (std::exp(2.0 * x) + 1.0);
 }
 
 double RobustNnBackstepping::weight_rate(double w_hat, double sigma, double z_pa) const noexcept {

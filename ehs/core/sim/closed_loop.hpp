@@ -17,6 +17,7 @@
 /// Both loops call `observer(const Sample&)` at every step n = 0 … N and allocate nothing.
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -38,7 +39,8 @@ enum class SimStatus {
 struct SimResult {
   SimStatus status = SimStatus::ok;
   double t_end_s = 0.0;         ///< Time of the last reported sample [s].
-  std::size_t steps = 0;        ///< Integration steps taken.
+  std::size_t steps = 0;        ///< Integration steps taken (accepted).
+  std::size_t rejected_steps = 0;  ///< dopri5: steps rejected by the error control.
   State final_state{};          ///< State at t_end (for a diverged run: the offending state).
 };
 
@@ -131,6 +133,7 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
   for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc0[i];
 
   const std::size_t n_steps = cfg.num_steps();
+  const std::size_t stride = cfg.output_stride();
   const double dt = cfg.dt_s;
   const auto& lim = plant.params().spool;
   SimResult res;
@@ -138,6 +141,7 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
   Sample smp;
   for (std::size_t n = 0;; ++n) {
     if (!detail::begin_step(smp, res, n, dt, State{x[0], x[1], x[2]}, cfg)) return res;
+    smp.at_output = n % stride == 0;
     const double t = smp.t_s;
     sys.eval(x, k1, t, smp.signals, smp.ref);
     detail::finish_sample(smp, lim);
@@ -150,6 +154,159 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
     xc = controller.project(xc);
     for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc[i];
     ++res.steps;
+  }
+  return detail::end_run(res, smp);
+}
+
+namespace detail {
+
+/// Dormand-Prince 5(4) tableau (Dormand & Prince 1980; Hairer, Nørsett & Wanner, Table II.5.2).
+struct Dopri5 {
+  static constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+  static constexpr double a21 = 1.0 / 5;
+  static constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+  static constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+  static constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
+                          a54 = -212.0 / 729;
+  static constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247,
+                          a64 = 49.0 / 176, a65 = -5103.0 / 18656;
+  // 5th-order weights (also the last row of a: the method is FSAL).
+  static constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192,
+                          b5 = -2187.0 / 6784, b6 = 11.0 / 84;
+  // b − b̂ (5th minus embedded 4th order): the local error estimate.
+  static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
+                          e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+};
+
+}  // namespace detail
+
+/// Continuous mode, integrated by Dormand-Prince 5(4) with error control: the fast path.
+///
+/// The local error of each step is held to rel_tol times each state's scale (y: 0.01 m,
+/// ẏ: 0.01 m/s, p_L: 1e5 Pa, controller states: 1) plus rel_tol times its magnitude, in the
+/// max norm; the step then grows or shrinks by 0.9·err^(−1/5), within [0.2, 5]. Steps never
+/// cross an output time: each output time k·Δ is reached exactly, and the FSAL stage there
+/// gives its sample (so the CSV rows are at the same times as with rk4, with no
+/// interpolation). The observer sees every accepted step (at_output marks the output times).
+/// dt is the first and the smallest step: where the error cannot be met at dt, the step of
+/// dt is accepted (see the loop). No allocation.
+template <ContinuousController Controller, class Traj, class Observer>
+SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& controller,
+                                     const Traj& reference, const SimConfig& cfg, Observer&& observer) {
+  using Sys = detail::AugmentedSystem<Controller, Traj>;
+  using X = typename Sys::X;
+  using T = detail::Dopri5;
+  constexpr std::size_t kN = Sys::kN;
+  const Sys sys{&plant, &controller, &reference};
+
+  X atol{};
+  atol[0] = 0.01 * cfg.rel_tol;
+  atol[1] = 0.01 * cfg.rel_tol;
+  atol[2] = 1e5 * cfg.rel_tol;
+  for (std::size_t i = 3; i < kN; ++i) atol[i] = cfg.rel_tol;
+
+  X x{};
+  x[0] = cfg.initial_state.y_m;
+  x[1] = cfg.initial_state.v_m_s;
+  x[2] = cfg.initial_state.p_L_pa;
+  const auto xc0 = controller.initial_state();
+  for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc0[i];
+
+  const double out_dt = cfg.output_interval_s;
+  const std::size_t n_out = integer_ratio(cfg.duration_s, out_dt);
+  const auto& lim = plant.params().spool;
+  SimResult res;
+  Sample smp;
+  ControlSignals sig_scratch;
+  ReferenceSample ref_scratch;
+  X k1{}, k2{}, k3{}, k4{}, k5{}, k6{}, k7{}, xs{}, xn{};
+  double t = 0.0;
+  const double h_floor = cfg.dt_s;
+  double h = cfg.dt_s;
+  std::size_t out_index = 0;  // the last output time reached is out_index·Δ
+  bool at_output = true;
+  sys.eval(x, k1, t, smp.signals, smp.ref);
+  for (std::size_t n = 0;; ++n) {
+    // Report the state at t (its signals were computed as k1, or as the FSAL stage k7).
+    smp.step = n;
+    smp.t_s = t;
+    smp.x = State{x[0], x[1], x[2]};
+    if (!detail::state_ok(smp.x, cfg.divergence_position_m)) {
+      res.status = SimStatus::diverged;
+      res.t_end_s = t;
+      res.final_state = smp.x;
+      return res;
+    }
+    smp.at_output = at_output;
+    detail::finish_sample(smp, lim);
+    smp.w_hat = Controller::kNumStates > 0 ? x[3] : 0.0;
+    observer(static_cast<const Sample&>(smp));
+    if (at_output && out_index == n_out) break;
+
+    // One accepted step from t, landing on the next output time at the latest.
+    const double t_next_out = static_cast<double>(out_index + 1) * out_dt;
+    for (;;) {
+      bool lands = false;
+      const double h_wanted = h;
+      if (t + h >= t_next_out * (1.0 - 1e-13)) {
+        h = t_next_out - t;
+        lands = true;
+      }
+      for (std::size_t i = 0; i < kN; ++i) xs[i] = x[i] + h * T::a21 * k1[i];
+      sys.eval(xs, k2, t + T::c2 * h, sig_scratch, ref_scratch);
+      for (std::size_t i = 0; i < kN; ++i) xs[i] = x[i] + h * (T::a31 * k1[i] + T::a32 * k2[i]);
+      sys.eval(xs, k3, t + T::c3 * h, sig_scratch, ref_scratch);
+      for (std::size_t i = 0; i < kN; ++i) xs[i] = x[i] + h * (T::a41 * k1[i] + T::a42 * k2[i] + T::a43 * k3[i]);
+      sys.eval(xs, k4, t + T::c4 * h, sig_scratch, ref_scratch);
+      for (std::size_t i = 0; i < kN; ++i) {
+        xs[i] = x[i] + h * (T::a51 * k1[i] + T::a52 * k2[i] + T::a53 * k3[i] + T::a54 * k4[i]);
+      }
+      sys.eval(xs, k5, t + T::c5 * h, sig_scratch, ref_scratch);
+      for (std::size_t i = 0; i < kN; ++i) {
+        xs[i] = x[i] + h * (T::a61 * k1[i] + T::a62 * k2[i] + T::a63 * k3[i] + T::a64 * k4[i] + T::a65 * k5[i]);
+      }
+      sys.eval(xs, k6, t + h, sig_scratch, ref_scratch);
+      for (std::size_t i = 0; i < kN; ++i) {
+        xn[i] = x[i] + h * (T::b1 * k1[i] + T::b3 * k3[i] + T::b4 * k4[i] + T::b5 * k5[i] + T::b6 * k6[i]);
+      }
+      {
+        typename Controller::StateVector xc;
+        for (std::size_t i = 0; i < Controller::kNumStates; ++i) xc[i] = xn[3 + i];
+        xc = controller.project(xc);
+        for (std::size_t i = 0; i < Controller::kNumStates; ++i) xn[3 + i] = xc[i];
+      }
+      const double t_new = lands ? t_next_out : t + h;
+      sys.eval(xn, k7, t_new, smp.signals, smp.ref);  // FSAL: k1 of the next step
+      double err = 0.0;
+      for (std::size_t i = 0; i < kN; ++i) {
+        const double e = h * (T::e1 * k1[i] + T::e3 * k3[i] + T::e4 * k4[i] + T::e5 * k5[i] + T::e6 * k6[i] +
+                              T::e7 * k7[i]);
+        const double sc = atol[i] + cfg.rel_tol * std::max(std::abs(x[i]), std::abs(xn[i]));
+        err = std::max(err, std::abs(e) / sc);
+      }
+      if (!std::isfinite(err)) err = 1e10;  // a non-finite stage: shrink the step
+      // At the floor dt the step is taken whatever the estimate says: in the sliding phases
+      // of the robust terms (z held at 0 by ρ_z z/(ρ_z|z| + ε_z), ε_z = 1e-6) no step meets
+      // the tolerance, and the fixed-step path shows dt converged there.
+      if (err <= 1.0 || h_wanted <= h_floor) {  // h_wanted: before landing shortened it
+        const double grow = err > 0.0 ? 0.9 * std::pow(err, -0.2) : 5.0;
+        h = std::max(h_floor, h * std::min(5.0, std::max(0.2, grow)));
+        x = xn;
+        k1 = k7;
+        t = t_new;
+        if (lands) {
+          ++out_index;
+          // A step shortened to land on the output time says little about the next one:
+          // keep the step the control wanted before shortening it.
+          h = std::max(h, h_wanted);
+        }
+        at_output = lands;
+        ++res.steps;
+        break;
+      }
+      ++res.rejected_steps;
+      h = std::max(h_floor, h * std::max(0.2, 0.9 * std::pow(err, -0.2)));
+    }
   }
   return detail::end_run(res, smp);
 }
@@ -171,6 +328,7 @@ SimResult simulate_sampled(const Actuator& plant, Controller& controller, const 
 
   X x{cfg.initial_state.y_m, cfg.initial_state.v_m_s, cfg.initial_state.p_L_pa};
   const std::size_t n_steps = cfg.num_steps();
+  const std::size_t stride = cfg.output_stride();
   const std::size_t m = cfg.substeps();
   const double dt = cfg.dt_s;
   const double ts = static_cast<double>(m) * dt;
@@ -179,6 +337,7 @@ SimResult simulate_sampled(const Actuator& plant, Controller& controller, const 
   Sample smp;
   for (std::size_t n = 0;; ++n) {
     if (!detail::begin_step(smp, res, n, dt, State{x[0], x[1], x[2]}, cfg)) return res;
+    smp.at_output = n % stride == 0;
     const double t = smp.t_s;
     smp.ref = reference.sample(t);
     if (n % m == 0) {

@@ -1,6 +1,6 @@
 #pragma once
 /// \file What the loop reports at each integration step, and the decimating recorder that
-/// forwards every k-th step to a streaming sink. Nothing is buffered, so memory does not
+/// forwards the output-time steps to a streaming sink. Nothing is buffered, so memory does not
 /// grow with the number of steps.
 
 #include <concepts>
@@ -23,24 +23,25 @@ struct Sample {
   double u_sat_m = 0.0;     ///< sat(u) applied to the valve [m].
   double w_hat = 0.0;       ///< NN weight estimate ŵ at t_n.
   bool saturated = false;   ///< u outside [u_l, u_u].
+  /// t_n is an output time (a multiple of the output interval): the recorder forwards it.
+  bool at_output = true;
 };
 
 /// Anything that accepts samples: a CSV writer, a vector in a test, a null sink.
 template <class S>
 concept SampleSink = requires(S& s, const Sample& x) { s(x); };
 
-/// Forwards every `stride`-th step (steps 0, k, 2k, …) to `sink`.
+/// Forwards the samples at output times (Sample::at_output, set by the loop) to `sink`.
 template <SampleSink Sink>
 class Recorder {
  public:
-  Recorder(std::size_t stride, Sink& sink) noexcept : stride_(stride == 0 ? 1 : stride), sink_(sink) {}
+  explicit Recorder(Sink& sink) noexcept : sink_(sink) {}
 
   void operator()(const Sample& s) {
-    if (s.step % stride_ == 0) sink_(s);
+    if (s.at_output) sink_(s);
   }
 
  private:
-  std::size_t stride_;
   Sink& sink_;
 };
 

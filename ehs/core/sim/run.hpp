@@ -35,14 +35,17 @@ class ScenarioRunner {
   /// every integration step to the metrics.
   template <SampleSink Sink>
   SimResult run(Sink& sink) {
-    Recorder<Sink> recorder(scenario_.sim.output_stride(), sink);
+    Recorder<Sink> recorder(sink);
     auto observe = [this, &recorder](const Sample& s) {
       metrics_.add(s.t_s, s.signals.e_m, s.saturated);
       recorder(s);
     };
-    return scenario_.sim.mode == SimMode::continuous
-               ? simulate_continuous(plant_, controller_, reference_, scenario_.sim, observe)
-               : simulate_sampled(plant_, controller_, reference_, scenario_.sim, observe);
+    if (scenario_.sim.mode == SimMode::sampled) {
+      return simulate_sampled(plant_, controller_, reference_, scenario_.sim, observe);
+    }
+    return scenario_.sim.integrator == Integrator::dopri5
+               ? simulate_continuous_dopri5(plant_, controller_, reference_, scenario_.sim, observe)
+               : simulate_continuous(plant_, controller_, reference_, scenario_.sim, observe);
   }
 
   [[nodiscard]] Metrics metrics() const { return metrics_.result(); }

@@ -30,6 +30,16 @@ std::size_t integer_ratio(double a, double b) noexcept {
   return static_cast<std::size_t>(n);
 }
 
+std::string_view to_string(Integrator integrator) noexcept {
+  return integrator == Integrator::rk4 ? "rk4" : "dopri5";
+}
+
+Integrator parse_integrator(std::string_view name) {
+  if (name == "rk4") return Integrator::rk4;
+  if (name == "dopri5") return Integrator::dopri5;
+  throw std::invalid_argument("integrator '" + std::string(name) + "': must be \"rk4\" or \"dopri5\"");
+}
+
 void SimConfig::validate(check::Problems& problems) const {
   const bool dt_ok = problems.positive("simulation.dt_s", dt_s);
   const bool duration_ok = problems.positive("simulation.duration_s", duration_s);
@@ -67,6 +77,11 @@ void SimConfig::validate(check::Problems& problems) const {
   problems.finite("initial_state.v_m_s", initial_state.v_m_s);
   problems.finite("initial_state.p_L_pa", initial_state.p_L_pa);
   problems.positive("simulation.divergence_position_m", divergence_position_m);
+  if (std::isfinite(rel_tol) && !(rel_tol > 0.0 && rel_tol < 1.0)) {
+    problems.add("simulation.rel_tol", rel_tol, "must be > 0 and < 1");
+  } else {
+    problems.finite("simulation.rel_tol", rel_tol);
+  }
 }
 
 void SimConfig::validate() const { check::throw_if_invalid(*this); }

@@ -19,12 +19,29 @@ enum class SimMode {
   sampled,
 };
 
+/// How continuous mode integrates (sampled mode always takes fixed RK4 sub-steps of dt).
+enum class Integrator {
+  /// Classical RK4 with the fixed step dt (DESIGN.md §6): the reference path.
+  rk4,
+  /// Dormand-Prince 5(4) with error control and steps that land on every output time:
+  /// the fast path. dt is then the smallest step, taken where the tolerance cannot be met.
+  dopri5,
+};
+
+[[nodiscard]] std::string_view to_string(Integrator integrator) noexcept;
+/// "rk4" or "dopri5"; throws std::invalid_argument listing both.
+[[nodiscard]] Integrator parse_integrator(std::string_view name);
+
 [[nodiscard]] std::string_view to_string(SimMode mode) noexcept;
 /// "continuous" or "sampled"; throws std::invalid_argument listing both.
 [[nodiscard]] SimMode parse_sim_mode(std::string_view name);
 
 struct SimConfig {
   SimMode mode = SimMode::continuous;
+  Integrator integrator = Integrator::rk4;  ///< Continuous mode only.
+  /// dopri5: relative tolerance of the local error, > 0. The absolute tolerances are this
+  /// times the typical scale of each state: 0.01 m, 0.01 m/s, 1e5 Pa, 1 (ŵ).
+  double rel_tol = 1e-7;
   double dt_s = 1e-5;               ///< Integration step [s], > 0 (DESIGN.md §6).
   /// Controller period T_s in sampled mode [s], a multiple of dt. 1e-4 (10 kHz): the paper's
   /// gains put closed-loop poles near 5e3-1e4 /s, and at T_s = 1 ms the loop chatters between
