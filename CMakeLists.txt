@@ -32,6 +32,7 @@ add_library(ehs_core
   ehs/core/reference/sinusoid.cpp
   ehs/core/sim/sim_config.cpp
   ehs/core/sim/scenario.cpp
+  ehs/core/sim/uncertainty.cpp
   ehs/core/analysis/metrics.cpp
   ehs/core/analysis/stability.cpp
   ehs/core/analysis/lumped_uncertainty.cpp
@@ -63,6 +64,7 @@ if(EHS_BUILD_APPS)
     ehs/io/gnuplot.cpp
     ehs/io/paper_figures.cpp
     ehs/io/reproduce.cpp
+    ehs/io/montecarlo.cpp
   )
   add_library(ehs::io ALIAS ehs_io)
   find_package(Threads REQUIRED)
@@ -80,6 +82,7 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_reproduce.cpp
     apps/ehsctl/cmd_sweep.cpp
     apps/ehsctl/cmd_bounds.cpp
+    apps/ehsctl/cmd_montecarlo.cpp
   )
   target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")

@@ -22,6 +22,7 @@
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
+#include "ehs/io/montecarlo.hpp"
 #include "ehs/io/reproduce.hpp"
 #include "ehs/io/scenario_file.hpp"
 #include "ehs/io/scenario_schema.hpp"
@@ -296,6 +297,58 @@ ReproductionResult reproduce(const std::string& out_dir, py::handle scenario_obj
   return out;
 }
 
+// ------------------------------------------------------------------------------ Monte Carlo
+
+py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t runs, unsigned threads,
+                    std::uint64_t seed, const std::string& out_dir, bool figures) {
+  if (out_dir.empty()) raise(PyExc_ValueError, "out_dir must name a directory, got an empty string");
+  const Scenario s = to_scenario(scenario_obj, overrides).scenario();
+  if (!s.uncertainty.any()) {
+    raise(PyExc_ValueError, "the scenario's [uncertainty] section spreads no parameter; give e.g. "
+                            "overrides={'uncertainty.mass_kg': 'uniform 20%'} (docs/scenarios.md)");
+  }
+  if (figures && !io::gnuplot_available()) {
+    raise(PyExc_RuntimeError, "gnuplot is not installed (Debian: gnuplot-nox); install it or pass figures=False");
+  }
+  io::MonteCarloOptions o;
+  o.runs = runs;
+  o.threads = threads;
+  o.seed = seed;
+  o.out_dir = out_dir;
+  o.figures = figures;
+  io::MonteCarloResult r;
+  try {
+    const py::gil_scoped_release no_gil;
+    r = io::run_montecarlo(s, o);
+  } catch (const std::invalid_argument& e) {
+    raise(PyExc_ValueError, e.what());
+  } catch (const std::runtime_error& e) {
+    raise(PyExc_OSError, e.what());
+  }
+  py::dict out;
+  out["runs"] = r.runs;
+  out["failed_runs"] = r.failed;
+  out["wall_time_s"] = r.wall_time_s;
+  py::dict stats;
+  for (const auto& st : r.stats) {
+    py::dict d;
+    d["mean"] = st.mean;
+    d["std"] = st.std;
+    d["p5"] = st.p5;
+    d["p50"] = st.p50;
+    d["p95"] = st.p95;
+    d["max"] = st.max;
+    stats[py::str(st.name)] = d;
+  }
+  out["metrics"] = stats;
+  out["runs_csv"] = (std::filesystem::path(out_dir) / "runs.csv").string();
+  py::list figs;
+  for (const auto& f : r.figures) figs.append((std::filesystem::path(out_dir) / f).string());
+  out["figures"] = figs;
+  out["figure_error"] = r.figure_error;
+  return out;
+}
+
 // ------------------------------------------------------------------------------ catalogue
 
 // One line per controller; the names come from the schema's controller.type choices, so a
@@ -323,6 +376,7 @@ std::string_view kind_name(io::ValueKind k) {
     case io::ValueKind::choice: return "choice";
     case io::ValueKind::text: return "text";
     case io::ValueKind::windows: return "windows";
+    case io::ValueKind::spread: return "spread";
   }
   return "?";
 }
@@ -546,6 +600,12 @@ PYBIND11_MODULE(ehsctl, m) {
         "The paper's study, as `ehsctl reproduce --out OUT_DIR` does: runs 'proposed' and 'without_nn',\n"
         "writes both timeseries.csv, summary.json, table.md and (figures=True, with gnuplot) Figures 1-7.\n"
         "Raises OSError when out_dir cannot be written.");
+  m.def("montecarlo", &montecarlo, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("runs") = 100, py::arg("threads") = 0u, py::arg("seed") = 1, py::arg("out_dir") = "results/montecarlo",
+        py::arg("figures") = true,
+        "As `ehsctl montecarlo`: `runs` runs with true plants drawn from the scenario's [uncertainty]\n"
+        "section, on `threads` threads (0: one per core); writes runs.csv, summary.json and histograms\n"
+        "to out_dir and returns the statistics. The same seed gives the same runs.csv whatever the threads.");
   m.def("controllers", &controllers, "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,
         "Every scenario key: {key, kind, unit, allowed, choices, default, doc} (docs/scenarios.md).");

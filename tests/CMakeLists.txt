@@ -12,6 +12,7 @@ add_executable(ehs_tests
   sim/sim_config_test.cpp
   sim/closed_loop_test.cpp
   sim/independent_reference_test.cpp
+  sim/uncertainty_test.cpp
   analysis/metrics_test.cpp
   analysis/stability_test.cpp
   analysis/lumped_uncertainty_test.cpp
@@ -50,6 +51,11 @@ if(TARGET ehs::io)
   add_test(NAME cli.reproduce
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproduce_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.reproduce PROPERTIES TIMEOUT 900)
+
+  # montecarlo: deterministic whatever the threads, rows and statistics, bad input.
+  add_test(NAME cli.montecarlo
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/montecarlo_test.sh $<TARGET_FILE:ehsctl>)
+  set_tests_properties(cli.montecarlo PROPERTIES TIMEOUT 600)
 
   # The project's output-contract checker lives in shared/ beside the clone, not in the
   # repository; where it is absent this test reports "Skipped" (exit 77), not a pass.

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   const ehsctl::Command reproduce = ehsctl::add_reproduce_command(app);
   const ehsctl::Command sweep = ehsctl::add_sweep_command(app);
   const ehsctl::Command bounds = ehsctl::add_bounds_command(app);
+  const ehsctl::Command montecarlo = ehsctl::add_montecarlo_command(app);
 
   try {
     app.parse(argc, argv);
@@ -42,7 +43,7 @@ int main(int argc, char** argv) {
     // With no known subcommand, say which word was not one.
     const bool has_word = argc > 1 && argv[1][0] != '-';
     if (has_word) {
-      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check, reproduce, sweep, bounds\n"
+      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check, reproduce, sweep, bounds, montecarlo\n"
                          "Run with --help for more information.\n", argv[1]);
       return ehsctl::kBadInput;
     }
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("reproduce")) return reproduce();
     if (app.got_subcommand("sweep")) return sweep();
     if (app.got_subcommand("bounds")) return bounds();
+    if (app.got_subcommand("montecarlo")) return montecarlo();
   } catch (const std::exception& e) {
     fmt::print(stderr, "ehsctl: error: {}\n", e.what());
     return ehsctl::kFailure;

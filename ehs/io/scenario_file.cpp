@@ -46,6 +46,7 @@ std::string kind_text(const FieldSpec& f) {
       return s;
     }
     case ValueKind::windows: return "must be an array of [t0, t1] pairs in s, e.g. [[22.0, 23.0]]";
+    case ValueKind::spread: return "must be a string such as \"uniform 20%\" or \"normal 5%\"";
   }
   return "has the wrong type";
 }
@@ -99,6 +100,7 @@ bool convert(const FieldSpec& f, const toml::node& n, FieldValue& out) {
       return false;
     case ValueKind::text:
     case ValueKind::choice:
+    case ValueKind::spread:
       if (const auto* s = n.as_string()) {
         out = std::string(s->get());
         return true;
@@ -390,6 +392,14 @@ class Builder {
         const std::string guess = closest_match(text, f->choices);
         error(where, full, fmt::format("{} = \"{}\": {}{}", full, text, kind_text(*f),
                                        guess.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", guess)));
+        return;
+      }
+    }
+    if (f->kind == ValueKind::spread) {
+      try {
+        (void)parse_spread(std::get<std::string>(value));
+      } catch (const std::invalid_argument& e) {
+        error(where, full, fmt::format("{} = {}", full, e.what()));
         return;
       }
     }

@@ -199,6 +199,29 @@ std::vector<FieldSpec> make_fields() {
   f.push_back(number("simulation", "divergence_position_m", "m", "> 0",
                      "The run stops as diverged when |y| exceeds this or a state is not finite.",
                      [](Scenario& s) -> double& { return s.sim.divergence_position_m; }));
+  // ---- [uncertainty]: for `ehsctl montecarlo`
+  auto spread = [&f](std::string_view key, std::string_view unit, std::string_view doc, Spread UncertaintySpec::*m) {
+    FieldSpec x;
+    x.section = "uncertainty";
+    x.key = key;
+    x.kind = ValueKind::spread;
+    x.unit = unit;
+    x.allowed = "\"none\", \"uniform X%\", \"normal X%\", \"uniform X\", \"normal X\"";
+    x.doc = doc;
+    x.get = [m](const Scenario& s) -> FieldValue { return (s.uncertainty.*m).to_string(); };
+    x.set = [m](Scenario& s, const FieldValue& v) { s.uncertainty.*m = parse_spread(std::get<std::string>(v)); };
+    f.push_back(std::move(x));
+  };
+  spread("mass_kg", "kg", "Spread of the true m around plant.mass_kg (X% of it, or X kg).", &UncertaintySpec::mass);
+  spread("damping_n_s_m", "N·s/m", "Spread of the true b.", &UncertaintySpec::damping);
+  spread("bulk_modulus_pa", "Pa", "Spread of the true β_e.", &UncertaintySpec::bulk_modulus);
+  spread("leakage_m3_s_pa", "m³/(s·Pa)", "Spread of the true C_tl.", &UncertaintySpec::leakage);
+  spread("valve_gain", "-", "Spread of the true C_d·ω (drawn on valve.discharge_coeff).", &UncertaintySpec::valve_gain);
+  spread("half_volume_m3", "m³", "Spread of the true V_t.", &UncertaintySpec::half_volume);
+  spread("supply_pressure_pa", "Pa", "Spread of the true p_s (the controller keeps its nominal p_s).",
+         &UncertaintySpec::supply_pressure);
+  spread("load_force_n", "N", "Spread of the true F_L; the paper's is 0, so give it in N (\"uniform 50\").",
+         &UncertaintySpec::load_force);
   // ---- [metrics]
   {
     FieldSpec w;
@@ -315,7 +338,7 @@ bool same_values(const Scenario& a, const Scenario& b, std::span<const std::stri
 std::string toml_text(const FieldValue& value) {
   if (const auto* d = std::get_if<double>(&value)) return number_text(*d);
   if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
-  if (const auto* s = std::get_if<std::string>(&value)) return quoted(*s);
+  if (const auto* s = std::get_if<std::string>(&value)) return quoted(*s);  // also spreads
   const auto& windows = std::get<std::vector<TimeWindow>>(value);
   std::string out(1, '[');
   for (std::size_t i = 0; i < windows.size(); ++i) {

@@ -24,6 +24,7 @@ enum class ValueKind {
   choice,   ///< TOML string, one of FieldSpec::choices
   text,     ///< TOML string, any non-empty
   windows,  ///< TOML array of [t0, t1] pairs of numbers
+  spread,   ///< TOML string: "none", "uniform 20%", "normal 5%", "uniform 50" (uncertainty.hpp)
 };
 
 using FieldValue = std::variant<double, bool, std::string, std::vector<TimeWindow>>;

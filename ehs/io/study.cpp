@@ -1,14 +1,11 @@
 #include "ehs/io/study.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/paper_study.hpp"
+#include "ehs/io/parallel.hpp"
 
 namespace ehs::io {
 
@@ -33,29 +30,7 @@ CaseRun run_case(const CaseSpec& spec) {
 
 std::vector<CaseRun> run_cases(const std::vector<CaseSpec>& specs, unsigned threads) {
   std::vector<CaseRun> runs(specs.size());
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(specs.size(), 1)));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr first_error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < specs.size(); i = next++) {
-      try {
-        runs[i] = run_case(specs[i]);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!first_error) first_error = std::current_exception();
-      }
-    }
-  };
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (first_error) std::rethrow_exception(first_error);
+  parallel_for(specs.size(), threads, [&](std::size_t i) { runs[i] = run_case(specs[i]); });
   return runs;
 }
 

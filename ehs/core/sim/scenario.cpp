@@ -30,6 +30,7 @@ void Scenario::validate(check::Problems& problems) const {
   controller.validate(problems);
   reference.validate(problems);
   sim.validate(problems);
+  uncertainty.validate(problems);
   for (std::size_t i = 0; i < windows.size(); ++i) {
     const std::string f = "metrics.windows_s[" + std::to_string(i) + "]";
     const double t0 = windows[i].t0_s;

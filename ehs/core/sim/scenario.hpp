@@ -10,6 +10,7 @@
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/reference/sinusoid.hpp"
 #include "ehs/core/sim/sim_config.hpp"
+#include "ehs/core/sim/uncertainty.hpp"
 
 #include "ehs/core/validation.hpp"
 
@@ -22,6 +23,8 @@ struct Scenario {
   SinusoidParams reference{};
   SimConfig sim{};
   std::vector<TimeWindow> windows{{22.0, 23.0}};  ///< Metric windows [s] (DESIGN.md §10).
+  /// How `ehsctl montecarlo` draws the true plant of each run (none by default; `run` ignores it).
+  UncertaintySpec uncertainty{};
 
   /// Records every problem (field, value, allowed range) in `problems`.
   void validate(check::Problems& problems) const;

@@ -1,0 +1,127 @@
+// ehsctl montecarlo: N runs with true plants drawn from the scenario's [uncertainty], on K
+// threads; runs.csv, summary.json and histograms.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "scenario_options.hpp"
+#include "ehs/io/gnuplot.hpp"
+#include "ehs/io/montecarlo.hpp"
+
+namespace ehsctl {
+
+namespace {
+
+struct MonteCarloCliOptions {
+  ScenarioOptions scenario;
+  std::size_t runs = 100;
+  unsigned threads = 0;
+  std::uint64_t seed = 1;
+  std::string out_dir = "results/montecarlo";
+  bool no_figures = false;
+  bool no_nn = false;
+  bool quiet = false;
+};
+
+int montecarlo(const MonteCarloCliOptions& o) {
+  std::vector<ehs::io::Override> shorthand;
+  if (o.no_nn) shorthand.emplace_back("controller.nn_enabled=false", "--no-nn");
+  const auto s = resolve_scenario(o.scenario, "montecarlo", shorthand);
+  if (!s) return kBadInput;
+  if (!s->uncertainty.any()) {
+    print_bad_input("montecarlo", "the scenario's [uncertainty] section spreads no parameter; give e.g. "
+                                  "--set 'uncertainty.mass_kg=\"uniform 20%\"' (docs/scenarios.md)");
+    return kBadInput;
+  }
+  if (o.out_dir.empty()) {
+    print_bad_input("montecarlo", "--out must name a directory, got an empty string");
+    return kBadInput;
+  }
+  if (!o.no_figures && !ehs::io::gnuplot_available()) {
+    fmt::print(stderr, "ehsctl montecarlo: gnuplot is not installed (Debian: gnuplot-nox); install it or pass --no-figures\n");
+    return kBadInput;
+  }
+  ehs::io::MonteCarloOptions mo;
+  mo.runs = o.runs;
+  mo.threads = o.threads;
+  mo.seed = o.seed;
+  mo.out_dir = o.out_dir;
+  mo.figures = !o.no_figures;
+  const bool tty = ::isatty(STDERR_FILENO) == 1 && !o.quiet;
+  const auto start = std::chrono::steady_clock::now();
+  if (tty) {
+    mo.progress = [start](std::size_t done, std::size_t total) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double rate = el > 0 ? static_cast<double>(done) / el : 0.0;
+      const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+      const int width = 30;
+      const int fill = static_cast<int>(width * static_cast<double>(done) / static_cast<double>(total));
+      fmt::print(stderr, "\r[{:<{}}] {}/{} runs, {:.1f} runs/s, ETA {:.0f} s   ", std::string(static_cast<std::size_t>(fill), '#'),
+                 width, done, total, rate, eta);
+      if (done == total) fmt::print(stderr, "\n");
+    };
+  }
+  ehs::io::MonteCarloResult r;
+  try {
+    r = ehs::io::run_montecarlo(*s, mo);
+  } catch (const std::invalid_argument& e) {
+    print_bad_input("montecarlo", e.what());
+    return kBadInput;
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "ehsctl montecarlo: {}\n", e.what());
+    return kFailure;
+  }
+  if (!r.figure_error.empty()) {
+    fmt::print(stderr, "ehsctl montecarlo: the data are written, but not the histograms: {}\n", r.figure_error);
+    return kFailure;
+  }
+  if (!o.quiet) {
+    fmt::print("ehsctl montecarlo: {} runs of {} ({}), seed {}, {} failed, {:.2f} s\n", r.runs, s->name,
+               s->controller.nn_enabled ? "with NN" : "without NN", o.seed, r.failed, r.wall_time_s);
+    fmt::print("| metric | mean | std | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|\n");
+    for (const auto& st : r.stats) {
+      if (st.name == "t_end_s") continue;
+      const bool pct = st.name == "saturation_time_fraction";
+      const double k = pct ? 100.0 : 1e3;
+      fmt::print("| {} [{}] | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} |\n", st.name, pct ? "%" : "mm (s)",
+                 k * st.mean, k * st.std, k * st.p5, k * st.p50, k * st.p95, k * st.max);
+    }
+    fmt::print("wrote {}/runs.csv, summary.json{}\n", o.out_dir, r.figures.empty() ? "" : " and the histograms");
+  }
+  return kOk;
+}
+
+}  // namespace
+
+Command add_montecarlo_command(CLI::App& app) {
+  auto opts = std::make_shared<MonteCarloCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "montecarlo",
+      "N runs of a scenario, each with a true plant drawn from its [uncertainty] section (the\n"
+      "controller keeps its nominal gains), on K threads. Writes runs.csv (one row per run:\n"
+      "drawn parameters, metrics, status), summary.json (mean, std, p5, p50, p95, max of each\n"
+      "metric, failed runs) and histograms of max |e| and of the saturation time. The same\n"
+      "seed gives a byte-identical runs.csv whatever the number of threads.");
+  add_scenario_options(*cmd, opts->scenario);
+  cmd->add_option("--runs", opts->runs, "Number of runs")->capture_default_str()->check(CLI::Range(1, 10000000));
+  cmd->add_option("--threads", opts->threads, "Threads (0: one per core)")->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "Seed; run i draws from the stream (seed, i)")->capture_default_str();
+  cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
+  cmd->add_flag("--no-nn", opts->no_nn, "The controller without the NN term");
+  cmd->add_flag("--no-figures", opts->no_figures, "No histograms (no gnuplot)");
+  cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success (no progress bar)");
+  cmd->footer(
+      "Example: ehsctl montecarlo scenarios/paper.toml --runs 200 --set simulation.integrator=dopri5 \\\n"
+      "           --set 'uncertainty.mass_kg=\"uniform 20%\"' --set 'uncertainty.bulk_modulus_pa=\"uniform 20%\"'\n"
+      "A progress bar is drawn on stderr when it is a terminal.");
+  return [opts] { return montecarlo(*opts); };
+}
+
+}  // namespace ehsctl

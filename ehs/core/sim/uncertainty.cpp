@@ -1,0 +1,122 @@
+#include "ehs/core/sim/uncertainty.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace ehs {
+
+namespace {
+
+constexpr std::uint64_t mix(std::uint64_t z) noexcept {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double draw(double p0, const Spread& s, RunStream& r, bool must_be_positive) noexcept {
+  if (s.kind == Spread::Kind::none || s.amount == 0.0) return p0;
+  const double width = s.relative ? s.amount * std::abs(p0) : s.amount;
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const double d = s.kind == Spread::Kind::uniform ? width * (2.0 * r.uniform01() - 1.0)
+                                                     : width * r.standard_normal();
+    const double p = p0 + d;
+    if (!must_be_positive || p > 0.0) return p;
+  }
+  return p0;  // a spread so wide that 1000 draws fail: keep the nominal value
+}
+
+}  // namespace
+
+std::string Spread::to_string() const {
+  if (kind == Kind::none) return "none";
+  std::string out = kind == Kind::uniform ? "uniform " : "normal ";
+  char buf[32];
+  const double v = relative ? amount * 100.0 : amount;
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+  if (relative) out += '%';
+  return out;
+}
+
+Spread parse_spread(std::string_view text) {
+  const auto bad = [&text]() {
+    return std::invalid_argument("\"" + std::string(text) +
+                                 "\": must be \"none\", \"uniform X%\", \"normal X%\" (X >= 0, a percent of "
+                                 "the nominal value) or \"uniform X\" / \"normal X\" (absolute, SI units)");
+  };
+  if (text == "none") return {};
+  Spread s;
+  std::string_view rest;
+  if (text.rfind("uniform ", 0) == 0) {
+    s.kind = Spread::Kind::uniform;
+    rest = text.substr(8);
+  } else if (text.rfind("normal ", 0) == 0) {
+    s.kind = Spread::Kind::normal;
+    rest = text.substr(7);
+  } else {
+    throw bad();
+  }
+  s.relative = !rest.empty() && rest.back() == '%';
+  if (s.relative) rest.remove_suffix(1);
+  double v = 0.0;
+  const auto res = std::from_chars(rest.data(), rest.data() + rest.size(), v);
+  if (res.ec != std::errc() || res.ptr != rest.data() + rest.size() || !std::isfinite(v) || v < 0.0) throw bad();
+  if (s.relative && v >= 100.0 && s.kind == Spread::Kind::uniform) {
+    throw std::invalid_argument("\"" + std::string(text) + "\": a uniform spread must be below 100%");
+  }
+  s.amount = s.relative ? v / 100.0 : v;
+  return s;
+}
+
+void UncertaintySpec::validate(check::Problems& problems) const {
+  const std::pair<const char*, const Spread*> all[] = {
+      {"uncertainty.mass_kg", &mass},           {"uncertainty.damping_n_s_m", &damping},
+      {"uncertainty.bulk_modulus_pa", &bulk_modulus}, {"uncertainty.leakage_m3_s_pa", &leakage},
+      {"uncertainty.valve_gain", &valve_gain},  {"uncertainty.half_volume_m3", &half_volume},
+      {"uncertainty.supply_pressure_pa", &supply_pressure}, {"uncertainty.load_force_n", &load_force}};
+  for (const auto& [name, s] : all) {
+    if (!(std::isfinite(s->amount) && s->amount >= 0.0)) problems.add(name, s->amount, "must be finite and >= 0");
+  }
+}
+
+bool UncertaintySpec::any() const noexcept {
+  for (const Spread* s : {&mass, &damping, &bulk_modulus, &leakage, &valve_gain, &half_volume, &supply_pressure,
+                          &load_force}) {
+    if (s->kind != Spread::Kind::none && s->amount > 0.0) return true;
+  }
+  return false;
+}
+
+RunStream::RunStream(std::uint64_t seed, std::uint64_t run) noexcept
+    : state_(mix(seed ^ mix(run + 0x9e3779b97f4a7c15ULL))) {}
+
+std::uint64_t RunStream::next() noexcept {
+  state_ += 0x9e3779b97f4a7c15ULL;
+  return mix(state_);
+}
+
+double RunStream::uniform01() noexcept { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+double RunStream::standard_normal() noexcept {
+  const double u1 = 1.0 - uniform01();  // in (0, 1]
+  const double u2 = uniform01();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+ActuatorParams draw_plant(const ActuatorParams& nominal, const UncertaintySpec& u, RunStream& r) {
+  ActuatorParams p = nominal;
+  // A fixed order of draws: adding a parameter later must append, never reorder.
+  p.mass_kg = draw(nominal.mass_kg, u.mass, r, true);
+  p.damping_n_s_m = std::max(0.0, draw(nominal.damping_n_s_m, u.damping, r, false));
+  p.bulk_modulus_pa = draw(nominal.bulk_modulus_pa, u.bulk_modulus, r, true);
+  p.leakage_m3_s_pa = std::max(0.0, draw(nominal.leakage_m3_s_pa, u.leakage, r, false));
+  p.discharge_coeff = draw(nominal.discharge_coeff, u.valve_gain, r, true);
+  p.half_volume_m3 = draw(nominal.half_volume_m3, u.half_volume, r, true);
+  p.supply_pressure_pa = draw(nominal.supply_pressure_pa, u.supply_pressure, r, true);
+  p.load_force_n = draw(nominal.load_force_n, u.load_force, r, false);
+  return p;
+}
+
+}  // namespace ehs

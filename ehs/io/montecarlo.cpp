@@ -1,0 +1,203 @@
+#include "ehs/io/montecarlo.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "ehs/core/sim/run.hpp"
+#include "ehs/io/atomic_file.hpp"
+#include "ehs/io/gnuplot.hpp"
+#include "ehs/io/parallel.hpp"
+#include "ehs/io/study.hpp"
+
+namespace ehs::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The metrics summarised, in runs.csv order.
+constexpr const char* kMetricNames[] = {"max_abs_error_m", "rms_error_m", "iae_m_s",
+                                        "saturation_time_fraction", "window_max_abs_error_m", "t_end_s"};
+constexpr std::size_t kNumMetrics = 6;
+
+struct Row {
+  std::size_t index = 0;
+  ActuatorParams plant;
+  Metrics metrics;
+  SimResult sim;
+  std::array<double, kNumMetrics> values{};
+};
+
+std::string row_text(const Row& r) {
+  const auto& p = r.plant;
+  const auto& m = r.metrics;
+  const double window = m.windows.empty() || m.windows.front().samples == 0 ? std::nan("") : m.windows.front().max_abs_error_m;
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.index, p.mass_kg, p.damping_n_s_m,
+                     p.bulk_modulus_pa, p.leakage_m3_s_pa, p.discharge_coeff * p.area_gradient_m, p.half_volume_m3,
+                     p.supply_pressure_pa, p.load_force_n, r.sim.status == SimStatus::ok ? "ok" : "diverged",
+                     r.sim.t_end_s, m.max_abs_error_m, m.rms_error_m, m.iae_m_s, m.saturation_time_fraction,
+                     m.saturation_entries, std::isnan(window) ? std::string() : fmt::format("{}", window));
+}
+
+constexpr const char* kHeader =
+    "run,mass_kg,damping_n_s_m,bulk_modulus_pa,leakage_m3_s_pa,valve_gain_m,half_volume_m3,"
+    "supply_pressure_pa,load_force_n,status,t_end_s,max_abs_error_m,rms_error_m,iae_m_s,"
+    "saturation_time_fraction,saturation_entries,window_max_abs_error_m\n";
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  // Linear interpolation between order statistics (type 7 of Hyndman & Fan).
+  const double h = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+std::string histogram_script(double window_present) {
+  std::string s;
+  s += "# Histograms of a Monte Carlo study, drawn by ehsctl montecarlo from runs.csv.\n";
+  s += "set datafile separator ','\nset key off\nset grid lw 0.5 lc rgb '#d0d0d0'\n";
+  s += "set style fill solid 0.8 border lc rgb '#1f3f6f'\nset ylabel 'runs'\n";
+  s += "stats 'runs.csv' u 12 nooutput\nbw1 = (STATS_max - STATS_min) / 30.0; if (bw1 <= 0) bw1 = 1e-6\n";
+  s += "stats 'runs.csv' u 15 nooutput\nbw2 = (STATS_max - STATS_min) / 30.0; if (bw2 <= 0) bw2 = 1e-4\n";
+  s += "bin(x, w) = w * floor(x / w) + w / 2\n";
+  const char* terms[2][2] = {{"png", "set terminal pngcairo size 1000,600 enhanced font 'DejaVu Sans,12'"},
+                             {"svg", "set terminal svg size 1000,600 enhanced font 'DejaVu Sans,12' background '#ffffff'"}};
+  (void)window_present;
+  for (const auto& t : terms) {
+    s += fmt::format("{}\nset output {}\n", t[1], gnuplot_quote(pending_name(fmt::format("hist_max_abs_error.{}", t[0]))));
+    s += "set title 'Monte Carlo: max |e| over the run (runs that finished)'\nset xlabel 'max |e| [mm]'\n";
+    s += "plot 'runs.csv' u (bin(1e3*$12, 1e3*bw1)):(strcol(10) eq 'ok' ? 1 : 0) smooth freq w boxes\nset output\n";
+    s += fmt::format("{}\nset output {}\n", t[1], gnuplot_quote(pending_name(fmt::format("hist_saturation_time.{}", t[0]))));
+    s += "set title 'Monte Carlo: time with the spool saturated'\nset xlabel 'saturation time [% of the run]'\n";
+    s += "plot 'runs.csv' u (bin(100*$15, 100*bw2)):(strcol(10) eq 'ok' ? 1 : 0) smooth freq w boxes\nset output\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOptions& o) {
+  scenario.validate();
+  if (o.runs == 0 || o.runs > 10'000'000) {
+    throw std::invalid_argument(fmt::format("--runs = {}: must be between 1 and 10000000", o.runs));
+  }
+  ensure_writable_directory(o.out_dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(
+      o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads, o.runs));
+
+  AtomicFile csv(o.out_dir / "runs.csv");
+  csv.write(kHeader);
+  std::vector<std::array<double, kNumMetrics>> values(o.runs);
+  std::vector<unsigned char> ok(o.runs, 0);
+  std::map<std::size_t, std::string> pending;  // finished rows waiting for earlier ones
+  std::size_t next_to_write = 0;
+  std::size_t done = 0;
+  std::mutex mutex;
+  parallel_for(o.runs, threads, [&](std::size_t i) {
+    Scenario s = scenario;
+    RunStream stream(o.seed, i);
+    s.plant = draw_plant(scenario.plant, scenario.uncertainty, stream);
+    Row row;
+    row.index = i;
+    row.plant = s.plant;
+    NullSink sink;
+    const auto out = run_scenario(s, sink);
+    row.sim = out.sim;
+    row.metrics = out.metrics;
+    std::string text = row_text(row);
+    const auto& m = row.metrics;
+    const double window = m.windows.empty() || m.windows.front().samples == 0 ? std::nan("") : m.windows.front().max_abs_error_m;
+    const std::lock_guard<std::mutex> lock(mutex);
+    values[i] = {m.max_abs_error_m, m.rms_error_m, m.iae_m_s, m.saturation_time_fraction, window, row.sim.t_end_s};
+    ok[i] = row.sim.status == SimStatus::ok ? 1 : 0;
+    // Rows leave in index order: a finished row waits until every earlier one is written.
+    pending.emplace(i, std::move(text));
+    while (!pending.empty() && pending.begin()->first == next_to_write) {
+      csv.write(pending.begin()->second);
+      pending.erase(pending.begin());
+      ++next_to_write;
+    }
+    ++done;
+    if (o.progress) o.progress(done, o.runs);
+  });
+
+  MonteCarloResult r;
+  r.runs = o.runs;
+  for (std::size_t i = 0; i < o.runs; ++i) {
+    if (ok[i] == 0) ++r.failed;
+  }
+  nlohmann::json stats = nlohmann::json::object();
+  for (std::size_t k = 0; k < kNumMetrics; ++k) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < o.runs; ++i) {
+      if (ok[i] && std::isfinite(values[i][k])) v.push_back(values[i][k]);
+    }
+    MetricStats st;
+    st.name = kMetricNames[k];
+    if (!v.empty()) {
+      double sum = 0, sum2 = 0;
+      for (const double x : v) sum += x;
+      st.mean = sum / static_cast<double>(v.size());
+      for (const double x : v) sum2 += (x - st.mean) * (x - st.mean);
+      st.std = v.size() > 1 ? std::sqrt(sum2 / static_cast<double>(v.size() - 1)) : 0.0;
+      st.p5 = percentile(v, 0.05);
+      st.p50 = percentile(v, 0.50);
+      st.p95 = percentile(v, 0.95);
+      st.max = *std::max_element(v.begin(), v.end());
+      stats[st.name] = {{"mean", st.mean}, {"std", st.std}, {"p5", st.p5}, {"p50", st.p50},
+                        {"p95", st.p95}, {"max", st.max}, {"runs", v.size()}};
+    } else {
+      stats[st.name] = nullptr;
+    }
+    r.stats.push_back(st);
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json uncertainty = nlohmann::json::object();
+  const std::pair<const char*, const Spread*> spreads[] = {
+      {"mass_kg", &scenario.uncertainty.mass},           {"damping_n_s_m", &scenario.uncertainty.damping},
+      {"bulk_modulus_pa", &scenario.uncertainty.bulk_modulus}, {"leakage_m3_s_pa", &scenario.uncertainty.leakage},
+      {"valve_gain", &scenario.uncertainty.valve_gain},  {"half_volume_m3", &scenario.uncertainty.half_volume},
+      {"supply_pressure_pa", &scenario.uncertainty.supply_pressure}, {"load_force_n", &scenario.uncertainty.load_force}};
+  for (const auto& [k, s] : spreads) uncertainty[k] = s->to_string();
+  const nlohmann::json summary = {{"ehsctl_version", EHS_VERSION},
+                                  {"study", "montecarlo"},
+                                  {"scenario", scenario.name},
+                                  {"controller", "robust_nn_backstepping"},
+                                  {"nn_enabled", scenario.controller.nn_enabled},
+                                  {"runs", o.runs},
+                                  {"failed_runs", r.failed},
+                                  {"seed", o.seed},
+                                  {"threads", threads},
+                                  {"wall_time_s", r.wall_time_s},
+                                  {"uncertainty", uncertainty},
+                                  {"metrics", stats}};
+  AtomicFile js(o.out_dir / "summary.json");
+  js.write(summary.dump(2) + "\n");
+  csv.commit();
+  js.commit();
+  if (o.figures) {
+    const std::vector<std::string> files = {"hist_max_abs_error.png", "hist_saturation_time.png",
+                                            "hist_max_abs_error.svg", "hist_saturation_time.svg"};
+    try {
+      run_gnuplot(o.out_dir, "histograms.gp", histogram_script(0.0), files);
+      r.figures = files;
+    } catch (const std::runtime_error& e) {
+      r.figure_error = e.what();
+    }
+  }
+  return r;
+}
+
+}  // namespace ehs::io

@@ -1,0 +1,53 @@
+#pragma once
+/// \file Monte Carlo uncertainty studies: N runs of one scenario, each with a true plant
+/// drawn from the scenario's [uncertainty] section (uncertainty.hpp) and the controller at
+/// its nominal gains, on K threads.
+///
+/// Deterministic: run i draws from its own stream (seed, i), and rows are written in index
+/// order whatever K, so the same seed gives a byte-identical runs.csv on 1 or 2 threads. A run
+/// that diverges is recorded with its status, and the batch goes on. Rows are streamed to
+/// runs.csv as soon as every earlier row is written; what stays in memory per run is its six
+/// metric values (for the percentiles of summary.json).
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ehs/core/sim/scenario.hpp"
+
+namespace ehs::io {
+
+struct MonteCarloOptions {
+  std::size_t runs = 100;
+  unsigned threads = 0;            ///< 0: one per core.
+  std::uint64_t seed = 1;
+  std::filesystem::path out_dir;   ///< runs.csv, summary.json, hist_*.png/svg go here.
+  bool figures = true;
+  /// Called after each finished run with (done, total), from one thread at a time.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+/// Statistics of one metric over the runs that finished ("ok").
+struct MetricStats {
+  std::string name;
+  double mean = 0, std = 0, p5 = 0, p50 = 0, p95 = 0, max = 0;
+};
+
+struct MonteCarloResult {
+  std::size_t runs = 0;
+  std::size_t failed = 0;  ///< Runs that diverged.
+  std::vector<MetricStats> stats;
+  std::vector<std::string> figures;
+  std::string figure_error;
+  double wall_time_s = 0.0;
+};
+
+/// Runs the study and writes out_dir/runs.csv, out_dir/summary.json and the histograms of
+/// max |e| and of the saturation time (hist_max_abs_error.png/.svg,
+/// hist_saturation_time.png/.svg). Throws std::invalid_argument for an invalid scenario or
+/// options, std::runtime_error when a file cannot be written.
+[[nodiscard]] MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOptions& options);
+
+}  // namespace ehs::io

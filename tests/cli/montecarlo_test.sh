@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# `ehsctl montecarlo`: deterministic whatever the threads (byte-identical runs.csv), a row per
+# run with its status, statistics that match the rows, and bad input refused with exit 2.
+set -u
+ehsctl=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/lib.sh"
+short=(--set simulation.integrator=dopri5 --set simulation.duration_s=3 --set "metrics.windows_s=[[2,3]]"
+       --set 'uncertainty.mass_kg="uniform 20%"' --set 'uncertainty.bulk_modulus_pa="normal 10%"'
+       --set 'uncertainty.load_force_n="uniform 20"')
+
+"$ehsctl" montecarlo "${short[@]}" --runs 12 --threads 1 --seed 5 -q --out "$work/k1"; rc=$?
+check "montecarlo --threads 1 exits 0 (got $rc)" test "$rc" -eq 0
+"$ehsctl" montecarlo "${short[@]}" --runs 12 --threads 2 --seed 5 -q --out "$work/k2"
+check "runs.csv is byte-identical on 1 and 2 threads" cmp -s "$work/k1/runs.csv" "$work/k2/runs.csv"
+"$ehsctl" montecarlo "${short[@]}" --runs 12 --threads 2 --seed 6 -q --no-figures --out "$work/s6"
+check "another seed draws other plants" bash -c "! cmp -s '$work/k1/runs.csv' '$work/s6/runs.csv'"
+check "a row per run" test "$(wc -l <"$work/k1/runs.csv")" -eq 13
+for f in hist_max_abs_error.png hist_saturation_time.png hist_max_abs_error.svg summary.json; do
+  check "writes $f" test -s "$work/k1/$f"
+done
+python3 - "$work/k1" <<'PY'
+import csv, json, sys, statistics
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/runs.csv")))
+s = json.load(open(d + "/summary.json"))
+assert [int(r["run"]) for r in rows] == list(range(12))
+ok = [float(r["max_abs_error_m"]) for r in rows if r["status"] == "ok"]
+m = s["metrics"]["max_abs_error_m"]
+assert s["failed_runs"] == 12 - len(ok)
+assert abs(m["mean"] - statistics.fmean(ok)) < 1e-15 and m["max"] == max(ok), (m, ok)
+assert abs(m["std"] - statistics.stdev(ok)) < 1e-12
+masses = [float(r["mass_kg"]) for r in rows]
+assert all(2.4 <= x <= 3.6 for x in masses) and len(set(masses)) == 12
+assert all(float(r["damping_n_s_m"]) == 2200.0 for r in rows)
+PY
+check "statistics match the rows, parameters within their spreads" test $? -eq 0
+
+# The rows of runs 0-5 do not depend on how many runs follow.
+"$ehsctl" montecarlo "${short[@]}" --runs 6 --threads 2 --seed 5 -q --no-figures --out "$work/six"
+check "run i is the same in a shorter batch" cmp -s <(head -7 "$work/k1/runs.csv") "$work/six/runs.csv"
+
+"$ehsctl" montecarlo --runs 4 -q --out "$work/none" 2>"$work/err"; rc=$?
+check "no [uncertainty]: exit 2 (got $rc)" test "$rc" -eq 2
+check "no [uncertainty]: says so" grep -q "uncertainty" "$work/err"
+"$ehsctl" montecarlo --runs 4 --set 'uncertainty.mass_kg="gauss 5%"' --out "$work/bad" 2>"$work/err"; rc=$?
+check "a bad spread: exit 2 naming the key" bash -c "test $rc -eq 2 && grep -q 'uncertainty.mass_kg' '$work/err'"
+check "a bad spread: writes nothing" test ! -e "$work/bad"
+"$ehsctl" montecarlo --runs 0 --set 'uncertainty.mass_kg="uniform 5%"' --out "$work/zero" 2>"$work/err"; rc=$?
+check "--runs 0: exit 2" test "$rc" -eq 2
+finish montecarlo

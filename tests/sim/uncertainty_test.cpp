@@ -1,0 +1,84 @@
+#include "ehs/core/sim/uncertainty.hpp"
+
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace ehs {
+namespace {
+
+TEST(Spread, ParsesAndPrintsBack) {
+  const Spread u = parse_spread("uniform 20%");
+  EXPECT_EQ(u.kind, Spread::Kind::uniform);
+  EXPECT_DOUBLE_EQ(u.amount, 0.2);
+  EXPECT_TRUE(u.relative);
+  EXPECT_EQ(u.to_string(), "uniform 20%");
+  const Spread n = parse_spread("normal 50");
+  EXPECT_EQ(n.kind, Spread::Kind::normal);
+  EXPECT_EQ(n.amount, 50.0);
+  EXPECT_FALSE(n.relative);
+  EXPECT_EQ(parse_spread(n.to_string()), n);
+  EXPECT_EQ(parse_spread("none").kind, Spread::Kind::none);
+  for (const char* bad : {"", "uniform", "uniform -5%", "gauss 5%", "uniform 5%%", "normal nan", "uniform 100%",
+                          "uniform 5 %"}) {
+    EXPECT_THROW((void)parse_spread(bad), std::invalid_argument) << bad;
+  }
+}
+
+// Streams are functions of (seed, run) alone, and differ between runs and seeds.
+TEST(RunStream, IsAFunctionOfSeedAndRun) {
+  RunStream a(7, 3), b(7, 3), c(7, 4), d(8, 3);
+  const auto x = a.next();
+  EXPECT_EQ(x, b.next());
+  EXPECT_NE(x, c.next());
+  EXPECT_NE(x, d.next());
+}
+
+// Moments of the draws, by the central limit theorem: with n = 200 000 the mean of U(0,1)
+// is within 5 standard errors (5·0.2887/√n = 0.0032) of 1/2, and a normal's mean of 0 and
+// variance of 1 within 5·(1/√n) = 0.011 and 5·(√2/√n) = 0.016.
+TEST(RunStream, UniformAndNormalHaveTheirMoments) {
+  RunStream r(42, 0);
+  const int n = 200000;
+  double su = 0, sn = 0, sn2 = 0, umin = 1, umax = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u = r.uniform01();
+    su += u;
+    umin = std::min(umin, u);
+    umax = std::max(umax, u);
+    const double z = r.standard_normal();
+    sn += z;
+    sn2 += z * z;
+  }
+  EXPECT_NEAR(su / n, 0.5, 0.0032);
+  EXPECT_GE(umin, 0.0);
+  EXPECT_LT(umax, 1.0);
+  EXPECT_NEAR(sn / n, 0.0, 0.011);
+  EXPECT_NEAR(sn2 / n, 1.0, 0.016);
+}
+
+TEST(DrawPlant, StaysWithinItsSpreadsAndKeepsWhatHasNone) {
+  ActuatorParams nominal;
+  UncertaintySpec u;
+  u.mass = parse_spread("uniform 20%");
+  u.load_force = parse_spread("uniform 50");
+  u.bulk_modulus = parse_spread("normal 90%");  // wide: must redraw rather than go ≤ 0
+  std::set<double> masses;
+  for (std::uint64_t i = 0; i < 2000; ++i) {
+    RunStream s(1, i);
+    const ActuatorParams p = draw_plant(nominal, u, s);
+    EXPECT_GE(p.mass_kg, 0.8 * 3.0);
+    EXPECT_LE(p.mass_kg, 1.2 * 3.0);
+    EXPECT_LE(std::abs(p.load_force_n), 50.0);
+    EXPECT_GT(p.bulk_modulus_pa, 0.0);
+    EXPECT_EQ(p.damping_n_s_m, nominal.damping_n_s_m);
+    EXPECT_NO_THROW(p.validate());
+    masses.insert(p.mass_kg);
+  }
+  EXPECT_GT(masses.size(), 1990u);  // the draws differ
+}
+
+}  // namespace
+}  // namespace ehs
