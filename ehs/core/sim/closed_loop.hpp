@@ -105,6 +105,25 @@ struct AugmentedSystem {
     for (std::size_t i = 0; i < Controller::kNumStates; ++i) dxdt[3 + i] = dxc[i];
   }
 
+  /// X(0): the plant's initial state and the controller's initial states.
+  static X initial(const State& x0, const Controller& c) noexcept {
+    X x{};
+    x[0] = x0.y_m;
+    x[1] = x0.v_m_s;
+    x[2] = x0.p_L_pa;
+    const auto xc0 = c.initial_state();
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc0[i];
+    return x;
+  }
+
+  /// Applies the controller's projection to the controller part of X, after a step.
+  static void project(X& x, const Controller& c) noexcept {
+    typename Controller::StateVector xc;
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) xc[i] = x[3 + i];
+    xc = c.project(xc);
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc[i];
+  }
+
   /// The signature Boost.Odeint expects of a system.
   void operator()(const X& x, X& dxdt, double t) const noexcept {
     ControlSignals sig;
@@ -125,12 +144,7 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
   const Sys sys{&plant, &controller, &reference};
   boost::numeric::odeint::runge_kutta4<X> stepper;
 
-  X x{};
-  x[0] = cfg.initial_state.y_m;
-  x[1] = cfg.initial_state.v_m_s;
-  x[2] = cfg.initial_state.p_L_pa;
-  const auto xc0 = controller.initial_state();
-  for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc0[i];
+  X x = Sys::initial(cfg.initial_state, controller);
 
   const std::size_t n_steps = cfg.num_steps();
   const std::size_t stride = cfg.output_stride();
@@ -149,10 +163,7 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
     observer(static_cast<const Sample&>(smp));
     if (n == n_steps) break;
     stepper.do_step(sys, x, k1, t, dt);
-    typename Controller::StateVector xc;
-    for (std::size_t i = 0; i < Controller::kNumStates; ++i) xc[i] = x[3 + i];
-    xc = controller.project(xc);
-    for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc[i];
+    Sys::project(x, controller);
     ++res.steps;
   }
   return detail::end_run(res, smp);
@@ -205,12 +216,7 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
   atol[2] = 1e5 * cfg.rel_tol;
   for (std::size_t i = 3; i < kN; ++i) atol[i] = cfg.rel_tol;
 
-  X x{};
-  x[0] = cfg.initial_state.y_m;
-  x[1] = cfg.initial_state.v_m_s;
-  x[2] = cfg.initial_state.p_L_pa;
-  const auto xc0 = controller.initial_state();
-  for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[3 + i] = xc0[i];
+  X x = Sys::initial(cfg.initial_state, controller);
 
   const double out_dt = cfg.output_interval_s;
   const std::size_t n_out = integer_ratio(cfg.duration_s, out_dt);
@@ -269,12 +275,7 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
       for (std::size_t i = 0; i < kN; ++i) {
         xn[i] = x[i] + h * (T::b1 * k1[i] + T::b3 * k3[i] + T::b4 * k4[i] + T::b5 * k5[i] + T::b6 * k6[i]);
       }
-      {
-        typename Controller::StateVector xc;
-        for (std::size_t i = 0; i < Controller::kNumStates; ++i) xc[i] = xn[3 + i];
-        xc = controller.project(xc);
-        for (std::size_t i = 0; i < Controller::kNumStates; ++i) xn[3 + i] = xc[i];
-      }
+      Sys::project(xn, controller);
       const double t_new = lands ? t_next_out : t + h;
       sys.eval(xn, k7, t_new, smp.signals, smp.ref);  // FSAL: k1 of the next step
       double err = 0.0;
