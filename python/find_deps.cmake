@@ -3,9 +3,11 @@
 # top-level CMakeLists.txt before option(EHS_PYTHON), whose default is EHS_PYTHON_FOUND.
 # Debian 12: python3-dev, python3-numpy, pybind11-dev (scripts/install-deps.sh).
 #
-# The interpreter is Python3_EXECUTABLE when given. Otherwise it is the first of `python3`
-# on PATH and /usr/bin/python3 that imports numpy: a python3 earlier on PATH without numpy
-# (a virtual environment, say) would otherwise hide Debian's python3 and its python3-numpy.
+# The interpreter is Python3_EXECUTABLE when given. Otherwise it is the first of
+# /usr/bin/python3 (Debian's, which scripts/install-deps.sh provisions with python3-numpy and
+# python3-pytest) and `python3` on PATH that imports numpy. Debian's comes first because
+# install_pth.sh may lend its numpy to another python3 on PATH (pyenv's, say) through
+# ehsctl.pth; that python3 would then import numpy too, but not pytest.
 #
 # Sets EHS_PYTHON_FOUND, EHS_PYTHON_MISSING (what is missing, as text) and EHS_PYTEST_FOUND.
 
@@ -25,7 +27,7 @@ endfunction()
 
 if(NOT Python3_EXECUTABLE)
   find_program(_ehs_path_python3 NAMES python3 NO_CACHE)
-  foreach(candidate IN ITEMS "${_ehs_path_python3}" /usr/bin/python3)
+  foreach(candidate IN ITEMS /usr/bin/python3 "${_ehs_path_python3}")
     if(candidate AND EXISTS "${candidate}")
       _ehs_python_imports("${candidate}" numpy has_numpy)
       if(has_numpy)
