@@ -28,10 +28,23 @@ add_library(ehs_core
   ehs/core/validation.cpp
   ehs/core/model/actuator.cpp
   ehs/core/model/valve.cpp
+  ehs/core/model/load.cpp
+  ehs/core/control/controller_type.cpp
   ehs/core/control/robust_nn_backstepping.cpp
+  ehs/core/control/pid.cpp
+  ehs/core/control/backstepping.cpp
+  ehs/core/control/aux_backstepping.cpp
   ehs/core/reference/sinusoid.cpp
+  ehs/core/reference/multisine.cpp
+  ehs/core/reference/chirp.cpp
+  ehs/core/reference/scurve.cpp
+  ehs/core/reference/prefiltered_step.cpp
+  ehs/core/reference/table.cpp
+  ehs/core/reference/reference.cpp
   ehs/core/sim/sim_config.cpp
+  ehs/core/sim/sensor.cpp
   ehs/core/sim/scenario.cpp
+  ehs/core/sim/make_controller.cpp
   ehs/core/sim/uncertainty.cpp
   ehs/core/analysis/metrics.cpp
   ehs/core/analysis/stability.cpp
@@ -65,6 +78,7 @@ if(EHS_BUILD_APPS)
     ehs/io/paper_figures.cpp
     ehs/io/reproduce.cpp
     ehs/io/montecarlo.cpp
+    ehs/io/compare.cpp
   )
   add_library(ehs::io ALIAS ehs_io)
   find_package(Threads REQUIRED)
@@ -83,6 +97,8 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_sweep.cpp
     apps/ehsctl/cmd_bounds.cpp
     apps/ehsctl/cmd_montecarlo.cpp
+    apps/ehsctl/cmd_compare.cpp
+    apps/ehsctl/cmd_controllers.cpp
   )
   target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")

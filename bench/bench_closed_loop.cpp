@@ -60,7 +60,7 @@ using X = Sys::X;
 struct Fixture {
   ehs::Actuator plant{kPaper.plant};
   ehs::RobustNnBackstepping ctrl{kPaper.controller};
-  ehs::Sinusoid ref{kPaper.reference};
+  ehs::Sinusoid ref{kPaper.reference.sinusoid()};
   Sys sys{&plant, &ctrl, &ref};
 };
 

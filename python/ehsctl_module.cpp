@@ -156,29 +156,9 @@ py::array_t<double> to_numpy(std::vector<double>&& v) {
                              data->data(), base);
 }
 
-// Mirrors summary.json's "metrics" (ehs/io/summary.cpp), key for key.
+// summary.json's "metrics" (ehs/io/summary.cpp), parsed: the same keys by construction.
 py::dict metrics_dict(const Metrics& m) {
-  py::list windows;
-  for (const auto& w : m.windows) {
-    py::dict d;
-    d["t0"] = w.t0_s;
-    d["t1"] = w.t1_s;
-    d["max_abs_error_m"] = w.max_abs_error_m;
-    d["rms_error_m"] = w.rms_error_m;
-    d["samples"] = w.samples;
-    windows.append(d);
-  }
-  py::dict out;
-  out["max_abs_error_m"] = m.max_abs_error_m;
-  out["rms_error_m"] = m.rms_error_m;
-  out["iae_m_s"] = m.iae_m_s;
-  out["itae_m_s2"] = m.itae_m_s2;
-  out["saturation_time_fraction"] = m.saturation_time_fraction;
-  out["saturation_entries"] = m.saturation_entries;
-  out["duration_s"] = m.duration_s;
-  out["samples"] = m.samples;
-  out["windows"] = windows;
-  return out;
+  return py::module_::import("json").attr("loads")(io::metrics_json(m)).cast<py::dict>();
 }
 
 // Forwards to a ColumnSink, and every kCheckRows rows takes the GIL for a moment to let
@@ -353,18 +333,10 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
 
 // One line per controller; the names come from the schema's controller.type choices, so a
 // new controller is listed as soon as the schema knows it.
-std::string describe_controller(std::string_view name) {
-  if (name == "robust_nn_backstepping") {
-    return "the paper's robust backstepping controller, eqs. (11)-(25), with the single-neuron NN "
-           "saturation compensator of eqs. (26)-(27) (controller.nn_enabled = false drops it)";
-  }
-  return "(no description)";
-}
-
 py::dict controllers() {
   py::dict out;
   for (const auto c : io::find_field("controller", "type")->choices) {
-    out[py::str(std::string(c))] = describe_controller(c);
+    out[py::str(std::string(c))] = std::string(describe(parse_controller_type(c)));
   }
   return out;
 }
@@ -377,6 +349,7 @@ std::string_view kind_name(io::ValueKind k) {
     case io::ValueKind::text: return "text";
     case io::ValueKind::windows: return "windows";
     case io::ValueKind::spread: return "spread";
+    case io::ValueKind::numbers: return "numbers";
   }
   return "?";
 }
@@ -544,8 +517,9 @@ PYBIND11_MODULE(ehsctl, m) {
   result.def_readonly("scenario", &RunResult::scenario, "The scenario that ran.")
       .def_readonly("controller", &RunResult::controller)
       .def_readonly("metrics", &RunResult::metrics,
-                    "max_abs_error_m, rms_error_m, iae_m_s, itae_m_s2, saturation_time_fraction, saturation_entries,\n"
-                    "duration_s, samples and windows = [{t0, t1, max_abs_error_m, rms_error_m, samples}],\n"
+                    "summary.json's metrics: max_abs_error_m, rms_error_m, iae_m_s, itae_m_s2, saturation_time_fraction,\n"
+                    "saturation_entries, duration_s, samples, control_energy_m2_s, chattering_index, final_cycle and\n"
+                    "windows = [{t0, t1, max_abs_error_m, rms_error_m, samples}],\n"
                     "accumulated at every integration step (not only at the recorded samples).")
       .def_readonly("status", &RunResult::status, "'ok', or 'diverged' (the series stop at t_end_s).")
       .def_readonly("t_end_s", &RunResult::t_end_s, "Time of the last sample [s].")

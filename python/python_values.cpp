@@ -43,7 +43,7 @@ std::string toml_value(py::handle value, const std::string& origin) {
     const py::object plain = value.attr("tolist")();
     if (!plain.is(value)) return toml_value(plain, origin);
   }
-  throw py::type_error(origin + ": a scenario value is a bool, int, float, str or a list of [t0, t1] pairs, got " +
+  throw py::type_error(origin + ": a scenario value is a bool, int, float, str, a list of numbers or a list of [t0, t1] pairs, got " +
                        repr_text(value) + " (" + py::str(value.get_type().attr("__name__")).cast<std::string>() +
                        ")");
 }
@@ -93,6 +93,11 @@ py::object to_python(const io::FieldValue& value) {
   if (const auto* d = std::get_if<double>(&value)) return py::float_(*d);
   if (const auto* b = std::get_if<bool>(&value)) return py::bool_(*b);
   if (const auto* s = std::get_if<std::string>(&value)) return py::str(*s);
+  if (const auto* v = std::get_if<std::vector<double>>(&value)) {
+    py::list out;
+    for (const double x : *v) out.append(x);
+    return out;
+  }
   py::list windows;
   for (const auto& w : std::get<std::vector<TimeWindow>>(value)) {
     py::list pair;

@@ -7,7 +7,11 @@ add_executable(ehs_tests
   model/valve_test.cpp
   model/actuator_test.cpp
   control/robust_nn_backstepping_test.cpp
+  control/pid_test.cpp
+  control/backstepping_test.cpp
   reference/sinusoid_test.cpp
+  reference/trajectories_test.cpp
+  sim/sensor_load_test.cpp
   sim/rk4_order_test.cpp
   sim/sim_config_test.cpp
   sim/closed_loop_test.cpp
@@ -56,6 +60,11 @@ if(TARGET ehs::io)
   add_test(NAME cli.montecarlo
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/montecarlo_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.montecarlo PROPERTIES TIMEOUT 600)
+
+  # controllers and compare: every controller's series, the tables, the figures, bad input.
+  add_test(NAME cli.compare
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.compare PROPERTIES TIMEOUT 600)
 
   # The project's output-contract checker lives in shared/ beside the clone, not in the
   # repository; where it is absent this test reports "Skipped" (exit 77), not a pass.

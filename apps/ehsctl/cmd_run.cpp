@@ -34,7 +34,9 @@ void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
   const auto& m = c.outcome.metrics;
   const std::optional<double> paper = ehs::io::paper_window_error_m(s);
   fmt::print("ehsctl run: {} ({}{}), {} mode, dt = {} s{}\n", c.name, c.controller,
-             s.controller.nn_enabled ? "" : ", without NN", ehs::to_string(s.sim.mode), s.sim.dt_s,
+             s.controller_type == ehs::ControllerType::robust_nn_backstepping && !s.controller.nn_enabled
+                 ? ", without NN"
+                 : "", ehs::to_string(s.sim.mode), s.sim.dt_s,
              s.sim.mode == ehs::SimMode::sampled ? fmt::format(", T_s = {} s", s.sim.sample_time_s)
                                                  : std::string());
   fmt::print("  {:<26}{:>10.4f} mm\n", "max |e|", m.max_abs_error_m * 1e3);

@@ -108,12 +108,13 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
   parallel_for(o.runs, threads, [&](std::size_t i) {
     Scenario s = scenario;
     RunStream stream(o.seed, i);
+    s.nominal_plant = scenario.nominal();  // the model-based controllers keep the nominal plant
     s.plant = draw_plant(scenario.plant, scenario.uncertainty, stream);
     Row row;
     row.index = i;
     row.plant = s.plant;
     NullSink sink;
-    const auto out = run_scenario(s, sink);
+    const auto out = run_scenario(s, sink, i);
     row.sim = out.sim;
     row.metrics = out.metrics;
     std::string text = row_text(row);
@@ -174,7 +175,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
   const nlohmann::json summary = {{"ehsctl_version", EHS_VERSION},
                                   {"study", "montecarlo"},
                                   {"scenario", scenario.name},
-                                  {"controller", "robust_nn_backstepping"},
+                                  {"controller", std::string(to_string(scenario.controller_type))},
                                   {"nn_enabled", scenario.controller.nn_enabled},
                                   {"runs", o.runs},
                                   {"failed_runs", r.failed},

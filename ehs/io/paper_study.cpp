@@ -8,8 +8,8 @@
 namespace ehs::io {
 
 std::optional<double> paper_window_error_m(const Scenario& scenario) {
-  static constexpr std::array<std::string_view, 5> kStudy = {"plant", "valve", "controller", "reference",
-                                                            "initial_state"};
+  static constexpr std::array<std::string_view, 7> kStudy = {"plant", "valve", "controller", "reference",
+                                                            "initial_state", "load", "sensor"};
   static constexpr std::array<std::string_view, 1> kCase = {"controller.nn_enabled"};
   if (!same_values(scenario, paper_scenario(true), kStudy, kCase)) return std::nullopt;
   return scenario.controller.nn_enabled ? kPaperWindowErrorProposedM : kPaperWindowErrorWithoutNnM;

@@ -47,6 +47,9 @@ std::string kind_text(const FieldSpec& f) {
     }
     case ValueKind::windows: return "must be an array of [t0, t1] pairs in s, e.g. [[22.0, 23.0]]";
     case ValueKind::spread: return "must be a string such as \"uniform 20%\" or \"normal 5%\"";
+    case ValueKind::numbers:
+      return f.unit == "-" ? "must be an array of numbers, e.g. [1.0, 2.0]"
+                           : fmt::format("must be an array of numbers in {}, e.g. [0.01, 0.02]", f.unit);
   }
   return "has the wrong type";
 }
@@ -118,6 +121,18 @@ bool convert(const FieldSpec& f, const toml::node& n, FieldValue& out) {
         windows.push_back(w);
       }
       out = std::move(windows);
+      return true;
+    }
+    case ValueKind::numbers: {
+      const auto* arr = n.as_array();
+      if (arr == nullptr || arr->size() > 1024) return false;
+      std::vector<double> values;
+      for (const auto& item : *arr) {
+        double d = 0.0;
+        if (!number_of(&item, d)) return false;
+        values.push_back(d);
+      }
+      out = std::move(values);
       return true;
     }
   }
@@ -202,7 +217,8 @@ std::string location_of(std::string_view source, const toml::source_region& r) {
 // Gathers the scenario, what set each key, and every problem.
 class Builder {
  public:
-  explicit Builder(std::string_view source) : source_(source), scenario_(paper_scenario(true)) {
+  Builder(std::string_view source, std::filesystem::path base_dir)
+      : source_(source), base_dir_(std::move(base_dir)), scenario_(paper_scenario(true)) {
     scenario_.name = "paper";
   }
 
@@ -271,13 +287,19 @@ class Builder {
     if (set_keys_.count("controller.valve_law") == 0) {
       scenario_.controller.valve_law = scenario_.plant.valve_law;
     }
+    if (scenario_.reference.type == ReferenceType::csv && !scenario_.reference.file.empty()) load_reference_table();
     {
       // Values are checked even when some keys were rejected above (those keep their
       // defaults), so that one pass reports every problem of the file.
       check::Problems problems;
       scenario_.validate(problems);
       for (const auto& p : problems.items()) {
-        std::string key = p.field.substr(0, p.field.find('['));
+        std::string key = p.field.substr(0, p.field.find_first_of("[:"));
+        if (is_section(key)) {  // a problem of a whole section (the stroke, the sensor's mode)
+          error(std::string(source_), key, p.message());
+          continue;
+        }
+        if (key == "reference.file" && table_failed_) continue;  // reading it already failed, and said why
         const auto it = where_set_.find(key);
         const bool user_set = it != where_set_.end();
         error(user_set ? it->second : std::string(source_), key,
@@ -299,6 +321,68 @@ class Builder {
   }
 
  private:
+  // reference.type = "csv": reads reference.file (relative to the scenario's directory) into
+  // the table, and stores the path as resolved so that to_toml() round-trips. Rows are
+  // "t, y_d" in s and m; a first row that is not numbers is a header; '#' starts a comment.
+  void load_reference_table() {
+    namespace fs = std::filesystem;
+    auto& ref = scenario_.reference;
+    const auto it = where_set_.find("reference.file");
+    const std::string where = it != where_set_.end() ? it->second : std::string(source_);
+    fs::path path(ref.file);
+    if (path.is_relative()) path = base_dir_ / path;
+    path = path.lexically_normal();
+    ref.file = path.string();
+    std::ifstream in(path);
+    table_failed_ = true;  // until the whole file has been read
+    if (!in) {
+      error(where, "reference.file",
+            fmt::format("reference.file = \"{}\": cannot read it: {}", path.string(), std::strerror(errno)));
+      return;
+    }
+    TableParams table;
+    std::string line;
+    std::size_t line_no = 0;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      const auto comma = line.find(',');
+      double t = 0.0;
+      double y = 0.0;
+      bool ok = comma != std::string::npos;
+      if (ok) {
+        try {
+          std::size_t used_t = 0;
+          std::size_t used_y = 0;
+          const std::string ts = line.substr(0, comma);
+          const std::string ys = line.substr(comma + 1);
+          t = std::stod(ts, &used_t);
+          y = std::stod(ys, &used_y);
+          ok = ts.find_first_not_of(" \t", used_t) == std::string::npos &&
+               ys.find_first_not_of(" \t\r", used_y) == std::string::npos;
+        } catch (const std::exception&) {
+          ok = false;
+        }
+      }
+      if (!ok) {
+        if (table.t_s.empty() && line_no == 1) continue;  // a header
+        error(where, "reference.file",
+              fmt::format("reference.file = \"{}\": line {}: \"{}\" is not a row of two numbers t [s], y_d [m]",
+                          path.string(), line_no, line.substr(0, 60)));
+        return;
+      }
+      if (table.t_s.size() >= 1000000) {
+        error(where, "reference.file", fmt::format("reference.file = \"{}\": more than 1000000 rows", path.string()));
+        return;
+      }
+      table.t_s.push_back(t);
+      table.y_m.push_back(y);
+    }
+    ref.table = std::move(table);
+    table_failed_ = false;
+  }
+
   // (line, column) of a "file:line:column" location; file-level problems (no position) come
   // after the file's lines, and overrides after those, in the order they were given.
   std::pair<long, long> position(const std::string& location) const {
@@ -409,6 +493,8 @@ class Builder {
   }
 
   std::string source_;
+  std::filesystem::path base_dir_;
+  bool table_failed_ = false;
   Scenario scenario_;
   std::set<std::string> set_keys_;
   std::map<std::string, std::string> where_set_;
@@ -429,9 +515,10 @@ std::string Diagnostic::message() const { return location + ": " + text; }
 ScenarioError::ScenarioError(std::vector<Diagnostic> diagnostics)
     : std::invalid_argument(join_lines(diagnostics)), diagnostics_(std::move(diagnostics)) {}
 
-Scenario parse_scenario(std::string_view toml, std::string_view source,
-                        std::span<const Override> overrides, bool allow_empty) {
-  Builder b(source);
+namespace {
+Scenario parse_in(std::string_view toml, std::string_view source, std::span<const Override> overrides,
+                  bool allow_empty, const std::filesystem::path& base_dir) {
+  Builder b(source, base_dir);
   std::uint32_t code_point = 0;
   if (const auto [line, column] = non_ascii_outside_comments(toml, code_point); line != 0) {
     throw ScenarioError({{fmt::format("{}:{}:{}", source, line, column), "",
@@ -454,6 +541,12 @@ Scenario parse_scenario(std::string_view toml, std::string_view source,
   b.add_table(root);
   for (const auto& o : overrides) b.add_override(o);
   return b.finish();
+}
+}  // namespace
+
+Scenario parse_scenario(std::string_view toml, std::string_view source, std::span<const Override> overrides,
+                        bool allow_empty) {
+  return parse_in(toml, source, overrides, allow_empty, std::filesystem::path());
 }
 
 Scenario builtin_scenario(std::span<const Override> overrides) {
@@ -490,7 +583,7 @@ Scenario load_scenario(const std::filesystem::path& file, std::span<const Overri
       throw ScenarioError({{name, "", fmt::format("a scenario file must be at most {} bytes", kMaxFileBytes)}});
     }
   }
-  return parse_scenario(text, name, overrides);
+  return parse_in(text, name, overrides, /*allow_empty=*/false, file.parent_path());
 }
 
 std::string to_toml(const Scenario& scenario) {

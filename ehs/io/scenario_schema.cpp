@@ -42,6 +42,32 @@ FieldSpec choice(std::string_view section, std::string_view key, std::string_vie
   return f;
 }
 
+// An array-of-numbers field bound to one std::vector<double> of the Scenario.
+template <typename Access>
+FieldSpec numbers(std::string_view section, std::string_view key, std::string_view unit,
+                  std::string_view allowed, std::string_view doc, Access access) {
+  FieldSpec f;
+  f.section = section;
+  f.key = key;
+  f.kind = ValueKind::numbers;
+  f.unit = unit;
+  f.allowed = allowed;
+  f.doc = doc;
+  f.get = [access](const Scenario& s) -> FieldValue { return access(const_cast<Scenario&>(s)); };
+  f.set = [access](Scenario& s, const FieldValue& v) { access(s) = std::get<std::vector<double>>(v); };
+  return f;
+}
+
+// A choice field for an enum with to_string() and a parser.
+template <typename Access, typename Parse>
+FieldSpec enum_choice(std::string_view section, std::string_view key, std::string_view doc,
+                      std::vector<std::string_view> choices, Access access, Parse parse) {
+  return choice(
+      section, key, doc, std::move(choices),
+      [access](const Scenario& s) -> FieldValue { return std::string(to_string(access(const_cast<Scenario&>(s)))); },
+      [access, parse](Scenario& s, const FieldValue& v) { access(s) = parse(std::get<std::string>(v)); });
+}
+
 std::vector<FieldSpec> make_fields() {
   std::vector<FieldSpec> f;
   // ---- top level
@@ -79,6 +105,24 @@ std::vector<FieldSpec> make_fields() {
                      [](Scenario& s) -> double& { return s.plant.oil_density_kg_m3; }));
   f.push_back(number("plant", "supply_pressure_pa", "Pa", "> 0", "Supply pressure p_s (eq. 2); 40e5 = 40 bar.",
                      [](Scenario& s) -> double& { return s.plant.supply_pressure_pa; }));
+  f.push_back(number("plant", "stroke_m", "m", "> 0",
+                     "Piston stroke: y_d must stay in [0, stroke_m] over the horizon, or the scenario is refused.",
+                     [](Scenario& s) -> double& { return s.stroke_m; }));
+  // ---- [load]: F_L(t) on top of plant.load_force_n
+  f.push_back(enum_choice("load", "type",
+                          "External load F_L(t) = plant.load_force_n + \"constant\": 0, \"step\": step_n from "
+                          "step_time_s on, \"sinusoid\": amplitude_n·sin(2π frequency_hz t). The controllers "
+                          "do not know it.",
+                          {"constant", "step", "sinusoid"}, [](Scenario& s) -> LoadType& { return s.load.type; },
+                          parse_load_type));
+  f.push_back(number("load", "step_n", "N", "finite", "Load step ΔF (load.type = \"step\").",
+                     [](Scenario& s) -> double& { return s.load.step_n; }));
+  f.push_back(number("load", "step_time_s", "s", ">= 0", "Time of the load step.",
+                     [](Scenario& s) -> double& { return s.load.step_time_s; }));
+  f.push_back(number("load", "amplitude_n", "N", "finite", "Amplitude of the sinusoidal load.",
+                     [](Scenario& s) -> double& { return s.load.amplitude_n; }));
+  f.push_back(number("load", "frequency_hz", "Hz", ">= 0", "Frequency of the sinusoidal load.",
+                     [](Scenario& s) -> double& { return s.load.frequency_hz; }));
   // ---- [valve]: the servo-valve and its saturation, eqs. (2), (8)
   f.push_back(choice("valve", "law",
                      "Load-flow law: \"signed\" = √(p_s − sgn(x_v)·p_L), flow reverses with the spool "
@@ -95,9 +139,11 @@ std::vector<FieldSpec> make_fields() {
   f.push_back(number("valve", "spool_upper_m", "m", "> 0", "Upper spool limit u_u of sat(u) (eq. 8).",
                      [](Scenario& s) -> double& { return s.plant.spool.upper_m; }));
   // ---- [controller]: eqs. (11)-(27)
-  f.push_back(choice("controller", "type", "The control law.", {"robust_nn_backstepping"},
-                     [](const Scenario&) -> FieldValue { return std::string(RobustNnBackstepping::kName); },
-                     [](Scenario&, const FieldValue&) {}));
+  f.push_back(enum_choice("controller", "type",
+                          "The control law (`ehsctl controllers`). [controller] holds the paper's gains; "
+                          "[pid], [backstepping] and [aux_backstepping] hold the others'.",
+                          {"robust_nn_backstepping", "robust_backstepping", "pid", "backstepping", "aux_backstepping"},
+                          [](Scenario& s) -> ControllerType& { return s.controller_type; }, parse_controller_type));
   {
     FieldSpec nn;
     nn.section = "controller";
@@ -150,18 +196,96 @@ std::vector<FieldSpec> make_fields() {
                      "Valve law the controller's θ_z0 assumes; defaults to valve.law.", {"signed", "unsigned"},
                      [](const Scenario& s) -> FieldValue { return std::string(to_string(s.controller.valve_law)); },
                      [](Scenario& s, const FieldValue& v) { s.controller.valve_law = parse_valve_law(std::get<std::string>(v)); }));
+  // ---- [pid]: ehs/core/control/pid.hpp
+  f.push_back(number("pid", "k_p", "m/m", ">= 0", "Proportional gain K_p.",
+                     [](Scenario& s) -> double& { return s.pid.k_p; }));
+  f.push_back(number("pid", "k_i", "1/s", ">= 0", "Integral gain K_i.",
+                     [](Scenario& s) -> double& { return s.pid.k_i; }));
+  f.push_back(number("pid", "k_d", "s", ">= 0", "Derivative gain K_d.",
+                     [](Scenario& s) -> double& { return s.pid.k_d; }));
+  f.push_back(number("pid", "derivative_filter_rad_s", "rad/s", "> 0; <= 1/sample_time_s in sampled mode",
+                     "Bandwidth N of the derivative filter K_d s/(1 + s/N).",
+                     [](Scenario& s) -> double& { return s.pid.derivative_filter_rad_s; }));
+  f.push_back(number("pid", "feedforward_s", "s", ">= 0", "Velocity feed-forward K_ff: u += K_ff·ẏ_d.",
+                     [](Scenario& s) -> double& { return s.pid.feedforward_s; }));
+  f.push_back(enum_choice("pid", "anti_windup",
+                          "\"back_calculation\": dx_I/dt += (sat v − v)/T_t; \"clamping\": no integration while "
+                          "it deepens saturation; \"none\".",
+                          {"back_calculation", "clamping", "none"},
+                          [](Scenario& s) -> AntiWindup& { return s.pid.anti_windup; }, parse_anti_windup));
+  f.push_back(number("pid", "tracking_time_s", "s", "> 0", "Back-calculation time constant T_t.",
+                     [](Scenario& s) -> double& { return s.pid.tracking_time_s; }));
+  // ---- [backstepping]: ehs/core/control/backstepping.hpp (also aux_backstepping's stages)
+  f.push_back(number("backstepping", "c1_per_s", "1/s", "> 0", "Position-stage gain c1.",
+                     [](Scenario& s) -> double& { return s.backstepping.c1_per_s; }));
+  f.push_back(number("backstepping", "c2_per_s", "1/s", "> 0", "Velocity-stage gain c2.",
+                     [](Scenario& s) -> double& { return s.backstepping.c2_per_s; }));
+  f.push_back(number("backstepping", "c3_per_s", "1/s", "> 0", "Pressure-stage gain c3.",
+                     [](Scenario& s) -> double& { return s.backstepping.c3_per_s; }));
+  f.push_back(number("backstepping", "theta_floor_pa", "Pa", "> 0",
+                     "Floor on p_s − sgn(u)·p_L in the valve gain, keeps u finite.",
+                     [](Scenario& s) -> double& { return s.backstepping.theta_floor_pa; }));
+  // ---- [aux_backstepping]: ehs/core/control/aux_backstepping.hpp
+  f.push_back(number("aux_backstepping", "c_lambda_per_s", "1/s", "> 0",
+                     "Decay rate c_λ of the auxiliary state λ.",
+                     [](Scenario& s) -> double& { return s.aux_backstepping.c_lambda_per_s; }));
+  f.push_back(number("aux_backstepping", "mu_pa", "Pa", "> 0, or inf",
+                     "|λ| from which Chen, Ge & Ren's boundedness term acts; inf (the default) turns it off.",
+                     [](Scenario& s) -> double& { return s.aux_backstepping.mu_pa; }));
   // ---- [reference]: y_d and its derivatives
-  f.push_back(choice("reference", "type", "The reference trajectory: y_d = offset + amplitude·sin(2π f t + phase).",
-                     {"sinusoid"}, [](const Scenario&) -> FieldValue { return std::string("sinusoid"); },
-                     [](Scenario&, const FieldValue&) {}));
-  f.push_back(number("reference", "offset_m", "m", "finite", "Offset c of y_d.",
+  f.push_back(enum_choice("reference", "type",
+                          "The reference y_d: \"sinusoid\" offset + amplitude·sin(2π f t + phase); \"multisine\" "
+                          "offset + Σ amplitudes·sin(2π frequencies t + phases); \"chirp\" from frequency_hz to "
+                          "end_frequency_hz over sweep_duration_s; \"scurve\" jerk-limited moves through "
+                          "waypoints_m; \"step\" steps through waypoints_m every dwell_s, prefiltered; "
+                          "\"csv\" samples read from file.",
+                          {"sinusoid", "multisine", "scurve", "step", "chirp", "csv"},
+                          [](Scenario& s) -> ReferenceType& { return s.reference.type; }, parse_reference_type));
+  f.push_back(number("reference", "offset_m", "m", "finite", "Offset c of y_d (sinusoid, multisine, chirp).",
                      [](Scenario& s) -> double& { return s.reference.offset_m; }));
-  f.push_back(number("reference", "amplitude_m", "m", "finite", "Amplitude a of y_d.",
+  f.push_back(number("reference", "amplitude_m", "m", "finite", "Amplitude a of y_d (sinusoid, chirp).",
                      [](Scenario& s) -> double& { return s.reference.amplitude_m; }));
-  f.push_back(number("reference", "frequency_hz", "Hz", ">= 0", "Frequency f of y_d.",
+  f.push_back(number("reference", "frequency_hz", "Hz", ">= 0", "Frequency f of y_d (sinusoid; chirp: start).",
                      [](Scenario& s) -> double& { return s.reference.frequency_hz; }));
-  f.push_back(number("reference", "phase_rad", "rad", "finite", "Phase φ of y_d.",
+  f.push_back(number("reference", "phase_rad", "rad", "finite", "Phase φ of y_d (sinusoid, chirp).",
                      [](Scenario& s) -> double& { return s.reference.phase_rad; }));
+  f.push_back(numbers("reference", "amplitudes_m", "m", "1-16 finite values", "Multisine amplitudes.",
+                      [](Scenario& s) -> std::vector<double>& { return s.reference.amplitudes_m; }));
+  f.push_back(numbers("reference", "frequencies_hz", "Hz", "> 0, as many as amplitudes_m", "Multisine frequencies.",
+                      [](Scenario& s) -> std::vector<double>& { return s.reference.frequencies_hz; }));
+  f.push_back(numbers("reference", "phases_rad", "rad", "[] (all 0) or as many as amplitudes_m",
+                      "Multisine phases.", [](Scenario& s) -> std::vector<double>& { return s.reference.phases_rad; }));
+  f.push_back(number("reference", "end_frequency_hz", "Hz", ">= 0", "Chirp: frequency at the end of the sweep.",
+                     [](Scenario& s) -> double& { return s.reference.end_frequency_hz; }));
+  f.push_back(number("reference", "sweep_duration_s", "s", "> 0", "Chirp: duration of the sweep; f stays at the end value after it.",
+                     [](Scenario& s) -> double& { return s.reference.sweep_duration_s; }));
+  f.push_back(numbers("reference", "waypoints_m", "m", "at least 1 finite value",
+                      "scurve, step: the positions visited in turn, the first held from t = 0.",
+                      [](Scenario& s) -> std::vector<double>& { return s.reference.waypoints_m; }));
+  f.push_back(number("reference", "dwell_s", "s", ">= 0 (scurve), > 0 (step)",
+                     "scurve: hold before each move; step: time between steps.",
+                     [](Scenario& s) -> double& { return s.reference.dwell_s; }));
+  f.push_back(number("reference", "max_velocity_m_s", "m/s", "> 0", "scurve: v_max.",
+                     [](Scenario& s) -> double& { return s.reference.max_velocity_m_s; }));
+  f.push_back(number("reference", "max_acceleration_m_s2", "m/s²", "> 0", "scurve: a_max.",
+                     [](Scenario& s) -> double& { return s.reference.max_acceleration_m_s2; }));
+  f.push_back(number("reference", "max_jerk_m_s3", "m/s³", "> 0", "scurve: j_max.",
+                     [](Scenario& s) -> double& { return s.reference.max_jerk_m_s3; }));
+  f.push_back(number("reference", "prefilter_bandwidth_rad_s", "rad/s", "> 0",
+                     "step: ω of the prefilter ω⁴/(s + ω)⁴.",
+                     [](Scenario& s) -> double& { return s.reference.prefilter_bandwidth_rad_s; }));
+  {
+    FieldSpec file;
+    file.section = "reference";
+    file.key = "file";
+    file.kind = ValueKind::text;
+    file.unit = "-";
+    file.allowed = "a CSV file of t [s], y_d [m] rows (csv)";
+    file.doc = "csv: the samples, relative to the scenario file; a natural cubic spline gives y_d and its derivatives.";
+    file.get = [](const Scenario& s) -> FieldValue { return s.reference.file; };
+    file.set = [](Scenario& s, const FieldValue& v) { s.reference.file = std::get<std::string>(v); };
+    f.push_back(std::move(file));
+  }
   // ---- [initial_state]
   f.push_back(number("initial_state", "y_m", "m", "finite", "Initial piston position y(0).",
                      [](Scenario& s) -> double& { return s.sim.initial_state.y_m; }));
@@ -222,6 +346,23 @@ std::vector<FieldSpec> make_fields() {
          &UncertaintySpec::supply_pressure);
   spread("load_force_n", "N", "Spread of the true F_L; the paper's is 0, so give it in N (\"uniform 50\").",
          &UncertaintySpec::load_force);
+  // ---- [sensor]: sampled mode only (ehs/core/sim/sensor.hpp)
+  f.push_back(number("sensor", "noise_y_m", "m", ">= 0", "σ of Gaussian noise on the measured y.",
+                     [](Scenario& s) -> double& { return s.sensor.noise_y_m; }));
+  f.push_back(number("sensor", "noise_v_m_s", "m/s", ">= 0", "σ of Gaussian noise on the measured ẏ.",
+                     [](Scenario& s) -> double& { return s.sensor.noise_v_m_s; }));
+  f.push_back(number("sensor", "noise_p_L_pa", "Pa", ">= 0", "σ of Gaussian noise on the measured p_L.",
+                     [](Scenario& s) -> double& { return s.sensor.noise_p_L_pa; }));
+  f.push_back(number("sensor", "quantum_y_m", "m", ">= 0", "ADC step on y (0: none).",
+                     [](Scenario& s) -> double& { return s.sensor.quantum_y_m; }));
+  f.push_back(number("sensor", "quantum_v_m_s", "m/s", ">= 0", "ADC step on ẏ (0: none).",
+                     [](Scenario& s) -> double& { return s.sensor.quantum_v_m_s; }));
+  f.push_back(number("sensor", "quantum_p_L_pa", "Pa", ">= 0", "ADC step on p_L (0: none).",
+                     [](Scenario& s) -> double& { return s.sensor.quantum_p_L_pa; }));
+  f.push_back(number("sensor", "delay_samples", "-", "0 or 1", "Measurement delay in controller periods.",
+                     [](Scenario& s) -> double& { return s.sensor.delay_samples; }));
+  f.push_back(number("sensor", "seed", "-", "integer in [0, 2^53]", "Seed of the sensor noise.",
+                     [](Scenario& s) -> double& { return s.sensor.seed; }));
   // ---- [metrics]
   {
     FieldSpec w;
@@ -235,6 +376,10 @@ std::vector<FieldSpec> make_fields() {
     w.set = [](Scenario& s, const FieldValue& v) { s.windows = std::get<std::vector<TimeWindow>>(v); };
     f.push_back(std::move(w));
   }
+  f.push_back(number("metrics", "final_cycle_s", "s", ">= 0",
+                     "Length of the final window of e_F; 0: the reference's cycle (1/f; scurve: last move and "
+                     "dwell; step: one dwell), or the last 10 % of the horizon when it has none.",
+                     [](Scenario& s) -> double& { return s.final_cycle_s; }));
   return f;
 }
 
@@ -339,6 +484,11 @@ std::string toml_text(const FieldValue& value) {
   if (const auto* d = std::get_if<double>(&value)) return number_text(*d);
   if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
   if (const auto* s = std::get_if<std::string>(&value)) return quoted(*s);  // also spreads
+  if (const auto* v = std::get_if<std::vector<double>>(&value)) {
+    std::string out(1, '[');
+    for (std::size_t i = 0; i < v->size(); ++i) out.append(i == 0 ? "" : ", ").append(number_text((*v)[i]));
+    return out + "]";
+  }
   const auto& windows = std::get<std::vector<TimeWindow>>(value);
   std::string out(1, '[');
   for (std::size_t i = 0; i < windows.size(); ++i) {

@@ -25,9 +25,10 @@ enum class ValueKind {
   text,     ///< TOML string, any non-empty
   windows,  ///< TOML array of [t0, t1] pairs of numbers
   spread,   ///< TOML string: "none", "uniform 20%", "normal 5%", "uniform 50" (uncertainty.hpp)
+  numbers,  ///< TOML array of numbers, stored as std::vector<double>
 };
 
-using FieldValue = std::variant<double, bool, std::string, std::vector<TimeWindow>>;
+using FieldValue = std::variant<double, bool, std::string, std::vector<TimeWindow>, std::vector<double>>;
 
 struct FieldSpec {
   std::string_view section;  ///< "" for a top-level key

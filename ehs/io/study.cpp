@@ -13,7 +13,7 @@ CaseRun run_case(const CaseSpec& spec) {
   CaseRun out;
   CaseSummary& c = out.summary;
   c.name = spec.name;
-  c.controller = std::string(RobustNnBackstepping::kName);
+  c.controller = std::string(to_string(spec.scenario.controller_type));
   c.scenario = spec.scenario;
   c.timeseries = spec.timeseries_in_summary;
   const auto t0 = std::chrono::steady_clock::now();
@@ -50,9 +50,11 @@ void commit_cases(std::vector<CaseRun>& runs, const std::filesystem::path& summa
 std::vector<Scenario> paper_cases(const Scenario& base) {
   Scenario with = base;
   with.name = "proposed";
+  with.controller_type = ControllerType::robust_nn_backstepping;
   with.controller.nn_enabled = true;
   Scenario without = base;
   without.name = "without_nn";
+  without.controller_type = ControllerType::robust_nn_backstepping;
   without.controller.nn_enabled = false;
   return {with, without};
 }

@@ -32,6 +32,9 @@ json to_json(const Scenario& s) {
       value = *b;
     } else if (const auto* t = std::get_if<std::string>(&v)) {
       value = *t;
+    } else if (const auto* n = std::get_if<std::vector<double>>(&v)) {
+      value = json::array();
+      for (const double x : *n) value.push_back(number_or_null(x));
     } else {
       value = json::array();
       for (const auto& w : std::get<std::vector<TimeWindow>>(v)) value.push_back({w.t0_s, w.t1_s});
@@ -62,10 +65,20 @@ json to_json(const Metrics& m) {
           {"saturation_entries", m.saturation_entries},
           {"duration_s", m.duration_s},
           {"samples", m.samples},
+          {"control_energy_m2_s", m.control_energy_m2_s},
+          {"chattering_index", m.chattering_index},
+          {"final_cycle",
+           {{"t0", m.final_cycle.t0_s},
+            {"t1", m.final_cycle.t1_s},
+            {"max_abs_error_m", m.final_cycle.max_abs_error_m},
+            {"rms_error_m", m.final_cycle.rms_error_m},
+            {"samples", m.final_cycle.samples}}},
           {"windows", windows}};
 }
 
 }  // namespace
+
+std::string metrics_json(const Metrics& metrics) { return to_json(metrics).dump(); }
 
 std::string summary_json(const std::vector<CaseSummary>& cases, const std::string& extra_json) {
   json out;

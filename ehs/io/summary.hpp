@@ -23,6 +23,10 @@ struct CaseSummary {
 
 /// The JSON text of summary.json for these cases. `extra_json`, when not empty, is a JSON
 /// object whose members are added at the top level (e.g. a comparison with the paper).
+/// A case's "metrics" object of summary.json, alone, as JSON text (the Python module's
+/// metrics dict is this, parsed, so the two cannot drift apart).
+[[nodiscard]] std::string metrics_json(const Metrics& metrics);
+
 [[nodiscard]] std::string summary_json(const std::vector<CaseSummary>& cases,
                                        const std::string& extra_json = "");
 

@@ -78,3 +78,32 @@ TEST(Metrics, EmptyIsZero) {
 
 }  // namespace
 }  // namespace ehs
+
+namespace ehs {
+namespace {
+
+TEST(Metrics, ControlEnergyChatteringAndFinalCycleByHand) {
+  // u = ±2 mm alternating at the output samples t = 0, 1, 2, 3 (all outputs), e = t mm.
+  // ∫u² dt by the trapezoid: u² = 4e-6 throughout → 4e-6·3 = 1.2e-5 m²·s.
+  // Δu = ∓4 mm three times: L2[Δu]/L2[u] = √(3·16e-6)/√(4·4e-6) = √3.
+  // Final cycle [2, 3]: max |e| = 3 mm.
+  MetricsAccumulator acc({}, TimeWindow{2.0, 3.0});
+  for (int k = 0; k < 4; ++k) acc.add(k, 1e-3 * k, k % 2 == 0 ? 2e-3 : -2e-3, false, true);
+  const Metrics m = acc.result();
+  EXPECT_NEAR(m.control_energy_m2_s, 1.2e-5, 1e-20);
+  EXPECT_NEAR(m.chattering_index, std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(m.final_cycle.max_abs_error_m, 3e-3, 1e-18);
+  EXPECT_EQ(m.final_cycle.samples, 2u);
+}
+
+TEST(Metrics, ChatteringUsesOnlyOutputSamples) {
+  // Steps between outputs do not count: u jumps at t = 0.5 (not an output) and is back at 1.
+  MetricsAccumulator acc;
+  acc.add(0.0, 0.0, 1e-3, false, true);
+  acc.add(0.5, 0.0, -1e-3, false, false);
+  acc.add(1.0, 0.0, 1e-3, false, true);
+  EXPECT_EQ(acc.result().chattering_index, 0.0);
+}
+
+}  // namespace
+}  // namespace ehs

@@ -246,3 +246,38 @@ TEST(ScenarioSchema, KeysAreUniqueAndEveryNumberHasAUnit) {
 
 }  // namespace
 }  // namespace ehs::io
+
+namespace ehs::io {
+namespace {
+
+TEST(ScenarioFile, CsvReferenceIsReadRelativeToTheFileAndRoundTrips) {
+  const std::string file = std::string(EHS_SOURCE_DIR) + "/tests/data/reference/good_reference.toml";
+  const Scenario s = load_scenario(file);
+  ASSERT_EQ(s.reference.type, ReferenceType::csv);
+  // good.csv: a header, then (0, 10 mm), (1, 10 mm), (2, 30 mm), (3, 30 mm)
+  ASSERT_EQ(s.reference.table.t_s.size(), 4u);
+  EXPECT_EQ(s.reference.table.y_m[2], 0.03);
+  EXPECT_NE(s.reference.file.find("tests/data/reference/good.csv"), std::string::npos);
+  const Scenario again = parse_scenario(to_toml(s), "round trip");
+  EXPECT_EQ(again.reference.table.t_s, s.reference.table.t_s);
+  EXPECT_EQ(again.reference.table.y_m, s.reference.table.y_m);
+}
+
+TEST(ScenarioFile, NewSectionsParse) {
+  const Scenario s = parse_scenario(
+      "[controller]\ntype = \"aux_backstepping\"\n[pid]\nanti_windup = \"clamping\"\n"
+      "[reference]\ntype = \"multisine\"\namplitudes_m = [0.01, 2e-3]\nfrequencies_hz = [0.2, 1]\n"
+      "[load]\ntype = \"step\"\nstep_n = 150\nstep_time_s = 10\n"
+      "[simulation]\nmode = \"sampled\"\n[sensor]\nquantum_y_m = 1e-6\ndelay_samples = 1\n",
+      "new.toml");
+  EXPECT_EQ(s.controller_type, ControllerType::aux_backstepping);
+  EXPECT_EQ(s.pid.anti_windup, AntiWindup::clamping);
+  EXPECT_EQ(s.reference.frequencies_hz, (std::vector<double>{0.2, 1.0}));  // the integer 1 is read as 1.0
+  EXPECT_EQ(s.load.step_n, 150.0);
+  EXPECT_EQ(s.sensor.delay_samples, 1.0);
+  const Scenario again = parse_scenario(to_toml(s), "round trip");
+  EXPECT_EQ(to_toml(again), to_toml(s));
+}
+
+}  // namespace
+}  // namespace ehs::io

@@ -2,6 +2,8 @@
 // Drake's allocation-counting test around Simulator::AdvanceTo(). This executable replaces the
 // global operator new, so it is built alone.
 #include <atomic>
+#include <cmath>
+#include <string>
 #include <cstdlib>
 #include <new>
 
@@ -68,7 +70,7 @@ void expect_no_allocations(const Scenario& s) {
     EXPECT_EQ(scope.count(), 0) << "heap allocations during the " << to_string(s.sim.mode) << " run";
   }
   EXPECT_EQ(r.status, SimStatus::ok);
-  EXPECT_EQ(sink.n, 40001);  // every 1 ms of 40 s
+  EXPECT_EQ(sink.n, static_cast<int>(std::lround(s.sim.duration_s / s.sim.output_interval_s)) + 1);  // every 1 ms
 }
 
 TEST(Allocations, NoneDuringTheContinuousPaperRun) { expect_no_allocations(paper_scenario(true)); }
@@ -84,6 +86,48 @@ TEST(Allocations, NoneDuringTheSampledPaperRun) {
   s.sim.mode = SimMode::sampled;
   s.sim.sample_time_s = 1e-4;
   expect_no_allocations(s);
+}
+
+// Every other controller, with a harder reference, a load step and (sampled) a noisy,
+// quantised, delayed sensor: dopri5 continuous and sampled.
+TEST(Allocations, NoneForEveryControllerReferenceAndSensor) {
+  for (const auto type : kAllControllers) {
+    for (const auto ref : {ReferenceType::multisine, ReferenceType::scurve, ReferenceType::chirp}) {
+      Scenario s = paper_scenario(true);
+      s.controller_type = type;
+      s.reference.type = ref;
+      s.reference.amplitude_m = 0.01;
+      s.load.type = LoadType::step;
+      s.load.step_n = 100.0;
+      s.load.step_time_s = 2.0;
+      s.sim.duration_s = 5.0;  // long enough for moves, the load step and saturation
+      s.windows = {{1.0, 2.0}};
+      s.sim.integrator = Integrator::dopri5;
+      SCOPED_TRACE(std::string(to_string(type)) + ", " + std::string(to_string(ref)));
+      expect_no_allocations(s);
+      s.sim.mode = SimMode::sampled;
+      s.sensor.noise_y_m = 1e-6;
+      s.sensor.quantum_p_L_pa = 100.0;
+      s.sensor.delay_samples = 1;
+      expect_no_allocations(s);
+    }
+  }
+}
+
+TEST(Allocations, NoneInEveryUpdate) {
+  const Scenario s = paper_scenario(true);
+  Pid pid(s.pid, s.plant.spool);
+  Backstepping bs(s.backstepping, s.plant);
+  AuxBackstepping aux(s.backstepping, s.aux_backstepping, s.plant);
+  const Sinusoid ref(SinusoidParams{});
+  CountingScope scope;
+  for (int i = 0; i < 10000; ++i) {
+    const auto r = ref.sample(1e-4 * i);
+    (void)pid.update({0.01, 0.0, 1e5}, r, 1e-4);
+    (void)bs.update({0.01, 0.0, 1e5}, r, 1e-4);
+    (void)aux.update({0.01, 0.0, 1e5}, r, 1e-4);
+  }
+  EXPECT_EQ(scope.count(), 0);
 }
 
 TEST(Allocations, NoneInUpdate) {

@@ -107,7 +107,7 @@ TEST(ClosedLoop, Dopri5StepsAdaptToTheSolution) {
   auto count = [&in_window](const Sample& x) { in_window += (x.t_s > 2.0 && x.t_s <= 3.0) ? 1u : 0u; };
   const Actuator plant(s.plant);
   const RobustNnBackstepping ctrl(s.controller);
-  const Sinusoid ref(s.reference);
+  const Sinusoid ref(s.reference.sinusoid());
   const auto res = simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count);
   EXPECT_EQ(res.status, SimStatus::ok);
   EXPECT_GE(in_window, 1000u);  // at least one step per output time

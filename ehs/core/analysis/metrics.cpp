@@ -11,12 +11,25 @@ namespace {
 constexpr double kEdgeTolS = 1e-9;
 }  // namespace
 
-MetricsAccumulator::MetricsAccumulator(std::vector<TimeWindow> windows) {
+MetricsAccumulator::MetricsAccumulator(std::vector<TimeWindow> windows, std::optional<TimeWindow> final_cycle) {
   windows_.reserve(windows.size());
   for (const auto& w : windows) windows_.push_back(WindowAcc{w});
+  if (final_cycle) final_ = WindowAcc{*final_cycle};
 }
 
-void MetricsAccumulator::add(double t_s, double e_m, bool saturated) noexcept {
+void MetricsAccumulator::add_to_window(WindowAcc& w, double t_s, double e_m, double a) const noexcept {
+  if (t_s < w.w.t0_s - kEdgeTolS || t_s > w.w.t1_s + kEdgeTolS) return;
+  w.max_abs = std::max(w.max_abs, a);
+  if (w.n == 0) {
+    w.t_first = t_s;
+  } else {
+    w.int_e2 += 0.5 * (t_s - t_prev_) * (e_prev_ * e_prev_ + e_m * e_m);
+  }
+  w.t_last = t_s;
+  ++w.n;
+}
+
+void MetricsAccumulator::add(double t_s, double e_m, double u_applied_m, bool saturated, bool at_output) noexcept {
   const double a = std::abs(e_m);
   max_abs_ = std::max(max_abs_, a);
   if (n_ == 0) {
@@ -29,22 +42,21 @@ void MetricsAccumulator::add(double t_s, double e_m, bool saturated) noexcept {
     int_abs_ += 0.5 * h * (a_prev + a);
     int_t_abs_ += 0.5 * h * (t_prev_ * a_prev + t_s * a);
     t_sat_ += 0.5 * h * ((sat_prev_ ? 1.0 : 0.0) + (saturated ? 1.0 : 0.0));
+    int_u2_ += 0.5 * h * (u_prev_ * u_prev_ + u_applied_m * u_applied_m);
     if (saturated && !sat_prev_) ++entries_;
   }
-  for (auto& w : windows_) {
-    if (t_s < w.w.t0_s - kEdgeTolS || t_s > w.w.t1_s + kEdgeTolS) continue;
-    w.max_abs = std::max(w.max_abs, a);
-    if (w.n == 0) {
-      w.t_first = t_s;
-    } else {
-      w.int_e2 += 0.5 * (t_s - t_prev_) * (e_prev_ * e_prev_ + e_m * e_m);
-    }
-    w.t_last = t_s;
-    ++w.n;
+  if (at_output) {
+    out_u2_ += u_applied_m * u_applied_m;
+    if (out_n_ > 0) out_du2_ += (u_applied_m - out_u_prev_) * (u_applied_m - out_u_prev_);
+    out_u_prev_ = u_applied_m;
+    ++out_n_;
   }
+  for (auto& w : windows_) add_to_window(w, t_s, e_m, a);
+  if (final_) add_to_window(*final_, t_s, e_m, a);
   ++n_;
   t_prev_ = t_s;
   e_prev_ = e_m;
+  u_prev_ = u_applied_m;
   sat_prev_ = saturated;
 }
 
@@ -64,13 +76,17 @@ Metrics MetricsAccumulator::result() const {
     m.rms_error_m = std::abs(e_prev_);
     m.saturation_time_fraction = sat_prev_ ? 1.0 : 0.0;
   }
-  m.windows.reserve(windows_.size());
-  for (const auto& w : windows_) {
+  m.control_energy_m2_s = int_u2_;
+  m.chattering_index = out_u2_ > 0.0 ? std::sqrt(out_du2_ / out_u2_) : 0.0;
+  auto window = [](const WindowAcc& w) {
     WindowMetrics wm{w.w.t0_s, w.w.t1_s, w.max_abs, 0.0, w.n};
     const double ws = w.t_last - w.t_first;
     wm.rms_error_m = ws > 0.0 ? std::sqrt(w.int_e2 / ws) : w.max_abs;
-    m.windows.push_back(wm);
-  }
+    return wm;
+  };
+  m.windows.reserve(windows_.size());
+  for (const auto& w : windows_) m.windows.push_back(window(w));
+  if (final_) m.final_cycle = window(*final_);
   return m;
 }
 

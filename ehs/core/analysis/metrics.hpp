@@ -6,9 +6,14 @@
 ///   max |e|,   RMS e = √(∫e² dt / T),   IAE = ∫|e| dt,   ITAE = ∫ t|e| dt,
 ///   saturation time fraction = (time with u ∉ [u_l, u_u]) / T,
 ///   saturation entries = number of transitions from inside the limits to outside,
-/// and for each window [t0, t1]: max |e| and RMS e over the samples with t0 ≤ t ≤ t1.
+///   control energy = ∫ sat(u)² dt, on the spool the valve actually sees,
+///   chattering index = L2[Δu]/L2[u] = √(Σ (u_k − u_{k−1})²) / √(Σ u_k²) over the output
+///     samples (a fixed grid, so it does not depend on the integrator's steps), again sat(u),
+/// and for each window [t0, t1]: max |e| and RMS e over the samples with t0 ≤ t ≤ t1; the
+/// final-cycle window (e_F = its max |e|) is one more, kept apart.
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 namespace ehs {
@@ -36,17 +41,22 @@ struct Metrics {
   std::size_t saturation_entries = 0;
   double duration_s = 0.0;
   std::size_t samples = 0;
+  double control_energy_m2_s = 0.0;  ///< ∫ sat(u)² dt [m²·s]
+  double chattering_index = 0.0;     ///< L2[Δu]/L2[u] over the output samples [–]; 0 when u ≡ 0
   std::vector<WindowMetrics> windows;
+  WindowMetrics final_cycle;         ///< e_F = final_cycle.max_abs_error_m (samples = 0: none)
 };
 
 class MetricsAccumulator {
  public:
-  /// Windows are fixed here; add() then never allocates.
-  explicit MetricsAccumulator(std::vector<TimeWindow> windows = {});
+  /// Windows (and the final cycle, if any) are fixed here; add() then never allocates.
+  explicit MetricsAccumulator(std::vector<TimeWindow> windows = {}, std::optional<TimeWindow> final_cycle = {});
 
-  /// One sample: time t [s] (strictly increasing), error e [m], and whether u was outside
-  /// its limits.
-  void add(double t_s, double e_m, bool saturated) noexcept;
+  /// One sample: time t [s] (strictly increasing), error e [m], the spool applied sat(u) [m],
+  /// whether u was outside its limits, and whether t is an output time (chattering index).
+  void add(double t_s, double e_m, double u_applied_m, bool saturated, bool at_output) noexcept;
+  /// The same without the spool: energy and chattering stay 0.
+  void add(double t_s, double e_m, bool saturated) noexcept { add(t_s, e_m, 0.0, saturated, false); }
 
   [[nodiscard]] Metrics result() const;
 
@@ -59,8 +69,16 @@ class MetricsAccumulator {
     double t_last = 0.0;
     std::size_t n = 0;
   };
+  void add_to_window(WindowAcc& w, double t_s, double e_m, double a) const noexcept;
   std::vector<WindowAcc> windows_;
+  std::optional<WindowAcc> final_;
   std::size_t n_ = 0;
+  double u_prev_ = 0.0;
+  double int_u2_ = 0.0;
+  double out_u2_ = 0.0;   // Σ u_k² over output samples
+  double out_du2_ = 0.0;  // Σ (u_k − u_{k−1})²
+  double out_u_prev_ = 0.0;
+  std::size_t out_n_ = 0;
   double t_first_ = 0.0;
   double t_prev_ = 0.0;
   double e_prev_ = 0.0;

@@ -38,8 +38,9 @@ struct Measurement {
          std::isfinite(r.dddy_m_s3);
 }
 
-/// The signals a controller computes in one evaluation, kept for recording. Controllers
-/// without a given quantity leave it at 0.
+/// The signals a controller computes in one evaluation, kept for recording. The fields are
+/// the paper's; another law fills e and u, and its own analogue of r, p_Ld and z where it has
+/// one (its header says which), and leaves the rest at 0.
 struct ControlSignals {
   double u_m = 0.0;          ///< Commanded spool position u, before saturation [m].
   double e_m = 0.0;          ///< Tracking error e = y_d − y, eq. (11) [m].
@@ -50,6 +51,7 @@ struct ControlSignals {
   double theta_z0 = 0.0;     ///< θ_z0 used to form u, eq. (3) / DESIGN.md §2 [√Pa].
   double sigma = 0.0;        ///< NN activation σ(z), eq. (23) [–].
   double delta_hat = 0.0;    ///< NN compensation δ̂ = ŵσ, eq. (26) [√Pa·m].
+  double w_hat = 0.0;        ///< NN weight ŵ the evaluation used, eq. (26) [m·√Pa].
   bool measurement_ok = true;  ///< false when the inputs were not finite (u is then held).
 };
 

@@ -80,6 +80,7 @@ void RobustNnBackstepping::evaluate(const Measurement& m, const ReferenceSample&
   if (!is_finite(m) || !is_finite(ref) || !std::isfinite(xc[0])) {
     out = ControlSignals{};
     out.measurement_ok = false;
+    out.w_hat = xc[0];
     dxc[0] = 0.0;
     return;
   }
@@ -109,41 +110,13 @@ void RobustNnBackstepping::evaluate(const Measurement& m, const ReferenceSample&
   out.theta_z0 = th0;
   out.sigma = sigma;
   out.delta_hat = delta_hat;
+  out.w_hat = w_hat;
   out.measurement_ok = true;
 }
 
 RobustNnBackstepping::StateVector RobustNnBackstepping::project(
     const StateVector& xc) const noexcept {
   return {std::clamp(xc[0], -c_.weight_bound, c_.weight_bound)};
-}
-
-double RobustNnBackstepping::update(const Measurement& m, const ReferenceSample& ref,
-                                    double dt_s) noexcept {
-  StateVector rate{};
-  ControlSignals s;
-  evaluate(m, ref, state_, rate, s);
-  // Finite inputs can still give a non-finite law (e.g. |ẏ| near the double's range): the
-  // output is checked too, so update() never returns NaN.
-  if (!s.measurement_ok || !std::isfinite(s.u_m) || !std::isfinite(rate[0]) ||
-      !std::isfinite(dt_s) || !(dt_s >= 0.0)) {
-    fault_ = true;
-    ++fault_count_;
-    last_.measurement_ok = false;
-    return held_u_m_;
-  }
-  state_ = project({state_[0] + dt_s * rate[0]});
-  last_ = s;
-  held_u_m_ = s.u_m;
-  fault_ = false;
-  return held_u_m_;
-}
-
-void RobustNnBackstepping::reset() noexcept {
-  state_ = initial_state();
-  last_ = ControlSignals{};
-  held_u_m_ = 0.0;
-  fault_ = false;
-  fault_count_ = 0;
 }
 
 }  // namespace ehs

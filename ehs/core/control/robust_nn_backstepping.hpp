@@ -19,6 +19,7 @@
 #include <limits>
 
 #include "ehs/core/control/controller.hpp"
+#include "ehs/core/control/sampled_controller.hpp"
 
 #include "ehs/core/validation.hpp"
 
@@ -52,10 +53,10 @@ struct RobustNnConfig {
   void validate() const;
 };
 
-class RobustNnBackstepping {
+/// The law is pure (evaluate, project); the sampled-data update() with its held output and
+/// fault handling comes from SampledController. Its one state is ŵ.
+class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
  public:
-  static constexpr std::size_t kNumStates = 1;  ///< ŵ
-  using StateVector = std::array<double, kNumStates>;
   static constexpr std::string_view kName = "robust_nn_backstepping";
 
   /// Validates `config` (throws std::invalid_argument).
@@ -87,26 +88,11 @@ class RobustNnBackstepping {
   /// Clamp ŵ into [−w̄, w̄] (the identity when the projection is off).
   [[nodiscard]] StateVector project(const StateVector& xc) const noexcept;
 
-  // ---- stateful, sampled-data use (a real valve at 1-10 kHz) ----------------------------
-  /// One control period: computes u from the measurement, then advances ŵ by explicit Euler
-  /// over dt_s (ŵ ← Proj(ŵ + dt_s dŵ/dt)). noexcept and allocation-free.
-  /// Non-finite measurement, reference or dt, or a non-finite result: the last valid u is
-  /// held, ŵ is frozen, and fault() becomes true until the next valid update.
-  double update(const Measurement& m, const ReferenceSample& ref, double dt_s) noexcept;
-  /// Back to ŵ(0), u = 0, no fault.
-  void reset() noexcept;
-  [[nodiscard]] double w_hat() const noexcept { return state_[0]; }
-  [[nodiscard]] const ControlSignals& signals() const noexcept { return last_; }
-  [[nodiscard]] bool fault() const noexcept { return fault_; }
-  [[nodiscard]] std::size_t fault_count() const noexcept { return fault_count_; }
+  /// ŵ after the last sampled-data update().
+  [[nodiscard]] double w_hat() const noexcept { return states()[0]; }
 
  private:
   RobustNnConfig c_;
-  StateVector state_{};
-  ControlSignals last_{};
-  double held_u_m_ = 0.0;
-  bool fault_ = false;
-  std::size_t fault_count_ = 0;
 };
 
 static_assert(ContinuousController<RobustNnBackstepping>);

@@ -31,8 +31,9 @@ void ActuatorParams::validate(check::Problems& problems) const {
 
 void ActuatorParams::validate() const { check::throw_if_invalid(*this); }
 
-Actuator::Actuator(const ActuatorParams& params) : p_(params) {
+Actuator::Actuator(const ActuatorParams& params, const LoadProfile& load) : p_(params), load_(load) {
   p_.validate();
+  load_.validate();
   inv_mass_ = 1.0 / p_.mass_kg;
   pressure_gain_ = 4.0 * p_.bulk_modulus_pa / p_.half_volume_m3;
   flow_gain_ = p_.discharge_coeff * p_.area_gradient_m / std::sqrt(p_.oil_density_kg_m3);
@@ -45,10 +46,19 @@ double Actuator::valve_flow(double u_m, double p_L_pa) const noexcept {
 }
 
 void Actuator::derivatives(const State& x, double u_m, StateDerivative& dxdt) const noexcept {
+  derivatives_with_load(x, u_m, p_.load_force_n, dxdt);
+}
+
+void Actuator::derivatives(double t_s, const State& x, double u_m, StateDerivative& dxdt) const noexcept {
+  derivatives_with_load(x, u_m, load_.force_n(t_s, p_.load_force_n), dxdt);
+}
+
+void Actuator::derivatives_with_load(const State& x, double u_m, double load_force_n,
+                                     StateDerivative& dxdt) const noexcept {
   dxdt.dy_m_s = x.v_m_s;
   // Eq. (1): m ÿ = −b ẏ − k y + A_p p_L − F_L
   dxdt.dv_m_s2 = inv_mass_ * (-p_.damping_n_s_m * x.v_m_s - p_.stiffness_n_m * x.y_m +
-                              p_.piston_area_m2 * x.p_L_pa - p_.load_force_n);
+                              p_.piston_area_m2 * x.p_L_pa - load_force_n);
   // Eq. (2): ṗ_L = 4β_e/V_t (−A_p ẏ − C_tl p_L + Q)
   dxdt.dp_L_pa_s = pressure_gain_ * (-p_.piston_area_m2 * x.v_m_s -
                                      p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa));

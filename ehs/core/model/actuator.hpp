@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 
+#include "ehs/core/model/load.hpp"
 #include "ehs/core/model/valve.hpp"
 
 #include "ehs/core/validation.hpp"
@@ -55,13 +56,21 @@ struct StateDerivative {
 /// The actuator: validated parameters plus the right-hand side of eqs. (1)-(2).
 class Actuator {
  public:
-  /// Validates `params` (throws std::invalid_argument) and precomputes constant groups.
-  explicit Actuator(const ActuatorParams& params);
+  /// Validates `params` and `load` (throws std::invalid_argument) and precomputes constant
+  /// groups. F_L(t) = load.force_n(t, params.load_force_n).
+  explicit Actuator(const ActuatorParams& params, const LoadProfile& load = {});
 
   [[nodiscard]] const ActuatorParams& params() const noexcept { return p_; }
+  [[nodiscard]] const LoadProfile& load() const noexcept { return load_; }
 
-  /// Right-hand side of eqs. (1)-(2) for a commanded spool u [m]; sat(u) is applied here.
+  /// Right-hand side of eqs. (1)-(2) for a commanded spool u [m] and the constant load
+  /// plant.load_force_n; sat(u) is applied here.
   void derivatives(const State& x, double u_m, StateDerivative& dxdt) const noexcept;
+  /// The same at time t, with the load F_L(t) of the profile.
+  void derivatives(double t_s, const State& x, double u_m, StateDerivative& dxdt) const noexcept;
+  /// Eqs. (1)-(2) with the external load given [N].
+  void derivatives_with_load(const State& x, double u_m, double load_force_n,
+                             StateDerivative& dxdt) const noexcept;
 
   /// Valve load flow Q(sat u, p_L) [m³/s] (DESIGN.md §1).
   [[nodiscard]] double valve_flow(double u_m, double p_L_pa) const noexcept;
@@ -70,6 +79,7 @@ class Actuator {
 
  private:
   ActuatorParams p_;
+  LoadProfile load_;
   double inv_mass_;          // 1/m                    [1/kg]
   double pressure_gain_;     // 4 β_e / V_t            [Pa/m³]
   double flow_gain_;         // C_d ω / √ρ             [m²/√(kg/m³)]

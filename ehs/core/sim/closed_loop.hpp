@@ -27,6 +27,7 @@
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/reference/trajectory.hpp"
 #include "ehs/core/sim/recorder.hpp"
+#include "ehs/core/sim/sensor.hpp"
 #include "ehs/core/sim/sim_config.hpp"
 
 namespace ehs {
@@ -98,7 +99,7 @@ struct AugmentedSystem {
     ref = reference->sample(t);
     controller->evaluate(measure(s), ref, xc, dxc, sig);
     StateDerivative d;
-    plant->derivatives(s, sig.u_m, d);
+    plant->derivatives(t, s, sig.u_m, d);
     dxdt[0] = d.dy_m_s;
     dxdt[1] = d.dv_m_s2;
     dxdt[2] = d.dp_L_pa_s;
@@ -159,7 +160,7 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
     const double t = smp.t_s;
     sys.eval(x, k1, t, smp.signals, smp.ref);
     detail::finish_sample(smp, lim);
-    smp.w_hat = Controller::kNumStates > 0 ? x[3] : 0.0;
+    smp.w_hat = smp.signals.w_hat;
     observer(static_cast<const Sample&>(smp));
     if (n == n_steps) break;
     stepper.do_step(sys, x, k1, t, dt);
@@ -245,7 +246,7 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
     }
     smp.at_output = at_output;
     detail::finish_sample(smp, lim);
-    smp.w_hat = Controller::kNumStates > 0 ? x[3] : 0.0;
+    smp.w_hat = smp.signals.w_hat;
     observer(static_cast<const Sample&>(smp));
     if (at_output && out_index == n_out) break;
 
@@ -313,16 +314,17 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
 }
 
 /// Sampled-data mode. `controller` is stateful (its update() runs every T_s); it is reset
-/// first. Works with any controller offering update(), reset(), signals() and w_hat().
+/// first. Works with any controller offering update(), reset() and signals(). With a
+/// `sensor`, the controller reads sensor->read(true measurement) instead of the truth.
 template <class Controller, class Traj, class Observer>
 SimResult simulate_sampled(const Actuator& plant, Controller& controller, const Traj& reference,
-                           const SimConfig& cfg, Observer&& observer) {
+                           const SimConfig& cfg, Observer&& observer, Sensor* sensor = nullptr) {
   using X = std::array<double, 3>;
   controller.reset();
   double u_held = 0.0;
-  const auto rhs = [&plant, &u_held](const X& x, X& dxdt, double /*t*/) noexcept {
+  const auto rhs = [&plant, &u_held](const X& x, X& dxdt, double t) noexcept {
     StateDerivative d;
-    plant.derivatives(State{x[0], x[1], x[2]}, u_held, d);
+    plant.derivatives(t, State{x[0], x[1], x[2]}, u_held, d);
     dxdt = {d.dy_m_s, d.dv_m_s2, d.dp_L_pa_s};
   };
   boost::numeric::odeint::runge_kutta4<X> stepper;
@@ -342,9 +344,10 @@ SimResult simulate_sampled(const Actuator& plant, Controller& controller, const 
     const double t = smp.t_s;
     smp.ref = reference.sample(t);
     if (n % m == 0) {
-      smp.w_hat = controller.w_hat();  // ŵ(t_k) used by this update
-      u_held = controller.update(measure(smp.x), smp.ref, ts);
+      const Measurement truth = measure(smp.x);
+      u_held = controller.update(sensor != nullptr ? sensor->read(truth) : truth, smp.ref, ts);
       smp.signals = controller.signals();
+      smp.w_hat = smp.signals.w_hat;  // ŵ(t_k) used by this update
     }
     smp.signals.e_m = smp.ref.y_m - smp.x.y_m;
     smp.signals.u_m = u_held;

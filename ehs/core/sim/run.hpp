@@ -2,14 +2,23 @@
 /// \file One scenario, start to finish: build the plant, controller and reference from a
 /// validated Scenario, run the loop of its mode, stream samples to a sink at the output
 /// interval and accumulate the metrics at every step.
+///
+/// The controller is one of the laws of controller_type.hpp, held in a std::variant: the loop
+/// is instantiated once per law, so inside it every call is static.
+
+#include <variant>
 
 #include "ehs/core/analysis/metrics.hpp"
+#include "ehs/core/control/aux_backstepping.hpp"
+#include "ehs/core/control/backstepping.hpp"
+#include "ehs/core/control/pid.hpp"
 #include "ehs/core/control/robust_nn_backstepping.hpp"
 #include "ehs/core/model/actuator.hpp"
-#include "ehs/core/reference/sinusoid.hpp"
+#include "ehs/core/reference/reference.hpp"
 #include "ehs/core/sim/closed_loop.hpp"
-#include "ehs/core/sim/scenario.hpp"
 #include "ehs/core/sim/recorder.hpp"
+#include "ehs/core/sim/scenario.hpp"
+#include "ehs/core/sim/sensor.hpp"
 
 namespace ehs {
 
@@ -18,18 +27,27 @@ struct RunOutcome {
   Metrics metrics;
 };
 
+using AnyController = std::variant<RobustNnBackstepping, Pid, Backstepping, AuxBackstepping>;
+
+/// The controller `scenario.controller_type` names, with its gains from the scenario and the
+/// nominal plant (Scenario::nominal) for the model-based laws. Throws std::invalid_argument
+/// for invalid gains.
+[[nodiscard]] AnyController make_controller(const Scenario& scenario);
+
 /// A validated scenario made into its plant, controller, reference and metric accumulator
 /// (all allocation happens here), ready to run once. run() itself allocates nothing beyond
 /// what the sink does.
 class ScenarioRunner {
  public:
   /// Validates `scenario` (std::invalid_argument on bad input) and builds its parts.
-  explicit ScenarioRunner(const Scenario& scenario)
+  /// `run_index` picks the sensor's noise stream (a Monte Carlo run's index).
+  explicit ScenarioRunner(const Scenario& scenario, std::uint64_t run_index = 0)
       : scenario_(validated(scenario)),
-        plant_(scenario_.plant),
-        controller_(scenario_.controller),
+        plant_(scenario_.plant, scenario_.load),
+        controller_(make_controller(scenario_)),
         reference_(scenario_.reference),
-        metrics_(scenario_.windows) {}
+        sensor_(scenario_.sensor, run_index),
+        metrics_(scenario_.windows, scenario_.final_cycle_window(reference_)) {}
 
   /// Runs the loop of the scenario's mode; every output-interval sample goes to `sink`, and
   /// every integration step to the metrics.
@@ -37,18 +55,25 @@ class ScenarioRunner {
   SimResult run(Sink& sink) {
     Recorder<Sink> recorder(sink);
     auto observe = [this, &recorder](const Sample& s) {
-      metrics_.add(s.t_s, s.signals.e_m, s.saturated);
+      metrics_.add(s.t_s, s.signals.e_m, s.u_sat_m, s.saturated, s.at_output);
       recorder(s);
     };
-    if (scenario_.sim.mode == SimMode::sampled) {
-      return simulate_sampled(plant_, controller_, reference_, scenario_.sim, observe);
-    }
-    return scenario_.sim.integrator == Integrator::dopri5
-               ? simulate_continuous_dopri5(plant_, controller_, reference_, scenario_.sim, observe)
-               : simulate_continuous(plant_, controller_, reference_, scenario_.sim, observe);
+    return std::visit(
+        [&](auto& controller) {
+          const SimConfig& cfg = scenario_.sim;
+          if (cfg.mode == SimMode::sampled) {
+            return simulate_sampled(plant_, controller, reference_, cfg, observe,
+                                    scenario_.sensor.any() ? &sensor_ : nullptr);
+          }
+          return cfg.integrator == Integrator::dopri5
+                     ? simulate_continuous_dopri5(plant_, controller, reference_, cfg, observe)
+                     : simulate_continuous(plant_, controller, reference_, cfg, observe);
+        },
+        controller_);
   }
 
   [[nodiscard]] Metrics metrics() const { return metrics_.result(); }
+  [[nodiscard]] const Reference& reference() const noexcept { return reference_; }
 
  private:
   static const Scenario& validated(const Scenario& s) {
@@ -57,16 +82,17 @@ class ScenarioRunner {
   }
   Scenario scenario_;
   Actuator plant_;
-  RobustNnBackstepping controller_;
-  Sinusoid reference_;
+  AnyController controller_;
+  Reference reference_;
+  Sensor sensor_;
   MetricsAccumulator metrics_;
 };
 
 /// Runs `scenario` (validated first: std::invalid_argument on bad input) and streams every
 /// output-interval sample to `sink`. Metrics use every integration step.
 template <SampleSink Sink>
-RunOutcome run_scenario(const Scenario& scenario, Sink& sink) {
-  ScenarioRunner runner(scenario);
+RunOutcome run_scenario(const Scenario& scenario, Sink& sink, std::uint64_t run_index = 0) {
+  ScenarioRunner runner(scenario, run_index);
   RunOutcome out;
   out.sim = runner.run(sink);
   out.metrics = runner.metrics();

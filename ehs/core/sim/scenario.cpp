@@ -1,6 +1,8 @@
 #include "ehs/core/sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "ehs/core/validation.hpp"
@@ -27,10 +29,44 @@ void Scenario::validate(check::Problems& problems) const {
     problems.add_text("name", shown, "must be 1-64 characters of letters, digits, '_', '-' and '.'");
   }
   plant.validate(problems);
+  if (!(std::isfinite(stroke_m) && stroke_m > 0.0)) problems.add("plant.stroke_m", stroke_m, "must be finite and > 0");
+  load.validate(problems);
   controller.validate(problems);
-  reference.validate(problems);
+  pid.validate(problems);
+  backstepping.validate(problems);
+  aux_backstepping.validate(problems);
   sim.validate(problems);
   uncertainty.validate(problems);
+  sensor.validate(problems);
+  if (!(std::isfinite(final_cycle_s) && final_cycle_s >= 0.0)) {
+    problems.add("metrics.final_cycle_s", final_cycle_s, "must be finite and >= 0 (0: the reference's cycle)");
+  }
+  if (sensor.any() && sim.mode != SimMode::sampled) {
+    problems.add_text("sensor", "noise, quantisation or delay",
+                      "needs simulation.mode = \"sampled\": continuous mode has no sampling instants");
+  }
+  if (sim.mode == SimMode::sampled && controller_type == ControllerType::pid &&
+      pid.derivative_filter_rad_s * sim.sample_time_s > 1.0) {
+    problems.add("pid.derivative_filter_rad_s", pid.derivative_filter_rad_s,
+                 "must be <= 1/simulation.sample_time_s = " + check::format_value(1.0 / sim.sample_time_s) +
+                     " in sampled mode (the filter is advanced by explicit Euler)");
+  }
+  const std::size_t before = problems.items().size();
+  reference.validate(problems);
+  if (problems.items().size() == before && std::isfinite(sim.duration_s) && sim.duration_s > 0.0 &&
+      std::isfinite(stroke_m) && stroke_m > 0.0) {
+    const Reference ref(reference);
+    const double step = std::isfinite(sim.output_interval_s) && sim.output_interval_s > 0.0
+                            ? std::min(sim.output_interval_s, 1e-3)
+                            : 1e-3;
+    if (const auto exit = leaves_stroke(ref, sim.duration_s, step, 0.0, stroke_m)) {
+      char where[96];
+      std::snprintf(where, sizeof where, "y_d(%.6g s) = %.6g m", exit->t_s, exit->y_m);
+      problems.add_text("reference", "type \"" + std::string(to_string(reference.type)) + "\"",
+                        "y_d leaves the stroke [0, " + check::format_value(stroke_m) + "] m (plant.stroke_m): " +
+                            where + "; keep the reference inside it");
+    }
+  }
   for (std::size_t i = 0; i < windows.size(); ++i) {
     const std::string f = "metrics.windows_s[" + std::to_string(i) + "]";
     const double t0 = windows[i].t0_s;
@@ -47,6 +83,13 @@ void Scenario::validate(check::Problems& problems) const {
 }
 
 void Scenario::validate() const { check::throw_if_invalid(*this); }
+
+TimeWindow Scenario::final_cycle_window(const Reference& ref) const noexcept {
+  double c = final_cycle_s;
+  if (c <= 0.0) c = ref.cycle_s();
+  if (!(c > 0.0) || c > sim.duration_s) c = c > sim.duration_s ? sim.duration_s : 0.1 * sim.duration_s;
+  return {sim.duration_s - c, sim.duration_s};
+}
 
 Scenario paper_scenario(bool nn_enabled) {
   Scenario s;  // every default in the structs is the paper's value

@@ -1,0 +1,129 @@
+// ehsctl compare: several controllers on the same scenario, with a table and overlay figures.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "scenario_options.hpp"
+#include "ehs/io/atomic_file.hpp"
+#include "ehs/io/compare.hpp"
+#include "ehs/io/gnuplot.hpp"
+
+namespace ehsctl {
+
+namespace {
+
+struct CompareCliOptions {
+  ScenarioOptions scenario;
+  std::string controllers;
+  std::string out_dir = "results/compare";
+  bool no_figures = false;
+  unsigned threads = 2;
+  bool quiet = false;
+};
+
+int compare(const CompareCliOptions& o) {
+  ehs::io::CompareOptions opts;
+  if (o.out_dir.empty()) {
+    print_bad_input("compare", "--out must name a directory, got an empty string");
+    return kBadInput;
+  }
+  if (!o.controllers.empty()) {
+    try {
+      opts.controllers = ehs::io::parse_controller_list(o.controllers);
+    } catch (const std::invalid_argument& e) {
+      print_bad_input("compare", std::string("--controllers ") + o.controllers + ": " + e.what() +
+                                     " (ehsctl controllers lists them)");
+      return kBadInput;
+    }
+  }
+  const auto resolved = resolve_scenario(o.scenario, "compare");
+  if (!resolved) return kBadInput;
+  const ehs::Scenario& base = *resolved;
+  // Every controller must accept the scenario (its gains and mode) before anything runs.
+  for (const auto t : opts.controllers) {
+    ehs::Scenario s = base;
+    s.controller_type = t;
+    try {
+      s.validate();
+    } catch (const std::invalid_argument& e) {
+      print_bad_input("compare", fmt::format("controller {}: {}", ehs::to_string(t), e.what()));
+      return kBadInput;
+    }
+  }
+  opts.out_dir = o.out_dir;
+  opts.figures = !o.no_figures;
+  opts.threads = o.threads;
+  try {
+    ehs::io::ensure_writable_directory(opts.out_dir);
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "ehsctl compare: {}\n", e.what());
+    return kBadInput;
+  }
+  if (opts.figures && !ehs::io::gnuplot_available()) {
+    fmt::print(stderr, "ehsctl compare: gnuplot is not installed (Debian: gnuplot-nox; scripts/install-deps.sh "
+                       "installs it); install it or pass --no-figures\n");
+    return kBadInput;
+  }
+  if (!o.quiet) {
+    fmt::print("ehsctl compare: {}, {} controllers ({} mode, reference {}) ...\n", base.name, opts.controllers.size(),
+               ehs::to_string(base.sim.mode), ehs::to_string(base.reference.type));
+    std::fflush(stdout);
+  }
+  ehs::io::Comparison r;
+  try {
+    r = ehs::io::compare(base, opts);
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "ehsctl compare: {}\n", e.what());
+    return kFailure;
+  }
+  int rc = kOk;
+  for (const auto& c : r.cases) {
+    if (c.outcome.sim.status != ehs::SimStatus::ok) {
+      print_divergence("compare", c);
+      rc = kDiverged;
+    }
+  }
+  if (!r.figure_error.empty()) {
+    fmt::print(stderr, "ehsctl compare: the data are written, but not the figures: {}\n", r.figure_error);
+    return kFailure;
+  }
+  if (!o.quiet) {
+    fmt::print("\n{}\n", r.table_markdown);
+    fmt::print("wrote {}/<controller>/timeseries.csv, summary.json, table.md, table.csv{}\n", o.out_dir,
+               r.figures.empty() ? "" : ", compare_{tracking,error,control} (.png, .svg) and figures.gp");
+  }
+  return rc;
+}
+
+}  // namespace
+
+Command add_compare_command(CLI::App& app) {
+  auto opts = std::make_shared<CompareCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare",
+      "Run several controllers on the same scenario (same plant, reference, load, sensor and\n"
+      "simulation; each with its own gains from the scenario) and write each time series,\n"
+      "summary.json (one case per controller), table.md and table.csv (max |e|, RMS e, IAE,\n"
+      "e_F over the final cycle, control energy, saturation time, chattering index) and overlay\n"
+      "figures of y_d and y, of e and of u.");
+  add_scenario_options(*cmd, opts->scenario);
+  cmd->add_option("--controllers", opts->controllers,
+                  "Comma-separated names (ehsctl controllers); default: all of them");
+  cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
+  cmd->add_flag("--no-figures", opts->no_figures, "Write the data and the tables only (no gnuplot)");
+  cmd->add_option("--threads", opts->threads, "Threads")->check(CLI::Range(1u, 64u))->capture_default_str();
+  cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
+  cmd->footer(
+      "Examples:\n"
+      "  ehsctl compare --controllers robust_nn_backstepping,pid,backstepping\n"
+      "  ehsctl compare scenarios/fast_sine.toml --out results/fast_sine\n"
+      "docs/comparison.md gives the results on the paper scenario and two harder ones.");
+  return [opts] { return compare(*opts); };
+}
+
+}  // namespace ehsctl

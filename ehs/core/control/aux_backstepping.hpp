@@ -1,0 +1,68 @@
+#pragma once
+/// \file Saturation-aware backstepping: the backstepping law of backstepping.hpp with an
+/// auxiliary system driven by the saturation excess, in the manner of Chen, Ge & Ren,
+/// "Robust tracking control of uncertain MIMO nonlinear systems with input saturation",
+/// Automatica 47(3), 2011.
+///
+/// With b_u = K_h g the nominal gain from spool to ṗ_L and Δu = sat(u) − u, the auxiliary
+/// state λ [Pa] follows what the saturation withholds from the pressure loop:
+///   λ̇ = −c_λ λ + b_u Δu − [|λ| ≥ μ] (|z̄₃ b_u Δu| + ½ (b_u Δu)²/c_λ) λ/λ²
+/// and the last stage acts on the compensated error z̄₃ = z₃ − λ:
+///   g u = (α̇₂ − c₃ z̄₃ − (A_p/m) z₂ − c_λ λ)/K_h + A_p ẏ + C_tl p_L.
+/// Then ż̄₃ = −c₃ z̄₃ − (A_p/m) z₂ whether or not the spool saturates (nominal plant), so the
+/// pressure loop does not wind up on a demand the valve cannot meet; λ decays back to 0 once
+/// the spool leaves its limit. The bracketed term is Chen, Ge & Ren's: it keeps λ bounded
+/// when Δu persists. Three choices are ours and named here:
+///   - their law is λ̇ = 0 inside |λ| < μ, which, from λ(0) = 0, never starts; the linear
+///     part −c_λ λ + b_u Δu is kept everywhere and only their extra term is switched at μ;
+///   - their ½ΔuᵀΔu carries no unit; here it is weighted by 1/c_λ, which makes it Pa/s;
+///   - the term is off by default (μ = inf). On this plant b_u Δu reaches 1e8 Pa/s, the term
+///     then exceeds 1e11 Pa/s at |λ| = μ and flips λ across ±μ at every step: on the paper
+///     scenario with μ = 1e3 Pa, 10133 saturation entries and max |e| = 118 mm. λ stays
+///     bounded without it, since λ̇ = −c_λ λ + b_u Δu is a stable filter of a bounded input.
+/// Signals: as backstepping.hpp, with z = z̄₃ and w_hat = λ (the auxiliary state) [Pa].
+
+#include <limits>
+#include <string_view>
+
+#include "ehs/core/control/backstepping.hpp"
+
+namespace ehs {
+
+struct AuxBacksteppingConfig {
+  double c_lambda_per_s = 50.0;  ///< c_λ [1/s], > 0.
+  /// μ, where the boundedness term starts [Pa], > 0; inf (the default) turns it off.
+  double mu_pa = std::numeric_limits<double>::infinity();
+
+  void validate(check::Problems& problems) const;
+  void validate() const;
+};
+
+class AuxBackstepping : public SampledController<AuxBackstepping, 1> {
+ public:
+  static constexpr std::string_view kName = "aux_backstepping";
+
+  /// The stage gains c₁…c₃ are `stages`' (shared with plain backstepping, so the two differ
+  /// only by the auxiliary system); `spool` is the valve's limits.
+  AuxBackstepping(const BacksteppingConfig& stages, const AuxBacksteppingConfig& aux,
+                  const ActuatorParams& nominal);
+
+  [[nodiscard]] const BacksteppingModel& model() const noexcept { return model_; }
+  [[nodiscard]] const AuxBacksteppingConfig& config() const noexcept { return c_; }
+  [[nodiscard]] StateVector initial_state() const noexcept { return {0.0}; }
+
+  /// λ̇ for the state λ, compensated error z̄₃ and input shortfall b_u Δu [Pa/s].
+  [[nodiscard]] double lambda_rate(double lambda_pa, double z3_bar_pa, double shortfall_pa_s) const noexcept;
+
+  void evaluate(const Measurement& m, const ReferenceSample& ref, const StateVector& xc,
+                StateVector& dxc, ControlSignals& out) const noexcept;
+  [[nodiscard]] StateVector project(const StateVector& xc) const noexcept { return xc; }
+
+ private:
+  BacksteppingModel model_;
+  AuxBacksteppingConfig c_;
+};
+
+static_assert(ContinuousController<AuxBackstepping>);
+
+}  // namespace ehs

@@ -1,0 +1,90 @@
+#include "ehs/core/control/backstepping.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ehs/core/math/smooth_abs.hpp"
+
+namespace ehs {
+
+void BacksteppingConfig::validate(check::Problems& problems) const {
+  problems.positive("backstepping.c1_per_s", c1_per_s);
+  problems.positive("backstepping.c2_per_s", c2_per_s);
+  problems.positive("backstepping.c3_per_s", c3_per_s);
+  problems.positive("backstepping.theta_floor_pa", theta_floor_pa);
+}
+
+void BacksteppingConfig::validate() const { check::throw_if_invalid(*this); }
+
+BacksteppingModel::BacksteppingModel(const BacksteppingConfig& config, const ActuatorParams& nominal)
+    : c_(config), p_(nominal) {
+  c_.validate();
+  p_.validate();
+  k_h_ = 4.0 * p_.bulk_modulus_pa / p_.half_volume_m3;
+  flow_gain_ = p_.discharge_coeff * p_.area_gradient_m / std::sqrt(p_.oil_density_kg_m3);
+}
+
+BacksteppingStages BacksteppingModel::stages(const Measurement& m, const ReferenceSample& ref) const noexcept {
+  const double mass = p_.mass_kg;
+  const double area = p_.piston_area_m2;
+  const double b = p_.damping_n_s_m;
+  const double k = p_.stiffness_n_m;
+  const double c1 = c_.c1_per_s;
+  const double c2 = c_.c2_per_s;
+  BacksteppingStages s;
+  const double acc = (area * m.p_L_pa - b * m.v_m_s - k * m.y_m - p_.load_force_n) / mass;  // a(x), eq. (1)
+  s.z1_m = m.y_m - ref.y_m;
+  const double dz1 = m.v_m_s - ref.dy_m_s;
+  const double alpha1 = ref.dy_m_s - c1 * s.z1_m;
+  const double dalpha1 = ref.ddy_m_s2 - c1 * dz1;
+  const double ddalpha1 = ref.dddy_m_s3 - c1 * (acc - ref.ddy_m_s2);
+  s.z2_m_s = m.v_m_s - alpha1;
+  const double dz2 = acc - dalpha1;
+  s.alpha2_pa = (mass / area) * (dalpha1 - c2 * s.z2_m_s - s.z1_m) +
+                (b * m.v_m_s + k * m.y_m + p_.load_force_n) / area;
+  s.dalpha2_pa_s = (mass / area) * (ddalpha1 - c2 * dz2 - dz1) + (b * acc + k * m.v_m_s) / area;
+  s.z3_pa = m.p_L_pa - s.alpha2_pa;
+  return s;
+}
+
+double BacksteppingModel::demanded_flow(const Measurement& m, const BacksteppingStages& st, double lambda_pa,
+                                        double extra_pa_s) const noexcept {
+  const double wanted_rate = st.dalpha2_pa_s - c_.c3_per_s * (st.z3_pa - lambda_pa) -
+                             (p_.piston_area_m2 / p_.mass_kg) * st.z2_m_s + extra_pa_s;
+  // ṗ_L = K_h (g u − A_p ẏ − C_tl p_L), eq. (2), solved for g u.
+  return wanted_rate / k_h_ + p_.piston_area_m2 * m.v_m_s + p_.leakage_m3_s_pa * m.p_L_pa;
+}
+
+double BacksteppingModel::valve_gain(double p_L_pa, double spool_sign) const noexcept {
+  const double s = p_.valve_law == ValveLaw::signed_load_pressure ? spool_sign : 1.0;
+  return flow_gain_ * std::sqrt(std::max(p_.supply_pressure_pa - s * p_L_pa, c_.theta_floor_pa));
+}
+
+double BacksteppingModel::spool_for_flow(double q_m3_s, double p_L_pa, double& root_sqrt_pa) const noexcept {
+  const double g = valve_gain(p_L_pa, sgn(q_m3_s));  // sgn(u) = sgn(q): g > 0
+  root_sqrt_pa = g / flow_gain_;
+  return q_m3_s / g;
+}
+
+Backstepping::Backstepping(const BacksteppingConfig& config, const ActuatorParams& nominal)
+    : model_(config, nominal) {
+  reset();
+}
+
+void Backstepping::evaluate(const Measurement& m, const ReferenceSample& ref, const StateVector& /*xc*/,
+                            StateVector& /*dxc*/, ControlSignals& out) const noexcept {
+  out = ControlSignals{};
+  if (!is_finite(m) || !is_finite(ref)) {
+    out.measurement_ok = false;
+    return;
+  }
+  const BacksteppingStages st = model_.stages(m, ref);
+  const double q = model_.demanded_flow(m, st, 0.0, 0.0);
+  out.u_m = model_.spool_for_flow(q, m.p_L_pa, out.theta_z0);
+  out.e_m = -st.z1_m;
+  out.r_m_s = -st.z2_m_s;
+  out.p_Ld_pa = st.alpha2_pa;
+  out.z_pa = st.z3_pa;
+}
+
+}  // namespace ehs

@@ -1,0 +1,100 @@
+#pragma once
+/// \file Model-based backstepping for the third-order model with nominal parameters, in the
+/// manner of Kaddissi, Kenné & Saad, "Identification and real-time control of an
+/// electrohydraulic servo system based on nonlinear backstepping", IEEE/ASME Trans.
+/// Mechatronics 12(1), 2007. No robust or adaptive term: the model is taken as exact, and the
+/// spool saturation is not seen.
+///
+/// With x = [y, ẏ, p_L], the nominal m, b, k, F_L, A_p, β_e, V_t, C_tl, C_d ω, ρ, p_s, and
+/// a(x) = (A_p p_L − b ẏ − k y − F_L)/m the model's ÿ (eq. 1):
+///   z₁ = y − y_d,                    α₁ = ẏ_d − c₁ z₁
+///   z₂ = ẏ − α₁,                     α₂ = (m/A_p)(α̇₁ − c₂ z₂ − z₁) + (b ẏ + k y + F_L)/A_p
+///   z₃ = p_L − α₂
+///   g u = (α̇₂ − c₃ z₃ − (A_p/m) z₂)/K_h + A_p ẏ + C_tl p_L,   K_h = 4β_e/V_t
+/// with g = C_d ω √((p_s − sgn(u) p_L)/ρ) the valve gain of eq. (2) (sgn(u) = sgn of the
+/// right-hand side, as DESIGN.md §2 does for θ_z0, and the root's argument floored). Then
+/// V = ½(z₁² + z₂² + z₃²) has V̇ = −c₁z₁² − c₂z₂² − c₃z₃² for the nominal plant without
+/// saturation. The derivatives are analytic:
+///   α̇₁ = ÿ_d − c₁ ż₁,  ż₁ = ẏ − ẏ_d,  α̈₁ = y_d⁽³⁾ − c₁ (a − ÿ_d),  ż₂ = a − α̇₁
+///   α̇₂ = (m/A_p)(α̈₁ − c₂ ż₂ − ż₁) + (b a + k ẏ)/A_p
+/// Signals: e = −z₁, r = −z₂ (= ė + c₁ e, the paper's r with k_e = c₁), p_Ld = α₂, z = z₃,
+/// θ_z0 = √ of the valve-gain root.
+
+#include <string_view>
+
+#include "ehs/core/control/controller.hpp"
+#include "ehs/core/control/sampled_controller.hpp"
+#include "ehs/core/model/actuator.hpp"
+#include "ehs/core/validation.hpp"
+
+namespace ehs {
+
+/// Gains c₁, c₂, c₃, tuned on the paper scenario (docs/comparison.md says how).
+struct BacksteppingConfig {
+  double c1_per_s = 20.0;     ///< c₁ [1/s], > 0.
+  double c2_per_s = 200.0;    ///< c₂ [1/s], > 0.
+  double c3_per_s = 2000.0;   ///< c₃ [1/s], > 0.
+  double theta_floor_pa = 1.0;  ///< Floor on p_s − sgn(u) p_L in the valve gain [Pa], > 0.
+
+  void validate(check::Problems& problems) const;
+  void validate() const;
+};
+
+/// The backstepping stages at one instant, shared by the saturation-aware variant.
+struct BacksteppingStages {
+  double z1_m = 0.0;       ///< y − y_d
+  double z2_m_s = 0.0;     ///< ẏ − α₁
+  double alpha2_pa = 0.0;  ///< α₂, the pressure the position loop asks for
+  double z3_pa = 0.0;      ///< p_L − α₂
+  double dalpha2_pa_s = 0.0;  ///< α̇₂
+};
+
+/// The nominal model the design uses, from the scenario's plant (not the true plant of a
+/// Monte Carlo run).
+class BacksteppingModel {
+ public:
+  /// Validates `config` and `nominal` (throws std::invalid_argument).
+  BacksteppingModel(const BacksteppingConfig& config, const ActuatorParams& nominal);
+
+  [[nodiscard]] const BacksteppingConfig& config() const noexcept { return c_; }
+  [[nodiscard]] const ActuatorParams& nominal() const noexcept { return p_; }
+
+  /// z₁, z₂, α₂, z₃ and α̇₂ (the header's equations).
+  [[nodiscard]] BacksteppingStages stages(const Measurement& m, const ReferenceSample& ref) const noexcept;
+  /// The spool u that gives the valve flow q (= g u) at p_L [m], and the root √(…) used.
+  [[nodiscard]] double spool_for_flow(double q_m3_s, double p_L_pa, double& root_sqrt_pa) const noexcept;
+  /// The flow g u the law asks for when the pressure error it acts on is z₃ − λ (λ = 0: plain
+  /// backstepping), plus the term w added to α̇₂ − c₃(z₃ − λ) − (A_p/m) z₂ [m³/s].
+  [[nodiscard]] double demanded_flow(const Measurement& m, const BacksteppingStages& st, double lambda_pa,
+                                     double extra_pa_s) const noexcept;
+  /// K_h = 4β_e/V_t [Pa/m³].
+  [[nodiscard]] double pressure_gain() const noexcept { return k_h_; }
+  /// g/u: the valve's flow per metre of spool at p_L for a spool of sign s [m²/s].
+  [[nodiscard]] double valve_gain(double p_L_pa, double spool_sign) const noexcept;
+
+ private:
+  BacksteppingConfig c_;
+  ActuatorParams p_;
+  double k_h_;
+  double flow_gain_;  // C_d ω / √ρ
+};
+
+class Backstepping : public SampledController<Backstepping, 0> {
+ public:
+  static constexpr std::string_view kName = "backstepping";
+
+  Backstepping(const BacksteppingConfig& config, const ActuatorParams& nominal);
+
+  [[nodiscard]] const BacksteppingModel& model() const noexcept { return model_; }
+  [[nodiscard]] StateVector initial_state() const noexcept { return {}; }
+  void evaluate(const Measurement& m, const ReferenceSample& ref, const StateVector& xc,
+                StateVector& dxc, ControlSignals& out) const noexcept;
+  [[nodiscard]] StateVector project(const StateVector& xc) const noexcept { return xc; }
+
+ private:
+  BacksteppingModel model_;
+};
+
+static_assert(ContinuousController<Backstepping>);
+
+}  // namespace ehs

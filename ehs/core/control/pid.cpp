@@ -1,0 +1,70 @@
+#include "ehs/core/control/pid.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ehs {
+
+std::string_view to_string(AntiWindup a) noexcept {
+  switch (a) {
+    case AntiWindup::back_calculation: return "back_calculation";
+    case AntiWindup::clamping: return "clamping";
+    case AntiWindup::none: return "none";
+  }
+  return "back_calculation";
+}
+
+AntiWindup parse_anti_windup(std::string_view name) {
+  for (const auto a : {AntiWindup::back_calculation, AntiWindup::clamping, AntiWindup::none}) {
+    if (to_string(a) == name) return a;
+  }
+  throw std::invalid_argument("anti-windup \"" + std::string(name) +
+                              "\": must be \"back_calculation\", \"clamping\" or \"none\"");
+}
+
+void PidConfig::validate(check::Problems& problems) const {
+  problems.non_negative("pid.k_p", k_p);
+  problems.non_negative("pid.k_i", k_i);
+  problems.non_negative("pid.k_d", k_d);
+  problems.positive("pid.derivative_filter_rad_s", derivative_filter_rad_s);
+  problems.non_negative("pid.feedforward_s", feedforward_s);
+  problems.positive("pid.tracking_time_s", tracking_time_s);
+}
+
+void PidConfig::validate() const { check::throw_if_invalid(*this); }
+
+Pid::Pid(const PidConfig& config, const SpoolLimits& spool) : c_(config), spool_(spool) {
+  c_.validate();
+  reset();
+}
+
+double Pid::integrator_rate(double e_m, double v_m) const noexcept {
+  const double excess = v_m - sat(v_m, spool_);  // δ of eq. (8) for this controller's output
+  switch (c_.anti_windup) {
+    case AntiWindup::back_calculation: return c_.k_i * e_m - excess / c_.tracking_time_s;
+    case AntiWindup::clamping: return excess * e_m > 0.0 ? 0.0 : c_.k_i * e_m;
+    case AntiWindup::none: break;
+  }
+  return c_.k_i * e_m;
+}
+
+void Pid::evaluate(const Measurement& m, const ReferenceSample& ref, const StateVector& xc,
+                   StateVector& dxc, ControlSignals& out) const noexcept {
+  out = ControlSignals{};
+  if (!is_finite(m) || !is_finite(ref) || !std::isfinite(xc[0]) || !std::isfinite(xc[1])) {
+    out.measurement_ok = false;
+    dxc = {0.0, 0.0};
+    return;
+  }
+  const double e = ref.y_m - m.y_m;
+  const double filtered_rate = c_.derivative_filter_rad_s * (e - xc[1]);  // dx_f/dt
+  const double v = c_.k_p * e + xc[0] + c_.k_d * filtered_rate + c_.feedforward_s * ref.dy_m_s;
+  dxc[0] = integrator_rate(e, v);
+  dxc[1] = filtered_rate;
+  out.u_m = v;
+  out.e_m = e;
+  out.r_m_s = ref.dy_m_s - m.v_m_s;
+}
+
+}  // namespace ehs

@@ -1,0 +1,81 @@
+#pragma once
+/// \file The stateful, sampled-data side of a controller, written once for every law.
+///
+/// A control law (the Derived class) is pure: `evaluate()` maps a measurement, a reference
+/// sample and the law's continuous states x_c to u and dx_c/dt, and `project()` keeps x_c in
+/// its admissible set. SampledController adds what a real valve loop needs: the states
+/// themselves, advanced by explicit Euler over each control period,
+///   x_c ← Proj(x_c + T_s · dx_c/dt),
+/// a held output, and fault handling. update() is noexcept and allocates nothing.
+/// (CRTP, as Eigen and Drake's leaf systems use it: no virtual call in the loop.)
+
+#include <cmath>
+#include <cstddef>
+
+#include "ehs/core/control/controller.hpp"
+
+namespace ehs {
+
+template <class Derived, std::size_t N>
+class SampledController {
+ public:
+  static constexpr std::size_t kNumStates = N;
+  using StateVector = std::array<double, N>;
+
+  /// One control period: computes u from the measurement, then advances the law's states by
+  /// explicit Euler over dt_s. A non-finite measurement, reference or dt, or a non-finite
+  /// result: the last valid u is held, the states are frozen, and fault() becomes true until
+  /// the next valid update.
+  double update(const Measurement& m, const ReferenceSample& ref, double dt_s) noexcept {
+    const Derived& law = derived();
+    StateVector rate{};
+    ControlSignals s;
+    law.evaluate(m, ref, state_, rate, s);
+    // Finite inputs can still give a non-finite law (e.g. |ẏ| near the double's range): the
+    // output is checked too, so update() never returns NaN.
+    bool ok = s.measurement_ok && std::isfinite(s.u_m) && std::isfinite(dt_s) && dt_s >= 0.0;
+    for (std::size_t i = 0; i < N; ++i) ok = ok && std::isfinite(rate[i]);
+    if (!ok) {
+      fault_ = true;
+      ++fault_count_;
+      last_.measurement_ok = false;
+      return held_u_m_;
+    }
+    StateVector next = state_;
+    for (std::size_t i = 0; i < N; ++i) next[i] += dt_s * rate[i];
+    state_ = law.project(next);
+    last_ = s;
+    held_u_m_ = s.u_m;
+    fault_ = false;
+    return held_u_m_;
+  }
+
+  /// Back to the initial states, u = 0, no fault.
+  void reset() noexcept {
+    state_ = derived().initial_state();
+    last_ = ControlSignals{};
+    held_u_m_ = 0.0;
+    fault_ = false;
+    fault_count_ = 0;
+  }
+
+  /// The law's states x_c after the last update.
+  [[nodiscard]] const StateVector& states() const noexcept { return state_; }
+  /// The signals of the last valid update.
+  [[nodiscard]] const ControlSignals& signals() const noexcept { return last_; }
+  [[nodiscard]] bool fault() const noexcept { return fault_; }
+  [[nodiscard]] std::size_t fault_count() const noexcept { return fault_count_; }
+
+ protected:
+  SampledController() = default;
+
+ private:
+  [[nodiscard]] const Derived& derived() const noexcept { return static_cast<const Derived&>(*this); }
+  StateVector state_{};
+  ControlSignals last_{};
+  double held_u_m_ = 0.0;
+  bool fault_ = false;
+  std::size_t fault_count_ = 0;
+};
+
+}  // namespace ehs

@@ -1,0 +1,38 @@
+#pragma once
+/// \file Linear chirp y_d = c + a sin φ(t), sweeping from f₀ to f₁ over [0, T], then holding f₁:
+///   φ(t) = φ₀ + 2π (f₀ t + ½ k t²),  k = (f₁ − f₀)/T   for t ≤ T,
+///   φ(t) = φ(T) + 2π f₁ (t − T)                          for t > T.
+/// With φ' = 2π(f₀ + k t), φ'' = 2πk (0 after T), φ''' = 0:
+///   ẏ_d = a φ' cos φ,  ÿ_d = a (φ'' cos φ − φ'² sin φ),
+///   y_d⁽³⁾ = −a (φ'³ cos φ + 3 φ' φ'' sin φ).
+/// ÿ_d steps by a·2πk·cos φ(T) at t = T, where the sweep stops (bounded, as Section III asks).
+
+#include "ehs/core/reference/trajectory.hpp"
+#include "ehs/core/validation.hpp"
+
+namespace ehs {
+
+struct ChirpParams {
+  double offset_m = 28e-3;          ///< c [m], finite.
+  double amplitude_m = 10e-3;       ///< a [m], finite.
+  double start_frequency_hz = 0.1;  ///< f₀ [Hz], ≥ 0.
+  double end_frequency_hz = 2.0;    ///< f₁ [Hz], ≥ 0.
+  double sweep_duration_s = 40.0;   ///< T [s], > 0.
+  double phase_rad = 0.0;           ///< φ₀ [rad], finite.
+
+  void validate(check::Problems& problems) const;
+  void validate() const;
+};
+
+class Chirp final : public Trajectory {
+ public:
+  explicit Chirp(const ChirpParams& params);
+  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept override;
+  /// The period at the end of the sweep, 1/f₁ (0 when f₁ = 0) [s].
+  [[nodiscard]] double cycle_s() const noexcept;
+
+ private:
+  ChirpParams p_;
+};
+
+}  // namespace ehs

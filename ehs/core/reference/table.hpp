@@ -1,0 +1,34 @@
+#pragma once
+/// \file A reference given as samples (t_k, y_k), read from a CSV file by ehs::io, and
+/// interpolated by a natural cubic spline (de Boor, "A Practical Guide to Splines", ch. IV):
+/// y_d, ẏ_d and ÿ_d are continuous, y_d⁽³⁾ is constant on each interval (it steps at the
+/// samples, and stays bounded, as Section III asks). Before t₀ and after the last sample y_d
+/// holds the end value with zero derivatives; a table that does not start or end at rest gets
+/// a velocity step there, so give it one that does.
+
+#include <vector>
+
+#include "ehs/core/reference/trajectory.hpp"
+#include "ehs/core/validation.hpp"
+
+namespace ehs {
+
+struct TableParams {
+  std::vector<double> t_s;  ///< Sample times [s], finite, strictly increasing; at least 2.
+  std::vector<double> y_m;  ///< Positions [m], finite; as many as t_s.
+
+  void validate(check::Problems& problems) const;
+  void validate() const;
+};
+
+class TableTrajectory final : public Trajectory {
+ public:
+  explicit TableTrajectory(const TableParams& params);
+  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept override;
+
+ private:
+  TableParams p_;
+  std::vector<double> m_;  // second derivatives at the samples (natural: 0 at both ends)
+};
+
+}  // namespace ehs

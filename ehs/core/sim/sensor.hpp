@@ -1,0 +1,66 @@
+#pragma once
+/// \file What the controller measures in sampled-data mode: the true y, ẏ, p_L with seeded
+/// Gaussian noise, ADC quantisation and an optional one-sample delay. For each channel x:
+///   x_m = q · round((x + n)/q),   n ~ N(0, σ²)   (q = 0: no quantisation, σ = 0: no noise)
+/// and with delay_samples = 1 the controller at t_k reads the measurement taken at t_{k−1}
+/// (the true state at t = 0 is read at k = 0). The noise comes from one SplitMix64 stream per
+/// run, seeded by (seed, run index), so a Monte Carlo study's runs are independent and
+/// reproducible. Continuous mode has no sampling instants, so these apply to sampled mode only.
+
+#include <cmath>
+#include <cstdint>
+
+#include "ehs/core/control/controller.hpp"
+#include "ehs/core/sim/uncertainty.hpp"
+#include "ehs/core/validation.hpp"
+
+namespace ehs {
+
+struct SensorSpec {
+  double noise_y_m = 0.0;          ///< σ of the noise on y [m], ≥ 0.
+  double noise_v_m_s = 0.0;        ///< σ of the noise on ẏ [m/s], ≥ 0.
+  double noise_p_L_pa = 0.0;       ///< σ of the noise on p_L [Pa], ≥ 0.
+  double quantum_y_m = 0.0;        ///< ADC step on y [m], ≥ 0 (0: none).
+  double quantum_v_m_s = 0.0;      ///< ADC step on ẏ [m/s], ≥ 0.
+  double quantum_p_L_pa = 0.0;     ///< ADC step on p_L [Pa], ≥ 0.
+  double delay_samples = 0.0;      ///< 0 or 1: one-sample measurement delay.
+  double seed = 1.0;               ///< Seed of the noise, an integer in [0, 2^53].
+
+  /// True when the sensor is not the identity.
+  [[nodiscard]] bool any() const noexcept;
+  void validate(check::Problems& problems) const;
+  void validate() const;
+};
+
+class Sensor {
+ public:
+  /// `run` picks the noise stream (a Monte Carlo run's index; 0 for a single run).
+  explicit Sensor(const SensorSpec& spec, std::uint64_t run = 0);
+
+  /// The measurement the controller gets at this sampling instant, from the true one.
+  /// noexcept and allocation-free.
+  [[nodiscard]] Measurement read(const Measurement& truth) noexcept {
+    const Measurement now{channel(truth.y_m, s_.noise_y_m, s_.quantum_y_m),
+                          channel(truth.v_m_s, s_.noise_v_m_s, s_.quantum_v_m_s),
+                          channel(truth.p_L_pa, s_.noise_p_L_pa, s_.quantum_p_L_pa)};
+    if (!delayed_) return now;
+    const Measurement out = has_previous_ ? previous_ : now;
+    previous_ = now;
+    has_previous_ = true;
+    return out;
+  }
+
+ private:
+  double channel(double x, double sigma, double q) noexcept {
+    if (sigma > 0.0) x += sigma * stream_.standard_normal();
+    if (q > 0.0) x = q * std::nearbyint(x / q);
+    return x;
+  }
+  SensorSpec s_;
+  RunStream stream_;
+  bool delayed_;
+  bool has_previous_ = false;
+  Measurement previous_{};
+};
+
+}  // namespace ehs

@@ -1,0 +1,166 @@
+#include "ehs/io/compare.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "ehs/io/atomic_file.hpp"
+#include "ehs/io/gnuplot.hpp"
+#include "ehs/io/study.hpp"
+
+namespace ehs::io {
+
+namespace {
+
+// Columns of timeseries.csv (1-based, gnuplot's numbering).
+constexpr int kT = 1, kY = 2, kYd = 3, kE = 4, kUsat = 6;
+
+std::string figures_script(const std::vector<CaseSummary>& cases, const Scenario& base) {
+  static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                                             "#8c564b", "#e377c2", "#17becf"};
+  std::string s;
+  s += "# Overlay figures of ehsctl compare, drawn from each case's timeseries.csv (SI units;\n";
+  s += "# plotted in s and mm). Run again with: gnuplot figures.gp\n";
+  s += "set datafile separator ','\nset grid lw 0.5 lc rgb '#d0d0d0'\nset key box opaque samplen 2.5\n";
+  s += fmt::format("set xlabel 't [s]'\nset xrange [0:{}]\nmm(x) = 1e3*x\n", base.sim.duration_s);
+  auto curves = [&](int column, const char* what) {
+    std::string plot;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      plot += fmt::format("{}{} u {}:(mm(${})) w l lw 1.3 lc rgb '{}' t '{}{}' noenhanced", i == 0 ? "" : ", ",
+                          gnuplot_quote(cases[i].timeseries), kT, column, kColours[i % 8], what,
+                          cases[i].name);
+    }
+    return plot;
+  };
+  const char* terms[2][2] = {{"png", "set terminal pngcairo size 1200,700 enhanced font 'DejaVu Sans,12'"},
+                             {"svg", "set terminal svg size 1200,700 enhanced font 'DejaVu Sans,12' background '#ffffff'"}};
+  const std::string title = fmt::format("{} ({})", base.name, to_string(base.reference.type));
+  for (const auto& t : terms) {
+    s += fmt::format("{}\n", t[1]);
+    s += fmt::format("set output {}\n", gnuplot_quote(pending_name(fmt::format("compare_tracking.{}", t[0]))));
+    s += fmt::format("set title {} noenhanced\nset ylabel 'position [mm]'\nset key bottom right\n",
+                     gnuplot_quote("Tracking, " + title));
+    s += fmt::format("plot {} u {}:(mm(${})) w l lw 3 dt 2 lc rgb '#000000' t 'y_d', {}\nset output\n",
+                     gnuplot_quote(cases.front().timeseries), kT, kYd, curves(kY, "y, "));
+    s += fmt::format("set output {}\n", gnuplot_quote(pending_name(fmt::format("compare_error.{}", t[0]))));
+    s += fmt::format("set title {} noenhanced\nset ylabel 'e = y_d - y [mm]'\nset key top right\n",
+                     gnuplot_quote("Tracking error, " + title));
+    s += fmt::format("plot {}\nset output\n", curves(kE, ""));
+    s += fmt::format("set output {}\n", gnuplot_quote(pending_name(fmt::format("compare_control.{}", t[0]))));
+    s += fmt::format("set title {} noenhanced\nset ylabel 'sat(u) [mm]'\nset key top right\n",
+                     gnuplot_quote("Spool position applied, sat(u), " + title));
+    s += fmt::format("plot {}, {} w l dt 2 lc rgb '#7f7f7f' t 'spool limits', {} w l dt 2 lc rgb '#7f7f7f' notitle\n"
+                     "set output\n",
+                     curves(kUsat, ""), base.plant.spool.lower_m * 1e3, base.plant.spool.upper_m * 1e3);
+  }
+  return s;
+}
+
+struct Row {
+  std::string name;
+  std::string status;
+  double max_e, rms_e, iae, e_f, energy, sat, chatter;
+};
+
+Row row_of(const CaseSummary& c) {
+  const auto& m = c.outcome.metrics;
+  return {c.name,
+          std::string(to_string(c.outcome.sim.status)),
+          m.max_abs_error_m,
+          m.rms_error_m,
+          m.iae_m_s,
+          m.final_cycle.max_abs_error_m,
+          m.control_energy_m2_s,
+          m.saturation_time_fraction,
+          m.chattering_index};
+}
+
+}  // namespace
+
+std::vector<ControllerType> parse_controller_list(const std::string& list) {
+  std::vector<ControllerType> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    std::string name = list.substr(start, comma - start);
+    name.erase(0, name.find_first_not_of(' '));
+    name.erase(name.find_last_not_of(' ') + 1);
+    const ControllerType t = parse_controller_type(name);  // throws with the list of names
+    if (std::find(out.begin(), out.end(), t) != out.end()) {
+      throw std::invalid_argument("controller \"" + name + "\" is listed twice");
+    }
+    out.push_back(t);
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
+  std::string t =
+      "| controller | max \\|e\\| [mm] | RMS e [mm] | IAE [mm·s] | e_F [mm] | ∫u² dt [mm²·s] | saturated [%] | "
+      "chattering L2[Δu]/L2[u] | status |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : cases) {
+    const Row r = row_of(c);
+    t += fmt::format("| {} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4g} | {:.2f} | {:.4f} | {} |\n", r.name,
+                     r.max_e * 1e3, r.rms_e * 1e3, r.iae * 1e3, r.e_f * 1e3, r.energy * 1e6, r.sat * 100.0,
+                     r.chatter, r.status);
+  }
+  if (!cases.empty()) {
+    const auto& f = cases.front().outcome.metrics.final_cycle;
+    t += fmt::format("\ne_F: max |e| over the final cycle [{}, {}] s. Control energy and chattering are of the "
+                     "applied spool sat(u); chattering is over the {} s output samples.\n",
+                     f.t0_s, f.t1_s, cases.front().scenario.sim.output_interval_s);
+  }
+  return t;
+}
+
+std::string comparison_csv(const std::vector<CaseSummary>& cases) {
+  std::string t =
+      "controller,max_abs_error_m,rms_error_m,iae_m_s,final_cycle_max_abs_error_m,control_energy_m2_s,"
+      "saturation_time_fraction,chattering_index,status\n";
+  for (const auto& c : cases) {
+    const Row r = row_of(c);
+    t += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.name, r.max_e, r.rms_e, r.iae, r.e_f, r.energy, r.sat,
+                     r.chatter, r.status);
+  }
+  return t;
+}
+
+Comparison compare(const Scenario& base, const CompareOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path& dir = o.out_dir;
+  std::vector<CaseSpec> specs;
+  for (const auto type : o.controllers) {
+    Scenario s = base;
+    s.controller_type = type;
+    const std::string name(to_string(type));
+    ensure_writable_directory(dir / name);
+    specs.push_back({name, s, dir / name / "timeseries.csv", name + "/timeseries.csv"});
+  }
+  auto runs = run_cases(specs, o.threads);
+  Comparison out;
+  for (const auto& r : runs) out.cases.push_back(r.summary);
+  out.table_markdown = comparison_markdown(out.cases);
+  const std::string extra = nlohmann::json{{"study", "compare"}, {"scenario", base.name}}.dump();
+  commit_cases(runs, dir / "summary.json", extra);
+  write_file_atomically(dir / "table.md", out.table_markdown);
+  write_file_atomically(dir / "table.csv", comparison_csv(out.cases));
+  if (o.figures) {
+    std::vector<std::string> files;
+    for (const char* f : {"compare_tracking", "compare_error", "compare_control"}) {
+      files.push_back(fmt::format("{}.png", f));
+      files.push_back(fmt::format("{}.svg", f));
+    }
+    try {
+      run_gnuplot(dir, "figures.gp", figures_script(out.cases, base), files);
+      out.figures = files;
+    } catch (const std::runtime_error& e) {
+      out.figure_error = e.what();
+    }
+  }
+  return out;
+}
+
+}  // namespace ehs::io

@@ -1,0 +1,45 @@
+#pragma once
+/// \file `ehsctl compare`: several controllers on one scenario, side by side. Each controller
+/// runs the same plant, reference, load, sensor and simulation settings with its own gains
+/// from the scenario; the results are DIR/<controller>/timeseries.csv, one summary.json with
+/// a case per controller, table.md and table.csv, and overlay figures of y_d and every y, of
+/// e and of u (compare_tracking, compare_error, compare_control; PNG and SVG).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ehs/core/control/controller_type.hpp"
+#include "ehs/core/sim/scenario.hpp"
+#include "ehs/io/summary.hpp"
+
+namespace ehs::io {
+
+struct CompareOptions {
+  std::filesystem::path out_dir = "results/compare";
+  std::vector<ControllerType> controllers{kAllControllers.begin(), kAllControllers.end()};
+  bool figures = true;
+  unsigned threads = 2;
+};
+
+struct Comparison {
+  std::vector<CaseSummary> cases;  ///< In the order of CompareOptions::controllers
+  std::string table_markdown;
+  std::vector<std::string> figures;  ///< Files written (relative to out_dir)
+  std::string figure_error;          ///< Set when the data were written but not the figures
+};
+
+/// Parses "a,b,c" into controller types; throws std::invalid_argument naming a bad or
+/// repeated name and listing the valid ones.
+[[nodiscard]] std::vector<ControllerType> parse_controller_list(const std::string& list);
+
+/// Runs the comparison and writes its files (data atomically, together). Throws
+/// std::runtime_error when a file cannot be written.
+[[nodiscard]] Comparison compare(const Scenario& base, const CompareOptions& options);
+
+/// The table of the comparison, one row per case: max |e|, RMS e, IAE, e_F, ∫u² dt,
+/// saturation time, chattering index, status. As Markdown, or as CSV in SI units.
+[[nodiscard]] std::string comparison_markdown(const std::vector<CaseSummary>& cases);
+[[nodiscard]] std::string comparison_csv(const std::vector<CaseSummary>& cases);
+
+}  // namespace ehs::io

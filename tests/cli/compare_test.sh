@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# `ehsctl controllers` and `ehsctl compare`: at least five controllers listed; compare writes a
+# time series per controller, one summary.json case each, both tables and the overlay
+# figures, with every metric finite; the harder shipped scenarios run; bad input exits 2.
+set -u
+ehsctl=$1
+root=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/lib.sh"
+short=(--set simulation.integrator=dopri5 --set simulation.duration_s=6 --set "metrics.windows_s=[[4,5]]")
+
+"$ehsctl" controllers >"$work/list"; rc=$?
+check "controllers exits 0 (got $rc)" test "$rc" -eq 0
+check "controllers lists at least five" test "$(grep -c . "$work/list")" -ge 5
+for c in robust_nn_backstepping robust_backstepping pid backstepping aux_backstepping; do
+  check "controllers lists $c" grep -q "^$c " "$work/list"
+done
+
+"$ehsctl" compare "${short[@]}" --out "$work/all" >"$work/out" 2>"$work/err"; rc=$?
+check "compare (all controllers) exits 0 (got $rc)" test "$rc" -eq 0
+check "compare prints the table" grep -q "| pid |" "$work/out"
+for c in robust_nn_backstepping robust_backstepping pid backstepping aux_backstepping; do
+  check "compare writes $c/timeseries.csv (6001 rows + header)" test "$(wc -l <"$work/all/$c/timeseries.csv" 2>/dev/null)" = 6002
+done
+for f in summary.json table.md table.csv figures.gp compare_tracking.png compare_error.png compare_control.png \
+         compare_tracking.svg compare_error.svg compare_control.svg; do
+  check "compare writes $f" test -s "$work/all/$f"
+done
+check "compare leaves no temporary files" test -z "$(find "$work/all" -name '*.tmp*' -o -name '*.pending*')"
+python3 - "$work/all" <<'PY'
+import csv, json, math, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+names = [c["name"] for c in s["cases"]]
+assert names == ["robust_nn_backstepping", "robust_backstepping", "pid", "backstepping", "aux_backstepping"], names
+assert [c["controller"] for c in s["cases"]] == names
+for c in s["cases"]:
+    m = c["metrics"]
+    for k in ["max_abs_error_m", "rms_error_m", "iae_m_s", "control_energy_m2_s", "chattering_index",
+              "saturation_time_fraction"]:
+        assert math.isfinite(m[k]), (c["name"], k)
+    assert math.isfinite(m["final_cycle"]["max_abs_error_m"])
+    assert c["scenario"]["controller"]["type"] == c["name"]
+rows = list(csv.DictReader(open(d + "/table.csv")))
+assert [r["controller"] for r in rows] == names
+for r, c in zip(rows, s["cases"]):
+    assert float(r["rms_error_m"]) == c["metrics"]["rms_error_m"]
+    assert float(r["final_cycle_max_abs_error_m"]) == c["metrics"]["final_cycle"]["max_abs_error_m"]
+# The same scenario through `run`: compare's case is that run, byte for byte (checked below).
+PY
+check "summary, table.csv and metrics agree, all finite" test $? -eq 0
+
+"$ehsctl" run "${short[@]}" --set controller.type=pid -q --out "$work/pid_run"
+check "compare's pid case equals ehsctl run --set controller.type=pid" \
+  cmp -s "$work/pid_run/timeseries.csv" "$work/all/pid/timeseries.csv"
+
+"$ehsctl" compare "${short[@]}" --controllers pid,robust_nn_backstepping --no-figures -q --out "$work/two"; rc=$?
+check "compare --controllers a,b exits 0 (got $rc)" test "$rc" -eq 0
+check "compare --controllers writes only those" test "$(ls -d "$work/two"/*/ | wc -l)" -eq 2
+
+for f in fast_sine scurve_load_step; do
+  "$ehsctl" compare "$root/scenarios/$f.toml" --set simulation.duration_s=4 --set "metrics.windows_s=[[2,3]]" \
+    --set metrics.final_cycle_s=1 -q --no-figures --out "$work/$f"; rc=$?
+  check "compare scenarios/$f.toml exits 0 (got $rc)" test "$rc" -eq 0
+done
+
+"$ehsctl" compare --controllers pid,lqr --out "$work/bad" >"$work/b.out" 2>"$work/b.err"; rc=$?
+check "unknown controller: exit 2 (got $rc)" test "$rc" -eq 2
+check "unknown controller: named, with the list" grep -q 'lqr.*must be one of' "$work/b.err"
+check "unknown controller: nothing written" test ! -e "$work/bad"
+"$ehsctl" compare --controllers pid,pid --out "$work/bad" 2>"$work/b.err"; rc=$?
+check "repeated controller: exit 2 (got $rc)" test "$rc" -eq 2
+"$ehsctl" compare --set pid.k_p=-1 --out "$work/bad" 2>"$work/b.err"; rc=$?
+check "bad gain: exit 2 (got $rc)" test "$rc" -eq 2
+check "bad gain: names pid.k_p" grep -q "pid.k_p" "$work/b.err"
+check "bad gain: nothing written" test ! -e "$work/bad"
+
+finish compare

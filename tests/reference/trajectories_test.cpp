@@ -1,0 +1,158 @@
+// The trajectories besides the paper's sinusoid: values worked by hand, derivatives against
+// finite differences, and the limits each promises.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "ehs/core/reference/reference.hpp"
+
+namespace ehs {
+namespace {
+
+// Central differences of y, ẏ, ÿ against ẏ, ÿ, y⁽³⁾ at the given times.
+template <class T>
+void expect_consistent(const T& ref, std::initializer_list<double> times, double h, double tol1, double tol2,
+                       double tol3) {
+  for (const double t : times) {
+    const auto m = ref.sample(t - h), p = ref.sample(t + h), c = ref.sample(t);
+    EXPECT_NEAR((p.y_m - m.y_m) / (2 * h), c.dy_m_s, tol1) << "t = " << t;
+    EXPECT_NEAR((p.dy_m_s - m.dy_m_s) / (2 * h), c.ddy_m_s2, tol2) << "t = " << t;
+    EXPECT_NEAR((p.ddy_m_s2 - m.ddy_m_s2) / (2 * h), c.dddy_m_s3, tol3) << "t = " << t;
+  }
+}
+
+TEST(MultiSine, ByHandAndDerivatives) {
+  const MultiSine ms(MultiSineParams{0.02, {0.01, 0.002}, {0.5, 2.0}, {0.0, std::numbers::pi / 2}});
+  // t = 0: 0.02 + 0.01·sin 0 + 0.002·sin(π/2) = 0.022; ẏ = 0.01·π·1 + 0.002·4π·cos(π/2) = 0.01π
+  const auto s = ms.sample(0.0);
+  EXPECT_NEAR(s.y_m, 0.022, 1e-15);
+  EXPECT_NEAR(s.dy_m_s, 0.01 * std::numbers::pi, 1e-15);
+  EXPECT_NEAR(ms.cycle_s(), 2.0, 1e-15);
+  expect_consistent(ms, {0.1, 0.77, 3.3}, 1e-5, 1e-8, 1e-7, 1e-5);
+  EXPECT_THROW(MultiSine(MultiSineParams{0.0, {0.01}, {0.5, 1.0}, {}}), std::invalid_argument);
+  EXPECT_THROW(MultiSine(MultiSineParams{0.0, {0.01}, {0.0}, {}}), std::invalid_argument);
+}
+
+TEST(Chirp, InstantaneousFrequencyAndDerivatives) {
+  const Chirp ch(ChirpParams{0.028, 0.01, 0.1, 2.1, 10.0, 0.0});
+  // φ(t) = 2π(0.1 t + 0.1 t²) (k = 0.2 Hz/s); at t = 5: φ = 2π(0.5 + 2.5) = 6π → y = c
+  EXPECT_NEAR(ch.sample(5.0).y_m, 0.028, 1e-14);
+  // ẏ = a φ' cos φ with φ' = 2π(0.1 + 0.2·5) = 2.2π at φ = 6π: 0.01·2.2π
+  EXPECT_NEAR(ch.sample(5.0).dy_m_s, 0.01 * 2.2 * std::numbers::pi, 1e-13);
+  expect_consistent(ch, {0.3, 4.1, 9.2, 12.0}, 1e-6, 1e-7, 1e-5, 2e-3);
+  // After the sweep: the end frequency, f₁ = 2.1 Hz, so the period is 1/2.1 s.
+  EXPECT_NEAR(ch.sample(11.0).y_m, ch.sample(11.0 + 1.0 / 2.1).y_m, 1e-12);
+  EXPECT_NEAR(ch.cycle_s(), 1.0 / 2.1, 1e-15);
+}
+
+TEST(SCurve, ReachesWaypointsWithinLimits) {
+  const SCurveParams p{{0.01, 0.05, 0.02}, 1.0, 0.01, 0.05, 0.5};
+  const SCurve sc(p);
+  // Move 1: D = 0.04; v·j = 0.005 ≥ a² = 0.0025 → T_j = 0.1, T_a = 0.1 + 0.2 = 0.3;
+  // D ≥ v T_a = 0.003 → T_v = (0.04 − 0.003)/0.01 = 3.7: duration 2·0.3 + 3.7 = 4.3 s.
+  const auto d = sc.move_durations_s();
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NEAR(d[0], 4.3, 1e-12);
+  // Move 2 (D = 0.03): T_v = (0.03 − 0.003)/0.01 = 2.7 → 3.3 s; it starts at 1 + 4.3 + 1 = 6.3 s.
+  EXPECT_NEAR(d[1], 3.3, 1e-12);
+  EXPECT_NEAR(sc.sample(0.5).y_m, 0.01, 1e-15);
+  EXPECT_NEAR(sc.sample(5.3).y_m, 0.05, 1e-12);
+  EXPECT_NEAR(sc.sample(6.0).y_m, 0.05, 1e-12);
+  EXPECT_NEAR(sc.sample(9.6).y_m, 0.02, 1e-12);
+  EXPECT_NEAR(sc.sample(20.0).y_m, 0.02, 1e-15);
+  EXPECT_NEAR(sc.cycle_s(), 4.3, 1e-12);  // the last move (3.3 s) and the dwell before it
+  double vmax = 0, amax = 0, jmax = 0;
+  for (double t = 0.0; t < 12.0; t += 1e-3) {
+    const auto s = sc.sample(t);
+    vmax = std::max(vmax, std::abs(s.dy_m_s));
+    amax = std::max(amax, std::abs(s.ddy_m_s2));
+    jmax = std::max(jmax, std::abs(s.dddy_m_s3));
+  }
+  EXPECT_NEAR(vmax, 0.01, 1e-9);
+  EXPECT_NEAR(amax, 0.05, 1e-9);
+  EXPECT_NEAR(jmax, 0.5, 1e-12);
+  expect_consistent(sc, {1.05, 1.15, 3.0, 5.25, 7.0, 8.5}, 1e-6, 1e-9, 1e-7, 1e-12 + 1e-6);
+}
+
+TEST(SCurve, ShortMovesLowerThePeakSpeed) {
+  // D = 1e-4: far below 2a³/j² = 2·1.25e-4/0.25 = 1e-3 → a_max is not reached:
+  // v' = (D √j / 2)^(2/3) = (1e-4·0.7071/2)^(2/3), T_j = √(v'/j), duration 4 T_j.
+  const SCurve sc(SCurveParams{{0.0, 1e-4}, 0.0, 0.01, 0.05, 0.5});
+  const double vp = std::pow(1e-4 * std::sqrt(0.5) / 2.0, 2.0 / 3.0);
+  const double tj = std::sqrt(vp / 0.5);
+  EXPECT_NEAR(sc.move_durations_s()[0], 4.0 * tj, 1e-12);
+  EXPECT_NEAR(sc.sample(2.0 * tj).dy_m_s, vp, 1e-12);
+  EXPECT_NEAR(sc.sample(4.0 * tj + 1e-9).y_m, 1e-4, 1e-12);
+}
+
+TEST(PrefilteredStep, ResponseByHandAndContinuity) {
+  const PrefilteredStep st(PrefilteredStepParams{{0.01, 0.03}, 1.0, 10.0});
+  // Before the step at t = 1: w₀ at rest.
+  EXPECT_EQ(st.sample(0.999).y_m, 0.01);
+  // τ = 0.1 s, x = ωτ = 1: S = 1 − e⁻¹(1 + 1 + 1/2 + 1/6) = 1 − 2.6667/e = 0.018988...
+  const double s_by_hand = 1.0 - std::exp(-1.0) * (1.0 + 1.0 + 0.5 + 1.0 / 6.0);
+  EXPECT_NEAR(st.sample(1.1).y_m, 0.01 + 0.02 * s_by_hand, 1e-15);
+  // S' = ω e⁻ˣ x³/6 at x = 1: 10/(6e)
+  EXPECT_NEAR(st.sample(1.1).dy_m_s, 0.02 * 10.0 / (6.0 * std::exp(1.0)), 1e-15);
+  // y_d, ẏ_d, ÿ_d and y_d⁽³⁾ all continuous at the step: S, S', S'', S''' are 0 at x = 0.
+  const auto after = st.sample(1.0 + 1e-9);
+  EXPECT_NEAR(after.y_m, 0.01, 1e-12);
+  EXPECT_NEAR(after.dy_m_s, 0.0, 1e-12);
+  EXPECT_NEAR(after.dddy_m_s3, 0.0, 1e-3);
+  EXPECT_NEAR(st.sample(5.0).y_m, 0.03, 1e-9);  // e⁻⁴⁰ is gone
+  expect_consistent(st, {1.05, 1.3, 1.8}, 1e-6, 1e-9, 1e-6, 1e-3);
+}
+
+TEST(TableTrajectory, NaturalSplineByHand) {
+  // (0, 0), (1, 1), (2, 0): M₁ = 6(−1 − 1)/(2·2) = −3; at t = 0.5 (a = b = ½):
+  // S = ½·1 + (b³ − b)·M₁/6 = 0.5 + (−0.375)(−3)/6 = 0.6875; S'' = b M₁ = −1.5; S''' = M₁/1 = −3.
+  const TableTrajectory tt(TableParams{{0.0, 1.0, 2.0}, {0.0, 1.0, 0.0}});
+  const auto s = tt.sample(0.5);
+  EXPECT_NEAR(s.y_m, 0.6875, 1e-15);
+  EXPECT_NEAR(s.ddy_m_s2, -1.5, 1e-15);
+  EXPECT_NEAR(s.dddy_m_s3, -3.0, 1e-15);
+  EXPECT_NEAR(tt.sample(1.0).y_m, 1.0, 1e-15);
+  EXPECT_EQ(tt.sample(-1.0).y_m, 0.0);
+  EXPECT_EQ(tt.sample(3.0).dy_m_s, 0.0);
+  expect_consistent(tt, {0.3, 0.8, 1.4}, 1e-6, 1e-8, 1e-7, 1e-6);
+  EXPECT_THROW(TableTrajectory(TableParams{{0.0, 0.0}, {1.0, 2.0}}), std::invalid_argument);
+}
+
+TEST(TableTrajectory, ReproducesASampledCubicInTheInterior) {
+  // A natural spline of y = t³ sampled every 0.01 s converges to it away from the ends
+  // (the natural end condition S'' = 0 is wrong there, and its effect decays by ~3.7× per knot).
+  TableParams p;
+  for (int k = 0; k <= 200; ++k) {
+    p.t_s.push_back(0.01 * k);
+    p.y_m.push_back(std::pow(0.01 * k, 3));
+  }
+  const TableTrajectory tt(p);
+  const auto s = tt.sample(1.005);
+  EXPECT_NEAR(s.y_m, std::pow(1.005, 3), 1e-9);
+  EXPECT_NEAR(s.dy_m_s, 3 * 1.005 * 1.005, 1e-6);
+  EXPECT_NEAR(s.ddy_m_s2, 6 * 1.005, 1e-4);
+  EXPECT_NEAR(s.dddy_m_s3, 6.0, 1e-2);
+}
+
+TEST(Reference, DispatchCycleAndStroke) {
+  ReferenceSpec spec;  // the paper's sinusoid: 3.5 … 52.5 mm
+  const Reference paper(spec);
+  EXPECT_NEAR(paper.sample(5.0).y_m, 52.5e-3, 1e-15);
+  EXPECT_NEAR(paper.cycle_s(), 10.0, 1e-12);
+  EXPECT_FALSE(leaves_stroke(paper, 40.0, 1e-3, 0.0, 0.058));
+  spec.amplitude_m = 0.03;  // 28 ± 30 mm: below 0 at t = 0
+  const auto exit = leaves_stroke(Reference(spec), 40.0, 1e-3, 0.0, 0.058);
+  ASSERT_TRUE(exit);
+  EXPECT_EQ(exit->t_s, 0.0);
+  EXPECT_NEAR(exit->y_m, -2e-3, 1e-15);
+  spec.type = ReferenceType::step;
+  EXPECT_NEAR(Reference(spec).cycle_s(), spec.dwell_s, 1e-15);
+  EXPECT_EQ(parse_reference_type("scurve"), ReferenceType::scurve);
+  EXPECT_THROW((void)parse_reference_type("ramp"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ehs
