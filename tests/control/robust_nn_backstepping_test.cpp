@@ -94,6 +94,48 @@ TEST(ControlLaw, ThetaFloorKeepsUFiniteBeyondSupplyPressure) {
   EXPECT_TRUE(std::isfinite(s.u_m));
 }
 
+TEST(ControlLaw, OneDivisionFormMatchesEq25AsWritten) {
+  // evaluate() takes u = N/(D θ_z0) with v = N/D, and both roots of θ_z0 ahead of sgn v.
+  // The reference here is (25) as printed: v = −k_z z − ρ_z² z/(ρ_z|z| + ε_z) + ŵσ, then
+  // u = v/θ_z0(sgn v). Both valve laws, both signs of v, and a load pressure of 1e200 Pa,
+  // where evaluate() falls back to the printed form.
+  for (const ValveLaw law : {ValveLaw::signed_load_pressure, ValveLaw::unsigned_load_pressure}) {
+    RobustNnConfig cfg = kPaper;
+    cfg.valve_law = law;
+    const RobustNnBackstepping c(cfg);
+    for (const double p_L : {-3e6, -1e5, 0.0, 2e4, 1e5, 3.9e6, 1e200}) {
+      for (const double dy : {-0.02, -1e-4, 0.0, 3e-6, 0.01}) {
+        const Measurement m{0.01, dy, p_L};
+        const ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
+        ControlSignals s;
+        RobustNnBackstepping::StateVector dw{};
+        c.evaluate(m, ref, {-2.5}, dw, s);
+        const double z = s.z_pa;
+        const double v = -cfg.k_z * z - cfg.rho_z * cfg.rho_z * z / (cfg.rho_z * std::abs(z) + cfg.eps_z) +
+                         -2.5 * s.sigma;
+        const double u = v / c.theta_z0_for(v, p_L);
+        EXPECT_NEAR(s.u_m, u, 4e-15 * std::abs(u)) << "p_L " << p_L << ", dy " << dy;
+        EXPECT_NEAR(s.v, v, 4e-15 * std::abs(v)) << "p_L " << p_L << ", dy " << dy;
+        EXPECT_EQ(s.theta_z0, c.theta_z0_for(v, p_L)) << "p_L " << p_L << ", dy " << dy;
+      }
+    }
+  }
+}
+
+TEST(ControlLaw, AtVZeroTheSignedLawUsesTheSupplyPressureAlone) {
+  // e = 0, ė = 0 → r = 0 → p_Ld = 0; p_L = 0 → z = 0 → σ = 0 → v = 0 exactly, so u = 0 and
+  // sgn v = 0: θ_z0 = √(p_s − 0·p_L) = √4e6 = 2000.
+  RobustNnConfig cfg = kPaper;
+  cfg.valve_law = ValveLaw::signed_load_pressure;
+  const RobustNnBackstepping c(cfg);
+  ControlSignals s;
+  RobustNnBackstepping::StateVector dw{};
+  c.evaluate({0.01, 0.0, 0.0}, {0.01, 0.0, 0.0, 0.0}, {-2.0}, dw, s);
+  EXPECT_EQ(s.v, 0.0);
+  EXPECT_EQ(s.u_m, 0.0);
+  EXPECT_EQ(s.theta_z0, 2000.0);
+}
+
 TEST(NeuralNetwork, OffMeansNoCompensationAndNoAdaptation) {
   RobustNnConfig cfg = kPaper;
   cfg.nn_enabled = false;

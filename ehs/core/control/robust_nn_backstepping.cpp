@@ -38,18 +38,27 @@ void RobustNnConfig::validate() const { check::throw_if_invalid(*this); }
 
 RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config) : c_(config) {
   c_.validate();
+  sqrt_xi_ = std::sqrt(c_.xi);
+  rho_r2_ = c_.rho_r * c_.rho_r;
+  rho_z2_ = c_.rho_z * c_.rho_z;
+  sqrt_p_s_ = theta_z0_for(0.0, 0.0);
   reset();
 }
 
 double RobustNnBackstepping::virtual_pressure(double r_m_s) const noexcept {
-  // (18): p_Ld = k_r r + ρ_r² r / (ρ_r |r|_ξ + ε_r)
-  return c_.k_r * r_m_s +
-         c_.rho_r * c_.rho_r * r_m_s / (c_.rho_r * smooth_abs(r_m_s, c_.xi) + c_.eps_r);
+  // (18): p_Ld = k_r r + ρ_r² r / (ρ_r |r|_ξ + ε_r). With |r|_ξ = r²/q, q = √(r² + ξ) + √ξ
+  // (smooth_abs.hpp), the robust part is ρ_r² r q / (ρ_r r² + ε_r q): one division, not two.
+  const double r2 = r_m_s * r_m_s;
+  if (r2 > 1e300) {  // r² would overflow: |r|_ξ = |r| − √ξ to every digit
+    return c_.k_r * r_m_s + rho_r2_ * r_m_s / (c_.rho_r * smooth_abs(r_m_s, c_.xi) + c_.eps_r);
+  }
+  const double q = std::sqrt(r2 + c_.xi) + sqrt_xi_;
+  return c_.k_r * r_m_s + rho_r2_ * r_m_s * q / (c_.rho_r * r2 + c_.eps_r * q);
 }
 
 double RobustNnBackstepping::robust_term(double z_pa) const noexcept {
   // (25) without δ̂: −k_z z − ρ_z² z / (ρ_z |z| + ε_z)
-  return -c_.k_z * z_pa - c_.rho_z * c_.rho_z * z_pa / (c_.rho_z * std::abs(z_pa) + c_.eps_z);
+  return -c_.k_z * z_pa - rho_z2_ * z_pa / (c_.rho_z * std::abs(z_pa) + c_.eps_z);
 }
 
 double RobustNnBackstepping::activation(double z_pa) const noexcept {
@@ -99,9 +108,27 @@ void RobustNnBackstepping::evaluate(const Measurement& m, const ReferenceSample&
   } else {
     dxc[0] = 0.0;
   }
-  const double v = robust_term(z) + delta_hat;           // bracket of (25)
-  const double th0 = theta_z0_for(v, m.p_L_pa);          // DESIGN.md §2
-  out.u_m = v / th0;                                     // (25)
+  // Bracket of (25), v = −k_z z − ρ_z² z/D + δ̂ with D = ρ_z|z| + ε_z > 0, kept as N/D:
+  // N carries v's sign (for θ_z0), and u = N/(D θ_z0) takes one division, not two. Where
+  // N could overflow (|z| > 1e100 Pa, far outside any plant) the two-division form is used.
+  double v, th0;
+  if (std::abs(z) < 1e100) {
+    // θ_z0 for v > 0 and for v < 0 (DESIGN.md §2) depend on p_L alone: both roots are taken
+    // while v is being computed, so neither waits for sgn v.
+    const bool signed_law = c_.valve_law == ValveLaw::signed_load_pressure;
+    const double s_neg = signed_law ? -1.0 : 1.0;
+    const double th_pos = std::sqrt(std::max(c_.supply_pressure_pa - m.p_L_pa, c_.theta_floor_pa));
+    const double th_neg = std::sqrt(std::max(c_.supply_pressure_pa - s_neg * m.p_L_pa, c_.theta_floor_pa));
+    const double D = c_.rho_z * std::abs(z) + c_.eps_z;
+    const double N = (delta_hat - c_.k_z * z) * D - rho_z2_ * z;  // sgn v = sgn N
+    th0 = N < 0.0 ? th_neg : (N > 0.0 || !signed_law ? th_pos : sqrt_p_s_);
+    out.u_m = N / (D * th0);                             // (25)
+    v = out.u_m * th0;
+  } else {
+    v = robust_term(z) + delta_hat;
+    th0 = theta_z0_for(v, m.p_L_pa);
+    out.u_m = v / th0;                                   // (25)
+  }
   out.e_m = e;
   out.r_m_s = r;
   out.p_Ld_pa = p_Ld;

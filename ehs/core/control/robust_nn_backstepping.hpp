@@ -93,6 +93,10 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
 
  private:
   RobustNnConfig c_;
+  double sqrt_xi_ = 0.0;   // √ξ
+  double rho_r2_ = 0.0;    // ρ_r²
+  double rho_z2_ = 0.0;    // ρ_z²
+  double sqrt_p_s_ = 0.0;  // √max(p_s, floor): θ_z0 of the signed law where v = 0
 };
 
 static_assert(ContinuousController<RobustNnBackstepping>);

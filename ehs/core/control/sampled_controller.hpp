@@ -29,7 +29,8 @@ class SampledController {
   double update(const Measurement& m, const ReferenceSample& ref, double dt_s) noexcept {
     const Derived& law = derived();
     StateVector rate{};
-    ControlSignals s;
+    // Evaluated into the spare buffer, which becomes the current one only if valid: no copy.
+    ControlSignals& s = signals_[1 - current_];
     law.evaluate(m, ref, state_, rate, s);
     // Finite inputs can still give a non-finite law (e.g. |ẏ| near the double's range): the
     // output is checked too, so update() never returns NaN.
@@ -38,13 +39,13 @@ class SampledController {
     if (!ok) {
       fault_ = true;
       ++fault_count_;
-      last_.measurement_ok = false;
+      signals_[current_].measurement_ok = false;
       return held_u_m_;
     }
     StateVector next = state_;
     for (std::size_t i = 0; i < N; ++i) next[i] += dt_s * rate[i];
     state_ = law.project(next);
-    last_ = s;
+    current_ = 1 - current_;
     held_u_m_ = s.u_m;
     fault_ = false;
     return held_u_m_;
@@ -53,7 +54,9 @@ class SampledController {
   /// Back to the initial states, u = 0, no fault.
   void reset() noexcept {
     state_ = derived().initial_state();
-    last_ = ControlSignals{};
+    signals_[0] = ControlSignals{};
+    signals_[1] = ControlSignals{};
+    current_ = 0;
     held_u_m_ = 0.0;
     fault_ = false;
     fault_count_ = 0;
@@ -62,7 +65,7 @@ class SampledController {
   /// The law's states x_c after the last update.
   [[nodiscard]] const StateVector& states() const noexcept { return state_; }
   /// The signals of the last valid update.
-  [[nodiscard]] const ControlSignals& signals() const noexcept { return last_; }
+  [[nodiscard]] const ControlSignals& signals() const noexcept { return signals_[current_]; }
   [[nodiscard]] bool fault() const noexcept { return fault_; }
   [[nodiscard]] std::size_t fault_count() const noexcept { return fault_count_; }
 
@@ -72,7 +75,8 @@ class SampledController {
  private:
   [[nodiscard]] const Derived& derived() const noexcept { return static_cast<const Derived&>(*this); }
   StateVector state_{};
-  ControlSignals last_{};
+  ControlSignals signals_[2]{};  // [current_]: the last valid update's; the other: scratch
+  int current_ = 0;
   double held_u_m_ = 0.0;
   bool fault_ = false;
   std::size_t fault_count_ = 0;
