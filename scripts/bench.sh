@@ -11,7 +11,7 @@ for integrator in rk4 dopri5; do
   times=()
   for i in 1 2 3 4 5; do
     s=$(date +%s%N)
-    ./build/release/ehsctl run -q --set simulation.integrator=$integrator --out "$out"
+    ./build/release/ehsctl run -q --integrator $integrator --out "$out"
     e=$(date +%s%N)
     times+=("$(( (e - s) / 1000000 ))")
   done

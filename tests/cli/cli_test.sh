@@ -24,6 +24,11 @@ check "no temporary files left" test "$(ls -A "$work/nn" | wc -l)" -eq 2
 check "run --no-nn -q exits 0 and prints nothing" test "$rc" -eq 0 -a ! -s "$work/stdout"
 check "run --no-nn records nn_enabled = false" grep -q '"nn_enabled": false' "$work/nonn/summary.json"
 
+"$ehsctl" run --integrator dopri5 -q --out "$work/dp" >/dev/null 2>&1; rc=$?
+check "run --integrator dopri5 exits 0" test "$rc" -eq 0
+check "run --integrator dopri5 records the integrator" grep -q '"integrator": "dopri5"' "$work/dp/summary.json"
+check "run --integrator dopri5 writes the same 40001 output rows" test "$(wc -l <"$work/dp/timeseries.csv")" -eq 40002
+
 expect_bad() {  # expect_bad DESCRIPTION PATTERN ARGS...
   local what=$1 pattern=$2; shift 2
   local out="$work/bad_$RANDOM"
@@ -38,6 +43,7 @@ expect_bad "dt that does not divide the horizon" "simulation.duration_s" --dt 3e
 expect_bad "non-numeric dt" "dt" --dt abc
 expect_bad "T_s not a multiple of dt" "simulation.sample_time_s" --mode sampled --sample-time 2.5e-5
 expect_bad "unknown mode" "mode" --mode discrete
+expect_bad "unknown integrator" "integrator" --integrator euler
 expect_bad "unknown option" "--frobnicate" --frobnicate
 
 "$ehsctl" run --dt 1e-3 --out "$work/div" >/dev/null 2>"$work/div.err"; rc=$?
