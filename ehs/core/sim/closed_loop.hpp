@@ -92,11 +92,16 @@ struct AugmentedSystem {
 
   /// Ẋ = f(X, t); also fills the signals and reference used (for stage 1's sample).
   void eval(const X& x, X& dxdt, double t, ControlSignals& sig, ReferenceSample& ref) const noexcept {
+    ref = reference->sample(t);
+    eval_with(x, dxdt, t, ref, sig);
+  }
+
+  /// Ẋ = f(X, t) with the reference sample at t already taken (stages that share a time).
+  void eval_with(const X& x, X& dxdt, double t, const ReferenceSample& ref, ControlSignals& sig) const noexcept {
     const State s{x[0], x[1], x[2]};
     typename Controller::StateVector xc;
     for (std::size_t i = 0; i < Controller::kNumStates; ++i) xc[i] = x[3 + i];
     typename Controller::StateVector dxc{};
-    ref = reference->sample(t);
     controller->evaluate(measure(s), ref, xc, dxc, sig);
     StateDerivative d;
     plant->derivatives(t, s, sig.u_m, d);
@@ -239,7 +244,7 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
   // to about 46 000 and its stage evaluations by 12 %.
   constexpr double kPiBeta = 0.04;
   constexpr double kPiAlpha = 0.2 - 0.75 * kPiBeta;
-  double err_prev = 1e-4;
+  double log_err_prev = std::log(1e-4);
   bool rejected_last = false;
   sys.eval(x, k1, t, smp.signals, smp.ref);
   for (std::size_t n = 0;; ++n) {
@@ -281,13 +286,16 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
       for (std::size_t i = 0; i < kN; ++i) {
         xs[i] = x[i] + h * (T::a61 * k1[i] + T::a62 * k2[i] + T::a63 * k3[i] + T::a64 * k4[i] + T::a65 * k5[i]);
       }
-      sys.eval(xs, k6, t + h, sig_scratch, ref_scratch);
+      // Stages 6 and 7 (FSAL) share the time t + h (t_new, the output time itself when the
+      // step lands, which t + h meets to an ulp): the reference is sampled once for both.
+      const double t_new = lands ? t_next_out : t + h;
+      smp.ref = reference.sample(t_new);
+      sys.eval_with(xs, k6, t_new, smp.ref, sig_scratch);
       for (std::size_t i = 0; i < kN; ++i) {
         xn[i] = x[i] + h * (T::b1 * k1[i] + T::b3 * k3[i] + T::b4 * k4[i] + T::b5 * k5[i] + T::b6 * k6[i]);
       }
       Sys::project(xn, controller);
-      const double t_new = lands ? t_next_out : t + h;
-      sys.eval(xn, k7, t_new, smp.signals, smp.ref);  // FSAL: k1 of the next step
+      sys.eval_with(xn, k7, t_new, smp.ref, smp.signals);  // FSAL: k1 of the next step
       double err = 0.0;
       for (std::size_t i = 0; i < kN; ++i) {
         const double e = h * (T::e1 * k1[i] + T::e3 * k3[i] + T::e4 * k4[i] + T::e5 * k5[i] + T::e6 * k6[i] +
@@ -300,10 +308,11 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
       // of the robust terms (z held at 0 by ρ_z z/(ρ_z|z| + ε_z), ε_z = 1e-6) no step meets
       // the tolerance, and the fixed-step path shows dt converged there.
       if (err <= 1.0 || h_wanted <= h_floor) {  // h_wanted: before landing shortened it
-        const double e_now = std::max(err, 1e-4);
-        double grow = 0.9 * std::pow(e_now, -kPiAlpha) * std::pow(err_prev, kPiBeta);
+        // err^(−α)·err_prev^β as one exp of logs: two pow calls were 8 % of the run.
+        const double log_err = std::log(std::max(err, 1e-4));
+        double grow = 0.9 * std::exp(kPiBeta * log_err_prev - kPiAlpha * log_err);
         grow = std::min(rejected_last ? 1.0 : 5.0, std::max(0.2, grow));
-        err_prev = e_now;
+        log_err_prev = log_err;
         rejected_last = false;
         h = std::max(h_floor, h * grow);
         x = xn;
