@@ -41,8 +41,11 @@ Actuator::Actuator(const ActuatorParams& params, const LoadProfile& load) : p_(p
 
 double Actuator::valve_flow(double u_m, double p_L_pa) const noexcept {
   const double x_v = sat(u_m);
-  return flow_gain_ * x_v *
-         pressure_drop_root(p_.supply_pressure_pa, p_L_pa, sgn(x_v), p_.valve_law);
+  // Both roots depend on p_L alone, so they are taken without waiting for u (the end of the
+  // controller's chain); x_v's sign then picks one. At x_v = 0 either gives Q = 0.
+  const double root_pos = pressure_drop_root(p_.supply_pressure_pa, p_L_pa, 1.0, p_.valve_law);
+  const double root_neg = pressure_drop_root(p_.supply_pressure_pa, p_L_pa, -1.0, p_.valve_law);
+  return flow_gain_ * x_v * (x_v < 0.0 ? root_neg : root_pos);
 }
 
 void Actuator::derivatives(const State& x, double u_m, StateDerivative& dxdt) const noexcept {
