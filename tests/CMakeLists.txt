@@ -4,6 +4,7 @@ include(GoogleTest)
 # One executable for the unit and integration tests, mirroring ehs/.
 add_executable(ehs_tests
   math/smooth_abs_test.cpp
+  math/sincos_test.cpp
   model/valve_test.cpp
   model/actuator_test.cpp
   control/robust_nn_backstepping_test.cpp

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "ehs/core/math/sincos.hpp"
+
 namespace ehs {
 
 void ChirpParams::validate(check::Problems& problems) const {
@@ -34,8 +36,7 @@ ReferenceSample Chirp::sample(double t_s) const noexcept {
     phi = p_.phase_rad + two_pi * (f0 * T + 0.5 * k * T * T + p_.end_frequency_hz * (t_s - T));
     d1 = two_pi * p_.end_frequency_hz;
   }
-  const double s = std::sin(phi);
-  const double c = std::cos(phi);
+  const auto [s, c] = sin_cos(phi);  // ehs/core/math/sincos.hpp
   const double a = p_.amplitude_m;
   return {p_.offset_m + a * s, a * d1 * c, a * (d2 * c - d1 * d1 * s),
           -a * (d1 * d1 * d1 * c + 3.0 * d1 * d2 * s)};

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <string>
 
+#include "ehs/core/math/sincos.hpp"
+
 namespace ehs {
 
 namespace {
@@ -56,8 +58,7 @@ ReferenceSample MultiSine::sample(double t_s) const noexcept {
     const double w = omega_rad_s_[i];
     const double a = p_.amplitudes_m[i];
     const double th = w * t_s + p_.phases_rad[i];
-    const double s = std::sin(th);
-    const double c = std::cos(th);
+    const auto [s, c] = sin_cos(th);  // ehs/core/math/sincos.hpp
     r.y_m += a * s;
     r.dy_m_s += a * w * c;
     r.ddy_m_s2 -= a * w * w * s;

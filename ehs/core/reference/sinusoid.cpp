@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "ehs/core/math/sincos.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
@@ -23,8 +24,7 @@ Sinusoid::Sinusoid(const SinusoidParams& params)
 
 ReferenceSample Sinusoid::sample(double t_s) const noexcept {
   const double th = omega_rad_s_ * t_s + p_.phase_rad;
-  const double s = std::sin(th);
-  const double c = std::cos(th);
+  const auto [s, c] = sin_cos(th);  // ehs/core/math/sincos.hpp
   const double a = p_.amplitude_m;
   const double w = omega_rad_s_;
   return {p_.offset_m + a * s, a * w * c, -a * w * w * s, -a * w * w * w * c};
