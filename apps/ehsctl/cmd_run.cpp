@@ -26,7 +26,6 @@ struct RunOptions {
   bool no_nn = false;
   std::string mode;
   std::string dt_s;
-  std::string integrator;
   std::string sample_time_s;
   bool quiet = false;
 };
@@ -67,9 +66,6 @@ int run(const RunOptions& o) {
   if (o.no_nn) shorthand.emplace_back("controller.nn_enabled=false", "--no-nn");
   if (!o.mode.empty()) shorthand.emplace_back("simulation.mode=" + o.mode, "--mode " + o.mode);
   if (!o.dt_s.empty()) shorthand.emplace_back("simulation.dt_s=" + o.dt_s, "--dt " + o.dt_s);
-  if (!o.integrator.empty()) {
-    shorthand.emplace_back("simulation.integrator=" + o.integrator, "--integrator " + o.integrator);
-  }
   if (!o.sample_time_s.empty()) {
     shorthand.emplace_back("simulation.sample_time_s=" + o.sample_time_s, "--sample-time " + o.sample_time_s);
   }
@@ -134,11 +130,6 @@ Command add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"continuous", "sampled"}));
   cmd->add_option("--dt", opts->dt_s, "Integration step [s]; same as --set simulation.dt_s=DT")
       ->check(CLI::Number);
-  cmd->add_option("--integrator", opts->integrator,
-                  "Continuous mode: rk4 (fixed dt, the reference) or dopri5 (Dormand-Prince\n"
-                  "5(4) with error control, dt its smallest step: about 3x faster, same\n"
-                  "accuracy; docs/performance.md). Same as --set simulation.integrator=NAME")
-      ->check(CLI::IsMember({"rk4", "dopri5"}));
   cmd->add_option("--sample-time", opts->sample_time_s,
                   "Controller period T_s in sampled mode [s], a multiple of --dt.\n"
                   "The paper's gains need T_s <= 1e-4 s: at 1e-3 s the spool chatters\n"

@@ -19,6 +19,11 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
                  "validated like the file. Repeatable")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
+  cmd.add_option("--integrator", opts.integrator,
+                 "Continuous mode: rk4 (fixed dt, the reference) or dopri5 (Dormand-Prince\n"
+                 "5(4) with error control, dt its smallest step: about 3x faster, same\n"
+                 "accuracy; docs/performance.md). Same as --set simulation.integrator=NAME")
+      ->check(CLI::IsMember({"rk4", "dopri5"}));
 }
 
 void print_bad_input(const std::string& command, const std::string& text) {
@@ -28,6 +33,9 @@ void print_bad_input(const std::string& command, const std::string& text) {
 std::optional<ehs::Scenario> resolve_scenario(const ScenarioOptions& opts, const std::string& command,
                                               const std::vector<ehs::io::Override>& shorthand) {
   std::vector<ehs::io::Override> sets = shorthand;
+  if (!opts.integrator.empty()) {
+    sets.emplace_back("simulation.integrator=" + opts.integrator, "--integrator " + opts.integrator);
+  }
   sets.insert(sets.end(), opts.sets.begin(), opts.sets.end());
   try {
     return opts.file.empty() ? ehs::io::builtin_scenario(sets) : ehs::io::load_scenario(opts.file, sets);

@@ -17,9 +17,10 @@ namespace ehsctl {
 struct ScenarioOptions {
   std::string file;                ///< "" for the built-in paper scenario
   std::vector<std::string> sets;   ///< --set overrides, in order
+  std::string integrator;          ///< --integrator, "" when not given
 };
 
-/// Adds the SCENARIO positional and --set to `cmd`.
+/// Adds the SCENARIO positional, --set and --integrator to `cmd`.
 void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_required = false);
 
 /// The resolved, validated scenario; std::nullopt after printing every problem to stderr as

@@ -28,6 +28,14 @@ check "run --no-nn records nn_enabled = false" grep -q '"nn_enabled": false' "$w
 check "run --integrator dopri5 exits 0" test "$rc" -eq 0
 check "run --integrator dopri5 records the integrator" grep -q '"integrator": "dopri5"' "$work/dp/summary.json"
 check "run --integrator dopri5 writes the same 40001 output rows" test "$(wc -l <"$work/dp/timeseries.csv")" -eq 40002
+# --integrator belongs to every command that takes a scenario, not to run alone.
+"$ehsctl" check --integrator dopri5 >"$work/check.out" 2>&1; rc=$?
+check "check --integrator dopri5 exits 0" test "$rc" -eq 0
+check "check --integrator dopri5 resolves it" grep -q 'integrator = "dopri5"' "$work/check.out"
+"$ehsctl" montecarlo --runs 1 --integrator rk5 -q --out "$work/mc_bad" >/dev/null 2>"$work/mc.err"; rc=$?
+check "montecarlo --integrator rk5: exit 2 (got $rc)" test "$rc" -eq 2
+check "montecarlo --integrator rk5: message names it" grep -q -- "--integrator" "$work/mc.err"
+check "montecarlo --integrator rk5: writes no output" test ! -e "$work/mc_bad/runs.csv"
 
 expect_bad() {  # expect_bad DESCRIPTION PATTERN ARGS...
   local what=$1 pattern=$2; shift 2
