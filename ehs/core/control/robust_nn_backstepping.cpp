@@ -114,7 +114,9 @@ void RobustNnBackstepping::evaluate(const Measurement& m, const ReferenceSample&
   double v, th0;
   if (std::abs(z) < 1e100) {
     // θ_z0 for v > 0 and for v < 0 (DESIGN.md §2) depend on p_L alone: both roots are taken
-    // while v is being computed, so neither waits for sgn v.
+    // while v is being computed, so neither waits for sgn v. They are theta_z0_for(±1, p_L)
+    // written out: g++ 12 -O2 keeps those calls, and evaluate() then took 28.8-29.0 ns
+    // against 23.0-24.9 ns (BM_ControllerEvaluate, alternated).
     const bool signed_law = c_.valve_law == ValveLaw::signed_load_pressure;
     const double s_neg = signed_law ? -1.0 : 1.0;
     const double th_pos = std::sqrt(std::max(c_.supply_pressure_pa - m.p_L_pa, c_.theta_floor_pa));
