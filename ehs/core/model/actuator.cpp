@@ -39,34 +39,6 @@ Actuator::Actuator(const ActuatorParams& params, const LoadProfile& load) : p_(p
   flow_gain_ = p_.discharge_coeff * p_.area_gradient_m / std::sqrt(p_.oil_density_kg_m3);
 }
 
-double Actuator::valve_flow(double u_m, double p_L_pa) const noexcept {
-  const double x_v = sat(u_m);
-  // Both roots depend on p_L alone, so they are taken without waiting for u (the end of the
-  // controller's chain); x_v's sign then picks one. At x_v = 0 either gives Q = 0.
-  const double root_pos = pressure_drop_root(p_.supply_pressure_pa, p_L_pa, 1.0, p_.valve_law);
-  const double root_neg = pressure_drop_root(p_.supply_pressure_pa, p_L_pa, -1.0, p_.valve_law);
-  return flow_gain_ * x_v * (x_v < 0.0 ? root_neg : root_pos);
-}
-
-void Actuator::derivatives(const State& x, double u_m, StateDerivative& dxdt) const noexcept {
-  derivatives_with_load(x, u_m, p_.load_force_n, dxdt);
-}
-
-void Actuator::derivatives(double t_s, const State& x, double u_m, StateDerivative& dxdt) const noexcept {
-  derivatives_with_load(x, u_m, load_.force_n(t_s, p_.load_force_n), dxdt);
-}
-
-void Actuator::derivatives_with_load(const State& x, double u_m, double load_force_n,
-                                     StateDerivative& dxdt) const noexcept {
-  dxdt.dy_m_s = x.v_m_s;
-  // Eq. (1): m ÿ = −b ẏ − k y + A_p p_L − F_L
-  dxdt.dv_m_s2 = inv_mass_ * (-p_.damping_n_s_m * x.v_m_s - p_.stiffness_n_m * x.y_m +
-                              p_.piston_area_m2 * x.p_L_pa - load_force_n);
-  // Eq. (2): ṗ_L = 4β_e/V_t (−A_p ẏ − C_tl p_L + Q)
-  dxdt.dp_L_pa_s = pressure_gain_ * (-p_.piston_area_m2 * x.v_m_s -
-                                     p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa));
-}
-
 double theta_z0(const ActuatorParams& p, double p_L_pa, double u_m) noexcept {
   return pressure_drop_root(p.supply_pressure_pa, p_L_pa, sgn(u_m), p.valve_law);
 }

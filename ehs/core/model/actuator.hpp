@@ -63,11 +63,19 @@ class Actuator {
   [[nodiscard]] const ActuatorParams& params() const noexcept { return p_; }
   [[nodiscard]] const LoadProfile& load() const noexcept { return load_; }
 
+  // The right-hand side is defined inline (below): the closed loop calls it at every
+  // integrator stage, and across a translation unit the call and its spills were a tenth of
+  // a run's time.
+
   /// Right-hand side of eqs. (1)-(2) for a commanded spool u [m] and the constant load
   /// plant.load_force_n; sat(u) is applied here.
-  void derivatives(const State& x, double u_m, StateDerivative& dxdt) const noexcept;
+  void derivatives(const State& x, double u_m, StateDerivative& dxdt) const noexcept {
+    derivatives_with_load(x, u_m, p_.load_force_n, dxdt);
+  }
   /// The same at time t, with the load F_L(t) of the profile.
-  void derivatives(double t_s, const State& x, double u_m, StateDerivative& dxdt) const noexcept;
+  void derivatives(double t_s, const State& x, double u_m, StateDerivative& dxdt) const noexcept {
+    derivatives_with_load(x, u_m, load_.force_n(t_s, p_.load_force_n), dxdt);
+  }
   /// Eqs. (1)-(2) with the external load given [N].
   void derivatives_with_load(const State& x, double u_m, double load_force_n,
                              StateDerivative& dxdt) const noexcept;
@@ -84,6 +92,26 @@ class Actuator {
   double pressure_gain_;     // 4 β_e / V_t            [Pa/m³]
   double flow_gain_;         // C_d ω / √ρ             [m²/√(kg/m³)]
 };
+
+inline double Actuator::valve_flow(double u_m, double p_L_pa) const noexcept {
+  const double x_v = sat(u_m);
+  // Both roots depend on p_L alone, so they are taken without waiting for u (the end of the
+  // controller's chain); x_v's sign then picks one. At x_v = 0 either gives Q = 0.
+  const double root_pos = pressure_drop_root(p_.supply_pressure_pa, p_L_pa, 1.0, p_.valve_law);
+  const double root_neg = pressure_drop_root(p_.supply_pressure_pa, p_L_pa, -1.0, p_.valve_law);
+  return flow_gain_ * x_v * (x_v < 0.0 ? root_neg : root_pos);
+}
+
+inline void Actuator::derivatives_with_load(const State& x, double u_m, double load_force_n,
+                                            StateDerivative& dxdt) const noexcept {
+  dxdt.dy_m_s = x.v_m_s;
+  // Eq. (1): m ÿ = −b ẏ − k y + A_p p_L − F_L
+  dxdt.dv_m_s2 = inv_mass_ * (-p_.damping_n_s_m * x.v_m_s - p_.stiffness_n_m * x.y_m +
+                              p_.piston_area_m2 * x.p_L_pa - load_force_n);
+  // Eq. (2): ṗ_L = 4β_e/V_t (−A_p ẏ − C_tl p_L + Q)
+  dxdt.dp_L_pa_s = pressure_gain_ * (-p_.piston_area_m2 * x.v_m_s -
+                                     p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa));
+}
 
 /// θ_z0(p_L, u) = √(p_s − sgn(u)·p_L), eq. (3) with the sign inside the root (DESIGN.md §2)
 /// [√Pa]. Clamped at 0 for |p_L| ≥ p_s.

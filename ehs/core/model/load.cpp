@@ -23,16 +23,6 @@ LoadType parse_load_type(std::string_view name) {
   throw std::invalid_argument("load \"" + std::string(name) + "\": must be \"constant\", \"step\" or \"sinusoid\"");
 }
 
-double LoadProfile::force_n(double t_s, double constant_n) const noexcept {
-  switch (type) {
-    case LoadType::constant: return constant_n;
-    case LoadType::step: return t_s >= step_time_s ? constant_n + step_n : constant_n;
-    case LoadType::sinusoid:
-      return constant_n + amplitude_n * std::sin(2.0 * std::numbers::pi * frequency_hz * t_s);
-  }
-  return constant_n;
-}
-
 void LoadProfile::validate(check::Problems& problems) const {
   problems.finite("load.step_n", step_n);
   problems.non_negative("load.step_time_s", step_time_s);

@@ -6,6 +6,8 @@
 ///   step:      F_L(t) = F₀ + ΔF·[t ≥ t_step]
 ///   sinusoid:  F_L(t) = F₀ + F_a sin(2π f t)
 
+#include <cmath>
+#include <numbers>
 #include <string_view>
 
 #include "ehs/core/validation.hpp"
@@ -26,7 +28,15 @@ struct LoadProfile {
   double frequency_hz = 0.0;   ///< f [Hz], ≥ 0 (sinusoid).
 
   /// F_L(t) for the constant part F₀ [N].
-  [[nodiscard]] double force_n(double t_s, double constant_n) const noexcept;
+  [[nodiscard]] double force_n(double t_s, double constant_n) const noexcept {
+    switch (type) {
+      case LoadType::constant: return constant_n;
+      case LoadType::step: return t_s >= step_time_s ? constant_n + step_n : constant_n;
+      case LoadType::sinusoid:
+        return constant_n + amplitude_n * std::sin(2.0 * std::numbers::pi * frequency_hz * t_s);
+    }
+    return constant_n;
+  }
 
   void validate(check::Problems& problems) const;
   void validate() const;

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "ehs/core/math/sincos.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
@@ -20,14 +19,6 @@ void SinusoidParams::validate() const { check::throw_if_invalid(*this); }
 Sinusoid::Sinusoid(const SinusoidParams& params)
     : p_(params), omega_rad_s_(2.0 * std::numbers::pi * params.frequency_hz) {
   p_.validate();
-}
-
-ReferenceSample Sinusoid::sample(double t_s) const noexcept {
-  const double th = omega_rad_s_ * t_s + p_.phase_rad;
-  const auto [s, c] = sin_cos(th);  // ehs/core/math/sincos.hpp
-  const double a = p_.amplitude_m;
-  const double w = omega_rad_s_;
-  return {p_.offset_m + a * s, a * w * c, -a * w * w * s, -a * w * w * w * c};
 }
 
 }  // namespace ehs

@@ -1,6 +1,7 @@
 #pragma once
 /// \file Sinusoidal reference y_d = c + a sin(2π f t + φ), with analytic derivatives.
 
+#include "ehs/core/math/sincos.hpp"
 #include "ehs/core/reference/trajectory.hpp"
 
 #include "ehs/core/validation.hpp"
@@ -25,7 +26,14 @@ class Sinusoid final : public Trajectory {
   explicit Sinusoid(const SinusoidParams& params);
 
   /// y_d = c + a sin(θ), ẏ_d = aω cos θ, ÿ_d = −aω² sin θ, y_d⁽³⁾ = −aω³ cos θ, θ = ωt + φ.
-  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept override;
+  /// Inline: the closed loop samples the reference at every integrator stage.
+  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept override {
+    const double th = omega_rad_s_ * t_s + p_.phase_rad;
+    const auto [s, c] = sin_cos(th);  // ehs/core/math/sincos.hpp
+    const double a = p_.amplitude_m;
+    const double w = omega_rad_s_;
+    return {p_.offset_m + a * s, a * w * c, -a * w * w * s, -a * w * w * w * c};
+  }
 
   [[nodiscard]] const SinusoidParams& params() const noexcept { return p_; }
 
