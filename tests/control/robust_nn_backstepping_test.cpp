@@ -94,11 +94,11 @@ TEST(ControlLaw, ThetaFloorKeepsUFiniteBeyondSupplyPressure) {
   EXPECT_TRUE(std::isfinite(s.u_m));
 }
 
-TEST(ControlLaw, OneDivisionFormMatchesEq25AsWritten) {
-  // evaluate() takes u = N/(D θ_z0) with v = N/D, and both roots of θ_z0 ahead of sgn v.
-  // The reference here is (25) as printed: v = −k_z z − ρ_z² z/(ρ_z|z| + ε_z) + ŵσ, then
-  // u = v/θ_z0(sgn v). Both valve laws, both signs of v, and a load pressure of 1e200 Pa,
-  // where evaluate() falls back to the printed form.
+TEST(ControlLaw, ReciprocalFormMatchesEq25AsWritten) {
+  // evaluate() takes both roots of θ_z0 and their reciprocals ahead of sgn v, and then
+  // u = v·(1/θ_z0). The reference here is (25) as printed: v = −k_z z − ρ_z² z/(ρ_z|z| + ε_z)
+  // + ŵσ, then u = v/θ_z0(sgn v): two roundings against one, so 4e-15 relative. Both valve
+  // laws, both signs of v, and a load pressure of 1e200 Pa.
   for (const ValveLaw law : {ValveLaw::signed_load_pressure, ValveLaw::unsigned_load_pressure}) {
     RobustNnConfig cfg = kPaper;
     cfg.valve_law = law;

@@ -40,6 +40,7 @@ RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config) : c_(co
   rho_r2_ = c_.rho_r * c_.rho_r;
   rho_z2_ = c_.rho_z * c_.rho_z;
   sqrt_p_s_ = theta_z0_for(0.0, 0.0);
+  inv_sqrt_p_s_ = 1.0 / sqrt_p_s_;
   reset();
 }
 

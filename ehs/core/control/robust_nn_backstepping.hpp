@@ -100,6 +100,7 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   double rho_r2_ = 0.0;    // ρ_r²
   double rho_z2_ = 0.0;    // ρ_z²
   double sqrt_p_s_ = 0.0;  // √max(p_s, floor): θ_z0 of the signed law where v = 0
+  double inv_sqrt_p_s_ = 0.0;  // its reciprocal
 };
 
 static_assert(ContinuousController<RobustNnBackstepping>);
@@ -171,29 +172,23 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
   } else {
     dxc[0] = 0.0;
   }
-  // Bracket of (25), v = −k_z z − ρ_z² z/D + δ̂ with D = ρ_z|z| + ε_z > 0, kept as N/D:
-  // N carries v's sign (for θ_z0), and u = N/(D θ_z0) takes one division, not two. Where
-  // N could overflow (|z| > 1e100 Pa, far outside any plant) the two-division form is used.
-  double v, th0;
-  if (std::abs(z) < 1e100) {
-    // θ_z0 for v > 0 and for v < 0 (DESIGN.md §2) depend on p_L alone: both roots are taken
-    // while v is being computed, so neither waits for sgn v. They are theta_z0_for(±1, p_L)
-    // written out: g++ 12 -O2 keeps those calls, and evaluate() then took 28.8-29.0 ns
-    // against 23.0-24.9 ns (BM_ControllerEvaluate, alternated).
-    const bool signed_law = c_.valve_law == ValveLaw::signed_load_pressure;
-    const double s_neg = signed_law ? -1.0 : 1.0;
-    const double th_pos = std::sqrt(std::max(c_.supply_pressure_pa - m.p_L_pa, c_.theta_floor_pa));
-    const double th_neg = std::sqrt(std::max(c_.supply_pressure_pa - s_neg * m.p_L_pa, c_.theta_floor_pa));
-    const double D = c_.rho_z * std::abs(z) + c_.eps_z;
-    const double N = (delta_hat - c_.k_z * z) * D - rho_z2_ * z;  // sgn v = sgn N
-    th0 = N < 0.0 ? th_neg : (N > 0.0 || !signed_law ? th_pos : sqrt_p_s_);
-    out.u_m = N / (D * th0);                             // (25)
-    v = out.u_m * th0;
-  } else {
-    v = robust_term(z) + delta_hat;
-    th0 = theta_z0_for(v, m.p_L_pa);
-    out.u_m = v / th0;                                   // (25)
-  }
+  // (25), ordered for latency: the loop's stages depend on each other, so what counts is the
+  // chain from the state to u. θ_z0 for v > 0 and for v < 0 (DESIGN.md §2) and their
+  // reciprocals depend on p_L alone, and the robust bracket on z alone: all of them are
+  // formed while σ (an exp and a division) is being computed, and after σ only a product,
+  // a sum, sgn v and a product remain. (The one-division form u = N/(D θ_z0) did fewer
+  // divisions, but with two of them after σ; the 40 s runs measured it slower.)
+  const bool signed_law = c_.valve_law == ValveLaw::signed_load_pressure;
+  const double s_neg = signed_law ? -1.0 : 1.0;
+  const double th_pos = std::sqrt(std::max(c_.supply_pressure_pa - m.p_L_pa, c_.theta_floor_pa));
+  const double th_neg = std::sqrt(std::max(c_.supply_pressure_pa - s_neg * m.p_L_pa, c_.theta_floor_pa));
+  const double inv_th_pos = 1.0 / th_pos;
+  const double inv_th_neg = 1.0 / th_neg;
+  const double v = robust_term(z) + delta_hat;             // (25), the bracket
+  const bool v_neg = v < 0.0;
+  const bool v_pos = v > 0.0 || !signed_law;  // v = 0, signed law: θ_z0 = √p_s (sgn 0 = 0)
+  const double th0 = v_neg ? th_neg : (v_pos ? th_pos : sqrt_p_s_);
+  out.u_m = v * (v_neg ? inv_th_neg : (v_pos ? inv_th_pos : inv_sqrt_p_s_));  // (25): u = v/θ_z0
   out.e_m = e;
   out.r_m_s = r;
   out.p_Ld_pa = p_Ld;
