@@ -14,6 +14,7 @@ add_executable(ehs_tests
   reference/trajectories_test.cpp
   sim/sensor_load_test.cpp
   sim/rk4_order_test.cpp
+  sim/embedded_pairs_order_test.cpp
   sim/sim_config_test.cpp
   sim/closed_loop_test.cpp
   sim/independent_reference_test.cpp

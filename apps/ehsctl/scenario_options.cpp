@@ -20,10 +20,12 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   cmd.add_option("--integrator", opts.integrator,
-                 "Continuous mode: rk4 (fixed dt, the reference) or dopri5 (Dormand-Prince\n"
-                 "5(4) with error control, dt its smallest step: about 3x faster, same\n"
-                 "accuracy; docs/performance.md). Same as --set simulation.integrator=NAME")
-      ->check(CLI::IsMember({"rk4", "dopri5"}));
+                 "Continuous mode: rk4 (fixed dt, the reference), or an embedded pair with\n"
+                 "error control, dt its smallest step: dopri5 (Dormand-Prince 5(4)) or bs3\n"
+                 "(Bogacki-Shampine 3(2), the fastest). Both hold y to 1 um of a fine\n"
+                 "solution on the paper run (docs/performance.md).\n"
+                 "Same as --set simulation.integrator=NAME")
+      ->check(CLI::IsMember({"rk4", "dopri5", "bs3"}));
 }
 
 void print_bad_input(const std::string& command, const std::string& text) {

@@ -28,6 +28,10 @@ check "run --no-nn records nn_enabled = false" grep -q '"nn_enabled": false' "$w
 check "run --integrator dopri5 exits 0" test "$rc" -eq 0
 check "run --integrator dopri5 records the integrator" grep -q '"integrator": "dopri5"' "$work/dp/summary.json"
 check "run --integrator dopri5 writes the same 40001 output rows" test "$(wc -l <"$work/dp/timeseries.csv")" -eq 40002
+"$ehsctl" run --integrator bs3 -q --out "$work/bs3" >/dev/null 2>&1; rc=$?
+check "run --integrator bs3 exits 0" test "$rc" -eq 0
+check "run --integrator bs3 records the integrator" grep -q '"integrator": "bs3"' "$work/bs3/summary.json"
+check "run --integrator bs3 writes the same output times" cmp -s <(cut -d, -f1 "$work/dp/timeseries.csv") <(cut -d, -f1 "$work/bs3/timeseries.csv")
 # --integrator belongs to every command that takes a scenario, not to run alone.
 "$ehsctl" check --integrator dopri5 >"$work/check.out" 2>&1; rc=$?
 check "check --integrator dopri5 exits 0" test "$rc" -eq 0

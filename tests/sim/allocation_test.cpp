@@ -81,6 +81,12 @@ TEST(Allocations, NoneDuringTheDopri5PaperRun) {
   expect_no_allocations(s);
 }
 
+TEST(Allocations, NoneDuringTheBs3PaperRun) {
+  Scenario s = paper_scenario(true);
+  s.sim.integrator = Integrator::bs3;
+  expect_no_allocations(s);
+}
+
 TEST(Allocations, NoneDuringTheSampledPaperRun) {
   Scenario s = paper_scenario(true);
   s.sim.mode = SimMode::sampled;

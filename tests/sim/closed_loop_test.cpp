@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <iostream>
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -70,48 +72,64 @@ TEST(ClosedLoop, StepRefinementChangesYByLessThanOneMicrometre) {
   RecordProperty("max_dy_m", std::to_string(d));
 }
 
-// The fast path lands exactly on every output time, whatever its steps, so its CSV rows are
-// at the same times as the fixed-step path's.
-TEST(ClosedLoop, Dopri5ReportsExactlyTheOutputTimes) {
-  Scenario s = paper_for(1.0);
-  s.sim.integrator = Integrator::dopri5;
-  const Trace tr = run(s);
-  ASSERT_EQ(tr.t.size(), 1001u);
-  for (std::size_t k = 0; k < tr.t.size(); ++k) EXPECT_EQ(tr.t[k], 1e-3 * static_cast<double>(k)) << k;
+// The embedded pairs with error control: the fast paths.
+constexpr Integrator kEmbeddedPairs[] = {Integrator::dopri5, Integrator::bs3};
+
+// A fast path lands exactly on every output time, whatever its steps, so its CSV rows are at
+// the same times as the fixed-step path's.
+TEST(ClosedLoop, EmbeddedPairsReportExactlyTheOutputTimes) {
+  for (const Integrator integrator : kEmbeddedPairs) {
+    SCOPED_TRACE(std::string(to_string(integrator)));
+    Scenario s = paper_for(1.0);
+    s.sim.integrator = integrator;
+    const Trace tr = run(s);
+    ASSERT_EQ(tr.t.size(), 1001u);
+    for (std::size_t k = 0; k < tr.t.size(); ++k) EXPECT_EQ(tr.t[k], 1e-3 * static_cast<double>(k)) << k;
+  }
 }
 
-// Accuracy of the fast path against a fine fixed-step solution, over the first 6 s: the
+// Accuracy of the fast paths against a fine fixed-step solution, over the first 6 s: the
 // transient, the first saturation (2-3 s) and the first velocity reversal (4.8-5.2 s, where
 // the robust terms slide and the steps fall to their floor dt). Target of issue #5: 2 µm.
-TEST(ClosedLoop, Dopri5MatchesFineRk4WithinTwoMicrometres) {
+TEST(ClosedLoop, EmbeddedPairsMatchFineRk4WithinTwoMicrometres) {
   Scenario fine = paper_for(6.0);
   fine.sim.dt_s = 2e-6;
-  Scenario fast = paper_for(6.0);
-  fast.sim.integrator = Integrator::dopri5;
-  const Trace a = run(fine), b = run(fast);
+  const Trace a = run(fine);
   ASSERT_EQ(a.y.size(), 6001u);
-  const double d = max_abs_diff(a.y, b.y);
-  EXPECT_LT(d, 2e-6) << "max |y_dopri5 − y_rk4(dt = 2e-6)| = " << d << " m";
-  // …and it is not vacuous: a coarse fixed step misses by far more.
+  // …and the bound is not vacuous: a coarse fixed step misses by far more.
   Scenario coarse = paper_for(6.0);
   coarse.sim.dt_s = 5e-5;
-  EXPECT_GT(max_abs_diff(a.y, run(coarse).y), 10.0 * d);
+  const double d_coarse = max_abs_diff(a.y, run(coarse).y);
+  for (const Integrator integrator : kEmbeddedPairs) {
+    Scenario fast = paper_for(6.0);
+    fast.sim.integrator = integrator;
+    const double d = max_abs_diff(a.y, run(fast).y);
+    EXPECT_LT(d, 2e-6) << "max |y_" << to_string(integrator) << " − y_rk4(dt = 2e-6)| = " << d << " m";
+    EXPECT_GT(d_coarse, 10.0 * d) << to_string(integrator);
+  }
 }
 
-// The fast path takes far fewer steps than the fixed one where the loop is smooth: over the
-// saturated stretch [2, 3] s, fewer than 2000 steps where rk4 takes 1e5.
-TEST(ClosedLoop, Dopri5StepsAdaptToTheSolution) {
-  Scenario s = paper_for(3.0);
-  s.sim.integrator = Integrator::dopri5;
-  std::size_t in_window = 0;
-  auto count = [&in_window](const Sample& x) { in_window += (x.t_s > 2.0 && x.t_s <= 3.0) ? 1u : 0u; };
-  const Actuator plant(s.plant);
-  const RobustNnBackstepping ctrl(s.controller);
-  const Sinusoid ref(s.reference.sinusoid());
-  const auto res = simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count);
-  EXPECT_EQ(res.status, SimStatus::ok);
-  EXPECT_GE(in_window, 1000u);  // at least one step per output time
-  EXPECT_LT(in_window, 2000u);
+// The fast paths take far fewer steps than the fixed one where the loop is smooth: over the
+// saturated stretch [2, 3] s, fewer than 2000 (dopri5) or 4000 (bs3, a lower order) steps
+// where rk4 takes 1e5.
+TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
+  for (const auto& [integrator, most] : {std::pair{Integrator::dopri5, 2000u}, std::pair{Integrator::bs3, 4000u}}) {
+    SCOPED_TRACE(std::string(to_string(integrator)));
+    Scenario s = paper_for(3.0);
+    s.sim.integrator = integrator;
+    std::size_t in_window = 0;
+    auto count = [&in_window](const Sample& x) { in_window += (x.t_s > 2.0 && x.t_s <= 3.0) ? 1u : 0u; };
+    const Actuator plant(s.plant);
+    const RobustNnBackstepping ctrl(s.controller);
+    const Sinusoid ref(s.reference.sinusoid());
+    const auto res = integrator == Integrator::dopri5 ? simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count)
+                                                      : simulate_continuous_bs3(plant, ctrl, ref, s.sim, count);
+    EXPECT_EQ(res.status, SimStatus::ok);
+    EXPECT_GE(in_window, 1000u);  // at least one step per output time
+    EXPECT_LT(in_window, most);
+    RecordProperty(std::string(to_string(integrator)) + "_steps_in_2_3_s", std::to_string(in_window));
+    std::cout << to_string(integrator) << ": " << in_window << " steps in (2, 3] s\n";
+  }
 }
 
 TEST(ClosedLoop, WithoutNnTheWeightStaysZero) {

@@ -4,7 +4,8 @@
 /// Continuous mode (the paper's). The augmented state X = [y, ẏ, p_L, x_c] (x_c: the
 /// controller's states, ŵ for the paper's controller) obeys
 ///   Ẋ = [ plant(x, u(x, x_c, t)),  ẋ_c(x, x_c, t) ],
-/// which is integrated by Boost.Odeint's classical RK4 with fixed dt; the controller is
+/// which is integrated by Boost.Odeint's classical RK4 with fixed dt (the reference), or by
+/// an embedded pair with error control (dopri5, bs3: the fast paths); the controller is
 /// evaluated at every stage. The first stage k1 = f(X_n, t_n) is computed by the loop and
 /// also gives the sample reported for t_n, so recording costs no extra evaluation. After
 /// each step the controller's projection is applied to x_c.
@@ -20,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
@@ -177,8 +179,13 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
 
 namespace detail {
 
-/// Dormand-Prince 5(4) tableau (Dormand & Prince 1980; Hairer, Nørsett & Wanner, Table II.5.2).
-struct Dopri5 {
+/// One attempted step of Dormand-Prince 5(4) (Dormand & Prince 1980; Hairer, Nørsett &
+/// Wanner, Table II.5.2): 7 stages, FSAL, so 6 new evaluations per step.
+template <std::size_t N>
+struct Dopri5Step {
+  using X = std::array<double, N>;
+  static constexpr double kErrorOrder = 5.0;  ///< The estimate behaves as h^5.
+  static constexpr double kPiBeta = 0.04;     ///< β of the PI rule (as in HNW's DOPRI5 code).
   static constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
   static constexpr double a21 = 1.0 / 5;
   static constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
@@ -193,28 +200,93 @@ struct Dopri5 {
   // b − b̂ (5th minus embedded 4th order): the local error estimate.
   static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
                           e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+
+  X k2{}, k3{}, k4{}, k5{}, k6{}, xs{};
+  ControlSignals sig{};
+  ReferenceSample ref{};
+
+  /// From x (with k1 = f(x, t)) over h to t_new = t + h: xn, its projected controller states,
+  /// k_new = f(xn, t_new) with its signals and reference (the next step's k1, and the sample
+  /// at t_new), and the local error estimate err.
+  template <class Sys, class Controller>
+  void attempt(const Sys& sys, const Controller& controller, const X& x, const X& k1, double t, double h,
+               double t_new, X& xn, X& k_new, ControlSignals& sig_new, ReferenceSample& ref_new,
+               X& err) noexcept {
+    for (std::size_t i = 0; i < N; ++i) xs[i] = x[i] + h * a21 * k1[i];
+    sys.eval(xs, k2, t + c2 * h, sig, ref);
+    for (std::size_t i = 0; i < N; ++i) xs[i] = x[i] + h * (a31 * k1[i] + a32 * k2[i]);
+    sys.eval(xs, k3, t + c3 * h, sig, ref);
+    for (std::size_t i = 0; i < N; ++i) xs[i] = x[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+    sys.eval(xs, k4, t + c4 * h, sig, ref);
+    for (std::size_t i = 0; i < N; ++i) {
+      xs[i] = x[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+    }
+    sys.eval(xs, k5, t + c5 * h, sig, ref);
+    for (std::size_t i = 0; i < N; ++i) {
+      xs[i] = x[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
+    }
+    // Stages 6 and 7 (FSAL) share the time t + h (t_new, the output time itself when the
+    // step lands, which t + h meets to an ulp): the reference is sampled once for both.
+    ref_new = sys.reference->sample(t_new);
+    sys.eval_with(xs, k6, t_new, ref_new, sig);
+    for (std::size_t i = 0; i < N; ++i) {
+      xn[i] = x[i] + h * (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i] + b6 * k6[i]);
+    }
+    Sys::project(xn, controller);
+    sys.eval_with(xn, k_new, t_new, ref_new, sig_new);
+    for (std::size_t i = 0; i < N; ++i) {
+      err[i] = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k_new[i]);
+    }
+  }
 };
 
-}  // namespace detail
+/// One attempted step of Bogacki-Shampine 3(2) (Bogacki & Shampine 1989; the pair of MATLAB's
+/// ode23): 4 stages, FSAL, so 3 new evaluations per step.
+template <std::size_t N>
+struct Bs3Step {
+  using X = std::array<double, N>;
+  static constexpr double kErrorOrder = 3.0;  ///< The estimate behaves as h^3.
+  /// β of the PI rule. Gustafsson's 0.4/k for k = 3 is 0.13; on the paper run β = 0.12, 0.15
+  /// and 0.17 rejected 91 464, 45 551 and 55 669 steps (2026-12-16).
+  static constexpr double kPiBeta = 0.15;
+  static constexpr double c2 = 1.0 / 2, c3 = 3.0 / 4;
+  static constexpr double a21 = 1.0 / 2, a32 = 3.0 / 4;
+  // 3rd-order weights (the last row of a: FSAL).
+  static constexpr double b1 = 2.0 / 9, b2 = 1.0 / 3, b3 = 4.0 / 9;
+  // b − b̂ with the embedded 2nd-order b̂ = (7/24, 1/4, 1/3, 1/8).
+  static constexpr double e1 = -5.0 / 72, e2 = 1.0 / 12, e3 = 1.0 / 9, e4 = -1.0 / 8;
 
-/// Continuous mode, integrated by Dormand-Prince 5(4) with error control: the fast path.
-///
-/// The local error of each step is held to rel_tol times each state's scale (y: 0.01 m,
-/// ẏ: 0.01 m/s, p_L: 1e5 Pa, controller states: 1) plus rel_tol times its magnitude, in the
-/// max norm; the step then grows or shrinks by the PI rule 0.9·err^(−0.17)·err_prev^(0.04),
-/// within [0.2, 5] (within [0.2, 1] right after a rejection). Steps never
-/// cross an output time: each output time k·Δ is reached exactly, and the FSAL stage there
-/// gives its sample (so the CSV rows are at the same times as with rk4, with no
-/// interpolation). The observer sees every accepted step (at_output marks the output times).
-/// dt is the first and the smallest step: where the error cannot be met at dt, the step of
-/// dt is accepted (see the loop). No allocation.
-template <ContinuousController Controller, class Traj, class Observer>
-SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& controller,
-                                     const Traj& reference, const SimConfig& cfg, Observer&& observer) {
-  using Sys = detail::AugmentedSystem<Controller, Traj>;
+  X k2{}, k3{}, xs{};
+  ControlSignals sig{};
+  ReferenceSample ref{};
+
+  /// As Dopri5Step::attempt.
+  template <class Sys, class Controller>
+  void attempt(const Sys& sys, const Controller& controller, const X& x, const X& k1, double t, double h,
+               double t_new, X& xn, X& k_new, ControlSignals& sig_new, ReferenceSample& ref_new,
+               X& err) noexcept {
+    for (std::size_t i = 0; i < N; ++i) xs[i] = x[i] + h * a21 * k1[i];
+    sys.eval(xs, k2, t + c2 * h, sig, ref);
+    for (std::size_t i = 0; i < N; ++i) xs[i] = x[i] + h * a32 * k2[i];
+    sys.eval(xs, k3, t + c3 * h, sig, ref);
+    for (std::size_t i = 0; i < N; ++i) xn[i] = x[i] + h * (b1 * k1[i] + b2 * k2[i] + b3 * k3[i]);
+    Sys::project(xn, controller);
+    sys.eval(xn, k_new, t_new, sig_new, ref_new);
+    for (std::size_t i = 0; i < N; ++i) {
+      err[i] = h * (e1 * k1[i] + e2 * k2[i] + e3 * k3[i] + e4 * k_new[i]);
+    }
+  }
+};
+
+/// Continuous mode with an embedded Runge-Kutta pair `Step` (Dopri5Step, Bs3Step): the loop
+/// that both fast paths share (error control, PI step rule, the floor, output landing).
+template <template <std::size_t> class Step, ContinuousController Controller, class Traj, class Observer>
+SimResult simulate_continuous_embedded(const Actuator& plant, const Controller& controller,
+                                       const Traj& reference, const SimConfig& cfg, Observer&& observer) {
+  using Sys = AugmentedSystem<Controller, Traj>;
   using X = typename Sys::X;
-  using T = detail::Dopri5;
   constexpr std::size_t kN = Sys::kN;
+  using Method = Step<kN>;
   const Sys sys{&plant, &controller, &reference};
 
   X atol{};
@@ -230,9 +302,8 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
   const auto& lim = plant.params().spool;
   SimResult res;
   Sample smp;
-  ControlSignals sig_scratch;
-  ReferenceSample ref_scratch;
-  X k1{}, k2{}, k3{}, k4{}, k5{}, k6{}, k7{}, xs{}, xn{};
+  Method method;
+  X k1{}, k_new{}, xn{}, err_vec{};
   double t = 0.0;
   const double h_floor = cfg.dt_s;
   double h = cfg.dt_s;
@@ -240,26 +311,26 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
   bool at_output = true;
   // PI step control (Hairer, Nørsett & Wanner, Sec. II.4, and their DOPRI5 code): the
   // previous error damps the step's swings, and no step grows right after a rejection.
-  // Against the plain h·err^(−1/5) rule it cut the paper run's rejected steps from 142 022
-  // to about 46 000 and its stage evaluations by 12 %.
-  constexpr double kPiBeta = 0.04;
-  constexpr double kPiAlpha = 0.2 - 0.75 * kPiBeta;
+  // Against the plain h·err^(−1/5) rule it cut dopri5's rejected steps on the paper run from
+  // 142 022 to about 46 000 and its stage evaluations by 12 %.
+  constexpr double kPiBeta = Method::kPiBeta;
+  constexpr double kPiAlpha = 1.0 / Method::kErrorOrder - 0.75 * kPiBeta;
   double log_err_prev = std::log(1e-4);
   bool rejected_last = false;
   sys.eval(x, k1, t, smp.signals, smp.ref);
   for (std::size_t n = 0;; ++n) {
-    // Report the state at t (its signals were computed as k1, or as the FSAL stage k7).
+    // Report the state at t (its signals were computed as k1, or as the FSAL stage).
     smp.step = n;
     smp.t_s = t;
     smp.x = State{x[0], x[1], x[2]};
-    if (!detail::state_ok(smp.x, cfg.divergence_position_m)) {
+    if (!state_ok(smp.x, cfg.divergence_position_m)) {
       res.status = SimStatus::diverged;
       res.t_end_s = t;
       res.final_state = smp.x;
       return res;
     }
     smp.at_output = at_output;
-    detail::finish_sample(smp, lim);
+    finish_sample(smp, lim);
     smp.w_hat = smp.signals.w_hat;
     observer(static_cast<const Sample&>(smp));
     if (at_output && out_index == n_out) break;
@@ -273,35 +344,12 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
         h = t_next_out - t;
         lands = true;
       }
-      for (std::size_t i = 0; i < kN; ++i) xs[i] = x[i] + h * T::a21 * k1[i];
-      sys.eval(xs, k2, t + T::c2 * h, sig_scratch, ref_scratch);
-      for (std::size_t i = 0; i < kN; ++i) xs[i] = x[i] + h * (T::a31 * k1[i] + T::a32 * k2[i]);
-      sys.eval(xs, k3, t + T::c3 * h, sig_scratch, ref_scratch);
-      for (std::size_t i = 0; i < kN; ++i) xs[i] = x[i] + h * (T::a41 * k1[i] + T::a42 * k2[i] + T::a43 * k3[i]);
-      sys.eval(xs, k4, t + T::c4 * h, sig_scratch, ref_scratch);
-      for (std::size_t i = 0; i < kN; ++i) {
-        xs[i] = x[i] + h * (T::a51 * k1[i] + T::a52 * k2[i] + T::a53 * k3[i] + T::a54 * k4[i]);
-      }
-      sys.eval(xs, k5, t + T::c5 * h, sig_scratch, ref_scratch);
-      for (std::size_t i = 0; i < kN; ++i) {
-        xs[i] = x[i] + h * (T::a61 * k1[i] + T::a62 * k2[i] + T::a63 * k3[i] + T::a64 * k4[i] + T::a65 * k5[i]);
-      }
-      // Stages 6 and 7 (FSAL) share the time t + h (t_new, the output time itself when the
-      // step lands, which t + h meets to an ulp): the reference is sampled once for both.
       const double t_new = lands ? t_next_out : t + h;
-      smp.ref = reference.sample(t_new);
-      sys.eval_with(xs, k6, t_new, smp.ref, sig_scratch);
-      for (std::size_t i = 0; i < kN; ++i) {
-        xn[i] = x[i] + h * (T::b1 * k1[i] + T::b3 * k3[i] + T::b4 * k4[i] + T::b5 * k5[i] + T::b6 * k6[i]);
-      }
-      Sys::project(xn, controller);
-      sys.eval_with(xn, k7, t_new, smp.ref, smp.signals);  // FSAL: k1 of the next step
+      method.attempt(sys, controller, x, k1, t, h, t_new, xn, k_new, smp.signals, smp.ref, err_vec);
       double err = 0.0;
       for (std::size_t i = 0; i < kN; ++i) {
-        const double e = h * (T::e1 * k1[i] + T::e3 * k3[i] + T::e4 * k4[i] + T::e5 * k5[i] + T::e6 * k6[i] +
-                              T::e7 * k7[i]);
         const double sc = atol[i] + cfg.rel_tol * std::max(std::abs(x[i]), std::abs(xn[i]));
-        err = std::max(err, std::abs(e) / sc);
+        err = std::max(err, std::abs(err_vec[i]) / sc);
       }
       if (!std::isfinite(err)) err = 1e10;  // a non-finite stage: shrink the step
       // At the floor dt the step is taken whatever the estimate says: in the sliding phases
@@ -316,7 +364,7 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
         rejected_last = false;
         h = std::max(h_floor, h * grow);
         x = xn;
-        k1 = k7;
+        k1 = k_new;
         t = t_new;
         if (lands) {
           ++out_index;
@@ -333,7 +381,41 @@ SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& co
       h = std::max(h_floor, h * std::max(0.2, 0.9 * std::pow(err, -kPiAlpha)));
     }
   }
-  return detail::end_run(res, smp);
+  return end_run(res, smp);
+}
+
+}  // namespace detail
+
+/// Continuous mode, integrated by Dormand-Prince 5(4) with error control.
+///
+/// The local error of each step is held to rel_tol times each state's scale (y: 0.01 m,
+/// ẏ: 0.01 m/s, p_L: 1e5 Pa, controller states: 1) plus rel_tol times its magnitude, in the
+/// max norm; the step then grows or shrinks by the PI rule 0.9·err^(−α)·err_prev^(β)
+/// (α = 1/5 − 0.75β, β = 0.04), within [0.2, 5] (within [0.2, 1] right after a rejection).
+/// Steps never cross an output time: each output time k·Δ is reached exactly, and the FSAL
+/// stage there gives its sample (so the CSV rows are at the same times as with rk4, with no
+/// interpolation). The observer sees every accepted step (at_output marks the output times).
+/// dt is the first and the smallest step: where the error cannot be met at dt, the step of
+/// dt is accepted (see the loop). No allocation.
+template <ContinuousController Controller, class Traj, class Observer>
+SimResult simulate_continuous_dopri5(const Actuator& plant, const Controller& controller,
+                                     const Traj& reference, const SimConfig& cfg, Observer&& observer) {
+  return detail::simulate_continuous_embedded<detail::Dopri5Step>(plant, controller, reference, cfg,
+                                                                  std::forward<Observer>(observer));
+}
+
+/// Continuous mode, integrated by Bogacki-Shampine 3(2) with error control: the fastest path.
+///
+/// The same loop as simulate_continuous_dopri5 (tolerances, floor, output landing), with the
+/// PI rule's α = 1/3 − 0.75β, β = 0.15. It takes 3 evaluations per step against dopri5's 6.
+/// Where the paper run spends its steps, near the floor and limited by the stability of the
+/// loop's fast poles rather than by accuracy (docs/performance.md), a cheaper step of about
+/// the same size is what pays.
+template <ContinuousController Controller, class Traj, class Observer>
+SimResult simulate_continuous_bs3(const Actuator& plant, const Controller& controller,
+                                  const Traj& reference, const SimConfig& cfg, Observer&& observer) {
+  return detail::simulate_continuous_embedded<detail::Bs3Step>(plant, controller, reference, cfg,
+                                                               std::forward<Observer>(observer));
 }
 
 /// Sampled-data mode. `controller` is stateful (its update() runs every T_s); it is reset

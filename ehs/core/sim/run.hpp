@@ -65,9 +65,15 @@ class ScenarioRunner {
             return simulate_sampled(plant_, controller, reference_, cfg, observe,
                                     scenario_.sensor.any() ? &sensor_ : nullptr);
           }
-          return cfg.integrator == Integrator::dopri5
-                     ? simulate_continuous_dopri5(plant_, controller, reference_, cfg, observe)
-                     : simulate_continuous(plant_, controller, reference_, cfg, observe);
+          switch (cfg.integrator) {
+            case Integrator::dopri5:
+              return simulate_continuous_dopri5(plant_, controller, reference_, cfg, observe);
+            case Integrator::bs3:
+              return simulate_continuous_bs3(plant_, controller, reference_, cfg, observe);
+            case Integrator::rk4:
+              break;
+          }
+          return simulate_continuous(plant_, controller, reference_, cfg, observe);
         },
         controller_);
   }

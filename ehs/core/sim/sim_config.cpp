@@ -31,13 +31,19 @@ std::size_t integer_ratio(double a, double b) noexcept {
 }
 
 std::string_view to_string(Integrator integrator) noexcept {
-  return integrator == Integrator::rk4 ? "rk4" : "dopri5";
+  switch (integrator) {
+    case Integrator::rk4: return "rk4";
+    case Integrator::dopri5: return "dopri5";
+    case Integrator::bs3: return "bs3";
+  }
+  return "rk4";
 }
 
 Integrator parse_integrator(std::string_view name) {
   if (name == "rk4") return Integrator::rk4;
   if (name == "dopri5") return Integrator::dopri5;
-  throw std::invalid_argument("integrator '" + std::string(name) + "': must be \"rk4\" or \"dopri5\"");
+  if (name == "bs3") return Integrator::bs3;
+  throw std::invalid_argument("integrator '" + std::string(name) + "': must be \"rk4\", \"dopri5\" or \"bs3\"");
 }
 
 void SimConfig::validate(check::Problems& problems) const {

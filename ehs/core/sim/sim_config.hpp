@@ -23,13 +23,16 @@ enum class SimMode {
 enum class Integrator {
   /// Classical RK4 with the fixed step dt (DESIGN.md §6): the reference path.
   rk4,
-  /// Dormand-Prince 5(4) with error control and steps that land on every output time:
-  /// the fast path. dt is then the smallest step, taken where the tolerance cannot be met.
+  /// Dormand-Prince 5(4) with error control and steps that land on every output time.
+  /// dt is then the smallest step, taken where the tolerance cannot be met.
   dopri5,
+  /// Bogacki-Shampine 3(2), in the same loop as dopri5 with half its evaluations per step:
+  /// the fastest path (docs/performance.md).
+  bs3,
 };
 
 [[nodiscard]] std::string_view to_string(Integrator integrator) noexcept;
-/// "rk4" or "dopri5"; throws std::invalid_argument listing both.
+/// "rk4", "dopri5" or "bs3"; throws std::invalid_argument listing them.
 [[nodiscard]] Integrator parse_integrator(std::string_view name);
 
 [[nodiscard]] std::string_view to_string(SimMode mode) noexcept;
@@ -39,7 +42,7 @@ enum class Integrator {
 struct SimConfig {
   SimMode mode = SimMode::continuous;
   Integrator integrator = Integrator::rk4;  ///< Continuous mode only.
-  /// dopri5: relative tolerance of the local error, > 0. The absolute tolerances are this
+  /// dopri5 and bs3: relative tolerance of the local error, > 0. The absolute tolerances are this
   /// times the typical scale of each state: 0.01 m, 0.01 m/s, 1e5 Pa, 1 (ŵ).
   double rel_tol = 1e-7;
   double dt_s = 1e-5;               ///< Integration step [s], > 0 (DESIGN.md §6).
