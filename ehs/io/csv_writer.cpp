@@ -5,6 +5,8 @@
 #include <iterator>
 #include <stdexcept>
 
+#include <fmt/compile.h>
+
 namespace ehs::io {
 
 namespace {
@@ -28,12 +30,18 @@ void TimeseriesCsvWriter::operator()(const Sample& s) {
                                            file_.target().string(), s.t_s));
     }
   }
-  auto out = std::back_inserter(buf_);
+  // Each value in its shortest round-trip form, into a stack line first: the format string
+  // compiled (FMT_COMPILE) and a plain char* output skip fmt's parsing and its growing
+  // back-insert buffer, which were half of the CSV's cost (perf, 40 001 rows of 15 values).
+  // A double takes at most 24 characters ("-2.2250738585072014e-308").
+  std::array<char, v.size() * 25 + 1> line;
+  char* p = line.data();
   for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i > 0) buf_.push_back(',');
-    fmt::format_to(out, "{}", v[i]);
+    if (i > 0) *p++ = ',';
+    p = fmt::format_to(p, FMT_COMPILE("{}"), v[i]);
   }
-  buf_.push_back('\n');
+  *p++ = '\n';
+  buf_.append(line.data(), p);
   ++rows_;
   if (buf_.size() >= kFlushBytes) flush_buffer();
 }
