@@ -64,6 +64,36 @@ TEST(TimeseriesCsv, WritesRowsThatReadBackExactly) {
   EXPECT_EQ(commas, 14u);
 }
 
+// The widest values a double prints as, in every column at once: each row is formatted into
+// a fixed stack line first (csv_writer.cpp), which must hold 15 of them with their commas.
+// −2.2250738585072014e-308 is 24 characters, the most a shortest round-trip double takes.
+TEST(TimeseriesCsv, WidestValuesInEveryColumnReadBackExactly) {
+  const testing::TempDir tmp;
+  const fs::path& d = tmp.path();
+  for (const double v : {-2.2250738585072014e-308, -1.7976931348623157e308, -0.00012345678901234567}) {
+    Sample s;
+    s.t_s = s.x.y_m = s.ref.y_m = s.signals.e_m = s.signals.u_m = s.u_sat_m = s.x.p_L_pa = v;
+    s.signals.p_Ld_pa = s.signals.z_pa = s.signals.r_m_s = s.w_hat = s.x.v_m_s = v;
+    s.signals.sigma = s.signals.delta_hat = s.signals.theta_z0 = v;
+    {
+      TimeseriesCsvWriter w(d / "wide.csv");
+      w(s);
+      w.commit();
+    }
+    const auto ls = lines(d / "wide.csv");
+    ASSERT_EQ(ls.size(), 2u);
+    std::size_t fields = 0, pos = 0;
+    for (;;) {
+      const std::size_t next = ls[1].find(',', pos);
+      EXPECT_EQ(std::stod(ls[1].substr(pos, next - pos)), v) << "field " << fields << " of " << ls[1];
+      ++fields;
+      if (next == std::string::npos) break;
+      pos = next + 1;
+    }
+    EXPECT_EQ(fields, 15u);
+  }
+}
+
 TEST(TimeseriesCsv, NonFiniteValueThrowsAndLeavesNoFile) {
   const testing::TempDir tmp;
   const fs::path& d = tmp.path();
