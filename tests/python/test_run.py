@@ -140,3 +140,18 @@ def test_a_diverged_run_says_so(ehsctl, cli, tmp_path):
         case = json.load(f)["cases"][0]
     assert case["status"] == "diverged" and case["t_end_s"] == r.t_end_s
     assert case["metrics"] == r.metrics
+
+
+def test_the_fast_path_equals_the_cli_too(ehsctl, cli, tmp_path):
+    # bs3, the fastest path, through an override: the same library, so again bit for bit,
+    # and it records the integrator it ran with.
+    cli("run", "scenarios/paper.toml", "--integrator", "bs3", "--out", tmp_path, "-q")
+    header, columns = read_csv(tmp_path / "timeseries.csv")
+    with open(tmp_path / "summary.json") as f:
+        case = json.load(f)["cases"][0]
+    r = ehsctl.run("scenarios/paper.toml", overrides={"simulation.integrator": "bs3"})
+    for name in header:
+        assert np.array_equal(r[name], columns[name]), name
+    assert r.metrics == case["metrics"]
+    assert r.steps == case["steps"]
+    assert r.steps < 1_000_000  # adaptive: rk4 takes 4e6 steps of dt over the 40 s
