@@ -179,9 +179,8 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
   // a sum, sgn v and a product remain. (The one-division form u = N/(D θ_z0) did fewer
   // divisions, but with two of them after σ; the 40 s runs measured it slower.)
   const bool signed_law = c_.valve_law == ValveLaw::signed_load_pressure;
-  const double s_neg = signed_law ? -1.0 : 1.0;
-  const double th_pos = std::sqrt(std::max(c_.supply_pressure_pa - m.p_L_pa, c_.theta_floor_pa));
-  const double th_neg = std::sqrt(std::max(c_.supply_pressure_pa - s_neg * m.p_L_pa, c_.theta_floor_pa));
+  const double th_pos = theta_z0_for(1.0, m.p_L_pa);
+  const double th_neg = theta_z0_for(-1.0, m.p_L_pa);
   const double inv_th_pos = 1.0 / th_pos;
   const double inv_th_neg = 1.0 / th_neg;
   const double v = robust_term(z) + delta_hat;             // (25), the bracket
