@@ -117,7 +117,8 @@ void BM_ContinuousLoopOneSecond(benchmark::State& st) {
 BENCHMARK(BM_ContinuousLoopOneSecond)->Unit(benchmark::kMillisecond);
 
 // The whole 40 s paper run without output, on the fixed-step reference path and on the fast
-// paths (Dormand-Prince 5(4) and Bogacki-Shampine 3(2), steps adapted; docs/performance.md).
+// paths (Dormand-Prince 5(4), Bogacki-Shampine 3(2) and Rosenbrock-W ROS34PW2, steps adapted;
+// docs/performance.md).
 void BM_PaperRun40s(benchmark::State& st, ehs::Integrator integrator) {
   Fixture f;
   ehs::SimConfig cfg = kPaper.sim;
@@ -126,7 +127,8 @@ void BM_PaperRun40s(benchmark::State& st, ehs::Integrator integrator) {
   for (auto _ : st) {
     auto r = integrator == ehs::Integrator::rk4      ? ehs::simulate_continuous(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{})
              : integrator == ehs::Integrator::dopri5 ? ehs::simulate_continuous_dopri5(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{})
-                                                     : ehs::simulate_continuous_bs3(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{});
+             : integrator == ehs::Integrator::bs3    ? ehs::simulate_continuous_bs3(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{})
+                                                     : ehs::simulate_continuous_ros34pw2(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{});
     steps = r.steps;
     benchmark::DoNotOptimize(r);
   }
@@ -135,6 +137,7 @@ void BM_PaperRun40s(benchmark::State& st, ehs::Integrator integrator) {
 BENCHMARK_CAPTURE(BM_PaperRun40s, rk4, ehs::Integrator::rk4)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_PaperRun40s, dopri5, ehs::Integrator::dopri5)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_PaperRun40s, bs3, ehs::Integrator::bs3)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PaperRun40s, ros34pw2, ehs::Integrator::ros34pw2)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 

@@ -7,7 +7,7 @@ bash scripts/build.sh
 ./build/release/bench/ehs_bench
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-for integrator in rk4 dopri5 bs3; do
+for integrator in rk4 dopri5 bs3 ros34pw2; do
   times=()
   for i in 1 2 3 4 5; do
     s=$(date +%s%N)

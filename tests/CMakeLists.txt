@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(ehs_tests
   math/smooth_abs_test.cpp
   math/sincos_test.cpp
+  math/small_lu_test.cpp
   model/valve_test.cpp
   model/actuator_test.cpp
   control/robust_nn_backstepping_test.cpp

@@ -118,7 +118,7 @@ Command add_montecarlo_command(CLI::App& app) {
   cmd->add_flag("--no-figures", opts->no_figures, "No histograms (no gnuplot)");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success (no progress bar)");
   cmd->footer(
-      "Example: ehsctl montecarlo scenarios/paper.toml --runs 200 --set simulation.integrator=bs3 \\\n"
+      "Example: ehsctl montecarlo scenarios/paper.toml --runs 200 --set simulation.integrator=ros34pw2 \\\n"
       "           --set 'uncertainty.mass_kg=\"uniform 20%\"' --set 'uncertainty.bulk_modulus_pa=\"uniform 20%\"'\n"
       "A progress bar is drawn on stderr when it is a terminal.");
   return [opts] { return montecarlo(*opts); };

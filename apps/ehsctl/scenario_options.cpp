@@ -21,11 +21,12 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
       ->allow_extra_args(false);
   cmd.add_option("--integrator", opts.integrator,
                  "Continuous mode: rk4 (fixed dt, the reference), or an embedded pair with\n"
-                 "error control, dt its smallest step: dopri5 (Dormand-Prince 5(4)) or bs3\n"
-                 "(Bogacki-Shampine 3(2), the fastest). Both hold y to 1 um of a fine\n"
-                 "solution on the paper run (docs/performance.md).\n"
+                 "error control, dt its smallest step: dopri5 (Dormand-Prince 5(4)), bs3\n"
+                 "(Bogacki-Shampine 3(2)) or ros34pw2 (Rosenbrock-W 3(2), L-stable: the\n"
+                 "fastest on the paper run). All hold y to 1 um of a fine solution on the\n"
+                 "paper run (docs/performance.md).\n"
                  "Same as --set simulation.integrator=NAME")
-      ->check(CLI::IsMember({"rk4", "dopri5", "bs3"}));
+      ->check(CLI::IsMember({"rk4", "dopri5", "bs3", "ros34pw2"}));
 }
 
 void print_bad_input(const std::string& command, const std::string& text) {

@@ -303,8 +303,9 @@ std::vector<FieldSpec> make_fields() {
   f.push_back(choice("simulation", "integrator",
                      "Continuous mode: \"rk4\", fixed-step classical Runge-Kutta at dt_s (DESIGN.md §6, the "
                      "reference); \"dopri5\", Dormand-Prince 5(4) with error control (rel_tol), dt_s its smallest step; "
-                     "\"bs3\", Bogacki-Shampine 3(2) in the same way, the fastest.",
-                     {"rk4", "dopri5", "bs3"},
+                     "\"bs3\", Bogacki-Shampine 3(2) in the same way; \"ros34pw2\", the Rosenbrock-W method ROS34PW2 in the "
+                     "same way, L-stable, the fastest on stiff loops such as the paper's.",
+                     {"rk4", "dopri5", "bs3", "ros34pw2"},
                      [](const Scenario& s) -> FieldValue { return std::string(to_string(s.sim.integrator)); },
                      [](Scenario& s, const FieldValue& v) { s.sim.integrator = parse_integrator(std::get<std::string>(v)); }));
   f.push_back(number("simulation", "dt_s", "s", "> 0, divides duration_s and output_interval_s",
@@ -318,7 +319,7 @@ std::vector<FieldSpec> make_fields() {
                      "Interval between rows of timeseries.csv.",
                      [](Scenario& s) -> double& { return s.sim.output_interval_s; }));
   f.push_back(number("simulation", "rel_tol", "-", "> 0 and < 1",
-                     "dopri5 and bs3: relative tolerance of the local error; absolute ones are rel_tol times 0.01 m, "
+                     "dopri5, bs3 and ros34pw2: relative tolerance of the local error; absolute ones are rel_tol times 0.01 m, "
                      "0.01 m/s, 1e5 Pa and 1 (ŵ).",
                      [](Scenario& s) -> double& { return s.sim.rel_tol; }));
   f.push_back(number("simulation", "divergence_position_m", "m", "> 0",

@@ -32,6 +32,10 @@ check "run --integrator dopri5 writes the same 40001 output rows" test "$(wc -l 
 check "run --integrator bs3 exits 0" test "$rc" -eq 0
 check "run --integrator bs3 records the integrator" grep -q '"integrator": "bs3"' "$work/bs3/summary.json"
 check "run --integrator bs3 writes the same output times" cmp -s <(cut -d, -f1 "$work/dp/timeseries.csv") <(cut -d, -f1 "$work/bs3/timeseries.csv")
+"$ehsctl" run --integrator ros34pw2 -q --out "$work/ros" >/dev/null 2>&1; rc=$?
+check "run --integrator ros34pw2 exits 0" test "$rc" -eq 0
+check "run --integrator ros34pw2 records the integrator" grep -q '"integrator": "ros34pw2"' "$work/ros/summary.json"
+check "run --integrator ros34pw2 writes the same output times" cmp -s <(cut -d, -f1 "$work/dp/timeseries.csv") <(cut -d, -f1 "$work/ros/timeseries.csv")
 # --integrator belongs to every command that takes a scenario, not to run alone.
 "$ehsctl" check --integrator dopri5 >"$work/check.out" 2>&1; rc=$?
 check "check --integrator dopri5 exits 0" test "$rc" -eq 0

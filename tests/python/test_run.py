@@ -142,14 +142,15 @@ def test_a_diverged_run_says_so(ehsctl, cli, tmp_path):
     assert case["metrics"] == r.metrics
 
 
-def test_the_fast_path_equals_the_cli_too(ehsctl, cli, tmp_path):
-    # bs3, the fastest path, through an override: the same library, so again bit for bit,
-    # and it records the integrator it ran with.
-    cli("run", "scenarios/paper.toml", "--integrator", "bs3", "--out", tmp_path, "-q")
+@pytest.mark.parametrize("integrator", ["bs3", "ros34pw2"])
+def test_the_fast_paths_equal_the_cli_too(ehsctl, cli, tmp_path, integrator):
+    # The fast paths through an override: the same library, so again bit for bit, and each
+    # records the integrator it ran with.
+    cli("run", "scenarios/paper.toml", "--integrator", integrator, "--out", tmp_path, "-q")
     header, columns = read_csv(tmp_path / "timeseries.csv")
     with open(tmp_path / "summary.json") as f:
         case = json.load(f)["cases"][0]
-    r = ehsctl.run("scenarios/paper.toml", overrides={"simulation.integrator": "bs3"})
+    r = ehsctl.run("scenarios/paper.toml", overrides={"simulation.integrator": integrator})
     for name in header:
         assert np.array_equal(r[name], columns[name]), name
     assert r.metrics == case["metrics"]

@@ -87,6 +87,12 @@ TEST(Allocations, NoneDuringTheBs3PaperRun) {
   expect_no_allocations(s);
 }
 
+TEST(Allocations, NoneDuringTheRos34pw2PaperRun) {
+  Scenario s = paper_scenario(true);
+  s.sim.integrator = Integrator::ros34pw2;
+  expect_no_allocations(s);
+}
+
 TEST(Allocations, NoneDuringTheSampledPaperRun) {
   Scenario s = paper_scenario(true);
   s.sim.mode = SimMode::sampled;

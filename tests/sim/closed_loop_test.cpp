@@ -73,7 +73,7 @@ TEST(ClosedLoop, StepRefinementChangesYByLessThanOneMicrometre) {
 }
 
 // The embedded pairs with error control: the fast paths.
-constexpr Integrator kEmbeddedPairs[] = {Integrator::dopri5, Integrator::bs3};
+constexpr Integrator kEmbeddedPairs[] = {Integrator::dopri5, Integrator::bs3, Integrator::ros34pw2};
 
 // A fast path lands exactly on every output time, whatever its steps, so its CSV rows are at
 // the same times as the fixed-step path's.
@@ -111,9 +111,11 @@ TEST(ClosedLoop, EmbeddedPairsMatchFineRk4WithinTwoMicrometres) {
 
 // The fast paths take far fewer steps than the fixed one where the loop is smooth: over the
 // saturated stretch [2, 3] s, fewer than 2000 (dopri5) or 4000 (bs3, a lower order) steps
-// where rk4 takes 1e5.
+// where rk4 takes 1e5. ros34pw2, not held to the fast poles, takes little more than the one
+// step per output time it must take: fewer than 1100.
 TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
-  for (const auto& [integrator, most] : {std::pair{Integrator::dopri5, 2000u}, std::pair{Integrator::bs3, 4000u}}) {
+  for (const auto& [integrator, most] : {std::pair{Integrator::dopri5, 2000u}, std::pair{Integrator::bs3, 4000u},
+                                         std::pair{Integrator::ros34pw2, 1100u}}) {
     SCOPED_TRACE(std::string(to_string(integrator)));
     Scenario s = paper_for(3.0);
     s.sim.integrator = integrator;
@@ -123,13 +125,33 @@ TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
     const RobustNnBackstepping ctrl(s.controller);
     const Sinusoid ref(s.reference.sinusoid());
     const auto res = integrator == Integrator::dopri5 ? simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count)
-                                                      : simulate_continuous_bs3(plant, ctrl, ref, s.sim, count);
+                     : integrator == Integrator::bs3  ? simulate_continuous_bs3(plant, ctrl, ref, s.sim, count)
+                                                      : simulate_continuous_ros34pw2(plant, ctrl, ref, s.sim, count);
     EXPECT_EQ(res.status, SimStatus::ok);
     EXPECT_GE(in_window, 1000u);  // at least one step per output time
     EXPECT_LT(in_window, most);
     RecordProperty(std::string(to_string(integrator)) + "_steps_in_2_3_s", std::to_string(in_window));
     std::cout << to_string(integrator) << ": " << in_window << " steps in (2, 3] s\n";
   }
+}
+
+// Over the first 6 s of the paper run (the transient, a saturation and a velocity reversal),
+// bs3's steps are held to a few 1e-5 s by the loop's fast poles (docs/performance.md), while
+// the L-stable ros34pw2 takes about the output interval outside the reversal: measured
+// 2026-12-16, 26 328 steps against bs3's 104 247. Without its ∂f/∂t terms, which carry the
+// stiff coupling of ẏ_d(t) through ∂p_Ld/∂r = 1.6e10 Pa·s/m, ros34pw2 took 122 560.
+TEST(ClosedLoop, Ros34pw2IsNotHeldToTheFastPoles) {
+  Scenario s = paper_for(6.0);
+  const Actuator plant(s.plant);
+  const RobustNnBackstepping ctrl(s.controller);
+  const Sinusoid ref(s.reference.sinusoid());
+  const auto none = [](const Sample&) {};
+  const SimResult ros = simulate_continuous_ros34pw2(plant, ctrl, ref, s.sim, none);
+  const SimResult bs3 = simulate_continuous_bs3(plant, ctrl, ref, s.sim, none);
+  ASSERT_EQ(ros.status, SimStatus::ok);
+  EXPECT_LT(ros.steps, 40000u);
+  EXPECT_GT(bs3.steps, 3 * ros.steps);
+  std::cout << "first 6 s: ros34pw2 " << ros.steps << " steps, bs3 " << bs3.steps << "\n";
 }
 
 TEST(ClosedLoop, WithoutNnTheWeightStaysZero) {

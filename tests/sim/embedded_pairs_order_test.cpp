@@ -1,10 +1,12 @@
-// The embedded pairs of the fast paths (closed_loop.hpp: Dopri5Step, Bs3Step), stepped with a
-// fixed h exactly as the loop calls them, show their orders: the solution's global error
-// shrinks as h^p (dopri5 p = 5, bs3 p = 3), and the local error estimate as h^(q+1) of the
-// embedded order q (dopri5 q = 4, bs3 q = 2). A wrong coefficient in a tableau breaks one of
-// the two.
+// The embedded pairs of the fast paths (explicit_pairs.hpp: Dopri5Step, Bs3Step;
+// rosenbrock_step.hpp: Ros34pw2Step), stepped with a fixed h exactly as the loop calls them,
+// show their orders: the solution's global error shrinks as h^p (dopri5 p = 5, bs3 and
+// ros34pw2 p = 3), and the local error estimate as h^(q+1) of the embedded order q (dopri5
+// q = 4, bs3 and ros34pw2 q = 2). A wrong coefficient in a tableau breaks one of the two.
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <iostream>
 
 #include <gtest/gtest.h>
 
@@ -50,6 +52,7 @@ Errors errors(double h) {
   const TestReference ref;
   const TestSystem sys{&ref};
   Step step;
+  step.start(X{1.0, 1.0, 1.0});
   X x = exact(0.0), k1{}, k_new{}, xn{}, err{};
   ControlSignals sig;
   ReferenceSample rs;
@@ -60,6 +63,7 @@ Errors errors(double h) {
     const double t = i * h;
     step.attempt(sys, 0, x, k1, t, h, t + h, xn, k_new, sig, rs, err);
     if (i == 0) local = norm1(err);
+    step.accepted(false);
     x = xn;
     k1 = k_new;
   }
@@ -85,6 +89,89 @@ TEST(EmbeddedPairs, Dopri5ShowsOrdersFiveAndFour) { expect_orders<detail::Dopri5
 
 TEST(EmbeddedPairs, Bs3ShowsOrdersThreeAndTwo) { expect_orders<detail::Bs3Step<3>>(3.0, 2.0, 0.1); }
 
+// The system is explicit in t. (As a W-method, ROS34PW2 keeps its order even with the ∂f/∂t
+// terms dropped; what they buy is stability where the time dependence is stiff, which
+// ClosedLoop.Ros34pw2IsNotHeldToTheFastPoles checks.)
+TEST(EmbeddedPairs, Ros34pw2ShowsOrdersThreeAndTwo) { expect_orders<detail::Ros34pw2Step<3>>(3.0, 2.0, 0.1); }
+
+// The differenced Jacobian and time derivative of the test system are, by hand,
+//   J = [[0, 1, 0], [−1, 0, 0], [0, 0, −1]],  ∂f/∂t = (0, 0, cos t).
+TEST(EmbeddedPairs, Ros34pw2DifferencesTheJacobianAndTheTimeDerivative) {
+  const TestReference ref;
+  const TestSystem sys{&ref};
+  detail::Ros34pw2Step<3> step;
+  step.start(X{1.0, 1.0, 1.0});
+  const X x{0.3, -0.7, 1.9};
+  X k1{};
+  ControlSignals sig;
+  ReferenceSample rs;
+  const double t = 0.8;
+  sys.eval(x, k1, t, sig, rs);
+  step.differentiate(sys, x, k1, t);
+  const double expected[3][3] = {{0, 1, 0}, {-1, 0, 0}, {0, 0, -1}};
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(step.jacobian()[i][j], expected[i][j], 1e-7) << i << j;
+  }
+  EXPECT_NEAR(step.time_derivative()[0], 0.0, 1e-7);
+  EXPECT_NEAR(step.time_derivative()[1], 0.0, 1e-7);
+  EXPECT_NEAR(step.time_derivative()[2], std::cos(t), 1e-7);
+}
+
+// Prothero-Robinson: x_i' = λ_i (x_i − sin t) + cos t, x_i(0) = 0, exact x_i = sin t, with
+// λ = −1e2, −1e5, −1e8. With h = 0.05, |hλ| reaches 5e6: an explicit step is unstable there
+// (bs3's amplification grows as (hλ)³/6), an L-stable one damps it. ROS34PW2 was built to
+// keep its order on this problem (the "P" of its name), so the error stays small and falls
+// as h falls.
+struct StiffReference {
+  [[nodiscard]] ReferenceSample sample(double t) const noexcept { return {std::sin(t), std::cos(t), 0.0, 0.0}; }
+};
+struct StiffSystem {
+  const StiffReference* reference;
+  void eval(const X& x, X& dxdt, double t, ControlSignals& sig, ReferenceSample& ref) const noexcept {
+    ref = reference->sample(t);
+    eval_with(x, dxdt, t, ref, sig);
+  }
+  void eval_with(const X& x, X& dxdt, double /*t*/, const ReferenceSample& ref, ControlSignals& sig) const noexcept {
+    constexpr double lambda[3] = {-1e2, -1e5, -1e8};
+    for (std::size_t i = 0; i < 3; ++i) dxdt[i] = lambda[i] * (x[i] - ref.y_m) + ref.dy_m_s;
+    sig.u_m = x[0];
+  }
+  static void project(X& /*x*/, int /*controller*/) noexcept {}
+};
+
+template <class Step>
+double stiff_error(double h) {
+  const StiffReference ref;
+  const StiffSystem sys{&ref};
+  Step step;
+  step.start(X{1.0, 1.0, 1.0});
+  X x{}, k1{}, k_new{}, xn{}, err{};
+  ControlSignals sig;
+  ReferenceSample rs;
+  sys.eval(x, k1, 0.0, sig, rs);
+  const int n = static_cast<int>(std::lround(2.0 / h));
+  for (int i = 0; i < n; ++i) {
+    const double t = i * h;
+    step.attempt(sys, 0, x, k1, t, h, t + h, xn, k_new, sig, rs, err);
+    step.accepted(false);
+    x = xn;
+    k1 = k_new;
+  }
+  double worst = 0.0;
+  for (const double xi : x) worst = std::max(worst, std::isfinite(xi) ? std::abs(xi - std::sin(2.0)) : HUGE_VAL);
+  return worst;
+}
+
+TEST(EmbeddedPairs, Ros34pw2IsStableAndAccurateOnAVeryStiffProblem) {
+  const double e1 = stiff_error<detail::Ros34pw2Step<3>>(0.05);
+  const double e2 = stiff_error<detail::Ros34pw2Step<3>>(0.025);
+  EXPECT_LT(e1, 1e-6);
+  EXPECT_LT(e2, e1 / 4.0);  // at least second order in the stiff regime
+  std::cout << "ros34pw2 Prothero-Robinson error at t = 2: " << e1 << " (h = 0.05), " << e2 << " (h = 0.025)\n";
+  // …and the problem is stiff: the explicit pair of the same order, at the same h, is lost.
+  EXPECT_GT(stiff_error<detail::Bs3Step<3>>(0.05), 1e10);
+}
+
 // FSAL: the last stage of a step is f at the new point, and it is what the loop reuses as the
 // next step's first stage, and reports as the sample's signals.
 TEST(EmbeddedPairs, LastStageIsTheDerivativeAtTheNewPoint) {
@@ -105,6 +192,52 @@ TEST(EmbeddedPairs, LastStageIsTheDerivativeAtTheNewPoint) {
   sys.eval(xn, f, 0.05, sig, rs);
   EXPECT_EQ(k_new, f);
   EXPECT_EQ(sig_new.u_m, xn[0]);
+}
+
+}  // namespace
+}  // namespace ehs
+
+namespace ehs {
+namespace {
+
+// The forced floor steps (rosenbrock_step.hpp): after one, the next steps are bs3's, until a
+// step meets the tolerance, a rejection asks for a longer step, or kFloorProbe forced steps
+// have been taken.
+TEST(EmbeddedPairs, Ros34pw2HandsForcedFloorStepsToBs3) {
+  using Step = detail::Ros34pw2Step<3>;
+  Step step;
+  EXPECT_FALSE(step.in_fallback());
+  step.accepted(false);
+  EXPECT_FALSE(step.in_fallback());
+  step.accepted(true);  // forced at the floor: bs3 next
+  EXPECT_TRUE(step.in_fallback());
+  for (int i = 1; i < Step::kFloorProbe; ++i) {
+    step.accepted(true);
+    EXPECT_TRUE(step.in_fallback()) << i;
+  }
+  step.accepted(true);  // the probe: the Rosenbrock step is tried again
+  EXPECT_FALSE(step.in_fallback());
+  step.accepted(true);
+  step.accepted(false);  // bs3 met the tolerance
+  EXPECT_FALSE(step.in_fallback());
+  step.accepted(true);
+  step.rejected();  // a longer step than the floor is wanted
+  EXPECT_FALSE(step.in_fallback());
+
+  // In the fallback the step is bs3's, to the bit.
+  const TestReference ref;
+  const TestSystem sys{&ref};
+  X x = exact(0.0), k1{}, a{}, b{}, ka{}, kb{}, ea{}, eb{};
+  ControlSignals sig;
+  ReferenceSample rs;
+  sys.eval(x, k1, 0.0, sig, rs);
+  step.start(X{1.0, 1.0, 1.0});
+  step.accepted(true);
+  detail::Bs3Step<3> bs3;
+  step.attempt(sys, 0, x, k1, 0.0, 0.01, 0.01, a, ka, sig, rs, ea);
+  bs3.attempt(sys, 0, x, k1, 0.0, 0.01, 0.01, b, kb, sig, rs, eb);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(ea, eb);
 }
 
 }  // namespace

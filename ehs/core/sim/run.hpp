@@ -70,6 +70,8 @@ class ScenarioRunner {
               return simulate_continuous_dopri5(plant_, controller, reference_, cfg, observe);
             case Integrator::bs3:
               return simulate_continuous_bs3(plant_, controller, reference_, cfg, observe);
+            case Integrator::ros34pw2:
+              return simulate_continuous_ros34pw2(plant_, controller, reference_, cfg, observe);
             case Integrator::rk4:
               break;
           }

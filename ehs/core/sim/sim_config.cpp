@@ -35,6 +35,7 @@ std::string_view to_string(Integrator integrator) noexcept {
     case Integrator::rk4: return "rk4";
     case Integrator::dopri5: return "dopri5";
     case Integrator::bs3: return "bs3";
+    case Integrator::ros34pw2: return "ros34pw2";
   }
   return "rk4";
 }
@@ -43,7 +44,9 @@ Integrator parse_integrator(std::string_view name) {
   if (name == "rk4") return Integrator::rk4;
   if (name == "dopri5") return Integrator::dopri5;
   if (name == "bs3") return Integrator::bs3;
-  throw std::invalid_argument("integrator '" + std::string(name) + "': must be \"rk4\", \"dopri5\" or \"bs3\"");
+  if (name == "ros34pw2") return Integrator::ros34pw2;
+  throw std::invalid_argument("integrator '" + std::string(name) +
+                              "': must be \"rk4\", \"dopri5\", \"bs3\" or \"ros34pw2\"");
 }
 
 void SimConfig::validate(check::Problems& problems) const {

@@ -26,13 +26,16 @@ enum class Integrator {
   /// Dormand-Prince 5(4) with error control and steps that land on every output time.
   /// dt is then the smallest step, taken where the tolerance cannot be met.
   dopri5,
-  /// Bogacki-Shampine 3(2), in the same loop as dopri5 with half its evaluations per step:
-  /// the fastest path (docs/performance.md).
+  /// Bogacki-Shampine 3(2), in the same loop as dopri5 with half its evaluations per step.
   bs3,
+  /// Rosenbrock-W ROS34PW2, order 3(2), L-stable, in the same loop: its steps are not held to
+  /// the loop's fast poles, which makes it the fastest path on stiff loops such as the
+  /// paper's (docs/performance.md).
+  ros34pw2,
 };
 
 [[nodiscard]] std::string_view to_string(Integrator integrator) noexcept;
-/// "rk4", "dopri5" or "bs3"; throws std::invalid_argument listing them.
+/// "rk4", "dopri5", "bs3" or "ros34pw2"; throws std::invalid_argument listing them.
 [[nodiscard]] Integrator parse_integrator(std::string_view name);
 
 [[nodiscard]] std::string_view to_string(SimMode mode) noexcept;
@@ -42,7 +45,7 @@ enum class Integrator {
 struct SimConfig {
   SimMode mode = SimMode::continuous;
   Integrator integrator = Integrator::rk4;  ///< Continuous mode only.
-  /// dopri5 and bs3: relative tolerance of the local error, > 0. The absolute tolerances are this
+  /// dopri5, bs3 and ros34pw2: relative tolerance of the local error, > 0. The absolute tolerances are this
   /// times the typical scale of each state: 0.01 m, 0.01 m/s, 1e5 Pa, 1 (ŵ).
   double rel_tol = 1e-7;
   double dt_s = 1e-5;               ///< Integration step [s], > 0 (DESIGN.md §6).
