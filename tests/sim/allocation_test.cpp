@@ -101,7 +101,7 @@ TEST(Allocations, NoneDuringTheSampledPaperRun) {
 }
 
 // Every other controller, with a harder reference, a load step and (sampled) a noisy,
-// quantised, delayed sensor: dopri5 continuous and sampled.
+// quantised, delayed sensor: dopri5 and ros34pw2 continuous, and sampled.
 TEST(Allocations, NoneForEveryControllerReferenceAndSensor) {
   for (const auto type : kAllControllers) {
     for (const auto ref : {ReferenceType::multisine, ReferenceType::scurve, ReferenceType::chirp}) {
@@ -116,6 +116,8 @@ TEST(Allocations, NoneForEveryControllerReferenceAndSensor) {
       s.windows = {{1.0, 2.0}};
       s.sim.integrator = Integrator::dopri5;
       SCOPED_TRACE(std::string(to_string(type)) + ", " + std::string(to_string(ref)));
+      expect_no_allocations(s);
+      s.sim.integrator = Integrator::ros34pw2;
       expect_no_allocations(s);
       s.sim.mode = SimMode::sampled;
       s.sensor.noise_y_m = 1e-6;

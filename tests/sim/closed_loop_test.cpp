@@ -109,6 +109,31 @@ TEST(ClosedLoop, EmbeddedPairsMatchFineRk4WithinTwoMicrometres) {
   }
 }
 
+// Every controller, with a load step at 1 s, on every fast path, against rk4 at dt = 2e-6 over
+// 3 s (the transient, the load step and, for the paper's law, the first saturation). The
+// Rosenbrock step differences the Jacobian of whatever law it runs. Measured 2026-12-16: at
+// most 0.145 µm (ros34pw2, backstepping); the bound is 0.5 µm, inside issue #5's 2 µm.
+TEST(ClosedLoop, EveryControllerOnEveryFastPathMatchesFineRk4) {
+  for (const auto type : kAllControllers) {
+    Scenario s = paper_for(3.0);
+    s.controller_type = type;
+    s.load.type = LoadType::step;
+    s.load.step_n = 100.0;
+    s.load.step_time_s = 1.0;
+    Scenario fine = s;
+    fine.sim.dt_s = 2e-6;
+    const Trace ref = run(fine);
+    for (const Integrator integrator : kEmbeddedPairs) {
+      SCOPED_TRACE(std::string(to_string(type)) + ", " + std::string(to_string(integrator)));
+      Scenario fast = s;
+      fast.sim.integrator = integrator;
+      const double d = max_abs_diff(ref.y, run(fast).y);
+      EXPECT_LT(d, 0.5e-6) << "max |Δy| = " << d << " m";
+      std::cout << to_string(type) << ", " << to_string(integrator) << ": max |Δy| = " << d << " m\n";
+    }
+  }
+}
+
 // The fast paths take far fewer steps than the fixed one where the loop is smooth: over the
 // saturated stretch [2, 3] s, fewer than 2000 (dopri5) or 4000 (bs3, a lower order) steps
 // where rk4 takes 1e5. ros34pw2, not held to the fast poles, takes little more than the one
