@@ -24,19 +24,26 @@ struct TestReference {
   [[nodiscard]] ReferenceSample sample(double t) const noexcept { return {std::sin(t), 0.0, 0.0, 0.0}; }
 };
 
-// The interface the steps use of AugmentedSystem: eval, eval_with, reference, project.
-struct TestSystem {
-  const TestReference* reference;
+// The interface the steps use of AugmentedSystem: eval, eval_with, reference, project. The
+// right-hand side is Rhs()(x, reference sample); the reported signal u is x0.
+template <class Ref, class Rhs>
+struct System {
+  const Ref* reference;
   void eval(const X& x, X& dxdt, double t, ControlSignals& sig, ReferenceSample& ref) const noexcept {
     ref = reference->sample(t);
     eval_with(x, dxdt, t, ref, sig);
   }
   void eval_with(const X& x, X& dxdt, double /*t*/, const ReferenceSample& ref, ControlSignals& sig) const noexcept {
-    dxdt = {x[1], -x[0], -x[2] + ref.y_m};
+    dxdt = Rhs{}(x, ref);
     sig.u_m = x[0];
   }
   static void project(X& /*x*/, int /*controller*/) noexcept {}
 };
+
+struct OscillatorRhs {
+  X operator()(const X& x, const ReferenceSample& ref) const noexcept { return {x[1], -x[0], -x[2] + ref.y_m}; }
+};
+using TestSystem = System<TestReference, OscillatorRhs>;
 
 X exact(double t) { return {std::cos(t), -std::sin(t), 1.5 * std::exp(-t) + 0.5 * (std::sin(t) - std::cos(t))}; }
 
@@ -119,28 +126,24 @@ TEST(EmbeddedPairs, Ros34pw2DifferencesTheJacobianAndTheTimeDerivative) {
 
 // Prothero-Robinson: x_i' = λ_i (x_i − sin t) + cos t, x_i(0) = 0, exact x_i = sin t, with
 // λ = −1e2, −1e5, −1e8. With h = 0.05, |hλ| reaches 5e6: an explicit step is unstable there
-// (bs3's amplification grows as (hλ)³/6), an L-stable one damps it. ROS34PW2 was built to
-// keep its order on this problem (the "P" of its name), so the error stays small and falls
-// as h falls.
+// (bs3's amplification grows as (hλ)³/6), an L-stable one damps it. On the stiff components
+// the order falls to 2 (halving h from 0.05 divided their errors by 3.93, measured
+// 2026-12-16), and their errors stay tiny. Each component is held apart.
 struct StiffReference {
   [[nodiscard]] ReferenceSample sample(double t) const noexcept { return {std::sin(t), std::cos(t), 0.0, 0.0}; }
 };
-struct StiffSystem {
-  const StiffReference* reference;
-  void eval(const X& x, X& dxdt, double t, ControlSignals& sig, ReferenceSample& ref) const noexcept {
-    ref = reference->sample(t);
-    eval_with(x, dxdt, t, ref, sig);
-  }
-  void eval_with(const X& x, X& dxdt, double /*t*/, const ReferenceSample& ref, ControlSignals& sig) const noexcept {
+struct ProtheroRobinsonRhs {
+  X operator()(const X& x, const ReferenceSample& ref) const noexcept {
     constexpr double lambda[3] = {-1e2, -1e5, -1e8};
-    for (std::size_t i = 0; i < 3; ++i) dxdt[i] = lambda[i] * (x[i] - ref.y_m) + ref.dy_m_s;
-    sig.u_m = x[0];
+    X d;
+    for (std::size_t i = 0; i < 3; ++i) d[i] = lambda[i] * (x[i] - ref.y_m) + ref.dy_m_s;
+    return d;
   }
-  static void project(X& /*x*/, int /*controller*/) noexcept {}
 };
+using StiffSystem = System<StiffReference, ProtheroRobinsonRhs>;
 
 template <class Step>
-double stiff_error(double h) {
+X stiff_errors(double h) {
   const StiffReference ref;
   const StiffSystem sys{&ref};
   Step step;
@@ -157,19 +160,27 @@ double stiff_error(double h) {
     x = xn;
     k1 = k_new;
   }
-  double worst = 0.0;
-  for (const double xi : x) worst = std::max(worst, std::isfinite(xi) ? std::abs(xi - std::sin(2.0)) : HUGE_VAL);
-  return worst;
+  X e{};
+  for (std::size_t i = 0; i < 3; ++i) e[i] = std::isfinite(x[i]) ? std::abs(x[i] - std::sin(2.0)) : HUGE_VAL;
+  return e;
 }
 
 TEST(EmbeddedPairs, Ros34pw2IsStableAndAccurateOnAVeryStiffProblem) {
-  const double e1 = stiff_error<detail::Ros34pw2Step<3>>(0.05);
-  const double e2 = stiff_error<detail::Ros34pw2Step<3>>(0.025);
-  EXPECT_LT(e1, 1e-6);
-  EXPECT_LT(e2, e1 / 4.0);  // at least second order in the stiff regime
-  std::cout << "ros34pw2 Prothero-Robinson error at t = 2: " << e1 << " (h = 0.05), " << e2 << " (h = 0.025)\n";
+  const X e1 = stiff_errors<detail::Ros34pw2Step<3>>(0.05);
+  const X e2 = stiff_errors<detail::Ros34pw2Step<3>>(0.025);
+  for (std::size_t i = 0; i < 3; ++i) {
+    std::cout << "ros34pw2 Prothero-Robinson, component " << i << ": error at t = 2 " << e1[i] << " (h = 0.05), "
+              << e2[i] << " (h = 0.025)\n";
+    EXPECT_LT(e1[i], 1e-6) << i;
+  }
+  EXPECT_LT(e2[0], e1[0] / 4.0);  // λ = −1e2, |hλ| = 5 and 2.5: order 3 there, at least 2
+  for (std::size_t i = 1; i < 3; ++i) {
+    EXPECT_LT(e1[i], 1e-8) << i;  // the stiff components
+    EXPECT_NEAR(std::log2(e1[i] / e2[i]), 2.0, 0.25) << i;  // their order, 2
+  }
   // …and the problem is stiff: the explicit pair of the same order, at the same h, is lost.
-  EXPECT_GT(stiff_error<detail::Bs3Step<3>>(0.05), 1e10);
+  const X explicit_e = stiff_errors<detail::Bs3Step<3>>(0.05);
+  EXPECT_GT(explicit_e[2], 1e10);
 }
 
 // FSAL: the last stage of a step is f at the new point, and it is what the loop reuses as the
@@ -238,6 +249,60 @@ TEST(EmbeddedPairs, Ros34pw2HandsForcedFloorStepsToBs3) {
   bs3.attempt(sys, 0, x, k1, 0.0, 0.01, 0.01, b, kb, sig, rs, eb);
   EXPECT_EQ(a, b);
   EXPECT_EQ(ea, eb);
+}
+
+}  // namespace
+}  // namespace ehs
+
+namespace ehs {
+namespace {
+
+// A jump in time just after a step's start, in a stiff nonlinear equation:
+//   ẋ2 = 1(t ≥ t*) − λ x2 − q x2²,  λ = 1e5 /s, q = 1e8 /(s·unit)  (a load step, say),
+// from x2 = 0 at t0 = t* − 5e-9 s, inside the forward difference's reach (√ε·1 s = 1.5e-8 s).
+// The true ∂f/∂t at t0 is 0; the forward difference sees 1/1.5e-8. (On a linear equation the
+// ∂f/∂t terms cancel in x_new and no harm is done; the nonlinearity makes it count, as in the
+// closed loop.) After the rejection the backward difference (0) is taken too and the minmod
+// keeps 0. Exact, after t*: with a, b the roots of q x² + λ x − 1 (a > 0 > b), τ = t − t* and
+// K = (a/b) e^(−q(a−b)τ), x2 = (a − K b)/(1 − K) (x2 = 0 at τ = 0, → a as τ → ∞). No step
+// resolves a jump inside it, so the retried step is not exact, but it is far better.
+struct JumpReference {
+  [[nodiscard]] ReferenceSample sample(double t) const noexcept { return {t >= 1.0 ? 1.0 : 0.0, 0.0, 0.0, 0.0}; }
+};
+constexpr double kLambda = 1e5, kQ = 1e8;
+struct RiccatiRhs {
+  X operator()(const X& x, const ReferenceSample& ref) const noexcept {
+    return {0.0, 0.0, ref.y_m - kLambda * x[2] - kQ * x[2] * x[2]};
+  }
+};
+using JumpSystem = System<JumpReference, RiccatiRhs>;
+
+TEST(EmbeddedPairs, Ros34pw2SeesPastAJumpInTimeAfterARejection) {
+  const JumpReference ref;
+  const JumpSystem sys{&ref};
+  detail::Ros34pw2Step<3> step;
+  step.start(X{1.0, 1.0, 1.0});
+  const double t0 = 1.0 - 5e-9, h = 1e-5;
+  const X x{0.0, 0.0, 0.0};
+  X k1{}, xn{}, k_new{}, err{};
+  ControlSignals sig;
+  ReferenceSample rs;
+  sys.eval(x, k1, t0, sig, rs);
+  const double root = std::sqrt(kLambda * kLambda + 4.0 * kQ);
+  const double a = (-kLambda + root) / (2.0 * kQ), b = (-kLambda - root) / (2.0 * kQ);
+  const double K = a / b * std::exp(-kQ * (a - b) * (t0 + h - 1.0));
+  const double exact = (a - K * b) / (1.0 - K);
+  step.attempt(sys, 0, x, k1, t0, h, t0 + h, xn, k_new, sig, rs, err);
+  const double first = std::abs(xn[2] - exact);
+  EXPECT_GT(step.time_derivative()[2], 6e7);  // 1/1.49e-8: the forward difference straddled the jump
+  step.rejected();
+  step.attempt(sys, 0, x, k1, t0, h, t0 + h, xn, k_new, sig, rs, err);
+  const double retried = std::abs(xn[2] - exact);
+  EXPECT_EQ(step.time_derivative()[2], 0.0);
+  EXPECT_LT(retried, first / 100.0);
+  EXPECT_LT(retried, 0.3 * exact);
+  std::cout << "jump in time: |x2 − exact| " << first << " before the rejection, " << retried << " after (exact "
+            << exact << ")\n";
 }
 
 }  // namespace

@@ -19,8 +19,8 @@ class SmallLu {
   using Vector = std::array<double, N>;
 
   /// Factors P·A = L·U in place of the stored matrix (Doolittle, row pivoting). Returns false
-  /// when a pivot is zero or not finite: A is singular to working precision (or holds NaN),
-  /// and solve() must not be called.
+  /// when a pivot is exactly zero or not finite (A singular, or holding NaN or inf), and then
+  /// solve() must not be called. A nearly singular A is factored; its caller judges the result.
   [[nodiscard]] bool factor(const Matrix& a) noexcept {
     lu_ = a;
     for (std::size_t k = 0; k < N; ++k) {

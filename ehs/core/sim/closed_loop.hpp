@@ -333,7 +333,8 @@ SimResult simulate_continuous_bs3(const Actuator& plant, const Controller& contr
 /// The same loop as simulate_continuous_dopri5 (tolerances, floor, output landing), with the
 /// PI rule's α = 1/3 − 0.75β, β = 0.04. Each step costs N + 1 evaluations for the Jacobian and
 /// the time derivative, 3 for the stages and 1 at the new point (9 for the paper's loop), but
-/// it is not held to the fast poles' few 1e-5 s. Its forced steps at the floor dt are bs3's.
+/// it is not held to the fast poles' few 1e-5 s. After the first of a stretch of forced steps
+/// at the floor dt, they are bs3's, but for a Rosenbrock probe every 21st.
 template <ContinuousController Controller, class Traj, class Observer>
 SimResult simulate_continuous_ros34pw2(const Actuator& plant, const Controller& controller,
                                        const Traj& reference, const SimConfig& cfg, Observer&& observer) {

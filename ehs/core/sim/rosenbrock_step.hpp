@@ -23,7 +23,13 @@
 /// where the Jacobian sees the term's slope), so the forced steps are taken by the cheaper
 /// Bogacki-Shampine 3(2) step, as rk4's fixed dt would: until one meets the tolerance, a
 /// rejection asks for a longer step, or kFloorProbe of them have been taken, after which the
-/// Rosenbrock step is tried again. The same holds when W is singular.
+/// Rosenbrock step is tried again. When W is singular (a zero or non-finite pivot), that one
+/// attempt is bs3's.
+///
+/// A jump in time (a load step) just after t would make the forward difference in t
+/// meaningless, and it would be kept through the step's rejections. So after a rejection
+/// ∂f/∂t is differenced backwards too, and each component keeps the smaller of the two
+/// one-sided differences (0 where they disagree in sign): one evaluation, on rejections only.
 
 #include <algorithm>
 #include <array>
@@ -68,6 +74,7 @@ struct Ros34pw2Step {
 
   void accepted(bool forced) noexcept {
     jacobian_ready_ = false;  // the next step starts from a new point
+    time_checked_ = false;
     if (!fallback_) {
       fallback_ = forced;
       floor_steps_ = 0;
@@ -77,7 +84,10 @@ struct Ros34pw2Step {
   }
 
   /// A rejection asks for a longer step than the floor: the Rosenbrock step takes it.
-  void rejected() noexcept { fallback_ = false; }
+  void rejected() noexcept {
+    fallback_ = false;
+    check_time_ = true;
+  }
 
   /// As Dopri5Step::attempt (explicit_pairs.hpp).
   template <class Sys, class Controller>
@@ -86,6 +96,7 @@ struct Ros34pw2Step {
                X& err) noexcept {
     if (!fallback_) {
       if (!jacobian_ready_) differentiate(sys, x, k1, t);
+      if (check_time_ && !time_checked_) difference_time_backwards(sys, x, k1, t);
       if (rosenbrock(sys, controller, x, k1, t, h, t_new, xn, k_new, sig_new, ref_new, err)) return;
     }
     bs3_.attempt(sys, controller, x, k1, t, h, t_new, xn, k_new, sig_new, ref_new, err);
@@ -108,6 +119,23 @@ struct Ros34pw2Step {
     sys.eval(x, f_, t_plus, sig_, ref_);
     for (std::size_t i = 0; i < N; ++i) dfdt_[i] = (f_[i] - k1[i]) / dt;
     jacobian_ready_ = true;
+  }
+
+  /// After a rejection: ∂f/∂t as the smaller (minmod) of the forward difference and a backward
+  /// one, so that a jump in time on one side of t does not enter it.
+  template <class Sys>
+  void difference_time_backwards(const Sys& sys, const X& x, const X& k1, double t) noexcept {
+    const double root_eps = std::sqrt(std::numeric_limits<double>::epsilon());
+    const double t_minus = t - root_eps * std::max(std::abs(t), 1.0);
+    const double dt = t - t_minus;
+    sys.eval(x, f_, t_minus, sig_, ref_);
+    for (std::size_t i = 0; i < N; ++i) {
+      const double back = (k1[i] - f_[i]) / dt;
+      const double fwd = dfdt_[i];
+      dfdt_[i] = fwd * back <= 0.0 ? 0.0 : (std::abs(fwd) < std::abs(back) ? fwd : back);
+    }
+    time_checked_ = true;
+    check_time_ = false;
   }
 
   /// J and ∂f/∂t as last differentiated (for tests).
@@ -168,7 +196,7 @@ struct Ros34pw2Step {
     }
   }
 
-  X scale_{};
+  X scale_ = filled(1.0);
   typename SmallLu<N>::Matrix jac_{};
   X dfdt_{};
   SmallLu<N> lu_;
@@ -179,6 +207,14 @@ struct Ros34pw2Step {
   bool jacobian_ready_ = false;
   bool fallback_ = false;
   int floor_steps_ = 0;
+  bool check_time_ = false;    // a rejection asked for the backward difference in t
+  bool time_checked_ = false;  // it has been taken at this step's start
+
+  static constexpr X filled(double v) noexcept {
+    X a{};
+    for (auto& e : a) e = v;
+    return a;
+  }
 };
 
 }  // namespace ehs::detail
