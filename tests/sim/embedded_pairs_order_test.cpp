@@ -54,26 +54,35 @@ struct Errors {
   double local;   // |err estimate| of the first step
 };
 
-template <class Step>
-Errors errors(double h) {
-  const TestReference ref;
-  const TestSystem sys{&ref};
+/// Steps `Step` with the fixed h from (x0, 0) to t = 2, as the loop calls it (every step
+/// accepted, unforced). Returns x(2); `first_estimate`, if given, gets norm1 of the first
+/// step's error estimate.
+template <class Step, class Sys>
+X march_to_2(const Sys& sys, X x, double h, double* first_estimate = nullptr) {
   Step step;
   step.start(X{1.0, 1.0, 1.0});
-  X x = exact(0.0), k1{}, k_new{}, xn{}, err{};
+  X k1{}, k_new{}, xn{}, err{};
   ControlSignals sig;
   ReferenceSample rs;
   sys.eval(x, k1, 0.0, sig, rs);
   const int n = static_cast<int>(std::lround(2.0 / h));
-  double local = 0.0;
   for (int i = 0; i < n; ++i) {
     const double t = i * h;
     step.attempt(sys, 0, x, k1, t, h, t + h, xn, k_new, sig, rs, err);
-    if (i == 0) local = norm1(err);
+    if (i == 0 && first_estimate != nullptr) *first_estimate = norm1(err);
     step.accepted(false);
     x = xn;
     k1 = k_new;
   }
+  return x;
+}
+
+template <class Step>
+Errors errors(double h) {
+  const TestReference ref;
+  const TestSystem sys{&ref};
+  double local = 0.0;
+  const X x = march_to_2<Step>(sys, exact(0.0), h, &local);
   X d;
   const X e = exact(2.0);
   for (std::size_t i = 0; i < 3; ++i) d[i] = x[i] - e[i];
@@ -146,20 +155,7 @@ template <class Step>
 X stiff_errors(double h) {
   const StiffReference ref;
   const StiffSystem sys{&ref};
-  Step step;
-  step.start(X{1.0, 1.0, 1.0});
-  X x{}, k1{}, k_new{}, xn{}, err{};
-  ControlSignals sig;
-  ReferenceSample rs;
-  sys.eval(x, k1, 0.0, sig, rs);
-  const int n = static_cast<int>(std::lround(2.0 / h));
-  for (int i = 0; i < n; ++i) {
-    const double t = i * h;
-    step.attempt(sys, 0, x, k1, t, h, t + h, xn, k_new, sig, rs, err);
-    step.accepted(false);
-    x = xn;
-    k1 = k_new;
-  }
+  const X x = march_to_2<Step>(sys, X{}, h);
   X e{};
   for (std::size_t i = 0; i < 3; ++i) e[i] = std::isfinite(x[i]) ? std::abs(x[i] - std::sin(2.0)) : HUGE_VAL;
   return e;
