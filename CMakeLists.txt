@@ -45,6 +45,7 @@ add_library(ehs_core
   ehs/core/sim/sensor.cpp
   ehs/core/sim/scenario.cpp
   ehs/core/sim/make_controller.cpp
+  ehs/core/sim/run.cpp
   ehs/core/sim/uncertainty.cpp
   ehs/core/analysis/metrics.cpp
   ehs/core/analysis/stability.cpp
@@ -68,6 +69,7 @@ if(EHS_BUILD_APPS)
 
   add_library(ehs_io
     ehs/io/atomic_file.cpp
+    ehs/io/output_dir.cpp
     ehs/io/csv_writer.cpp
     ehs/io/summary.cpp
     ehs/io/scenario_schema.cpp
@@ -91,6 +93,7 @@ if(EHS_BUILD_APPS)
   add_executable(ehsctl
     apps/ehsctl/main.cpp
     apps/ehsctl/scenario_options.cpp
+    apps/ehsctl/interrupts.cpp
     apps/ehsctl/cmd_run.cpp
     apps/ehsctl/cmd_check.cpp
     apps/ehsctl/cmd_reproduce.cpp

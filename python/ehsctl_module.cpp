@@ -238,8 +238,7 @@ ReproductionResult reproduce(const std::string& out_dir, py::handle scenario_obj
   const fs::path dir(out_dir);
   // As `ehsctl reproduce` does: refuse before running anything.
   try {
-    io::ensure_writable_directory(dir / "proposed");
-    io::ensure_writable_directory(dir / "without_nn");
+    io::ensure_writable_directory(dir);
   } catch (const std::runtime_error& e) {
     raise(PyExc_OSError, e.what());
   }
@@ -267,12 +266,15 @@ ReproductionResult reproduce(const std::string& out_dir, py::handle scenario_obj
     all_ok = all_ok && c.outcome.sim.status == SimStatus::ok;
   }
   out.status = all_ok ? "ok" : "diverged";
+  for (const auto& c : rep.cases) {
+    if (c.outcome.sim.status == SimStatus::fault) out.status = "fault";
+  }
   out.table_markdown = rep.table_markdown;
   for (const auto& f : rep.figures) out.figures.append((dir / f).string());
   out.figure_error = rep.figure_error;
   if (!out.figure_error.empty()) {
-    const std::string msg = "ehsctl.reproduce: the data are written, but not the figures: " + out.figure_error;
-    if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
+    raise(PyExc_RuntimeError, "ehsctl.reproduce: nothing is written (out_dir keeps what it had): the figures "
+                              "failed: " + out.figure_error);
   }
   return out;
 }
@@ -311,7 +313,12 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
   out["wall_time_s"] = r.wall_time_s;
   py::dict stats;
   for (const auto& st : r.stats) {
+    if (st.count == 0) {  // no run finished: no statistic, as summary.json's null
+      stats[py::str(st.name)] = py::none();
+      continue;
+    }
     py::dict d;
+    d["runs"] = st.count;
     d["mean"] = st.mean;
     d["std"] = st.std;
     d["p5"] = st.p5;
@@ -326,6 +333,10 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
   for (const auto& f : r.figures) figs.append((std::filesystem::path(out_dir) / f).string());
   out["figures"] = figs;
   out["figure_error"] = r.figure_error;
+  if (!r.figure_error.empty()) {
+    raise(PyExc_RuntimeError, "ehsctl.montecarlo: nothing is written (out_dir keeps what it had): the histograms "
+                              "failed: " + r.figure_error);
+  }
   return out;
 }
 
@@ -521,7 +532,8 @@ PYBIND11_MODULE(ehsctl, m) {
                     "saturation_entries, duration_s, samples, control_energy_m2_s, chattering_index, final_cycle and\n"
                     "windows = [{t0, t1, max_abs_error_m, rms_error_m, samples}],\n"
                     "accumulated at every integration step (not only at the recorded samples).")
-      .def_readonly("status", &RunResult::status, "'ok', or 'diverged' (the series stop at t_end_s).")
+      .def_readonly("status", &RunResult::status, "'ok', 'diverged' or 'fault' (a non-finite reference or controller signal); the series stop at "
+                    "t_end_s.")
       .def_readonly("t_end_s", &RunResult::t_end_s, "Time of the last sample [s].")
       .def_readonly("steps", &RunResult::steps, "Integration steps taken.")
       .def_readonly("wall_time_s", &RunResult::wall_time_s, "Wall time of the simulation [s].")

@@ -17,6 +17,7 @@ add_executable(ehs_tests
   sim/rk4_order_test.cpp
   sim/embedded_pairs_order_test.cpp
   sim/sim_config_test.cpp
+  sim/run_invariants_test.cpp
   sim/closed_loop_test.cpp
   sim/independent_reference_test.cpp
   sim/uncertainty_test.cpp
@@ -35,7 +36,7 @@ ehs_set_warnings(ehs_alloc_tests)
 gtest_discover_tests(ehs_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 if(TARGET ehs::io)
-  add_executable(ehs_io_tests io/atomic_file_test.cpp io/csv_writer_test.cpp io/summary_test.cpp
+  add_executable(ehs_io_tests io/atomic_file_test.cpp io/output_dir_test.cpp io/csv_writer_test.cpp io/summary_test.cpp
                               io/scenario_file_test.cpp)
   target_compile_definitions(ehs_io_tests PRIVATE EHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(ehs_io_tests PRIVATE ehs::io ehs::core GTest::gtest_main)
@@ -77,4 +78,11 @@ if(TARGET ehs::io)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract_test.sh $<TARGET_FILE:ehsctl>
                    ${EHS_CONTRACT_CHECKER})
   set_tests_properties(cli.output_contract PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
+
+if(TARGET ehs::io)
+  # Inputs that once gave a wrong answer with exit 0 (faults, ranges, signals, output sets).
+  add_test(NAME cli.never_silently_wrong
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/never_wrong_test.sh $<TARGET_FILE:ehsctl>)
+  set_tests_properties(cli.never_silently_wrong PROPERTIES TIMEOUT 600)
 endif()

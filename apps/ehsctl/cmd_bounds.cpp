@@ -15,6 +15,7 @@
 #include "ehs/core/analysis/lumped_uncertainty.hpp"
 #include "ehs/core/analysis/stability.hpp"
 #include "ehs/core/sim/run.hpp"
+#include "ehs/io/summary.hpp"
 
 namespace ehsctl {
 
@@ -150,10 +151,19 @@ int bounds(BoundsOptions o) {
              out.sim.status == ehs::SimStatus::ok ? "" : ", DIVERGED");
   fmt::print("  sup |e| = {:.4f} mm over the run, {:.4f} mm over its second half\n", sink.sup_e * 1e3,
              sink.sup_e_tail * 1e3);
-  fmt::print("  ultimate bound {:.4g} m: the run {} it (sup |e| over the second half <= bound)\n", n.e_ultimate_bound_m,
-             ehs::respects_bound(sink.sup_e_tail, n.e_ultimate_bound_m) ? "respects" : "does NOT respect");
-  fmt::print("  (48) at t = {} s from V(0) = {:.6g}: |e| <= sqrt(2 V) = {:.4g} m; the run {} it\n", T, v0,
-             e_T_bound, ehs::respects_bound(sink.sup_e_tail, e_T_bound) ? "respects" : "does NOT respect");
+  // A run that stopped early says nothing about a bound on the whole horizon.
+  const bool finished = out.sim.status == ehs::SimStatus::ok;
+  const auto verdict = [finished](bool respects) {
+    return !finished ? "cannot be held against (it stopped early:" : respects ? "respects" : "does NOT respect";
+  };
+  fmt::print("  ultimate bound {:.4g} m: the run {} it (sup |e| over the second half <= bound){}\n",
+             n.e_ultimate_bound_m, verdict(ehs::respects_bound(sink.sup_e_tail, n.e_ultimate_bound_m)),
+             finished ? "" : ")");
+  fmt::print("  (48) at t = {} s from V(0) = {:.6g}: |e| <= sqrt(2 V) = {:.4g} m; the run {} it{}\n", T, v0,
+             e_T_bound, verdict(ehs::respects_bound(sink.sup_e_tail, e_T_bound)), finished ? "" : ")");
+  if (!finished) {
+    fmt::print(stderr, "ehsctl bounds: the run stopped early: {}\n", ehs::io::describe_stop(out.sim));
+  }
   fmt::print("  the bound is {:.3g} times the measured error: true, and far too loose to say anything at the mm scale\n",
              n.e_ultimate_bound_m / std::max(sink.sup_e_tail, 1e-300));
   fmt::print("\nthe assumed bounds along the run (every integration step):\n");

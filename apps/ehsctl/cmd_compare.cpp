@@ -20,6 +20,7 @@ namespace {
 struct CompareCliOptions {
   ScenarioOptions scenario;
   std::string controllers;
+  bool controllers_given = false;
   std::string out_dir = "results/compare";
   bool no_figures = false;
   unsigned threads = 2;
@@ -30,6 +31,12 @@ int compare(const CompareCliOptions& o) {
   ehs::io::CompareOptions opts;
   if (o.out_dir.empty()) {
     print_bad_input("compare", "--out must name a directory, got an empty string");
+    return kBadInput;
+  }
+  if (o.controllers_given && o.controllers.find_first_not_of(" ,") == std::string::npos) {
+    print_bad_input("compare", fmt::format("--controllers '{}': name at least one controller, e.g. "
+                                           "--controllers robust_nn_backstepping,pid (ehsctl controllers lists them)",
+                                           o.controllers));
     return kBadInput;
   }
   if (!o.controllers.empty()) {
@@ -89,7 +96,8 @@ int compare(const CompareCliOptions& o) {
     }
   }
   if (!r.figure_error.empty()) {
-    fmt::print(stderr, "ehsctl compare: the data are written, but not the figures: {}\n", r.figure_error);
+    fmt::print(stderr, "ehsctl compare: nothing is written ({} keeps what it had): the figures failed: {}\n",
+               o.out_dir, r.figure_error);
     return kFailure;
   }
   if (!o.quiet) {
@@ -112,8 +120,13 @@ Command add_compare_command(CLI::App& app) {
       "e_F over the final cycle, control energy, saturation time, chattering index) and overlay\n"
       "figures of y_d and y, of e and of u.");
   add_scenario_options(*cmd, opts->scenario);
-  cmd->add_option("--controllers", opts->controllers,
-                  "Comma-separated names (ehsctl controllers); default: all of them");
+  cmd->add_option_function<std::string>(
+      "--controllers",
+      [o = opts.get()](const std::string& v) {
+        o->controllers = v;
+        o->controllers_given = true;
+      },
+      "Comma-separated names (ehsctl controllers); default: all of them");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
   cmd->add_flag("--no-figures", opts->no_figures, "Write the data and the tables only (no gnuplot)");
   cmd->add_option("--threads", opts->threads, "Threads")->check(CLI::Range(1u, 64u))->capture_default_str();

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -23,7 +24,7 @@ struct MonteCarloCliOptions {
   ScenarioOptions scenario;
   std::size_t runs = 100;
   unsigned threads = 0;
-  std::uint64_t seed = 1;
+  std::string seed = "1";
   std::string out_dir = "results/montecarlo";
   bool no_figures = false;
   bool no_nn = false;
@@ -48,10 +49,16 @@ int montecarlo(const MonteCarloCliOptions& o) {
     fmt::print(stderr, "ehsctl montecarlo: gnuplot is not installed (Debian: gnuplot-nox); install it or pass --no-figures\n");
     return kBadInput;
   }
+  const std::optional<std::uint64_t> seed = parse_seed(o.seed);
+  if (!seed) {
+    print_bad_input("montecarlo", fmt::format("--seed {}: must be an integer in [0, 2^64 - 1 = "
+                                              "18446744073709551615]", shorten(o.seed)));
+    return kBadInput;
+  }
   ehs::io::MonteCarloOptions mo;
   mo.runs = o.runs;
   mo.threads = o.threads;
-  mo.seed = o.seed;
+  mo.seed = *seed;
   mo.out_dir = o.out_dir;
   mo.figures = !o.no_figures;
   const bool tty = ::isatty(STDERR_FILENO) == 1 && !o.quiet;
@@ -79,21 +86,29 @@ int montecarlo(const MonteCarloCliOptions& o) {
     return kFailure;
   }
   if (!r.figure_error.empty()) {
-    fmt::print(stderr, "ehsctl montecarlo: the data are written, but not the histograms: {}\n", r.figure_error);
+    fmt::print(stderr, "ehsctl montecarlo: nothing is written ({} keeps what it had): the histograms failed: {}\n",
+               o.out_dir, r.figure_error);
     return kFailure;
   }
   if (!o.quiet) {
     fmt::print("ehsctl montecarlo: {} runs of {} ({}), seed {}, {} failed, {:.2f} s\n", r.runs, s->name,
-               s->controller.nn_enabled ? "with NN" : "without NN", o.seed, r.failed, r.wall_time_s);
-    fmt::print("| metric | mean | std | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|\n");
+               s->controller.nn_enabled ? "with NN" : "without NN", *seed, r.failed, r.wall_time_s);
+    fmt::print("| metric | runs | mean | std | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|---|\n");
     for (const auto& st : r.stats) {
       if (st.name == "t_end_s") continue;
       const bool pct = st.name == "saturation_time_fraction";
       const double k = pct ? 100.0 : 1e3;
-      fmt::print("| {} [{}] | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} |\n", st.name, pct ? "%" : "mm (s)",
-                 k * st.mean, k * st.std, k * st.p5, k * st.p50, k * st.p95, k * st.max);
+      // A statistic over no runs is "-", never a number.
+      const auto cell = [&st, k](double v) { return st.count == 0 ? std::string("-") : fmt::format("{:.4f}", k * v); };
+      fmt::print("| {} [{}] | {} | {} | {} | {} | {} | {} | {} |\n", st.name, pct ? "%" : "mm (s)", st.count,
+                 cell(st.mean), cell(st.std), cell(st.p5), cell(st.p50), cell(st.p95), cell(st.max));
     }
     fmt::print("wrote {}/runs.csv, summary.json{}\n", o.out_dir, r.figures.empty() ? "" : " and the histograms");
+  }
+  if (r.failed == r.runs) {
+    fmt::print(stderr, "ehsctl montecarlo: none of the {} runs finished (each diverged or faulted: see the status "
+                       "column of {}/runs.csv)\n", r.runs, o.out_dir);
+    return kDiverged;
   }
   return kOk;
 }
@@ -112,7 +127,11 @@ Command add_montecarlo_command(CLI::App& app) {
   add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--runs", opts->runs, "Number of runs")->capture_default_str()->check(CLI::Range(1, 10000000));
   cmd->add_option("--threads", opts->threads, "Threads (0: one per core)")->capture_default_str();
-  cmd->add_option("--seed", opts->seed, "Seed; run i draws from the stream (seed, i)")->capture_default_str();
+  cmd->add_option("--seed", opts->seed,
+                  "Seed, an integer in [0, 2^64 - 1]; run i draws its plant from the stream (seed, i),\n"
+                  "and its sensor noise from another, unless sensor.seed is set")
+      ->capture_default_str()
+      ->type_name("UINT");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
   cmd->add_flag("--no-nn", opts->no_nn, "The controller without the NN term");
   cmd->add_flag("--no-figures", opts->no_figures, "No histograms (no gnuplot)");

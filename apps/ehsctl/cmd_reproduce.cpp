@@ -39,8 +39,7 @@ int reproduce(const ReproduceOptions& o) {
   const ehs::Scenario& base = *resolved;
   const fs::path dir(o.out_dir);
   try {
-    ehs::io::ensure_writable_directory(dir / "proposed");
-    ehs::io::ensure_writable_directory(dir / "without_nn");
+    ehs::io::ensure_writable_directory(dir);
   } catch (const std::runtime_error& e) {
     fmt::print(stderr, "ehsctl reproduce: {}\n", e.what());
     return kBadInput;
@@ -65,7 +64,8 @@ int reproduce(const ReproduceOptions& o) {
     }
   }
   if (!r.figure_error.empty()) {
-    fmt::print(stderr, "ehsctl reproduce: the data are written, but not the figures: {}\n", r.figure_error);
+    fmt::print(stderr, "ehsctl reproduce: nothing is written ({} keeps what it had): the figures failed: {}\n",
+               dir.string(), r.figure_error);
     return kFailure;
   }
   if (!o.quiet) {

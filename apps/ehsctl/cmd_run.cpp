@@ -1,5 +1,8 @@
 // ehsctl run: one scenario (a file, or the paper's Section V) with one controller.
+#include <unistd.h>
+
 #include <cstdio>
+#include <optional>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -12,6 +15,8 @@
 #include "scenario_options.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/output_dir.hpp"
+#include "progress.hpp"
 #include "ehs/io/csv_writer.hpp"
 #include "ehs/io/study.hpp"
 #include "ehs/io/summary.hpp"
@@ -74,19 +79,22 @@ int run(const RunOptions& o) {
   const ehs::Scenario& s = *resolved;
 
   const fs::path dir(o.out_dir);
+  std::optional<ehs::io::OutputDir> out;
   try {
-    ehs::io::ensure_writable_directory(dir);
+    out.emplace(dir);
   } catch (const std::runtime_error& e) {
     fmt::print(stderr, "ehsctl run: {}\n", e.what());
     return kBadInput;
   }
 
-  ehs::io::CaseSpec spec{s.name, s, dir / "timeseries.csv", "timeseries.csv"};
+  ehs::io::CaseSpec spec{s.name, s, out->stage() / "timeseries.csv", "timeseries.csv"};
+  if (!o.quiet && ::isatty(STDERR_FILENO) == 1) spec.progress = ProgressLine("run");
   std::vector<ehs::io::CaseRun> runs;
   runs.push_back(ehs::io::run_case(spec));
-  // Both files are complete under temporary names before either is renamed, so a failure
-  // leaves the previous pair (or nothing), never a new CSV beside an old summary.
-  ehs::io::commit_cases(runs, dir / "summary.json");
+  // Both files are complete in the stage before either is moved in, and they move in as one
+  // set: a failure leaves the previous pair (or nothing), never a new CSV beside an old summary.
+  ehs::io::commit_cases(runs, out->stage() / "summary.json");
+  out->commit();
   const ehs::io::CaseSummary& c = runs.front().summary;
 
   if (!o.quiet) {
@@ -105,11 +113,8 @@ int run(const RunOptions& o) {
 
 void print_divergence(const std::string& command, const ehs::io::CaseSummary& c) {
   const auto& sim = c.outcome.sim;
-  fmt::print(stderr,
-             "ehsctl {}: case {}: the simulation diverged at t = {:.6g} s (y = {:.6g} m, dy/dt = {:.6g} "
-             "m/s, p_L = {:.6g} Pa); its outputs stop there and summary.json says \"diverged\"\n",
-             command, c.name, sim.t_end_s, sim.final_state.y_m, sim.final_state.v_m_s,
-             sim.final_state.p_L_pa);
+  fmt::print(stderr, "ehsctl {}: case {}: {}; its outputs stop there and summary.json says \"{}\"\n", command,
+             c.name, ehs::io::describe_stop(sim), ehs::io::to_string(sim.status));
 }
 
 Command add_run_command(CLI::App& app) {

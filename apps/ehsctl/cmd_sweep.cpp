@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "scenario_options.hpp"
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/output_dir.hpp"
 #include "ehs/io/paper_study.hpp"
 #include "ehs/io/study.hpp"
 
@@ -99,8 +100,10 @@ int sweep(const SweepOptions& o) {
     }
   }
   if (!o.out_dir.empty()) {
-    ehs::io::write_file_atomically(fs::path(o.out_dir) / "sweep.csv", csv);
-    ehs::io::write_file_atomically(fs::path(o.out_dir) / "sweep.md", md);
+    ehs::io::OutputDir out(o.out_dir);
+    ehs::io::write_file_atomically(out.stage() / "sweep.csv", csv);
+    ehs::io::write_file_atomically(out.stage() / "sweep.md", md);
+    out.commit();
   }
   if (!o.quiet) {
     fmt::print("{}", md);

@@ -6,8 +6,10 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "interrupts.hpp"
 
 int main(int argc, char** argv) {
+  ehsctl::handle_interrupts();
   CLI::App app{
       "ehsctl " EHS_VERSION
       " - position control of electro-hydraulic actuators.\n"
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return ehsctl::kBadInput;  // CLI11 would return its own code; ours is 2 for any bad input
   }
+  for (const auto* sub : app.get_subcommands()) ehsctl::set_interrupted_command(sub->get_name().c_str());
   try {
     if (app.got_subcommand("run")) return run();
     if (app.got_subcommand("check")) return check();

@@ -1,6 +1,8 @@
 #include "scenario_options.hpp"
 
+#include <charconv>
 #include <cstdio>
+#include <filesystem>
 
 #include <fmt/core.h>
 
@@ -29,6 +31,18 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
       ->check(CLI::IsMember({"rk4", "dopri5", "bs3", "ros34pw2"}));
 }
 
+std::optional<std::uint64_t> parse_seed(const std::string& text) {
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  std::uint64_t v = 0;
+  const auto res = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (res.ec != std::errc() || res.ptr != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+std::string shorten(const std::string& text) {
+  return text.size() <= 60 ? text : text.substr(0, 57) + "...";
+}
+
 void print_bad_input(const std::string& command, const std::string& text) {
   fmt::print(stderr, "ehsctl {}: invalid input: {}\n", command, text);
 }
@@ -40,6 +54,18 @@ std::optional<ehs::Scenario> resolve_scenario(const ScenarioOptions& opts, const
     sets.emplace_back("simulation.integrator=" + opts.integrator, "--integrator " + opts.integrator);
   }
   sets.insert(sets.end(), opts.sets.begin(), opts.sets.end());
+  for (const auto& set : opts.sets) {
+    if (set.rfind("--", 0) == 0 || (set.rfind("-", 0) == 0 && set.find('=') == std::string::npos)) {
+      print_bad_input(command, fmt::format("--set needs KEY=VALUE, e.g. --set plant.mass_kg=3.5; got the option "
+                                           "'{}' instead", shorten(set)));
+      return std::nullopt;
+    }
+  }
+  if (!opts.file.empty() && opts.file.find('=') != std::string::npos && !std::filesystem::exists(opts.file)) {
+    print_bad_input(command, fmt::format("'{}' is not a scenario file; to override a key, write --set {}",
+                                         shorten(opts.file), shorten(opts.file)));
+    return std::nullopt;
+  }
   try {
     return opts.file.empty() ? ehs::io::builtin_scenario(sets) : ehs::io::load_scenario(opts.file, sets);
   } catch (const ehs::io::ScenarioError& e) {

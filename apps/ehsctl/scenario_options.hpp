@@ -3,6 +3,7 @@
 /// scenario when absent) and any number of `--set section.key=value` overrides, validated
 /// like the file.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,13 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
 [[nodiscard]] std::optional<ehs::Scenario> resolve_scenario(const ScenarioOptions& opts,
                                                            const std::string& command,
                                                            const std::vector<ehs::io::Override>& shorthand = {});
+
+/// A seed as the user typed it: decimal digits only, in [0, 2^64 − 1]; std::nullopt for a
+/// sign, another base, a fraction or a value out of range (which CLI11 would wrap).
+[[nodiscard]] std::optional<std::uint64_t> parse_seed(const std::string& text);
+
+/// `text`, cut to 60 characters for a message.
+[[nodiscard]] std::string shorten(const std::string& text);
 
 /// Prints a bad-input message "ehsctl COMMAND: invalid input: TEXT" to stderr.
 void print_bad_input(const std::string& command, const std::string& text);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/output_dir.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/study.hpp"
 
@@ -130,14 +131,15 @@ std::string comparison_csv(const std::vector<CaseSummary>& cases) {
 
 Comparison compare(const Scenario& base, const CompareOptions& o) {
   namespace fs = std::filesystem;
-  const fs::path& dir = o.out_dir;
+  OutputDir output(o.out_dir);
+  const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
   std::vector<CaseSpec> specs;
   for (const auto type : o.controllers) {
     Scenario s = base;
     s.controller_type = type;
     const std::string name(to_string(type));
     ensure_writable_directory(dir / name);
-    specs.push_back({name, s, dir / name / "timeseries.csv", name + "/timeseries.csv"});
+    specs.push_back({name, s, dir / name / "timeseries.csv", name + "/timeseries.csv", {}});
   }
   auto runs = run_cases(specs, o.threads);
   Comparison out;
@@ -157,9 +159,12 @@ Comparison compare(const Scenario& base, const CompareOptions& o) {
       run_gnuplot(dir, "figures.gp", figures_script(out.cases, base), files);
       out.figures = files;
     } catch (const std::runtime_error& e) {
-      out.figure_error = e.what();
+      out.figure_error = e.what();  // all or nothing: the directory keeps what it had
+      return out;
     }
   }
+  output.commit();
+  out.written = true;
   return out;
 }
 

@@ -26,7 +26,9 @@ struct Comparison {
   std::vector<CaseSummary> cases;  ///< In the order of CompareOptions::controllers
   std::string table_markdown;
   std::vector<std::string> figures;  ///< Files written (relative to out_dir)
-  std::string figure_error;          ///< Set when the data were written but not the figures
+  /// Set when the figures failed; then nothing is written (out_dir keeps what it had).
+  std::string figure_error;
+  bool written = false;              ///< The files are in out_dir.
 };
 
 /// Parses "a,b,c" into controller types; throws std::invalid_argument naming a bad or

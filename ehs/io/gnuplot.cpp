@@ -1,12 +1,15 @@
 #include "ehs/io/gnuplot.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -28,6 +31,12 @@ int spawn_gnuplot(const fs::path& dir, const std::string& script, const fs::path
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(fmt::format("cannot start gnuplot: {}", std::strerror(errno)));
   if (pid == 0) {
+    // gnuplot takes SIGINT and SIGTERM as usual, whatever the parent had blocked.
+    sigset_t all;
+    sigemptyset(&all);
+    sigaddset(&all, SIGINT);
+    sigaddset(&all, SIGTERM);
+    ::sigprocmask(SIG_UNBLOCK, &all, nullptr);
     const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (err >= 0) {
       ::dup2(err, STDERR_FILENO);
@@ -59,6 +68,38 @@ std::string read_all(const fs::path& p) {
 }
 
 }  // namespace
+
+std::string figure_problem(const fs::path& file) {
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  if (ec) return "it is missing";
+  if (size == 0) return "it is empty";
+  std::ifstream in(file, std::ios::binary);
+  const auto ext = file.extension().string();
+  if (ext == ".png" || (ext == ".part" && file.stem().extension() == ".png")) {
+    // A PNG starts with its 8-byte signature and ends with the IEND chunk (length 0, the
+    // type, and its fixed CRC AE 42 60 82): a file cut short by a full disk has no trailer.
+    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static constexpr unsigned char kTrailer[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    unsigned char head[8] = {};
+    unsigned char tail[12] = {};
+    in.read(reinterpret_cast<char*>(head), 8);
+    if (size < 20 || std::memcmp(head, kSignature, 8) != 0) return "it is not a PNG file";
+    in.seekg(static_cast<std::streamoff>(size - 12));
+    in.read(reinterpret_cast<char*>(tail), 12);
+    if (!in || std::memcmp(tail, kTrailer, 12) != 0) return "it is cut short (no IEND trailer: a full disk?)";
+    return "";
+  }
+  if (ext == ".svg" || (ext == ".part" && file.stem().extension() == ".svg")) {
+    const auto back = static_cast<std::streamoff>(std::min<std::uintmax_t>(size, 64));
+    in.seekg(-back, std::ios::end);
+    std::string tail(static_cast<std::size_t>(back), '\0');
+    in.read(tail.data(), back);
+    if (!in || tail.find("</svg>") == std::string::npos) return "it is cut short (no closing </svg>: a full disk?)";
+    return "";
+  }
+  return "";
+}
 
 bool gnuplot_available() {
   const char* path = std::getenv("PATH");
@@ -107,14 +148,27 @@ void run_gnuplot(const fs::path& dir, const std::string& script_name, const std:
     throw std::runtime_error(fmt::format("gnuplot failed (exit status {}) on {}:\n{}", status,
                                          (dir / script_name).string(), err));
   }
+  // gnuplot exits 0 even when it could not write a figure (a full disk, ENOSPC): check what
+  // it wrote, and what it said.
   for (const auto& f : figures) {
     const fs::path pending = dir / pending_name(f);
-    if (!fs::exists(pending)) {
+    if (const std::string problem = figure_problem(pending); !problem.empty()) {
       discard();
-      throw std::runtime_error(fmt::format("gnuplot did not write {}:\n{}", (dir / f).string(), err));
+      throw std::runtime_error(fmt::format("gnuplot did not write {}: {}{}{}", (dir / f).string(), problem,
+                                           err.empty() ? "" : "; gnuplot said:\n", err));
     }
   }
-  for (const auto& f : figures) fs::rename(dir / pending_name(f), dir / f);
+  if (err.find("rror") != std::string::npos || err.find("annot") != std::string::npos) {
+    discard();
+    throw std::runtime_error(fmt::format("gnuplot reported a problem on {}:\n{}", (dir / script_name).string(), err));
+  }
+  for (const auto& f : figures) {
+    fs::rename(dir / pending_name(f), dir / f, ec);
+    if (ec) {
+      discard();
+      throw std::runtime_error(fmt::format("cannot rename the figure onto {}: {}", (dir / f).string(), ec.message()));
+    }
+  }
 }
 
 }  // namespace ehs::io

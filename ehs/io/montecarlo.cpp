@@ -14,6 +14,7 @@
 
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/output_dir.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/parallel.hpp"
 #include "ehs/io/study.hpp"
@@ -43,7 +44,7 @@ std::string row_text(const Row& r) {
   const double window = m.windows.empty() || m.windows.front().samples == 0 ? std::nan("") : m.windows.front().max_abs_error_m;
   return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.index, p.mass_kg, p.damping_n_s_m,
                      p.bulk_modulus_pa, p.leakage_m3_s_pa, p.discharge_coeff * p.area_gradient_m, p.half_volume_m3,
-                     p.supply_pressure_pa, p.load_force_n, r.sim.status == SimStatus::ok ? "ok" : "diverged",
+                     p.supply_pressure_pa, p.load_force_n, to_string(r.sim.status),
                      r.sim.t_end_s, m.max_abs_error_m, m.rms_error_m, m.iae_m_s, m.saturation_time_fraction,
                      m.saturation_entries, std::isnan(window) ? std::string() : fmt::format("{}", window));
 }
@@ -92,12 +93,13 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
   if (o.runs == 0 || o.runs > 10'000'000) {
     throw std::invalid_argument(fmt::format("--runs = {}: must be between 1 and 10000000", o.runs));
   }
-  ensure_writable_directory(o.out_dir);
+  OutputDir output(o.out_dir);
+  const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
   const auto t0 = std::chrono::steady_clock::now();
   const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(
       o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads, o.runs));
 
-  AtomicFile csv(o.out_dir / "runs.csv");
+  AtomicFile csv(dir / "runs.csv");
   csv.write(kHeader);
   std::vector<std::array<double, kNumMetrics>> values(o.runs);
   std::vector<unsigned char> ok(o.runs, 0);
@@ -114,7 +116,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     row.index = i;
     row.plant = s.plant;
     NullSink sink;
-    const auto out = run_scenario(s, sink, i);
+    const auto out = run_scenario(s, sink, i, o.seed);
     row.sim = out.sim;
     row.metrics = out.metrics;
     std::string text = row_text(row);
@@ -147,6 +149,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     }
     MetricStats st;
     st.name = kMetricNames[k];
+    st.count = v.size();
     if (!v.empty()) {
       double sum = 0, sum2 = 0;
       for (const double x : v) sum += x;
@@ -184,20 +187,24 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
                                   {"wall_time_s", r.wall_time_s},
                                   {"uncertainty", uncertainty},
                                   {"metrics", stats}};
-  AtomicFile js(o.out_dir / "summary.json");
+  AtomicFile js(dir / "summary.json");
   js.write(summary.dump(2) + "\n");
   csv.commit();
   js.commit();
-  if (o.figures) {
+  // Histograms of runs that finished: with none, there is nothing to draw.
+  if (o.figures && r.failed < r.runs) {
     const std::vector<std::string> files = {"hist_max_abs_error.png", "hist_saturation_time.png",
                                             "hist_max_abs_error.svg", "hist_saturation_time.svg"};
     try {
-      run_gnuplot(o.out_dir, "histograms.gp", histogram_script(0.0), files);
+      run_gnuplot(dir, "histograms.gp", histogram_script(0.0), files);
       r.figures = files;
     } catch (const std::runtime_error& e) {
-      r.figure_error = e.what();
+      r.figure_error = e.what();  // all or nothing: the directory keeps what it had
+      return r;
     }
   }
+  output.commit();
+  r.written = true;
   return r;
 }
 

@@ -32,15 +32,18 @@ struct MonteCarloOptions {
 /// Statistics of one metric over the runs that finished ("ok").
 struct MetricStats {
   std::string name;
+  std::size_t count = 0;  ///< Runs it is over; 0: no run finished, and the values mean nothing.
   double mean = 0, std = 0, p5 = 0, p50 = 0, p95 = 0, max = 0;
 };
 
 struct MonteCarloResult {
   std::size_t runs = 0;
-  std::size_t failed = 0;  ///< Runs that diverged.
+  std::size_t failed = 0;  ///< Runs that diverged or faulted.
   std::vector<MetricStats> stats;
   std::vector<std::string> figures;
+  /// Set when the histograms failed; then nothing is written (out_dir keeps what it had).
   std::string figure_error;
+  bool written = false;  ///< The files are in out_dir.
   double wall_time_s = 0.0;
 };
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/output_dir.hpp"
 #include "ehs/io/paper_figures.hpp"
 #include "ehs/io/paper_study.hpp"
 #include "ehs/io/study.hpp"
@@ -80,12 +81,13 @@ std::string comparison_json(const std::vector<CaseRun>& runs, const ehs::Scenari
 
 Reproduction reproduce(const Scenario& base, const ReproduceOptions& o) {
   namespace fs = std::filesystem;
-  const fs::path& dir = o.out_dir;
+  OutputDir output(o.out_dir);
+  const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
   ensure_writable_directory(dir / "proposed");
   ensure_writable_directory(dir / "without_nn");
   std::vector<CaseSpec> specs;
   for (const auto& s : paper_cases(base)) {
-    specs.push_back({s.name, s, dir / s.name / "timeseries.csv", s.name + "/timeseries.csv"});
+    specs.push_back({s.name, s, dir / s.name / "timeseries.csv", s.name + "/timeseries.csv", {}});
   }
   auto runs = run_cases(specs, o.threads);
   commit_cases(runs, dir / "summary.json", comparison_json(runs, base));
@@ -104,9 +106,14 @@ Reproduction reproduce(const Scenario& base, const ReproduceOptions& o) {
     try {
       out.figures = render_paper_figures(dir, in);
     } catch (const std::runtime_error& e) {
+      // All or nothing: without its figures the study is not written, and the directory keeps
+      // its previous contents.
       out.figure_error = e.what();
+      return out;
     }
   }
+  output.commit();
+  out.written = true;
   return out;
 }
 

@@ -23,11 +23,13 @@ struct Reproduction {
   std::vector<CaseSummary> cases;  ///< proposed, without_nn
   std::string table_markdown;      ///< The error table (also written to table.md).
   std::vector<std::string> figures;  ///< Figure files written, relative to out_dir.
-  /// Why the figures are missing although asked for (gnuplot failed); the data are written.
+  /// Why the figures could not be drawn although asked for (gnuplot failed). Then nothing is
+  /// written: the output directory keeps what it had.
   std::string figure_error;
+  bool written = false;  ///< The files are in out_dir (false only with a figure_error).
 };
 
-/// Runs the study. The output directory must be writable (ensure_writable_directory). Throws
+/// Runs the study and writes its files into out_dir as one set (OutputDir). Throws
 /// std::invalid_argument for an invalid scenario and std::runtime_error when a file cannot be
 /// written; a failure of gnuplot is reported in Reproduction::figure_error instead.
 [[nodiscard]] Reproduction reproduce(const Scenario& base, const ReproduceOptions& options);

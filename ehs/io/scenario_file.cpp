@@ -1,6 +1,7 @@
 #include "ehs/io/scenario_file.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -209,6 +210,29 @@ std::pair<std::size_t, std::size_t> non_ascii_outside_comments(std::string_view 
   return {0, 0};
 }
 
+// Spaces and tabs off both ends.
+std::string trimmed(std::string_view t) {
+  const auto b = t.find_first_not_of(" \t");
+  if (b == std::string_view::npos) return {};
+  const auto e = t.find_last_not_of(" \t");
+  return std::string(t.substr(b, e - b + 1));
+}
+
+// An override's origin as messages quote it: a long value is cut, so that a 100 KB --set is
+// not echoed back whole.
+std::string shortened(const std::string& origin) {
+  constexpr std::size_t kMax = 120;
+  std::string out;
+  for (const char c : origin.substr(0, kMax)) {
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else out += c;
+  }
+  if (origin.size() > kMax) out += fmt::format("... ({} characters)", origin.size());
+  return out;
+}
+
 std::string location_of(std::string_view source, const toml::source_region& r) {
   if (r.begin.line == 0) return std::string(source);
   return fmt::format("{}:{}:{}", source, r.begin.line, r.begin.column);
@@ -240,15 +264,29 @@ class Builder {
 
   void add_override(const Override& o) {
     const std::string& text = o.assignment;
-    const std::string& where = o.origin;
+    const std::string where = shortened(o.origin);
     override_order_.emplace(where, static_cast<long>(override_order_.size()));
+    if (text.find_first_of("\n\r") != std::string::npos) {
+      error(where, "", "an override is one key and one value on one line; this one holds a line break "
+                       "(give each key its own --set)");
+      return;
+    }
     const auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0) {
       error(where, "", "an override must read section.key=value, e.g. plant.mass_kg=3.5");
       return;
     }
-    const std::string path = text.substr(0, eq);
-    const std::string value = text.substr(eq + 1);
+    // Spaces around the key and the '=' are allowed, as in a file ("plant.mass_kg = 3").
+    const std::string path = trimmed(text.substr(0, eq));
+    const std::string value = trimmed(text.substr(eq + 1));
+    if (path.empty() || path.find_first_of(" \t") != std::string::npos) {
+      error(where, "", "an override must read section.key=value, e.g. plant.mass_kg=3.5");
+      return;
+    }
+    if (value.empty()) {
+      error(where, path, fmt::format("{}: the value is empty; give one TOML value, e.g. {}=3.5", path, path));
+      return;
+    }
     const auto dot = path.find('.');
     const std::string section = dot == std::string::npos ? "" : path.substr(0, dot);
     const std::string key = dot == std::string::npos ? path : path.substr(dot + 1);
@@ -270,6 +308,10 @@ class Builder {
         parsed = true;
       } catch (const toml::parse_error&) {
       }
+    }
+    if (parsed && holder.size() != 1) {  // "3 x = 4" cannot parse, but be sure: one value
+      error(where, path, fmt::format("{}: the value must be one TOML value", path));
+      return;
     }
     if (!parsed) {
       holder = toml::table{};
@@ -463,6 +505,15 @@ class Builder {
       return;
     }
     const std::string full = f->full_key();
+    if (const auto* i = node.as_integer(); i != nullptr && f->kind == ValueKind::number) {
+      constexpr std::int64_t kExact = std::int64_t{1} << 53;
+      if (i->get() > kExact || i->get() < -kExact) {
+        error(where, full, fmt::format("{} = {}: an integer beyond 2^53 = 9007199254740992 cannot be held "
+                                       "exactly; give at most 2^53 in magnitude",
+                                       full, i->get()));
+        return;
+      }
+    }
     FieldValue value;
     if (!convert(*f, node, value)) {
       error(where, full, fmt::format("{} = {}: {}", full, node_text(node), kind_text(*f)));

@@ -363,7 +363,8 @@ std::vector<FieldSpec> make_fields() {
                      [](Scenario& s) -> double& { return s.sensor.quantum_p_L_pa; }));
   f.push_back(number("sensor", "delay_samples", "-", "0 or 1", "Measurement delay in controller periods.",
                      [](Scenario& s) -> double& { return s.sensor.delay_samples; }));
-  f.push_back(number("sensor", "seed", "-", "integer in [0, 2^53]", "Seed of the sensor noise.",
+  f.push_back(number("sensor", "seed", "-", "integer in [0, 2^53]",
+                     "Seed of the sensor noise; 0: the batch's seed (montecarlo's --seed, 1 for a single run).",
                      [](Scenario& s) -> double& { return s.sensor.seed; }));
   // ---- [metrics]
   {

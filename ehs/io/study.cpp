@@ -17,13 +17,25 @@ CaseRun run_case(const CaseSpec& spec) {
   c.scenario = spec.scenario;
   c.timeseries = spec.timeseries_in_summary;
   const auto t0 = std::chrono::steady_clock::now();
-  if (spec.timeseries) {
-    out.csv = std::make_unique<TimeseriesCsvWriter>(*spec.timeseries);
-    c.outcome = run_scenario(spec.scenario, *out.csv);
-  } else {
-    NullSink sink;
-    c.outcome = run_scenario(spec.scenario, sink);
-  }
+  if (spec.timeseries) out.csv = std::make_unique<TimeseriesCsvWriter>(*spec.timeseries);
+  const double horizon = spec.scenario.sim.duration_s;
+  auto last_report = t0;
+  std::size_t since_check = 0;
+  // Every output sample goes to the CSV (if any); the progress callback sees the time now and
+  // then, the clock being read once every 64 samples.
+  auto sink = [&](const Sample& s) {
+    if (out.csv) (*out.csv)(s);
+    if (spec.progress && ++since_check >= 64) {
+      since_check = 0;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_report >= std::chrono::milliseconds(100)) {
+        last_report = now;
+        spec.progress(s.t_s, horizon);
+      }
+    }
+  };
+  c.outcome = run_scenario(spec.scenario, sink);
+  if (spec.progress) spec.progress(c.outcome.sim.t_end_s, horizon);
   c.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -4,6 +4,7 @@
 /// case's timeseries.csv and the summary.json become visible together, or not at all.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,6 +23,8 @@ struct CaseSpec {
   Scenario scenario;
   std::optional<std::filesystem::path> timeseries;  ///< Absolute or relative to the cwd.
   std::string timeseries_in_summary;                ///< Path as summary.json gives it.
+  /// Called with (t, duration) at output samples, at most every ~0.1 s of wall time; none: silent.
+  std::function<void(double, double)> progress;
 };
 
 /// A finished case whose CSV (if any) is complete under its temporary name.

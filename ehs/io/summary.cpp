@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include "ehs/io/scenario_schema.hpp"
@@ -11,7 +12,26 @@ namespace ehs::io {
 using nlohmann::json;
 
 std::string_view to_string(SimStatus status) noexcept {
-  return status == SimStatus::ok ? "ok" : "diverged";
+  switch (status) {
+    case SimStatus::ok: return "ok";
+    case SimStatus::diverged: return "diverged";
+    case SimStatus::fault: return "fault";
+  }
+  return "diverged";
+}
+
+std::string describe_stop(const SimResult& sim) {
+  switch (sim.status) {
+    case SimStatus::ok: return "";
+    case SimStatus::diverged:
+      return fmt::format("the simulation diverged at t = {:.6g} s (y = {:.6g} m, dy/dt = {:.6g} m/s, p_L = {:.6g} Pa)",
+                         sim.t_end_s, sim.final_state.y_m, sim.final_state.v_m_s, sim.final_state.p_L_pa);
+    case SimStatus::fault:
+      return fmt::format("fault at t = {:.6g} s: {} is not finite (y = {:.6g} m, dy/dt = {:.6g} m/s, p_L = {:.6g} Pa)",
+                         sim.t_end_s, sim.fault_signal != nullptr ? sim.fault_signal : "a signal", sim.final_state.y_m,
+                         sim.final_state.v_m_s, sim.final_state.p_L_pa);
+  }
+  return "";
 }
 
 namespace {
@@ -88,10 +108,12 @@ std::string summary_json(const std::vector<CaseSummary>& cases, const std::strin
   }
   out["ehsctl_version"] = EHS_VERSION;
   bool all_ok = true;
+  bool any_fault = false;
   json arr = json::array();
   for (const auto& c : cases) {
     const auto& sim = c.outcome.sim;
     all_ok = all_ok && sim.status == SimStatus::ok;
+    any_fault = any_fault || sim.status == SimStatus::fault;
     json jc = {{"name", c.name},
                {"controller", c.controller},
                {"status", std::string(to_string(sim.status))},
@@ -101,10 +123,14 @@ std::string summary_json(const std::vector<CaseSummary>& cases, const std::strin
                {"timeseries", c.timeseries},
                {"metrics", to_json(c.outcome.metrics)},
                {"scenario", to_json(c.scenario)}};
-    if (sim.status != SimStatus::ok) jc["diverged_at_s"] = sim.t_end_s;
+    if (sim.status == SimStatus::diverged) jc["diverged_at_s"] = sim.t_end_s;
+    if (sim.status == SimStatus::fault) {
+      jc["fault_at_s"] = sim.t_end_s;
+      jc["fault_signal"] = sim.fault_signal;
+    }
     arr.push_back(std::move(jc));
   }
-  out["status"] = all_ok ? "ok" : "diverged";
+  out["status"] = all_ok ? "ok" : any_fault ? "fault" : "diverged";
   out["cases"] = std::move(arr);
   return out.dump(2) + "\n";
 }

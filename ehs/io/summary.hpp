@@ -19,7 +19,12 @@ struct CaseSummary {
   double wall_time_s = 0.0;
 };
 
+/// "ok", "diverged" or "fault".
 [[nodiscard]] std::string_view to_string(SimStatus status) noexcept;
+
+/// Why a run stopped before its horizon, in one line: "diverged at t = 1.2 s (y = …)" or
+/// "fault at t = 0.5 s: u is not finite". Empty for an "ok" run.
+[[nodiscard]] std::string describe_stop(const SimResult& sim);
 
 /// The JSON text of summary.json for these cases. `extra_json`, when not empty, is a JSON
 /// object whose members are added at the top level (e.g. a comparison with the paper).

@@ -18,7 +18,7 @@ check "run writes timeseries.csv" test -s "$work/nn/timeseries.csv"
 check "run writes summary.json" test -s "$work/nn/summary.json"
 check "timeseries has 40001 rows + header" test "$(wc -l <"$work/nn/timeseries.csv")" -eq 40002
 check "table shows the paper window" grep -q "max |e| over \[22, 23\] s" "$work/stdout"
-check "no temporary files left" test "$(ls -A "$work/nn" | wc -l)" -eq 2
+check "no temporary files left" test "$(ls -A "$work/nn" | grep -vx .ehsctl-manifest | wc -l)" -eq 2
 
 "$ehsctl" run --no-nn -q --out "$work/nonn" >"$work/stdout" 2>&1; rc=$?
 check "run --no-nn -q exits 0 and prints nothing" test "$rc" -eq 0 -a ! -s "$work/stdout"

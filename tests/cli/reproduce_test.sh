@@ -17,7 +17,7 @@ for i in 1 2 3 4 5 6 7; do
   check "fig$i.png is a PNG" bash -c "head -c 8 '$work/paper/fig$i.png' | od -An -tx1 | grep -q '89 50 4e 47 0d 0a 1a 0a'"
   check "fig$i.svg is an SVG" grep -q "<svg" "$work/paper/fig$i.svg"
 done
-check "no temporary file is left" test -z "$(find "$work/paper" -name '.*')"
+check "no temporary file is left" test -z "$(find "$work/paper" -name '.*' ! -name .ehsctl-manifest)"
 check "the table compares with the paper's 19.78 %" grep -q "19.78 %" "$work/out"
 check "the table names both cases" grep -q "without the NN term" "$work/out"
 

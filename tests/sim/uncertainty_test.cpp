@@ -1,6 +1,9 @@
 #include "ehs/core/sim/uncertainty.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 #include <set>
 #include <stdexcept>
 
@@ -78,6 +81,51 @@ TEST(DrawPlant, StaysWithinItsSpreadsAndKeepsWhatHasNone) {
     masses.insert(p.mass_kg);
   }
   EXPECT_GT(masses.size(), 1990u);  // the draws differ
+}
+
+}  // namespace
+}  // namespace ehs
+
+namespace ehs {
+namespace {
+
+// Spearman's rank correlation of two samples of equal size.
+double rank_correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto ranks = [](const std::vector<double>& v) {
+    std::vector<std::size_t> idx(v.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&v](std::size_t i, std::size_t j) { return v[i] < v[j]; });
+    std::vector<double> r(v.size());
+    for (std::size_t k = 0; k < idx.size(); ++k) r[idx[k]] = static_cast<double>(k);
+    return r;
+  };
+  const auto ra = ranks(a);
+  const auto rb = ranks(b);
+  const double n = static_cast<double>(a.size());
+  double d2 = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d2 += (ra[i] - rb[i]) * (ra[i] - rb[i]);
+  return 1.0 - 6.0 * d2 / (n * (n * n - 1.0));
+}
+
+// With the same seed for the plant and the noise, run i's first noise sample used to be a
+// function of its mass draw (rank correlation 0.68). One stream per purpose makes them
+// independent: over 4000 runs |ρ| stays within a few 1/√n ≈ 0.016.
+TEST(RunStream, EachPurposeHasItsOwnStream) {
+  std::vector<double> mass, noise;
+  for (std::uint64_t i = 0; i < 4000; ++i) {
+    RunStream plant(1, i, StreamPurpose::plant);
+    RunStream sensor(1, i, StreamPurpose::sensor_noise);
+    mass.push_back(plant.uniform01());
+    noise.push_back(sensor.standard_normal());
+  }
+  EXPECT_LT(std::abs(rank_correlation(mass, noise)), 0.06);
+  // The plant's stream is the one it always was, so a seed draws the same plants as before:
+  // state = mix(7 ^ mix(3 + G)), then mix(state + G), with SplitMix64's mix and G =
+  // 0x9e3779b97f4a7c15, computed by hand in Python.
+  RunStream a(7, 3, StreamPurpose::plant);
+  EXPECT_EQ(a.next(), 0x649e25419b48acd3ULL);
+  RunStream n(7, 3, StreamPurpose::sensor_noise);
+  EXPECT_NE(n.next(), 0x649e25419b48acd3ULL);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <string_view>
 #include <utility>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
@@ -39,6 +40,9 @@ namespace ehs {
 enum class SimStatus {
   ok,        ///< Reached the horizon.
   diverged,  ///< A state became non-finite or |y| exceeded the divergence limit.
+  /// A reference sample or a signal of the controller (u, or one it records) is not finite,
+  /// or a sampled controller's update() faulted: the run stops there (SimResult says which).
+  fault,
 };
 
 struct SimResult {
@@ -47,6 +51,8 @@ struct SimResult {
   std::size_t steps = 0;        ///< Integration steps taken (accepted).
   std::size_t rejected_steps = 0;  ///< dopri5: steps rejected by the error control.
   State final_state{};          ///< State at t_end (for a diverged run: the offending state).
+  /// fault: the signal that was not finite ("u", "y_d", "dy_d/dt", "w_hat", ...); else null.
+  const char* fault_signal = nullptr;
 };
 
 namespace detail {
@@ -54,6 +60,41 @@ namespace detail {
 inline bool state_ok(const State& x, double y_limit_m) noexcept {
   return std::isfinite(x.y_m) && std::isfinite(x.v_m_s) && std::isfinite(x.p_L_pa) &&
          std::abs(x.y_m) <= y_limit_m;
+}
+
+/// The first signal of a sample, reference included, that is not finite (nullptr: none).
+/// A law that saw non-finite inputs says so by measurement_ok; with a finite state that can
+/// only be the reference or the controller's own states.
+inline const char* non_finite_signal(const Sample& smp) noexcept {
+  const ReferenceSample& r = smp.ref;
+  if (!std::isfinite(r.y_m)) return "y_d";
+  if (!std::isfinite(r.dy_m_s)) return "dy_d/dt";
+  if (!std::isfinite(r.ddy_m_s2)) return "d2y_d/dt2";
+  if (!std::isfinite(r.dddy_m_s3)) return "d3y_d/dt3";
+  const ControlSignals& c = smp.signals;
+  if (!c.measurement_ok) return "the controller's states";
+  if (!std::isfinite(c.u_m)) return "u";
+  if (!std::isfinite(c.e_m)) return "e";
+  if (!std::isfinite(c.r_m_s)) return "r";
+  if (!std::isfinite(c.p_Ld_pa)) return "p_Ld";
+  if (!std::isfinite(c.z_pa)) return "z";
+  if (!std::isfinite(c.v)) return "v";
+  if (!std::isfinite(c.theta_z0)) return "theta_z0";
+  if (!std::isfinite(c.sigma)) return "sigma";
+  if (!std::isfinite(c.delta_hat)) return "delta_hat";
+  if (!std::isfinite(c.w_hat)) return "w_hat";
+  return nullptr;
+}
+
+/// Marks `res` as a fault at the sample's time when one of its signals is not finite.
+inline bool signals_ok(const Sample& smp, SimResult& res) noexcept {
+  const char* bad = non_finite_signal(smp);
+  if (bad == nullptr) return true;
+  res.status = SimStatus::fault;
+  res.fault_signal = bad;
+  res.t_end_s = smp.t_s;
+  res.final_state = smp.x;
+  return false;
 }
 
 /// Starts the sample of step n at t = n·dt (t is never accumulated, so it carries no
@@ -165,9 +206,10 @@ SimResult simulate_continuous(const Actuator& plant, const Controller& controlle
   Sample smp;
   for (std::size_t n = 0;; ++n) {
     if (!detail::begin_step(smp, res, n, dt, State{x[0], x[1], x[2]}, cfg)) return res;
-    smp.at_output = n % stride == 0;
+    smp.at_output = n % stride == 0 || n == n_steps;
     const double t = smp.t_s;
     sys.eval(x, k1, t, smp.signals, smp.ref);
+    if (!detail::signals_ok(smp, res)) return res;
     detail::finish_sample(smp, lim);
     smp.w_hat = smp.signals.w_hat;
     observer(static_cast<const Sample&>(smp));
@@ -203,8 +245,7 @@ SimResult simulate_continuous_embedded(const Actuator& plant, const Controller& 
 
   X x = Sys::initial(cfg.initial_state, controller);
 
-  const double out_dt = cfg.output_interval_s;
-  const std::size_t n_out = integer_ratio(cfg.duration_s, out_dt);
+  const std::size_t n_out = cfg.output_count();
   const auto& lim = plant.params().spool;
   SimResult res;
   Sample smp;
@@ -237,13 +278,14 @@ SimResult simulate_continuous_embedded(const Actuator& plant, const Controller& 
       return res;
     }
     smp.at_output = at_output;
+    if (!signals_ok(smp, res)) return res;
     finish_sample(smp, lim);
     smp.w_hat = smp.signals.w_hat;
     observer(static_cast<const Sample&>(smp));
     if (at_output && out_index == n_out) break;
 
     // One accepted step from t, landing on the next output time at the latest.
-    const double t_next_out = static_cast<double>(out_index + 1) * out_dt;
+    const double t_next_out = cfg.output_time(out_index + 1);
     for (;;) {
       bool lands = false;
       const double h_wanted = h;
@@ -369,7 +411,7 @@ SimResult simulate_sampled(const Actuator& plant, Controller& controller, const 
   Sample smp;
   for (std::size_t n = 0;; ++n) {
     if (!detail::begin_step(smp, res, n, dt, State{x[0], x[1], x[2]}, cfg)) return res;
-    smp.at_output = n % stride == 0;
+    smp.at_output = n % stride == 0 || n == n_steps;
     const double t = smp.t_s;
     smp.ref = reference.sample(t);
     if (n % m == 0) {
@@ -377,9 +419,14 @@ SimResult simulate_sampled(const Actuator& plant, Controller& controller, const 
       u_held = controller.update(sensor != nullptr ? sensor->read(truth) : truth, smp.ref, ts);
       smp.signals = controller.signals();
       smp.w_hat = smp.signals.w_hat;  // ŵ(t_k) used by this update
+      if (controller.fault()) smp.signals.measurement_ok = false;  // signals_ok names it below
     }
     smp.signals.e_m = smp.ref.y_m - smp.x.y_m;
     smp.signals.u_m = u_held;
+    if (!detail::signals_ok(smp, res)) {
+      if (res.fault_signal == std::string_view("the controller's states")) res.fault_signal = "u";
+      return res;
+    }
     detail::finish_sample(smp, lim);
     observer(static_cast<const Sample&>(smp));
     if (n == n_steps) break;

@@ -6,6 +6,10 @@
 /// The controller is one of the laws of controller_type.hpp, held in a std::variant: the loop
 /// is instantiated once per law, so inside it every call is static.
 
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <variant>
 
 #include "ehs/core/analysis/metrics.hpp"
@@ -27,6 +31,21 @@ struct RunOutcome {
   Metrics metrics;
 };
 
+/// A run that broke one of the invariants every run must keep (ScenarioRunner::run): an
+/// internal error of ehsctl, never a result. The program exits 1 with its message.
+class InvariantError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+/// Checks what every finished run must satisfy, whatever its mode, integrator and
+/// controller: an "ok" run reached the horizon and recorded one row per output time
+/// (SimConfig::output_count() + 1); a run that stopped early stopped inside the horizon and
+/// says why; every recorded sample was finite (`recorded_non_finite` counts those that were
+/// not). Throws InvariantError saying which invariant broke.
+void check_run_invariants(const SimConfig& cfg, const SimResult& res, std::size_t rows,
+                          std::size_t recorded_non_finite);
+
 using AnyController = std::variant<RobustNnBackstepping, Pid, Backstepping, AuxBackstepping>;
 
 /// The controller `scenario.controller_type` names, with its gains from the scenario and the
@@ -40,13 +59,14 @@ using AnyController = std::variant<RobustNnBackstepping, Pid, Backstepping, AuxB
 class ScenarioRunner {
  public:
   /// Validates `scenario` (std::invalid_argument on bad input) and builds its parts.
-  /// `run_index` picks the sensor's noise stream (a Monte Carlo run's index).
-  explicit ScenarioRunner(const Scenario& scenario, std::uint64_t run_index = 0)
+  /// `run_index` picks the sensor's noise stream (a Monte Carlo run's index), which
+  /// `batch_seed` seeds unless the scenario sets sensor.seed.
+  explicit ScenarioRunner(const Scenario& scenario, std::uint64_t run_index = 0, std::uint64_t batch_seed = 1)
       : scenario_(validated(scenario)),
         plant_(scenario_.plant, scenario_.load),
         controller_(make_controller(scenario_)),
         reference_(scenario_.reference),
-        sensor_(scenario_.sensor, run_index),
+        sensor_(scenario_.sensor, run_index, batch_seed),
         metrics_(scenario_.windows, scenario_.final_cycle_window(reference_)) {}
 
   /// Runs the loop of the scenario's mode; every output-interval sample goes to `sink`, and
@@ -54,10 +74,30 @@ class ScenarioRunner {
   template <SampleSink Sink>
   SimResult run(Sink& sink) {
     Recorder<Sink> recorder(sink);
-    auto observe = [this, &recorder](const Sample& s) {
+    std::size_t rows = 0;
+    std::size_t non_finite = 0;
+    auto observe = [this, &recorder, &rows, &non_finite](const Sample& s) {
       metrics_.add(s.t_s, s.signals.e_m, s.u_sat_m, s.saturated, s.at_output);
+      if (s.at_output) {
+        ++rows;
+        if (detail::non_finite_signal(s) != nullptr || !std::isfinite(s.x.y_m) || !std::isfinite(s.x.v_m_s) ||
+            !std::isfinite(s.x.p_L_pa) || !std::isfinite(s.u_sat_m)) {
+          ++non_finite;
+        }
+      }
       recorder(s);
     };
+    const SimResult res = run_loop(observe);
+    check_run_invariants(scenario_.sim, res, rows, non_finite);
+    return res;
+  }
+
+  [[nodiscard]] Metrics metrics() const { return metrics_.result(); }
+  [[nodiscard]] const Reference& reference() const noexcept { return reference_; }
+
+ private:
+  template <class Observer>
+  SimResult run_loop(Observer& observe) {
     return std::visit(
         [&](auto& controller) {
           const SimConfig& cfg = scenario_.sim;
@@ -80,10 +120,6 @@ class ScenarioRunner {
         controller_);
   }
 
-  [[nodiscard]] Metrics metrics() const { return metrics_.result(); }
-  [[nodiscard]] const Reference& reference() const noexcept { return reference_; }
-
- private:
   static const Scenario& validated(const Scenario& s) {
     s.validate();
     return s;
@@ -99,8 +135,9 @@ class ScenarioRunner {
 /// Runs `scenario` (validated first: std::invalid_argument on bad input) and streams every
 /// output-interval sample to `sink`. Metrics use every integration step.
 template <SampleSink Sink>
-RunOutcome run_scenario(const Scenario& scenario, Sink& sink, std::uint64_t run_index = 0) {
-  ScenarioRunner runner(scenario, run_index);
+RunOutcome run_scenario(const Scenario& scenario, Sink& sink, std::uint64_t run_index = 0,
+                        std::uint64_t batch_seed = 1) {
+  ScenarioRunner runner(scenario, run_index, batch_seed);
   RunOutcome out;
   out.sim = runner.run(sink);
   out.metrics = runner.metrics();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <cstdio>
 #include <string>
 
@@ -37,6 +38,25 @@ void Scenario::validate(check::Problems& problems) const {
   aux_backstepping.validate(problems);
   sim.validate(problems);
   uncertainty.validate(problems);
+  {
+    // A relative spread of a parameter whose nominal value is 0 would draw nothing.
+    const std::tuple<const char*, const Spread*, double, const char*> relative[] = {
+        {"uncertainty.mass_kg", &uncertainty.mass, plant.mass_kg, "kg"},
+        {"uncertainty.damping_n_s_m", &uncertainty.damping, plant.damping_n_s_m, "N·s/m"},
+        {"uncertainty.bulk_modulus_pa", &uncertainty.bulk_modulus, plant.bulk_modulus_pa, "Pa"},
+        {"uncertainty.leakage_m3_s_pa", &uncertainty.leakage, plant.leakage_m3_s_pa, "m^3/(s·Pa)"},
+        {"uncertainty.valve_gain", &uncertainty.valve_gain, plant.discharge_coeff, "-, on C_d"},
+        {"uncertainty.half_volume_m3", &uncertainty.half_volume, plant.half_volume_m3, "m^3"},
+        {"uncertainty.supply_pressure_pa", &uncertainty.supply_pressure, plant.supply_pressure_pa, "Pa"},
+        {"uncertainty.load_force_n", &uncertainty.load_force, plant.load_force_n, "N"}};
+    for (const auto& [field, spread, nominal, unit] : relative) {
+      if (spread->kind != Spread::Kind::none && spread->relative && spread->amount > 0.0 && nominal == 0.0) {
+        problems.add_text(field, "\"" + spread->to_string() + "\"",
+                          std::string("is relative, but the nominal value is 0, so it would draw nothing; give "
+                                      "an absolute spread in ") + unit + ", e.g. \"uniform 50\"");
+      }
+    }
+  }
   sensor.validate(problems);
   if (!(std::isfinite(final_cycle_s) && final_cycle_s >= 0.0)) {
     problems.add("metrics.final_cycle_s", final_cycle_s, "must be finite and >= 0 (0: the reference's cycle)");

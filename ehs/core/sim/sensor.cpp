@@ -24,8 +24,10 @@ void SensorSpec::validate(check::Problems& problems) const {
 
 void SensorSpec::validate() const { check::throw_if_invalid(*this); }
 
-Sensor::Sensor(const SensorSpec& spec, std::uint64_t run)
-    : s_(spec), stream_(static_cast<std::uint64_t>((spec.validate(), spec.seed)), run),
+Sensor::Sensor(const SensorSpec& spec, std::uint64_t run, std::uint64_t batch_seed)
+    : s_(spec),
+      stream_((spec.validate(), spec.seed) > 0.0 ? static_cast<std::uint64_t>(spec.seed) : batch_seed, run,
+              StreamPurpose::sensor_noise),
       delayed_(spec.delay_samples == 1.0) {}
 
 }  // namespace ehs

@@ -4,8 +4,9 @@
 ///   x_m = q · round((x + n)/q),   n ~ N(0, σ²)   (q = 0: no quantisation, σ = 0: no noise)
 /// and with delay_samples = 1 the controller at t_k reads the measurement taken at t_{k−1}
 /// (the true state at t = 0 is read at k = 0). The noise comes from one SplitMix64 stream per
-/// run, seeded by (seed, run index), so a Monte Carlo study's runs are independent and
-/// reproducible. Continuous mode has no sampling instants, so these apply to sampled mode only.
+/// run, seeded by (seed, run index, StreamPurpose::sensor_noise): independent of the run's
+/// plant draw, and reproducible. The seed is sensor.seed when it is set (> 0), and otherwise
+/// the batch's: a Monte Carlo's --seed, 1 for a single run. Continuous mode has no sampling instants, so these apply to sampled mode only.
 
 #include <cmath>
 #include <cstdint>
@@ -24,7 +25,9 @@ struct SensorSpec {
   double quantum_v_m_s = 0.0;      ///< ADC step on ẏ [m/s], ≥ 0.
   double quantum_p_L_pa = 0.0;     ///< ADC step on p_L [Pa], ≥ 0.
   double delay_samples = 0.0;      ///< 0 or 1: one-sample measurement delay.
-  double seed = 1.0;               ///< Seed of the noise, an integer in [0, 2^53].
+  /// Seed of the noise, an integer in [0, 2^53]; 0: follow the batch's seed (a Monte
+  /// Carlo's --seed, 1 for a single run).
+  double seed = 0.0;
 
   /// True when the sensor is not the identity.
   [[nodiscard]] bool any() const noexcept;
@@ -34,8 +37,9 @@ struct SensorSpec {
 
 class Sensor {
  public:
-  /// `run` picks the noise stream (a Monte Carlo run's index; 0 for a single run).
-  explicit Sensor(const SensorSpec& spec, std::uint64_t run = 0);
+  /// `run` picks the noise stream (a Monte Carlo run's index; 0 for a single run), and
+  /// `batch_seed` seeds it when spec.seed is 0.
+  explicit Sensor(const SensorSpec& spec, std::uint64_t run = 0, std::uint64_t batch_seed = 1);
 
   /// The measurement the controller gets at this sampling instant, from the true one.
   /// noexcept and allocation-free.

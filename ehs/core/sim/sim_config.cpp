@@ -30,6 +30,13 @@ std::size_t integer_ratio(double a, double b) noexcept {
   return static_cast<std::size_t>(n);
 }
 
+std::size_t floor_ratio(double a, double b) noexcept {
+  if (!(a > 0.0) || !(b > 0.0) || !std::isfinite(a / b)) return 0;
+  if (const std::size_t n = integer_ratio(a, b); n > 0) return n;
+  const double q = std::floor(a / b);
+  return q > 1e15 ? 0 : static_cast<std::size_t>(q);
+}
+
 std::string_view to_string(Integrator integrator) noexcept {
   switch (integrator) {
     case Integrator::rk4: return "rk4";
@@ -100,5 +107,15 @@ std::size_t SimConfig::output_stride() const noexcept {
   return integer_ratio(output_interval_s, dt_s);
 }
 std::size_t SimConfig::substeps() const noexcept { return integer_ratio(sample_time_s, dt_s); }
+
+std::size_t SimConfig::output_count() const noexcept {
+  const std::size_t whole = floor_ratio(duration_s, output_interval_s);
+  return integer_ratio(duration_s, output_interval_s) == whole && whole > 0 ? whole : whole + 1;
+}
+
+double SimConfig::output_time(std::size_t k) const noexcept {
+  const std::size_t whole = floor_ratio(duration_s, output_interval_s);
+  return k <= whole ? static_cast<double>(k) * output_interval_s : duration_s;
+}
 
 }  // namespace ehs

@@ -67,7 +67,19 @@ struct SimConfig {
   [[nodiscard]] std::size_t num_steps() const noexcept;      ///< duration / dt
   [[nodiscard]] std::size_t output_stride() const noexcept;  ///< output_interval / dt
   [[nodiscard]] std::size_t substeps() const noexcept;       ///< T_s / dt (sampled mode)
+
+  /// The output times are k·Δ for k = 0 … ⌊T/Δ⌋ (Δ the output interval, T the horizon),
+  /// then T itself when T is not a multiple of Δ: a run always reports its last sample.
+  /// This is the number of output times after t = 0, so a run records output_count() + 1
+  /// rows.
+  [[nodiscard]] std::size_t output_count() const noexcept;
+  /// The k-th output time, k = 0 … output_count() [s]: k·Δ, or T for the last one.
+  [[nodiscard]] double output_time(std::size_t k) const noexcept;
 };
+
+/// ⌊a/b⌋ for a, b > 0, with a/b within 1e-9·max(1, a/b) of an integer taken as that integer
+/// (so 0.003·13333 is not a whole interval short of 39.999). 0 for non-positive arguments.
+[[nodiscard]] std::size_t floor_ratio(double a, double b) noexcept;
 
 /// round(a/b) when a/b is within 1e-9·max(1, a/b) of a positive integer, else 0.
 [[nodiscard]] std::size_t integer_ratio(double a, double b) noexcept;

@@ -89,8 +89,13 @@ bool UncertaintySpec::any() const noexcept {
   return false;
 }
 
-RunStream::RunStream(std::uint64_t seed, std::uint64_t run) noexcept
-    : state_(mix(seed ^ mix(run + 0x9e3779b97f4a7c15ULL))) {}
+// The plant's stream keeps the state it had before streams had purposes, so that a Monte
+// Carlo's plants are the same for the same seed; another purpose mixes its number in.
+RunStream::RunStream(std::uint64_t seed, std::uint64_t run, StreamPurpose purpose) noexcept
+    : state_(purpose == StreamPurpose::plant
+                 ? mix(seed ^ mix(run + 0x9e3779b97f4a7c15ULL))
+                 : mix(seed ^ mix(run + 0x9e3779b97f4a7c15ULL) ^
+                       mix(static_cast<std::uint64_t>(purpose) * 0xd1b54a32d192ed03ULL))) {}
 
 std::uint64_t RunStream::next() noexcept {
   state_ += 0x9e3779b97f4a7c15ULL;

@@ -46,10 +46,18 @@ struct UncertaintySpec {
   friend bool operator==(const UncertaintySpec&, const UncertaintySpec&) = default;
 };
 
-/// SplitMix64 (Steele, Lea & Flood 2014): a small, fast, well-mixed 64-bit generator.
+/// What a random stream is for. Each purpose of each run has its own stream, so that a run's
+/// sensor noise is independent of its plant draw even when both use the same seed.
+enum class StreamPurpose : std::uint64_t {
+  plant = 0,         ///< The true plant of a Monte Carlo run (draw_plant).
+  sensor_noise = 1,  ///< The sensor noise of sampled mode (Sensor).
+};
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a small, fast, well-mixed 64-bit generator, seeded
+/// from (seed, run, purpose).
 class RunStream {
  public:
-  RunStream(std::uint64_t seed, std::uint64_t run) noexcept;
+  RunStream(std::uint64_t seed, std::uint64_t run, StreamPurpose purpose = StreamPurpose::plant) noexcept;
   std::uint64_t next() noexcept;
   double uniform01() noexcept;       ///< In [0, 1), 53 random bits.
   double standard_normal() noexcept; ///< Box-Muller, one value per two uniforms.

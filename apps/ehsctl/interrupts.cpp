@@ -1,0 +1,48 @@
+#include "interrupts.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "ehs/io/output_dir.hpp"
+
+namespace ehsctl {
+
+namespace {
+
+std::atomic<const char*> g_command{"ehsctl"};
+
+void wait_for_signal(sigset_t set) {
+  int sig = 0;
+  while (sigwait(&set, &sig) != 0) {
+  }
+  // A commit in progress finishes first; after this no commit happens.
+  const auto targets = ehs::io::abandon_uncommitted_outputs();
+  std::string where;
+  for (const auto& t : targets) where.append(where.empty() ? "" : ", ").append(t.string());
+  std::fprintf(stderr, "\nehsctl %s: interrupted by %s; %s\n", g_command.load(), sig == SIGINT ? "SIGINT" : "SIGTERM",
+               where.empty() ? "nothing was being written"
+                             : ("the unfinished outputs are removed, and " + where + " keeps what it had").c_str());
+  std::fflush(stderr);
+  ::_exit(128 + sig);
+}
+
+}  // namespace
+
+void handle_interrupts() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread(wait_for_signal, set).detach();
+}
+
+void set_interrupted_command(const char* name) { g_command.store(name); }
+
+}  // namespace ehsctl

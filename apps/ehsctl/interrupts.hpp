@@ -1,0 +1,16 @@
+#pragma once
+/// \file SIGINT and SIGTERM (Ctrl-C; what a batch system sends at its time limit): the
+/// command's uncommitted outputs are removed, one line says so, and ehsctl exits with
+/// 128 + the signal's number (130, 143). The signals are taken by a thread of their own
+/// (sigwait), so the work in flight needs no polling and no handler runs inside it.
+
+namespace ehsctl {
+
+/// Blocks SIGINT and SIGTERM in the calling thread (and so in every thread it starts after)
+/// and starts the thread that waits for them. Call first thing in main().
+void handle_interrupts();
+
+/// The subcommand being run, for the message ("run", "montecarlo", ...).
+void set_interrupted_command(const char* name);
+
+}  // namespace ehsctl

@@ -1,0 +1,61 @@
+#include "ehs/core/sim/run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace ehs {
+
+namespace {
+std::string text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+void check_run_invariants(const SimConfig& cfg, const SimResult& res, std::size_t rows,
+                          std::size_t recorded_non_finite) {
+  const double horizon = cfg.duration_s;
+  const double slack = 1e-9 * std::max(1.0, horizon);
+  if (recorded_non_finite > 0) {
+    throw InvariantError("run invariant broken: " + std::to_string(recorded_non_finite) +
+                         " recorded samples hold a non-finite value, yet the loop did not stop");
+  }
+  switch (res.status) {
+    case SimStatus::ok: {
+      if (!(std::abs(res.t_end_s - horizon) <= slack)) {
+        throw InvariantError("run invariant broken: the run says \"ok\" but ended at t = " + text(res.t_end_s) +
+                             " s, not at simulation.duration_s = " + text(horizon) + " s");
+      }
+      const std::size_t want = cfg.output_count() + 1;
+      if (rows != want) {
+        throw InvariantError("run invariant broken: the run recorded " + std::to_string(rows) + " rows, but " +
+                             "simulation.duration_s = " + text(horizon) + " s at simulation.output_interval_s = " +
+                             text(cfg.output_interval_s) + " s gives " + std::to_string(want));
+      }
+      if (res.fault_signal != nullptr) {
+        throw InvariantError("run invariant broken: an \"ok\" run names a faulty signal");
+      }
+      break;
+    }
+    case SimStatus::fault:
+      if (res.fault_signal == nullptr) {
+        throw InvariantError("run invariant broken: a fault that names no signal");
+      }
+      [[fallthrough]];
+    case SimStatus::diverged:
+      if (!(res.t_end_s >= 0.0 && res.t_end_s <= horizon + slack)) {
+        throw InvariantError("run invariant broken: the run stopped at t = " + text(res.t_end_s) +
+                             " s, outside [0, simulation.duration_s = " + text(horizon) + " s]");
+      }
+      if (rows > cfg.output_count() + 1) {
+        throw InvariantError("run invariant broken: a run that stopped early recorded " + std::to_string(rows) +
+                             " rows, more than the horizon holds");
+      }
+      break;
+  }
+}
+
+}  // namespace ehs
