@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -31,9 +32,18 @@ struct SweepOptions {
   bool quiet = false;
 };
 
+// Max |e| over the scenario's first metrics window, if it has one and the run reached it.
+std::optional<double> window_error(const ehs::io::CaseSummary& c) {
+  const auto& w = c.outcome.metrics.windows;
+  if (w.empty() || w.front().samples == 0) return std::nullopt;
+  return w.front().max_abs_error_m;
+}
+
 std::string window_mm(const ehs::io::CaseSummary& c) {
-  if (c.outcome.sim.status != ehs::SimStatus::ok) return fmt::format("diverged at {:.4g} s", c.outcome.sim.t_end_s);
-  const auto w = ehs::io::paper_window_error(c);
+  if (c.outcome.sim.status != ehs::SimStatus::ok) {
+    return fmt::format("{} at {:.4g} s", ehs::io::to_string(c.outcome.sim.status), c.outcome.sim.t_end_s);
+  }
+  const auto w = window_error(c);
   return w ? fmt::format("{:.4f}", *w * 1e3) : std::string("-");
 }
 
@@ -57,6 +67,15 @@ int sweep(const SweepOptions& o) {
   for (const auto& v : values) {
     const auto s = resolve_scenario(o.scenario, "sweep", {ehs::io::Override(key + "=" + v, "--vary " + key + "=" + v)});
     if (!s) return kBadInput;
+    // The sweep runs the paper's law with and without its NN term: another law would be
+    // silently replaced, so it is refused.
+    if (s->controller_type != ehs::ControllerType::robust_nn_backstepping) {
+      print_bad_input("sweep", fmt::format("controller.type = \"{}\": sweep runs the paper's law "
+                                           "(robust_nn_backstepping) with and without its NN term; compare runs "
+                                           "other controllers side by side",
+                                           ehs::to_string(s->controller_type)));
+      return kBadInput;
+    }
     for (const auto& c : ehs::io::paper_cases(*s)) specs.push_back({c.name, c, std::nullopt, ""});
   }
   if (!o.out_dir.empty()) {
@@ -72,18 +91,23 @@ int sweep(const SweepOptions& o) {
   }
   const auto runs = ehs::io::run_cases(specs, o.threads);
 
+  // The column is the scenario's own first window ([22, 23] s for the paper's).
+  const auto& windows = specs.front().scenario.windows;
+  const std::string window_label =
+      windows.empty() ? std::string("(no metrics window)")
+                      : fmt::format("[{}, {}] s", windows.front().t0_s, windows.front().t1_s);
   std::string md = fmt::format(
-      "| {} | max \\|e\\| [22, 23] s, with NN [mm] | without NN [mm] | improvement | time saturated, with NN | "
+      "| {} | max \\|e\\| {}, with NN [mm] | without NN [mm] | improvement | time saturated, with NN | "
       "without NN |\n|---|---|---|---|---|---|\n",
-      key);
+      key, window_label);
   std::string csv =
       "key,value,case,status,t_end_s,max_abs_error_m,window_max_abs_error_m,rms_error_m,"
       "saturation_time_fraction,saturation_entries,wall_time_s\n";
   for (std::size_t i = 0; i < values.size(); ++i) {
     const auto& with = runs[2 * i].summary;
     const auto& without = runs[2 * i + 1].summary;
-    const auto a = ehs::io::paper_window_error(with);
-    const auto b = ehs::io::paper_window_error(without);
+    const auto a = window_error(with);
+    const auto b = window_error(without);
     const bool ok = with.outcome.sim.status == ehs::SimStatus::ok && without.outcome.sim.status == ehs::SimStatus::ok;
     md += fmt::format("| {} | {} | {} | {} | {:.2f} % | {:.2f} % |\n", values[i], window_mm(with),
                       window_mm(without),
@@ -91,7 +115,7 @@ int sweep(const SweepOptions& o) {
                       with.outcome.metrics.saturation_time_fraction * 100.0,
                       without.outcome.metrics.saturation_time_fraction * 100.0);
     for (const auto* c : {&with, &without}) {
-      const auto w = ehs::io::paper_window_error(*c);
+      const auto w = window_error(*c);
       const auto& m = c->outcome.metrics;
       csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", key, values[i], c->name,
                          ehs::io::to_string(c->outcome.sim.status), c->outcome.sim.t_end_s, m.max_abs_error_m,
@@ -124,7 +148,8 @@ Command add_sweep_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "sweep",
       "Run the paper's two cases (with and without the NN term) for each value of one scenario\n"
-      "key, in parallel, and print max |e| over [22, 23] s and the improvement for each.\n"
+      "key, in parallel, and print max |e| over the scenario's first metrics window ([22, 23] s\n"
+      "for the paper's) and the improvement for each.\n"
       "A run that diverges is reported as such; the sweep goes on.");
   add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--vary", opts->vary, "KEY=V1,V2,...  e.g. controller.xi=1e-10,1e-8,1e-6")

@@ -111,4 +111,13 @@ check "another --seed changes the noise" bash -c "! cmp -s <(cut -d, -f12- '$wor
 check "bounds on a diverged run exits 3 (got $rc)" test "$rc" -eq 3
 check "and does not claim the bound holds" bash -c "! grep -q 'the run respects' '$work/out'"
 
+# 11. sweep runs the paper's law: another controller.type is refused, not silently replaced,
+# and its table is over the scenario's own window.
+"$ehsctl" sweep "${fast[@]}" --set controller.type=pid --vary plant.mass_kg=3,4 -q 2>"$work/err"; rc=$?
+check "sweep with controller.type = pid exits 2 (got $rc)" test "$rc" -eq 2
+"$ehsctl" sweep --integrator ros34pw2 --set simulation.duration_s=2 --set 'metrics.windows_s=[[1, 2]]' \
+  --vary plant.mass_kg=3 >"$work/out" 2>&1; rc=$?
+check "sweep over the scenario's window exits 0 (got $rc)" test "$rc" -eq 0
+check "its table is over [1, 2] s" grep -q "max \\\\|e\\\\| \\[1, 2\\] s" "$work/out"
+
 finish never_wrong
