@@ -1,32 +1,45 @@
 #!/usr/bin/env bash
-# Fuzzes scenario parsing and validation with libFuzzer (clang, ASan + UBSan).
-#   bash scripts/fuzz.sh [SECONDS]      (default 600)
-# Builds build/fuzz/fuzz_scenario, seeds a working corpus from fuzz/corpus, scenarios/ and
-# tests/data/bad_scenarios/, and runs on one core. Crashes land in build/fuzz/artifacts/.
+# Fuzzes the scenario parser, one --set override and the CSV reference reader with libFuzzer
+# (clang, ASan + UBSan).
+#   bash scripts/fuzz.sh [SECONDS] [TARGET ...]     (default 600 s each; all three targets)
+# TARGET: scenario, set, csv_reference. Each builds build/fuzz/fuzz_TARGET from ehs/core and the
+# scenario reader, seeds a working corpus (build/fuzz/corpus_TARGET) from fuzz/corpus_TARGET and
+# the shipped files, and runs on one core. Crashes land in build/fuzz/artifacts/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-600}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(scenario set csv_reference)
 bash scripts/install-deps.sh
+missing=""
 for p in clang libclang-rt-14-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="${missing:-} $p"
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
 done
-if [ -n "${missing:-}" ]; then
+if [ -n "$missing" ]; then
   sudo=""; [ "$(id -u)" -ne 0 ] && sudo="sudo"
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $missing
 fi
 
 out=build/fuzz
-mkdir -p "$out/corpus" "$out/artifacts"
-# toml++ header-only here, so that the parser itself is instrumented for coverage.
-clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -DTOML_HEADER_ONLY=1 -include fuzz/toml_assert.hpp -DEHS_VERSION='"fuzz"' -I. \
-  fuzz/fuzz_scenario.cpp ehs/io/scenario_file.cpp ehs/io/scenario_schema.cpp \
-  ehs/core/validation.cpp ehs/core/model/actuator.cpp ehs/core/model/valve.cpp \
-  ehs/core/control/robust_nn_backstepping.cpp ehs/core/reference/sinusoid.cpp \
-  ehs/core/sim/sim_config.cpp ehs/core/sim/scenario.cpp ehs/core/analysis/metrics.cpp \
-  -lfmt -o "$out/fuzz_scenario"
-
-cp -n fuzz/corpus/* scenarios/*.toml tests/data/bad_scenarios/* "$out/corpus/" 2>/dev/null || true
-"$out/fuzz_scenario" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
-  -dict=fuzz/toml.dict -artifact_prefix="$out/artifacts/" -print_final_stats=1 "$out/corpus"
+mkdir -p "$out/artifacts"
+# Every source of ehs::core, and the scenario reader of ehs::io; toml++ header-only here, so
+# that the parser itself is instrumented for coverage.
+sources=($(find ehs/core -name '*.cpp' | sort) ehs/io/scenario_file.cpp ehs/io/scenario_schema.cpp)
+flags=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+       -DTOML_HEADER_ONLY=1 -include fuzz/toml_assert.hpp -DEHS_VERSION='"fuzz"' -I.)
+for t in "${targets[@]}"; do
+  [ -f "fuzz/fuzz_$t.cpp" ] || { echo "fuzz.sh: no target '$t' (scenario, set, csv_reference)" >&2; exit 2; }
+  clang++ "${flags[@]}" "fuzz/fuzz_$t.cpp" "${sources[@]}" -lfmt -o "$out/fuzz_$t"
+  corpus="$out/corpus_$t"
+  mkdir -p "$corpus"
+  case $t in
+    scenario) cp -n fuzz/corpus/* scenarios/*.toml tests/data/bad_scenarios/* "$corpus/" 2>/dev/null || true ;;
+    set) cp -n fuzz/corpus_set/* "$corpus/" 2>/dev/null || true ;;
+    csv_reference) cp -n fuzz/corpus_csv_reference/* tests/data/reference/* "$corpus/" 2>/dev/null || true ;;
+  esac
+  dict=(); [ "$t" != csv_reference ] && dict=(-dict=fuzz/toml.dict)
+  "$out/fuzz_$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 "${dict[@]}" \
+    -artifact_prefix="$out/artifacts/${t}-" -print_final_stats=1 "$corpus"
+done
