@@ -56,4 +56,13 @@ if(EHS_BUILD_TESTS)
     ENVIRONMENT "${_ehs_pytest_env}"
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     TIMEOUT 900)
+  # The property test over the scenario space: 300 seeded random scenarios through the program
+  # and the module (scripts/property.sh runs thousands).
+  add_test(NAME property.scenarios
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/property/property_test.py
+                   $<TARGET_FILE:ehsctl> --cases 300 --seed 1)
+  set_tests_properties(property.scenarios PROPERTIES
+    ENVIRONMENT "${_ehs_pytest_env}"
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+    TIMEOUT 900)
 endif()
