@@ -21,6 +21,7 @@ add_executable(ehs_tests
   sim/independent_reference_test.cpp
   sim/uncertainty_test.cpp
   sim/weight_projection_test.cpp
+  sim/sampled_period_test.cpp
   sim/tableau_conditions_test.cpp
   analysis/metrics_test.cpp
   analysis/stability_test.cpp
