@@ -8,8 +8,20 @@
 ///   2. minimax polynomials for sin r (degree 13) and cos r (degree 14) on [−π/4, π/4] (the
 ///      coefficients of the classic fdlibm kernels), cos with its 1 − r²/2 step compensated;
 ///   3. the quadrant k mod 4 picks ±sin r, ±cos r.
-/// Outside the limit, or for a non-finite x, it falls back to std::sin and std::cos. Its
-/// error against them is at most 2 ulp (sincos_test.cpp checks 1e6 angles).
+/// Outside the limit, or for a non-finite x, it falls back to std::sin and std::cos.
+///
+/// Its error against them (sincos_test.cpp; measured 2026-12-16 on 8e6 random angles, every
+/// double nearest k·π/2 for |k| < 2^19 with its 4 neighbours each side, and 2e6 angles at
+/// 1e-16 to 0.1 rad from them):
+///   - absolute, everywhere: ≤ 1.2e-16 (measured 1.11e-16: 1 ulp of a result in [0.5, 1));
+///   - relative: ≤ 2 ulp wherever |result| ≥ 1e-9;
+///   - near the zeros at multiples of π/2, where |result| < 1e-9: ≤ 1.1e-25 absolute
+///     (measured 1.03e-25; at the doubles nearest k·π/2 themselves 5.2e-26, at most 7e-32·|x|:
+///     the reduction's error, which grows with k). In ulp of the tiny result that is large,
+///     and not bounded: 2.6e4 ulp at x = 29π, 2.8e6 ulp at x = 321307.9594422229.
+/// Together: |error| ≤ max(2 ulp of the result, 1.1e-25). A reference scales sin and cos by
+/// its amplitude (sinusoid.hpp), so what reaches y_d and its derivatives is the absolute error
+/// times the amplitude.
 
 #include <cmath>
 #include <cstdint>
