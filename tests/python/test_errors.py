@@ -111,3 +111,22 @@ def test_unknown_column(ehsctl):
 def test_from_file_takes_a_path(ehsctl):
     with pytest.raises(TypeError, match="path"):
         ehsctl.Scenario.from_file({"plant": {"mass_kg": 3.0}})
+
+
+SHORT = {"simulation.duration_s": 0.05, "metrics.windows_s": []}
+
+
+def test_a_non_finite_reference_is_a_fault_as_in_the_program(ehsctl, cli, tmp_path):
+    # (2π·1e103)³ overflows: the run stops at t = 0 and says which signal, never "ok".
+    r = ehsctl.run(None, overrides={**SHORT, "reference.frequency_hz": 1e103})
+    assert r.status == "fault" and r.t_end_s == 0.0 and len(r.t) == 0
+    p = cli("run", "--set", "simulation.duration_s=0.05", "--set", "metrics.windows_s=[]",
+            "--set", "reference.frequency_hz=1e103", "-q", "--out", str(tmp_path), check=False)
+    assert p.returncode == 3 and "d3y_d/dt3 is not finite" in p.stderr
+
+
+def test_a_monte_carlo_with_no_finished_run_has_no_statistics(ehsctl, tmp_path):
+    mc = ehsctl.montecarlo(None, overrides={**SHORT, "controller.k_r": 1e300, "uncertainty.mass_kg": "uniform 20%"},
+                           runs=2, out_dir=str(tmp_path), figures=False)
+    assert mc["failed_runs"] == 2
+    assert mc["metrics"]["max_abs_error_m"] is None
