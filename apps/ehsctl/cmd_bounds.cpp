@@ -154,13 +154,12 @@ int bounds(BoundsOptions o) {
   // A run that stopped early says nothing about a bound on the whole horizon.
   const bool finished = out.sim.status == ehs::SimStatus::ok;
   const auto verdict = [finished](bool respects) {
-    return !finished ? "cannot be held against (it stopped early:" : respects ? "respects" : "does NOT respect";
+    return !finished ? "stopped early, so it cannot be held against" : respects ? "respects" : "does NOT respect";
   };
-  fmt::print("  ultimate bound {:.4g} m: the run {} it (sup |e| over the second half <= bound){}\n",
-             n.e_ultimate_bound_m, verdict(ehs::respects_bound(sink.sup_e_tail, n.e_ultimate_bound_m)),
-             finished ? "" : ")");
-  fmt::print("  (48) at t = {} s from V(0) = {:.6g}: |e| <= sqrt(2 V) = {:.4g} m; the run {} it{}\n", T, v0,
-             e_T_bound, verdict(ehs::respects_bound(sink.sup_e_tail, e_T_bound)), finished ? "" : ")");
+  fmt::print("  ultimate bound {:.4g} m: the run {} it (sup |e| over the second half <= bound)\n",
+             n.e_ultimate_bound_m, verdict(ehs::respects_bound(sink.sup_e_tail, n.e_ultimate_bound_m)));
+  fmt::print("  (48) at t = {} s from V(0) = {:.6g}: |e| <= sqrt(2 V) = {:.4g} m; the run {} it\n", T, v0,
+             e_T_bound, verdict(ehs::respects_bound(sink.sup_e_tail, e_T_bound)));
   if (!finished) {
     fmt::print(stderr, "ehsctl bounds: the run stopped early: {}\n", ehs::io::describe_stop(out.sim));
   }
