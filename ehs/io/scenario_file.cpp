@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -209,6 +210,143 @@ std::pair<std::size_t, std::size_t> non_ascii_outside_comments(std::string_view 
   return {0, 0};
 }
 
+// ---- reference.file: the CSV table of a "csv" reference
+
+constexpr std::uintmax_t kMaxTableBytes = 64u << 20;  // 64 MiB: a million rows with room for comments
+constexpr std::size_t kMaxTableRows = 1000000;
+
+bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+
+std::string_view trimmed(std::string_view s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string_view::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+// The text of a line for a message: at most 60 characters, valid UTF-8 kept, any other byte
+// written as \xNN (so that the message is valid UTF-8 for Python and terminals alike).
+std::string shown(std::string_view line) {
+  std::string out;
+  std::size_t chars = 0;
+  for (std::size_t i = 0; i < line.size(); ++chars) {
+    if (chars == 60) {
+      out += "...";
+      break;
+    }
+    const auto c = static_cast<unsigned char>(line[i]);
+    const std::size_t n = c < 0x80 ? 1 : (c & 0xE0) == 0xC0 ? 2 : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 ? 4 : 0;
+    bool ok = n > 0 && i + n <= line.size() && (n == 1 || c >= 0xC2) && c <= 0xF4;
+    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(line[i + k]) & 0xC0) == 0x80;
+    if (ok && n > 2) {  // no overlong forms, no surrogates, nothing above U+10FFFF
+      const auto c1 = static_cast<unsigned char>(line[i + 1]);
+      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0) && !(c == 0xF0 && c1 < 0x90) &&
+           !(c == 0xF4 && c1 >= 0x90);
+    }
+    if (ok && c >= 0x20 && c != 0x7F) {
+      out.append(line.substr(i, n));
+      i += n;
+    } else {
+      out += fmt::format("\\x{:02X}", c);
+      ++i;
+    }
+  }
+  return out;
+}
+
+// One field of a row: a decimal number ("0.25", "-1e-3", "+2", "1e-320"), with spaces or
+// tabs around it. Hexadecimal, inf and nan are refused. Returns what is wrong, or "".
+std::string parse_field(std::string_view field, double& out) {
+  std::string_view f = trimmed(field);
+  if (f.empty()) return "is empty";
+  const std::string quoted = fmt::format("\"{}\"", shown(f));
+  if (f.size() > 1 && f[0] == '+' && f[1] != '+' && f[1] != '-') f.remove_prefix(1);  // from_chars takes no '+'
+  if (f.find_first_not_of("0123456789.eE+-") != std::string_view::npos) {
+    return quoted + " is not a decimal number";
+  }
+  const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), out, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range) return quoted + " is out of the range of a double";
+  if (ec != std::errc() || end != f.data() + f.size()) return quoted + " is not a decimal number";
+  return {};
+}
+
+// A header: the first field starts with a letter (t, t_s, time), possibly inside double quotes
+// as spreadsheets write it, and is not a word for a number a parser might take (inf, nan).
+bool is_header(std::string_view row) {
+  std::string_view first = trimmed(row.substr(0, row.find(',')));
+  if (!first.empty() && first.front() == '"') first.remove_prefix(1);
+  if (first.empty() || !is_letter(first.front())) return false;
+  std::string word;
+  for (const char c : first) word += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  return word != "inf" && word != "infinity" && word != "nan";
+}
+
+// Reads the rows "t, y_d" (s, m) of a reference file into `table`. The rules:
+//  - text: UTF-8 or ASCII, a UTF-8 byte-order mark at the start skipped; no NUL or other
+//    control byte but tabs; lines end in \n or \r\n;
+//  - '#' starts a comment to the end of the line; blank lines are skipped;
+//  - the first line that is neither may be a header, if its first field starts with a letter;
+//  - every other line is a row of exactly two decimal numbers separated by a comma;
+//  - at most kMaxTableRows rows.
+// Returns what is wrong, naming the 1-based line, or "".
+std::string read_table(std::string_view text, TableParams& table) {
+  if (text.starts_with("\xEF\xBB\xBF")) {
+    text.remove_prefix(3);
+  } else if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
+    return "is UTF-16 text (it starts with a UTF-16 byte-order mark); save it as UTF-8 or ASCII";
+  }
+  std::size_t line_no = 0;
+  bool first = true;  // no row nor header yet
+  while (!text.empty()) {
+    ++line_no;
+    const auto nl = text.find('\n');
+    std::string_view line = text.substr(0, nl);
+    text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
+    if (line.ends_with('\r')) line.remove_suffix(1);
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const auto c = static_cast<unsigned char>(line[i]);
+      if (c == 0) return fmt::format("line {}: holds a NUL byte (column {}): not a text file", line_no, i + 1);
+      if (c == '\r') {
+        return fmt::format("line {}: holds a carriage return inside the line (column {}); lines end in \\n or \\r\\n",
+                           line_no, i + 1);
+      }
+      if ((c < 0x20 && c != '\t') || c == 0x7F) {
+        return fmt::format("line {}: holds the control byte 0x{:02X} (column {}): not a text file", line_no, c, i + 1);
+      }
+    }
+    const std::string_view row = line.substr(0, line.find('#'));
+    if (trimmed(row).empty()) continue;
+    if (first) {
+      first = false;
+      if (is_header(row)) continue;
+    }
+    const std::string what = fmt::format("line {}: \"{}\"", line_no, shown(trimmed(line)));
+    const std::string semicolon =
+        row.find(';') != std::string_view::npos ? " (it holds a ';': write t and y_d with a '.' and separate them by ',')" : "";
+    const auto comma = row.find(',');
+    if (comma == std::string_view::npos) {
+      return fmt::format("{} is not a row of two numbers t [s], y_d [m] separated by a comma{}", what, semicolon);
+    }
+    if (const auto fields = 1 + static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')); fields != 2) {
+      return fmt::format("{} has {} fields; a row is exactly two numbers t [s], y_d [m]{}", what, fields, semicolon);
+    }
+    double t = 0.0;
+    double y = 0.0;
+    std::string bad = parse_field(row.substr(0, comma), t);
+    if (!bad.empty()) bad = "t " + bad;
+    if (bad.empty()) {
+      bad = parse_field(row.substr(comma + 1), y);
+      if (!bad.empty()) bad = "y_d " + bad;
+    }
+    if (!bad.empty()) {
+      return fmt::format("{} is not a row of two numbers t [s], y_d [m]: {}{}", what, bad, semicolon);
+    }
+    if (table.t_s.size() >= kMaxTableRows) return fmt::format("line {}: more than {} rows", line_no, kMaxTableRows);
+    table.t_s.push_back(t);
+    table.y_m.push_back(y);
+  }
+  return {};
+}
+
 std::string location_of(std::string_view source, const toml::source_region& r) {
   if (r.begin.line == 0) return std::string(source);
   return fmt::format("{}:{}:{}", source, r.begin.line, r.begin.column);
@@ -322,8 +460,8 @@ class Builder {
 
  private:
   // reference.type = "csv": reads reference.file (relative to the scenario's directory) into
-  // the table, and stores the path as resolved so that to_toml() round-trips. Rows are
-  // "t, y_d" in s and m; a first row that is not numbers is a header; '#' starts a comment.
+  // the table, and stores the path as resolved so that to_toml() round-trips. The format is
+  // read_table()'s; every problem names the path.
   void load_reference_table() {
     namespace fs = std::filesystem;
     auto& ref = scenario_.reference;
@@ -333,53 +471,37 @@ class Builder {
     if (path.is_relative()) path = base_dir_ / path;
     path = path.lexically_normal();
     ref.file = path.string();
-    std::ifstream in(path);
     table_failed_ = true;  // until the whole file has been read
-    if (!in) {
-      error(where, "reference.file",
-            fmt::format("reference.file = \"{}\": cannot read it: {}", path.string(), std::strerror(errno)));
-      return;
+    auto fail = [&](std::string_view text) {
+      error(where, "reference.file", fmt::format("reference.file = \"{}\": {}", ref.file, text));
+    };
+    std::error_code ec;
+    const auto status = fs::status(path, ec);
+    if (status.type() == fs::file_type::not_found) return fail("cannot read it: no such file");
+    if (ec) return fail(fmt::format("cannot read it: {}", ec.message()));
+    if (fs::is_directory(status)) return fail("is a directory, not a CSV file of t, y_d rows");
+    if (!fs::is_regular_file(status)) {
+      return fail("is not a regular file (a device, a pipe or a socket); give a CSV file of t, y_d rows");
     }
+    if (const auto size = fs::file_size(path, ec); !ec && size > kMaxTableBytes) {
+      return fail(fmt::format("is {} bytes; a reference file may be at most {} bytes (64 MiB)", size, kMaxTableBytes));
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return fail(fmt::format("cannot read it: {}", std::strerror(errno)));
+    std::string text;
+    char buf[65536];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+      text.append(buf, static_cast<std::size_t>(in.gcount()));
+      if (text.size() > kMaxTableBytes) {
+        return fail(fmt::format("holds more than {} bytes; a reference file may be at most that (64 MiB)",
+                                kMaxTableBytes));
+      }
+    }
+    if (in.bad()) return fail(fmt::format("cannot read it: {}", std::strerror(errno)));
     TableParams table;
-    std::string line;
-    std::size_t line_no = 0;
-    while (std::getline(in, line)) {
-      ++line_no;
-      if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      const auto comma = line.find(',');
-      double t = 0.0;
-      double y = 0.0;
-      bool ok = comma != std::string::npos;
-      if (ok) {
-        try {
-          std::size_t used_t = 0;
-          std::size_t used_y = 0;
-          const std::string ts = line.substr(0, comma);
-          const std::string ys = line.substr(comma + 1);
-          t = std::stod(ts, &used_t);
-          y = std::stod(ys, &used_y);
-          ok = ts.find_first_not_of(" \t", used_t) == std::string::npos &&
-               ys.find_first_not_of(" \t\r", used_y) == std::string::npos;
-        } catch (const std::exception&) {
-          ok = false;
-        }
-      }
-      if (!ok) {
-        if (table.t_s.empty() && line_no == 1) continue;  // a header
-        error(where, "reference.file",
-              fmt::format("reference.file = \"{}\": line {}: \"{}\" is not a row of two numbers t [s], y_d [m]",
-                          path.string(), line_no, line.substr(0, 60)));
-        return;
-      }
-      if (table.t_s.size() >= 1000000) {
-        error(where, "reference.file", fmt::format("reference.file = \"{}\": more than 1000000 rows", path.string()));
-        return;
-      }
-      table.t_s.push_back(t);
-      table.y_m.push_back(y);
-    }
-    ref.table = std::move(table);
+    if (const std::string problem = read_table(text, table); !problem.empty()) return fail(problem);
+    ref.table.t_s = std::move(table.t_s);
+    ref.table.y_m = std::move(table.y_m);
     table_failed_ = false;
   }
 

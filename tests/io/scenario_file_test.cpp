@@ -281,3 +281,164 @@ TEST(ScenarioFile, NewSectionsParse) {
 
 }  // namespace
 }  // namespace ehs::io
+
+namespace ehs::io {
+namespace {
+
+// reference.type = "csv" with reference.file = `file` (relative to the scenario), over a 3 s
+// horizon: the diagnostics of loading it, or none, with the scenario in `out`.
+std::vector<Diagnostic> load_csv_scenario(const std::filesystem::path& dir, const std::string& file,
+                                          Scenario* out = nullptr, const std::string& more = "") {
+  write(dir / "s.toml", "[reference]\ntype = \"csv\"\nfile = \"" + file + "\"\n" + more +
+                            "[simulation]\nduration_s = 3.0\n[metrics]\nwindows_s = []\n");
+  try {
+    const Scenario s = load_scenario(dir / "s.toml");
+    if (out != nullptr) *out = s;
+  } catch (const ScenarioError& e) {
+    return e.diagnostics();
+  }
+  return {};
+}
+
+// The same with the table's text written to ref.csv beside it.
+std::vector<Diagnostic> csv_diagnostics(const std::string& csv, Scenario* out = nullptr) {
+  testing::TempDir dir;
+  write(dir.path() / "ref.csv", csv);
+  return load_csv_scenario(dir.path(), "ref.csv", out);
+}
+
+Scenario csv_scenario(const std::string& csv) {
+  Scenario s;
+  const auto d = csv_diagnostics(csv, &s);
+  EXPECT_TRUE(d.empty()) << "refused: " << (d.empty() ? "" : d[0].message()) << "\nfile:\n" << csv;
+  return s;
+}
+
+// The one diagnostic of a refused table; it must name the key and the file.
+std::string csv_problem(const std::string& csv) {
+  const auto d = csv_diagnostics(csv);
+  EXPECT_EQ(d.size(), 1u) << "file:\n" << csv;
+  if (d.empty()) return {};
+  EXPECT_EQ(d[0].key, "reference.file");
+  EXPECT_NE(d[0].text.find("ref.csv\": "), std::string::npos) << d[0].text;
+  return d[0].text;
+}
+
+bool has(const std::string& text, std::string_view part) { return text.find(part) != std::string::npos; }
+
+TEST(CsvReference, AFirstRowThatFailsToParseIsRefusedNotTakenForAHeader) {
+  // Before: any first row that did not parse was skipped as a header, so a typo in it, or a
+  // semicolon-separated export, silently lost the first sample.
+  const std::string typo = csv_problem("0.0,0.0x\n1,0.01\n3,0.01\n");
+  EXPECT_TRUE(has(typo, "line 1: \"0.0,0.0x\" is not a row of two numbers")) << typo;
+  EXPECT_TRUE(has(typo, "y_d \"0.0x\" is not a decimal number")) << typo;
+  const std::string semicolon = csv_problem("1e-3;0.02\n1;0.02\n3;0.02\n");
+  EXPECT_TRUE(has(semicolon, "line 1: \"1e-3;0.02\"")) << semicolon;
+  EXPECT_TRUE(has(semicolon, "it holds a ';'")) << semicolon;
+  // nan and inf start with a letter but are numbers to some parsers: not a header either.
+  EXPECT_TRUE(has(csv_problem("nan,0.01\n1,0.01\n3,0.01\n"), "line 1:"));
+  EXPECT_TRUE(has(csv_problem("Inf,0.01\n1,0.01\n3,0.01\n"), "line 1:"));
+}
+
+TEST(CsvReference, AHeaderStartsWithALetterAndComesFirst) {
+  for (const char* header : {"t,y_d", "t_s, y_m", "  time [s] ,\tposition [m]", "\"t\",\"y_d\"", "t"}) {
+    const Scenario s = csv_scenario(std::string(header) + "\n0,0.01\n3,0.02\n");
+    EXPECT_EQ(s.reference.table.t_s, (std::vector<double>{0.0, 3.0})) << header;
+  }
+  // Only the first line that is not a comment or blank may be a header.
+  const std::string second = csv_problem("0,0.01\nt,y_d\n3,0.02\n");
+  EXPECT_TRUE(has(second, "line 2: \"t,y_d\" is not a row of two numbers")) << second;
+  EXPECT_TRUE(has(csv_problem("t,y_d\nt,y_d\n0,0.01\n3,0.02\n"), "line 2:"));
+}
+
+TEST(CsvReference, CommentsAndBlankLinesMayComeBeforeTheHeader) {
+  // Before: a comment or a blank line first made the header the second line, and refused it.
+  const Scenario s = csv_scenario(
+      "# exported by the test rig\n"
+      "\n"
+      "  \t\n"
+      "# units: s, m\n"
+      "t_s,y_m   # the header\n"
+      "0,0.01\n"
+      "# a comment between rows\n"
+      "\n"
+      "1.5,0.02 # and after one\n"
+      "3,0.02\n");
+  EXPECT_EQ(s.reference.table.t_s, (std::vector<double>{0.0, 1.5, 3.0}));
+  EXPECT_EQ(s.reference.table.y_m, (std::vector<double>{0.01, 0.02, 0.02}));
+}
+
+TEST(CsvReference, AUtf8ByteOrderMarkIsSkipped) {
+  // Spreadsheets write one; before, it made the header fail to parse only by chance, and a
+  // first data row after it was dropped as a "header".
+  const Scenario header = csv_scenario("\xEF\xBB\xBFt,y_d\r\n0,0.01\r\n3,0.02\r\n");
+  EXPECT_EQ(header.reference.table.t_s.size(), 2u);
+  const Scenario data = csv_scenario("\xEF\xBB\xBF" "0,0.01\n3,0.02\n");
+  EXPECT_EQ(data.reference.table.t_s, (std::vector<double>{0.0, 3.0}));
+  EXPECT_TRUE(has(csv_problem(std::string("\xFF\xFEt\0,\0y\0\n\0", 10)), "UTF-16"));
+}
+
+TEST(CsvReference, NumbersAreDecimalOnly) {
+  // Subnormals are numbers (std::stod threw on them), with spaces, tabs and CRLF around.
+  const Scenario s = csv_scenario(" \t0 \t, \t1e-320 \t\r\n+1.5,.02\r\n3.,2E-2\r\n");
+  EXPECT_EQ(s.reference.table.y_m[0], 1e-320);
+  EXPECT_EQ(s.reference.table.t_s, (std::vector<double>{0.0, 1.5, 3.0}));
+  EXPECT_EQ(s.reference.table.y_m[1], 0.02);
+  EXPECT_EQ(s.reference.table.y_m[2], 0.02);
+  // Hexadecimal (std::stod read 0x10 as 16), inf, nan, out of range, empty: refused.
+  EXPECT_TRUE(has(csv_problem("0,0.01\n0x10,0.01\n"), "line 2: \"0x10,0.01\" is not a row of two numbers t [s], "
+                                                       "y_d [m]: t \"0x10\" is not a decimal number"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,inf\n"), "y_d \"inf\" is not a decimal number"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,-nan\n"), "y_d \"-nan\" is not a decimal number"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,1e400\n"), "y_d \"1e400\" is out of the range of a double"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,1e-400\n"), "out of the range"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,\n"), "y_d is empty"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,1 2\n"), "y_d \"1 2\" is not a decimal number"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,+-1\n"), "is not a decimal number"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3\n"), "line 2: \"3\" is not a row of two numbers t [s], y_d [m] "
+                                               "separated by a comma"));
+}
+
+TEST(CsvReference, ARowHasExactlyTwoFields) {
+  const std::string third = csv_problem("t,y,v\n0,0.01,0\n3,0.02,0\n");
+  EXPECT_TRUE(has(third, "line 2: \"0,0.01,0\" has 3 fields; a row is exactly two numbers")) << third;
+}
+
+TEST(CsvReference, WhatIsNotATextFileIsRefusedNamingThePath) {
+  testing::TempDir dir;
+  auto problem = [&](const std::string& file) {
+    const auto d = load_csv_scenario(dir.path(), file);
+    EXPECT_EQ(d.size(), 1u) << file;
+    return d.empty() ? std::string() : d[0].text;
+  };
+  // Before: a directory or /dev/zero read as "0 samples", naming no file.
+  std::filesystem::create_directory(dir.path() / "tables");
+  const std::string directory = problem("tables");
+  EXPECT_TRUE(has(directory, (dir.path() / "tables").string() + "\": is a directory")) << directory;
+  const std::string device = problem("/dev/zero");
+  EXPECT_TRUE(has(device, "reference.file = \"/dev/zero\": is not a regular file")) << device;
+  EXPECT_TRUE(has(problem("absent.csv"), "absent.csv\": cannot read it: no such file"));
+  // Larger than 64 MiB (a sparse file: nothing is written).
+  {
+    std::ofstream(dir.path() / "huge.csv");
+  }
+  std::filesystem::resize_file(dir.path() / "huge.csv", (64u << 20) + 1);
+  EXPECT_TRUE(has(problem("huge.csv"), "huge.csv\": is 67108865 bytes; a reference file may be at most"));
+  // Binary content: a NUL byte, a control byte, a bare carriage return; the line is named.
+  EXPECT_TRUE(has(csv_problem(std::string("0,0.01\n3,0.02\0\n", 15)), "line 2: holds a NUL byte"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n# \x1b[1m\n3,0.02\n"), "line 2: holds the control byte 0x1B"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\r3,0.02\r"), "line 1: holds a carriage return inside the line"));
+  // Non-ASCII text in a row is shown as valid UTF-8, an invalid byte as \xNN.
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,0.02\xb5m\n"), "\"3,0.02\\xB5m\""));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,0.02 \xc2\xb5m\n"), "\"3,0.02 \xc2\xb5m\""));
+}
+
+TEST(CsvReference, AMillionRowsAtMost) {
+  std::string rows;
+  rows.reserve(4'000'004);
+  for (int i = 0; i <= 1'000'000; ++i) rows += "0,0\n";
+  EXPECT_TRUE(has(csv_problem(rows), "line 1000001: more than 1000000 rows"));
+}
+
+}  // namespace
+}  // namespace ehs::io
