@@ -343,6 +343,7 @@ std::string read_table(std::string_view text, TableParams& table) {
     if (table.t_s.size() >= kMaxTableRows) return fmt::format("line {}: more than {} rows", line_no, kMaxTableRows);
     table.t_s.push_back(t);
     table.y_m.push_back(y);
+    table.lines.push_back(line_no);
   }
   return {};
 }
@@ -502,6 +503,7 @@ class Builder {
     if (const std::string problem = read_table(text, table); !problem.empty()) return fail(problem);
     ref.table.t_s = std::move(table.t_s);
     ref.table.y_m = std::move(table.y_m);
+    ref.table.lines = std::move(table.lines);
     table_failed_ = false;
   }
 

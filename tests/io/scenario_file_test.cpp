@@ -433,6 +433,31 @@ TEST(CsvReference, WhatIsNotATextFileIsRefusedNamingThePath) {
   EXPECT_TRUE(has(csv_problem("0,0.01\n3,0.02 \xc2\xb5m\n"), "\"3,0.02 \xc2\xb5m\""));
 }
 
+TEST(CsvReference, ValidationNamesTheFileLineNotASampleIndex) {
+  // Before: "reference.file: t[3] = 0.2: times must be finite and strictly increasing", a
+  // 0-based index into the samples, which is neither the line nor the row of the file.
+  const std::string back = csv_problem("# a comment\nt,y_d\n0,0.01\n\n0.3,0.02\n# between\n0.2,0.02\n3,0.02\n");
+  EXPECT_TRUE(has(back, "ref.csv\": line 7: t = 0.2 is not after the previous row's t = 0.3 (line 5); times must "
+                        "strictly increase")) << back;
+  EXPECT_TRUE(has(csv_problem("0,0.01\n0,0.02\n3,0.02\n"), "line 2: t = 0 is not after the previous row's t = 0"));
+  EXPECT_TRUE(has(csv_problem("t,y_d\n# no rows\n"), "ref.csv\": holds 0 rows of t, y_d; a reference table needs "
+                                                       "at least 2"));
+  EXPECT_TRUE(has(csv_problem("t,y_d\n0,0.01\n"), "holds 1 row of t, y_d"));
+  // The shipped bad file, through load_scenario as `ehsctl check` reads it.
+  const auto d = [] {
+    try {
+      (void)load_scenario(EHS_SOURCE_DIR "/tests/data/bad_scenarios/csv_not_increasing.toml");
+    } catch (const ScenarioError& e) {
+      return e.diagnostics();
+    }
+    return std::vector<Diagnostic>{};
+  }();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].location.substr(d[0].location.size() - 4), ":4:1");  // where reference.file is set
+  EXPECT_TRUE(has(d[0].text, "not_increasing.csv\": line 4: t = 1 is not after the previous row's t = 2 (line 3)"))
+      << d[0].text;
+}
+
 TEST(CsvReference, AMillionRowsAtMost) {
   std::string rows;
   rows.reserve(4'000'004);

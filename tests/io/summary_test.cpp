@@ -44,7 +44,7 @@ TEST(Summary, FollowsTheOutputContract) {
 
 TEST(Summary, DivergedCaseIsMarked) {
   CaseSummary c;
-  c.name = "x";
+  c.name = std::string("x");  // not = "x": GCC 12 warns falsely on that inlined copy (-Wrestrict)
   c.controller = "robust_nn_backstepping";
   c.outcome.sim.status = SimStatus::diverged;
   c.outcome.sim.t_end_s = 1.25;

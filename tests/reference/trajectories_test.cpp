@@ -2,8 +2,11 @@
 // finite differences, and the limits each promises.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -22,6 +25,13 @@ void expect_consistent(const T& ref, std::initializer_list<double> times, double
     EXPECT_NEAR((p.dy_m_s - m.dy_m_s) / (2 * h), c.ddy_m_s2, tol2) << "t = " << t;
     EXPECT_NEAR((p.ddy_m_s2 - m.ddy_m_s2) / (2 * h), c.dddy_m_s3, tol3) << "t = " << t;
   }
+}
+
+TableParams table(std::vector<double> t_s, std::vector<double> y_m) {
+  TableParams p;
+  p.t_s = std::move(t_s);
+  p.y_m = std::move(y_m);
+  return p;
 }
 
 TEST(MultiSine, ByHandAndDerivatives) {
@@ -109,7 +119,7 @@ TEST(PrefilteredStep, ResponseByHandAndContinuity) {
 TEST(TableTrajectory, NaturalSplineByHand) {
   // (0, 0), (1, 1), (2, 0): M₁ = 6(−1 − 1)/(2·2) = −3; at t = 0.5 (a = b = ½):
   // S = ½·1 + (b³ − b)·M₁/6 = 0.5 + (−0.375)(−3)/6 = 0.6875; S'' = b M₁ = −1.5; S''' = M₁/1 = −3.
-  const TableTrajectory tt(TableParams{{0.0, 1.0, 2.0}, {0.0, 1.0, 0.0}});
+  const TableTrajectory tt(table({0.0, 1.0, 2.0}, {0.0, 1.0, 0.0}));
   const auto s = tt.sample(0.5);
   EXPECT_NEAR(s.y_m, 0.6875, 1e-15);
   EXPECT_NEAR(s.ddy_m_s2, -1.5, 1e-15);
@@ -118,7 +128,7 @@ TEST(TableTrajectory, NaturalSplineByHand) {
   EXPECT_EQ(tt.sample(-1.0).y_m, 0.0);
   EXPECT_EQ(tt.sample(3.0).dy_m_s, 0.0);
   expect_consistent(tt, {0.3, 0.8, 1.4}, 1e-6, 1e-8, 1e-7, 1e-6);
-  EXPECT_THROW(TableTrajectory(TableParams{{0.0, 0.0}, {1.0, 2.0}}), std::invalid_argument);
+  EXPECT_THROW(TableTrajectory(table({0.0, 0.0}, {1.0, 2.0})), std::invalid_argument);
 }
 
 TEST(TableTrajectory, ReproducesASampledCubicInTheInterior) {
@@ -135,6 +145,33 @@ TEST(TableTrajectory, ReproducesASampledCubicInTheInterior) {
   EXPECT_NEAR(s.dy_m_s, 3 * 1.005 * 1.005, 1e-6);
   EXPECT_NEAR(s.ddy_m_s2, 6 * 1.005, 1e-4);
   EXPECT_NEAR(s.dddy_m_s3, 6.0, 1e-2);
+}
+
+TEST(TableTrajectory, ProblemsNameTheLineOfTheFile) {
+  TableParams p;
+  p.t_s = {0.0, 1.0, 2.0};
+  p.y_m = {0.0, std::nan(""), 1.0};
+  p.lines = {3, 4, 7};
+  check::Problems problems;
+  p.validate(problems, "r.csv");
+  ASSERT_EQ(problems.items().size(), 1u);
+  EXPECT_EQ(problems.items()[0].message(), "reference.file = \"r.csv\": line 4: y_d = nan must be finite");
+  p.y_m[1] = 0.5;
+  p.t_s[2] = std::numeric_limits<double>::infinity();
+  check::Problems more;
+  p.validate(more, "r.csv");
+  ASSERT_EQ(more.items().size(), 1u);
+  EXPECT_EQ(more.items()[0].message(), "reference.file = \"r.csv\": line 7: t = inf must be finite");
+  // Samples not read from a file: their rows, counted from 1.
+  p.lines.clear();
+  p.t_s = {0.0, 2.0, 1.0};
+  try {
+    p.validate();
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "reference.file = (samples): row 3: t = 1 is not after the previous row's t = 2 "
+                                     "(row 2); times must strictly increase");
+  }
 }
 
 TEST(Reference, DispatchCycleAndStroke) {

@@ -69,7 +69,7 @@ void ReferenceSpec::validate(check::Problems& problems) const {
       if (file.empty()) {
         problems.add_text("reference.file", "\"\"", "reference.type = \"csv\" needs the CSV file of t, y_d");
       } else {
-        table.validate(problems);
+        table.validate(problems, file);
       }
       break;
   }

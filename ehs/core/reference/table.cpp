@@ -2,29 +2,54 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 
 namespace ehs {
 
-void TableParams::validate(check::Problems& problems) const {
+namespace {
+
+// "line 7" of the file, or "row 3" (1-based) when the lines are not known.
+std::string where(const TableParams& p, std::size_t i) {
+  std::string text(p.lines.size() == p.t_s.size() ? "line " : "row ");
+  return text.append(std::to_string(p.lines.size() == p.t_s.size() ? p.lines[i] : i + 1));
+}
+
+}  // namespace
+
+void TableParams::validate(check::Problems& problems, std::string_view file) const {
+  // Text is built by append, not by operator+: GCC 12 warns falsely on the latter (-Wrestrict).
+  std::string shown("(samples)");
+  if (!file.empty()) shown.assign(1, '"').append(file).append(1, '"');
+  auto add = [&](std::initializer_list<std::string_view> parts) {
+    std::string text;
+    for (const auto part : parts) text.append(part);
+    problems.add_text("reference.file", shown, text);
+  };
   if (t_s.size() < 2) {
-    problems.add_text("reference.file", std::to_string(t_s.size()) + " samples",
-                      "a reference table needs at least 2 rows of t, y_d");
+    add({"holds ", std::to_string(t_s.size()), t_s.size() == 1 ? " row" : " rows",
+         " of t, y_d; a reference table needs at least 2"});
   }
   if (y_m.size() != t_s.size()) {
-    problems.add_text("reference.file", std::to_string(y_m.size()) + " positions",
-                      "needs one position per time (" + std::to_string(t_s.size()) + ")");
+    add({std::to_string(y_m.size()), " positions for ", std::to_string(t_s.size()),
+         " times; a table needs one position per time"});
+    return;
   }
   for (std::size_t i = 0; i < t_s.size(); ++i) {
-    if (!std::isfinite(t_s[i]) || (i > 0 && !(t_s[i] > t_s[i - 1]))) {
-      problems.add("reference.file: t[" + std::to_string(i) + "]", t_s[i],
-                   "times must be finite and strictly increasing");
+    if (!std::isfinite(t_s[i])) {
+      add({where(*this, i), ": t = ", check::format_value(t_s[i]), " must be finite"});
+      break;
+    }
+    if (i > 0 && !(t_s[i] > t_s[i - 1])) {
+      add({where(*this, i), ": t = ", check::format_value(t_s[i]), " is not after the previous row's t = ",
+           check::format_value(t_s[i - 1]), " (", where(*this, i - 1), "); times must strictly increase"});
       break;
     }
   }
   for (std::size_t i = 0; i < y_m.size(); ++i) {
     if (!std::isfinite(y_m[i])) {
-      problems.add("reference.file: y[" + std::to_string(i) + "]", y_m[i], "must be finite");
+      add({where(*this, i), ": y_d = ", check::format_value(y_m[i]), " must be finite"});
       break;
     }
   }

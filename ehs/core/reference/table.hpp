@@ -6,6 +6,8 @@
 /// holds the end value with zero derivatives; a table that does not start or end at rest gets
 /// a velocity step there, so give it one that does.
 
+#include <cstddef>
+#include <string_view>
 #include <vector>
 
 #include "ehs/core/reference/trajectory.hpp"
@@ -16,8 +18,13 @@ namespace ehs {
 struct TableParams {
   std::vector<double> t_s;  ///< Sample times [s], finite, strictly increasing; at least 2.
   std::vector<double> y_m;  ///< Positions [m], finite; as many as t_s.
+  /// The 1-based line of each sample in the file it was read from, for messages; empty (or
+  /// not one per sample): the messages count rows instead.
+  std::vector<std::size_t> lines;
 
-  void validate(check::Problems& problems) const;
+  /// Problems are reported as `reference.file = "FILE": line 7: ...`; `file` is the path the
+  /// samples were read from ("" when they were not).
+  void validate(check::Problems& problems, std::string_view file = {}) const;
   void validate() const;
 };
 
