@@ -458,6 +458,30 @@ TEST(CsvReference, ValidationNamesTheFileLineNotASampleIndex) {
       << d[0].text;
 }
 
+TEST(CsvReference, TheTableMustCoverTheHorizon) {
+  // Before: y_d held the last sample, with zero derivatives, for the rest of the run.
+  const std::string short_table = csv_problem("t,y_d\n0,0.01\n2,0.02\n");
+  EXPECT_TRUE(has(short_table, "ref.csv\": covers [0, 2] s but simulation.duration_s = 3; extend the table or "
+                               "shorten the run")) << short_table;
+  const std::string late = csv_problem("t,y_d\n0.5,0.01\n3,0.02\n");
+  EXPECT_TRUE(has(late, "ref.csv\": line 2: the table starts at t = 0.5 s, but y_d must be defined from t = 0"))
+      << late;
+  // Within 1e-9 of the horizon (3 s here), and from before t = 0: accepted.
+  EXPECT_EQ(csv_scenario("0,0.01\n2.9999999999,0.02\n").reference.table.t_s.size(), 2u);
+  EXPECT_EQ(csv_scenario("1e-10,0.01\n3,0.02\n").reference.table.t_s.size(), 2u);
+  EXPECT_EQ(csv_scenario("-1,0.01\n3,0.02\n").reference.table.t_s.size(), 2u);
+  // A longer run of the shipped table is refused, the override named in the message.
+  const std::string file = std::string(EHS_SOURCE_DIR) + "/tests/data/reference/good_reference.toml";
+  try {
+    (void)load_scenario(file, std::vector<Override>{"simulation.duration_s=4"});
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u);
+    EXPECT_TRUE(has(e.diagnostics()[0].text, "good.csv\": covers [0, 3] s but simulation.duration_s = 4;"))
+        << e.what();
+  }
+}
+
 TEST(CsvReference, AMillionRowsAtMost) {
   std::string rows;
   rows.reserve(4'000'004);

@@ -57,6 +57,25 @@ void TableParams::validate(check::Problems& problems, std::string_view file) con
 
 void TableParams::validate() const { check::throw_if_invalid(*this); }
 
+void TableParams::validate_horizon(check::Problems& problems, std::string_view file, double duration_s) const {
+  if (t_s.empty()) return;
+  std::string shown("(samples)");
+  if (!file.empty()) shown.assign(1, '"').append(file).append(1, '"');
+  const double tol = 1e-9 * duration_s;
+  const std::string d = check::format_value(duration_s);
+  if (t_s.front() > tol) {
+    std::string text(where(*this, 0));
+    text.append(": the table starts at t = ").append(check::format_value(t_s.front()));
+    text.append(" s, but y_d must be defined from t = 0; add a row at t = 0");
+    problems.add_text("reference.file", shown, text);
+  } else if (t_s.back() < duration_s - tol) {
+    std::string text("covers [");
+    text.append(check::format_value(t_s.front())).append(", ").append(check::format_value(t_s.back()));
+    text.append("] s but simulation.duration_s = ").append(d).append("; extend the table or shorten the run");
+    problems.add_text("reference.file", shown, text);
+  }
+}
+
 TableTrajectory::TableTrajectory(const TableParams& params) : p_(params) {
   p_.validate();
   // Natural cubic spline: h_{i−1} M_{i−1} + 2(h_{i−1} + h_i) M_i + h_i M_{i+1} = 6 (s_i − s_{i−1}),

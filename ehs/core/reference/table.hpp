@@ -26,6 +26,10 @@ struct TableParams {
   /// samples were read from ("" when they were not).
   void validate(check::Problems& problems, std::string_view file = {}) const;
   void validate() const;
+  /// A valid table must also cover the horizon [0, duration_s]: its first time ≤ 0 and its
+  /// last ≥ duration_s, each within 1e-9 duration_s, or y_d would be held where the user
+  /// gave no samples.
+  void validate_horizon(check::Problems& problems, std::string_view file, double duration_s) const;
 };
 
 class TableTrajectory final : public Trajectory {

@@ -53,8 +53,11 @@ void Scenario::validate(check::Problems& problems) const {
   }
   const std::size_t before = problems.items().size();
   reference.validate(problems);
-  if (problems.items().size() == before && std::isfinite(sim.duration_s) && sim.duration_s > 0.0 &&
-      std::isfinite(stroke_m) && stroke_m > 0.0) {
+  const bool horizon_ok = std::isfinite(sim.duration_s) && sim.duration_s > 0.0;
+  if (problems.items().size() == before && horizon_ok && reference.type == ReferenceType::csv) {
+    reference.table.validate_horizon(problems, reference.file, sim.duration_s);  // no holding past the samples
+  }
+  if (problems.items().size() == before && horizon_ok && std::isfinite(stroke_m) && stroke_m > 0.0) {
     const Reference ref(reference);
     const double step = std::isfinite(sim.output_interval_s) && sim.output_interval_s > 0.0
                             ? std::min(sim.output_interval_s, 1e-3)
