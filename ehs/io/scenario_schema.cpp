@@ -281,11 +281,20 @@ std::vector<FieldSpec> make_fields() {
     file.kind = ValueKind::text;
     file.unit = "-";
     file.allowed = "a CSV file of t [s], y_d [m] rows (csv)";
-    file.doc = "csv: the samples, relative to the scenario file; a natural cubic spline gives y_d and its derivatives.";
+    file.doc = "csv: the samples, relative to the scenario file (docs/scenarios.md, CSV references); they must "
+               "cover [0, simulation.duration_s]; interpolation says how y_d runs between them.";
     file.get = [](const Scenario& s) -> FieldValue { return s.reference.file; };
     file.set = [](Scenario& s, const FieldValue& v) { s.reference.file = std::get<std::string>(v); };
     f.push_back(std::move(file));
   }
+  f.push_back(enum_choice("reference", "interpolation",
+                          "csv: y_d between the samples. \"pchip\": monotone piecewise cubic Hermite (MATLAB's "
+                          "pchip), never past the samples, ẏ_d continuous, ÿ_d stepping at the samples; \"cubic\": "
+                          "natural cubic spline, ÿ_d continuous but it overshoots (a 20 → 30 mm move reaches "
+                          "31.3 mm); \"linear\": straight lines, ẏ_d stepping at the samples, ÿ_d = 0.",
+                          {"pchip", "cubic", "linear"},
+                          [](Scenario& s) -> TableInterpolation& { return s.reference.table.interpolation; },
+                          parse_table_interpolation));
   // ---- [initial_state]
   f.push_back(number("initial_state", "y_m", "m", "finite", "Initial piston position y(0).",
                      [](Scenario& s) -> double& { return s.sim.initial_state.y_m; }));

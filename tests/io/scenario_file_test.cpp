@@ -482,6 +482,32 @@ TEST(CsvReference, TheTableMustCoverTheHorizon) {
   }
 }
 
+TEST(CsvReference, InterpolationIsPchipUnlessSetAndRoundTrips) {
+  testing::TempDir dir;
+  write(dir.path() / "ref.csv", "t,y_d\n0,0.02\n1,0.02\n2,0.03\n3,0.03\n");
+  Scenario s;
+  ASSERT_TRUE(load_csv_scenario(dir.path(), "ref.csv", &s).empty());
+  EXPECT_EQ(s.reference.table.interpolation, TableInterpolation::pchip);
+  for (const auto how : {TableInterpolation::cubic, TableInterpolation::linear, TableInterpolation::pchip}) {
+    const std::string name(to_string(how));
+    ASSERT_TRUE(load_csv_scenario(dir.path(), "ref.csv", &s, "interpolation = \"" + name + "\"\n").empty()) << name;
+    EXPECT_EQ(s.reference.table.interpolation, how);
+    const std::string text = to_toml(s);
+    EXPECT_TRUE(has(text, "\ninterpolation = \"" + name + "\"")) << text;
+    const Scenario back = parse_scenario(text, "round trip");
+    EXPECT_EQ(back.reference.table.interpolation, how);
+    EXPECT_EQ(back.reference.table.y_m, s.reference.table.y_m);
+  }
+  const auto bad = load_csv_scenario(dir.path(), "ref.csv", nullptr, "interpolation = \"spline\"\n");
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_EQ(bad[0].key, "reference.interpolation");
+  EXPECT_TRUE(has(bad[0].text, "must be one of \"pchip\", \"cubic\", \"linear\"")) << bad[0].text;
+  // The interpolation is the trajectory's: pchip stays inside the move, the spline does not.
+  EXPECT_LE(Reference(s.reference).sample(2.5).y_m, 0.03);
+  ASSERT_TRUE(load_csv_scenario(dir.path(), "ref.csv", &s, "interpolation = \"cubic\"\n").empty());
+  EXPECT_GT(Reference(s.reference).sample(2.5).y_m, 0.031);
+}
+
 TEST(CsvReference, AMillionRowsAtMost) {
   std::string rows;
   rows.reserve(4'000'004);

@@ -1,10 +1,25 @@
 #pragma once
 /// \file A reference given as samples (t_k, y_k), read from a CSV file by ehs::io, and
-/// interpolated by a natural cubic spline (de Boor, "A Practical Guide to Splines", ch. IV):
-/// y_d, ẏ_d and ÿ_d are continuous, y_d⁽³⁾ is constant on each interval (it steps at the
-/// samples, and stays bounded, as Section III asks). Before t₀ and after the last sample y_d
-/// holds the end value with zero derivatives; a table that does not start or end at rest gets
-/// a velocity step there, so give it one that does.
+/// interpolated in one of three ways (TableInterpolation, `reference.interpolation`):
+///  - pchip (the default): monotone piecewise cubic Hermite interpolation (Fritsch and
+///    Carlson, SIAM J. Numer. Anal. 17(2), 1980) with the slopes of Fritsch and Butland
+///    (SIAM J. Sci. Stat. Comput. 5(2), 1984), as MATLAB's pchip and SciPy's
+///    PchipInterpolator compute them: at an interior sample the weighted harmonic mean of the
+///    two neighbouring secant slopes δ, or 0 where they differ in sign or one is 0; at each end
+///    the three-point one-sided formula, set to 0 where its sign is not that of δ, and to 3δ
+///    where δ changes sign and it is larger. It never overshoots: between two samples y_d stays
+///    between them, so a monotone stretch of samples gives a monotone y_d. y_d and ẏ_d are
+///    continuous, ÿ_d is not: a sample's ÿ_d and y_d⁽³⁾ are those of the cubic of its interval
+///    (piecewise; ÿ_d steps at the samples, so y_d⁽³⁾ is bounded only between them).
+///  - cubic: the natural cubic spline (de Boor, "A Practical Guide to Splines", ch. IV):
+///    y_d, ẏ_d and ÿ_d are continuous, y_d⁽³⁾ is constant on each interval (it steps at the
+///    samples, and stays bounded, as Section III asks). It overshoots: samples of a 20 → 30 mm
+///    move (0, 20), (1, 20), (2, 30), (3, 30) mm give y_d up to 31.3 mm and down to 18.7 mm.
+///  - linear: straight lines between the samples; ẏ_d is the slope (it steps at the samples),
+///    ÿ_d = y_d⁽³⁾ = 0.
+/// Before t₀ and from the last sample on, y_d holds the end value with zero derivatives; a
+/// scenario refuses a table that does not cover its horizon (validate_horizon), so this
+/// holds only outside the run.
 
 #include <cstddef>
 #include <string_view>
@@ -15,9 +30,16 @@
 
 namespace ehs {
 
+enum class TableInterpolation { pchip, cubic, linear };
+
+[[nodiscard]] std::string_view to_string(TableInterpolation interpolation) noexcept;
+/// The inverse of to_string(); throws std::invalid_argument listing the names.
+[[nodiscard]] TableInterpolation parse_table_interpolation(std::string_view name);
+
 struct TableParams {
   std::vector<double> t_s;  ///< Sample times [s], finite, strictly increasing; at least 2.
   std::vector<double> y_m;  ///< Positions [m], finite; as many as t_s.
+  TableInterpolation interpolation = TableInterpolation::pchip;
   /// The 1-based line of each sample in the file it was read from, for messages; empty (or
   /// not one per sample): the messages count rows instead.
   std::vector<std::size_t> lines;
@@ -39,7 +61,8 @@ class TableTrajectory final : public Trajectory {
 
  private:
   TableParams p_;
-  std::vector<double> m_;  // second derivatives at the samples (natural: 0 at both ends)
+  std::vector<double> m_;  // cubic: the second derivatives at the samples (natural: 0 at both ends)
+  std::vector<double> d_;  // pchip: the first derivatives at the samples
 };
 
 }  // namespace ehs
