@@ -223,6 +223,15 @@ TEST(TableTrajectory, PchipSlopesByHand) {
   EXPECT_NEAR(p.sample(1.0 - 1e-12).dy_m_s, 9.0 / 13.0, 1e-9);
   EXPECT_NEAR(p.sample(1.0).dy_m_s, 9.0 / 13.0, 1e-15);
   EXPECT_NEAR(p.sample(3.0 - 1e-12).dy_m_s, 1.0 / 6.0, 1e-9);
+  // At the end samples themselves, the end pieces' slopes (the first and last instants of a
+  // run); only outside the table the hold, with ẏ = 0.
+  EXPECT_NEAR(p.sample(0.0).dy_m_s, 7.0 / 6.0, 1e-15);
+  EXPECT_EQ(p.sample(0.0).y_m, 0.0);
+  EXPECT_NEAR(p.sample(3.0).dy_m_s, 1.0 / 6.0, 1e-15);
+  EXPECT_NEAR(p.sample(3.0).y_m, 2.0, 1e-15);
+  EXPECT_EQ(p.sample(-0.5).dy_m_s, 0.0);
+  EXPECT_EQ(p.sample(3.5).dy_m_s, 0.0);
+  EXPECT_EQ(p.sample(3.5).y_m, 2.0);
   // On [1, 3] at x = 1: c₂ = (3/2 − 18/13 − 1/6)/2 = −1/39, c₃ = (9/13 + 1/6 − 1)/4 = −11/312,
   // y = 1 + 9/13 − 1/39 − 11/312 = 509/312.
   EXPECT_NEAR(p.sample(2.0).y_m, 509.0 / 312.0, 1e-15);

@@ -167,10 +167,13 @@ TableTrajectory::TableTrajectory(const TableParams& params) : p_(params) {
 ReferenceSample TableTrajectory::sample(double t_s) const noexcept {
   const auto& t = p_.t_s;
   const auto& y = p_.y_m;
-  if (t_s <= t.front()) return {y.front(), 0.0, 0.0, 0.0};
-  if (t_s >= t.back()) return {y.back(), 0.0, 0.0, 0.0};
+  if (t_s < t.front()) return {y.front(), 0.0, 0.0, 0.0};
+  if (t_s > t.back()) return {y.back(), 0.0, 0.0, 0.0};
+  // The interval [t_i, t_{i+1}) holding t_s; the last sample belongs to the last interval, so
+  // that the run's first and last instants (t₀ = 0 and t_n = duration) see the derivatives of
+  // the table, not of the hold outside it. (A NaN t_s lands there too, instead of past the end.)
   const auto it = std::upper_bound(t.begin(), t.end(), t_s);
-  const std::size_t i = static_cast<std::size_t>(it - t.begin()) - 1;
+  const std::size_t i = std::min(static_cast<std::size_t>(it - t.begin()), t.size() - 1) - 1;
   const double h = t[i + 1] - t[i];
   switch (p_.interpolation) {
     case TableInterpolation::linear: {

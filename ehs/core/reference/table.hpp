@@ -17,9 +17,10 @@
 ///    move (0, 20), (1, 20), (2, 30), (3, 30) mm give y_d up to 31.3 mm and down to 18.7 mm.
 ///  - linear: straight lines between the samples; ẏ_d is the slope (it steps at the samples),
 ///    ÿ_d = y_d⁽³⁾ = 0.
-/// Before t₀ and from the last sample on, y_d holds the end value with zero derivatives; a
-/// scenario refuses a table that does not cover its horizon (validate_horizon), so this
-/// holds only outside the run.
+/// At t₀ and at the last sample y_d and its derivatives are those of the end pieces; before
+/// t₀ and after the last sample y_d holds the end value with zero derivatives. A scenario
+/// refuses a table that does not cover its horizon (validate_horizon), so the hold is only
+/// ever sampled outside the run.
 
 #include <cstddef>
 #include <string_view>
