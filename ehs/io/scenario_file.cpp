@@ -62,7 +62,11 @@ std::string node_text(const toml::node& n) {
   if (n.is_table()) {
     os << "{...}";
   } else if (const auto* a = n.as_array()) {
-    os << *a;
+    // Element by element: toml++'s own array formatter converts a negative log10 to an
+    // unsigned for floats below 1 (undefined behaviour, found by fuzz_scenario).
+    os << '[';
+    for (std::size_t i = 0; i < a->size(); ++i) os << (i == 0 ? "" : ", ") << node_text(*a->get(i));
+    os << ']';
   } else if (const auto* s = n.as_string()) {
     os << toml_text(FieldValue(std::string(s->get())));
   } else if (const auto* d = n.as_floating_point()) {
@@ -209,14 +213,6 @@ std::pair<std::size_t, std::size_t> non_ascii_outside_comments(std::string_view 
     }
   }
   return {0, 0};
-}
-
-// Spaces and tabs off both ends.
-std::string trimmed(std::string_view t) {
-  const auto b = t.find_first_not_of(" \t");
-  if (b == std::string_view::npos) return {};
-  const auto e = t.find_last_not_of(" \t");
-  return std::string(t.substr(b, e - b + 1));
 }
 
 // An override's origin as messages quote it: a long value is cut, so that a 100 KB --set is
@@ -416,8 +412,8 @@ class Builder {
       return;
     }
     // Spaces around the key and the '=' are allowed, as in a file ("plant.mass_kg = 3").
-    const std::string path = trimmed(text.substr(0, eq));
-    const std::string value = trimmed(text.substr(eq + 1));
+    const std::string path(trimmed(std::string_view(text).substr(0, eq)));
+    const std::string value(trimmed(std::string_view(text).substr(eq + 1)));
     if (path.empty() || path.find_first_of(" \t") != std::string::npos) {
       error(where, "", "an override must read section.key=value, e.g. plant.mass_kg=3.5");
       return;
