@@ -70,6 +70,24 @@ TEST(ControlLaw, Eq25ForAGivenState) {
   EXPECT_TRUE(s.measurement_ok);
 }
 
+// The paper's k_e is 1, where r = ė + e and r = ė + k_e e agree: the gain itself is checked at
+// another value. Same state as above; (12) r = (0.002 − 0.001) + 2.5·0.002 = 0.006 m/s.
+TEST(ControlLaw, Eq12WeighsThePositionErrorByKe) {
+  RobustNnConfig cfg = kPaper;
+  cfg.k_e = 2.5;
+  const RobustNnBackstepping c(cfg);
+  const Measurement m{0.010, 0.001, 1e5};
+  const ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
+  ControlSignals s;
+  RobustNnBackstepping::StateVector dw{};
+  c.evaluate(m, ref, {-2.0}, dw, s);
+  EXPECT_NEAR(s.e_m, 0.002, 1e-15);
+  EXPECT_NEAR(s.r_m_s, 0.006, 1e-15);
+  // …and what follows is built on it: (18) p_Ld = p_Ld(r), (16) z = p_L − p_Ld.
+  EXPECT_EQ(s.p_Ld_pa, c.virtual_pressure(s.r_m_s));
+  EXPECT_EQ(s.z_pa, m.p_L_pa - s.p_Ld_pa);
+}
+
 TEST(ControlLaw, SignOfUFollowsTheBracket) {
   // DESIGN.md §2: θ_z0 > 0, so sgn(u) = sgn(v); with v < 0 the root uses p_s + p_L.
   const RobustNnBackstepping c(kPaper);
