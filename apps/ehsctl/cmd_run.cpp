@@ -87,7 +87,7 @@ int run(const RunOptions& o) {
     return kBadInput;
   }
 
-  ehs::io::CaseSpec spec{s.name, s, out->stage() / "timeseries.csv", "timeseries.csv"};
+  ehs::io::CaseSpec spec{s.name, s, out->stage() / "timeseries.csv", "timeseries.csv", {}};
   if (!o.quiet && ::isatty(STDERR_FILENO) == 1) spec.progress = ProgressLine("run");
   std::vector<ehs::io::CaseRun> runs;
   runs.push_back(ehs::io::run_case(spec));

@@ -61,7 +61,7 @@ TEST(RunInvariants, EveryLoopReachesAHorizonThatIsNotAMultipleOfTheOutputInterva
       EXPECT_NEAR(out.sim.t_end_s, duration, 1e-12);
       ASSERT_EQ(rows.t.size(), s.sim.output_count() + 1);
       EXPECT_EQ(rows.t.back(), duration);
-      for (std::size_t k = 0; k + 1 < rows.t.size(); ++k) EXPECT_NEAR(rows.t[k], k * interval, 1e-12);
+      for (std::size_t k = 0; k + 1 < rows.t.size(); ++k) EXPECT_NEAR(rows.t[k], static_cast<double>(k) * interval, 1e-12);
     }
   }
   Scenario s = short_paper(0.1005, Integrator::rk4, SimMode::sampled);

@@ -51,9 +51,13 @@ void Scenario::validate(check::Problems& problems) const {
         {"uncertainty.load_force_n", &uncertainty.load_force, plant.load_force_n, "N"}};
     for (const auto& [field, spread, nominal, unit] : relative) {
       if (spread->kind != Spread::Kind::none && spread->relative && spread->amount > 0.0 && nominal == 0.0) {
-        problems.add_text(field, "\"" + spread->to_string() + "\"",
-                          std::string("is relative, but the nominal value is 0, so it would draw nothing; give "
-                                      "an absolute spread in ") + unit + ", e.g. \"uniform 50\"");
+        // Built with append(): GCC 12 raises a false -Wrestrict on operator+ here.
+        std::string shown(1, '"');
+        shown.append(spread->to_string()).append("\"");
+        std::string allowed("is relative, but the nominal value is 0, so it would draw nothing; give an absolute "
+                            "spread in ");
+        allowed.append(unit).append(", e.g. \"uniform 50\"");
+        problems.add_text(field, shown, allowed);
       }
     }
   }
