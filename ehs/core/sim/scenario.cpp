@@ -83,9 +83,12 @@ void Scenario::validate(check::Problems& problems) const {
   }
   if (problems.items().size() == before && horizon_ok && std::isfinite(stroke_m) && stroke_m > 0.0) {
     const Reference ref(reference);
-    const double step = std::isfinite(sim.output_interval_s) && sim.output_interval_s > 0.0
-                            ? std::min(sim.output_interval_s, 1e-3)
-                            : 1e-3;
+    // At the output interval (1 ms at most), but at most 1e6 samples: a 1 µs interval over
+    // 40 s would take seconds to check (found by fuzz_scenario).
+    const double step = std::max(std::isfinite(sim.output_interval_s) && sim.output_interval_s > 0.0
+                                     ? std::min(sim.output_interval_s, 1e-3)
+                                     : 1e-3,
+                                 sim.duration_s * 1e-6);
     if (const auto exit = leaves_stroke(ref, sim.duration_s, step, 0.0, stroke_m)) {
       char where[96];
       std::snprintf(where, sizeof where, "y_d(%.6g s) = %.6g m", exit->t_s, exit->y_m);
