@@ -13,6 +13,9 @@
 #                fix the pattern), and nothing is built;
 #   BUILD FAILED when the mutated copy does not compile (not a useful mutation).
 # Before the mutations the unmutated copy is built and tested: it must pass.
+# Time on 2 cores: the first build about 9 min; then 0.5 min for a mutation in one .cpp, about
+# 5 min for one in a header the loop includes (every test and io file is rebuilt); the whole
+# list about 80 min. --only picks a few.
 #
 # Usage: scripts/mutate.sh [--list] [--only ID[,ID...]] [--all-failures] [--jobs N]
 #                          [--timeout S] [--dir DIR]
@@ -89,7 +92,7 @@ edit ehs/io/montecarlo.cpp 'RunStream stream(o.seed, i);' 'RunStream stream(o.se
 mutation valve-sign "valve law: √(p_s + sgn(x_v) p_L) instead of √(p_s − sgn(x_v) p_L)"
 edit ehs/core/model/valve.hpp 'const double arg = p_s_pa - s * p_L_pa;' 'const double arg = p_s_pa + s * p_L_pa;'
 mutation leakage "pressure equation (2): the leakage term −C_tl p_L dropped"
-edit ehs/core/model/actuator.hpp '-p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa)' 'valve_flow(u_m, x.p_L_pa)'
+edit ehs/core/model/actuator.hpp 'p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa)' '0.0 + valve_flow(u_m, x.p_L_pa)'
 # The paper's controller.
 mutation eq27-kw "eq. (27): the σ-modification k_w γ_w |z| ŵ without γ_w"
 edit ehs/core/control/robust_nn_backstepping.hpp '- c_.k_w * c_.gamma_w * std::abs(z_pa) * w_hat;' '- c_.k_w * std::abs(z_pa) * w_hat;'
