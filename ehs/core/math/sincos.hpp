@@ -10,7 +10,7 @@
 ///   3. the quadrant k mod 4 picks ±sin r, ±cos r.
 /// Outside the limit, or for a non-finite x, it falls back to std::sin and std::cos.
 ///
-/// Its error against them (sincos_test.cpp; measured 2026-12-16 on 8e6 random angles, every
+/// Its error against them (sincos_test.cpp; measured on 8e6 random angles, every
 /// double nearest k·π/2 for |k| < 2^19 with its 4 neighbours each side, and 2e6 angles at
 /// 1e-16 to 0.1 rad from them):
 ///   - absolute, everywhere: ≤ 1.2e-16 (measured 1.11e-16: 1 ulp of a result in [0.5, 1));
