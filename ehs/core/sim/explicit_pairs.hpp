@@ -93,7 +93,7 @@ struct Bs3Step : StepNotices<N> {
   using X = std::array<double, N>;
   static constexpr double kErrorOrder = 3.0;  ///< The estimate behaves as h^3.
   /// β of the PI rule. Gustafsson's 0.4/k for k = 3 is 0.13; on the paper run β = 0.12, 0.15
-  /// and 0.17 rejected 91 464, 45 551 and 55 669 steps (2026-12-16).
+  /// and 0.17 rejected 91 464, 45 551 and 55 669 steps (docs/performance.md).
   static constexpr double kPiBeta = 0.15;
   static constexpr double c2 = 1.0 / 2, c3 = 3.0 / 4;
   static constexpr double a21 = 1.0 / 2, a32 = 3.0 / 4;
