@@ -44,7 +44,6 @@ add_library(ehs_core
   ehs/core/sim/sim_config.cpp
   ehs/core/sim/sensor.cpp
   ehs/core/sim/scenario.cpp
-  ehs/core/sim/make_controller.cpp
   ehs/core/sim/run.cpp
   ehs/core/sim/uncertainty.cpp
   ehs/core/analysis/metrics.cpp

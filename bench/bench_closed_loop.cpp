@@ -30,7 +30,7 @@ void BM_PlantDerivatives(benchmark::State& st) {
 BENCHMARK(BM_PlantDerivatives);
 
 void BM_ControllerEvaluate(benchmark::State& st) {
-  const ehs::RobustNnBackstepping c(kPaper.controller);
+  const ehs::RobustNnBackstepping c(kPaper.config<ehs::RobustNnConfig>(), kPaper.nominal());
   ehs::Measurement m{0.01, 0.001, 1e5};
   const ehs::ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
   ehs::RobustNnBackstepping::StateVector xc{-2.0}, dxc{};
@@ -44,7 +44,7 @@ void BM_ControllerEvaluate(benchmark::State& st) {
 BENCHMARK(BM_ControllerEvaluate);
 
 void BM_ControllerUpdate(benchmark::State& st) {
-  ehs::RobustNnBackstepping c(kPaper.controller);
+  ehs::RobustNnBackstepping c(kPaper.config<ehs::RobustNnConfig>(), kPaper.nominal());
   ehs::Measurement m{0.01, 0.001, 1e5};
   const ehs::ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
   for (auto _ : st) {
@@ -59,7 +59,7 @@ using X = Sys::X;
 
 struct Fixture {
   ehs::Actuator plant{kPaper.plant};
-  ehs::RobustNnBackstepping ctrl{kPaper.controller};
+  ehs::RobustNnBackstepping ctrl{kPaper.config<ehs::RobustNnConfig>(), kPaper.nominal()};
   ehs::Sinusoid ref{kPaper.reference.sinusoid()};
   Sys sys{&plant, &ctrl, &ref};
 };

@@ -342,13 +342,10 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
 
 // ------------------------------------------------------------------------------ catalogue
 
-// One line per controller; the names come from the schema's controller.type choices, so a
-// new controller is listed as soon as the schema knows it.
+// One line per controller, from the registry (ehs/core/control/registry.hpp).
 py::dict controllers() {
   py::dict out;
-  for (const auto c : io::find_field("controller", "type")->choices) {
-    out[py::str(std::string(c))] = std::string(describe(parse_controller_type(c)));
-  }
+  for (const auto& info : kControllerInfos) out[py::str(std::string(info.name))] = std::string(info.description);
   return out;
 }
 

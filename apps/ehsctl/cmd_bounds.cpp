@@ -83,22 +83,22 @@ int bounds(BoundsOptions o) {
   }
   ehs::TheoremNumbers n;
   try {
-    n = ehs::theorem1_numbers(s.controller, s.plant, o.bounds);
+    n = ehs::theorem1_numbers(s.config<ehs::RobustNnConfig>(), s.plant, o.bounds);
     if (kappa_max) {
       if (!(n.kappa_z_max > 0.0)) {
         print_bad_input("bounds", fmt::format("--kappa-z max: k_z = {} leaves no positive kappa_z "
                                               "(k_z - k_n eps_bar^2 - k_n k_w^2 w_bar^4/16 = {:.4g})",
-                                              s.controller.k_z, n.kappa_z_max));
+                                              s.config<ehs::RobustNnConfig>().k_z, n.kappa_z_max));
         return kBadInput;
       }
       o.bounds.kappa_z = n.kappa_z_max;
-      n = ehs::theorem1_numbers(s.controller, s.plant, o.bounds);
+      n = ehs::theorem1_numbers(s.config<ehs::RobustNnConfig>(), s.plant, o.bounds);
     }
   } catch (const std::invalid_argument& e) {
     print_bad_input("bounds", flag_names(e.what()));
     return kBadInput;
   }
-  const auto& c = s.controller;
+  const auto& c = s.config<ehs::RobustNnConfig>();
   const auto& b = o.bounds;
   fmt::print("Theorem 1 of the paper, in numbers (eqs. 29-48; SI units, see ehs/core/analysis/stability.hpp)\n");
   fmt::print("  gains: k_e = {}, k_r = {}, k_z = {}, gamma_w = {}, k_w = {}, eps_r = {}, eps_z = {}\n", c.k_e, c.k_r,
@@ -133,7 +133,7 @@ int bounds(BoundsOptions o) {
   ehs::Scenario r = s;
   r.sim.output_interval_s = r.sim.dt_s;
   const ehs::Actuator plant(r.plant);
-  const ehs::RobustNnBackstepping ctrl(r.controller);
+  const ehs::RobustNnBackstepping ctrl(r.config<ehs::RobustNnConfig>(), r.nominal());
   TermsSink sink{plant, ctrl, 0.5 * r.sim.duration_s};
   const auto out = ehs::run_scenario(r, sink);
   const double T = out.sim.t_end_s;

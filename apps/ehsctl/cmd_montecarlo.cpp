@@ -92,7 +92,7 @@ int montecarlo(const MonteCarloCliOptions& o) {
   }
   if (!o.quiet) {
     fmt::print("ehsctl montecarlo: {} runs of {} ({}), seed {}, {} failed, {:.2f} s\n", r.runs, s->name,
-               s->controller.nn_enabled ? "with NN" : "without NN", *seed, r.failed, r.wall_time_s);
+               s->config<ehs::RobustNnConfig>().nn_enabled ? "with NN" : "without NN", *seed, r.failed, r.wall_time_s);
     fmt::print("| metric | runs | mean | std | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|---|\n");
     for (const auto& st : r.stats) {
       if (st.name == "t_end_s") continue;

@@ -39,7 +39,7 @@ void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
   const auto& m = c.outcome.metrics;
   const std::optional<double> paper = ehs::io::paper_window_error_m(s);
   fmt::print("ehsctl run: {} ({}{}), {} mode, dt = {} s{}\n", c.name, c.controller,
-             s.controller_type == ehs::ControllerType::robust_nn_backstepping && !s.controller.nn_enabled
+             s.controller_type.is<ehs::RobustNnBackstepping>() && !s.config<ehs::RobustNnConfig>().nn_enabled
                  ? ", without NN"
                  : "", ehs::to_string(s.sim.mode), s.sim.dt_s,
              s.sim.mode == ehs::SimMode::sampled ? fmt::format(", T_s = {} s", s.sim.sample_time_s)

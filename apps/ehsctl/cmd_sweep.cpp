@@ -69,7 +69,7 @@ int sweep(const SweepOptions& o) {
     if (!s) return kBadInput;
     // The sweep runs the paper's law with and without its NN term: another law would be
     // silently replaced, so it is refused.
-    if (s->controller_type != ehs::ControllerType::robust_nn_backstepping) {
+    if (!s->controller_type.is<ehs::RobustNnBackstepping>()) {
       print_bad_input("sweep", fmt::format("controller.type = \"{}\": sweep runs the paper's law "
                                            "(robust_nn_backstepping) with and without its NN term; compare runs "
                                            "other controllers side by side",

@@ -179,7 +179,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
                                   {"study", "montecarlo"},
                                   {"scenario", scenario.name},
                                   {"controller", std::string(to_string(scenario.controller_type))},
-                                  {"nn_enabled", scenario.controller.nn_enabled},
+                                  {"nn_enabled", scenario.config<RobustNnConfig>().nn_enabled},
                                   {"runs", o.runs},
                                   {"failed_runs", r.failed},
                                   {"seed", o.seed},

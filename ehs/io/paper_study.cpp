@@ -12,7 +12,7 @@ std::optional<double> paper_window_error_m(const Scenario& scenario) {
                                                             "initial_state", "load", "sensor"};
   static constexpr std::array<std::string_view, 1> kCase = {"controller.nn_enabled"};
   if (!same_values(scenario, paper_scenario(true), kStudy, kCase)) return std::nullopt;
-  return scenario.controller.nn_enabled ? kPaperWindowErrorProposedM : kPaperWindowErrorWithoutNnM;
+  return scenario.config<RobustNnConfig>().nn_enabled ? kPaperWindowErrorProposedM : kPaperWindowErrorWithoutNnM;
 }
 
 }  // namespace ehs::io

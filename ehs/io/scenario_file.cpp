@@ -456,14 +456,6 @@ class Builder {
   }
 
   Scenario finish() {
-    // The controller's assumptions follow the plant unless the user set them (DESIGN.md §8:
-    // the controller knows the nominal plant).
-    if (set_keys_.count("controller.supply_pressure_pa") == 0) {
-      scenario_.controller.supply_pressure_pa = scenario_.plant.supply_pressure_pa;
-    }
-    if (set_keys_.count("controller.valve_law") == 0) {
-      scenario_.controller.valve_law = scenario_.plant.valve_law;
-    }
     if (scenario_.reference.type == ReferenceType::csv && !scenario_.reference.file.empty()) load_reference_table();
     {
       // Values are checked even when some keys were rejected above (those keep their
@@ -659,7 +651,6 @@ class Builder {
       }
     }
     f->set(scenario_, value);
-    set_keys_.insert(full);
     where_set_[full] = where;
   }
 
@@ -667,7 +658,6 @@ class Builder {
   std::filesystem::path base_dir_;
   bool table_failed_ = false;
   Scenario scenario_;
-  std::set<std::string> set_keys_;
   std::map<std::string, std::string> where_set_;
   std::map<std::string, long> override_order_;
   std::vector<Diagnostic> diagnostics_;

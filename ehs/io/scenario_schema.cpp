@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <optional>
+
+#include "ehs/core/parameters.hpp"
 
 #include "ehs/core/validation.hpp"
 
@@ -68,6 +72,136 @@ FieldSpec enum_choice(std::string_view section, std::string_view key, std::strin
       [access, parse](Scenario& s, const FieldValue& v) { access(s) = parse(std::get<std::string>(v)); });
 }
 
+// A member reached by a path of member pointers: follow(o, &T::a, &A::b) is o.a.b.
+template <class Obj, class P, class... Ps>
+auto& follow(Obj& o, P p, Ps... ps) {
+  if constexpr (sizeof...(Ps) == 0) {
+    return o.*p;
+  } else {
+    return follow(o.*p, ps...);
+  }
+}
+
+// Adds a field; a key declared twice (a reference key that several kinds share) keeps the first
+// declaration's text and getter, and its setter then sets both.
+void add_field(std::vector<FieldSpec>& fields, FieldSpec f) {
+  for (auto& g : fields) {
+    if (g.section == f.section && g.key == f.key) {
+      g.set = [first = std::move(g.set), second = std::move(f.set)](Scenario& s, const FieldValue& v) {
+        first(s, v);
+        second(s, v);
+      };
+      return;
+    }
+  }
+  fields.push_back(std::move(f));
+}
+
+// The visitor of parameters.hpp: turns a struct's describe() into fields of the schema, each
+// reaching the struct in a Scenario through `access`.
+template <class T, class Access>
+class SchemaVisitor {
+ public:
+  using Names = std::initializer_list<std::string_view>;
+  SchemaVisitor(std::vector<FieldSpec>& fields, Access access) : fields_(fields), access_(access) {}
+
+  void section(std::string_view name) { section_ = name; }
+
+  template <class... Path>
+  void number(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
+              Path... path) {
+    const Access access = access_;
+    add_field(fields_, io::number(section_, key, unit, allowed, doc,
+                                  [access, path...](Scenario& s) -> double& { return follow(access(s), path...); }));
+  }
+
+  void flag(std::string_view key, std::string_view doc, bool T::*m) {
+    const Access access = access_;
+    FieldSpec f;
+    f.section = section_;
+    f.key = key;
+    f.kind = ValueKind::boolean;
+    f.unit = "-";
+    f.allowed = "true or false";
+    f.doc = doc;
+    f.get = [access, m](const Scenario& s) -> FieldValue { return access(const_cast<Scenario&>(s)).*m; };
+    f.set = [access, m](Scenario& s, const FieldValue& v) { access(s).*m = std::get<bool>(v); };
+    add_field(fields_, std::move(f));
+  }
+
+  template <class E, class Parse>
+  void choice(std::string_view key, std::string_view doc, Names names, E T::*m, Parse parse) {
+    const Access access = access_;
+    add_field(fields_, enum_choice(section_, key, doc, std::vector<std::string_view>(names),
+                                   [access, m](Scenario& s) -> E& { return access(s).*m; }, parse));
+  }
+
+  void numbers(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
+               std::vector<double> T::*m) {
+    const Access access = access_;
+    add_field(fields_, io::numbers(section_, key, unit, allowed, doc,
+                                   [access, m](Scenario& s) -> std::vector<double>& { return access(s).*m; }));
+  }
+
+  void text(std::string_view key, std::string_view allowed, std::string_view doc, std::string T::*m) {
+    const Access access = access_;
+    FieldSpec f;
+    f.section = section_;
+    f.key = key;
+    f.kind = ValueKind::text;
+    f.unit = "-";
+    f.allowed = allowed;
+    f.doc = doc;
+    f.get = [access, m](const Scenario& s) -> FieldValue { return access(const_cast<Scenario&>(s)).*m; };
+    f.set = [access, m](Scenario& s, const FieldValue& v) { access(s).*m = std::get<std::string>(v); };
+    add_field(fields_, std::move(f));
+  }
+
+  // An override of the nominal plant's value: reads as the value in force.
+  void number_or_plant(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
+                       std::optional<double> T::*m, double ActuatorParams::*plant) {
+    const Access access = access_;
+    FieldSpec f;
+    f.section = section_;
+    f.key = key;
+    f.kind = ValueKind::number;
+    f.unit = unit;
+    f.allowed = allowed;
+    f.doc = doc;
+    f.get = [access, m, plant](const Scenario& s) -> FieldValue {
+      return (access(const_cast<Scenario&>(s)).*m).value_or(s.nominal().*plant);
+    };
+    f.set = [access, m](Scenario& s, const FieldValue& v) { access(s).*m = std::get<double>(v); };
+    add_field(fields_, std::move(f));
+  }
+
+  template <class E, class Parse>
+  void choice_or_plant(std::string_view key, std::string_view doc, Names names, std::optional<E> T::*m,
+                       Parse parse, E ActuatorParams::*plant) {
+    const Access access = access_;
+    add_field(fields_, io::choice(section_, key, doc, std::vector<std::string_view>(names),
+                              [access, m, plant](const Scenario& s) -> FieldValue {
+                                return std::string(to_string((access(const_cast<Scenario&>(s)).*m).value_or(s.nominal().*plant)));
+                              },
+                              [access, m, parse](Scenario& s, const FieldValue& v) {
+                                access(s).*m = parse(std::get<std::string>(v));
+                              }));
+  }
+
+ private:
+  std::vector<FieldSpec>& fields_;
+  Access access_;
+  std::string_view section_;
+};
+
+// The fields of one parameter struct T, reached by `access` in a Scenario.
+template <class T, class Access>
+void describe_fields(std::vector<FieldSpec>& fields, Access access) {
+  static_assert(DescribedParameters<T>);
+  SchemaVisitor<T, Access> v(fields, access);
+  T::describe(v);
+}
+
 std::vector<FieldSpec> make_fields() {
   std::vector<FieldSpec> f;
   // ---- top level
@@ -83,28 +217,8 @@ std::vector<FieldSpec> make_fields() {
     name.set = [](Scenario& s, const FieldValue& v) { s.name = std::get<std::string>(v); };
     f.push_back(std::move(name));
   }
-  // ---- [plant]: eqs. (1)-(2), Table I
-  f.push_back(number("plant", "mass_kg", "kg", "> 0", "Load mass m (eq. 1).",
-                     [](Scenario& s) -> double& { return s.plant.mass_kg; }));
-  f.push_back(number("plant", "damping_n_s_m", "N·s/m", ">= 0", "Viscous damping b (eq. 1).",
-                     [](Scenario& s) -> double& { return s.plant.damping_n_s_m; }));
-  f.push_back(number("plant", "stiffness_n_m", "N/m", ">= 0", "Load spring constant k (eq. 1).",
-                     [](Scenario& s) -> double& { return s.plant.stiffness_n_m; }));
-  f.push_back(number("plant", "piston_area_m2", "m²", "> 0", "Piston area A_p (eqs. 1-2).",
-                     [](Scenario& s) -> double& { return s.plant.piston_area_m2; }));
-  f.push_back(number("plant", "load_force_n", "N", "finite", "Constant external load F_L (eq. 1).",
-                     [](Scenario& s) -> double& { return s.plant.load_force_n; }));
-  f.push_back(number("plant", "bulk_modulus_pa", "Pa", "> 0", "Effective bulk modulus β_e (eq. 2).",
-                     [](Scenario& s) -> double& { return s.plant.bulk_modulus_pa; }));
-  f.push_back(number("plant", "half_volume_m3", "m³", "> 0", "Half-volume of the cylinder V_t (eq. 2).",
-                     [](Scenario& s) -> double& { return s.plant.half_volume_m3; }));
-  f.push_back(number("plant", "leakage_m3_s_pa", "m³/(s·Pa)", ">= 0",
-                     "Total leakage coefficient C_tl (eq. 2).",
-                     [](Scenario& s) -> double& { return s.plant.leakage_m3_s_pa; }));
-  f.push_back(number("plant", "oil_density_kg_m3", "kg/m³", "> 0", "Oil density ρ (eq. 2).",
-                     [](Scenario& s) -> double& { return s.plant.oil_density_kg_m3; }));
-  f.push_back(number("plant", "supply_pressure_pa", "Pa", "> 0", "Supply pressure p_s (eq. 2); 40e5 = 40 bar.",
-                     [](Scenario& s) -> double& { return s.plant.supply_pressure_pa; }));
+  // ---- [plant] and [valve]: eqs. (1)-(2), (8), Table I
+  describe_fields<ActuatorParams>(f, [](Scenario& s) -> ActuatorParams& { return s.plant; });
   f.push_back(number("plant", "stroke_m", "m", "> 0",
                      "Piston stroke: y_d must stay in [0, stroke_m] over the horizon, or the scenario is refused.",
                      [](Scenario& s) -> double& { return s.stroke_m; }));
@@ -123,115 +237,22 @@ std::vector<FieldSpec> make_fields() {
                      [](Scenario& s) -> double& { return s.load.amplitude_n; }));
   f.push_back(number("load", "frequency_hz", "Hz", ">= 0", "Frequency of the sinusoidal load.",
                      [](Scenario& s) -> double& { return s.load.frequency_hz; }));
-  // ---- [valve]: the servo-valve and its saturation, eqs. (2), (8)
-  f.push_back(choice("valve", "law",
-                     "Load-flow law: \"signed\" = √(p_s − sgn(x_v)·p_L), flow reverses with the spool "
-                     "(DESIGN.md §1); \"unsigned\" = √(p_s − p_L), for the sensitivity study only.",
-                     {"signed", "unsigned"},
-                     [](const Scenario& s) -> FieldValue { return std::string(to_string(s.plant.valve_law)); },
-                     [](Scenario& s, const FieldValue& v) { s.plant.valve_law = parse_valve_law(std::get<std::string>(v)); }));
-  f.push_back(number("valve", "discharge_coeff", "-", "> 0", "Discharge coefficient C_d (eq. 2).",
-                     [](Scenario& s) -> double& { return s.plant.discharge_coeff; }));
-  f.push_back(number("valve", "area_gradient_m", "m", "> 0", "Area gradient of the spool ω (eq. 2).",
-                     [](Scenario& s) -> double& { return s.plant.area_gradient_m; }));
-  f.push_back(number("valve", "spool_lower_m", "m", "< 0", "Lower spool limit u_l of sat(u) (eq. 8).",
-                     [](Scenario& s) -> double& { return s.plant.spool.lower_m; }));
-  f.push_back(number("valve", "spool_upper_m", "m", "> 0", "Upper spool limit u_u of sat(u) (eq. 8).",
-                     [](Scenario& s) -> double& { return s.plant.spool.upper_m; }));
-  // ---- [controller]: eqs. (11)-(27)
-  f.push_back(enum_choice("controller", "type",
-                          "The control law (`ehsctl controllers`). [controller] holds the paper's gains; "
-                          "[pid], [backstepping] and [aux_backstepping] hold the others'.",
-                          {"robust_nn_backstepping", "robust_backstepping", "pid", "backstepping", "aux_backstepping"},
-                          [](Scenario& s) -> ControllerType& { return s.controller_type; }, parse_controller_type));
+  // ---- [controller], [pid], ...: the registry's controllers and their configurations
   {
-    FieldSpec nn;
-    nn.section = "controller";
-    nn.key = "nn_enabled";
-    nn.kind = ValueKind::boolean;
-    nn.unit = "-";
-    nn.allowed = "true or false";
-    nn.doc = "true: the NN compensator δ̂ = ŵ σ(z) of eq. (26) is on; false: the paper's \"without NN\" case.";
-    nn.get = [](const Scenario& s) -> FieldValue { return s.controller.nn_enabled; };
-    nn.set = [](Scenario& s, const FieldValue& v) { s.controller.nn_enabled = std::get<bool>(v); };
-    f.push_back(std::move(nn));
+    std::vector<std::string_view> names;
+    std::string sections;
+    for (const auto& info : kControllerInfos) names.push_back(info.name);
+    ControllerConfigs{}.for_each([&sections](const auto& c) {
+      sections.append(sections.empty() ? "[" : ", [").append(c.kSection).append("]");
+    });
+    static const std::string doc = "The control law (`ehsctl controllers`). Its gains are in the sections " + sections + ".";
+    f.push_back(enum_choice("controller", "type", doc, std::move(names),
+                            [](Scenario& s) -> ControllerType& { return s.controller_type; }, parse_controller_type));
   }
-  f.push_back(number("controller", "k_e", "1/s", "> 0", "Gain k_e of r = ė + k_e e (eq. 12).",
-                     [](Scenario& s) -> double& { return s.controller.k_e; }));
-  f.push_back(number("controller", "k_r", "Pa·s/m", "> 0", "Gain k_r of the virtual pressure p_Ld (eq. 18).",
-                     [](Scenario& s) -> double& { return s.controller.k_r; }));
-  f.push_back(number("controller", "k_z", "m/√Pa", "> 0", "Gain k_z of the control law (eq. 25).",
-                     [](Scenario& s) -> double& { return s.controller.k_z; }));
-  f.push_back(number("controller", "gamma_w", "m/(√Pa·s)", "> 0", "Adaptation gain γ_w (eq. 27).",
-                     [](Scenario& s) -> double& { return s.controller.gamma_w; }));
-  f.push_back(number("controller", "k_w", "-", "> 0", "Leakage gain k_w of the weight update (eq. 27).",
-                     [](Scenario& s) -> double& { return s.controller.k_w; }));
-  f.push_back(number("controller", "rho_r", "Pa", "> 0", "Bound ρ_r on |f_r| (eqs. 15, 18).",
-                     [](Scenario& s) -> double& { return s.controller.rho_r; }));
-  f.push_back(number("controller", "rho_z", "m·√Pa", "> 0", "Bound ρ_z on |f_z| (eqs. 22, 25).",
-                     [](Scenario& s) -> double& { return s.controller.rho_z; }));
-  f.push_back(number("controller", "eps_r", "Pa·m/s", "> 0", "ε_r of the robust term (eq. 18).",
-                     [](Scenario& s) -> double& { return s.controller.eps_r; }));
-  f.push_back(number("controller", "eps_z", "m·Pa^1.5", "> 0", "ε_z of the robust term (eq. 25).",
-                     [](Scenario& s) -> double& { return s.controller.eps_z; }));
-  f.push_back(number("controller", "xi", "(m/s)²", "> 0",
-                     "ξ of |r|_ξ = √(r² + ξ) − √ξ (eq. 18); not given by the paper (DESIGN.md §3).",
-                     [](Scenario& s) -> double& { return s.controller.xi; }));
-  f.push_back(number("controller", "sigma_input_scale_per_pa", "1/Pa", "> 0",
-                     "Input scale s of σ(z) = tanh(s·z) (eq. 26, DESIGN.md §7).",
-                     [](Scenario& s) -> double& { return s.controller.sigma_input_scale_per_pa; }));
-  f.push_back(number("controller", "weight_bound", "m·√Pa", "> 0, or inf",
-                     "Projection bound w̄ on |ŵ|; inf (the paper's) turns the projection off.",
-                     [](Scenario& s) -> double& { return s.controller.weight_bound; }));
-  f.push_back(number("controller", "w_hat_initial", "m·√Pa", "finite, |ŵ(0)| <= weight_bound",
-                     "Initial NN weight ŵ(0) (DESIGN.md §4).",
-                     [](Scenario& s) -> double& { return s.controller.w_hat_initial; }));
-  f.push_back(number("controller", "theta_floor_pa", "Pa", "> 0",
-                     "Floor on θ_z0's argument p_s − sgn(v)·p_L, keeps u finite (DESIGN.md §2).",
-                     [](Scenario& s) -> double& { return s.controller.theta_floor_pa; }));
-  f.push_back(number("controller", "supply_pressure_pa", "Pa", "> 0",
-                     "Supply pressure the controller assumes; defaults to plant.supply_pressure_pa.",
-                     [](Scenario& s) -> double& { return s.controller.supply_pressure_pa; }));
-  f.push_back(choice("controller", "valve_law",
-                     "Valve law the controller's θ_z0 assumes; defaults to valve.law.", {"signed", "unsigned"},
-                     [](const Scenario& s) -> FieldValue { return std::string(to_string(s.controller.valve_law)); },
-                     [](Scenario& s, const FieldValue& v) { s.controller.valve_law = parse_valve_law(std::get<std::string>(v)); }));
-  // ---- [pid]: ehs/core/control/pid.hpp
-  f.push_back(number("pid", "k_p", "m/m", ">= 0", "Proportional gain K_p.",
-                     [](Scenario& s) -> double& { return s.pid.k_p; }));
-  f.push_back(number("pid", "k_i", "1/s", ">= 0", "Integral gain K_i.",
-                     [](Scenario& s) -> double& { return s.pid.k_i; }));
-  f.push_back(number("pid", "k_d", "s", ">= 0", "Derivative gain K_d.",
-                     [](Scenario& s) -> double& { return s.pid.k_d; }));
-  f.push_back(number("pid", "derivative_filter_rad_s", "rad/s", "> 0; <= 1/sample_time_s in sampled mode",
-                     "Bandwidth N of the derivative filter K_d s/(1 + s/N).",
-                     [](Scenario& s) -> double& { return s.pid.derivative_filter_rad_s; }));
-  f.push_back(number("pid", "feedforward_s", "s", ">= 0", "Velocity feed-forward K_ff: u += K_ff·ẏ_d.",
-                     [](Scenario& s) -> double& { return s.pid.feedforward_s; }));
-  f.push_back(enum_choice("pid", "anti_windup",
-                          "\"back_calculation\": dx_I/dt += (sat v − v)/T_t; \"clamping\": no integration while "
-                          "it deepens saturation; \"none\".",
-                          {"back_calculation", "clamping", "none"},
-                          [](Scenario& s) -> AntiWindup& { return s.pid.anti_windup; }, parse_anti_windup));
-  f.push_back(number("pid", "tracking_time_s", "s", "> 0", "Back-calculation time constant T_t.",
-                     [](Scenario& s) -> double& { return s.pid.tracking_time_s; }));
-  // ---- [backstepping]: ehs/core/control/backstepping.hpp (also aux_backstepping's stages)
-  f.push_back(number("backstepping", "c1_per_s", "1/s", "> 0", "Position-stage gain c1.",
-                     [](Scenario& s) -> double& { return s.backstepping.c1_per_s; }));
-  f.push_back(number("backstepping", "c2_per_s", "1/s", "> 0", "Velocity-stage gain c2.",
-                     [](Scenario& s) -> double& { return s.backstepping.c2_per_s; }));
-  f.push_back(number("backstepping", "c3_per_s", "1/s", "> 0", "Pressure-stage gain c3.",
-                     [](Scenario& s) -> double& { return s.backstepping.c3_per_s; }));
-  f.push_back(number("backstepping", "theta_floor_pa", "Pa", "> 0",
-                     "Floor on p_s − sgn(u)·p_L in the valve gain, keeps u finite.",
-                     [](Scenario& s) -> double& { return s.backstepping.theta_floor_pa; }));
-  // ---- [aux_backstepping]: ehs/core/control/aux_backstepping.hpp
-  f.push_back(number("aux_backstepping", "c_lambda_per_s", "1/s", "> 0",
-                     "Decay rate c_λ of the auxiliary state λ.",
-                     [](Scenario& s) -> double& { return s.aux_backstepping.c_lambda_per_s; }));
-  f.push_back(number("aux_backstepping", "mu_pa", "Pa", "> 0, or inf",
-                     "|λ| from which Chen, Ge & Ren's boundedness term acts; inf (the default) turns it off.",
-                     [](Scenario& s) -> double& { return s.aux_backstepping.mu_pa; }));
+  for_each_type(ControllerConfigList{}, [&f](auto config) {
+    using C = typename decltype(config)::type;
+    describe_fields<C>(f, [](Scenario& s) -> C& { return s.config<C>(); });
+  });
   // ---- [reference]: y_d and its derivatives
   f.push_back(enum_choice("reference", "type",
                           "The reference y_d: \"sinusoid\" offset + amplitude·sin(2π f t + phase); \"multisine\" "
@@ -392,6 +413,15 @@ std::vector<FieldSpec> make_fields() {
                      "Length of the final window of e_F; 0: the reference's cycle (1/f; scurve: last move and "
                      "dwell; step: one dwell), or the last 10 % of the horizon when it has none.",
                      [](Scenario& s) -> double& { return s.final_cycle_s; }));
+  // Each section's keys together, sections in order of first appearance (a struct's
+  // describe() may declare keys of several sections).
+  std::vector<std::string_view> order;
+  for (const auto& x : f) {
+    if (std::find(order.begin(), order.end(), x.section) == order.end()) order.push_back(x.section);
+  }
+  std::stable_sort(f.begin(), f.end(), [&order](const FieldSpec& a, const FieldSpec& b) {
+    return std::find(order.begin(), order.end(), a.section) < std::find(order.begin(), order.end(), b.section);
+  });
   return f;
 }
 

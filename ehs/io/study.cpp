@@ -62,12 +62,12 @@ void commit_cases(std::vector<CaseRun>& runs, const std::filesystem::path& summa
 std::vector<Scenario> paper_cases(const Scenario& base) {
   Scenario with = base;
   with.name = "proposed";
-  with.controller_type = ControllerType::robust_nn_backstepping;
-  with.controller.nn_enabled = true;
+  with.controller_type = ControllerType::of<RobustNnBackstepping>();
+  with.config<RobustNnConfig>().nn_enabled = true;
   Scenario without = base;
   without.name = "without_nn";
-  without.controller_type = ControllerType::robust_nn_backstepping;
-  without.controller.nn_enabled = false;
+  without.controller_type = ControllerType::of<RobustNnBackstepping>();
+  without.config<RobustNnConfig>().nn_enabled = false;
   return {with, without};
 }
 

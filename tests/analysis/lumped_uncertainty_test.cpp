@@ -29,7 +29,7 @@ TEST(LumpedUncertainty, FrOfEq14SatisfiesEq13) {
   Scenario s = paper_scenario(true);
   s.plant.stiffness_n_m = 1500.0;  // exercise every term of (14)
   s.plant.load_force_n = 120.0;
-  s.controller.k_e = 3.0;
+  s.config<RobustNnConfig>().k_e = 3.0;
   const Actuator plant(s.plant);
   std::mt19937_64 rng(7);
   for (int i = 0; i < 2000; ++i) {
@@ -38,9 +38,9 @@ TEST(LumpedUncertainty, FrOfEq14SatisfiesEq13) {
     plant.derivatives(pt.x, pt.u_m, dx);
     const double e = pt.ref.y_m - pt.x.y_m;
     const double e_dot = pt.ref.dy_m_s - pt.x.v_m_s;
-    const double r_dot = (pt.ref.ddy_m_s2 - dx.dv_m_s2) + s.controller.k_e * e_dot;
+    const double r_dot = (pt.ref.ddy_m_s2 - dx.dv_m_s2) + s.config<RobustNnConfig>().k_e * e_dot;
     const double from_13 = s.plant.mass_kg / s.plant.piston_area_m2 * r_dot + e + pt.x.p_L_pa;
-    const double f_r = lumped_f_r(s.plant, s.controller, pt);
+    const double f_r = lumped_f_r(s.plant, s.config<RobustNnConfig>(), pt);
     EXPECT_NEAR(f_r, from_13, 1e-9 * (std::abs(from_13) + 1e3)) << i;
   }
 }
@@ -49,7 +49,7 @@ TEST(LumpedUncertainty, FrOfEq14SatisfiesEq13) {
 // ṗ_Ld is checked against a central difference of p_Ld(r(t)) along the exact derivatives.
 TEST(LumpedUncertainty, FzSatisfiesEq20AndPrintedFormDropsTheRobustTerm) {
   const Scenario s = paper_scenario(true);
-  const RobustNnBackstepping ctrl(s.controller);
+  const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
   const Actuator plant(s.plant);
   std::mt19937_64 rng(11);
   for (int i = 0; i < 2000; ++i) {
@@ -57,10 +57,10 @@ TEST(LumpedUncertainty, FzSatisfiesEq20AndPrintedFormDropsTheRobustTerm) {
     StateDerivative dx{};
     plant.derivatives(pt.x, pt.u_m, dx);
     const double e = pt.ref.y_m - pt.x.y_m;
-    const double r = pt.ref.dy_m_s - pt.x.v_m_s + s.controller.k_e * e;
+    const double r = pt.ref.dy_m_s - pt.x.v_m_s + s.config<RobustNnConfig>().k_e * e;
     const double p_Ld_rate = virtual_pressure_rate(plant, ctrl, pt);
     // Central difference of p_Ld(r) along ṙ: p_Ld(r + h ṙ) − p_Ld(r − h ṙ) over 2h.
-    const double r_dot = (pt.ref.ddy_m_s2 - dx.dv_m_s2) + s.controller.k_e * (pt.ref.dy_m_s - pt.x.v_m_s);
+    const double r_dot = (pt.ref.ddy_m_s2 - dx.dv_m_s2) + s.config<RobustNnConfig>().k_e * (pt.ref.dy_m_s - pt.x.v_m_s);
     // A step of 1e-10 m/s in r: far below the 2e-5 m/s width of the robust term's peak.
     const double h = 1e-10 / std::max(std::abs(r_dot), 1e-3);
     const double fd = (ctrl.virtual_pressure(r + h * r_dot) - ctrl.virtual_pressure(r - h * r_dot)) / (2 * h);
@@ -71,7 +71,7 @@ TEST(LumpedUncertainty, FzSatisfiesEq20AndPrintedFormDropsTheRobustTerm) {
     const double f_z = lumped_f_z(plant, ctrl, pt);
     EXPECT_NEAR(f_z, from_20, 1e-9 * (std::abs(from_20) + 1.0)) << i;
     // The printed (21) differs by θ_z3 · (p_Ld − k_r r), the robust part of (18).
-    const double robust = ctrl.virtual_pressure(r) - s.controller.k_r * r;
+    const double robust = ctrl.virtual_pressure(r) - s.config<RobustNnConfig>().k_r * r;
     EXPECT_NEAR(lumped_f_z_as_printed(plant, ctrl, pt) - f_z, theta_z3(s.plant) * robust,
                 1e-9 * (std::abs(f_z) + 1.0));
   }
@@ -84,8 +84,8 @@ TEST(LumpedUncertainty, FrAtThePapersPeakVelocityIsFarAboveRhoR) {
   ErrorSystemPoint pt;
   pt.ref = {0.028, 0.0154, 0.0, 0.0};
   pt.x = {0.028, 0.0154, 0.0};
-  EXPECT_NEAR(lumped_f_r(s.plant, s.controller, pt), 2200.0 * 0.0154 / 2.01e-4, 1e-6);
-  EXPECT_GT(lumped_f_r(s.plant, s.controller, pt), 40.0 * s.controller.rho_r);
+  EXPECT_NEAR(lumped_f_r(s.plant, s.config<RobustNnConfig>(), pt), 2200.0 * 0.0154 / 2.01e-4, 1e-6);
+  EXPECT_GT(lumped_f_r(s.plant, s.config<RobustNnConfig>(), pt), 40.0 * s.config<RobustNnConfig>().rho_r);
 }
 
 }  // namespace

@@ -10,9 +10,33 @@ namespace ehs {
 namespace {
 
 const RobustNnConfig kPaper{};  // Section V gains, ξ = 1e-6
+const ActuatorParams kPlant{};  // Table I: p_s = 40 bar, the signed valve law
+
+TEST(NominalPlant, PressureAndValveLawFollowThePlantUnlessOverridden) {
+  // θ_z0 at p_L = 0 is √p_s: √50e5 = 2236.0680 for a 50 bar plant, √40e5 = 2000 with the
+  // controller's own 40 bar.
+  ActuatorParams p50 = kPlant;
+  p50.supply_pressure_pa = 50e5;
+  p50.valve_law = ValveLaw::unsigned_load_pressure;
+  const RobustNnBackstepping follows(kPaper, p50);
+  EXPECT_EQ(follows.supply_pressure_pa(), 50e5);
+  EXPECT_EQ(follows.valve_law(), ValveLaw::unsigned_load_pressure);
+  EXPECT_NEAR(follows.theta_z0_for(1.0, 0.0), 2236.0679774997896, 1e-9);
+  // Unsigned law: p_s − p_L whatever the sign of v, √(50e5 − 1e6) = 2000.
+  EXPECT_NEAR(follows.theta_z0_for(-1.0, 1e6), 2000.0, 1e-9);
+  RobustNnConfig own = kPaper;
+  own.supply_pressure_pa = 40e5;
+  own.valve_law = ValveLaw::signed_load_pressure;
+  const RobustNnBackstepping overridden(own, p50);
+  EXPECT_NEAR(overridden.theta_z0_for(1.0, 0.0), 2000.0, 1e-12);
+  // Signed law, v < 0: √(40e5 + 1e6) = 2236.07.
+  EXPECT_NEAR(overridden.theta_z0_for(-1.0, 1e6), 2236.0679774997896, 1e-9);
+  own.supply_pressure_pa = -1.0;
+  EXPECT_THROW(RobustNnBackstepping(own, kPlant), std::invalid_argument);
+}
 
 TEST(VirtualPressure, Eq18ByHand) {
-  const RobustNnBackstepping c(kPaper);
+  const RobustNnBackstepping c(kPaper, kPlant);
   // r = 1e-3 m/s: |r|_ξ = 1e-3(√2 − 1) = 4.1421356e-4
   //   ρ_r|r|_ξ + ε_r = 4e3·4.1421356e-4 + 1e-3 = 1.6578542
   //   p_Ld = 8e7·1e-3 + 1.6e7·1e-3/1.6578542 = 80000 + 9651.0293 = 89651.0293 Pa
@@ -29,7 +53,7 @@ TEST(VirtualPressure, RobustTermPeaksNearZeroBecauseOfXi) {
   // g ≈ ρ_r² r/(ρ_r r²/(2√ξ) + ε_r), maximal where ρ_r r²/(2√ξ) = ε_r:
   //   r* = √(2√ξ ε_r/ρ_r) = √(2·1e-3·1e-3/4e3) = √5e-10 = 2.2361e-5 m/s
   //   g(r*) = ρ_r² r*/(2 ε_r) = 1.6e7·2.2361e-5/2e-3 = 1.7889e5 Pa   (≫ ρ_r = 4e3 Pa)
-  const RobustNnBackstepping c(kPaper);
+  const RobustNnBackstepping c(kPaper, kPlant);
   double best = 0.0, arg = 0.0;
   for (double lr = -8.0; lr <= -2.0; lr += 1e-4) {
     const double r = std::pow(10.0, lr);
@@ -41,7 +65,7 @@ TEST(VirtualPressure, RobustTermPeaksNearZeroBecauseOfXi) {
 }
 
 TEST(ControlLaw, Eq25ForAGivenState) {
-  const RobustNnBackstepping c(kPaper);
+  const RobustNnBackstepping c(kPaper, kPlant);
   // y = 10 mm, ẏ = 1 mm/s, p_L = 1e5 Pa; y_d = 12 mm, ẏ_d = 2 mm/s; ŵ = −2.
   const Measurement m{0.010, 0.001, 1e5};
   const ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
@@ -75,7 +99,7 @@ TEST(ControlLaw, Eq25ForAGivenState) {
 TEST(ControlLaw, Eq12WeighsThePositionErrorByKe) {
   RobustNnConfig cfg = kPaper;
   cfg.k_e = 2.5;
-  const RobustNnBackstepping c(cfg);
+  const RobustNnBackstepping c(cfg, kPlant);
   const Measurement m{0.010, 0.001, 1e5};
   const ReferenceSample ref{0.012, 0.002, 0.0, 0.0};
   ControlSignals s;
@@ -90,7 +114,7 @@ TEST(ControlLaw, Eq12WeighsThePositionErrorByKe) {
 
 TEST(ControlLaw, SignOfUFollowsTheBracket) {
   // DESIGN.md §2: θ_z0 > 0, so sgn(u) = sgn(v); with v < 0 the root uses p_s + p_L.
-  const RobustNnBackstepping c(kPaper);
+  const RobustNnBackstepping c(kPaper, kPlant);
   const Measurement m{0.02, 0.0, 1e6};  // y above y_d, high load pressure → v < 0
   const ReferenceSample ref{0.01, 0.0, 0.0, 0.0};
   ControlSignals s;
@@ -102,7 +126,7 @@ TEST(ControlLaw, SignOfUFollowsTheBracket) {
 }
 
 TEST(ControlLaw, ThetaFloorKeepsUFiniteBeyondSupplyPressure) {
-  const RobustNnBackstepping c(kPaper);
+  const RobustNnBackstepping c(kPaper, kPlant);
   // p_L = 2 p_s with v > 0: p_s − p_L < 0 → floored at 1 Pa → θ_z0 = 1.
   EXPECT_EQ(c.theta_z0_for(1.0, 80e5), 1.0);
   const Measurement m{0.0, 0.0, 80e5};
@@ -120,7 +144,7 @@ TEST(ControlLaw, ReciprocalFormMatchesEq25AsWritten) {
   for (const ValveLaw law : {ValveLaw::signed_load_pressure, ValveLaw::unsigned_load_pressure}) {
     RobustNnConfig cfg = kPaper;
     cfg.valve_law = law;
-    const RobustNnBackstepping c(cfg);
+    const RobustNnBackstepping c(cfg, kPlant);
     for (const double p_L : {-3e6, -1e5, 0.0, 2e4, 1e5, 3.9e6, 1e200}) {
       for (const double dy : {-0.02, -1e-4, 0.0, 3e-6, 0.01}) {
         const Measurement m{0.01, dy, p_L};
@@ -145,7 +169,7 @@ TEST(ControlLaw, AtVZeroTheSignedLawUsesTheSupplyPressureAlone) {
   // sgn v = 0: θ_z0 = √(p_s − 0·p_L) = √4e6 = 2000.
   RobustNnConfig cfg = kPaper;
   cfg.valve_law = ValveLaw::signed_load_pressure;
-  const RobustNnBackstepping c(cfg);
+  const RobustNnBackstepping c(cfg, kPlant);
   ControlSignals s;
   RobustNnBackstepping::StateVector dw{};
   c.evaluate({0.01, 0.0, 0.0}, {0.01, 0.0, 0.0, 0.0}, {-2.0}, dw, s);
@@ -157,7 +181,7 @@ TEST(ControlLaw, AtVZeroTheSignedLawUsesTheSupplyPressureAlone) {
 TEST(NeuralNetwork, OffMeansNoCompensationAndNoAdaptation) {
   RobustNnConfig cfg = kPaper;
   cfg.nn_enabled = false;
-  const RobustNnBackstepping c(cfg);
+  const RobustNnBackstepping c(cfg, kPlant);
   ControlSignals s;
   RobustNnBackstepping::StateVector dw{123.0};
   c.evaluate({0.010, 0.001, 1e5}, {0.012, 0.002, 0, 0}, {0.0}, dw, s);
@@ -170,7 +194,7 @@ TEST(NeuralNetwork, OffMeansNoCompensationAndNoAdaptation) {
 TEST(NeuralNetwork, ProjectionHoldsTheBound) {
   RobustNnConfig cfg = kPaper;
   cfg.weight_bound = 3.0;
-  const RobustNnBackstepping c(cfg);
+  const RobustNnBackstepping c(cfg, kPlant);
   // At ŵ = −3 an outward (more negative) rate is dropped; an inward one is kept.
   // raw rate (27) = −1e-4·(−0.9)(−1e5) − 1e-5·1e5·(−3) = −9 + 3 = −6 < 0: outward → 0
   EXPECT_EQ(c.weight_rate(-3.0, -0.9, -1e5), 0.0);
@@ -183,7 +207,7 @@ TEST(NeuralNetwork, ProjectionHoldsTheBound) {
 }
 
 TEST(Update, HoldsLastValidUOnNonFiniteMeasurement) {
-  RobustNnBackstepping c(kPaper);
+  RobustNnBackstepping c(kPaper, kPlant);
   const ReferenceSample ref{0.012, 0.002, 0, 0};
   const double u1 = c.update({0.010, 0.001, 1e5}, ref, 1e-3);
   const double w1 = c.w_hat();
@@ -223,13 +247,13 @@ TEST(Config, ValidateNamesTheField) {
   EXPECT_THROW(w.validate(), std::invalid_argument);
   RobustNnConfig x;
   x.xi = -1e-6;
-  EXPECT_THROW(RobustNnBackstepping{x}, std::invalid_argument);
+  EXPECT_THROW(RobustNnBackstepping(x, kPlant), std::invalid_argument);
 }
 
 // σ is computed as 1 − 2/(e^{2x} + 1) for speed; it must stay within a few ulps of tanh in
 // absolute terms over the whole range of z, and saturate to ±1 without NaN.
 TEST(RobustNnBackstepping, ActivationIsTanhToTheLastBits) {
-  const RobustNnBackstepping c{RobustNnConfig{}};
+  const RobustNnBackstepping c(RobustNnConfig{}, kPlant);
   for (double z = -2e6; z <= 2e6; z += 997.0) {
     EXPECT_NEAR(c.activation(z), std::tanh(1e-5 * z), 4e-16) << z;
   }

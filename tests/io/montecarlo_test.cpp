@@ -53,7 +53,7 @@ double field(const std::vector<std::string>& header, const std::vector<std::stri
 Scenario tiny_study() {
   Scenario s = paper_scenario(true);
   s.name = "montecarlo_test";
-  s.controller_type = ControllerType::backstepping;
+  s.controller_type = ControllerType::of<Backstepping>();
   s.sim.duration_s = 0.5;
   s.sim.integrator = Integrator::ros34pw2;
   s.windows.clear();

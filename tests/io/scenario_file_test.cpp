@@ -62,11 +62,20 @@ TEST(ScenarioFile, IntegersAreAcceptedForNumbers) {
 
 TEST(ScenarioFile, ControllerAssumptionsFollowThePlantUnlessSet) {
   const Scenario s = parse_scenario("[plant]\nsupply_pressure_pa = 1e7\n[valve]\nlaw = \"unsigned\"\n", "s");
-  EXPECT_EQ(s.controller.supply_pressure_pa, 1e7);
-  EXPECT_EQ(s.controller.valve_law, ValveLaw::unsigned_load_pressure);
+  EXPECT_FALSE(s.config<RobustNnConfig>().supply_pressure_pa.has_value());  // unset: the plant's
+  EXPECT_FALSE(s.config<RobustNnConfig>().valve_law.has_value());
+  const RobustNnBackstepping law(s.config<RobustNnConfig>(), s.nominal());
+  EXPECT_EQ(law.supply_pressure_pa(), 1e7);
+  EXPECT_EQ(law.valve_law(), ValveLaw::unsigned_load_pressure);
+  // The resolved scenario shows the value in force.
+  const std::string toml = to_toml(s);
+  const auto controller = toml.find("[controller]");
+  ASSERT_NE(controller, std::string::npos);
+  EXPECT_NE(toml.find("supply_pressure_pa = 1e+07", controller), std::string::npos) << toml;
   const Scenario t = parse_scenario("[plant]\nsupply_pressure_pa = 1e7\n[controller]\nsupply_pressure_pa = 9e6\n", "s");
   EXPECT_EQ(t.plant.supply_pressure_pa, 1e7);
-  EXPECT_EQ(t.controller.supply_pressure_pa, 9e6);
+  EXPECT_EQ(t.config<RobustNnConfig>().supply_pressure_pa, 9e6);
+  EXPECT_EQ(RobustNnBackstepping(t.config<RobustNnConfig>(), t.nominal()).supply_pressure_pa(), 9e6);
 }
 
 TEST(ScenarioFile, ToTomlRoundTripsExactly) {
@@ -74,8 +83,8 @@ TEST(ScenarioFile, ToTomlRoundTripsExactly) {
   s.name = "odd-values.1";
   s.plant.mass_kg = 1.0 / 3.0;
   s.plant.leakage_m3_s_pa = 2.5e-11;
-  s.controller.weight_bound = 12.5;
-  s.controller.nn_enabled = false;
+  s.config<RobustNnConfig>().weight_bound = 12.5;
+  s.config<RobustNnConfig>().nn_enabled = false;
   s.sim.mode = SimMode::sampled;
   s.windows = {{1.0, 2.0}, {0.1, 0.30000000000000004}};
   const Scenario back = parse_scenario(to_toml(s), "round-trip");
@@ -172,7 +181,7 @@ TEST(ScenarioFile, OverridesAreValidatedLikeTheFile) {
                                                              "metrics.windows_s=[[1,2]]", "name=\"x\""});
   EXPECT_EQ(s.plant.mass_kg, 5.0);  // the override wins over the file
   EXPECT_EQ(s.sim.mode, SimMode::sampled);
-  EXPECT_FALSE(s.controller.nn_enabled);
+  EXPECT_FALSE(s.config<RobustNnConfig>().nn_enabled);
   EXPECT_EQ(s.windows.at(0).t1_s, 2.0);
   EXPECT_EQ(s.name, "x");
   const auto d = diagnostics_of("[plant]\nmass_kg = 4.0\n", {"plant.mass_kg=-1", "plant.mas_kg=1", "nodot", "=3"});
@@ -270,8 +279,8 @@ TEST(ScenarioFile, NewSectionsParse) {
       "[load]\ntype = \"step\"\nstep_n = 150\nstep_time_s = 10\n"
       "[simulation]\nmode = \"sampled\"\n[sensor]\nquantum_y_m = 1e-6\ndelay_samples = 1\n",
       "new.toml");
-  EXPECT_EQ(s.controller_type, ControllerType::aux_backstepping);
-  EXPECT_EQ(s.pid.anti_windup, AntiWindup::clamping);
+  EXPECT_EQ(s.controller_type, ControllerType::of<AuxBackstepping>());
+  EXPECT_EQ(s.config<PidConfig>().anti_windup, AntiWindup::clamping);
   EXPECT_EQ(s.reference.frequencies_hz, (std::vector<double>{0.2, 1.0}));  // the integer 1 is read as 1.0
   EXPECT_EQ(s.load.step_n, 150.0);
   EXPECT_EQ(s.sensor.delay_samples, 1.0);

@@ -13,8 +13,10 @@ namespace {
 constexpr double kCd = 0.62, kOmega = 2.04e-5, kRho = 850.0, kPs = 40e5;
 const SpoolLimits kLim{};
 
+// The plant's valve (Actuator::valve_flow calls ValveModel::flow; the controllers' gains are
+// ValveModel::gain).
 double q(double x_v, double p_L, ValveLaw law = ValveLaw::signed_load_pressure) {
-  return valve_flow(x_v, p_L, kPs, kCd, kOmega, kRho, law);
+  return ValveModel(kCd, kOmega, kRho, kPs, law, kLim).flow(x_v, p_L);
 }
 
 TEST(Saturation, ClampsToLimits) {
@@ -67,7 +69,7 @@ TEST(ValveLaw, ClampsBeyondSupplyPressureWithoutNaN) {
   EXPECT_EQ(q(5e-3, kPs), 0.0);
   EXPECT_EQ(q(5e-3, 2 * kPs), 0.0);
   EXPECT_EQ(q(-5e-3, -2 * kPs), 0.0);
-  EXPECT_EQ(pressure_drop_root(kPs, 1e9, 1.0), 0.0);
+  EXPECT_EQ(pressure_drop_root(kPs, 1e9, 1.0, ValveLaw::signed_load_pressure), 0.0);
   // Aiding direction stays finite and positive.
   EXPECT_TRUE(std::isfinite(q(5e-3, -2 * kPs)));
   EXPECT_GT(q(5e-3, -2 * kPs), 0.0);
@@ -87,6 +89,21 @@ TEST(ValveLaw, ParsesNames) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("signed, unsigned"), std::string::npos) << e.what();
   }
+}
+
+TEST(ValveModel, GainIsFlowPerSpoolWithTheFloorOnTheRoot) {
+  const ValveModel v(kCd, kOmega, kRho, kPs, ValveLaw::signed_load_pressure, kLim);
+  // Q/x_v = C_d ω √((p_s − sgn(x_v) p_L)/ρ) away from the floor.
+  for (const double p_L : {-2e6, 0.0, 1e6, 3.5e6}) {
+    for (const double x : {-4e-3, 2e-3}) {
+      EXPECT_NEAR(v.gain(p_L, x > 0 ? 1.0 : -1.0, 1.0), q(x, p_L) / x, 1e-15) << p_L << " " << x;
+    }
+  }
+  // At |p_L| ≥ p_s against the spool the plant's root is 0; a controller's floor keeps it > 0:
+  // floor 1 Pa → gain C_d ω √(1/ρ).
+  EXPECT_EQ(v.root(5e6, 1.0), 0.0);
+  EXPECT_NEAR(v.gain(5e6, 1.0, 1.0), kCd * kOmega / std::sqrt(kRho), 1e-20);
+  EXPECT_NEAR(v.root(5e6, 1.0, 1e4), 100.0, 1e-12);
 }
 
 }  // namespace

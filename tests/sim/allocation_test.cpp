@@ -130,9 +130,9 @@ TEST(Allocations, NoneForEveryControllerReferenceAndSensor) {
 
 TEST(Allocations, NoneInEveryUpdate) {
   const Scenario s = paper_scenario(true);
-  Pid pid(s.pid, s.plant.spool);
-  Backstepping bs(s.backstepping, s.plant);
-  AuxBackstepping aux(s.backstepping, s.aux_backstepping, s.plant);
+  Pid pid(s.config<PidConfig>(), s.plant.spool);
+  Backstepping bs(s.config<BacksteppingConfig>(), s.plant);
+  AuxBackstepping aux(s.config<BacksteppingConfig>(), s.config<AuxBacksteppingConfig>(), s.plant);
   const Sinusoid ref(SinusoidParams{});
   CountingScope scope;
   for (int i = 0; i < 10000; ++i) {
@@ -145,7 +145,7 @@ TEST(Allocations, NoneInEveryUpdate) {
 }
 
 TEST(Allocations, NoneInUpdate) {
-  RobustNnBackstepping ctrl(paper_scenario(true).controller);
+  RobustNnBackstepping ctrl(paper_scenario(true).config<RobustNnConfig>(), paper_scenario(true).nominal());
   const Sinusoid ref(SinusoidParams{});
   CountingScope scope;
   for (int i = 0; i < 100000; ++i) (void)ctrl.update({0.01, 0.0, 1e5}, ref.sample(1e-4 * i), 1e-4);

@@ -147,7 +147,7 @@ TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
     std::size_t in_window = 0;
     auto count = [&in_window](const Sample& x) { in_window += (x.t_s > 2.0 && x.t_s <= 3.0) ? 1u : 0u; };
     const Actuator plant(s.plant);
-    const RobustNnBackstepping ctrl(s.controller);
+    const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
     const Sinusoid ref(s.reference.sinusoid());
     const auto res = integrator == Integrator::dopri5 ? simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count)
                      : integrator == Integrator::bs3  ? simulate_continuous_bs3(plant, ctrl, ref, s.sim, count)
@@ -168,7 +168,7 @@ TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
 TEST(ClosedLoop, Ros34pw2IsNotHeldToTheFastPoles) {
   Scenario s = paper_for(6.0);
   const Actuator plant(s.plant);
-  const RobustNnBackstepping ctrl(s.controller);
+  const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
   const Sinusoid ref(s.reference.sinusoid());
   const auto none = [](const Sample&) {};
   const SimResult ros = simulate_continuous_ros34pw2(plant, ctrl, ref, s.sim, none);

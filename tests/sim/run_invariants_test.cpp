@@ -94,7 +94,7 @@ TEST(RunInvariants, ANonFiniteReferenceIsAFaultNamingTheSignal) {
 TEST(RunInvariants, AnOverflowingControllerIsAFault) {
   for (const auto mode : {SimMode::continuous, SimMode::sampled}) {
     Scenario s = short_paper(0.05, Integrator::rk4, mode);
-    s.controller.k_r = 1e300;
+    s.config<RobustNnConfig>().k_r = 1e300;
     Rows rows;
     const auto out = run_scenario(s, rows);
     EXPECT_EQ(out.sim.status, SimStatus::fault) << to_string(mode);

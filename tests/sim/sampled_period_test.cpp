@@ -38,7 +38,7 @@ TEST(SampledPeriod, EachUpdateAdvancesTheWeightByTheControlPeriod) {
   const Scenario s = sampled_paper_run(0.01, 1e-4);
   ASSERT_EQ(s.sim.substeps(), 10u);  // T_s = 10 dt
   const Actuator plant(s.plant, s.load);
-  RobustNnBackstepping ctrl(s.controller);
+  RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
   const Sinusoid ref(s.reference.sinusoid());
   std::vector<Update> updates;
   const std::size_t m = s.sim.substeps();
@@ -49,7 +49,7 @@ TEST(SampledPeriod, EachUpdateAdvancesTheWeightByTheControlPeriod) {
   ASSERT_EQ(updates.size(), 101u);  // t = 0, T_s, …, 0.01 s
 
   // The same law, evaluated by hand at each update's inputs.
-  const RobustNnBackstepping law(s.controller);
+  const RobustNnBackstepping law(s.config<RobustNnConfig>(), s.nominal());
   const double ts = s.sim.sample_time_s;
   double largest_step = 0.0;
   for (std::size_t k = 0; k + 1 < updates.size(); ++k) {
@@ -80,7 +80,7 @@ TEST(SampledPeriod, TheSampledWeightFollowsTheContinuousOne) {
   const Sinusoid ref(s.reference.sinusoid());
   // ŵ at every dt step of each loop: both report at n·dt.
   std::vector<double> w_sampled, w_continuous;
-  RobustNnBackstepping sampled_ctrl(s.controller);
+  RobustNnBackstepping sampled_ctrl(s.config<RobustNnConfig>(), s.nominal());
   const std::size_t m = s.sim.substeps();
   auto keep_sampled = [&](const Sample& x) {
     if (x.step % m == 0) w_sampled.push_back(x.w_hat);
@@ -89,7 +89,7 @@ TEST(SampledPeriod, TheSampledWeightFollowsTheContinuousOne) {
     if (x.step % m == 0) w_continuous.push_back(x.w_hat);
   };
   ASSERT_EQ(simulate_sampled(plant, sampled_ctrl, ref, s.sim, keep_sampled).status, SimStatus::ok);
-  const RobustNnBackstepping continuous_ctrl(c.controller);
+  const RobustNnBackstepping continuous_ctrl(c.config<RobustNnConfig>(), c.nominal());
   ASSERT_EQ(simulate_continuous(plant, continuous_ctrl, ref, c.sim, keep_continuous).status, SimStatus::ok);
   ASSERT_EQ(w_sampled.size(), w_continuous.size());
   ASSERT_EQ(w_sampled.size(), 10001u);

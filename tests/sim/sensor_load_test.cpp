@@ -87,7 +87,7 @@ TEST(Sensor, SampledRunIsReproducibleAndContinuousModeRefusesIt) {
   s.sim.mode = SimMode::sampled;
   s.sim.duration_s = 2.0;
   s.windows = {{1.0, 2.0}};
-  s.controller_type = ControllerType::pid;
+  s.controller_type = ControllerType::of<Pid>();
   NullSink sink;
   const auto clean = run_scenario(s, sink);
   s.sensor.noise_y_m = 2e-6;

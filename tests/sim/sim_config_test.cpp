@@ -60,8 +60,8 @@ TEST(Scenario, PaperScenarioIsValidAndWindowsAreChecked) {
   Scenario s = paper_scenario(true);
   EXPECT_NO_THROW(s.validate());
   EXPECT_EQ(s.name, "proposed");
-  EXPECT_TRUE(s.controller.nn_enabled);
-  EXPECT_FALSE(paper_scenario(false).controller.nn_enabled);
+  EXPECT_TRUE(s.config<RobustNnConfig>().nn_enabled);
+  EXPECT_FALSE(paper_scenario(false).config<RobustNnConfig>().nn_enabled);
   ASSERT_EQ(s.windows.size(), 1u);
   EXPECT_EQ(s.windows[0].t0_s, 22.0);
   s.windows.push_back({30.0, 41.0});

@@ -28,7 +28,7 @@ Scenario short_paper_run(double bound) {
   Scenario s = paper_scenario(true);
   s.sim.duration_s = kDuration;
   s.windows.clear();
-  s.controller.weight_bound = bound;
+  s.config<RobustNnConfig>().weight_bound = bound;
   return s;
 }
 
@@ -42,7 +42,7 @@ struct WeightRange {
 WeightRange run_continuous(Integrator integrator, double bound) {
   const Scenario s = short_paper_run(bound);
   const Actuator plant(s.plant, s.load);
-  const RobustNnBackstepping ctrl(s.controller);
+  const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
   const Sinusoid ref(s.reference.sinusoid());
   WeightRange range;
   double t_prev = 0.0;
@@ -73,7 +73,7 @@ WeightRange run_sampled(double bound) {
   s.sim.mode = SimMode::sampled;
   s.sim.sample_time_s = 1e-4;
   const Actuator plant(s.plant, s.load);
-  RobustNnBackstepping ctrl(s.controller);
+  RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
   const Sinusoid ref(s.reference.sinusoid());
   WeightRange range;
   const std::size_t m = s.sim.substeps();

@@ -30,17 +30,40 @@
 namespace ehs {
 
 struct AuxBacksteppingConfig {
+  static constexpr std::string_view kSection = "aux_backstepping";
   double c_lambda_per_s = 50.0;  ///< c_λ [1/s], > 0.
   /// μ, where the boundedness term starts [Pa], > 0; inf (the default) turns it off.
   double mu_pa = std::numeric_limits<double>::infinity();
 
+  /// The scenario keys, parameters.hpp.
+  template <class V>
+  static void describe(V& v) {
+    using C = AuxBacksteppingConfig;
+    v.section(kSection);
+    v.number("c_lambda_per_s", "1/s", "> 0", "Decay rate c_λ of the auxiliary state λ.", &C::c_lambda_per_s);
+    v.number("mu_pa", "Pa", "> 0, or inf",
+             "|λ| from which Chen, Ge & Ren's boundedness term acts; inf (the default) turns it off.", &C::mu_pa);
+  }
   void validate(check::Problems& problems) const;
   void validate() const;
 };
 
 class AuxBackstepping : public SampledController<AuxBackstepping, 1> {
  public:
+  // ---- the registry's entry (registry.hpp)
   static constexpr std::string_view kName = "aux_backstepping";
+  static constexpr std::string_view kDescription =
+      "backstepping with an auxiliary system driven by the saturation excess (Chen, Ge & Ren 2011)";
+  /// The stage gains are [backstepping]'s, shared with plain backstepping.
+  using Configs = TypeList<BacksteppingConfig, AuxBacksteppingConfig>;
+  static constexpr bool kUsesNominalPlant = true;
+  /// λ, a pressure that reaches about 1.6e5 Pa on the paper run: scaled as p_L.
+  static constexpr std::array<StateInfo, 1> kStates{{{"lambda", "Pa", 1e5}}};
+  template <class Setup>
+  static AuxBackstepping make(const Setup& setup) {
+    return AuxBackstepping(setup.template config<BacksteppingConfig>(), setup.template config<AuxBacksteppingConfig>(),
+                           setup.nominal());
+  }
 
   /// The stage gains c₁…c₃ are `stages`' (shared with plain backstepping, so the two differ
   /// only by the auxiliary system); `spool` is the valve's limits.

@@ -20,8 +20,8 @@ BacksteppingModel::BacksteppingModel(const BacksteppingConfig& config, const Act
     : c_(config), p_(nominal) {
   c_.validate();
   p_.validate();
+  valve_ = valve_model(p_);
   k_h_ = 4.0 * p_.bulk_modulus_pa / p_.half_volume_m3;
-  flow_gain_ = p_.discharge_coeff * p_.area_gradient_m / std::sqrt(p_.oil_density_kg_m3);
 }
 
 BacksteppingStages BacksteppingModel::stages(const Measurement& m, const ReferenceSample& ref) const noexcept {
@@ -55,14 +55,9 @@ double BacksteppingModel::demanded_flow(const Measurement& m, const Backstepping
   return wanted_rate / k_h_ + p_.piston_area_m2 * m.v_m_s + p_.leakage_m3_s_pa * m.p_L_pa;
 }
 
-double BacksteppingModel::valve_gain(double p_L_pa, double spool_sign) const noexcept {
-  const double s = p_.valve_law == ValveLaw::signed_load_pressure ? spool_sign : 1.0;
-  return flow_gain_ * std::sqrt(std::max(p_.supply_pressure_pa - s * p_L_pa, c_.theta_floor_pa));
-}
-
 double BacksteppingModel::spool_for_flow(double q_m3_s, double p_L_pa, double& root_sqrt_pa) const noexcept {
   const double g = valve_gain(p_L_pa, sgn(q_m3_s));  // sgn(u) = sgn(q): g > 0
-  root_sqrt_pa = g / flow_gain_;
+  root_sqrt_pa = g / valve_.flow_gain();
   return q_m3_s / g;
 }
 

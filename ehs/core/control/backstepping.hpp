@@ -12,7 +12,7 @@
 ///   z₃ = p_L − α₂
 ///   g u = (α̇₂ − c₃ z₃ − (A_p/m) z₂)/K_h + A_p ẏ + C_tl p_L,   K_h = 4β_e/V_t
 /// with g = C_d ω √((p_s − sgn(u) p_L)/ρ) the valve gain of eq. (2) (sgn(u) = sgn of the
-/// right-hand side, as DESIGN.md §2 does for θ_z0, and the root's argument floored). Then
+/// right-hand side, as docs/design.md §2 does for θ_z0, and the root's argument floored). Then
 /// V = ½(z₁² + z₂² + z₃²) has V̇ = −c₁z₁² − c₂z₂² − c₃z₃² for the nominal plant without
 /// saturation. The derivatives are analytic:
 ///   α̇₁ = ÿ_d − c₁ ż₁,  ż₁ = ẏ − ẏ_d,  α̈₁ = y_d⁽³⁾ − c₁ (a − ÿ_d),  ż₂ = a − α̇₁
@@ -25,17 +25,22 @@
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/control/sampled_controller.hpp"
 #include "ehs/core/model/actuator.hpp"
+#include "ehs/core/util/type_list.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
 
 /// Gains c₁, c₂, c₃, tuned on the paper scenario (docs/comparison.md says how).
 struct BacksteppingConfig {
+  static constexpr std::string_view kSection = "backstepping";
   double c1_per_s = 20.0;     ///< c₁ [1/s], > 0.
   double c2_per_s = 200.0;    ///< c₂ [1/s], > 0.
   double c3_per_s = 2000.0;   ///< c₃ [1/s], > 0.
   double theta_floor_pa = 1.0;  ///< Floor on p_s − sgn(u) p_L in the valve gain [Pa], > 0.
 
+  /// The scenario keys, parameters.hpp.
+  template <class V>
+  static void describe(V& v);
   void validate(check::Problems& problems) const;
   void validate() const;
 };
@@ -70,18 +75,30 @@ class BacksteppingModel {
   /// K_h = 4β_e/V_t [Pa/m³].
   [[nodiscard]] double pressure_gain() const noexcept { return k_h_; }
   /// g/u: the valve's flow per metre of spool at p_L for a spool of sign s [m²/s].
-  [[nodiscard]] double valve_gain(double p_L_pa, double spool_sign) const noexcept;
+  [[nodiscard]] double valve_gain(double p_L_pa, double spool_sign) const noexcept {
+    return valve_.gain(p_L_pa, spool_sign, c_.theta_floor_pa);
+  }
 
  private:
   BacksteppingConfig c_;
   ActuatorParams p_;
+  ValveModel valve_;  // the nominal plant's
   double k_h_;
-  double flow_gain_;  // C_d ω / √ρ
 };
 
 class Backstepping : public SampledController<Backstepping, 0> {
  public:
+  // ---- the registry's entry (registry.hpp)
   static constexpr std::string_view kName = "backstepping";
+  static constexpr std::string_view kDescription =
+      "model-based backstepping with nominal parameters, saturation not seen (Kaddissi, Kenne & Saad 2007)";
+  using Configs = TypeList<BacksteppingConfig>;
+  static constexpr bool kUsesNominalPlant = true;
+  static constexpr std::array<StateInfo, 0> kStates{};
+  template <class Setup>
+  static Backstepping make(const Setup& setup) {
+    return Backstepping(setup.template config<BacksteppingConfig>(), setup.nominal());
+  }
 
   Backstepping(const BacksteppingConfig& config, const ActuatorParams& nominal);
 
@@ -96,5 +113,16 @@ class Backstepping : public SampledController<Backstepping, 0> {
 };
 
 static_assert(ContinuousController<Backstepping>);
+
+template <class V>
+void BacksteppingConfig::describe(V& v) {
+  using C = BacksteppingConfig;
+  v.section(kSection);  // also aux_backstepping's stages
+  v.number("c1_per_s", "1/s", "> 0", "Position-stage gain c1.", &C::c1_per_s);
+  v.number("c2_per_s", "1/s", "> 0", "Velocity-stage gain c2.", &C::c2_per_s);
+  v.number("c3_per_s", "1/s", "> 0", "Pressure-stage gain c3.", &C::c3_per_s);
+  v.number("theta_floor_pa", "Pa", "> 0", "Floor on p_s − sgn(u)·p_L in the valve gain, keeps u finite.",
+           &C::theta_floor_pa);
+}
 
 }  // namespace ehs

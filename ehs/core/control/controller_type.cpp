@@ -5,44 +5,53 @@
 
 namespace ehs {
 
-std::string_view to_string(ControllerType type) noexcept {
-  switch (type) {
-    case ControllerType::robust_nn_backstepping: return "robust_nn_backstepping";
-    case ControllerType::robust_backstepping: return "robust_backstepping";
-    case ControllerType::pid: return "pid";
-    case ControllerType::backstepping: return "backstepping";
-    case ControllerType::aux_backstepping: return "aux_backstepping";
-  }
-  return "robust_nn_backstepping";
-}
-
 ControllerType parse_controller_type(std::string_view name) {
   std::string names;
   for (const auto t : kAllControllers) {
-    if (to_string(t) == name) return t;
-    names.append(names.empty() ? "" : ", ").append(to_string(t));
+    if (t.name() == name) return t;
+    names.append(names.empty() ? "" : ", ").append(t.name());
   }
   throw std::invalid_argument("controller \"" + std::string(name) + "\": must be one of " + names);
 }
 
-std::string_view describe(ControllerType type) noexcept {
-  switch (type) {
-    case ControllerType::robust_nn_backstepping:
-      return "the paper's robust backstepping, eqs. (11)-(25), with the single-neuron NN saturation "
-             "compensator of eqs. (26)-(27)";
-    case ControllerType::robust_backstepping:
-      return "the paper's robust backstepping without the NN term (its \"without NN\" case)";
-    case ControllerType::pid:
-      return "PID with filtered derivative, velocity feed-forward and anti-windup (back-calculation, "
-             "clamping or none; Astrom & Hagglund 2006)";
-    case ControllerType::backstepping:
-      return "model-based backstepping with nominal parameters, saturation not seen (Kaddissi, Kenne "
-             "& Saad 2007)";
-    case ControllerType::aux_backstepping:
-      return "backstepping with an auxiliary system driven by the saturation excess (Chen, Ge & Ren "
-             "2011)";
+namespace {
+
+template <class... Es>
+AnyController make_by_index(std::size_t index, const ControllerSetup& setup, TypeList<Es...> /*registry*/) {
+  using Maker = AnyController (*)(const ControllerSetup&);
+  static constexpr Maker kMakers[] = {
+      [](const ControllerSetup& s) { return AnyController(std::in_place_type<LawOf<Es>>, Es::make(s)); }...};
+  return kMakers[index](setup);
+}
+
+template <class Entry>
+concept ChecksSampleTime = requires(const ControllerSetup& s, check::Problems& p) {
+  Entry::check_sample_time(s, 1.0, p);
+};
+
+template <class... Es>
+void check_sample_time_by_index(std::size_t index, const ControllerSetup& setup, double sample_time_s,
+                                check::Problems& problems, TypeList<Es...> /*registry*/) {
+  using Check = void (*)(const ControllerSetup&, double, check::Problems&);
+  static constexpr Check kChecks[] = {[](const ControllerSetup& s, double ts, check::Problems& p) {
+    if constexpr (ChecksSampleTime<Es>) Es::check_sample_time(s, ts, p);
+  }...};
+  kChecks[index](setup, sample_time_s, problems);
+}
+
+}  // namespace
+
+AnyController make_controller(ControllerType type, const ControllerConfigs& configs, const ActuatorParams& nominal) {
+  return make_by_index(type.index(), ControllerSetup{configs, nominal}, ControllerRegistry{});
+}
+
+void validate_controller(ControllerType type, const ControllerConfigs& configs, const ActuatorParams& nominal,
+                         double sample_time_s, check::Problems& problems) {
+  configs.for_each([&problems](const auto& c) { c.validate(problems); });
+  if (sample_time_s > 0.0) {
+    check_sample_time_by_index(type.index(), ControllerSetup{configs, nominal}, sample_time_s, problems,
+                               ControllerRegistry{});
   }
-  return "";
 }
 
 }  // namespace ehs

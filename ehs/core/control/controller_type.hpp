@@ -1,28 +1,177 @@
 #pragma once
-/// \file The controllers ehsctl offers, by the names scenarios, `ehsctl controllers` and
-/// `ehsctl compare --controllers` use.
+/// \file What the controller registry (registry.hpp) gives the rest of ehsctl: a controller
+/// by name (ControllerType), what each is (ControllerInfo), the configurations of all of them
+/// (ControllerConfigs, which a scenario holds), and the law itself (AnyController,
+/// make_controller).
 
 #include <array>
+#include <cstddef>
+#include <span>
 #include <string_view>
+#include <tuple>
+#include <utility>
+#include <variant>
+
+#include "ehs/core/control/registry.hpp"
+#include "ehs/core/model/actuator.hpp"
+#include "ehs/core/state_info.hpp"
+#include "ehs/core/util/type_list.hpp"
+#include "ehs/core/validation.hpp"
 
 namespace ehs {
 
-enum class ControllerType {
-  robust_nn_backstepping,  ///< The paper's, eqs. (11)-(27) (controller.nn_enabled as given).
-  robust_backstepping,     ///< The paper's without the NN term (nn_enabled forced false).
-  pid,                     ///< pid.hpp
-  backstepping,            ///< backstepping.hpp
-  aux_backstepping,        ///< aux_backstepping.hpp
+namespace detail {
+
+template <class List>
+struct RegistryTraits;
+template <class... Es>
+struct RegistryTraits<TypeList<Es...>> {
+  using Configs = RebindTypes<UniqueTypes, ConcatTypes<typename Es::Configs...>>;
 };
 
-inline constexpr std::array<ControllerType, 5> kAllControllers = {
-    ControllerType::robust_nn_backstepping, ControllerType::robust_backstepping, ControllerType::pid,
-    ControllerType::backstepping, ControllerType::aux_backstepping};
+template <class List>
+struct ConfigTuple;
+template <class... Cs>
+struct ConfigTuple<TypeList<Cs...>> {
+  using type = std::tuple<Cs...>;
+};
 
-[[nodiscard]] std::string_view to_string(ControllerType type) noexcept;
-/// The inverse of to_string(); throws std::invalid_argument listing the names.
+}  // namespace detail
+
+/// Every configuration struct a registered controller reads, each once, in registry order.
+using ControllerConfigList = typename detail::RegistryTraits<ControllerRegistry>::Configs;
+
+/// One of each configuration struct: the scenario's [controller], [pid], ... sections.
+class ControllerConfigs {
+ public:
+  template <class C>
+  [[nodiscard]] C& get() noexcept {
+    return std::get<C>(configs_);
+  }
+  template <class C>
+  [[nodiscard]] const C& get() const noexcept {
+    return std::get<C>(configs_);
+  }
+  /// f(config) for each, in registry order.
+  template <class F>
+  void for_each(F&& f) const {
+    std::apply([&f](const auto&... c) { (f(c), ...); }, configs_);
+  }
+
+ private:
+  typename detail::ConfigTuple<ControllerConfigList>::type configs_{};
+};
+
+/// What make() is given: the configurations and the plant the law may assume.
+struct ControllerSetup {
+  const ControllerConfigs& configs;
+  const ActuatorParams& nominal_plant;
+
+  template <class C>
+  [[nodiscard]] const C& config() const noexcept {
+    return configs.get<C>();
+  }
+  [[nodiscard]] const ActuatorParams& nominal() const noexcept { return nominal_plant; }
+};
+
+/// The law a registry entry makes.
+template <class Entry>
+using LawOf = decltype(Entry::make(std::declval<const ControllerSetup&>()));
+
+namespace detail {
+template <class List>
+struct LawVariant;
+template <class... Es>
+struct LawVariant<TypeList<Es...>> {
+  using type = RebindTypes<std::variant, UniqueTypes<LawOf<Es>...>>;
+};
+}  // namespace detail
+
+/// Any registered law, held by value: the loop is instantiated once per law, so inside it every
+/// call is static.
+using AnyController = typename detail::LawVariant<ControllerRegistry>::type;
+
+/// One registered controller, as `ehsctl controllers`, the Python module and the C API show it.
+struct ControllerInfo {
+  std::string_view name;
+  std::string_view description;
+  std::span<const std::string_view> sections;  ///< The scenario sections of its gains.
+  std::span<const StateInfo> states;           ///< Its law's continuous states.
+  bool uses_nominal_plant = false;
+};
+
+namespace detail {
+template <class Entry>
+struct EntrySections {
+  template <class... Cs>
+  static constexpr std::array<std::string_view, sizeof...(Cs)> of(TypeList<Cs...> /*configs*/) noexcept {
+    return {Cs::kSection...};
+  }
+  static constexpr auto value = of(typename Entry::Configs{});
+};
+
+template <class... Es>
+constexpr std::array<ControllerInfo, sizeof...(Es)> make_infos(TypeList<Es...> /*registry*/) noexcept {
+  return {ControllerInfo{Es::kName, Es::kDescription, std::span<const std::string_view>(EntrySections<Es>::value),
+                         std::span<const StateInfo>(LawOf<Es>::kStates), Es::kUsesNominalPlant}...};
+}
+}  // namespace detail
+
+/// Every registered controller, in registry order.
+inline constexpr std::array<ControllerInfo, ControllerRegistry::size> kControllerInfos =
+    detail::make_infos(ControllerRegistry{});
+
+/// A registered controller, by its place in the registry. The default is the first entry
+/// (the paper's law).
+class ControllerType {
+ public:
+  constexpr ControllerType() noexcept = default;
+  /// The entry E of the registry.
+  template <class Entry>
+  [[nodiscard]] static constexpr ControllerType of() noexcept {
+    constexpr std::size_t i = IndexOf<Entry, ControllerRegistry>::value;
+    static_assert(i < ControllerRegistry::size, "not a registered controller (registry.hpp)");
+    return ControllerType(i);
+  }
+  [[nodiscard]] constexpr std::size_t index() const noexcept { return index_; }
+  [[nodiscard]] constexpr const ControllerInfo& info() const noexcept { return kControllerInfos[index_]; }
+  [[nodiscard]] constexpr std::string_view name() const noexcept { return info().name; }
+  /// Whether this is the entry E.
+  template <class Entry>
+  [[nodiscard]] constexpr bool is() const noexcept {
+    return *this == of<Entry>();
+  }
+  friend constexpr bool operator==(ControllerType, ControllerType) noexcept = default;
+
+ private:
+  explicit constexpr ControllerType(std::size_t index) noexcept : index_(index) {}
+  friend constexpr std::array<ControllerType, ControllerRegistry::size> all_controller_types() noexcept;
+  std::size_t index_ = 0;
+};
+
+constexpr std::array<ControllerType, ControllerRegistry::size> all_controller_types() noexcept {
+  std::array<ControllerType, ControllerRegistry::size> out{};
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = ControllerType(i);
+  return out;
+}
+
+/// Every registered controller, in registry order.
+inline constexpr std::array<ControllerType, ControllerRegistry::size> kAllControllers = all_controller_types();
+
+[[nodiscard]] constexpr std::string_view to_string(ControllerType type) noexcept { return type.name(); }
+/// The controller of that name; throws std::invalid_argument listing the names.
 [[nodiscard]] ControllerType parse_controller_type(std::string_view name);
 /// One line on what the controller is, with its reference.
-[[nodiscard]] std::string_view describe(ControllerType type) noexcept;
+[[nodiscard]] constexpr std::string_view describe(ControllerType type) noexcept { return type.info().description; }
+
+/// The law `type` names, with its configuration from `configs` and, for a law that uses it,
+/// `nominal` as the plant it assumes. Throws std::invalid_argument for invalid gains.
+[[nodiscard]] AnyController make_controller(ControllerType type, const ControllerConfigs& configs,
+                                            const ActuatorParams& nominal);
+
+/// Validates every configuration, and what the chosen controller requires of sampled mode's
+/// period (sample_time_s > 0; 0 in continuous mode).
+void validate_controller(ControllerType type, const ControllerConfigs& configs, const ActuatorParams& nominal,
+                         double sample_time_s, check::Problems& problems);
 
 }  // namespace ehs

@@ -18,7 +18,8 @@
 
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/control/sampled_controller.hpp"
-#include "ehs/core/model/valve.hpp"
+#include "ehs/core/model/actuator.hpp"
+#include "ehs/core/util/type_list.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
@@ -35,6 +36,7 @@ enum class AntiWindup {
 
 /// Gains tuned on the paper scenario (docs/comparison.md says how).
 struct PidConfig {
+  static constexpr std::string_view kSection = "pid";
   double k_p = 75.0;              ///< Proportional gain K_p [m/m], ≥ 0.
   double k_i = 3000.0;            ///< Integral gain K_i [1/s], ≥ 0.
   double k_d = 0.0;               ///< Derivative gain K_d [s], ≥ 0 (tuning found no gain from it here).
@@ -45,13 +47,39 @@ struct PidConfig {
   AntiWindup anti_windup = AntiWindup::back_calculation;
   double tracking_time_s = 0.01;  ///< Back-calculation time constant T_t [s], > 0.
 
+  /// The scenario keys, parameters.hpp.
+  template <class V>
+  static void describe(V& v);
   void validate(check::Problems& problems) const;
   void validate() const;
 };
 
 class Pid : public SampledController<Pid, 2> {
  public:
+  // ---- the registry's entry (registry.hpp)
   static constexpr std::string_view kName = "pid";
+  static constexpr std::string_view kDescription =
+      "PID with filtered derivative, velocity feed-forward and anti-windup (back-calculation, clamping or none; "
+      "Astrom & Hagglund 2006)";
+  using Configs = TypeList<PidConfig>;
+  static constexpr bool kUsesNominalPlant = false;  ///< only the spool limits, which it must know
+  /// x_I (a part of the spool command) and x_f (a filtered error), both positions: scaled as y.
+  static constexpr std::array<StateInfo, 2> kStates{{{"x_I", "m", 0.01}, {"x_f", "m", 0.01}}};
+  template <class Setup>
+  static Pid make(const Setup& setup) {
+    return Pid(setup.template config<PidConfig>(), setup.nominal().spool);
+  }
+  /// In sampled mode the filter is advanced by explicit Euler over each period T_s: it needs
+  /// N·T_s ≤ 1.
+  template <class Setup>
+  static void check_sample_time(const Setup& setup, double sample_time_s, check::Problems& problems) {
+    const PidConfig& c = setup.template config<PidConfig>();
+    if (c.derivative_filter_rad_s * sample_time_s > 1.0) {
+      problems.add("pid.derivative_filter_rad_s", c.derivative_filter_rad_s,
+                   "must be <= 1/simulation.sample_time_s = " + check::format_value(1.0 / sample_time_s) +
+                       " in sampled mode (the filter is advanced by explicit Euler)");
+    }
+  }
 
   /// Validates `config` (throws std::invalid_argument); `spool` are the valve's limits.
   Pid(const PidConfig& config, const SpoolLimits& spool);
@@ -73,5 +101,22 @@ class Pid : public SampledController<Pid, 2> {
 };
 
 static_assert(ContinuousController<Pid>);
+
+template <class V>
+void PidConfig::describe(V& v) {
+  using C = PidConfig;
+  v.section(kSection);
+  v.number("k_p", "m/m", ">= 0", "Proportional gain K_p.", &C::k_p);
+  v.number("k_i", "1/s", ">= 0", "Integral gain K_i.", &C::k_i);
+  v.number("k_d", "s", ">= 0", "Derivative gain K_d.", &C::k_d);
+  v.number("derivative_filter_rad_s", "rad/s", "> 0; <= 1/sample_time_s in sampled mode",
+           "Bandwidth N of the derivative filter K_d s/(1 + s/N).", &C::derivative_filter_rad_s);
+  v.number("feedforward_s", "s", ">= 0", "Velocity feed-forward K_ff: u += K_ff·ẏ_d.", &C::feedforward_s);
+  v.choice("anti_windup",
+           "\"back_calculation\": dx_I/dt += (sat v − v)/T_t; \"clamping\": no integration while it deepens "
+           "saturation; \"none\".",
+           {"back_calculation", "clamping", "none"}, &C::anti_windup, parse_anti_windup);
+  v.number("tracking_time_s", "s", "> 0", "Back-calculation time constant T_t.", &C::tracking_time_s);
+}
 
 }  // namespace ehs

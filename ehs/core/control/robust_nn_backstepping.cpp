@@ -29,13 +29,17 @@ void RobustNnConfig::validate(check::Problems& problems) const {
                      check::format_value(weight_bound));
   }
   problems.positive("controller.theta_floor_pa", theta_floor_pa);
-  problems.positive("controller.supply_pressure_pa", supply_pressure_pa);
+  if (supply_pressure_pa) problems.positive("controller.supply_pressure_pa", *supply_pressure_pa);
 }
 
 void RobustNnConfig::validate() const { check::throw_if_invalid(*this); }
 
-RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config) : c_(config) {
+RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config, const ActuatorParams& nominal)
+    : c_(config),
+      supply_pressure_pa_(config.supply_pressure_pa.value_or(nominal.supply_pressure_pa)),
+      valve_law_(config.valve_law.value_or(nominal.valve_law)) {
   c_.validate();
+  nominal.validate();
   sqrt_xi_ = std::sqrt(c_.xi);
   rho_r2_ = c_.rho_r * c_.rho_r;
   rho_z2_ = c_.rho_z * c_.rho_z;

@@ -11,16 +11,22 @@
 ///   dŵ/dt = −γ_w σ z − k_w γ_w |z| ŵ                         (27)
 ///
 /// θ_z0 = √(p_s − sgn(u) p_L) > 0 makes sgn(u) = sgn(v), so θ_z0 is taken with sgn(v) and
-/// floored to keep u finite (DESIGN.md §2). The z multiplying σ in (27), and |z| there, stay
-/// in Pa; only σ's input is scaled by s_σ = 1e-5 /Pa (DESIGN.md §7).
+/// floored to keep u finite (docs/design.md §2). The z multiplying σ in (27), and |z| there,
+/// stay in Pa; only σ's input is scaled by s_σ = 1e-5 /Pa (docs/design.md §7). p_s and the
+/// valve law are the nominal plant's (what every model-based controller assumes), unless the
+/// configuration overrides them.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
+#include <string_view>
 
 #include "ehs/core/control/controller.hpp"
+#include "ehs/core/model/actuator.hpp"
+#include "ehs/core/util/type_list.hpp"
 #include "ehs/core/control/sampled_controller.hpp"
 #include "ehs/core/math/smooth_abs.hpp"
 
@@ -28,8 +34,10 @@
 
 namespace ehs {
 
-/// Gains and options of the paper's controller. Defaults are Section V's (DESIGN.md §8).
+/// Gains and options of the paper's controller. Defaults are Section V's (docs/design.md §8).
 struct RobustNnConfig {
+  static constexpr std::string_view kSection = "controller";
+
   double k_e = 1.0;        ///< k_e [1/s], > 0 (eq. 12).
   double k_r = 8e7;        ///< k_r [Pa·s/m], > 0 (eq. 18).
   double k_z = 1.5e-4;     ///< k_z [m·√Pa/Pa], > 0 (eq. 25).
@@ -39,16 +47,22 @@ struct RobustNnConfig {
   double rho_z = 1.0;      ///< Bound ρ_z on |f_z|, > 0, constant (eq. 22).
   double eps_r = 1e-3;     ///< ε_r, > 0 (eq. 18).
   double eps_z = 1e-6;     ///< ε_z, > 0 (eq. 25).
-  double xi = 1e-6;        ///< ξ of |r|_ξ [(m/s)²], > 0; not given by the paper (DESIGN.md §3).
+  double xi = 1e-6;        ///< ξ of |r|_ξ [(m/s)²], > 0; not given by the paper (docs/design.md §3).
   bool nn_enabled = true;  ///< false: δ̂ ≡ 0 and ŵ stays at its initial value (the paper's "without NN").
   double sigma_input_scale_per_pa = 1e-5;  ///< s_σ in σ = tanh(s_σ z) [1/Pa], > 0.
   /// Projection bound w̄ on |ŵ|; +inf (the paper's preset) disables the projection.
   double weight_bound = std::numeric_limits<double>::infinity();
-  double w_hat_initial = 0.0;  ///< ŵ(0), finite, |ŵ(0)| ≤ w̄ (DESIGN.md §4: 0).
-  /// Floor on θ_z0's argument p_s − sgn(v) p_L [Pa], > 0; keeps u finite (DESIGN.md §2).
+  double w_hat_initial = 0.0;  ///< ŵ(0), finite, |ŵ(0)| ≤ w̄ (docs/design.md §4: 0).
+  /// Floor on θ_z0's argument p_s − sgn(v) p_L [Pa], > 0; keeps u finite (docs/design.md §2).
   double theta_floor_pa = 1.0;
-  double supply_pressure_pa = 40e5;  ///< p_s the controller assumes [Pa], > 0.
-  ValveLaw valve_law = ValveLaw::signed_load_pressure;  ///< Form of θ_z0 (valve.hpp).
+  /// p_s the controller assumes [Pa], > 0; unset: the nominal plant's.
+  std::optional<double> supply_pressure_pa;
+  /// Form of θ_z0 (valve.hpp); unset: the nominal plant's.
+  std::optional<ValveLaw> valve_law;
+
+  /// The scenario keys, parameters.hpp.
+  template <class V>
+  static void describe(V& v);
 
   /// Records every problem (field, value, allowed range) in `problems`.
   void validate(check::Problems& problems) const;
@@ -60,12 +74,28 @@ struct RobustNnConfig {
 /// fault handling comes from SampledController. Its one state is ŵ.
 class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
  public:
+  // ---- the registry's entry (registry.hpp)
   static constexpr std::string_view kName = "robust_nn_backstepping";
+  static constexpr std::string_view kDescription =
+      "the paper's robust backstepping, eqs. (11)-(25), with the single-neuron NN saturation compensator of "
+      "eqs. (26)-(27)";
+  using Configs = TypeList<RobustNnConfig>;
+  static constexpr bool kUsesNominalPlant = true;  ///< p_s and the valve law, unless overridden
+  /// ŵ, which reaches about 8 m·√Pa on the paper run.
+  static constexpr std::array<StateInfo, 1> kStates{{{"w_hat", "m·√Pa", 1.0}}};
+  template <class Setup>
+  static RobustNnBackstepping make(const Setup& setup) {
+    return RobustNnBackstepping(setup.template config<RobustNnConfig>(), setup.nominal());
+  }
 
-  /// Validates `config` (throws std::invalid_argument).
-  explicit RobustNnBackstepping(const RobustNnConfig& config);
+  /// Validates `config` and `nominal` (throws std::invalid_argument). The law takes p_s and
+  /// the valve law from `nominal` where `config` does not override them.
+  RobustNnBackstepping(const RobustNnConfig& config, const ActuatorParams& nominal);
 
   [[nodiscard]] const RobustNnConfig& config() const noexcept { return c_; }
+  /// The p_s [Pa] and valve law in force (the override, or the nominal plant's).
+  [[nodiscard]] double supply_pressure_pa() const noexcept { return supply_pressure_pa_; }
+  [[nodiscard]] ValveLaw valve_law() const noexcept { return valve_law_; }
   [[nodiscard]] StateVector initial_state() const noexcept { return {c_.w_hat_initial}; }
 
   // ---- the equations, one function each ---------------------------------------------
@@ -80,7 +110,7 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   [[nodiscard]] double activation(double z_pa) const noexcept;
   /// dŵ/dt of eq. (27), with the projection onto |ŵ| ≤ w̄ when w̄ is finite.
   [[nodiscard]] double weight_rate(double w_hat, double sigma, double z_pa) const noexcept;
-  /// θ_z0 = √(max(p_s − sgn(v) p_L, floor)), DESIGN.md §2   [√Pa].
+  /// θ_z0 = √(max(p_s − sgn(v) p_L, floor)), docs/design.md §2   [√Pa].
   [[nodiscard]] double theta_z0_for(double v, double p_L_pa) const noexcept;
 
   /// Pure continuous-time law. Writes u and every intermediate signal to `out` and dŵ/dt to
@@ -96,6 +126,8 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
 
  private:
   RobustNnConfig c_;
+  double supply_pressure_pa_ = 0.0;
+  ValveLaw valve_law_ = ValveLaw::signed_load_pressure;
   double sqrt_xi_ = 0.0;   // √ξ
   double rho_r2_ = 0.0;    // ρ_r²
   double rho_z2_ = 0.0;    // ρ_z²
@@ -104,6 +136,22 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
 };
 
 static_assert(ContinuousController<RobustNnBackstepping>);
+
+/// The paper's law without the NN term, its "without NN" case: robust_nn_backstepping with
+/// controller.nn_enabled forced false. A registry entry of its own, with the same law.
+struct RobustBackstepping {
+  static constexpr std::string_view kName = "robust_backstepping";
+  static constexpr std::string_view kDescription =
+      "the paper's robust backstepping without the NN term (its \"without NN\" case)";
+  using Configs = TypeList<RobustNnConfig>;
+  static constexpr bool kUsesNominalPlant = true;
+  template <class Setup>
+  static RobustNnBackstepping make(const Setup& setup) {
+    RobustNnConfig c = setup.template config<RobustNnConfig>();
+    c.nn_enabled = false;
+    return RobustNnBackstepping(c, setup.nominal());
+  }
+};
 
 // ---- the law, inline: the closed loop evaluates it at every integrator stage, and a real-time
 // update() wants it in one piece. Across a translation unit g++ 12 also kept virtual_pressure()
@@ -143,8 +191,7 @@ inline double RobustNnBackstepping::weight_rate(double w_hat, double sigma, doub
 }
 
 inline double RobustNnBackstepping::theta_z0_for(double v, double p_L_pa) const noexcept {
-  const double s = c_.valve_law == ValveLaw::signed_load_pressure ? sgn(v) : 1.0;
-  return std::sqrt(std::max(c_.supply_pressure_pa - s * p_L_pa, c_.theta_floor_pa));
+  return pressure_drop_root(supply_pressure_pa_, p_L_pa, sgn(v), valve_law_, c_.theta_floor_pa);
 }
 
 inline void RobustNnBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref,
@@ -173,12 +220,12 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
     dxc[0] = 0.0;
   }
   // (25), ordered for latency: the loop's stages depend on each other, so what counts is the
-  // chain from the state to u. θ_z0 for v > 0 and for v < 0 (DESIGN.md §2) and their
+  // chain from the state to u. θ_z0 for v > 0 and for v < 0 (docs/design.md §2) and their
   // reciprocals depend on p_L alone, and the robust bracket on z alone: all of them are
   // formed while σ (an exp and a division) is being computed, and after σ only a product,
   // a sum, sgn v and a product remain. (The one-division form u = N/(D θ_z0) did fewer
   // divisions, but with two of them after σ; the 40 s runs measured it slower.)
-  const bool signed_law = c_.valve_law == ValveLaw::signed_load_pressure;
+  const bool signed_law = valve_law_ == ValveLaw::signed_load_pressure;
   const double th_pos = theta_z0_for(1.0, m.p_L_pa);
   const double th_neg = theta_z0_for(-1.0, m.p_L_pa);
   const double inv_th_pos = 1.0 / th_pos;
@@ -205,5 +252,38 @@ inline RobustNnBackstepping::StateVector RobustNnBackstepping::project(
   return {std::clamp(xc[0], -c_.weight_bound, c_.weight_bound)};
 }
 
+
+template <class V>
+void RobustNnConfig::describe(V& v) {
+  using C = RobustNnConfig;
+  v.section(kSection);  // eqs. (11)-(27)
+  v.flag("nn_enabled",
+         "true: the NN compensator δ̂ = ŵ σ(z) of eq. (26) is on; false: the paper's \"without NN\" case.",
+         &C::nn_enabled);
+  v.number("k_e", "1/s", "> 0", "Gain k_e of r = ė + k_e e (eq. 12).", &C::k_e);
+  v.number("k_r", "Pa·s/m", "> 0", "Gain k_r of the virtual pressure p_Ld (eq. 18).", &C::k_r);
+  v.number("k_z", "m/√Pa", "> 0", "Gain k_z of the control law (eq. 25).", &C::k_z);
+  v.number("gamma_w", "m/(√Pa·s)", "> 0", "Adaptation gain γ_w (eq. 27).", &C::gamma_w);
+  v.number("k_w", "-", "> 0", "Leakage gain k_w of the weight update (eq. 27).", &C::k_w);
+  v.number("rho_r", "Pa", "> 0", "Bound ρ_r on |f_r| (eqs. 15, 18).", &C::rho_r);
+  v.number("rho_z", "m·√Pa", "> 0", "Bound ρ_z on |f_z| (eqs. 22, 25).", &C::rho_z);
+  v.number("eps_r", "Pa·m/s", "> 0", "ε_r of the robust term (eq. 18).", &C::eps_r);
+  v.number("eps_z", "m·Pa^1.5", "> 0", "ε_z of the robust term (eq. 25).", &C::eps_z);
+  v.number("xi", "(m/s)²", "> 0",
+           "ξ of |r|_ξ = √(r² + ξ) − √ξ (eq. 18); not given by the paper (docs/design.md §3).", &C::xi);
+  v.number("sigma_input_scale_per_pa", "1/Pa", "> 0", "Input scale s of σ(z) = tanh(s·z) (eq. 26, docs/design.md §7).",
+           &C::sigma_input_scale_per_pa);
+  v.number("weight_bound", "m·√Pa", "> 0, or inf", "Projection bound w̄ on |ŵ|; inf (the paper's) turns the projection off.",
+           &C::weight_bound);
+  v.number("w_hat_initial", "m·√Pa", "finite, |ŵ(0)| <= weight_bound", "Initial NN weight ŵ(0) (docs/design.md §4).",
+           &C::w_hat_initial);
+  v.number("theta_floor_pa", "Pa", "> 0",
+           "Floor on θ_z0's argument p_s − sgn(v)·p_L, keeps u finite (docs/design.md §2).", &C::theta_floor_pa);
+  v.number_or_plant("supply_pressure_pa", "Pa", "> 0",
+                    "Supply pressure the controller assumes; unset: plant.supply_pressure_pa.",
+                    &C::supply_pressure_pa, &ActuatorParams::supply_pressure_pa);
+  v.choice_or_plant("valve_law", "Valve law the controller's θ_z0 assumes; unset: valve.law.", {"signed", "unsigned"},
+                    &C::valve_law, parse_valve_law, &ActuatorParams::valve_law);
+}
 
 }  // namespace ehs

@@ -36,7 +36,7 @@ Actuator::Actuator(const ActuatorParams& params, const LoadProfile& load) : p_(p
   load_.validate();
   inv_mass_ = 1.0 / p_.mass_kg;
   pressure_gain_ = 4.0 * p_.bulk_modulus_pa / p_.half_volume_m3;
-  flow_gain_ = p_.discharge_coeff * p_.area_gradient_m / std::sqrt(p_.oil_density_kg_m3);
+  valve_ = valve_model(p_);
 }
 
 double theta_z0(const ActuatorParams& p, double p_L_pa, double u_m) noexcept {

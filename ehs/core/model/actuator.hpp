@@ -11,7 +11,8 @@
 
 #include "ehs/core/model/load.hpp"
 #include "ehs/core/model/valve.hpp"
-
+#include "ehs/core/parameters.hpp"
+#include "ehs/core/state_info.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
@@ -31,7 +32,11 @@ struct ActuatorParams {
   double oil_density_kg_m3 = 850.0;      ///< Oil density ρ [kg/m³], > 0.
   double supply_pressure_pa = 40e5;      ///< Supply pressure p_s [Pa], > 0 (40 bar).
   SpoolLimits spool{};                   ///< Spool travel u_l < 0 < u_u [m] (±7.9 mm).
-  ValveLaw valve_law = ValveLaw::signed_load_pressure;  ///< DESIGN.md §1.
+  ValveLaw valve_law = ValveLaw::signed_load_pressure;  ///< docs/design.md §1.
+
+  /// The scenario keys ([plant] and [valve]), parameters.hpp.
+  template <class V>
+  static void describe(V& v);
 
   /// Records every problem (field, value, allowed range) in `problems`.
   void validate(check::Problems& problems) const;
@@ -39,7 +44,8 @@ struct ActuatorParams {
   void validate() const;
 };
 
-/// Plant state x = [y, ẏ, p_L].
+/// Plant state x = [y, ẏ, p_L]: the plant's own (Actuator::StateVector), and the outputs the
+/// controllers read (Measurement).
 struct State {
   double y_m = 0.0;       ///< Piston displacement y [m].
   double v_m_s = 0.0;     ///< Piston velocity ẏ [m/s].
@@ -54,14 +60,42 @@ struct StateDerivative {
 };
 
 /// The actuator: validated parameters plus the right-hand side of eqs. (1)-(2).
+///
+/// What the simulation loops ask of a plant (and what a richer plant, with valve dynamics or
+/// two chambers, provides in the same names): kNumStates, kStates (name, unit, error scale),
+/// StateVector, initial(), derivatives(t, x, u, dx/dt), measure() (y, ẏ, p_L as the
+/// controllers read them), sat() (the spool limits the recorder reports against) and
+/// position() (for the divergence test).
 class Actuator {
  public:
+  static constexpr std::size_t kNumStates = 3;
+  using StateVector = std::array<double, kNumStates>;
+  /// y, ẏ, p_L with the scales of their error control: 1 cm, 1 cm/s, 1 bar.
+  static constexpr std::array<StateInfo, kNumStates> kStates{
+      {{"y", "m", 0.01}, {"y_dot", "m/s", 0.01}, {"p_L", "Pa", 1e5}}};
+
   /// Validates `params` and `load` (throws std::invalid_argument) and precomputes constant
   /// groups. F_L(t) = load.force_n(t, params.load_force_n).
   explicit Actuator(const ActuatorParams& params, const LoadProfile& load = {});
 
   [[nodiscard]] const ActuatorParams& params() const noexcept { return p_; }
   [[nodiscard]] const LoadProfile& load() const noexcept { return load_; }
+  [[nodiscard]] const ValveModel& valve() const noexcept { return valve_; }
+
+  /// The state vector of a State, and back.
+  [[nodiscard]] static StateVector initial(const State& x0) noexcept { return {x0.y_m, x0.v_m_s, x0.p_L_pa}; }
+  [[nodiscard]] static State state(const StateVector& x) noexcept { return {x[0], x[1], x[2]}; }
+  /// The piston position y [m].
+  [[nodiscard]] static double position(const StateVector& x) noexcept { return x[0]; }
+
+  /// dx/dt at time t for a commanded spool u [m] (eqs. 1-2, with the load profile's F_L(t)).
+  void derivatives(double t_s, const StateVector& x, double u_m, StateVector& dxdt) const noexcept {
+    StateDerivative d;
+    derivatives(t_s, state(x), u_m, d);
+    dxdt[0] = d.dy_m_s;
+    dxdt[1] = d.dv_m_s2;
+    dxdt[2] = d.dp_L_pa_s;
+  }
 
   // The right-hand side is defined inline (below): the closed loop calls it at every
   // integrator stage, and across a translation unit the call and its spills were a tenth of
@@ -80,26 +114,26 @@ class Actuator {
   void derivatives_with_load(const State& x, double u_m, double load_force_n,
                              StateDerivative& dxdt) const noexcept;
 
-  /// Valve load flow Q(sat u, p_L) [m³/s] (DESIGN.md §1).
-  [[nodiscard]] double valve_flow(double u_m, double p_L_pa) const noexcept;
+  /// Valve load flow Q(sat u, p_L) [m³/s] (docs/design.md §1).
+  [[nodiscard]] double valve_flow(double u_m, double p_L_pa) const noexcept {
+    return valve_.flow(sat(u_m), p_L_pa);
+  }
 
   [[nodiscard]] double sat(double u_m) const noexcept { return ehs::sat(u_m, p_.spool); }
 
  private:
   ActuatorParams p_;
   LoadProfile load_;
+  ValveModel valve_;
   double inv_mass_;          // 1/m                    [1/kg]
   double pressure_gain_;     // 4 β_e / V_t            [Pa/m³]
-  double flow_gain_;         // C_d ω / √ρ             [m²/√(kg/m³)]
 };
 
-inline double Actuator::valve_flow(double u_m, double p_L_pa) const noexcept {
-  const double x_v = sat(u_m);
-  // Both roots depend on p_L alone, so they are taken without waiting for u (the end of the
-  // controller's chain); x_v's sign then picks one. At x_v = 0 either gives Q = 0.
-  const double root_pos = pressure_drop_root(p_.supply_pressure_pa, p_L_pa, 1.0, p_.valve_law);
-  const double root_neg = pressure_drop_root(p_.supply_pressure_pa, p_L_pa, -1.0, p_.valve_law);
-  return flow_gain_ * x_v * (x_v < 0.0 ? root_neg : root_pos);
+/// The valve law of the plant's parameters (the true plant's, or the nominal one a
+/// controller assumes).
+[[nodiscard]] inline ValveModel valve_model(const ActuatorParams& p) noexcept {
+  return ValveModel(p.discharge_coeff, p.area_gradient_m, p.oil_density_kg_m3, p.supply_pressure_pa, p.valve_law,
+                    p.spool);
 }
 
 inline void Actuator::derivatives_with_load(const State& x, double u_m, double load_force_n,
@@ -113,7 +147,7 @@ inline void Actuator::derivatives_with_load(const State& x, double u_m, double l
                                      p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa));
 }
 
-/// θ_z0(p_L, u) = √(p_s − sgn(u)·p_L), eq. (3) with the sign inside the root (DESIGN.md §2)
+/// θ_z0(p_L, u) = √(p_s − sgn(u)·p_L), eq. (3) with the sign inside the root (docs/design.md §2)
 /// [√Pa]. Clamped at 0 for |p_L| ≥ p_s.
 [[nodiscard]] double theta_z0(const ActuatorParams& p, double p_L_pa, double u_m) noexcept;
 /// θ_z1 = V_t √ρ / (4 β_e C_d ω), eq. (4)   [m²·√(kg/m³)/Pa].
@@ -135,5 +169,30 @@ inline void Actuator::derivatives_with_load(const State& x, double u_m, double l
 
 /// δ̄ = θ_z0(p_L, u)·(u − sat u), eq. (10).
 [[nodiscard]] double delta_bar(const ActuatorParams& p, double p_L_pa, double u_m) noexcept;
+
+template <class V>
+void ActuatorParams::describe(V& v) {
+  using P = ActuatorParams;
+  v.section("plant");  // eqs. (1)-(2), Table I
+  v.number("mass_kg", "kg", "> 0", "Load mass m (eq. 1).", &P::mass_kg);
+  v.number("damping_n_s_m", "N·s/m", ">= 0", "Viscous damping b (eq. 1).", &P::damping_n_s_m);
+  v.number("stiffness_n_m", "N/m", ">= 0", "Load spring constant k (eq. 1).", &P::stiffness_n_m);
+  v.number("piston_area_m2", "m²", "> 0", "Piston area A_p (eqs. 1-2).", &P::piston_area_m2);
+  v.number("load_force_n", "N", "finite", "Constant external load F_L (eq. 1).", &P::load_force_n);
+  v.number("bulk_modulus_pa", "Pa", "> 0", "Effective bulk modulus β_e (eq. 2).", &P::bulk_modulus_pa);
+  v.number("half_volume_m3", "m³", "> 0", "Half-volume of the cylinder V_t (eq. 2).", &P::half_volume_m3);
+  v.number("leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Total leakage coefficient C_tl (eq. 2).", &P::leakage_m3_s_pa);
+  v.number("oil_density_kg_m3", "kg/m³", "> 0", "Oil density ρ (eq. 2).", &P::oil_density_kg_m3);
+  v.number("supply_pressure_pa", "Pa", "> 0", "Supply pressure p_s (eq. 2); 40e5 = 40 bar.", &P::supply_pressure_pa);
+  v.section("valve");  // the servo-valve and its saturation, eqs. (2), (8)
+  v.choice("law",
+           "Load-flow law: \"signed\" = √(p_s − sgn(x_v)·p_L), flow reverses with the spool (docs/design.md §1); "
+           "\"unsigned\" = √(p_s − p_L), for the sensitivity study only.",
+           {"signed", "unsigned"}, &P::valve_law, parse_valve_law);
+  v.number("discharge_coeff", "-", "> 0", "Discharge coefficient C_d (eq. 2).", &P::discharge_coeff);
+  v.number("area_gradient_m", "m", "> 0", "Area gradient of the spool ω (eq. 2).", &P::area_gradient_m);
+  v.number("spool_lower_m", "m", "< 0", "Lower spool limit u_l of sat(u) (eq. 8).", &P::spool, &SpoolLimits::lower_m);
+  v.number("spool_upper_m", "m", "> 0", "Upper spool limit u_u of sat(u) (eq. 8).", &P::spool, &SpoolLimits::upper_m);
+}
 
 }  // namespace ehs

@@ -4,10 +4,12 @@
 /// The paper prints the flow term of eq. (2) as sat(u)·√(p_s − p_L)·sgn(u). Taken literally
 /// that is |sat u|·√(p_s − p_L) ≥ 0, and the flow could never reverse. ehsctl uses the standard
 /// critically-centred valve law (Merritt; Jelali & Kroll), with the sign inside the root
-/// (DESIGN.md §1):
+/// (docs/design.md §1):
 ///   Q = C_d ω sat(u) √((p_s − sgn(sat u)·p_L)/ρ).
 /// The root's argument is clamped at 0, so that |p_L| ≥ p_s gives no flow and never NaN.
 
+#include <algorithm>
+#include <cmath>
 #include <string_view>
 
 #include "ehs/core/math/smooth_abs.hpp"
@@ -32,7 +34,7 @@ struct SpoolLimits {
 
 /// Which sign convention the valve law uses for the pressure drop across the metering edge.
 enum class ValveLaw {
-  /// √(p_s − sgn(x_v)·p_L): flow reverses with the spool (DESIGN.md §1). The default.
+  /// √(p_s − sgn(x_v)·p_L): flow reverses with the spool (docs/design.md §1). The default.
   signed_load_pressure,
   /// √(p_s − p_L)·x_v: the load-pressure sign is ignored, so the drop is under-estimated when
   /// the spool is negative. Offered only for the sensitivity study of the reproduction.
@@ -44,23 +46,58 @@ enum class ValveLaw {
 /// Inverse of to_string(); throws std::invalid_argument listing the valid names.
 [[nodiscard]] ValveLaw parse_valve_law(std::string_view name);
 
-/// Pressure-drop root √(max(p_s − s·p_L, 0)) for a spool of sign s = sgn(x_v)   [√Pa].
-/// This is θ_z0 of eq. (3) with the sign inside the root.
-[[nodiscard]] inline double pressure_drop_root(double p_s_pa, double p_L_pa, double spool_sign,
-                                               ValveLaw law = ValveLaw::signed_load_pressure) noexcept {
+/// The pressure-drop root of every valve law here, √(max(p_s − s·p_L, floor)), with s the
+/// spool's sign sgn(x_v) under the signed law and 1 under the unsigned one   [√Pa]. It is θ_z0
+/// of eq. (3) with the sign inside the root (docs/design.md §1-§2). The plant takes floor = 0
+/// (|p_L| ≥ p_s gives no flow, never NaN); a controller that divides by it takes floor > 0,
+/// which keeps its u finite.
+[[nodiscard]] inline double pressure_drop_root(double p_s_pa, double p_L_pa, double spool_sign, ValveLaw law,
+                                               double floor_pa = 0.0) noexcept {
   const double s = law == ValveLaw::signed_load_pressure ? spool_sign : 1.0;
-  const double arg = p_s_pa - s * p_L_pa;
+  const double arg = std::max(p_s_pa - s * p_L_pa, floor_pa);
   return arg > 0.0 ? std::sqrt(arg) : 0.0;
 }
 
-/// Load flow Q through the valve for an already-saturated spool position x_v   [m³/s]:
-///   Q = C_d ω x_v √((p_s − sgn(x_v) p_L)/ρ).
-/// Zero at x_v = 0, odd in x_v for p_L = 0, and finite for every finite input.
-[[nodiscard]] inline double valve_flow(double x_v_m, double p_L_pa, double p_s_pa, double c_d,
-                                       double omega_m, double rho_kg_m3,
-                                       ValveLaw law = ValveLaw::signed_load_pressure) noexcept {
-  return c_d * omega_m * x_v_m * pressure_drop_root(p_s_pa, p_L_pa, sgn(x_v_m), law) /
-         std::sqrt(rho_kg_m3);
-}
+/// The critically-centred servo-valve of eq. (2): Q = C_d ω x_v √((p_s − sgn(x_v) p_L)/ρ).
+/// The plant's flow and every model-based controller's valve gain come from this one type,
+/// built from the parameters it assumes (the true plant's, or the nominal plant's).
+class ValveModel {
+ public:
+  ValveModel() = default;
+  /// C_d [–], ω [m], ρ [kg/m³], p_s [Pa], the law and the spool limits.
+  ValveModel(double c_d, double omega_m, double rho_kg_m3, double p_s_pa, ValveLaw law,
+             const SpoolLimits& spool) noexcept
+      : flow_gain_(c_d * omega_m / std::sqrt(rho_kg_m3)), p_s_pa_(p_s_pa), law_(law), spool_(spool) {}
+
+  /// Load flow for an already-saturated spool position x_v [m³/s]. Zero at x_v = 0, odd in
+  /// x_v at p_L = 0, finite for every finite input.
+  [[nodiscard]] double flow(double x_v_m, double p_L_pa) const noexcept {
+    // Both roots depend on p_L alone, so they are taken without waiting for x_v (the end of
+    // the controller's chain); x_v's sign then picks one. At x_v = 0 either gives Q = 0.
+    const double root_pos = pressure_drop_root(p_s_pa_, p_L_pa, 1.0, law_);
+    const double root_neg = pressure_drop_root(p_s_pa_, p_L_pa, -1.0, law_);
+    return flow_gain_ * x_v_m * (x_v_m < 0.0 ? root_neg : root_pos);
+  }
+  /// Q/x_v for a spool of sign s at p_L, with the root's argument floored [m²/s].
+  [[nodiscard]] double gain(double p_L_pa, double spool_sign, double floor_pa) const noexcept {
+    return flow_gain_ * root(p_L_pa, spool_sign, floor_pa);
+  }
+  /// The pressure-drop root at p_L for a spool of sign s [√Pa].
+  [[nodiscard]] double root(double p_L_pa, double spool_sign, double floor_pa = 0.0) const noexcept {
+    return pressure_drop_root(p_s_pa_, p_L_pa, spool_sign, law_, floor_pa);
+  }
+  [[nodiscard]] double sat(double u_m) const noexcept { return ehs::sat(u_m, spool_); }
+
+  [[nodiscard]] double flow_gain() const noexcept { return flow_gain_; }  ///< C_d ω/√ρ
+  [[nodiscard]] double supply_pressure_pa() const noexcept { return p_s_pa_; }
+  [[nodiscard]] ValveLaw law() const noexcept { return law_; }
+  [[nodiscard]] const SpoolLimits& spool() const noexcept { return spool_; }
+
+ private:
+  double flow_gain_ = 0.0;  // C_d ω / √ρ   [m²/√(kg/m³)]
+  double p_s_pa_ = 0.0;
+  ValveLaw law_ = ValveLaw::signed_load_pressure;
+  SpoolLimits spool_{};
+};
 
 }  // namespace ehs

@@ -3,8 +3,8 @@
 /// validated Scenario, run the loop of its mode, stream samples to a sink at the output
 /// interval and accumulate the metrics at every step.
 ///
-/// The controller is one of the laws of controller_type.hpp, held in a std::variant: the loop
-/// is instantiated once per law, so inside it every call is static.
+/// The controller is one of the registry's laws (controller_type.hpp), held in a std::variant:
+/// the loop is instantiated once per law, so inside it every call is static.
 
 #include <cmath>
 #include <cstddef>
@@ -13,10 +13,7 @@
 #include <variant>
 
 #include "ehs/core/analysis/metrics.hpp"
-#include "ehs/core/control/aux_backstepping.hpp"
-#include "ehs/core/control/backstepping.hpp"
-#include "ehs/core/control/pid.hpp"
-#include "ehs/core/control/robust_nn_backstepping.hpp"
+#include "ehs/core/control/controller_type.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/reference/reference.hpp"
 #include "ehs/core/sim/closed_loop.hpp"
@@ -46,12 +43,11 @@ class InvariantError : public std::logic_error {
 void check_run_invariants(const SimConfig& cfg, const SimResult& res, std::size_t rows,
                           std::size_t recorded_non_finite);
 
-using AnyController = std::variant<RobustNnBackstepping, Pid, Backstepping, AuxBackstepping>;
-
 /// The controller `scenario.controller_type` names, with its gains from the scenario and the
-/// nominal plant (Scenario::nominal) for the model-based laws. Throws std::invalid_argument
-/// for invalid gains.
-[[nodiscard]] AnyController make_controller(const Scenario& scenario);
+/// nominal plant (Scenario::nominal). Throws std::invalid_argument for invalid gains.
+[[nodiscard]] inline AnyController make_controller(const Scenario& scenario) {
+  return make_controller(scenario.controller_type, scenario.controllers, scenario.nominal());
+}
 
 /// A validated scenario made into its plant, controller, reference and metric accumulator
 /// (all allocation happens here), ready to run once. run() itself allocates nothing beyond

@@ -32,10 +32,8 @@ void Scenario::validate(check::Problems& problems) const {
   plant.validate(problems);
   if (!(std::isfinite(stroke_m) && stroke_m > 0.0)) problems.add("plant.stroke_m", stroke_m, "must be finite and > 0");
   load.validate(problems);
-  controller.validate(problems);
-  pid.validate(problems);
-  backstepping.validate(problems);
-  aux_backstepping.validate(problems);
+  validate_controller(controller_type, controllers, nominal(), sim.mode == SimMode::sampled ? sim.sample_time_s : 0.0,
+                      problems);
   sim.validate(problems);
   uncertainty.validate(problems);
   {
@@ -68,12 +66,6 @@ void Scenario::validate(check::Problems& problems) const {
   if (sensor.any() && sim.mode != SimMode::sampled) {
     problems.add_text("sensor", "noise, quantisation or delay",
                       "needs simulation.mode = \"sampled\": continuous mode has no sampling instants");
-  }
-  if (sim.mode == SimMode::sampled && controller_type == ControllerType::pid &&
-      pid.derivative_filter_rad_s * sim.sample_time_s > 1.0) {
-    problems.add("pid.derivative_filter_rad_s", pid.derivative_filter_rad_s,
-                 "must be <= 1/simulation.sample_time_s = " + check::format_value(1.0 / sim.sample_time_s) +
-                     " in sampled mode (the filter is advanced by explicit Euler)");
   }
   const std::size_t before = problems.items().size();
   reference.validate(problems);
@@ -124,8 +116,7 @@ TimeWindow Scenario::final_cycle_window(const Reference& ref) const noexcept {
 Scenario paper_scenario(bool nn_enabled) {
   Scenario s;  // every default in the structs is the paper's value
   s.name = nn_enabled ? "proposed" : "without_nn";
-  s.controller.nn_enabled = nn_enabled;
-  s.controller.supply_pressure_pa = s.plant.supply_pressure_pa;
+  s.config<RobustNnConfig>().nn_enabled = nn_enabled;
   return s;
 }
 

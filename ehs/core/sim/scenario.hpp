@@ -1,18 +1,13 @@
 #pragma once
 /// \file A whole study: plant, controller, reference, simulation and metric windows; and the
-/// paper's Section V as the built-in scenario (DESIGN.md items 1-10).
+/// paper's Section V as the built-in scenario (docs/design.md).
 
+#include <optional>
 #include <string>
 #include <vector>
 
-#include <optional>
-
 #include "ehs/core/analysis/metrics.hpp"
-#include "ehs/core/control/aux_backstepping.hpp"
-#include "ehs/core/control/backstepping.hpp"
 #include "ehs/core/control/controller_type.hpp"
-#include "ehs/core/control/pid.hpp"
-#include "ehs/core/control/robust_nn_backstepping.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/model/load.hpp"
 #include "ehs/core/reference/reference.hpp"
@@ -31,15 +26,14 @@ struct Scenario {
   /// reference spans 3.5-52.5 mm).
   double stroke_m = 0.058;
   LoadProfile load{};  ///< F_L(t) = load.force_n(t, plant.load_force_n)
-  ControllerType controller_type = ControllerType::robust_nn_backstepping;
-  RobustNnConfig controller{};  ///< The paper's gains ([controller]).
-  PidConfig pid{};
-  BacksteppingConfig backstepping{};  ///< Also the stage gains of aux_backstepping.
-  AuxBacksteppingConfig aux_backstepping{};
+  ControllerType controller_type{};  ///< The first of the registry: the paper's law.
+  /// Every registered controller's configuration ([controller]: the paper's gains, [pid], ...);
+  /// config<C>() reaches one.
+  ControllerConfigs controllers{};
   ReferenceSpec reference{};
   SensorSpec sensor{};  ///< Sampled mode only.
   SimConfig sim{};
-  std::vector<TimeWindow> windows{{22.0, 23.0}};  ///< Metric windows [s] (DESIGN.md §10).
+  std::vector<TimeWindow> windows{{22.0, 23.0}};  ///< Metric windows [s] (docs/design.md §10).
   /// Length of the final-cycle window of e_F [s], ≥ 0; 0: the reference's own cycle
   /// (Reference::cycle_s), or the last 10 % of the horizon when it has none.
   double final_cycle_s = 0.0;
@@ -56,6 +50,15 @@ struct Scenario {
 
   /// The plant the controllers assume.
   [[nodiscard]] const ActuatorParams& nominal() const noexcept { return nominal_plant ? *nominal_plant : plant; }
+  /// One controller configuration, e.g. config<RobustNnConfig>().k_e.
+  template <class C>
+  [[nodiscard]] C& config() noexcept {
+    return controllers.get<C>();
+  }
+  template <class C>
+  [[nodiscard]] const C& config() const noexcept {
+    return controllers.get<C>();
+  }
   /// The final-cycle window [T − c, T] of e_F.
   [[nodiscard]] TimeWindow final_cycle_window(const Reference& ref) const noexcept;
 };

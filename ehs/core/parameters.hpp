@@ -1,0 +1,57 @@
+#pragma once
+/// \file How a parameter struct lists its scenario keys, once, next to its members.
+///
+/// A struct T of parameters (ActuatorParams, each controller's configuration, each
+/// reference's parameters) has a static `describe(v)` that calls, in file order, a visitor's
+///   v.section(name)                                        the section of the keys that follow
+///   v.number(key, unit, allowed, doc, &T::member)          a double
+///   v.flag(key, doc, &T::member)                           a bool
+///   v.choice(key, doc, names, &T::member, parse)           an enum; to_string(E) by ADL
+///   v.numbers(key, unit, allowed, doc, &T::member)         a std::vector<double>
+///   v.text(key, allowed, doc, &T::member)                  a std::string
+///   v.number_or_plant(key, unit, allowed, doc, &T::member, &ActuatorParams::m)
+///   v.choice_or_plant(key, doc, names, &T::member, parse, &ActuatorParams::m)
+///                                                          an override of the nominal plant's
+///                                                          value (std::optional; unset: the plant's)
+/// with member pointers, so that the visitor can read and write the field of any T it finds
+/// (a number may also be reached by a path of them: &T::spool, &SpoolLimits::lower_m).
+/// The core only declares the keys: ehs::io turns them into the scenario file's schema (the
+/// parser, `--set`, `ehsctl check`, summary.json, the key table of docs/scenarios.md), and
+/// the tuner and identification find parameters by the same keys. (Pinocchio's visitors
+/// and Boost.Describe do the same: one declaration, many readers.)
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ehs {
+
+struct ActuatorParams;
+
+/// A visitor that ignores every field: the protocol above in code, for the concept below.
+template <class T>
+struct NullFieldVisitor {
+  using Names = std::initializer_list<std::string_view>;
+  void section(std::string_view) noexcept {}
+  template <class... Path>
+  void number(std::string_view, std::string_view, std::string_view, std::string_view, Path...) noexcept {}
+  void flag(std::string_view, std::string_view, bool T::*) noexcept {}
+  template <class E, class Parse>
+  void choice(std::string_view, std::string_view, Names, E T::*, Parse) noexcept {}
+  void numbers(std::string_view, std::string_view, std::string_view, std::string_view,
+               std::vector<double> T::*) noexcept {}
+  void text(std::string_view, std::string_view, std::string_view, std::string T::*) noexcept {}
+  void number_or_plant(std::string_view, std::string_view, std::string_view, std::string_view,
+                       std::optional<double> T::*, double ActuatorParams::*) noexcept {}
+  template <class E, class Parse>
+  void choice_or_plant(std::string_view, std::string_view, Names, std::optional<E> T::*, Parse,
+                       E ActuatorParams::*) noexcept {}
+};
+
+/// A parameter struct that lists its keys.
+template <class T>
+concept DescribedParameters = requires(NullFieldVisitor<T>& v) { T::describe(v); };
+
+}  // namespace ehs
