@@ -24,32 +24,11 @@ include(cmake/warnings.cmake)
 # Boost.Odeint only: no I/O, so that the part a user embeds carries no baggage.
 find_package(Boost 1.74 REQUIRED)
 
-add_library(ehs_core
-  ehs/core/validation.cpp
-  ehs/core/model/actuator.cpp
-  ehs/core/model/valve.cpp
-  ehs/core/model/load.cpp
-  ehs/core/control/controller_type.cpp
-  ehs/core/control/robust_nn_backstepping.cpp
-  ehs/core/control/pid.cpp
-  ehs/core/control/backstepping.cpp
-  ehs/core/control/aux_backstepping.cpp
-  ehs/core/reference/sinusoid.cpp
-  ehs/core/reference/multisine.cpp
-  ehs/core/reference/chirp.cpp
-  ehs/core/reference/scurve.cpp
-  ehs/core/reference/prefiltered_step.cpp
-  ehs/core/reference/table.cpp
-  ehs/core/reference/reference.cpp
-  ehs/core/sim/sim_config.cpp
-  ehs/core/sim/sensor.cpp
-  ehs/core/sim/scenario.cpp
-  ehs/core/sim/run.cpp
-  ehs/core/sim/uncertainty.cpp
-  ehs/core/analysis/metrics.cpp
-  ehs/core/analysis/stability.cpp
-  ehs/core/analysis/lumped_uncertainty.cpp
-)
+# Every source under ehs/core: a new controller or reference is its header/source pair plus
+# one line in its registry (ehs/core/control/registry.hpp, ehs/core/reference/registry.hpp),
+# with no list here to keep in step. CONFIGURE_DEPENDS re-globs at build time.
+file(GLOB_RECURSE EHS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ehs/core/*.cpp)
+add_library(ehs_core ${EHS_CORE_SOURCES})
 add_library(ehs::core ALIAS ehs_core)
 target_include_directories(ehs_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -54,13 +54,13 @@ void BM_ControllerUpdate(benchmark::State& st) {
 }
 BENCHMARK(BM_ControllerUpdate);
 
-using Sys = ehs::detail::AugmentedSystem<ehs::RobustNnBackstepping, ehs::Sinusoid>;
+using Sys = ehs::detail::AugmentedSystem<ehs::Actuator, ehs::RobustNnBackstepping, ehs::Sinusoid>;
 using X = Sys::X;
 
 struct Fixture {
   ehs::Actuator plant{kPaper.plant};
   ehs::RobustNnBackstepping ctrl{kPaper.config<ehs::RobustNnConfig>(), kPaper.nominal()};
-  ehs::Sinusoid ref{kPaper.reference.sinusoid()};
+  ehs::Sinusoid ref{kPaper.reference.params_of<ehs::Sinusoid>()};
   Sys sys{&plant, &ctrl, &ref};
 };
 

@@ -11,6 +11,7 @@ add_executable(ehs_tests
   control/robust_nn_backstepping_test.cpp
   control/pid_test.cpp
   control/backstepping_test.cpp
+  control/registry_test.cpp
   reference/sinusoid_test.cpp
   reference/trajectories_test.cpp
   sim/sensor_load_test.cpp

@@ -139,9 +139,10 @@ int bounds(BoundsOptions o) {
   const double T = out.sim.t_end_s;
   // V(0) with the worst weight error the assumptions allow, |w_tilde(0)| <= w_bar + |w_hat(0)|.
   const auto& x0 = r.sim.initial_state;
-  const double e0 = r.reference.offset_m + r.reference.amplitude_m * std::sin(r.reference.phase_rad) - x0.y_m;
-  const double w0 = 2.0 * std::acos(-1.0) * r.reference.frequency_hz;
-  const double r0 = r.reference.amplitude_m * w0 * std::cos(r.reference.phase_rad) - x0.v_m_s + c.k_e * e0;
+  // e(0) and r(0) from the scenario's own reference, whatever its kind (eqs. 11-12).
+  const ehs::ReferenceSample yd0 = ehs::Reference(r.reference).sample(0.0);
+  const double e0 = yd0.y_m - x0.y_m;
+  const double r0 = yd0.dy_m_s - x0.v_m_s + c.k_e * e0;
   const double z0 = x0.p_L_pa - ctrl.virtual_pressure(r0);
   const double v0 = ehs::lyapunov_value(c, r.plant, e0, r0, z0, b.w_bar + std::abs(c.w_hat_initial));
   const double v_T = ehs::lyapunov_bound_at(n, v0, T);

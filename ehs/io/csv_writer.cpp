@@ -22,7 +22,7 @@ void TimeseriesCsvWriter::operator()(const Sample& s) {
   const std::array<double, 15> v{s.t_s,           s.x.y_m,           s.ref.y_m,
                                  s.signals.e_m,   s.signals.u_m,     s.u_sat_m,
                                  s.x.p_L_pa,      s.signals.p_Ld_pa, s.signals.z_pa,
-                                 s.signals.r_m_s, s.w_hat,           s.x.v_m_s,
+                                 s.signals.r_m_s, s.signals.w_hat,           s.x.v_m_s,
                                  s.signals.sigma, s.signals.delta_hat, s.signals.theta_z0};
   for (double x : v) {
     if (!std::isfinite(x)) {

@@ -456,7 +456,10 @@ class Builder {
   }
 
   Scenario finish() {
-    if (scenario_.reference.type == ReferenceType::csv && !scenario_.reference.file.empty()) load_reference_table();
+    if (scenario_.reference.type.is<TableTrajectory>() &&
+        !scenario_.reference.params_of<TableTrajectory>().file.empty()) {
+      load_reference_table();
+    }
     {
       // Values are checked even when some keys were rejected above (those keep their
       // defaults), so that one pass reports every problem of the file.
@@ -495,7 +498,7 @@ class Builder {
   // read_table()'s; every problem names the path.
   void load_reference_table() {
     namespace fs = std::filesystem;
-    auto& ref = scenario_.reference;
+    auto& ref = scenario_.reference.params_of<TableTrajectory>();
     const auto it = where_set_.find("reference.file");
     const std::string where = it != where_set_.end() ? it->second : std::string(source_);
     fs::path path(ref.file);
@@ -531,9 +534,9 @@ class Builder {
     if (in.bad()) return fail(fmt::format("cannot read it: {}", std::strerror(errno)));
     TableParams table;
     if (const std::string problem = read_table(text, table); !problem.empty()) return fail(problem);
-    ref.table.t_s = std::move(table.t_s);
-    ref.table.y_m = std::move(table.y_m);
-    ref.table.lines = std::move(table.lines);
+    ref.t_s = std::move(table.t_s);
+    ref.y_m = std::move(table.y_m);
+    ref.lines = std::move(table.lines);
     table_failed_ = false;
   }
 

@@ -253,69 +253,25 @@ std::vector<FieldSpec> make_fields() {
     using C = typename decltype(config)::type;
     describe_fields<C>(f, [](Scenario& s) -> C& { return s.config<C>(); });
   });
-  // ---- [reference]: y_d and its derivatives
-  f.push_back(enum_choice("reference", "type",
-                          "The reference y_d: \"sinusoid\" offset + amplitude·sin(2π f t + phase); \"multisine\" "
-                          "offset + Σ amplitudes·sin(2π frequencies t + phases); \"chirp\" from frequency_hz to "
-                          "end_frequency_hz over sweep_duration_s; \"scurve\" jerk-limited moves through "
-                          "waypoints_m; \"step\" steps through waypoints_m every dwell_s, prefiltered; "
-                          "\"csv\" samples read from file.",
-                          {"sinusoid", "multisine", "scurve", "step", "chirp", "csv"},
-                          [](Scenario& s) -> ReferenceType& { return s.reference.type; }, parse_reference_type));
-  f.push_back(number("reference", "offset_m", "m", "finite", "Offset c of y_d (sinusoid, multisine, chirp).",
-                     [](Scenario& s) -> double& { return s.reference.offset_m; }));
-  f.push_back(number("reference", "amplitude_m", "m", "finite", "Amplitude a of y_d (sinusoid, chirp).",
-                     [](Scenario& s) -> double& { return s.reference.amplitude_m; }));
-  f.push_back(number("reference", "frequency_hz", "Hz", ">= 0", "Frequency f of y_d (sinusoid; chirp: start).",
-                     [](Scenario& s) -> double& { return s.reference.frequency_hz; }));
-  f.push_back(number("reference", "phase_rad", "rad", "finite", "Phase φ of y_d (sinusoid, chirp).",
-                     [](Scenario& s) -> double& { return s.reference.phase_rad; }));
-  f.push_back(numbers("reference", "amplitudes_m", "m", "1-16 finite values", "Multisine amplitudes.",
-                      [](Scenario& s) -> std::vector<double>& { return s.reference.amplitudes_m; }));
-  f.push_back(numbers("reference", "frequencies_hz", "Hz", "> 0, as many as amplitudes_m", "Multisine frequencies.",
-                      [](Scenario& s) -> std::vector<double>& { return s.reference.frequencies_hz; }));
-  f.push_back(numbers("reference", "phases_rad", "rad", "[] (all 0) or as many as amplitudes_m",
-                      "Multisine phases.", [](Scenario& s) -> std::vector<double>& { return s.reference.phases_rad; }));
-  f.push_back(number("reference", "end_frequency_hz", "Hz", ">= 0", "Chirp: frequency at the end of the sweep.",
-                     [](Scenario& s) -> double& { return s.reference.end_frequency_hz; }));
-  f.push_back(number("reference", "sweep_duration_s", "s", "> 0", "Chirp: duration of the sweep; f stays at the end value after it.",
-                     [](Scenario& s) -> double& { return s.reference.sweep_duration_s; }));
-  f.push_back(numbers("reference", "waypoints_m", "m", "at least 1 finite value",
-                      "scurve, step: the positions visited in turn, the first held from t = 0.",
-                      [](Scenario& s) -> std::vector<double>& { return s.reference.waypoints_m; }));
-  f.push_back(number("reference", "dwell_s", "s", ">= 0 (scurve), > 0 (step)",
-                     "scurve: hold before each move; step: time between steps.",
-                     [](Scenario& s) -> double& { return s.reference.dwell_s; }));
-  f.push_back(number("reference", "max_velocity_m_s", "m/s", "> 0", "scurve: v_max.",
-                     [](Scenario& s) -> double& { return s.reference.max_velocity_m_s; }));
-  f.push_back(number("reference", "max_acceleration_m_s2", "m/s²", "> 0", "scurve: a_max.",
-                     [](Scenario& s) -> double& { return s.reference.max_acceleration_m_s2; }));
-  f.push_back(number("reference", "max_jerk_m_s3", "m/s³", "> 0", "scurve: j_max.",
-                     [](Scenario& s) -> double& { return s.reference.max_jerk_m_s3; }));
-  f.push_back(number("reference", "prefilter_bandwidth_rad_s", "rad/s", "> 0",
-                     "step: ω of the prefilter ω⁴/(s + ω)⁴.",
-                     [](Scenario& s) -> double& { return s.reference.prefilter_bandwidth_rad_s; }));
+  // ---- [reference]: the registry's kinds (ehs/core/reference/registry.hpp) and their keys
   {
-    FieldSpec file;
-    file.section = "reference";
-    file.key = "file";
-    file.kind = ValueKind::text;
-    file.unit = "-";
-    file.allowed = "a CSV file of t [s], y_d [m] rows (csv)";
-    file.doc = "csv: the samples, relative to the scenario file (docs/scenarios.md, CSV references); they must "
-               "cover [0, simulation.duration_s]; interpolation says how y_d runs between them.";
-    file.get = [](const Scenario& s) -> FieldValue { return s.reference.file; };
-    file.set = [](Scenario& s, const FieldValue& v) { s.reference.file = std::get<std::string>(v); };
-    f.push_back(std::move(file));
+    std::vector<std::string_view> names;
+    std::string doc = "The reference y_d:";
+    for (const auto t : ReferenceType::all()) {
+      names.push_back(t.name());
+      doc.append(names.size() == 1 ? " \"" : "; \"").append(t.name()).append("\" ").append(t.description());
+    }
+    doc.append(".");
+    static const std::string kDoc = doc;
+    f.push_back(enum_choice("reference", "type", kDoc, std::move(names),
+                            [](Scenario& s) -> ReferenceType& { return s.reference.type; }, parse_reference_type));
   }
-  f.push_back(enum_choice("reference", "interpolation",
-                          "csv: y_d between the samples. \"pchip\": monotone piecewise cubic Hermite (MATLAB's "
-                          "pchip), never past the samples, ẏ_d continuous, ÿ_d stepping at the samples; \"cubic\": "
-                          "natural cubic spline, ÿ_d continuous but it overshoots (a 20 → 30 mm move reaches "
-                          "31.3 mm); \"linear\": straight lines, ẏ_d stepping at the samples, ÿ_d = 0.",
-                          {"pchip", "cubic", "linear"},
-                          [](Scenario& s) -> TableInterpolation& { return s.reference.table.interpolation; },
-                          parse_table_interpolation));
+  for_each_type(ReferenceRegistry{}, [&f](auto kind) {
+    using K = typename decltype(kind)::type;
+    describe_fields<typename K::Params>(f, [](Scenario& s) -> typename K::Params& {
+      return s.reference.params_of<K>();
+    });
+  });
   // ---- [initial_state]
   f.push_back(number("initial_state", "y_m", "m", "finite", "Initial piston position y(0).",
                      [](Scenario& s) -> double& { return s.sim.initial_state.y_m; }));

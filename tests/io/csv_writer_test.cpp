@@ -34,7 +34,7 @@ Sample sample_at(double t) {
   s.signals.p_Ld_pa = 2.5e5;
   s.signals.z_pa = -1e5;
   s.signals.r_m_s = 1e-3;
-  s.w_hat = -5.25;
+  s.signals.w_hat = -5.25;
   return s;
 }
 
@@ -73,7 +73,7 @@ TEST(TimeseriesCsv, WidestValuesInEveryColumnReadBackExactly) {
   for (const double v : {-2.2250738585072014e-308, -1.7976931348623157e308, -0.00012345678901234567}) {
     Sample s;
     s.t_s = s.x.y_m = s.ref.y_m = s.signals.e_m = s.signals.u_m = s.u_sat_m = s.x.p_L_pa = v;
-    s.signals.p_Ld_pa = s.signals.z_pa = s.signals.r_m_s = s.w_hat = s.x.v_m_s = v;
+    s.signals.p_Ld_pa = s.signals.z_pa = s.signals.r_m_s = s.signals.w_hat = s.x.v_m_s = v;
     s.signals.sigma = s.signals.delta_hat = s.signals.theta_z0 = v;
     {
       TimeseriesCsvWriter w(d / "wide.csv");

@@ -78,6 +78,30 @@ TEST(ScenarioFile, ControllerAssumptionsFollowThePlantUnlessSet) {
   EXPECT_EQ(RobustNnBackstepping(t.config<RobustNnConfig>(), t.nominal()).supply_pressure_pa(), 9e6);
 }
 
+// The [reference] keys are one flat set, while each kind keeps its own parameters: a key
+// that several kinds read must have one default in all of them and set all of them.
+TEST(ScenarioFile, SharedReferenceKeysHaveOneDefaultAndSetEveryKind) {
+  const ReferenceSpec d;
+  const auto& sin = d.params_of<Sinusoid>();
+  const auto& chirp = d.params_of<Chirp>();
+  EXPECT_EQ(d.params_of<MultiSine>().offset_m, sin.offset_m);
+  EXPECT_EQ(chirp.offset_m, sin.offset_m);
+  EXPECT_EQ(chirp.amplitude_m, sin.amplitude_m);
+  EXPECT_EQ(chirp.start_frequency_hz, sin.frequency_hz);
+  EXPECT_EQ(chirp.phase_rad, sin.phase_rad);
+  EXPECT_EQ(d.params_of<SCurve>().waypoints_m, d.params_of<PrefilteredStep>().waypoints_m);
+  EXPECT_EQ(d.params_of<SCurve>().dwell_s, d.params_of<PrefilteredStep>().dwell_s);
+  const Scenario s = parse_scenario(
+      "[reference]\noffset_m = 0.03\nfrequency_hz = 0.2\ndwell_s = 3.0\nwaypoints_m = [0.02, 0.04]\n", "s");
+  EXPECT_EQ(s.reference.params_of<Sinusoid>().offset_m, 0.03);
+  EXPECT_EQ(s.reference.params_of<MultiSine>().offset_m, 0.03);
+  EXPECT_EQ(s.reference.params_of<Chirp>().offset_m, 0.03);
+  EXPECT_EQ(s.reference.params_of<Chirp>().start_frequency_hz, 0.2);
+  EXPECT_EQ(s.reference.params_of<SCurve>().dwell_s, 3.0);
+  EXPECT_EQ(s.reference.params_of<PrefilteredStep>().dwell_s, 3.0);
+  EXPECT_EQ(s.reference.params_of<PrefilteredStep>().waypoints_m, (std::vector<double>{0.02, 0.04}));
+}
+
 TEST(ScenarioFile, ToTomlRoundTripsExactly) {
   Scenario s = builtin_scenario();
   s.name = "odd-values.1";
@@ -262,14 +286,14 @@ namespace {
 TEST(ScenarioFile, CsvReferenceIsReadRelativeToTheFileAndRoundTrips) {
   const std::string file = std::string(EHS_SOURCE_DIR) + "/tests/data/reference/good_reference.toml";
   const Scenario s = load_scenario(file);
-  ASSERT_EQ(s.reference.type, ReferenceType::csv);
+  ASSERT_EQ(s.reference.type, ReferenceType::of<TableTrajectory>());
   // good.csv: a header, then (0, 10 mm), (1, 10 mm), (2, 30 mm), (3, 30 mm)
-  ASSERT_EQ(s.reference.table.t_s.size(), 4u);
-  EXPECT_EQ(s.reference.table.y_m[2], 0.03);
-  EXPECT_NE(s.reference.file.find("tests/data/reference/good.csv"), std::string::npos);
+  ASSERT_EQ(s.reference.params_of<TableTrajectory>().t_s.size(), 4u);
+  EXPECT_EQ(s.reference.params_of<TableTrajectory>().y_m[2], 0.03);
+  EXPECT_NE(s.reference.params_of<TableTrajectory>().file.find("tests/data/reference/good.csv"), std::string::npos);
   const Scenario again = parse_scenario(to_toml(s), "round trip");
-  EXPECT_EQ(again.reference.table.t_s, s.reference.table.t_s);
-  EXPECT_EQ(again.reference.table.y_m, s.reference.table.y_m);
+  EXPECT_EQ(again.reference.params_of<TableTrajectory>().t_s, s.reference.params_of<TableTrajectory>().t_s);
+  EXPECT_EQ(again.reference.params_of<TableTrajectory>().y_m, s.reference.params_of<TableTrajectory>().y_m);
 }
 
 TEST(ScenarioFile, NewSectionsParse) {
@@ -281,7 +305,7 @@ TEST(ScenarioFile, NewSectionsParse) {
       "new.toml");
   EXPECT_EQ(s.controller_type, ControllerType::of<AuxBackstepping>());
   EXPECT_EQ(s.config<PidConfig>().anti_windup, AntiWindup::clamping);
-  EXPECT_EQ(s.reference.frequencies_hz, (std::vector<double>{0.2, 1.0}));  // the integer 1 is read as 1.0
+  EXPECT_EQ(s.reference.params_of<MultiSine>().frequencies_hz, (std::vector<double>{0.2, 1.0}));  // the integer 1 is read as 1.0
   EXPECT_EQ(s.load.step_n, 150.0);
   EXPECT_EQ(s.sensor.delay_samples, 1.0);
   const Scenario again = parse_scenario(to_toml(s), "round trip");
@@ -352,7 +376,7 @@ TEST(CsvReference, AFirstRowThatFailsToParseIsRefusedNotTakenForAHeader) {
 TEST(CsvReference, AHeaderStartsWithALetterAndComesFirst) {
   for (const char* header : {"t,y_d", "t_s, y_m", "  time [s] ,\tposition [m]", "\"t\",\"y_d\"", "t"}) {
     const Scenario s = csv_scenario(std::string(header) + "\n0,0.01\n3,0.02\n");
-    EXPECT_EQ(s.reference.table.t_s, (std::vector<double>{0.0, 3.0})) << header;
+    EXPECT_EQ(s.reference.params_of<TableTrajectory>().t_s, (std::vector<double>{0.0, 3.0})) << header;
   }
   // Only the first line that is not a comment or blank may be a header.
   const std::string second = csv_problem("0,0.01\nt,y_d\n3,0.02\n");
@@ -373,27 +397,27 @@ TEST(CsvReference, CommentsAndBlankLinesMayComeBeforeTheHeader) {
       "\n"
       "1.5,0.02 # and after one\n"
       "3,0.02\n");
-  EXPECT_EQ(s.reference.table.t_s, (std::vector<double>{0.0, 1.5, 3.0}));
-  EXPECT_EQ(s.reference.table.y_m, (std::vector<double>{0.01, 0.02, 0.02}));
+  EXPECT_EQ(s.reference.params_of<TableTrajectory>().t_s, (std::vector<double>{0.0, 1.5, 3.0}));
+  EXPECT_EQ(s.reference.params_of<TableTrajectory>().y_m, (std::vector<double>{0.01, 0.02, 0.02}));
 }
 
 TEST(CsvReference, AUtf8ByteOrderMarkIsSkipped) {
   // Spreadsheets write one; before, it made the header fail to parse only by chance, and a
   // first data row after it was dropped as a "header".
   const Scenario header = csv_scenario("\xEF\xBB\xBFt,y_d\r\n0,0.01\r\n3,0.02\r\n");
-  EXPECT_EQ(header.reference.table.t_s.size(), 2u);
+  EXPECT_EQ(header.reference.params_of<TableTrajectory>().t_s.size(), 2u);
   const Scenario data = csv_scenario("\xEF\xBB\xBF" "0,0.01\n3,0.02\n");
-  EXPECT_EQ(data.reference.table.t_s, (std::vector<double>{0.0, 3.0}));
+  EXPECT_EQ(data.reference.params_of<TableTrajectory>().t_s, (std::vector<double>{0.0, 3.0}));
   EXPECT_TRUE(has(csv_problem(std::string("\xFF\xFEt\0,\0y\0\n\0", 10)), "UTF-16"));
 }
 
 TEST(CsvReference, NumbersAreDecimalOnly) {
   // Subnormals are numbers (std::stod threw on them), with spaces, tabs and CRLF around.
   const Scenario s = csv_scenario(" \t0 \t, \t1e-320 \t\r\n+1.5,.02\r\n3.,2E-2\r\n");
-  EXPECT_EQ(s.reference.table.y_m[0], 1e-320);
-  EXPECT_EQ(s.reference.table.t_s, (std::vector<double>{0.0, 1.5, 3.0}));
-  EXPECT_EQ(s.reference.table.y_m[1], 0.02);
-  EXPECT_EQ(s.reference.table.y_m[2], 0.02);
+  EXPECT_EQ(s.reference.params_of<TableTrajectory>().y_m[0], 1e-320);
+  EXPECT_EQ(s.reference.params_of<TableTrajectory>().t_s, (std::vector<double>{0.0, 1.5, 3.0}));
+  EXPECT_EQ(s.reference.params_of<TableTrajectory>().y_m[1], 0.02);
+  EXPECT_EQ(s.reference.params_of<TableTrajectory>().y_m[2], 0.02);
   // Hexadecimal (std::stod read 0x10 as 16), inf, nan, out of range, empty: refused.
   EXPECT_TRUE(has(csv_problem("0,0.01\n0x10,0.01\n"), "line 2: \"0x10,0.01\" is not a row of two numbers t [s], "
                                                        "y_d [m]: t \"0x10\" is not a decimal number"));
@@ -476,9 +500,9 @@ TEST(CsvReference, TheTableMustCoverTheHorizon) {
   EXPECT_TRUE(has(late, "ref.csv\": line 2: the table starts at t = 0.5 s, but y_d must be defined from t = 0"))
       << late;
   // Within 1e-9 of the horizon (3 s here), and from before t = 0: accepted.
-  EXPECT_EQ(csv_scenario("0,0.01\n2.9999999999,0.02\n").reference.table.t_s.size(), 2u);
-  EXPECT_EQ(csv_scenario("1e-10,0.01\n3,0.02\n").reference.table.t_s.size(), 2u);
-  EXPECT_EQ(csv_scenario("-1,0.01\n3,0.02\n").reference.table.t_s.size(), 2u);
+  EXPECT_EQ(csv_scenario("0,0.01\n2.9999999999,0.02\n").reference.params_of<TableTrajectory>().t_s.size(), 2u);
+  EXPECT_EQ(csv_scenario("1e-10,0.01\n3,0.02\n").reference.params_of<TableTrajectory>().t_s.size(), 2u);
+  EXPECT_EQ(csv_scenario("-1,0.01\n3,0.02\n").reference.params_of<TableTrajectory>().t_s.size(), 2u);
   // A longer run of the shipped table is refused, the override named in the message.
   const std::string file = std::string(EHS_SOURCE_DIR) + "/tests/data/reference/good_reference.toml";
   try {
@@ -496,16 +520,16 @@ TEST(CsvReference, InterpolationIsPchipUnlessSetAndRoundTrips) {
   write(dir.path() / "ref.csv", "t,y_d\n0,0.02\n1,0.02\n2,0.03\n3,0.03\n");
   Scenario s;
   ASSERT_TRUE(load_csv_scenario(dir.path(), "ref.csv", &s).empty());
-  EXPECT_EQ(s.reference.table.interpolation, TableInterpolation::pchip);
+  EXPECT_EQ(s.reference.params_of<TableTrajectory>().interpolation, TableInterpolation::pchip);
   for (const auto how : {TableInterpolation::cubic, TableInterpolation::linear, TableInterpolation::pchip}) {
     const std::string name(to_string(how));
     ASSERT_TRUE(load_csv_scenario(dir.path(), "ref.csv", &s, "interpolation = \"" + name + "\"\n").empty()) << name;
-    EXPECT_EQ(s.reference.table.interpolation, how);
+    EXPECT_EQ(s.reference.params_of<TableTrajectory>().interpolation, how);
     const std::string text = to_toml(s);
     EXPECT_TRUE(has(text, "\ninterpolation = \"" + name + "\"")) << text;
     const Scenario back = parse_scenario(text, "round trip");
-    EXPECT_EQ(back.reference.table.interpolation, how);
-    EXPECT_EQ(back.reference.table.y_m, s.reference.table.y_m);
+    EXPECT_EQ(back.reference.params_of<TableTrajectory>().interpolation, how);
+    EXPECT_EQ(back.reference.params_of<TableTrajectory>().y_m, s.reference.params_of<TableTrajectory>().y_m);
   }
   const auto bad = load_csv_scenario(dir.path(), "ref.csv", nullptr, "interpolation = \"spline\"\n");
   ASSERT_EQ(bad.size(), 1u);

@@ -304,18 +304,20 @@ TEST(TableTrajectory, ProblemsNameTheLineOfTheFile) {
   p.t_s = {0.0, 1.0, 2.0};
   p.y_m = {0.0, std::nan(""), 1.0};
   p.lines = {3, 4, 7};
+  p.file = "r.csv";
   check::Problems problems;
-  p.validate(problems, "r.csv");
+  p.validate(problems);
   ASSERT_EQ(problems.items().size(), 1u);
   EXPECT_EQ(problems.items()[0].message(), "reference.file = \"r.csv\": line 4: y_d = nan must be finite");
   p.y_m[1] = 0.5;
   p.t_s[2] = std::numeric_limits<double>::infinity();
   check::Problems more;
-  p.validate(more, "r.csv");
+  p.validate(more);
   ASSERT_EQ(more.items().size(), 1u);
   EXPECT_EQ(more.items()[0].message(), "reference.file = \"r.csv\": line 7: t = inf must be finite");
   // Samples not read from a file: their rows, counted from 1.
   p.lines.clear();
+  p.file.clear();
   p.t_s = {0.0, 2.0, 1.0};
   try {
     p.validate();
@@ -332,14 +334,14 @@ TEST(Reference, DispatchCycleAndStroke) {
   EXPECT_NEAR(paper.sample(5.0).y_m, 52.5e-3, 1e-15);
   EXPECT_NEAR(paper.cycle_s(), 10.0, 1e-12);
   EXPECT_FALSE(leaves_stroke(paper, 40.0, 1e-3, 0.0, 0.058));
-  spec.amplitude_m = 0.03;  // 28 ± 30 mm: below 0 at t = 0
+  spec.params_of<Sinusoid>().amplitude_m = 0.03;  // 28 ± 30 mm: below 0 at t = 0
   const auto exit = leaves_stroke(Reference(spec), 40.0, 1e-3, 0.0, 0.058);
   ASSERT_TRUE(exit);
   EXPECT_EQ(exit->t_s, 0.0);
   EXPECT_NEAR(exit->y_m, -2e-3, 1e-15);
-  spec.type = ReferenceType::step;
-  EXPECT_NEAR(Reference(spec).cycle_s(), spec.dwell_s, 1e-15);
-  EXPECT_EQ(parse_reference_type("scurve"), ReferenceType::scurve);
+  spec.type = ReferenceType::of<PrefilteredStep>();
+  EXPECT_NEAR(Reference(spec).cycle_s(), spec.params_of<PrefilteredStep>().dwell_s, 1e-15);
+  EXPECT_EQ(parse_reference_type("scurve"), ReferenceType::of<SCurve>());
   EXPECT_THROW((void)parse_reference_type("ramp"), std::invalid_argument);
 }
 

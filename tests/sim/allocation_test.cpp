@@ -104,11 +104,11 @@ TEST(Allocations, NoneDuringTheSampledPaperRun) {
 // quantised, delayed sensor: dopri5 and ros34pw2 continuous, and sampled.
 TEST(Allocations, NoneForEveryControllerReferenceAndSensor) {
   for (const auto type : kAllControllers) {
-    for (const auto ref : {ReferenceType::multisine, ReferenceType::scurve, ReferenceType::chirp}) {
+    for (const auto ref : {ReferenceType::of<MultiSine>(), ReferenceType::of<SCurve>(), ReferenceType::of<Chirp>()}) {
       Scenario s = paper_scenario(true);
       s.controller_type = type;
       s.reference.type = ref;
-      s.reference.amplitude_m = 0.01;
+      s.reference.params_of<Chirp>().amplitude_m = 0.01;
       s.load.type = LoadType::step;
       s.load.step_n = 100.0;
       s.load.step_time_s = 2.0;

@@ -22,7 +22,7 @@ struct Trace {
     t.push_back(s.t_s);
     y.push_back(s.x.y_m);
     e.push_back(s.signals.e_m);
-    w_hat.push_back(s.w_hat);
+    w_hat.push_back(s.signals.w_hat);
     delta_hat.push_back(s.signals.delta_hat);
     u.push_back(s.signals.u_m);
   }
@@ -148,7 +148,7 @@ TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
     auto count = [&in_window](const Sample& x) { in_window += (x.t_s > 2.0 && x.t_s <= 3.0) ? 1u : 0u; };
     const Actuator plant(s.plant);
     const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
-    const Sinusoid ref(s.reference.sinusoid());
+    const Sinusoid ref(s.reference.params_of<Sinusoid>());
     const auto res = integrator == Integrator::dopri5 ? simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count)
                      : integrator == Integrator::bs3  ? simulate_continuous_bs3(plant, ctrl, ref, s.sim, count)
                                                       : simulate_continuous_ros34pw2(plant, ctrl, ref, s.sim, count);
@@ -169,7 +169,7 @@ TEST(ClosedLoop, Ros34pw2IsNotHeldToTheFastPoles) {
   Scenario s = paper_for(6.0);
   const Actuator plant(s.plant);
   const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
-  const Sinusoid ref(s.reference.sinusoid());
+  const Sinusoid ref(s.reference.params_of<Sinusoid>());
   const auto none = [](const Sample&) {};
   const SimResult ros = simulate_continuous_ros34pw2(plant, ctrl, ref, s.sim, none);
   const SimResult bs3 = simulate_continuous_bs3(plant, ctrl, ref, s.sim, none);

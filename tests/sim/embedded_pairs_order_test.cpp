@@ -115,15 +115,14 @@ TEST(EmbeddedPairs, Ros34pw2ShowsOrdersThreeAndTwo) { expect_orders<detail::Ros3
 TEST(EmbeddedPairs, Ros34pw2DifferencesTheJacobianAndTheTimeDerivative) {
   const TestReference ref;
   const TestSystem sys{&ref};
-  detail::Ros34pw2Step<3> step;
-  step.start(X{1.0, 1.0, 1.0});
+  detail::DifferenceJacobian<3> step;
   const X x{0.3, -0.7, 1.9};
   X k1{};
   ControlSignals sig;
   ReferenceSample rs;
   const double t = 0.8;
   sys.eval(x, k1, t, sig, rs);
-  step.differentiate(sys, x, k1, t);
+  step.differentiate(sys, x, k1, t, X{1.0, 1.0, 1.0});
   const double expected[3][3] = {{0, 1, 0}, {-1, 0, 0}, {0, 0, -1}};
   for (std::size_t i = 0; i < 3; ++i) {
     for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(step.jacobian()[i][j], expected[i][j], 1e-7) << i << j;
@@ -207,11 +206,11 @@ TEST(EmbeddedPairs, LastStageIsTheDerivativeAtTheNewPoint) {
 namespace ehs {
 namespace {
 
-// The forced floor steps (rosenbrock_step.hpp): after one, the next steps are bs3's, until a
+// The forced floor steps (floor_fallback.hpp): after one, the next steps are bs3's, until a
 // step meets the tolerance, a rejection asks for a longer step, or kFloorProbe forced steps
 // have been taken.
 TEST(EmbeddedPairs, Ros34pw2HandsForcedFloorStepsToBs3) {
-  using Step = detail::Ros34pw2Step<3>;
+  using Step = detail::Ros34pw2Method<3>;
   Step step;
   EXPECT_FALSE(step.in_fallback());
   step.accepted(false);

@@ -78,7 +78,7 @@ TEST(RunInvariants, ANonFiniteReferenceIsAFaultNamingTheSignal) {
   for (const auto integ : {Integrator::rk4, Integrator::dopri5, Integrator::bs3, Integrator::ros34pw2}) {
     for (const auto mode : {SimMode::continuous, SimMode::sampled}) {
       Scenario s = short_paper(0.05, integ, mode);
-      s.reference.frequency_hz = 1e103;
+      s.reference.params_of<Sinusoid>().frequency_hz = 1e103;
       Rows rows;
       const auto out = run_scenario(s, rows);
       EXPECT_EQ(out.sim.status, SimStatus::fault);

@@ -39,11 +39,11 @@ TEST(SampledPeriod, EachUpdateAdvancesTheWeightByTheControlPeriod) {
   ASSERT_EQ(s.sim.substeps(), 10u);  // T_s = 10 dt
   const Actuator plant(s.plant, s.load);
   RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
-  const Sinusoid ref(s.reference.sinusoid());
+  const Sinusoid ref(s.reference.params_of<Sinusoid>());
   std::vector<Update> updates;
   const std::size_t m = s.sim.substeps();
   auto observe = [&](const Sample& x) {
-    if (x.step % m == 0) updates.push_back({x.t_s, x.x, x.ref, x.w_hat});
+    if (x.step % m == 0) updates.push_back({x.t_s, x.x, x.ref, x.signals.w_hat});
   };
   ASSERT_EQ(simulate_sampled(plant, ctrl, ref, s.sim, observe).status, SimStatus::ok);
   ASSERT_EQ(updates.size(), 101u);  // t = 0, T_s, …, 0.01 s
@@ -77,16 +77,16 @@ TEST(SampledPeriod, TheSampledWeightFollowsTheContinuousOne) {
   Scenario c = s;
   c.sim.mode = SimMode::continuous;
   const Actuator plant(s.plant, s.load);
-  const Sinusoid ref(s.reference.sinusoid());
+  const Sinusoid ref(s.reference.params_of<Sinusoid>());
   // ŵ at every dt step of each loop: both report at n·dt.
   std::vector<double> w_sampled, w_continuous;
   RobustNnBackstepping sampled_ctrl(s.config<RobustNnConfig>(), s.nominal());
   const std::size_t m = s.sim.substeps();
   auto keep_sampled = [&](const Sample& x) {
-    if (x.step % m == 0) w_sampled.push_back(x.w_hat);
+    if (x.step % m == 0) w_sampled.push_back(x.signals.w_hat);
   };
   auto keep_continuous = [&](const Sample& x) {
-    if (x.step % m == 0) w_continuous.push_back(x.w_hat);
+    if (x.step % m == 0) w_continuous.push_back(x.signals.w_hat);
   };
   ASSERT_EQ(simulate_sampled(plant, sampled_ctrl, ref, s.sim, keep_sampled).status, SimStatus::ok);
   const RobustNnBackstepping continuous_ctrl(c.config<RobustNnConfig>(), c.nominal());

@@ -43,12 +43,12 @@ WeightRange run_continuous(Integrator integrator, double bound) {
   const Scenario s = short_paper_run(bound);
   const Actuator plant(s.plant, s.load);
   const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
-  const Sinusoid ref(s.reference.sinusoid());
+  const Sinusoid ref(s.reference.params_of<Sinusoid>());
   WeightRange range;
   double t_prev = 0.0;
   bool at_bound_prev = false;
   auto observe = [&](const Sample& x) {
-    const double a = std::abs(x.w_hat);
+    const double a = std::abs(x.signals.w_hat);
     range.max_abs = std::max(range.max_abs, a);
     const bool at_bound = a >= bound;
     if (at_bound && at_bound_prev) range.time_at_bound += x.t_s - t_prev;
@@ -74,7 +74,7 @@ WeightRange run_sampled(double bound) {
   s.sim.sample_time_s = 1e-4;
   const Actuator plant(s.plant, s.load);
   RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
-  const Sinusoid ref(s.reference.sinusoid());
+  const Sinusoid ref(s.reference.params_of<Sinusoid>());
   WeightRange range;
   const std::size_t m = s.sim.substeps();
   double t_prev = 0.0;
@@ -82,7 +82,7 @@ WeightRange run_sampled(double bound) {
   auto observe = [&](const Sample& x) {
     if (x.step % m != 0) return;
     // Sample::w_hat is ŵ(t_k) used by this update; the controller holds the one it produced.
-    const double a = std::max(std::abs(x.w_hat), std::abs(ctrl.w_hat()));
+    const double a = std::max(std::abs(x.signals.w_hat), std::abs(ctrl.w_hat()));
     range.max_abs = std::max(range.max_abs, a);
     const bool at_bound = a >= bound;
     if (at_bound && at_bound_prev) range.time_at_bound += x.t_s - t_prev;

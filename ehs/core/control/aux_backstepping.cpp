@@ -36,7 +36,6 @@ void AuxBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref,
   dxc[0] = 0.0;
   if (!is_finite(m) || !is_finite(ref) || !std::isfinite(xc[0])) {
     out.measurement_ok = false;
-    out.w_hat = xc[0];
     return;
   }
   const double lambda = xc[0];
@@ -53,7 +52,6 @@ void AuxBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref,
   out.r_m_s = -st.z2_m_s;
   out.p_Ld_pa = st.alpha2_pa;
   out.z_pa = z3_bar;
-  out.w_hat = lambda;
 }
 
 }  // namespace ehs

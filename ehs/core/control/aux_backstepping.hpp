@@ -20,7 +20,8 @@
 ///     then exceeds 1e11 Pa/s at |λ| = μ and flips λ across ±μ at every step: on the paper
 ///     scenario with μ = 1e3 Pa, 10133 saturation entries and max |e| = 118 mm. λ stays
 ///     bounded without it, since λ̇ = −c_λ λ + b_u Δu is a stable filter of a bounded input.
-/// Signals: as backstepping.hpp, with z = z̄₃ and w_hat = λ (the auxiliary state) [Pa].
+/// Signals: as backstepping.hpp, with z = z̄₃. λ is the law's state (kStates), not a signal:
+/// w_hat, the NN weight of the paper's law, stays 0.
 
 #include <limits>
 #include <string_view>

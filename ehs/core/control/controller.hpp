@@ -15,24 +15,12 @@
 #include <string_view>
 
 #include "ehs/core/model/actuator.hpp"
+#include "ehs/core/model/measurement.hpp"
 #include "ehs/core/reference/trajectory.hpp"
+#include "ehs/core/state_info.hpp"
 
 namespace ehs {
 
-/// Sensor readings: the paper assumes y, ẏ and p_L are all measured (Section III).
-struct Measurement {
-  double y_m = 0.0;     ///< Displacement y [m].
-  double v_m_s = 0.0;   ///< Velocity ẏ [m/s].
-  double p_L_pa = 0.0;  ///< Load pressure p_L [Pa].
-};
-
-[[nodiscard]] inline Measurement measure(const State& x) noexcept {
-  return {x.y_m, x.v_m_s, x.p_L_pa};
-}
-
-[[nodiscard]] inline bool is_finite(const Measurement& m) noexcept {
-  return std::isfinite(m.y_m) && std::isfinite(m.v_m_s) && std::isfinite(m.p_L_pa);
-}
 [[nodiscard]] inline bool is_finite(const ReferenceSample& r) noexcept {
   return std::isfinite(r.y_m) && std::isfinite(r.dy_m_s) && std::isfinite(r.ddy_m_s2) &&
          std::isfinite(r.dddy_m_s3);
@@ -55,14 +43,16 @@ struct ControlSignals {
   bool measurement_ok = true;  ///< false when the inputs were not finite (u is then held).
 };
 
-/// A controller usable by the simulation loops: a fixed-size vector of continuous states,
-/// a pure evaluate(), and the projection applied to those states after each step.
+/// A controller usable by the simulation loops: a fixed-size vector of continuous states
+/// with their names, units and error scales (kStates), a pure evaluate(), and the projection
+/// applied to those states after each step.
 template <class C>
 concept ContinuousController =
     requires(const C& c, const Measurement& m, const ReferenceSample& ref,
              const typename C::StateVector& xc, typename C::StateVector& dxc,
              ControlSignals& out) {
       { C::kNumStates } -> std::convertible_to<std::size_t>;
+      { C::kStates } -> std::convertible_to<std::array<StateInfo, C::kNumStates>>;
       { c.initial_state() } -> std::same_as<typename C::StateVector>;
       { c.evaluate(m, ref, xc, dxc, out) } noexcept;
       { c.project(xc) } noexcept -> std::same_as<typename C::StateVector>;

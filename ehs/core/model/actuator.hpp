@@ -10,6 +10,7 @@
 #include <cstddef>
 
 #include "ehs/core/model/load.hpp"
+#include "ehs/core/model/measurement.hpp"
 #include "ehs/core/model/valve.hpp"
 #include "ehs/core/parameters.hpp"
 #include "ehs/core/state_info.hpp"
@@ -52,6 +53,9 @@ struct State {
   double p_L_pa = 0.0;    ///< Load pressure p_L [Pa].
 };
 
+/// The sensors' reading of a state: all three states (Section III).
+[[nodiscard]] inline Measurement measure(const State& x) noexcept { return {x.y_m, x.v_m_s, x.p_L_pa}; }
+
 /// Time derivative of State: [ẏ, ÿ, ṗ_L] in [m/s, m/s², Pa/s].
 struct StateDerivative {
   double dy_m_s = 0.0;
@@ -64,8 +68,8 @@ struct StateDerivative {
 /// What the simulation loops ask of a plant (and what a richer plant, with valve dynamics or
 /// two chambers, provides in the same names): kNumStates, kStates (name, unit, error scale),
 /// StateVector, initial(), derivatives(t, x, u, dx/dt), measure() (y, ẏ, p_L as the
-/// controllers read them), sat() (the spool limits the recorder reports against) and
-/// position() (for the divergence test).
+/// controllers read them), outputs() (y, ẏ, p_L as the recorder reports them) and sat()
+/// (the spool limits the recorder reports against).
 class Actuator {
  public:
   static constexpr std::size_t kNumStates = 3;
@@ -82,16 +86,17 @@ class Actuator {
   [[nodiscard]] const LoadProfile& load() const noexcept { return load_; }
   [[nodiscard]] const ValveModel& valve() const noexcept { return valve_; }
 
-  /// The state vector of a State, and back.
+  /// The state vector that starts from y, ẏ, p_L = x0.
   [[nodiscard]] static StateVector initial(const State& x0) noexcept { return {x0.y_m, x0.v_m_s, x0.p_L_pa}; }
-  [[nodiscard]] static State state(const StateVector& x) noexcept { return {x[0], x[1], x[2]}; }
-  /// The piston position y [m].
-  [[nodiscard]] static double position(const StateVector& x) noexcept { return x[0]; }
+  /// y, ẏ, p_L of a state vector.
+  [[nodiscard]] static State outputs(const StateVector& x) noexcept { return {x[0], x[1], x[2]}; }
+  /// What the sensors read of it.
+  [[nodiscard]] static Measurement measure(const StateVector& x) noexcept { return {x[0], x[1], x[2]}; }
 
   /// dx/dt at time t for a commanded spool u [m] (eqs. 1-2, with the load profile's F_L(t)).
   void derivatives(double t_s, const StateVector& x, double u_m, StateVector& dxdt) const noexcept {
     StateDerivative d;
-    derivatives(t_s, state(x), u_m, d);
+    derivatives(t_s, outputs(x), u_m, d);
     dxdt[0] = d.dy_m_s;
     dxdt[1] = d.dv_m_s2;
     dxdt[2] = d.dp_L_pa_s;

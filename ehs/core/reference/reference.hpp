@@ -1,67 +1,88 @@
 #pragma once
-/// \file The reference a scenario asks for: its kind and parameters (ReferenceSpec, one flat
-/// set of keys in [reference]) and the trajectory made from them (Reference). Reference holds
-/// the concrete trajectory in a std::variant, so the loop's call is a switch on the kind that
-/// the compiler sees through, not a virtual call.
+/// \file The reference a scenario asks for: its kind (ReferenceType, one of registry.hpp's) and
+/// the parameters of every kind (ReferenceSpec), and the trajectory made from them
+/// (Reference). Reference holds the concrete trajectory in a std::variant, so the loop's call
+/// is a switch on the kind that the compiler sees through, not a virtual call.
 
+#include <array>
+#include <cstddef>
 #include <optional>
-#include <string>
 #include <string_view>
+#include <tuple>
 #include <variant>
-#include <vector>
 
-#include "ehs/core/reference/chirp.hpp"
-#include "ehs/core/reference/multisine.hpp"
-#include "ehs/core/reference/prefiltered_step.hpp"
-#include "ehs/core/reference/scurve.hpp"
-#include "ehs/core/reference/sinusoid.hpp"
-#include "ehs/core/reference/table.hpp"
+#include "ehs/core/reference/registry.hpp"
+#include "ehs/core/util/type_list.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
 
-enum class ReferenceType { sinusoid, multisine, scurve, step, chirp, csv };
+/// A registered reference, by its place in the registry; the default is the first (the
+/// paper's sinusoid).
+class ReferenceType {
+ public:
+  constexpr ReferenceType() noexcept = default;
+  template <class Kind>
+  [[nodiscard]] static constexpr ReferenceType of() noexcept {
+    constexpr std::size_t i = IndexOf<Kind, ReferenceRegistry>::value;
+    static_assert(i < ReferenceRegistry::size, "not a registered reference (reference/registry.hpp)");
+    return ReferenceType(i);
+  }
+  template <class Kind>
+  [[nodiscard]] constexpr bool is() const noexcept {
+    return *this == of<Kind>();
+  }
+  [[nodiscard]] constexpr std::size_t index() const noexcept { return index_; }
+  [[nodiscard]] std::string_view name() const noexcept;
+  [[nodiscard]] std::string_view description() const noexcept;
+  friend constexpr bool operator==(ReferenceType, ReferenceType) noexcept = default;
 
-[[nodiscard]] std::string_view to_string(ReferenceType type) noexcept;
-/// The inverse of to_string(); throws std::invalid_argument listing the names.
+  /// Every registered kind, in registry order.
+  [[nodiscard]] static constexpr std::array<ReferenceType, ReferenceRegistry::size> all() noexcept {
+    std::array<ReferenceType, ReferenceRegistry::size> out{};
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = ReferenceType(i);
+    return out;
+  }
+
+ private:
+  explicit constexpr ReferenceType(std::size_t index) noexcept : index_(index) {}
+  std::size_t index_ = 0;
+};
+
+[[nodiscard]] inline std::string_view to_string(ReferenceType type) noexcept { return type.name(); }
+/// The kind of that name; throws std::invalid_argument listing the names.
 [[nodiscard]] ReferenceType parse_reference_type(std::string_view name);
 
-/// Every reference key; each kind reads the ones its header names. The defaults are the
-/// paper's sinusoid, and for the other kinds values that stay inside the paper's stroke.
-struct ReferenceSpec {
-  ReferenceType type = ReferenceType::sinusoid;
-  // sinusoid (and the offset of multisine and chirp, the start frequency and phase of chirp)
-  double offset_m = 28e-3;
-  double amplitude_m = 24.5e-3;
-  double frequency_hz = 0.1;
-  double phase_rad = -1.5707963267948966;
-  // multisine
-  std::vector<double> amplitudes_m{10e-3, 5e-3, 2e-3};
-  std::vector<double> frequencies_hz{0.1, 0.35, 1.1};
-  std::vector<double> phases_rad{};
-  // chirp
-  double end_frequency_hz = 2.0;
-  double sweep_duration_s = 40.0;
-  // scurve and step
-  std::vector<double> waypoints_m{10e-3, 50e-3, 10e-3};
-  double dwell_s = 2.0;
-  double max_velocity_m_s = 0.01;
-  double max_acceleration_m_s2 = 0.05;
-  double max_jerk_m_s3 = 0.5;
-  double prefilter_bandwidth_rad_s = 20.0;
-  // csv: the file as given (resolved by ehs::io) and its samples
-  std::string file;
-  TableParams table;
+namespace detail {
+template <class List>
+struct ReferenceParts;
+template <class... Ks>
+struct ReferenceParts<TypeList<Ks...>> {
+  using Params = std::tuple<typename Ks::Params...>;
+  using Variant = std::variant<Ks...>;
+};
+}  // namespace detail
 
-  [[nodiscard]] SinusoidParams sinusoid() const noexcept;
-  [[nodiscard]] MultiSineParams multisine() const;
-  [[nodiscard]] ChirpParams chirp() const noexcept;
-  [[nodiscard]] SCurveParams scurve() const;
-  [[nodiscard]] PrefilteredStepParams step() const;
+/// Every reference parameter: the kind, and each kind's Params (the [reference] section).
+struct ReferenceSpec {
+  ReferenceType type{};
+  typename detail::ReferenceParts<ReferenceRegistry>::Params params{};
+
+  /// The parameters of kind K, e.g. params_of<Sinusoid>().frequency_hz.
+  template <class Kind>
+  [[nodiscard]] typename Kind::Params& params_of() noexcept {
+    return std::get<typename Kind::Params>(params);
+  }
+  template <class Kind>
+  [[nodiscard]] const typename Kind::Params& params_of() const noexcept {
+    return std::get<typename Kind::Params>(params);
+  }
 
   /// The parameters of the chosen kind only.
   void validate(check::Problems& problems) const;
   void validate() const;
+  /// What the chosen kind requires of the horizon [0, duration_s] (a table must cover it).
+  void validate_horizon(check::Problems& problems, double duration_s) const;
 };
 
 class Reference {
@@ -76,12 +97,16 @@ class Reference {
   /// The reference's own cycle, for the final-cycle metric e_F: the period (sinusoid 1/f,
   /// multisine 1/min f, chirp 1/f₁), the last move with its dwell (scurve), one dwell (step);
   /// 0 when it has none (csv).
-  [[nodiscard]] double cycle_s() const noexcept;
+  [[nodiscard]] double cycle_s() const noexcept {
+    return std::visit([](const auto& r) noexcept { return r.cycle_s(); }, v_);
+  }
 
  private:
   ReferenceType type_;
-  std::variant<Sinusoid, MultiSine, Chirp, SCurve, PrefilteredStep, TableTrajectory> v_;
+  typename detail::ReferenceParts<ReferenceRegistry>::Variant v_;
 };
+
+static_assert(Trajectory<Reference>);
 
 /// Where y_d first leaves [lower, upper] over [0, duration], sampled every step_s (and at the
 /// end): the time and the value. nullopt when it stays inside.

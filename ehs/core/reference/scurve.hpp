@@ -23,20 +23,38 @@
 namespace ehs {
 
 struct SCurveParams {
-  std::vector<double> waypoints_m{10e-3, 50e-3};  ///< w₀, w₁, … [m], finite; at least 1.
-  double dwell_s = 1.0;                 ///< Hold before each move [s], ≥ 0.
+  std::vector<double> waypoints_m{10e-3, 50e-3, 10e-3};  ///< w₀, w₁, … [m], finite; at least 1.
+  double dwell_s = 2.0;                 ///< Hold before each move [s], ≥ 0.
   double max_velocity_m_s = 0.01;       ///< v_max [m/s], > 0.
   double max_acceleration_m_s2 = 0.05;  ///< a_max [m/s²], > 0.
   double max_jerk_m_s3 = 0.5;           ///< j_max [m/s³], > 0.
+
+  /// The scenario keys, parameters.hpp.
+  template <class V>
+  static void describe(V& v) {
+    using P = SCurveParams;
+    v.section("reference");
+    v.numbers("waypoints_m", "m", "at least 1 finite value",
+              "scurve, step: the positions visited in turn, the first held from t = 0.", &P::waypoints_m);
+    v.number("dwell_s", "s", ">= 0 (scurve), > 0 (step)", "scurve: hold before each move; step: time between steps.",
+             &P::dwell_s);
+    v.number("max_velocity_m_s", "m/s", "> 0", "scurve: v_max.", &P::max_velocity_m_s);
+    v.number("max_acceleration_m_s2", "m/s²", "> 0", "scurve: a_max.", &P::max_acceleration_m_s2);
+    v.number("max_jerk_m_s3", "m/s³", "> 0", "scurve: j_max.", &P::max_jerk_m_s3);
+  }
 
   void validate(check::Problems& problems) const;
   void validate() const;
 };
 
-class SCurve final : public Trajectory {
+class SCurve {
  public:
+  static constexpr std::string_view kName = "scurve";  ///< reference.type (registry.hpp)
+  static constexpr std::string_view kDescription = "jerk-limited moves through waypoints_m";
+  using Params = SCurveParams;
+
   explicit SCurve(const SCurveParams& params);
-  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept override;
+  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept;
   /// The last move and the dwell before it [s].
   [[nodiscard]] double cycle_s() const noexcept;
   /// Duration of each move [s].

@@ -42,7 +42,7 @@ std::string where(const TableParams& p, std::size_t i) {
 
 }  // namespace
 
-void TableParams::validate(check::Problems& problems, std::string_view file) const {
+void TableParams::validate(check::Problems& problems) const {
   // Text is built by append, not by operator+: GCC 12 warns falsely on the latter (-Wrestrict).
   std::string shown("(samples)");
   if (!file.empty()) shown.assign(1, '"').append(file).append(1, '"');
@@ -51,6 +51,10 @@ void TableParams::validate(check::Problems& problems, std::string_view file) con
     for (const auto part : parts) text.append(part);
     problems.add_text("reference.file", shown, text);
   };
+  if (file.empty() && t_s.empty() && y_m.empty()) {
+    problems.add_text("reference.file", "\"\"", "reference.type = \"csv\" needs the CSV file of t, y_d");
+    return;
+  }
   if (t_s.size() < 2) {
     add({"holds ", std::to_string(t_s.size()), t_s.size() == 1 ? " row" : " rows",
          " of t, y_d; a reference table needs at least 2"});
@@ -81,7 +85,7 @@ void TableParams::validate(check::Problems& problems, std::string_view file) con
 
 void TableParams::validate() const { check::throw_if_invalid(*this); }
 
-void TableParams::validate_horizon(check::Problems& problems, std::string_view file, double duration_s) const {
+void TableParams::validate_horizon(check::Problems& problems, double duration_s) const {
   if (t_s.empty()) return;
   std::string shown("(samples)");
   if (!file.empty()) shown.assign(1, '"').append(file).append(1, '"');

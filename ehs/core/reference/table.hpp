@@ -23,6 +23,7 @@
 /// ever sampled outside the run.
 
 #include <cstddef>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -38,6 +39,9 @@ enum class TableInterpolation { pchip, cubic, linear };
 [[nodiscard]] TableInterpolation parse_table_interpolation(std::string_view name);
 
 struct TableParams {
+  /// The CSV file as the scenario gives it (ehs::io resolves it and reads the samples);
+  /// "" when the samples were not read from a file.
+  std::string file;
   std::vector<double> t_s;  ///< Sample times [s], finite, strictly increasing; at least 2.
   std::vector<double> y_m;  ///< Positions [m], finite; as many as t_s.
   TableInterpolation interpolation = TableInterpolation::pchip;
@@ -45,20 +49,42 @@ struct TableParams {
   /// not one per sample): the messages count rows instead.
   std::vector<std::size_t> lines;
 
-  /// Problems are reported as `reference.file = "FILE": line 7: ...`; `file` is the path the
-  /// samples were read from ("" when they were not).
-  void validate(check::Problems& problems, std::string_view file = {}) const;
+  /// The scenario keys, parameters.hpp. The samples are not keys: ehs::io reads them from `file`.
+  template <class V>
+  static void describe(V& v) {
+    using P = TableParams;
+    v.section("reference");
+    v.text("file", "a CSV file of t [s], y_d [m] rows (csv)",
+           "csv: the samples, relative to the scenario file (docs/scenarios.md, CSV references); they must cover "
+           "[0, simulation.duration_s]; interpolation says how y_d runs between them.",
+           &P::file);
+    v.choice("interpolation",
+             "csv: y_d between the samples. \"pchip\": monotone piecewise cubic Hermite (MATLAB's pchip), never past "
+             "the samples, ẏ_d continuous, ÿ_d stepping at the samples; \"cubic\": natural cubic spline, ÿ_d "
+             "continuous but it overshoots (a 20 → 30 mm move reaches 31.3 mm); \"linear\": straight lines, ẏ_d "
+             "stepping at the samples, ÿ_d = 0.",
+             {"pchip", "cubic", "linear"}, &P::interpolation, parse_table_interpolation);
+  }
+
+  /// Problems are reported as `reference.file = "FILE": line 7: ...` (with `file`).
+  void validate(check::Problems& problems) const;
   void validate() const;
   /// A valid table must also cover the horizon [0, duration_s]: its first time ≤ 0 and its
   /// last ≥ duration_s, each within 1e-9 duration_s, or y_d would be held where the user
   /// gave no samples.
-  void validate_horizon(check::Problems& problems, std::string_view file, double duration_s) const;
+  void validate_horizon(check::Problems& problems, double duration_s) const;
 };
 
-class TableTrajectory final : public Trajectory {
+class TableTrajectory {
  public:
+  static constexpr std::string_view kName = "csv";  ///< reference.type (registry.hpp)
+  static constexpr std::string_view kDescription = "samples read from file";
+  using Params = TableParams;
+
   explicit TableTrajectory(const TableParams& params);
-  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept override;
+  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept;
+  /// None: a table has no cycle of its own (0).
+  [[nodiscard]] double cycle_s() const noexcept { return 0.0; }
 
  private:
   TableParams p_;

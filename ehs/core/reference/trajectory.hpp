@@ -2,6 +2,8 @@
 /// \file Desired trajectories y_d(t). The paper needs y_d bounded up to its third derivative
 /// (Section III), so every trajectory gives all four.
 
+#include <concepts>
+
 namespace ehs {
 
 /// y_d and its first three time derivatives at one instant.
@@ -12,18 +14,13 @@ struct ReferenceSample {
   double dddy_m_s3 = 0.0; ///< y_d⁽³⁾ [m/s³]
 };
 
-/// A desired position trajectory. Implementations are immutable after construction, so one
-/// trajectory may be shared by many simulations running at once.
-class Trajectory {
- public:
-  virtual ~Trajectory() = default;
-  /// y_d(t) with its derivatives. Must be noexcept and allocation-free: it runs per stage.
-  [[nodiscard]] virtual ReferenceSample sample(double t_s) const noexcept = 0;
-
- protected:
-  Trajectory() = default;
-  Trajectory(const Trajectory&) = default;
-  Trajectory& operator=(const Trajectory&) = default;
+/// A desired position trajectory: `sample(t)`, y_d(t) with its derivatives, noexcept and
+/// allocation-free (it runs at every integrator stage). Implementations are immutable after
+/// construction, so one trajectory may be shared by many simulations running at once. The
+/// loops take the concrete type (a template parameter), so the call inlines.
+template <class T>
+concept Trajectory = requires(const T& r, double t_s) {
+  { r.sample(t_s) } noexcept -> std::same_as<ReferenceSample>;
 };
 
 }  // namespace ehs

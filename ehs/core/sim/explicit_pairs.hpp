@@ -1,7 +1,7 @@
 #pragma once
 /// \file The explicit embedded Runge-Kutta pairs of the fast paths, one attempted step each:
 /// Dormand-Prince 5(4) and Bogacki-Shampine 3(2). The loop that drives them (error control,
-/// step rule, output landing) is closed_loop.hpp's simulate_continuous_embedded.
+/// step rule, output landing) is embedded_loop.hpp.
 ///
 /// A step type offers attempt() (below) and three notices from the loop, which the explicit
 /// pairs ignore (StepNotices): start(scale), once, with each state's scale; accepted(forced)
@@ -20,6 +20,7 @@ namespace ehs::detail {
 /// The loop's notices to a step, as no-ops: an explicit pair keeps no state between steps.
 template <std::size_t N>
 struct StepNotices {
+  static constexpr std::size_t kStates = N;
   void start(const std::array<double, N>& /*scale*/) noexcept {}
   void accepted(bool /*forced*/) noexcept {}
   void rejected() noexcept {}

@@ -17,11 +17,10 @@ namespace ehs {
 struct Sample {
   std::size_t step = 0;     ///< n
   double t_s = 0.0;         ///< t_n [s]
-  State x{};                ///< Plant state at t_n.
+  State x{};                ///< The plant's y, ẏ, p_L at t_n.
   ReferenceSample ref{};    ///< y_d and derivatives at t_n.
   ControlSignals signals{}; ///< Controller output in force at t_n (u before saturation).
   double u_sat_m = 0.0;     ///< sat(u) applied to the valve [m].
-  double w_hat = 0.0;       ///< NN weight estimate ŵ at t_n.
   bool saturated = false;   ///< u outside [u_l, u_u].
   /// t_n is an output time (a multiple of the output interval): the recorder forwards it.
   bool at_output = true;

@@ -70,8 +70,8 @@ void Scenario::validate(check::Problems& problems) const {
   const std::size_t before = problems.items().size();
   reference.validate(problems);
   const bool horizon_ok = std::isfinite(sim.duration_s) && sim.duration_s > 0.0;
-  if (problems.items().size() == before && horizon_ok && reference.type == ReferenceType::csv) {
-    reference.table.validate_horizon(problems, reference.file, sim.duration_s);  // no holding past the samples
+  if (problems.items().size() == before && horizon_ok) {
+    reference.validate_horizon(problems, sim.duration_s);  // a table: no holding past the samples
   }
   if (problems.items().size() == before && horizon_ok && std::isfinite(stroke_m) && stroke_m > 0.0) {
     const Reference ref(reference);
@@ -84,7 +84,7 @@ void Scenario::validate(check::Problems& problems) const {
     if (const auto exit = leaves_stroke(ref, sim.duration_s, step, 0.0, stroke_m)) {
       char where[96];
       std::snprintf(where, sizeof where, "y_d(%.6g s) = %.6g m", exit->t_s, exit->y_m);
-      problems.add_text("reference", "type \"" + std::string(to_string(reference.type)) + "\"",
+      problems.add_text("reference", "type \"" + std::string(reference.type.name()) + "\"",
                         "y_d leaves the stroke [0, " + check::format_value(stroke_m) + "] m (plant.stroke_m): " +
                             where + "; keep the reference inside it");
     }

@@ -1,0 +1,86 @@
+#pragma once
+/// \file The continuous-time closed loop as one system of ODEs. The augmented state
+/// X = [x_p, x_c] (x_p: the plant's states, x_c: the controller's; ŵ for the paper's law) obeys
+///   Ẋ = [ f_p(x_p, u(y, ẏ, p_L, x_c, t), t),  ẋ_c(y, ẏ, p_L, x_c, t) ],
+/// with the controller evaluated on the plant's measurement at every evaluation. The error
+/// scale of each component is its state's (Plant::kStates, Controller::kStates).
+
+#include <array>
+#include <cstddef>
+
+#include "ehs/core/control/controller.hpp"
+#include "ehs/core/reference/trajectory.hpp"
+
+namespace ehs::detail {
+
+template <class Plant, class Controller, class Traj>
+struct AugmentedSystem {
+  static constexpr std::size_t kPlantStates = Plant::kNumStates;
+  static constexpr std::size_t kN = kPlantStates + Controller::kNumStates;
+  using X = std::array<double, kN>;
+
+  const Plant* plant;
+  const Controller* controller;
+  const Traj* reference;
+
+  /// Ẋ = f(X, t); also fills the signals and reference used (for stage 1's sample).
+  void eval(const X& x, X& dxdt, double t, ControlSignals& sig, ReferenceSample& ref) const noexcept {
+    ref = reference->sample(t);
+    eval_with(x, dxdt, t, ref, sig);
+  }
+
+  /// Ẋ = f(X, t) with the reference sample at t already taken (stages that share a time).
+  void eval_with(const X& x, X& dxdt, double t, const ReferenceSample& ref, ControlSignals& sig) const noexcept {
+    typename Plant::StateVector xp;
+    for (std::size_t i = 0; i < kPlantStates; ++i) xp[i] = x[i];
+    typename Controller::StateVector xc;
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) xc[i] = x[kPlantStates + i];
+    typename Controller::StateVector dxc{};
+    controller->evaluate(Plant::measure(xp), ref, xc, dxc, sig);
+    typename Plant::StateVector dxp;
+    plant->derivatives(t, xp, sig.u_m, dxp);
+    for (std::size_t i = 0; i < kPlantStates; ++i) dxdt[i] = dxp[i];
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) dxdt[kPlantStates + i] = dxc[i];
+  }
+
+  /// X(0): the plant's initial state and the controller's initial states.
+  static X initial(const typename Plant::StateVector& xp0, const Controller& c) noexcept {
+    X x{};
+    for (std::size_t i = 0; i < kPlantStates; ++i) x[i] = xp0[i];
+    const auto xc0 = c.initial_state();
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[kPlantStates + i] = xc0[i];
+    return x;
+  }
+
+  /// Each component's error scale.
+  static constexpr X scales() noexcept {
+    X s{};
+    for (std::size_t i = 0; i < kPlantStates; ++i) s[i] = Plant::kStates[i].scale;
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) s[kPlantStates + i] = Controller::kStates[i].scale;
+    return s;
+  }
+
+  /// The plant's part of X.
+  static typename Plant::StateVector plant_state(const X& x) noexcept {
+    typename Plant::StateVector xp;
+    for (std::size_t i = 0; i < kPlantStates; ++i) xp[i] = x[i];
+    return xp;
+  }
+
+  /// Applies the controller's projection to the controller part of X, after a step.
+  static void project(X& x, const Controller& c) noexcept {
+    typename Controller::StateVector xc;
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) xc[i] = x[kPlantStates + i];
+    xc = c.project(xc);
+    for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[kPlantStates + i] = xc[i];
+  }
+
+  /// The signature Boost.Odeint expects of a system.
+  void operator()(const X& x, X& dxdt, double t) const noexcept {
+    ControlSignals sig;
+    ReferenceSample ref;
+    eval(x, dxdt, t, sig, ref);
+  }
+};
+
+}  // namespace ehs::detail
