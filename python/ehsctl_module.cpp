@@ -358,6 +358,7 @@ std::string_view kind_name(io::ValueKind k) {
     case io::ValueKind::windows: return "windows";
     case io::ValueKind::spread: return "spread";
     case io::ValueKind::numbers: return "numbers";
+    case io::ValueKind::integer: return "integer";
   }
   return "?";
 }

@@ -23,7 +23,7 @@ for s in paper fast_sine scurve_load_step; do
   for f in tracking error control; do cp "$out/$s/compare_$f.png" "$figs/${s}_$f.png"; done
 done
 U=(--set simulation.integrator=dopri5 --set 'uncertainty.load_force_n="uniform 20"')
-for p in mass_kg damping_n_s_m bulk_modulus_pa leakage_m3_s_pa valve_gain half_volume_m3 supply_pressure_pa; do
+for p in mass_kg damping_n_s_m bulk_modulus_pa leakage_m3_s_pa discharge_coeff half_volume_m3 supply_pressure_pa; do
   U+=(--set "uncertainty.$p=\"uniform 20%\"")
 done
 for c in robust_nn_backstepping robust_backstepping pid backstepping aux_backstepping; do

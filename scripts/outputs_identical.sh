@@ -35,7 +35,7 @@ for s in "${scenarios[@]}"; do
 done
 jobs+=("reproduce --integrator ros34pw2 --out $root/reproduce")
 jobs+=("sweep --vary plant.mass_kg=2,3,4 --integrator ros34pw2 --out $root/sweep")
-mc_set="--set 'uncertainty.mass_kg=\"uniform 20%\"' --set 'uncertainty.valve_gain=\"uniform 10%\"' --set 'uncertainty.bulk_modulus_pa=\"normal 5%\"'"
+mc_set="--set 'uncertainty.mass_kg=\"uniform 20%\"' --set 'uncertainty.discharge_coeff=\"uniform 10%\"' --set 'uncertainty.bulk_modulus_pa=\"normal 5%\"'"
 jobs+=("montecarlo --runs 16 --threads 1 --integrator ros34pw2 $mc_set --out $root/montecarlo")
 jobs+=("montecarlo scenarios/scurve_load_step.toml --runs 8 --threads 2 --set controller.type=aux_backstepping $mc_set --out $root/montecarlo_scurve")
 

@@ -33,6 +33,9 @@ target_link_libraries(ehs_tests PRIVATE ehs::core GTest::gtest_main)
 ehs_set_warnings(ehs_tests)
 gtest_discover_tests(ehs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# The structure from the includes: ehs/core one-way layered, and free of I/O.
+add_test(NAME structure.layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/structure/layers_test.sh)
+
 # Replaces the global operator new to count heap allocations, so it lives alone.
 add_executable(ehs_alloc_tests sim/allocation_test.cpp)
 target_link_libraries(ehs_alloc_tests PRIVATE ehs::core GTest::gtest_main)

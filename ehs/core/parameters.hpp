@@ -9,6 +9,7 @@
 ///   v.choice(key, doc, names, &T::member, parse)           an enum; to_string(E) by ADL
 ///   v.numbers(key, unit, allowed, doc, &T::member)         a std::vector<double>
 ///   v.text(key, allowed, doc, &T::member)                  a std::string
+///   v.integer(key, min, max, doc, &T::member)              an unsigned integer in [min, max]
 ///   v.number_or_plant(key, unit, allowed, doc, &T::member, &ActuatorParams::m)
 ///   v.choice_or_plant(key, doc, names, &T::member, parse, &ActuatorParams::m)
 ///                                                          an override of the nominal plant's
@@ -20,6 +21,7 @@
 /// the tuner and identification find parameters by the same keys. (Pinocchio's visitors
 /// and Boost.Describe do the same: one declaration, many readers.)
 
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -43,6 +45,8 @@ struct NullFieldVisitor {
   void numbers(std::string_view, std::string_view, std::string_view, std::string_view,
                std::vector<double> T::*) noexcept {}
   void text(std::string_view, std::string_view, std::string_view, std::string T::*) noexcept {}
+  template <class I>
+  void integer(std::string_view, std::uint64_t, std::uint64_t, std::string_view, I T::*) noexcept {}
   void number_or_plant(std::string_view, std::string_view, std::string_view, std::string_view,
                        std::optional<double> T::*, double ActuatorParams::*) noexcept {}
   template <class E, class Parse>

@@ -42,17 +42,22 @@ std::string row_text(const Row& r) {
   const auto& p = r.plant;
   const auto& m = r.metrics;
   const double window = m.windows.empty() || m.windows.front().samples == 0 ? std::nan("") : m.windows.front().max_abs_error_m;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.index, p.mass_kg, p.damping_n_s_m,
-                     p.bulk_modulus_pa, p.leakage_m3_s_pa, p.discharge_coeff * p.area_gradient_m, p.half_volume_m3,
-                     p.supply_pressure_pa, p.load_force_n, to_string(r.sim.status),
-                     r.sim.t_end_s, m.max_abs_error_m, m.rms_error_m, m.iae_m_s, m.saturation_time_fraction,
-                     m.saturation_entries, std::isnan(window) ? std::string() : fmt::format("{}", window));
+  std::string row = fmt::format("{}", r.index);
+  for (const auto& q : kUncertainParameters) row.append(fmt::format(",{}", p.*q.parameter));
+  row.append(fmt::format(",{},{},{},{},{},{},{},{}\n", to_string(r.sim.status), r.sim.t_end_s, m.max_abs_error_m,
+                         m.rms_error_m, m.iae_m_s, m.saturation_time_fraction, m.saturation_entries,
+                         std::isnan(window) ? std::string() : fmt::format("{}", window)));
+  return row;
 }
 
-constexpr const char* kHeader =
-    "run,mass_kg,damping_n_s_m,bulk_modulus_pa,leakage_m3_s_pa,valve_gain_m,half_volume_m3,"
-    "supply_pressure_pa,load_force_n,status,t_end_s,max_abs_error_m,rms_error_m,iae_m_s,"
-    "saturation_time_fraction,saturation_entries,window_max_abs_error_m\n";
+// run, then the drawn parameters by their keys (kUncertainParameters), then the outcome.
+std::string header() {
+  std::string h("run");
+  for (const auto& q : kUncertainParameters) h.append(",").append(q.key);
+  h.append(",status,t_end_s,max_abs_error_m,rms_error_m,iae_m_s,saturation_time_fraction,saturation_entries,"
+           "window_max_abs_error_m\n");
+  return h;
+}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
@@ -100,7 +105,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
       o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads, o.runs));
 
   AtomicFile csv(dir / "runs.csv");
-  csv.write(kHeader);
+  csv.write(header());
   std::vector<std::array<double, kNumMetrics>> values(o.runs);
   std::vector<unsigned char> ok(o.runs, 0);
   std::map<std::size_t, std::string> pending;  // finished rows waiting for earlier ones
@@ -169,12 +174,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json uncertainty = nlohmann::json::object();
-  const std::pair<const char*, const Spread*> spreads[] = {
-      {"mass_kg", &scenario.uncertainty.mass},           {"damping_n_s_m", &scenario.uncertainty.damping},
-      {"bulk_modulus_pa", &scenario.uncertainty.bulk_modulus}, {"leakage_m3_s_pa", &scenario.uncertainty.leakage},
-      {"valve_gain", &scenario.uncertainty.valve_gain},  {"half_volume_m3", &scenario.uncertainty.half_volume},
-      {"supply_pressure_pa", &scenario.uncertainty.supply_pressure}, {"load_force_n", &scenario.uncertainty.load_force}};
-  for (const auto& [k, s] : spreads) uncertainty[k] = s->to_string();
+  for (const auto& q : kUncertainParameters) uncertainty[std::string(q.key)] = (scenario.uncertainty.*q.spread).to_string();
   const nlohmann::json summary = {{"ehsctl_version", EHS_VERSION},
                                   {"study", "montecarlo"},
                                   {"scenario", scenario.name},

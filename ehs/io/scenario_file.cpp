@@ -52,6 +52,7 @@ std::string kind_text(const FieldSpec& f) {
     case ValueKind::numbers:
       return f.unit == "-" ? "must be an array of numbers, e.g. [1.0, 2.0]"
                            : fmt::format("must be an array of numbers in {}, e.g. [0.01, 0.02]", f.unit);
+    case ValueKind::integer: return fmt::format("must be {}", f.allowed);
   }
   return "has the wrong type";
 }
@@ -98,6 +99,12 @@ bool convert(const FieldSpec& f, const toml::node& n, FieldValue& out) {
     case ValueKind::number: {
       double d = 0.0;
       if (!number_of(&n, d)) return false;
+      out = d;
+      return true;
+    }
+    case ValueKind::integer: {
+      double d = 0.0;
+      if (!number_of(&n, d) || !(d >= f.min_value && d <= f.max_value && d == std::floor(d))) return false;
       out = d;
       return true;
     }
@@ -588,6 +595,16 @@ class Builder {
       unknown_section(where, key);
       return;
     }
+    // Keys that were renamed, with why: the old name is refused, and the message says the new one.
+    static constexpr std::pair<std::string_view, std::string_view> kRenamed[] = {
+        {"uncertainty.valve_gain",
+         "uncertainty.discharge_coeff (renamed: the spread was always drawn on valve.discharge_coeff)"}};
+    for (const auto& [old_key, now] : kRenamed) {
+      if (full == old_key) {
+        error(where, full, fmt::format("{}: unknown key; it is now {}", full, now));
+        return;
+      }
+    }
     std::vector<std::string_view> keys;
     for (const auto& f : scenario_fields()) {
       if (f.section == section) keys.push_back(f.key);
@@ -620,7 +637,7 @@ class Builder {
       return;
     }
     const std::string full = f->full_key();
-    if (const auto* i = node.as_integer(); i != nullptr && f->kind == ValueKind::number) {
+    if (const auto* i = node.as_integer(); i != nullptr && (f->kind == ValueKind::number || f->kind == ValueKind::integer)) {
       constexpr std::int64_t kExact = std::int64_t{1} << 53;
       if (i->get() > kExact || i->get() < -kExact) {
         error(where, full, fmt::format("{} = {}: an integer beyond 2^53 = 9007199254740992 cannot be held "

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <deque>
 #include <initializer_list>
 #include <optional>
 
@@ -70,6 +72,12 @@ FieldSpec enum_choice(std::string_view section, std::string_view key, std::strin
       section, key, doc, std::move(choices),
       [access](const Scenario& s) -> FieldValue { return std::string(to_string(access(const_cast<Scenario&>(s)))); },
       [access, parse](Scenario& s, const FieldValue& v) { access(s) = parse(std::get<std::string>(v)); });
+}
+
+// Text made while building the schema, kept for the program's life (FieldSpec holds views).
+std::string_view kept(std::string text) {
+  static std::deque<std::string> store;
+  return store.emplace_back(std::move(text));
 }
 
 // A member reached by a path of member pointers: follow(o, &T::a, &A::b) is o.a.b.
@@ -141,6 +149,28 @@ class SchemaVisitor {
     const Access access = access_;
     add_field(fields_, io::numbers(section_, key, unit, allowed, doc,
                                    [access, m](Scenario& s) -> std::vector<double>& { return access(s).*m; }));
+  }
+
+  template <class I>
+  void integer(std::string_view key, std::uint64_t min, std::uint64_t max, std::string_view doc, I T::*m) {
+    const Access access = access_;
+    FieldSpec f;
+    f.section = section_;
+    f.key = key;
+    f.kind = ValueKind::integer;
+    f.unit = "-";
+    f.min_value = static_cast<double>(min);
+    f.max_value = static_cast<double>(max);
+    // "0 or 1", or "an integer in [0, 2^53]"
+    const std::string hi = max == (std::uint64_t{1} << 53) ? std::string("2^53") : std::to_string(max);
+    f.allowed = kept(max == min + 1 ? std::to_string(min) + " or " + hi
+                                    : "an integer in [" + std::to_string(min) + ", " + hi + "]");
+    f.doc = doc;
+    f.get = [access, m](const Scenario& s) -> FieldValue {
+      return static_cast<double>(access(const_cast<Scenario&>(s)).*m);
+    };
+    f.set = [access, m](Scenario& s, const FieldValue& v) { access(s).*m = static_cast<I>(std::get<double>(v)); };
+    add_field(fields_, std::move(f));
   }
 
   void text(std::string_view key, std::string_view allowed, std::string_view doc, std::string T::*m) {
@@ -245,7 +275,7 @@ std::vector<FieldSpec> make_fields() {
     ControllerConfigs{}.for_each([&sections](const auto& c) {
       sections.append(sections.empty() ? "[" : ", [").append(c.kSection).append("]");
     });
-    static const std::string doc = "The control law (`ehsctl controllers`). Its gains are in the sections " + sections + ".";
+    const std::string_view doc = kept("The control law (`ehsctl controllers`). Its gains are in the sections " + sections + ".");
     f.push_back(enum_choice("controller", "type", doc, std::move(names),
                             [](Scenario& s) -> ControllerType& { return s.controller_type; }, parse_controller_type));
   }
@@ -262,8 +292,7 @@ std::vector<FieldSpec> make_fields() {
       doc.append(names.size() == 1 ? " \"" : "; \"").append(t.name()).append("\" ").append(t.description());
     }
     doc.append(".");
-    static const std::string kDoc = doc;
-    f.push_back(enum_choice("reference", "type", kDoc, std::move(names),
+    f.push_back(enum_choice("reference", "type", kept(std::move(doc)), std::move(names),
                             [](Scenario& s) -> ReferenceType& { return s.reference.type; }, parse_reference_type));
   }
   for_each_type(ReferenceRegistry{}, [&f](auto kind) {
@@ -311,47 +340,22 @@ std::vector<FieldSpec> make_fields() {
   f.push_back(number("simulation", "divergence_position_m", "m", "> 0",
                      "The run stops as diverged when |y| exceeds this or a state is not finite.",
                      [](Scenario& s) -> double& { return s.sim.divergence_position_m; }));
-  // ---- [uncertainty]: for `ehsctl montecarlo`
-  auto spread = [&f](std::string_view key, std::string_view unit, std::string_view doc, Spread UncertaintySpec::*m) {
+  // ---- [uncertainty]: for `ehsctl montecarlo` (ehs/core/sim/uncertainty.hpp)
+  for (const auto& p : kUncertainParameters) {
     FieldSpec x;
     x.section = "uncertainty";
-    x.key = key;
+    x.key = p.key;
     x.kind = ValueKind::spread;
-    x.unit = unit;
+    x.unit = p.unit;
     x.allowed = "\"none\", \"uniform X%\", \"normal X%\", \"uniform X\", \"normal X\"";
-    x.doc = doc;
+    x.doc = p.doc;
+    const auto m = p.spread;
     x.get = [m](const Scenario& s) -> FieldValue { return (s.uncertainty.*m).to_string(); };
     x.set = [m](Scenario& s, const FieldValue& v) { s.uncertainty.*m = parse_spread(std::get<std::string>(v)); };
     f.push_back(std::move(x));
-  };
-  spread("mass_kg", "kg", "Spread of the true m around plant.mass_kg (X% of it, or X kg).", &UncertaintySpec::mass);
-  spread("damping_n_s_m", "N·s/m", "Spread of the true b.", &UncertaintySpec::damping);
-  spread("bulk_modulus_pa", "Pa", "Spread of the true β_e.", &UncertaintySpec::bulk_modulus);
-  spread("leakage_m3_s_pa", "m³/(s·Pa)", "Spread of the true C_tl.", &UncertaintySpec::leakage);
-  spread("valve_gain", "-", "Spread of the true C_d·ω (drawn on valve.discharge_coeff).", &UncertaintySpec::valve_gain);
-  spread("half_volume_m3", "m³", "Spread of the true V_t.", &UncertaintySpec::half_volume);
-  spread("supply_pressure_pa", "Pa", "Spread of the true p_s (the controller keeps its nominal p_s).",
-         &UncertaintySpec::supply_pressure);
-  spread("load_force_n", "N", "Spread of the true F_L; the paper's is 0, so give it in N (\"uniform 50\").",
-         &UncertaintySpec::load_force);
+  }
   // ---- [sensor]: sampled mode only (ehs/core/sim/sensor.hpp)
-  f.push_back(number("sensor", "noise_y_m", "m", ">= 0", "σ of Gaussian noise on the measured y.",
-                     [](Scenario& s) -> double& { return s.sensor.noise_y_m; }));
-  f.push_back(number("sensor", "noise_v_m_s", "m/s", ">= 0", "σ of Gaussian noise on the measured ẏ.",
-                     [](Scenario& s) -> double& { return s.sensor.noise_v_m_s; }));
-  f.push_back(number("sensor", "noise_p_L_pa", "Pa", ">= 0", "σ of Gaussian noise on the measured p_L.",
-                     [](Scenario& s) -> double& { return s.sensor.noise_p_L_pa; }));
-  f.push_back(number("sensor", "quantum_y_m", "m", ">= 0", "ADC step on y (0: none).",
-                     [](Scenario& s) -> double& { return s.sensor.quantum_y_m; }));
-  f.push_back(number("sensor", "quantum_v_m_s", "m/s", ">= 0", "ADC step on ẏ (0: none).",
-                     [](Scenario& s) -> double& { return s.sensor.quantum_v_m_s; }));
-  f.push_back(number("sensor", "quantum_p_L_pa", "Pa", ">= 0", "ADC step on p_L (0: none).",
-                     [](Scenario& s) -> double& { return s.sensor.quantum_p_L_pa; }));
-  f.push_back(number("sensor", "delay_samples", "-", "0 or 1", "Measurement delay in controller periods.",
-                     [](Scenario& s) -> double& { return s.sensor.delay_samples; }));
-  f.push_back(number("sensor", "seed", "-", "integer in [0, 2^53]",
-                     "Seed of the sensor noise; 0: the batch's seed (montecarlo's --seed, 1 for a single run).",
-                     [](Scenario& s) -> double& { return s.sensor.seed; }));
+  describe_fields<SensorSpec>(f, [](Scenario& s) -> SensorSpec& { return s.sensor; });
   // ---- [metrics]
   {
     FieldSpec w;

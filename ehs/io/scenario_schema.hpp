@@ -26,6 +26,7 @@ enum class ValueKind {
   windows,  ///< TOML array of [t0, t1] pairs of numbers
   spread,   ///< TOML string: "none", "uniform 20%", "normal 5%", "uniform 50" (uncertainty.hpp)
   numbers,  ///< TOML array of numbers, stored as std::vector<double>
+  integer,  ///< TOML integer (or a float with an integral value) in [min_value, max_value], stored as double
 };
 
 using FieldValue = std::variant<double, bool, std::string, std::vector<TimeWindow>, std::vector<double>>;
@@ -38,6 +39,8 @@ struct FieldSpec {
   std::string_view allowed;  ///< Allowed range as text, for docs and `--help`
   std::string_view doc;
   std::vector<std::string_view> choices;  ///< For ValueKind::choice
+  double min_value = 0.0;  ///< For ValueKind::integer (exact: at most 2^53)
+  double max_value = 0.0;
   std::function<FieldValue(const Scenario&)> get;
   std::function<void(Scenario&, const FieldValue&)> set;
 

@@ -58,7 +58,7 @@ Scenario tiny_study() {
   s.sim.integrator = Integrator::ros34pw2;
   s.windows.clear();
   s.uncertainty.mass = Spread{Spread::Kind::uniform, 0.5, true};
-  s.uncertainty.valve_gain = Spread{Spread::Kind::uniform, 0.3, true};
+  s.uncertainty.discharge_coeff = Spread{Spread::Kind::uniform, 0.3, true};
   s.uncertainty.bulk_modulus = Spread{Spread::Kind::uniform, 0.3, true};
   return s;
 }
@@ -87,7 +87,8 @@ TEST(MonteCarlo, EachRunIsTheDrawnPlantUnderTheNominalDesign) {
     s.plant = draw_plant(scenario.plant, scenario.uncertainty, stream);
     s.nominal_plant = scenario.plant;
     EXPECT_EQ(field(header, row, "mass_kg"), s.plant.mass_kg);
-    EXPECT_EQ(field(header, row, "valve_gain_m"), s.plant.discharge_coeff * s.plant.area_gradient_m);
+    EXPECT_EQ(field(header, row, "discharge_coeff"), s.plant.discharge_coeff);
+    EXPECT_EQ(field(header, row, "bulk_modulus_pa"), s.plant.bulk_modulus_pa);
     EXPECT_NE(s.plant.mass_kg, scenario.plant.mass_kg);  // the spreads did move the plant
     NullSink sink;
     const RunOutcome want = run_scenario(s, sink, i);

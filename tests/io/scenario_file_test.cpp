@@ -102,6 +102,25 @@ TEST(ScenarioFile, SharedReferenceKeysHaveOneDefaultAndSetEveryKind) {
   EXPECT_EQ(s.reference.params_of<PrefilteredStep>().waypoints_m, (std::vector<double>{0.02, 0.04}));
 }
 
+// sensor.delay_samples and sensor.seed are integers: a fraction or a value out of range is
+// refused by the parser, with the range.
+TEST(ScenarioFile, IntegerKeysRefuseFractionsAndRanges) {
+  const Scenario s = parse_scenario("[sensor]\nseed = 12345\n", "s");
+  EXPECT_EQ(s.sensor.seed, 12345u);
+  EXPECT_EQ(parse_scenario("[sensor]\nseed = 7.0\n", "s").sensor.seed, 7u);  // integral float
+  for (const char* bad : {"seed = 1.5", "seed = -1", "delay_samples = 2", "delay_samples = 0.5"}) {
+    try {
+      (void)parse_scenario(std::string("[sensor]\n") + bad + "\n", "s");
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(std::string(bad).substr(0, 4) == "seed" ? "must be an integer in [0, 2^53]" : "must be 0 or 1"),
+                std::string::npos)
+          << what;
+    }
+  }
+}
+
 TEST(ScenarioFile, ToTomlRoundTripsExactly) {
   Scenario s = builtin_scenario();
   s.name = "odd-values.1";
@@ -307,7 +326,7 @@ TEST(ScenarioFile, NewSectionsParse) {
   EXPECT_EQ(s.config<PidConfig>().anti_windup, AntiWindup::clamping);
   EXPECT_EQ(s.reference.params_of<MultiSine>().frequencies_hz, (std::vector<double>{0.2, 1.0}));  // the integer 1 is read as 1.0
   EXPECT_EQ(s.load.step_n, 150.0);
-  EXPECT_EQ(s.sensor.delay_samples, 1.0);
+  EXPECT_EQ(s.sensor.delay_samples, 1u);
   const Scenario again = parse_scenario(to_toml(s), "round trip");
   EXPECT_EQ(to_toml(again), to_toml(s));
 }

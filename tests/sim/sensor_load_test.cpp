@@ -57,11 +57,11 @@ TEST(Sensor, RejectsBadSettings) {
   SensorSpec s;
   s.delay_samples = 2;
   s.noise_v_m_s = -1;
-  s.seed = 1.5;
   check::Problems p;
   s.validate(p);
-  ASSERT_EQ(p.items().size(), 3u);
+  ASSERT_EQ(p.items().size(), 2u);
   EXPECT_EQ(p.items()[0].field, "sensor.noise_v_m_s");
+  EXPECT_EQ(p.items()[1].message(), "sensor.delay_samples = 2: must be 0 or 1");
 }
 
 TEST(LoadProfile, ForceByHand) {

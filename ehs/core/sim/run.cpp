@@ -2,17 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 namespace ehs {
 
 namespace {
-std::string text(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string text(double v) { return check::format_value(v); }  // shortest round-trip
 }  // namespace
 
 void check_run_invariants(const SimConfig& cfg, const SimResult& res, std::size_t rows,

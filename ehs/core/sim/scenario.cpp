@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <tuple>
-#include <cstdio>
+#include <charconv>
 #include <string>
 
 #include "ehs/core/validation.hpp"
@@ -38,24 +38,16 @@ void Scenario::validate(check::Problems& problems) const {
   uncertainty.validate(problems);
   {
     // A relative spread of a parameter whose nominal value is 0 would draw nothing.
-    const std::tuple<const char*, const Spread*, double, const char*> relative[] = {
-        {"uncertainty.mass_kg", &uncertainty.mass, plant.mass_kg, "kg"},
-        {"uncertainty.damping_n_s_m", &uncertainty.damping, plant.damping_n_s_m, "N·s/m"},
-        {"uncertainty.bulk_modulus_pa", &uncertainty.bulk_modulus, plant.bulk_modulus_pa, "Pa"},
-        {"uncertainty.leakage_m3_s_pa", &uncertainty.leakage, plant.leakage_m3_s_pa, "m^3/(s·Pa)"},
-        {"uncertainty.valve_gain", &uncertainty.valve_gain, plant.discharge_coeff, "-, on C_d"},
-        {"uncertainty.half_volume_m3", &uncertainty.half_volume, plant.half_volume_m3, "m^3"},
-        {"uncertainty.supply_pressure_pa", &uncertainty.supply_pressure, plant.supply_pressure_pa, "Pa"},
-        {"uncertainty.load_force_n", &uncertainty.load_force, plant.load_force_n, "N"}};
-    for (const auto& [field, spread, nominal, unit] : relative) {
-      if (spread->kind != Spread::Kind::none && spread->relative && spread->amount > 0.0 && nominal == 0.0) {
+    for (const auto& p : kUncertainParameters) {
+      const Spread& spread = uncertainty.*p.spread;
+      if (spread.kind != Spread::Kind::none && spread.relative && spread.amount > 0.0 && plant.*p.parameter == 0.0) {
         // Built with append(): GCC 12 raises a false -Wrestrict on operator+ here.
         std::string shown(1, '"');
-        shown.append(spread->to_string()).append("\"");
+        shown.append(spread.to_string()).append("\"");
         std::string allowed("is relative, but the nominal value is 0, so it would draw nothing; give an absolute "
                             "spread in ");
-        allowed.append(unit).append(", e.g. \"uniform 50\"");
-        problems.add_text(field, shown, allowed);
+        allowed.append(p.unit).append(", e.g. \"uniform 50\"");
+        problems.add_text(std::string("uncertainty.").append(p.key), shown, allowed);
       }
     }
   }
@@ -82,8 +74,14 @@ void Scenario::validate(check::Problems& problems) const {
                                      : 1e-3,
                                  sim.duration_s * 1e-6);
     if (const auto exit = leaves_stroke(ref, sim.duration_s, step, 0.0, stroke_m)) {
-      char where[96];
-      std::snprintf(where, sizeof where, "y_d(%.6g s) = %.6g m", exit->t_s, exit->y_m);
+      // "%.6g" by std::to_chars: the core formats, but writes nothing.
+      auto g6 = [](double v) {
+        char b[32];
+        const auto r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, 6);
+        return std::string(b, r.ptr);
+      };
+      std::string where("y_d(");
+      where.append(g6(exit->t_s)).append(" s) = ").append(g6(exit->y_m)).append(" m");
       problems.add_text("reference", "type \"" + std::string(reference.type.name()) + "\"",
                         "y_d leaves the stroke [0, " + check::format_value(stroke_m) + "] m (plant.stroke_m): " +
                             where + "; keep the reference inside it");

@@ -1,10 +1,12 @@
 #include "ehs/core/sim/sensor.hpp"
 
+#include <string>
+
 namespace ehs {
 
 bool SensorSpec::any() const noexcept {
   return noise_y_m != 0.0 || noise_v_m_s != 0.0 || noise_p_L_pa != 0.0 || quantum_y_m != 0.0 ||
-         quantum_v_m_s != 0.0 || quantum_p_L_pa != 0.0 || delay_samples != 0.0;
+         quantum_v_m_s != 0.0 || quantum_p_L_pa != 0.0 || delay_samples != 0;
 }
 
 void SensorSpec::validate(check::Problems& problems) const {
@@ -14,11 +16,8 @@ void SensorSpec::validate(check::Problems& problems) const {
   problems.non_negative("sensor.quantum_y_m", quantum_y_m);
   problems.non_negative("sensor.quantum_v_m_s", quantum_v_m_s);
   problems.non_negative("sensor.quantum_p_L_pa", quantum_p_L_pa);
-  if (!(delay_samples == 0.0 || delay_samples == 1.0)) {
-    problems.add("sensor.delay_samples", delay_samples, "must be 0 or 1");
-  }
-  if (!(seed >= 0.0 && seed <= 9007199254740992.0 && seed == std::floor(seed))) {
-    problems.add("sensor.seed", seed, "must be an integer in [0, 2^53]");
+  if (delay_samples > 1) {
+    problems.add_text("sensor.delay_samples", std::to_string(delay_samples), "must be 0 or 1");
   }
 }
 
@@ -26,8 +25,7 @@ void SensorSpec::validate() const { check::throw_if_invalid(*this); }
 
 Sensor::Sensor(const SensorSpec& spec, std::uint64_t run, std::uint64_t batch_seed)
     : s_(spec),
-      stream_((spec.validate(), spec.seed) > 0.0 ? static_cast<std::uint64_t>(spec.seed) : batch_seed, run,
-              StreamPurpose::sensor_noise),
-      delayed_(spec.delay_samples == 1.0) {}
+      stream_((spec.validate(), spec.seed) > 0 ? spec.seed : batch_seed, run, StreamPurpose::sensor_noise),
+      delayed_(spec.delay_samples == 1) {}
 
 }  // namespace ehs

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string_view>
 
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/sim/uncertainty.hpp"
@@ -24,10 +25,26 @@ struct SensorSpec {
   double quantum_y_m = 0.0;        ///< ADC step on y [m], ≥ 0 (0: none).
   double quantum_v_m_s = 0.0;      ///< ADC step on ẏ [m/s], ≥ 0.
   double quantum_p_L_pa = 0.0;     ///< ADC step on p_L [Pa], ≥ 0.
-  double delay_samples = 0.0;      ///< 0 or 1: one-sample measurement delay.
-  /// Seed of the noise, an integer in [0, 2^53]; 0: follow the batch's seed (a Monte
-  /// Carlo's --seed, 1 for a single run).
-  double seed = 0.0;
+  std::uint32_t delay_samples = 0;  ///< 0 or 1: one-sample measurement delay.
+  /// Seed of the noise; 0: follow the batch's seed (a Monte Carlo's --seed, 1 for a single
+  /// run). A scenario file holds up to 2^53.
+  std::uint64_t seed = 0;
+
+  /// The scenario keys, parameters.hpp.
+  template <class V>
+  static void describe(V& v) {
+    using S = SensorSpec;
+    v.section("sensor");  // sampled mode only
+    v.number("noise_y_m", "m", ">= 0", "σ of Gaussian noise on the measured y.", &S::noise_y_m);
+    v.number("noise_v_m_s", "m/s", ">= 0", "σ of Gaussian noise on the measured ẏ.", &S::noise_v_m_s);
+    v.number("noise_p_L_pa", "Pa", ">= 0", "σ of Gaussian noise on the measured p_L.", &S::noise_p_L_pa);
+    v.number("quantum_y_m", "m", ">= 0", "ADC step on y (0: none).", &S::quantum_y_m);
+    v.number("quantum_v_m_s", "m/s", ">= 0", "ADC step on ẏ (0: none).", &S::quantum_v_m_s);
+    v.number("quantum_p_L_pa", "Pa", ">= 0", "ADC step on p_L (0: none).", &S::quantum_p_L_pa);
+    v.integer("delay_samples", 0, 1, "Measurement delay in controller periods.", &S::delay_samples);
+    v.integer("seed", 0, std::uint64_t{1} << 53,
+              "Seed of the sensor noise; 0: the batch's seed (montecarlo's --seed, 1 for a single run).", &S::seed);
+  }
 
   /// True when the sensor is not the identity.
   [[nodiscard]] bool any() const noexcept;

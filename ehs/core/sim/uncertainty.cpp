@@ -71,20 +71,18 @@ Spread parse_spread(std::string_view text) {
 }
 
 void UncertaintySpec::validate(check::Problems& problems) const {
-  const std::pair<const char*, const Spread*> all[] = {
-      {"uncertainty.mass_kg", &mass},           {"uncertainty.damping_n_s_m", &damping},
-      {"uncertainty.bulk_modulus_pa", &bulk_modulus}, {"uncertainty.leakage_m3_s_pa", &leakage},
-      {"uncertainty.valve_gain", &valve_gain},  {"uncertainty.half_volume_m3", &half_volume},
-      {"uncertainty.supply_pressure_pa", &supply_pressure}, {"uncertainty.load_force_n", &load_force}};
-  for (const auto& [name, s] : all) {
-    if (!(std::isfinite(s->amount) && s->amount >= 0.0)) problems.add(name, s->amount, "must be finite and >= 0");
+  for (const auto& p : kUncertainParameters) {
+    const Spread& s = this->*p.spread;
+    if (!(std::isfinite(s.amount) && s.amount >= 0.0)) {
+      problems.add(std::string("uncertainty.").append(p.key), s.amount, "must be finite and >= 0");
+    }
   }
 }
 
 bool UncertaintySpec::any() const noexcept {
-  for (const Spread* s : {&mass, &damping, &bulk_modulus, &leakage, &valve_gain, &half_volume, &supply_pressure,
-                          &load_force}) {
-    if (s->kind != Spread::Kind::none && s->amount > 0.0) return true;
+  for (const auto& p : kUncertainParameters) {
+    const Spread& s = this->*p.spread;
+    if (s.kind != Spread::Kind::none && s.amount > 0.0) return true;
   }
   return false;
 }
@@ -112,15 +110,10 @@ double RunStream::standard_normal() noexcept {
 
 ActuatorParams draw_plant(const ActuatorParams& nominal, const UncertaintySpec& u, RunStream& r) {
   ActuatorParams p = nominal;
-  // A fixed order of draws: adding a parameter later must append, never reorder.
-  p.mass_kg = draw(nominal.mass_kg, u.mass, r, true);
-  p.damping_n_s_m = std::max(0.0, draw(nominal.damping_n_s_m, u.damping, r, false));
-  p.bulk_modulus_pa = draw(nominal.bulk_modulus_pa, u.bulk_modulus, r, true);
-  p.leakage_m3_s_pa = std::max(0.0, draw(nominal.leakage_m3_s_pa, u.leakage, r, false));
-  p.discharge_coeff = draw(nominal.discharge_coeff, u.valve_gain, r, true);
-  p.half_volume_m3 = draw(nominal.half_volume_m3, u.half_volume, r, true);
-  p.supply_pressure_pa = draw(nominal.supply_pressure_pa, u.supply_pressure, r, true);
-  p.load_force_n = draw(nominal.load_force_n, u.load_force, r, false);
+  for (const auto& q : kUncertainParameters) {  // in the table's fixed order
+    const double x = draw(nominal.*q.parameter, u.*q.spread, r, q.sign == UncertainParameter::Sign::positive);
+    p.*q.parameter = q.sign == UncertainParameter::Sign::non_negative ? std::max(0.0, x) : x;
+  }
   return p;
 }
 

@@ -7,6 +7,7 @@
 /// it: a batch split by index (threads here, MPI ranks later) gives the same rows. The
 /// controller keeps its nominal gains and its nominal p_s.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -30,13 +31,13 @@ struct Spread {
 /// Parses the text of Spread::to_string(); throws std::invalid_argument saying what is allowed.
 [[nodiscard]] Spread parse_spread(std::string_view text);
 
-/// The parameters issue #5 names, each with its spread (none by default).
+/// The parameters a Monte Carlo study may spread, each with its spread (none by default).
 struct UncertaintySpec {
   Spread mass;             ///< m
   Spread damping;          ///< b
   Spread bulk_modulus;     ///< β_e
   Spread leakage;          ///< C_tl
-  Spread valve_gain;       ///< C_d·ω (drawn as a factor on C_d)
+  Spread discharge_coeff;  ///< C_d (so the valve gain C_d·ω by the same factor)
   Spread half_volume;      ///< V_t
   Spread supply_pressure;  ///< p_s of the plant (the controller keeps its nominal p_s)
   Spread load_force;       ///< F_L (nominal 0 in the paper: give it absolute, in N)
@@ -45,6 +46,39 @@ struct UncertaintySpec {
   [[nodiscard]] bool any() const noexcept;
   friend bool operator==(const UncertaintySpec&, const UncertaintySpec&) = default;
 };
+
+/// One parameter a study may spread: its key (the same in [plant]/[valve] and in
+/// [uncertainty], and the column of runs.csv), unit, the spread and the plant parameter it
+/// draws, and whether the draw must stay positive (else ≥ 0, or any sign for F_L).
+struct UncertainParameter {
+  std::string_view key;
+  std::string_view unit;
+  std::string_view doc;
+  Spread UncertaintySpec::*spread;
+  double ActuatorParams::*parameter;
+  enum class Sign { positive, non_negative, any } sign;
+};
+
+/// Every parameter a study may spread, in the order of the draws and of runs.csv's columns.
+/// A fixed order: adding a parameter must append, never reorder, or every seed's plants change.
+inline constexpr std::array<UncertainParameter, 8> kUncertainParameters{{
+    {"mass_kg", "kg", "Spread of the true m around plant.mass_kg (X% of it, or X kg).", &UncertaintySpec::mass,
+     &ActuatorParams::mass_kg, UncertainParameter::Sign::positive},
+    {"damping_n_s_m", "N·s/m", "Spread of the true b.", &UncertaintySpec::damping, &ActuatorParams::damping_n_s_m,
+     UncertainParameter::Sign::non_negative},
+    {"bulk_modulus_pa", "Pa", "Spread of the true β_e.", &UncertaintySpec::bulk_modulus,
+     &ActuatorParams::bulk_modulus_pa, UncertainParameter::Sign::positive},
+    {"leakage_m3_s_pa", "m³/(s·Pa)", "Spread of the true C_tl.", &UncertaintySpec::leakage,
+     &ActuatorParams::leakage_m3_s_pa, UncertainParameter::Sign::non_negative},
+    {"discharge_coeff", "-", "Spread of the true C_d, and so of the valve gain C_d·ω.",
+     &UncertaintySpec::discharge_coeff, &ActuatorParams::discharge_coeff, UncertainParameter::Sign::positive},
+    {"half_volume_m3", "m³", "Spread of the true V_t.", &UncertaintySpec::half_volume, &ActuatorParams::half_volume_m3,
+     UncertainParameter::Sign::positive},
+    {"supply_pressure_pa", "Pa", "Spread of the true p_s (the controller keeps its nominal p_s).",
+     &UncertaintySpec::supply_pressure, &ActuatorParams::supply_pressure_pa, UncertainParameter::Sign::positive},
+    {"load_force_n", "N", "Spread of the true F_L; the paper's is 0, so give it in N (\"uniform 50\").",
+     &UncertaintySpec::load_force, &ActuatorParams::load_force_n, UncertainParameter::Sign::any},
+}};
 
 /// What a random stream is for. Each purpose of each run has its own stream, so that a run's
 /// sensor noise is independent of its plant draw even when both use the same seed.
