@@ -4,6 +4,7 @@
 #include <array>
 
 #include <benchmark/benchmark.h>
+#include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 
 #include "ehs/core/control/robust_nn_backstepping.hpp"
 #include "ehs/core/model/actuator.hpp"
@@ -102,6 +103,47 @@ void BM_StepPlainRk4(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_StepPlainRk4);
+
+// One attempted Dormand-Prince 5(4) step with its error estimate, ehsctl's (Dopri5Step,
+// which also returns the signals and reference sample of the FSAL stage, i.e. the loop's
+// sample at the new point) against Boost.Odeint's runge_kutta_dopri5 (FSAL do_step with the
+// error) plus the evaluation that the loop would then need for that sample: the measurement
+// behind keeping our own embedded pairs (docs/performance.md).
+void BM_StepDopri5Ehsctl(benchmark::State& st) {
+  Fixture f;
+  ehs::detail::Dopri5Step<4> step;
+  X x{0.01, 0.001, 1e5, -1.0}, k1{}, xn{}, kn{}, err{};
+  ehs::ControlSignals sig;
+  ehs::ReferenceSample r;
+  f.sys.eval(x, k1, 1.0, sig, r);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x);
+    step.attempt(f.sys, f.ctrl, x, k1, 1.0, 1e-5, 1.0 + 1e-5, xn, kn, sig, r, err);
+    benchmark::DoNotOptimize(xn);
+    benchmark::DoNotOptimize(err);
+    benchmark::DoNotOptimize(sig);
+  }
+}
+BENCHMARK(BM_StepDopri5Ehsctl);
+
+void BM_StepDopri5Odeint(benchmark::State& st) {
+  Fixture f;
+  boost::numeric::odeint::runge_kutta_dopri5<X> stepper;
+  X x{0.01, 0.001, 1e5, -1.0}, k1{}, xn{}, kn{}, err{}, scratch{};
+  ehs::ControlSignals sig;
+  ehs::ReferenceSample r;
+  f.sys.eval(x, k1, 1.0, sig, r);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x);
+    stepper.do_step(f.sys, x, k1, 1.0, xn, kn, 1e-5, err);
+    Sys::project(xn, f.ctrl);
+    f.sys.eval(xn, scratch, 1.0 + 1e-5, sig, r);  // the sample at the new point
+    benchmark::DoNotOptimize(xn);
+    benchmark::DoNotOptimize(err);
+    benchmark::DoNotOptimize(sig);
+  }
+}
+BENCHMARK(BM_StepDopri5Odeint);
 
 // The whole loop (recorder to a null sink) over 1 s of the paper scenario: 1e5 steps.
 void BM_ContinuousLoopOneSecond(benchmark::State& st) {

@@ -103,7 +103,10 @@ TEST(ValveModel, GainIsFlowPerSpoolWithTheFloorOnTheRoot) {
   // floor 1 Pa → gain C_d ω √(1/ρ).
   EXPECT_EQ(v.root(5e6, 1.0), 0.0);
   EXPECT_NEAR(v.gain(5e6, 1.0, 1.0), kCd * kOmega / std::sqrt(kRho), 1e-20);
-  EXPECT_NEAR(v.root(5e6, 1.0, 1e4), 100.0, 1e-12);
+  EXPECT_NEAR(floored_pressure_drop_root(kPs, 5e6, 1.0, ValveLaw::signed_load_pressure, 1e4), 100.0, 1e-12);
+  // The sign rule itself: p_s − sgn(x_v)·p_L, or p_s − p_L under the unsigned law.
+  EXPECT_EQ(pressure_drop(kPs, 1e6, -1.0, ValveLaw::signed_load_pressure), 5e6);
+  EXPECT_EQ(pressure_drop(kPs, 1e6, -1.0, ValveLaw::unsigned_load_pressure), 3e6);
 }
 
 }  // namespace

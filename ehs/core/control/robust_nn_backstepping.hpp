@@ -191,7 +191,7 @@ inline double RobustNnBackstepping::weight_rate(double w_hat, double sigma, doub
 }
 
 inline double RobustNnBackstepping::theta_z0_for(double v, double p_L_pa) const noexcept {
-  return pressure_drop_root(supply_pressure_pa_, p_L_pa, sgn(v), valve_law_, c_.theta_floor_pa);
+  return floored_pressure_drop_root(supply_pressure_pa_, p_L_pa, sgn(v), valve_law_, c_.theta_floor_pa);
 }
 
 inline void RobustNnBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref,

@@ -46,16 +46,26 @@ enum class ValveLaw {
 /// Inverse of to_string(); throws std::invalid_argument listing the valid names.
 [[nodiscard]] ValveLaw parse_valve_law(std::string_view name);
 
-/// The pressure-drop root of every valve law here, √(max(p_s − s·p_L, floor)), with s the
-/// spool's sign sgn(x_v) under the signed law and 1 under the unsigned one   [√Pa]. It is θ_z0
-/// of eq. (3) with the sign inside the root (docs/design.md §1-§2). The plant takes floor = 0
-/// (|p_L| ≥ p_s gives no flow, never NaN); a controller that divides by it takes floor > 0,
-/// which keeps its u finite.
-[[nodiscard]] inline double pressure_drop_root(double p_s_pa, double p_L_pa, double spool_sign, ValveLaw law,
-                                               double floor_pa = 0.0) noexcept {
-  const double s = law == ValveLaw::signed_load_pressure ? spool_sign : 1.0;
-  const double arg = std::max(p_s_pa - s * p_L_pa, floor_pa);
+/// The sign rule of every valve law here: the pressure drop across the metering edge for a
+/// spool of sign s, p_s − s·p_L, with s = sgn(x_v) under the signed law and 1 under the
+/// unsigned one (docs/design.md §1-§2) [Pa]. The plant and every model-based controller take
+/// it from here; they differ only in what they do where it is ≤ 0 (the two roots below).
+[[nodiscard]] constexpr double pressure_drop(double p_s_pa, double p_L_pa, double spool_sign, ValveLaw law) noexcept {
+  return p_s_pa - (law == ValveLaw::signed_load_pressure ? spool_sign : 1.0) * p_L_pa;
+}
+
+/// The plant's root √(max(p_s − s·p_L, 0)) [√Pa]: θ_z0 of eq. (3) with the sign inside the
+/// root. |p_L| ≥ p_s against the spool gives no flow, and never NaN.
+[[nodiscard]] inline double pressure_drop_root(double p_s_pa, double p_L_pa, double spool_sign, ValveLaw law) noexcept {
+  const double arg = pressure_drop(p_s_pa, p_L_pa, spool_sign, law);
   return arg > 0.0 ? std::sqrt(arg) : 0.0;
+}
+
+/// A controller's root √(max(p_s − s·p_L, floor)), floor > 0 [√Pa]: it divides by it, and
+/// the floor keeps its u finite.
+[[nodiscard]] inline double floored_pressure_drop_root(double p_s_pa, double p_L_pa, double spool_sign, ValveLaw law,
+                                                       double floor_pa) noexcept {
+  return std::sqrt(std::max(pressure_drop(p_s_pa, p_L_pa, spool_sign, law), floor_pa));
 }
 
 /// The critically-centred servo-valve of eq. (2): Q = C_d ω x_v √((p_s − sgn(x_v) p_L)/ρ).
@@ -78,13 +88,14 @@ class ValveModel {
     const double root_neg = pressure_drop_root(p_s_pa_, p_L_pa, -1.0, law_);
     return flow_gain_ * x_v_m * (x_v_m < 0.0 ? root_neg : root_pos);
   }
-  /// Q/x_v for a spool of sign s at p_L, with the root's argument floored [m²/s].
+  /// Q/x_v for a spool of sign s at p_L, with the root's argument floored at floor > 0, as a
+  /// controller that divides by it needs [m²/s].
   [[nodiscard]] double gain(double p_L_pa, double spool_sign, double floor_pa) const noexcept {
-    return flow_gain_ * root(p_L_pa, spool_sign, floor_pa);
+    return flow_gain_ * floored_pressure_drop_root(p_s_pa_, p_L_pa, spool_sign, law_, floor_pa);
   }
-  /// The pressure-drop root at p_L for a spool of sign s [√Pa].
-  [[nodiscard]] double root(double p_L_pa, double spool_sign, double floor_pa = 0.0) const noexcept {
-    return pressure_drop_root(p_s_pa_, p_L_pa, spool_sign, law_, floor_pa);
+  /// The plant's pressure-drop root at p_L for a spool of sign s [√Pa].
+  [[nodiscard]] double root(double p_L_pa, double spool_sign) const noexcept {
+    return pressure_drop_root(p_s_pa_, p_L_pa, spool_sign, law_);
   }
   [[nodiscard]] double sat(double u_m) const noexcept { return ehs::sat(u_m, spool_); }
 

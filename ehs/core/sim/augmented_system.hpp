@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstddef>
+#include <utility>
 
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/reference/trajectory.hpp"
@@ -24,23 +25,15 @@ struct AugmentedSystem {
   const Traj* reference;
 
   /// Ẋ = f(X, t); also fills the signals and reference used (for stage 1's sample).
-  void eval(const X& x, X& dxdt, double t, ControlSignals& sig, ReferenceSample& ref) const noexcept {
+  [[gnu::flatten]] void eval(const X& x, X& dxdt, double t, ControlSignals& sig, ReferenceSample& ref) const noexcept {
     ref = reference->sample(t);
-    eval_with(x, dxdt, t, ref, sig);
+    compute(x, dxdt, t, ref, sig);
   }
 
   /// Ẋ = f(X, t) with the reference sample at t already taken (stages that share a time).
-  void eval_with(const X& x, X& dxdt, double t, const ReferenceSample& ref, ControlSignals& sig) const noexcept {
-    typename Plant::StateVector xp;
-    for (std::size_t i = 0; i < kPlantStates; ++i) xp[i] = x[i];
-    typename Controller::StateVector xc;
-    for (std::size_t i = 0; i < Controller::kNumStates; ++i) xc[i] = x[kPlantStates + i];
-    typename Controller::StateVector dxc{};
-    controller->evaluate(Plant::measure(xp), ref, xc, dxc, sig);
-    typename Plant::StateVector dxp;
-    plant->derivatives(t, xp, sig.u_m, dxp);
-    for (std::size_t i = 0; i < kPlantStates; ++i) dxdt[i] = dxp[i];
-    for (std::size_t i = 0; i < Controller::kNumStates; ++i) dxdt[kPlantStates + i] = dxc[i];
+  [[gnu::flatten]] void eval_with(const X& x, X& dxdt, double t, const ReferenceSample& ref,
+                                  ControlSignals& sig) const noexcept {
+    compute(x, dxdt, t, ref, sig);
   }
 
   /// X(0): the plant's initial state and the controller's initial states.
@@ -62,9 +55,7 @@ struct AugmentedSystem {
 
   /// The plant's part of X.
   static typename Plant::StateVector plant_state(const X& x) noexcept {
-    typename Plant::StateVector xp;
-    for (std::size_t i = 0; i < kPlantStates; ++i) xp[i] = x[i];
-    return xp;
+    return slice<0>(x, std::make_index_sequence<kPlantStates>{});
   }
 
   /// Applies the controller's projection to the controller part of X, after a step.
@@ -75,11 +66,38 @@ struct AugmentedSystem {
     for (std::size_t i = 0; i < Controller::kNumStates; ++i) x[kPlantStates + i] = xc[i];
   }
 
-  /// The signature Boost.Odeint expects of a system.
+  // X's components [Off, Off + n) as an array, and back: folds, not loops, so that the
+  // inliner sees the stage function at its real size (with loops g++ 12 stopped inlining it
+  // into the steppers, and the rk4 loop took 10 % more instructions).
+  template <std::size_t Off, std::size_t... I>
+  static std::array<double, sizeof...(I)> slice(const X& x, std::index_sequence<I...> /*indices*/) noexcept {
+    return {x[Off + I]...};
+  }
+  template <std::size_t Off, std::size_t... I>
+  static void put(X& x, const std::array<double, sizeof...(I)>& v, std::index_sequence<I...> /*indices*/) noexcept {
+    ((x[Off + I] = v[I]), ...);
+  }
+
+  /// The signature Boost.Odeint expects of a system (the rk4 path's stages).
   void operator()(const X& x, X& dxdt, double t) const noexcept {
     ControlSignals sig;
-    ReferenceSample ref;
-    eval(x, dxdt, t, sig, ref);
+    const ReferenceSample ref = reference->sample(t);
+    compute(x, dxdt, t, ref, sig);
+  }
+
+ private:
+  // The stage function. eval() and eval_with(), which the embedded methods call, are flattened
+  // into one piece of code each; Odeint's RK4 inlines operator() at its stages itself. (Measured
+  // by instruction counts in docs/performance.md: either way alone cost one path up to 10 %.)
+  void compute(const X& x, X& dxdt, double t, const ReferenceSample& ref, ControlSignals& sig) const noexcept {
+    const auto xp = slice<0>(x, std::make_index_sequence<kPlantStates>{});
+    const auto xc = slice<kPlantStates>(x, std::make_index_sequence<Controller::kNumStates>{});
+    typename Controller::StateVector dxc{};
+    controller->evaluate(Plant::measure(xp), ref, xc, dxc, sig);
+    typename Plant::StateVector dxp;
+    plant->derivatives(t, xp, sig.u_m, dxp);
+    put<0>(dxdt, dxp, std::make_index_sequence<kPlantStates>{});
+    put<kPlantStates>(dxdt, dxc, std::make_index_sequence<Controller::kNumStates>{});
   }
 };
 
