@@ -1,5 +1,5 @@
 #pragma once
-/// \file Streaming writer of timeseries.csv (DESIGN.md "Output contract"): a header row, then
+/// \file Streaming writer of timeseries.csv (docs/design.md, "Output contract"): a header row, then
 /// one row per recorded sample, SI units, shortest round-trip number text. Rows are formatted
 /// into a buffer flushed in blocks, so memory stays flat however long the run.
 

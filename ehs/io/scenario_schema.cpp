@@ -316,7 +316,7 @@ std::vector<FieldSpec> make_fields() {
                      [](const Scenario& s) -> FieldValue { return std::string(to_string(s.sim.mode)); },
                      [](Scenario& s, const FieldValue& v) { s.sim.mode = parse_sim_mode(std::get<std::string>(v)); }));
   f.push_back(choice("simulation", "integrator",
-                     "Continuous mode: \"rk4\", fixed-step classical Runge-Kutta at dt_s (DESIGN.md §6, the "
+                     "Continuous mode: \"rk4\", fixed-step classical Runge-Kutta at dt_s (docs/design.md §6, the "
                      "reference); \"dopri5\", Dormand-Prince 5(4) with error control (rel_tol), dt_s its smallest step; "
                      "\"bs3\", Bogacki-Shampine 3(2) in the same way; \"ros34pw2\", the Rosenbrock-W method ROS34PW2 in the "
                      "same way, L-stable, the fastest on stiff loops such as the paper's.",

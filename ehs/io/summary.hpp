@@ -1,5 +1,5 @@
 #pragma once
-/// \file summary.json (DESIGN.md "Output contract"): one entry per case with its metrics,
+/// \file summary.json (docs/design.md, "Output contract"): one entry per case with its metrics,
 /// plus the resolved scenario, so that a result file says how it was made.
 
 #include <string>

@@ -113,7 +113,7 @@ TEST(ControlLaw, Eq12WeighsThePositionErrorByKe) {
 }
 
 TEST(ControlLaw, SignOfUFollowsTheBracket) {
-  // DESIGN.md §2: θ_z0 > 0, so sgn(u) = sgn(v); with v < 0 the root uses p_s + p_L.
+  // docs/design.md §2: θ_z0 > 0, so sgn(u) = sgn(v); with v < 0 the root uses p_s + p_L.
   const RobustNnBackstepping c(kPaper, kPlant);
   const Measurement m{0.02, 0.0, 1e6};  // y above y_d, high load pressure → v < 0
   const ReferenceSample ref{0.01, 0.0, 0.0, 0.0};

@@ -8,7 +8,7 @@
 namespace ehs {
 namespace {
 
-constexpr double kXi = 1e-6;  // the default ξ [(m/s)²], DESIGN.md §3
+constexpr double kXi = 1e-6;  // the default ξ [(m/s)²], docs/design.md §3
 
 TEST(SmoothAbs, IsZeroAtZero) { EXPECT_EQ(smooth_abs(0.0, kXi), 0.0); }
 

@@ -66,7 +66,7 @@ def test_series_hold_together(py_paper):
     # e = y_d − y (eq. 11) and u_sat = sat(u) with the paper's ±7.9 mm (eq. 8).
     assert np.array_equal(r.e, r.y_d - r.y)
     assert np.array_equal(r.u_sat, np.clip(r.u, -7.9e-3, 7.9e-3))
-    # y_d = 28 + 24.5 sin(2π·0.1·t − π/2) mm (DESIGN.md §5), and y(0) = 0.
+    # y_d = 28 + 24.5 sin(2π·0.1·t − π/2) mm (docs/design.md §5), and y(0) = 0.
     assert np.allclose(r.y_d, 0.028 + 0.0245 * np.sin(2 * math.pi * 0.1 * r.t - math.pi / 2), rtol=0, atol=1e-15)
     assert r.y[0] == 0.0 and r.e[0] == r.y_d[0]
 

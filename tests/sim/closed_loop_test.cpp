@@ -61,7 +61,7 @@ TEST(ClosedLoop, RecorderDecimatesToTheOutputInterval) {
 }
 
 TEST(ClosedLoop, StepRefinementChangesYByLessThanOneMicrometre) {
-  // DESIGN.md §6: halving dt changes y(t) by well under 1 µm over the 40 s.
+  // docs/design.md §6: halving dt changes y(t) by well under 1 µm over the 40 s.
   Scenario coarse = paper_scenario(true);
   Scenario fine = coarse;
   fine.sim.dt_s = 5e-6;
@@ -111,8 +111,8 @@ TEST(ClosedLoop, EmbeddedPairsMatchFineRk4WithinTwoMicrometres) {
 
 // Every controller, with a load step at 1 s, on every fast path, against rk4 at dt = 2e-6 over
 // 3 s (the transient, the load step and, for the paper's law, the first saturation). The
-// Rosenbrock step differences the Jacobian of whatever law it runs. Measured 2026-12-16: at
-// most 0.145 µm (ros34pw2, backstepping); the bound is 0.5 µm, inside issue #5's 2 µm.
+// Rosenbrock step differences the Jacobian of whatever law it runs. The largest difference is
+// a few tenths of the 0.5 µm bound (docs/performance.md), which is inside the 2 µm budget.
 TEST(ClosedLoop, EveryControllerOnEveryFastPathMatchesFineRk4) {
   for (const auto type : kAllControllers) {
     Scenario s = paper_for(3.0);
@@ -162,9 +162,9 @@ TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
 
 // Over the first 6 s of the paper run (the transient, a saturation and a velocity reversal),
 // bs3's steps are held to a few 1e-5 s by the loop's fast poles (docs/performance.md), while
-// the L-stable ros34pw2 takes about the output interval outside the reversal: measured
-// 2026-12-16, 26 328 steps against bs3's 104 247. Without its ∂f/∂t terms, which carry the
-// stiff coupling of ẏ_d(t) through ∂p_Ld/∂r = 1.6e10 Pa·s/m, ros34pw2 took 122 560.
+// the L-stable ros34pw2 takes about the output interval outside the reversal, with about a
+// quarter of bs3's steps. Without its ∂f/∂t terms, which carry the stiff coupling of ẏ_d(t)
+// through ∂p_Ld/∂r = 1.6e10 Pa·s/m, it would take more steps than bs3.
 TEST(ClosedLoop, Ros34pw2IsNotHeldToTheFastPoles) {
   Scenario s = paper_for(6.0);
   const Actuator plant(s.plant);

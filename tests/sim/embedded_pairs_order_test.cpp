@@ -135,8 +135,8 @@ TEST(EmbeddedPairs, Ros34pw2DifferencesTheJacobianAndTheTimeDerivative) {
 // Prothero-Robinson: x_i' = λ_i (x_i − sin t) + cos t, x_i(0) = 0, exact x_i = sin t, with
 // λ = −1e2, −1e5, −1e8. With h = 0.05, |hλ| reaches 5e6: an explicit step is unstable there
 // (bs3's amplification grows as (hλ)³/6), an L-stable one damps it. On the stiff components
-// the order falls to 2 (halving h from 0.05 divided their errors by 3.93, measured
-// 2026-12-16), and their errors stay tiny. Each component is held apart.
+// the order falls to 2 (halving h from 0.05 divides their errors by about 4), and their
+// errors stay tiny. Each component is held apart.
 struct StiffReference {
   [[nodiscard]] ReferenceSample sample(double t) const noexcept { return {std::sin(t), std::cos(t), 0.0, 0.0}; }
 };

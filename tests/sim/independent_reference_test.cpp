@@ -1,5 +1,5 @@
 // A second implementation of the paper's closed loop, written flat from the equations and
-// DESIGN.md's defaults without calling the library's model or controller, held against
+// the defaults of docs/design.md without calling the library's model or controller, held against
 // run_scenario() on both cases over the whole 40 s. Also pins the window errors as golden
 // regression values.
 #include <array>

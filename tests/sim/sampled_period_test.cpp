@@ -70,7 +70,7 @@ TEST(SampledPeriod, EachUpdateAdvancesTheWeightByTheControlPeriod) {
 }
 
 // Over 1 s the weight of the sampled loop (T_s = 10 dt = 1e-4 s) follows the continuous
-// loop's to 1 % of its excursion (to −1.19; measured 2026-12-16: 0.12 %): the hold is first
+// loop's to 1 % of its excursion (to about −1.19; it stays near 0.1 %): the hold is first
 // order in T_s. Advanced over dt instead, ŵ would lag by a factor near 10.
 TEST(SampledPeriod, TheSampledWeightFollowsTheContinuousOne) {
   const Scenario s = sampled_paper_run(1.0, 1e-4);

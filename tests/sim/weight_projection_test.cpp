@@ -18,9 +18,9 @@
 namespace ehs {
 namespace {
 
-// Over the first 0.5 s of the paper run without a bound, ŵ falls steadily to −0.33 (measured
-// 2026-12-16 with rk4: z stays near −2e4 to −4e4 Pa while the piston follows the reference,
-// and σz > 0 drives ŵ down by eq. 27). A bound of 0.1 is reached near t = 0.24 s and then held.
+// Over the first 0.5 s of the paper run without a bound, ŵ falls steadily to about −0.33
+// (z stays near −2e4 to −4e4 Pa while the piston follows the reference, and σz > 0 drives ŵ
+// down by eq. 27). A bound of 0.1 is reached near t = 0.24 s and then held.
 constexpr double kDuration = 0.5;
 constexpr double kBound = 0.1;
 

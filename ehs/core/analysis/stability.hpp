@@ -39,7 +39,7 @@
 ///    unit coefficients, so V, b1…b5, κ_q and the min/max in (32)-(33) mix units. The numbers
 ///    hold in SI only (another unit system gives other bounds).
 ///  - Not checkable here, and assumed: |f_r| ≤ ρ_r (15), |f_z| ≤ ρ_z (22) along the run, and
-///    δ̄ = wσ + ε with |w| ≤ w̄, |ε| ≤ ε̄ (23). DESIGN.md notes that (15) fails with the
+///    δ̄ = wσ + ε with |w| ≤ w̄, |ε| ≤ ε̄ (23). docs/design.md notes that (15) fails with the
 ///    paper's ρ_r. ξ does not enter: (36) only uses |r|_ξ ≤ |r|.
 ///
 /// The ultimate bound is approached at rate b4 = κ_q/b2. With the paper's plant b2 ≈ 7.5e3

@@ -36,7 +36,7 @@ struct ControlSignals {
   double p_Ld_pa = 0.0;      ///< Virtual control p_Ld, eq. (18) [Pa].
   double z_pa = 0.0;         ///< Backstepping error z = p_L − p_Ld, eq. (16) [Pa].
   double v = 0.0;            ///< Bracket of eq. (25), v = θ_z0 u [√Pa·m].
-  double theta_z0 = 0.0;     ///< θ_z0 used to form u, eq. (3) / DESIGN.md §2 [√Pa].
+  double theta_z0 = 0.0;     ///< θ_z0 used to form u, eq. (3) / docs/design.md §2 [√Pa].
   double sigma = 0.0;        ///< NN activation σ(z), eq. (23) [–].
   double delta_hat = 0.0;    ///< NN compensation δ̂ = ŵσ, eq. (26) [√Pa·m].
   double w_hat = 0.0;        ///< NN weight ŵ the evaluation used, eq. (26) [m·√Pa].

@@ -39,7 +39,7 @@ class Ros34pw2Step {
   using X = std::array<double, N>;
   static constexpr std::size_t kStates = N;
   static constexpr double kErrorOrder = 3.0;  ///< The estimate (order 2 against 3) goes as h^3.
-  /// β of the PI rule. On the paper run β = 0, 0.04 and 0.1 gave evaluations within 0.4 %.
+  /// β of the PI rule, as dopri5's; on the paper run the choice barely matters (docs/performance.md).
   static constexpr double kPiBeta = 0.04;
 
   // ROS34PW2 (Rang & Angermann 2005, Table 3.1 in this form).

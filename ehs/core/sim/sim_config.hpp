@@ -12,7 +12,7 @@ namespace ehs {
 
 enum class SimMode {
   /// The paper's: the controller is evaluated at every integrator stage and its states
-  /// (ŵ) are integrated with the plant by fixed-step RK4 (DESIGN.md §6).
+  /// (ŵ) are integrated with the plant by fixed-step RK4 (docs/design.md §6).
   continuous,
   /// Realistic: the controller's update() runs every T_s with a zero-order hold on u; the
   /// plant is integrated with fixed RK4 sub-steps of dt in between.
@@ -21,7 +21,7 @@ enum class SimMode {
 
 /// How continuous mode integrates (sampled mode always takes fixed RK4 sub-steps of dt).
 enum class Integrator {
-  /// Classical RK4 with the fixed step dt (DESIGN.md §6): the reference path.
+  /// Classical RK4 with the fixed step dt (docs/design.md §6): the reference path.
   rk4,
   /// Dormand-Prince 5(4) with error control and steps that land on every output time.
   /// dt is then the smallest step, taken where the tolerance cannot be met.
@@ -48,14 +48,14 @@ struct SimConfig {
   /// dopri5, bs3 and ros34pw2: relative tolerance of the local error, > 0. The absolute tolerances are this
   /// times the typical scale of each state: 0.01 m, 0.01 m/s, 1e5 Pa, 1 (ŵ).
   double rel_tol = 1e-7;
-  double dt_s = 1e-5;               ///< Integration step [s], > 0 (DESIGN.md §6).
+  double dt_s = 1e-5;               ///< Integration step [s], > 0 (docs/design.md §6).
   /// Controller period T_s in sampled mode [s], a multiple of dt. 1e-4 (10 kHz): the paper's
   /// gains put closed-loop poles near 5e3-1e4 /s, and at T_s = 1 ms the loop chatters between
   /// the spool limits (≈ 90 % of the time saturated).
   double sample_time_s = 1e-4;
-  double duration_s = 40.0;         ///< Horizon [s], a multiple of dt (DESIGN.md §10).
-  double output_interval_s = 1e-3;  ///< Recording interval [s], a multiple of dt (DESIGN.md §10).
-  State initial_state{};            ///< y(0), ẏ(0), p_L(0) (DESIGN.md §4: all zero).
+  double duration_s = 40.0;         ///< Horizon [s], a multiple of dt (docs/design.md §10).
+  double output_interval_s = 1e-3;  ///< Recording interval [s], a multiple of dt (docs/design.md §10).
+  State initial_state{};            ///< y(0), ẏ(0), p_L(0) (docs/design.md §4: all zero).
   /// A run stops as diverged when a state is non-finite or |y| exceeds this [m], > 0.
   double divergence_position_m = 10.0;
 
