@@ -64,7 +64,7 @@ edit() { edits+=("$(( ${#ids[@]} - 1 ))$sep$1$sep$2$sep$3$sep${4:-1}"); }
 
 # The weight projection |ŵ| ≤ w̄, in each loop that applies it.
 mutation proj-rk4 "rk4 loop: no projection of the controller states after a step"
-edit ehs/core/sim/closed_loop.hpp '    Sys::project(x, controller);\n' ''
+edit ehs/core/sim/fixed_step_loop.hpp '    Sys::project(x, controller);\n' ''
 mutation proj-dopri5 "dopri5 step: no projection of the new point"
 edit ehs/core/sim/explicit_pairs.hpp 'Sys::project(xn, controller);\n    sys.eval_with(xn, k_new' 'sys.eval_with(xn, k_new'
 mutation proj-bs3 "bs3 step: no projection of the new point"
@@ -75,7 +75,7 @@ mutation proj-sampled "sampled update: no projection after the Euler step"
 edit ehs/core/control/sampled_controller.hpp 'state_ = law.project(next);' 'state_ = next;'
 # The sampled loop's period.
 mutation sampled-dt "sampled loop: update() advances the states over dt instead of T_s"
-edit ehs/core/sim/closed_loop.hpp 'sensor->read(truth) : truth, smp.ref, ts);' 'sensor->read(truth) : truth, smp.ref, dt);'
+edit ehs/core/sim/sampled_loop.hpp 'sensor->read(truth) : truth, smp.ref, ts);' 'sensor->read(truth) : truth, smp.ref, dt);'
 # The tableaus.
 mutation dopri5-c2 "dopri5: c2 = 0.2002 instead of 1/5"
 edit ehs/core/sim/explicit_pairs.hpp 'c2 = 1.0 / 5, c3 = 3.0 / 10' 'c2 = 0.2002, c3 = 3.0 / 10'
@@ -90,7 +90,7 @@ mutation mc-stream "montecarlo: every run draws from the stream of run 0"
 edit ehs/io/montecarlo.cpp 'RunStream stream(o.seed, i);' 'RunStream stream(o.seed, 0);'
 # The plant.
 mutation valve-sign "valve law: √(p_s + sgn(x_v) p_L) instead of √(p_s − sgn(x_v) p_L)"
-edit ehs/core/model/valve.hpp 'const double arg = p_s_pa - s * p_L_pa;' 'const double arg = p_s_pa + s * p_L_pa;'
+edit ehs/core/model/valve.hpp 'return p_s_pa - (law == ValveLaw::signed_load_pressure' 'return p_s_pa + (law == ValveLaw::signed_load_pressure'
 mutation leakage "pressure equation (2): the leakage term −C_tl p_L dropped"
 edit ehs/core/model/actuator.hpp 'p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa)' '0.0 + valve_flow(u_m, x.p_L_pa)'
 # The paper's controller.

@@ -13,6 +13,12 @@ short=(--set simulation.integrator=dopri5 --set simulation.duration_s=6 --set "m
 "$ehsctl" controllers >"$work/list"; rc=$?
 check "controllers exits 0 (got $rc)" test "$rc" -eq 0
 check "controllers lists at least five" test "$(grep -c . "$work/list")" -ge 5
+"$ehsctl" controllers --details >"$work/details"; rc=$?
+check "controllers --details exits 0 (got $rc)" test "$rc" -eq 0
+check "controllers --details: aux_backstepping's gains are two sections" \
+  grep -q "gains: \[backstepping\], \[aux_backstepping\]; states: lambda \[Pa\]" "$work/details"
+check "controllers --details: the paper's law has the state w_hat and uses the nominal plant" \
+  grep -q "gains: \[controller\]; states: w_hat .*nominal plant: yes" "$work/details"
 for c in robust_nn_backstepping robust_backstepping pid backstepping aux_backstepping; do
   check "controllers lists $c" grep -q "^$c " "$work/list"
 done
