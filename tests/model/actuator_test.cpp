@@ -12,6 +12,21 @@ namespace {
 
 const ActuatorParams kPaper{};  // Table I / Section V
 
+// The plant's flow is the valve model's (the one the valve tests test), at sat(u): at
+// u = 10 mm the spool sits at 7.9 mm. By hand, p_L = 1e6 Pa, x_v = 7.9e-3 m:
+// Q = C_d ω x_v √((p_s − p_L)/ρ) = 1.2648e-5 · 7.9e-3 · √(3e6/850) = 9.99192e-8 · 59.40885
+//   = 5.9360850e-6 m³/s.
+TEST(Actuator, FlowIsTheValveModelsAtTheSaturatedSpool) {
+  const Actuator plant(kPaper);
+  EXPECT_NEAR(plant.valve_flow(10e-3, 1e6), 5.9360850e-6, 1e-12);
+  const ValveModel v = valve_model(kPaper);
+  for (const double u : {-20e-3, -3e-3, 0.0, 2e-3, 7.9e-3, 1.0}) {
+    for (const double p_L : {-5e6, -1e6, 0.0, 2e6, 4e6}) {
+      EXPECT_EQ(plant.valve_flow(u, p_L), v.flow(sat(u, kPaper.spool), p_L)) << u << " " << p_L;
+    }
+  }
+}
+
 TEST(ThetaTerms, PaperValuesByHand) {
   // √ρ = √850 = 29.154759474226502;  C_d ω = 0.62·2.04e-5 = 1.2648e-5 m
   // θ_z1 = V_t√ρ/(4β_e C_d ω) = 1.74e-5·29.15476/(4·7e8·1.2648e-5) = 5.072928e-4/35414.4
