@@ -15,6 +15,7 @@
 #include "ehs/core/control/registry.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/state_info.hpp"
+#include "ehs/core/util/registry_index.hpp"
 #include "ehs/core/util/type_list.hpp"
 #include "ehs/core/validation.hpp"
 
@@ -123,40 +124,14 @@ inline constexpr std::array<ControllerInfo, ControllerRegistry::size> kControlle
 
 /// A registered controller, by its place in the registry. The default is the first entry
 /// (the paper's law).
-class ControllerType {
+class ControllerType : public RegistryIndex<ControllerType, ControllerRegistry> {
  public:
-  constexpr ControllerType() noexcept = default;
-  /// The entry E of the registry.
-  template <class Entry>
-  [[nodiscard]] static constexpr ControllerType of() noexcept {
-    constexpr std::size_t i = IndexOf<Entry, ControllerRegistry>::value;
-    static_assert(i < ControllerRegistry::size, "not a registered controller (registry.hpp)");
-    return ControllerType(i);
-  }
-  [[nodiscard]] constexpr std::size_t index() const noexcept { return index_; }
-  [[nodiscard]] constexpr const ControllerInfo& info() const noexcept { return kControllerInfos[index_]; }
+  [[nodiscard]] constexpr const ControllerInfo& info() const noexcept { return kControllerInfos[index()]; }
   [[nodiscard]] constexpr std::string_view name() const noexcept { return info().name; }
-  /// Whether this is the entry E.
-  template <class Entry>
-  [[nodiscard]] constexpr bool is() const noexcept {
-    return *this == of<Entry>();
-  }
-  friend constexpr bool operator==(ControllerType, ControllerType) noexcept = default;
-
- private:
-  explicit constexpr ControllerType(std::size_t index) noexcept : index_(index) {}
-  friend constexpr std::array<ControllerType, ControllerRegistry::size> all_controller_types() noexcept;
-  std::size_t index_ = 0;
 };
 
-constexpr std::array<ControllerType, ControllerRegistry::size> all_controller_types() noexcept {
-  std::array<ControllerType, ControllerRegistry::size> out{};
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = ControllerType(i);
-  return out;
-}
-
 /// Every registered controller, in registry order.
-inline constexpr std::array<ControllerType, ControllerRegistry::size> kAllControllers = all_controller_types();
+inline constexpr std::array<ControllerType, ControllerRegistry::size> kAllControllers = ControllerType::all();
 
 [[nodiscard]] constexpr std::string_view to_string(ControllerType type) noexcept { return type.name(); }
 /// The controller of that name; throws std::invalid_argument listing the names.

@@ -52,8 +52,8 @@ void validate_by_index(const ReferenceSpec& s, check::Problems& problems, double
 
 }  // namespace
 
-std::string_view ReferenceType::name() const noexcept { return kNames[index_]; }
-std::string_view ReferenceType::description() const noexcept { return kDescriptions[index_]; }
+std::string_view ReferenceType::name() const noexcept { return kNames[index()]; }
+std::string_view ReferenceType::description() const noexcept { return kDescriptions[index()]; }
 
 ReferenceType parse_reference_type(std::string_view name) {
   std::string list;

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "ehs/core/reference/registry.hpp"
+#include "ehs/core/util/registry_index.hpp"
 #include "ehs/core/util/type_list.hpp"
 #include "ehs/core/validation.hpp"
 
@@ -19,34 +20,10 @@ namespace ehs {
 
 /// A registered reference, by its place in the registry; the default is the first (the
 /// paper's sinusoid).
-class ReferenceType {
+class ReferenceType : public RegistryIndex<ReferenceType, ReferenceRegistry> {
  public:
-  constexpr ReferenceType() noexcept = default;
-  template <class Kind>
-  [[nodiscard]] static constexpr ReferenceType of() noexcept {
-    constexpr std::size_t i = IndexOf<Kind, ReferenceRegistry>::value;
-    static_assert(i < ReferenceRegistry::size, "not a registered reference (reference/registry.hpp)");
-    return ReferenceType(i);
-  }
-  template <class Kind>
-  [[nodiscard]] constexpr bool is() const noexcept {
-    return *this == of<Kind>();
-  }
-  [[nodiscard]] constexpr std::size_t index() const noexcept { return index_; }
   [[nodiscard]] std::string_view name() const noexcept;
   [[nodiscard]] std::string_view description() const noexcept;
-  friend constexpr bool operator==(ReferenceType, ReferenceType) noexcept = default;
-
-  /// Every registered kind, in registry order.
-  [[nodiscard]] static constexpr std::array<ReferenceType, ReferenceRegistry::size> all() noexcept {
-    std::array<ReferenceType, ReferenceRegistry::size> out{};
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = ReferenceType(i);
-    return out;
-  }
-
- private:
-  explicit constexpr ReferenceType(std::size_t index) noexcept : index_(index) {}
-  std::size_t index_ = 0;
 };
 
 [[nodiscard]] inline std::string_view to_string(ReferenceType type) noexcept { return type.name(); }
