@@ -18,17 +18,24 @@ namespace {
 using Get = std::function<FieldValue(const Scenario&)>;
 using Set = std::function<void(Scenario&, const FieldValue&)>;
 
+// A field's description, without its accessors.
+FieldSpec field(std::string_view section, std::string_view key, ValueKind kind, std::string_view unit,
+                std::string_view allowed, std::string_view doc) {
+  FieldSpec f;
+  f.section = section;
+  f.key = key;
+  f.kind = kind;
+  f.unit = unit;
+  f.allowed = allowed;
+  f.doc = doc;
+  return f;
+}
+
 // A number field bound to one double of the Scenario.
 template <typename Access>
 FieldSpec number(std::string_view section, std::string_view key, std::string_view unit,
                  std::string_view allowed, std::string_view doc, Access access) {
-  FieldSpec f;
-  f.section = section;
-  f.key = key;
-  f.kind = ValueKind::number;
-  f.unit = unit;
-  f.allowed = allowed;
-  f.doc = doc;
+  FieldSpec f = field(section, key, ValueKind::number, unit, allowed, doc);
   f.get = [access](const Scenario& s) -> FieldValue { return access(const_cast<Scenario&>(s)); };
   f.set = [access](Scenario& s, const FieldValue& v) { access(s) = std::get<double>(v); };
   return f;
@@ -36,12 +43,7 @@ FieldSpec number(std::string_view section, std::string_view key, std::string_vie
 
 FieldSpec choice(std::string_view section, std::string_view key, std::string_view doc,
                  std::vector<std::string_view> choices, Get get, Set set) {
-  FieldSpec f;
-  f.section = section;
-  f.key = key;
-  f.kind = ValueKind::choice;
-  f.unit = "-";
-  f.doc = doc;
+  FieldSpec f = field(section, key, ValueKind::choice, "-", "", doc);
   f.choices = std::move(choices);
   f.get = std::move(get);
   f.set = std::move(set);
@@ -52,13 +54,7 @@ FieldSpec choice(std::string_view section, std::string_view key, std::string_vie
 template <typename Access>
 FieldSpec numbers(std::string_view section, std::string_view key, std::string_view unit,
                   std::string_view allowed, std::string_view doc, Access access) {
-  FieldSpec f;
-  f.section = section;
-  f.key = key;
-  f.kind = ValueKind::numbers;
-  f.unit = unit;
-  f.allowed = allowed;
-  f.doc = doc;
+  FieldSpec f = field(section, key, ValueKind::numbers, unit, allowed, doc);
   f.get = [access](const Scenario& s) -> FieldValue { return access(const_cast<Scenario&>(s)); };
   f.set = [access](Scenario& s, const FieldValue& v) { access(s) = std::get<std::vector<double>>(v); };
   return f;
@@ -125,13 +121,7 @@ class SchemaVisitor {
 
   void flag(std::string_view key, std::string_view doc, bool T::*m) {
     const Access access = access_;
-    FieldSpec f;
-    f.section = section_;
-    f.key = key;
-    f.kind = ValueKind::boolean;
-    f.unit = "-";
-    f.allowed = "true or false";
-    f.doc = doc;
+    FieldSpec f = field(section_, key, ValueKind::boolean, "-", "true or false", doc);
     f.get = [access, m](const Scenario& s) -> FieldValue { return access(const_cast<Scenario&>(s)).*m; };
     f.set = [access, m](Scenario& s, const FieldValue& v) { access(s).*m = std::get<bool>(v); };
     add_field(fields_, std::move(f));
@@ -154,18 +144,14 @@ class SchemaVisitor {
   template <class I>
   void integer(std::string_view key, std::uint64_t min, std::uint64_t max, std::string_view doc, I T::*m) {
     const Access access = access_;
-    FieldSpec f;
-    f.section = section_;
-    f.key = key;
-    f.kind = ValueKind::integer;
-    f.unit = "-";
-    f.min_value = static_cast<double>(min);
-    f.max_value = static_cast<double>(max);
     // "0 or 1", or "an integer in [0, 2^53]"
     const std::string hi = max == (std::uint64_t{1} << 53) ? std::string("2^53") : std::to_string(max);
-    f.allowed = kept(max == min + 1 ? std::to_string(min) + " or " + hi
-                                    : "an integer in [" + std::to_string(min) + ", " + hi + "]");
-    f.doc = doc;
+    FieldSpec f = field(section_, key, ValueKind::integer, "-",
+                        kept(max == min + 1 ? std::to_string(min) + " or " + hi
+                                            : "an integer in [" + std::to_string(min) + ", " + hi + "]"),
+                        doc);
+    f.min_value = static_cast<double>(min);
+    f.max_value = static_cast<double>(max);
     f.get = [access, m](const Scenario& s) -> FieldValue {
       return static_cast<double>(access(const_cast<Scenario&>(s)).*m);
     };
@@ -175,13 +161,7 @@ class SchemaVisitor {
 
   void text(std::string_view key, std::string_view allowed, std::string_view doc, std::string T::*m) {
     const Access access = access_;
-    FieldSpec f;
-    f.section = section_;
-    f.key = key;
-    f.kind = ValueKind::text;
-    f.unit = "-";
-    f.allowed = allowed;
-    f.doc = doc;
+    FieldSpec f = field(section_, key, ValueKind::text, "-", allowed, doc);
     f.get = [access, m](const Scenario& s) -> FieldValue { return access(const_cast<Scenario&>(s)).*m; };
     f.set = [access, m](Scenario& s, const FieldValue& v) { access(s).*m = std::get<std::string>(v); };
     add_field(fields_, std::move(f));
@@ -191,13 +171,7 @@ class SchemaVisitor {
   void number_or_plant(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
                        std::optional<double> T::*m, double ActuatorParams::*plant) {
     const Access access = access_;
-    FieldSpec f;
-    f.section = section_;
-    f.key = key;
-    f.kind = ValueKind::number;
-    f.unit = unit;
-    f.allowed = allowed;
-    f.doc = doc;
+    FieldSpec f = field(section_, key, ValueKind::number, unit, allowed, doc);
     f.get = [access, m, plant](const Scenario& s) -> FieldValue {
       return (access(const_cast<Scenario&>(s)).*m).value_or(s.nominal().*plant);
     };
@@ -236,13 +210,8 @@ std::vector<FieldSpec> make_fields() {
   std::vector<FieldSpec> f;
   // ---- top level
   {
-    FieldSpec name;
-    name.section = "";
-    name.key = "name";
-    name.kind = ValueKind::text;
-    name.unit = "-";
-    name.allowed = "non-empty; letters, digits, '_', '-', '.'";
-    name.doc = "Name of the study, as summary.json and the tables show it.";
+    FieldSpec name = field("", "name", ValueKind::text, "-", "non-empty; letters, digits, '_', '-', '.'",
+                           "Name of the study, as summary.json and the tables show it.");
     name.get = [](const Scenario& s) -> FieldValue { return s.name; };
     name.set = [](Scenario& s, const FieldValue& v) { s.name = std::get<std::string>(v); };
     f.push_back(std::move(name));
@@ -342,13 +311,8 @@ std::vector<FieldSpec> make_fields() {
                      [](Scenario& s) -> double& { return s.sim.divergence_position_m; }));
   // ---- [uncertainty]: for `ehsctl montecarlo` (ehs/core/sim/uncertainty.hpp)
   for (const auto& p : kUncertainParameters) {
-    FieldSpec x;
-    x.section = "uncertainty";
-    x.key = p.key;
-    x.kind = ValueKind::spread;
-    x.unit = p.unit;
-    x.allowed = "\"none\", \"uniform X%\", \"normal X%\", \"uniform X\", \"normal X\"";
-    x.doc = p.doc;
+    FieldSpec x = field("uncertainty", p.key, ValueKind::spread, p.unit,
+                        "\"none\", \"uniform X%\", \"normal X%\", \"uniform X\", \"normal X\"", p.doc);
     const auto m = p.spread;
     x.get = [m](const Scenario& s) -> FieldValue { return (s.uncertainty.*m).to_string(); };
     x.set = [m](Scenario& s, const FieldValue& v) { s.uncertainty.*m = parse_spread(std::get<std::string>(v)); };
@@ -358,13 +322,8 @@ std::vector<FieldSpec> make_fields() {
   describe_fields<SensorSpec>(f, [](Scenario& s) -> SensorSpec& { return s.sensor; });
   // ---- [metrics]
   {
-    FieldSpec w;
-    w.section = "metrics";
-    w.key = "windows_s";
-    w.kind = ValueKind::windows;
-    w.unit = "s";
-    w.allowed = "pairs [t0, t1] with 0 <= t0 < t1 <= duration_s";
-    w.doc = "Windows over which max |e| and RMS e are also reported; the paper's is [22, 23].";
+    FieldSpec w = field("metrics", "windows_s", ValueKind::windows, "s", "pairs [t0, t1] with 0 <= t0 < t1 <= duration_s",
+                        "Windows over which max |e| and RMS e are also reported; the paper's is [22, 23].");
     w.get = [](const Scenario& s) -> FieldValue { return s.windows; };
     w.set = [](Scenario& s, const FieldValue& v) { s.windows = std::get<std::vector<TimeWindow>>(v); };
     f.push_back(std::move(w));
