@@ -43,7 +43,16 @@ SimResult simulate_sampled(const Plant& plant, Controller& controller, const Tra
     if (!detail::begin_step(smp, res, n, dt, Plant::outputs(x), cfg)) return res;
     smp.at_output = n % stride == 0 || n == n_steps;
     const double t = smp.t_s;
-    smp.ref = reference.sample(t);
+    if (n % m == 0) {
+      // The controller's clock: sample k is at t_k = k·T_s, as a drive's timer and an FMI
+      // master count it (not n·dt, which differs from it in the last bit for one sample in
+      // five). The paper's sampled loop is sensitive enough that a last-bit difference in
+      // y_d(t_k) grows to micrometres over 40 s, so the instant must be the one a co-simulation
+      // of the FMUs uses.
+      smp.ref = reference.sample(static_cast<double>(n / m) * ts);
+    } else {
+      smp.ref = reference.sample(t);
+    }
     if (n % m == 0) {
       const Measurement truth = Plant::measure(x);
       u_held = controller.update(sensor != nullptr ? sensor->read(truth) : truth, smp.ref, ts);
