@@ -68,6 +68,16 @@ if(EHS_BUILD_APPS)
   ehs_set_warnings(ehs_io)
   set_target_properties(ehs_io PROPERTIES EXPORT_NAME io)
 
+  # The FMUs' interfaces (from the scenario schema) and their packaging, for `ehsctl fmu`.
+  # libzip by pkg-config: Debian's CMake package of it also demands its command-line tools.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+  add_library(ehs_fmi ehs/fmi/fmu_model.cpp ehs/fmi/fmu_package.cpp)
+  add_library(ehs::fmi ALIAS ehs_fmi)
+  target_link_libraries(ehs_fmi PUBLIC ehs::io PRIVATE fmt::fmt PkgConfig::LIBZIP)
+  target_compile_definitions(ehs_fmi PRIVATE EHS_VERSION="${PROJECT_VERSION}")
+  ehs_set_warnings(ehs_fmi)
+
   add_executable(ehsctl
     apps/ehsctl/main.cpp
     apps/ehsctl/scenario_options.cpp
@@ -80,10 +90,17 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_montecarlo.cpp
     apps/ehsctl/cmd_compare.cpp
     apps/ehsctl/cmd_controllers.cpp
+    apps/ehsctl/cmd_fmu.cpp
   )
-  target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt)
+  target_link_libraries(ehsctl PRIVATE ehs::io ehs::core ehs::fmi CLI11::CLI11 fmt::fmt)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehsctl)
+
+  # The C API (libehs) and the FMI 2.0 FMUs: cmake/embed.cmake, docs/embedding.md.
+  option(EHS_BUILD_EMBED "Build the C API library and the FMUs" ON)
+  if(EHS_BUILD_EMBED)
+    include(cmake/embed.cmake)
+  endif()
 endif()
 
 if(EHS_BUILD_TESTS)

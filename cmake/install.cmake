@@ -11,6 +11,17 @@ install(TARGETS ${_ehs_targets} EXPORT ehsctlTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ehs/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ehs FILES_MATCHING PATTERN "*.hpp")
+if(TARGET ehs_c)
+  # The C API: libehs.so.0 (+ the libehs.so link), libehs.a and ehs/c/ehs.h.
+  install(TARGETS ehs_c ehs_c_static EXPORT ehsctlTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES ehs/c/ehs.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ehs/c)
+  # The FMU binaries where `ehsctl fmu` looks for them (prefix/lib/ehsctl/fmu), and the paper's FMUs.
+  install(TARGETS ehs_fmu_controller ehs_fmu_plant LIBRARY DESTINATION lib/ehsctl/fmu)
+  install(FILES ${CMAKE_BINARY_DIR}/fmu/ehs_controller.fmu ${CMAKE_BINARY_DIR}/fmu/ehs_plant.fmu
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/ehsctl/fmu)
+endif()
 install(EXPORT ehsctlTargets NAMESPACE ehs:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehsctl)
 configure_package_config_file(cmake/ehsctlConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ehsctlConfig.cmake

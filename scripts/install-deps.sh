@@ -3,12 +3,14 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make            # toolchain
+  cmake g++ make pkg-config # toolchain
   libboost-dev              # Boost.Odeint (header-only)
   libfmt-dev                # formatting
   nlohmann-json3-dev        # summary.json
   libcli11-dev              # the command line
   libtomlplusplus-dev       # scenario files
+  libzip-dev                # writing FMUs (ehsctl fmu)
+  libmatio-dev              # MAT-file output (--format mat)
   gnuplot-nox               # figures (pngcairo and svg terminals)
   libgtest-dev              # tests
   libbenchmark-dev          # bench/

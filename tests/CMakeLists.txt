@@ -93,3 +93,38 @@ if(TARGET ehs::io)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/never_wrong_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.never_silently_wrong PROPERTIES TIMEOUT 600)
 endif()
+
+if(TARGET ehs_c)
+  # The C API through libehs.so (tests/c) and the FMUs through an importer of our own (tests/fmi).
+  add_executable(ehs_capi_tests c/capi_test.cpp)
+  target_link_libraries(ehs_capi_tests PRIVATE ehs::c ehs::io ehs::core GTest::gtest_main)
+  ehs_set_warnings(ehs_capi_tests)
+  gtest_discover_tests(ehs_capi_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(ehs_capi_alloc_tests c/capi_alloc_test.cpp)
+  target_link_libraries(ehs_capi_alloc_tests PRIVATE ehs::c GTest::gtest_main)
+  ehs_set_warnings(ehs_capi_alloc_tests)
+  gtest_discover_tests(ehs_capi_alloc_tests DISCOVERY_TIMEOUT 60)
+
+  # The header alone, as strict C99: building this object is the test.
+  add_library(ehs_header_c99 OBJECT c/header_c99.c)
+  target_include_directories(ehs_header_c99 PRIVATE ${PROJECT_SOURCE_DIR})
+  set_target_properties(ehs_header_c99 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(ehs_header_c99 PRIVATE -Wall -Wextra -pedantic -Werror)
+
+  add_executable(ehs_fmi_tests fmi/fmu_test.cpp fmi/importer.cpp)
+  target_link_libraries(ehs_fmi_tests PRIVATE ehs::io ehs::core PkgConfig::LIBZIP ${CMAKE_DL_LIBS} GTest::gtest_main)
+  target_compile_definitions(ehs_fmi_tests PRIVATE EHS_FMU_DIR="${CMAKE_BINARY_DIR}/fmu")
+  target_include_directories(ehs_fmi_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(ehs_fmi_tests ehs_fmus)
+  ehs_set_warnings(ehs_fmi_tests)
+  gtest_discover_tests(ehs_fmi_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+  add_test(NAME c.exports
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/c/exports_test.sh $<TARGET_FILE:ehs_c>
+                   $<TARGET_FILE:ehs_fmu_controller> $<TARGET_FILE:ehs_fmu_plant> ${EHS_FMU_STATIC_RUNTIME})
+  add_test(NAME c.closed_loop_example
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/c/closed_loop_test.sh $<TARGET_FILE:ehs_closed_loop_c>
+                   $<TARGET_FILE:ehsctl>)
+  set_tests_properties(c.closed_loop_example PROPERTIES TIMEOUT 300)
+endif()

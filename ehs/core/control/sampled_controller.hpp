@@ -51,6 +51,25 @@ class SampledController {
     return held_u_m_;
   }
 
+  /// What update() would return now, without changing anything: u and the signals in `out`.
+  /// false when update() would hold u (non-finite inputs or result); `out` is then the last
+  /// valid update's signals with the held u.
+  [[nodiscard]] bool peek(const Measurement& m, const ReferenceSample& ref, ControlSignals& out) const noexcept {
+    StateVector rate{};
+    derived().evaluate(m, ref, state_, rate, out);
+    bool ok = out.measurement_ok && std::isfinite(out.u_m);
+    for (std::size_t i = 0; i < N; ++i) ok = ok && std::isfinite(rate[i]);
+    if (!ok) {
+      out = signals_[current_];
+      out.u_m = held_u_m_;
+      out.measurement_ok = false;
+    }
+    return ok;
+  }
+
+  /// Sets the law's states x_c, projected as update() projects them (a warm start).
+  void set_states(const StateVector& x) noexcept { state_ = derived().project(x); }
+
   /// Back to the initial states, u = 0, no fault.
   void reset() noexcept {
     state_ = derived().initial_state();

@@ -1,0 +1,216 @@
+// The C API (ehs.h) through libehs.so: creation with every problem returned, update() equal
+// to the C++ law it wraps, output() equal to update() without advancing, states, faults, the
+// plant's step against the sampled loop's RK4, and NULL or non-finite arguments refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <type_traits>
+
+#include "ehs/c/ehs.h"
+#include "ehs/core/control/robust_nn_backstepping.hpp"
+#include "ehs/core/sim/run.hpp"
+#include "ehs/io/scenario_file.hpp"
+
+namespace {
+
+// The header promises noexcept to C++ callers.
+static_assert(noexcept(ehs_controller_update(nullptr, nullptr, nullptr, 0.0, nullptr, nullptr)));
+static_assert(noexcept(ehs_controller_create(nullptr, nullptr)));
+static_assert(noexcept(ehs_plant_step(nullptr, 0.0, 0.0)));
+
+struct ControllerPtr {
+  explicit ControllerPtr(ehs_controller* c) : p(c) {}
+  ~ControllerPtr() { ehs_controller_free(p); }
+  ehs_controller* p;
+};
+
+TEST(CApi, VersionMatchesTheHeader) {
+  EXPECT_EQ(ehs_version_number(), EHS_VERSION_MAJOR * 10000U + EHS_VERSION_MINOR * 100U + EHS_VERSION_PATCH);
+  EXPECT_EQ(std::string(ehs_version()),
+            std::to_string(EHS_VERSION_MAJOR) + "." + std::to_string(EHS_VERSION_MINOR) + "." +
+                std::to_string(EHS_VERSION_PATCH));
+}
+
+TEST(CApi, ARefusedScenarioReturnsEveryProblem) {
+  ehs_error* error = nullptr;
+  ehs_controller* c = ehs_controller_create("[plant]\nmass_kg = -3\n[controller]\nk_e = 0\n", &error);
+  ASSERT_EQ(c, nullptr);
+  ASSERT_NE(error, nullptr);
+  ASSERT_EQ(ehs_error_count(error), 2U) << ehs_error_text(error);
+  EXPECT_STREQ(ehs_error_key(error, 0), "plant.mass_kg");
+  EXPECT_NE(std::string(ehs_error_message(error, 0)).find("scenario:2:1: plant.mass_kg = -3: must be finite and > 0"),
+            std::string::npos)
+      << ehs_error_message(error, 0);
+  EXPECT_STREQ(ehs_error_key(error, 1), "controller.k_e");
+  EXPECT_EQ(ehs_error_message(error, 2), nullptr);
+  EXPECT_NE(std::string(ehs_error_text(error)).find('\n'), std::string::npos);
+  ehs_error_free(error);
+  // A syntax error, a missing file, and a NULL error pointer (the caller does not want it).
+  error = nullptr;
+  EXPECT_EQ(ehs_plant_create("[plant\n", &error), nullptr);
+  ASSERT_NE(error, nullptr);
+  EXPECT_STREQ(ehs_error_key(error, 0), "");
+  ehs_error_free(error);
+  error = nullptr;
+  EXPECT_EQ(ehs_trajectory_create_from_file("/no/such/scenario.toml", &error), nullptr);
+  ASSERT_NE(error, nullptr);
+  EXPECT_NE(std::string(ehs_error_text(error)).find("/no/such/scenario.toml"), std::string::npos);
+  ehs_error_free(error);
+  EXPECT_EQ(ehs_controller_create("[plant]\nmass_kg = -3\n", nullptr), nullptr);
+  EXPECT_EQ(ehs_controller_create_from_file(nullptr, nullptr), nullptr);
+}
+
+// update() is the law's own SampledController::update: the same u, signals and states.
+TEST(CApi, UpdateIsTheLawsUpdate) {
+  ControllerPtr c(ehs_controller_create("", nullptr));
+  ASSERT_NE(c.p, nullptr);
+  EXPECT_STREQ(ehs_controller_type(c.p), "robust_nn_backstepping");
+  EXPECT_EQ(ehs_controller_sample_time(c.p), 1e-4);
+  const ehs::Scenario s = ehs::paper_scenario();
+  ehs::RobustNnBackstepping law(s.config<ehs::RobustNnConfig>(), s.plant);
+  law.reset();
+  for (int k = 0; k < 200; ++k) {
+    const double t = k * 1e-4;
+    const ehs_measurement m{1e-3 * std::sin(t), 1e-3 * std::cos(t), 1e5 * std::sin(3 * t)};
+    const ehs_reference_sample r{3.5e-3 + 1e-3 * t, 1e-3, 0.0, 0.0};
+    double u = 0;
+    ehs_signals sig{};
+    double u_peek = 0;
+    ASSERT_EQ(ehs_controller_output(c.p, &m, &r, &u_peek, nullptr), EHS_OK);
+    ASSERT_EQ(ehs_controller_update(c.p, &m, &r, 1e-4, &u, &sig), EHS_OK);
+    const double u_law = law.update({m.y_m, m.y_dot_m_s, m.p_L_pa}, {r.y_d_m, r.y_d_dot_m_s, 0, 0}, 1e-4);
+    ASSERT_EQ(u, u_law) << k;
+    ASSERT_EQ(u_peek, u) << k;
+    ASSERT_EQ(sig.w_hat, law.signals().w_hat);
+    ASSERT_EQ(sig.z_pa, law.signals().z_pa);
+    ASSERT_EQ(sig.saturation, u > 7.9e-3 ? 1 : (u < -7.9e-3 ? -1 : 0));
+    double w = 0;
+    ASSERT_EQ(ehs_controller_get_state(c.p, &w, 1), EHS_OK);
+    ASSERT_EQ(w, law.states()[0]);
+  }
+}
+
+TEST(CApi, StatesCanBeReadSetAndReset) {
+  ControllerPtr c(ehs_controller_create("", nullptr));
+  ASSERT_EQ(ehs_controller_state_count(c.p), 1U);
+  EXPECT_STREQ(ehs_controller_state_name(c.p, 0), "w_hat");
+  EXPECT_EQ(ehs_controller_state_name(c.p, 1), nullptr);
+  const double w = 0.25;
+  ASSERT_EQ(ehs_controller_set_state(c.p, &w, 1), EHS_OK);
+  double got = 0;
+  ASSERT_EQ(ehs_controller_get_state(c.p, &got, 1), EHS_OK);
+  EXPECT_EQ(got, 0.25);
+  // A warm start changes u: δ̂ = ŵσ enters eq. (25).
+  const ehs_measurement m{0, 0, 0};
+  const ehs_reference_sample r{3.5e-3, 0, 0, 0};
+  double u_warm = 0, u_cold = 0;
+  ASSERT_EQ(ehs_controller_output(c.p, &m, &r, &u_warm, nullptr), EHS_OK);
+  ehs_controller_reset(c.p);
+  ASSERT_EQ(ehs_controller_get_state(c.p, &got, 1), EHS_OK);
+  EXPECT_EQ(got, 0.0);
+  ASSERT_EQ(ehs_controller_output(c.p, &m, &r, &u_cold, nullptr), EHS_OK);
+  EXPECT_NE(u_warm, u_cold);
+  // Wrong length, non-finite values: refused, nothing changed.
+  const double two[2] = {1, 2};
+  EXPECT_EQ(ehs_controller_set_state(c.p, two, 2), EHS_INVALID_ARGUMENT);
+  const double nan = std::nan("");
+  EXPECT_EQ(ehs_controller_set_state(c.p, &nan, 1), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_get_state(c.p, &got, 0), EHS_INVALID_ARGUMENT);
+  // The PID has two states, the plain backstepping none.
+  ControllerPtr pid(ehs_controller_create("[controller]\ntype = \"pid\"\n", nullptr));
+  ASSERT_NE(pid.p, nullptr);
+  EXPECT_EQ(ehs_controller_state_count(pid.p), 2U);
+  EXPECT_STREQ(ehs_controller_state_name(pid.p, 1), "x_f");
+  ControllerPtr bs(ehs_controller_create("[controller]\ntype = \"backstepping\"\n", nullptr));
+  ASSERT_NE(bs.p, nullptr);
+  EXPECT_EQ(ehs_controller_state_count(bs.p), 0U);
+  EXPECT_EQ(ehs_controller_get_state(bs.p, nullptr, 0), EHS_OK);
+}
+
+TEST(CApi, NonFiniteInputsHoldUAndNullsAreRefused) {
+  ControllerPtr c(ehs_controller_create("", nullptr));
+  const ehs_measurement m{0, 0, 0};
+  const ehs_reference_sample r{3.5e-3, 0, 0, 0};
+  double u = 0;
+  ehs_signals sig{};
+  ASSERT_EQ(ehs_controller_update(c.p, &m, &r, 1e-4, &u, &sig), EHS_OK);
+  const double u_good = u;
+  for (const double bad : {std::nan(""), HUGE_VAL, 1e308}) {
+    const ehs_measurement mb{bad, 0, 0};
+    EXPECT_EQ(ehs_controller_update(c.p, &mb, &r, 1e-4, &u, &sig), EHS_HELD) << bad;
+    EXPECT_EQ(u, u_good);
+    EXPECT_EQ(sig.fault, 1);
+  }
+  EXPECT_EQ(ehs_controller_fault_count(c.p), 3U);
+  EXPECT_EQ(ehs_controller_update(nullptr, &m, &r, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_update(c.p, nullptr, &r, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_update(c.p, &m, nullptr, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_update(c.p, &m, &r, 1e-4, nullptr, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_update(c.p, &m, &r, -1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_update(c.p, &m, &r, std::nan(""), &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_type(nullptr), nullptr);
+  EXPECT_TRUE(std::isnan(ehs_controller_sample_time(nullptr)));
+  ehs_controller_free(nullptr);
+  ehs_controller_reset(nullptr);
+}
+
+// The plant's step is sampled mode's: RK4 sub-steps of dt with u held. Against the sampled
+// run of the same scenario with the controller replaced by its recorded u (first 50 ms).
+TEST(CApi, PlantStepIsTheSampledLoopsIntegration) {
+  ehs::Scenario s = ehs::io::builtin_scenario(std::vector<ehs::io::Override>{"simulation.mode=sampled"});
+  s.sim.duration_s = 0.05;
+  s.sim.output_interval_s = 1e-4;
+  s.windows = {{0.0, 0.05}};
+  std::vector<ehs::Sample> rows;
+  auto sink = [&rows](const ehs::Sample& x) { rows.push_back(x); };
+  ASSERT_EQ(ehs::run_scenario(s, sink).sim.status, ehs::SimStatus::ok);
+  ehs_plant* p = ehs_plant_create("", nullptr);
+  ASSERT_NE(p, nullptr);
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    ehs_measurement m{};
+    ASSERT_EQ(ehs_plant_measure(p, &m), EHS_OK);
+    ASSERT_EQ(m.y_m, rows[k].x.y_m) << k;
+    ASSERT_EQ(m.p_L_pa, rows[k].x.p_L_pa) << k;
+    ASSERT_EQ(ehs_plant_saturate(p, rows[k].signals.u_m), rows[k].u_sat_m);
+    ASSERT_EQ(ehs_plant_step(p, rows[k].signals.u_m, 1e-4), EHS_OK);
+  }
+  EXPECT_NEAR(ehs_plant_time(p), 0.05, 1e-12);
+  // A step that is not a multiple of dt takes equal sub-steps: 2.5e-5 s = 3 of 8.33e-6 s.
+  ehs_plant_reset(p);
+  ASSERT_EQ(ehs_plant_step(p, 1e-3, 2.5e-5), EHS_OK);
+  EXPECT_NEAR(ehs_plant_time(p), 2.5e-5, 1e-18);
+  ehs_measurement m{};
+  ehs_plant_measure(p, &m);
+  EXPECT_GT(m.p_L_pa, 0.0);  // a positive spool opening pressurises chamber 1: p_L rises
+  // An external force against the piston decelerates it.
+  ehs_plant_reset(p);
+  ASSERT_EQ(ehs_plant_set_external_force(p, 500.0), EHS_OK);
+  ASSERT_EQ(ehs_plant_step(p, 0.0, 1e-3), EHS_OK);
+  ehs_plant_measure(p, &m);
+  EXPECT_LT(m.y_dot_m_s, 0.0);  // eq. (1): m ÿ = ... − F_L
+  EXPECT_EQ(ehs_plant_step(p, 0.0, 0.0), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_plant_step(p, std::nan(""), 1e-4), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_plant_set_external_force(p, HUGE_VAL), EHS_INVALID_ARGUMENT);
+  const ehs_measurement bad{std::nan(""), 0, 0};
+  EXPECT_EQ(ehs_plant_set_state(p, &bad), EHS_INVALID_ARGUMENT);
+  ehs_plant_free(p);
+}
+
+TEST(CApi, TrajectoryIsTheScenariosReference) {
+  ehs_trajectory* r = ehs_trajectory_create("", nullptr);
+  ASSERT_NE(r, nullptr);
+  const ehs::Reference ref(ehs::paper_scenario().reference);
+  for (const double t : {0.0, 1.3, 22.5, 40.0}) {
+    ehs_reference_sample x{};
+    ASSERT_EQ(ehs_trajectory_sample(r, t, &x), EHS_OK);
+    EXPECT_EQ(x.y_d_m, ref.sample(t).y_m);
+    EXPECT_EQ(x.y_d_dddot_m_s3, ref.sample(t).dddy_m_s3);
+  }
+  EXPECT_EQ(ehs_trajectory_duration(r), 40.0);
+  ehs_reference_sample x{};
+  EXPECT_EQ(ehs_trajectory_sample(r, std::nan(""), &x), EHS_INVALID_ARGUMENT);
+  ehs_trajectory_free(r);
+}
+
+}  // namespace

@@ -1,0 +1,359 @@
+// The FMUs through a small importer of the tests' own (importer.hpp): the standard calling
+// sequence, the co-simulation of controller + plant against ehsctl's sampled-data run, and
+// every bad call refused with fmi2Error and a message.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "ehs/core/reference/reference.hpp"
+#include "ehs/core/sim/run.hpp"
+#include "ehs/io/scenario_file.hpp"
+#include "importer.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ehs_test::Fmu;
+using ehs_test::Log;
+
+fs::path work_dir(const std::string& name) {
+  return fs::temp_directory_path() / ("ehs_fmu_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
+struct Loaded {
+  explicit Loaded(const std::string& model, const std::string& tag = "")
+      : fmu(fs::path(EHS_FMU_DIR) / (model + ".fmu"), work_dir(model + tag)), cb(ehs_test::callbacks(log)) {}
+  ~Loaded() {
+    if (c != nullptr) fmu.free_instance(c);
+    std::error_code ec;
+    fs::remove_all(work_dir(fmu.model_identifier()), ec);
+  }
+  fmi2Component make(const std::string& name = "instance") {
+    const std::string uri = fmu.resource_uri();
+    c = fmu.instantiate(name.c_str(), fmi2CoSimulation, fmu.guid().c_str(), uri.c_str(), &cb, fmi2False, fmi2False);
+    return c;
+  }
+  fmi2Status init(double start = 0.0, double stop = 40.0) {
+    if (fmu.setup_experiment(c, fmi2False, 0.0, start, fmi2True, stop) != fmi2OK) return fmi2Error;
+    if (fmu.enter_initialization_mode(c) != fmi2OK) return fmi2Error;
+    return fmu.exit_initialization_mode(c);
+  }
+  double get(const std::string& name) {
+    const fmi2ValueReference vr = fmu.vr(name);
+    double v = std::nan("");
+    EXPECT_EQ(fmu.get_real(c, &vr, 1, &v), fmi2OK) << name << "\n" << log.all();
+    return v;
+  }
+  fmi2Status set(const std::string& name, double v) {
+    const fmi2ValueReference vr = fmu.vr(name);
+    return fmu.set_real(c, &vr, 1, &v);
+  }
+  Log log;
+  Fmu fmu;
+  fmi2CallbackFunctions cb;
+  fmi2Component c = nullptr;
+};
+
+// The master loop of a sampled-data co-simulation: at t_k the plant's outputs and the
+// reference go into the controller, its u into the plant, then both step by T_s.
+struct CoSim {
+  CoSim() : ctrl("ehs_controller"), plant("ehs_plant") {}
+  void start() {
+    ASSERT_NE(ctrl.make("controller"), nullptr) << ctrl.log.all();
+    ASSERT_NE(plant.make("plant"), nullptr) << plant.log.all();
+    ASSERT_EQ(ctrl.init(), fmi2OK) << ctrl.log.all();
+    ASSERT_EQ(plant.init(), fmi2OK) << plant.log.all();
+    const auto& f = ctrl.fmu;
+    in_vr = {f.vr("y"), f.vr("y_dot"), f.vr("p_L"), f.vr("y_d"), f.vr("y_d_dot"), f.vr("y_d_ddot"), f.vr("y_d_dddot")};
+    out_vr = {plant.fmu.vr("y"), plant.fmu.vr("y_dot"), plant.fmu.vr("p_L")};
+    u_vr = f.vr("u");
+    plant_u_vr = plant.fmu.vr("u");
+  }
+  // One sample: returns y(t_k).
+  double sample(double t, double ts, const ehs::Reference& ref) {
+    double y[3];
+    EXPECT_EQ(plant.fmu.get_real(plant.c, out_vr.data(), 3, y), fmi2OK);
+    const ehs::ReferenceSample r = ref.sample(t);
+    const double in[7] = {y[0], y[1], y[2], r.y_m, r.dy_m_s, r.ddy_m_s2, r.dddy_m_s3};
+    EXPECT_EQ(ctrl.fmu.set_real(ctrl.c, in_vr.data(), 7, in), fmi2OK);
+    double u = 0;
+    EXPECT_EQ(ctrl.fmu.get_real(ctrl.c, &u_vr, 1, &u), fmi2OK);
+    EXPECT_EQ(plant.fmu.set_real(plant.c, &plant_u_vr, 1, &u), fmi2OK);
+    EXPECT_EQ(ctrl.fmu.do_step(ctrl.c, t, ts, fmi2True), fmi2OK) << ctrl.log.all();
+    EXPECT_EQ(plant.fmu.do_step(plant.c, t, ts, fmi2True), fmi2OK) << plant.log.all();
+    return y[0];
+  }
+  Loaded ctrl;
+  Loaded plant;
+  std::vector<fmi2ValueReference> in_vr, out_vr;
+  fmi2ValueReference u_vr = 0, plant_u_vr = 0;
+};
+
+// y at every output time (1 ms) of `ehsctl run --mode sampled --sample-time 1e-4`: the runner
+// ehsctl run calls, in this process.
+std::vector<double> sampled_run_y(double duration_s) {
+  ehs::Scenario s = ehs::io::builtin_scenario(
+      std::vector<ehs::io::Override>{"simulation.mode=\"sampled\"", "simulation.sample_time_s=1e-4"});
+  s.sim.duration_s = duration_s;
+  std::vector<double> y;
+  auto sink = [&y](const ehs::Sample& smp) { y.push_back(smp.x.y_m); };
+  const ehs::RunOutcome out = ehs::run_scenario(s, sink);
+  EXPECT_EQ(out.sim.status, ehs::SimStatus::ok);
+  return y;
+}
+
+TEST(Fmu, ModelDescriptionNamesParametersByScenarioKeyWithUnits) {
+  Loaded c("ehs_controller");
+  EXPECT_TRUE(c.fmu.has("plant.mass_kg"));
+  EXPECT_TRUE(c.fmu.has("controller.k_e"));
+  EXPECT_FALSE(c.fmu.has("pid.k_p"));  // the paper's controller's sections only
+  EXPECT_NE(c.fmu.xml().find("variableNamingConvention=\"structured\""), std::string::npos);
+  // Pa = kg·m⁻¹·s⁻², written as SI base-unit exponents.
+  EXPECT_NE(c.fmu.xml().find("<Unit name=\"Pa\">\n      <BaseUnit kg=\"1\" m=\"-1\" s=\"-2\"/>"), std::string::npos);
+  EXPECT_NE(c.fmu.xml().find("<DefaultExperiment startTime=\"0.0\" stopTime=\"40\" stepSize=\"0.0001\"/>"),
+            std::string::npos);
+  Loaded p("ehs_plant");
+  EXPECT_TRUE(p.fmu.has("initial_state.y_m"));
+  EXPECT_TRUE(p.fmu.has("simulation.dt_s"));
+  EXPECT_FALSE(p.fmu.has("controller.k_e"));
+  EXPECT_NE(c.fmu.guid(), p.fmu.guid());
+  EXPECT_STREQ(c.fmu.get_version(), "2.0");
+  EXPECT_STREQ(c.fmu.get_types_platform(), "default");
+}
+
+TEST(Fmu, ParametersStartAtTheScenarioValues) {
+  Loaded c("ehs_controller");
+  ASSERT_NE(c.make(), nullptr);
+  ASSERT_EQ(c.fmu.setup_experiment(c.c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
+  ASSERT_EQ(c.fmu.enter_initialization_mode(c.c), fmi2OK);
+  EXPECT_EQ(c.get("plant.mass_kg"), 3.0);  // Table I
+  EXPECT_EQ(c.get("valve.spool_upper_m"), 7.9e-3);
+  EXPECT_EQ(c.get("controller.k_e"), 1.0);
+}
+
+// The acceptance test: controller FMU + plant FMU, co-simulated at T_s = 1e-4 s for the
+// paper's 40 s, equal to ehsctl's sampled-data run to 1e-9 m in y.
+TEST(Fmu, CoSimulationEqualsTheSampledRun) {
+  const double ts = 1e-4;
+  const double duration = 40.0;
+  const std::vector<double> expected = sampled_run_y(duration);
+  ASSERT_EQ(expected.size(), 40001U);
+  CoSim sim;
+  sim.start();
+  const ehs::Reference ref(ehs::paper_scenario().reference);
+  const long n = std::lround(duration / ts);
+  double worst = 0.0;
+  std::size_t row = 0;
+  for (long k = 0; k < n; ++k) {
+    const double y = sim.sample(static_cast<double>(k) * ts, ts, ref);
+    if (k % 10 == 0) worst = std::max(worst, std::abs(y - expected[row++]));
+  }
+  const fmi2ValueReference vr = sim.plant.fmu.vr("y");
+  double y_end = 0;
+  ASSERT_EQ(sim.plant.fmu.get_real(sim.plant.c, &vr, 1, &y_end), fmi2OK);
+  worst = std::max(worst, std::abs(y_end - expected[row++]));
+  EXPECT_EQ(row, expected.size());
+  EXPECT_LE(worst, 1e-9) << "max |y_fmu - y_ehsctl| over 40 s";
+  // The loop tracked: the paper's y_d spans 3.5-52.5 mm, so y at the end is in the stroke.
+  EXPECT_GT(y_end, 0.0);
+  EXPECT_EQ(sim.ctrl.fmu.terminate(sim.ctrl.c), fmi2OK);
+  EXPECT_EQ(sim.plant.fmu.terminate(sim.plant.c), fmi2OK);
+}
+
+// Rollback: a state saved at 0.5 s and restored gives the same trajectory again, and so does
+// one serialized to bytes and back.
+TEST(Fmu, StateRollbackRepeatsTheTrajectory) {
+  const double ts = 1e-4;
+  CoSim sim;
+  sim.start();
+  const ehs::Reference ref(ehs::paper_scenario().reference);
+  long k = 0;
+  for (; k < 5000; ++k) sim.sample(static_cast<double>(k) * ts, ts, ref);
+  fmi2FMUstate cs = nullptr;
+  fmi2FMUstate ps = nullptr;
+  ASSERT_EQ(sim.ctrl.fmu.get_fmu_state(sim.ctrl.c, &cs), fmi2OK);
+  ASSERT_EQ(sim.plant.fmu.get_fmu_state(sim.plant.c, &ps), fmi2OK);
+  std::vector<double> first;
+  for (long j = k; j < k + 2000; ++j) first.push_back(sim.sample(static_cast<double>(j) * ts, ts, ref));
+  ASSERT_EQ(sim.ctrl.fmu.set_fmu_state(sim.ctrl.c, cs), fmi2OK);
+  // The plant's state through bytes: serialize, deserialize into a new state, restore that.
+  std::size_t size = 0;
+  ASSERT_EQ(sim.plant.fmu.serialized_size(sim.plant.c, ps, &size), fmi2OK);
+  std::vector<fmi2Byte> bytes(size);
+  ASSERT_EQ(sim.plant.fmu.serialize(sim.plant.c, ps, bytes.data(), size), fmi2OK);
+  fmi2FMUstate ps2 = nullptr;
+  ASSERT_EQ(sim.plant.fmu.deserialize(sim.plant.c, bytes.data(), size, &ps2), fmi2OK);
+  ASSERT_EQ(sim.plant.fmu.set_fmu_state(sim.plant.c, ps2), fmi2OK);
+  for (long j = k; j < k + 2000; ++j) {
+    ASSERT_EQ(sim.sample(static_cast<double>(j) * ts, ts, ref), first[static_cast<std::size_t>(j - k)]) << j;
+  }
+  // A truncated byte string is refused.
+  fmi2FMUstate bad = nullptr;
+  EXPECT_EQ(sim.plant.fmu.deserialize(sim.plant.c, bytes.data(), size - 1, &bad), fmi2Error);
+  EXPECT_TRUE(sim.plant.log.contains("bytes"));
+  sim.ctrl.fmu.free_fmu_state(sim.ctrl.c, &cs);
+  sim.plant.fmu.free_fmu_state(sim.plant.c, &ps);
+  sim.plant.fmu.free_fmu_state(sim.plant.c, &ps2);
+  EXPECT_EQ(cs, nullptr);
+}
+
+TEST(Fmu, ResetStartsOver) {
+  const double ts = 1e-4;
+  const ehs::Reference ref(ehs::paper_scenario().reference);
+  CoSim sim;
+  sim.start();
+  std::vector<double> first;
+  for (long k = 0; k < 3000; ++k) first.push_back(sim.sample(static_cast<double>(k) * ts, ts, ref));
+  for (Loaded* l : {&sim.ctrl, &sim.plant}) {
+    ASSERT_EQ(l->fmu.reset(l->c), fmi2OK);
+    ASSERT_EQ(l->init(), fmi2OK) << l->log.all();
+  }
+  for (long k = 0; k < 3000; ++k) ASSERT_EQ(sim.sample(static_cast<double>(k) * ts, ts, ref), first[static_cast<std::size_t>(k)]);
+}
+
+// ---- bad use: fmi2Error and a message, never a crash
+
+TEST(FmuErrors, InstantiateRefusesAWrongGuidTypeOrResourceLocation) {
+  Loaded c("ehs_controller");
+  const std::string uri = c.fmu.resource_uri();
+  EXPECT_EQ(c.fmu.instantiate("x", fmi2CoSimulation, "{00000000-0000-0000-0000-000000000000}", uri.c_str(), &c.cb,
+                              fmi2False, fmi2False),
+            nullptr);
+  EXPECT_TRUE(c.log.contains("does not match")) << c.log.all();
+  EXPECT_EQ(c.fmu.instantiate("x", fmi2ModelExchange, c.fmu.guid().c_str(), uri.c_str(), &c.cb, fmi2False, fmi2False),
+            nullptr);
+  EXPECT_TRUE(c.log.contains("Model Exchange")) << c.log.all();
+  EXPECT_EQ(c.fmu.instantiate("x", fmi2CoSimulation, c.fmu.guid().c_str(), "file:///no/such/place", &c.cb, fmi2False,
+                              fmi2False),
+            nullptr);
+  EXPECT_TRUE(c.log.contains("/no/such/place/scenario.toml")) << c.log.all();
+  EXPECT_EQ(c.fmu.instantiate("x", fmi2CoSimulation, c.fmu.guid().c_str(), nullptr, &c.cb, fmi2False, fmi2False),
+            nullptr);
+  EXPECT_EQ(c.fmu.instantiate("", fmi2CoSimulation, c.fmu.guid().c_str(), uri.c_str(), &c.cb, fmi2False, fmi2False),
+            nullptr);
+  EXPECT_TRUE(c.log.contains("instance name")) << c.log.all();
+}
+
+TEST(FmuErrors, CallsOutOfOrderAreRefused) {
+  Loaded c("ehs_controller");
+  ASSERT_NE(c.make(), nullptr);
+  EXPECT_EQ(c.fmu.do_step(c.c, 0.0, 1e-4, fmi2True), fmi2Error);
+  EXPECT_TRUE(c.log.contains("fmi2DoStep: not allowed in instantiated")) << c.log.all();
+  EXPECT_EQ(c.fmu.exit_initialization_mode(c.c), fmi2Error);
+  double u = 0;
+  const fmi2ValueReference vr = c.fmu.vr("u");
+  EXPECT_EQ(c.fmu.get_real(c.c, &vr, 1, &u), fmi2Error);
+  EXPECT_EQ(c.fmu.terminate(c.c), fmi2Error);
+  ASSERT_EQ(c.init(), fmi2OK);
+  EXPECT_EQ(c.fmu.setup_experiment(c.c, fmi2False, 0, 0, fmi2False, 0), fmi2Error);
+  EXPECT_EQ(c.fmu.enter_initialization_mode(c.c), fmi2Error);
+  ASSERT_EQ(c.fmu.terminate(c.c), fmi2OK);
+  EXPECT_EQ(c.fmu.do_step(c.c, 0.0, 1e-4, fmi2True), fmi2Error);
+  EXPECT_TRUE(c.log.contains("not allowed in terminated")) << c.log.all();
+  // A NULL instance: an error, not a crash.
+  EXPECT_EQ(c.fmu.do_step(nullptr, 0.0, 1e-4, fmi2True), fmi2Error);
+  EXPECT_EQ(c.fmu.get_real(nullptr, &vr, 1, &u), fmi2Error);
+}
+
+TEST(FmuErrors, NonFiniteInputsAreRefusedAndChangeNothing) {
+  Loaded c("ehs_controller");
+  ASSERT_NE(c.make(), nullptr);
+  ASSERT_EQ(c.init(), fmi2OK);
+  ASSERT_EQ(c.set("y_d", 0.01), fmi2OK);
+  const double u_before = c.get("u");
+  for (const double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    EXPECT_EQ(c.set("y", bad), fmi2Error);
+  }
+  EXPECT_TRUE(c.log.contains("fmi2SetReal: y = nan: must be finite")) << c.log.all();
+  EXPECT_TRUE(c.log.contains("y = inf")) << c.log.all();
+  EXPECT_EQ(c.get("u"), u_before);
+  // Several at once: the bad one refuses them all.
+  const fmi2ValueReference vrs[2] = {c.fmu.vr("y_d"), c.fmu.vr("p_L")};
+  const double values[2] = {0.02, std::nan("")};
+  EXPECT_EQ(c.fmu.set_real(c.c, vrs, 2, values), fmi2Error);
+  EXPECT_EQ(c.get("y_d"), 0.01);
+  // Unknown references and outputs.
+  const fmi2ValueReference nowhere = 99999;
+  double v = 1.0;
+  EXPECT_EQ(c.fmu.set_real(c.c, &nowhere, 1, &v), fmi2Error);
+  EXPECT_TRUE(c.log.contains("value reference 99999")) << c.log.all();
+  EXPECT_EQ(c.set("u", 0.0), fmi2Error);
+  EXPECT_TRUE(c.log.contains("u is an output")) << c.log.all();
+}
+
+TEST(FmuErrors, ParametersOutOfRangeAreRefusedAsEhsctlCheckSaysIt) {
+  Loaded c("ehs_controller");
+  ASSERT_NE(c.make(), nullptr);
+  EXPECT_EQ(c.set("plant.mass_kg", -1.0), fmi2Error);
+  // The words of `ehsctl check --set plant.mass_kg=-1`.
+  EXPECT_TRUE(c.log.contains("plant.mass_kg = -1: must be finite and > 0")) << c.log.all();
+  EXPECT_EQ(c.set("controller.k_e", 0.0), fmi2Error);
+  EXPECT_TRUE(c.log.contains("controller.k_e = 0: must be finite and > 0")) << c.log.all();
+  EXPECT_EQ(c.set("valve.spool_upper_m", -0.001), fmi2Error);
+  // A good value is taken, and changes the law: doubling k_r doubles the k_r r term of p_Ld
+  // (eq. 18), so u changes.
+  ASSERT_EQ(c.init(), fmi2OK);
+  ASSERT_EQ(c.set("y_d", 0.01), fmi2OK);
+  const double u_paper = c.get("u");
+  EXPECT_EQ(c.fmu.reset(c.c), fmi2OK);
+  ASSERT_EQ(c.fmu.setup_experiment(c.c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
+  ASSERT_EQ(c.fmu.enter_initialization_mode(c.c), fmi2OK);
+  const double k_r = c.get("controller.k_r");
+  ASSERT_EQ(c.set("controller.k_r", 2.0 * k_r), fmi2OK);
+  EXPECT_EQ(c.get("controller.k_r"), 2.0 * k_r);
+  ASSERT_EQ(c.fmu.exit_initialization_mode(c.c), fmi2OK);
+  ASSERT_EQ(c.set("y_d", 0.01), fmi2OK);
+  EXPECT_NE(c.get("u"), u_paper);
+  // Fixed parameters cannot change in step mode.
+  EXPECT_EQ(c.set("plant.mass_kg", 4.0), fmi2Error);
+  EXPECT_TRUE(c.log.contains("fixed parameter")) << c.log.all();
+  // Booleans too.
+  const fmi2ValueReference nn = c.fmu.vr("controller.nn_enabled");
+  fmi2Boolean on = fmi2False;
+  EXPECT_EQ(c.fmu.get_boolean(c.c, &nn, 1, &on), fmi2OK);
+  EXPECT_EQ(on, fmi2True);
+}
+
+TEST(FmuErrors, StepsThatAreNotPositiveOrNotAtTheFmusTimeAreRefused) {
+  Loaded p("ehs_plant");
+  ASSERT_NE(p.make(), nullptr);
+  ASSERT_EQ(p.init(), fmi2OK);
+  EXPECT_EQ(p.fmu.do_step(p.c, 0.0, 0.0, fmi2True), fmi2Error);
+  EXPECT_EQ(p.fmu.do_step(p.c, 0.0, -1e-4, fmi2True), fmi2Error);
+  EXPECT_EQ(p.fmu.do_step(p.c, 0.0, std::nan(""), fmi2True), fmi2Error);
+  EXPECT_TRUE(p.log.contains("communicationStepSize = -1e-04: must be finite and > 0")) << p.log.all();
+  EXPECT_EQ(p.fmu.do_step(p.c, 1.0, 1e-4, fmi2True), fmi2Error);
+  EXPECT_TRUE(p.log.contains("the FMU is at t = 0")) << p.log.all();
+  EXPECT_EQ(p.fmu.do_step(p.c, 0.0, 1e-4, fmi2True), fmi2OK);
+  EXPECT_EQ(p.fmu.cancel_step(p.c), fmi2Error);
+  EXPECT_EQ(p.fmu.get_directional_derivative(p.c, nullptr, 0, nullptr, 0, nullptr, nullptr), fmi2Error);
+  const fmi2String bogus[1] = {"noSuchCategory"};
+  EXPECT_EQ(p.fmu.set_debug_logging(p.c, fmi2True, 1, bogus), fmi2Error);
+}
+
+// A diverging plant (RK4 with a step far past its stability limit) is an error, and the state
+// machine then accepts only a restore or a reset.
+TEST(FmuErrors, ADivergedPlantIsAnErrorState) {
+  Loaded p("ehs_plant");
+  ASSERT_NE(p.make(), nullptr);
+  ASSERT_EQ(p.set("simulation.dt_s", 1e-2), fmi2OK);
+  ASSERT_EQ(p.init(0.0, 1e3), fmi2OK) << p.log.all();
+  ASSERT_EQ(p.set("u", 7.9e-3), fmi2OK);
+  fmi2Status s = fmi2OK;
+  double t = 0.0;
+  for (int i = 0; i < 100 && s == fmi2OK; ++i, t += 1.0) s = p.fmu.do_step(p.c, t, 1.0, fmi2True);
+  ASSERT_EQ(s, fmi2Error);
+  EXPECT_TRUE(p.log.contains("left the finite numbers")) << p.log.all();
+  EXPECT_EQ(p.fmu.do_step(p.c, t, 1.0, fmi2True), fmi2Error);
+  EXPECT_TRUE(p.log.contains("not allowed in error")) << p.log.all();
+  EXPECT_EQ(p.fmu.reset(p.c), fmi2OK);
+  EXPECT_EQ(p.init(), fmi2OK);
+}
+
+}  // namespace
