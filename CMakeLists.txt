@@ -59,18 +59,21 @@ if(EHS_BUILD_APPS)
     ehs/io/reproduce.cpp
     ehs/io/montecarlo.cpp
     ehs/io/compare.cpp
+    ehs/io/mat_file.cpp
   )
   add_library(ehs::io ALIAS ehs_io)
   find_package(Threads REQUIRED)
+  # matio by pkg-config (MAT-file output, ehs/io/mat_file.hpp).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
   target_link_libraries(ehs_io PUBLIC ehs::core fmt::fmt Threads::Threads
-                        PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+                        PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::MATIO)
   target_compile_definitions(ehs_io PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehs_io)
   set_target_properties(ehs_io PROPERTIES EXPORT_NAME io)
 
   # The FMUs' interfaces (from the scenario schema) and their packaging, for `ehsctl fmu`.
   # libzip by pkg-config: Debian's CMake package of it also demands its command-line tools.
-  find_package(PkgConfig REQUIRED)
   pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
   add_library(ehs_fmi ehs/fmi/fmu_model.cpp ehs/fmi/fmu_package.cpp)
   add_library(ehs::fmi ALIAS ehs_fmi)

@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "ehs/io/mat_file.hpp"
 #include "scenario_options.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/compare.hpp"
@@ -24,6 +25,7 @@ struct CompareCliOptions {
   std::string out_dir = "results/compare";
   bool no_figures = false;
   unsigned threads = 2;
+  std::string format = "csv";
   bool quiet = false;
 };
 
@@ -65,6 +67,7 @@ int compare(const CompareCliOptions& o) {
   opts.out_dir = o.out_dir;
   opts.figures = !o.no_figures;
   opts.threads = o.threads;
+  opts.format = ehs::io::parse_table_format(o.format);
   try {
     ehs::io::ensure_writable_directory(opts.out_dir);
   } catch (const std::runtime_error& e) {
@@ -102,7 +105,8 @@ int compare(const CompareCliOptions& o) {
   }
   if (!o.quiet) {
     fmt::print("\n{}\n", r.table_markdown);
-    fmt::print("wrote {}/<controller>/timeseries.csv, summary.json, table.md, table.csv{}\n", o.out_dir,
+    fmt::print("wrote {}/<controller>/{}, summary.json, table.md, {}{}\n", o.out_dir,
+               ehs::io::table_file("timeseries", opts.format), ehs::io::table_file("table", opts.format),
                r.figures.empty() ? "" : ", compare_{tracking,error,control} (.png, .svg) and figures.gp");
   }
   return rc;
@@ -129,6 +133,11 @@ Command add_compare_command(CLI::App& app) {
       "Comma-separated names (ehsctl controllers); default: all of them");
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
   cmd->add_flag("--no-figures", opts->no_figures, "Write the data and the tables only (no gnuplot)");
+  cmd->add_option("--format", opts->format,
+                  "Tables as csv (default), mat (MAT-file v5 for MATLAB, one variable per column, instead of\n"
+                  "the CSV) or both")
+      ->check(CLI::IsMember({"csv", "mat", "both"}))
+      ->capture_default_str();
   cmd->add_option("--threads", opts->threads, "Threads")->check(CLI::Range(1u, 64u))->capture_default_str();
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   cmd->footer(

@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "ehs/io/mat_file.hpp"
 #include "scenario_options.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
@@ -26,6 +27,7 @@ struct ReproduceOptions {
   std::string out_dir = "results/paper";
   bool no_figures = false;
   unsigned threads = 2;
+  std::string format = "csv";
   bool quiet = false;
 };
 
@@ -55,7 +57,7 @@ int reproduce(const ReproduceOptions& o) {
                base.sim.mode == ehs::SimMode::sampled ? fmt::format(", T_s = {} s", base.sim.sample_time_s) : "");
     std::fflush(stdout);
   }
-  const auto r = ehs::io::reproduce(base, {dir, !o.no_figures, o.threads});
+  const auto r = ehs::io::reproduce(base, {dir, !o.no_figures, o.threads, ehs::io::parse_table_format(o.format)});
   int rc = kOk;
   for (const auto& c : r.cases) {
     if (c.outcome.sim.status != ehs::SimStatus::ok) {
@@ -70,7 +72,8 @@ int reproduce(const ReproduceOptions& o) {
   }
   if (!o.quiet) {
     fmt::print("\n{}\n", r.table_markdown);
-    fmt::print("wrote {}/{{proposed,without_nn}}/timeseries.csv, summary.json, table.md", dir.string());
+    fmt::print("wrote {}/{{proposed,without_nn}}/{}, summary.json, table.md", dir.string(),
+               ehs::io::table_file("timeseries", ehs::io::parse_table_format(o.format)));
     if (!r.figures.empty()) fmt::print(", fig1-fig7 (.png, .svg) and figures.gp");
     fmt::print(" ({:.2f} s and {:.2f} s of simulation)\n", r.cases[0].wall_time_s, r.cases[1].wall_time_s);
   }
@@ -88,6 +91,11 @@ Command add_reproduce_command(CLI::App& app) {
   add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
   cmd->add_flag("--no-figures", opts->no_figures, "Write the data and the table only (no gnuplot)");
+  cmd->add_option("--format", opts->format,
+                  "Tables as csv (default), mat (MAT-file v5 for MATLAB, one variable per column, instead of\n"
+                  "the CSV) or both")
+      ->check(CLI::IsMember({"csv", "mat", "both"}))
+      ->capture_default_str();
   cmd->add_option("--threads", opts->threads, "Threads for the two cases (1 or 2)")
       ->check(CLI::Range(1u, 2u))
       ->capture_default_str();

@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "ehs/io/mat_file.hpp"
 #include "ehs/io/paper_study.hpp"
 #include "scenario_options.hpp"
 #include "ehs/core/sim/run.hpp"
@@ -33,6 +34,7 @@ struct RunOptions {
   std::string dt_s;
   std::string sample_time_s;
   bool quiet = false;
+  std::string format = "csv";
 };
 
 void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
@@ -87,19 +89,21 @@ int run(const RunOptions& o) {
     return kBadInput;
   }
 
-  ehs::io::CaseSpec spec{s.name, s, out->stage() / "timeseries.csv", "timeseries.csv", {}};
+  const ehs::io::TableFormat format = ehs::io::parse_table_format(o.format);
+  ehs::io::CaseSpec spec{s.name, s, out->stage() / "timeseries.csv", ehs::io::table_file("timeseries", format), {}};
   if (!o.quiet && ::isatty(STDERR_FILENO) == 1) spec.progress = ProgressLine("run");
   std::vector<ehs::io::CaseRun> runs;
   runs.push_back(ehs::io::run_case(spec));
   // Both files are complete in the stage before either is moved in, and they move in as one
   // set: a failure leaves the previous pair (or nothing), never a new CSV beside an old summary.
   ehs::io::commit_cases(runs, out->stage() / "summary.json");
+  ehs::io::apply_table_format(out->stage(), format);
   out->commit();
   const ehs::io::CaseSummary& c = runs.front().summary;
 
   if (!o.quiet) {
     print_table(s, c);
-    fmt::print("wrote {} and {} ({:.2f} s)\n", (dir / "timeseries.csv").string(),
+    fmt::print("wrote {} and {} ({:.2f} s)\n", (dir / ehs::io::table_file("timeseries", format)).string(),
                (dir / "summary.json").string(), c.wall_time_s);
   }
   if (c.outcome.sim.status != ehs::SimStatus::ok) {
@@ -140,6 +144,11 @@ Command add_run_command(CLI::App& app) {
                   "The paper's gains need T_s <= 1e-4 s: at 1e-3 s the spool chatters\n"
                   "between its limits. Same as --set simulation.sample_time_s=TS")
       ->check(CLI::Number);
+  cmd->add_option("--format", opts->format,
+                  "The time series as csv (default), mat (MAT-file v5 for MATLAB, one variable per column, instead of\n"
+                  "the CSV) or both")
+      ->check(CLI::IsMember({"csv", "mat", "both"}))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   cmd->footer(
       "Columns of timeseries.csv (SI): t [s], y, y_d, e [m], u, u_sat [m], p_L, p_Ld, z [Pa],\n"

@@ -11,6 +11,7 @@
 
 #include "ehs/core/control/controller_type.hpp"
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/io/mat_file.hpp"
 #include "ehs/io/summary.hpp"
 
 namespace ehs::io {
@@ -20,6 +21,7 @@ struct CompareOptions {
   std::vector<ControllerType> controllers{kAllControllers.begin(), kAllControllers.end()};
   bool figures = true;
   unsigned threads = 2;
+  TableFormat format = TableFormat::csv;  ///< CSV and/or MAT-file tables (mat_file.hpp).
 };
 
 struct Comparison {

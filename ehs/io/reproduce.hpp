@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/io/mat_file.hpp"
 #include "ehs/io/summary.hpp"
 
 namespace ehs::io {
@@ -17,6 +18,7 @@ struct ReproduceOptions {
   std::filesystem::path out_dir = "results/paper";
   bool figures = true;   ///< Draw fig1-fig7 with gnuplot.
   unsigned threads = 2;  ///< Threads for the two cases.
+  TableFormat format = TableFormat::csv;  ///< CSV and/or MAT-file tables (mat_file.hpp).
 };
 
 struct Reproduction {

@@ -1,0 +1,116 @@
+// MAT-file v5 from ehsctl's CSV tables, with matio.
+#include "ehs/io/mat_file.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/core.h>
+#include <matio.h>
+
+namespace ehs::io {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+bool parse_number(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  if (s == "inf" || s == "-inf" || s == "nan") {
+    out = s == "nan" ? std::nan("") : (s[0] == '-' ? -HUGE_VAL : HUGE_VAL);
+    return true;
+  }
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+std::string identifier(const std::string& header, std::size_t index) {
+  std::string id;
+  for (const char c : header) id += std::isalnum(static_cast<unsigned char>(c)) != 0 ? c : '_';
+  if (id.empty() || std::isalpha(static_cast<unsigned char>(id[0])) == 0) id = fmt::format("c{}_{}", index, id);
+  return id.substr(0, 63);  // MATLAB's namelengthmax
+}
+
+struct MatCloser {
+  void operator()(mat_t* m) const { Mat_Close(m); }
+};
+
+}  // namespace
+
+TableFormat parse_table_format(std::string_view text) {
+  if (text == "csv") return TableFormat::csv;
+  if (text == "mat") return TableFormat::mat;
+  if (text == "both") return TableFormat::both;
+  throw std::invalid_argument(fmt::format("--format {}: must be csv, mat or both", text));
+}
+
+std::string table_file(std::string_view stem, TableFormat format) {
+  return fmt::format("{}.{}", stem, format == TableFormat::mat ? "mat" : "csv");
+}
+
+void write_mat_from_csv(const std::filesystem::path& csv, const std::filesystem::path& mat) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error(fmt::format("cannot read {}", csv.string()));
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{} is empty", csv.string()));
+  const std::vector<std::string> headers = split(line);
+  std::vector<std::vector<std::string>> text(headers.size());
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells = split(line);
+    cells.resize(headers.size());
+    for (std::size_t j = 0; j < headers.size(); ++j) text[j].push_back(std::move(cells[j]));
+  }
+  std::unique_ptr<mat_t, MatCloser> file(Mat_CreateVer(mat.c_str(), nullptr, MAT_FT_MAT5));
+  if (!file) throw std::runtime_error(fmt::format("cannot create {}", mat.string()));
+  const std::size_t rows = text.empty() ? 0 : text[0].size();
+  for (std::size_t j = 0; j < headers.size(); ++j) {
+    const std::string name = identifier(headers[j], j);
+    std::vector<double> numbers(rows);
+    bool numeric = true;
+    for (std::size_t i = 0; i < rows && numeric; ++i) numeric = parse_number(text[j][i], numbers[i]);
+    std::size_t dims[2] = {rows, 1};
+    matvar_t* var = nullptr;
+    if (numeric) {
+      var = Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, numbers.data(), 0);
+    } else {
+      var = Mat_VarCreate(name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0);
+      for (std::size_t i = 0; var != nullptr && i < rows; ++i) {
+        std::string& s = text[j][i];
+        std::size_t cdims[2] = {1, s.size()};
+        // MAT_F_DONT_COPY_DATA is not given: matio copies the characters.
+        matvar_t* cell = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, cdims, s.data(), 0);
+        Mat_VarSetCell(var, static_cast<int>(i), cell);
+      }
+    }
+    if (var == nullptr) throw std::runtime_error(fmt::format("{}: cannot make the variable {}", mat.string(), name));
+    const int err = Mat_VarWrite(file.get(), var, MAT_COMPRESSION_NONE);
+    Mat_VarFree(var);
+    if (err != 0) throw std::runtime_error(fmt::format("cannot write {} to {}", name, mat.string()));
+  }
+}
+
+void apply_table_format(const std::filesystem::path& dir, TableFormat format) {
+  if (format == TableFormat::csv) return;
+  std::vector<std::filesystem::path> csvs;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".csv") csvs.push_back(e.path());
+  }
+  for (const auto& csv : csvs) {
+    write_mat_from_csv(csv, std::filesystem::path(csv).replace_extension(".mat"));
+    if (format == TableFormat::mat) std::filesystem::remove(csv);
+  }
+}
+
+}  // namespace ehs::io
