@@ -42,17 +42,16 @@ set_target_properties(ehs_c_static PROPERTIES OUTPUT_NAME ehs EXPORT_NAME c_stat
 # linked statically unless sanitizing (the sanitizers' runtime must own it).
 option(EHS_FMU_STATIC_RUNTIME "Link libstdc++ and libgcc into the FMU binaries" ON)
 set(EHS_FMU_BINARY_DIR ${CMAKE_BINARY_DIR}/lib/ehsctl/fmu)
-foreach(_model controller plant)
+set(_kind_controller 0)
+set(_kind_plant 1)
+set(_kind_reference 2)
+foreach(_model controller plant reference)
   set(_target ehs_fmu_${_model})
   add_library(${_target} MODULE ${CMAKE_CURRENT_SOURCE_DIR}/ehs/fmi/fmu.cpp $<TARGET_OBJECTS:ehs_embed_objects>)
   target_include_directories(${_target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${_target} PRIVATE Boost::headers fmt::fmt-header-only)
   target_compile_features(${_target} PRIVATE cxx_std_20)
-  if(_model STREQUAL plant)
-    target_compile_definitions(${_target} PRIVATE EHS_FMU_PLANT=1 EHS_VERSION="${PROJECT_VERSION}")
-  else()
-    target_compile_definitions(${_target} PRIVATE EHS_FMU_PLANT=0 EHS_VERSION="${PROJECT_VERSION}")
-  endif()
+  target_compile_definitions(${_target} PRIVATE EHS_FMU_KIND=${_kind_${_model}} EHS_VERSION="${PROJECT_VERSION}")
   target_link_options(${_target} PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/ehs/fmi/fmi2.map
                       -Wl,--no-undefined)
   if(EHS_FMU_STATIC_RUNTIME)
@@ -67,12 +66,12 @@ endforeach()
 # ---- the paper's FMUs in the build tree (build/<preset>/fmu), made by `ehsctl fmu`
 set(EHS_FMU_DIR ${CMAKE_BINARY_DIR}/fmu)
 add_custom_command(
-  OUTPUT ${EHS_FMU_DIR}/ehs_controller.fmu ${EHS_FMU_DIR}/ehs_plant.fmu
+  OUTPUT ${EHS_FMU_DIR}/ehs_controller.fmu ${EHS_FMU_DIR}/ehs_plant.fmu ${EHS_FMU_DIR}/ehs_reference.fmu
   COMMAND ehsctl fmu ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.toml --out ${EHS_FMU_DIR} --binaries ${EHS_FMU_BINARY_DIR} --quiet
-  DEPENDS ehsctl ehs_fmu_controller ehs_fmu_plant ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.toml
-  COMMENT "The paper's FMUs: fmu/ehs_controller.fmu and fmu/ehs_plant.fmu"
+  DEPENDS ehsctl ehs_fmu_controller ehs_fmu_plant ehs_fmu_reference ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.toml
+  COMMENT "The paper's FMUs: fmu/ehs_controller.fmu, ehs_plant.fmu and ehs_reference.fmu"
   VERBATIM)
-add_custom_target(ehs_fmus ALL DEPENDS ${EHS_FMU_DIR}/ehs_controller.fmu ${EHS_FMU_DIR}/ehs_plant.fmu)
+add_custom_target(ehs_fmus ALL DEPENDS ${EHS_FMU_DIR}/ehs_controller.fmu ${EHS_FMU_DIR}/ehs_plant.fmu ${EHS_FMU_DIR}/ehs_reference.fmu)
 
 # ---- examples/c/closed_loop.c: the paper's study in C through libehs, strict C99
 add_executable(ehs_closed_loop_c ${CMAKE_CURRENT_SOURCE_DIR}/examples/c/closed_loop.c)

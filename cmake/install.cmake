@@ -18,8 +18,9 @@ if(TARGET ehs_c)
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES ehs/c/ehs.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ehs/c)
   # The FMU binaries where `ehsctl fmu` looks for them (prefix/lib/ehsctl/fmu), and the paper's FMUs.
-  install(TARGETS ehs_fmu_controller ehs_fmu_plant LIBRARY DESTINATION lib/ehsctl/fmu)
+  install(TARGETS ehs_fmu_controller ehs_fmu_plant ehs_fmu_reference LIBRARY DESTINATION lib/ehsctl/fmu)
   install(FILES ${CMAKE_BINARY_DIR}/fmu/ehs_controller.fmu ${CMAKE_BINARY_DIR}/fmu/ehs_plant.fmu
+          ${CMAKE_BINARY_DIR}/fmu/ehs_reference.fmu
           DESTINATION ${CMAKE_INSTALL_DATADIR}/ehsctl/fmu)
 endif()
 install(EXPORT ehsctlTargets NAMESPACE ehs:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehsctl)

@@ -122,7 +122,8 @@ if(TARGET ehs_c)
 
   add_test(NAME c.exports
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/c/exports_test.sh $<TARGET_FILE:ehs_c>
-                   $<TARGET_FILE:ehs_fmu_controller> $<TARGET_FILE:ehs_fmu_plant> ${EHS_FMU_STATIC_RUNTIME})
+                   $<TARGET_FILE:ehs_fmu_controller> $<TARGET_FILE:ehs_fmu_plant> $<TARGET_FILE:ehs_fmu_reference>
+                   ${EHS_FMU_STATIC_RUNTIME})
   add_test(NAME c.closed_loop_example
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/c/closed_loop_test.sh $<TARGET_FILE:ehs_closed_loop_c>
                    $<TARGET_FILE:ehsctl>)

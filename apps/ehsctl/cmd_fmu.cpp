@@ -27,7 +27,8 @@ struct FmuOptions {
   ScenarioOptions scenario;
   std::string out_dir = "results/fmu";
   std::string binaries;  ///< "" → beside the program
-  std::string model = "both";
+  std::string model = "all";
+  bool variables = false;
   bool quiet = false;
 };
 
@@ -50,6 +51,14 @@ int make_fmus(const FmuOptions& o) {
   }
   const auto resolved = resolve_scenario(o.scenario, "fmu");
   if (!resolved) return kBadInput;
+  std::vector<ehs::fmi::FmuKind> kinds;
+  for (const auto kind : ehs::fmi::kAllFmuKinds) {
+    if (o.model == "all" || "ehs_" + o.model == ehs::fmi::model_identifier(kind)) kinds.push_back(kind);
+  }
+  if (o.variables) {  // the tables of docs/embedding.md; nothing is written
+    for (const auto kind : kinds) fmt::print("{}\n", ehs::fmi::variables_markdown(kind, *resolved));
+    return kOk;
+  }
   fs::path binaries;
   if (!o.binaries.empty()) {
     binaries = o.binaries;
@@ -57,13 +66,10 @@ int make_fmus(const FmuOptions& o) {
     binaries = *found;
   } else {
     fmt::print(stderr,
-               "ehsctl fmu: the FMU binaries (ehs_controller.so, ehs_plant.so) are not in lib/ehsctl/fmu beside this "
+               "ehsctl fmu: the FMU binaries (ehs_controller.so, ehs_plant.so, ehs_reference.so) are not in lib/ehsctl/fmu beside this "
                "program or above it; name their folder with --binaries DIR\n");
     return kBadInput;
   }
-  std::vector<ehs::fmi::FmuKind> kinds;
-  if (o.model != "plant") kinds.push_back(ehs::fmi::FmuKind::controller);
-  if (o.model != "controller") kinds.push_back(ehs::fmi::FmuKind::plant);
   for (const auto kind : kinds) {
     const fs::path bin = binaries / (std::string(ehs::fmi::model_identifier(kind)) + ".so");
     if (!fs::is_regular_file(bin)) {
@@ -102,17 +108,20 @@ Command add_fmu_command(CLI::App& app) {
   auto opts = std::make_shared<FmuOptions>();
   CLI::App* cmd = app.add_subcommand(
       "fmu",
-      "Write FMI 2.0 Co-Simulation FMUs of the scenario's controller (DIR/ehs_controller.fmu) and\n"
-      "plant (DIR/ehs_plant.fmu), for Simulink, OpenModelica, Dymola, Python masters and HIL rigs.\n"
+      "Write FMI 2.0 Co-Simulation FMUs of the scenario's controller (DIR/ehs_controller.fmu),\n"
+      "plant (DIR/ehs_plant.fmu) and reference (DIR/ehs_reference.fmu), for Simulink, OpenModelica,\n"
+      "Dymola, Python masters and HIL rigs.\n"
       "The scenario's values are the parameters' start values (parameters are named by their\n"
       "scenario keys); each FMU's binary is self-contained (docs/embedding.md).");
   add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
-  cmd->add_option("--model", opts->model, "Which FMUs: controller, plant or both")
-      ->check(CLI::IsMember({"controller", "plant", "both"}))
+  cmd->add_option("--model", opts->model, "Which FMUs: controller, plant, reference or all")
+      ->check(CLI::IsMember({"controller", "plant", "reference", "all"}))
       ->capture_default_str();
   cmd->add_option("--binaries", opts->binaries,
                   "Folder of ehs_controller.so and ehs_plant.so (default: lib/ehsctl/fmu beside the program)");
+  cmd->add_flag("--variables", opts->variables,
+                "Print each FMU's variables (name, causality, type, unit, start, meaning) as Markdown; write nothing");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   return [opts] {
     try {

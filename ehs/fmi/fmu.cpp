@@ -1,5 +1,5 @@
-// The FMI 2.0 Co-Simulation functions of ehs_controller.fmu (EHS_FMU_PLANT = 0) and
-// ehs_plant.fmu (EHS_FMU_PLANT = 1), over the C API's objects (ehs/c/handles.hpp).
+// The FMI 2.0 Co-Simulation functions of ehs_controller.fmu (EHS_FMU_KIND = 0), ehs_plant.fmu
+// (1) and ehs_reference.fmu (2), over the C API's objects (ehs/c/handles.hpp).
 //
 // The instance follows the FMI 2.0 state machine: instantiated → initialization mode →
 // step mode → terminated, with reset back to instantiated. A call out of order, a
@@ -27,9 +27,11 @@
 #include "ehs/fmi/fmu_model.hpp"
 #include "ehs/io/scenario_file.hpp"
 
-#ifndef EHS_FMU_PLANT
-#error "EHS_FMU_PLANT must be 0 (the controller FMU) or 1 (the plant FMU)"
+#ifndef EHS_FMU_KIND
+#error "EHS_FMU_KIND must be 0 (the controller FMU), 1 (the plant FMU) or 2 (the reference FMU)"
 #endif
+#define EHS_FMU_PLANT (EHS_FMU_KIND == 1)
+#define EHS_FMU_REFERENCE (EHS_FMU_KIND == 2)
 
 namespace {
 
@@ -39,8 +41,16 @@ using ehs::fmi::Variable;
 using ehs::fmi::VarType;
 namespace port = ehs::fmi::port;
 
-constexpr FmuKind kKind = EHS_FMU_PLANT ? FmuKind::plant : FmuKind::controller;
-constexpr std::size_t kPorts = EHS_FMU_PLANT ? static_cast<std::size_t>(port::p_count) : static_cast<std::size_t>(port::c_count);
+#if EHS_FMU_PLANT
+constexpr FmuKind kKind = FmuKind::plant;
+constexpr std::size_t kPorts = port::p_count;
+#elif EHS_FMU_REFERENCE
+constexpr FmuKind kKind = FmuKind::reference;
+constexpr std::size_t kPorts = port::r_count;
+#else
+constexpr FmuKind kKind = FmuKind::controller;
+constexpr std::size_t kPorts = port::c_count;
+#endif
 
 enum class Phase { instantiated, initialization, step, terminated, error };
 
@@ -68,6 +78,8 @@ struct Snapshot {
 #if EHS_FMU_PLANT
   ehs::Actuator::StateVector x{};
   double plant_time_s = 0.0;
+#elif EHS_FMU_REFERENCE
+  // The reference has no state beyond the time.
 #else
   alignas(ehs::AnyController) unsigned char law[sizeof(ehs::AnyController)]{};  // the law's bytes
 #endif
@@ -91,6 +103,8 @@ struct Instance {
   bool outputs_stale = true;  ///< inputs or states changed since the outputs were computed
 #if EHS_FMU_PLANT
   std::unique_ptr<ehs_plant> model;
+#elif EHS_FMU_REFERENCE
+  std::unique_ptr<ehs_trajectory> model;
 #else
   std::unique_ptr<ehs_controller> model;
 #endif
@@ -157,9 +171,12 @@ bool allowed(Instance& in, std::initializer_list<Phase> phases, const char* func
 /// The checks of `ehsctl check` that concern this FMU. The controller's: the whole scenario.
 /// The plant's: its parameters, load, initial state and step only, so that a plant step longer
 /// than the scenario's controller period or output interval (which this FMU does not use) is
-/// not refused.
+/// not refused. The reference's: the reference section and the sample grid.
 void validate(const ehs::Scenario& s, ehs::check::Problems& problems) {
-#if EHS_FMU_PLANT
+#if EHS_FMU_REFERENCE
+  s.reference.validate(problems);
+  problems.positive("simulation.sample_time_s", s.sim.sample_time_s);
+#elif EHS_FMU_PLANT
   s.plant.validate(problems);
   s.load.validate(problems);
   problems.positive("simulation.dt_s", s.sim.dt_s);
@@ -204,6 +221,19 @@ void compute_outputs(Instance& in) {
   in.ports[port::p_y_dot] = m.y_dot_m_s;
   in.ports[port::p_p_L] = m.p_L_pa;
   in.ports[port::p_u_sat] = ehs_plant_saturate(in.model.get(), in.ports[port::p_u]);
+#elif EHS_FMU_REFERENCE
+  // On the controller's clock: a time within 0.1 % of T_s of k·T_s is taken as k·T_s exactly,
+  // so that a master that adds up its steps (drifting by ~1e-10 s over 4e5 steps) samples y_d
+  // where ehsctl's sampled mode does.
+  const double ts = in.scenario.sim.sample_time_s;
+  const double k = std::round(in.time_s / ts);
+  const double t = std::abs(in.time_s - k * ts) <= 1e-3 * ts ? k * ts : in.time_s;
+  ehs_reference_sample r{};
+  ehs_trajectory_sample(in.model.get(), t, &r);
+  in.ports[port::r_y_d] = r.y_d_m;
+  in.ports[port::r_y_d_dot] = r.y_d_dot_m_s;
+  in.ports[port::r_y_d_ddot] = r.y_d_ddot_m_s2;
+  in.ports[port::r_y_d_dddot] = r.y_d_dddot_m_s3;
 #else
   const auto& p = in.ports;
   const ehs_measurement m{p[port::c_y], p[port::c_y_dot], p[port::c_p_L]};
@@ -540,6 +570,7 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* FMUstate) {
 #if EHS_FMU_PLANT
     s->x = in.model->x;
     s->plant_time_s = in.model->t_s;
+#elif EHS_FMU_REFERENCE
 #else
     std::memcpy(s->law, &in.model->law, sizeof(ehs::AnyController));
 #endif
@@ -561,6 +592,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
 #if EHS_FMU_PLANT
     in.model->x = s.x;
     in.model->t_s = s.plant_time_s;
+#elif EHS_FMU_REFERENCE
 #else
     // The bytes of a law of the same type: the interface hash ties the state to this scenario's
     // controller, and the variant is trivially copyable.
@@ -669,6 +701,8 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
                                  "(a diverged loop; restore a state with fmi2SetFMUstate or fmi2Reset)",
                                  ehs::check::format_value(t), ehs::check::format_value(h)));
   }
+#elif EHS_FMU_REFERENCE
+  // y_d is a function of time alone: the step only moves the time.
 #else
   const auto& p = in.ports;
   const ehs_measurement m{p[port::c_y], p[port::c_y_dot], p[port::c_p_L]};

@@ -57,10 +57,18 @@ constexpr std::array<Port, port::p_count> kPlantPorts{{
     {"u_sat", Causality::output, VarType::real, "m", "Spool position the valve gets, sat(u), eq. (5)", true},
 }};
 
+constexpr std::array<Port, port::r_count> kReferencePorts{{
+    {"y_d", Causality::output, VarType::real, "m", "Reference position y_d at the FMU's time", false},
+    {"y_d_dot", Causality::output, VarType::real, "m/s", "First derivative of y_d", false},
+    {"y_d_ddot", Causality::output, VarType::real, "m/s²", "Second derivative of y_d", false},
+    {"y_d_dddot", Causality::output, VarType::real, "m/s³", "Third derivative of y_d", false},
+}};
+
 std::string unit_or_empty(std::string_view unit) { return unit == "-" ? std::string() : std::string(unit); }
 
 // The parameters' sections of each FMU.
 std::vector<std::string_view> parameter_sections(FmuKind kind, const Scenario& s) {
+  if (kind == FmuKind::reference) return {"reference"};
   std::vector<std::string_view> sections{"plant", "valve"};
   if (kind == FmuKind::plant) {
     sections.push_back("load");
@@ -226,7 +234,12 @@ bool integral(double x) { return std::abs(x - std::round(x)) < 1e-12; }
 }  // namespace
 
 std::string_view model_identifier(FmuKind kind) noexcept {
-  return kind == FmuKind::controller ? "ehs_controller" : "ehs_plant";
+  switch (kind) {
+    case FmuKind::controller: return "ehs_controller";
+    case FmuKind::plant: return "ehs_plant";
+    case FmuKind::reference: return "ehs_reference";
+  }
+  return "";
 }
 
 BaseUnit base_unit(std::string_view unit) {
@@ -262,16 +275,17 @@ ModelInfo model_info(FmuKind kind, const Scenario& scenario) {
       info.variables.push_back(std::move(v));
     }
   };
-  if (kind == FmuKind::controller) {
-    add_ports(kControllerPorts);
-  } else {
-    add_ports(kPlantPorts);
+  switch (kind) {
+    case FmuKind::controller: add_ports(kControllerPorts); break;
+    case FmuKind::plant: add_ports(kPlantPorts); break;
+    case FmuKind::reference: add_ports(kReferencePorts); break;
   }
   const std::vector<std::string_view> sections = parameter_sections(kind, scenario);
   unsigned vr = kFirstParameterVr;
   for (const io::FieldSpec& f : io::scenario_fields()) {
     const bool wanted = std::find(sections.begin(), sections.end(), f.section) != sections.end() ||
-                        (kind == FmuKind::plant && f.full_key() == "simulation.dt_s");
+                        (kind == FmuKind::plant && f.full_key() == "simulation.dt_s") ||
+                        (kind == FmuKind::reference && f.full_key() == "simulation.sample_time_s");
     if (!wanted || excluded(f)) continue;
     Variable v;
     v.causality = Causality::parameter;
@@ -309,7 +323,11 @@ std::string model_description_xml(FmuKind kind, const Scenario& scenario) {
   std::string x;
   x += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   const std::string description =
-      kind == FmuKind::controller
+      kind == FmuKind::reference
+          ? fmt::format("ehsctl: the {} reference of scenario '{}', y_d and three derivatives at the FMU's time "
+                        "(on the grid k·simulation.sample_time_s)",
+                        scenario.reference.type.name(), scenario.name)
+      : kind == FmuKind::controller
           ? fmt::format("ehsctl: the {} controller of scenario '{}' (sampled-data: u at the inputs' instant, "
                         "states advanced by fmi2DoStep)",
                         scenario.controller_type.name(), scenario.name)
@@ -411,6 +429,22 @@ std::string model_description_xml(FmuKind kind, const Scenario& scenario) {
   for (const std::size_t idx : outputs) x += fmt::format("      <Unknown index=\"{}\"/>\n", idx);
   x += "    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n";
   return x;
+}
+
+std::string variables_markdown(FmuKind kind, const Scenario& scenario) {
+  const ModelInfo info = model_info(kind, scenario);
+  std::string t = fmt::format("#### {}.fmu\n\n| variable | causality | type | unit | start | meaning |\n|---|---|---|---|---|---|\n",
+                              model_identifier(kind));
+  for (const Variable& v : info.variables) {
+    std::string start = "—";
+    if (v.causality != Causality::output) {
+      start = v.type == VarType::boolean ? (v.start != 0.0 ? "true" : "false") : real_text(v.start);
+    }
+    const std::string_view type = v.type == VarType::real ? "Real" : (v.type == VarType::integer ? "Integer" : "Boolean");
+    t += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", v.name, causality_text(v.causality), type,
+                     v.unit.empty() ? "–" : v.unit, start, v.description);
+  }
+  return t;
 }
 
 }  // namespace ehs::fmi

@@ -20,13 +20,17 @@ namespace ehs::fmi {
 enum class FmuKind {
   controller,  ///< ehs_controller.fmu: the scenario's controller at its sample instants
   plant,       ///< ehs_plant.fmu: the actuator, eqs. (1)-(10), integrated inside fmi2DoStep
+  reference,   ///< ehs_reference.fmu: y_d(t) and its derivatives, on the controller's clock
 };
-[[nodiscard]] std::string_view model_identifier(FmuKind kind) noexcept;  ///< "ehs_controller", "ehs_plant"
+[[nodiscard]] std::string_view model_identifier(FmuKind kind) noexcept;  ///< "ehs_controller", ...
+/// Every kind, in the order `ehsctl fmu` writes them.
+inline constexpr FmuKind kAllFmuKinds[] = {FmuKind::controller, FmuKind::plant, FmuKind::reference};
 
 enum class Causality { parameter, input, output };
 enum class VarType { real, integer, boolean };
 
-/// The ports of the controller FMU (value references 0-17) and of the plant FMU (0-5).
+/// The ports of the controller FMU (value references 0-17), the plant FMU (0-5) and the
+/// reference FMU (0-3).
 namespace port {
 enum Controller : unsigned {
   c_y, c_y_dot, c_p_L, c_y_d, c_y_d_dot, c_y_d_ddot, c_y_d_dddot,  // inputs
@@ -34,6 +38,7 @@ enum Controller : unsigned {
   c_count
 };
 enum Plant : unsigned { p_u, p_F_L, p_y, p_y_dot, p_p_L, p_u_sat, p_count };
+enum Reference : unsigned { r_y_d, r_y_d_dot, r_y_d_ddot, r_y_d_dddot, r_count };
 }  // namespace port
 
 /// Value references of parameters start here, in the schema's order.
@@ -66,6 +71,10 @@ struct ModelInfo {
 
 /// modelDescription.xml (FMI 2.0 Co-Simulation) with the scenario's values as start values.
 [[nodiscard]] std::string model_description_xml(FmuKind kind, const Scenario& scenario);
+
+/// The variables as a Markdown table (name, causality, type, unit, start, description), headed
+/// by the FMU's file name: what docs/embedding.md shows.
+[[nodiscard]] std::string variables_markdown(FmuKind kind, const Scenario& scenario);
 
 /// SI base-unit exponents (kg, m, s, rad) of a unit text, when they are integers.
 struct BaseUnit {

@@ -77,8 +77,8 @@ void write_fmu(FmuKind kind, const Scenario& scenario, const std::filesystem::pa
                const std::filesystem::path& fmu_file) {
   const Scenario s = scenario_for_fmu(scenario);
   if (!std::filesystem::is_regular_file(binary)) {
-    throw std::runtime_error(fmt::format("the FMU binary {} does not exist (build the target ehs_fmu_{})", binary.string(),
-                                         kind == FmuKind::controller ? "controller" : "plant"));
+    throw std::runtime_error(fmt::format("the FMU binary {} does not exist (build the target {})", binary.string(),
+                                         model_identifier(kind)));
   }
   const std::string id(model_identifier(kind));
   Archive zip(fmu_file);

@@ -118,6 +118,9 @@ TEST(Fmu, ModelDescriptionNamesParametersByScenarioKeyWithUnits) {
   EXPECT_NE(c.fmu.xml().find("<Unit name=\"Pa\">\n      <BaseUnit kg=\"1\" m=\"-1\" s=\"-2\"/>"), std::string::npos);
   EXPECT_NE(c.fmu.xml().find("<DefaultExperiment startTime=\"0.0\" stopTime=\"40\" stepSize=\"0.0001\"/>"),
             std::string::npos);
+  Loaded r("ehs_reference");
+  EXPECT_TRUE(r.fmu.has("reference.amplitude_m"));
+  EXPECT_TRUE(r.fmu.has("y_d_dddot"));
   Loaded p("ehs_plant");
   EXPECT_TRUE(p.fmu.has("initial_state.y_m"));
   EXPECT_TRUE(p.fmu.has("simulation.dt_s"));
@@ -164,6 +167,42 @@ TEST(Fmu, CoSimulationEqualsTheSampledRun) {
   EXPECT_GT(y_end, 0.0);
   EXPECT_EQ(sim.ctrl.fmu.terminate(sim.ctrl.c), fmi2OK);
   EXPECT_EQ(sim.plant.fmu.terminate(sim.plant.c), fmi2OK);
+}
+
+// The same with the reference from ehs_reference.fmu and a master that adds up its steps
+// (t += T_s, which drifts from k·T_s in the last bits): the reference FMU samples y_d on the
+// controller's clock, so the loop still equals ehsctl's run exactly.
+TEST(Fmu, ThreeFmusWithAnAccumulatingMasterEqualTheSampledRun) {
+  const double ts = 1e-4;
+  const double duration = 40.0;
+  const std::vector<double> expected = sampled_run_y(duration);
+  CoSim sim;
+  sim.start();
+  Loaded ref("ehs_reference");
+  ASSERT_NE(ref.make("reference"), nullptr) << ref.log.all();
+  ASSERT_EQ(ref.init(), fmi2OK) << ref.log.all();
+  const std::vector<fmi2ValueReference> ref_out = {ref.fmu.vr("y_d"), ref.fmu.vr("y_d_dot"), ref.fmu.vr("y_d_ddot"),
+                                                   ref.fmu.vr("y_d_dddot")};
+  double t = 0.0;
+  double worst = 0.0;
+  std::size_t row = 0;
+  const long n = std::lround(duration / ts);
+  for (long k = 0; k < n; ++k) {
+    double y[3];
+    double r[4];
+    ASSERT_EQ(sim.plant.fmu.get_real(sim.plant.c, sim.out_vr.data(), 3, y), fmi2OK);
+    ASSERT_EQ(ref.fmu.get_real(ref.c, ref_out.data(), 4, r), fmi2OK);
+    const double in[7] = {y[0], y[1], y[2], r[0], r[1], r[2], r[3]};
+    ASSERT_EQ(sim.ctrl.fmu.set_real(sim.ctrl.c, sim.in_vr.data(), 7, in), fmi2OK);
+    double u = 0;
+    ASSERT_EQ(sim.ctrl.fmu.get_real(sim.ctrl.c, &sim.u_vr, 1, &u), fmi2OK);
+    ASSERT_EQ(sim.plant.fmu.set_real(sim.plant.c, &sim.plant_u_vr, 1, &u), fmi2OK);
+    for (Loaded* l : {&sim.ctrl, &sim.plant, &ref}) ASSERT_EQ(l->fmu.do_step(l->c, t, ts, fmi2True), fmi2OK);
+    if (k % 10 == 0) worst = std::max(worst, std::abs(y[0] - expected[row++]));
+    t += ts;
+  }
+  EXPECT_NE(t, static_cast<double>(n) * ts) << "the master's time drifted from k·T_s, as intended";
+  EXPECT_LE(worst, 1e-9);
 }
 
 // Rollback: a state saved at 0.5 s and restored gives the same trajectory again, and so does
