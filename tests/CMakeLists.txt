@@ -129,3 +129,8 @@ if(TARGET ehs_c)
                    $<TARGET_FILE:ehsctl>)
   set_tests_properties(c.closed_loop_example PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET ehs_c)
+  add_test(NAME fmi.docs_tables
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fmi/docs_tables_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
+endif()
