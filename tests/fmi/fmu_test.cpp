@@ -205,6 +205,24 @@ TEST(Fmu, ThreeFmusWithAnAccumulatingMasterEqualTheSampledRun) {
   EXPECT_LE(worst, 1e-9);
 }
 
+// The plant FMU's inputs: u is saturated inside (eq. 5: u_sat = sat(u) at once), and F_L is a
+// force against the piston (eq. 1: m ÿ = A_p p_L − b ẏ − F_L), so at rest with the valve shut
+// it drives y back.
+TEST(Fmu, PlantSaturatesUAndTakesTheExternalForce) {
+  Loaded p("ehs_plant");
+  ASSERT_NE(p.make(), nullptr);
+  ASSERT_EQ(p.init(), fmi2OK);
+  ASSERT_EQ(p.set("u", 0.02), fmi2OK);
+  EXPECT_EQ(p.get("u_sat"), 7.9e-3);  // valve.spool_upper_m
+  ASSERT_EQ(p.set("u", -0.02), fmi2OK);
+  EXPECT_EQ(p.get("u_sat"), -7.9e-3);
+  ASSERT_EQ(p.set("u", 0.0), fmi2OK);
+  ASSERT_EQ(p.set("F_L", 500.0), fmi2OK);
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(p.fmu.do_step(p.c, k * 1e-4, 1e-4, fmi2True), fmi2OK);
+  EXPECT_LT(p.get("y_dot"), 0.0);
+  EXPECT_LT(p.get("y"), 0.0);
+}
+
 // Rollback: a state saved at 0.5 s and restored gives the same trajectory again, and so does
 // one serialized to bytes and back.
 TEST(Fmu, StateRollbackRepeatsTheTrajectory) {
