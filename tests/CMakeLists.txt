@@ -134,3 +134,10 @@ if(TARGET ehs_c)
   add_test(NAME fmi.docs_tables
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fmi/docs_tables_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
 endif()
+
+# The installed package from another project (release only: a sanitized library needs a
+# sanitized consumer).
+if(TARGET ehs_c AND EHS_FMU_STATIC_RUNTIME AND EHS_INSTALL)
+  add_test(NAME c.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/c/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(c.install PROPERTIES TIMEOUT 300)
+endif()
