@@ -5,7 +5,6 @@
 #include <cstdarg>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,11 +37,14 @@ void unzip(const std::filesystem::path& fmu, const std::filesystem::path& dir) {
   zip_close(z);
 }
 
+// The value of name="..." in an element's text ("" when absent). Plain string search: the XML
+// that ehsctl writes puts each attribute in double quotes.
 std::string attribute(const std::string& element, const std::string& name) {
-  const std::regex re("\\b" + name + "=\"([^\"]*)\"");
-  std::smatch m;
-  if (!std::regex_search(element, m, re)) return "";
-  return m[1];
+  const std::string key = " " + name + "=\"";
+  const auto at = element.find(key);
+  if (at == std::string::npos) return "";
+  const auto begin = at + key.size();
+  return element.substr(begin, element.find('"', begin) - begin);
 }
 
 template <class F>
@@ -66,9 +68,8 @@ Fmu::Fmu(const std::filesystem::path& fmu, const std::filesystem::path& dir) : d
   if (root == std::string::npos || cs == std::string::npos) throw std::runtime_error("not a Co-Simulation FMU");
   guid_ = attribute(xml_.substr(root, xml_.find('>', root) - root), "guid");
   model_identifier_ = attribute(xml_.substr(cs, xml_.find('>', cs) - cs), "modelIdentifier");
-  const std::regex var("<ScalarVariable[^>]*>");
-  for (auto it = std::sregex_iterator(xml_.begin(), xml_.end(), var); it != std::sregex_iterator(); ++it) {
-    const std::string e = it->str();
+  for (auto at = xml_.find("<ScalarVariable"); at != std::string::npos; at = xml_.find("<ScalarVariable", at + 1)) {
+    const std::string e = xml_.substr(at, xml_.find('>', at) - at);
     vrs_[attribute(e, "name")] = static_cast<fmi2ValueReference>(std::stoul(attribute(e, "valueReference")));
   }
   const std::filesystem::path so = dir / "binaries" / "linux64" / (model_identifier_ + ".so");
