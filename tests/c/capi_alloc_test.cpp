@@ -33,6 +33,11 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace {
 
 TEST(CApiAllocation, TheLoopAllocatesNothing) {
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer libehs.so's operator new binds to the sanitizer's, not to the
+  // counting one above, so nothing would be counted: the release build carries this test.
+  GTEST_SKIP() << "allocation counting across libehs.so needs the release build";
+#endif
   // Every controller of the registry.
   for (const char* type : {"robust_nn_backstepping", "robust_backstepping", "pid", "backstepping", "aux_backstepping"}) {
     const std::string text = std::string("[controller]\ntype = \"") + type + "\"\n";
