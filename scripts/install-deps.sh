@@ -18,6 +18,7 @@ packages=(
   python3-dev python3-numpy pybind11-dev python3-pybind11   # the Python module (python/)
   python3-matplotlib        # examples/paper.py
   python3-pytest            # tests/python
+  unzip                     # tests/fmi: looking inside the FMUs
 )
 
 missing=()

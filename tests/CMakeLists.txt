@@ -141,3 +141,7 @@ if(TARGET ehs_c AND EHS_FMU_STATIC_RUNTIME AND EHS_INSTALL)
   add_test(NAME c.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/c/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(c.install PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET ehs_c)
+  add_test(NAME fmi.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fmi/fmu_cli_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
+endif()
