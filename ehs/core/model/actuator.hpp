@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 
+#include "ehs/core/model/actuator_rates.hpp"
 #include "ehs/core/model/load.hpp"
 #include "ehs/core/model/measurement.hpp"
 #include "ehs/core/model/valve.hpp"
@@ -130,8 +131,7 @@ class Actuator {
   ActuatorParams p_;
   LoadProfile load_;
   ValveModel valve_;
-  double inv_mass_;          // 1/m                    [1/kg]
-  double pressure_gain_;     // 4 β_e / V_t            [Pa/m³]
+  PlantCoefficients<double> c_;  // 1/m, 4 β_e/V_t, C_d ω/√ρ, ... (actuator_rates.hpp)
 };
 
 /// The valve law of the plant's parameters (the true plant's, or the nominal one a
@@ -143,13 +143,8 @@ class Actuator {
 
 inline void Actuator::derivatives_with_load(const State& x, double u_m, double load_force_n,
                                             StateDerivative& dxdt) const noexcept {
-  dxdt.dy_m_s = x.v_m_s;
-  // Eq. (1): m ÿ = −b ẏ − k y + A_p p_L − F_L
-  dxdt.dv_m_s2 = inv_mass_ * (-p_.damping_n_s_m * x.v_m_s - p_.stiffness_n_m * x.y_m +
-                              p_.piston_area_m2 * x.p_L_pa - load_force_n);
-  // Eq. (2): ṗ_L = 4β_e/V_t (−A_p ẏ − C_tl p_L + Q)
-  dxdt.dp_L_pa_s = pressure_gain_ * (-p_.piston_area_m2 * x.v_m_s -
-                                     p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa));
+  // Eqs. (1)-(2), in the one law that identification differentiates (actuator_rates.hpp).
+  plant_rates(c_, x.y_m, x.v_m_s, x.p_L_pa, sat(u_m), load_force_n, dxdt.dy_m_s, dxdt.dv_m_s2, dxdt.dp_L_pa_s);
 }
 
 /// θ_z0(p_L, u) = √(p_s − sgn(u)·p_L), eq. (3) with the sign inside the root (docs/design.md §2)
