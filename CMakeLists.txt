@@ -68,6 +68,17 @@ if(EHS_BUILD_APPS)
   ehs_set_warnings(ehs_io)
   set_target_properties(ehs_io PROPERTIES EXPORT_NAME io)
 
+  # ---------------------------------------------------------------- ehs::fit
+  # Identification of the plant from measured logs (ehs/fit). The only library that links
+  # Ceres Solver, so that a user who embeds the controller never links it.
+  find_package(Ceres 2.1 REQUIRED)
+  file(GLOB EHS_FIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ehs/fit/*.cpp)
+  add_library(ehs_fit ${EHS_FIT_SOURCES})
+  add_library(ehs::fit ALIAS ehs_fit)
+  target_link_libraries(ehs_fit PUBLIC ehs::core ehs::io PRIVATE Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json)
+  ehs_set_warnings(ehs_fit)
+  set_target_properties(ehs_fit PROPERTIES EXPORT_NAME fit)
+
   add_executable(ehsctl
     apps/ehsctl/main.cpp
     apps/ehsctl/scenario_options.cpp
@@ -80,8 +91,10 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_montecarlo.cpp
     apps/ehsctl/cmd_compare.cpp
     apps/ehsctl/cmd_controllers.cpp
+    apps/ehsctl/cmd_identify.cpp
+    apps/ehsctl/cmd_excite.cpp
   )
-  target_link_libraries(ehsctl PRIVATE ehs::io ehs::core CLI11::CLI11 fmt::fmt)
+  target_link_libraries(ehsctl PRIVATE ehs::fit ehs::io ehs::core CLI11::CLI11 fmt::fmt)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehsctl)
 endif()

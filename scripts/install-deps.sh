@@ -12,6 +12,7 @@ packages=(
   gnuplot-nox               # figures (pngcairo and svg terminals)
   libgtest-dev              # tests
   libbenchmark-dev          # bench/
+  libceres-dev              # ehs/fit: identification (Ceres Solver, with Eigen)
   python3                   # the output-contract check in the tests
   python3-dev python3-numpy pybind11-dev python3-pybind11   # the Python module (python/)
   python3-matplotlib        # examples/paper.py

@@ -93,3 +93,18 @@ if(TARGET ehs::io)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/never_wrong_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.never_silently_wrong PROPERTIES TIMEOUT 600)
 endif()
+
+if(TARGET ehs::fit)
+  # Identification (ehs/fit): recovery from synthetic logs, the Jacobian, the covariance,
+  # and the log reader's refusals.
+  add_executable(ehs_fit_tests fit/identify_test.cpp fit/measured_log_test.cpp)
+  target_link_libraries(ehs_fit_tests PRIVATE ehs::fit ehs::core GTest::gtest_main)
+  ehs_set_warnings(ehs_fit_tests)
+  gtest_discover_tests(ehs_fit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+  # identify and excite as a user runs them: every malformed log refused with its line and
+  # column and nothing written; excite -> identify -> check end to end.
+  add_test(NAME cli.identify
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/identify_test.sh $<TARGET_FILE:ehsctl>)
+  set_tests_properties(cli.identify PROPERTIES TIMEOUT 600)
+endif()

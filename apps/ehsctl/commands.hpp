@@ -30,6 +30,8 @@ Command add_bounds_command(CLI::App& app);
 Command add_montecarlo_command(CLI::App& app);
 Command add_controllers_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
+Command add_identify_command(CLI::App& app);
+Command add_excite_command(CLI::App& app);
 
 /// Prints "ehsctl COMMAND: case NAME: the simulation diverged at t = ... (state)" to stderr.
 void print_divergence(const std::string& command, const ehs::io::CaseSummary& c);

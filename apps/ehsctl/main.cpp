@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   const ehsctl::Command montecarlo = ehsctl::add_montecarlo_command(app);
   const ehsctl::Command compare = ehsctl::add_compare_command(app);
   const ehsctl::Command controllers = ehsctl::add_controllers_command(app);
+  const ehsctl::Command identify = ehsctl::add_identify_command(app);
+  const ehsctl::Command excite = ehsctl::add_excite_command(app);
 
   try {
     app.parse(argc, argv);
@@ -47,7 +49,7 @@ int main(int argc, char** argv) {
     // With no known subcommand, say which word was not one.
     const bool has_word = argc > 1 && argv[1][0] != '-';
     if (has_word) {
-      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check, reproduce, sweep, bounds, montecarlo, compare, controllers\n"
+      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check, reproduce, sweep, bounds, montecarlo, compare, controllers, identify, excite\n"
                          "Run with --help for more information.\n", argv[1]);
       return ehsctl::kBadInput;
     }
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("montecarlo")) return montecarlo();
     if (app.got_subcommand("compare")) return compare();
     if (app.got_subcommand("controllers")) return controllers();
+    if (app.got_subcommand("identify")) return identify();
+    if (app.got_subcommand("excite")) return excite();
   } catch (const std::exception& e) {
     fmt::print(stderr, "ehsctl: error: {}\n", e.what());
     return ehsctl::kFailure;

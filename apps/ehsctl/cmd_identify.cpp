@@ -1,0 +1,226 @@
+// ehsctl identify: estimate the plant of a scenario from a log measured on the rig.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "ehs/fit/fit_parameters.hpp"
+#include "ehs/fit/identify.hpp"
+#include "ehs/fit/identify_report.hpp"
+#include "ehs/fit/measured_log.hpp"
+#include "ehs/io/output_dir.hpp"
+#include "scenario_options.hpp"
+
+namespace ehsctl {
+
+namespace {
+
+struct IdentifyOptions {
+  std::string log;
+  ScenarioOptions scenario;
+  std::string estimate{ehs::fit::kDefaultEstimateKeys};
+  std::string out_dir = "results/identify";
+  std::string columns;
+  std::string hold = "zoh";
+  std::string derivatives = "automatic";
+  double segment_s = 1.0;
+  double max_substep_s = ehs::fit::kDefaultMaxSubstep_s;
+  int max_iterations = 100;
+  int threads = 2;
+  bool no_figures = false;
+  bool quiet = false;
+};
+
+void print_estimates(const ehs::fit::IdentifyResult& r) {
+  fmt::print("  {:<26}{:>14}{:>14}   {:<32}{}\n", "key", "prior", "estimate", "95 % interval", "unit");
+  for (const auto& e : r.estimates) {
+    const std::string interval = e.identifiable ? fmt::format("[{:.6g}, {:.6g}]", e.lower95, e.upper95)
+                                                : std::string("not identifiable");
+    fmt::print("  {:<26}{:>14.6g}{:>14.6g}   {:<32}{}\n", e.parameter.key, e.parameter.prior, e.value, interval,
+               e.parameter.unit);
+  }
+  for (const auto& c : r.channels) {
+    fmt::print("  residual RMS in {:<4} {:.4g} {} (noise level {:.4g} {}, lag-1 autocorrelation {:.2f})\n", c.name,
+               c.rms_residual, c.unit, c.noise_sigma, c.unit, c.lag1_autocorrelation);
+  }
+}
+
+int identify(const IdentifyOptions& o) {
+  namespace fs = std::filesystem;
+  const std::string cmd = "identify";
+  if (o.out_dir.empty()) {
+    print_bad_input(cmd, "--out must name a directory, got an empty string");
+    return kBadInput;
+  }
+  if (!(o.segment_s > 0.0) || !std::isfinite(o.segment_s)) {
+    print_bad_input(cmd, fmt::format("--segment {} s must be > 0", o.segment_s));
+    return kBadInput;
+  }
+  if (!(o.max_substep_s > 0.0 && o.max_substep_s <= 1e-2)) {
+    print_bad_input(cmd, fmt::format("--substep {} s must be > 0 and at most 0.01 s", o.max_substep_s));
+    return kBadInput;
+  }
+  if (o.max_iterations < 1 || o.threads < 1) {
+    print_bad_input(cmd, "--max-iterations and --threads must be at least 1");
+    return kBadInput;
+  }
+  // Everything is checked before anything is written: the prior, the keys, the columns, the log.
+  const auto prior = resolve_scenario(o.scenario, cmd);
+  if (!prior) return kBadInput;
+  std::vector<ehs::fit::FitParameter> params;
+  try {
+    params = ehs::fit::parse_estimate_keys(o.estimate, *prior);
+  } catch (const std::invalid_argument& e) {
+    print_bad_input(cmd, e.what());
+    return kBadInput;
+  }
+  ehs::fit::LogColumns columns;
+  try {
+    if (!o.columns.empty()) columns.apply(o.columns);
+  } catch (const std::invalid_argument& e) {
+    print_bad_input(cmd, e.what());
+    return kBadInput;
+  }
+  ehs::fit::MeasuredLog log;
+  try {
+    log = ehs::fit::read_log(o.log, columns, prior->plant.spool);
+  } catch (const ehs::fit::LogError& e) {
+    fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
+    return kBadInput;
+  }
+  const double span_s = log.t_s.back() - log.t_s.front();
+  if (o.segment_s > span_s) {
+    // One segment: single shooting. Said, not refused: a short log needs no more.
+    if (!o.quiet) fmt::print(stderr, "ehsctl {}: note: --segment {} s covers the whole log ({} s): one segment\n", cmd,
+                             o.segment_s, span_s);
+  }
+  bool state0_estimated = false;
+  for (const auto& p : params) state0_estimated = state0_estimated || p.initial_state;
+  const ehs::State& x0 = prior->sim.initial_state;
+  if (!state0_estimated && !o.quiet) {
+    // The first segment starts from the prior's initial state: say so when the log disagrees.
+    const double dy = std::abs(log.y_m.front() - x0.y_m);
+    if (dy > 1e-4 + 1e-2 * std::abs(x0.y_m)) {
+      fmt::print(stderr,
+                 "ehsctl {}: warning: the log starts at y = {} m but the prior's initial_state.y_m = {} m; set it, "
+                 "or add initial_state.y_m,initial_state.v_m_s,initial_state.p_L_pa to --estimate\n",
+                 cmd, log.y_m.front(), x0.y_m);
+    }
+  }
+
+  ehs::fit::IdentifyRun run;
+  run.log_file = o.log;
+  run.prior_file = o.scenario.file;
+  run.options.hold = o.hold == "linear" ? ehs::fit::InputHold::linear : ehs::fit::InputHold::zero_order;
+  run.options.derivatives =
+      o.derivatives == "numeric" ? ehs::fit::Derivatives::numeric : ehs::fit::Derivatives::automatic;
+  run.options.segment_s = o.segment_s;
+  run.options.max_substep_s = o.max_substep_s;
+  run.options.max_iterations = o.max_iterations;
+  run.options.threads = o.threads;
+  const bool progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
+  if (progress) {
+    run.options.progress = [](const ehs::fit::IterationReport& it) {
+      fmt::print(stderr, "\rehsctl identify: pass {}, iteration {:>3}, cost {:.6e}, step {:.3e}   ", it.pass,
+                 it.iteration, it.cost, it.step_norm);
+      std::fflush(stderr);
+    };
+  }
+  const auto start = std::chrono::steady_clock::now();
+  ehs::fit::IdentifyResult result;
+  try {
+    result = ehs::fit::identify(log, *prior, params, run.options);
+  } catch (const std::invalid_argument& e) {
+    if (progress) fmt::print(stderr, "\n");
+    print_bad_input(cmd, e.what());
+    return kBadInput;
+  }
+  if (progress) fmt::print(stderr, "\n");
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const fs::path dir(o.out_dir);
+  std::optional<ehs::io::OutputDir> out;
+  try {
+    out.emplace(dir);
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
+    return kBadInput;
+  }
+  ehs::fit::write_identify_outputs(out->stage(), log, result, run, !o.no_figures);
+  out->commit();
+
+  if (!o.quiet) {
+    fmt::print("ehsctl identify: {} ({} rows, {:.4g} s{}), {} parameters, {} segments: {} after {} iterations "
+               "({:.2f} s)\n",
+               o.log, log.rows(), span_s, log.has_p_L() ? ", y and p_L" : ", y only", params.size(), result.segments,
+               ehs::fit::to_string(result.status), result.iterations, run.wall_time_s);
+    print_estimates(result);
+    fmt::print("wrote {}/identified.toml, summary.json, fit.csv{}\n", dir.string(),
+               o.no_figures ? "" : " and figures");
+  }
+  for (const auto& w : result.warnings) fmt::print(stderr, "ehsctl {}: warning: {}\n", cmd, w);
+  if (result.status != ehs::fit::FitStatus::converged) {
+    fmt::print(stderr, "ehsctl {}: the fit did not converge ({}); the outputs hold what it reached and "
+                       "summary.json says \"not_converged\"\n",
+               cmd, result.message);
+    return kDiverged;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+Command add_identify_command(CLI::App& app) {
+  auto o = std::make_shared<IdentifyOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "identify",
+      "Estimate the plant of a scenario from a log measured on the rig (docs/identification.md).\n"
+      "LOG.csv: a header, then rows of t [s], u_sat [m] (the spool position the valve got), y [m],\n"
+      "and optionally p_L [Pa] and y_dot [m/s]; ehsctl run's timeseries.csv is one.\n"
+      "Writes DIR/identified.toml (the prior with the fitted values and their 95 % intervals),\n"
+      "summary.json, fit.csv, correlation.csv and figures. Exit 2 for a bad log (its line and column\n"
+      "named, nothing written), 3 when the fit does not converge (the outputs say what it reached).");
+  cmd->add_option("log", o->log, "The measured log (CSV)")->required();
+  cmd->add_option("--scenario", o->scenario.file,
+                  "The prior scenario (TOML): the known parameters and the starting values.\n"
+                  "Without one, the paper's Section V scenario");
+  cmd->add_option("--set", o->scenario.sets, "Override one key of the prior, e.g. --set plant.mass_kg=3.5")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  cmd->add_option("--estimate", o->estimate,
+                  "The scenario keys to fit, comma-separated: any number of [plant] or [valve]\n"
+                  "except the spool limits, and initial_state.y_m, .v_m_s, .p_L_pa")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
+  cmd->add_option("--columns", o->columns,
+                  "Header names of the log's signals when they differ, e.g. t=time,y=pos_m\n"
+                  "(signals t, u_sat, y, p_L, y_dot)");
+  cmd->add_option("--input-hold", o->hold,
+                  "u_sat between rows: zoh (held until the next row, as a sampled-data\n"
+                  "controller applies it) or linear")
+      ->check(CLI::IsMember({"zoh", "linear"}))
+      ->capture_default_str();
+  cmd->add_option("--segment", o->segment_s, "Multiple-shooting segment length [s]")->capture_default_str();
+  cmd->add_option("--substep", o->max_substep_s, "Largest RK4 sub-step of the simulation between rows [s]")
+      ->capture_default_str();
+  cmd->add_option("--derivatives", o->derivatives,
+                  "Jacobian: automatic (dual numbers through the plant) or numeric (central differences)")
+      ->check(CLI::IsMember({"automatic", "numeric"}))
+      ->capture_default_str();
+  cmd->add_option("--max-iterations", o->max_iterations, "Solver iterations per pass")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Threads evaluating the segments")->capture_default_str();
+  cmd->add_flag("--no-figures", o->no_figures, "Write no figures (no gnuplot needed)");
+  cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
+  return [o] { return identify(*o); };
+}
+
+}  // namespace ehsctl

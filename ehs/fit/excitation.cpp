@@ -1,0 +1,115 @@
+#include "ehs/fit/excitation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace ehs::fit {
+
+std::string_view to_string(ExcitationKind kind) noexcept {
+  return kind == ExcitationKind::prbs ? "prbs" : "multisine";
+}
+
+ExcitationKind parse_excitation_kind(std::string_view name) {
+  if (name == "multisine") return ExcitationKind::multisine;
+  if (name == "prbs") return ExcitationKind::prbs;
+  throw std::invalid_argument(fmt::format("--signal \"{}\" is not a signal; use multisine or prbs", name));
+}
+
+void ExcitationSpec::validate(const SpoolLimits& spool) const {
+  const double reach = std::min(-spool.lower_m, spool.upper_m);
+  if (!(amplitude_m > 0.0 && amplitude_m <= reach)) {
+    throw std::invalid_argument(fmt::format(
+        "--amplitude {} m must be > 0 and within the spool limits [{}, {}] m, so at most {} m", amplitude_m,
+        spool.lower_m, spool.upper_m, reach));
+  }
+  if (!(duration_s > 0.0 && std::isfinite(duration_s) && duration_s <= 3600.0)) {
+    throw std::invalid_argument(fmt::format("--duration {} s must be > 0 and at most 3600 s", duration_s));
+  }
+  if (!(sample_rate_hz > 0.0 && std::isfinite(sample_rate_hz) && sample_rate_hz <= 1e6)) {
+    throw std::invalid_argument(fmt::format("--rate {} Hz must be > 0 and at most 1e6 Hz", sample_rate_hz));
+  }
+  if (duration_s * sample_rate_hz + 1.0 < 100.0) {
+    throw std::invalid_argument(fmt::format("--duration {} s at --rate {} Hz gives fewer than the 100 rows a log "
+                                            "needs for identification",
+                                            duration_s, sample_rate_hz));
+  }
+  if (duration_s * sample_rate_hz > 1e8) {
+    throw std::invalid_argument("--duration times --rate exceeds 1e8 rows");
+  }
+  if (!(f_max_hz > 0.0 && f_max_hz <= 0.5 * sample_rate_hz)) {
+    throw std::invalid_argument(fmt::format("--f-max {} Hz must be > 0 and at most half the rate ({} Hz)", f_max_hz,
+                                            0.5 * sample_rate_hz));
+  }
+  if (kind == ExcitationKind::multisine && !(f_min_hz > 0.0 && f_min_hz < f_max_hz)) {
+    throw std::invalid_argument(
+        fmt::format("--f-min {} Hz must be > 0 and below --f-max {} Hz", f_min_hz, f_max_hz));
+  }
+  if (kind == ExcitationKind::multisine && f_min_hz < 1.0 / duration_s * (1.0 - 1e-9)) {
+    throw std::invalid_argument(fmt::format("--f-min {} Hz is below 1/duration = {} Hz, the lowest frequency a "
+                                            "{} s signal can hold",
+                                            f_min_hz, 1.0 / duration_s, duration_s));
+  }
+}
+
+Excitation make_excitation(const ExcitationSpec& spec) {
+  Excitation e;
+  const auto n = static_cast<std::size_t>(std::floor(spec.duration_s * spec.sample_rate_hz + 1e-9)) + 1;
+  e.t_s.resize(n);
+  e.u_m.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) e.t_s[i] = static_cast<double>(i) / spec.sample_rate_hz;
+  if (spec.kind == ExcitationKind::multisine) {
+    // Harmonics k·f0 of f0 = 1/duration in [f_min, f_max], at most 400 of them, evenly spread.
+    const double f0 = 1.0 / spec.duration_s;
+    const auto k_lo = static_cast<std::size_t>(std::ceil(spec.f_min_hz / f0 - 1e-9));
+    const auto k_hi = static_cast<std::size_t>(std::floor(spec.f_max_hz / f0 + 1e-9));
+    const std::size_t stride = std::max<std::size_t>(1, (k_hi - k_lo + 1 + 399) / 400);
+    std::vector<double> freqs;
+    for (std::size_t k = k_lo; k <= k_hi; k += stride) freqs.push_back(static_cast<double>(k) * f0);
+    const double count = static_cast<double>(freqs.size());
+    for (std::size_t j = 0; j < freqs.size(); ++j) {
+      const double kk = static_cast<double>(j + 1);
+      const double phase = -std::numbers::pi * kk * (kk - 1.0) / count;  // Schroeder
+      for (std::size_t i = 0; i < n; ++i) e.u_m[i] += std::cos(2.0 * std::numbers::pi * freqs[j] * e.t_s[i] + phase);
+    }
+    double peak = 0.0;
+    for (const double u : e.u_m) peak = std::max(peak, std::abs(u));
+    for (double& u : e.u_m) u *= peak > 0.0 ? spec.amplitude_m / peak : 0.0;
+  } else {
+    // A 2^bits − 1 maximum-length sequence (Fibonacci LFSR, taps of primitive polynomials).
+    const double bit_s = 1.0 / (2.0 * spec.f_max_hz);
+    const double bits_needed = spec.duration_s / bit_s + 1.0;
+    int bits = 7;
+    while (bits < 20 && std::ldexp(1.0, bits) - 1.0 < bits_needed) ++bits;
+    static constexpr int kTap[21] = {0, 0, 0, 2, 3, 3, 5, 6, 6, 5, 7, 9, 6, 4, 5, 14, 15, 14, 11, 18, 17};
+    const std::uint32_t mask = (std::uint32_t{1} << bits) - 1u;
+    std::uint32_t reg = static_cast<std::uint32_t>(spec.seed % mask) + 1u;
+    long bit_index = -1;
+    double level = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto b = static_cast<long>(std::floor(e.t_s[i] / bit_s + 1e-9));
+      while (bit_index < b) {
+        const std::uint32_t out = ((reg >> (bits - 1)) ^ (reg >> (kTap[bits] - 1))) & 1u;
+        reg = ((reg << 1) | out) & mask;
+        level = out != 0u ? spec.amplitude_m : -spec.amplitude_m;
+        ++bit_index;
+      }
+      e.u_m[i] = level;
+    }
+  }
+  return e;
+}
+
+void add_white_noise(std::vector<double>& x, double sigma, std::uint64_t seed) {
+  if (!(sigma > 0.0)) return;
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  for (double& v : x) v += noise(gen);
+}
+
+}  // namespace ehs::fit

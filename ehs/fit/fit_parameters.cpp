@@ -1,0 +1,206 @@
+#include "ehs/fit/fit_parameters.hpp"
+
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "ehs/core/parameters.hpp"
+
+namespace ehs::fit {
+
+namespace {
+
+using Member = double ActuatorParams::*;
+
+// The plant quantities by member, in PlantQuantity order, with the paper's symbol.
+struct Quantity {
+  Member member;
+  const char* symbol;
+};
+const std::array<Quantity, kNumPlantQuantities> kQuantities{{
+    {&ActuatorParams::mass_kg, "m"},
+    {&ActuatorParams::damping_n_s_m, "b"},
+    {&ActuatorParams::stiffness_n_m, "k"},
+    {&ActuatorParams::piston_area_m2, "A_p"},
+    {&ActuatorParams::load_force_n, "F_L"},
+    {&ActuatorParams::bulk_modulus_pa, "β_e"},
+    {&ActuatorParams::half_volume_m3, "V_t"},
+    {&ActuatorParams::leakage_m3_s_pa, "C_tl"},
+    {&ActuatorParams::oil_density_kg_m3, "ρ"},
+    {&ActuatorParams::supply_pressure_pa, "p_s"},
+    {&ActuatorParams::discharge_coeff, "C_d"},
+    {&ActuatorParams::area_gradient_m, "ω"},
+}};
+
+// A number key of ActuatorParams::describe.
+struct DescribedKey {
+  std::string key;
+  std::string unit;
+  std::string allowed;
+  std::optional<std::size_t> quantity;  // none: not a plant quantity (a spool limit)
+};
+
+// Collects the number keys of ActuatorParams::describe (parameters.hpp).
+struct KeyCollector : NullFieldVisitor<ActuatorParams> {
+  std::vector<DescribedKey> keys;
+  std::string_view section_name;
+  void section(std::string_view name) { section_name = name; }
+  template <class... Path>
+  void number(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view,
+              Path... path) {
+    DescribedKey k{fmt::format("{}.{}", section_name, key), std::string(unit), std::string(allowed), std::nullopt};
+    if constexpr (sizeof...(Path) == 1) {
+      const Member m = (path, ...);
+      for (std::size_t i = 0; i < kQuantities.size(); ++i) {
+        if (kQuantities[i].member == m) k.quantity = i;
+      }
+    }
+    keys.push_back(std::move(k));
+  }
+};
+
+const std::vector<DescribedKey>& described_keys() {
+  static const std::vector<DescribedKey> keys = [] {
+    KeyCollector c;
+    ActuatorParams::describe(c);
+    return c.keys;
+  }();
+  return keys;
+}
+
+struct StateKey {
+  const char* key;
+  const char* unit;
+  const char* symbol;
+  double scale;  // Actuator::kStates' error scale
+};
+constexpr std::array<StateKey, 3> kStateKeys{{{"initial_state.y_m", "m", "y(0)", 0.01},
+                                             {"initial_state.v_m_s", "m/s", "ẏ(0)", 0.01},
+                                             {"initial_state.p_L_pa", "Pa", "p_L(0)", 1e5}}};
+
+std::string_view trimmed(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+std::string list_of_estimable() {
+  std::string out;
+  for (const auto& k : estimable_keys()) out.append(out.empty() ? "" : ", ").append(k);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> estimable_keys() {
+  std::vector<std::string> out;
+  for (const auto& k : described_keys()) {
+    if (k.quantity) out.push_back(k.key);
+  }
+  for (const auto& s : kStateKeys) out.emplace_back(s.key);
+  return out;
+}
+
+double plant_quantity(const ActuatorParams& p, std::size_t index) noexcept { return p.*(kQuantities[index].member); }
+
+void set_plant_quantity(ActuatorParams& p, std::size_t index, double value) noexcept {
+  p.*(kQuantities[index].member) = value;
+}
+
+std::string_view plant_quantity_key(std::size_t index) noexcept {
+  for (const auto& k : described_keys()) {
+    if (k.quantity == index) return k.key;
+  }
+  return "";
+}
+
+std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scenario& prior) {
+  std::vector<FitParameter> out;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::size_t start = 0;
+  if (trimmed(keys).empty()) {
+    throw std::invalid_argument(
+        fmt::format("--estimate names no key; give at least one of: {}", list_of_estimable()));
+  }
+  while (start <= keys.size()) {
+    const std::size_t comma = keys.find(',', start);
+    const std::string key(trimmed(keys.substr(start, comma == std::string_view::npos ? keys.npos : comma - start)));
+    start = comma == std::string_view::npos ? keys.size() + 1 : comma + 1;
+    if (key.empty()) {
+      throw std::invalid_argument(fmt::format("--estimate \"{}\" holds an empty item; list keys separated by "
+                                              "commas, e.g. plant.mass_kg,valve.discharge_coeff",
+                                              std::string(keys)));
+    }
+    for (const auto& p : out) {
+      if (p.key == key) throw std::invalid_argument(fmt::format("--estimate names {} twice", key));
+    }
+    FitParameter p;
+    p.key = key;
+    bool found = false;
+    for (std::size_t i = 0; i < kStateKeys.size(); ++i) {
+      if (key != kStateKeys[i].key) continue;
+      found = true;
+      p.unit = kStateKeys[i].unit;
+      p.symbol = kStateKeys[i].symbol;
+      p.initial_state = true;
+      p.index = i;
+      const State& x0 = prior.sim.initial_state;
+      p.prior = i == 0 ? x0.y_m : (i == 1 ? x0.v_m_s : x0.p_L_pa);
+      p.transform = Transform::linear;
+      p.scale = kStateKeys[i].scale;
+      p.lower = -inf;
+      p.upper = inf;
+    }
+    for (const auto& d : described_keys()) {
+      if (found || d.key != key) continue;
+      found = true;
+      if (!d.quantity) {
+        throw std::invalid_argument(fmt::format(
+            "--estimate {}: the spool limits cannot be estimated from a log: its u_sat is the spool position "
+            "the valve got, after saturation, so the limits never enter the model it is fitted to",
+            key));
+      }
+      p.unit = d.unit;
+      p.symbol = kQuantities[*d.quantity].symbol;
+      p.index = *d.quantity;
+      p.prior = plant_quantity(prior.plant, p.index);
+      const bool positive = d.allowed == "> 0";
+      const bool non_negative = d.allowed == ">= 0";
+      if ((positive || non_negative) && p.prior > 0.0) {
+        p.transform = Transform::log;
+        p.lower = p.prior / kLogSearchFactor;
+        p.upper = p.prior * kLogSearchFactor;
+      } else {
+        p.transform = Transform::linear;
+        p.lower = (positive || non_negative) ? 0.0 : -inf;
+        p.upper = inf;
+        if (*d.quantity == static_cast<std::size_t>(PlantQuantity::load_force)) {
+          // 1 % of the largest force the supply can make on the piston
+          p.scale = std::max(std::abs(p.prior), 0.01 * prior.plant.piston_area_m2 * prior.plant.supply_pressure_pa);
+        } else {
+          p.scale = std::abs(p.prior) > 0.0 ? std::abs(p.prior) : 1.0;
+        }
+      }
+    }
+    if (!found) {
+      const bool scenario_key = key.find('.') != std::string::npos &&
+                                (key.rfind("controller.", 0) == 0 || key.rfind("simulation.", 0) == 0 ||
+                                 key.rfind("reference.", 0) == 0 || key.rfind("load.", 0) == 0 ||
+                                 key.rfind("sensor.", 0) == 0 || key.rfind("uncertainty.", 0) == 0 ||
+                                 key.rfind("metrics.", 0) == 0 || key.rfind("pid.", 0) == 0);
+      throw std::invalid_argument(fmt::format("--estimate {}: {}; the keys that can be estimated are: {}", key,
+                                              scenario_key ? "is not a plant parameter (identification fits the "
+                                                             "plant of eqs. (1)-(2) and its initial state)"
+                                                           : "is not a plant parameter of the scenario",
+                                              list_of_estimable()));
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace ehs::fit

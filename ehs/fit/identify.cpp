@@ -1,0 +1,812 @@
+#include "ehs/fit/identify.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+namespace ehs::fit {
+
+namespace {
+
+// The segments' states are searched scaled by the loops' error scales: 1 cm, 1 cm/s, 1 bar.
+constexpr std::array<double, 3> kStateScale{Actuator::kStates[0].scale, Actuator::kStates[1].scale,
+                                            Actuator::kStates[2].scale};
+// Continuity residuals weigh this much more than a data residual of one noise level, in the
+// last pass. The first passes tie the segments loosely (1, then 30), so that the search is not
+// held to the narrow valley of near-exact continuity while the parameters are still far off.
+constexpr std::array<double, 3> kContinuityWeights{1.0, 30.0, 1e3};
+// A direction of the (normalised) information matrix this much weaker than the strongest
+// is one the data do not see at all; kPoorlySeparated: one they see only faintly.
+constexpr double kUnidentifiable = 1e-10;
+constexpr double kPoorlySeparated = 1e-7;
+constexpr double kZ95 = 1.959963984540054;  // the 97.5 % quantile of the normal distribution
+
+// One estimated plant quantity in the search.
+struct ThetaMap {
+  std::size_t quantity = 0;
+  Transform transform = Transform::linear;
+  double scale = 1.0;
+};
+
+// Everything the segments share; the weights change between passes.
+struct Shared {
+  const MeasuredLog* log = nullptr;
+  LoggedInput input;
+  PlantQuantities<double> prior{};
+  ValveLaw law = ValveLaw::signed_load_pressure;
+  std::vector<ThetaMap> theta;
+  bool use_p_L = false;
+  Derivatives derivatives = Derivatives::automatic;
+  double inv_sigma_y = 1.0;
+  double inv_sigma_p = 1.0;
+  std::array<double, 3> inv_continuity{1.0, 1.0, 1.0};
+};
+
+struct Segment {
+  std::size_t first = 0;  // its first row
+  std::size_t last = 0;   // its last row: the next segment's first, or the log's last
+  bool has_next = false;
+  [[nodiscard]] std::size_t data_rows() const noexcept { return has_next ? last - first : last - first + 1; }
+};
+
+template <class T>
+T physical(const ThetaMap& m, const T& z) {
+  using std::exp;
+  return m.transform == Transform::log ? T(exp(z)) : T(z * m.scale);
+}
+
+// The residuals of one segment: (simulated − measured)/σ for y (and p_L) at its data rows,
+// then the continuity residuals (end state − next segment's state)/c.
+template <class T>
+void segment_residuals(const Shared& sh, const Segment& seg, const T* z_theta, const T* z_state,
+                       const double* z_next, T* r) {
+  PlantQuantities<T> q;
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = T(sh.prior[i]);
+  for (std::size_t j = 0; j < sh.theta.size(); ++j) q[sh.theta[j].quantity] = physical(sh.theta[j], z_theta[j]);
+  const ResponseModel<T> m = response_model(q, sh.law);
+  std::array<T, 3> x{z_state[0] * kStateScale[0], z_state[1] * kStateScale[1], z_state[2] * kStateScale[2]};
+  const auto& y = sh.log->y_m;
+  const auto& p = sh.log->p_L_pa;
+  std::size_t k = 0;
+  integrate_rows(m, sh.input, seg.first, seg.last, x, [&](std::size_t i, const std::array<T, 3>& s) {
+    if (seg.has_next && i == seg.last) return;
+    r[k++] = (s[0] - y[i]) * sh.inv_sigma_y;
+    if (sh.use_p_L) r[k++] = (s[2] - p[i]) * sh.inv_sigma_p;
+  });
+  if (seg.has_next) {
+    for (std::size_t c = 0; c < 3; ++c) r[k++] = (x[c] - z_next[c] * kStateScale[c]) * sh.inv_continuity[c];
+  }
+}
+
+class SegmentCost final : public ceres::CostFunction {
+ public:
+  SegmentCost(const Shared* shared, Segment seg) : sh_(shared), seg_(seg) {
+    const std::size_t channels = shared->use_p_L ? 2 : 1;
+    set_num_residuals(static_cast<int>(seg.data_rows() * channels + (seg.has_next ? 3 : 0)));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(shared->theta.size()));
+    mutable_parameter_block_sizes()->push_back(3);
+    if (seg.has_next) mutable_parameter_block_sizes()->push_back(3);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* z_next = seg_.has_next ? parameters[2] : nullptr;
+    if (jacobians == nullptr) {
+      segment_residuals<double>(*sh_, seg_, parameters[0], parameters[1], z_next, residuals);
+      return all_finite(residuals);
+    }
+    const std::size_t n = sh_->theta.size() + 3;
+    if (sh_->derivatives == Derivatives::numeric) {
+      numeric(parameters, residuals, jacobians);
+    } else if (n <= 4) {
+      automatic<4>(parameters, residuals, jacobians);
+    } else if (n <= 8) {
+      automatic<8>(parameters, residuals, jacobians);
+    } else if (n <= 12) {
+      automatic<12>(parameters, residuals, jacobians);
+    } else {
+      automatic<16>(parameters, residuals, jacobians);
+    }
+    if (seg_.has_next && jacobians[2] != nullptr) {
+      const int rows = num_residuals();
+      std::fill(jacobians[2], jacobians[2] + rows * 3, 0.0);
+      for (int c = 0; c < 3; ++c) {
+        jacobians[2][(rows - 3 + c) * 3 + c] = -kStateScale[static_cast<std::size_t>(c)] *
+                                               sh_->inv_continuity[static_cast<std::size_t>(c)];
+      }
+    }
+    return all_finite(residuals);
+  }
+
+ private:
+  bool all_finite(const double* r) const {
+    for (int i = 0; i < num_residuals(); ++i) {
+      if (!std::isfinite(r[i])) return false;
+    }
+    return true;
+  }
+
+  // Dual numbers with N lanes: the plant parameters, then the segment's initial state.
+  template <int N>
+  void automatic(double const* const* parameters, double* residuals, double** jacobians) const {
+    using J = ceres::Jet<double, N>;
+    const std::size_t nt = sh_->theta.size();
+    std::vector<J> zt(nt);
+    for (std::size_t j = 0; j < nt; ++j) zt[j] = J(parameters[0][j], static_cast<int>(j));
+    std::array<J, 3> zs;
+    for (std::size_t c = 0; c < 3; ++c) zs[c] = J(parameters[1][c], static_cast<int>(nt + c));
+    std::vector<J> r(static_cast<std::size_t>(num_residuals()));
+    segment_residuals<J>(*sh_, seg_, zt.data(), zs.data(), seg_.has_next ? parameters[2] : nullptr, r.data());
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      residuals[i] = r[i].a;
+      if (jacobians[0] != nullptr) {
+        for (std::size_t j = 0; j < nt; ++j) jacobians[0][i * nt + j] = r[i].v[static_cast<int>(j)];
+      }
+      if (jacobians[1] != nullptr) {
+        for (std::size_t c = 0; c < 3; ++c) jacobians[1][i * 3 + c] = r[i].v[static_cast<int>(nt + c)];
+      }
+    }
+  }
+
+  // Central differences of the double integration, a step of 1e-6 (relative above 1).
+  void numeric(double const* const* parameters, double* residuals, double** jacobians) const {
+    const std::size_t nt = sh_->theta.size();
+    const auto rows = static_cast<std::size_t>(num_residuals());
+    const double* z_next = seg_.has_next ? parameters[2] : nullptr;
+    std::vector<double> zt(parameters[0], parameters[0] + nt);
+    std::array<double, 3> zs{parameters[1][0], parameters[1][1], parameters[1][2]};
+    segment_residuals<double>(*sh_, seg_, zt.data(), zs.data(), z_next, residuals);
+    std::vector<double> plus(rows), minus(rows);
+    auto column = [&](double& z, double* jac, std::size_t stride, std::size_t col) {
+      const double z0 = z;
+      const double h = 1e-6 * std::max(1.0, std::abs(z0));
+      z = z0 + h;
+      segment_residuals<double>(*sh_, seg_, zt.data(), zs.data(), z_next, plus.data());
+      z = z0 - h;
+      segment_residuals<double>(*sh_, seg_, zt.data(), zs.data(), z_next, minus.data());
+      z = z0;
+      for (std::size_t i = 0; i < rows; ++i) jac[i * stride + col] = (plus[i] - minus[i]) / (2.0 * h);
+    };
+    if (jacobians[0] != nullptr) {
+      for (std::size_t j = 0; j < nt; ++j) column(zt[j], jacobians[0], nt, j);
+    }
+    if (jacobians[1] != nullptr) {
+      for (std::size_t c = 0; c < 3; ++c) column(zs[c], jacobians[1], 3, c);
+    }
+  }
+
+  const Shared* sh_;
+  Segment seg_;
+};
+
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const IdentifyOptions& o, int pass) : o_(o), pass_(pass) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (o_.progress) o_.progress({pass_, s.iteration, s.cost, s.step_norm});
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const IdentifyOptions& o_;
+  int pass_;
+};
+
+// Segments of about segment_s each; a last piece shorter than half of one joins the one before.
+std::vector<Segment> make_segments(const std::vector<double>& t, double segment_s) {
+  std::vector<std::size_t> starts{0};
+  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+    if (t[i] - t[starts.back()] >= segment_s - 1e-12) starts.push_back(i);
+  }
+  if (starts.size() > 1 && t.back() - t[starts.back()] < 0.5 * segment_s) starts.pop_back();
+  std::vector<Segment> segs;
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const bool has_next = k + 1 < starts.size();
+    segs.push_back({starts[k], has_next ? starts[k + 1] : t.size() - 1, has_next});
+  }
+  return segs;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// A robust high-pass estimate of white measurement noise: the median absolute third
+// difference, which for noise of σ has a spread of √20 σ.
+double difference_noise(const std::vector<double>& x) {
+  std::vector<double> d;
+  d.reserve(x.size());
+  for (std::size_t i = 3; i < x.size(); ++i) d.push_back(std::abs(x[i] - 3.0 * x[i - 1] + 3.0 * x[i - 2] - x[i - 3]));
+  return 1.482602218505602 * median(std::move(d)) / std::sqrt(20.0);
+}
+
+double range_of(const std::vector<double>& x) {
+  const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+  return *hi - *lo;
+}
+
+// The smallest noise level a channel is weighted by, so that a noise-free log's weights stay finite.
+double noise_floor(const std::vector<double>& x) { return std::max(1e-12 * range_of(x), 1e-300); }
+
+// The slope of y at row i by a least-squares line over ±5 rows.
+double local_slope(const std::vector<double>& t, const std::vector<double>& y, std::size_t i) {
+  const std::size_t a = i >= 5 ? i - 5 : 0;
+  const std::size_t b = std::min(t.size() - 1, i + 5);
+  double tm = 0.0, ym = 0.0;
+  for (std::size_t k = a; k <= b; ++k) {
+    tm += t[k];
+    ym += y[k];
+  }
+  const double n = static_cast<double>(b - a + 1);
+  tm /= n;
+  ym /= n;
+  double num = 0.0, den = 0.0;
+  for (std::size_t k = a; k <= b; ++k) {
+    num += (t[k] - tm) * (y[k] - ym);
+    den += (t[k] - tm) * (t[k] - tm);
+  }
+  return den > 0.0 ? num / den : 0.0;
+}
+
+// The shooting problem: the shared data, the segments and the search point.
+struct Shooting {
+  Shared sh;
+  std::vector<Segment> segs;
+  std::vector<double> theta;                // search coordinates of the plant parameters
+  std::vector<std::array<double, 3>> state; // scaled initial state of each segment
+  std::array<bool, 3> state0_free{false, false, false};
+  std::vector<std::size_t> state0_param;    // parameter index (in `parameters`) of each free s_0 component
+  double sigma_y = 1.0;
+  double sigma_p = 1.0;
+  double continuity_weight = kContinuityWeights.front();
+
+  void set_noise(double sy, double sp, double mean_dt) {
+    const double kContinuityWeight = continuity_weight;
+    sigma_y = sy;
+    sigma_p = sp;
+    sh.inv_sigma_y = 1.0 / sy;
+    sh.inv_sigma_p = 1.0 / sp;
+    // Continuity: a thousandth of the noise in y, of its rate over a row, and of p_L's noise
+    // (or a millionth of a bar when p_L is not logged).
+    sh.inv_continuity = {kContinuityWeight / sy, kContinuityWeight * mean_dt / sy,
+                         sh.use_p_L ? kContinuityWeight / sp : 1e6 / kStateScale[2]};
+  }
+  [[nodiscard]] std::size_t rows_of(const Segment& s) const { return s.data_rows() * (sh.use_p_L ? 2 : 1); }
+};
+
+Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& params,
+                       const IdentifyOptions& o) {
+  if (params.empty()) throw std::invalid_argument("identification needs at least one parameter to estimate");
+  if (!(o.segment_s > 0.0) || !(o.max_substep_s > 0.0)) {
+    throw std::invalid_argument("the segment length and the sub-step must be > 0");
+  }
+  Shooting p;
+  p.sh.log = &log;
+  p.sh.input = LoggedInput(log.t_s, log.u_sat_m, o.hold, o.max_substep_s, prior.plant.spool, prior.load);
+  p.sh.prior = plant_quantities(prior.plant);
+  p.sh.law = prior.plant.valve_law;
+  p.sh.use_p_L = log.has_p_L();
+  p.sh.derivatives = o.derivatives;
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    const auto& fp = params[k];
+    if (fp.initial_state) {
+      p.state0_free[fp.index] = true;
+      continue;
+    }
+    p.sh.theta.push_back({fp.index, fp.transform, fp.scale});
+    p.theta.push_back(fp.transform == Transform::log ? std::log(fp.prior) : fp.prior / fp.scale);
+  }
+  p.segs = make_segments(log.t_s, o.segment_s);
+  for (const auto& s : p.segs) {
+    if (s.last - s.first < 2) throw std::invalid_argument("a multiple-shooting segment must span at least two rows");
+  }
+  // Initial states: the prior's at the start; elsewhere the log's y (and p_L), the slope of y
+  // for ẏ (or the logged ẏ), and the prior plant's p_L where p_L is not logged.
+  const State& x0 = prior.sim.initial_state;
+  const PlantResponse prior_run = simulate_response(prior.plant, prior.load, x0, log.t_s, log.u_sat_m, o.hold,
+                                                    o.max_substep_s);
+  for (std::size_t k = 0; k < p.segs.size(); ++k) {
+    const std::size_t i = p.segs[k].first;
+    std::array<double, 3> s{};
+    const double v = log.has_y_dot() ? log.y_dot_m_s[i] : local_slope(log.t_s, log.y_m, i);
+    const double pl = log.has_p_L() ? log.p_L_pa[i] : prior_run.p_L_pa[i];
+    s = {log.y_m[i], std::isfinite(v) ? v : 0.0, std::isfinite(pl) ? pl : 0.0};
+    if (k == 0) {
+      // The prior's, except where estimated: there the log's own first row is the better start.
+      const std::array<double, 3> prior_x0{x0.y_m, x0.v_m_s, x0.p_L_pa};
+      for (std::size_t c = 0; c < 3; ++c) {
+        if (!p.state0_free[c] || (c == 2 && !log.has_p_L())) s[c] = prior_x0[c];
+      }
+    }
+    for (std::size_t c = 0; c < 3; ++c) s[c] /= kStateScale[c];
+    p.state.push_back(s);
+  }
+  const double mean_dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1);
+  const double sy = std::max(difference_noise(log.y_m), noise_floor(log.y_m));
+  const double sp = log.has_p_L() ? std::max(difference_noise(log.p_L_pa), noise_floor(log.p_L_pa)) : 1.0;
+  p.set_noise(sy, sp, mean_dt);
+  return p;
+}
+
+// Residuals of every segment at the current point, in order.
+std::vector<double> all_residuals(const Shooting& p) {
+  std::vector<double> r;
+  for (std::size_t k = 0; k < p.segs.size(); ++k) {
+    std::vector<double> rk(p.rows_of(p.segs[k]) + (p.segs[k].has_next ? 3 : 0));
+    segment_residuals<double>(p.sh, p.segs[k], p.theta.data(), p.state[k].data(),
+                              p.segs[k].has_next ? p.state[k + 1].data() : nullptr, rk.data());
+    r.insert(r.end(), rk.begin(), rk.end());
+  }
+  return r;
+}
+
+// The data residuals of each channel, in physical units, and their lag-1 autocorrelation.
+struct ChannelResiduals {
+  std::vector<double> y, p;
+  double lag1_y = 0.0, lag1_p = 0.0;
+};
+ChannelResiduals channel_residuals(const Shooting& p) {
+  ChannelResiduals out;
+  double num_y = 0.0, num_p = 0.0;
+  for (std::size_t k = 0; k < p.segs.size(); ++k) {
+    const auto& seg = p.segs[k];
+    std::vector<double> rk(p.rows_of(seg) + (seg.has_next ? 3 : 0));
+    segment_residuals<double>(p.sh, seg, p.theta.data(), p.state[k].data(),
+                              seg.has_next ? p.state[k + 1].data() : nullptr, rk.data());
+    const std::size_t stride = p.sh.use_p_L ? 2 : 1;
+    for (std::size_t i = 0; i < seg.data_rows(); ++i) {
+      const double ry = rk[i * stride] * p.sigma_y;
+      if (i > 0) num_y += ry * out.y.back();
+      out.y.push_back(ry);
+      if (p.sh.use_p_L) {
+        const double rp = rk[i * stride + 1] * p.sigma_p;
+        if (i > 0) num_p += rp * out.p.back();
+        out.p.push_back(rp);
+      }
+    }
+  }
+  const auto ss = [](const std::vector<double>& v) { return std::inner_product(v.begin(), v.end(), v.begin(), 0.0); };
+  out.lag1_y = ss(out.y) > 0.0 ? num_y / ss(out.y) : 0.0;
+  out.lag1_p = ss(out.p) > 0.0 ? num_p / ss(out.p) : 0.0;
+  return out;
+}
+
+struct PassOutcome {
+  ceres::TerminationType termination = ceres::FAILURE;
+  std::string message;
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+};
+
+PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, const IdentifyOptions& o, int pass) {
+  ceres::Problem problem;
+  double* theta = p.theta.data();
+  problem.AddParameterBlock(theta, static_cast<int>(p.theta.size()));
+  for (auto& s : p.state) problem.AddParameterBlock(s.data(), 3);
+  for (std::size_t k = 0; k < p.segs.size(); ++k) {
+    std::vector<double*> blocks{theta, p.state[k].data()};
+    if (p.segs[k].has_next) blocks.push_back(p.state[k + 1].data());
+    problem.AddResidualBlock(new SegmentCost(&p.sh, p.segs[k]), nullptr, blocks);
+  }
+  // The first segment starts where the prior says, except for the components estimated.
+  std::vector<int> fixed;
+  for (int c = 0; c < 3; ++c) {
+    if (!p.state0_free[static_cast<std::size_t>(c)]) fixed.push_back(c);
+  }
+  if (fixed.size() == 3) {
+    problem.SetParameterBlockConstant(p.state[0].data());
+  } else if (!fixed.empty()) {
+    problem.SetManifold(p.state[0].data(), new ceres::SubsetManifold(3, fixed));
+  }
+  // |p_L| ≤ p_s: beyond it the valve's root is clamped, the flow is zero and the fit sees nothing.
+  const double p_bound = p.sh.prior[static_cast<std::size_t>(PlantQuantity::supply_pressure)] / kStateScale[2];
+  for (auto& s : p.state) {
+    if (problem.IsParameterBlockConstant(s.data())) continue;
+    problem.SetParameterLowerBound(s.data(), 2, -p_bound);
+    problem.SetParameterUpperBound(s.data(), 2, p_bound);
+  }
+  std::size_t j = 0;
+  for (const auto& fp : params) {
+    if (fp.initial_state) continue;
+    const double lo = fp.transform == Transform::log ? std::log(fp.lower) : fp.lower / fp.scale;
+    const double hi = fp.transform == Transform::log ? std::log(fp.upper) : fp.upper / fp.scale;
+    if (std::isfinite(lo)) problem.SetParameterLowerBound(theta, static_cast<int>(j), lo);
+    if (std::isfinite(hi)) problem.SetParameterUpperBound(theta, static_cast<int>(j), hi);
+    ++j;
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.num_threads = std::max(1, o.threads);
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  ProgressCallback cb(o, pass);
+  so.callbacks.push_back(&cb);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  PassOutcome out;
+  out.termination = summary.termination_type;
+  out.message = summary.message;
+  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  out.initial_cost = summary.initial_cost;
+  out.final_cost = summary.final_cost;
+  return out;
+}
+
+// The Gauss-Newton information JᵀJ over every coordinate (θ, then 3 per segment).
+Eigen::MatrixXd information(const Shooting& p) {
+  const std::size_t nt = p.theta.size();
+  const std::size_t n = nt + 3 * p.segs.size();
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  for (std::size_t k = 0; k < p.segs.size(); ++k) {
+    const auto& seg = p.segs[k];
+    SegmentCost cost(&p.sh, seg);
+    const auto rows = static_cast<std::size_t>(cost.num_residuals());
+    std::vector<double> r(rows), j0(rows * nt), j1(rows * 3), j2(rows * 3);
+    const double* params[3] = {p.theta.data(), p.state[k].data(), seg.has_next ? p.state[k + 1].data() : nullptr};
+    double* jacs[3] = {j0.data(), j1.data(), seg.has_next ? j2.data() : nullptr};
+    cost.Evaluate(params, r.data(), jacs);
+    // The columns this segment touches, and where they sit.
+    const std::size_t width = nt + (seg.has_next ? 6 : 3);
+    Eigen::MatrixXd jl(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(width));
+    std::vector<std::size_t> where(width);
+    for (std::size_t c = 0; c < nt; ++c) where[c] = c;
+    for (std::size_t c = 0; c < 3; ++c) where[nt + c] = nt + 3 * k + c;
+    if (seg.has_next) {
+      for (std::size_t c = 0; c < 3; ++c) where[nt + 3 + c] = nt + 3 * (k + 1) + c;
+    }
+    for (std::size_t i = 0; i < rows; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      for (std::size_t c = 0; c < nt; ++c) jl(ii, static_cast<Eigen::Index>(c)) = j0[i * nt + c];
+      for (std::size_t c = 0; c < 3; ++c) jl(ii, static_cast<Eigen::Index>(nt + c)) = j1[i * 3 + c];
+      if (seg.has_next) {
+        for (std::size_t c = 0; c < 3; ++c) jl(ii, static_cast<Eigen::Index>(nt + 3 + c)) = j2[i * 3 + c];
+      }
+    }
+    const Eigen::MatrixXd local = jl.transpose() * jl;
+    for (std::size_t a = 0; a < width; ++a) {
+      for (std::size_t b = 0; b < width; ++b) {
+        m(static_cast<Eigen::Index>(where[a]), static_cast<Eigen::Index>(where[b])) +=
+            local(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+      }
+    }
+  }
+  return m;
+}
+
+std::string direction_text(const std::vector<ParameterEstimate>& est, const Eigen::VectorXd& v) {
+  std::string out;
+  double big = v.cwiseAbs().maxCoeff();
+  std::vector<std::size_t> involved;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (std::abs(v(i)) < 0.1 * big) continue;
+    const auto& fp = est[static_cast<std::size_t>(i)].parameter;
+    out.append(out.empty() ? "" : ", ")
+        .append(fmt::format("{:+.2f}·{}{}", v(i) / big, fp.transform == Transform::log ? "log " : "", fp.key));
+    involved.push_back(static_cast<std::size_t>(i));
+  }
+  std::string text = fmt::format("the data cannot separate {}: the fit does not change along ({})", [&] {
+    std::string names;
+    for (std::size_t k = 0; k < involved.size(); ++k) {
+      names.append(k == 0 ? "" : (k + 1 == involved.size() ? " and " : ", ")).append(est[involved[k]].parameter.key);
+    }
+    return names;
+  }(), out);
+  if (involved.size() == 2) {
+    const auto& a = est[involved[0]].parameter;
+    const auto& b = est[involved[1]].parameter;
+    if (a.transform == Transform::log && b.transform == Transform::log) {
+      const bool same = v(static_cast<Eigen::Index>(involved[0])) * v(static_cast<Eigen::Index>(involved[1])) > 0.0;
+      text.append(fmt::format(", so only {} {} {} is determined", a.symbol, same ? "/" : "·", b.symbol));
+    }
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string_view to_string(FitStatus status) noexcept {
+  return status == FitStatus::converged ? "converged" : "not_converged";
+}
+
+PlantQuantities<double> plant_quantities(const ActuatorParams& p) {
+  PlantQuantities<double> q{};
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = plant_quantity(p, i);
+  return q;
+}
+
+PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load, const State& x0,
+                                const std::vector<double>& t_s, const std::vector<double>& u_sat_m, InputHold hold,
+                                double max_substep_s) {
+  const LoggedInput in(t_s, u_sat_m, hold, max_substep_s, plant.spool, load);
+  const ResponseModel<double> m = response_model(plant_quantities(plant), plant.valve_law);
+  PlantResponse out;
+  if (t_s.empty()) return out;
+  out.y_m.assign(t_s.size(), 0.0);
+  out.y_dot_m_s.assign(t_s.size(), 0.0);
+  out.p_L_pa.assign(t_s.size(), 0.0);
+  std::array<double, 3> x{x0.y_m, x0.v_m_s, x0.p_L_pa};
+  integrate_rows(m, in, 0, t_s.size() - 1, x, [&](std::size_t i, const std::array<double, 3>& s) {
+    out.y_m[i] = s[0];
+    out.y_dot_m_s[i] = s[1];
+    out.p_L_pa[i] = s[2];
+  });
+  return out;
+}
+
+ShootingJacobian shooting_jacobian(const MeasuredLog& log, const Scenario& prior,
+                                   const std::vector<FitParameter>& parameters, const IdentifyOptions& options,
+                                   const std::vector<double>* point) {
+  Shooting p = make_shooting(log, prior, parameters, options);
+  const std::size_t nt = p.theta.size();
+  if (point != nullptr) {
+    for (std::size_t j = 0; j < nt; ++j) p.theta[j] = (*point)[j];
+    for (std::size_t k = 0; k < p.segs.size(); ++k) {
+      for (std::size_t c = 0; c < 3; ++c) p.state[k][c] = (*point)[nt + 3 * k + c];
+    }
+  }
+  ShootingJacobian out;
+  out.point = p.theta;
+  for (const auto& s : p.state) out.point.insert(out.point.end(), s.begin(), s.end());
+  const std::size_t n = out.point.size();
+  for (std::size_t k = 0; k < p.segs.size(); ++k) {
+    const auto& seg = p.segs[k];
+    SegmentCost cost(&p.sh, seg);
+    const auto rows = static_cast<std::size_t>(cost.num_residuals());
+    std::vector<double> r(rows), j0(rows * nt), j1(rows * 3), j2(rows * 3);
+    const double* params[3] = {p.theta.data(), p.state[k].data(), seg.has_next ? p.state[k + 1].data() : nullptr};
+    double* jacs[3] = {j0.data(), j1.data(), seg.has_next ? j2.data() : nullptr};
+    cost.Evaluate(params, r.data(), jacs);
+    for (std::size_t i = 0; i < rows; ++i) {
+      std::vector<double> row(n, 0.0);
+      for (std::size_t c = 0; c < nt; ++c) row[c] = j0[i * nt + c];
+      for (std::size_t c = 0; c < 3; ++c) row[nt + 3 * k + c] = j1[i * 3 + c];
+      if (seg.has_next) {
+        for (std::size_t c = 0; c < 3; ++c) row[nt + 3 * (k + 1) + c] = j2[i * 3 + c];
+      }
+      out.residuals.push_back(r[i]);
+      out.jacobian.push_back(std::move(row));
+    }
+  }
+  return out;
+}
+
+IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& parameters,
+                        const IdentifyOptions& o) {
+  Shooting p = make_shooting(log, prior, parameters, o);
+  IdentifyResult res;
+  res.segments = p.segs.size();
+  for (std::size_t i = 0; i < p.sh.input.substeps.size(); ++i) {
+    res.substep_s = std::max(res.substep_s, (log.t_s[i + 1] - log.t_s[i]) / p.sh.input.substeps[i]);
+  }
+  const double mean_dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1);
+  const std::size_t nt = p.theta.size();
+  std::size_t free_count = nt;
+  for (const bool f : p.state0_free) free_count += f ? 1 : 0;
+  free_count += 3 * (p.segs.size() - 1);
+  const std::size_t data_count = log.rows() * (p.sh.use_p_L ? 2 : 1);
+  const double dof_factor = std::max(1.0 - static_cast<double>(free_count) / static_cast<double>(data_count), 0.5);
+
+  // Pass 1 with the difference estimate of the noise; then with the residuals', until the
+  // weights settle (10 %).
+  PassOutcome pass;
+  ChannelResiduals cr;
+  constexpr int kMaxPasses = 6;
+  for (int k = 1; k <= kMaxPasses; ++k) {
+    p.continuity_weight = kContinuityWeights[static_cast<std::size_t>(std::min(k, 3) - 1)];
+    p.set_noise(p.sigma_y, p.sigma_p, mean_dt);
+    pass = solve_pass(p, parameters, o, k);
+    res.iterations += pass.iterations;
+    res.passes = k;
+    if (k == 1) res.initial_cost = pass.initial_cost;
+    cr = channel_residuals(p);
+    const auto rms = [](const std::vector<double>& v) {
+      return v.empty() ? 0.0 : std::sqrt(std::inner_product(v.begin(), v.end(), v.begin(), 0.0) / static_cast<double>(v.size()));
+    };
+    const double sy = std::max(rms(cr.y) / std::sqrt(dof_factor), noise_floor(log.y_m));
+    const double sp = p.sh.use_p_L ? std::max(rms(cr.p) / std::sqrt(dof_factor), noise_floor(log.p_L_pa)) : 1.0;
+    const bool settled = std::abs(sy / p.sigma_y - 1.0) < 0.1 && std::abs(sp / p.sigma_p - 1.0) < 0.1;
+    p.set_noise(sy, sp, mean_dt);
+    if (pass.termination != ceres::CONVERGENCE && k >= 3) break;
+    if (settled && k >= 3) break;
+  }
+  cr = channel_residuals(p);
+  res.final_cost = 0.0;
+  for (const double r : all_residuals(p)) res.final_cost += 0.5 * r * r;
+  res.status = pass.termination == ceres::CONVERGENCE ? FitStatus::converged : FitStatus::not_converged;
+  res.message = pass.message;
+
+  const auto rms = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : std::sqrt(std::inner_product(v.begin(), v.end(), v.begin(), 0.0) / static_cast<double>(v.size()));
+  };
+  res.channels.push_back({"y", "m", cr.y.size(), p.sigma_y, rms(cr.y), cr.lag1_y});
+  if (p.sh.use_p_L) res.channels.push_back({"p_L", "Pa", cr.p.size(), p.sigma_p, rms(cr.p), cr.lag1_p});
+  double inflation = 1.0;
+  for (const auto& c : res.channels) {
+    // Only a correlation beyond the spread white noise gives it (2/√n) widens the covariance.
+    const double white = 2.0 / std::sqrt(static_cast<double>(std::max<std::size_t>(c.samples, 1)));
+    const double rho = std::clamp(c.lag1_autocorrelation - white, 0.0, 0.98);
+    inflation = std::max(inflation, (1.0 + rho) / (1.0 - rho));
+  }
+  res.covariance_inflation = inflation;
+
+  // The covariance: the information over every coordinate (weights = the final noise
+  // levels, so σ² = 1), the segments' states eliminated, the reported ones kept.
+  const Eigen::MatrixXd m_all = information(p);
+  std::vector<std::size_t> reported;  // coordinates of `parameters`, in their order
+  std::vector<std::size_t> nuisance;
+  {
+    std::size_t jt = 0;
+    for (const auto& fp : parameters) reported.push_back(fp.initial_state ? nt + fp.index : jt++);
+    for (std::size_t k = 1; k < p.segs.size(); ++k) {
+      for (std::size_t c = 0; c < 3; ++c) nuisance.push_back(nt + 3 * k + c);
+    }
+  }
+  const auto nr = static_cast<Eigen::Index>(reported.size());
+  const auto nn = static_cast<Eigen::Index>(nuisance.size());
+  Eigen::MatrixXd m_rr(nr, nr), m_ru(nr, nn), m_uu(nn, nn);
+  for (Eigen::Index a = 0; a < nr; ++a) {
+    for (Eigen::Index b = 0; b < nr; ++b) {
+      m_rr(a, b) = m_all(static_cast<Eigen::Index>(reported[static_cast<std::size_t>(a)]),
+                         static_cast<Eigen::Index>(reported[static_cast<std::size_t>(b)]));
+    }
+    for (Eigen::Index b = 0; b < nn; ++b) {
+      m_ru(a, b) = m_all(static_cast<Eigen::Index>(reported[static_cast<std::size_t>(a)]),
+                         static_cast<Eigen::Index>(nuisance[static_cast<std::size_t>(b)]));
+    }
+  }
+  for (Eigen::Index a = 0; a < nn; ++a) {
+    for (Eigen::Index b = 0; b < nn; ++b) {
+      m_uu(a, b) = m_all(static_cast<Eigen::Index>(nuisance[static_cast<std::size_t>(a)]),
+                         static_cast<Eigen::Index>(nuisance[static_cast<std::size_t>(b)]));
+    }
+  }
+  Eigen::MatrixXd f = m_rr;
+  if (nn > 0) {
+    // Scaled to unit diagonal before the solve: the states' columns differ by many decades.
+    const Eigen::VectorXd d = m_uu.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const Eigen::MatrixXd uu = d.asDiagonal() * m_uu * d.asDiagonal();
+    const Eigen::MatrixXd ru = m_ru * d.asDiagonal();
+    f -= ru * uu.ldlt().solve(ru.transpose());
+  }
+  f = 0.5 * (f + f.transpose());
+  const Eigen::VectorXd fd = f.diagonal();
+  Eigen::VectorXd s(nr);
+  for (Eigen::Index i = 0; i < nr; ++i) s(i) = fd(i) > 0.0 ? 1.0 / std::sqrt(fd(i)) : 0.0;
+  const Eigen::MatrixXd fs = s.asDiagonal() * f * s.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(fs);
+  const Eigen::VectorXd lam = eig.eigenvalues();
+  const double lam_max = std::max(lam.maxCoeff(), 1e-300);
+  Eigen::MatrixXd cs = Eigen::MatrixXd::Zero(nr, nr);
+  std::vector<bool> identifiable(static_cast<std::size_t>(nr), true);
+  for (Eigen::Index i = 0; i < nr; ++i) {
+    if (fd(i) <= 0.0) identifiable[static_cast<std::size_t>(i)] = false;
+  }
+  for (Eigen::Index k = 0; k < nr; ++k) {
+    const Eigen::VectorXd v = eig.eigenvectors().col(k);
+    if (lam(k) < kUnidentifiable * lam_max) {
+      for (Eigen::Index i = 0; i < nr; ++i) {
+        if (std::abs(v(i)) > 0.1) identifiable[static_cast<std::size_t>(i)] = false;
+      }
+      continue;
+    }
+    cs += v * v.transpose() / lam(k);
+  }
+  const Eigen::MatrixXd cov = inflation * (s.asDiagonal() * cs * s.asDiagonal());
+
+  // Estimates, errors and intervals in the physical units.
+  for (Eigen::Index i = 0; i < nr; ++i) {
+    const auto& fp = parameters[static_cast<std::size_t>(i)];
+    ParameterEstimate e;
+    e.parameter = fp;
+    const std::size_t c = reported[static_cast<std::size_t>(i)];
+    const double z = c < nt ? p.theta[c] : p.state[0][c - nt];
+    const double se = std::sqrt(std::max(cov(i, i), 0.0));
+    e.identifiable = identifiable[static_cast<std::size_t>(i)];
+    if (fp.initial_state) {
+      e.value = z * kStateScale[fp.index];
+      e.std_error = se * kStateScale[fp.index];
+      e.lower95 = e.value - kZ95 * e.std_error;
+      e.upper95 = e.value + kZ95 * e.std_error;
+    } else if (fp.transform == Transform::log) {
+      e.value = std::exp(z);
+      e.std_error = e.value * se;
+      e.lower95 = std::exp(z - kZ95 * se);
+      e.upper95 = std::exp(z + kZ95 * se);
+    } else {
+      e.value = z * fp.scale;
+      e.std_error = se * fp.scale;
+      e.lower95 = e.value - kZ95 * e.std_error;
+      e.upper95 = e.value + kZ95 * e.std_error;
+    }
+    if (!e.identifiable) {
+      const double inf = std::numeric_limits<double>::infinity();
+      e.std_error = inf;
+      e.lower95 = fp.transform == Transform::log ? 0.0 : -inf;
+      e.upper95 = inf;
+    }
+    res.estimates.push_back(e);
+  }
+  res.correlation.assign(static_cast<std::size_t>(nr), std::vector<double>(static_cast<std::size_t>(nr), 0.0));
+  for (Eigen::Index a = 0; a < nr; ++a) {
+    for (Eigen::Index b = 0; b < nr; ++b) {
+      const double den = std::sqrt(cov(a, a) * cov(b, b));
+      const bool ok = identifiable[static_cast<std::size_t>(a)] && identifiable[static_cast<std::size_t>(b)] && den > 0.0;
+      res.correlation[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
+          ok ? cov(a, b) / den : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+
+  // What the data cannot tell apart, and what they can only just.
+  for (Eigen::Index k = 0; k < nr; ++k) {
+    if (lam(k) >= kPoorlySeparated * lam_max) continue;
+    const Eigen::VectorXd v = eig.eigenvectors().col(k);
+    std::string text = direction_text(res.estimates, v);
+    if (lam(k) >= kUnidentifiable * lam_max) {
+      text = fmt::format("poorly separated (information {:.1e} of the strongest direction's): {}", lam(k) / lam_max,
+                         text);
+    }
+    res.warnings.push_back(text);
+  }
+  for (Eigen::Index i = 0; i < nr; ++i) {
+    if (fd(i) <= 0.0) {
+      res.warnings.push_back(fmt::format("{} does not change the fit at all: this log carries no information on it",
+                                         parameters[static_cast<std::size_t>(i)].key));
+    }
+  }
+  for (std::size_t a = 0; a < res.estimates.size(); ++a) {
+    for (std::size_t b = a + 1; b < res.estimates.size(); ++b) {
+      const double r = res.correlation[a][b];
+      if (std::isfinite(r) && std::abs(r) > 0.99) {
+        res.warnings.push_back(fmt::format("{} and {} are correlated {:+.3f}: the log barely tells them apart",
+                                           res.estimates[a].parameter.key, res.estimates[b].parameter.key, r));
+      }
+    }
+  }
+  for (const auto& e : res.estimates) {
+    const auto& fp = e.parameter;
+    if (fp.initial_state) continue;
+    if (e.value <= fp.lower * (1.0 + 1e-6) || e.value >= fp.upper * (1.0 - 1e-6)) {
+      res.warnings.push_back(fmt::format("{} = {:.6g} {} stopped at the bound of its search [{:.6g}, {:.6g}]", fp.key,
+                                         e.value, fp.unit, fp.lower, fp.upper));
+    }
+  }
+  for (const auto& c : res.channels) {
+    if (c.lag1_autocorrelation > 0.5) {
+      res.warnings.push_back(fmt::format(
+          "the residuals in {} are correlated from row to row (lag-1 autocorrelation {:.2f}): part of them is model "
+          "error, not noise; the covariance is widened by {:.3g} for it",
+          c.name, c.lag1_autocorrelation, res.covariance_inflation));
+    }
+  }
+
+  // The identified scenario and its response to the log.
+  res.identified = prior;
+  for (const auto& e : res.estimates) {
+    if (e.parameter.initial_state) {
+      State& x0 = res.identified.sim.initial_state;
+      (e.parameter.index == 0 ? x0.y_m : (e.parameter.index == 1 ? x0.v_m_s : x0.p_L_pa)) = e.value;
+    } else {
+      set_plant_quantity(res.identified.plant, e.parameter.index, e.value);
+    }
+  }
+  res.simulated = simulate_response(res.identified.plant, res.identified.load, res.identified.sim.initial_state,
+                                    log.t_s, log.u_sat_m, o.hold, o.max_substep_s);
+  return res;
+}
+
+}  // namespace ehs::fit

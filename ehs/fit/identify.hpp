@@ -1,0 +1,120 @@
+#pragma once
+/// \file Identification of the plant of eqs. (1)-(2) from a measured log, by output-error
+/// least squares: the model is driven by the logged u_sat and simulated by the plant's own
+/// law (plant_response.hpp), and its y (and p_L, where logged) are compared with the log's,
+/// each weighted by its noise level, estimated from the data.
+///
+/// Method (docs/identification.md):
+///  - multiple shooting: the log is cut into segments of about `segment_s`, each simulated
+///    from its own initial state (y, ẏ, p_L), extra unknowns tied to the previous segment's
+///    end by continuity residuals weighted a thousand times the data's, so that a long log
+///    and a poor start do not diverge; the first segment starts from the prior's initial
+///    state unless initial_state.* keys are estimated;
+///  - Ceres' Levenberg-Marquardt, positive parameters as logarithms within a factor
+///    kLogSearchFactor of the prior, the others within the schema's range;
+///  - the noise levels: first from third differences of the log (a robust high-pass
+///    estimate), then from the residuals at the optimum, and the fit repeated with them;
+///  - the covariance σ²(JᵀJ)⁻¹ at the optimum, with the segments' states eliminated (a Schur
+///    complement), in the physical parameters by the delta method; a direction along which
+///    the data do not change the fit is named instead of being inverted.
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ehs/core/sim/scenario.hpp"
+#include "ehs/fit/fit_parameters.hpp"
+#include "ehs/fit/measured_log.hpp"
+#include "ehs/fit/plant_response.hpp"
+
+namespace ehs::fit {
+
+/// How the Jacobian of the residuals is computed.
+enum class Derivatives {
+  automatic,  ///< dual numbers (Ceres' Jet) carried through the plant's integration
+  numeric,    ///< central differences of the integration in double
+};
+
+/// One iteration of the solver, for a progress line.
+struct IterationReport {
+  int pass = 0;           ///< the noise-level pass (1, 2, ...)
+  int iteration = 0;
+  double cost = 0.0;      ///< ½ Σ r²
+  double step_norm = 0.0; ///< |Δz| in the search coordinates
+};
+
+struct IdentifyOptions {
+  InputHold hold = InputHold::zero_order;
+  Derivatives derivatives = Derivatives::automatic;
+  double segment_s = 1.0;                        ///< multiple-shooting segment length [s]
+  double max_substep_s = kDefaultMaxSubstep_s;   ///< RK4 sub-step bound [s]
+  int max_iterations = 100;                      ///< per pass
+  int threads = 2;
+  std::function<void(const IterationReport&)> progress;  ///< none: silent
+};
+
+/// One estimated key at the optimum.
+struct ParameterEstimate {
+  FitParameter parameter;
+  double value = 0.0;
+  double std_error = 0.0;  ///< in the physical unit (delta method); inf when not identifiable
+  double lower95 = 0.0;    ///< 95 % interval (in the search coordinate, mapped back: asymmetric for a log)
+  double upper95 = 0.0;
+  bool identifiable = true;
+};
+
+/// A measured signal and how the model fits it.
+struct ChannelFit {
+  std::string name;                 ///< "y", "p_L"
+  std::string unit;
+  std::size_t samples = 0;
+  double noise_sigma = 0.0;         ///< estimated at the optimum (the weight used)
+  double rms_residual = 0.0;
+  double lag1_autocorrelation = 0.0;
+};
+
+enum class FitStatus { converged, not_converged };
+
+struct IdentifyResult {
+  FitStatus status = FitStatus::not_converged;
+  std::string message;              ///< the solver's termination
+  std::vector<ParameterEstimate> estimates;
+  std::vector<std::vector<double>> correlation;
+  std::vector<std::string> warnings;
+  std::vector<ChannelFit> channels;
+  /// The factor (1 + ρ)/(1 − ρ) of the residuals' lag-1 autocorrelation ρ ≥ 0 applied to the
+  /// covariance: 1 for white noise, larger when the residuals are model error, not noise.
+  double covariance_inflation = 1.0;
+  int iterations = 0;
+  int passes = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  std::size_t segments = 0;
+  double substep_s = 0.0;           ///< the largest sub-step used
+  Scenario identified;              ///< the prior with the estimates
+  PlantResponse simulated;          ///< the identified plant's response to the log, from its initial state
+};
+
+/// Identifies `parameters` of `prior`'s plant from `log`. Throws std::invalid_argument for
+/// settings that cannot be used (no parameter, a segment shorter than two rows).
+[[nodiscard]] IdentifyResult identify(const MeasuredLog& log, const Scenario& prior,
+                                      const std::vector<FitParameter>& parameters,
+                                      const IdentifyOptions& options = {});
+
+/// The residuals of the multiple-shooting problem and their Jacobian at a point of the
+/// search coordinates, for tests: the plant parameters, then each segment's initial state
+/// (scaled by Actuator::kStates), all three components of every segment.
+struct ShootingJacobian {
+  std::vector<double> point;        ///< the search coordinates evaluated at
+  std::vector<double> residuals;
+  std::vector<std::vector<double>> jacobian;  ///< [residual][coordinate]
+};
+[[nodiscard]] ShootingJacobian shooting_jacobian(const MeasuredLog& log, const Scenario& prior,
+                                                 const std::vector<FitParameter>& parameters,
+                                                 const IdentifyOptions& options,
+                                                 const std::vector<double>* point = nullptr);
+
+[[nodiscard]] std::string_view to_string(FitStatus status) noexcept;
+
+}  // namespace ehs::fit

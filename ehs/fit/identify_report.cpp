@@ -1,0 +1,224 @@
+#include "ehs/fit/identify_report.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "ehs/io/atomic_file.hpp"
+#include "ehs/io/gnuplot.hpp"
+#include "ehs/io/scenario_file.hpp"
+#include "ehs/io/scenario_schema.hpp"
+
+namespace ehs::fit {
+
+namespace {
+
+using nlohmann::json;
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string g(double v) { return fmt::format("{}", v); }
+
+const ParameterEstimate* estimate_of(const IdentifyResult& r, const std::string& key) {
+  for (const auto& e : r.estimates) {
+    if (e.parameter.key == key) return &e;
+  }
+  return nullptr;
+}
+
+std::string interval_comment(const ParameterEstimate& e) {
+  if (!e.identifiable) {
+    return fmt::format("identified from the log but not identifiable: see summary.json's warnings (prior {} {})",
+                       g(e.parameter.prior), e.parameter.unit);
+  }
+  return fmt::format("identified: 95 % interval [{:.6g}, {:.6g}] {}, standard error {:.3g} (prior {})", e.lower95,
+                     e.upper95, e.parameter.unit, e.std_error, g(e.parameter.prior));
+}
+
+}  // namespace
+
+std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run) {
+  std::string out = fmt::format(
+      "# ehsctl identify: {} fitted to {}{}; status {}.\n"
+      "# Every other key is the prior's. The estimated keys carry their 95 % interval.\n",
+      run.prior_file.empty() ? std::string("the built-in scenario") : run.prior_file, run.log_file,
+      "", to_string(r.status));
+  std::string_view section = "\x01";
+  for (const auto& f : io::scenario_fields()) {
+    if (f.section != section) {
+      section = f.section;
+      if (!section.empty()) out.append("\n[").append(section).append("]\n");
+    }
+    std::string line = fmt::format("{} = {}", f.key, io::toml_text(f.get(r.identified)));
+    std::string comment = f.unit == "-" ? std::string() : fmt::format("[{}]", f.unit);
+    if (!f.allowed.empty()) comment.append(comment.empty() ? "" : " ").append(f.allowed);
+    if (const ParameterEstimate* e = estimate_of(r, f.full_key())) comment = interval_comment(*e);
+    if (!comment.empty()) line = fmt::format("{:<44}# {}", line + " ", comment);
+    out.append(line).append("\n");
+  }
+  return out;
+}
+
+std::string summary_json(const IdentifyResult& r, const IdentifyRun& run) {
+  json est = json::array();
+  for (const auto& e : r.estimates) {
+    est.push_back({{"key", e.parameter.key},
+                   {"unit", e.parameter.unit},
+                   {"prior", e.parameter.prior},
+                   {"estimate", e.value},
+                   {"std_error", number_or_null(e.std_error)},
+                   {"ci95", {number_or_null(e.lower95), number_or_null(e.upper95)}},
+                   {"identifiable", e.identifiable},
+                   {"search", e.parameter.transform == Transform::log ? "log" : "linear"},
+                   {"bounds", {number_or_null(e.parameter.lower), number_or_null(e.parameter.upper)}}});
+  }
+  json corr = json::array();
+  for (const auto& row : r.correlation) {
+    json jr = json::array();
+    for (const double v : row) jr.push_back(number_or_null(v));
+    corr.push_back(jr);
+  }
+  json keys = json::array();
+  for (const auto& e : r.estimates) keys.push_back(e.parameter.key);
+  json channels = json::array();
+  for (const auto& c : r.channels) {
+    channels.push_back({{"signal", c.name},
+                        {"unit", c.unit},
+                        {"samples", c.samples},
+                        {"noise_sigma", c.noise_sigma},
+                        {"residual_rms", c.rms_residual},
+                        {"lag1_autocorrelation", c.lag1_autocorrelation}});
+  }
+  const json doc = {
+      {"command", "identify"},
+      {"status", std::string(to_string(r.status))},
+      {"message", r.message},
+      {"log", run.log_file},
+      {"prior", run.prior_file.empty() ? json(nullptr) : json(run.prior_file)},
+      {"estimates", est},
+      {"correlation", {{"keys", keys}, {"matrix", corr}}},
+      {"warnings", r.warnings},
+      {"channels", channels},
+      {"covariance_inflation", r.covariance_inflation},
+      {"solver",
+       {{"iterations", r.iterations},
+        {"passes", r.passes},
+        {"initial_cost", r.initial_cost},
+        {"final_cost", r.final_cost},
+        {"segments", r.segments},
+        {"segment_s", run.options.segment_s},
+        {"substep_s", r.substep_s},
+        {"input_hold", run.options.hold == InputHold::zero_order ? "zero_order" : "linear"},
+        {"derivatives", run.options.derivatives == Derivatives::automatic ? "automatic" : "numeric"},
+        {"wall_time_s", run.wall_time_s}}},
+  };
+  return doc.dump(2) + "\n";
+}
+
+std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r) {
+  std::string out = "t,u_sat,y,y_sim,y_residual";
+  if (log.has_p_L()) out += ",p_L,p_L_sim,p_L_residual";
+  out += log.has_y_dot() ? ",y_dot,y_dot_sim\n" : ",y_dot_sim\n";
+  for (std::size_t i = 0; i < log.rows(); ++i) {
+    out += fmt::format("{},{},{},{},{}", log.t_s[i], log.u_sat_m[i], log.y_m[i], r.simulated.y_m[i],
+                       log.y_m[i] - r.simulated.y_m[i]);
+    if (log.has_p_L()) {
+      out += fmt::format(",{},{},{}", log.p_L_pa[i], r.simulated.p_L_pa[i], log.p_L_pa[i] - r.simulated.p_L_pa[i]);
+    }
+    if (log.has_y_dot()) out += fmt::format(",{}", log.y_dot_m_s[i]);
+    out += fmt::format(",{}\n", r.simulated.y_dot_m_s[i]);
+  }
+  return out;
+}
+
+std::string log_csv(const std::vector<double>& t_s, const std::vector<double>& u_sat_m, const PlantResponse& response) {
+  std::string out = "t,u_sat,y,p_L,y_dot\n";
+  for (std::size_t i = 0; i < t_s.size(); ++i) {
+    out += fmt::format("{},{},{},{},{}\n", t_s[i], u_sat_m[i], response.y_m[i], response.p_L_pa[i],
+                       response.y_dot_m_s[i]);
+  }
+  return out;
+}
+
+namespace {
+
+std::string correlation_csv(const IdentifyResult& r) {
+  std::string out = "key";
+  for (const auto& e : r.estimates) out += "," + e.parameter.key;
+  out += "\n";
+  for (std::size_t a = 0; a < r.estimates.size(); ++a) {
+    out += r.estimates[a].parameter.key;
+    for (const double v : r.correlation[a]) out += std::isfinite(v) ? fmt::format(",{}", v) : std::string(",NaN");
+    out += "\n";
+  }
+  return out;
+}
+
+std::string figures_script(const MeasuredLog& log, const IdentifyResult& r) {
+  using io::gnuplot_quote;
+  using io::pending_name;
+  std::string s;
+  s += "# Figures of ehsctl identify, drawn from fit.csv and correlation.csv (SI units; plotted in s, mm\n";
+  s += "# and bar). Run again with: gnuplot figures.gp\n";
+  s += "set datafile separator ','\nset grid lw 0.5 lc rgb '#d0d0d0'\nset key box opaque samplen 2.5\n";
+  s += "set terminal pngcairo size 1200,700 enhanced font 'DejaVu Sans,12'\nset xlabel 't [s]'\n";
+  s += "mm(x) = 1e3*x\nbar(x) = 1e-5*x\n";
+  const std::string csv = gnuplot_quote("fit.csv");
+  s += fmt::format("set output {}\nset title 'Position: measured and simulated (identified plant)'\n"
+                   "set ylabel 'y [mm]'\nplot {} u 1:(mm($3)) w l lw 2 lc rgb '#7f7f7f' t 'measured', "
+                   "'' u 1:(mm($4)) w l lw 1.2 lc rgb '#d62728' t 'simulated'\nset output\n",
+                   gnuplot_quote(pending_name("fit_y.png")), csv);
+  if (log.has_p_L()) {
+    s += fmt::format("set output {}\nset title 'Load pressure: measured and simulated (identified plant)'\n"
+                     "set ylabel 'p_L [bar]'\nplot {} u 1:(bar($6)) w l lw 2 lc rgb '#7f7f7f' t 'measured', "
+                     "'' u 1:(bar($7)) w l lw 1.2 lc rgb '#d62728' t 'simulated'\nset output\n",
+                     gnuplot_quote(pending_name("fit_p_L.png")), csv);
+  }
+  s += fmt::format("set output {}\n", gnuplot_quote(pending_name("residuals.png")));
+  if (log.has_p_L()) {
+    s += "set multiplot layout 2,1 title 'Residuals, measured - simulated'\nset title ''\n";
+    s += fmt::format("set ylabel 'y [mm]'\nplot {} u 1:(mm($5)) w l lw 1 lc rgb '#1f77b4' t 'y'\n", csv);
+    s += fmt::format("set ylabel 'p_L [bar]'\nplot {} u 1:(bar($8)) w l lw 1 lc rgb '#2ca02c' t 'p_L'\n", csv);
+    s += "unset multiplot\nset output\n";
+  } else {
+    s += fmt::format("set title 'Residuals, measured - simulated'\nset ylabel 'y [mm]'\n"
+                     "plot {} u 1:(mm($5)) w l lw 1 lc rgb '#1f77b4' t 'y'\nset output\n",
+                     csv);
+  }
+  const std::size_t n = r.estimates.size();
+  const double edge = static_cast<double>(n) - 0.5;
+  s += fmt::format("set terminal pngcairo size 900,800 enhanced font 'DejaVu Sans,11'\nset output {}\n",
+                   gnuplot_quote(pending_name("correlation.png")));
+  s += "set title 'Correlation of the estimates'\nunset grid\nunset key\nset xlabel ''\nset ylabel ''\n";
+  s += fmt::format("set xrange [-0.5:{}]\nset yrange [{}:-0.5]\nset cbrange [-1:1]\n", edge, edge);
+  s += "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nset xtics rotate by 30 right noenhanced\n"
+       "set ytics noenhanced\n";
+  std::string tics;
+  for (std::size_t i = 0; i < n; ++i) {
+    tics += fmt::format("{}{} {}", i == 0 ? "" : ", ", gnuplot_quote(r.estimates[i].parameter.key), i);
+  }
+  s += fmt::format("set xtics ({})\nset ytics ({})\n", tics, tics);
+  s += fmt::format("plot {} matrix rowheaders columnheaders w image, '' matrix rowheaders columnheaders "
+                   "u 1:2:(sprintf('%.2f', $3)) w labels\nset output\n",
+                   gnuplot_quote("correlation.csv"));
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> write_identify_outputs(const std::filesystem::path& dir, const MeasuredLog& log,
+                                                const IdentifyResult& r, const IdentifyRun& run, bool figures) {
+  io::write_file_atomically(dir / "identified.toml", identified_toml(r, run));
+  io::write_file_atomically(dir / "summary.json", summary_json(r, run));
+  io::write_file_atomically(dir / "fit.csv", fit_csv(log, r));
+  io::write_file_atomically(dir / "correlation.csv", correlation_csv(r));
+  std::vector<std::string> files;
+  if (!figures) return files;
+  files = {"fit_y.png", "residuals.png", "correlation.png"};
+  if (log.has_p_L()) files.insert(files.begin() + 1, "fit_p_L.png");
+  io::run_gnuplot(dir, "figures.gp", figures_script(log, r), files);
+  return files;
+}
+
+}  // namespace ehs::fit

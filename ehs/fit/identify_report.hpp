@@ -1,0 +1,39 @@
+#pragma once
+/// \file What `ehsctl identify` writes into its output directory:
+///  - identified.toml: the prior scenario with the fitted values, each with its 95 %
+///    interval and standard error as a comment (a valid scenario: `ehsctl check` reads it);
+///  - summary.json: estimates, standard errors, intervals, correlations, the noise levels and
+///    residual RMS, iterations, cost and status;
+///  - fit.csv: t, measured and simulated y (and p_L, y_dot where logged), residuals;
+///  - figures: measured against simulated y and p_L, the residuals, the correlation heat map.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ehs/fit/identify.hpp"
+
+namespace ehs::fit {
+
+/// The settings of the run, for summary.json.
+struct IdentifyRun {
+  std::string log_file;
+  std::string prior_file;  ///< "" for the built-in scenario
+  IdentifyOptions options;
+  double wall_time_s = 0.0;
+};
+
+[[nodiscard]] std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run);
+[[nodiscard]] std::string summary_json(const IdentifyResult& r, const IdentifyRun& run);
+[[nodiscard]] std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r);
+
+/// Writes the files (and, with `figures`, the figures through gnuplot) into `dir`, a
+/// command's staging directory. Returns the figures' names.
+std::vector<std::string> write_identify_outputs(const std::filesystem::path& dir, const MeasuredLog& log,
+                                                const IdentifyResult& r, const IdentifyRun& run, bool figures);
+
+/// A log as identify reads it: t,u_sat,y,p_L,y_dot, shortest round-trip numbers.
+[[nodiscard]] std::string log_csv(const std::vector<double>& t_s, const std::vector<double>& u_sat_m,
+                                  const PlantResponse& response);
+
+}  // namespace ehs::fit

@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# ehsctl excite and identify as a user runs them.
+#  - excite -> identify -> check end to end: a plant 20-40 % off the prior is recovered, the
+#    identified scenario is valid and runs; a closed-loop run's timeseries.csv is a log too.
+#  - Every malformed log (and every bad option) is refused: exit 2, the file, line and column
+#    named, nothing written. A fit that does not converge exits 3 and says so.
+set -u
+ehsctl=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/lib.sh"
+cd "$work" || exit 1
+
+truth=(--set plant.mass_kg=3.9 --set plant.damping_n_s_m=1540 --set plant.bulk_modulus_pa=9.45e8
+       --set plant.leakage_m3_s_pa=1.875e-11 --set valve.discharge_coeff=0.744)
+
+# ---- excite -> identify -> check -> run
+"$ehsctl" excite -q --out u.csv --log log.csv --duration 1.5 --f-max 300 "${truth[@]}"; rc=$?
+check "excite writes the command and the dry-run log (exit $rc)" test "$rc" -eq 0 -a -s u.csv -a -s log.csv
+check "u.csv is t,u" test "$(head -1 u.csv)" = "t,u"
+"$ehsctl" identify log.csv --segment 0.5 --out fit >id.out 2>id.err; rc=$?
+check "identify exits 0 (got $rc)" test "$rc" -eq 0
+for f in identified.toml summary.json fit.csv correlation.csv fit_y.png fit_p_L.png residuals.png correlation.png; do
+  check "identify wrote $f" test -s "fit/$f"
+done
+check "identify's table names the mass" grep -q "plant.mass_kg" id.out
+python3 - fit/summary.json <<'EOF'; rc=$?
+import json, sys
+d = json.load(open(sys.argv[1]))
+truth = {"plant.mass_kg": 3.9, "plant.damping_n_s_m": 1540, "plant.bulk_modulus_pa": 9.45e8,
+         "plant.leakage_m3_s_pa": 1.875e-11, "valve.discharge_coeff": 0.744}
+ok = d["status"] == "converged"
+for e in d["estimates"]:
+    t = truth[e["key"]]
+    ok &= abs(e["estimate"] / t - 1) < 5e-3
+    ok &= e["std_error"] is not None and len(d["correlation"]["matrix"]) == 5
+    if not ok:
+        print("bad estimate", e)
+sys.exit(0 if ok else 1)
+EOF
+check "summary.json: converged, every estimate within 0.5 % of the truth" test "$rc" -eq 0
+check "identified.toml comments the interval" grep -q "^mass_kg = 3.9.*# identified: 95 % interval" fit/identified.toml
+"$ehsctl" check fit/identified.toml >/dev/null 2>&1; rc=$?
+check "ehsctl check accepts identified.toml (exit $rc)" test "$rc" -eq 0
+"$ehsctl" run -q fit/identified.toml --set simulation.duration_s=23 --out run >/dev/null 2>&1; rc=$?
+check "ehsctl run runs identified.toml (exit $rc)" test "$rc" -eq 0
+check "fit.csv has the measured and simulated signals" test "$(head -1 fit/fit.csv)" = "t,u_sat,y,y_sim,y_residual,p_L,p_L_sim,p_L_residual,y_dot,y_dot_sim"
+
+# A closed-loop run of the perturbed plant (sampled, T_s = 1 ms) is a log as it stands.
+"$ehsctl" run -q --mode sampled --sample-time 1e-3 --set simulation.duration_s=1 --set 'metrics.windows_s=[[0.5, 1.0]]' \
+  "${truth[@]}" --out cl >/dev/null 2>&1
+"$ehsctl" identify cl/timeseries.csv --segment 0.5 --no-figures -q --out clfit 2>/dev/null; rc=$?
+check "identify reads ehsctl run's timeseries.csv (exit $rc)" test "$rc" -eq 0
+check "the closed-loop fit finds the mass" grep -q '"estimate": 3.9' clfit/summary.json
+
+# Not converged: exit 3, the outputs hold what it reached.
+"$ehsctl" identify log.csv --segment 0.5 --max-iterations 1 --no-figures -q --out short 2>short.err; rc=$?
+check "a fit stopped short exits 3 (got $rc)" test "$rc" -eq 3
+check "summary.json says not_converged" grep -q '"status": "not_converged"' short/summary.json
+check "and stderr says so" grep -q "did not converge" short.err
+
+# ---- malformed logs: exit 2, file:line:column named, nothing written
+head -1 log.csv >header.txt
+mk() { # NAME LINE-NUMBER REPLACEMENT: log.csv with one line replaced
+  awk -v n="$2" -v r="$3" 'NR == n { print r; next } { print }' log.csv >"$1"
+}
+tail -n +2 log.csv >no_header.csv
+sed '1s/u_sat/spool/' log.csv >missing_column.csv
+mk not_a_number.csv 7 "0.005,0.001,abc,0,0"
+mk nan_cell.csv 7 "0.005,0.001,nan,0,0"
+mk t_not_increasing.csv 7 "0.001,0.001,0,0,0"
+mk beyond_spool.csv 7 "0.005,0.02,0,0,0"
+mk short_row.csv 7 "0.005,0.001"
+head -50 log.csv >too_short.csv
+: >empty.csv
+expect() { # FILE WHAT: the text stderr must hold
+  local f=$1 what=$2
+  rm -rf bad_out
+  "$ehsctl" identify "$f" --out bad_out >bad.out 2>bad.err; rc=$?
+  check "$f: exit 2 (got $rc)" test "$rc" -eq 2
+  check "$f: names '$what'" grep -qF -- "$what" bad.err
+  check "$f: writes nothing" test ! -e bad_out
+  check "$f: prints nothing on stdout" test ! -s bad.out
+}
+expect no_header.csv "no_header.csv:1:1: the first line is data"
+expect missing_column.csv "missing_column.csv:1:1: the header has no column \"u_sat\""
+expect not_a_number.csv "not_a_number.csv:7:13: y = \"abc\" (column 3) is not a number"
+expect nan_cell.csv "nan_cell.csv:7:13: y = nan (column 3) must be a finite number"
+expect t_not_increasing.csv "t_not_increasing.csv:7:1: t = 0.001 is not after the previous row's t = 0.004 (line 6)"
+expect beyond_spool.csv "beyond_spool.csv:7:7: u_sat = 0.02 m lies beyond the scenario's spool limits"
+expect short_row.csv "short_row.csv:7:12: the row has 2 cells, the header 5"
+expect too_short.csv "too_short.csv:50:1: holds 49 rows of data; identification needs at least 100"
+expect empty.csv "empty.csv: holds no header and no rows"
+expect missing_file.csv "missing_file.csv: cannot be read"
+
+bad_option() { # WHAT ARGS...: identify log.csv ARGS must exit 2 naming WHAT and write nothing
+  local what=$1; shift
+  rm -rf bad_out
+  "$ehsctl" identify log.csv --out bad_out "$@" >bad.out 2>bad.err; rc=$?
+  check "identify $*: exit 2 (got $rc)" test "$rc" -eq 2
+  check "identify $*: names '$what'" grep -qF -- "$what" bad.err
+  check "identify $*: writes nothing" test ! -e bad_out
+}
+bad_option "--estimate names no key" --estimate ""
+bad_option "controller.k_e: is not a plant parameter" --estimate controller.k_e
+bad_option "plant.mass: is not a plant parameter" --estimate plant.mass
+bad_option "the spool limits cannot be estimated" --estimate valve.spool_upper_m
+bad_option "--columns item \"q=pos\"" --columns q=pos
+bad_option "plant.mass_kg = -1" --set plant.mass_kg=-1
+
+# excite refuses an amplitude beyond the spool and writes nothing.
+"$ehsctl" excite --amplitude 0.01 --out big.csv >/dev/null 2>excite.err; rc=$?
+check "excite --amplitude beyond the spool: exit 2 (got $rc)" test "$rc" -eq 2
+check "excite names the spool limits" grep -q "within the spool limits" excite.err
+check "excite writes nothing" test ! -e big.csv
+
+finish identify
