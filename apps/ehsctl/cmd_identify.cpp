@@ -33,7 +33,7 @@ struct IdentifyOptions {
   std::string hold = "zoh";
   std::string derivatives = "automatic";
   double segment_s = 1.0;
-  double max_substep_s = ehs::fit::kDefaultMaxSubstep_s;
+  double max_substep_s = 0.0;
   int max_iterations = 100;
   int threads = 2;
   bool no_figures = false;
@@ -65,8 +65,8 @@ int identify(const IdentifyOptions& o) {
     print_bad_input(cmd, fmt::format("--segment {} s must be > 0", o.segment_s));
     return kBadInput;
   }
-  if (!(o.max_substep_s > 0.0 && o.max_substep_s <= 1e-2)) {
-    print_bad_input(cmd, fmt::format("--substep {} s must be > 0 and at most 0.01 s", o.max_substep_s));
+  if (!(o.max_substep_s >= 0.0 && o.max_substep_s <= 1e-2)) {
+    print_bad_input(cmd, fmt::format("--substep {} s must be in [0, 0.01] s (0: automatic)", o.max_substep_s));
     return kBadInput;
   }
   if (o.max_iterations < 1 || o.threads < 1) {
@@ -210,7 +210,9 @@ Command add_identify_command(CLI::App& app) {
       ->check(CLI::IsMember({"zoh", "linear"}))
       ->capture_default_str();
   cmd->add_option("--segment", o->segment_s, "Multiple-shooting segment length [s]")->capture_default_str();
-  cmd->add_option("--substep", o->max_substep_s, "Largest RK4 sub-step of the simulation between rows [s]")
+  cmd->add_option("--substep", o->max_substep_s,
+                  "Largest RK4 sub-step of the simulation between rows [s]; 0: a tenth of the\n"
+                  "prior plant's fastest time constant (at most 1e-4 s)")
       ->capture_default_str();
   cmd->add_option("--derivatives", o->derivatives,
                   "Jacobian: automatic (dual numbers through the plant) or numeric (central differences)")

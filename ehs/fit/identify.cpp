@@ -269,6 +269,7 @@ struct Shooting {
   double sigma_y = 1.0;
   double sigma_p = 1.0;
   double continuity_weight = kContinuityWeights.front();
+  double substep_s = 0.0;  // the sub-step bound in force
 
   void set_noise(double sy, double sp, double mean_dt) {
     const double kContinuityWeight = continuity_weight;
@@ -284,15 +285,24 @@ struct Shooting {
   [[nodiscard]] std::size_t rows_of(const Segment& s) const { return s.data_rows() * (sh.use_p_L ? 2 : 1); }
 };
 
+// The sub-step bound: the options', or (0) the one that resolves the prior's fastest mode.
+double substep_of(const IdentifyOptions& o, const MeasuredLog& log, const Scenario& prior) {
+  if (o.max_substep_s > 0.0) return o.max_substep_s;
+  double u_max = 0.0;
+  for (const double u : log.u_sat_m) u_max = std::max(u_max, std::abs(u));
+  return resolving_substep(prior.plant, u_max);
+}
+
 Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& params,
                        const IdentifyOptions& o) {
   if (params.empty()) throw std::invalid_argument("identification needs at least one parameter to estimate");
-  if (!(o.segment_s > 0.0) || !(o.max_substep_s > 0.0)) {
-    throw std::invalid_argument("the segment length and the sub-step must be > 0");
+  if (!(o.segment_s > 0.0) || !(o.max_substep_s >= 0.0)) {
+    throw std::invalid_argument("the segment length must be > 0 and the sub-step >= 0");
   }
   Shooting p;
   p.sh.log = &log;
-  p.sh.input = LoggedInput(log.t_s, log.u_sat_m, o.hold, o.max_substep_s, prior.plant.spool, prior.load);
+  p.substep_s = substep_of(o, log, prior);
+  p.sh.input = LoggedInput(log.t_s, log.u_sat_m, o.hold, p.substep_s, prior.plant.spool, prior.load);
   p.sh.prior = plant_quantities(prior.plant);
   p.sh.law = prior.plant.valve_law;
   p.sh.use_p_L = log.has_p_L();
@@ -314,7 +324,7 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
   // for ẏ (or the logged ẏ), and the prior plant's p_L where p_L is not logged.
   const State& x0 = prior.sim.initial_state;
   const PlantResponse prior_run = simulate_response(prior.plant, prior.load, x0, log.t_s, log.u_sat_m, o.hold,
-                                                    o.max_substep_s);
+                                                    p.substep_s);
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
     const std::size_t i = p.segs[k].first;
     std::array<double, 3> s{};
@@ -447,8 +457,11 @@ PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, con
   return out;
 }
 
-// The Gauss-Newton information JᵀJ over every coordinate (θ, then 3 per segment).
-Eigen::MatrixXd information(const Shooting& p) {
+// The Gauss-Newton information JᵀJ over every coordinate (θ, then 3 per segment), and with
+// `delta` (a change of every residual, segment after segment) Jᵀ·delta in `g`.
+Eigen::MatrixXd information(const Shooting& p, const std::vector<double>* delta = nullptr,
+                            Eigen::VectorXd* g = nullptr) {
+  std::size_t offset = 0;
   const std::size_t nt = p.theta.size();
   const std::size_t n = nt + 3 * p.segs.size();
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
@@ -477,6 +490,13 @@ Eigen::MatrixXd information(const Shooting& p) {
         for (std::size_t c = 0; c < 3; ++c) jl(ii, static_cast<Eigen::Index>(nt + 3 + c)) = j2[i * 3 + c];
       }
     }
+    if (delta != nullptr && g != nullptr) {
+      if (g->size() != static_cast<Eigen::Index>(n)) *g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+      const Eigen::Map<const Eigen::VectorXd> d(delta->data() + offset, static_cast<Eigen::Index>(rows));
+      const Eigen::VectorXd gl = jl.transpose() * d;
+      for (std::size_t a = 0; a < width; ++a) (*g)(static_cast<Eigen::Index>(where[a])) += gl(static_cast<Eigen::Index>(a));
+    }
+    offset += rows;
     const Eigen::MatrixXd local = jl.transpose() * jl;
     for (std::size_t a = 0; a < width; ++a) {
       for (std::size_t b = 0; b < width; ++b) {
@@ -521,6 +541,20 @@ std::string direction_text(const std::vector<ParameterEstimate>& est, const Eige
 
 std::string_view to_string(FitStatus status) noexcept {
   return status == FitStatus::converged ? "converged" : "not_converged";
+}
+
+double resolving_substep(const ActuatorParams& p, double max_abs_spool_m) {
+  // The (ẏ, p_L) block of the Jacobian: [[−b/m, A_p/m], [−K A_p, −K c]], K = 4β_e/V_t and
+  // c = C_tl + |∂Q/∂p_L| = C_tl + C_d ω |u|/(2√(ρ p_s)) at p_L = 0.
+  const double k = 4.0 * p.bulk_modulus_pa / p.half_volume_m3;
+  const double c = p.leakage_m3_s_pa + p.discharge_coeff * p.area_gradient_m * max_abs_spool_m /
+                                           (2.0 * std::sqrt(p.oil_density_kg_m3 * p.supply_pressure_pa));
+  const double trace = p.damping_n_s_m / p.mass_kg + k * c;
+  const double det = k * c * p.damping_n_s_m / p.mass_kg + k * p.piston_area_m2 * p.piston_area_m2 / p.mass_kg +
+                     p.stiffness_n_m * k * c / p.mass_kg;
+  const double disc = 0.25 * trace * trace - det;
+  const double lambda = disc >= 0.0 ? 0.5 * trace + std::sqrt(disc) : std::sqrt(det);
+  return std::min(1e-4, 0.1 / std::max(lambda, 1e-300));
 }
 
 PlantQuantities<double> plant_quantities(const ActuatorParams& p) {
@@ -646,7 +680,19 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
 
   // The covariance: the information over every coordinate (weights = the final noise
   // levels, so σ² = 1), the segments' states eliminated, the reported ones kept.
-  const Eigen::MatrixXd m_all = information(p);
+  // The fit's own discretisation error: how much the residuals move when the sub-step is
+  // halved (Richardson), carried through the estimator as a Gauss-Newton step.
+  std::vector<double> delta;
+  {
+    Shooting half = p;
+    half.sh.input = LoggedInput(log.t_s, log.u_sat_m, o.hold, 0.5 * p.substep_s, prior.plant.spool, prior.load);
+    const std::vector<double> r_h = all_residuals(p);
+    const std::vector<double> r_half = all_residuals(half);
+    delta.resize(r_h.size());
+    for (std::size_t i = 0; i < r_h.size(); ++i) delta[i] = r_h[i] - r_half[i];
+  }
+  Eigen::VectorXd g_all;
+  const Eigen::MatrixXd m_all = information(p, &delta, &g_all);
   std::vector<std::size_t> reported;  // coordinates of `parameters`, in their order
   std::vector<std::size_t> nuisance;
   {
@@ -676,12 +722,17 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     }
   }
   Eigen::MatrixXd f = m_rr;
+  Eigen::VectorXd g_r(nr), g_u(nn);
+  for (Eigen::Index a = 0; a < nr; ++a) g_r(a) = g_all(static_cast<Eigen::Index>(reported[static_cast<std::size_t>(a)]));
+  for (Eigen::Index a = 0; a < nn; ++a) g_u(a) = g_all(static_cast<Eigen::Index>(nuisance[static_cast<std::size_t>(a)]));
   if (nn > 0) {
     // Scaled to unit diagonal before the solve: the states' columns differ by many decades.
     const Eigen::VectorXd d = m_uu.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
     const Eigen::MatrixXd uu = d.asDiagonal() * m_uu * d.asDiagonal();
     const Eigen::MatrixXd ru = m_ru * d.asDiagonal();
-    f -= ru * uu.ldlt().solve(ru.transpose());
+    const auto ldlt = uu.ldlt();
+    f -= ru * ldlt.solve(ru.transpose());
+    g_r -= ru * ldlt.solve(d.asDiagonal() * g_u);
   }
   f = 0.5 * (f + f.transpose());
   const Eigen::VectorXd fd = f.diagonal();
@@ -707,6 +758,9 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     cs += v * v.transpose() / lam(k);
   }
   const Eigen::MatrixXd cov = inflation * (s.asDiagonal() * cs * s.asDiagonal());
+  // The estimates' shift from the fit's discretisation error, doubled to allow for the log's
+  // own integrator (a rig has none, another program has one of its own).
+  const Eigen::VectorXd numerical = 2.0 * (s.asDiagonal() * cs * s.asDiagonal() * g_r).cwiseAbs();
 
   // Estimates, errors and intervals in the physical units.
   for (Eigen::Index i = 0; i < nr; ++i) {
@@ -715,8 +769,11 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     e.parameter = fp;
     const std::size_t c = reported[static_cast<std::size_t>(i)];
     const double z = c < nt ? p.theta[c] : p.state[0][c - nt];
-    const double se = std::sqrt(std::max(cov(i, i), 0.0));
+    const double se_noise = std::sqrt(std::max(cov(i, i), 0.0));
+    const double se = std::hypot(se_noise, numerical(i));
     e.identifiable = identifiable[static_cast<std::size_t>(i)];
+    const double unit_scale = fp.initial_state ? kStateScale[fp.index] : (fp.transform == Transform::log ? std::exp(z) : fp.scale);
+    e.numerical_error = numerical(i) * unit_scale;
     if (fp.initial_state) {
       e.value = z * kStateScale[fp.index];
       e.std_error = se * kStateScale[fp.index];
@@ -805,7 +862,7 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     }
   }
   res.simulated = simulate_response(res.identified.plant, res.identified.load, res.identified.sim.initial_state,
-                                    log.t_s, log.u_sat_m, o.hold, o.max_substep_s);
+                                    log.t_s, log.u_sat_m, o.hold, p.substep_s);
   return res;
 }
 

@@ -16,7 +16,9 @@
 ///    estimate), then from the residuals at the optimum, and the fit repeated with them;
 ///  - the covariance σ²(JᵀJ)⁻¹ at the optimum, with the segments' states eliminated (a Schur
 ///    complement), in the physical parameters by the delta method; a direction along which
-///    the data do not change the fit is named instead of being inverted.
+///    the data do not change the fit is named instead of being inverted. Each standard error
+///    adds (in quadrature) the estimate's shift from the simulation's own discretisation
+///    error, so that a noise-free log's interval is not narrower than what the fit resolves.
 
 #include <cstddef>
 #include <functional>
@@ -48,7 +50,8 @@ struct IdentifyOptions {
   InputHold hold = InputHold::zero_order;
   Derivatives derivatives = Derivatives::automatic;
   double segment_s = 1.0;                        ///< multiple-shooting segment length [s]
-  double max_substep_s = kDefaultMaxSubstep_s;   ///< RK4 sub-step bound [s]
+  /// RK4 sub-step bound [s]; 0: resolving_substep() of the prior (plant_response.hpp).
+  double max_substep_s = 0.0;
   int max_iterations = 100;                      ///< per pass
   int threads = 2;
   std::function<void(const IterationReport&)> progress;  ///< none: silent
@@ -59,6 +62,9 @@ struct ParameterEstimate {
   FitParameter parameter;
   double value = 0.0;
   double std_error = 0.0;  ///< in the physical unit (delta method); inf when not identifiable
+  /// The part of std_error that is the simulation's, not the noise's: the shift of the
+  /// estimate when the sub-step is halved, doubled (it dominates only a noise-free log).
+  double numerical_error = 0.0;
   double lower95 = 0.0;    ///< 95 % interval (in the search coordinate, mapped back: asymmetric for a log)
   double upper95 = 0.0;
   bool identifiable = true;

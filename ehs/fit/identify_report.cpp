@@ -68,6 +68,7 @@ std::string summary_json(const IdentifyResult& r, const IdentifyRun& run) {
                    {"prior", e.parameter.prior},
                    {"estimate", e.value},
                    {"std_error", number_or_null(e.std_error)},
+                   {"numerical_error", number_or_null(e.numerical_error)},
                    {"ci95", {number_or_null(e.lower95), number_or_null(e.upper95)}},
                    {"identifiable", e.identifiable},
                    {"search", e.parameter.transform == Transform::log ? "log" : "linear"},

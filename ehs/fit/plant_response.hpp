@@ -29,6 +29,12 @@ enum class InputHold {
 /// The default bound of the RK4 sub-step [s].
 inline constexpr double kDefaultMaxSubstep_s = 1e-5;
 
+/// The sub-step for which RK4 resolves the plant's fastest mode: 0.1/|λ|max, with λ the
+/// eigenvalues of eqs. (1)-(2) linearised at rest, p_L = 0, for a spool of up to
+/// `max_abs_spool_m` (the valve's flow-pressure slope adds to the leakage). RK4's error in a
+/// mode of hλ = 0.1 is some 1e-6 of it, far below what a fit can see; at most 1e-4 s.
+[[nodiscard]] double resolving_substep(const ActuatorParams& plant, double max_abs_spool_m);
+
 /// The logged input, with the sub-steps of each interval.
 struct LoggedInput {
   const std::vector<double>* t_s = nullptr;

@@ -51,7 +51,9 @@ check "fit.csv has the measured and simulated signals" test "$(head -1 fit/fit.c
   "${truth[@]}" --out cl >/dev/null 2>&1
 "$ehsctl" identify cl/timeseries.csv --segment 0.5 --no-figures -q --out clfit 2>/dev/null; rc=$?
 check "identify reads ehsctl run's timeseries.csv (exit $rc)" test "$rc" -eq 0
-check "the closed-loop fit finds the mass" grep -q '"estimate": 3.9' clfit/summary.json
+python3 -c 'import json, sys; e = json.load(open(sys.argv[1]))["estimates"][0]; sys.exit(abs(e["estimate"] / 3.9 - 1) > 5e-3)' \
+  clfit/summary.json; rc=$?
+check "the closed-loop fit finds the mass within 0.5 %" test "$rc" -eq 0
 
 # Not converged: exit 3, the outputs hold what it reached.
 "$ehsctl" identify log.csv --segment 0.5 --max-iterations 1 --no-figures -q --out short 2>short.err; rc=$?
