@@ -42,6 +42,10 @@ TEST(Identify, NoiseFreeOpenLoopRecoversEveryParameterTo0p05Percent) {
     const double t = true_value(truth, e.parameter);
     EXPECT_NEAR(e.value / t, 1.0, 5e-4) << e.parameter.key << " = " << e.value << ", truth " << t;
     EXPECT_TRUE(e.identifiable) << e.parameter.key;
+    // Without noise the interval is what the simulation resolves, and still holds the truth.
+    EXPECT_LE(e.lower95, t) << e.parameter.key << " in [" << e.lower95 << ", " << e.upper95 << "]";
+    EXPECT_GE(e.upper95, t) << e.parameter.key << " in [" << e.lower95 << ", " << e.upper95 << "]";
+    EXPECT_GT(e.numerical_error, 0.0) << e.parameter.key;
   }
 }
 
