@@ -32,7 +32,7 @@ std::string interval_comment(const ParameterEstimate& e) {
     return fmt::format("identified from the log but not identifiable: see summary.json's warnings (prior {} {})",
                        g(e.parameter.prior), e.parameter.unit);
   }
-  return fmt::format("identified: 95 % interval [{:.6g}, {:.6g}] {}, standard error {:.3g} (prior {})", e.lower95,
+  return fmt::format("identified: 95 % interval [{:.8g}, {:.8g}] {}, standard error {:.3g} (prior {})", e.lower95,
                      e.upper95, e.parameter.unit, e.std_error, g(e.parameter.prior));
 }
 

@@ -110,6 +110,11 @@ bad_option "the spool limits cannot be estimated" --estimate valve.spool_upper_m
 bad_option "--columns item \"q=pos\"" --columns q=pos
 bad_option "plant.mass_kg = -1" --set plant.mass_kg=-1
 
+# A PRBS holds ±amplitude and nothing else.
+"$ehsctl" excite -q --signal prbs --amplitude 1e-3 --f-max 250 --duration 1 --out prbs.csv; rc=$?
+check "excite --signal prbs (exit $rc)" test "$rc" -eq 0
+check "the PRBS takes the values ±1e-3 only" test "$(tail -n +2 prbs.csv | cut -d, -f2 | sort -u | tr '\n' ' ')" = "-0.001 0.001 "
+
 # excite refuses an amplitude beyond the spool and writes nothing.
 "$ehsctl" excite --amplitude 0.01 --out big.csv >/dev/null 2>excite.err; rc=$?
 check "excite --amplitude beyond the spool: exit 2 (got $rc)" test "$rc" -eq 2
