@@ -100,7 +100,8 @@ if(TARGET ehs::fit)
   add_executable(ehs_fit_tests fit/identify_test.cpp fit/measured_log_test.cpp)
   target_link_libraries(ehs_fit_tests PRIVATE ehs::fit ehs::core GTest::gtest_main)
   ehs_set_warnings(ehs_fit_tests)
-  gtest_discover_tests(ehs_fit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # The Monte Carlo of fits takes some 3 s in release and two minutes under ASan + UBSan.
+  gtest_discover_tests(ehs_fit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
   # identify and excite as a user runs them: every malformed log refused with its line and
   # column and nothing written; excite -> identify -> check end to end.

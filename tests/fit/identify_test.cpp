@@ -162,12 +162,11 @@ TEST(Identify, AutomaticJacobianIsTheFiniteDifferencesOne) {
 
 TEST(Identify, CovarianceIsTheSpreadOfFitsOnReNoisedData) {
   // Fits of one plant on 40 noise draws: the spread of their estimates and the reported
-  // standard error agree within 20 % for every parameter.
+  // standard error agree within 20 % for every parameter. Each fit starts at the truth (the
+  // spread of the optimum does not depend on where the search starts, and the fits are the
+  // faster for it).
   const Scenario truth = perturbed_plant(paper_scenario());
-  Scenario prior = truth;  // the parameters not estimated are known exactly
-  prior.plant.mass_kg = 3.0;
-  prior.plant.damping_n_s_m = 2200.0;
-  prior.plant.discharge_coeff = 0.62;
+  const Scenario prior = truth;  // the parameters not estimated are known exactly
   const auto keys = parse_estimate_keys("plant.mass_kg,plant.damping_n_s_m,valve.discharge_coeff", prior);
   IdentifyOptions o;
   o.segment_s = 1.0;
