@@ -121,4 +121,10 @@ check "excite --amplitude beyond the spool: exit 2 (got $rc)" test "$rc" -eq 2
 check "excite names the spool limits" grep -q "within the spool limits" excite.err
 check "excite writes nothing" test ! -e big.csv
 
+# An --out that cannot be a directory is refused before the fit, with nothing written.
+# (The words are the early check's: the output directory's own error would name another path.)
+"$ehsctl" identify log.csv --out log.csv/fit >/dev/null 2>out.err; rc=$?
+check "identify --out under a file: exit 2 (got $rc)" test "$rc" -eq 2
+check "it is refused before the fit, naming the file that is not a directory" grep -q -- "--out log.csv/fit: .*log.csv is not a directory" out.err
+
 finish identify
