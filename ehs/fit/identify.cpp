@@ -457,6 +457,23 @@ PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, con
   return out;
 }
 
+// Segment k's residuals and their Jacobian blocks (row-major) with respect to θ (rows × nθ), its
+// own initial state (rows × 3) and, when it has a next segment, that one's (rows × 3).
+struct SegmentJacobian {
+  std::vector<double> r, theta, own_state, next_state;
+};
+SegmentJacobian segment_jacobian(const Shooting& p, std::size_t k) {
+  const auto& seg = p.segs[k];
+  SegmentCost cost(&p.sh, seg);
+  const auto rows = static_cast<std::size_t>(cost.num_residuals());
+  SegmentJacobian out{std::vector<double>(rows), std::vector<double>(rows * p.theta.size()),
+                      std::vector<double>(rows * 3), std::vector<double>(rows * 3)};
+  const double* params[3] = {p.theta.data(), p.state[k].data(), seg.has_next ? p.state[k + 1].data() : nullptr};
+  double* jacs[3] = {out.theta.data(), out.own_state.data(), seg.has_next ? out.next_state.data() : nullptr};
+  cost.Evaluate(params, out.r.data(), jacs);
+  return out;
+}
+
 // The Gauss-Newton information JᵀJ over every coordinate (θ, then 3 per segment), and with
 // `delta` (a change of every residual, segment after segment) Jᵀ·delta in `g`.
 Eigen::MatrixXd information(const Shooting& p, const std::vector<double>* delta = nullptr,
@@ -467,12 +484,11 @@ Eigen::MatrixXd information(const Shooting& p, const std::vector<double>* delta 
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
     const auto& seg = p.segs[k];
-    SegmentCost cost(&p.sh, seg);
-    const auto rows = static_cast<std::size_t>(cost.num_residuals());
-    std::vector<double> r(rows), j0(rows * nt), j1(rows * 3), j2(rows * 3);
-    const double* params[3] = {p.theta.data(), p.state[k].data(), seg.has_next ? p.state[k + 1].data() : nullptr};
-    double* jacs[3] = {j0.data(), j1.data(), seg.has_next ? j2.data() : nullptr};
-    cost.Evaluate(params, r.data(), jacs);
+    const SegmentJacobian sj = segment_jacobian(p, k);
+    const std::size_t rows = sj.r.size();
+    const std::vector<double>& j0 = sj.theta;
+    const std::vector<double>& j1 = sj.own_state;
+    const std::vector<double>& j2 = sj.next_state;
     // The columns this segment touches, and where they sit.
     const std::size_t width = nt + (seg.has_next ? 6 : 3);
     Eigen::MatrixXd jl(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(width));
@@ -599,12 +615,12 @@ ShootingJacobian shooting_jacobian(const MeasuredLog& log, const Scenario& prior
   const std::size_t n = out.point.size();
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
     const auto& seg = p.segs[k];
-    SegmentCost cost(&p.sh, seg);
-    const auto rows = static_cast<std::size_t>(cost.num_residuals());
-    std::vector<double> r(rows), j0(rows * nt), j1(rows * 3), j2(rows * 3);
-    const double* params[3] = {p.theta.data(), p.state[k].data(), seg.has_next ? p.state[k + 1].data() : nullptr};
-    double* jacs[3] = {j0.data(), j1.data(), seg.has_next ? j2.data() : nullptr};
-    cost.Evaluate(params, r.data(), jacs);
+    const SegmentJacobian sj = segment_jacobian(p, k);
+    const std::size_t rows = sj.r.size();
+    const std::vector<double>& r = sj.r;
+    const std::vector<double>& j0 = sj.theta;
+    const std::vector<double>& j1 = sj.own_state;
+    const std::vector<double>& j2 = sj.next_state;
     for (std::size_t i = 0; i < rows; ++i) {
       std::vector<double> row(n, 0.0);
       for (std::size_t c = 0; c < nt; ++c) row[c] = j0[i * nt + c];
