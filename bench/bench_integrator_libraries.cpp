@@ -546,13 +546,13 @@ class CountingController : public Controller {
   std::size_t* count_;
 };
 
-/// ros34pw2 as the loop runs it (closed_loop.hpp), counting its Jacobians: Ros34pw2Step
-/// differentiates at the first attempt by the Rosenbrock step after an accepted step (and keeps J
-/// through the rejections); during the floor fallback to bs3 it does not.
+/// ros34pw2 as the loop runs it on the paper's law (closed_loop.hpp: the relay's equivalent
+/// control, sliding_system.hpp), counting its Jacobians: Ros34pw2Step differentiates at the
+/// first attempt after an accepted step and keeps J through the rejections.
 std::size_t g_ros_jacobians = 0;
 template <std::size_t N>
-class CountingRos34pw2 : public ehs::detail::Ros34pw2Method<N> {
-  using Base = ehs::detail::Ros34pw2Method<N>;
+class CountingRos34pw2 : public ehs::detail::Ros34pw2SlidingMethod<N> {
+  using Base = ehs::detail::Ros34pw2SlidingMethod<N>;
 
  public:
   void accepted(bool forced) noexcept {
@@ -563,7 +563,7 @@ class CountingRos34pw2 : public ehs::detail::Ros34pw2Method<N> {
   void attempt(const S& sys, const C& controller, const typename Base::X& x, const typename Base::X& k1, double t,
                double h, double t_new, typename Base::X& xn, typename Base::X& k_new, ehs::ControlSignals& sig_new,
                ehs::ReferenceSample& ref_new, typename Base::X& err) noexcept {
-    if (fresh_ && !this->in_fallback()) {
+    if (fresh_) {
       ++g_ros_jacobians;
       fresh_ = false;
     }
@@ -582,7 +582,8 @@ ehs::SimResult simulate_own(Own m, const PaperLoop& loop, const Ctrl& c, const e
   switch (m) {
     case Own::ros34pw2:
       if (count_jacobians) {
-        return ehs::detail::simulate_continuous_embedded<CountingRos34pw2>(loop.plant, c, loop.reference, cfg, obs);
+        return ehs::detail::simulate_continuous_embedded<CountingRos34pw2, ehs::detail::SlidingSystem>(
+            loop.plant, c, loop.reference, cfg, obs);
       }
       return ehs::simulate_continuous_ros34pw2(loop.plant, c, loop.reference, cfg, obs);
     case Own::bs3:

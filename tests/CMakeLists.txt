@@ -21,6 +21,7 @@ add_executable(ehs_tests
   sim/sim_config_test.cpp
   sim/run_invariants_test.cpp
   sim/closed_loop_test.cpp
+  sim/sliding_system_test.cpp
   sim/integrator_choice_test.cpp
   sim/independent_reference_test.cpp
   sim/uncertainty_test.cpp

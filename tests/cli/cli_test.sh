@@ -83,8 +83,8 @@ expect_bad "unknown mode" "mode" --mode discrete
 expect_bad "unknown integrator" "integrator" --integrator euler
 expect_bad "unknown option" "--frobnicate" --frobnicate
 
-"$ehsctl" run --dt 1e-3 --out "$work/div" >/dev/null 2>"$work/div.err"; rc=$?
-check "a diverging run (dt = 1 ms) exits 3 (got $rc)" test "$rc" -eq 3
+"$ehsctl" run --integrator rk4 --dt 1e-3 --out "$work/div" >/dev/null 2>"$work/div.err"; rc=$?
+check "a diverging run (rk4, dt = 1 ms) exits 3 (got $rc)" test "$rc" -eq 3
 check "a diverging run says when" grep -q "diverged at t = " "$work/div.err"
 check "a diverging run is marked in summary.json" grep -q '"status": "diverged"' "$work/div/summary.json"
 

@@ -94,9 +94,10 @@ def test_metrics_agree_with_the_recorded_series(py_paper):
 
 
 def test_the_window_error_is_the_documented_one(py_paper):
-    # README.md: max |e| over [22, 23] s = 2.1256 mm with the paper's scenario (the default
-    # integrator, ros34pw2), 2.1254 mm with rk4 at dt = 1e-5 s.
-    assert py_paper.metrics["windows"][0]["max_abs_error_m"] * 1e3 == pytest.approx(2.1256, abs=5e-5)
+    # README.md: max |e| over [22, 23] s = 2.1251 mm with the paper's scenario (the default
+    # integrator, ros34pw2 with the relay's equivalent control), 2.1254 mm with rk4 at
+    # dt = 1e-5 s and 2.1251 mm with rk4 at dt = 1e-6 s (docs/reproduction.md).
+    assert py_paper.metrics["windows"][0]["max_abs_error_m"] * 1e3 == pytest.approx(2.1251, abs=5e-5)
 
 
 def test_arrays_own_their_memory(py_paper, ehsctl):

@@ -28,9 +28,11 @@ struct Trace {
   }
 };
 
-/// The paper scenario cut to `duration_s`, without the [22, 23] s window.
+/// The paper scenario cut to `duration_s`, without the [22, 23] s window, on the reference
+/// integrator (rk4 at its dt); a test of a fast path names it.
 Scenario paper_for(double duration_s, bool nn = true) {
   Scenario s = paper_scenario(nn);
+  s.sim.integrator = Integrator::rk4;
   s.sim.duration_s = duration_s;
   s.windows.clear();
   return s;
@@ -63,6 +65,7 @@ TEST(ClosedLoop, RecorderDecimatesToTheOutputInterval) {
 TEST(ClosedLoop, StepRefinementChangesYByLessThanOneMicrometre) {
   // docs/design.md §6: halving dt changes y(t) by well under 1 µm over the 40 s.
   Scenario coarse = paper_scenario(true);
+  coarse.sim.integrator = Integrator::rk4;
   Scenario fine = coarse;
   fine.sim.dt_s = 5e-6;
   const Trace a = run(coarse), b = run(fine);

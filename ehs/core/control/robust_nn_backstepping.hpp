@@ -121,6 +121,26 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   void evaluate(const Measurement& m, const ReferenceSample& ref, const StateVector& xc,
                 StateVector& dxc, ControlSignals& out) const noexcept;
 
+  // ---- the relay of (25), for integrating its sliding stretches (sim/sliding_system.hpp)
+  /// ρ_z: the relay term −ρ_z² z/(ρ_z|z| + ε_z) lies in (−ρ_z, ρ_z).
+  [[nodiscard]] double relay_bound() const noexcept { return c_.rho_z; }
+  /// The band |z| < ρ_z/(2 k_z) around the surface within which the relay is stronger than
+  /// twice (25)'s linear term, k_z |z| [Pa]: where sliding_system.hpp lets the relay take its
+  /// equivalent value (3333 Pa with the paper's gains).
+  [[nodiscard]] double surface_band_pa() const noexcept { return 0.5 * c_.rho_z / c_.k_z; }
+  /// dp_Ld/dr of eq. (18) [Pa·s/m].
+  [[nodiscard]] double virtual_pressure_slope(double r_m_s) const noexcept;
+  /// ṗ_Ld = dp_Ld/dr · ṙ, ṙ = ÿ_d − ÿ + k_e (ẏ_d − ẏ), for the plant's acceleration ÿ at (m, ref)
+  /// [Pa/s]: the rate z = p_L − p_Ld of (16) subtracts from ṗ_L.
+  [[nodiscard]] double virtual_pressure_rate(const Measurement& m, double accel_m_s2,
+                                             const ReferenceSample& ref) const noexcept;
+  /// The relay value φ for which (25) without its linear term gives u_eq:
+  /// φ = u_eq θ_z0(sgn u_eq) − δ̂, with δ̂ as `s` (evaluate() at the same point) had it.
+  [[nodiscard]] double relay_for_input(const ControlSignals& s, double p_L_pa, double u_eq_m) const noexcept;
+  /// u of (25) with the relay term replaced by φ: v = −k_z z + φ + δ̂, u = v/θ_z0(sgn v).
+  /// Writes v and θ_z0 to `s` and returns u.
+  [[nodiscard]] double input_with_relay(ControlSignals& s, double p_L_pa, double phi) const noexcept;
+
   /// Clamp ŵ into [−w̄, w̄] (the identity when the projection is off).
   [[nodiscard]] StateVector project(const StateVector& xc) const noexcept;
 
@@ -249,6 +269,33 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
   out.delta_hat = delta_hat;
   out.w_hat = w_hat;
   out.measurement_ok = true;
+}
+
+inline double RobustNnBackstepping::virtual_pressure_slope(double r_m_s) const noexcept {
+  // d/dr of (18): k_r + ρ_r² (D − r dD/dr)/D², D = ρ_r |r|_ξ + ε_r, d|r|_ξ/dr = r/√(r² + ξ).
+  const double root = std::sqrt(r_m_s * r_m_s + c_.xi);
+  const double den = c_.rho_r * smooth_abs(r_m_s, c_.xi) + c_.eps_r;
+  return c_.k_r + rho_r2_ * (den - c_.rho_r * r_m_s * r_m_s / root) / (den * den);
+}
+
+inline double RobustNnBackstepping::virtual_pressure_rate(const Measurement& m, double accel_m_s2,
+                                                          const ReferenceSample& ref) const noexcept {
+  const double r = (ref.dy_m_s - m.v_m_s) + c_.k_e * (ref.y_m - m.y_m);            // (12)
+  const double r_dot = (ref.ddy_m_s2 - accel_m_s2) + c_.k_e * (ref.dy_m_s - m.v_m_s);
+  return virtual_pressure_slope(r) * r_dot;
+}
+
+inline double RobustNnBackstepping::relay_for_input(const ControlSignals& s, double p_L_pa,
+                                                    double u_eq_m) const noexcept {
+  return u_eq_m * theta_z0_for(u_eq_m, p_L_pa) - s.delta_hat;
+}
+
+inline double RobustNnBackstepping::input_with_relay(ControlSignals& s, double p_L_pa, double phi) const noexcept {
+  const double v = -c_.k_z * s.z_pa + phi + s.delta_hat;  // (25) with φ for the relay term
+  const double theta = theta_z0_for(v, p_L_pa);  // √p_s at v = 0 for the signed law (sgn 0 = 0)
+  s.v = v;
+  s.theta_z0 = theta;
+  return v / theta;
 }
 
 inline RobustNnBackstepping::StateVector RobustNnBackstepping::project(

@@ -123,6 +123,10 @@ class Actuator {
  public:
   static constexpr std::size_t kNumStates = 3;
   using StateVector = std::array<double, kNumStates>;
+  /// u enters p_L's rate alone, affinely in sat(u) on each side of u = 0 (eq. 2), and ÿ does
+  /// not depend on it: what the sliding-mode integration of a relay law rests on
+  /// (sim/sliding_system.hpp).
+  static constexpr bool kSpoolDrivesLoadPressureOnly = true;
   /// y, ẏ, p_L with the scales of their error control: 1 cm, 1 cm/s, 1 bar.
   static constexpr std::array<StateInfo, kNumStates> kStates{
       {{"y", "m", 0.01}, {"y_dot", "m/s", 0.01}, {"p_L", "Pa", 1e5}}};
@@ -167,6 +171,17 @@ class Actuator {
   /// Eqs. (1)-(2) with the external load given [N].
   void derivatives_with_load(const State& x, double u_m, double load_force_n,
                              StateDerivative& dxdt) const noexcept;
+
+  /// Eqs. (1)-(2) as affine in the spool: `at_closed` is dx/dt at sat(u) = 0, and ṗ_L grows
+  /// by gain_open·sat(u), with the gain 4β_e/V_t · C_d ω/√ρ · √(p_s ∓ p_L) of a spool opened
+  /// positive (gain_pos) or negative (gain_neg) [Pa/(s·m)].
+  void spool_affine_rates(double t_s, const StateVector& x, StateVector& at_closed, double& gain_pos,
+                          double& gain_neg) const noexcept {
+    derivatives(t_s, x, 0.0, at_closed);
+    const double k = c_.pressure_gain_pa_m3 * c_.flow_gain;
+    gain_pos = k * pressure_drop_root(c_.supply_pressure_pa, x[2], 1.0, c_.law);
+    gain_neg = k * pressure_drop_root(c_.supply_pressure_pa, x[2], -1.0, c_.law);
+  }
 
   /// Valve load flow Q(sat u, p_L) [m³/s] (docs/design.md §1).
   [[nodiscard]] double valve_flow(double u_m, double p_L_pa) const noexcept {

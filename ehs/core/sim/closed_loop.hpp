@@ -20,6 +20,7 @@
 #include "ehs/core/sim/floor_fallback.hpp"
 #include "ehs/core/sim/rosenbrock_step.hpp"
 #include "ehs/core/sim/sampled_loop.hpp"
+#include "ehs/core/sim/sliding_system.hpp"
 
 namespace ehs {
 
@@ -27,6 +28,11 @@ namespace detail {
 /// ros34pw2 as the loop runs it: bs3 for the forced floor steps, a Rosenbrock probe every 21st.
 template <std::size_t N>
 using Ros34pw2Method = FloorFallback<Ros34pw2Step<N>, Bs3Step<N>, 20>;
+/// ros34pw2 on a relay law's sliding system (sliding_system.hpp): the Rosenbrock step at the
+/// floor too (bs3 there would chatter at the loop's fast poles: 202 044 steps against 45 541
+/// on the paper run), bs3 only for a singular W.
+template <std::size_t N>
+using Ros34pw2SlidingMethod = FloorFallback<Ros34pw2Step<N>, Bs3Step<N>, 0>;
 }  // namespace detail
 
 /// Continuous mode, Dormand-Prince 5(4) with error control (PI rule β = 0.04): 6 evaluations
@@ -52,12 +58,19 @@ SimResult simulate_continuous_bs3(const Plant& plant, const Controller& controll
 /// Continuous mode, the Rosenbrock-W method ROS34PW2 with error control (β = 0.04): the
 /// fastest path on the paper's stiff loop. Each step costs N + 1 evaluations for the Jacobian
 /// and the time derivative, 3 for the stages and 1 at the new point (9 for the paper's loop),
-/// but it is not held to the fast poles' few 1e-5 s.
+/// but it is not held to the fast poles' few 1e-5 s. A relay law (eq. 25) on the paper's plant
+/// has its relay integrated by its equivalent control (sliding_system.hpp); every other loop
+/// is integrated as it is.
 template <class Plant, ContinuousController Controller, Trajectory Traj, class Observer>
 SimResult simulate_continuous_ros34pw2(const Plant& plant, const Controller& controller, const Traj& reference,
                                        const SimConfig& cfg, Observer&& observer) {
-  return detail::simulate_continuous_embedded<detail::Ros34pw2Method>(plant, controller, reference, cfg,
-                                                                      std::forward<Observer>(observer));
+  if constexpr (RelayLaw<Controller> && SpoolDrivesLoadPressure<Plant>) {
+    return detail::simulate_continuous_embedded<detail::Ros34pw2SlidingMethod, detail::SlidingSystem>(
+        plant, controller, reference, cfg, std::forward<Observer>(observer));
+  } else {
+    return detail::simulate_continuous_embedded<detail::Ros34pw2Method>(plant, controller, reference, cfg,
+                                                                        std::forward<Observer>(observer));
+  }
 }
 
 }  // namespace ehs

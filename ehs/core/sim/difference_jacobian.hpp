@@ -32,11 +32,12 @@ class DifferenceJacobian {
   template <class Sys>
   void differentiate(const Sys& sys, const X& x, const X& k1, double t, const X& scale) noexcept {
     const double root_eps = std::sqrt(std::numeric_limits<double>::epsilon());
+    ref_ = sys.reference->sample(t);  // the state columns share t's reference sample
     for (std::size_t j = 0; j < N; ++j) {
       xs_ = x;
       xs_[j] = x[j] + root_eps * std::max(std::abs(x[j]), scale[j]);
       const double dj = xs_[j] - x[j];
-      sys.eval(xs_, f_, t, sig_, ref_);
+      sys.eval_with(xs_, f_, t, ref_, sig_);
       for (std::size_t i = 0; i < N; ++i) jac_[i][j] = (f_[i] - k1[i]) / dj;
     }
     const double t_plus = t + root_eps * std::max(std::abs(t), 1.0);

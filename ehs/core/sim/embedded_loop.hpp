@@ -27,15 +27,18 @@
 
 namespace ehs::detail {
 
-template <template <std::size_t> class Method, class Plant, ContinuousController Controller, Trajectory Traj,
-          class Observer>
+template <template <std::size_t> class Method, template <class, class, class> class System = AugmentedSystem,
+          class Plant, ContinuousController Controller, Trajectory Traj, class Observer>
 SimResult simulate_continuous_embedded(const Plant& plant, const Controller& controller, const Traj& reference,
                                        const SimConfig& cfg, Observer&& observer) {
-  using Sys = AugmentedSystem<Plant, Controller, Traj>;
+  using Sys = System<Plant, Controller, Traj>;
   using X = typename Sys::X;
   constexpr std::size_t kN = Sys::kN;
   using Step = Method<kN>;
-  const Sys sys{&plant, &controller, &reference};
+  Sys sys;
+  sys.plant = &plant;
+  sys.controller = &controller;
+  sys.reference = &reference;
 
   constexpr X scale = Sys::scales();
   X atol{};

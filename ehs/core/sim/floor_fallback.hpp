@@ -17,6 +17,9 @@
 namespace ehs::detail {
 
 /// Primary's attempt(...) returns false when it declines the step; Fallback's is void.
+/// kProbe = 0: no fallback at the floor, the Fallback only for a declined attempt. That is the
+/// policy for a loop whose right-hand side is Lipschitz at the floor (sliding_system.hpp),
+/// where the Primary's L-stable step damps the fast poles and an explicit one would chatter.
 template <class Primary, class Fallback, int kProbe>
 class FloorFallback {
  public:
@@ -35,11 +38,13 @@ class FloorFallback {
   void accepted(bool forced) noexcept {
     primary_.accepted(forced);
     fallback_.accepted(forced);
-    if (!in_fallback_) {
-      in_fallback_ = forced;
-      floor_steps_ = 0;
-    } else if (!forced || ++floor_steps_ >= kProbe) {
-      in_fallback_ = false;
+    if constexpr (kProbe > 0) {
+      if (!in_fallback_) {
+        in_fallback_ = forced;
+        floor_steps_ = 0;
+      } else if (!forced || ++floor_steps_ >= kProbe) {
+        in_fallback_ = false;
+      }
     }
   }
 
