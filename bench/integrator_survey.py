@@ -5,6 +5,7 @@ It measures, never asserts; the table it prints is the evidence behind `integrat
 (docs/performance.md).
 
     python3 bench/integrator_survey.py [EHSCTL] [--scenarios A.toml,B.toml] [--controllers a,b]
+                                       [--integrators rk4,dopri5,bs3,ros34pw2]
 """
 import argparse
 import csv
@@ -33,6 +34,7 @@ def main():
     ap.add_argument("--scenarios", default=",".join(
         f"scenarios/{s}.toml" for s in ["paper", "fast_sine", "scurve_load_step", "rig_servo_valve"]))
     ap.add_argument("--controllers", default=None)
+    ap.add_argument("--integrators", default=",".join(INTEGRATORS))
     args = ap.parse_args()
     if args.controllers:
         controllers = args.controllers.split(",")
@@ -47,7 +49,7 @@ def main():
             for c in controllers:
                 ref_case, ref, _ = run(args.ehsctl, scenario, c, os.path.join(d, "ref"),
                                        "--set", "simulation.integrator=rk4", "--dt", "1e-6")
-                for integ in INTEGRATORS:
+                for integ in args.integrators.split(","):
                     case, y, wall = run(args.ehsctl, scenario, c, os.path.join(d, integ),
                                         "--set", f"simulation.integrator={integ}")
                     n = min(len(y), len(ref))

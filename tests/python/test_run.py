@@ -74,8 +74,8 @@ def test_series_hold_together(py_paper):
 
 def test_metrics_agree_with_the_recorded_series(py_paper):
     r, m = py_paper, py_paper.metrics
-    # The metrics see every integration step, the series every 100th: the series' maximum
-    # can only be smaller, and the largest error is the initial one, y_d(0) − y(0) = 3.5 mm.
+    # The metrics see every integration step and every row: the series' maximum can only be
+    # smaller, and the largest error is the initial one, y_d(0) − y(0) = 3.5 mm.
     assert m["max_abs_error_m"] == np.max(np.abs(r.e)) == abs(r.e[0])
     assert m["max_abs_error_m"] == pytest.approx(3.5e-3, abs=1e-15)
     (w,) = m["windows"]
@@ -88,7 +88,10 @@ def test_metrics_agree_with_the_recorded_series(py_paper):
     e2 = r.e**2
     rms = math.sqrt(np.sum((e2[1:] + e2[:-1]) / 2 * np.diff(r.t)) / 40.0)
     assert m["rms_error_m"] == pytest.approx(rms, rel=1e-4)
-    assert m["samples"] == r.steps + 1 and m["duration_s"] == 40.0
+    # Every accepted step, and every output row a step lands on or (ros34pw2's dense output)
+    # that lies inside a step: steps + 1 ≤ samples ≤ steps + rows, and rows ≤ samples.
+    assert r.steps + 1 <= m["samples"] <= r.steps + len(r.t) and m["samples"] >= len(r.t)
+    assert m["duration_s"] == 40.0
     # Saturated rows: the fraction of time u is outside its limits, within a row's worth.
     assert m["saturation_time_fraction"] == pytest.approx(np.mean(r.u != r.u_sat), abs=2e-3)
 

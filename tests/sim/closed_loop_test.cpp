@@ -4,6 +4,7 @@
 #include <iostream>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -139,16 +140,24 @@ TEST(ClosedLoop, EveryControllerOnEveryFastPathMatchesFineRk4) {
 
 // The fast paths take far fewer steps than the fixed one where the loop is smooth: over the
 // saturated stretch [2, 3] s, fewer than 2000 (dopri5) or 4000 (bs3, a lower order) steps
-// where rk4 takes 1e5. ros34pw2, not held to the fast poles, takes little more than the one
-// step per output time it must take: fewer than 1100.
+// where rk4 takes 1e5. dopri5 and bs3 land on every output time, so take at least one step
+// per output; ros34pw2, not held to the fast poles, steps across them (dense output) and
+// takes fewer than 300 (144 on 2026-12-18). Every path reports the 1000 output times.
 TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
-  for (const auto& [integrator, most] : {std::pair{Integrator::dopri5, 2000u}, std::pair{Integrator::bs3, 4000u},
-                                         std::pair{Integrator::ros34pw2, 1100u}}) {
+  for (const auto& [integrator, fewest, most] :
+       {std::tuple{Integrator::dopri5, 1000u, 2000u}, std::tuple{Integrator::bs3, 1000u, 4000u},
+        std::tuple{Integrator::ros34pw2, 1u, 300u}}) {
     SCOPED_TRACE(std::string(to_string(integrator)));
     Scenario s = paper_for(3.0);
     s.sim.integrator = integrator;
-    std::size_t in_window = 0;
-    auto count = [&in_window](const Sample& x) { in_window += (x.t_s > 2.0 && x.t_s <= 3.0) ? 1u : 0u; };
+    std::size_t steps = 0, outputs = 0, last_step = 0;
+    auto count = [&](const Sample& x) {
+      if (x.t_s <= 2.0 || x.t_s > 3.0) return;
+      outputs += x.at_output ? 1u : 0u;
+      // an interpolated output carries the index of the step it lies in: count each step once
+      if (x.step != last_step) ++steps;
+      last_step = x.step;
+    };
     const Actuator plant(s.plant);
     const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
     const Sinusoid ref(s.reference.params_of<Sinusoid>());
@@ -156,10 +165,11 @@ TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
                      : integrator == Integrator::bs3  ? simulate_continuous_bs3(plant, ctrl, ref, s.sim, count)
                                                       : simulate_continuous_ros34pw2(plant, ctrl, ref, s.sim, count);
     EXPECT_EQ(res.status, SimStatus::ok);
-    EXPECT_GE(in_window, 1000u);  // at least one step per output time
-    EXPECT_LT(in_window, most);
-    RecordProperty(std::string(to_string(integrator)) + "_steps_in_2_3_s", std::to_string(in_window));
-    std::cout << to_string(integrator) << ": " << in_window << " steps in (2, 3] s\n";
+    EXPECT_EQ(outputs, 1000u);
+    EXPECT_GE(steps, fewest);
+    EXPECT_LT(steps, most);
+    RecordProperty(std::string(to_string(integrator)) + "_steps_in_2_3_s", std::to_string(steps));
+    std::cout << to_string(integrator) << ": " << steps << " steps in (2, 3] s\n";
   }
 }
 

@@ -58,9 +58,10 @@ SimResult simulate_continuous_bs3(const Plant& plant, const Controller& controll
 /// Continuous mode, the Rosenbrock-W method ROS34PW2 with error control (β = 0.04): the
 /// fastest path on the paper's stiff loop. Each step costs N + 1 evaluations for the Jacobian
 /// and the time derivative, 3 for the stages and 1 at the new point (9 for the paper's loop),
-/// but it is not held to the fast poles' few 1e-5 s. A relay law (eq. 25) on the paper's plant
-/// has its relay integrated by its equivalent control (sliding_system.hpp); every other loop
-/// is integrated as it is.
+/// but it is not held to the fast poles' few 1e-5 s, and it steps across output times (dense
+/// output, embedded_loop.hpp). A relay law (eq. 25) on the paper's plant has its relay
+/// integrated by its equivalent control (sliding_system.hpp); every other loop is integrated
+/// as it is.
 template <class Plant, ContinuousController Controller, Trajectory Traj, class Observer>
 SimResult simulate_continuous_ros34pw2(const Plant& plant, const Controller& controller, const Traj& reference,
                                        const SimConfig& cfg, Observer&& observer) {

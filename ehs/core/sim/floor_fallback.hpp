@@ -27,6 +27,7 @@ class FloorFallback {
   using X = std::array<double, kStates>;
   static constexpr double kErrorOrder = Primary::kErrorOrder;
   static constexpr double kPiBeta = Primary::kPiBeta;
+  static constexpr bool kDenseOutput = Primary::kDenseOutput;
   /// Forced floor steps taken by the Fallback before the Primary is tried again.
   static constexpr int kFloorProbe = kProbe;
 

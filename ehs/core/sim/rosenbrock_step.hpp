@@ -41,6 +41,9 @@ class Ros34pw2Step {
   static constexpr double kErrorOrder = 3.0;  ///< The estimate (order 2 against 3) goes as h^3.
   /// β of the PI rule, as dopri5's; on the paper run the choice barely matters (docs/performance.md).
   static constexpr double kPiBeta = 0.04;
+  /// Its steps cross output times (embedded_loop.hpp's cubic Hermite, third order as the step):
+  /// on the paper run 39 000 of its steps were the 1 ms output interval itself.
+  static constexpr bool kDenseOutput = true;
 
   // ROS34PW2 (Rang & Angermann 2005, Table 3.1 in this form).
   static constexpr double gamma = 0.435866521508459;
