@@ -113,7 +113,7 @@ TEST(SlidingSystem, ItsSpoolIsTheFineSolutionsChatteringAverage) {
 
 // On the surface (the sliding path's state at 5.1 s, z ≈ 0), the relay's equivalent value
 // holds z: ż = ṗ_L − ṗ_Ld, with ṗ_Ld taken by differencing the law's own p_Ld (eq. 18, not
-// virtual_pressure_rate) along the motion the system gives, is ≈ 0 next to ṗ_L's own size.
+// evaluate_with_relay's) along the motion the system gives, is ≈ 0 next to ṗ_L's own size.
 // The relay law at the same state does not hold it.
 TEST(SlidingSystem, OnTheSurfaceTheEquivalentRelayHoldsZ) {
   const Loop l;

@@ -16,14 +16,6 @@ Errors errors(const RobustNnConfig& c, const ErrorSystemPoint& pt) noexcept {
   return {e, e_dot, e_dot + c.k_e * e};           // (12)
 }
 
-// ∂p_Ld/∂r of (18): k_r + ρ_r² [(ρ_r|r|_ξ + ε_r) − ρ_r r ∂|r|_ξ/∂r] / (ρ_r|r|_ξ + ε_r)²,
-// with ∂|r|_ξ/∂r = r/√(r² + ξ).
-double virtual_pressure_slope(const RobustNnConfig& c, double r) noexcept {
-  const double den = c.rho_r * smooth_abs(r, c.xi) + c.eps_r;
-  const double d_abs = r / std::sqrt(r * r + c.xi);
-  return c.k_r + c.rho_r * c.rho_r * (den - c.rho_r * r * d_abs) / (den * den);
-}
-
 }  // namespace
 
 double lumped_f_r(const ActuatorParams& p, const RobustNnConfig& c, const ErrorSystemPoint& pt) noexcept {
@@ -45,7 +37,7 @@ double virtual_pressure_rate(const Actuator& plant, const RobustNnBackstepping& 
   StateDerivative dx{};
   plant.derivatives(pt.x, pt.u_m, dx);
   const double r_dot = (pt.ref.ddy_m_s2 - dx.dv_m_s2) + c.k_e * e_dot;  // d/dt of (12)
-  return virtual_pressure_slope(c, r) * r_dot;
+  return ctrl.virtual_pressure_slope(r) * r_dot;  // ∂p_Ld/∂r of (18)
 }
 
 double lumped_f_z(const Actuator& plant, const RobustNnBackstepping& ctrl, const ErrorSystemPoint& pt) noexcept {

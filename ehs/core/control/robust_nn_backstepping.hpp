@@ -130,16 +130,19 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   [[nodiscard]] double surface_band_pa() const noexcept { return 0.5 * c_.rho_z / c_.k_z; }
   /// dp_Ld/dr of eq. (18) [Pa·s/m].
   [[nodiscard]] double virtual_pressure_slope(double r_m_s) const noexcept;
-  /// ṗ_Ld = dp_Ld/dr · ṙ, ṙ = ÿ_d − ÿ + k_e (ẏ_d − ẏ), for the plant's acceleration ÿ at (m, ref)
-  /// [Pa/s]: the rate z = p_L − p_Ld of (16) subtracts from ṗ_L.
-  [[nodiscard]] double virtual_pressure_rate(const Measurement& m, double accel_m_s2,
-                                             const ReferenceSample& ref) const noexcept;
-  /// The relay value φ for which (25) without its linear term gives u_eq:
-  /// φ = u_eq θ_z0(sgn u_eq) − δ̂, with δ̂ as `s` (evaluate() at the same point) had it.
-  [[nodiscard]] double relay_for_input(const ControlSignals& s, double p_L_pa, double u_eq_m) const noexcept;
-  /// u of (25) with the relay term replaced by φ: v = −k_z z + φ + δ̂, u = v/θ_z0(sgn v).
-  /// Writes v and θ_z0 to `s` and returns u.
-  [[nodiscard]] double input_with_relay(ControlSignals& s, double p_L_pa, double phi) const noexcept;
+
+  /// What (25)'s relay term is chosen from (sliding_system.hpp): z, ṗ_Ld (for the plant's
+  /// acceleration), θ_z0 for v > 0 and v < 0, and δ̂ at the point.
+  struct RelayPoint {
+    double z_pa, p_Ld_rate_pa_s, theta_pos, theta_neg, delta_hat;
+  };
+  /// evaluate() with the relay term of (25) replaced by φ = relay(RelayPoint): v = −k_z z + φ + δ̂,
+  /// u = v/θ_z0(sgn v). ṗ_Ld = dp_Ld/dr · ṙ, ṙ = ÿ_d − ÿ + k_e (ẏ_d − ẏ), for the plant's
+  /// acceleration ÿ = accel. With non-finite inputs, as evaluate().
+  template <class Relay>
+  void evaluate_with_relay(const Measurement& m, const ReferenceSample& ref, const StateVector& xc,
+                           StateVector& dxc, ControlSignals& out, double accel_m_s2,
+                           const Relay& relay) const noexcept;
 
   /// Clamp ŵ into [−w̄, w̄] (the identity when the projection is off).
   [[nodiscard]] StateVector project(const StateVector& xc) const noexcept;
@@ -273,29 +276,54 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
 
 inline double RobustNnBackstepping::virtual_pressure_slope(double r_m_s) const noexcept {
   // d/dr of (18): k_r + ρ_r² (D − r dD/dr)/D², D = ρ_r |r|_ξ + ε_r, d|r|_ξ/dr = r/√(r² + ξ).
-  const double root = std::sqrt(r_m_s * r_m_s + c_.xi);
-  const double den = c_.rho_r * smooth_abs(r_m_s, c_.xi) + c_.eps_r;
-  return c_.k_r + rho_r2_ * (den - c_.rho_r * r_m_s * r_m_s / root) / (den * den);
+  // |r|_ξ = r²/(√(r² + ξ) + √ξ), as in virtual_pressure: no cancellation, one root.
+  const double r2 = r_m_s * r_m_s;
+  const double root = std::sqrt(r2 + c_.xi);
+  const double den = c_.rho_r * r2 / (root + sqrt_xi_) + c_.eps_r;
+  return c_.k_r + rho_r2_ * (den - c_.rho_r * r2 / root) / (den * den);
 }
 
-inline double RobustNnBackstepping::virtual_pressure_rate(const Measurement& m, double accel_m_s2,
-                                                          const ReferenceSample& ref) const noexcept {
-  const double r = (ref.dy_m_s - m.v_m_s) + c_.k_e * (ref.y_m - m.y_m);            // (12)
-  const double r_dot = (ref.ddy_m_s2 - accel_m_s2) + c_.k_e * (ref.dy_m_s - m.v_m_s);
-  return virtual_pressure_slope(r) * r_dot;
-}
-
-inline double RobustNnBackstepping::relay_for_input(const ControlSignals& s, double p_L_pa,
-                                                    double u_eq_m) const noexcept {
-  return u_eq_m * theta_z0_for(u_eq_m, p_L_pa) - s.delta_hat;
-}
-
-inline double RobustNnBackstepping::input_with_relay(ControlSignals& s, double p_L_pa, double phi) const noexcept {
-  const double v = -c_.k_z * s.z_pa + phi + s.delta_hat;  // (25) with φ for the relay term
-  const double theta = theta_z0_for(v, p_L_pa);  // √p_s at v = 0 for the signed law (sgn 0 = 0)
-  s.v = v;
-  s.theta_z0 = theta;
-  return v / theta;
+template <class Relay>
+inline void RobustNnBackstepping::evaluate_with_relay(const Measurement& m, const ReferenceSample& ref,
+                                                      const StateVector& xc, StateVector& dxc, ControlSignals& out,
+                                                      double accel_m_s2, const Relay& relay) const noexcept {
+  if (!is_finite(m) || !is_finite(ref) || !std::isfinite(xc[0])) {
+    evaluate(m, ref, xc, dxc, out);  // u = 0, held
+    return;
+  }
+  const double w_hat = xc[0];
+  const double e = ref.y_m - m.y_m;                      // (11)
+  const double e_dot = ref.dy_m_s - m.v_m_s;
+  const double r = e_dot + c_.k_e * e;                   // (12)
+  const double p_Ld = virtual_pressure(r);               // (18)
+  const double z = m.p_L_pa - p_Ld;                      // (16)
+  double sigma = 0.0;
+  double delta_hat = 0.0;
+  if (c_.nn_enabled) {
+    sigma = activation(z);
+    delta_hat = w_hat * sigma;                           // (26)
+    dxc[0] = weight_rate(w_hat, sigma, z);               // (27)
+  } else {
+    dxc[0] = 0.0;
+  }
+  const double r_dot = (ref.ddy_m_s2 - accel_m_s2) + c_.k_e * e_dot;
+  const double th_pos = theta_z0_for(1.0, m.p_L_pa);
+  const double th_neg = theta_z0_for(-1.0, m.p_L_pa);
+  const double phi = relay(RelayPoint{z, virtual_pressure_slope(r) * r_dot, th_pos, th_neg, delta_hat});
+  const double v = -c_.k_z * z + phi + delta_hat;        // (25) with φ for the relay term
+  const bool signed_law = valve_law_ == ValveLaw::signed_load_pressure;
+  const double th0 = v < 0.0 ? th_neg : (v > 0.0 || !signed_law ? th_pos : sqrt_p_s_);
+  out.u_m = v / th0;
+  out.e_m = e;
+  out.r_m_s = r;
+  out.p_Ld_pa = p_Ld;
+  out.z_pa = z;
+  out.v = v;
+  out.theta_z0 = th0;
+  out.sigma = sigma;
+  out.delta_hat = delta_hat;
+  out.w_hat = w_hat;
+  out.measurement_ok = true;
 }
 
 inline RobustNnBackstepping::StateVector RobustNnBackstepping::project(

@@ -14,7 +14,7 @@
 /// What this system does instead (Utkin's equivalent control; Filippov's solution of the
 /// relay's limit ε_z → 0). At every evaluation, with the law's signals at the state:
 ///   1. the plant's acceleration ÿ (independent of u) gives ṗ_Ld (the law's
-///      virtual_pressure_rate), and ṗ_L is affine in sat(u) on each side of u = 0 (eq. 2,
+///      evaluate_with_relay), and ṗ_L is affine in sat(u) on each side of u = 0 (eq. 2,
 ///      Actuator::spool_affine_rates), so the u_eq with ṗ_L(u_eq) = ṗ_Ld, i.e. ż = 0, is one
 ///      division;
 ///   2. φ = the relay value for which (25) without its linear term −k_z z gives u_eq (±∞
@@ -33,9 +33,9 @@
 /// The price is inside the band: there the exact loop reaches z = 0 with the relay's whole
 /// authority, and this one partly by the linear term. Against rk4 at dt = 1e-6 on the paper
 /// run it moves y by 0.014 µm, and it averages the fine solution's chattering spool to 0.1 %
-/// (docs/performance.md, "The sliding stretches"). The law gives its ṗ_Ld, its band, the relay
-/// for a u and (25) for a relay value; the plant declares that u enters only p_L's rate
-/// (Actuator::kSpoolDrivesLoadPressureOnly).
+/// (docs/performance.md, "The sliding stretches"). The law evaluates (25) with the relay value
+/// this system chooses from its z, ṗ_Ld, θ_z0 and δ̂; the plant declares that u enters only
+/// p_L's rate (Actuator::kSpoolDrivesLoadPressureOnly).
 
 #include <algorithm>
 #include <array>
@@ -49,16 +49,14 @@
 
 namespace ehs {
 
-/// A law with eq. (25)'s relay structure (robust_nn_backstepping.hpp documents the calls).
+/// A law with eq. (25)'s relay structure (robust_nn_backstepping.hpp documents the calls:
+/// relay_bound, surface_band_pa, and evaluate_with_relay with its RelayPoint).
 template <class C>
 concept RelayLaw = ContinuousController<C> &&
-                   requires(const C& c, const Measurement& m, const ReferenceSample& ref, ControlSignals& s,
-                            double x) {
+                   requires(const C& c) {
                      { c.relay_bound() } noexcept -> std::same_as<double>;
                      { c.surface_band_pa() } noexcept -> std::same_as<double>;
-                     { c.virtual_pressure_rate(m, x, ref) } noexcept -> std::same_as<double>;
-                     { c.relay_for_input(s, x, x) } noexcept -> std::same_as<double>;
-                     { c.input_with_relay(s, x, x) } noexcept -> std::same_as<double>;
+                     typename C::RelayPoint;
                    };
 
 /// A plant whose spool drives p_L's rate alone (Actuator::kSpoolDrivesLoadPressureOnly).
@@ -96,14 +94,34 @@ struct SlidingSystem : AugmentedSystem<Plant, Controller, Traj> {
     const typename Plant::StateVector xp{x[0], x[1], x[2]};
     const auto xc = Base::template slice<kPlantStates>(x, std::make_index_sequence<Controller::kNumStates>{});
     typename Controller::StateVector dxc{};
-    const Measurement m = pl.measure(xp);
-    law.evaluate(m, ref, xc, dxc, sig);
+    // ṗ_L = f0 + gain·sat(u), eq. (2) as Actuator::spool_affine_rates splits it.
     typename Plant::StateVector dxp;
+    double gain_pos = 0.0, gain_neg = 0.0;
+    pl.spool_affine_rates(t, xp, dxp, gain_pos, gain_neg);
+    const auto& spool = pl.params().spool;
+    const double bound = law.relay_bound();
+    const double band = law.surface_band_pa();
+    const auto relay = [&](const typename Controller::RelayPoint& q) noexcept {
+      // 1. u_eq with ṗ_L = ṗ_Ld (the gain of the side u opens); 2. its relay value (±∞ where
+      //    no spool within its travel gives it) ...
+      const double need = q.p_Ld_rate_pa_s - dxp[2];
+      const double gain = need >= 0.0 ? gain_pos : gain_neg;
+      double phi = need >= 0.0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+      if (gain > 0.0) {
+        const double u_eq = need / gain;
+        if (u_eq >= spool.lower_m && u_eq <= spool.upper_m) {
+          phi = u_eq * (u_eq < 0.0 ? q.theta_neg : q.theta_pos) - q.delta_hat;
+        }
+      }
+      // ... within what the relay can give at this z: all of [−ρ_z, ρ_z] on the surface, only
+      // its saturated value −ρ_z sgn z once |z| ≥ the band, a window narrowing linearly between.
+      const double closing = std::min(1.0, std::abs(q.z_pa) / band);
+      const double lo = q.z_pa < 0.0 ? bound * (2.0 * closing - 1.0) : -bound;
+      const double hi = q.z_pa > 0.0 ? bound * (1.0 - 2.0 * closing) : bound;
+      return std::clamp(phi, lo, hi);
+    };
+    law.evaluate_with_relay(pl.measure(xp), ref, xc, dxc, sig, dxp[1], relay);  // 3.
     if (sig.measurement_ok) {
-      // ṗ_L = f0 + gain·sat(u): eq. (2) as Actuator::spool_affine_rates splits it.
-      double gain_pos = 0.0, gain_neg = 0.0;
-      pl.spool_affine_rates(t, xp, dxp, gain_pos, gain_neg);
-      sig.u_m = equivalent_input(pl, law, dxp, gain_pos, gain_neg, m, ref, sig);
       const double x_v = pl.sat(sig.u_m);
       dxp[2] += (x_v < 0.0 ? gain_neg : gain_pos) * x_v;
     } else {
@@ -111,32 +129,6 @@ struct SlidingSystem : AugmentedSystem<Plant, Controller, Traj> {
     }
     Base::template put<0>(dxdt, dxp, std::make_index_sequence<kPlantStates>{});
     Base::template put<kPlantStates>(dxdt, dxc, std::make_index_sequence<Controller::kNumStates>{});
-  }
-
-  // Steps 1-3 of the file's comment; `sig` holds evaluate()'s signals at the point.
-  // f0: dx/dt at sat(u) = 0.
-  static double equivalent_input(const Plant& pl, const Controller& law, const typename Plant::StateVector& f0,
-                                 double gain_pos, double gain_neg, const Measurement& m, const ReferenceSample& ref,
-                                 ControlSignals& sig) noexcept {
-    // 1. ṗ_L = f0 + gain·sat(u) (the gain of the side u opens): u_eq for ṗ_L = ṗ_Ld.
-    const double need = law.virtual_pressure_rate(m, f0[1], ref) - f0[2];
-    const double gain = need >= 0.0 ? gain_pos : gain_neg;
-    const double bound = law.relay_bound();
-    const auto& spool = pl.params().spool;
-    // 2. The relay value that gives u_eq (±∞ where no spool within its travel can), ...
-    double phi = need >= 0.0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
-    if (gain > 0.0) {
-      const double u_eq = need / gain;
-      if (u_eq >= spool.lower_m && u_eq <= spool.upper_m) phi = law.relay_for_input(sig, m.p_L_pa, u_eq);
-    }
-    // ... within what the relay can give at this z: all of [−ρ_z, ρ_z] on the surface, and
-    // only its saturated value −ρ_z sgn z once |z| ≥ the law's band (the relay's own value
-    // there, to ε_z/(ρ_z |z|)), narrowing linearly in between so that u is continuous in z.
-    const double closing = std::min(1.0, std::abs(sig.z_pa) / law.surface_band_pa());
-    const double lo = sig.z_pa < 0.0 ? bound * (2.0 * closing - 1.0) : -bound;
-    const double hi = sig.z_pa > 0.0 ? bound * (1.0 - 2.0 * closing) : bound;
-    phi = std::clamp(phi, lo, hi);
-    return law.input_with_relay(sig, m.p_L_pa, phi);  // 3.
   }
 };
 
