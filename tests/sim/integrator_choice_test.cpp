@@ -34,13 +34,8 @@ TEST(IntegratorChoice, ANamedIntegratorIsKept) {
 TEST(IntegratorChoice, AutoPerPlantAndController) {
   // The measured choice (docs/performance.md, "The default integrator").
   const ActuatorParams paper{};
-  EXPECT_EQ(resolve_integrator(Integrator::automatic, paper, ControllerType::of<RobustNnBackstepping>()),
-            Integrator::ros34pw2);
-  EXPECT_EQ(resolve_integrator(Integrator::automatic, paper, ControllerType::of<RobustBackstepping>()),
-            Integrator::ros34pw2);
-  for (const ControllerType smooth : {ControllerType::of<Pid>(), ControllerType::of<Backstepping>(),
-                                      ControllerType::of<AuxBackstepping>()}) {
-    EXPECT_EQ(resolve_integrator(Integrator::automatic, paper, smooth), Integrator::dopri5) << smooth.name();
+  for (const ControllerType c : kAllControllers) {
+    EXPECT_EQ(resolve_integrator(Integrator::automatic, paper, c), Integrator::ros34pw2) << c.name();
   }
   ActuatorParams rig = paper;
   rig.valve_dynamics = ValveDynamics::second_order;

@@ -99,7 +99,6 @@ struct ControllerInfo {
   std::span<const std::string_view> sections;  ///< The scenario sections of its gains.
   std::span<const StateInfo> states;           ///< Its law's continuous states.
   bool uses_nominal_plant = false;
-  bool stiff_loop = false;  ///< The entry's kStiffLoop (registry.hpp).
 };
 
 namespace detail {
@@ -112,20 +111,10 @@ struct EntrySections {
   static constexpr auto value = of(typename Entry::Configs{});
 };
 
-template <class Entry>
-constexpr bool stiff_loop() noexcept {
-  if constexpr (requires { Entry::kStiffLoop; }) {
-    return Entry::kStiffLoop;
-  } else {
-    return false;
-  }
-}
-
 template <class... Es>
 constexpr std::array<ControllerInfo, sizeof...(Es)> make_infos(TypeList<Es...> /*registry*/) noexcept {
   return {ControllerInfo{Es::kName, Es::kDescription, std::span<const std::string_view>(EntrySections<Es>::value),
-                         std::span<const StateInfo>(LawOf<Es>::kStates), Es::kUsesNominalPlant,
-                         stiff_loop<Es>()}...};
+                         std::span<const StateInfo>(LawOf<Es>::kStates), Es::kUsesNominalPlant}...};
 }
 }  // namespace detail
 

@@ -10,9 +10,6 @@
 ///   kUsesNominalPlant          whether its law uses the nominal plant's parameters
 ///   make(setup)                the law, from setup.config<C>() and setup.nominal()
 ///   check_sample_time(...)     optional: what sampled mode's period T_s requires of it
-///   kStiffLoop                 optional, false if absent: the law makes the closed loop stiff
-///                              (a high-gain relay term), so `integrator = "auto"` takes the
-///                              L-stable ros34pw2 for it (integrator_choice.hpp)
 ///
 /// and of its law (the type make() returns): kStates (name, unit and error scale of each
 /// continuous state), evaluate(), project() and the SampledController update().

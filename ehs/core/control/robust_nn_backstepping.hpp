@@ -81,9 +81,6 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
       "eqs. (26)-(27)";
   using Configs = TypeList<RobustNnConfig>;
   static constexpr bool kUsesNominalPlant = true;  ///< p_s and the valve law, unless overridden
-  /// Eq. (25)'s ρ_z² z/(ρ_z |z| + ε_z) is a relay with a boundary layer of ε_z/ρ_z: where it
-  /// slides, the closed loop is stiff.
-  static constexpr bool kStiffLoop = true;
   /// ŵ, which reaches about 8 m·√Pa on the paper run.
   static constexpr std::array<StateInfo, 1> kStates{{{"w_hat", "m·√Pa", 1.0}}};
   template <class Setup>
@@ -171,7 +168,6 @@ struct RobustBackstepping {
       "the paper's robust backstepping without the NN term (its \"without NN\" case)";
   using Configs = TypeList<RobustNnConfig>;
   static constexpr bool kUsesNominalPlant = true;
-  static constexpr bool kStiffLoop = true;  ///< the same relay, eq. (25)
   template <class Setup>
   static RobustNnBackstepping make(const Setup& setup) {
     RobustNnConfig c = setup.template config<RobustNnConfig>();

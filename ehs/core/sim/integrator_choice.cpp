@@ -6,8 +6,8 @@ namespace ehs {
 
 Integrator resolve_integrator(Integrator requested, const ActuatorParams& plant, ControllerType controller) noexcept {
   if (requested != Integrator::automatic) return requested;
-  if (!plant.is_paper_plant()) return Integrator::dopri5;
-  return controller.info().stiff_loop ? Integrator::ros34pw2 : Integrator::dopri5;
+  (void)controller;  // the same choice for every law (integrator_choice.hpp)
+  return plant.is_paper_plant() ? Integrator::ros34pw2 : Integrator::dopri5;
 }
 
 Integrator ran_integrator(const Scenario& scenario) noexcept {

@@ -4,12 +4,12 @@
 /// measured on every shipped scenario and controller by bench/integrator_survey.py
 /// (docs/performance.md, "The default integrator"):
 ///
-/// - the paper's plant under a law with a stiff loop (ControllerInfo::stiff_loop: the relay
-///   of eq. (25)): ros34pw2, whose L-stable steps are not held to the loop's fast poles
-///   (paper run: 180 788 steps, 0.95 µm, against dopri5's 624 047);
-/// - the paper's plant under a smooth law (pid, backstepping, aux_backstepping): dopri5,
-///   within 0.011 µm and as fast as ros34pw2 or faster (ros34pw2's 9 evaluations a step buy
-///   nothing without fast poles);
+/// - the paper's plant, whatever the law: ros34pw2, whose L-stable steps are not held to the
+///   loop's fast poles and cross output times (dense output), with the relay of eq. (25)
+///   integrated by its equivalent control for the paper's laws (sliding_system.hpp). Paper
+///   run: 12 979 steps, 0.011 µm, against dopri5's 624 047. On the smooth laws (pid,
+///   backstepping, aux_backstepping) it takes 1 807-12 859 steps against dopri5's
+///   21 924-104 056, within 0.084 µm, and 40 Monte Carlo runs 2.4-3.7× faster;
 /// - the rig's plant (RigActuator): dopri5, whatever the law. ros34pw2's error estimate is
 ///   not to be trusted on its C⁰/C¹ spool clamp, orifice transition and contact (10.4 µm
 ///   with F_S = F_C against dopri5's 0.025 µm, docs/fidelity.md).
