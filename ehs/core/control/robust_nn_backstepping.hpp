@@ -148,6 +148,16 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   [[nodiscard]] double w_hat() const noexcept { return states()[0]; }
 
  private:
+  /// (11), (12), (18), (16), (26) and (27) at a point with finite inputs: what (25) is formed
+  /// from, by evaluate() and evaluate_with_relay(). Writes dŵ/dt to dxc.
+  struct Errors {
+    double e, e_dot, r, p_Ld, z, sigma, delta_hat;
+  };
+  [[nodiscard]] Errors errors(const Measurement& m, const ReferenceSample& ref, double w_hat,
+                              StateVector& dxc) const noexcept;
+  /// The signals of a valid evaluation, with (25)'s v, θ_z0 and u.
+  void record(const Errors& q, double w_hat, double v, double theta, double u, ControlSignals& out) const noexcept;
+
   RobustNnConfig c_;
   double supply_pressure_pa_ = 0.0;
   ValveLaw valve_law_ = ValveLaw::signed_load_pressure;
@@ -217,6 +227,39 @@ inline double RobustNnBackstepping::theta_z0_for(double v, double p_L_pa) const 
   return floored_pressure_drop_root(supply_pressure_pa_, p_L_pa, sgn(v), valve_law_, c_.theta_floor_pa);
 }
 
+inline RobustNnBackstepping::Errors RobustNnBackstepping::errors(const Measurement& m, const ReferenceSample& ref,
+                                                                 double w_hat, StateVector& dxc) const noexcept {
+  Errors q{};
+  q.e = ref.y_m - m.y_m;                                 // (11)
+  q.e_dot = ref.dy_m_s - m.v_m_s;
+  q.r = q.e_dot + c_.k_e * q.e;                          // (12)
+  q.p_Ld = virtual_pressure(q.r);                        // (18)
+  q.z = m.p_L_pa - q.p_Ld;                               // (16)
+  if (c_.nn_enabled) {
+    q.sigma = activation(q.z);
+    q.delta_hat = w_hat * q.sigma;                       // (26)
+    dxc[0] = weight_rate(w_hat, q.sigma, q.z);           // (27)
+  } else {
+    dxc[0] = 0.0;
+  }
+  return q;
+}
+
+inline void RobustNnBackstepping::record(const Errors& q, double w_hat, double v, double theta, double u,
+                                         ControlSignals& out) const noexcept {
+  out.u_m = u;
+  out.e_m = q.e;
+  out.r_m_s = q.r;
+  out.p_Ld_pa = q.p_Ld;
+  out.z_pa = q.z;
+  out.v = v;
+  out.theta_z0 = theta;
+  out.sigma = q.sigma;
+  out.delta_hat = q.delta_hat;
+  out.w_hat = w_hat;
+  out.measurement_ok = true;
+}
+
 inline void RobustNnBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref,
                                     const StateVector& xc, StateVector& dxc,
                                     ControlSignals& out) const noexcept {
@@ -228,20 +271,7 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
     return;
   }
   const double w_hat = xc[0];
-  const double e = ref.y_m - m.y_m;                      // (11)
-  const double e_dot = ref.dy_m_s - m.v_m_s;
-  const double r = e_dot + c_.k_e * e;                   // (12)
-  const double p_Ld = virtual_pressure(r);               // (18)
-  const double z = m.p_L_pa - p_Ld;                      // (16)
-  double sigma = 0.0;
-  double delta_hat = 0.0;
-  if (c_.nn_enabled) {
-    sigma = activation(z);
-    delta_hat = w_hat * sigma;                           // (26)
-    dxc[0] = weight_rate(w_hat, sigma, z);               // (27)
-  } else {
-    dxc[0] = 0.0;
-  }
+  const Errors q = errors(m, ref, w_hat, dxc);
   // (25), ordered for latency: the loop's stages depend on each other, so what counts is the
   // chain from the state to u. θ_z0 for v > 0 and for v < 0 (docs/design.md §2) and their
   // reciprocals depend on p_L alone, and the robust bracket on z alone: all of them are
@@ -253,21 +283,11 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
   const double th_neg = theta_z0_for(-1.0, m.p_L_pa);
   const double inv_th_pos = 1.0 / th_pos;
   const double inv_th_neg = 1.0 / th_neg;
-  const double v = robust_term(z) + delta_hat;             // (25), the bracket
+  const double v = robust_term(q.z) + q.delta_hat;         // (25), the bracket
   const bool v_neg = v < 0.0;
   const bool v_pos = v > 0.0 || !signed_law;  // v = 0, signed law: θ_z0 = √p_s (sgn 0 = 0)
   const double th0 = v_neg ? th_neg : (v_pos ? th_pos : sqrt_p_s_);
-  out.u_m = v * (v_neg ? inv_th_neg : (v_pos ? inv_th_pos : inv_sqrt_p_s_));  // (25): u = v/θ_z0
-  out.e_m = e;
-  out.r_m_s = r;
-  out.p_Ld_pa = p_Ld;
-  out.z_pa = z;
-  out.v = v;
-  out.theta_z0 = th0;
-  out.sigma = sigma;
-  out.delta_hat = delta_hat;
-  out.w_hat = w_hat;
-  out.measurement_ok = true;
+  record(q, w_hat, v, th0, v * (v_neg ? inv_th_neg : (v_pos ? inv_th_pos : inv_sqrt_p_s_)), out);  // u = v/θ_z0
 }
 
 inline double RobustNnBackstepping::virtual_pressure_slope(double r_m_s) const noexcept {
@@ -288,38 +308,15 @@ inline void RobustNnBackstepping::evaluate_with_relay(const Measurement& m, cons
     return;
   }
   const double w_hat = xc[0];
-  const double e = ref.y_m - m.y_m;                      // (11)
-  const double e_dot = ref.dy_m_s - m.v_m_s;
-  const double r = e_dot + c_.k_e * e;                   // (12)
-  const double p_Ld = virtual_pressure(r);               // (18)
-  const double z = m.p_L_pa - p_Ld;                      // (16)
-  double sigma = 0.0;
-  double delta_hat = 0.0;
-  if (c_.nn_enabled) {
-    sigma = activation(z);
-    delta_hat = w_hat * sigma;                           // (26)
-    dxc[0] = weight_rate(w_hat, sigma, z);               // (27)
-  } else {
-    dxc[0] = 0.0;
-  }
-  const double r_dot = (ref.ddy_m_s2 - accel_m_s2) + c_.k_e * e_dot;
+  const Errors q = errors(m, ref, w_hat, dxc);
+  const double r_dot = (ref.ddy_m_s2 - accel_m_s2) + c_.k_e * q.e_dot;
   const double th_pos = theta_z0_for(1.0, m.p_L_pa);
   const double th_neg = theta_z0_for(-1.0, m.p_L_pa);
-  const double phi = relay(RelayPoint{z, virtual_pressure_slope(r) * r_dot, th_pos, th_neg, delta_hat});
-  const double v = -c_.k_z * z + phi + delta_hat;        // (25) with φ for the relay term
+  const double phi = relay(RelayPoint{q.z, virtual_pressure_slope(q.r) * r_dot, th_pos, th_neg, q.delta_hat});
+  const double v = -c_.k_z * q.z + phi + q.delta_hat;    // (25) with φ for the relay term
   const bool signed_law = valve_law_ == ValveLaw::signed_load_pressure;
   const double th0 = v < 0.0 ? th_neg : (v > 0.0 || !signed_law ? th_pos : sqrt_p_s_);
-  out.u_m = v / th0;
-  out.e_m = e;
-  out.r_m_s = r;
-  out.p_Ld_pa = p_Ld;
-  out.z_pa = z;
-  out.v = v;
-  out.theta_z0 = th0;
-  out.sigma = sigma;
-  out.delta_hat = delta_hat;
-  out.w_hat = w_hat;
-  out.measurement_ok = true;
+  record(q, w_hat, v, th0, v / th0, out);
 }
 
 inline RobustNnBackstepping::StateVector RobustNnBackstepping::project(
