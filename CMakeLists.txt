@@ -92,6 +92,18 @@ if(EHS_BUILD_APPS)
   ehs_set_warnings(ehs_fit)
   set_target_properties(ehs_fit PROPERTIES EXPORT_NAME fit)
 
+  # ---------------------------------------------------------------- ehs::tune
+  # Gain tuning (ehs/tune, `ehsctl tune`). The only library that links NLopt.
+  find_package(NLopt 2.6 REQUIRED)
+  file(GLOB EHS_TUNE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ehs/tune/*.cpp)
+  add_library(ehs_tune ${EHS_TUNE_SOURCES})
+  add_library(ehs::tune ALIAS ehs_tune)
+  target_link_libraries(ehs_tune PUBLIC ehs::core ehs::io
+                        PRIVATE NLopt::nlopt fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+  target_compile_definitions(ehs_tune PRIVATE EHS_VERSION="${PROJECT_VERSION}")
+  ehs_set_warnings(ehs_tune)
+  set_target_properties(ehs_tune PROPERTIES EXPORT_NAME tune)
+
   add_executable(ehsctl
     apps/ehsctl/main.cpp
     apps/ehsctl/scenario_options.cpp
@@ -107,8 +119,9 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_fmu.cpp
     apps/ehsctl/cmd_identify.cpp
     apps/ehsctl/cmd_excite.cpp
+    apps/ehsctl/cmd_tune.cpp
   )
-  target_link_libraries(ehsctl PRIVATE ehs::fit ehs::io ehs::core ehs::fmi CLI11::CLI11 fmt::fmt)
+  target_link_libraries(ehsctl PRIVATE ehs::fit ehs::tune ehs::io ehs::core ehs::fmi CLI11::CLI11 fmt::fmt)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehsctl)
 

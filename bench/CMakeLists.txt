@@ -46,3 +46,10 @@ else()
   message(STATUS "SUNDIALS (cvode, arkode, nvecserial, sunlinsoldense, sunmatrixdense) not found: "
                  "bench/ehs_integrator_libraries is not built (Debian: apt-get install libsundials-dev)")
 endif()
+
+# ehsctl tune's cost: 400 candidates of the paper scenario (docs/tuning.md).
+if(TARGET ehs::tune)
+  add_executable(ehs_bench_tune bench_tune.cpp)
+  target_link_libraries(ehs_bench_tune PRIVATE ehs::tune ehs::core benchmark::benchmark)
+  ehs_set_warnings(ehs_bench_tune)
+endif()

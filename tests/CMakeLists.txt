@@ -152,6 +152,20 @@ if(TARGET ehs_c)
   add_test(NAME fmi.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fmi/fmu_cli_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
 endif()
 
+if(TARGET ehs::tune)
+  # Tuning (ehs/tune): expressions by hand, the gain space's maps and refusals, the search
+  # against a brute-force grid, and its determinism across thread counts.
+  add_executable(ehs_tune_tests tune/tune_test.cpp)
+  target_link_libraries(ehs_tune_tests PRIVATE ehs::tune ehs::core GTest::gtest_main)
+  ehs_set_warnings(ehs_tune_tests)
+  gtest_discover_tests(ehs_tune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+  # tune as a user runs it: every malformed request refused with exit 2 and nothing written;
+  # a small tuning end to end, the same on one and two threads, its tuned.toml run.
+  add_test(NAME cli.tune COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_test.sh $<TARGET_FILE:ehsctl>)
+  set_tests_properties(cli.tune PROPERTIES TIMEOUT 600)
+endif()
+
 if(TARGET ehs::fit)
   # Identification (ehs/fit): recovery from synthetic logs, the Jacobian, the covariance,
   # and the log reader's refusals.

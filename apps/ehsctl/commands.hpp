@@ -17,7 +17,7 @@ enum ExitCode : int {
   kOk = 0,
   kFailure = 1,    ///< I/O or internal failure.
   kBadInput = 2,   ///< Invalid option, value or scenario.
-  kDiverged = 3,   ///< The simulation diverged (outputs say so).
+  kDiverged = 3,   ///< The simulation diverged, or tune found no feasible gains (outputs say so).
 };
 
 using Command = std::function<int()>;
@@ -33,6 +33,7 @@ Command add_compare_command(CLI::App& app);
 Command add_fmu_command(CLI::App& app);
 Command add_identify_command(CLI::App& app);
 Command add_excite_command(CLI::App& app);
+Command add_tune_command(CLI::App& app);
 
 /// Prints "ehsctl COMMAND: case NAME: the simulation diverged at t = ... (state)" to stderr.
 void print_divergence(const std::string& command, const ehs::io::CaseSummary& c);

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   const ehsctl::Command fmu = ehsctl::add_fmu_command(app);
   const ehsctl::Command identify = ehsctl::add_identify_command(app);
   const ehsctl::Command excite = ehsctl::add_excite_command(app);
+  const ehsctl::Command tune = ehsctl::add_tune_command(app);
 
   try {
     app.parse(argc, argv);
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
     // With no known subcommand, say which word was not one.
     const bool has_word = argc > 1 && argv[1][0] != '-';
     if (has_word) {
-      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check, reproduce, sweep, bounds, montecarlo, compare, controllers, fmu, identify, excite\n"
+      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check, reproduce, sweep, bounds, montecarlo, compare, controllers, fmu, identify, excite, tune\n"
                          "Run with --help for more information.\n", argv[1]);
       return ehsctl::kBadInput;
     }
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("fmu")) return fmu();
     if (app.got_subcommand("identify")) return identify();
     if (app.got_subcommand("excite")) return excite();
+    if (app.got_subcommand("tune")) return tune();
   } catch (const std::exception& e) {
     fmt::print(stderr, "ehsctl: error: {}\n", e.what());
     return ehsctl::kFailure;

@@ -59,16 +59,6 @@ std::string header() {
   return h;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  // Linear interpolation between order statistics (type 7 of Hyndman & Fan).
-  const double h = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 std::string histogram_script(double window_present) {
   std::string s;
   s += "# Histograms of a Monte Carlo study, drawn by ehsctl montecarlo from runs.csv.\n";

@@ -392,6 +392,14 @@ class Builder {
     for (auto&& [k, node] : root) {
       const std::string key(k.str());
       const std::string where = location_of(source_, k.source());
+      if (key == kTuneSection) {
+        // `ehsctl tune`'s own table (its gains, objective and constraints): read by
+        // ehs/tune/tune_section.hpp, ignored by every other command.
+        if (node.as_table() == nullptr) {
+          error(where, key, fmt::format("[{}] must be a table (a section), got {}", key, node_text(node)));
+        }
+        continue;
+      }
       if (const auto* section = node.as_table(); section != nullptr && is_section(key)) {
         for (auto&& [k2, node2] : *section) {
           apply(key, std::string(k2.str()), node2, location_of(source_, k2.source()));

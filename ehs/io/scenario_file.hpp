@@ -17,6 +17,10 @@
 
 namespace ehs::io {
 
+/// The name of the section `ehsctl tune` reads its request from ([tune]: gains, objective,
+/// constraints). The scenario parser accepts it and reads nothing from it.
+inline constexpr std::string_view kTuneSection = "tune";
+
 /// One problem with a scenario, and where it came from.
 struct Diagnostic {
   std::string location;  ///< "file:line:column", "file", or "--set key=value"

@@ -47,6 +47,11 @@ struct Metrics {
   WindowMetrics final_cycle;         ///< e_F = final_cycle.max_abs_error_m (samples = 0: none)
 };
 
+/// The q-quantile (q in [0, 1]) of `values`, linear between order statistics (type 7 of
+/// Hyndman & Fan, numpy's default); NaN for no values. The Monte Carlo summary's and the
+/// tuner's percentiles.
+[[nodiscard]] double percentile(std::vector<double> values, double q);
+
 class MetricsAccumulator {
  public:
   /// Windows (and the final cycle, if any) are fixed here; add() then never allocates.

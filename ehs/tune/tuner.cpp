@@ -1,0 +1,438 @@
+#include "ehs/tune/tuner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include <fmt/core.h>
+#include <nlopt.hpp>
+
+#include "ehs/core/sim/run.hpp"
+#include "ehs/io/parallel.hpp"
+#include "ehs/io/summary.hpp"
+
+namespace ehs::tune {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The merit of a candidate that did not run, in units of the penalty weight: above any
+// feasible candidate's and any finite violation's that a search is likely to meet.
+constexpr double kFailedMerit = 1e3;
+
+// SplitMix64's finaliser: a search's seed from the batch seed and its index.
+std::uint64_t mix(std::uint64_t seed, std::uint64_t k) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (k + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+nlopt::algorithm nlopt_algorithm(GlobalAlgorithm a) {
+  switch (a) {
+    case GlobalAlgorithm::crs2: return nlopt::GN_CRS2_LM;
+    case GlobalAlgorithm::isres: return nlopt::GN_ISRES;
+    case GlobalAlgorithm::direct: return nlopt::GN_DIRECT_L;
+    case GlobalAlgorithm::none: break;
+  }
+  throw std::logic_error("no global algorithm");
+}
+
+nlopt::algorithm nlopt_algorithm(LocalAlgorithm a) {
+  switch (a) {
+    case LocalAlgorithm::bobyqa: return nlopt::LN_BOBYQA;
+    case LocalAlgorithm::sbplx: return nlopt::LN_SBPLX;
+    case LocalAlgorithm::none: break;
+  }
+  throw std::logic_error("no local algorithm");
+}
+
+// The candidates of one search, scored in order.
+struct Search {
+  std::vector<Evaluation> evaluations;
+  [[nodiscard]] const Evaluation* best() const {
+    const Evaluation* b = nullptr;
+    for (const auto& e : evaluations) {
+      if (b == nullptr || e.merit < b->merit) b = &e;
+    }
+    return b;
+  }
+};
+
+// Shared by the searches: the progress count and the best feasible objective so far.
+struct Progress {
+  std::mutex mutex;
+  std::size_t done = 0;
+  double best = kNaN;
+  void count(const TuneOptions& o, const Evaluation& e) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    ++done;
+    if (e.feasible && (std::isnan(best) || e.objective < best)) best = e.objective;
+    if (o.progress) o.progress(done, o.max_evals, best);
+  }
+};
+
+struct SearchSetup {
+  nlopt::algorithm algorithm;
+  std::size_t budget = 0;
+  std::vector<double> lower, upper, start;  // in the unit cube
+  std::uint64_t seed = 0;
+  bool native_constraints = false;          // ISRES
+  std::string stage;
+  std::size_t index = 0;
+  double initial_step = 0.0;                // local stage: 0 keeps NLopt's
+};
+
+struct Context {
+  const CandidateScorer& scorer;
+  const TuneOptions& options;
+  double merit_scale;
+  Progress& progress;
+};
+
+struct Data {
+  const SearchSetup* setup;
+  const Context* ctx;
+  Search* search;
+  nlopt::opt* opt;
+  std::map<std::vector<double>, std::size_t> seen;  // unit point -> its evaluation
+};
+
+struct ConstraintData {
+  Data* data;
+  std::size_t c;
+};
+
+// The candidate at x, scored once per search: ISRES asks for the objective and then for each
+// constraint at the same point, and CRS2 proposes a point it has seen again now and then. A
+// point met again costs no run and is not recorded again.
+const Evaluation& evaluate_at(const double* x, std::size_t size, Data& d) {
+  auto& evals = d.search->evaluations;
+  std::vector<double> unit(x, x + size);
+  if (const auto it = d.seen.find(unit); it != d.seen.end()) return evals[it->second];
+  if (evals.size() >= d.setup->budget && !evals.empty()) {
+    // The budget counts distinct candidates: the search stops here.
+    d.opt->force_stop();
+    return evals.back();
+  }
+  Evaluation e = d.ctx->scorer.score(from_unit(d.ctx->scorer.gains(), unit), d.ctx->merit_scale);
+  e.stage = d.setup->stage;
+  e.search = d.setup->index;
+  d.ctx->progress.count(d.ctx->options, e);
+  d.seen.emplace(std::move(unit), evals.size());
+  evals.push_back(std::move(e));
+  return evals.back();
+}
+
+Search run_search(const SearchSetup& setup, const Context& ctx) {
+  Search search;
+  const std::size_t n = setup.start.size();
+  nlopt::srand(setup.seed);  // NLopt's generator is per thread: this search's alone
+  nlopt::opt opt(setup.algorithm, static_cast<unsigned>(n));
+  opt.set_lower_bounds(setup.lower);
+  opt.set_upper_bounds(setup.upper);
+  // NLopt counts the points met again too; the budget of distinct candidates is kept by
+  // evaluate_at, with room here for the repeats.
+  opt.set_maxeval(static_cast<int>(std::min<std::size_t>(10 * setup.budget + 100, 2'000'000'000)));
+  if (setup.algorithm == nlopt::GN_CRS2_LM || setup.algorithm == nlopt::GN_ISRES) {
+    // NLopt's populations (10(n+1), 20(n+1)) would spend a small budget on the first
+    // generation alone: at most a third of it here.
+    const std::size_t standard = setup.algorithm == nlopt::GN_CRS2_LM ? 10 * (n + 1) : 20 * (n + 1);
+    opt.set_population(static_cast<unsigned>(std::max<std::size_t>(n + 2, std::min(standard, setup.budget / 3))));
+  }
+  if (setup.initial_step > 0.0) opt.set_initial_step(setup.initial_step);
+  if (setup.stage == "local") opt.set_xtol_abs(1e-6);
+
+  Data data{&setup, &ctx, &search, &opt, {}};
+  opt.set_min_objective(
+      [](unsigned size, const double* x, double* /*grad*/, void* p) -> double {
+        auto& d = *static_cast<Data*>(p);
+        const Evaluation& e = evaluate_at(x, size, d);
+        if (!d.setup->native_constraints) return e.merit;
+        return e.ran ? e.objective : kFailedMerit * d.ctx->merit_scale;
+      },
+      &data);
+  std::vector<ConstraintData> constraint_data;
+  if (setup.native_constraints) {
+    constraint_data.reserve(ctx.scorer.constraint_count());  // no reallocation: NLopt keeps pointers
+    for (std::size_t c = 0; c < ctx.scorer.constraint_count(); ++c) {
+      constraint_data.push_back({&data, c});
+      opt.add_inequality_constraint(
+          [](unsigned size, const double* x, double* /*grad*/, void* p) -> double {
+            auto& k = *static_cast<ConstraintData*>(p);
+            const Evaluation& e = evaluate_at(x, size, *k.data);
+            return e.ran ? e.constraints[k.c] : kFailedMerit;
+          },
+          &constraint_data.back(), 0.0);
+    }
+  }
+  std::vector<double> x = setup.start;
+  double f = 0.0;
+  try {
+    (void)opt.optimize(x, f);
+  } catch (const nlopt::roundoff_limited&) {
+    // The search stopped where it could make no further progress: its best point stands.
+  } catch (const nlopt::forced_stop&) {
+  }
+  return search;
+}
+
+}  // namespace
+
+std::string_view to_string(GlobalAlgorithm a) noexcept {
+  switch (a) {
+    case GlobalAlgorithm::crs2: return "crs2";
+    case GlobalAlgorithm::isres: return "isres";
+    case GlobalAlgorithm::direct: return "direct";
+    case GlobalAlgorithm::none: return "none";
+  }
+  return "?";
+}
+
+std::string_view to_string(LocalAlgorithm a) noexcept {
+  switch (a) {
+    case LocalAlgorithm::bobyqa: return "bobyqa";
+    case LocalAlgorithm::sbplx: return "sbplx";
+    case LocalAlgorithm::none: return "none";
+  }
+  return "?";
+}
+
+GlobalAlgorithm parse_global_algorithm(const std::string& name) {
+  for (const auto a : {GlobalAlgorithm::crs2, GlobalAlgorithm::isres, GlobalAlgorithm::direct, GlobalAlgorithm::none}) {
+    if (name == to_string(a)) return a;
+  }
+  throw std::invalid_argument(
+      fmt::format("'{}': unknown global algorithm; choose crs2 (NLopt's CRS2 with local mutation), isres "
+                  "(improved stochastic ranking), direct (DIRECT-L) or none",
+                  name));
+}
+
+LocalAlgorithm parse_local_algorithm(const std::string& name) {
+  for (const auto a : {LocalAlgorithm::bobyqa, LocalAlgorithm::sbplx, LocalAlgorithm::none}) {
+    if (name == to_string(a)) return a;
+  }
+  throw std::invalid_argument(
+      fmt::format("'{}': unknown local algorithm; choose bobyqa (Powell's BOBYQA), sbplx (Rowan's Subplex) or none",
+                  name));
+}
+
+CandidateScorer::CandidateScorer(const Scenario& base, const TuneOptions& options)
+    : base_(base),
+      gains_(options.gains),
+      seed_(options.seed),
+      objective_(options.objective, base.windows.size()) {
+  for (const auto& c : options.constraints) constraints_.emplace_back(c, base.windows.size());
+  if (options.robust == 0) {
+    plants_.push_back(base);
+  } else {
+    if (!base.uncertainty.any()) {
+      throw std::invalid_argument(
+          "--robust: the scenario's [uncertainty] section spreads no parameter, so there are no plants to draw; "
+          "give e.g. --set 'uncertainty.mass_kg=\"uniform 20%\"' (docs/scenarios.md)");
+    }
+    // Plant j is the true plant of Monte Carlo run j with the same seed.
+    for (std::size_t j = 0; j < options.robust; ++j) {
+      Scenario s = base;
+      RunStream stream(options.seed, j);
+      s.nominal_plant = base.nominal();
+      s.plant = draw_plant(base.plant, base.uncertainty, stream);
+      plants_.push_back(std::move(s));
+    }
+  }
+}
+
+Scenario CandidateScorer::with_gains(const std::vector<double>& gains) const {
+  Scenario s = base_;
+  write_gains(gains_, gains, s);
+  return s;
+}
+
+Evaluation CandidateScorer::score(const std::vector<double>& gains, double merit_scale) const {
+  Evaluation e;
+  e.gains = gains;
+  e.objective = kNaN;
+  e.constraints.assign(constraints_.size(), kNaN);
+  e.merit = kFailedMerit * merit_scale;
+  std::vector<Metrics> metrics;
+  metrics.reserve(plants_.size());
+  for (std::size_t j = 0; j < plants_.size(); ++j) {
+    Scenario s = plants_[j];
+    write_gains(gains_, gains, s);
+    try {
+      s.validate();
+    } catch (const std::invalid_argument& ex) {
+      const std::string what = ex.what();
+      e.failure = "invalid: " + what.substr(0, what.find('\n'));
+      return e;
+    }
+    NullSink sink;
+    const auto out = run_scenario(s, sink, j, seed_);
+    if (out.sim.status != SimStatus::ok) {
+      e.failure = io::describe_stop(out.sim);
+      if (j == 0) e.nominal = out.metrics;
+      return e;
+    }
+    metrics.push_back(out.metrics);
+  }
+  if (metrics.empty()) return e;  // no plants: cannot happen, the constructor draws at least one
+  e.nominal = metrics[0];
+  e.objective = objective_.evaluate(metrics);
+  if (!std::isfinite(e.objective)) {
+    e.failure = "the objective is not finite";
+    e.objective = kNaN;
+    return e;
+  }
+  e.ran = true;
+  double penalty = 0.0;
+  bool holds = true;
+  for (std::size_t c = 0; c < constraints_.size(); ++c) {
+    const double g = constraints_[c].violation(metrics);
+    e.constraints[c] = g;
+    if (!(g <= 0.0)) {
+      holds = false;
+      penalty += std::isfinite(g) ? g / constraints_[c].scale(metrics) : kFailedMerit;
+    }
+  }
+  e.feasible = holds;
+  e.merit = e.objective + merit_scale * penalty;
+  return e;
+}
+
+void check_options(const TuneOptions& o) {
+  if (o.gains.empty()) throw std::invalid_argument("no gains to tune");
+  const std::size_t n = o.gains.size();
+  if (o.max_evals < 2 * (n + 1) || o.max_evals > 1'000'000) {
+    throw std::invalid_argument(fmt::format("--max-evals = {}: with {} gain{} give at least {} (and at most 1000000)",
+                                            o.max_evals, n, n == 1 ? "" : "s", 2 * (n + 1)));
+  }
+  if (o.starts < 1 || o.starts > 64) throw std::invalid_argument(fmt::format("--starts = {}: give 1 to 64", o.starts));
+  if (o.global == GlobalAlgorithm::none && o.local == LocalAlgorithm::none) {
+    throw std::invalid_argument("--algorithm none+none searches nothing; name a global or a local stage");
+  }
+}
+
+TuneResult tune(const Scenario& base, const TuneOptions& o) {
+  check_options(o);
+  const std::size_t n = o.gains.size();
+  const auto t0 = std::chrono::steady_clock::now();
+  const CandidateScorer scorer(base, o);
+  TuneResult r;
+
+  // The scenario's own gains: the start of every search, and the scale of the penalty.
+  const std::vector<double> start_gains = read_gains(o.gains, base);
+  r.before = scorer.score(start_gains, 1.0);
+  const double f0 = r.before.ran ? std::abs(r.before.objective) : 0.0;
+  const double merit_scale = f0 > 0.0 && std::isfinite(f0) ? 1e3 * f0 : 1.0;
+  r.before = scorer.score(start_gains, merit_scale);
+  r.before.stage = "start";
+  r.history.push_back(r.before);
+  const std::vector<double> start = to_unit(o.gains, start_gains);
+
+  Progress progress;
+  const Context ctx{scorer, o, merit_scale, progress};
+  const bool has_global = o.global != GlobalAlgorithm::none;
+  const bool has_local = o.local != LocalAlgorithm::none;
+  const std::size_t global_total =
+      !has_global ? 0 : !has_local ? o.max_evals : static_cast<std::size_t>(std::floor(o.global_share * static_cast<double>(o.max_evals)));
+  const std::size_t starts = has_global ? std::min(o.starts, std::max<std::size_t>(1, global_total / (n + 2))) : 0;
+
+  // Global stage: `starts` searches of global_total / starts candidates each.
+  std::vector<Search> global(starts);
+  std::size_t global_used = 0;
+  if (has_global) {
+    std::vector<SearchSetup> setups(starts);
+    for (std::size_t k = 0; k < starts; ++k) {
+      auto& s = setups[k];
+      s.algorithm = nlopt_algorithm(o.global);
+      s.budget = global_total / starts;
+      s.lower.assign(n, 0.0);
+      s.upper.assign(n, 1.0);
+      if (o.global == GlobalAlgorithm::direct) {
+        // DIRECT is deterministic: the searches differ by their slab of the first gain.
+        s.lower[0] = static_cast<double>(k) / static_cast<double>(starts);
+        s.upper[0] = static_cast<double>(k + 1) / static_cast<double>(starts);
+      }
+      s.start = start;
+      for (std::size_t i = 0; i < n; ++i) s.start[i] = std::clamp(s.start[i], s.lower[i], s.upper[i]);
+      s.seed = mix(o.seed, k);
+      s.native_constraints = o.global == GlobalAlgorithm::isres;
+      s.stage = "global";
+      s.index = k;
+      global_used += s.budget;
+    }
+    io::parallel_for(starts, o.threads, [&](std::size_t k) { global[k] = run_search(setups[k], ctx); });
+  }
+
+  // Local stage: the best point of each of the best searches (at most two), polished.
+  std::vector<Search> local;
+  if (has_local) {
+    std::vector<std::vector<double>> from;
+    if (!has_global) {
+      from.push_back(start);
+    } else {
+      std::vector<std::size_t> order(starts);
+      for (std::size_t k = 0; k < starts; ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        const auto* ea = global[a].best();
+        const auto* eb = global[b].best();
+        return (ea ? ea->merit : kFailedMerit * merit_scale) < (eb ? eb->merit : kFailedMerit * merit_scale);
+      });
+      for (std::size_t k = 0; k < std::min<std::size_t>(2, starts); ++k) {
+        const auto* b = global[order[k]].best();
+        from.push_back(b != nullptr && b->merit < r.before.merit ? to_unit(o.gains, b->gains) : start);
+      }
+    }
+    const std::size_t budget = (o.max_evals - global_used) / from.size();
+    std::vector<SearchSetup> setups(from.size());
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      auto& s = setups[k];
+      s.algorithm = nlopt_algorithm(o.local);
+      s.budget = budget;
+      s.lower.assign(n, 0.0);
+      s.upper.assign(n, 1.0);
+      s.start = from[k];
+      s.seed = mix(o.seed, 1000 + k);
+      s.stage = "local";
+      s.index = k;
+      // A tenth of the unit cube: the global stage has found the basin, not the bottom.
+      s.initial_step = has_global ? 0.05 : 0.1;
+    }
+    local.resize(from.size());
+    io::parallel_for(from.size(), o.threads, [&](std::size_t k) { local[k] = run_search(setups[k], ctx); });
+  }
+
+  for (auto* stage : {&global, &local}) {
+    for (auto& s : *stage) {
+      for (auto& e : s.evaluations) r.history.push_back(std::move(e));
+    }
+  }
+  // The best: the feasible candidate with the least objective (the first of equals), else
+  // the least merit.
+  const Evaluation* best = nullptr;
+  for (const auto& e : r.history) {
+    if (e.feasible && (best == nullptr || e.objective < best->objective)) best = &e;
+  }
+  if (best == nullptr) {
+    for (const auto& e : r.history) {
+      if (best == nullptr || e.merit < best->merit) best = &e;
+    }
+  }
+  r.best = *best;
+  if (!r.best.feasible) {
+    r.status = "infeasible";
+  } else if (!r.before.feasible || r.best.objective < r.before.objective) {
+    r.status = "improved";
+  } else {
+    r.status = "no_improvement";
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace ehs::tune
