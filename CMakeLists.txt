@@ -47,6 +47,7 @@ if(EHS_BUILD_APPS)
 
   add_library(ehs_io
     ehs/io/atomic_file.cpp
+    ehs/io/checkpoint.cpp
     ehs/io/output_dir.cpp
     ehs/io/csv_writer.cpp
     ehs/io/summary.cpp

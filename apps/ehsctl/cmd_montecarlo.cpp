@@ -12,7 +12,9 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "interrupts.hpp"
 #include "scenario_options.hpp"
+#include "ehs/io/checkpoint.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/montecarlo.hpp"
 
@@ -26,6 +28,8 @@ struct MonteCarloCliOptions {
   unsigned threads = 0;
   std::string seed = "1";
   std::string out_dir = "results/montecarlo";
+  std::string resume;
+  bool out_given = false;
   bool no_figures = false;
   bool no_nn = false;
   bool quiet = false;
@@ -45,6 +49,12 @@ int montecarlo(const MonteCarloCliOptions& o) {
     print_bad_input("montecarlo", "--out must name a directory, got an empty string");
     return kBadInput;
   }
+  if (!o.resume.empty() && o.out_given && o.out_dir != o.resume) {
+    print_bad_input("montecarlo", fmt::format("--out {} and --resume {}: a resumed batch writes where it started; "
+                                              "give --resume DIR alone",
+                                              o.out_dir, o.resume));
+    return kBadInput;
+  }
   if (!o.no_figures && !ehs::io::gnuplot_available()) {
     fmt::print(stderr, "ehsctl montecarlo: gnuplot is not installed (Debian: gnuplot-nox); install it or pass --no-figures\n");
     return kBadInput;
@@ -59,7 +69,13 @@ int montecarlo(const MonteCarloCliOptions& o) {
   mo.runs = o.runs;
   mo.threads = o.threads;
   mo.seed = *seed;
-  mo.out_dir = o.out_dir;
+  mo.out_dir = o.resume.empty() ? o.out_dir : o.resume;
+  mo.resume = !o.resume.empty();
+  // A batch interrupted by SIGINT or SIGTERM keeps its checkpoint: say how to go on.
+  set_interrupt_hint(fmt::format("ehsctl montecarlo: the finished runs are kept in {}/{}; continue the batch with "
+                                 "the same command and --resume {}{}",
+                                 mo.out_dir.string(), ehs::io::kPartialDirName, mo.out_dir.string(),
+                                 o.resume.empty() ? " in place of --out" : ""));
   mo.figures = !o.no_figures;
   const bool tty = ::isatty(STDERR_FILENO) == 1 && !o.quiet;
   const auto start = std::chrono::steady_clock::now();
@@ -87,10 +103,16 @@ int montecarlo(const MonteCarloCliOptions& o) {
   }
   if (!r.figure_error.empty()) {
     fmt::print(stderr, "ehsctl montecarlo: nothing is written ({} keeps what it had): the histograms failed: {}\n",
-               o.out_dir, r.figure_error);
+               mo.out_dir.string(), r.figure_error);
     return kFailure;
   }
+  if (r.replaced_runs > 0) {
+    fmt::print(stderr, "ehsctl montecarlo: note: {} held an unfinished batch ({} runs done), replaced by this one; "
+                       "--resume {} would have continued it\n",
+               mo.out_dir.string(), r.replaced_runs, mo.out_dir.string());
+  }
   if (!o.quiet) {
+    if (r.resumed_runs > 0) fmt::print("ehsctl montecarlo: resumed after {} of {} runs\n", r.resumed_runs, r.runs);
     fmt::print("ehsctl montecarlo: {} runs of {} ({}), seed {}, {} failed, {:.2f} s\n", r.runs, s->name,
                s->config<ehs::RobustNnConfig>().nn_enabled ? "with NN" : "without NN", *seed, r.failed, r.wall_time_s);
     fmt::print("| metric | runs | mean | std | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|---|\n");
@@ -103,11 +125,11 @@ int montecarlo(const MonteCarloCliOptions& o) {
       fmt::print("| {} [{}] | {} | {} | {} | {} | {} | {} | {} |\n", st.name, pct ? "%" : "mm (s)", st.count,
                  cell(st.mean), cell(st.std), cell(st.p5), cell(st.p50), cell(st.p95), cell(st.max));
     }
-    fmt::print("wrote {}/runs.csv, summary.json{}\n", o.out_dir, r.figures.empty() ? "" : " and the histograms");
+    fmt::print("wrote {}/runs.csv, summary.json{}\n", mo.out_dir.string(), r.figures.empty() ? "" : " and the histograms");
   }
   if (r.failed == r.runs) {
     fmt::print(stderr, "ehsctl montecarlo: none of the {} runs finished (each diverged or faulted: see the status "
-                       "column of {}/runs.csv)\n", r.runs, o.out_dir);
+                       "column of {}/runs.csv)\n", r.runs, mo.out_dir.string());
     return kDiverged;
   }
   return kOk;
@@ -132,7 +154,12 @@ Command add_montecarlo_command(CLI::App& app) {
                   "and its sensor noise from another, unless sensor.seed is set")
       ->capture_default_str()
       ->type_name("UINT");
-  cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
+  auto* out = cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
+  cmd->add_option("--resume", opts->resume,
+                  "Continue the batch that was killed part-way in DIR (its checkpoint), with the same\n"
+                  "scenario, overrides, seed and --runs; the outputs equal an uninterrupted batch's")
+      ->type_name("DIR");
+  cmd->parse_complete_callback([opts, out] { opts->out_given = out->count() > 0; });
   cmd->add_flag("--no-nn", opts->no_nn, "The controller without the NN term");
   cmd->add_flag("--no-figures", opts->no_figures, "No histograms (no gnuplot)");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success (no progress bar)");

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <mutex>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -16,6 +17,8 @@ namespace ehsctl {
 namespace {
 
 std::atomic<const char*> g_command{"ehsctl"};
+std::mutex g_hint_mutex;
+std::string g_hint;
 
 void wait_for_signal(sigset_t set) {
   int sig = 0;
@@ -28,6 +31,10 @@ void wait_for_signal(sigset_t set) {
   std::fprintf(stderr, "\nehsctl %s: interrupted by %s; %s\n", g_command.load(), sig == SIGINT ? "SIGINT" : "SIGTERM",
                where.empty() ? "nothing was being written"
                              : ("the unfinished outputs are removed, and " + where + " keeps what it had").c_str());
+  {
+    const std::lock_guard<std::mutex> lock(g_hint_mutex);
+    if (!g_hint.empty()) std::fprintf(stderr, "%s\n", g_hint.c_str());
+  }
   std::fflush(stderr);
   ::_exit(128 + sig);
 }
@@ -44,5 +51,10 @@ void handle_interrupts() {
 }
 
 void set_interrupted_command(const char* name) { g_command.store(name); }
+
+void set_interrupt_hint(const std::string& hint) {
+  const std::lock_guard<std::mutex> lock(g_hint_mutex);
+  g_hint = hint;
+}
 
 }  // namespace ehsctl

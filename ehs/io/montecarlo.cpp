@@ -1,6 +1,8 @@
 #include "ehs/io/montecarlo.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <string_view>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -14,6 +16,8 @@
 
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/checkpoint.hpp"
+#include "ehs/io/scenario_file.hpp"
 #include "ehs/io/output_dir.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/parallel.hpp"
@@ -48,6 +52,37 @@ std::string row_text(const Row& r) {
                          m.rms_error_m, m.iae_m_s, m.saturation_time_fraction, m.saturation_entries,
                          std::isnan(window) ? std::string() : fmt::format("{}", window)));
   return row;
+}
+
+// The metric values and status of a row of runs.csv as row_text wrote it (a resumed batch's
+// rows); the shortest round-trip text gives back the same doubles. Throws for a row that
+// does not read so.
+bool parse_row(const std::string& line, std::size_t index, std::array<double, kNumMetrics>& v) {
+  std::vector<std::string_view> f;
+  std::string_view rest(line);
+  for (;;) {
+    const auto comma = rest.find(',');
+    f.push_back(rest.substr(0, comma));
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
+  }
+  const std::size_t p = kUncertainParameters.size();
+  auto number = [&](std::size_t col) {
+    if (f[col].empty()) return std::nan("");
+    double x = 0.0;
+    const auto res = std::from_chars(f[col].data(), f[col].data() + f[col].size(), x);
+    if (res.ec != std::errc() || res.ptr != f[col].data() + f[col].size()) {
+      throw std::runtime_error(fmt::format("runs.csv of the resumed batch: row {}, column {}: '{}' is not a number",
+                                           index, col + 1, f[col]));
+    }
+    return x;
+  };
+  if (f.size() != p + 9 || f[0] != std::to_string(index)) {
+    throw std::runtime_error(fmt::format("runs.csv of the resumed batch: row {} does not read as ehsctl wrote it", index));
+  }
+  // run, parameters, status, t_end_s, max_abs, rms, iae, saturation fraction, entries, window
+  v = {number(p + 3), number(p + 4), number(p + 5), number(p + 6), number(p + 8), number(p + 2)};
+  return f[p + 1] == "ok";
 }
 
 // run, then the drawn parameters by their keys (kUncertainParameters), then the outcome.
@@ -94,15 +129,27 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
   const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(
       o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads, o.runs));
 
-  AtomicFile csv(dir / "runs.csv");
-  csv.write(header());
+  // runs.csv grows in DIR's partial directory with a checkpoint, so that a killed batch can
+  // be resumed; it is copied into the stage when every row is in.
+  const BatchIdentity identity = {{"command", "montecarlo"},
+                                  {"scenario", text_hash(to_toml(scenario))},
+                                  {"scenario_name", scenario.name},
+                                  {"seed", std::to_string(o.seed)},
+                                  {"runs", std::to_string(o.runs)}};
+  RowCheckpoint csv(o.out_dir, "runs.csv", identity, header(), o.resume);
   std::vector<std::array<double, kNumMetrics>> values(o.runs);
   std::vector<unsigned char> ok(o.runs, 0);
+  const std::size_t first = csv.resumed_rows();
+  {
+    const auto lines = csv.resumed_lines();
+    for (std::size_t i = 0; i < lines.size(); ++i) ok[i] = parse_row(lines[i], i, values[i]) ? 1 : 0;
+  }
   std::map<std::size_t, std::string> pending;  // finished rows waiting for earlier ones
-  std::size_t next_to_write = 0;
-  std::size_t done = 0;
+  std::size_t next_to_write = first;
+  std::size_t done = first;
   std::mutex mutex;
-  parallel_for(o.runs, threads, [&](std::size_t i) {
+  parallel_for(o.runs - first, threads, [&](std::size_t k) {
+    const std::size_t i = first + k;
     Scenario s = scenario;
     RunStream stream(o.seed, i);
     s.nominal_plant = scenario.nominal();  // the model-based controllers keep the nominal plant
@@ -123,16 +170,20 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     // Rows leave in index order: a finished row waits until every earlier one is written.
     pending.emplace(i, std::move(text));
     while (!pending.empty() && pending.begin()->first == next_to_write) {
-      csv.write(pending.begin()->second);
+      csv.append(pending.begin()->second);
       pending.erase(pending.begin());
       ++next_to_write;
     }
+    csv.checkpoint();
     ++done;
     if (o.progress) o.progress(done, o.runs);
   });
+  csv.checkpoint(true);
 
   MonteCarloResult r;
   r.runs = o.runs;
+  r.resumed_runs = first;
+  r.replaced_runs = csv.replaced_rows();
   for (std::size_t i = 0; i < o.runs; ++i) {
     if (ok[i] == 0) ++r.failed;
   }
@@ -179,8 +230,12 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
                                   {"metrics", stats}};
   AtomicFile js(dir / "summary.json");
   js.write(summary.dump(2) + "\n");
-  csv.commit();
   js.commit();
+  {
+    std::error_code ec;
+    fs::copy_file(csv.rows_path(), dir / "runs.csv", fs::copy_options::overwrite_existing, ec);
+    if (ec) throw std::runtime_error(fmt::format("cannot copy {} into {}: {}", csv.rows_path().string(), dir.string(), ec.message()));
+  }
   // Histograms of runs that finished: with none, there is nothing to draw.
   if (o.figures && r.failed < r.runs) {
     const std::vector<std::string> files = {"hist_max_abs_error.png", "hist_saturation_time.png",
@@ -194,6 +249,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     }
   }
   output.commit();
+  csv.discard();  // the batch is complete: nothing left to resume
   r.written = true;
   return r;
 }

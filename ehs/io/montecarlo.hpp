@@ -8,6 +8,10 @@
 /// that diverges is recorded with its status, and the batch goes on. Rows are streamed to
 /// runs.csv as soon as every earlier row is written; what stays in memory per run is its six
 /// metric values (for the percentiles of summary.json).
+///
+/// Resumable: rows go to out_dir/.ehsctl-partial/runs.csv with a checkpoint (checkpoint.hpp),
+/// so a batch killed by a signal, a node failure or a full disk continues with `resume`,
+/// from its last checkpoint, into the same runs.csv an uninterrupted batch writes.
 
 #include <cstdint>
 #include <filesystem>
@@ -25,6 +29,9 @@ struct MonteCarloOptions {
   std::uint64_t seed = 1;
   std::filesystem::path out_dir;   ///< runs.csv, summary.json, hist_*.png/svg go here.
   bool figures = true;
+  /// Continue the unfinished batch whose checkpoint is in out_dir (same scenario, seed and
+  /// runs, or std::invalid_argument saying what differs) instead of starting afresh.
+  bool resume = false;
   /// Called after each finished run with (done, total), from one thread at a time.
   std::function<void(std::size_t, std::size_t)> progress;
 };
@@ -44,6 +51,8 @@ struct MonteCarloResult {
   /// Set when the histograms failed; then nothing is written (out_dir keeps what it had).
   std::string figure_error;
   bool written = false;  ///< The files are in out_dir.
+  std::size_t resumed_runs = 0;   ///< Runs taken from the checkpoint of a resumed batch.
+  std::size_t replaced_runs = 0;  ///< Finished runs of an unfinished batch that this one replaced.
   double wall_time_s = 0.0;
 };
 

@@ -49,4 +49,52 @@ check "a bad spread: exit 2 naming the key" bash -c "test $rc -eq 2 && grep -q '
 check "a bad spread: writes nothing" test ! -e "$work/bad"
 "$ehsctl" montecarlo --runs 0 --set 'uncertainty.mass_kg="uniform 5%"' --out "$work/zero" 2>"$work/err"; rc=$?
 check "--runs 0: exit 2" test "$rc" -eq 2
+# A batch killed part-way (SIGKILL, SIGINT) continues with --resume into the outputs of an
+# uninterrupted batch; a different batch is refused, saying what differs.
+# (long ends with --seed: each command names its seed next.)
+long=(--set 'uncertainty.mass_kg="uniform 20%"' --set 'uncertainty.supply_pressure_pa="uniform 20%"'
+      --set simulation.duration_s=10 --set "metrics.windows_s=[[5,6]]" --runs 400 --no-figures -q --seed)
+"$ehsctl" montecarlo "${long[@]}" 9 --out "$work/whole"
+# kill_partway SIGNAL DIR: starts the batch, waits for a checkpoint with at least 20 rows
+# (or the batch's end), then sends SIGNAL; echoes the exit status.
+kill_partway() {
+  local sig=$1 dir=$2
+  "$ehsctl" montecarlo "${long[@]}" 9 --out "$dir" 2>"$work/kill_err" &
+  local pid=$! rows=0
+  for _ in $(seq 600); do
+    rows=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['rows'])" \
+           "$dir/.ehsctl-partial/checkpoint.json" 2>/dev/null || echo 0)
+    [ "$rows" -ge 20 ] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.05
+  done
+  kill "-$sig" "$pid" 2>/dev/null
+  wait "$pid"
+  echo $?
+}
+rc=$(kill_partway KILL "$work/killed")
+check "SIGKILL part-way: killed (got $rc)" test "$rc" -eq 137
+check "SIGKILL part-way: the checkpoint is there" test -s "$work/killed/.ehsctl-partial/checkpoint.json"
+check "SIGKILL part-way: no runs.csv that looks complete" test ! -e "$work/killed/runs.csv"
+"$ehsctl" montecarlo "${long[@]}" 10 --resume "$work/killed" 2>"$work/err"; rc=$?
+check "--resume with another seed: exit 2 (got $rc)" test "$rc" -eq 2
+check "--resume with another seed: says what differs" grep -q "seed: the checkpoint's batch has 9, this one 10" "$work/err"
+"$ehsctl" montecarlo "${long[@]}" 9 --set plant.mass_kg=3.1 --resume "$work/killed" 2>"$work/err"; rc=$?
+check "--resume with another scenario: exit 2 (got $rc)" bash -c "test $rc -eq 2 && grep -q 'scenario: the checkpoint' '$work/err'"
+"$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/killed"; rc=$?
+check "--resume after SIGKILL: exit 0 (got $rc)" test "$rc" -eq 0
+check "--resume after SIGKILL: runs.csv byte-identical to the uninterrupted batch" \
+  cmp -s "$work/whole/runs.csv" "$work/killed/runs.csv"
+check "--resume after SIGKILL: summary.json equal but for the wall time" \
+  cmp -s <(grep -v wall_time_s "$work/whole/summary.json") <(grep -v wall_time_s "$work/killed/summary.json")
+check "--resume after SIGKILL: the checkpoint is gone" test ! -e "$work/killed/.ehsctl-partial"
+rc=$(kill_partway INT "$work/interrupted")
+check "SIGINT part-way: exit 130 (got $rc)" test "$rc" -eq 130
+check "SIGINT part-way: names the resume command" grep -q -- "--resume $work/interrupted" "$work/kill_err"
+"$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/interrupted"
+check "--resume after SIGINT: runs.csv byte-identical" cmp -s "$work/whole/runs.csv" "$work/interrupted/runs.csv"
+"$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/nothing_here" 2>"$work/err"; rc=$?
+check "--resume without a checkpoint: exit 2 (got $rc)" bash -c "test $rc -eq 2 && grep -q 'no checkpoint' '$work/err'"
+"$ehsctl" montecarlo "${long[@]}" 9 --out "$work/a" --resume "$work/b" 2>"$work/err"; rc=$?
+check "--out and --resume apart: exit 2 (got $rc)" test "$rc" -eq 2
 finish montecarlo

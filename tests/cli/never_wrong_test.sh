@@ -67,7 +67,10 @@ check "nothing is left in --out" test -z "$(ls -A "$work/sig")"
   --out "$work/sig2" 2>"$work/err" & pid=$!
 sleep 1; kill -TERM $pid; wait $pid; rc=$?
 check "SIGTERM during montecarlo exits 143 (got $rc)" test "$rc" -eq 143
-check "nothing is left in its --out" test -z "$(ls -A "$work/sig2")"
+# A Monte Carlo batch keeps its checkpoint to be resumed (and nothing else): no runs.csv or
+# summary.json that could pass for a finished batch's.
+check "only the checkpoint is left in its --out" test "$(ls -A "$work/sig2")" = ".ehsctl-partial"
+check "its message names the resume" grep -q -- "--resume $work/sig2" "$work/err"
 
 # 6. One --set is one key and one value.
 "$ehsctl" check --set $'plant.mass_kg=3\n[simulation]\ndt_s=-1' >/dev/null 2>"$work/err"; rc=$?

@@ -1,0 +1,154 @@
+#include "ehs/io/checkpoint.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "ehs/io/atomic_file.hpp"
+
+namespace ehs::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+[[noreturn]] void io_error(const std::string& what, const fs::path& p, int err) {
+  throw std::runtime_error(fmt::format("{} {}: {}", what, p.string(), std::strerror(err)));
+}
+
+}  // namespace
+
+std::string text_hash(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+RowCheckpoint::RowCheckpoint(const fs::path& out_dir, std::string rows_name, BatchIdentity identity,
+                             std::string_view header, bool resume)
+    : dir_(out_dir / kPartialDirName), rows_path_(dir_ / rows_name), identity_(std::move(identity)) {
+  const fs::path json_path = dir_ / "checkpoint.json";
+  if (resume) {
+    std::ifstream in(json_path);
+    if (!in) {
+      throw CheckpointMismatch(fmt::format("--resume {}: no checkpoint of an unfinished batch there ({} is missing)",
+                                           out_dir.string(), json_path.string()));
+    }
+    nlohmann::json j;
+    try {
+      in >> j;
+    } catch (const nlohmann::json::exception&) {
+      throw CheckpointMismatch(fmt::format("--resume {}: {} is not a checkpoint ehsctl wrote", out_dir.string(),
+                                           json_path.string()));
+    }
+    std::string differs;
+    for (const auto& [key, value] : identity_) {
+      const auto it = j["identity"].find(key);
+      const std::string was = it == j["identity"].end() || !it->is_string() ? "(none)" : it->get<std::string>();
+      if (was != value) {
+        differs += fmt::format("{}{}: the checkpoint's batch has {}, this one {}", differs.empty() ? "" : "; ", key,
+                               was, value);
+      }
+    }
+    if (!differs.empty()) {
+      throw CheckpointMismatch(fmt::format("--resume {}: not the same batch: {}. Resume with the same scenario, "
+                                           "overrides, seed and run count, or start it afresh with --out",
+                                           out_dir.string(), differs));
+    }
+    resumed_rows_ = j.value("rows", std::size_t{0});
+    bytes_written_ = j.value("bytes", std::size_t{0});
+    std::error_code ec;
+    const auto size = fs::file_size(rows_path_, ec);
+    if (ec || size < bytes_written_) {
+      throw CheckpointMismatch(fmt::format("--resume {}: {} holds fewer bytes than its checkpoint counts; start the "
+                                           "batch afresh with --out",
+                                           out_dir.string(), rows_path_.string()));
+    }
+    // Rows past the checkpoint may be cut short: they are run again.
+    fs::resize_file(rows_path_, bytes_written_, ec);
+    if (ec) io_error("cannot truncate", rows_path_, ec.value());
+    rows_written_ = resumed_rows_;
+    rows_ = std::fopen(rows_path_.c_str(), "ab");
+    if (rows_ == nullptr) io_error("cannot open", rows_path_, errno);
+    return;
+  }
+  if (std::ifstream old(json_path); old) {
+    try {
+      nlohmann::json j;
+      old >> j;
+      replaced_rows_ = j.value("rows", std::size_t{0});
+    } catch (const nlohmann::json::exception&) {
+      replaced_rows_ = 0;
+    }
+  }
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+  fs::create_directories(dir_, ec);
+  if (ec) io_error("cannot create", dir_, ec.value());
+  rows_ = std::fopen(rows_path_.c_str(), "wb");
+  if (rows_ == nullptr) io_error("cannot create", rows_path_, errno);
+  append(header);
+  rows_written_ = 0;  // the header is not a row
+  checkpoint(true);
+}
+
+RowCheckpoint::~RowCheckpoint() {
+  if (rows_ != nullptr) std::fclose(rows_);
+}
+
+std::vector<std::string> RowCheckpoint::resumed_lines() const {
+  std::ifstream in(rows_path_, std::ios::binary);
+  std::vector<std::string> lines;
+  std::string line;
+  std::getline(in, line);  // header
+  while (lines.size() < resumed_rows_ && std::getline(in, line)) lines.push_back(line);
+  if (lines.size() != resumed_rows_) {
+    throw std::runtime_error(fmt::format("{}: {} rows, its checkpoint counts {}", rows_path_.string(), lines.size(),
+                                         resumed_rows_));
+  }
+  return lines;
+}
+
+void RowCheckpoint::append(std::string_view row) {
+  if (std::fwrite(row.data(), 1, row.size(), rows_) != row.size()) io_error("cannot write", rows_path_, errno);
+  bytes_written_ += row.size();
+  ++rows_written_;
+}
+
+void RowCheckpoint::checkpoint(bool force, double min_interval_s) {
+  const double t = now_s();
+  if (!force && t - last_checkpoint_s_ < min_interval_s) return;
+  last_checkpoint_s_ = t;
+  if (std::fflush(rows_) != 0 || ::fdatasync(::fileno(rows_)) != 0) io_error("cannot write", rows_path_, errno);
+  write_checkpoint();
+}
+
+void RowCheckpoint::write_checkpoint() {
+  nlohmann::json id = nlohmann::json::object();
+  for (const auto& [k, v] : identity_) id[k] = v;
+  const nlohmann::json j = {{"version", 1}, {"identity", id}, {"rows", rows_written_}, {"bytes", bytes_written_}};
+  write_file_atomically(dir_ / "checkpoint.json", j.dump(2) + "\n");
+}
+
+void RowCheckpoint::discard() {
+  if (rows_ != nullptr) std::fclose(rows_);
+  rows_ = nullptr;
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+}
+
+}  // namespace ehs::io

@@ -1,0 +1,85 @@
+#pragma once
+/// \file The progress of a batch whose rows are written in index order (montecarlo's
+/// runs.csv), kept in its output directory so that a batch killed part-way can be continued:
+///
+///   DIR/.ehsctl-partial/ROWS          the header and every row finished so far
+///   DIR/.ehsctl-partial/checkpoint.json  the batch's identity, and how many rows (and bytes)
+///                                        of ROWS are complete
+///
+/// checkpoint.json is replaced atomically, and only after the rows it counts are flushed to
+/// the file, so whatever kills the process (SIGKILL, a node failure, a full disk) leaves a
+/// checkpoint that the rows file holds at least. A resumed batch cuts the rows file back to
+/// the checkpoint's length and goes on from there; the partial directory is removed once the
+/// batch's outputs are committed.
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace ehs::io {
+
+/// What makes two batches the same batch: (name, value) pairs such as ("seed", "5").
+using BatchIdentity = std::vector<std::pair<std::string, std::string>>;
+
+/// A resume refused: the checkpoint's batch is not this one (what() says what differs), or
+/// there is no checkpoint to resume.
+class CheckpointMismatch : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The name of the partial directory inside an output directory.
+inline constexpr const char* kPartialDirName = ".ehsctl-partial";
+
+/// A 64-bit FNV-1a hash of `text`, as 16 hex digits: a scenario's identity from its TOML.
+[[nodiscard]] std::string text_hash(std::string_view text);
+
+class RowCheckpoint {
+ public:
+  /// Starts the batch's rows file with `header` (replacing any earlier partial batch), or,
+  /// with `resume`, reopens the partial batch after checking its identity: throws
+  /// CheckpointMismatch when there is none or it differs, std::runtime_error when its files
+  /// cannot be read or written.
+  RowCheckpoint(const std::filesystem::path& out_dir, std::string rows_name, BatchIdentity identity,
+                std::string_view header, bool resume);
+  RowCheckpoint(const RowCheckpoint&) = delete;
+  RowCheckpoint& operator=(const RowCheckpoint&) = delete;
+  ~RowCheckpoint();
+
+  /// Rows already complete when the batch was resumed (0 for a fresh one).
+  [[nodiscard]] std::size_t resumed_rows() const noexcept { return resumed_rows_; }
+  /// Rows of an unfinished batch that a fresh start replaced (0: there was none).
+  [[nodiscard]] std::size_t replaced_rows() const noexcept { return replaced_rows_; }
+  /// Those rows' lines, without the header and the newline.
+  [[nodiscard]] std::vector<std::string> resumed_lines() const;
+
+  /// Appends one row (its text with its newline), the next in index order.
+  void append(std::string_view row);
+  /// Flushes the rows and records them in checkpoint.json, at most every `min_interval_s` of
+  /// wall time unless `force`.
+  void checkpoint(bool force = false, double min_interval_s = 0.5);
+
+  /// The rows file (complete after a forced checkpoint).
+  [[nodiscard]] const std::filesystem::path& rows_path() const noexcept { return rows_path_; }
+  /// Closes the rows file and removes the partial directory: the batch's outputs are committed.
+  void discard();
+
+ private:
+  void write_checkpoint();
+
+  std::filesystem::path dir_;
+  std::filesystem::path rows_path_;
+  BatchIdentity identity_;
+  std::FILE* rows_ = nullptr;
+  std::size_t rows_written_ = 0;   // complete rows in the file
+  std::size_t bytes_written_ = 0;  // bytes of the file, header included
+  std::size_t resumed_rows_ = 0;
+  std::size_t replaced_rows_ = 0;
+  double last_checkpoint_s_ = -1e300;
+};
+
+}  // namespace ehs::io
