@@ -59,6 +59,8 @@ if(EHS_BUILD_APPS)
     ehs/io/paper_figures.cpp
     ehs/io/reproduce.cpp
     ehs/io/montecarlo.cpp
+    ehs/io/mpi_batch.cpp
+    ehs/io/streaming_stats.cpp
     ehs/io/compare.cpp
     ehs/io/mat_file.cpp
   )
@@ -71,6 +73,16 @@ if(EHS_BUILD_APPS)
                         PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::MATIO)
   target_compile_definitions(ehs_io PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehs_io)
+  # MPI (Debian's OpenMPI) for batches across ranks (ehs/io/mpi_batch.hpp); without it a batch
+  # is one process's threads, and mpirun is refused with how to get MPI.
+  # (FindMPI's CXX component: the C API through the C++ compiler; ehsctl enables no C.)
+  find_package(MPI QUIET COMPONENTS CXX)
+  option(EHS_MPI "Build Monte Carlo batches across MPI ranks" ${MPI_CXX_FOUND})
+  if(EHS_MPI)
+    find_package(MPI REQUIRED COMPONENTS CXX)
+    target_link_libraries(ehs_io PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(ehs_io PRIVATE EHS_HAVE_MPI)
+  endif()
   set_target_properties(ehs_io PROPERTIES EXPORT_NAME io)
 
   # The FMUs' interfaces (from the scenario schema) and their packaging, for `ehsctl fmu`.

@@ -47,7 +47,8 @@ gtest_discover_tests(ehs_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
 
 if(TARGET ehs::io)
   add_executable(ehs_io_tests io/atomic_file_test.cpp io/output_dir_test.cpp io/csv_writer_test.cpp io/summary_test.cpp
-                              io/scenario_file_test.cpp io/montecarlo_test.cpp io/mat_file_test.cpp)
+                              io/scenario_file_test.cpp io/montecarlo_test.cpp io/mat_file_test.cpp
+                              io/streaming_stats_test.cpp)
   target_compile_definitions(ehs_io_tests PRIVATE EHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(ehs_io_tests PRIVATE ehs::io ehs::core GTest::gtest_main)
   target_link_libraries(ehs_io_tests PRIVATE nlohmann_json::nlohmann_json PkgConfig::MATIO)
@@ -150,6 +151,13 @@ endif()
 
 if(TARGET ehs_c)
   add_test(NAME fmi.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fmi/fmu_cli_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
+endif()
+
+# Monte Carlo across MPI ranks, when built with MPI and mpirun is there.
+find_program(EHS_MPIRUN mpirun)
+if(TARGET ehs::io AND EHS_MPI AND EHS_MPIRUN)
+  add_test(NAME cli.mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:ehsctl>)
+  set_tests_properties(cli.mpi PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 
 if(TARGET ehs::tune)

@@ -17,6 +17,7 @@
 #include "ehs/io/checkpoint.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/montecarlo.hpp"
+#include "ehs/io/mpi_batch.hpp"
 
 namespace ehsctl {
 
@@ -96,11 +97,14 @@ int montecarlo(const MonteCarloCliOptions& o) {
     r = ehs::io::run_montecarlo(*s, mo);
   } catch (const std::invalid_argument& e) {
     print_bad_input("montecarlo", e.what());
+    ehs::io::mpi::abort(kBadInput);  // the other ranks wait for rank 0's runs: end them too
     return kBadInput;
   } catch (const std::runtime_error& e) {
     fmt::print(stderr, "ehsctl montecarlo: {}\n", e.what());
+    ehs::io::mpi::abort(kFailure);
     return kFailure;
   }
+  if (r.worker_rank) return kOk;
   if (!r.figure_error.empty()) {
     fmt::print(stderr, "ehsctl montecarlo: nothing is written ({} keeps what it had): the histograms failed: {}\n",
                mo.out_dir.string(), r.figure_error);
@@ -113,8 +117,9 @@ int montecarlo(const MonteCarloCliOptions& o) {
   }
   if (!o.quiet) {
     if (r.resumed_runs > 0) fmt::print("ehsctl montecarlo: resumed after {} of {} runs\n", r.resumed_runs, r.runs);
-    fmt::print("ehsctl montecarlo: {} runs of {} ({}), seed {}, {} failed, {:.2f} s\n", r.runs, s->name,
-               s->config<ehs::RobustNnConfig>().nn_enabled ? "with NN" : "without NN", *seed, r.failed, r.wall_time_s);
+    fmt::print("ehsctl montecarlo: {} runs of {} ({}), seed {}, {} failed, {:.2f} s{}\n", r.runs, s->name,
+               s->config<ehs::RobustNnConfig>().nn_enabled ? "with NN" : "without NN", *seed, r.failed, r.wall_time_s,
+               ehs::io::mpi::active() ? fmt::format(" on {} MPI ranks", ehs::io::mpi::size()) : std::string());
     fmt::print("| metric | runs | mean | std | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|---|\n");
     for (const auto& st : r.stats) {
       if (st.name == "t_end_s") continue;

@@ -1,5 +1,7 @@
 // ehsctl: position control of electro-hydraulic actuators, from the command line.
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <exception>
 
 #include <CLI/CLI.hpp>
@@ -7,9 +9,11 @@
 
 #include "commands.hpp"
 #include "interrupts.hpp"
+#include "ehs/io/mpi_batch.hpp"
 
-int main(int argc, char** argv) {
-  ehsctl::handle_interrupts();
+namespace {
+
+int run_ehsctl(int argc, char** argv) {
   CLI::App app{
       "ehsctl " EHS_VERSION
       " - position control of electro-hydraulic actuators.\n"
@@ -62,6 +66,12 @@ int main(int argc, char** argv) {
     return ehsctl::kBadInput;  // CLI11 would return its own code; ours is 2 for any bad input
   }
   for (const auto* sub : app.get_subcommands()) ehsctl::set_interrupted_command(sub->get_name().c_str());
+  if (ehs::io::mpi::active() && !app.got_subcommand("montecarlo")) {
+    fmt::print(stderr, "ehsctl {}: runs in one process; of ehsctl's commands montecarlo runs across MPI ranks. Run "
+                       "it without mpirun\n",
+               app.get_subcommands().front()->get_name());
+    return ehsctl::kBadInput;
+  }
   try {
     if (app.got_subcommand("run")) return run();
     if (app.got_subcommand("check")) return check();
@@ -80,4 +90,29 @@ int main(int argc, char** argv) {
     return ehsctl::kFailure;
   }
   return ehsctl::kBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ehsctl::handle_interrupts();
+  // Under mpirun every rank runs this program; rank 0 speaks for all of them.
+  std::string why;
+  if (!ehs::io::mpi::init(argc, argv, why)) {
+    // Without MPI running, the launcher's environment says which rank this is.
+    const char* r = std::getenv("OMPI_COMM_WORLD_RANK");
+    if (r == nullptr) r = std::getenv("PMI_RANK");
+    if (r == nullptr || std::string(r) == "0") fmt::print(stderr, "ehsctl: {}\n", why);
+    ehs::io::mpi::finalize();
+    return ehsctl::kBadInput;
+  }
+  if (ehs::io::mpi::active() && ehs::io::mpi::rank() != 0) {
+    std::FILE* out = std::freopen("/dev/null", "w", stdout);
+    std::FILE* err = std::freopen("/dev/null", "w", stderr);
+    (void)out;
+    (void)err;
+  }
+  const int rc = run_ehsctl(argc, argv);
+  ehs::io::mpi::finalize();
+  return rc;
 }

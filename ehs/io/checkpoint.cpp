@@ -110,19 +110,6 @@ RowCheckpoint::~RowCheckpoint() {
   if (rows_ != nullptr) std::fclose(rows_);
 }
 
-std::vector<std::string> RowCheckpoint::resumed_lines() const {
-  std::ifstream in(rows_path_, std::ios::binary);
-  std::vector<std::string> lines;
-  std::string line;
-  std::getline(in, line);  // header
-  while (lines.size() < resumed_rows_ && std::getline(in, line)) lines.push_back(line);
-  if (lines.size() != resumed_rows_) {
-    throw std::runtime_error(fmt::format("{}: {} rows, its checkpoint counts {}", rows_path_.string(), lines.size(),
-                                         resumed_rows_));
-  }
-  return lines;
-}
-
 void RowCheckpoint::append(std::string_view row) {
   if (std::fwrite(row.data(), 1, row.size(), rows_) != row.size()) io_error("cannot write", rows_path_, errno);
   bytes_written_ += row.size();

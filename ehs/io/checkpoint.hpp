@@ -54,8 +54,6 @@ class RowCheckpoint {
   [[nodiscard]] std::size_t resumed_rows() const noexcept { return resumed_rows_; }
   /// Rows of an unfinished batch that a fresh start replaced (0: there was none).
   [[nodiscard]] std::size_t replaced_rows() const noexcept { return replaced_rows_; }
-  /// Those rows' lines, without the header and the newline.
-  [[nodiscard]] std::vector<std::string> resumed_lines() const;
 
   /// Appends one row (its text with its newline), the next in index order.
   void append(std::string_view row);

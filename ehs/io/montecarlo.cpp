@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <charconv>
-#include <string_view>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <functional>
 #include <map>
-#include <mutex>
-#include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 
 #include <fmt/core.h>
@@ -17,10 +17,11 @@
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/checkpoint.hpp"
-#include "ehs/io/scenario_file.hpp"
-#include "ehs/io/output_dir.hpp"
+#include "ehs/io/mpi_batch.hpp"
 #include "ehs/io/gnuplot.hpp"
-#include "ehs/io/parallel.hpp"
+#include "ehs/io/output_dir.hpp"
+#include "ehs/io/scenario_file.hpp"
+#include "ehs/io/streaming_stats.hpp"
 #include "ehs/io/study.hpp"
 
 namespace ehs::io {
@@ -54,9 +55,8 @@ std::string row_text(const Row& r) {
   return row;
 }
 
-// The metric values and status of a row of runs.csv as row_text wrote it (a resumed batch's
-// rows); the shortest round-trip text gives back the same doubles. Throws for a row that
-// does not read so.
+// The metric values and status of a row of runs.csv as row_text wrote it; the shortest
+// round-trip text gives back the same doubles. Throws for a row that does not read so.
 bool parse_row(const std::string& line, std::size_t index, std::array<double, kNumMetrics>& v) {
   std::vector<std::string_view> f;
   std::string_view rest(line);
@@ -123,33 +123,10 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
   if (o.runs == 0 || o.runs > 10'000'000) {
     throw std::invalid_argument(fmt::format("--runs = {}: must be between 1 and 10000000", o.runs));
   }
-  OutputDir output(o.out_dir);
-  const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
-  const auto t0 = std::chrono::steady_clock::now();
   const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(
       o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads, o.runs));
-
-  // runs.csv grows in DIR's partial directory with a checkpoint, so that a killed batch can
-  // be resumed; it is copied into the stage when every row is in.
-  const BatchIdentity identity = {{"command", "montecarlo"},
-                                  {"scenario", text_hash(to_toml(scenario))},
-                                  {"scenario_name", scenario.name},
-                                  {"seed", std::to_string(o.seed)},
-                                  {"runs", std::to_string(o.runs)}};
-  RowCheckpoint csv(o.out_dir, "runs.csv", identity, header(), o.resume);
-  std::vector<std::array<double, kNumMetrics>> values(o.runs);
-  std::vector<unsigned char> ok(o.runs, 0);
-  const std::size_t first = csv.resumed_rows();
-  {
-    const auto lines = csv.resumed_lines();
-    for (std::size_t i = 0; i < lines.size(); ++i) ok[i] = parse_row(lines[i], i, values[i]) ? 1 : 0;
-  }
-  std::map<std::size_t, std::string> pending;  // finished rows waiting for earlier ones
-  std::size_t next_to_write = first;
-  std::size_t done = first;
-  std::mutex mutex;
-  parallel_for(o.runs - first, threads, [&](std::size_t k) {
-    const std::size_t i = first + k;
+  // One run, as the bytes that travel between ranks: its row of runs.csv.
+  const auto compute = [&](std::size_t i) {
     Scenario s = scenario;
     RunStream stream(o.seed, i);
     s.nominal_plant = scenario.nominal();  // the model-based controllers keep the nominal plant
@@ -161,12 +138,34 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     const auto out = run_scenario(s, sink, i, o.seed);
     row.sim = out.sim;
     row.metrics = out.metrics;
-    std::string text = row_text(row);
-    const auto& m = row.metrics;
-    const double window = m.windows.empty() || m.windows.front().samples == 0 ? std::nan("") : m.windows.front().max_abs_error_m;
-    const std::lock_guard<std::mutex> lock(mutex);
-    values[i] = {m.max_abs_error_m, m.rms_error_m, m.iae_m_s, m.saturation_time_fraction, window, row.sim.t_end_s};
-    ok[i] = row.sim.status == SimStatus::ok ? 1 : 0;
+    return row_text(row);
+  };
+  if (mpi::active() && mpi::rank() != 0) {
+    // Another rank computes what rank 0 hands it, and writes nothing.
+    mpi::distribute(0, o.runs, threads, compute, [](std::size_t, std::string&&) {});
+    MonteCarloResult r;
+    r.runs = o.runs;
+    r.worker_rank = true;
+    return r;
+  }
+  OutputDir output(o.out_dir);
+  const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // runs.csv grows in DIR's partial directory with a checkpoint, so that a killed batch can
+  // be resumed; it is copied into the stage when every row is in.
+  const BatchIdentity identity = {{"command", "montecarlo"},
+                                  {"scenario", text_hash(to_toml(scenario))},
+                                  {"scenario_name", scenario.name},
+                                  {"seed", std::to_string(o.seed)},
+                                  {"runs", std::to_string(o.runs)}};
+  RowCheckpoint csv(o.out_dir, "runs.csv", identity, header(), o.resume);
+  const std::size_t first = csv.resumed_rows();
+  std::map<std::size_t, std::string> pending;  // finished rows waiting for earlier ones
+  std::size_t next_to_write = first;
+  std::size_t done = first;
+  // Called for each run, one at a time, in any order, with the run's row from any rank.
+  const auto consume = [&](std::size_t i, std::string&& text) {
     // Rows leave in index order: a finished row waits until every earlier one is written.
     pending.emplace(i, std::move(text));
     while (!pending.empty() && pending.begin()->first == next_to_write) {
@@ -177,42 +176,62 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     csv.checkpoint();
     ++done;
     if (o.progress) o.progress(done, o.runs);
-  });
+  };
+  mpi::distribute(first, o.runs, threads, compute, consume);
   csv.checkpoint(true);
 
   MonteCarloResult r;
   r.runs = o.runs;
   r.resumed_runs = first;
   r.replaced_runs = csv.replaced_rows();
-  for (std::size_t i = 0; i < o.runs; ++i) {
-    if (ok[i] == 0) ++r.failed;
+  // The statistics come from the rows themselves, in memory that does not grow with the runs:
+  // runs.csv is read back once into a column file of the finished runs' values (48 bytes a
+  // run, on disk beside it), and each metric's exact statistics stream over that file
+  // (streaming_stats.hpp). A resumed batch is summarised exactly as an uninterrupted one.
+  const fs::path columns = dir / "metric_values.bin";
+  {
+    std::ifstream in(csv.rows_path(), std::ios::binary);
+    std::ofstream bin(columns, std::ios::binary);
+    std::string line;
+    std::getline(in, line);  // header
+    std::array<double, kNumMetrics> v{};
+    for (std::size_t i = 0; i < o.runs; ++i) {
+      if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{}: cut short at run {}", csv.rows_path().string(), i));
+      if (parse_row(line, i, v)) {
+        bin.write(reinterpret_cast<const char*>(v.data()), sizeof v);
+      } else {
+        ++r.failed;
+      }
+    }
+    if (!bin) throw std::runtime_error(fmt::format("cannot write {}", columns.string()));
   }
   nlohmann::json stats = nlohmann::json::object();
+  const double qs[] = {0.05, 0.50, 0.95};
   for (std::size_t k = 0; k < kNumMetrics; ++k) {
-    std::vector<double> v;
-    for (std::size_t i = 0; i < o.runs; ++i) {
-      if (ok[i] && std::isfinite(values[i][k])) v.push_back(values[i][k]);
-    }
+    const auto read = [&](const std::function<void(double)>& visit) {
+      std::ifstream bin(columns, std::ios::binary);
+      std::array<double, kNumMetrics> v{};
+      while (bin.read(reinterpret_cast<char*>(v.data()), sizeof v)) visit(v[k]);
+    };
+    const StreamStats ss = stream_stats(read, qs);
     MetricStats st;
     st.name = kMetricNames[k];
-    st.count = v.size();
-    if (!v.empty()) {
-      double sum = 0, sum2 = 0;
-      for (const double x : v) sum += x;
-      st.mean = sum / static_cast<double>(v.size());
-      for (const double x : v) sum2 += (x - st.mean) * (x - st.mean);
-      st.std = v.size() > 1 ? std::sqrt(sum2 / static_cast<double>(v.size() - 1)) : 0.0;
-      st.p5 = percentile(v, 0.05);
-      st.p50 = percentile(v, 0.50);
-      st.p95 = percentile(v, 0.95);
-      st.max = *std::max_element(v.begin(), v.end());
+    st.count = ss.count;
+    if (ss.count > 0) {
+      st.mean = ss.mean;
+      st.std = ss.std;
+      st.p5 = ss.percentiles[0];
+      st.p50 = ss.percentiles[1];
+      st.p95 = ss.percentiles[2];
+      st.max = ss.max;
       stats[st.name] = {{"mean", st.mean}, {"std", st.std}, {"p5", st.p5}, {"p50", st.p50},
-                        {"p95", st.p95}, {"max", st.max}, {"runs", v.size()}};
+                        {"p95", st.p95}, {"max", st.max}, {"runs", ss.count}};
     } else {
       stats[st.name] = nullptr;
     }
     r.stats.push_back(st);
   }
+  fs::remove(columns);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json uncertainty = nlohmann::json::object();
   for (const auto& q : kUncertainParameters) uncertainty[std::string(q.key)] = (scenario.uncertainty.*q.spread).to_string();
@@ -225,6 +244,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
                                   {"failed_runs", r.failed},
                                   {"seed", o.seed},
                                   {"threads", threads},
+                                  {"ranks", mpi::size()},
                                   {"wall_time_s", r.wall_time_s},
                                   {"uncertainty", uncertainty},
                                   {"metrics", stats}};

@@ -6,8 +6,12 @@
 /// Deterministic: run i draws from its own stream (seed, i), and rows are written in index
 /// order whatever K, so the same seed gives a byte-identical runs.csv on 1 or 2 threads. A run
 /// that diverges is recorded with its status, and the batch goes on. Rows are streamed to
-/// runs.csv as soon as every earlier row is written; what stays in memory per run is its six
-/// metric values (for the percentiles of summary.json).
+/// runs.csv as soon as every earlier row is written, and summary.json's statistics are
+/// computed from runs.csv afterwards, exactly, in memory that does not grow with the runs
+/// (streaming_stats.hpp).
+///
+/// Across MPI ranks (`mpirun -np N ehsctl montecarlo`, mpi_batch.hpp) rank 0 hands out the
+/// runs, receives every row and writes the same files as one process.
 ///
 /// Resumable: rows go to out_dir/.ehsctl-partial/runs.csv with a checkpoint (checkpoint.hpp),
 /// so a batch killed by a signal, a node failure or a full disk continues with `resume`,
@@ -52,6 +56,7 @@ struct MonteCarloResult {
   std::string figure_error;
   bool written = false;  ///< The files are in out_dir.
   std::size_t resumed_runs = 0;   ///< Runs taken from the checkpoint of a resumed batch.
+  bool worker_rank = false;       ///< An MPI rank other than 0: it computed runs and wrote nothing.
   std::size_t replaced_runs = 0;  ///< Finished runs of an unfinished batch that this one replaced.
   double wall_time_s = 0.0;
 };

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# `mpirun -np N ehsctl montecarlo`: the outputs are the single process's, byte for byte, for
+# 2 and 3 ranks (an uneven split) on 1 and 2 threads each; a command that runs in one process
+# is refused under mpirun; a resumed batch goes on across ranks.
+set -u
+ehsctl=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/lib.sh"
+# OpenMPI keeps allocations past MPI_Finalize that LeakSanitizer reports as leaks of the
+# library's; ehsctl's own leaks are checked by every other test.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0"
+mpirun=(mpirun --allow-run-as-root --oversubscribe)
+batch=(--set 'uncertainty.mass_kg="uniform 20%"' --set 'uncertainty.supply_pressure_pa="uniform 20%"'
+       --set simulation.duration_s=6 --set "metrics.windows_s=[[4,5]]" --runs 23 --seed 8 --no-figures -q)
+
+"$ehsctl" montecarlo "${batch[@]}" --threads 1 --out "$work/one"
+for np in 2 3; do
+  for k in 1 2; do
+    "${mpirun[@]}" -np $np "$ehsctl" montecarlo "${batch[@]}" --threads $k --out "$work/np${np}_k$k"; rc=$?
+    check "np $np, $k threads: exit 0 (got $rc)" test "$rc" -eq 0
+    check "np $np, $k threads: runs.csv byte-identical to one process" cmp -s "$work/one/runs.csv" "$work/np${np}_k$k/runs.csv"
+    check "np $np, $k threads: summary.json equal but for wall time, threads and ranks" \
+      cmp -s <(grep -v -e wall_time_s -e '"threads"' -e '"ranks"' "$work/one/summary.json") \
+             <(grep -v -e wall_time_s -e '"threads"' -e '"ranks"' "$work/np${np}_k$k/summary.json")
+  done
+done
+check "summary.json names the ranks" grep -q '"ranks": 3' "$work/np3_k2/summary.json"
+check "the other ranks write nothing" test "$(ls -A "$work/np3_k1" | sort | tr '\n' ' ')" = ".ehsctl-manifest runs.csv summary.json "
+
+"${mpirun[@]}" -np 2 "$ehsctl" run -q --out "$work/run" 2>"$work/err"; rc=$?
+check "run under mpirun: refused (got $rc)" test "$rc" -ne 0
+check "run under mpirun: says montecarlo is the one that runs across ranks" grep -q "montecarlo runs across MPI ranks" "$work/err"
+check "run under mpirun: writes nothing" test ! -e "$work/run"
+
+# Bad input on every rank: one message, exit 2.
+"${mpirun[@]}" -np 2 "$ehsctl" montecarlo --runs 4 --out "$work/none" 2>"$work/err"; rc=$?
+check "no [uncertainty] under mpirun: fails (got $rc)" test "$rc" -ne 0
+check "no [uncertainty] under mpirun: said once" test "$(grep -c 'spreads no parameter' "$work/err")" -eq 1
+
+# A batch started on one process and killed part-way, resumed across ranks.
+long=(--set 'uncertainty.mass_kg="uniform 20%"' --set simulation.duration_s=10 --set "metrics.windows_s=[[5,6]]"
+      --runs 300 --seed 3 --no-figures -q)
+"$ehsctl" montecarlo "${long[@]}" --out "$work/whole"
+"$ehsctl" montecarlo "${long[@]}" --threads 1 --out "$work/resumed" & pid=$!
+for _ in $(seq 600); do
+  rows=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['rows'])" \
+         "$work/resumed/.ehsctl-partial/checkpoint.json" 2>/dev/null || echo 0)
+  [ "$rows" -ge 10 ] && break
+  kill -0 $pid 2>/dev/null || break
+  sleep 0.05
+done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+check "the batch was killed part-way" test -s "$work/resumed/.ehsctl-partial/checkpoint.json"
+"${mpirun[@]}" -np 2 "$ehsctl" montecarlo "${long[@]}" --threads 1 --resume "$work/resumed"; rc=$?
+check "resumed across 2 ranks: exit 0 (got $rc)" test "$rc" -eq 0
+check "resumed across 2 ranks: runs.csv byte-identical" cmp -s "$work/whole/runs.csv" "$work/resumed/runs.csv"
+finish cli.mpi
