@@ -1,6 +1,8 @@
 // ehsctl sweep: the paper's two cases over a list of values of one scenario key, for the
 // sensitivity study of docs/reproduction.md.
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -12,8 +14,12 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "interrupts.hpp"
 #include "scenario_options.hpp"
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/checkpoint.hpp"
+#include "ehs/io/mpi_batch.hpp"
+#include "ehs/io/scenario_file.hpp"
 #include "ehs/io/output_dir.hpp"
 #include "ehs/io/paper_study.hpp"
 #include "ehs/io/study.hpp"
@@ -28,6 +34,7 @@ struct SweepOptions {
   ScenarioOptions scenario;
   std::string vary;  // KEY=V1,V2,...
   std::string out_dir;
+  std::string resume;
   unsigned threads = 0;
   bool quiet = false;
 };
@@ -37,14 +44,6 @@ std::optional<double> window_error(const ehs::io::CaseSummary& c) {
   const auto& w = c.outcome.metrics.windows;
   if (w.empty() || w.front().samples == 0) return std::nullopt;
   return w.front().max_abs_error_m;
-}
-
-std::string window_mm(const ehs::io::CaseSummary& c) {
-  if (c.outcome.sim.status != ehs::SimStatus::ok) {
-    return fmt::format("{} at {:.4g} s", ehs::io::to_string(c.outcome.sim.status), c.outcome.sim.t_end_s);
-  }
-  const auto w = window_error(c);
-  return w ? fmt::format("{:.4f}", *w * 1e3) : std::string("-");
 }
 
 int sweep(const SweepOptions& o) {
@@ -78,9 +77,15 @@ int sweep(const SweepOptions& o) {
     }
     for (const auto& c : ehs::io::paper_cases(*s)) specs.push_back({c.name, c, std::nullopt, "", {}, {}});
   }
-  if (!o.out_dir.empty()) {
+  const std::string out_dir = o.resume.empty() ? o.out_dir : o.resume;
+  if (!o.resume.empty() && !o.out_dir.empty() && o.out_dir != o.resume) {
+    print_bad_input("sweep", fmt::format("--out {} and --resume {}: a resumed sweep writes where it started; give "
+                                         "--resume DIR alone", o.out_dir, o.resume));
+    return kBadInput;
+  }
+  if (!out_dir.empty() && !(ehs::io::mpi::active() && ehs::io::mpi::rank() != 0)) {
     try {
-      ehs::io::ensure_writable_directory(o.out_dir);
+      ehs::io::ensure_writable_directory(out_dir);
     } catch (const std::runtime_error& e) {
       fmt::print(stderr, "ehsctl sweep: {}\n", e.what());
       return kBadInput;
@@ -89,8 +94,90 @@ int sweep(const SweepOptions& o) {
   if (!o.quiet) {
     fmt::print(stderr, "ehsctl sweep: {} values of {}, 2 cases each ...\n", values.size(), key);
   }
-  const auto runs = ehs::io::run_cases(specs, o.threads);
+  // One case, as it travels between ranks: its row of sweep.csv.
+  const auto compute = [&](std::size_t i) {
+    const auto run = ehs::io::run_case(specs[i]);
+    const auto& c = run.summary;
+    const auto w = window_error(c);
+    const auto& m = c.outcome.metrics;
+    return fmt::format("{},{},{},{},{},{},{},{},{},{}\n", key, values[i / 2], c.name,
+                       ehs::io::to_string(c.outcome.sim.status), c.outcome.sim.t_end_s, m.max_abs_error_m,
+                       w ? fmt::format("{}", *w) : "", m.rms_error_m, m.saturation_time_fraction, m.saturation_entries);
+  };
+  const std::string header =
+      "key,value,case,status,t_end_s,max_abs_error_m,window_max_abs_error_m,rms_error_m,"
+      "saturation_time_fraction,saturation_entries\n";
+  if (ehs::io::mpi::active() && ehs::io::mpi::rank() != 0) {
+    ehs::io::mpi::distribute(0, specs.size(), o.threads, compute, [](std::size_t, std::string&&) {});
+    return kOk;
+  }
+  // With --out the rows grow in a checkpoint (--resume continues a killed sweep); rows leave in
+  // case order whatever finishes first.
+  std::vector<std::string> rows(specs.size());
+  std::unique_ptr<ehs::io::RowCheckpoint> checkpoint;
+  std::size_t first = 0;
+  try {
+    if (!out_dir.empty()) {
+      const ehs::io::BatchIdentity identity = {{"command", "sweep"},
+                                               {"scenario", ehs::io::text_hash(ehs::io::to_toml(specs.front().scenario))},
+                                               {"vary", o.vary}};
+      checkpoint = std::make_unique<ehs::io::RowCheckpoint>(out_dir, "sweep.csv", identity, header, !o.resume.empty());
+      first = checkpoint->resumed_rows();
+    }
+  } catch (const std::invalid_argument& e) {
+    print_bad_input("sweep", e.what());
+    ehs::io::mpi::abort(kBadInput);
+    return kBadInput;
+  }
+  if (checkpoint && first > 0) {
+    std::ifstream in(checkpoint->rows_path());
+    std::string line;
+    std::getline(in, line);
+    for (std::size_t i = 0; i < first && std::getline(in, line); ++i) rows[i] = line + "\n";
+  }
+  std::size_t next_to_write = first;
+  const auto consume = [&](std::size_t i, std::string&& row) {
+    rows[i] = std::move(row);
+    if (!checkpoint) return;
+    while (next_to_write < rows.size() && !rows[next_to_write].empty()) checkpoint->append(rows[next_to_write++]);
+    checkpoint->checkpoint();
+  };
+  if (checkpoint) {
+    set_interrupt_hint(fmt::format("ehsctl sweep: the finished cases are kept in {}/{}; continue with the same command "
+                                   "and --resume {}{}",
+                                   out_dir, ehs::io::kPartialDirName, out_dir,
+                                   o.resume.empty() ? " in place of --out" : ""));
+  }
+  try {
+    ehs::io::mpi::distribute(first, specs.size(), o.threads, compute, consume);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "ehsctl sweep: {}\n", e.what());
+    ehs::io::mpi::abort(kFailure);
+    return kFailure;
+  }
+  if (checkpoint) checkpoint->checkpoint(true);
 
+  // The table, from the rows: (status, t_end, window error, saturation) of each case.
+  struct Cell {
+    std::string status;
+    double t_end = 0, window = std::nan(""), saturation = 0;
+  };
+  auto cell = [](const std::string& row) {
+    std::vector<std::string> f;
+    std::stringstream ss(row.substr(0, row.size() - 1));
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (row.size() > 1 && row[row.size() - 2] == ',') f.emplace_back();
+    Cell c;
+    c.status = f.at(3);
+    c.t_end = std::stod(f.at(4));
+    if (!f.at(6).empty()) c.window = std::stod(f.at(6));
+    c.saturation = std::stod(f.at(8));
+    return c;
+  };
+  const auto shown = [](const Cell& c) {
+    if (c.status != "ok") return fmt::format("{} at {:.4g} s", c.status, c.t_end);
+    return std::isnan(c.window) ? std::string("-") : fmt::format("{:.4f}", c.window * 1e3);
+  };
   // The column is the scenario's own first window ([22, 23] s for the paper's).
   const auto& windows = specs.front().scenario.windows;
   const std::string window_label =
@@ -100,34 +187,22 @@ int sweep(const SweepOptions& o) {
       "| {} | max \\|e\\| {}, with NN [mm] | without NN [mm] | improvement | time saturated, with NN | "
       "without NN |\n|---|---|---|---|---|---|\n",
       key, window_label);
-  std::string csv =
-      "key,value,case,status,t_end_s,max_abs_error_m,window_max_abs_error_m,rms_error_m,"
-      "saturation_time_fraction,saturation_entries,wall_time_s\n";
+  std::string csv = header;
   for (std::size_t i = 0; i < values.size(); ++i) {
-    const auto& with = runs[2 * i].summary;
-    const auto& without = runs[2 * i + 1].summary;
-    const auto a = window_error(with);
-    const auto b = window_error(without);
-    const bool ok = with.outcome.sim.status == ehs::SimStatus::ok && without.outcome.sim.status == ehs::SimStatus::ok;
-    md += fmt::format("| {} | {} | {} | {} | {:.2f} % | {:.2f} % |\n", values[i], window_mm(with),
-                      window_mm(without),
-                      ok && a && b ? fmt::format("{:.2f} %", ehs::io::improvement(*a, *b) * 100.0) : "-",
-                      with.outcome.metrics.saturation_time_fraction * 100.0,
-                      without.outcome.metrics.saturation_time_fraction * 100.0);
-    for (const auto* c : {&with, &without}) {
-      const auto w = window_error(*c);
-      const auto& m = c->outcome.metrics;
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", key, values[i], c->name,
-                         ehs::io::to_string(c->outcome.sim.status), c->outcome.sim.t_end_s, m.max_abs_error_m,
-                         w ? fmt::format("{}", *w) : "", m.rms_error_m, m.saturation_time_fraction,
-                         m.saturation_entries, c->wall_time_s);
-    }
+    const Cell with = cell(rows[2 * i]);
+    const Cell without = cell(rows[2 * i + 1]);
+    const bool ok = with.status == "ok" && without.status == "ok" && !std::isnan(with.window) && !std::isnan(without.window);
+    md += fmt::format("| {} | {} | {} | {} | {:.2f} % | {:.2f} % |\n", values[i], shown(with), shown(without),
+                      ok ? fmt::format("{:.2f} %", ehs::io::improvement(with.window, without.window) * 100.0) : "-",
+                      with.saturation * 100.0, without.saturation * 100.0);
+    csv += rows[2 * i] + rows[2 * i + 1];
   }
-  if (!o.out_dir.empty()) {
-    ehs::io::OutputDir out(o.out_dir);
+  if (!out_dir.empty()) {
+    ehs::io::OutputDir out(out_dir);
     ehs::io::write_file_atomically(out.stage() / "sweep.csv", csv);
     ehs::io::write_file_atomically(out.stage() / "sweep.md", md);
     out.commit();
+    checkpoint->discard();
   }
   if (!o.quiet) {
     fmt::print("{}", md);
@@ -136,7 +211,7 @@ int sweep(const SweepOptions& o) {
                  ehs::io::kPaperWindowErrorProposedM * 1e3, ehs::io::kPaperWindowErrorWithoutNnM * 1e3,
                  ehs::io::kPaperImprovement * 100.0);
     }
-    if (!o.out_dir.empty()) fmt::print("wrote {}/sweep.csv and sweep.md\n", o.out_dir);
+    if (!out_dir.empty()) fmt::print("wrote {}/sweep.csv and sweep.md\n", out_dir);
   }
   return kOk;
 }
@@ -156,6 +231,9 @@ Command add_sweep_command(CLI::App& app) {
       ->required()
       ->type_name("KEY=LIST");
   cmd->add_option("--out", opts->out_dir, "Also write DIR/sweep.csv (one row per case) and DIR/sweep.md");
+  cmd->add_option("--resume", opts->resume,
+                  "Continue the sweep killed part-way in DIR (same scenario, overrides and --vary)")
+      ->type_name("DIR");
   cmd->add_option("--threads", opts->threads, "Threads (0: one per core)")->capture_default_str();
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   cmd->footer(

@@ -9,3 +9,18 @@ finish() {
   [ "$fail" -eq 0 ] && echo "$1: all checks passed" || echo "$1: some checks failed"
   exit "$fail"
 }
+# kill_at_checkpoint PID DIR ROWS SIGNAL: waits until DIR's batch checkpoint counts ROWS rows
+# (or the process ends), sends SIGNAL, and echoes the process's exit status.
+kill_at_checkpoint() {
+  local pid=$1 dir=$2 want=$3 sig=$4 rows=0
+  for _ in $(seq 600); do
+    rows=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['rows'])" \
+           "$dir/.ehsctl-partial/checkpoint.json" 2>/dev/null || echo 0)
+    [ "$rows" -ge "$want" ] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.05
+  done
+  kill "-$sig" "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  echo $?
+}

@@ -55,22 +55,10 @@ check "--runs 0: exit 2" test "$rc" -eq 2
 long=(--set 'uncertainty.mass_kg="uniform 20%"' --set 'uncertainty.supply_pressure_pa="uniform 20%"'
       --set simulation.duration_s=10 --set "metrics.windows_s=[[5,6]]" --runs 400 --no-figures -q --seed)
 "$ehsctl" montecarlo "${long[@]}" 9 --out "$work/whole"
-# kill_partway SIGNAL DIR: starts the batch, waits for a checkpoint with at least 20 rows
-# (or the batch's end), then sends SIGNAL; echoes the exit status.
+# kill_partway SIGNAL DIR: the batch, killed by SIGNAL once 20 rows are checkpointed.
 kill_partway() {
-  local sig=$1 dir=$2
-  "$ehsctl" montecarlo "${long[@]}" 9 --out "$dir" 2>"$work/kill_err" &
-  local pid=$! rows=0
-  for _ in $(seq 600); do
-    rows=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['rows'])" \
-           "$dir/.ehsctl-partial/checkpoint.json" 2>/dev/null || echo 0)
-    [ "$rows" -ge 20 ] && break
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.05
-  done
-  kill "-$sig" "$pid" 2>/dev/null
-  wait "$pid"
-  echo $?
+  "$ehsctl" montecarlo "${long[@]}" 9 --out "$2" 2>"$work/kill_err" &
+  kill_at_checkpoint $! "$2" 20 "$1"
 }
 rc=$(kill_partway KILL "$work/killed")
 check "SIGKILL part-way: killed (got $rc)" test "$rc" -eq 137

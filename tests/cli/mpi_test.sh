@@ -28,9 +28,17 @@ done
 check "summary.json names the ranks" grep -q '"ranks": 3' "$work/np3_k2/summary.json"
 check "the other ranks write nothing" test "$(ls -A "$work/np3_k1" | sort | tr '\n' ' ')" = ".ehsctl-manifest runs.csv summary.json "
 
+# sweep across ranks: the single process's files.
+sweep=(--set simulation.duration_s=6 --set "metrics.windows_s=[[4,5]]" --vary controller.xi=1e-8,1e-6,1e-4 -q)
+"$ehsctl" sweep "${sweep[@]}" --threads 1 --out "$work/sweep_one"
+"${mpirun[@]}" -np 3 "$ehsctl" sweep "${sweep[@]}" --threads 1 --out "$work/sweep_np3"; rc=$?
+check "sweep on 3 ranks: exit 0 (got $rc)" test "$rc" -eq 0
+check "sweep on 3 ranks: sweep.csv and sweep.md byte-identical" \
+  bash -c "cmp -s '$work/sweep_one/sweep.csv' '$work/sweep_np3/sweep.csv' && cmp -s '$work/sweep_one/sweep.md' '$work/sweep_np3/sweep.md'"
+
 "${mpirun[@]}" -np 2 "$ehsctl" run -q --out "$work/run" 2>"$work/err"; rc=$?
 check "run under mpirun: refused (got $rc)" test "$rc" -ne 0
-check "run under mpirun: says montecarlo is the one that runs across ranks" grep -q "montecarlo runs across MPI ranks" "$work/err"
+check "run under mpirun: says which commands run across ranks" grep -q "montecarlo and sweep run across MPI ranks" "$work/err"
 check "run under mpirun: writes nothing" test ! -e "$work/run"
 
 # Bad input on every rank: one message, exit 2.
@@ -43,14 +51,7 @@ long=(--set 'uncertainty.mass_kg="uniform 20%"' --set simulation.duration_s=10 -
       --runs 300 --seed 3 --no-figures -q)
 "$ehsctl" montecarlo "${long[@]}" --out "$work/whole"
 "$ehsctl" montecarlo "${long[@]}" --threads 1 --out "$work/resumed" & pid=$!
-for _ in $(seq 600); do
-  rows=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['rows'])" \
-         "$work/resumed/.ehsctl-partial/checkpoint.json" 2>/dev/null || echo 0)
-  [ "$rows" -ge 10 ] && break
-  kill -0 $pid 2>/dev/null || break
-  sleep 0.05
-done
-kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+kill_at_checkpoint $pid "$work/resumed" 10 KILL >/dev/null
 check "the batch was killed part-way" test -s "$work/resumed/.ehsctl-partial/checkpoint.json"
 "${mpirun[@]}" -np 2 "$ehsctl" montecarlo "${long[@]}" --threads 1 --resume "$work/resumed"; rc=$?
 check "resumed across 2 ranks: exit 0 (got $rc)" test "$rc" -eq 0

@@ -67,6 +67,21 @@ for c in s["cases"]:
     assert rows[c["name"]] == w, (c["name"], rows[c["name"]], w)
 PY
 check "sweep agrees with reproduce" test $? -eq 0
+# sweep killed part-way and resumed: the files of an uninterrupted sweep. rk4 makes each case
+# take a while (about a quarter second for these 10 s).
+long=(--integrator rk4 --set simulation.duration_s=10 --set 'metrics.windows_s=[[5,6]]'
+      --vary controller.xi=1e-9,1e-8,1e-7,1e-6,1e-5 --threads 1 -q)
+"$ehsctl" sweep "${long[@]}" --out "$work/sweep_whole"
+"$ehsctl" sweep "${long[@]}" --out "$work/sweep_killed" & pid=$!
+kill_at_checkpoint $pid "$work/sweep_killed" 2 KILL >/dev/null
+check "sweep killed part-way leaves its checkpoint" test -s "$work/sweep_killed/.ehsctl-partial/checkpoint.json"
+"$ehsctl" sweep "${long[@]/1e-5/1e-4}" --resume "$work/sweep_killed" 2>"$work/err"; rc=$?
+check "sweep --resume with another --vary: exit 2 naming it (got $rc)" \
+  bash -c "test $rc -eq 2 && grep -q 'vary: the checkpoint' '$work/err'"
+"$ehsctl" sweep "${long[@]}" --resume "$work/sweep_killed"; rc=$?
+check "sweep --resume: exit 0 (got $rc)" test "$rc" -eq 0
+check "sweep --resume: sweep.csv byte-identical" cmp -s "$work/sweep_whole/sweep.csv" "$work/sweep_killed/sweep.csv"
+check "sweep --resume: sweep.md byte-identical" cmp -s "$work/sweep_whole/sweep.md" "$work/sweep_killed/sweep.md"
 "$ehsctl" sweep --vary controller.xi=1e-6,-1 >/dev/null 2>"$work/err"; rc=$?
 check "sweep with a bad value: exit 2 (got $rc)" test "$rc" -eq 2
 check "sweep with a bad value: names it" grep -q -- "--vary controller.xi=-1" "$work/err"
