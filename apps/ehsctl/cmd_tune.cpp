@@ -17,6 +17,7 @@
 #include "scenario_options.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
+#include "ehs/io/mpi_batch.hpp"
 #include "ehs/tune/tune_report.hpp"
 #include "ehs/tune/tune_section.hpp"
 #include "ehs/tune/tuner.hpp"
@@ -163,9 +164,10 @@ int tune(const TuneCliOptions& o) {
     validations.emplace_back(v, *vs);
   }
   try {
-    ehs::io::ensure_writable_directory(o.out_dir);
+    if (ehs::io::mpi::rank() == 0) ehs::io::ensure_writable_directory(o.out_dir);
   } catch (const std::runtime_error& e) {
     fmt::print(stderr, "ehsctl tune: {}\n", e.what());
+    ehs::io::mpi::abort(kBadInput);
     return kBadInput;
   }
 
@@ -202,6 +204,8 @@ int tune(const TuneCliOptions& o) {
     return kBadInput;
   }
   if (tty) fmt::print(stderr, "\n");
+  // Across MPI ranks the others scored candidates for rank 0, which writes the outputs.
+  if (ehs::io::mpi::active() && ehs::io::mpi::rank() != 0) return kOk;
   report.options = to;
   report.options.progress = nullptr;
   for (const auto& [name, vs] : validations) {

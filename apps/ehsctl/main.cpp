@@ -66,9 +66,10 @@ int run_ehsctl(int argc, char** argv) {
     return ehsctl::kBadInput;  // CLI11 would return its own code; ours is 2 for any bad input
   }
   for (const auto* sub : app.get_subcommands()) ehsctl::set_interrupted_command(sub->get_name().c_str());
-  if (ehs::io::mpi::active() && !app.got_subcommand("montecarlo") && !app.got_subcommand("sweep")) {
-    fmt::print(stderr, "ehsctl {}: runs in one process; of ehsctl's commands montecarlo and sweep run across MPI "
-                       "ranks. Run it without mpirun\n",
+  if (ehs::io::mpi::active() && !app.got_subcommand("montecarlo") && !app.got_subcommand("sweep") &&
+      !app.got_subcommand("tune")) {
+    fmt::print(stderr, "ehsctl {}: runs in one process; of ehsctl's commands montecarlo, sweep and tune run across "
+                       "MPI ranks. Run it without mpirun\n",
                app.get_subcommands().front()->get_name());
     return ehsctl::kBadInput;
   }

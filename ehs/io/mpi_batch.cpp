@@ -230,6 +230,18 @@ void coordinator(std::size_t first, std::size_t n, unsigned threads,
 }  // namespace
 #endif
 
+void broadcast(std::string& bytes) {
+#ifdef EHS_HAVE_MPI
+  if (!active()) return;
+  std::uint64_t size = bytes.size();
+  MPI_Bcast(&size, static_cast<int>(sizeof size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  bytes.resize(size);
+  MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+#else
+  (void)bytes;
+#endif
+}
+
 void distribute(std::size_t first, std::size_t n, unsigned threads,
                 const std::function<std::string(std::size_t)>& compute,
                 const std::function<void(std::size_t, std::string&&)>& consume) {

@@ -33,6 +33,9 @@ void abort(int code);
 [[nodiscard]] int rank() noexcept;
 [[nodiscard]] int size() noexcept;
 
+/// Gives every rank rank 0's `bytes` (MPI_Bcast); a no-op on one process.
+void broadcast(std::string& bytes);
+
 /// Runs items [first, n): compute(i) on any rank's `threads` threads (0: one per core),
 /// consume(i, result) on rank 0 only, for every item exactly once, in any order, from one
 /// thread at a time (consume must not call MPI). On one process it is a thread pool. The

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# `mpirun -np N ehsctl montecarlo`: the outputs are the single process's, byte for byte, for
-# 2 and 3 ranks (an uneven split) on 1 and 2 threads each; a command that runs in one process
-# is refused under mpirun; a resumed batch goes on across ranks.
+# `mpirun -np N ehsctl montecarlo` (and sweep, tune): the outputs are the single process's, byte
+# for byte, for 2 and 3 ranks (an uneven split) on 1 and 2 threads each; a command that runs in
+# one process is refused under mpirun; a resumed batch goes on across ranks.
 set -u
 ehsctl=$1
 work=$(mktemp -d)
@@ -36,9 +36,24 @@ check "sweep on 3 ranks: exit 0 (got $rc)" test "$rc" -eq 0
 check "sweep on 3 ranks: sweep.csv and sweep.md byte-identical" \
   bash -c "cmp -s '$work/sweep_one/sweep.csv' '$work/sweep_np3/sweep.csv' && cmp -s '$work/sweep_one/sweep.md' '$work/sweep_np3/sweep.md'"
 
+# tune across ranks: its searches on the ranks' threads, the single process's files.
+tune=(--set simulation.duration_s=3 --set "metrics.windows_s=[[2,3]]" --max-evals 30 --starts 3 --seed 5
+      --constraint 'saturation_time_fraction <= 0.5' --no-figures -q)
+"$ehsctl" tune "${tune[@]}" --threads 1 --out "$work/tune_one"
+for np in 2 3; do
+  "${mpirun[@]}" -np $np "$ehsctl" tune "${tune[@]}" --threads 2 --out "$work/tune_np$np"; rc=$?
+  check "tune on $np ranks: exit 0 (got $rc)" test "$rc" -eq 0
+  check "tune on $np ranks: history.csv and tuned.toml byte-identical" \
+    bash -c "cmp -s '$work/tune_one/history.csv' '$work/tune_np$np/history.csv' && cmp -s '$work/tune_one/tuned.toml' '$work/tune_np$np/tuned.toml'"
+done
+robust=("${tune[@]}" --robust 3 --set 'uncertainty.mass_kg="uniform 20%"' --algorithm isres+sbplx)
+"$ehsctl" tune "${robust[@]}" --threads 1 --out "$work/robust_one"
+"${mpirun[@]}" -np 2 "$ehsctl" tune "${robust[@]}" --threads 1 --out "$work/robust_np2"
+check "robust isres tune on 2 ranks: history.csv byte-identical" cmp -s "$work/robust_one/history.csv" "$work/robust_np2/history.csv"
+
 "${mpirun[@]}" -np 2 "$ehsctl" run -q --out "$work/run" 2>"$work/err"; rc=$?
 check "run under mpirun: refused (got $rc)" test "$rc" -ne 0
-check "run under mpirun: says which commands run across ranks" grep -q "montecarlo and sweep run across MPI ranks" "$work/err"
+check "run under mpirun: says which commands run across ranks" grep -q "montecarlo, sweep and tune run across MPI ranks" "$work/err"
 check "run under mpirun: writes nothing" test ! -e "$work/run"
 
 # Bad input on every rank: one message, exit 2.
