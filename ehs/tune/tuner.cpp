@@ -182,6 +182,10 @@ Search run_search(const SearchSetup& setup, const Context& ctx) {
   } catch (const nlopt::roundoff_limited&) {
     // The search stopped where it could make no further progress: its best point stands.
   } catch (const nlopt::forced_stop&) {
+    // The budget is spent.
+  } catch (const std::runtime_error&) {
+    // NLOPT_FAILURE (a polish that cannot build its model, say): the search ends, and the
+    // candidates it scored stand like any others.
   }
   return search;
 }
