@@ -16,7 +16,7 @@ struct DefaultRange {
   double lower, upper;
 };
 
-// Two decades either side of each law's shipped gains (docs/scenarios.md), rounded.
+// One and a half to two decades either side of each law's shipped gains (docs/scenarios.md), rounded.
 constexpr DefaultRange kDefaults[] = {
     {"robust_nn_backstepping", "controller.k_e", 0.1, 100.0},
     {"robust_nn_backstepping", "controller.k_r", 8e5, 8e9},

@@ -27,7 +27,7 @@ struct GainRange {
   bool log_scale = false;                 ///< lower > 0: searched as log10 of the gain.
 };
 
-/// The gains searched when none are named, with intervals that span two decades either side
+/// The gains searched when none are named, with intervals that span 1.5-2 decades either side
 /// of each law's shipped gains (the feed-forward of PID linearly from 0).
 [[nodiscard]] std::vector<GainRange> default_gains(ControllerType type);
 
