@@ -94,24 +94,37 @@ std::string header() {
   return h;
 }
 
-std::string histogram_script(double window_present) {
+// The histograms' gnuplot script. Its columns (1-based) follow runs.csv's header: run, the
+// drawn parameters, then status, t_end_s, max_abs_error_m, ..., saturation_time_fraction.
+std::string histogram_script() {
+  const std::size_t p = kUncertainParameters.size();
+  const std::size_t status = p + 2;
+  const std::size_t max_abs = p + 4;
+  const std::size_t saturation = p + 7;
   std::string s;
   s += "# Histograms of a Monte Carlo study, drawn by ehsctl montecarlo from runs.csv.\n";
+  s += fmt::format("# Columns: {} status, {} max_abs_error_m, {} saturation_time_fraction.\n", status, max_abs,
+                   saturation);
   s += "set datafile separator ','\nset key off\nset grid lw 0.5 lc rgb '#d0d0d0'\n";
   s += "set style fill solid 0.8 border lc rgb '#1f3f6f'\nset ylabel 'runs'\n";
-  s += "stats 'runs.csv' u 12 nooutput\nbw1 = (STATS_max - STATS_min) / 30.0; if (bw1 <= 0) bw1 = 1e-6\n";
-  s += "stats 'runs.csv' u 15 nooutput\nbw2 = (STATS_max - STATS_min) / 30.0; if (bw2 <= 0) bw2 = 1e-4\n";
+  s += fmt::format("stats 'runs.csv' skip 1 u {} nooutput\nbw1 = (STATS_max - STATS_min) / 30.0; if (bw1 <= 0) bw1 = 1e-6\n",
+                   max_abs);
+  s += fmt::format("stats 'runs.csv' skip 1 u {} nooutput\nbw2 = (STATS_max - STATS_min) / 30.0; if (bw2 <= 0) bw2 = 1e-4\n",
+                   saturation);
   s += "bin(x, w) = w * floor(x / w) + w / 2\n";
   const char* terms[2][2] = {{"png", "set terminal pngcairo size 1000,600 enhanced font 'DejaVu Sans,12'"},
                              {"svg", "set terminal svg size 1000,600 enhanced font 'DejaVu Sans,12' background '#ffffff'"}};
-  (void)window_present;
   for (const auto& t : terms) {
     s += fmt::format("{}\nset output {}\n", t[1], gnuplot_quote(pending_name(fmt::format("hist_max_abs_error.{}", t[0]))));
     s += "set title 'Monte Carlo: max |e| over the run (runs that finished)'\nset xlabel 'max |e| [mm]'\n";
-    s += "plot 'runs.csv' u (bin(1e3*$12, 1e3*bw1)):(strcol(10) eq 'ok' ? 1 : 0) smooth freq w boxes\nset output\n";
+    s += fmt::format("plot 'runs.csv' skip 1 u (bin(1e3*${}, 1e3*bw1)):(strcol({}) eq 'ok' ? 1 : 0) smooth freq w boxes\n"
+                     "set output\n",
+                     max_abs, status);
     s += fmt::format("{}\nset output {}\n", t[1], gnuplot_quote(pending_name(fmt::format("hist_saturation_time.{}", t[0]))));
     s += "set title 'Monte Carlo: time with the spool saturated'\nset xlabel 'saturation time [% of the run]'\n";
-    s += "plot 'runs.csv' u (bin(100*$15, 100*bw2)):(strcol(10) eq 'ok' ? 1 : 0) smooth freq w boxes\nset output\n";
+    s += fmt::format("plot 'runs.csv' skip 1 u (bin(100*${}, 100*bw2)):(strcol({}) eq 'ok' ? 1 : 0) smooth freq w boxes\n"
+                     "set output\n",
+                     saturation, status);
   }
   return s;
 }
@@ -261,7 +274,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     const std::vector<std::string> files = {"hist_max_abs_error.png", "hist_saturation_time.png",
                                             "hist_max_abs_error.svg", "hist_saturation_time.svg"};
     try {
-      run_gnuplot(dir, "histograms.gp", histogram_script(0.0), files);
+      run_gnuplot(dir, "histograms.gp", histogram_script(), files);
       r.figures = files;
     } catch (const std::runtime_error& e) {
       r.figure_error = e.what();  // all or nothing: the directory keeps what it had
