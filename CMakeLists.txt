@@ -54,6 +54,7 @@ if(EHS_BUILD_APPS)
     ehs/io/scenario_schema.cpp
     ehs/io/scenario_file.cpp
     ehs/io/paper_study.cpp
+    ehs/io/sweep.cpp
     ehs/io/study.cpp
     ehs/io/gnuplot.cpp
     ehs/io/paper_figures.cpp

@@ -44,8 +44,6 @@ printf '%s\n' "${jobs[@]}" |
 
 # wall_time_s and other timing fields are the only legitimate differences.
 find "$root" -name summary.json -exec sed -i -E '/"(wall_time_s|elapsed_s|wall_s)"/d' {} +
-find "$root" -name sweep.csv -exec sed -i -E 's/,[^,]*$//' {} +
-find "$root" -name sweep.md -exec sed -i -E 's/[0-9.]+ s \|$/-/' {} +
 
 if [[ $action == check ]]; then
   status=0

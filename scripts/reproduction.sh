@@ -11,9 +11,9 @@ mkdir -p docs/figures
 cp results/paper/fig[1-7].png docs/figures/
 $ehsctl bounds | tee results/paper/bounds.txt
 out=results/sensitivity
-$ehsctl sweep --set simulation.integrator=rk4 --vary controller.xi=1e-10,1e-9,1e-8,1e-7,1e-6,1e-5,1e-4,1e-3 --out $out/xi
-$ehsctl sweep --set simulation.integrator=rk4 --vary simulation.dt_s=1e-6,2e-6,5e-6,1e-5,2e-5,5e-5,1e-4 --out $out/dt
-$ehsctl sweep --set simulation.mode=sampled --vary simulation.sample_time_s=1e-5,5e-5,1e-4,2e-4,5e-4,1e-3 --out $out/sample_time
-$ehsctl sweep --set simulation.integrator=rk4 --vary valve.law=signed,unsigned --out $out/valve_law
-$ehsctl sweep --set simulation.integrator=rk4 --vary controller.valve_law=signed,unsigned --out $out/controller_valve_law
+$ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary controller.xi=1e-10,1e-9,1e-8,1e-7,1e-6,1e-5,1e-4,1e-3 --out $out/xi
+$ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary simulation.dt_s=1e-6,2e-6,5e-6,1e-5,2e-5,5e-5,1e-4 --out $out/dt
+$ehsctl sweep --cases paper --set simulation.mode=sampled --vary simulation.sample_time_s=1e-5,5e-5,1e-4,2e-4,5e-4,1e-3 --out $out/sample_time
+$ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary valve.law=signed,unsigned --out $out/valve_law
+$ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary controller.valve_law=signed,unsigned --out $out/controller_valve_law
 echo "docs/figures/ and results/sensitivity/*/sweep.md are up to date; docs/reproduction.md quotes them."

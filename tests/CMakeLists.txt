@@ -29,6 +29,7 @@ add_executable(ehs_tests
   sim/sampled_period_test.cpp
   sim/tableau_conditions_test.cpp
   analysis/metrics_test.cpp
+  analysis/step_metrics_test.cpp
   analysis/stability_test.cpp
   analysis/lumped_uncertainty_test.cpp
 )
@@ -99,6 +100,10 @@ if(TARGET ehs::io)
   add_test(NAME cli.never_silently_wrong
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/never_wrong_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.never_silently_wrong PROPERTIES TIMEOUT 600)
+  # sweep as a user runs it: grids, ranges, any controller, rows equal to run, refusals.
+  add_test(NAME cli.sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_test.sh $<TARGET_FILE:ehsctl>
+                                  ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.sweep PROPERTIES TIMEOUT 300)
 endif()
 
 if(TARGET ehs_c)

@@ -64,6 +64,16 @@ void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
   fmt::print("  {:<26}{:>10.4f} mm\n", "RMS e", m.rms_error_m * 1e3);
   fmt::print("  {:<26}{:>10.2f} %   ({} entries)\n", "saturation time",
              m.saturation_time_fraction * 100.0, m.saturation_entries);
+  if (!m.moves.empty()) {
+    fmt::print("  moves (settling band {} %):\n", s.settling_band * 100.0);
+    fmt::print("    {:>9} {:>16} {:>10} {:>10} {:>10} {:>12}\n", "t0 [s]", "from -> to [mm]", "rise [s]", "overshoot",
+               "settle [s]", "e_ss [mm]");
+    for (const auto& mv : m.moves) {
+      fmt::print("    {:>9.3f} {:>16} {:>10} {:>9.2f}% {:>10} {:>12.4f}\n", mv.t_start_s,
+                 fmt::format("{:.1f} -> {:.1f}", mv.from_m * 1e3, mv.to_m * 1e3), ehs::io::seconds_or_dash(mv.rise_time_s),
+                 mv.overshoot_percent, ehs::io::seconds_or_dash(mv.settling_time_s), mv.steady_state_error_m * 1e3);
+    }
+  }
 }
 
 int run(const RunOptions& o) {

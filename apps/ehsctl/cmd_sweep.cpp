@@ -1,5 +1,8 @@
-// ehsctl sweep: the paper's two cases over a list of values of one scenario key, for the
-// sensitivity study of docs/reproduction.md.
+// ehsctl sweep: a grid over any scenario keys (ehs/io/sweep.hpp), each point's cases run in
+// parallel or across MPI ranks, resumable when killed.
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -23,6 +26,8 @@
 #include "ehs/io/output_dir.hpp"
 #include "ehs/io/paper_study.hpp"
 #include "ehs/io/study.hpp"
+#include "ehs/io/gnuplot.hpp"
+#include "ehs/io/sweep.hpp"
 
 namespace ehsctl {
 
@@ -32,51 +37,94 @@ namespace fs = std::filesystem;
 
 struct SweepOptions {
   ScenarioOptions scenario;
-  std::string vary;  // KEY=V1,V2,...
+  std::vector<std::string> vary;  // KEY=LIST, one axis each
+  std::string cases = "scenario";
   std::string out_dir;
   std::string resume;
   unsigned threads = 0;
   bool quiet = false;
+  bool no_figures = false;
 };
 
-// Max |e| over the scenario's first metrics window, if it has one and the run reached it.
-std::optional<double> window_error(const ehs::io::CaseSummary& c) {
-  const auto& w = c.outcome.metrics.windows;
-  if (w.empty() || w.front().samples == 0) return std::nullopt;
-  return w.front().max_abs_error_m;
-}
-
 int sweep(const SweepOptions& o) {
-  const auto eq = o.vary.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 >= o.vary.size()) {
-    print_bad_input("sweep", fmt::format("--vary {}: must read KEY=V1,V2,..., e.g. --vary controller.xi=1e-8,1e-6",
-                                         o.vary));
-    return kBadInput;
-  }
-  const std::string key = o.vary.substr(0, eq);
-  std::vector<std::string> values;
-  std::stringstream list(o.vary.substr(eq + 1));
-  for (std::string v; std::getline(list, v, ',');) values.push_back(v);
-  if (values.empty() || values.size() > 64) {
-    print_bad_input("sweep", fmt::format("--vary {}: give 1 to 64 values", o.vary));
-    return kBadInput;
-  }
-  // Every value is validated like a --set, before anything runs.
-  std::vector<ehs::io::CaseSpec> specs;
-  for (const auto& v : values) {
-    const auto s = resolve_scenario(o.scenario, "sweep", {ehs::io::Override(key + "=" + v, "--vary " + key + "=" + v)});
-    if (!s) return kBadInput;
-    // The sweep runs the paper's law with and without its NN term: another law would be
-    // silently replaced, so it is refused.
-    if (!s->controller_type.is<ehs::RobustNnBackstepping>()) {
-      print_bad_input("sweep", fmt::format("controller.type = \"{}\": sweep runs the paper's law "
-                                           "(robust_nn_backstepping) with and without its NN term; compare runs "
-                                           "other controllers side by side",
-                                           ehs::to_string(s->controller_type)));
-      return kBadInput;
+  std::vector<ehs::io::SweepAxis> axes;
+  ehs::io::SweepCases cases{};
+  std::vector<std::vector<std::size_t>> points;
+  try {
+    cases = ehs::io::parse_sweep_cases(o.cases);
+    for (const auto& v : o.vary) {
+      axes.push_back(ehs::io::parse_sweep_axis(v));
+      for (std::size_t k = 0; k + 1 < axes.size(); ++k) {
+        if (axes[k].key == axes.back().key) throw std::invalid_argument("--vary " + axes.back().key + " is given twice");
+      }
     }
-    for (const auto& c : ehs::io::paper_cases(*s)) specs.push_back({c.name, c, std::nullopt, "", {}, {}});
+    points = ehs::io::sweep_points(axes);
+    // A key both set and varied would take the --set value at every point (--set comes last):
+    // a sweep that silently varies nothing. Refused.
+    for (const auto& a : axes) {
+      for (const auto& set : o.scenario.sets) {
+        std::string k = set.substr(0, set.find('='));
+        k.erase(0, k.find_first_not_of(' '));
+        k.erase(k.find_last_not_of(' ') + 1);
+        if (k == a.key) {
+          throw std::invalid_argument(fmt::format("--vary {0} and --set {1}: the key is both varied and set; drop "
+                                                  "the --set", a.key, set));
+        }
+      }
+      if (a.key == "simulation.integrator" && !o.scenario.integrator.empty()) {
+        throw std::invalid_argument("--vary simulation.integrator and --integrator: drop --integrator");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    print_bad_input("sweep", e.what());
+    return kBadInput;
   }
+  const auto override_of = [](const ehs::io::SweepAxis& a, const std::string& v) {
+    return ehs::io::Override(a.key + "=" + v, "--vary " + a.key + "=" + v);
+  };
+  // Each value alone first, so that a bad one is named once; then every point, whose values
+  // together must make a valid scenario (a window and a duration, say).
+  for (const auto& a : axes) {
+    for (const auto& v : a.values) {
+      if (!resolve_scenario(o.scenario, "sweep", {override_of(a, v)})) return kBadInput;
+    }
+  }
+  std::vector<ehs::io::CaseSpec> specs;
+  std::vector<std::vector<std::string>> point_values;
+  for (const auto& p : points) {
+    std::vector<ehs::io::Override> set;
+    std::vector<std::string> values;
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      set.push_back(override_of(axes[k], axes[k].values[p[k]]));
+      values.push_back(axes[k].values[p[k]]);
+    }
+    const auto s = resolve_scenario(o.scenario, "sweep", set);
+    if (!s) return kBadInput;
+    if (cases == ehs::io::SweepCases::paper) {
+      // The pair is the paper's law with and without its NN term: another law has no such pair.
+      if (!s->controller_type.is<ehs::RobustNnBackstepping>()) {
+        print_bad_input("sweep", fmt::format("--cases paper runs the paper's law (robust_nn_backstepping) with and "
+                                             "without its NN term, but controller.type = \"{}\"; use --cases "
+                                             "scenario (the default) to sweep that controller",
+                                             ehs::to_string(s->controller_type)));
+        return kBadInput;
+      }
+      for (const auto& c : ehs::io::paper_cases(*s)) specs.push_back({c.name, c, std::nullopt, "", {}, {}});
+    } else {
+      specs.push_back({std::string(ehs::to_string(s->controller_type)), *s, std::nullopt, "", {}, {}});
+    }
+    point_values.push_back(values);
+  }
+  const std::size_t per_point = cases == ehs::io::SweepCases::paper ? 2 : 1;
+  // The columns are fixed before anything runs: the windows of the first point, and the
+  // step-response columns when any point's reference is made of moves.
+  ehs::io::SweepColumns columns;
+  for (const auto& a : axes) columns.keys.push_back(a.key);
+  for (const auto& sp : specs) {
+    if (sp.scenario.windows.size() > columns.windows.size()) columns.windows = sp.scenario.windows;
+  }
+  for (const auto& sp : specs) columns.moves = columns.moves || !ehs::Reference(sp.scenario.reference).moves().empty();
+
   const std::string out_dir = o.resume.empty() ? o.out_dir : o.resume;
   if (!o.resume.empty() && !o.out_dir.empty() && o.out_dir != o.resume) {
     print_bad_input("sweep", fmt::format("--out {} and --resume {}: a resumed sweep writes where it started; give "
@@ -91,22 +139,19 @@ int sweep(const SweepOptions& o) {
       return kBadInput;
     }
   }
+  const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1 && !(ehs::io::mpi::active() && ehs::io::mpi::rank() != 0);
   if (!o.quiet) {
-    fmt::print(stderr, "ehsctl sweep: {} values of {}, 2 cases each ...\n", values.size(), key);
+    std::string what;
+    for (const auto& a : axes) what += fmt::format("{}{} values of {}", what.empty() ? "" : " x ", a.values.size(), a.key);
+    fmt::print(stderr, "ehsctl sweep: {} ({} points), {} case{} each ...\n", what, points.size(), per_point,
+               per_point == 1 ? "" : "s");
   }
   // One case, as it travels between ranks: its row of sweep.csv.
   const auto compute = [&](std::size_t i) {
     const auto run = ehs::io::run_case(specs[i]);
-    const auto& c = run.summary;
-    const auto w = window_error(c);
-    const auto& m = c.outcome.metrics;
-    return fmt::format("{},{},{},{},{},{},{},{},{},{}\n", key, values[i / 2], c.name,
-                       ehs::io::to_string(c.outcome.sim.status), c.outcome.sim.t_end_s, m.max_abs_error_m,
-                       w ? fmt::format("{}", *w) : "", m.rms_error_m, m.saturation_time_fraction, m.saturation_entries);
+    return columns.row(point_values[i / per_point], run.summary);
   };
-  const std::string header =
-      "key,value,case,status,t_end_s,max_abs_error_m,window_max_abs_error_m,rms_error_m,"
-      "saturation_time_fraction,saturation_entries\n";
+  const std::string header = columns.header();
   if (ehs::io::mpi::active() && ehs::io::mpi::rank() != 0) {
     ehs::io::mpi::distribute(0, specs.size(), o.threads, compute, [](std::size_t, std::string&&) {});
     return kOk;
@@ -118,9 +163,12 @@ int sweep(const SweepOptions& o) {
   std::size_t first = 0;
   try {
     if (!out_dir.empty()) {
+      std::string vary;
+      for (const auto& v : o.vary) vary += v + "\n";
       const ehs::io::BatchIdentity identity = {{"command", "sweep"},
                                                {"scenario", ehs::io::text_hash(ehs::io::to_toml(specs.front().scenario))},
-                                               {"vary", o.vary}};
+                                               {"vary", vary},
+                                               {"cases", o.cases}};
       checkpoint = std::make_unique<ehs::io::RowCheckpoint>(out_dir, "sweep.csv", identity, header, !o.resume.empty());
       first = checkpoint->resumed_rows();
     }
@@ -136,8 +184,19 @@ int sweep(const SweepOptions& o) {
     for (std::size_t i = 0; i < first && std::getline(in, line); ++i) rows[i] = line + "\n";
   }
   std::size_t next_to_write = first;
+  std::size_t done = first;
+  const auto started = std::chrono::steady_clock::now();
   const auto consume = [&](std::size_t i, std::string&& row) {
     rows[i] = std::move(row);
+    ++done;
+    if (tty) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      const double rate = el > 0 ? static_cast<double>(done - first) / el : 0.0;
+      const double eta = rate > 0 ? static_cast<double>(specs.size() - done) / rate : 0.0;
+      const auto fill = static_cast<std::size_t>(30.0 * static_cast<double>(done) / static_cast<double>(specs.size()));
+      fmt::print(stderr, "\r[{:<30}] {}/{} cases, ETA {:.0f} s   {}", std::string(fill, '#'), done, specs.size(), eta,
+                 done == specs.size() ? "\n" : "");
+    }
     if (!checkpoint) return;
     while (next_to_write < rows.size() && !rows[next_to_write].empty()) checkpoint->append(rows[next_to_write++]);
     checkpoint->checkpoint();
@@ -157,61 +216,43 @@ int sweep(const SweepOptions& o) {
   }
   if (checkpoint) checkpoint->checkpoint(true);
 
-  // The table, from the rows: (status, t_end, window error, saturation) of each case.
-  struct Cell {
-    std::string status;
-    double t_end = 0, window = std::nan(""), saturation = 0;
-  };
-  auto cell = [](const std::string& row) {
-    std::vector<std::string> f;
-    std::stringstream ss(row.substr(0, row.size() - 1));
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    if (row.size() > 1 && row[row.size() - 2] == ',') f.emplace_back();
-    Cell c;
-    c.status = f.at(3);
-    c.t_end = std::stod(f.at(4));
-    if (!f.at(6).empty()) c.window = std::stod(f.at(6));
-    c.saturation = std::stod(f.at(8));
-    return c;
-  };
-  const auto shown = [](const Cell& c) {
-    if (c.status != "ok") return fmt::format("{} at {:.4g} s", c.status, c.t_end);
-    return std::isnan(c.window) ? std::string("-") : fmt::format("{:.4f}", c.window * 1e3);
-  };
-  // The column is the scenario's own first window ([22, 23] s for the paper's).
-  const auto& windows = specs.front().scenario.windows;
-  const std::string window_label =
-      windows.empty() ? std::string("(no metrics window)")
-                      : fmt::format("[{}, {}] s", windows.front().t0_s, windows.front().t1_s);
-  std::string md = fmt::format(
-      "| {} | max \\|e\\| {}, with NN [mm] | without NN [mm] | improvement | time saturated, with NN | "
-      "without NN |\n|---|---|---|---|---|---|\n",
-      key, window_label);
+  std::vector<ehs::io::SweepRow> parsed;
   std::string csv = header;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const Cell with = cell(rows[2 * i]);
-    const Cell without = cell(rows[2 * i + 1]);
-    const bool ok = with.status == "ok" && without.status == "ok" && !std::isnan(with.window) && !std::isnan(without.window);
-    md += fmt::format("| {} | {} | {} | {} | {:.2f} % | {:.2f} % |\n", values[i], shown(with), shown(without),
-                      ok ? fmt::format("{:.2f} %", ehs::io::improvement(with.window, without.window) * 100.0) : "-",
-                      with.saturation * 100.0, without.saturation * 100.0);
-    csv += rows[2 * i] + rows[2 * i + 1];
+  for (const auto& r : rows) {
+    parsed.push_back(ehs::io::parse_sweep_row(columns, r));
+    csv += r;
   }
+  const std::string md = ehs::io::sweep_markdown(columns, parsed, cases);
+  std::vector<std::string> figures;
+  std::string figure_error;
   if (!out_dir.empty()) {
     ehs::io::OutputDir out(out_dir);
     ehs::io::write_file_atomically(out.stage() / "sweep.csv", csv);
     ehs::io::write_file_atomically(out.stage() / "sweep.md", md);
+    ehs::io::write_file_atomically(out.stage() / "summary.json", ehs::io::sweep_summary_json(columns, axes, parsed, cases));
+    if (!o.no_figures && ehs::io::gnuplot_available()) {
+      try {
+        figures = ehs::io::write_sweep_figures(out.stage(), columns, axes, parsed);
+      } catch (const std::runtime_error& e) {
+        figure_error = e.what();  // the tables stand without them
+      }
+    }
     out.commit();
     checkpoint->discard();
   }
+  if (!figure_error.empty()) fmt::print(stderr, "ehsctl sweep: no figures: {}\n", figure_error);
   if (!o.quiet) {
     fmt::print("{}", md);
-    if (ehs::io::paper_window_error_m(specs.front().scenario)) {
+    if (cases == ehs::io::SweepCases::paper && ehs::io::paper_window_error_m(specs.front().scenario)) {
       fmt::print("paper: {:.2f} mm with NN, {:.2f} mm without, improvement {:.2f} %\n",
                  ehs::io::kPaperWindowErrorProposedM * 1e3, ehs::io::kPaperWindowErrorWithoutNnM * 1e3,
                  ehs::io::kPaperImprovement * 100.0);
     }
-    if (!out_dir.empty()) fmt::print("wrote {}/sweep.csv and sweep.md\n", out_dir);
+    if (!out_dir.empty()) {
+      std::string extra;
+      for (const auto& f : figures) extra += ", " + f;
+      fmt::print("wrote {}/sweep.csv, sweep.md, summary.json{}\n", out_dir, extra);
+    }
   }
   return kOk;
 }
@@ -222,25 +263,33 @@ Command add_sweep_command(CLI::App& app) {
   auto opts = std::make_shared<SweepOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sweep",
-      "Run the paper's two cases (with and without the NN term) for each value of one scenario\n"
-      "key, in parallel, and print max |e| over the scenario's first metrics window ([22, 23] s\n"
-      "for the paper's) and the improvement for each.\n"
+      "Run the scenario over a grid of values of any of its keys (each --vary is one axis; the\n"
+      "points are every combination), in parallel, and print the metrics of each case: max |e|\n"
+      "over the scenario's first metrics window (the whole run without one), RMS e, the time\n"
+      "saturated and, for step and S-curve references, the step response. --cases paper runs the\n"
+      "paper's law with and without its NN term at each point, with the improvement.\n"
       "A run that diverges is reported as such; the sweep goes on.");
   add_scenario_options(*cmd, opts->scenario);
-  cmd->add_option("--vary", opts->vary, "KEY=V1,V2,...  e.g. controller.xi=1e-10,1e-8,1e-6")
+  cmd->add_option("--vary", opts->vary,
+                  "KEY=V1,V2,... | KEY=linspace(A,B,N) | KEY=logspace(A,B,N); repeat for a grid over several keys")
       ->required()
       ->type_name("KEY=LIST");
-  cmd->add_option("--out", opts->out_dir, "Also write DIR/sweep.csv (one row per case) and DIR/sweep.md");
+  cmd->add_option("--cases", opts->cases, "scenario (one case per point) or paper (with and without the NN term)")
+      ->capture_default_str();
+  cmd->add_option("--out", opts->out_dir,
+                  "Also write DIR/sweep.csv (one row per case), sweep.md, summary.json and the figures");
   cmd->add_option("--resume", opts->resume,
-                  "Continue the sweep killed part-way in DIR (same scenario, overrides and --vary)")
+                  "Continue the sweep killed part-way in DIR (same scenario, overrides, --vary and --cases)")
       ->type_name("DIR");
   cmd->add_option("--threads", opts->threads, "Threads (0: one per core)")->capture_default_str();
-  cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
+  cmd->add_flag("--no-figures", opts->no_figures, "Write no figures");
+  cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success (no progress bar)");
   cmd->footer(
       "Examples:\n"
-      "  ehsctl sweep --vary controller.xi=1e-10,1e-8,1e-6,1e-4,1e-3\n"
-      "  ehsctl sweep --vary simulation.dt_s=1e-6,5e-6,1e-5,5e-5,1e-4\n"
-      "  ehsctl sweep --set simulation.mode=sampled --vary simulation.sample_time_s=1e-4,1e-3\n"
+      "  ehsctl sweep --cases paper --vary controller.xi=1e-10,1e-8,1e-6,1e-4,1e-3\n"
+      "  ehsctl sweep --cases paper --vary 'controller.sigma_input_scale_per_pa=logspace(1e-6,1e-3,4)'\n"
+      "  ehsctl sweep --set controller.type=pid --vary pid.k_p=25,50,75,100 --vary pid.k_i=1000,2000,3000 --out results/pid\n"
+      "  ehsctl sweep scenarios/scurve_load_step.toml --vary 'plant.mass_kg=linspace(2,8,4)' --out results/mass\n"
       "  ehsctl sweep --vary valve.law=signed,unsigned");
   return [opts] { return sweep(*opts); };
 }

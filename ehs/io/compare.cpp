@@ -1,6 +1,7 @@
 #include "ehs/io/compare.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/core.h>
@@ -63,7 +64,14 @@ struct Row {
   std::string name;
   std::string status;
   double max_e, rms_e, iae, e_f, energy, sat, chatter;
+  WorstMove moves;  // the step-response metrics, worst over the moves (NaN: none)
 };
+
+bool any_moves(const std::vector<CaseSummary>& cases) {
+  return std::any_of(cases.begin(), cases.end(), [](const CaseSummary& c) { return !c.outcome.metrics.moves.empty(); });
+}
+
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
 
 Row row_of(const CaseSummary& c) {
   const auto& m = c.outcome.metrics;
@@ -75,7 +83,8 @@ Row row_of(const CaseSummary& c) {
           m.final_cycle.max_abs_error_m,
           m.control_energy_m2_s,
           m.saturation_time_fraction,
-          m.chattering_index};
+          m.chattering_index,
+          worst_move(m.moves)};
 }
 
 }  // namespace
@@ -108,6 +117,21 @@ std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
                      r.max_e * 1e3, r.rms_e * 1e3, r.iae * 1e3, r.e_f * 1e3, r.energy * 1e6, r.sat * 100.0,
                      r.chatter, r.status);
   }
+  if (any_moves(cases)) {
+    t += fmt::format("\nStep response, worst over the {} moves (settling band {} %; \"-\": a move that never "
+                     "rose or settled):\n\n| controller | rise 10-90 % [s] | overshoot [%] | settling [s] | "
+                     "\\|e_ss\\| [mm] |\n|---|---|---|---|---|\n",
+                     cases.front().outcome.metrics.moves.size(), cases.front().scenario.settling_band * 100.0);
+    for (const auto& c : cases) {
+      const Row r = row_of(c);
+      t += fmt::format("| {} | {} | {} | {} | {} |\n", r.name, seconds_or_dash(r.moves.rise_time_s),
+                       std::isfinite(r.moves.overshoot_percent) ? fmt::format("{:.2f}", r.moves.overshoot_percent) : "-",
+                       seconds_or_dash(r.moves.settling_time_s),
+                       std::isfinite(r.moves.abs_steady_state_error_m)
+                           ? fmt::format("{:.4f}", r.moves.abs_steady_state_error_m * 1e3)
+                           : "-");
+    }
+  }
   if (!cases.empty()) {
     const auto& f = cases.front().outcome.metrics.final_cycle;
     t += fmt::format("\ne_F: max |e| over the final cycle [{}, {}] s. Control energy and chattering are of the "
@@ -120,11 +144,13 @@ std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
 std::string comparison_csv(const std::vector<CaseSummary>& cases) {
   std::string t =
       "controller,max_abs_error_m,rms_error_m,iae_m_s,final_cycle_max_abs_error_m,control_energy_m2_s,"
-      "saturation_time_fraction,chattering_index,status\n";
+      "saturation_time_fraction,chattering_index,status,rise_time_s,overshoot_percent,settling_time_s,"
+      "abs_steady_state_error_m\n";
   for (const auto& c : cases) {
     const Row r = row_of(c);
-    t += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.name, r.max_e, r.rms_e, r.iae, r.e_f, r.energy, r.sat,
-                     r.chatter, r.status);
+    t += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.name, r.max_e, r.rms_e, r.iae, r.e_f, r.energy,
+                     r.sat, r.chatter, r.status, csv_number(r.moves.rise_time_s), csv_number(r.moves.overshoot_percent),
+                     csv_number(r.moves.settling_time_s), csv_number(r.moves.abs_steady_state_error_m));
   }
   return t;
 }

@@ -1,5 +1,6 @@
 #include "ehs/io/paper_figures.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include <fmt/core.h>
@@ -79,29 +80,42 @@ std::string paper_figures_script(const PaperFigureInputs& in) {
         ", {1} w l dt 3 lw 1.5 lc rgb cW t 'paper max |e|, without NN: {1:.2f} mm', -{1} w l dt 3 lw 1.5 lc rgb cW notitle",
         in.paper_proposed_m * 1e3, in.paper_without_nn_m * 1e3);
   }
-  figures.emplace_back(
-      "fig6", fmt::format("set multiplot layout 2,1 title 'Figure 6: tracking error e = y_d - y of both cases'\n"
-                          "set title 'whole run'\nset ylabel 'e [mm]'\nset key top right\n"
-                          "plot P u {0}:(mm(${1})) w l lw 1.5 lc rgb cN t 'with NN (proposed)', "
-                          "W u {0}:(mm(${1})) w l lw 1.5 lc rgb cW t 'without NN'\n"
-                          "set title 'zoom on the paper''s window [22, 23] s'\nset xrange [22:23]\n"
-                          "set key inside center right\n"
-                          "plot P u {0}:(mm(${1})) w l lw 2 lc rgb cN t 'with NN (proposed)', "
-                          "W u {0}:(mm(${1})) w l lw 2 lc rgb cW t 'without NN'{2}\n"
-                          "unset multiplot\nset xrange [0:T]\n",
-                          kT, kE, paper_lines));
+  // Figure 6: the whole run, and a zoom on the window when there is one (the paper's lines
+  // only on the paper's own window).
+  const std::string whole = fmt::format("plot P u {0}:(mm(${1})) w l lw 1.5 lc rgb cN t 'with NN (proposed)', "
+                                        "W u {0}:(mm(${1})) w l lw 1.5 lc rgb cW t 'without NN'\n",
+                                        kT, kE);
+  if (in.zoom) {
+    const bool paper_window = in.zoom->t0_s == 22.0 && in.zoom->t1_s == 23.0;
+    figures.emplace_back(
+        "fig6", fmt::format("set multiplot layout 2,1 title 'Figure 6: tracking error e = y_d - y of both cases'\n"
+                            "set title 'whole run'\nset ylabel 'e [mm]'\nset key top right\n{0}"
+                            "set title 'zoom on {1} [{2}, {3}] s'\nset xrange [{2}:{3}]\n"
+                            "set key inside center right\n"
+                            "plot P u {4}:(mm(${5})) w l lw 2 lc rgb cN t 'with NN (proposed)', "
+                            "W u {4}:(mm(${5})) w l lw 2 lc rgb cW t 'without NN'{6}\n"
+                            "unset multiplot\nset xrange [0:T]\n",
+                            whole, paper_window ? "the paper''s window" : "the metrics window", in.zoom->t0_s,
+                            in.zoom->t1_s, kT, kE, paper_window ? paper_lines : std::string()));
+  } else {
+    figures.emplace_back("fig6", "set title 'Figure 6: tracking error e = y_d - y of both cases'\n"
+                                 "set ylabel 'e [mm]'\nset key top right\n" + whole);
+  }
+  // Figure 7's lower panel: 2 s either side of the window, or the last quarter of the run.
+  const double z0 = in.zoom ? std::max(0.0, in.zoom->t0_s - 2.0) : 0.75 * in.duration_s;
+  const double z1 = in.zoom ? std::min(in.duration_s, in.zoom->t1_s + 2.0) : in.duration_s;
   // One legend (in the lower panel's empty half) serves both panels: same styles.
   figures.emplace_back(
       "fig7", fmt::format("set multiplot layout 2,1 title 'Figure 7: control signals of both cases'\n"
                           "set title 'applied spool position sat(u)'\nset ylabel 'sat(u) [mm]'\nunset key\n"
                           "plot P u {0}:(mm(${2})) w l lw 2 lc rgb cN t 'with NN (proposed)', "
                           "W u {0}:(mm(${2})) w l lw 1.5 lc rgb cW t 'without NN', {3}\n"
-                          "set title 'commanded u around the window [20, 25] s'\nset ylabel 'u [mm]'\n"
-                          "set xrange [20:25]\nset key inside bottom right\n"
+                          "set title 'commanded u over [{4}, {5}] s'\nset ylabel 'u [mm]'\n"
+                          "set xrange [{4}:{5}]\nset key inside bottom right\n"
                           "plot P u {0}:(mm(${1})) w l lw 2 lc rgb cN t 'with NN (proposed)', "
                           "W u {0}:(mm(${1})) w l lw 1.5 lc rgb cW t 'without NN', {3}\n"
                           "unset multiplot\nset xrange [0:T]\nset key inside top right vertical\n",
-                          kT, kU, kUsat, limits));
+                          kT, kU, kUsat, limits, z0, z1));
 
   const std::array<std::pair<const char*, const char*>, 2> terminals = {{
       {"png", "set terminal pngcairo size 1200,720 enhanced font 'DejaVu Sans,12' linewidth 1"},

@@ -5,9 +5,11 @@
 /// (figures.gp), so a user can restyle them and run `gnuplot figures.gp` again.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "ehs/core/analysis/metrics.hpp"
 #include "ehs/core/model/valve.hpp"
 
 namespace ehs::io {
@@ -19,6 +21,10 @@ struct PaperFigureInputs {
   double paper_proposed_m = 0.0;   ///< The paper's max |e| over [22, 23] s, drawn in Figure 6 (0: none).
   double paper_without_nn_m = 0.0;
   double duration_s = 40.0;        ///< Horizon of the runs [s].
+  /// The window Figure 6 zooms on and Figure 7's lower panel surrounds: the scenario's first
+  /// metrics window ([22, 23] s for the paper's). None: Figure 6 shows the whole run only, and
+  /// Figure 7's lower panel the last quarter of it.
+  std::optional<TimeWindow> zoom = TimeWindow{22.0, 23.0};
 };
 
 /// The gnuplot script that draws fig1 ... fig7 (.png and .svg) in the current directory.

@@ -99,6 +99,7 @@ Reproduction reproduce(const Scenario& base, const ReproduceOptions& o) {
     PaperFigureInputs in;
     in.spool = base.plant.spool;
     in.duration_s = base.sim.duration_s;
+    in.zoom = base.windows.empty() ? std::nullopt : std::optional<TimeWindow>(base.windows.front());
     if (paper_window_error_m(base)) {
       in.paper_proposed_m = kPaperWindowErrorProposedM;
       in.paper_without_nn_m = kPaperWindowErrorWithoutNnM;

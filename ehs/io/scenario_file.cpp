@@ -1,6 +1,7 @@
 #include "ehs/io/scenario_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cerrno>
 #include <charconv>
@@ -474,6 +475,14 @@ class Builder {
     if (scenario_.reference.type.is<TableTrajectory>() &&
         !scenario_.reference.params_of<TableTrajectory>().file.empty()) {
       load_reference_table();
+    }
+    // The [22, 23] s window belongs to the paper's reference (its Table): a scenario that moves
+    // another reference, or ends before 23 s, gets no window unless it sets one.
+    if (!where_set_.contains("metrics.windows_s")) {
+      static constexpr std::array<std::string_view, 1> kReference = {"reference"};
+      const Scenario paper = paper_scenario(true);
+      const bool paper_reference = same_values(scenario_, paper, kReference, {});
+      if (!paper_reference || scenario_.sim.duration_s < paper.windows.front().t1_s) scenario_.windows.clear();
     }
     {
       // Values are checked even when some keys were rejected above (those keep their

@@ -322,7 +322,8 @@ std::vector<FieldSpec> make_fields() {
   // ---- [metrics]
   {
     FieldSpec w = field("metrics", "windows_s", ValueKind::windows, "s", "pairs [t0, t1] with 0 <= t0 < t1 <= duration_s",
-                        "Windows over which max |e| and RMS e are also reported; the paper's is [22, 23].");
+                        "Windows over which max |e| and RMS e are also reported. Unset, the paper's [22, 23] for the "
+                        "paper's reference on a horizon that reaches 23 s, and none otherwise.");
     w.get = [](const Scenario& s) -> FieldValue { return s.windows; };
     w.set = [](Scenario& s, const FieldValue& v) { s.windows = std::get<std::vector<TimeWindow>>(v); };
     f.push_back(std::move(w));
@@ -331,6 +332,10 @@ std::vector<FieldSpec> make_fields() {
                      "Length of the final window of e_F; 0: the reference's cycle (1/f; scurve: last move and "
                      "dwell; step: one dwell), or the last 10 % of the horizon when it has none.",
                      [](Scenario& s) -> double& { return s.final_cycle_s; }));
+  f.push_back(number("metrics", "settling_band", "-", "> 0 and < 1",
+                     "step, scurve: the settling band of the step-response metrics, a fraction of each move "
+                     "(0.02: 2 %).",
+                     [](Scenario& s) -> double& { return s.settling_band; }));
   // Each section's keys together, sections in order of first appearance (a struct's
   // describe() may declare keys of several sections).
   std::vector<std::string_view> order;

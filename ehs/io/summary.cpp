@@ -78,6 +78,20 @@ json to_json(const Metrics& m) {
                        {"rms_error_m", w.rms_error_m},
                        {"samples", w.samples}});
   }
+  json moves = json::array();
+  for (const auto& v : m.moves) {
+    moves.push_back({{"t_start_s", v.t_start_s},
+                     {"from_m", v.from_m},
+                     {"to_m", v.to_m},
+                     {"t_end_s", v.t_end_s},
+                     {"rise_time_s", number_or_null(v.rise_time_s)},
+                     {"overshoot_percent", v.overshoot_percent},
+                     {"peak_m", v.peak_m},
+                     {"peak_time_s", v.peak_time_s},
+                     {"settling_time_s", number_or_null(v.settling_time_s)},
+                     {"steady_state_error_m", v.steady_state_error_m},
+                     {"samples", v.samples}});
+  }
   return {{"max_abs_error_m", m.max_abs_error_m},
           {"rms_error_m", m.rms_error_m},
           {"iae_m_s", m.iae_m_s},
@@ -94,10 +108,13 @@ json to_json(const Metrics& m) {
             {"max_abs_error_m", m.final_cycle.max_abs_error_m},
             {"rms_error_m", m.final_cycle.rms_error_m},
             {"samples", m.final_cycle.samples}}},
-          {"windows", windows}};
+          {"windows", windows},
+          {"moves", moves}};
 }
 
 }  // namespace
+
+std::string seconds_or_dash(double t_s) { return std::isfinite(t_s) ? fmt::format("{:.4f}", t_s) : "-"; }
 
 std::string metrics_json(const Metrics& metrics) { return to_json(metrics).dump(); }
 

@@ -26,6 +26,10 @@ struct CaseSummary {
 /// "fault at t = 0.5 s: u is not finite". Empty for an "ok" run.
 [[nodiscard]] std::string describe_stop(const SimResult& sim);
 
+/// A time for a table in s with 4 decimals ("0.1234"), or "-" for NaN (a move that never
+/// rose or settled).
+[[nodiscard]] std::string seconds_or_dash(double t_s);
+
 /// The JSON text of summary.json for these cases. `extra_json`, when not empty, is a JSON
 /// object whose members are added at the top level (e.g. a comparison with the paper).
 /// A case's "metrics" object of summary.json, alone, as JSON text (the Python module's

@@ -29,7 +29,7 @@ check "summary.json names the ranks" grep -q '"ranks": 3' "$work/np3_k2/summary.
 check "the other ranks write nothing" test "$(ls -A "$work/np3_k1" | sort | tr '\n' ' ')" = ".ehsctl-manifest runs.csv summary.json "
 
 # sweep across ranks: the single process's files.
-sweep=(--set simulation.duration_s=6 --set "metrics.windows_s=[[4,5]]" --vary controller.xi=1e-8,1e-6,1e-4 -q)
+sweep=(--set simulation.duration_s=6 --set "metrics.windows_s=[[4,5]]" --vary controller.xi=1e-8,1e-6,1e-4 --cases paper -q)
 "$ehsctl" sweep "${sweep[@]}" --threads 1 --out "$work/sweep_one"
 "${mpirun[@]}" -np 3 "$ehsctl" sweep "${sweep[@]}" --threads 1 --out "$work/sweep_np3"; rc=$?
 check "sweep on 3 ranks: exit 0 (got $rc)" test "$rc" -eq 0

@@ -115,10 +115,20 @@ check "another --seed changes the noise" bash -c "! cmp -s <(cut -d, -f12- '$wor
 check "bounds on a diverged run exits 3 (got $rc)" test "$rc" -eq 3
 check "and does not claim the bound holds" bash -c "! grep -q 'the run respects' '$work/out'"
 
-# 11. sweep runs the paper's law: another controller.type is refused, not silently replaced,
-# and its table is over the scenario's own window.
-"$ehsctl" sweep "${fast[@]}" --set controller.type=pid --vary plant.mass_kg=3,4 -q 2>"$work/err"; rc=$?
-check "sweep with controller.type = pid exits 2 (got $rc)" test "$rc" -eq 2
+# 11. sweep runs the scenario's controller.type, not silently the paper's law; the paper's
+# with/without-NN pair of another law is refused; and the table is over the scenario's own window.
+"$ehsctl" sweep "${fast[@]}" --set controller.type=pid --vary plant.mass_kg=3,4 --cases paper -q 2>"$work/err"; rc=$?
+check "sweep --cases paper with controller.type = pid exits 2 (got $rc)" test "$rc" -eq 2
+check "and says why" grep -q "controller.type = \"pid\"" "$work/err"
+"$ehsctl" sweep "${fast[@]}" --set controller.type=pid --vary plant.mass_kg=3 --out "$work/sweep_pid" -q; rc=$?
+"$ehsctl" run "${fast[@]}" --set controller.type=pid --set plant.mass_kg=3 --out "$work/run_pid" -q
+check "sweep with controller.type = pid runs pid (exit $rc)" python3 - "$work/sweep_pid/sweep.csv" "$work/run_pid/summary.json" <<'PY'
+import csv, json, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+case = json.load(open(sys.argv[2]))["cases"][0]
+assert row["controller"] == "pid" == case["controller"], row
+assert float(row["max_abs_error_m"]) == case["metrics"]["max_abs_error_m"], (row, case["metrics"])
+PY
 "$ehsctl" sweep --integrator ros34pw2 --set simulation.duration_s=2 --set 'metrics.windows_s=[[1, 2]]' \
   --vary plant.mass_kg=3 >"$work/out" 2>&1; rc=$?
 check "sweep over the scenario's window exits 0 (got $rc)" test "$rc" -eq 0

@@ -55,12 +55,12 @@ check "reproduce with a bad --set: writes nothing" test ! -e "$work/bad"
 check "a changed plant is not compared with the paper" grep -q "n/a" "$work/out"
 
 # sweep: one value gives the same window errors as reproduce.
-"$ehsctl" sweep --vary controller.xi=1e-6 --out "$work/sweep" -q; rc=$?
+"$ehsctl" sweep --cases paper --vary controller.xi=1e-6 --out "$work/sweep" -q; rc=$?
 check "sweep exits 0 (got $rc)" test "$rc" -eq 0
 check "sweep.csv has a row per case" test "$(wc -l <"$work/sweep/sweep.csv")" -eq 3
 python3 - "$work/sweep/sweep.csv" "$work/paper/summary.json" <<'PY'
 import csv, json, sys
-rows = {r["case"]: float(r["window_max_abs_error_m"]) for r in csv.DictReader(open(sys.argv[1]))}
+rows = {r["case"]: float(r["window_0_max_abs_error_m"]) for r in csv.DictReader(open(sys.argv[1]))}
 s = json.load(open(sys.argv[2]))
 for c in s["cases"]:
     w = [x for x in c["metrics"]["windows"] if x["t0"] == 22][0]["max_abs_error_m"]
@@ -70,7 +70,7 @@ check "sweep agrees with reproduce" test $? -eq 0
 # sweep killed part-way and resumed: the files of an uninterrupted sweep. rk4 makes each case
 # take a while (about a quarter second for these 10 s).
 long=(--integrator rk4 --set simulation.duration_s=10 --set 'metrics.windows_s=[[5,6]]'
-      --vary controller.xi=1e-9,1e-8,1e-7,1e-6,1e-5 --threads 1 -q)
+      --vary controller.xi=1e-9,1e-8,1e-7,1e-6,1e-5 --cases paper --threads 1 -q)
 "$ehsctl" sweep "${long[@]}" --out "$work/sweep_whole"
 "$ehsctl" sweep "${long[@]}" --out "$work/sweep_killed" & pid=$!
 kill_at_checkpoint $pid "$work/sweep_killed" 2 KILL >/dev/null

@@ -16,6 +16,8 @@
 #include <optional>
 #include <vector>
 
+#include "ehs/core/analysis/step_metrics.hpp"
+
 namespace ehs {
 
 struct TimeWindow {
@@ -45,6 +47,7 @@ struct Metrics {
   double chattering_index = 0.0;     ///< L2[Δu]/L2[u] over the output samples [–]; 0 when u ≡ 0
   std::vector<WindowMetrics> windows;
   WindowMetrics final_cycle;         ///< e_F = final_cycle.max_abs_error_m (samples = 0: none)
+  std::vector<MoveMetrics> moves;    ///< Step-response metrics per move (step, scurve); else none
 };
 
 /// The q-quantile (q in [0, 1]) of `values`, linear between order statistics (type 7 of

@@ -37,4 +37,14 @@ ReferenceSample PrefilteredStep::sample(double t_s) const noexcept {
   return r;
 }
 
+std::vector<Move> PrefilteredStep::moves() const {
+  std::vector<Move> out;
+  for (std::size_t i = 1; i < p_.waypoints_m.size(); ++i) {
+    if (p_.waypoints_m[i] != p_.waypoints_m[i - 1]) {
+      out.push_back({static_cast<double>(i) * p_.dwell_s, p_.waypoints_m[i - 1], p_.waypoints_m[i]});
+    }
+  }
+  return out;
+}
+
 }  // namespace ehs

@@ -48,6 +48,9 @@ class PrefilteredStep {
   [[nodiscard]] ReferenceSample sample(double t_s) const noexcept;
   /// One dwell, the time after the last step [s].
   [[nodiscard]] double cycle_s() const noexcept { return p_.dwell_s; }
+  /// Every step of nonzero height: from w_{i−1} to w_i at i·dwell_s (the step itself, before
+  /// the prefilter, as a step response is measured).
+  [[nodiscard]] std::vector<Move> moves() const;
 
  private:
   PrefilteredStepParams p_;

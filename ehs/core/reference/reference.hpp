@@ -10,6 +10,7 @@
 #include <string_view>
 #include <tuple>
 #include <variant>
+#include <vector>
 
 #include "ehs/core/reference/registry.hpp"
 #include "ehs/core/util/registry_index.hpp"
@@ -76,6 +77,19 @@ class Reference {
   /// 0 when it has none (csv).
   [[nodiscard]] double cycle_s() const noexcept {
     return std::visit([](const auto& r) noexcept { return r.cycle_s(); }, v_);
+  }
+  /// The point-to-point moves of a step or scurve reference, in time order; none for the
+  /// others (a sinusoid or a table is not a sequence of moves).
+  [[nodiscard]] std::vector<Move> moves() const {
+    return std::visit(
+        [](const auto& r) -> std::vector<Move> {
+          if constexpr (requires { r.moves(); }) {
+            return r.moves();
+          } else {
+            return {};
+          }
+        },
+        v_);
   }
 
  private:

@@ -103,4 +103,12 @@ std::vector<double> SCurve::move_durations_s() const {
   return out;
 }
 
+std::vector<ehs::Move> SCurve::moves() const {
+  std::vector<ehs::Move> out;
+  for (const auto& m : moves_) {
+    if (m.distance_m > 0.0) out.push_back({m.t0_s, m.y0_m, m.y0_m + m.direction * m.distance_m});
+  }
+  return out;
+}
+
 }  // namespace ehs

@@ -59,6 +59,8 @@ class SCurve {
   [[nodiscard]] double cycle_s() const noexcept;
   /// Duration of each move [s].
   [[nodiscard]] std::vector<double> move_durations_s() const;
+  /// Every move of nonzero distance, in time order.
+  [[nodiscard]] std::vector<ehs::Move> moves() const;
 
  private:
   struct Move {

@@ -64,6 +64,7 @@ SimResult ScenarioRunner::run_to(SampleSinkRef sink) {
   auto observe = [this, &recorder, &rows, &non_finite](const Sample& s) {
     metrics_.add(s.t_s, s.signals.e_m, s.u_sat_m, s.saturated, s.at_output);
     if (s.at_output) {
+      steps_.add(s.t_s, s.x.y_m);
       ++rows;
       if (detail::non_finite_signal(s) != nullptr || !std::isfinite(s.x.y_m) || !std::isfinite(s.x.v_m_s) ||
           !std::isfinite(s.x.p_L_pa) || !std::isfinite(s.u_sat_m)) {

@@ -85,7 +85,8 @@ class ScenarioRunner {
         controller_(make_controller(scenario_)),
         reference_(scenario_.reference),
         sensor_(scenario_.sensor, run_index, batch_seed),
-        metrics_(scenario_.windows, scenario_.final_cycle_window(reference_)) {}
+        metrics_(scenario_.windows, scenario_.final_cycle_window(reference_)),
+        steps_(reference_.moves(), scenario_.settling_band) {}
 
   /// Runs the loop of the scenario's mode; every output-interval sample goes to `sink`, and
   /// every integration step to the metrics.
@@ -94,7 +95,11 @@ class ScenarioRunner {
     return run_to(SampleSinkRef(sink));
   }
 
-  [[nodiscard]] Metrics metrics() const { return metrics_.result(); }
+  [[nodiscard]] Metrics metrics() const {
+    Metrics m = metrics_.result();
+    m.moves = steps_.result();
+    return m;
+  }
   [[nodiscard]] const Reference& reference() const noexcept { return reference_; }
 
  private:
@@ -112,6 +117,7 @@ class ScenarioRunner {
   Reference reference_;
   Sensor sensor_;
   MetricsAccumulator metrics_;
+  StepMetricsAccumulator steps_;
 };
 
 /// Runs `scenario` (validated first: std::invalid_argument on bad input) and streams every

@@ -52,6 +52,9 @@ void Scenario::validate(check::Problems& problems) const {
     }
   }
   sensor.validate(problems);
+  if (!(settling_band > 0.0 && settling_band < 1.0)) {
+    problems.add("metrics.settling_band", settling_band, "must be > 0 and < 1 (a fraction of the move; 0.02: 2 %)");
+  }
   if (!(std::isfinite(final_cycle_s) && final_cycle_s >= 0.0)) {
     problems.add("metrics.final_cycle_s", final_cycle_s, "must be finite and >= 0 (0: the reference's cycle)");
   }

@@ -34,6 +34,8 @@ struct Scenario {
   /// Length of the final-cycle window of e_F [s], ≥ 0; 0: the reference's own cycle
   /// (Reference::cycle_s), or the last 10 % of the horizon when it has none.
   double final_cycle_s = 0.0;
+  /// The settling band of the step-response metrics, a fraction of each move, in (0, 1).
+  double settling_band = 0.02;
   /// The plant the model-based controllers assume; unset: `plant`. A Monte Carlo run sets
   /// it to the scenario's plant and draws `plant`.
   std::optional<ActuatorParams> nominal_plant;

@@ -1,0 +1,95 @@
+#pragma once
+/// \file `ehsctl sweep`: a grid over any scenario keys, each case of each point run like
+/// `ehsctl run`, one row per case in sweep.csv. The grid's axes come from `--vary` texts
+///   KEY=V1,V2,...          the values as written (numbers, strings, booleans),
+///   KEY=linspace(A,B,N)    N values evenly spaced from A to B,
+///   KEY=logspace(A,B,N)    N values evenly spaced in log10 from A to B (A, B > 0: the
+///                          endpoints are values, not exponents),
+/// and the points are their Cartesian product, the first axis outermost. Each value is applied
+/// like a `--set`, so the scenario's own checks hold for every point before anything runs.
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ehs/core/sim/scenario.hpp"
+#include "ehs/io/summary.hpp"
+
+namespace ehs::io {
+
+struct SweepAxis {
+  std::string key;                  ///< e.g. "controller.k_e"
+  std::vector<std::string> values;  ///< As TOML value texts, in order.
+  bool log_spaced = false;          ///< Made by logspace(): figures use a log axis.
+};
+
+/// Parses one `--vary` text; std::invalid_argument saying what is wrong and what is allowed.
+/// Lists split at commas outside brackets and quotes, so `metrics.windows_s=[[1,2]],[[3,4]]`
+/// is two values.
+[[nodiscard]] SweepAxis parse_sweep_axis(const std::string& text);
+
+/// The grid's points: for each, the index of its value on every axis, first axis outermost.
+/// std::invalid_argument beyond `max_points`.
+[[nodiscard]] std::vector<std::vector<std::size_t>> sweep_points(const std::vector<SweepAxis>& axes,
+                                                                 std::size_t max_points = 100000);
+
+/// What each point runs: the scenario as it is ("scenario", one case named after its
+/// controller), or the paper's pair ("paper": the proposed law with and without its NN term).
+enum class SweepCases { scenario, paper };
+/// "scenario" or "paper"; std::invalid_argument otherwise.
+[[nodiscard]] SweepCases parse_sweep_cases(const std::string& text);
+
+/// The columns of sweep.csv, fixed before anything runs: one per key, then the case, its
+/// controller and status, the whole-run metrics, two per metrics window of the scenario
+/// (window_K_max_abs_error_m, window_K_rms_error_m, K from 0 in the order of
+/// metrics.windows_s), and, when the reference is made of moves, the step-response metrics
+/// worst over the moves.
+struct SweepColumns {
+  std::vector<std::string> keys;
+  std::vector<TimeWindow> windows;
+  bool moves = false;
+  [[nodiscard]] std::string header() const;  ///< With its newline.
+  /// The row of one case (with its newline): `values` as written on each axis; metrics the
+  /// run does not have (a window it did not reach, a move that never settled) are empty.
+  [[nodiscard]] std::string row(const std::vector<std::string>& values, const CaseSummary& c) const;
+};
+
+/// A sweep.csv row read back (rows travel between MPI ranks and through checkpoints as text).
+struct SweepRow {
+  std::vector<std::string> values;  ///< One per key.
+  std::string case_name;
+  std::string controller;
+  std::string status;
+  double t_end_s = 0.0;
+  double max_abs_error_m = 0.0;
+  double rms_error_m = 0.0;
+  double saturation_time_fraction = 0.0;
+  std::vector<double> window_max_abs_error_m;  ///< NaN: not reached.
+  WorstMove moves;
+  /// The metric the table, the figures and "best" use: max |e| over the first window, or over
+  /// the whole run when the scenario has no window; NaN for a run that did not finish.
+  [[nodiscard]] double primary_m() const;
+};
+[[nodiscard]] SweepRow parse_sweep_row(const SweepColumns& columns, const std::string& line);
+
+/// sweep.md (the table ehsctl prints): for "scenario", a row per case with its metrics; for
+/// "paper", a row per point with the window error with and without the NN term and the
+/// improvement.
+[[nodiscard]] std::string sweep_markdown(const SweepColumns& columns, const std::vector<SweepRow>& rows,
+                                         SweepCases cases);
+
+/// summary.json: the axes, cases, windows, the number of rows by status, and the best point of
+/// each case by primary_m().
+[[nodiscard]] std::string sweep_summary_json(const SweepColumns& columns, const std::vector<SweepAxis>& axes,
+                                             const std::vector<SweepRow>& rows, SweepCases cases);
+
+/// The figures into `dir`: for one axis, the primary metric against its values (sweep.png,
+/// .svg; one curve per case; log x when the axis is log-spaced); for two axes, a heat map of it
+/// per case (sweep_heatmap_CASE.png, .svg). None for three or more. Returns their names;
+/// std::runtime_error when gnuplot fails.
+std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, const SweepColumns& columns,
+                                             const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows);
+
+}  // namespace ehs::io

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# `ehsctl sweep` as a user runs it: grids over several keys, ranges, any controller, the
+# scenario's own windows and step metrics, each row equal to `ehsctl run` of its point, the
+# figures, and every malformed --vary refused with exit 2 and nothing written.
+set -u
+ehsctl=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib.sh"
+fast=(--integrator ros34pw2 --set simulation.duration_s=3 --set 'metrics.windows_s=[[2, 3]]')
+
+# A 3 x 2 grid over two keys of another controller: six rows, the first axis outermost, and
+# the point (k_p = 50, mass = 6) equal to `ehsctl run` of it.
+"$ehsctl" sweep "${fast[@]}" --set controller.type=pid --vary 'pid.k_p=linspace(25,75,3)' --vary plant.mass_kg=4,6 \
+  --out "$work/grid" -q; rc=$?
+check "2-D sweep exits 0 (got $rc)" test "$rc" -eq 0
+"$ehsctl" run "${fast[@]}" --set controller.type=pid --set pid.k_p=50 --set plant.mass_kg=6 --out "$work/point" -q
+check "2-D sweep: rows in grid order, each equal to run of its point" python3 - "$work/grid" "$work/point/summary.json" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))
+assert [(r["pid.k_p"], r["plant.mass_kg"]) for r in rows] == [
+    ("25", "4"), ("25", "6"), ("50", "4"), ("50", "6"), ("75", "4"), ("75", "6")], rows
+assert all(r["controller"] == "pid" and r["status"] == "ok" for r in rows)
+m = json.load(open(sys.argv[2]))["cases"][0]["metrics"]
+r = rows[3]
+assert float(r["max_abs_error_m"]) == m["max_abs_error_m"]
+assert float(r["rms_error_m"]) == m["rms_error_m"]
+assert float(r["window_0_max_abs_error_m"]) == m["windows"][0]["max_abs_error_m"]
+assert float(r["chattering_index"]) == m["chattering_index"]
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["rows"] == 6 and s["status"] == {"ok": 6}, s
+assert [a["key"] for a in s["axes"]] == ["pid.k_p", "plant.mass_kg"]
+best = min(rows, key=lambda r: float(r["window_0_max_abs_error_m"]))
+assert s["best"]["pid"]["primary_m"] == float(best["window_0_max_abs_error_m"])
+PY
+check "2-D sweep: a heat map (PNG and SVG)" bash -c "test -s '$work/grid/sweep_heatmap_pid.png' && test -s '$work/grid/sweep_heatmap_pid.svg'"
+
+# logspace: the end values exactly, evenly spaced in log10; one axis draws sweep.png.
+"$ehsctl" sweep "${fast[@]}" --cases paper --vary 'controller.xi=logspace(1e-8,1e-4,3)' --out "$work/log" -q; rc=$?
+check "logspace sweep with --cases paper exits 0 (got $rc)" test "$rc" -eq 0
+check "logspace gives 1e-08, 1e-06, 0.0001, two cases each" python3 - "$work/log/sweep.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["controller.xi"] for r in rows] == ["1e-08", "1e-08", "1e-06", "1e-06", "0.0001", "0.0001"], rows
+assert [r["case"] for r in rows[:2]] == ["proposed", "without_nn"]
+PY
+check "one axis: sweep.png and sweep.svg" bash -c "test -s '$work/log/sweep.png' && test -s '$work/log/sweep.svg'"
+check "paper cases: the table has the improvement column" grep -q "improvement" "$work/log/sweep.md"
+
+# An S-curve scenario: the step-response columns, the worst over its moves as run gives them.
+"$ehsctl" sweep "$src/scenarios/scurve_load_step.toml" --vary plant.mass_kg=4 --out "$work/moves" -q --no-figures
+"$ehsctl" run "$src/scenarios/scurve_load_step.toml" --set plant.mass_kg=4 --out "$work/moves_run" -q
+check "S-curve sweep: worst rise time and overshoot over the moves" python3 - "$work/moves/sweep.csv" "$work/moves_run/summary.json" <<'PY'
+import csv, json, sys
+r = next(csv.DictReader(open(sys.argv[1])))
+moves = json.load(open(sys.argv[2]))["cases"][0]["metrics"]["moves"]
+assert len(moves) == 3, moves
+assert float(r["rise_time_s"]) == max(m["rise_time_s"] for m in moves)
+assert float(r["overshoot_percent"]) == max(m["overshoot_percent"] for m in moves)
+assert float(r["abs_steady_state_error_m"]) == max(abs(m["steady_state_error_m"]) for m in moves)
+assert r["settling_time_s"] == ""  # a move that never settles: none, not a number
+PY
+check "--no-figures: no figure" bash -c "! ls '$work/moves' | grep -q png"
+
+# Refusals: exit 2, the text named, nothing written.
+refuse() {
+  local what=$1 needle=$2; shift 2
+  "$ehsctl" sweep "${fast[@]}" "$@" --out "$work/refused" -q 2>"$work/err"; rc=$?
+  check "$what: exit 2 (got $rc)" test "$rc" -eq 2
+  check "$what: says '$needle'" grep -qF -- "$needle" "$work/err"
+  check "$what: nothing written" test ! -e "$work/refused"
+}
+refuse "logspace through 0" "A and B must be > 0" --vary 'controller.xi=logspace(0,1e-4,3)'
+refuse "linspace of 0 values" "N must be a whole number from 1 to 1000" --vary 'plant.mass_kg=linspace(1,2,0)'
+refuse "linspace with 2 arguments" "takes 3 arguments" --vary 'plant.mass_kg=linspace(1,2)'
+refuse "a key twice" "is given twice" --vary plant.mass_kg=3 --vary plant.mass_kg=4
+refuse "an unknown key" "plant.mass" --vary plant.mass=3,4
+refuse "an empty value" "a value is empty" --vary plant.mass_kg=3,,4
+refuse "a bad value" "--vary plant.mass_kg=-1" --vary plant.mass_kg=3,-1
+refuse "unknown --cases" "--cases both" --cases both --vary plant.mass_kg=3
+refuse "a key both set and varied" "both varied and set" --vary simulation.duration_s=1,3
+"$ehsctl" sweep --integrator ros34pw2 --vary simulation.duration_s=2.5,3 --vary 'metrics.windows_s=[[1,2]],[[2,3]]' \
+  --out "$work/refused" -q 2>"$work/err"; rc=$?
+check "a point whose values clash (duration 2.5, window [2, 3]): exit 2 (got $rc)" test "$rc" -eq 2
+check "and names the window" grep -q "metrics.windows_s" "$work/err"
+check "and writes nothing" test ! -e "$work/refused"
+
+finish sweep
