@@ -139,6 +139,22 @@ if(EHS_BUILD_APPS)
   target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehsctl)
 
+  # ---------------------------------------------------------------- ehs::freq
+  # Frequency-domain analysis (ehs/freq): the eigenvalues and Bode of `ehsctl linearize`'s models
+  # (Eigen, header-only) and the spectral estimates of `ehsctl frf` (FFTW by pkg-config). The
+  # only library that links FFTW; ehs::core stays without either.
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+  file(GLOB EHS_FREQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ehs/freq/*.cpp)
+  add_library(ehs_freq ${EHS_FREQ_SOURCES})
+  add_library(ehs::freq ALIAS ehs_freq)
+  target_link_libraries(ehs_freq PUBLIC ehs::core ehs::io
+                        PRIVATE Eigen3::Eigen PkgConfig::FFTW3 fmt::fmt nlohmann_json::nlohmann_json)
+  ehs_set_warnings(ehs_freq)
+  set_target_properties(ehs_freq PROPERTIES EXPORT_NAME freq)
+  target_sources(ehsctl PRIVATE apps/ehsctl/cmd_linearize.cpp apps/ehsctl/cmd_frf.cpp)
+  target_link_libraries(ehsctl PRIVATE ehs::freq)
+
   # The C API (libehs) and the FMI 2.0 FMUs: cmake/embed.cmake, docs/embedding.md.
   option(EHS_BUILD_EMBED "Build the C API library and the FMUs" ON)
   if(EHS_BUILD_EMBED)

@@ -17,6 +17,8 @@ packages=(
   libceres-dev              # ehs/fit: identification (Ceres Solver, with Eigen)
   libsundials-dev           # bench/: CVODE and ARKODE beside ehsctl's integrators
   libnlopt-cxx-dev          # ehsctl tune: global and local optimisers
+  libfftw3-dev              # ehsctl frf: spectral estimates (ehs/freq)
+  libeigen3-dev             # ehsctl linearize: eigenvalues and Bode (ehs/freq; header-only)
   libopenmpi-dev openmpi-bin   # montecarlo across ranks (mpirun); optional at build time
   python3                   # the output-contract check in the tests
   python3-dev python3-numpy pybind11-dev python3-pybind11   # the Python module (python/)

@@ -32,6 +32,7 @@ add_executable(ehs_tests
   analysis/step_metrics_test.cpp
   analysis/stability_test.cpp
   analysis/lumped_uncertainty_test.cpp
+  analysis/linearize_test.cpp
 )
 target_link_libraries(ehs_tests PRIVATE ehs::core GTest::gtest_main)
 ehs_set_warnings(ehs_tests)
@@ -193,4 +194,18 @@ if(TARGET ehs::fit)
   add_test(NAME cli.identify
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/identify_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.identify PROPERTIES TIMEOUT 600)
+endif()
+
+if(TARGET ehs::freq)
+  # ehs::freq (Eigen, FFTW): poles and Bode of known models, Welch on an exact filter, and frf's
+  # estimate of the small chirp against linearize's model.
+  add_executable(ehs_freq_tests analysis/frequency_test.cpp)
+  target_link_libraries(ehs_freq_tests PRIVATE ehs::freq ehs::core GTest::gtest_main)
+  ehs_set_warnings(ehs_freq_tests)
+  gtest_discover_tests(ehs_freq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+  # linearize and frf as a user runs them: files, numbers, refusals with exit 2 and nothing written.
+  add_test(NAME cli.analysis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/analysis_test.sh $<TARGET_FILE:ehsctl>
+                                     ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.analysis PROPERTIES TIMEOUT 300)
 endif()

@@ -34,6 +34,8 @@ Command add_fmu_command(CLI::App& app);
 Command add_identify_command(CLI::App& app);
 Command add_excite_command(CLI::App& app);
 Command add_tune_command(CLI::App& app);
+Command add_linearize_command(CLI::App& app);
+Command add_frf_command(CLI::App& app);
 
 /// Prints "ehsctl COMMAND: case NAME: the simulation diverged at t = ... (state)" to stderr.
 void print_divergence(const std::string& command, const ehs::io::CaseSummary& c);

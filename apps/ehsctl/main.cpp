@@ -42,6 +42,8 @@ int run_ehsctl(int argc, char** argv) {
   const ehsctl::Command identify = ehsctl::add_identify_command(app);
   const ehsctl::Command excite = ehsctl::add_excite_command(app);
   const ehsctl::Command tune = ehsctl::add_tune_command(app);
+  const ehsctl::Command linearize = ehsctl::add_linearize_command(app);
+  const ehsctl::Command frf = ehsctl::add_frf_command(app);
 
   try {
     app.parse(argc, argv);
@@ -52,11 +54,18 @@ int run_ehsctl(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::RequiredError& e) {
-    // With no known subcommand, say which word was not one.
+    // A word that is no subcommand: say so, with the list. A subcommand's own missing option
+    // (sweep without --vary) is CLI11's message.
     const bool has_word = argc > 1 && argv[1][0] != '-';
-    if (has_word) {
-      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: run, check, reproduce, sweep, bounds, montecarlo, compare, controllers, fmu, identify, excite, tune\n"
-                         "Run with --help for more information.\n", argv[1]);
+    std::string names;
+    bool known = false;
+    for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || (has_word && sub->get_name() == argv[1]);
+    }
+    if (has_word && !known) {
+      fmt::print(stderr, "ehsctl: unknown subcommand '{}'; the subcommands are: {}\n"
+                         "Run with --help for more information.\n", argv[1], names);
       return ehsctl::kBadInput;
     }
     app.exit(e);
@@ -86,6 +95,8 @@ int run_ehsctl(int argc, char** argv) {
     if (app.got_subcommand("identify")) return identify();
     if (app.got_subcommand("excite")) return excite();
     if (app.got_subcommand("tune")) return tune();
+    if (app.got_subcommand("linearize")) return linearize();
+    if (app.got_subcommand("frf")) return frf();
   } catch (const std::exception& e) {
     fmt::print(stderr, "ehsctl: error: {}\n", e.what());
     return ehsctl::kFailure;

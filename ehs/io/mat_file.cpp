@@ -113,4 +113,36 @@ void apply_table_format(const std::filesystem::path& dir, TableFormat format) {
   }
 }
 
+void write_mat_variables(const std::filesystem::path& mat, const std::vector<MatMatrix>& matrices,
+                         const std::vector<MatStrings>& strings) {
+  std::unique_ptr<mat_t, MatCloser> file(Mat_CreateVer(mat.c_str(), nullptr, MAT_FT_MAT5));
+  if (!file) throw std::runtime_error(fmt::format("cannot create {}", mat.string()));
+  const auto write = [&](matvar_t* var, const std::string& name) {
+    if (var == nullptr) throw std::runtime_error(fmt::format("{}: cannot make the variable {}", mat.string(), name));
+    const int err = Mat_VarWrite(file.get(), var, MAT_COMPRESSION_NONE);
+    Mat_VarFree(var);
+    if (err != 0) throw std::runtime_error(fmt::format("cannot write {} to {}", name, mat.string()));
+  };
+  for (const MatMatrix& m : matrices) {
+    std::size_t dims[2] = {m.rows, m.cols};
+    std::vector<double> re = m.real, im = m.imag;
+    if (m.imag.empty()) {
+      write(Mat_VarCreate(m.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, re.data(), 0), m.name);
+    } else {
+      mat_complex_split_t z{re.data(), im.data()};
+      write(Mat_VarCreate(m.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, &z, MAT_F_COMPLEX), m.name);
+    }
+  }
+  for (const MatStrings& s : strings) {
+    std::size_t dims[2] = {s.values.size(), 1};
+    matvar_t* var = Mat_VarCreate(s.name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0);
+    for (std::size_t i = 0; var != nullptr && i < s.values.size(); ++i) {
+      std::string text = s.values[i];
+      std::size_t cdims[2] = {1, text.size()};
+      Mat_VarSetCell(var, static_cast<int>(i), Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, cdims, text.data(), 0));
+    }
+    write(var, s.name);
+  }
+}
+
 }  // namespace ehs::io

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace ehs::io {
 
@@ -28,5 +29,23 @@ void write_mat_from_csv(const std::filesystem::path& csv, const std::filesystem:
 /// Applies `format` to every *.csv under `dir` (recursively): writes X.mat beside X.csv
 /// (mat, both), then removes X.csv (mat).
 void apply_table_format(const std::filesystem::path& dir, TableFormat format);
+
+/// A named matrix for write_mat_variables: rows × cols in column-major order (MATLAB's), real
+/// or, when `imag` is not empty, complex.
+struct MatMatrix {
+  std::string name;
+  std::size_t rows = 0, cols = 0;
+  std::vector<double> real, imag;
+};
+/// A named column cell array of strings (state names, units).
+struct MatStrings {
+  std::string name;
+  std::vector<std::string> values;
+};
+/// Writes the matrices and string lists to `mat` as MAT-file v5 variables (linearization.mat:
+/// A, B, C, D, state_names, ... for MATLAB's ss(A,B,C,D)). Throws std::runtime_error naming the
+/// file.
+void write_mat_variables(const std::filesystem::path& mat, const std::vector<MatMatrix>& matrices,
+                         const std::vector<MatStrings>& strings);
 
 }  // namespace ehs::io

@@ -1,0 +1,149 @@
+// ehsctl linearize: the plant's and the closed loop's Jacobians at an operating point, their
+// eigenvalues and Bode (ehs/core/analysis/linearize.hpp, ehs/freq/state_space.hpp).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "ehs/core/sim/operating_point.hpp"
+#include "ehs/freq/report.hpp"
+#include "ehs/io/output_dir.hpp"
+#include "scenario_options.hpp"
+
+namespace ehsctl {
+
+namespace {
+
+struct LinearizeOptions {
+  ScenarioOptions scenario;
+  std::string at;
+  std::string out_dir;
+  double f_min_hz = 0.01;
+  double f_max_hz = 1e6;
+  int per_decade = 20;
+  bool no_figures = false;
+  bool quiet = false;
+};
+
+// "t=T", "y=Y,v=0" or "y=Y"; std::nullopt after printing what is wrong.
+std::optional<ehs::LinearizeAt> parse_at(const std::string& text) {
+  const auto number = [](const std::string& s, double& v) {
+    try {
+      std::size_t used = 0;
+      v = std::stod(s, &used);
+      return used == s.size() && std::isfinite(v);
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  const std::string allowed = "allowed: --at t=T (seconds into the scenario's run) or --at y=Y,v=0 (an equilibrium "
+                              "at position Y [m])";
+  ehs::LinearizeAt at;
+  if (text.rfind("t=", 0) == 0) {
+    at.kind = ehs::LinearizeAt::Kind::time;
+    if (number(text.substr(2), at.value)) return at;
+  } else if (text.rfind("y=", 0) == 0) {
+    at.kind = ehs::LinearizeAt::Kind::position;
+    std::string y = text.substr(2);
+    const auto comma = y.find(',');
+    if (comma != std::string::npos) {
+      const std::string rest = y.substr(comma + 1);
+      y = y.substr(0, comma);
+      double v = 0.0;
+      if (rest.rfind("v=", 0) != 0 || !number(rest.substr(2), v)) {
+        print_bad_input("linearize", fmt::format("--at {}: after y=Y only ',v=0' may follow; {}", shorten(text), allowed));
+        return std::nullopt;
+      }
+      if (v != 0.0) {
+        print_bad_input("linearize", fmt::format("--at {}: v = {} m/s: an equilibrium has v = 0; for a point with the "
+                                                 "piston moving use --at t=T",
+                                                 shorten(text), v));
+        return std::nullopt;
+      }
+    }
+    if (number(y, at.value)) return at;
+  }
+  print_bad_input("linearize", fmt::format("--at '{}': not understood; {}", shorten(text), allowed));
+  return std::nullopt;
+}
+
+int linearize(const LinearizeOptions& o) {
+  const std::string cmd = "linearize";
+  if (o.at.empty()) {
+    print_bad_input(cmd, "--at is required: --at t=T (seconds into the scenario's run) or --at y=Y,v=0 (an "
+                         "equilibrium at position Y [m])");
+    return kBadInput;
+  }
+  const auto at = parse_at(o.at);
+  if (!at) return kBadInput;
+  if (!(o.f_min_hz > 0.0 && o.f_max_hz > o.f_min_hz && std::isfinite(o.f_max_hz))) {
+    print_bad_input(cmd, fmt::format("--f-min {} Hz, --f-max {} Hz: need 0 < f-min < f-max", o.f_min_hz, o.f_max_hz));
+    return kBadInput;
+  }
+  if (o.per_decade < 1 || o.per_decade > 1000) {
+    print_bad_input(cmd, fmt::format("--per-decade {}: allowed 1 to 1000", o.per_decade));
+    return kBadInput;
+  }
+  const auto resolved = resolve_scenario(o.scenario, cmd);
+  if (!resolved) return kBadInput;
+  const ehs::Scenario& s = *resolved;
+  if (at->kind == ehs::LinearizeAt::Kind::position && !(at->value >= 0.0 && at->value <= s.plant.stroke_m)) {
+    print_bad_input(cmd, fmt::format("--at y={}: Y must be in [0, plant.stroke_m = {}] m", at->value, s.plant.stroke_m));
+    return kBadInput;
+  }
+  ehs::freq::LinearizationReport report;
+  try {
+    const ehs::Linearization lin = ehs::linearize_scenario(s, *at);
+    report = ehs::freq::analyse(lin, o.at, ehs::freq::log_grid(o.f_min_hz, o.f_max_hz, static_cast<std::size_t>(o.per_decade)));
+  } catch (const std::invalid_argument& e) {
+    print_bad_input(cmd, e.what());
+    return kBadInput;
+  }
+  if (!o.quiet) fmt::print("{}", ehs::freq::linearization_text(s, report));
+  if (o.out_dir.empty()) return kOk;
+  std::optional<ehs::io::OutputDir> out;
+  try {
+    out.emplace(std::filesystem::path(o.out_dir));
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
+    return kBadInput;
+  }
+  ehs::freq::write_linearization_outputs(out->stage(), s, report, !o.no_figures);
+  out->commit();
+  if (!o.quiet) fmt::print("wrote {}/linearization.json, linearization.mat, bode.csv{}\n", o.out_dir,
+             o.no_figures ? "" : " and bode.png/.svg");
+  return kOk;
+}
+
+}  // namespace
+
+Command add_linearize_command(CLI::App& app) {
+  auto o = std::make_shared<LinearizeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "linearize",
+      "The plant's and the closed loop's linear models at an operating point (docs/analysis.md):\n"
+      "A = df/dx, B = df/du by central differences refined by Richardson extrapolation; the\n"
+      "eigenvalues with damping ratio and natural frequency; the Bode of y_d -> y and u -> y.\n"
+      "--at t=T: the state the scenario's closed loop reaches at T; --at y=Y,v=0: the equilibrium\n"
+      "at position Y. With --out: linearization.json, linearization.mat (ss(A,B,C,D)), bode.csv\n"
+      "and the Bode figure.");
+  add_scenario_options(*cmd, o->scenario);
+  // Checked by the command, not by CLI11's required(): main reads a RequiredError as a missing
+  // subcommand.
+  cmd->add_option("--at", o->at, "t=T [s] or y=Y,v=0 [m] (required)");
+  cmd->add_option("--out", o->out_dir, "Output directory (without it: the summary only)");
+  cmd->add_option("--f-min", o->f_min_hz, "Lowest frequency of the Bode [Hz]")->capture_default_str();
+  cmd->add_option("--f-max", o->f_max_hz, "Highest frequency of the Bode [Hz]")->capture_default_str();
+  cmd->add_option("--per-decade", o->per_decade, "Bode points per decade")->capture_default_str();
+  cmd->add_flag("--no-figures", o->no_figures, "Write no figures (no gnuplot needed)");
+  cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
+  return [o] { return linearize(*o); };
+}
+
+}  // namespace ehsctl

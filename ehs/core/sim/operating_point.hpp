@@ -1,0 +1,26 @@
+#pragma once
+/// \file A scenario's operating points for linearisation (analysis/linearize.hpp): the state
+/// its closed loop reaches at a time, or its equilibrium at a position.
+
+#include "ehs/core/analysis/linearize.hpp"
+#include "ehs/core/sim/scenario.hpp"
+
+namespace ehs {
+
+/// The closed loop's augmented state X at t = n·dt (n = round(T/dt)), reached by the rk4
+/// reference loop at the scenario's dt (docs/design.md §6; continuous mode whatever the
+/// scenario's mode and integrator), with the controller's projection after every step.
+/// Throws std::invalid_argument for T outside [0, simulation.duration_s] or a run that
+/// diverges before T.
+[[nodiscard]] OperatingPoint operating_point_at_time(const Scenario& scenario, double t_s);
+
+/// How `ehsctl linearize --at` names its point.
+struct LinearizeAt {
+  enum class Kind { time, position } kind = Kind::position;
+  double value = 0.0;  ///< T [s] or Y [m]
+};
+
+/// The scenario's plant and controller linearised at `at` (validated first: std::invalid_argument).
+[[nodiscard]] Linearization linearize_scenario(const Scenario& scenario, const LinearizeAt& at);
+
+}  // namespace ehs

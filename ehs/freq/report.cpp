@@ -1,0 +1,381 @@
+#include "ehs/freq/report.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "ehs/io/atomic_file.hpp"
+#include "ehs/io/gnuplot.hpp"
+#include "ehs/io/mat_file.hpp"
+
+namespace ehs::freq {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json matrix_json(const std::vector<double>& v, std::size_t rows, std::size_t cols) {
+  json m = json::array();
+  for (std::size_t i = 0; i < rows; ++i) {
+    json row = json::array();
+    for (std::size_t k = 0; k < cols; ++k) row.push_back(v[i * cols + k]);
+    m.push_back(row);
+  }
+  return m;
+}
+
+json signals_json(const std::vector<SignalInfo>& s) {
+  json a = json::array();
+  for (const auto& x : s) a.push_back({{"name", x.name}, {"unit", x.unit}, {"scale", x.scale}});
+  return a;
+}
+
+json poles_json(const std::vector<Pole>& p) {
+  json a = json::array();
+  for (const auto& x : p) {
+    a.push_back({{"re", x.value.real()},
+                 {"im", x.value.imag()},
+                 {"natural_frequency_rad_s", x.natural_frequency_rad_s},
+                 {"natural_frequency_hz", x.natural_frequency_rad_s / (2.0 * std::numbers::pi)},
+                 {"damping_ratio", x.damping_ratio}});
+  }
+  return a;
+}
+
+json model_json(const LinearModel& m) {
+  json steps = json::array();
+  for (const auto& s : m.a_steps) steps.push_back({{"step", s.step}, {"error_estimate", s.error_estimate}});
+  json bsteps = json::array();
+  for (const auto& s : m.b_steps) bsteps.push_back({{"step", s.step}, {"error_estimate", s.error_estimate}});
+  return {{"states", signals_json(m.states)},
+          {"inputs", signals_json(m.inputs)},
+          {"input_derivative_order", m.input_derivative_order},
+          {"outputs", signals_json(m.outputs)},
+          {"A", matrix_json(m.a, m.n(), m.n())},
+          {"B", matrix_json(m.b, m.n(), m.m())},
+          {"C", matrix_json(m.c, m.p(), m.n())},
+          {"D", matrix_json(m.d, m.p(), m.m())},
+          {"A_column_steps", steps},
+          {"B_column_steps", bsteps}};
+}
+
+// Row-major n × m to MATLAB's column-major.
+io::MatMatrix mat(const std::string& name, const std::vector<double>& v, std::size_t rows, std::size_t cols) {
+  io::MatMatrix m{name, rows, cols, std::vector<double>(rows * cols), {}};
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t k = 0; k < cols; ++k) m.real[k * rows + i] = v[i * cols + k];
+  }
+  return m;
+}
+
+io::MatMatrix complex_column(const std::string& name, const std::vector<std::complex<double>>& v) {
+  io::MatMatrix m{name, v.size(), 1, {}, {}};
+  for (const auto& z : v) {
+    m.real.push_back(z.real());
+    m.imag.push_back(z.imag());
+  }
+  if (v.empty()) m.imag.clear();
+  return m;
+}
+
+std::vector<std::complex<double>> pole_values(const std::vector<Pole>& p) {
+  std::vector<std::complex<double>> v;
+  for (const auto& x : p) v.push_back(x.value);
+  return v;
+}
+
+// ASCII for the MAT-file's char arrays (matio sizes them in bytes, MATLAB reads characters):
+// "m·√Pa" -> "m*sqrt(Pa)"-like "m*sqrtPa".
+std::string ascii(std::string t) {
+  const std::pair<const char*, const char*> subs[] = {{"\u00b7", "*"}, {"\u221a", "sqrt"}, {"\u00b2", "^2"}};
+  for (const auto& [from, to] : subs) {
+    for (std::size_t pos; (pos = t.find(from)) != std::string::npos;) t.replace(pos, std::string(from).size(), to);
+  }
+  std::string out;
+  for (const char c : t) {
+    if (static_cast<unsigned char>(c) < 128) out += c;
+  }
+  return out;
+}
+
+std::vector<std::string> names_of(const std::vector<SignalInfo>& s, bool units) {
+  std::vector<std::string> v;
+  for (const auto& x : s) v.push_back(ascii(units ? x.unit : x.name));
+  return v;
+}
+
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan"); }
+
+const std::array<std::pair<const char*, const char*>, 2> kTerminals = {{
+    {"png", "set terminal pngcairo size 1100,900 enhanced font 'DejaVu Sans,12' linewidth 1"},
+    {"svg", "set terminal svg size 1100,900 enhanced font 'DejaVu Sans,12' linewidth 1 background '#ffffff'"},
+}};
+
+std::string poles_table(const std::vector<Pole>& poles, const std::vector<SignalInfo>& states) {
+  std::string s = fmt::format("  {:>16} {:>16} {:>14} {:>14} {:>10}\n", "Re [1/s]", "Im [1/s]", "w_n [rad/s]",
+                              "f_n [Hz]", "zeta");
+  for (const auto& p : poles) {
+    s += fmt::format("  {:>16.6g} {:>16.6g} {:>14.6g} {:>14.6g} {:>10}\n", p.value.real(), p.value.imag(),
+                     p.natural_frequency_rad_s, p.natural_frequency_rad_s / (2.0 * std::numbers::pi),
+                     std::isfinite(p.damping_ratio) ? fmt::format("{:.4f}", p.damping_ratio) : std::string("-"));
+  }
+  std::string names;
+  for (const auto& x : states) names += (names.empty() ? "" : ", ") + x.name + " [" + x.unit + "]";
+  return "  states: " + names + "\n" + s;
+}
+
+}  // namespace
+
+std::vector<double> unwrapped_phase_deg(const std::vector<std::complex<double>>& h) {
+  std::vector<double> out;
+  bool have = false;
+  double prev = 0.0;
+  for (const auto& z : h) {
+    double p = std::arg(z) * 180.0 / std::numbers::pi;
+    if (!std::isfinite(p)) {
+      out.push_back(p);
+      continue;
+    }
+    if (have) {
+      while (p - prev > 180.0) p -= 360.0;
+      while (p - prev < -180.0) p += 360.0;
+    }
+    out.push_back(p);
+    prev = p;
+    have = true;
+  }
+  return out;
+}
+
+LinearizationReport analyse(const Linearization& lin, const std::string& at, const std::vector<double>& f_hz) {
+  LinearizationReport r;
+  r.lin = lin;
+  r.at = at;
+  r.closed_loop_poles = poles(lin.closed_loop);
+  r.plant_poles = poles(lin.plant);
+  r.f_hz = f_hz;
+  r.closed_loop_bode = frequency_response(lin.closed_loop, f_hz);
+  r.plant_bode = frequency_response(lin.plant, f_hz);
+  r.closed_loop_bandwidth_hz = bandwidth_hz(f_hz, r.closed_loop_bode);
+  const auto single = frequency_response(lin.closed_loop_yd, f_hz);
+  for (std::size_t i = 0; i < f_hz.size(); ++i) {
+    r.single_input_max_db_difference =
+        std::max(r.single_input_max_db_difference, std::abs(20.0 * std::log10(std::abs(single[i] / r.closed_loop_bode[i]))));
+  }
+  return r;
+}
+
+std::vector<std::string> write_linearization_outputs(const std::filesystem::path& dir, const Scenario& s,
+                                                     const LinearizationReport& r, bool figures) {
+  const Linearization& l = r.lin;
+  const OperatingPoint& pt = l.point;
+  json point = {{"at", r.at},
+                {"t_s", pt.t_s},
+                {"equilibrium", pt.equilibrium},
+                {"held", pt.held},
+                {"x", pt.x},
+                {"x_names", json::array()},
+                {"rates", pt.rates},
+                {"reference", {{"y_d_m", pt.ref.y_m}, {"y_d_dot_m_s", pt.ref.dy_m_s}, {"y_d_ddot_m_s2", pt.ref.ddy_m_s2},
+                               {"y_d_dddot_m_s3", pt.ref.dddy_m_s3}}},
+                {"u_m", pt.u_m}};
+  const auto cl_mag = magnitude_db(r.closed_loop_bode), cl_ph = unwrapped_phase_deg(r.closed_loop_bode);
+  const auto p_mag = magnitude_db(r.plant_bode), p_ph = unwrapped_phase_deg(r.plant_bode);
+  json doc = {
+      {"scenario", s.name},
+      {"controller", std::string(s.controller_type.name())},
+      {"plant_kind", s.plant.is_paper_plant() ? "paper" : "rig"},
+      {"method", "central differences, steps 1e-3 ... 1e-17 x max(|x_j|, scale_j), each refined by one Richardson "
+                 "step; the step whose halving agrees best is kept (ehs/core/analysis/linearize.hpp)"},
+      {"operating_point", point},
+      {"notes", l.notes},
+      {"closed_loop", model_json(l.closed_loop)},
+      {"closed_loop_y_d", model_json(l.closed_loop_yd)},
+      {"closed_loop_y_d_exact", l.proper_realisation_exact},
+      {"closed_loop_y_d_max_db_difference", r.single_input_max_db_difference},
+      {"plant", model_json(l.plant)},
+      {"closed_loop_eigenvalues", poles_json(r.closed_loop_poles)},
+      {"plant_eigenvalues", poles_json(r.plant_poles)},
+      {"closed_loop_bandwidth_hz", r.closed_loop_bandwidth_hz},
+      {"bode", {{"f_hz", r.f_hz},
+                {"closed_loop_magnitude_db", cl_mag},
+                {"closed_loop_phase_deg", cl_ph},
+                {"plant_magnitude_db", p_mag},
+                {"plant_phase_deg", p_ph}}},
+  };
+  io::write_file_atomically(dir / "linearization.json", doc.dump(2) + "\n");
+  // MAT: A, B, C, D are the closed loop with y_d alone as input (ss(A,B,C,D) in MATLAB);
+  // B_ref the four reference inputs; *_plant the plant u -> y.
+  const LinearModel& cy = l.closed_loop_yd;
+  const LinearModel& cl = l.closed_loop;
+  const LinearModel& pl = l.plant;
+  std::vector<io::MatMatrix> ms = {
+      mat("A", cy.a, cy.n(), cy.n()),       mat("B", cy.b, cy.n(), 1),           mat("C", cy.c, 1, cy.n()),
+      mat("D", cy.d, 1, 1),                 mat("B_ref", cl.b, cl.n(), cl.m()),  mat("D_ref", cl.d, 1, cl.m()),
+      mat("A_plant", pl.a, pl.n(), pl.n()), mat("B_plant", pl.b, pl.n(), 1),     mat("C_plant", pl.c, 1, pl.n()),
+      mat("D_plant", pl.d, 1, 1),           mat("x0", pt.x, pt.x.size(), 1),
+      complex_column("eigenvalues", pole_values(r.closed_loop_poles)),
+      complex_column("plant_eigenvalues", pole_values(r.plant_poles)),
+      mat("bode_f_hz", r.f_hz, r.f_hz.size(), 1),
+      complex_column("bode_closed_loop", r.closed_loop_bode),
+      complex_column("bode_plant", r.plant_bode)};
+  io::write_mat_variables(dir / "linearization.mat", ms,
+                          {{"state_names", names_of(cy.states, false)},
+                           {"state_units", names_of(cy.states, true)},
+                           {"plant_state_names", names_of(pl.states, false)},
+                           {"plant_state_units", names_of(pl.states, true)},
+                           {"ref_input_names", names_of(cl.inputs, false)}});
+  std::string csv = "f_hz,closed_loop_magnitude_db,closed_loop_phase_deg,plant_magnitude_db,plant_phase_deg\n";
+  for (std::size_t i = 0; i < r.f_hz.size(); ++i) {
+    csv += fmt::format("{},{},{},{},{}\n", r.f_hz[i], cl_mag[i], cl_ph[i], p_mag[i], p_ph[i]);
+  }
+  io::write_file_atomically(dir / "bode.csv", csv);
+  if (!figures) return {};
+  using io::gnuplot_quote;
+  std::string g = "# Bode of ehsctl linearize's models, from bode.csv. Run again with: gnuplot bode.gp\n"
+                  "set datafile separator ','\nset grid lw 0.5 lc rgb '#d0d0d0'\nset logscale x\n"
+                  "set key box opaque samplen 2.5\n";
+  const std::string body = fmt::format(
+      "set multiplot layout 2,1 title 'Linearised at {}: closed loop y_d -> y and plant u -> y'\n"
+      "set ylabel 'magnitude [dB]'\nset xlabel ''\n"
+      "plot {} u 1:2 w l lw 2 lc rgb '#1f77b4' t 'closed loop y/y_d', '' u 1:4 w l lw 2 lc rgb '#d62728' t "
+      "'plant y/u [m/m]'\n"
+      "set ylabel 'phase [deg]'\nset xlabel 'f [Hz]'\n"
+      "plot {} u 1:3 w l lw 2 lc rgb '#1f77b4' t 'closed loop', '' u 1:5 w l lw 2 lc rgb '#d62728' t 'plant'\n"
+      "unset multiplot\n",
+      r.at, gnuplot_quote("bode.csv"), gnuplot_quote("bode.csv"));
+  std::vector<std::string> files;
+  for (const auto& [ext, term] : kTerminals) {
+    const std::string name = std::string("bode.") + ext;
+    g += fmt::format("\n{}\nset output {}\n{}set output\n", term, gnuplot_quote(io::pending_name(name)), body);
+    files.push_back(name);
+  }
+  io::run_gnuplot(dir, "bode.gp", g, files);
+  return files;
+}
+
+std::string linearization_text(const Scenario& s, const LinearizationReport& r) {
+  const Linearization& l = r.lin;
+  std::string t = fmt::format("ehsctl linearize: {} ({}, {} plant) at {}\n", s.name, s.controller_type.name(),
+                              s.plant.is_paper_plant() ? "paper" : "rig", r.at);
+  t += "  operating point: " + l.point.held + "\n   ";
+  for (std::size_t i = 0; i < l.closed_loop.n(); ++i) {
+    t += fmt::format(" {} = {:.6g} {}{}", l.closed_loop.states[i].name, l.point.x[i < l.point.x.size() ? i : 0],
+                     l.closed_loop.states[i].unit, i + 1 < l.closed_loop.n() ? "," : "");
+  }
+  t += fmt::format("; y_d = {:.6g} m, u = {:.6g} m\n", l.point.ref.y_m, l.point.u_m);
+  for (const auto& n : l.notes) t += "  note: " + n + "\n";
+  t += fmt::format("closed loop (y_d -> y), {} states, eigenvalues:\n", l.closed_loop.n());
+  t += poles_table(r.closed_loop_poles, l.closed_loop.states);
+  t += fmt::format("plant (u -> y), {} states, eigenvalues:\n", l.plant.n());
+  t += poles_table(r.plant_poles, l.plant.states);
+  t += fmt::format("closed-loop bandwidth (-3 dB): {} Hz", num(r.closed_loop_bandwidth_hz));
+  if (!std::isfinite(r.closed_loop_bandwidth_hz) && !r.f_hz.empty()) {
+    t += fmt::format(" (above {} Hz, the grid's end)", num(r.f_hz.back()));
+  }
+  t += "\n";
+  return t;
+}
+
+std::vector<std::string> write_frf_outputs(const std::filesystem::path& dir, const Scenario& s, const FrfReport& r,
+                                           bool figures) {
+  const FrfEstimate& cl = r.result.closed_loop;
+  const FrfEstimate& pl = r.result.plant;
+  const auto cl_ph = unwrapped_phase_deg(cl.frf.h), pl_ph = unwrapped_phase_deg(pl.frf.h);
+  std::string csv =
+      "f_hz,closed_loop_magnitude_db,closed_loop_phase_deg,closed_loop_coherence,closed_loop_valid,"
+      "plant_magnitude_db,plant_phase_deg,plant_coherence,plant_valid,y_d_psd_m2_hz\n";
+  const auto cell = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("NaN"); };
+  for (std::size_t b = 1; b < cl.frf.f_hz.size(); ++b) {
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", cl.frf.f_hz[b], cell(20.0 * std::log10(std::abs(cl.frf.h[b]))),
+                       cell(cl_ph[b]), cell(cl.frf.coherence[b]), cl.valid[b] ? 1 : 0,
+                       cell(20.0 * std::log10(std::abs(pl.frf.h[b]))), cell(pl_ph[b]), cell(pl.frf.coherence[b]),
+                       pl.valid[b] ? 1 : 0, cell(cl.spectra.pxx[b]));
+  }
+  io::write_file_atomically(dir / "frf.csv", csv);
+  const auto at = [](std::complex<double> h) {
+    return json{{"magnitude_db", 20.0 * std::log10(std::abs(h))}, {"phase_deg", std::arg(h) * 180.0 / std::numbers::pi},
+                {"phase_lag_deg", -std::arg(h) * 180.0 / std::numbers::pi}};
+  };
+  std::size_t cl_valid = 0, pl_valid = 0;
+  for (std::size_t b = 0; b < cl.valid.size(); ++b) {
+    cl_valid += cl.valid[b] ? 1U : 0U;
+    pl_valid += pl.valid[b] ? 1U : 0U;
+  }
+  json doc = {
+      {"scenario", s.name},
+      {"controller", std::string(s.controller_type.name())},
+      {"reference", std::string(s.reference.type.name())},
+      {"method", "Welch: segments with 50 % overlap, mean removed, windowed; H1 = Pxy/Pxx, coherence = "
+                 "|Pxy|^2/(Pxx Pyy) (ehs/freq/welch.hpp)"},
+      {"estimates", {{"closed_loop", "y_d -> y"}, {"plant", "u_sat -> y (the loop's plant, from the same run)"}}},
+      {"samples", r.samples},
+      {"sample_rate_hz", r.fs_hz},
+      {"segments", cl.spectra.segments},
+      {"segment_length", cl.spectra.segment_length},
+      {"resolution_hz", cl.spectra.resolution_hz},
+      {"window", r.options.window == Window::hann ? "hann" : "rectangular"},
+      {"overlap", 0.5},
+      {"min_coherence", r.options.min_coherence},
+      {"valid_bins", {{"closed_loop", cl_valid}, {"plant", pl_valid}}},
+      {"valid_band_hz", {r.result.lowest_valid_hz, r.result.highest_valid_hz}},
+      {"bandwidth_hz", r.result.bandwidth_hz},
+      {"bandwidth_note", std::isfinite(r.result.bandwidth_hz)
+                             ? "closed loop -3 dB below its lowest valid bin"
+                             : "not reached within the valid band: the bandwidth is above valid_band_hz[1]"},
+      {"at_frequency_hz", r.at_frequency_hz},
+      {"closed_loop_at", at(r.closed_loop_at)},
+      {"plant_at", at(r.plant_at)},
+  };
+  io::write_file_atomically(dir / "summary.json", doc.dump(2) + "\n");
+  if (!figures) return {};
+  using io::gnuplot_quote;
+  std::string g = "# Frequency responses estimated by ehsctl frf, from frf.csv. Run again with: gnuplot frf.gp\n"
+                  "set datafile separator ','\nset datafile missing 'NaN'\nset grid lw 0.5 lc rgb '#d0d0d0'\n"
+                  "set logscale x\nset key box opaque samplen 2.5\n";
+  const std::string f = gnuplot_quote("frf.csv");
+  const std::string body = fmt::format(
+      "set multiplot layout 3,1 title 'Estimated frequency responses ({1} segments, {2} Hz resolution)'\n"
+      "set ylabel 'magnitude [dB]'\nset xlabel ''\n"
+      "plot {0} u 1:($5>0?$2:1/0) w lp pt 7 ps 0.4 lw 1.5 lc rgb '#1f77b4' t 'closed loop y/y_d', "
+      "'' u 1:($9>0?$6:1/0) w lp pt 7 ps 0.4 lw 1.5 lc rgb '#d62728' t 'plant y/u_{{sat}}'\n"
+      "set ylabel 'phase [deg]'\n"
+      "plot {0} u 1:($5>0?$3:1/0) w lp pt 7 ps 0.4 lw 1.5 lc rgb '#1f77b4' t 'closed loop', "
+      "'' u 1:($9>0?$7:1/0) w lp pt 7 ps 0.4 lw 1.5 lc rgb '#d62728' t 'plant'\n"
+      "set ylabel 'coherence'\nset xlabel 'f [Hz]'\nset yrange [0:1.05]\n"
+      "plot {0} u 1:4 w l lw 1.5 lc rgb '#1f77b4' t 'closed loop', '' u 1:8 w l lw 1.5 lc rgb '#d62728' t 'plant'\n"
+      "unset multiplot\nset yrange [*:*]\n",
+      f, cl.spectra.segments, num(cl.spectra.resolution_hz));
+  std::vector<std::string> files;
+  for (const auto& [ext, term] : kTerminals) {
+    const std::string name = std::string("frf.") + ext;
+    g += fmt::format("\n{}\nset output {}\n{}set output\n", term, gnuplot_quote(io::pending_name(name)), body);
+    files.push_back(name);
+  }
+  io::run_gnuplot(dir, "frf.gp", g, files);
+  return files;
+}
+
+std::string frf_text(const Scenario& s, const FrfReport& r) {
+  const auto& cl = r.result.closed_loop;
+  std::string t = fmt::format("ehsctl frf: {} ({}, reference {}), {} samples at {} Hz, {} segments of {} ({} Hz)\n",
+                              s.name, s.controller_type.name(), s.reference.type.name(), r.samples, num(r.fs_hz),
+                              cl.spectra.segments, cl.spectra.segment_length, num(cl.spectra.resolution_hz));
+  t += fmt::format("  valid band (coherence >= {}): {} - {} Hz\n", r.options.min_coherence,
+                   num(r.result.lowest_valid_hz), num(r.result.highest_valid_hz));
+  t += fmt::format("  closed-loop bandwidth (-3 dB): {}\n",
+                   std::isfinite(r.result.bandwidth_hz) ? num(r.result.bandwidth_hz) + " Hz"
+                                                        : "above " + num(r.result.highest_valid_hz) + " Hz");
+  t += fmt::format("  at {} Hz: closed loop {} dB, phase lag {} deg; plant {} dB, phase {} deg\n",
+                   num(r.at_frequency_hz), num(20.0 * std::log10(std::abs(r.closed_loop_at))),
+                   num(-std::arg(r.closed_loop_at) * 180.0 / std::numbers::pi),
+                   num(20.0 * std::log10(std::abs(r.plant_at))), num(std::arg(r.plant_at) * 180.0 / std::numbers::pi));
+  return t;
+}
+
+}  // namespace ehs::freq

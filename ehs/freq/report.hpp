@@ -1,0 +1,61 @@
+#pragma once
+/// \file The files `ehsctl linearize` and `ehsctl frf` write into a staging directory
+/// (io/output_dir.hpp), and the text they print.
+
+#include <complex>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ehs/core/analysis/linearize.hpp"
+#include "ehs/core/sim/scenario.hpp"
+#include "ehs/freq/frf.hpp"
+#include "ehs/freq/state_space.hpp"
+
+namespace ehs::freq {
+
+/// A linearisation with what ehs::freq computes of it.
+struct LinearizationReport {
+  Linearization lin;
+  std::string at;                      ///< "--at" as given
+  std::vector<Pole> closed_loop_poles, plant_poles;
+  std::vector<double> f_hz;
+  std::vector<std::complex<double>> closed_loop_bode, plant_bode;
+  double closed_loop_bandwidth_hz = 0.0;
+  /// max over the grid of |20 log10 |G_yd / G_ref|| [dB]: how far the single-input realisation
+  /// (A, B, C, D of the MAT-file) is from the four-input form after rounding.
+  double single_input_max_db_difference = 0.0;
+};
+
+/// Poles and the Bode on `f_hz` for a linearisation.
+[[nodiscard]] LinearizationReport analyse(const Linearization& lin, const std::string& at,
+                                          const std::vector<double>& f_hz);
+
+/// linearization.json, linearization.mat, bode.csv and (figures) bode.png/.svg; returns the
+/// figure files.
+std::vector<std::string> write_linearization_outputs(const std::filesystem::path& dir, const Scenario& s,
+                                                     const LinearizationReport& r, bool figures);
+
+/// The readable summary: the point, the notes, both eigenvalue tables.
+[[nodiscard]] std::string linearization_text(const Scenario& s, const LinearizationReport& r);
+
+/// What `ehsctl frf` reports at the chosen frequency.
+struct FrfReport {
+  FrfResult result;
+  FrfOptions options;
+  double at_frequency_hz = 0.0;
+  std::complex<double> closed_loop_at, plant_at;
+  std::size_t samples = 0;
+  double fs_hz = 0.0;
+};
+
+/// frf.csv, summary.json and (figures) frf.png/.svg; returns the figure files.
+std::vector<std::string> write_frf_outputs(const std::filesystem::path& dir, const Scenario& s, const FrfReport& r,
+                                           bool figures);
+
+[[nodiscard]] std::string frf_text(const Scenario& s, const FrfReport& r);
+
+/// Phase in degrees, unwrapped across the finite entries (NaN stays NaN).
+[[nodiscard]] std::vector<double> unwrapped_phase_deg(const std::vector<std::complex<double>>& h);
+
+}  // namespace ehs::freq

@@ -1,0 +1,42 @@
+#pragma once
+/// \file A linear model's poles and frequency response (ehs::freq, on Eigen): what
+/// `ehsctl linearize` reports of analysis/linearize.hpp's models.
+
+#include <complex>
+#include <cstddef>
+#include <vector>
+
+#include "ehs/core/analysis/linearize.hpp"
+
+namespace ehs::freq {
+
+/// One eigenvalue λ of A with ω_n = |λ| and ζ = −Re λ / |λ| (NaN for λ = 0).
+struct Pole {
+  std::complex<double> value;
+  double natural_frequency_rad_s = 0.0;
+  double damping_ratio = 0.0;
+};
+
+/// The eigenvalues of A, sorted by |λ| (then by Im λ). A is first scaled by the states' scales
+/// and balanced (Parlett-Reinsch, powers of 2: a diagonal similarity, so the eigenvalues do
+/// not change), since the paper's loop spans ~20 decades in its entries.
+[[nodiscard]] std::vector<Pole> poles(const LinearModel& m);
+
+/// G(jω) = Σ_j (jω)^{order_j} [C (jωI − A)⁻¹ B_j + D_j] of output `output` for each
+/// frequency [Hz], each by an LU solve of the balanced (jωI − A), never an inverse.
+[[nodiscard]] std::vector<std::complex<double>> frequency_response(const LinearModel& m,
+                                                                   const std::vector<double>& f_hz,
+                                                                   std::size_t output = 0);
+
+/// `per_decade` frequencies a decade from f_min to f_max [Hz], both included.
+[[nodiscard]] std::vector<double> log_grid(double f_min_hz, double f_max_hz, std::size_t per_decade);
+
+/// The first frequency where |G| falls 3 dB below |G| at the first frequency, linearly
+/// interpolated in log f and dB; NaN when it never does.
+[[nodiscard]] double bandwidth_hz(const std::vector<double>& f_hz, const std::vector<std::complex<double>>& g);
+
+/// 20 log10 |g| and arg g in degrees, the phase unwrapped along the vector.
+[[nodiscard]] std::vector<double> magnitude_db(const std::vector<std::complex<double>>& g);
+[[nodiscard]] std::vector<double> phase_deg(const std::vector<std::complex<double>>& g);
+
+}  // namespace ehs::freq
