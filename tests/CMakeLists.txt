@@ -30,6 +30,7 @@ add_executable(ehs_tests
   sim/tableau_conditions_test.cpp
   analysis/metrics_test.cpp
   analysis/step_metrics_test.cpp
+  analysis/chattering_test.cpp
   analysis/stability_test.cpp
   analysis/lumped_uncertainty_test.cpp
   analysis/linearize_test.cpp

@@ -20,6 +20,8 @@
 #include "ehs/core/sim/integrator_choice.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/gnuplot.hpp"
+#include "ehs/io/run_figure.hpp"
 #include "ehs/io/output_dir.hpp"
 #include "progress.hpp"
 #include "ehs/io/csv_writer.hpp"
@@ -40,6 +42,7 @@ struct RunOptions {
   bool quiet = false;
   std::string format = "csv";
   std::string columns;
+  bool plot = false;
 };
 
 void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
@@ -104,6 +107,23 @@ int run(const RunOptions& o) {
     }
   }
 
+  if (o.plot) {
+    if (!ehs::io::gnuplot_available()) {
+      print_bad_input("run", "--plot needs gnuplot on PATH (Debian: gnuplot-nox); nothing was run");
+      return kBadInput;
+    }
+    if (!o.columns.empty()) {
+      const std::string list = "," + o.columns + ",";
+      for (const auto name : ehs::io::kRunFigureColumns) {
+        if (list.find("," + std::string(name) + ",") == std::string::npos) {
+          print_bad_input("run", fmt::format("--plot draws t, y, y_d, e, u_sat and p_L, but --columns {} has no '{}'",
+                                             o.columns, name));
+          return kBadInput;
+        }
+      }
+    }
+  }
+
   const fs::path dir(o.out_dir);
   std::optional<ehs::io::OutputDir> out;
   try {
@@ -122,14 +142,23 @@ int run(const RunOptions& o) {
   // Both files are complete in the stage before either is moved in, and they move in as one
   // set: a failure leaves the previous pair (or nothing), never a new CSV beside an old summary.
   ehs::io::commit_cases(runs, out->stage() / "summary.json");
+  if (o.plot) {
+    try {
+      ehs::io::write_run_figure(out->stage(), s);
+    } catch (const std::exception& e) {
+      // All or nothing: the directory keeps what it had.
+      fmt::print(stderr, "ehsctl run: --plot: {}; nothing was written\n", e.what());
+      return kFailure;
+    }
+  }
   ehs::io::apply_table_format(out->stage(), format);
   out->commit();
   const ehs::io::CaseSummary& c = runs.front().summary;
 
   if (!o.quiet) {
     print_table(s, c);
-    fmt::print("wrote {} and {} ({:.2f} s)\n", (dir / ehs::io::table_file("timeseries", format)).string(),
-               (dir / "summary.json").string(), c.wall_time_s);
+    fmt::print("wrote {}{} {} ({:.2f} s)\n", (dir / ehs::io::table_file("timeseries", format)).string(),
+               o.plot ? ", run.png, run.svg and" : " and", (dir / "summary.json").string(), c.wall_time_s);
   }
   if (c.outcome.sim.status != ehs::SimStatus::ok) {
     print_divergence("run", c);
@@ -177,6 +206,8 @@ Command add_run_command(CLI::App& app) {
   cmd->add_option("--columns", opts->columns,
                   "Write only these columns of timeseries.csv, in this order (e.g. t,y,e,u_sat): a\n"
                   "smaller, faster file for large studies. Default: every column (the output contract)");
+  cmd->add_flag("--plot", opts->plot,
+                "Also draw run.png and run.svg: y and y_d, e, sat(u) with its limits, p_L (needs gnuplot)");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   cmd->footer(
       "Columns of timeseries.csv (SI): t [s], y, y_d, e [m], u, u_sat [m], p_L, p_Ld, z [Pa],\n"

@@ -30,8 +30,11 @@ std::string figures_script(const std::vector<CaseSummary>& cases, const Scenario
   auto curves = [&](int column, const char* what) {
     std::string plot;
     for (std::size_t i = 0; i < cases.size(); ++i) {
-      plot += fmt::format("{}{} u {}:(mm(${})) w l lw 1.3 lc rgb '{}' t '{}{}' noenhanced", i == 0 ? "" : ", ",
-                          gnuplot_quote(cases[i].timeseries), kT, column, kColours[i % 8], what,
+      // Laws that track alike draw on top of each other: each its own colour and dash, the
+      // first widest, so that every one stays visible where they coincide.
+      plot += fmt::format("{}{} u {}:(mm(${})) w l lw {} dt {} lc rgb '{}' t '{}{}' noenhanced", i == 0 ? "" : ", ",
+                          gnuplot_quote(cases[i].timeseries), kT, column,
+                          std::max(1.0, 2.6 - 0.4 * static_cast<double>(i)), i % 5 + 1, kColours[i % 8], what,
                           cases[i].name);
     }
     return plot;
@@ -51,11 +54,17 @@ std::string figures_script(const std::vector<CaseSummary>& cases, const Scenario
                      gnuplot_quote("Tracking error, " + title));
     s += fmt::format("plot {}\nset output\n", curves(kE, ""));
     s += fmt::format("set output {}\n", gnuplot_quote(pending_name(fmt::format("compare_control.{}", t[0]))));
-    s += fmt::format("set title {} noenhanced\nset ylabel 'sat(u) [mm]'\nset key top right\n",
-                     gnuplot_quote("Spool position applied, sat(u), " + title));
+    // The limits with a margin, so that a trace at the limit is not cut by the frame, and the
+    // legend right of the plot, off the traces.
+    const double lo = base.plant.spool.lower_m * 1e3;
+    const double hi = base.plant.spool.upper_m * 1e3;
+    const double margin = 0.12 * (hi - lo);
+    s += fmt::format("set title {} noenhanced\nset ylabel 'sat(u) [mm]'\nset yrange [{}:{}]\n"
+                     "set key outside right top vertical\n",
+                     gnuplot_quote("Spool position applied, sat(u), " + title), lo - margin, hi + margin);
     s += fmt::format("plot {}, {} w l dt 2 lc rgb '#7f7f7f' t 'spool limits', {} w l dt 2 lc rgb '#7f7f7f' notitle\n"
-                     "set output\n",
-                     curves(kUsat, ""), base.plant.spool.lower_m * 1e3, base.plant.spool.upper_m * 1e3);
+                     "set output\nset autoscale y\n",
+                     curves(kUsat, ""), lo, hi);
   }
   return s;
 }
@@ -110,7 +119,7 @@ std::vector<ControllerType> parse_controller_list(const std::string& list) {
 std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
   std::string t =
       "| controller | max \\|e\\| [mm] | RMS e [mm] | IAE [mm·s] | e_F [mm] | ∫u² dt [mm²·s] | saturated [%] | "
-      "chattering L2[Δu]/L2[u] | status |\n|---|---|---|---|---|---|---|---|---|\n";
+      "chattering L2[Δū]/L2[ū] | status |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases) {
     const Row r = row_of(c);
     t += fmt::format("| {} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4g} | {:.2f} | {:.4f} | {} |\n", r.name,
@@ -135,7 +144,8 @@ std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
   if (!cases.empty()) {
     const auto& f = cases.front().outcome.metrics.final_cycle;
     t += fmt::format("\ne_F: max |e| over the final cycle [{}, {}] s. Control energy and chattering are of the "
-                     "applied spool sat(u); chattering is over the {} s output samples.\n",
+                     "applied spool sat(u); chattering is L2[Δū]/L2[ū] over the {} s output samples of sat(u) through an "
+                     "anti-aliasing filter at their Nyquist rate.\n",
                      f.t0_s, f.t1_s, cases.front().scenario.sim.output_interval_s);
   }
   return t;

@@ -105,5 +105,53 @@ TEST(Metrics, ChatteringUsesOnlyOutputSamples) {
   EXPECT_EQ(acc.result().chattering_index, 0.0);
 }
 
+// The chattering index's anti-aliasing filter ω_a²/(s + ω_a)², ω_a = π/Δt (Δt = 1 ms here).
+// u = U sin(ω₀ t) fed every `step` s, an output sample every 1 ms, over `periods` whole periods.
+double sine_chattering(double step, double chatter_amplitude, double output_interval_s = 1e-3) {
+  const double w0 = 2 * kPi * 2.0;  // 2 Hz
+  MetricsAccumulator acc({}, {}, output_interval_s);
+  const auto n = static_cast<long>(std::llround(4.0 / step));  // 8 periods
+  const auto per_output = static_cast<long>(std::llround(1e-3 / step));
+  for (long i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) * step;
+    // An optional chatter of ± chatter_amplitude, switching every step (as a relay stepped by
+    // an explicit integrator does), on top of the slow sine; it starts with the run (at t = 0
+    // the spool is the sine's 0, where the filter starts at rest).
+    const double chatter = i == 0 ? 0.0 : (i % 2 == 0 ? 1.0 : -1.0) * chatter_amplitude;
+    acc.add(t, 0.0, 1e-3 * (std::sin(w0 * t) + chatter), false, i % per_output == 0);
+  }
+  return acc.result().chattering_index;
+}
+
+TEST(Metrics, ChatteringOfASlowSineIsItsSampledDerivative) {
+  // Past the filter's transient (it starts at rest on u = 0 = the sine's start, and its gain
+  // and lag cancel in the ratio), a sine sampled Δt apart has L2[Δū]/L2[ū] = 2 sin(ω₀Δt/2):
+  // Δ of A sin(ω₀ t − φ) is 2A sin(ω₀Δt/2) cos(ω₀(t + Δt/2) − φ), and both mean squares are
+  // taken over whole periods. 2 sin(2π·2·1e-3/2) = 0.0125660.
+  const double want = 2 * std::sin(2 * kPi * 2.0 * 1e-3 / 2);
+  EXPECT_NEAR(sine_chattering(1e-5, 0.0), want, 2e-5);
+  // The same from steps 100 times longer: exact for u linear between steps, up to how well
+  // a line through 1 ms steps follows the sine (a relative 1e-5 here).
+  EXPECT_NEAR(sine_chattering(1e-3, 0.0), want, 2e-5);
+}
+
+TEST(Metrics, ChatteringFasterThanTheOutputGridIsFilteredNotAliased) {
+  // A ±0.2 relay chatter at 50 kHz (switching every 1e-5 s step) on the sine: the output
+  // samples land on one sign of it every time (1 ms is an even number of steps), so without
+  // the filter it adds a constant the index cannot see, and a 1 ms grid of 101 steps would
+  // land on alternating signs and see nothing else. Through ω_a = π/1e-3 it is attenuated
+  // by (ω_a/ω_chatter)² ≈ (3.14e3/3.14e5)² = 1e-4: the index stays the sine's to 1 %.
+  const double clean = sine_chattering(1e-5, 0.0);
+  EXPECT_NEAR(sine_chattering(1e-5, 0.2), clean, 0.01 * clean);
+  // Unfiltered (Δt = 0 turns the filter off) with an odd number of steps per output, the
+  // chatter's sign alternates at the samples and dominates: Δu ≈ ±0.4 mm against u's 0.7 mm.
+  MetricsAccumulator raw;
+  for (int i = 0; i <= 4000; ++i) {
+    const double t = 1e-3 * i;
+    raw.add(t, 0.0, 1e-3 * (std::sin(2 * kPi * 2.0 * t) + (i % 2 == 0 ? 0.2 : -0.2)), false, true);
+  }
+  EXPECT_GT(raw.result().chattering_index, 0.5);
+}
+
 }  // namespace
 }  // namespace ehs

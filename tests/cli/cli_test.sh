@@ -101,4 +101,24 @@ touch "$work/not_a_dir"
 check "output path that is a file: exit 2" test "$rc" -eq 2
 check "output path that is a file: message names it" grep -q "not_a_dir" "$work/b.err"
 
+# run --plot: the quick look beside the CSV; refused (exit 2, nothing written) when the CSV
+# would lack a column it draws. reproduce on a short scenario still draws its seven figures.
+if command -v gnuplot >/dev/null; then
+  "$ehsctl" run --set simulation.duration_s=4 --plot --out "$work/plot" -q; rc=$?
+  check "run --plot exits 0 (got $rc)" test "$rc" -eq 0
+  check "run --plot: a complete run.png and run.svg" python3 - "$work/plot" <<'PY'
+import sys
+d = sys.argv[1]
+png = open(d + "/run.png", "rb").read()
+assert png[:8] == b"\x89PNG\r\n\x1a\n" and b"IEND" in png[-16:], "run.png cut short"
+assert open(d + "/run.svg").read().rstrip().endswith("</svg>"), "run.svg cut short"
+PY
+  "$ehsctl" run --plot --columns t,y,e --out "$work/plot_bad" -q 2>"$work/b.err"; rc=$?
+  check "run --plot --columns t,y,e: exit 2 (got $rc)" test "$rc" -eq 2
+  check "and names the missing column" grep -q "has no 'y_d'" "$work/b.err"
+  check "and writes nothing" test ! -e "$work/plot_bad"
+  "$ehsctl" reproduce --set simulation.duration_s=6 --out "$work/short_reproduce" -q; rc=$?
+  check "reproduce over 6 s: exit 0 (got $rc) and Figure 6" bash -c "test $rc -eq 0 && test -s '$work/short_reproduce/fig6.png'"
+fi
+
 finish cli

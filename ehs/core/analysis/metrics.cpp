@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 namespace ehs {
@@ -11,7 +12,9 @@ namespace {
 constexpr double kEdgeTolS = 1e-9;
 }  // namespace
 
-MetricsAccumulator::MetricsAccumulator(std::vector<TimeWindow> windows, std::optional<TimeWindow> final_cycle) {
+MetricsAccumulator::MetricsAccumulator(std::vector<TimeWindow> windows, std::optional<TimeWindow> final_cycle,
+                                       double output_interval_s)
+    : omega_a_(output_interval_s > 0.0 ? std::numbers::pi / output_interval_s : 0.0) {
   windows_.reserve(windows.size());
   for (const auto& w : windows) windows_.push_back(WindowAcc{w});
   if (final_cycle) final_ = WindowAcc{*final_cycle};
@@ -35,6 +38,7 @@ void MetricsAccumulator::add(double t_s, double e_m, double u_applied_m, bool sa
   if (n_ == 0) {
     t_first_ = t_s;
     if (saturated) ++entries_;
+    filt1_ = filt2_ = u_applied_m;  // the filter starts at rest on the first spool value
   } else {
     const double h = t_s - t_prev_;
     const double a_prev = std::abs(e_prev_);
@@ -44,11 +48,24 @@ void MetricsAccumulator::add(double t_s, double e_m, double u_applied_m, bool sa
     t_sat_ += 0.5 * h * ((sat_prev_ ? 1.0 : 0.0) + (saturated ? 1.0 : 0.0));
     int_u2_ += 0.5 * h * (u_prev_ * u_prev_ + u_applied_m * u_applied_m);
     if (saturated && !sat_prev_) ++entries_;
+    if (omega_a_ > 0.0 && h > 0.0) {
+      // x₁' = ω(u − x₁), x₂' = ω(x₁ − x₂) over one step with u = u₀ + s τ: the ramp's
+      // particular solution x₁ = u − s/ω, x₂ = u − 2s/ω, plus the homogeneous part
+      // e^{Aτ} = e^{−ωτ} [[1, 0], [ωτ, 1]] acting on the deviation from it at τ = 0.
+      const double w = omega_a_;
+      const double s = (u_applied_m - u_prev_) / h;
+      const double d1 = filt1_ - (u_prev_ - s / w);
+      const double d2 = filt2_ - (u_prev_ - 2.0 * s / w);
+      const double decay = std::exp(-w * h);
+      filt1_ = u_applied_m - s / w + decay * d1;
+      filt2_ = u_applied_m - 2.0 * s / w + decay * (w * h * d1 + d2);
+    }
   }
   if (at_output) {
-    out_u2_ += u_applied_m * u_applied_m;
-    if (out_n_ > 0) out_du2_ += (u_applied_m - out_u_prev_) * (u_applied_m - out_u_prev_);
-    out_u_prev_ = u_applied_m;
+    const double u = omega_a_ > 0.0 ? filt2_ : u_applied_m;
+    out_u2_ += u * u;
+    if (out_n_ > 0) out_du2_ += (u - out_u_prev_) * (u - out_u_prev_);
+    out_u_prev_ = u;
     ++out_n_;
   }
   for (auto& w : windows_) add_to_window(w, t_s, e_m, a);

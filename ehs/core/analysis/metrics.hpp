@@ -7,8 +7,13 @@
 ///   saturation time fraction = (time with u ∉ [u_l, u_u]) / T,
 ///   saturation entries = number of transitions from inside the limits to outside,
 ///   control energy = ∫ sat(u)² dt, on the spool the valve actually sees,
-///   chattering index = L2[Δu]/L2[u] = √(Σ (u_k − u_{k−1})²) / √(Σ u_k²) over the output
-///     samples (a fixed grid, so it does not depend on the integrator's steps), again sat(u),
+///   chattering index = L2[Δū]/L2[ū] = √(Σ (ū_k − ū_{k−1})²) / √(Σ ū_k²) over the output
+///     samples k (a fixed grid, Δt apart), of ū = sat(u) through the anti-aliasing filter
+///     ω_a²/(s + ω_a)² with ω_a = π/Δt (its double pole at the output's Nyquist rate). The
+///     filter runs on every integration step, exactly for sat(u) linear between two steps, so
+///     switching faster than the output grid counts by its effect below ω_a and not by where
+///     the samples happen to fall: without it the index moved with the integrator (0.006 to
+///     0.029 on the paper's run) while the runs agreed to 0.1 µm RMS,
 /// and for each window [t0, t1]: max |e| and RMS e over the samples with t0 ≤ t ≤ t1; the
 /// final-cycle window (e_F = its max |e|) is one more, kept apart.
 
@@ -44,7 +49,7 @@ struct Metrics {
   double duration_s = 0.0;
   std::size_t samples = 0;
   double control_energy_m2_s = 0.0;  ///< ∫ sat(u)² dt [m²·s]
-  double chattering_index = 0.0;     ///< L2[Δu]/L2[u] over the output samples [–]; 0 when u ≡ 0
+  double chattering_index = 0.0;     ///< L2[Δū]/L2[ū] over the output samples [–]; 0 when u ≡ 0
   std::vector<WindowMetrics> windows;
   WindowMetrics final_cycle;         ///< e_F = final_cycle.max_abs_error_m (samples = 0: none)
   std::vector<MoveMetrics> moves;    ///< Step-response metrics per move (step, scurve); else none
@@ -58,7 +63,10 @@ struct Metrics {
 class MetricsAccumulator {
  public:
   /// Windows (and the final cycle, if any) are fixed here; add() then never allocates.
-  explicit MetricsAccumulator(std::vector<TimeWindow> windows = {}, std::optional<TimeWindow> final_cycle = {});
+  /// `output_interval_s` > 0 sets the chattering index's filter (ω_a = π/Δt); 0: none (the
+  /// output samples as they are).
+  explicit MetricsAccumulator(std::vector<TimeWindow> windows = {}, std::optional<TimeWindow> final_cycle = {},
+                              double output_interval_s = 0.0);
 
   /// One sample: time t [s] (strictly increasing), error e [m], the spool applied sat(u) [m],
   /// whether u was outside its limits, and whether t is an output time (chattering index).
@@ -87,6 +95,9 @@ class MetricsAccumulator {
   double out_du2_ = 0.0;  // Σ (u_k − u_{k−1})²
   double out_u_prev_ = 0.0;
   std::size_t out_n_ = 0;
+  double omega_a_ = 0.0;   // the filter's double pole [rad/s]; 0: none
+  double filt1_ = 0.0;     // its two first-order stages
+  double filt2_ = 0.0;
   double t_first_ = 0.0;
   double t_prev_ = 0.0;
   double e_prev_ = 0.0;

@@ -85,7 +85,7 @@ class ScenarioRunner {
         controller_(make_controller(scenario_)),
         reference_(scenario_.reference),
         sensor_(scenario_.sensor, run_index, batch_seed),
-        metrics_(scenario_.windows, scenario_.final_cycle_window(reference_)),
+        metrics_(scenario_.windows, scenario_.final_cycle_window(reference_), scenario_.sim.output_interval_s),
         steps_(reference_.moves(), scenario_.settling_band) {}
 
   /// Runs the loop of the scenario's mode; every output-interval sample goes to `sink`, and

@@ -1,0 +1,43 @@
+// The chattering index on closed-loop runs: with its anti-aliasing filter (metrics.hpp) it is
+// a property of the solution, not of the integrator that found it.
+#include <algorithm>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ehs/core/control/registry.hpp"
+#include "ehs/core/sim/run.hpp"
+#include "ehs/core/sim/scenario.hpp"
+
+namespace ehs {
+namespace {
+
+double chattering(ControllerType controller, Integrator integrator) {
+  Scenario s = paper_scenario(true);
+  s.sim.duration_s = 10.0;
+  s.windows.clear();
+  s.controller_type = controller;
+  s.sim.integrator = integrator;
+  NullSink sink;
+  const RunOutcome out = run_scenario(s, sink);
+  EXPECT_EQ(out.sim.status, SimStatus::ok);
+  return out.metrics.chattering_index;
+}
+
+TEST(ChatteringIndex, TheSameOnEveryIntegrator) {
+  const std::vector<Integrator> all = {Integrator::rk4, Integrator::bs3, Integrator::dopri5, Integrator::ros34pw2};
+  // A smooth law: the solutions agree far below the spool's motion, so the index does to 1e-4
+  // (measured on 2026-12-18: 0.005681 on all four).
+  const double ref = chattering(ControllerType::of<Backstepping>(), Integrator::rk4);
+  for (const auto i : all) EXPECT_NEAR(chattering(ControllerType::of<Backstepping>(), i), ref, 1e-4 * ref);
+  // The paper's law, whose relay (eq. 25) each integrator resolves its own way (rk4 steps it,
+  // ros34pw2 takes its equivalent control): within 10 % of each other (0.00849 to 0.00886
+  // measured), where the unfiltered index of the output samples spread by 5x on the 40 s run.
+  std::vector<double> v;
+  for (const auto i : all) v.push_back(chattering(ControllerType::of<RobustNnBackstepping>(), i));
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  EXPECT_LE(*hi / *lo, 1.10) << *lo << " to " << *hi;
+}
+
+}  // namespace
+}  // namespace ehs
