@@ -16,4 +16,6 @@ $ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary simulation.dt
 $ehsctl sweep --cases paper --set simulation.mode=sampled --vary simulation.sample_time_s=1e-5,5e-5,1e-4,2e-4,5e-4,1e-3 --out $out/sample_time
 $ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary valve.law=signed,unsigned --out $out/valve_law
 $ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary controller.valve_law=signed,unsigned --out $out/controller_valve_law
+$ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary controller.sigma_input_scale_per_pa=1e-6,1e-5,1e-4,1e-3 --out $out/sigma_scale
+$ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary controller.xi=1e-10,1e-8,1e-6,1e-4 --vary controller.sigma_input_scale_per_pa=1e-6,1e-5,1e-4,1e-3 --out $out/xi_sigma_scale
 echo "docs/figures/ and results/sensitivity/*/sweep.md are up to date; docs/reproduction.md quotes them."
