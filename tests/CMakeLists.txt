@@ -210,3 +210,15 @@ if(TARGET ehs::freq)
                                      ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.analysis PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET ehs::io)
+  # Every ehsctl command that README.md and docs/*.md show, run as shown, each page in a
+  # scratch directory (tests/docs/doc_commands_test.py). A sanitizer build reports it skipped
+  # (exit 77): the pages run the paper's study, a tuning and Monte Carlo batches, some 2-3
+  # minutes in release. A Debug build has it disabled for the same reason.
+  add_test(NAME docs.commands COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_commands_test.py $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.commands PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    set_tests_properties(docs.commands PROPERTIES DISABLED TRUE)
+  endif()
+endif()
