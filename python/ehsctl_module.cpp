@@ -4,13 +4,19 @@
 // ehs::io::reproduce.
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -68,6 +74,55 @@ void raise_scenario_error(const io::ScenarioError& e) {
 [[noreturn]] void raise(PyObject* type, const std::string& message) {
   PyErr_SetString(type, message.c_str());
   throw py::error_already_set();
+}
+
+// pandas, imported when asked for: it is optional (Debian: python3-pandas).
+py::module_ import_pandas(const char* what) {
+  try {
+    return py::module_::import("pandas");
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_ImportError)) throw;
+    PyErr_Clear();
+    PyErr_SetString(PyExc_ImportError, (std::string(what) + " needs pandas, which this python3 cannot import "
+                                        "(Debian: python3-pandas; or pip install pandas in a virtual environment)")
+                                           .c_str());
+    throw py::error_already_set();
+  }
+}
+
+// Runs `work` on a thread of its own while this (the main) thread, without the GIL, looks
+// for Ctrl-C every 20 ms: Python runs signal handlers on the main thread only, so a batch
+// whose runs are on worker threads would otherwise not see KeyboardInterrupt until it
+// finished. On Ctrl-C `cancel` is set; `work` must stop soon after, and the
+// KeyboardInterrupt is raised once it has. Exceptions of `work` are rethrown here.
+void run_interruptibly(const std::function<void(const std::atomic<bool>& cancel)>& work) {
+  std::atomic<bool> cancel{false};
+  std::atomic<bool> done{false};
+  std::exception_ptr error;
+  bool interrupted = false;
+  {
+    const py::gil_scoped_release no_gil;
+    std::thread worker([&] {
+      try {
+        work(cancel);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      done = true;
+    });
+    while (!done) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (interrupted) continue;
+      const py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) {
+        interrupted = true;  // the KeyboardInterrupt stays set on this thread
+        cancel = true;
+      }
+    }
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  if (error) std::rethrow_exception(error);
 }
 
 // ------------------------------------------------------------------------------ scenarios
@@ -282,13 +337,56 @@ ReproductionResult reproduce(const std::string& out_dir, py::handle scenario_obj
 
 // ------------------------------------------------------------------------------ Monte Carlo
 
+// runs.csv as {column: numpy float64 array} (status: a list of str; an empty cell: NaN), the
+// per-run results for data work: pandas.DataFrame(table) is the file.
+py::dict read_runs_table(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  if (!std::getline(in, line)) raise(PyExc_OSError, "cannot read " + csv.string());
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
+  }
+  std::vector<std::vector<double>> numbers(names.size());
+  std::vector<std::vector<std::string>> texts(names.size());
+  std::vector<bool> numeric(names.size(), true);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (!std::getline(ss, cell, ',')) cell.clear();
+      texts[i].push_back(cell);
+      double v = std::nan("");
+      if (!cell.empty()) {
+        const char* end = cell.data() + cell.size();
+        const auto [p, ec] = std::from_chars(cell.data(), end, v);
+        if (ec != std::errc() || p != end) numeric[i] = false;
+      }
+      numbers[i].push_back(v);
+    }
+  }
+  py::dict table;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (numeric[i]) {
+      table[py::str(names[i])] = to_numpy(std::move(numbers[i]));
+    } else {
+      table[py::str(names[i])] = py::cast(texts[i]);
+    }
+  }
+  return table;
+}
+
 py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t runs, unsigned threads,
-                    std::uint64_t seed, const std::string& out_dir, bool figures) {
+                    std::uint64_t seed, const std::string& out_dir, bool figures, py::object progress) {
   if (out_dir.empty()) raise(PyExc_ValueError, "out_dir must name a directory, got an empty string");
   const Scenario s = to_scenario(scenario_obj, overrides).scenario();
   if (!s.uncertainty.any()) {
-    raise(PyExc_ValueError, "the scenario's [uncertainty] section spreads no parameter; give e.g. "
-                            "overrides={'uncertainty.mass_kg': 'uniform 20%'} (docs/scenarios.md)");
+    // A scenario problem like any other: ScenarioError, naming the section.
+    raise_scenario_error(io::ScenarioError({{"overrides", "uncertainty",
+                                             "the [uncertainty] section spreads no parameter; give e.g. "
+                                             "overrides={'uncertainty.mass_kg': 'uniform 20%'} (docs/scenarios.md)"}}));
+    throw py::error_already_set();
   }
   if (figures && !io::gnuplot_available()) {
     raise(PyExc_RuntimeError, "gnuplot is not installed (Debian: gnuplot-nox); install it or pass figures=False");
@@ -299,15 +397,25 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
   o.seed = seed;
   o.out_dir = out_dir;
   o.figures = figures;
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr())) {
+    raise(PyExc_TypeError, "progress must be a callable progress(done, total), got " + py::repr(progress).cast<std::string>());
+  }
   io::MonteCarloResult r;
+  // Ctrl-C stops the batch within a run or so, leaving its checkpoint as a killed batch does
+  // (the CLI's --resume continues it); progress(done, total) is called on the main thread.
+  std::atomic<std::size_t> done_runs{0};
   try {
-    const py::gil_scoped_release no_gil;
-    r = io::run_montecarlo(s, o);
+    run_interruptibly([&](const std::atomic<bool>& cancel) {
+      o.progress = [&](std::size_t done, std::size_t) { done_runs = done; };
+      o.cancel = &cancel;
+      r = io::run_montecarlo(s, o);
+    });
   } catch (const std::invalid_argument& e) {
     raise(PyExc_ValueError, e.what());
   } catch (const std::runtime_error& e) {
     raise(PyExc_OSError, e.what());
   }
+  if (!progress.is_none()) progress(done_runs.load(), runs);
   py::dict out;
   out["runs"] = r.runs;
   out["failed_runs"] = r.failed;
@@ -330,6 +438,7 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
   }
   out["metrics"] = stats;
   out["runs_csv"] = (std::filesystem::path(out_dir) / "runs.csv").string();
+  out["table"] = read_runs_table(std::filesystem::path(out_dir) / "runs.csv");
   py::list figs;
   for (const auto& f : r.figures) figs.append((std::filesystem::path(out_dir) / f).string());
   out["figures"] = figs;
@@ -518,7 +627,15 @@ PYBIND11_MODULE(ehsctl, m) {
            [](const ScenarioHandle& a, py::object b) {
              return py::isinstance<ScenarioHandle>(b) && same_scenario(a.scenario(), b.cast<const ScenarioHandle&>().scenario());
            })
-      .def("__repr__", &scenario_repr);
+      .def("__repr__", &scenario_repr)
+      // Pickled as its resolved TOML (every key's value), so that it unpickles in another
+      // process without the file it came from; the copy equals the original (==).
+      .def(py::pickle(
+          [](const ScenarioHandle& h) { return py::make_tuple(io::to_toml(h.scenario()), h.source()); },
+          [](const py::tuple& t) {
+            if (t.size() != 2) raise(PyExc_ValueError, "not a pickled ehsctl.Scenario");
+            return ScenarioHandle::text(t[0].cast<std::string>(), t[1].cast<std::string>(), {});
+          }));
 
   auto result = py::class_<RunResult>(m, "Result",
                                       "One run: its time series (numpy float64 arrays, the columns of "
@@ -549,6 +666,34 @@ PYBIND11_MODULE(ehsctl, m) {
             return r.columns[key];
           },
           py::arg("column"))
+      .def("__len__", [](const RunResult& r) { return py::len(r.columns[py::str("t")]); },
+           "The number of samples (rows of timeseries.csv).")
+      .def("keys", [](const RunResult& r) { return r.columns.attr("keys")(); }, "The column names, as columns.")
+      .def("__contains__", [](const RunResult& r, const std::string& name) { return r.columns.contains(py::str(name)); })
+      .def("__iter__", [](const RunResult& r) { return py::iter(r.columns); }, "Iterates over the column names.")
+      .def(
+          "to_dict", [](const RunResult& r) { return py::dict(r.columns); },
+          "{column: numpy array}, a new dict of the same arrays (pandas.DataFrame(r.to_dict()) is "
+          "timeseries.csv).")
+      .def(
+          "to_pandas",
+          [](const RunResult& r) {
+            const py::module_ pd = import_pandas("Result.to_pandas()");
+            return pd.attr("DataFrame")(r.columns);
+          },
+          "The time series as a pandas.DataFrame, one column per column of timeseries.csv (the arrays are\n"
+          "not copied where pandas can avoid it). Raises ImportError naming the package without pandas.")
+      .def(py::pickle(
+          [](const RunResult& r) {
+            return py::make_tuple(py::cast(r.scenario), r.controller, r.columns, r.metrics, r.status, r.t_end_s, r.steps,
+                                  r.wall_time_s);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 8) raise(PyExc_ValueError, "not a pickled ehsctl.Result");
+            return RunResult{t[0].cast<ScenarioHandle>(), t[1].cast<std::string>(), t[2].cast<py::dict>(),
+                             t[3].cast<py::dict>(),      t[4].cast<std::string>(), t[5].cast<double>(),
+                             t[6].cast<std::size_t>(),  t[7].cast<double>()};
+          }))
       .def("__repr__", [](const RunResult& r) {
         const auto n = py::len(r.columns[py::str("t")]);
         return "<ehsctl.Result '" + r.scenario.scenario().name + "': " + r.status + ", " + std::to_string(n) +
@@ -588,10 +733,13 @@ PYBIND11_MODULE(ehsctl, m) {
         "Raises OSError when out_dir cannot be written.");
   m.def("montecarlo", &montecarlo, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("runs") = 100, py::arg("threads") = 0u, py::arg("seed") = 1, py::arg("out_dir") = "results/montecarlo",
-        py::arg("figures") = true,
+        py::arg("figures") = true, py::arg("progress") = py::none(),
         "As `ehsctl montecarlo`: `runs` runs with true plants drawn from the scenario's [uncertainty]\n"
         "section, on `threads` threads (0: one per core); writes runs.csv, summary.json and histograms\n"
-        "to out_dir and returns the statistics. The same seed gives the same runs.csv whatever the threads.");
+        "to out_dir and returns the statistics and `table`, runs.csv as {column: numpy array}\n"
+        "(pandas.DataFrame(r['table']) is the file). The same seed gives the same runs.csv whatever\n"
+        "the threads. Ctrl-C stops it within a run or so (KeyboardInterrupt), its finished runs kept\n"
+        "for `ehsctl montecarlo --resume`. progress(done, total), if given, is called at the end.");
   m.def("controllers", &controllers, "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,
         "Every scenario key: {key, kind, unit, allowed, choices, default, doc} (docs/scenarios.md).");

@@ -118,7 +118,10 @@ int montecarlo(const MonteCarloCliOptions& o) {
   if (!o.quiet) {
     if (r.resumed_runs > 0) fmt::print("ehsctl montecarlo: resumed after {} of {} runs\n", r.resumed_runs, r.runs);
     fmt::print("ehsctl montecarlo: {} runs of {} ({}), seed {}, {} failed, {:.2f} s{}\n", r.runs, s->name,
-               s->config<ehs::RobustNnConfig>().nn_enabled ? "with NN" : "without NN", *seed, r.failed, r.wall_time_s,
+               !s->controller_type.is<ehs::RobustNnBackstepping>() ? std::string(ehs::to_string(s->controller_type))
+               : s->config<ehs::RobustNnConfig>().nn_enabled       ? "robust_nn_backstepping, with NN"
+                                                                   : "robust_nn_backstepping, without NN",
+               *seed, r.failed, r.wall_time_s,
                ehs::io::mpi::active() ? fmt::format(" on {} MPI ranks", ehs::io::mpi::size()) : std::string());
     fmt::print("| metric | runs | mean | std | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|---|\n");
     for (const auto& st : r.stats) {

@@ -147,7 +147,15 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     Row row;
     row.index = i;
     row.plant = s.plant;
-    NullSink sink;
+    // Discards the samples; with a cancel flag, looks at it every 256 of them.
+    struct CancellableSink {
+      const std::atomic<bool>* cancel;
+      std::size_t n = 0;
+      void operator()(const Sample&) {
+        if (cancel != nullptr && (++n & 255U) == 0 && cancel->load(std::memory_order_relaxed)) throw BatchCancelled();
+      }
+    } sink{o.cancel};
+    if (o.cancel != nullptr && o.cancel->load(std::memory_order_relaxed)) throw BatchCancelled();
     const auto out = run_scenario(s, sink, i, o.seed);
     row.sim = out.sim;
     row.metrics = out.metrics;

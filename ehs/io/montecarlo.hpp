@@ -17,9 +17,11 @@
 /// so a batch killed by a signal, a node failure or a full disk continues with `resume`,
 /// from its last checkpoint, into the same runs.csv an uninterrupted batch writes.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,14 @@ struct MonteCarloOptions {
   bool resume = false;
   /// Called after each finished run with (done, total), from one thread at a time.
   std::function<void(std::size_t, std::size_t)> progress;
+  /// When set and true, the runs in flight stop within 256 output samples and no new one
+  /// starts: run_montecarlo throws BatchCancelled, the finished runs kept in the checkpoint as
+  /// a killed batch leaves them (the Python module's Ctrl-C).
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct BatchCancelled : std::runtime_error {
+  BatchCancelled() : std::runtime_error("the batch was cancelled") {}
 };
 
 /// Statistics of one metric over the runs that finished ("ok").

@@ -1,7 +1,12 @@
 """ehsctl.montecarlo() is `ehsctl montecarlo`: the same runs.csv for the same seed (and any
 number of threads), statistics that match the rows, and the same errors."""
 import csv
+import os
+import signal
 import statistics
+import subprocess
+import sys
+import time
 
 import pytest
 
@@ -30,8 +35,49 @@ def test_montecarlo_matches_the_cli(tmp_path, ehsctl, cli):
 
 
 def test_montecarlo_without_uncertainty_is_a_value_error(tmp_path, ehsctl):
-    with pytest.raises(ValueError, match="uncertainty"):
+    with pytest.raises(ehsctl.ScenarioError, match="uncertainty"):
         ehsctl.montecarlo(runs=2, out_dir=str(tmp_path), figures=False)
     with pytest.raises(ValueError, match="uncertainty.mass_kg"):
         ehsctl.montecarlo(overrides={"uncertainty.mass_kg": "gauss 5%"}, runs=2, out_dir=str(tmp_path),
                           figures=False)
+
+
+def test_the_per_run_table_is_runs_csv(tmp_path, ehsctl):
+    r = ehsctl.montecarlo(overrides=SHORT, runs=5, threads=2, seed=4, out_dir=str(tmp_path), figures=False)
+    rows = list(csv.DictReader(open(tmp_path / "runs.csv")))
+    table = r["table"]
+    assert list(table) == list(rows[0])
+    assert table["status"] == [x["status"] for x in rows]
+    for name in ("mass_kg", "max_abs_error_m", "rms_error_m"):
+        assert list(table[name]) == [float(x[name]) for x in rows], name
+    pd = pytest.importorskip("pandas")
+    frame = pd.DataFrame(table)
+    assert frame.shape == (5, len(rows[0]))
+
+
+INTERRUPTED = """
+import sys, time, ehsctl
+t0 = time.time()
+try:
+    ehsctl.montecarlo(overrides={"uncertainty.mass_kg": "uniform 20%", "simulation.integrator": "rk4"},
+                      runs=400, threads=2, out_dir=sys.argv[1], figures=False)
+except KeyboardInterrupt:
+    sys.exit(130)
+sys.exit(0)
+"""
+
+
+def test_ctrl_c_stops_a_montecarlo_within_two_seconds(tmp_path, ehsctl):
+    # 400 rk4 runs of 40 s take minutes; SIGINT after one second must end it within two, with
+    # KeyboardInterrupt, its finished runs kept in the checkpoint (as a killed batch leaves it).
+    # Started from here, not from a shell's background job, which would ignore SIGINT.
+    p = subprocess.Popen([sys.executable, "-c", INTERRUPTED, str(tmp_path / "mc")], env=dict(os.environ))
+    time.sleep(1.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    rc = p.wait(timeout=60)
+    stopped_after = time.monotonic() - sent
+    assert rc == 130, rc
+    assert stopped_after < 2.0, stopped_after
+    assert (tmp_path / "mc" / ".ehsctl-partial" / "checkpoint.json").exists()
+    assert not (tmp_path / "mc" / "summary.json").exists()

@@ -181,3 +181,54 @@ def test_the_rig_preset_has_the_rig_columns_as_the_csv_does(ehsctl, cli, tmp_pat
     assert np.allclose(r["p_L"], r["p_A"] - alpha * r["p_B"], rtol=0, atol=1e-6 * np.max(np.abs(r["p_A"])))
     with pytest.raises(KeyError, match="x_v,p_A,p_B"):
         r["x_w"]
+
+
+def test_result_is_a_mapping_of_its_columns(py_paper):
+    assert len(py_paper) == 40001
+    assert list(py_paper.keys()) == list(py_paper.columns)
+    assert "p_L" in py_paper and "nope" not in py_paper
+    d = py_paper.to_dict()
+    assert list(d) == list(py_paper.columns) and d["y"] is py_paper["y"]
+
+
+def test_to_pandas_is_timeseries_csv(cli_paper, py_paper):
+    pd = pytest.importorskip("pandas")
+    header, columns, _ = cli_paper
+    frame = py_paper.to_pandas()
+    assert isinstance(frame, pd.DataFrame)
+    assert list(frame.columns) == header and len(frame) == 40001
+    for name in header:
+        assert np.array_equal(frame[name].to_numpy(), columns[name]), name
+
+
+def test_results_and_scenarios_pickle(ehsctl, py_paper):
+    import pickle
+
+    back = pickle.loads(pickle.dumps(py_paper))
+    assert repr(back) == repr(py_paper)
+    assert back.metrics == py_paper.metrics and back.status == py_paper.status
+    assert back.scenario == py_paper.scenario
+    for name in py_paper.columns:
+        assert np.array_equal(back[name], py_paper[name]), name
+    s = ehsctl.Scenario.from_file("scenarios/scurve_load_step.toml", {"plant.mass_kg": 4.5})
+    s2 = pickle.loads(pickle.dumps(s))
+    assert s2 == s and s2["plant.mass_kg"] == 4.5 and s2.to_toml() == s.to_toml()
+
+
+def _window_error(mass):
+    import ehsctl
+
+    r = ehsctl.run(overrides={"plant.mass_kg": mass, "simulation.duration_s": 2.0, "metrics.windows_s": [[1.0, 2.0]]})
+    return r  # pickled back to the parent
+
+
+def test_runs_in_worker_processes(ehsctl):
+    # concurrent.futures with processes pickles the Result back: the same numbers as here.
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        remote = list(pool.map(_window_error, [3.0, 4.0]))
+    local = _window_error(4.0)
+    assert remote[1].metrics == local.metrics
+    assert np.array_equal(remote[1].y, local.y)
+    assert remote[0].metrics != remote[1].metrics
