@@ -25,6 +25,8 @@
 #include <pybind11/stl.h>
 
 #include "column_sink.hpp"
+#include "ehs/core/control/external_controller.hpp"
+#include "ehs/core/reference/table.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
@@ -37,6 +39,7 @@
 #include "scenario_handle.hpp"
 
 namespace py = pybind11;
+using namespace pybind11::literals;
 
 namespace ehs::bindings {
 
@@ -253,19 +256,99 @@ struct RunResult {
   double wall_time_s = 0.0;
 };
 
-RunResult run(py::handle scenario_obj, py::handle overrides) {
+// A controller written in Python: u = f(t, y, y_dot, p_L, ref) at every sample, with ref =
+// (y_d, dy_d, ddy_d, dddy_d). Called with the GIL held (the run keeps it), so a
+// KeyboardInterrupt or any exception of f stops the run and is raised from run().
+class PythonController final : public ExternalController {
+ public:
+  explicit PythonController(py::object f) : f_(std::move(f)) {}
+  double control(double t_s, const Measurement& m, const ReferenceSample& ref) override {
+    const py::object u = f_(t_s, m.y_m, m.v_m_s, m.p_L_pa, py::make_tuple(ref.y_m, ref.dy_m_s, ref.ddy_m_s2, ref.dddy_m_s3));
+    if (!py::isinstance<py::float_>(u) && !py::isinstance<py::int_>(u)) {
+      const py::object as_float = py::module_::import("builtins").attr("float");
+      try {
+        return as_float(u).cast<double>();
+      } catch (py::error_already_set&) {
+        raise(PyExc_TypeError, "controller(t, y, y_dot, p_L, ref) must return a number, the spool command u [m]; got " +
+                                   py::repr(u).cast<std::string>());
+      }
+    }
+    return u.cast<double>();
+  }
+
+ private:
+  py::object f_;
+};
+
+// reference=(t, y_d): two 1-D arrays (numpy, lists) of the same length, as samples of a
+// "csv" reference, with the scenario's reference.interpolation between them; checked as the
+// CSV file's samples are (increasing times, finite values, covering the horizon).
+Scenario with_reference_arrays(Scenario s, py::handle reference) {
+  if (!py::isinstance<py::tuple>(reference) && !py::isinstance<py::list>(reference)) {
+    raise(PyExc_TypeError, "reference must be a pair (t, y_d) of arrays, t [s] and y_d [m]");
+  }
+  const py::sequence pair = py::reinterpret_borrow<py::sequence>(reference);
+  if (py::len(pair) != 2) raise(PyExc_TypeError, "reference must be a pair (t, y_d) of arrays, t [s] and y_d [m]");
+  const py::module_ np = py::module_::import("numpy");
+  const auto as_vector = [&](py::handle a, const char* name) {
+    const py::array_t<double, py::array::c_style | py::array::forcecast> arr =
+        np.attr("asarray")(a, "dtype"_a = "float64");
+    if (arr.ndim() != 1) raise(PyExc_ValueError, std::string("reference: ") + name + " must be one-dimensional");
+    return std::vector<double>(arr.data(), arr.data() + arr.size());
+  };
+  auto& table = s.reference.params_of<TableTrajectory>();
+  const TableInterpolation interpolation = table.interpolation;
+  table = TableParams{};
+  table.t_s = as_vector(pair[0], "t");
+  table.y_m = as_vector(pair[1], "y_d");
+  table.interpolation = interpolation;
+  s.reference.type = ReferenceType::of<TableTrajectory>();
+  check::Problems problems;
+  s.validate(problems);
+  if (!problems.items().empty()) {
+    std::vector<io::Diagnostic> d;
+    for (const auto& p : problems.items()) d.push_back({"reference=(t, y_d)", p.field, p.message()});
+    raise_scenario_error(io::ScenarioError(std::move(d)));
+    throw py::error_already_set();
+  }
+  return s;
+}
+
+RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controller, py::handle reference) {
   ScenarioHandle h = to_scenario(scenario_obj, overrides);
-  const Scenario s = h.scenario();
+  const Scenario s = reference.is_none() ? h.scenario() : with_reference_arrays(h.scenario(), reference);
   InterruptibleSink sink(expected_rows(s.sim), io::RigColumns::of(s.plant));
   RunOutcome outcome;
   double wall = 0.0;
-  {
+  std::string controller_label = controller_name(s);
+  if (!controller.is_none()) {
+    if (!PyCallable_Check(controller.ptr())) {
+      raise(PyExc_TypeError, "controller must be a callable u = f(t, y, y_dot, p_L, ref), got " +
+                                 py::repr(controller).cast<std::string>());
+    }
+    if (s.sim.mode != SimMode::sampled) {
+      raise_scenario_error(io::ScenarioError(
+          {{h.source(), "simulation.mode",
+            "\"continuous\": a controller written in Python runs in sampled mode, called every "
+            "simulation.sample_time_s; give overrides={'simulation.mode': 'sampled'}"}}));
+      throw py::error_already_set();
+    }
+    PythonController pc{py::reinterpret_borrow<py::object>(controller)};
+    ScenarioRunner runner(s);
+    const auto t0 = std::chrono::steady_clock::now();
+    outcome.sim = runner.run_with(pc, sink);  // with the GIL: it calls Python at every sample
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    outcome.metrics = runner.metrics();
+    const py::object name = py::hasattr(controller, "__name__") ? controller.attr("__name__")
+                                                                : controller.get_type().attr("__name__");
+    controller_label = "python:" + py::str(name).cast<std::string>();
+  } else {
     const py::gil_scoped_release no_gil;
     const auto t0 = std::chrono::steady_clock::now();
     outcome = run_scenario(s, sink);
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  RunResult r{std::move(h), controller_name(s), {}, metrics_dict(outcome.metrics),
+  RunResult r{std::move(h), controller_label, {}, metrics_dict(outcome.metrics),
               std::string(io::to_string(outcome.sim.status)), outcome.sim.t_end_s, outcome.sim.steps, wall};
   const auto names = column_names();
   auto& cols = sink.columns().columns();
@@ -723,9 +806,20 @@ PYBIND11_MODULE(ehsctl, m) {
       });
 
   m.def("run", &run, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("controller") = py::none(), py::arg("reference") = py::none(),
         "Runs one scenario, as `ehsctl run` does, and returns its Result. `scenario`: a Scenario, a path to\n"
         "a TOML file, a dict of keys, or None for the paper's; `overrides` as in Scenario.from_file().\n"
-        "The GIL is released while it runs, so runs in threads run in parallel.");
+        "The GIL is released while it runs, so runs in threads run in parallel.\n\n"
+        "controller: your own law instead of the scenario's, a callable u = f(t, y, y_dot, p_L, ref)\n"
+        "returning the spool command u [m], called every simulation.sample_time_s at t = k*T_s with the\n"
+        "measurement [m, m/s, Pa] and ref = (y_d, dy_d, ddy_d, dddy_d); its state is yours to keep (a\n"
+        "closure or an object with __call__). Sampled mode only (overrides={'simulation.mode': 'sampled'});\n"
+        "u is held over each period and saturated by the valve as any law's. The slow path, for\n"
+        "prototyping: each call costs a Python call (docs/python.md); the GIL is held throughout.\n\n"
+        "reference: y_d(t) as a pair (t, y_d) of arrays [s, m], in place of the scenario's reference: the\n"
+        "samples of a \"csv\" reference, with its reference.interpolation (pchip unless set) between them;\n"
+        "they must cover [0, simulation.duration_s] (ScenarioError otherwise). The Result's scenario keeps\n"
+        "its own reference; its y_d column is the one that ran.");
   m.def("reproduce", &reproduce, py::arg("out_dir") = "results/paper", py::arg("scenario") = py::none(),
         py::arg("overrides") = py::none(), py::arg("figures") = true, py::arg("threads") = 2u,
         "The paper's study, as `ehsctl reproduce --out OUT_DIR` does: runs 'proposed' and 'without_nn',\n"

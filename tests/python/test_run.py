@@ -232,3 +232,24 @@ def test_runs_in_worker_processes(ehsctl):
     assert remote[1].metrics == local.metrics
     assert np.array_equal(remote[1].y, local.y)
     assert remote[0].metrics != remote[1].metrics
+
+
+def test_a_reference_given_as_arrays_is_a_csv_reference(ehsctl, cli, tmp_path):
+    # The same samples as a CSV file and as arrays: the same run, bit for bit.
+    t = np.linspace(0.0, 2.0, 21)
+    y = 0.02 + 0.01 * np.sin(2 * np.pi * 0.5 * t)
+    csv = tmp_path / "ref.csv"
+    csv.write_text("t,y_d\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(t, y)))
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(f'[reference]\ntype = "csv"\nfile = "{csv}"\n[simulation]\nduration_s = 2.0\n')
+    from_file = ehsctl.run(str(scenario))
+    from_arrays = ehsctl.run(overrides={"simulation.duration_s": 2.0}, reference=(t, y))
+    assert np.array_equal(from_arrays.y_d, from_file.y_d)
+    assert np.array_equal(from_arrays.y, from_file.y)
+    # Checked as the file's samples are: they must cover the horizon, times increasing.
+    with pytest.raises(ehsctl.ScenarioError, match="reference"):
+        ehsctl.run(overrides={"simulation.duration_s": 3.0}, reference=(t, y))
+    with pytest.raises(ehsctl.ScenarioError):
+        ehsctl.run(overrides={"simulation.duration_s": 2.0}, reference=(t[::-1], y))
+    with pytest.raises(TypeError, match="pair"):
+        ehsctl.run(reference=t)

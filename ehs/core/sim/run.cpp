@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <stdexcept>
 #include <variant>
 
 #include "ehs/core/sim/closed_loop.hpp"
@@ -57,14 +58,22 @@ void check_run_invariants(const SimConfig& cfg, const SimResult& res, std::size_
   }
 }
 
-SimResult ScenarioRunner::run_to(SampleSinkRef sink) {
-  Recorder<SampleSinkRef> recorder(sink);
+namespace {
+
+// What every run does with each sample: the metrics see every integration step, the sink
+// the output samples, and the rows and their non-finite values are counted for the
+// invariants.
+struct Observer {
+  MetricsAccumulator& metrics;
+  StepMetricsAccumulator& steps;
+  Recorder<SampleSinkRef> recorder;
   std::size_t rows = 0;
   std::size_t non_finite = 0;
-  auto observe = [this, &recorder, &rows, &non_finite](const Sample& s) {
-    metrics_.add(s.t_s, s.signals.e_m, s.u_sat_m, s.saturated, s.at_output);
+
+  void operator()(const Sample& s) {
+    metrics.add(s.t_s, s.signals.e_m, s.u_sat_m, s.saturated, s.at_output);
     if (s.at_output) {
-      steps_.add(s.t_s, s.x.y_m);
+      steps.add(s.t_s, s.x.y_m);
       ++rows;
       if (detail::non_finite_signal(s) != nullptr || !std::isfinite(s.x.y_m) || !std::isfinite(s.x.v_m_s) ||
           !std::isfinite(s.x.p_L_pa) || !std::isfinite(s.u_sat_m)) {
@@ -72,7 +81,14 @@ SimResult ScenarioRunner::run_to(SampleSinkRef sink) {
       }
     }
     recorder(s);
-  };
+  }
+};
+
+}  // namespace
+
+SimResult ScenarioRunner::run_to(SampleSinkRef sink) {
+  Observer observer{metrics_, steps_, Recorder<SampleSinkRef>(sink)};
+  auto observe = [&observer](const Sample& s) { observer(s); };
   const SimResult res = std::visit(
       [&](const auto& plant, auto& controller) {
         const SimConfig& cfg = scenario_.sim;
@@ -94,7 +110,25 @@ SimResult ScenarioRunner::run_to(SampleSinkRef sink) {
         return simulate_continuous(plant, controller, reference_, cfg, observe);
       },
       plant_, controller_);
-  check_run_invariants(scenario_.sim, res, rows, non_finite);
+  check_run_invariants(scenario_.sim, res, observer.rows, observer.non_finite);
+  return res;
+}
+
+SimResult ScenarioRunner::run_with(ExternalController& controller, SampleSinkRef sink) {
+  if (scenario_.sim.mode != SimMode::sampled) {
+    throw std::invalid_argument("simulation.mode = \"continuous\": a controller of one's own runs in sampled mode, "
+                                "every simulation.sample_time_s; set simulation.mode = \"sampled\"");
+  }
+  Observer observer{metrics_, steps_, Recorder<SampleSinkRef>(sink)};
+  auto observe = [&observer](const Sample& s) { observer(s); };
+  ExternalControllerAdapter adapter(controller);
+  const SimResult res = std::visit(
+      [&](const auto& plant) {
+        return simulate_sampled(plant, adapter, reference_, scenario_.sim, observe,
+                                scenario_.sensor.any() ? &sensor_ : nullptr);
+      },
+      plant_);
+  check_run_invariants(scenario_.sim, res, observer.rows, observer.non_finite);
   return res;
 }
 

@@ -16,6 +16,7 @@
 
 #include "ehs/core/analysis/metrics.hpp"
 #include "ehs/core/control/controller_type.hpp"
+#include "ehs/core/control/external_controller.hpp"
 #include "ehs/core/model/plant.hpp"
 #include "ehs/core/reference/reference.hpp"
 #include "ehs/core/sim/recorder.hpp"
@@ -94,6 +95,15 @@ class ScenarioRunner {
   SimResult run(Sink& sink) {
     return run_to(SampleSinkRef(sink));
   }
+
+  /// Runs in sampled mode with `controller` in place of the scenario's law (the user's own;
+  /// external_controller.hpp): the same plant, reference, sensor, metrics and invariants.
+  /// std::invalid_argument unless simulation.mode is "sampled".
+  template <SampleSink Sink>
+  SimResult run_with(ExternalController& controller, Sink& sink) {
+    return run_with(controller, SampleSinkRef(sink));
+  }
+  SimResult run_with(ExternalController& controller, SampleSinkRef sink);
 
   [[nodiscard]] Metrics metrics() const {
     Metrics m = metrics_.result();
