@@ -16,7 +16,14 @@ import matplotlib
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
-import ehsctl  # noqa: E402
+try:
+    import ehsctl  # noqa: E402  (installed: pip, or ehsctl.pth)
+except ImportError:  # this checkout's build (scripts/build.sh), as PYTHONPATH=build/release/python
+    import sys
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path.insert(0, os.path.join(here, "..", "build", "release", "python"))
+    import ehsctl  # noqa: E402
 
 PAPER_MM = {"proposed": 2.27, "without_nn": 2.83}  # the paper's max |e| over [22, 23] s
 COLOURS = {"proposed": "#1f77b4", "without_nn": "#d62728"}

@@ -1,6 +1,7 @@
 # The Python module `ehsctl` (docs/python.md): pybind11 bindings over ehs::core and ehs::io,
-# built as build/<preset>/python/ehsctl.<abi>.so. scripts/build.sh makes it importable
-# (python/install_pth.sh); PYTHONPATH=build/release/python works as well.
+# built as build/<preset>/python/ehsctl.<abi>.so. PYTHONPATH=build/release/python imports it;
+# pip installs it (pyproject.toml, python/build_backend.py: this CMake build, then a wheel);
+# scripts/build.sh writes an ehsctl.pth into an active virtual environment (python/install_pth.sh).
 if(NOT EHS_PYTHON_FOUND)
   message(FATAL_ERROR "EHS_PYTHON is ON but ${EHS_PYTHON_MISSING} is missing; install it "
                       "(scripts/install-deps.sh) or configure with -DEHS_PYTHON=OFF")
@@ -56,6 +57,18 @@ if(EHS_BUILD_TESTS)
     ENVIRONMENT "${_ehs_pytest_env}"
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     TIMEOUT 900)
+  # The standard install route (pyproject.toml, python/build_backend.py), offline: pip install
+  # of the source tree into a scratch venv, reusing this build tree (only the incremental build
+  # runs), then `import ehsctl` from the venv gives the program's numbers, and pip wheel.
+  # Skipped (exit 77) without venv or pip, and in a sanitizer build (see LD_PRELOAD above).
+  set(_ehs_install_test_mode "")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set(_ehs_install_test_mode "sanitized")
+  endif()
+  add_test(NAME python.pip_install
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/python/install_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR} ${Python3_EXECUTABLE} $<TARGET_FILE:ehsctl> ${_ehs_install_test_mode})
+  set_tests_properties(python.pip_install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
   # The property test over the scenario space: 300 seeded random scenarios through the program
   # and the module (scripts/property.sh runs thousands).
   add_test(NAME property.scenarios

@@ -24,6 +24,8 @@ packages=(
   python3-dev python3-numpy pybind11-dev python3-pybind11   # the Python module (python/)
   python3-matplotlib        # examples/paper.py
   python3-pytest            # tests/python
+  python3-venv python3-pip python3-setuptools python3-wheel   # pip install . (pyproject.toml), offline
+  python3-pandas python3-tqdm jupyter-nbconvert python3-ipykernel python3-nbformat   # the notebook
   unzip                     # tests/fmi: looking inside the FMUs
 )
 

@@ -10,9 +10,15 @@ Runs use dopri5 (docs/performance.md: it matches rk4 to 0.6 um) on 2 threads.
     /usr/bin/python3 scripts/tune_baselines.py [pid|backstepping|aux_backstepping ...]
 """
 import concurrent.futures as cf
+import os
 import sys
 
-import ehsctl
+try:
+    import ehsctl
+except ImportError:  # this checkout's build (scripts/build.sh), as PYTHONPATH=build/release/python
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path.insert(0, os.path.join(here, "..", "build", "release", "python"))
+    import ehsctl
 
 GAINS = {
     # K_ff is not tuned: it is the nominal model's inverse velocity gain (docs/comparison.md);
