@@ -28,6 +28,11 @@
 #include "ehs/core/control/external_controller.hpp"
 #include "ehs/core/reference/table.hpp"
 #include "ehs/core/sim/run.hpp"
+#include "ehs/io/compare.hpp"
+#include "ehs/io/sweep.hpp"
+#include "ehs/io/parallel.hpp"
+#include "ehs/io/study.hpp"
+#include "ehs/core/control/registry.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/montecarlo.hpp"
@@ -357,6 +362,152 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
   return r;
 }
 
+// ------------------------------------------------------------------------------ compare, sweep
+
+// A CSV table (runs.csv, sweep.csv) as {column: numpy float64 array} (a column of text, such as
+// status: a list of str; an empty cell: NaN): pandas.DataFrame(table) is the file. Cells hold
+// no commas here (the keys' values that would are quoted: read as text, quotes kept).
+py::dict read_csv_table(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) raise(PyExc_OSError, "an empty table");
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
+  }
+  std::vector<std::vector<double>> numbers(names.size());
+  std::vector<std::vector<std::string>> texts(names.size());
+  std::vector<bool> numeric(names.size(), true);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (!std::getline(ss, cell, ',')) cell.clear();
+      texts[i].push_back(cell);
+      double v = std::nan("");
+      if (!cell.empty()) {
+        const char* end = cell.data() + cell.size();
+        const auto [p, ec] = std::from_chars(cell.data(), end, v);
+        if (ec != std::errc() || p != end) numeric[i] = false;
+      }
+      numbers[i].push_back(v);
+    }
+  }
+  py::dict table;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (numeric[i]) {
+      table[py::str(names[i])] = to_numpy(std::move(numbers[i]));
+    } else {
+      table[py::str(names[i])] = py::cast(texts[i]);
+    }
+  }
+  return table;
+}
+
+
+// `ehsctl compare`: the scenario with each controller, as full Results.
+py::dict compare(py::handle scenario_obj, py::handle overrides, py::handle controllers) {
+  const ScenarioHandle base = to_scenario(scenario_obj, overrides);
+  std::vector<std::string> names;
+  if (controllers.is_none()) {
+    for (const auto& info : kControllerInfos) names.emplace_back(info.name);
+  } else {
+    std::string list;
+    for (const auto item : controllers) list += (list.empty() ? "" : ",") + py::str(item).cast<std::string>();
+    try {
+      for (const auto t : io::parse_controller_list(list)) names.emplace_back(to_string(t));
+    } catch (const std::invalid_argument& e) {
+      raise(PyExc_ValueError, std::string("controllers: ") + e.what());
+    }
+  }
+  py::dict out;
+  for (const auto& name : names) {
+    const ScenarioHandle h = base.with_overrides({io::Override("controller.type=\"" + name + "\"",
+                                                               "controllers['" + name + "']")});
+    out[py::str(name)] = run(py::cast(h), py::none(), py::none(), py::none());
+  }
+  return out;
+}
+
+// `ehsctl sweep`: a grid over keys, one row of sweep.csv per case, as {column: array}.
+py::dict sweep(py::handle scenario_obj, py::handle overrides, py::dict vary, const std::string& cases_text,
+               unsigned threads, py::object progress) {
+  if (vary.empty()) raise(PyExc_ValueError, "vary must name at least one key: {'controller.k_e': [1, 5, 20]}");
+  const ScenarioHandle base = to_scenario(scenario_obj, overrides);
+  std::vector<io::SweepAxis> axes;
+  io::SweepCases cases{};
+  std::vector<std::vector<std::size_t>> points;
+  try {
+    cases = io::parse_sweep_cases(cases_text);
+    for (const auto& [key, values] : vary) {
+      const std::string k = py::str(key).cast<std::string>();
+      std::string text;
+      if (py::isinstance<py::str>(values)) {  // "logspace(1e-8,1e-4,9)", "1,2,3"
+        text = values.cast<std::string>();
+      } else {
+        for (const auto v : values) text += (text.empty() ? "" : ",") + toml_value(v, "vary['" + k + "']");
+      }
+      axes.push_back(io::parse_sweep_axis(k + "=" + text));
+    }
+    points = io::sweep_points(axes);
+  } catch (const std::invalid_argument& e) {
+    raise(PyExc_ValueError, e.what());
+  }
+  const std::size_t per_point = cases == io::SweepCases::paper ? 2 : 1;
+  std::vector<Scenario> specs;
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> point_values;
+  for (const auto& p : points) {
+    std::vector<io::Override> set;
+    std::vector<std::string> values;
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      set.emplace_back(axes[k].key + "=" + axes[k].values[p[k]], "vary['" + axes[k].key + "']=" + axes[k].values[p[k]]);
+      values.push_back(axes[k].values[p[k]]);
+    }
+    const Scenario s = base.with_overrides(set).scenario();  // ScenarioError names the value
+    if (cases == io::SweepCases::paper) {
+      if (!s.controller_type.is<RobustNnBackstepping>()) {
+        raise(PyExc_ValueError, "cases='paper' runs the paper's law with and without its NN term, but controller.type "
+                                "is " + std::string(to_string(s.controller_type)) + "; use cases='scenario'");
+      }
+      for (const auto& c : io::paper_cases(s)) {
+        specs.push_back(c);
+        names.push_back(c.name);
+      }
+    } else {
+      specs.push_back(s);
+      names.emplace_back(to_string(s.controller_type));
+    }
+    point_values.push_back(values);
+  }
+  io::SweepColumns columns;
+  for (const auto& a : axes) columns.keys.push_back(a.key);
+  for (const auto& sp : specs) {
+    if (sp.windows.size() > columns.windows.size()) columns.windows = sp.windows;
+    columns.moves = columns.moves || !Reference(sp.reference).moves().empty();
+  }
+  std::vector<std::string> rows(specs.size());
+  std::atomic<std::size_t> done{0};
+  run_interruptibly([&](const std::atomic<bool>& cancel) {
+    io::parallel_for(specs.size(), threads, [&](std::size_t i) {
+      if (cancel) throw io::BatchCancelled();
+      io::CaseSummary c;
+      c.name = names[i];
+      c.controller = std::string(to_string(specs[i].controller_type));
+      c.scenario = specs[i];
+      NullSink sink;
+      c.outcome = run_scenario(specs[i], sink);
+      rows[i] = columns.row(point_values[i / per_point], c);
+      ++done;
+    });
+  });
+  if (!progress.is_none()) progress(done.load(), specs.size());
+  std::string csv = columns.header();
+  for (const auto& r : rows) csv += r;
+  return read_csv_table(csv);
+}
+
 // ------------------------------------------------------------------------------ the study
 
 struct ReproductionResult {
@@ -420,46 +571,6 @@ ReproductionResult reproduce(const std::string& out_dir, py::handle scenario_obj
 
 // ------------------------------------------------------------------------------ Monte Carlo
 
-// runs.csv as {column: numpy float64 array} (status: a list of str; an empty cell: NaN), the
-// per-run results for data work: pandas.DataFrame(table) is the file.
-py::dict read_runs_table(const std::filesystem::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  if (!std::getline(in, line)) raise(PyExc_OSError, "cannot read " + csv.string());
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
-  }
-  std::vector<std::vector<double>> numbers(names.size());
-  std::vector<std::vector<std::string>> texts(names.size());
-  std::vector<bool> numeric(names.size(), true);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      if (!std::getline(ss, cell, ',')) cell.clear();
-      texts[i].push_back(cell);
-      double v = std::nan("");
-      if (!cell.empty()) {
-        const char* end = cell.data() + cell.size();
-        const auto [p, ec] = std::from_chars(cell.data(), end, v);
-        if (ec != std::errc() || p != end) numeric[i] = false;
-      }
-      numbers[i].push_back(v);
-    }
-  }
-  py::dict table;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (numeric[i]) {
-      table[py::str(names[i])] = to_numpy(std::move(numbers[i]));
-    } else {
-      table[py::str(names[i])] = py::cast(texts[i]);
-    }
-  }
-  return table;
-}
-
 py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t runs, unsigned threads,
                     std::uint64_t seed, const std::string& out_dir, bool figures, py::object progress) {
   if (out_dir.empty()) raise(PyExc_ValueError, "out_dir must name a directory, got an empty string");
@@ -521,7 +632,12 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
   }
   out["metrics"] = stats;
   out["runs_csv"] = (std::filesystem::path(out_dir) / "runs.csv").string();
-  out["table"] = read_runs_table(std::filesystem::path(out_dir) / "runs.csv");
+  {
+    std::ifstream in(std::filesystem::path(out_dir) / "runs.csv");
+    std::stringstream text;
+    text << in.rdbuf();
+    out["table"] = read_csv_table(text.str());
+  }
   py::list figs;
   for (const auto& f : r.figures) figs.append((std::filesystem::path(out_dir) / f).string());
   out["figures"] = figs;
@@ -834,6 +950,21 @@ PYBIND11_MODULE(ehsctl, m) {
         "(pandas.DataFrame(r['table']) is the file). The same seed gives the same runs.csv whatever\n"
         "the threads. Ctrl-C stops it within a run or so (KeyboardInterrupt), its finished runs kept\n"
         "for `ehsctl montecarlo --resume`. progress(done, total), if given, is called at the end.");
+  m.def("compare", &compare, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("controllers") = py::none(),
+        "As `ehsctl compare`: the scenario with each controller (all five when None, else a list of\n"
+        "controller.type names), as {name: Result} in that order. Each Result is what run() gives;\n"
+        "pandas.DataFrame({n: r.metrics for n, r in c.items()}) is compare's table.");
+  m.def("sweep", &sweep, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("vary") = py::dict(), py::arg("cases") = "scenario", py::arg("threads") = 0u,
+        py::arg("progress") = py::none(),
+        "As `ehsctl sweep`: a grid over scenario keys, vary = {key: values}, each values a list\n"
+        "([3, 4, 5], ['signed', 'unsigned']) or a text as --vary takes it ('logspace(1e-8,1e-4,9)',\n"
+        "'linspace(2,8,4)'); the points are every combination, the first key outermost. cases:\n"
+        "'scenario' (one case per point) or 'paper' (with and without the NN term). Returns sweep.csv\n"
+        "as {column: array} (pandas.DataFrame of it is the file): the keys' values as text, then case,\n"
+        "controller, status and the metrics. On `threads` threads (0: one per core), the GIL released;\n"
+        "Ctrl-C stops it (KeyboardInterrupt). progress(done, total), if given, is called at the end.");
   m.def("controllers", &controllers, "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,
         "Every scenario key: {key, kind, unit, allowed, choices, default, doc} (docs/scenarios.md).");
