@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -33,6 +34,8 @@
 #include "ehs/io/parallel.hpp"
 #include "ehs/io/study.hpp"
 #include "ehs/core/control/registry.hpp"
+#include "ehs/io/output_dir.hpp"
+#include "ehs/io/csv_writer.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/montecarlo.hpp"
@@ -319,10 +322,35 @@ Scenario with_reference_arrays(Scenario s, py::handle reference) {
   return s;
 }
 
-RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controller, py::handle reference) {
+// The columns in memory and, with run(out_dir=...), timeseries.csv as `ehsctl run` writes it.
+struct RunSink {
+  InterruptibleSink& columns;
+  io::TimeseriesCsvWriter* csv;
+  void operator()(const Sample& smp) {
+    columns(smp);
+    if (csv != nullptr) (*csv)(smp);
+  }
+};
+
+RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controller, py::handle reference,
+              py::handle out_dir) {
   ScenarioHandle h = to_scenario(scenario_obj, overrides);
   const Scenario s = reference.is_none() ? h.scenario() : with_reference_arrays(h.scenario(), reference);
-  InterruptibleSink sink(expected_rows(s.sim), io::RigColumns::of(s.plant));
+  InterruptibleSink columns(expected_rows(s.sim), io::RigColumns::of(s.plant));
+  // out_dir: the files of `ehsctl run --out`, staged and moved in together once complete.
+  std::optional<io::OutputDir> out;
+  std::unique_ptr<io::TimeseriesCsvWriter> writer;
+  if (!out_dir.is_none()) {
+    const std::string dir = py::str(py::module_::import("os").attr("fspath")(out_dir)).cast<std::string>();
+    if (dir.empty()) raise(PyExc_ValueError, "out_dir must name a directory, got an empty string");
+    try {
+      out.emplace(std::filesystem::path(dir));
+    } catch (const std::runtime_error& e) {
+      raise(PyExc_OSError, e.what());
+    }
+    writer = std::make_unique<io::TimeseriesCsvWriter>(out->stage() / "timeseries.csv", io::RigColumns::of(s.plant));
+  }
+  RunSink sink{columns, writer.get()};
   RunOutcome outcome;
   double wall = 0.0;
   std::string controller_label = controller_name(s);
@@ -353,12 +381,25 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
     outcome = run_scenario(s, sink);
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  if (out) {
+    std::vector<io::CaseRun> runs(1);
+    io::CaseSummary& c = runs.front().summary;
+    c.name = s.name;
+    c.controller = controller_label;
+    c.scenario = s;
+    c.outcome = outcome;
+    c.timeseries = "timeseries.csv";
+    c.wall_time_s = wall;
+    runs.front().csv = std::move(writer);
+    io::commit_cases(runs, out->stage() / "summary.json");
+    out->commit();
+  }
   RunResult r{std::move(h), controller_label, {}, metrics_dict(outcome.metrics),
               std::string(io::to_string(outcome.sim.status)), outcome.sim.t_end_s, outcome.sim.steps, wall};
   const auto names = column_names();
-  auto& cols = sink.columns().columns();
+  auto& cols = columns.columns().columns();
   for (std::size_t i = 0; i < kNumColumns; ++i) r.columns[py::str(std::string(names[i]))] = to_numpy(std::move(cols[i]));
-  for (auto& [name, col] : sink.columns().rig_columns()) r.columns[py::str(std::string(name))] = to_numpy(std::move(*col));
+  for (auto& [name, col] : columns.columns().rig_columns()) r.columns[py::str(std::string(name))] = to_numpy(std::move(*col));
   return r;
 }
 
@@ -425,7 +466,7 @@ py::dict compare(py::handle scenario_obj, py::handle overrides, py::handle contr
   for (const auto& name : names) {
     const ScenarioHandle h = base.with_overrides({io::Override("controller.type=\"" + name + "\"",
                                                                "controllers['" + name + "']")});
-    out[py::str(name)] = run(py::cast(h), py::none(), py::none(), py::none());
+    out[py::str(name)] = run(py::cast(h), py::none(), py::none(), py::none(), py::none());
   }
   return out;
 }
@@ -922,7 +963,7 @@ PYBIND11_MODULE(ehsctl, m) {
       });
 
   m.def("run", &run, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
-        py::arg("controller") = py::none(), py::arg("reference") = py::none(),
+        py::arg("controller") = py::none(), py::arg("reference") = py::none(), py::arg("out_dir") = py::none(),
         "Runs one scenario, as `ehsctl run` does, and returns its Result. `scenario`: a Scenario, a path to\n"
         "a TOML file, a dict of keys, or None for the paper's; `overrides` as in Scenario.from_file().\n"
         "The GIL is released while it runs, so runs in threads run in parallel.\n\n"
@@ -935,7 +976,9 @@ PYBIND11_MODULE(ehsctl, m) {
         "reference: y_d(t) as a pair (t, y_d) of arrays [s, m], in place of the scenario's reference: the\n"
         "samples of a \"csv\" reference, with its reference.interpolation (pchip unless set) between them;\n"
         "they must cover [0, simulation.duration_s] (ScenarioError otherwise). The Result's scenario keeps\n"
-        "its own reference; its y_d column is the one that ran.");
+        "its own reference; its y_d column is the one that ran.\n\n"
+        "out_dir: also write timeseries.csv and summary.json there, the files `ehsctl run --out` writes\n"
+        "(moved in together once complete; OSError when the directory cannot be written).");
   m.def("reproduce", &reproduce, py::arg("out_dir") = "results/paper", py::arg("scenario") = py::none(),
         py::arg("overrides") = py::none(), py::arg("figures") = true, py::arg("threads") = 2u,
         "The paper's study, as `ehsctl reproduce --out OUT_DIR` does: runs 'proposed' and 'without_nn',\n"

@@ -253,3 +253,22 @@ def test_a_reference_given_as_arrays_is_a_csv_reference(ehsctl, cli, tmp_path):
         ehsctl.run(overrides={"simulation.duration_s": 2.0}, reference=(t[::-1], y))
     with pytest.raises(TypeError, match="pair"):
         ehsctl.run(reference=t)
+
+
+def test_run_with_out_dir_writes_what_the_program_writes(ehsctl, cli, tmp_path):
+    import json
+
+    over = {"simulation.duration_s": 2.0, "metrics.windows_s": [[1.0, 2.0]]}
+    r = ehsctl.run("scenarios/paper.toml", overrides=over, out_dir=tmp_path / "py")
+    cli("run", "scenarios/paper.toml", "--set", "simulation.duration_s=2.0", "--set", "metrics.windows_s=[[1.0,2.0]]",
+        "--out", tmp_path / "cli", "-q")
+    assert (tmp_path / "py" / "timeseries.csv").read_bytes() == (tmp_path / "cli" / "timeseries.csv").read_bytes()
+    py_s = json.load(open(tmp_path / "py" / "summary.json"))
+    cli_s = json.load(open(tmp_path / "cli" / "summary.json"))
+    for s in (py_s, cli_s):
+        for c in s["cases"]:
+            c.pop("wall_time_s")
+    assert py_s == cli_s
+    assert r.metrics == py_s["cases"][0]["metrics"]
+    with pytest.raises(OSError):
+        ehsctl.run(overrides=over, out_dir=tmp_path / "py" / "timeseries.csv")  # a file, not a directory
