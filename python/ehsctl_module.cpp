@@ -43,6 +43,9 @@
 #include "ehs/io/scenario_file.hpp"
 #include "ehs/io/scenario_schema.hpp"
 #include "ehs/io/summary.hpp"
+#include "ehs/tune/gain_space.hpp"
+#include "ehs/tune/tune_report.hpp"
+#include "ehs/tune/tuner.hpp"
 #include "python_values.hpp"
 #include "scenario_handle.hpp"
 
@@ -549,6 +552,100 @@ py::dict sweep(py::handle scenario_obj, py::handle overrides, py::dict vary, con
   return read_csv_table(csv);
 }
 
+// ------------------------------------------------------------------------------ tune
+
+// `ehsctl tune`: the controller's gains by NLopt (docs/tuning.md), returned as the tuned
+// Scenario and the numbers of tune's summary.json; out_dir writes tune's files.
+py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, const std::string& objective,
+              std::vector<std::string> constraints, std::size_t robust, const std::string& algorithm,
+              std::size_t max_evals, std::size_t starts, unsigned threads, std::uint64_t seed, py::handle out_dir,
+              py::object progress) {
+  const ScenarioHandle h = to_scenario(scenario_obj, overrides);
+  const Scenario base = h.scenario();
+  tune::TuneOptions to;
+  try {
+    if (gains.is_none()) {
+      to.gains = tune::default_gains(base.controller_type);
+    } else {
+      for (const auto& [key, range] : gains.cast<py::dict>()) {
+        const py::sequence r = range.cast<py::sequence>();
+        if (py::len(r) != 2) raise(PyExc_ValueError, "gains: each value is a (lower, upper) pair");
+        const std::string k = py::str(key).cast<std::string>();
+        to.gains.push_back(tune::make_gain_range(k, r[0].cast<double>(), r[1].cast<double>(), base, "gains['" + k + "']"));
+      }
+    }
+    to.objective = objective;
+    to.constraints = std::move(constraints);
+    to.robust = robust;
+    const auto plus = algorithm.find('+');
+    to.global = tune::parse_global_algorithm(algorithm.substr(0, plus));
+    if (plus != std::string::npos) to.local = tune::parse_local_algorithm(algorithm.substr(plus + 1));
+    to.max_evals = max_evals;
+    to.starts = starts;
+    to.threads = threads;
+    to.seed = seed;
+    tune::check_options(to);
+  } catch (const std::invalid_argument& e) {
+    raise(PyExc_ValueError, e.what());
+  }
+  std::string dir;
+  if (!out_dir.is_none()) {
+    dir = py::str(py::module_::import("os").attr("fspath")(out_dir)).cast<std::string>();
+    try {
+      io::ensure_writable_directory(dir);
+    } catch (const std::runtime_error& e) {
+      raise(PyExc_OSError, e.what());
+    }
+  }
+  tune::TuneReport report;
+  report.scenario_source = h.source();
+  report.base = base;
+  report.threads = threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : threads;
+  std::atomic<std::size_t> done{0};
+  try {
+    run_interruptibly([&](const std::atomic<bool>& cancel) {
+      tune::TuneOptions o = to;
+      o.progress = [&](std::size_t n, std::size_t, double) {
+        done = n;
+        if (cancel) throw io::BatchCancelled();
+      };
+      report.result = tune::tune(base, o);
+    });
+  } catch (const std::invalid_argument& e) {
+    raise(PyExc_ValueError, e.what());
+  }
+  report.options = to;
+  if (!dir.empty()) {
+    try {
+      tune::write_tune_report(report, dir);
+    } catch (const std::runtime_error& e) {
+      raise(PyExc_OSError, e.what());
+    }
+  }
+  if (!progress.is_none()) progress(done.load(), max_evals);
+  const auto& r = report.result;
+  py::dict out;
+  out["status"] = r.status;
+  out["scenario"] = ScenarioHandle::text(tune::tuned_toml(report), "tuned from " + h.source(), {});
+  py::dict before;
+  py::dict after;
+  for (std::size_t i = 0; i < to.gains.size(); ++i) {
+    before[py::str(to.gains[i].key)] = r.before.gains[i];
+    after[py::str(to.gains[i].key)] = r.best.gains[i];
+  }
+  out["gains_before"] = before;
+  out["gains"] = after;
+  out["objective_before"] = r.before.objective;
+  out["objective"] = r.best.objective;
+  out["feasible"] = r.best.feasible;
+  out["evaluations"] = r.history.size() - 1;  // the candidates searched, as summary.json (the start apart)
+  out["wall_time_s"] = r.wall_time_s;
+  py::list objectives;
+  for (const auto& e : r.history) objectives.append(e.ran ? py::cast(e.objective) : py::cast(std::nan("")));
+  out["history_objective"] = objectives;
+  return out;
+}
+
 // ------------------------------------------------------------------------------ the study
 
 struct ReproductionResult {
@@ -1008,6 +1105,18 @@ PYBIND11_MODULE(ehsctl, m) {
         "as {column: array} (pandas.DataFrame of it is the file): the keys' values as text, then case,\n"
         "controller, status and the metrics. On `threads` threads (0: one per core), the GIL released;\n"
         "Ctrl-C stops it (KeyboardInterrupt). progress(done, total), if given, is called at the end.");
+  m.def("tune", &tune, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("gains") = py::none(), py::arg("objective") = "rms_error_m",
+        py::arg("constraints") = std::vector<std::string>{}, py::arg("robust") = 0, py::arg("algorithm") = "crs2+bobyqa",
+        py::arg("max_evals") = 400, py::arg("starts") = 2, py::arg("threads") = 0u, py::arg("seed") = 1,
+        py::arg("out_dir") = py::none(), py::arg("progress") = py::none(),
+        "As `ehsctl tune` (docs/tuning.md): the gains of the scenario's controller that minimise `objective`\n"
+        "subject to `constraints` (expressions over the metrics, e.g. 'chattering <= 0.05'), searched by\n"
+        "NLopt over `gains` = {key: (lower, upper)} (None: the law's default intervals); robust=N scores each\n"
+        "candidate over N plants drawn from [uncertainty]. Returns {status, scenario (the tuned Scenario),\n"
+        "gains, gains_before, objective, objective_before, feasible, evaluations (the start apart), wall_time_s,\n"
+        "history_objective (the start first)}; out_dir also writes tune's files (tuned.toml, summary.json, history.csv,\n"
+        "figures). The same seed gives the same result on any number of threads; Ctrl-C stops it.");
   m.def("controllers", &controllers, "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,
         "Every scenario key: {key, kind, unit, allowed, choices, default, doc} (docs/scenarios.md).");
