@@ -69,6 +69,12 @@ if(EHS_BUILD_TESTS)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/python/install_test.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR} ${Python3_EXECUTABLE} $<TARGET_FILE:ehsctl> ${_ehs_install_test_mode})
   set_tests_properties(python.pip_install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # examples/paper.ipynb run headless (jupyter-nbconvert --execute): reproduce, overlay, a Monte
+  # Carlo as a DataFrame, a tuning and a controller written in Python. Skipped as above.
+  add_test(NAME python.notebook
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/python/notebook_test.sh ${PROJECT_SOURCE_DIR} ${_ehs_install_test_mode})
+  set_tests_properties(python.notebook PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}")
   # The property test over the scenario space: 300 seeded random scenarios through the program
   # and the module (scripts/property.sh runs thousands).
   add_test(NAME property.scenarios
