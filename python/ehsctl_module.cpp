@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -1059,8 +1060,14 @@ PYBIND11_MODULE(ehsctl, m) {
                " figure files>";
       });
 
+  {
+  // Module functions carry their signatures in CPython's form (a first line, then "--"), so
+  // that help() and inspect.signature() show Python defaults, not C++ types.
+  py::options options;
+  options.disable_function_signatures();
   m.def("run", &run, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("controller") = py::none(), py::arg("reference") = py::none(), py::arg("out_dir") = py::none(),
+        "run(scenario=None, overrides=None, controller=None, reference=None, out_dir=None)\n--\n\n"
         "Runs one scenario, as `ehsctl run` does, and returns its Result. `scenario`: a Scenario, a path to\n"
         "a TOML file, a dict of keys, or None for the paper's; `overrides` as in Scenario.from_file().\n"
         "The GIL is released while it runs, so runs in threads run in parallel.\n\n"
@@ -1078,12 +1085,14 @@ PYBIND11_MODULE(ehsctl, m) {
         "(moved in together once complete; OSError when the directory cannot be written).");
   m.def("reproduce", &reproduce, py::arg("out_dir") = "results/paper", py::arg("scenario") = py::none(),
         py::arg("overrides") = py::none(), py::arg("figures") = true, py::arg("threads") = 2u,
+        "reproduce(out_dir='results/paper', scenario=None, overrides=None, figures=True, threads=2)\n--\n\n"
         "The paper's study, as `ehsctl reproduce --out OUT_DIR` does: runs 'proposed' and 'without_nn',\n"
         "writes both timeseries.csv, summary.json, table.md and (figures=True, with gnuplot) Figures 1-7.\n"
         "Raises OSError when out_dir cannot be written.");
   m.def("montecarlo", &montecarlo, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("runs") = 100, py::arg("threads") = 0u, py::arg("seed") = 1, py::arg("out_dir") = "results/montecarlo",
         py::arg("figures") = true, py::arg("progress") = py::none(),
+        "montecarlo(scenario=None, overrides=None, runs=100, threads=0, seed=1, out_dir='results/montecarlo', figures=True, progress=None)\n--\n\n"
         "As `ehsctl montecarlo`: `runs` runs with true plants drawn from the scenario's [uncertainty]\n"
         "section, on `threads` threads (0: one per core); writes runs.csv, summary.json and histograms\n"
         "to out_dir and returns the statistics and `table`, runs.csv as {column: numpy array}\n"
@@ -1092,12 +1101,14 @@ PYBIND11_MODULE(ehsctl, m) {
         "for `ehsctl montecarlo --resume`. progress(done, total), if given, is called at the end.");
   m.def("compare", &compare, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("controllers") = py::none(),
+        "compare(scenario=None, overrides=None, controllers=None)\n--\n\n"
         "As `ehsctl compare`: the scenario with each controller (all five when None, else a list of\n"
         "controller.type names), as {name: Result} in that order. Each Result is what run() gives;\n"
         "pandas.DataFrame({n: r.metrics for n, r in c.items()}) is compare's table.");
   m.def("sweep", &sweep, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("vary") = py::dict(), py::arg("cases") = "scenario", py::arg("threads") = 0u,
         py::arg("progress") = py::none(),
+        "sweep(scenario=None, overrides=None, vary={}, cases='scenario', threads=0, progress=None)\n--\n\n"
         "As `ehsctl sweep`: a grid over scenario keys, vary = {key: values}, each values a list\n"
         "([3, 4, 5], ['signed', 'unsigned']) or a text as --vary takes it ('logspace(1e-8,1e-4,9)',\n"
         "'linspace(2,8,4)'); the points are every combination, the first key outermost. cases:\n"
@@ -1110,6 +1121,7 @@ PYBIND11_MODULE(ehsctl, m) {
         py::arg("constraints") = std::vector<std::string>{}, py::arg("robust") = 0, py::arg("algorithm") = "crs2+bobyqa",
         py::arg("max_evals") = 400, py::arg("starts") = 2, py::arg("threads") = 0u, py::arg("seed") = 1,
         py::arg("out_dir") = py::none(), py::arg("progress") = py::none(),
+        "tune(scenario=None, overrides=None, gains=None, objective='rms_error_m', constraints=[], robust=0, algorithm='crs2+bobyqa', max_evals=400, starts=2, threads=0, seed=1, out_dir=None, progress=None)\n--\n\n"
         "As `ehsctl tune` (docs/tuning.md): the gains of the scenario's controller that minimise `objective`\n"
         "subject to `constraints` (expressions over the metrics, e.g. 'chattering <= 0.05'), searched by\n"
         "NLopt over `gains` = {key: (lower, upper)} (None: the law's default intervals); robust=N scores each\n"
@@ -1117,7 +1129,27 @@ PYBIND11_MODULE(ehsctl, m) {
         "gains, gains_before, objective, objective_before, feasible, evaluations (the start apart), wall_time_s,\n"
         "history_objective (the start first)}; out_dir also writes tune's files (tuned.toml, summary.json, history.csv,\n"
         "figures). The same seed gives the same result on any number of threads; Ctrl-C stops it.");
-  m.def("controllers", &controllers, "The controllers (controller.type), each with one line on what it is.");
+  m.def("controllers", &controllers, "controllers()\n--\n\n"
+        "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,
+        "scenario_keys()\n--\n\n"
         "Every scenario key: {key, kind, unit, allowed, choices, default, doc} (docs/scenarios.md).");
+  }
+  // A function defined here is bound to a capsule, and help() would call it a "method of
+  // builtins.PyCapsule instance": each becomes a plain Python function of the module, with the
+  // same signature and doc, calling it.
+  py::exec(R"(
+import functools as _functools, inspect as _inspect
+def _as_python_function(f):
+    @_functools.wraps(f)
+    def function(*args, **kwargs):
+        return f(*args, **kwargs)
+    function.__module__ = "ehsctl"
+    function.__signature__ = _inspect.signature(f)
+    del function.__wrapped__
+    return function
+for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "controllers", "scenario_keys"):
+    globals()[_name] = _as_python_function(globals()[_name])
+del _name, _as_python_function, _functools, _inspect
+)", m.attr("__dict__"));
 }
