@@ -482,7 +482,6 @@ py::dict sweep(py::handle scenario_obj, py::handle overrides, py::dict vary, con
   const ScenarioHandle base = to_scenario(scenario_obj, overrides);
   std::vector<io::SweepAxis> axes;
   io::SweepCases cases{};
-  std::vector<std::vector<std::size_t>> points;
   try {
     cases = io::parse_sweep_cases(cases_text);
     for (const auto& [key, values] : vary) {
@@ -491,64 +490,42 @@ py::dict sweep(py::handle scenario_obj, py::handle overrides, py::dict vary, con
       if (py::isinstance<py::str>(values)) {  // "logspace(1e-8,1e-4,9)", "1,2,3"
         text = values.cast<std::string>();
       } else {
-        for (const auto v : values) text += (text.empty() ? "" : ",") + toml_value(v, "vary['" + k + "']");
+        // (Built up in steps: GCC 12 warns falsely of -Wrestrict on "lit" + k + "lit".)
+        std::string origin = "vary['";
+        origin += k;
+        origin += "']";
+        for (const auto v : values) {
+          if (!text.empty()) text += ",";
+          text += toml_value(v, origin);
+        }
       }
       axes.push_back(io::parse_sweep_axis(k + "=" + text));
     }
-    points = io::sweep_points(axes);
   } catch (const std::invalid_argument& e) {
     raise(PyExc_ValueError, e.what());
   }
-  const std::size_t per_point = cases == io::SweepCases::paper ? 2 : 1;
-  std::vector<Scenario> specs;
-  std::vector<std::string> names;
-  std::vector<std::vector<std::string>> point_values;
-  for (const auto& p : points) {
-    std::vector<io::Override> set;
-    std::vector<std::string> values;
-    for (std::size_t k = 0; k < axes.size(); ++k) {
-      set.emplace_back(axes[k].key + "=" + axes[k].values[p[k]], "vary['" + axes[k].key + "']=" + axes[k].values[p[k]]);
-      values.push_back(axes[k].values[p[k]]);
-    }
-    const Scenario s = base.with_overrides(set).scenario();  // ScenarioError names the value
-    if (cases == io::SweepCases::paper) {
-      if (!s.controller_type.is<RobustNnBackstepping>()) {
-        raise(PyExc_ValueError, "cases='paper' runs the paper's law with and without its NN term, but controller.type "
-                                "is " + std::string(to_string(s.controller_type)) + "; use cases='scenario'");
-      }
-      for (const auto& c : io::paper_cases(s)) {
-        specs.push_back(c);
-        names.push_back(c.name);
-      }
-    } else {
-      specs.push_back(s);
-      names.emplace_back(to_string(s.controller_type));
-    }
-    point_values.push_back(values);
+  io::SweepPlan plan;
+  try {
+    plan = io::plan_sweep(
+        axes, cases, [&](const std::vector<io::Override>& set) { return base.with_overrides(set).scenario(); }, "vary");
+  } catch (const io::ScenarioError&) {
+    throw;  // ScenarioError, naming the value
+  } catch (const std::invalid_argument& e) {
+    raise(PyExc_ValueError, e.what());
   }
-  io::SweepColumns columns;
-  for (const auto& a : axes) columns.keys.push_back(a.key);
-  for (const auto& sp : specs) {
-    if (sp.windows.size() > columns.windows.size()) columns.windows = sp.windows;
-    columns.moves = columns.moves || !Reference(sp.reference).moves().empty();
-  }
+  const auto& specs = plan.scenarios;
   std::vector<std::string> rows(specs.size());
   std::atomic<std::size_t> done{0};
   run_interruptibly([&](const std::atomic<bool>& cancel) {
     io::parallel_for(specs.size(), threads, [&](std::size_t i) {
       if (cancel) throw io::BatchCancelled();
-      io::CaseSummary c;
-      c.name = names[i];
-      c.controller = std::string(to_string(specs[i].controller_type));
-      c.scenario = specs[i];
       NullSink sink;
-      c.outcome = run_scenario(specs[i], sink);
-      rows[i] = columns.row(point_values[i / per_point], c);
+      rows[i] = plan.row(i, run_scenario(specs[i], sink));
       ++done;
     });
   });
   if (!progress.is_none()) progress(done.load(), specs.size());
-  std::string csv = columns.header();
+  std::string csv = plan.columns.header();
   for (const auto& r : rows) csv += r;
   return read_csv_table(csv);
 }

@@ -49,7 +49,6 @@ struct SweepOptions {
 int sweep(const SweepOptions& o) {
   std::vector<ehs::io::SweepAxis> axes;
   ehs::io::SweepCases cases{};
-  std::vector<std::vector<std::size_t>> points;
   try {
     cases = ehs::io::parse_sweep_cases(o.cases);
     for (const auto& v : o.vary) {
@@ -58,7 +57,6 @@ int sweep(const SweepOptions& o) {
         if (axes[k].key == axes.back().key) throw std::invalid_argument("--vary " + axes.back().key + " is given twice");
       }
     }
-    points = ehs::io::sweep_points(axes);
     // A key both set and varied would take the --set value at every point (--set comes last):
     // a sweep that silently varies nothing. Refused.
     for (const auto& a : axes) {
@@ -89,41 +87,27 @@ int sweep(const SweepOptions& o) {
       if (!resolve_scenario(o.scenario, "sweep", {override_of(a, v)})) return kBadInput;
     }
   }
-  std::vector<ehs::io::CaseSpec> specs;
-  std::vector<std::vector<std::string>> point_values;
-  for (const auto& p : points) {
-    std::vector<ehs::io::Override> set;
-    std::vector<std::string> values;
-    for (std::size_t k = 0; k < axes.size(); ++k) {
-      set.push_back(override_of(axes[k], axes[k].values[p[k]]));
-      values.push_back(axes[k].values[p[k]]);
-    }
-    const auto s = resolve_scenario(o.scenario, "sweep", set);
-    if (!s) return kBadInput;
-    if (cases == ehs::io::SweepCases::paper) {
-      // The pair is the paper's law with and without its NN term: another law has no such pair.
-      if (!s->controller_type.is<ehs::RobustNnBackstepping>()) {
-        print_bad_input("sweep", fmt::format("--cases paper runs the paper's law (robust_nn_backstepping) with and "
-                                             "without its NN term, but controller.type = \"{}\"; use --cases "
-                                             "scenario (the default) to sweep that controller",
-                                             ehs::to_string(s->controller_type)));
-        return kBadInput;
-      }
-      for (const auto& c : ehs::io::paper_cases(*s)) specs.push_back({c.name, c, std::nullopt, "", {}, {}});
-    } else {
-      specs.push_back({std::string(ehs::to_string(s->controller_type)), *s, std::nullopt, "", {}, {}});
-    }
-    point_values.push_back(values);
+  // Every point's scenario, its values together (a window and a duration, say), before
+  // anything runs; resolve_scenario prints what is wrong with one.
+  struct PointRefused {};
+  ehs::io::SweepPlan plan;
+  try {
+    plan = ehs::io::plan_sweep(axes, cases,
+                               [&](const std::vector<ehs::io::Override>& set) {
+                                 auto s = resolve_scenario(o.scenario, "sweep", set);
+                                 if (!s) throw PointRefused{};
+                                 return *s;
+                               },
+                               "--vary");
+  } catch (const PointRefused&) {
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    print_bad_input("sweep", e.what());
+    return kBadInput;
   }
-  const std::size_t per_point = cases == ehs::io::SweepCases::paper ? 2 : 1;
-  // The columns are fixed before anything runs: the windows of the first point, and the
-  // step-response columns when any point's reference is made of moves.
-  ehs::io::SweepColumns columns;
-  for (const auto& a : axes) columns.keys.push_back(a.key);
-  for (const auto& sp : specs) {
-    if (sp.scenario.windows.size() > columns.windows.size()) columns.windows = sp.scenario.windows;
-  }
-  for (const auto& sp : specs) columns.moves = columns.moves || !ehs::Reference(sp.scenario.reference).moves().empty();
+  const std::size_t per_point = plan.cases_per_point;
+  const auto& columns = plan.columns;
+  const auto& scenarios = plan.scenarios;
 
   const std::string out_dir = o.resume.empty() ? o.out_dir : o.resume;
   if (!o.resume.empty() && !o.out_dir.empty() && o.out_dir != o.resume) {
@@ -143,22 +127,22 @@ int sweep(const SweepOptions& o) {
   if (!o.quiet) {
     std::string what;
     for (const auto& a : axes) what += fmt::format("{}{} values of {}", what.empty() ? "" : " x ", a.values.size(), a.key);
-    fmt::print(stderr, "ehsctl sweep: {} ({} points), {} case{} each ...\n", what, points.size(), per_point,
+    fmt::print(stderr, "ehsctl sweep: {} ({} points), {} case{} each ...\n", what, plan.point_values.size(), per_point,
                per_point == 1 ? "" : "s");
   }
   // One case, as it travels between ranks: its row of sweep.csv.
   const auto compute = [&](std::size_t i) {
-    const auto run = ehs::io::run_case(specs[i]);
-    return columns.row(point_values[i / per_point], run.summary);
+    ehs::NullSink sink;
+    return plan.row(i, ehs::run_scenario(scenarios[i], sink));
   };
   const std::string header = columns.header();
   if (ehs::io::mpi::active() && ehs::io::mpi::rank() != 0) {
-    ehs::io::mpi::distribute(0, specs.size(), o.threads, compute, [](std::size_t, std::string&&) {});
+    ehs::io::mpi::distribute(0, scenarios.size(), o.threads, compute, [](std::size_t, std::string&&) {});
     return kOk;
   }
   // With --out the rows grow in a checkpoint (--resume continues a killed sweep); rows leave in
   // case order whatever finishes first.
-  std::vector<std::string> rows(specs.size());
+  std::vector<std::string> rows(scenarios.size());
   std::unique_ptr<ehs::io::RowCheckpoint> checkpoint;
   std::size_t first = 0;
   try {
@@ -166,7 +150,7 @@ int sweep(const SweepOptions& o) {
       std::string vary;
       for (const auto& v : o.vary) vary += v + "\n";
       const ehs::io::BatchIdentity identity = {{"command", "sweep"},
-                                               {"scenario", ehs::io::text_hash(ehs::io::to_toml(specs.front().scenario))},
+                                               {"scenario", ehs::io::text_hash(ehs::io::to_toml(scenarios.front()))},
                                                {"vary", vary},
                                                {"cases", o.cases}};
       checkpoint = std::make_unique<ehs::io::RowCheckpoint>(out_dir, "sweep.csv", identity, header, !o.resume.empty());
@@ -192,10 +176,10 @@ int sweep(const SweepOptions& o) {
     if (tty) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       const double rate = el > 0 ? static_cast<double>(done - first) / el : 0.0;
-      const double eta = rate > 0 ? static_cast<double>(specs.size() - done) / rate : 0.0;
-      const auto fill = static_cast<std::size_t>(30.0 * static_cast<double>(done) / static_cast<double>(specs.size()));
-      fmt::print(stderr, "\r[{:<30}] {}/{} cases, ETA {:.0f} s   {}", std::string(fill, '#'), done, specs.size(), eta,
-                 done == specs.size() ? "\n" : "");
+      const double eta = rate > 0 ? static_cast<double>(scenarios.size() - done) / rate : 0.0;
+      const auto fill = static_cast<std::size_t>(30.0 * static_cast<double>(done) / static_cast<double>(scenarios.size()));
+      fmt::print(stderr, "\r[{:<30}] {}/{} cases, ETA {:.0f} s   {}", std::string(fill, '#'), done, scenarios.size(), eta,
+                 done == scenarios.size() ? "\n" : "");
     }
     if (!checkpoint) return;
     while (next_to_write < rows.size() && !rows[next_to_write].empty()) checkpoint->append(rows[next_to_write++]);
@@ -208,7 +192,7 @@ int sweep(const SweepOptions& o) {
                                    o.resume.empty() ? " in place of --out" : ""));
   }
   try {
-    ehs::io::mpi::distribute(first, specs.size(), o.threads, compute, consume);
+    ehs::io::mpi::distribute(first, scenarios.size(), o.threads, compute, consume);
   } catch (const std::exception& e) {
     fmt::print(stderr, "ehsctl sweep: {}\n", e.what());
     ehs::io::mpi::abort(kFailure);
@@ -243,7 +227,7 @@ int sweep(const SweepOptions& o) {
   if (!figure_error.empty()) fmt::print(stderr, "ehsctl sweep: no figures: {}\n", figure_error);
   if (!o.quiet) {
     fmt::print("{}", md);
-    if (cases == ehs::io::SweepCases::paper && ehs::io::paper_window_error_m(specs.front().scenario)) {
+    if (cases == ehs::io::SweepCases::paper && ehs::io::paper_window_error_m(scenarios.front())) {
       fmt::print("paper: {:.2f} mm with NN, {:.2f} mm without, improvement {:.2f} %\n",
                  ehs::io::kPaperWindowErrorProposedM * 1e3, ehs::io::kPaperWindowErrorWithoutNnM * 1e3,
                  ehs::io::kPaperImprovement * 100.0);

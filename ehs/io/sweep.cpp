@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ehs/io/gnuplot.hpp"
+#include "ehs/io/study.hpp"
 
 namespace ehs::io {
 
@@ -215,6 +216,54 @@ std::string SweepColumns::row(const std::vector<std::string>& values, const Case
                      num(w.abs_steady_state_error_m));
   }
   return r + "\n";
+}
+
+SweepPlan plan_sweep(const std::vector<SweepAxis>& axes, SweepCases cases,
+                     const std::function<Scenario(const std::vector<Override>&)>& resolve, const std::string& origin) {
+  SweepPlan plan;
+  plan.cases_per_point = cases == SweepCases::paper ? 2 : 1;
+  for (const auto& a : axes) plan.columns.keys.push_back(a.key);
+  for (const auto& p : sweep_points(axes)) {
+    std::vector<Override> set;
+    std::vector<std::string> values;
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const std::string& v = axes[k].values[p[k]];
+      set.emplace_back(axes[k].key + "=" + v, origin + " " + axes[k].key + "=" + v);
+      values.push_back(v);
+    }
+    const Scenario s = resolve(set);
+    if (cases == SweepCases::paper) {
+      // The pair is the paper's law with and without its NN term: another law has no such pair.
+      if (!s.controller_type.is<RobustNnBackstepping>()) {
+        throw std::invalid_argument(fmt::format(
+            "cases = paper runs the paper's law (robust_nn_backstepping) with and without its NN term, but "
+            "controller.type = \"{}\"; cases = scenario (the default) sweeps that controller",
+            to_string(s.controller_type)));
+      }
+      for (const auto& c : paper_cases(s)) {
+        plan.scenarios.push_back(c);
+        plan.case_names.push_back(c.name);
+      }
+    } else {
+      plan.scenarios.push_back(s);
+      plan.case_names.emplace_back(to_string(s.controller_type));
+    }
+    plan.point_values.push_back(std::move(values));
+  }
+  for (const auto& s : plan.scenarios) {
+    if (s.windows.size() > plan.columns.windows.size()) plan.columns.windows = s.windows;
+    plan.columns.moves = plan.columns.moves || !Reference(s.reference).moves().empty();
+  }
+  return plan;
+}
+
+std::string SweepPlan::row(std::size_t i, const RunOutcome& outcome) const {
+  CaseSummary c;
+  c.name = case_names[i];
+  c.controller = std::string(to_string(scenarios[i].controller_type));
+  c.scenario = scenarios[i];
+  c.outcome = outcome;
+  return columns.row(point_values[i / cases_per_point], c);
 }
 
 double SweepRow::primary_m() const {

@@ -10,11 +10,13 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/io/scenario_file.hpp"
 #include "ehs/io/summary.hpp"
 
 namespace ehs::io {
@@ -55,6 +57,29 @@ struct SweepColumns {
   /// run does not have (a window it did not reach, a move that never settled) are empty.
   [[nodiscard]] std::string row(const std::vector<std::string>& values, const CaseSummary& c) const;
 };
+
+/// What a sweep runs: each point's cases in grid order (a point's cases together), and the
+/// columns of its rows. Made once by plan_sweep, then each case runs independently (threads,
+/// MPI ranks) and row() makes its line of sweep.csv.
+struct SweepPlan {
+  SweepColumns columns;
+  std::vector<Scenario> scenarios;                   ///< One per case.
+  std::vector<std::string> case_names;               ///< "pid", or "proposed" and "without_nn".
+  std::vector<std::vector<std::string>> point_values;  ///< One per point: each key's value text.
+  std::size_t cases_per_point = 1;
+  /// The sweep.csv row of case i, run to `outcome`.
+  [[nodiscard]] std::string row(std::size_t i, const RunOutcome& outcome) const;
+};
+
+/// The plan of a grid: `resolve` makes a point's scenario from its overrides (each
+/// `KEY=VALUE`, named "ORIGIN KEY=VALUE" in messages: "--vary" on the command line), throwing
+/// as the caller's resolver does when the values do not make a valid scenario. Throws
+/// std::invalid_argument for the paper's pair (SweepCases::paper) of another law than the
+/// paper's. The columns hold the windows of the point with the most, and the step-response
+/// columns when any point's reference is made of moves.
+[[nodiscard]] SweepPlan plan_sweep(const std::vector<SweepAxis>& axes, SweepCases cases,
+                                   const std::function<Scenario(const std::vector<Override>&)>& resolve,
+                                   const std::string& origin);
 
 /// A sweep.csv row read back (rows travel between MPI ranks and through checkpoints as text).
 struct SweepRow {
