@@ -19,7 +19,8 @@ Overrides = Union[Mapping[str, Any], Sequence[str], None]
 Array = npt.NDArray[np.float64]
 # u = f(t, y, y_dot, p_L, (y_d, dy_d, ddy_d, dddy_d)), the spool command [m].
 ControllerFunction = Callable[[float, float, float, float, Tuple[float, float, float, float]], float]
-Progress = Callable[[int, int], Any]
+# progress(done, total), called every 0.1 s and at the end; or True for a tqdm bar.
+Progress = Union[Callable[[int, int], Any], bool]
 
 class ScenarioError(ValueError):
     """An invalid scenario: every problem, one per line, as `ehsctl check` prints them."""

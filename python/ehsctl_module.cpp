@@ -110,7 +110,50 @@ py::module_ import_pandas(const char* what) {
 // whose runs are on worker threads would otherwise not see KeyboardInterrupt until it
 // finished. On Ctrl-C `cancel` is set; `work` must stop soon after, and the
 // KeyboardInterrupt is raised once it has. Exceptions of `work` are rethrown here.
-void run_interruptibly(const std::function<void(const std::atomic<bool>& cancel)>& work) {
+// progress= of the long calls: None, a callable progress(done, total), or True for a tqdm bar
+// (Debian: python3-tqdm). Shown from the main thread, with the GIL, while the work runs.
+class Progress {
+ public:
+  Progress(py::object how, std::size_t total, const char* unit) : total_(total) {
+    if (how.is_none() || (py::isinstance<py::bool_>(how) && !how.cast<bool>())) return;
+    if (py::isinstance<py::bool_>(how)) {
+      try {
+        bar_ = py::module_::import("tqdm").attr("tqdm")("total"_a = total, "unit"_a = unit);
+      } catch (py::error_already_set& e) {
+        if (!e.matches(PyExc_ImportError)) throw;
+        PyErr_Clear();
+        raise(PyExc_ImportError, "progress=True draws a tqdm bar, and this python3 cannot import tqdm (Debian: "
+                                 "python3-tqdm); give a callable progress(done, total) instead");
+      }
+    } else if (PyCallable_Check(how.ptr())) {
+      callback_ = std::move(how);
+    } else {
+      raise(PyExc_TypeError, "progress must be None, True (a tqdm bar) or a callable progress(done, total), got " +
+                                 py::repr(how).cast<std::string>());
+    }
+  }
+  /// With the GIL: report `done` if it moved.
+  void show(std::size_t done) {
+    if (done == shown_ && called_) return;
+    if (bar_) bar_.attr("update")(done - shown_);
+    if (callback_) callback_(done, total_);
+    shown_ = done;
+    called_ = true;
+  }
+  void close() {
+    if (bar_) bar_.attr("close")();
+  }
+
+ private:
+  std::size_t total_;
+  std::size_t shown_ = 0;
+  bool called_ = false;
+  py::object bar_;
+  py::object callback_;
+};
+
+void run_interruptibly(const std::function<void(const std::atomic<bool>& cancel)>& work,
+                       const std::function<void()>& tick = {}) {
   std::atomic<bool> cancel{false};
   std::atomic<bool> done{false};
   std::exception_ptr error;
@@ -125,6 +168,7 @@ void run_interruptibly(const std::function<void(const std::atomic<bool>& cancel)
       }
       done = true;
     });
+    int ticks = 0;
     while (!done) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       if (interrupted) continue;
@@ -132,10 +176,13 @@ void run_interruptibly(const std::function<void(const std::atomic<bool>& cancel)
       if (PyErr_CheckSignals() != 0) {
         interrupted = true;  // the KeyboardInterrupt stays set on this thread
         cancel = true;
+        continue;
       }
+      if (tick && ++ticks % 5 == 0) tick();  // every 0.1 s
     }
     worker.join();
   }
+  if (!interrupted && !error && tick) tick();
   if (interrupted) throw py::error_already_set();
   if (error) std::rethrow_exception(error);
 }
@@ -516,15 +563,18 @@ py::dict sweep(py::handle scenario_obj, py::handle overrides, py::dict vary, con
   const auto& specs = plan.scenarios;
   std::vector<std::string> rows(specs.size());
   std::atomic<std::size_t> done{0};
-  run_interruptibly([&](const std::atomic<bool>& cancel) {
-    io::parallel_for(specs.size(), threads, [&](std::size_t i) {
-      if (cancel) throw io::BatchCancelled();
-      NullSink sink;
-      rows[i] = plan.row(i, run_scenario(specs[i], sink));
-      ++done;
-    });
-  });
-  if (!progress.is_none()) progress(done.load(), specs.size());
+  Progress shown(progress, specs.size(), "case");
+  run_interruptibly(
+      [&](const std::atomic<bool>& cancel) {
+        io::parallel_for(specs.size(), threads, [&](std::size_t i) {
+          if (cancel) throw io::BatchCancelled();
+          NullSink sink;
+          rows[i] = plan.row(i, run_scenario(specs[i], sink));
+          ++done;
+        });
+      },
+      [&] { shown.show(done.load()); });
+  shown.close();
   std::string csv = plan.columns.header();
   for (const auto& r : rows) csv += r;
   return read_csv_table(csv);
@@ -580,18 +630,22 @@ py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, c
   report.base = base;
   report.threads = threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : threads;
   std::atomic<std::size_t> done{0};
+  Progress shown(progress, max_evals, "candidate");
   try {
-    run_interruptibly([&](const std::atomic<bool>& cancel) {
-      tune::TuneOptions o = to;
-      o.progress = [&](std::size_t n, std::size_t, double) {
-        done = n;
-        if (cancel) throw io::BatchCancelled();
-      };
-      report.result = tune::tune(base, o);
-    });
+    run_interruptibly(
+        [&](const std::atomic<bool>& cancel) {
+          tune::TuneOptions o = to;
+          o.progress = [&](std::size_t n, std::size_t, double) {
+            done = n;
+            if (cancel) throw io::BatchCancelled();
+          };
+          report.result = tune::tune(base, o);
+        },
+        [&] { shown.show(done.load()); });
   } catch (const std::invalid_argument& e) {
     raise(PyExc_ValueError, e.what());
   }
+  shown.close();
   report.options = to;
   if (!dir.empty()) {
     try {
@@ -600,7 +654,6 @@ py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, c
       raise(PyExc_OSError, e.what());
     }
   }
-  if (!progress.is_none()) progress(done.load(), max_evals);
   const auto& r = report.result;
   py::dict out;
   out["status"] = r.status;
@@ -707,9 +760,7 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
   o.seed = seed;
   o.out_dir = out_dir;
   o.figures = figures;
-  if (!progress.is_none() && !PyCallable_Check(progress.ptr())) {
-    raise(PyExc_TypeError, "progress must be a callable progress(done, total), got " + py::repr(progress).cast<std::string>());
-  }
+  Progress shown(progress, runs, "run");
   io::MonteCarloResult r;
   // Ctrl-C stops the batch within a run or so, leaving its checkpoint as a killed batch does
   // (the CLI's --resume continues it); progress(done, total) is called on the main thread.
@@ -719,13 +770,14 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
       o.progress = [&](std::size_t done, std::size_t) { done_runs = done; };
       o.cancel = &cancel;
       r = io::run_montecarlo(s, o);
-    });
+    }, [&] { shown.show(done_runs.load()); });
+    shown.close();
   } catch (const std::invalid_argument& e) {
     raise(PyExc_ValueError, e.what());
   } catch (const std::runtime_error& e) {
     raise(PyExc_OSError, e.what());
   }
-  if (!progress.is_none()) progress(done_runs.load(), runs);
+
   py::dict out;
   out["runs"] = r.runs;
   out["failed_runs"] = r.failed;
@@ -1075,7 +1127,8 @@ PYBIND11_MODULE(ehsctl, m) {
         "to out_dir and returns the statistics and `table`, runs.csv as {column: numpy array}\n"
         "(pandas.DataFrame(r['table']) is the file). The same seed gives the same runs.csv whatever\n"
         "the threads. Ctrl-C stops it within a run or so (KeyboardInterrupt), its finished runs kept\n"
-        "for `ehsctl montecarlo --resume`. progress(done, total), if given, is called at the end.");
+        "for `ehsctl montecarlo --resume`. progress: a callable progress(done, total), called every 0.1 s\n"
+        "while it runs and at the end, or True for a tqdm bar.");
   m.def("compare", &compare, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("controllers") = py::none(),
         "compare(scenario=None, overrides=None, controllers=None)\n--\n\n"
@@ -1092,7 +1145,8 @@ PYBIND11_MODULE(ehsctl, m) {
         "'scenario' (one case per point) or 'paper' (with and without the NN term). Returns sweep.csv\n"
         "as {column: array} (pandas.DataFrame of it is the file): the keys' values as text, then case,\n"
         "controller, status and the metrics. On `threads` threads (0: one per core), the GIL released;\n"
-        "Ctrl-C stops it (KeyboardInterrupt). progress(done, total), if given, is called at the end.");
+        "Ctrl-C stops it (KeyboardInterrupt). progress: a callable progress(done, total), called every\n"
+        "0.1 s while it runs and at the end, or True for a tqdm bar.");
   m.def("tune", &tune, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("gains") = py::none(), py::arg("objective") = "rms_error_m",
         py::arg("constraints") = std::vector<std::string>{}, py::arg("robust") = 0, py::arg("algorithm") = "crs2+bobyqa",
@@ -1105,7 +1159,8 @@ PYBIND11_MODULE(ehsctl, m) {
         "candidate over N plants drawn from [uncertainty]. Returns {status, scenario (the tuned Scenario),\n"
         "gains, gains_before, objective, objective_before, feasible, evaluations (the start apart), wall_time_s,\n"
         "history_objective (the start first)}; out_dir also writes tune's files (tuned.toml, summary.json, history.csv,\n"
-        "figures). The same seed gives the same result on any number of threads; Ctrl-C stops it.");
+        "figures). The same seed gives the same result on any number of threads; Ctrl-C stops it.\n"
+        "progress: a callable progress(done, max_evals) every 0.1 s, or True for a tqdm bar.");
   m.def("controllers", &controllers, "controllers()\n--\n\n"
         "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,

@@ -81,3 +81,17 @@ def test_ctrl_c_stops_a_montecarlo_within_two_seconds(tmp_path, ehsctl):
     assert stopped_after < 2.0, stopped_after
     assert (tmp_path / "mc" / ".ehsctl-partial" / "checkpoint.json").exists()
     assert not (tmp_path / "mc" / "summary.json").exists()
+
+
+def test_progress_is_reported_while_it_runs(tmp_path, ehsctl):
+    seen = []
+    ehsctl.montecarlo(overrides={**SHORT, "simulation.integrator": "rk4"}, runs=12, threads=2, out_dir=str(tmp_path),
+                      figures=False, progress=lambda done, total: seen.append((done, total)))
+    assert seen[-1] == (12, 12)
+    assert all(total == 12 for _, total in seen)
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)  # never backwards, never twice the same
+    assert len(set(d for d, _ in seen)) == len(seen)
+    pytest.importorskip("tqdm")
+    ehsctl.montecarlo(overrides=SHORT, runs=3, out_dir=str(tmp_path / "bar"), figures=False, progress=True)
+    with pytest.raises(TypeError, match="progress"):
+        ehsctl.montecarlo(overrides=SHORT, runs=3, out_dir=str(tmp_path / "x"), figures=False, progress=3)
