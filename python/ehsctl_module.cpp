@@ -8,6 +8,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include <pybind11/complex.h>
 #include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -28,22 +30,25 @@
 
 #include "column_sink.hpp"
 #include "ehs/core/control/external_controller.hpp"
-#include "ehs/core/reference/table.hpp"
-#include "ehs/core/sim/run.hpp"
-#include "ehs/io/compare.hpp"
-#include "ehs/io/sweep.hpp"
-#include "ehs/io/parallel.hpp"
-#include "ehs/io/study.hpp"
 #include "ehs/core/control/registry.hpp"
-#include "ehs/io/output_dir.hpp"
-#include "ehs/io/csv_writer.hpp"
+#include "ehs/core/reference/table.hpp"
+#include "ehs/core/sim/operating_point.hpp"
+#include "ehs/core/sim/run.hpp"
+#include "ehs/freq/report.hpp"
+#include "ehs/freq/state_space.hpp"
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/compare.hpp"
+#include "ehs/io/csv_writer.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/montecarlo.hpp"
+#include "ehs/io/output_dir.hpp"
+#include "ehs/io/parallel.hpp"
 #include "ehs/io/reproduce.hpp"
 #include "ehs/io/scenario_file.hpp"
 #include "ehs/io/scenario_schema.hpp"
+#include "ehs/io/study.hpp"
 #include "ehs/io/summary.hpp"
+#include "ehs/io/sweep.hpp"
 #include "ehs/tune/gain_space.hpp"
 #include "ehs/tune/tune_report.hpp"
 #include "ehs/tune/tuner.hpp"
@@ -677,6 +682,101 @@ py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, c
   return out;
 }
 
+// ------------------------------------------------------------------------------ linearize
+
+// A row-major vector as an rows × cols numpy array (a copy).
+py::array_t<double> matrix(const std::vector<double>& v, std::size_t rows, std::size_t cols) {
+  py::array_t<double> out({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+py::dict model_dict(const LinearModel& m) {
+  const auto names = [](const std::vector<SignalInfo>& v) {
+    py::list n;
+    for (const auto& x : v) n.append(x.name);
+    return n;
+  };
+  py::list units;
+  for (const auto& x : m.states) units.append(x.unit);
+  py::dict d;
+  d["A"] = matrix(m.a, m.n(), m.n());
+  d["B"] = matrix(m.b, m.n(), m.m());
+  d["C"] = matrix(m.c, m.p(), m.n());
+  d["D"] = matrix(m.d, m.p(), m.m());
+  d["states"] = names(m.states);
+  d["state_units"] = units;
+  d["inputs"] = names(m.inputs);
+  d["outputs"] = names(m.outputs);
+  return d;
+}
+
+py::dict poles_dict(const std::vector<freq::Pole>& poles) {
+  std::vector<std::complex<double>> values;
+  std::vector<double> wn, zeta;
+  for (const auto& p : poles) {
+    values.push_back(p.value);
+    wn.push_back(p.natural_frequency_rad_s);
+    zeta.push_back(p.damping_ratio);
+  }
+  py::dict d;
+  d["eigenvalues"] = py::array_t<std::complex<double>>(static_cast<py::ssize_t>(values.size()), values.data());
+  d["natural_frequency_rad_s"] = to_numpy(std::move(wn));
+  d["damping_ratio"] = to_numpy(std::move(zeta));
+  return d;
+}
+
+// `ehsctl linearize`: the plant's and the closed loop's models at a point, their poles and Bode.
+py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::string& at_text, double f_min_hz,
+                   double f_max_hz, std::size_t per_decade, py::handle out_dir, bool figures) {
+  const Scenario s = to_scenario(scenario_obj, overrides).scenario();
+  if (!(f_min_hz > 0.0 && f_max_hz > f_min_hz && std::isfinite(f_max_hz)) || per_decade < 1 || per_decade > 1000) {
+    raise(PyExc_ValueError, "need 0 < f_min_hz < f_max_hz and per_decade in [1, 1000]");
+  }
+  freq::LinearizationReport report;
+  try {
+    const LinearizeAt at = parse_linearize_at(at_text);
+    if (at.kind == LinearizeAt::Kind::position && !(at.value >= 0.0 && at.value <= s.plant.stroke_m)) {
+      raise(PyExc_ValueError, "at y=" + io::toml_text(io::FieldValue(at.value)) + ": Y must be in [0, plant.stroke_m]");
+    }
+    const py::gil_scoped_release no_gil;
+    report = freq::analyse(linearize_scenario(s, at), at_text, freq::log_grid(f_min_hz, f_max_hz, per_decade));
+  } catch (const std::invalid_argument& e) {
+    raise(PyExc_ValueError, e.what());
+  }
+  if (!out_dir.is_none()) {
+    const std::string dir = py::str(py::module_::import("os").attr("fspath")(out_dir)).cast<std::string>();
+    try {
+      io::OutputDir out{std::filesystem::path(dir)};
+      freq::write_linearization_outputs(out.stage(), s, report, figures && io::gnuplot_available());
+      out.commit();
+    } catch (const std::runtime_error& e) {
+      raise(PyExc_OSError, e.what());
+    }
+  }
+  py::dict out;
+  out["plant"] = model_dict(report.lin.plant);
+  out["closed_loop"] = model_dict(report.lin.closed_loop);
+  out["closed_loop_yd"] = model_dict(report.lin.closed_loop_yd);
+  out["plant_poles"] = poles_dict(report.plant_poles);
+  out["closed_loop_poles"] = poles_dict(report.closed_loop_poles);
+  out["f_hz"] = to_numpy(std::vector<double>(report.f_hz));
+  out["plant_bode"] = py::array_t<std::complex<double>>(static_cast<py::ssize_t>(report.plant_bode.size()),
+                                                        report.plant_bode.data());
+  out["closed_loop_bode"] = py::array_t<std::complex<double>>(
+      static_cast<py::ssize_t>(report.closed_loop_bode.size()), report.closed_loop_bode.data());
+  out["closed_loop_bandwidth_hz"] = report.closed_loop_bandwidth_hz;
+  out["notes"] = report.lin.notes;
+  py::dict point;
+  point["t_s"] = report.lin.point.t_s;
+  point["x"] = to_numpy(std::vector<double>(report.lin.point.x));
+  point["u_m"] = report.lin.point.u_m;
+  point["equilibrium"] = report.lin.point.equilibrium;
+  point["held"] = report.lin.point.held;
+  out["operating_point"] = point;
+  return out;
+}
+
 // ------------------------------------------------------------------------------ the study
 
 struct ReproductionResult {
@@ -1161,6 +1261,17 @@ PYBIND11_MODULE(ehsctl, m) {
         "history_objective (the start first)}; out_dir also writes tune's files (tuned.toml, summary.json, history.csv,\n"
         "figures). The same seed gives the same result on any number of threads; Ctrl-C stops it.\n"
         "progress: a callable progress(done, max_evals) every 0.1 s, or True for a tqdm bar.");
+  m.def("linearize", &linearize, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("at") = "y=0.028,v=0", py::arg("f_min_hz") = 0.01, py::arg("f_max_hz") = 1e6, py::arg("per_decade") = 20,
+        py::arg("out_dir") = py::none(), py::arg("figures") = true,
+        "linearize(scenario=None, overrides=None, at='y=0.028,v=0', f_min_hz=0.01, f_max_hz=1000000.0, per_decade=20, out_dir=None, figures=True)\n--\n\n"
+        "As `ehsctl linearize --at AT` (docs/analysis.md): the plant's (u -> y) and the closed loop's (y_d and\n"
+        "its derivatives -> y; closed_loop_yd: y_d alone) state-space models at 't=T' (the state the run\n"
+        "reaches at T) or 'y=Y,v=0' (an equilibrium), each {A, B, C, D, states, state_units, inputs,\n"
+        "outputs} as numpy arrays (scipy.signal.StateSpace(A, B, C, D) takes them); their poles\n"
+        "{eigenvalues, natural_frequency_rad_s, damping_ratio}; the Bode on f_hz (complex); the closed\n"
+        "loop's -3 dB bandwidth; how non-smooth terms were treated (notes). out_dir also writes\n"
+        "linearization.json, linearization.mat and the Bode figure.");
   m.def("controllers", &controllers, "controllers()\n--\n\n"
         "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,
@@ -1180,7 +1291,7 @@ def _as_python_function(f):
     function.__signature__ = _inspect.signature(f)
     del function.__wrapped__
     return function
-for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "controllers", "scenario_keys"):
+for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "controllers", "scenario_keys"):
     globals()[_name] = _as_python_function(globals()[_name])
 del _name, _as_python_function, _functools, _inspect
 )", m.attr("__dict__"));

@@ -31,48 +31,6 @@ struct LinearizeOptions {
   bool quiet = false;
 };
 
-// "t=T", "y=Y,v=0" or "y=Y"; std::nullopt after printing what is wrong.
-std::optional<ehs::LinearizeAt> parse_at(const std::string& text) {
-  const auto number = [](const std::string& s, double& v) {
-    try {
-      std::size_t used = 0;
-      v = std::stod(s, &used);
-      return used == s.size() && std::isfinite(v);
-    } catch (const std::exception&) {
-      return false;
-    }
-  };
-  const std::string allowed = "allowed: --at t=T (seconds into the scenario's run) or --at y=Y,v=0 (an equilibrium "
-                              "at position Y [m])";
-  ehs::LinearizeAt at;
-  if (text.rfind("t=", 0) == 0) {
-    at.kind = ehs::LinearizeAt::Kind::time;
-    if (number(text.substr(2), at.value)) return at;
-  } else if (text.rfind("y=", 0) == 0) {
-    at.kind = ehs::LinearizeAt::Kind::position;
-    std::string y = text.substr(2);
-    const auto comma = y.find(',');
-    if (comma != std::string::npos) {
-      const std::string rest = y.substr(comma + 1);
-      y = y.substr(0, comma);
-      double v = 0.0;
-      if (rest.rfind("v=", 0) != 0 || !number(rest.substr(2), v)) {
-        print_bad_input("linearize", fmt::format("--at {}: after y=Y only ',v=0' may follow; {}", shorten(text), allowed));
-        return std::nullopt;
-      }
-      if (v != 0.0) {
-        print_bad_input("linearize", fmt::format("--at {}: v = {} m/s: an equilibrium has v = 0; for a point with the "
-                                                 "piston moving use --at t=T",
-                                                 shorten(text), v));
-        return std::nullopt;
-      }
-    }
-    if (number(y, at.value)) return at;
-  }
-  print_bad_input("linearize", fmt::format("--at '{}': not understood; {}", shorten(text), allowed));
-  return std::nullopt;
-}
-
 int linearize(const LinearizeOptions& o) {
   const std::string cmd = "linearize";
   if (o.at.empty()) {
@@ -80,8 +38,13 @@ int linearize(const LinearizeOptions& o) {
                          "equilibrium at position Y [m])");
     return kBadInput;
   }
-  const auto at = parse_at(o.at);
-  if (!at) return kBadInput;
+  std::optional<ehs::LinearizeAt> at;
+  try {
+    at = ehs::parse_linearize_at(o.at);
+  } catch (const std::invalid_argument& e) {
+    print_bad_input(cmd, e.what());
+    return kBadInput;
+  }
   if (!(o.f_min_hz > 0.0 && o.f_max_hz > o.f_min_hz && std::isfinite(o.f_max_hz))) {
     print_bad_input(cmd, fmt::format("--f-min {} Hz, --f-max {} Hz: need 0 < f-min < f-max", o.f_min_hz, o.f_max_hz));
     return kBadInput;

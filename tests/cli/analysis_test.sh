@@ -23,7 +23,7 @@ refused() {
 }
 
 refused "linearize without a point" "at is required" linearize
-refused "linearize --at nonsense" "allowed: --at t=T" linearize --at x=3
+refused "linearize --at nonsense" "allowed: t=T" linearize --at x=3
 refused "linearize --at y with v != 0" "an equilibrium has v = 0" linearize --at y=0.02,v=0.1
 refused "linearize --at y beyond the stroke" "plant.stroke_m" linearize --at y=0.5,v=0
 refused "linearize --at t beyond the horizon" "simulation.duration_s" linearize --at t=100

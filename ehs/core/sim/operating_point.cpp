@@ -12,6 +12,44 @@
 
 namespace ehs {
 
+LinearizeAt parse_linearize_at(const std::string& text) {
+  const auto number = [](const std::string& s, double& v) {
+    try {
+      std::size_t used = 0;
+      v = std::stod(s, &used);
+      return used == s.size() && std::isfinite(v);
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  const std::string allowed = "allowed: t=T (seconds into the scenario's run) or y=Y,v=0 (an equilibrium at "
+                              "position Y [m])";
+  const std::string shown = text.size() > 60 ? text.substr(0, 57) + "..." : text;
+  LinearizeAt at;
+  if (text.rfind("t=", 0) == 0) {
+    at.kind = LinearizeAt::Kind::time;
+    if (number(text.substr(2), at.value)) return at;
+  } else if (text.rfind("y=", 0) == 0) {
+    at.kind = LinearizeAt::Kind::position;
+    std::string y = text.substr(2);
+    const auto comma = y.find(',');
+    if (comma != std::string::npos) {
+      const std::string rest = y.substr(comma + 1);
+      y = y.substr(0, comma);
+      double v = 0.0;
+      if (rest.rfind("v=", 0) != 0 || !number(rest.substr(2), v)) {
+        throw std::invalid_argument("--at " + shown + ": after y=Y only ',v=0' may follow; " + allowed);
+      }
+      if (v != 0.0) {
+        throw std::invalid_argument("--at " + shown + ": v = " + check::format_value(v) +
+                                    " m/s: an equilibrium has v = 0; for a point with the piston moving use --at t=T");
+      }
+    }
+    if (number(y, at.value)) return at;
+  }
+  throw std::invalid_argument("--at '" + shown + "': not understood; " + allowed);
+}
+
 OperatingPoint operating_point_at_time(const Scenario& scenario, double t_s) {
   scenario.validate();
   const double dt = scenario.sim.dt_s;

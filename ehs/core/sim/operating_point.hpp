@@ -2,6 +2,8 @@
 /// \file A scenario's operating points for linearisation (analysis/linearize.hpp): the state
 /// its closed loop reaches at a time, or its equilibrium at a position.
 
+#include <string>
+
 #include "ehs/core/analysis/linearize.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
@@ -19,6 +21,10 @@ struct LinearizeAt {
   enum class Kind { time, position } kind = Kind::position;
   double value = 0.0;  ///< T [s] or Y [m]
 };
+
+/// "t=T", "y=Y,v=0" or "y=Y" (what `ehsctl linearize --at` and ehsctl.linearize(at=) take);
+/// std::invalid_argument saying what is allowed otherwise (v ≠ 0 is not an equilibrium).
+[[nodiscard]] LinearizeAt parse_linearize_at(const std::string& text);
 
 /// The scenario's plant and controller linearised at `at` (validated first: std::invalid_argument).
 [[nodiscard]] Linearization linearize_scenario(const Scenario& scenario, const LinearizeAt& at);

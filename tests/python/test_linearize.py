@@ -1,0 +1,30 @@
+"""ehsctl.linearize() is `ehsctl linearize`: the same models and poles, as numpy arrays."""
+import json
+
+import numpy as np
+import pytest
+
+
+def test_linearize_is_the_programs(ehsctl, cli, tmp_path):
+    lin = ehsctl.linearize(at="t=2", out_dir=tmp_path / "py", figures=False)
+    cli("linearize", "--at", "t=2", "--out", tmp_path / "cli", "--no-figures", "-q")
+    d = json.load(open(tmp_path / "cli" / "linearization.json"))
+    want = np.array([p["re"] + 1j * p["im"] for p in d["closed_loop_eigenvalues"]])
+    assert np.array_equal(lin["closed_loop_poles"]["eigenvalues"], want)
+    assert np.array_equal(lin["plant"]["A"], np.array(d["plant"]["A"]))
+    assert lin["closed_loop_bandwidth_hz"] == d["closed_loop_bandwidth_hz"]
+    assert (tmp_path / "py" / "linearization.json").read_text() == (tmp_path / "cli" / "linearization.json").read_text()
+    # The Bode is C (jωI − A)⁻¹ B + D of the returned plant model, by an independent solve.
+    p = lin["plant"]
+    w = 2 * np.pi * lin["f_hz"][40]
+    g = (p["C"] @ np.linalg.solve(1j * w * np.eye(len(p["A"])) - p["A"], p["B"]) + p["D"])[0, 0]
+    assert abs(g - lin["plant_bode"][40]) <= 1e-9 * abs(g)
+
+
+def test_linearize_refusals(ehsctl):
+    with pytest.raises(ValueError, match="not understood"):
+        ehsctl.linearize(at="x=1")
+    with pytest.raises(ValueError, match="equilibrium has v = 0"):
+        ehsctl.linearize(at="y=0.02,v=0.1")
+    with pytest.raises(ValueError, match="stroke"):
+        ehsctl.linearize(at="y=5")
