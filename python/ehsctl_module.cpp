@@ -777,6 +777,55 @@ py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::str
   return out;
 }
 
+// ------------------------------------------------------------------------------ frf
+
+py::dict estimate_dict(const freq::FrfEstimate& e) {
+  py::dict d;
+  d["f_hz"] = to_numpy(std::vector<double>(e.frf.f_hz));
+  d["h"] = py::array_t<std::complex<double>>(static_cast<py::ssize_t>(e.frf.h.size()), e.frf.h.data());
+  d["coherence"] = to_numpy(std::vector<double>(e.frf.coherence));
+  d["valid"] = py::array_t<bool>(py::cast(std::vector<bool>(e.valid)));
+  return d;
+}
+
+// `ehsctl frf`: both responses estimated from a chirp or multisine run.
+py::dict frf(py::handle scenario_obj, py::handle overrides, std::size_t segments, const std::string& window,
+             double at_frequency_hz, double skip_s, double min_coherence, py::handle out_dir, bool figures) {
+  const ScenarioHandle h = to_scenario(scenario_obj, overrides);
+  const Scenario s = h.scenario();
+  freq::FrfReport report;
+  try {
+    const py::gil_scoped_release no_gil;
+    report = freq::run_frf(s, {segments, window, at_frequency_hz, skip_s, min_coherence}, h.source());
+  } catch (const freq::FrfRunStopped& e) {
+    raise(PyExc_RuntimeError, e.what());
+  } catch (const std::invalid_argument& e) {
+    raise(PyExc_ValueError, e.what());
+  }
+  if (!out_dir.is_none()) {
+    const std::string dir = py::str(py::module_::import("os").attr("fspath")(out_dir)).cast<std::string>();
+    try {
+      io::OutputDir out{std::filesystem::path(dir)};
+      freq::write_frf_outputs(out.stage(), s, report, figures && io::gnuplot_available());
+      out.commit();
+    } catch (const std::runtime_error& e) {
+      raise(PyExc_OSError, e.what());
+    }
+  }
+  py::dict out;
+  out["closed_loop"] = estimate_dict(report.result.closed_loop);
+  out["plant"] = estimate_dict(report.result.plant);
+  out["bandwidth_hz"] = report.result.bandwidth_hz;
+  out["lowest_valid_hz"] = report.result.lowest_valid_hz;
+  out["highest_valid_hz"] = report.result.highest_valid_hz;
+  out["at_frequency_hz"] = report.at_frequency_hz;
+  out["closed_loop_at"] = report.closed_loop_at;
+  out["plant_at"] = report.plant_at;
+  out["samples"] = report.samples;
+  out["fs_hz"] = report.fs_hz;
+  return out;
+}
+
 // ------------------------------------------------------------------------------ the study
 
 struct ReproductionResult {
@@ -1272,6 +1321,16 @@ PYBIND11_MODULE(ehsctl, m) {
         "{eigenvalues, natural_frequency_rad_s, damping_ratio}; the Bode on f_hz (complex); the closed\n"
         "loop's -3 dB bandwidth; how non-smooth terms were treated (notes). out_dir also writes\n"
         "linearization.json, linearization.mat and the Bode figure.");
+  m.def("frf", &frf, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(), py::arg("segments") = 8,
+        py::arg("window") = "hann", py::arg("at_frequency_hz") = 0.0, py::arg("skip_s") = 0.0,
+        py::arg("min_coherence") = 0.99, py::arg("out_dir") = py::none(), py::arg("figures") = true,
+        "frf(scenario=None, overrides=None, segments=8, window='hann', at_frequency_hz=0.0, skip_s=0.0, min_coherence=0.99, out_dir=None, figures=True)\n--\n\n"
+        "As `ehsctl frf` (docs/analysis.md): runs a scenario whose reference is a chirp or a multisine and\n"
+        "estimates the closed loop's (y_d -> y) and the plant's (u_sat -> y) frequency responses by\n"
+        "Welch's method (H1 and coherence): each {f_hz, h (complex), coherence, valid}, with the -3 dB\n"
+        "bandwidth, the valid band and both responses at at_frequency_hz (0: the band's centre).\n"
+        "ValueError for another reference or a request out of range; out_dir writes frf.csv,\n"
+        "summary.json and the Bode figure.");
   m.def("controllers", &controllers, "controllers()\n--\n\n"
         "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,
@@ -1291,7 +1350,7 @@ def _as_python_function(f):
     function.__signature__ = _inspect.signature(f)
     del function.__wrapped__
     return function
-for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "controllers", "scenario_keys"):
+for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "frf", "controllers", "scenario_keys"):
     globals()[_name] = _as_python_function(globals()[_name])
 del _name, _as_python_function, _functools, _inspect
 )", m.attr("__dict__"));

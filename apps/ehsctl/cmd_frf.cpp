@@ -34,54 +34,13 @@ struct FrfCommandOptions {
 
 int frf(const FrfCommandOptions& o) {
   const std::string cmd = "frf";
-  ehs::freq::FrfOptions fo;
-  try {
-    fo.window = ehs::freq::parse_window(o.window);
-  } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
-    return kBadInput;
-  }
-  if (o.segments < 1 || o.segments > 10000) {
+  if (o.segments < 1) {
     print_bad_input(cmd, fmt::format("--segments {}: allowed 1 to 10000", o.segments));
     return kBadInput;
   }
-  if (!(o.min_coherence >= 0.0 && o.min_coherence <= 1.0)) {
-    print_bad_input(cmd, fmt::format("--min-coherence {}: allowed [0, 1]", o.min_coherence));
-    return kBadInput;
-  }
-  fo.segments = static_cast<std::size_t>(o.segments);
-  fo.min_coherence = o.min_coherence;
   const auto resolved = resolve_scenario(o.scenario, cmd);
   if (!resolved) return kBadInput;
   const ehs::Scenario& s = *resolved;
-  const std::string file = o.scenario.file.empty() ? std::string("the built-in paper scenario") : o.scenario.file;
-  const std::string kind(s.reference.type.name());
-  if (kind != "chirp" && kind != "multisine") {
-    print_bad_input(cmd, fmt::format("{}: reference.type = \"{}\": frf needs a broadband excitation; allowed: {}", file,
-                                     kind, ehs::freq::kFrfReferences));
-    return kBadInput;
-  }
-  if (s.sim.mode != ehs::SimMode::continuous) {
-    // Allowed: the sampled loop's y and u_sat are as real. Said, so that the model is not taken for it.
-    fmt::print(stderr, "ehsctl {}: note: sampled mode: the estimate includes the zero-order hold\n", cmd);
-  }
-  if (!(o.skip_s >= 0.0 && o.skip_s < s.sim.duration_s)) {
-    print_bad_input(cmd, fmt::format("--skip {} s: allowed [0, simulation.duration_s = {}) s", o.skip_s, s.sim.duration_s));
-    return kBadInput;
-  }
-  const double fs = 1.0 / s.sim.output_interval_s;
-  if (!(o.at_frequency_hz >= 0.0 && o.at_frequency_hz < 0.5 * fs)) {
-    print_bad_input(cmd, fmt::format("--at-frequency {} Hz: allowed (0, {}) Hz (below the Nyquist frequency of "
-                                     "simulation.output_interval_s = {} s)",
-                                     o.at_frequency_hz, 0.5 * fs, s.sim.output_interval_s));
-    return kBadInput;
-  }
-  const double samples = std::floor((s.sim.duration_s - o.skip_s) * fs + 1e-9) + 1.0;
-  if (2.0 * std::floor(samples / (o.segments + 1.0)) < 8.0) {
-    print_bad_input(cmd, fmt::format("--segments {}: {} samples leave fewer than 8 per segment; allowed at most {}",
-                                     o.segments, samples, std::max(1.0, std::floor(samples / 4.0) - 1.0)));
-    return kBadInput;
-  }
   if (!o.out_dir.empty()) {
     // Proven writable before the run; nothing is created until the files are.
     std::error_code ec;
@@ -91,38 +50,23 @@ int frf(const FrfCommandOptions& o) {
       return kBadInput;
     }
   }
-  ehs::freq::FrfSignals sig;
+  if (s.sim.mode != ehs::SimMode::continuous) {
+    // Allowed: the sampled loop's y and u_sat are as real. Said, so that the model is not taken for it.
+    fmt::print(stderr, "ehsctl {}: note: sampled mode: the estimate includes the zero-order hold\n", cmd);
+  }
+  const ehs::freq::FrfRequest request{static_cast<std::size_t>(o.segments), o.window, o.at_frequency_hz, o.skip_s,
+                                      o.min_coherence};
   ehs::freq::FrfReport report;
   try {
-    sig = ehs::freq::record_frf_signals(s, o.skip_s);
-    if (sig.sim.status != ehs::SimStatus::ok) {
-      fmt::print(stderr, "ehsctl {}: the run stopped early: {}; nothing written\n", cmd, ehs::io::describe_stop(sig.sim));
-      return kDiverged;
-    }
-    report.result = ehs::freq::estimate_frf(sig, fo);
+    report = ehs::freq::run_frf(s, request,
+                                o.scenario.file.empty() ? std::string("the built-in paper scenario") : o.scenario.file);
+  } catch (const ehs::freq::FrfRunStopped& e) {
+    fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
+    return kDiverged;
   } catch (const std::invalid_argument& e) {
     print_bad_input(cmd, e.what());
     return kBadInput;
   }
-  report.options = fo;
-  report.samples = sig.y_m.size();
-  report.fs_hz = sig.fs_hz;
-  const double lo = report.result.lowest_valid_hz, hi = report.result.highest_valid_hz;
-  if (!std::isfinite(lo)) {
-    print_bad_input(cmd, fmt::format("no frequency bin reaches coherence {} (--min-coherence): the run excites "
-                                     "nothing linear enough to estimate; nothing written",
-                                     o.min_coherence));
-    return kBadInput;
-  }
-  report.at_frequency_hz = o.at_frequency_hz > 0.0 ? o.at_frequency_hz : std::sqrt(lo * hi);
-  if (report.at_frequency_hz < lo || report.at_frequency_hz > hi) {
-    print_bad_input(cmd, fmt::format("--at-frequency {} Hz: outside the valid band {} - {} Hz (coherence >= {}); "
-                                     "nothing written",
-                                     report.at_frequency_hz, lo, hi, o.min_coherence));
-    return kBadInput;
-  }
-  report.closed_loop_at = ehs::freq::interpolate(report.result.closed_loop.frf, report.at_frequency_hz);
-  report.plant_at = ehs::freq::interpolate(report.result.plant.frf, report.at_frequency_hz);
   if (!o.quiet) fmt::print("{}", ehs::freq::frf_text(s, report));
   if (o.out_dir.empty()) return kOk;
   std::optional<ehs::io::OutputDir> out;

@@ -12,6 +12,7 @@
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/mat_file.hpp"
+#include "ehs/io/summary.hpp"
 
 namespace ehs::freq {
 
@@ -376,6 +377,64 @@ std::string frf_text(const Scenario& s, const FrfReport& r) {
                    num(-std::arg(r.closed_loop_at) * 180.0 / std::numbers::pi),
                    num(20.0 * std::log10(std::abs(r.plant_at))), num(std::arg(r.plant_at) * 180.0 / std::numbers::pi));
   return t;
+}
+
+FrfReport run_frf(const Scenario& s, const FrfRequest& q, const std::string& source) {
+  FrfOptions fo;
+  fo.window = parse_window(q.window);  // throws, naming the allowed windows
+  if (q.segments < 1 || q.segments > 10000) {
+    throw std::invalid_argument(fmt::format("--segments {}: allowed 1 to 10000", q.segments));
+  }
+  if (!(q.min_coherence >= 0.0 && q.min_coherence <= 1.0)) {
+    throw std::invalid_argument(fmt::format("--min-coherence {}: allowed [0, 1]", q.min_coherence));
+  }
+  fo.segments = q.segments;
+  fo.min_coherence = q.min_coherence;
+  const std::string kind(s.reference.type.name());
+  if (kind != "chirp" && kind != "multisine") {
+    throw std::invalid_argument(fmt::format("{}: reference.type = \"{}\": frf needs a broadband excitation; allowed: {}",
+                                            source, kind, kFrfReferences));
+  }
+  if (!(q.skip_s >= 0.0 && q.skip_s < s.sim.duration_s)) {
+    throw std::invalid_argument(
+        fmt::format("--skip {} s: allowed [0, simulation.duration_s = {}) s", q.skip_s, s.sim.duration_s));
+  }
+  const double fs = 1.0 / s.sim.output_interval_s;
+  if (!(q.at_frequency_hz >= 0.0 && q.at_frequency_hz < 0.5 * fs)) {
+    throw std::invalid_argument(fmt::format("--at-frequency {} Hz: allowed (0, {}) Hz (below the Nyquist frequency of "
+                                            "simulation.output_interval_s = {} s)",
+                                            q.at_frequency_hz, 0.5 * fs, s.sim.output_interval_s));
+  }
+  const double samples = std::floor((s.sim.duration_s - q.skip_s) * fs + 1e-9) + 1.0;
+  const double segments = static_cast<double>(q.segments);
+  if (2.0 * std::floor(samples / (segments + 1.0)) < 8.0) {
+    throw std::invalid_argument(fmt::format("--segments {}: {} samples leave fewer than 8 per segment; allowed at most {}",
+                                            q.segments, samples, std::max(1.0, std::floor(samples / 4.0) - 1.0)));
+  }
+  const FrfSignals sig = record_frf_signals(s, q.skip_s);
+  if (sig.sim.status != SimStatus::ok) {
+    throw FrfRunStopped(fmt::format("the run stopped early: {}; nothing written", io::describe_stop(sig.sim)));
+  }
+  FrfReport report;
+  report.result = estimate_frf(sig, fo);
+  report.options = fo;
+  report.samples = sig.y_m.size();
+  report.fs_hz = sig.fs_hz;
+  const double lo = report.result.lowest_valid_hz, hi = report.result.highest_valid_hz;
+  if (!std::isfinite(lo)) {
+    throw std::invalid_argument(fmt::format("no frequency bin reaches coherence {} (--min-coherence): the run excites "
+                                            "nothing linear enough to estimate; nothing written",
+                                            q.min_coherence));
+  }
+  report.at_frequency_hz = q.at_frequency_hz > 0.0 ? q.at_frequency_hz : std::sqrt(lo * hi);
+  if (report.at_frequency_hz < lo || report.at_frequency_hz > hi) {
+    throw std::invalid_argument(fmt::format("--at-frequency {} Hz: outside the valid band {} - {} Hz (coherence >= "
+                                            "{}); nothing written",
+                                            report.at_frequency_hz, lo, hi, q.min_coherence));
+  }
+  report.closed_loop_at = interpolate(report.result.closed_loop.frf, report.at_frequency_hz);
+  report.plant_at = interpolate(report.result.plant.frf, report.at_frequency_hz);
+  return report;
 }
 
 }  // namespace ehs::freq

@@ -4,6 +4,7 @@
 
 #include <complex>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,27 @@ struct FrfReport {
   std::size_t samples = 0;
   double fs_hz = 0.0;
 };
+
+/// What `ehsctl frf` (and ehsctl.frf()) is asked for.
+struct FrfRequest {
+  std::size_t segments = 8;
+  std::string window = "hann";
+  double at_frequency_hz = 0.0;  ///< 0: the valid band's geometric centre
+  double skip_s = 0.0;           ///< Seconds at the start left out (a transient)
+  double min_coherence = 0.99;
+};
+
+/// The run stopped before its horizon: nothing to estimate from.
+struct FrfRunStopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs the scenario and estimates both responses, as `ehsctl frf` does: std::invalid_argument
+/// (saying what is allowed) for a reference that is not a chirp or a multisine, a request out
+/// of range, too few samples per segment, no bin reaching the coherence, or a frequency outside
+/// the valid band; FrfRunStopped when the run diverges or faults. `source` names the scenario in
+/// messages. Nothing is written.
+[[nodiscard]] FrfReport run_frf(const Scenario& s, const FrfRequest& request, const std::string& source);
 
 /// frf.csv, summary.json and (figures) frf.png/.svg; returns the figure files.
 std::vector<std::string> write_frf_outputs(const std::filesystem::path& dir, const Scenario& s, const FrfReport& r,

@@ -28,3 +28,20 @@ def test_linearize_refusals(ehsctl):
         ehsctl.linearize(at="y=0.02,v=0.1")
     with pytest.raises(ValueError, match="stroke"):
         ehsctl.linearize(at="y=5")
+
+
+def test_frf_is_the_programs(ehsctl, cli, tmp_path):
+    import csv
+
+    r = ehsctl.frf("scenarios/small_chirp.toml", out_dir=tmp_path / "py", figures=False)
+    cli("frf", "scenarios/small_chirp.toml", "--out", tmp_path / "cli", "--no-figures", "-q")
+    assert (tmp_path / "py" / "frf.csv").read_bytes() == (tmp_path / "cli" / "frf.csv").read_bytes()
+    s = json.load(open(tmp_path / "cli" / "summary.json"))
+    assert r["samples"] == 8001 and r["at_frequency_hz"] > 0
+    rows = list(csv.DictReader(open(tmp_path / "cli" / "frf.csv")))
+    assert len(rows) == len(r["plant"]["f_hz"]) - 1 and r["plant"]["f_hz"][0] == 0.0  # the CSV leaves out 0 Hz
+    assert float(rows[0]["f_hz"]) == r["plant"]["f_hz"][1]
+    with pytest.raises(ValueError, match="allowed: chirp, multisine"):
+        ehsctl.frf()  # the paper's sinusoid
+    with pytest.raises(ValueError, match="allowed are hann, rectangular"):
+        ehsctl.frf("scenarios/small_chirp.toml", window="hamming")

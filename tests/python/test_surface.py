@@ -7,7 +7,7 @@ import pathlib
 import pydoc
 
 STUB = pathlib.Path(__file__).resolve().parents[2] / "python" / "ehsctl.pyi"
-FUNCTIONS = ["run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "controllers", "scenario_keys"]
+FUNCTIONS = ["run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "frf", "controllers", "scenario_keys"]
 
 
 def test_help_shows_python_signatures(ehsctl):
