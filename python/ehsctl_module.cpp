@@ -110,6 +110,24 @@ py::module_ import_pandas(const char* what) {
   }
 }
 
+// A path argument (str or os.PathLike) as text.
+std::string path_text(py::handle path) {
+  return py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
+}
+
+// Writes a command's files into `out_dir` as one set (io::OutputDir: staged, then moved in):
+// write(stage) fills the stage. OSError when the directory or a file cannot be written.
+template <class Write>
+void write_staged(const std::string& out_dir, Write&& write) {
+  try {
+    io::OutputDir out{std::filesystem::path(out_dir)};
+    write(out.stage());
+    out.commit();
+  } catch (const std::runtime_error& e) {
+    raise(PyExc_OSError, e.what());
+  }
+}
+
 // Runs `work` on a thread of its own while this (the main) thread, without the GIL, looks
 // for Ctrl-C every 20 ms: Python runs signal handlers on the main thread only, so a batch
 // whose runs are on worker threads would otherwise not see KeyboardInterrupt until it
@@ -397,7 +415,7 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
   std::optional<io::OutputDir> out;
   std::unique_ptr<io::TimeseriesCsvWriter> writer;
   if (!out_dir.is_none()) {
-    const std::string dir = py::str(py::module_::import("os").attr("fspath")(out_dir)).cast<std::string>();
+    const std::string dir = path_text(out_dir);
     if (dir.empty()) raise(PyExc_ValueError, "out_dir must name a directory, got an empty string");
     try {
       out.emplace(std::filesystem::path(dir));
@@ -623,7 +641,7 @@ py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, c
   }
   std::string dir;
   if (!out_dir.is_none()) {
-    dir = py::str(py::module_::import("os").attr("fspath")(out_dir)).cast<std::string>();
+    dir = path_text(out_dir);
     try {
       io::ensure_writable_directory(dir);
     } catch (const std::runtime_error& e) {
@@ -745,14 +763,9 @@ py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::str
     raise(PyExc_ValueError, e.what());
   }
   if (!out_dir.is_none()) {
-    const std::string dir = py::str(py::module_::import("os").attr("fspath")(out_dir)).cast<std::string>();
-    try {
-      io::OutputDir out{std::filesystem::path(dir)};
-      freq::write_linearization_outputs(out.stage(), s, report, figures && io::gnuplot_available());
-      out.commit();
-    } catch (const std::runtime_error& e) {
-      raise(PyExc_OSError, e.what());
-    }
+    write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {
+      freq::write_linearization_outputs(stage, s, report, figures && io::gnuplot_available());
+    });
   }
   py::dict out;
   out["plant"] = model_dict(report.lin.plant);
@@ -803,14 +816,9 @@ py::dict frf(py::handle scenario_obj, py::handle overrides, std::size_t segments
     raise(PyExc_ValueError, e.what());
   }
   if (!out_dir.is_none()) {
-    const std::string dir = py::str(py::module_::import("os").attr("fspath")(out_dir)).cast<std::string>();
-    try {
-      io::OutputDir out{std::filesystem::path(dir)};
-      freq::write_frf_outputs(out.stage(), s, report, figures && io::gnuplot_available());
-      out.commit();
-    } catch (const std::runtime_error& e) {
-      raise(PyExc_OSError, e.what());
-    }
+    write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {
+      freq::write_frf_outputs(stage, s, report, figures && io::gnuplot_available());
+    });
   }
   py::dict out;
   out["closed_loop"] = estimate_dict(report.result.closed_loop);

@@ -69,15 +69,11 @@ int frf(const FrfCommandOptions& o) {
   }
   if (!o.quiet) fmt::print("{}", ehs::freq::frf_text(s, report));
   if (o.out_dir.empty()) return kOk;
-  std::optional<ehs::io::OutputDir> out;
-  try {
-    out.emplace(std::filesystem::path(o.out_dir));
-  } catch (const std::runtime_error& e) {
-    fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
+  if (!write_staged(cmd, o.out_dir, [&](const std::filesystem::path& stage) {
+        ehs::freq::write_frf_outputs(stage, s, report, !o.no_figures);
+      })) {
     return kBadInput;
   }
-  ehs::freq::write_frf_outputs(out->stage(), s, report, !o.no_figures);
-  out->commit();
   if (!o.quiet) fmt::print("wrote {}/frf.csv, summary.json{}\n", o.out_dir, o.no_figures ? "" : " and frf.png/.svg");
   return kOk;
 }

@@ -70,15 +70,11 @@ int linearize(const LinearizeOptions& o) {
   }
   if (!o.quiet) fmt::print("{}", ehs::freq::linearization_text(s, report));
   if (o.out_dir.empty()) return kOk;
-  std::optional<ehs::io::OutputDir> out;
-  try {
-    out.emplace(std::filesystem::path(o.out_dir));
-  } catch (const std::runtime_error& e) {
-    fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
+  if (!write_staged(cmd, o.out_dir, [&](const std::filesystem::path& stage) {
+        ehs::freq::write_linearization_outputs(stage, s, report, !o.no_figures);
+      })) {
     return kBadInput;
   }
-  ehs::freq::write_linearization_outputs(out->stage(), s, report, !o.no_figures);
-  out->commit();
   if (!o.quiet) fmt::print("wrote {}/linearization.json, linearization.mat, bode.csv{}\n", o.out_dir,
              o.no_figures ? "" : " and bode.png/.svg");
   return kOk;

@@ -3,9 +3,12 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 
 #include <fmt/core.h>
 
+#include "ehs/io/output_dir.hpp"
 #include "ehs/io/scenario_file.hpp"
 
 namespace ehsctl {
@@ -78,6 +81,20 @@ std::optional<ehs::Scenario> resolve_scenario(const ScenarioOptions& opts, const
     }
   }
   return std::nullopt;
+}
+
+bool write_staged(const std::string& command, const std::string& out_dir,
+                  const std::function<void(const std::filesystem::path&)>& write) {
+  std::optional<ehs::io::OutputDir> out;
+  try {
+    out.emplace(std::filesystem::path(out_dir));
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "ehsctl {}: {}\n", command, e.what());
+    return false;
+  }
+  write(out->stage());
+  out->commit();
+  return true;
 }
 
 }  // namespace ehsctl

@@ -4,6 +4,8 @@
 /// like the file.
 
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,5 +41,11 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
 
 /// Prints a bad-input message "ehsctl COMMAND: invalid input: TEXT" to stderr.
 void print_bad_input(const std::string& command, const std::string& text);
+
+/// Writes a command's files into `out_dir` as one set (ehs::io::OutputDir: staged, then moved
+/// in): write(stage) fills the stage. false, after printing "ehsctl COMMAND: why", when the
+/// directory cannot be made (the caller exits with kBadInput).
+[[nodiscard]] bool write_staged(const std::string& command, const std::string& out_dir,
+                                const std::function<void(const std::filesystem::path&)>& write);
 
 }  // namespace ehsctl
