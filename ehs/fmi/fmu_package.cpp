@@ -70,6 +70,11 @@ class Archive {
 Scenario scenario_for_fmu(const Scenario& scenario) {
   Scenario s = scenario;
   if (s.reference.type.is<TableTrajectory>()) s.reference = ReferenceSpec{};
+  if (s.load.type == LoadType::csv) {
+    s.load.type = LoadType::constant;
+    s.load.file.clear();
+    s.load.table.reset();
+  }
   return s;
 }
 

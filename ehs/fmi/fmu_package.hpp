@@ -12,7 +12,8 @@ namespace ehs::fmi {
 
 /// The scenario as an FMU carries it: `scenario` itself, except that a table reference
 /// (reference.type = "csv"), which neither FMU reads, is replaced by the default reference so
-/// that the FMU needs no file beside it.
+/// that the FMU needs no file beside it; a table load (load.type = "csv") likewise becomes the
+/// constant plant.load_force_n, to which the plant FMU's F_L input adds.
 [[nodiscard]] Scenario scenario_for_fmu(const Scenario& scenario);
 
 /// Writes `fmu_file` for `kind` and `scenario` with the binary `binary` (ehs_controller.so or

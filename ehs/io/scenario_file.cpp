@@ -308,7 +308,8 @@ bool is_header(std::string_view row) {
   return word != "inf" && word != "infinity" && word != "nan";
 }
 
-// Reads the rows "t, y_d" (s, m) of a reference file into `table`. The rules:
+// Reads the rows "t, VALUE" (s, UNIT) of a table file into `table`: a reference's t, y_d [m]
+// or a load's t, F_L [N]. The rules:
 //  - text: UTF-8 or ASCII, a UTF-8 byte-order mark at the start skipped; no NUL or other
 //    control byte but tabs; lines end in \n or \r\n;
 //  - '#' starts a comment to the end of the line; blank lines are skipped;
@@ -316,7 +317,7 @@ bool is_header(std::string_view row) {
 //  - every other line is a row of exactly two decimal numbers separated by a comma;
 //  - at most kMaxTableRows rows.
 // Returns what is wrong, naming the 1-based line, or "".
-std::string read_table(std::string_view text, TableParams& table) {
+std::string read_table(std::string_view text, TableParams& table, std::string_view value, std::string_view unit) {
   if (text.starts_with("\xEF\xBB\xBF")) {
     text.remove_prefix(3);
   } else if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
@@ -349,13 +350,17 @@ std::string read_table(std::string_view text, TableParams& table) {
     }
     const std::string what = fmt::format("line {}: \"{}\"", line_no, shown(trimmed(line)));
     const std::string semicolon =
-        row.find(';') != std::string_view::npos ? " (it holds a ';': write t and y_d with a '.' and separate them by ',')" : "";
+        row.find(';') != std::string_view::npos
+            ? fmt::format(" (it holds a ';': write t and {} with a '.' and separate them by ',')", value)
+            : std::string();
     const auto comma = row.find(',');
     if (comma == std::string_view::npos) {
-      return fmt::format("{} is not a row of two numbers t [s], y_d [m] separated by a comma{}", what, semicolon);
+      return fmt::format("{} is not a row of two numbers t [s], {} [{}] separated by a comma{}", what, value, unit,
+                         semicolon);
     }
     if (const auto fields = 1 + static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')); fields != 2) {
-      return fmt::format("{} has {} fields; a row is exactly two numbers t [s], y_d [m]{}", what, fields, semicolon);
+      return fmt::format("{} has {} fields; a row is exactly two numbers t [s], {} [{}]{}", what, fields, value, unit,
+                         semicolon);
     }
     double t = 0.0;
     double y = 0.0;
@@ -363,10 +368,10 @@ std::string read_table(std::string_view text, TableParams& table) {
     if (!bad.empty()) bad = "t " + bad;
     if (bad.empty()) {
       bad = parse_field(row.substr(comma + 1), y);
-      if (!bad.empty()) bad = "y_d " + bad;
+      if (!bad.empty()) bad = fmt::format("{} {}", value, bad);
     }
     if (!bad.empty()) {
-      return fmt::format("{} is not a row of two numbers t [s], y_d [m]: {}{}", what, bad, semicolon);
+      return fmt::format("{} is not a row of two numbers t [s], {} [{}]: {}{}", what, value, unit, bad, semicolon);
     }
     if (table.t_s.size() >= kMaxTableRows) return fmt::format("line {}: more than {} rows", line_no, kMaxTableRows);
     table.t_s.push_back(t);
@@ -476,6 +481,7 @@ class Builder {
         !scenario_.reference.params_of<TableTrajectory>().file.empty()) {
       load_reference_table();
     }
+    if (scenario_.load.type == LoadType::csv && !scenario_.load.file.empty()) load_load_table();
     // The [22, 23] s window belongs to the paper's reference (its Table): a scenario that moves
     // another reference, or ends before 23 s, gets no window unless it sets one.
     if (!where_set_.contains("metrics.windows_s")) {
@@ -496,6 +502,7 @@ class Builder {
           continue;
         }
         if (key == "reference.file" && table_failed_) continue;  // reading it already failed, and said why
+        if (key == "load.file" && load_table_failed_) continue;
         const auto it = where_set_.find(key);
         const bool user_set = it != where_set_.end();
         error(user_set ? it->second : std::string(source_), key,
@@ -521,28 +528,62 @@ class Builder {
   // the table, and stores the path as resolved so that to_toml() round-trips. The format is
   // read_table()'s; every problem names the path.
   void load_reference_table() {
-    namespace fs = std::filesystem;
     auto& ref = scenario_.reference.params_of<TableTrajectory>();
-    const auto it = where_set_.find("reference.file");
-    const std::string where = it != where_set_.end() ? it->second : std::string(source_);
-    fs::path path(ref.file);
+    TableParams table;
+    table_failed_ = !read_samples("reference.file", "y_d", "m", ref.file, table);
+    if (table_failed_) return;
+    ref.t_s = std::move(table.t_s);
+    ref.y_m = std::move(table.y_m);
+    ref.lines = std::move(table.lines);
+  }
+
+  // load.type = "csv": reads load.file as the reference's file is read, and builds the load's
+  // table; the samples' problems (order, finiteness) are reported here, under load.file.
+  void load_load_table() {
+    LoadProfile& load = scenario_.load;
+    TableParams table;
+    load_table_failed_ = !read_samples("load.file", "F_L", "N", load.file, table);
+    if (load_table_failed_) return;
+    check::Problems problems;
+    validate_samples(problems, kLoadTableRole, load.file, table.t_s, table.y_m, table.lines);
+    if (!problems.items().empty()) {
+      for (const auto& p : problems.items()) error(where_of("load.file"), "load.file", p.message());
+      load_table_failed_ = true;
+      return;
+    }
+    load.set_table(std::move(table.t_s), std::move(table.y_m), std::move(table.lines));
+  }
+
+  std::string where_of(const std::string& key) const {
+    const auto it = where_set_.find(key);
+    return it != where_set_.end() ? it->second : std::string(source_);
+  }
+
+  // Reads the CSV file `file` of KEY (relative to the scenario's directory; `file` is set to
+  // the resolved path) into `table`. False, with the problem reported, if it cannot.
+  bool read_samples(const std::string& key, std::string_view value, std::string_view unit, std::string& file,
+                    TableParams& table) {
+    namespace fs = std::filesystem;
+    const std::string where = where_of(key);
+    fs::path path(file);
     if (path.is_relative()) path = base_dir_ / path;
     path = path.lexically_normal();
-    ref.file = path.string();
-    table_failed_ = true;  // until the whole file has been read
+    file = path.string();
+    const std::string rows = fmt::format("a CSV file of t, {} rows", value);
     auto fail = [&](std::string_view text) {
-      error(where, "reference.file", fmt::format("reference.file = \"{}\": {}", ref.file, text));
+      error(where, key, fmt::format("{} = \"{}\": {}", key, file, text));
+      return false;
     };
     std::error_code ec;
     const auto status = fs::status(path, ec);
     if (status.type() == fs::file_type::not_found) return fail("cannot read it: no such file");
     if (ec) return fail(fmt::format("cannot read it: {}", ec.message()));
-    if (fs::is_directory(status)) return fail("is a directory, not a CSV file of t, y_d rows");
+    if (fs::is_directory(status)) return fail(fmt::format("is a directory, not {}", rows));
     if (!fs::is_regular_file(status)) {
-      return fail("is not a regular file (a device, a pipe or a socket); give a CSV file of t, y_d rows");
+      return fail(fmt::format("is not a regular file (a device, a pipe or a socket); give {}", rows));
     }
     if (const auto size = fs::file_size(path, ec); !ec && size > kMaxTableBytes) {
-      return fail(fmt::format("is {} bytes; a reference file may be at most {} bytes (64 MiB)", size, kMaxTableBytes));
+      return fail(fmt::format("is {} bytes; a table file may be at most {} bytes (64 MiB)", size, kMaxTableBytes));
     }
     std::ifstream in(path, std::ios::binary);
     if (!in) return fail(fmt::format("cannot read it: {}", std::strerror(errno)));
@@ -551,17 +592,13 @@ class Builder {
     while (in.read(buf, sizeof buf) || in.gcount() > 0) {
       text.append(buf, static_cast<std::size_t>(in.gcount()));
       if (text.size() > kMaxTableBytes) {
-        return fail(fmt::format("holds more than {} bytes; a reference file may be at most that (64 MiB)",
+        return fail(fmt::format("holds more than {} bytes; a table file may be at most that (64 MiB)",
                                 kMaxTableBytes));
       }
     }
     if (in.bad()) return fail(fmt::format("cannot read it: {}", std::strerror(errno)));
-    TableParams table;
-    if (const std::string problem = read_table(text, table); !problem.empty()) return fail(problem);
-    ref.t_s = std::move(table.t_s);
-    ref.y_m = std::move(table.y_m);
-    ref.lines = std::move(table.lines);
-    table_failed_ = false;
+    if (const std::string problem = read_table(text, table, value, unit); !problem.empty()) return fail(problem);
+    return true;
   }
 
   // (line, column) of a "file:line:column" location; file-level problems (no position) come
@@ -694,6 +731,7 @@ class Builder {
   std::string source_;
   std::filesystem::path base_dir_;
   bool table_failed_ = false;
+  bool load_table_failed_ = false;
   Scenario scenario_;
   std::map<std::string, std::string> where_set_;
   std::map<std::string, long> override_order_;

@@ -221,9 +221,9 @@ std::vector<FieldSpec> make_fields() {
   // ---- [load]: F_L(t) on top of plant.load_force_n
   f.push_back(enum_choice("load", "type",
                           "External load F_L(t) = plant.load_force_n + \"constant\": 0, \"step\": step_n from "
-                          "step_time_s on, \"sinusoid\": amplitude_n·sin(2π frequency_hz t). The controllers "
-                          "do not know it.",
-                          {"constant", "step", "sinusoid"}, [](Scenario& s) -> LoadType& { return s.load.type; },
+                          "step_time_s on, \"sinusoid\": amplitude_n·sin(2π frequency_hz t), \"csv\": the samples "
+                          "of load.file, interpolated. The controllers do not know it.",
+                          {"constant", "step", "sinusoid", "csv"}, [](Scenario& s) -> LoadType& { return s.load.type; },
                           parse_load_type));
   f.push_back(number("load", "step_n", "N", "finite", "Load step ΔF (load.type = \"step\").",
                      [](Scenario& s) -> double& { return s.load.step_n; }));
@@ -233,6 +233,21 @@ std::vector<FieldSpec> make_fields() {
                      [](Scenario& s) -> double& { return s.load.amplitude_n; }));
   f.push_back(number("load", "frequency_hz", "Hz", ">= 0", "Frequency of the sinusoidal load.",
                      [](Scenario& s) -> double& { return s.load.frequency_hz; }));
+  {
+    FieldSpec file = field("load", "file", ValueKind::text, "-", "a CSV file of t [s], F_L [N] rows (csv)",
+                           "csv: the load's samples ΔF(t), added to plant.load_force_n, relative to the scenario "
+                           "file; read as reference.file is (docs/scenarios.md, CSV references), and they must "
+                           "cover [0, simulation.duration_s].");
+    file.get = [](const Scenario& s) -> FieldValue { return s.load.file; };
+    file.set = [](Scenario& s, const FieldValue& v) { s.load.file = std::get<std::string>(v); };
+    f.push_back(std::move(file));
+  }
+  f.push_back(enum_choice("load", "interpolation",
+                          "csv: ΔF between the samples, as reference.interpolation: \"pchip\" (monotone, never "
+                          "past the samples), \"cubic\" (natural spline) or \"linear\".",
+                          {"pchip", "cubic", "linear"},
+                          [](Scenario& s) -> TableInterpolation& { return s.load.interpolation; },
+                          parse_table_interpolation));
   // ---- [controller], [pid], ...: the registry's controllers and their configurations
   {
     std::vector<std::string_view> names;

@@ -475,7 +475,7 @@ TEST(CsvReference, WhatIsNotATextFileIsRefusedNamingThePath) {
     std::ofstream(dir.path() / "huge.csv");
   }
   std::filesystem::resize_file(dir.path() / "huge.csv", (64u << 20) + 1);
-  EXPECT_TRUE(has(problem("huge.csv"), "huge.csv\": is 67108865 bytes; a reference file may be at most"));
+  EXPECT_TRUE(has(problem("huge.csv"), "huge.csv\": is 67108865 bytes; a table file may be at most"));
   // Binary content: a NUL byte, a control byte, a bare carriage return; the line is named.
   EXPECT_TRUE(has(csv_problem(std::string("0,0.01\n3,0.02\0\n", 15)), "line 2: holds a NUL byte"));
   EXPECT_TRUE(has(csv_problem("0,0.01\n# \x1b[1m\n3,0.02\n"), "line 2: holds the control byte 0x1B"));
@@ -565,6 +565,81 @@ TEST(CsvReference, AMillionRowsAtMost) {
   rows.reserve(4'000'004);
   for (int i = 0; i <= 1'000'000; ++i) rows += "0,0\n";
   EXPECT_TRUE(has(csv_problem(rows), "line 1000001: more than 1000000 rows"));
+}
+
+}  // namespace
+}  // namespace ehs::io
+
+namespace ehs::io {
+namespace {
+
+// load.type = "csv": load.file is read as reference.file is, relative to the scenario, and its
+// problems name load.file and F_L.
+std::vector<Diagnostic> load_table_scenario(const std::string& csv, Scenario* out = nullptr,
+                                            const std::string& more = "", const testing::TempDir* keep = nullptr) {
+  testing::TempDir own;
+  const testing::TempDir& dir = keep != nullptr ? *keep : own;
+  write(dir.path() / "force.csv", csv);
+  write(dir.path() / "s.toml", "[load]\ntype = \"csv\"\nfile = \"force.csv\"\n" + more +
+                                   "[simulation]\nduration_s = 3.0\n[metrics]\nwindows_s = []\n");
+  try {
+    const Scenario s = load_scenario(dir.path() / "s.toml");
+    if (out != nullptr) *out = s;
+  } catch (const ScenarioError& e) {
+    return e.diagnostics();
+  }
+  return {};
+}
+
+TEST(CsvLoad, IsReadRelativeToTheFileInterpolatedAndRoundTrips) {
+  const testing::TempDir dir;  // kept: the round trip reads the file again
+  Scenario s;
+  ASSERT_TRUE(load_table_scenario("t,F_L\n0,0\n1,100\n3,-100\n", &s, "interpolation = \"linear\"\n", &dir).empty());
+  ASSERT_EQ(s.load.type, LoadType::csv);
+  ASSERT_TRUE(s.load.table);
+  EXPECT_NE(s.load.file.find("force.csv"), std::string::npos);
+  EXPECT_DOUBLE_EQ(s.load.force_n(0.5, 0.0), 50.0);  // halfway from 0 to 100 N
+  EXPECT_DOUBLE_EQ(s.load.force_n(2.0, 5.0), 5.0);   // 5 + halfway from 100 to −100 N
+  // The TOML names the file (resolved) and the interpolation; read back, it is the same load.
+  const std::string toml = to_toml(s);
+  EXPECT_NE(toml.find("interpolation = \"linear\""), std::string::npos);
+  const Scenario again = parse_scenario(toml, "round trip");
+  ASSERT_TRUE(again.load.table);
+  EXPECT_EQ(again.load.table->curve.times(), s.load.table->curve.times());
+  EXPECT_EQ(again.load.table->curve.values(), s.load.table->curve.values());
+  EXPECT_EQ(again.load.table->lines, (std::vector<std::size_t>{2, 3, 4}));
+  EXPECT_EQ(again.load.force_n(0.25, 0.0), 25.0);
+}
+
+TEST(CsvLoad, BadTablesNameLoadFileAndTheLine) {
+  const auto one = [](const std::string& csv, const std::string& more = "") {
+    const auto d = load_table_scenario(csv, nullptr, more);
+    EXPECT_EQ(d.size(), 1u) << csv;
+    if (d.empty()) return std::string();
+    EXPECT_EQ(d[0].key, "load.file") << d[0].message();
+    EXPECT_NE(d[0].text.find("force.csv\""), std::string::npos) << d[0].text;
+    return d[0].text;
+  };
+  const std::string order = one("t,F_L\n0,1\n2,1\n1,1\n3,1\n");
+  EXPECT_TRUE(has(order, "line 4: t = 1 is not after the previous row's t = 2 (line 3)")) << order;
+  const std::string word = one("0,1\n3,1 N\n");
+  EXPECT_TRUE(has(word, "line 2: \"3,1 N\" is not a row of two numbers t [s], F_L [N]")) << word;
+  const std::string short_table = one("0,1\n2,1\n");
+  EXPECT_TRUE(has(short_table, "covers [0, 2] s but simulation.duration_s = 3")) << short_table;
+  const std::string late = one("0.5,1\n3,1\n");
+  EXPECT_TRUE(has(late, "the table starts at t = 0.5 s, but F_L must be defined from t = 0")) << late;
+  // No file at all: the key is named.
+  const auto d = [] {
+    try {
+      (void)parse_scenario("[load]\ntype = \"csv\"\n", "s.toml");
+    } catch (const ScenarioError& e) {
+      return e.diagnostics();
+    }
+    return std::vector<Diagnostic>{};
+  }();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].key, "load.file");
+  EXPECT_TRUE(has(d[0].text, "load.type = \"csv\" needs the CSV file of t, F_L")) << d[0].text;
 }
 
 }  // namespace

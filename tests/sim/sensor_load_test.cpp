@@ -1,5 +1,8 @@
 // Sensor realism (sampled mode) and the load profile F_L(t).
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -65,10 +68,10 @@ TEST(Sensor, RejectsBadSettings) {
 }
 
 TEST(LoadProfile, ForceByHand) {
-  LoadProfile step{LoadType::step, 150.0, 2.0, 0.0, 0.0};
+  LoadProfile step{.type = LoadType::step, .step_n = 150.0, .step_time_s = 2.0};
   EXPECT_EQ(step.force_n(1.999, 10.0), 10.0);
   EXPECT_EQ(step.force_n(2.0, 10.0), 160.0);
-  LoadProfile sine{LoadType::sinusoid, 0.0, 0.0, 50.0, 0.5};
+  LoadProfile sine{.type = LoadType::sinusoid, .amplitude_n = 50.0, .frequency_hz = 0.5};
   EXPECT_NEAR(sine.force_n(0.5, 0.0), 50.0, 1e-12);  // sin(2π·0.5·0.5) = sin(π/2)
   // eq. (1): m ÿ = −b ẏ − k y + A_p p_L − F_L, at rest with p_L = 0: ÿ = −F_L/m
   ActuatorParams p;
@@ -78,6 +81,48 @@ TEST(LoadProfile, ForceByHand) {
   EXPECT_NEAR(d.dv_m_s2, -150.0 / p.mass_kg, 1e-12);
   plant.derivatives(1.0, State{}, 0.0, d);
   EXPECT_EQ(d.dv_m_s2, 0.0);
+}
+
+// A table load: F₀ + ΔF(t), ΔF interpolated between the samples as a csv reference's y_d.
+TEST(LoadProfile, TableByHand) {
+  LoadProfile load;
+  load.interpolation = TableInterpolation::linear;
+  const std::vector<double> t_s = {0.0, 1.0, 3.0};
+  const std::vector<double> force_n = {0.0, 100.0, -100.0};  // ΔF
+  load.set_table(t_s, force_n);
+  EXPECT_EQ(load.type, LoadType::csv);
+  EXPECT_DOUBLE_EQ(load.force_n(0.5, 10.0), 60.0);   // 10 + 100·0.5
+  EXPECT_DOUBLE_EQ(load.force_n(2.0, 10.0), 10.0);   // 10 + (100 − 200·0.5)
+  EXPECT_DOUBLE_EQ(load.force_n(5.0, 10.0), -90.0);  // held at the last sample
+  // eq. (1) at rest with p_L = 0: ÿ = −F_L/m, F_L = ΔF(0.5 s) = 50 N
+  ActuatorParams p;
+  const Actuator plant(p, load);
+  StateDerivative d;
+  plant.derivatives(0.5, State{}, 0.0, d);
+  EXPECT_NEAR(d.dv_m_s2, -50.0 / p.mass_kg, 1e-12);
+  // pchip through the same samples: ΔF(0.5) stays within [0, 100] and differs from linear
+  load.interpolation = TableInterpolation::pchip;
+  check::Problems stale;
+  load.validate(stale);  // the interpolant was built as linear
+  ASSERT_EQ(stale.items().size(), 1u);
+  EXPECT_EQ(stale.items()[0].field, "load.interpolation");
+  load.set_table(t_s, force_n);
+  EXPECT_GT(load.force_n(0.5, 0.0), 0.0);
+  EXPECT_LT(load.force_n(0.5, 0.0), 100.0);
+  EXPECT_NE(load.force_n(0.5, 0.0), 50.0);
+  // bad samples are refused under load.file
+  try {
+    load.set_table({0.0, 0.0, 3.0}, force_n);
+    ADD_FAILURE() << "times that do not increase were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("load.file"), std::string::npos) << e.what();
+  }
+  LoadProfile none{.type = LoadType::csv};
+  check::Problems missing;
+  none.validate(missing);
+  ASSERT_EQ(missing.items().size(), 1u);
+  EXPECT_NE(missing.items()[0].message().find("needs the CSV file of t, F_L"), std::string::npos)
+      << missing.items()[0].message();
 }
 
 // A noisy, quantised, delayed sensor changes the run, deterministically, and the controller

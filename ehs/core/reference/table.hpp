@@ -1,42 +1,24 @@
 #pragma once
 /// \file A reference given as samples (t_k, y_k), read from a CSV file by ehs::io, and
-/// interpolated in one of three ways (TableInterpolation, `reference.interpolation`):
-///  - pchip (the default): monotone piecewise cubic Hermite interpolation (Fritsch and
-///    Carlson, SIAM J. Numer. Anal. 17(2), 1980) with the slopes of Fritsch and Butland
-///    (SIAM J. Sci. Stat. Comput. 5(2), 1984), as MATLAB's pchip and SciPy's
-///    PchipInterpolator compute them: at an interior sample the weighted harmonic mean of the
-///    two neighbouring secant slopes δ, or 0 where they differ in sign or one is 0; at each end
-///    the three-point one-sided formula, set to 0 where its sign is not that of δ, and to 3δ
-///    where δ changes sign and it is larger. It never overshoots: between two samples y_d stays
-///    between them, so a monotone stretch of samples gives a monotone y_d. y_d and ẏ_d are
-///    continuous, ÿ_d is not: a sample's ÿ_d and y_d⁽³⁾ are those of the cubic of its interval
-///    (piecewise; ÿ_d steps at the samples, so y_d⁽³⁾ is bounded only between them).
-///  - cubic: the natural cubic spline (de Boor, "A Practical Guide to Splines", ch. IV):
-///    y_d, ẏ_d and ÿ_d are continuous, y_d⁽³⁾ is constant on each interval (it steps at the
-///    samples, and stays bounded, as Section III asks). It overshoots: samples of a 20 → 30 mm
-///    move (0, 20), (1, 20), (2, 30), (3, 30) mm give y_d up to 31.3 mm and down to 18.7 mm.
-///  - linear: straight lines between the samples; ẏ_d is the slope (it steps at the samples),
-///    ÿ_d = y_d⁽³⁾ = 0.
-/// At t₀ and at the last sample y_d and its derivatives are those of the end pieces; before
-/// t₀ and after the last sample y_d holds the end value with zero derivatives. A scenario
-/// refuses a table that does not cover its horizon (validate_horizon), so the hold is only
-/// ever sampled outside the run.
+/// interpolated as `reference.interpolation` says: pchip (the default, monotone, never past
+/// the samples; ẏ_d continuous, ÿ_d stepping at the samples), cubic (the natural spline: ÿ_d
+/// continuous, but samples of a 20 → 30 mm move (0, 20), (1, 20), (2, 30), (3, 30) mm give y_d
+/// up to 31.3 mm and down to 18.7 mm) or linear (ẏ_d the slope, ÿ_d = y_d⁽³⁾ = 0); the
+/// interpolants, their sources and their ends are math/sampled_curve.hpp's. Before t₀ and
+/// after the last sample y_d holds the end value with zero derivatives. A scenario refuses a
+/// table that does not cover its horizon (validate_horizon), so the hold is only ever sampled
+/// outside the run.
 
 #include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "ehs/core/math/sampled_curve.hpp"
 #include "ehs/core/reference/trajectory.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
-
-enum class TableInterpolation { pchip, cubic, linear };
-
-[[nodiscard]] std::string_view to_string(TableInterpolation interpolation) noexcept;
-/// The inverse of to_string(); throws std::invalid_argument listing the names.
-[[nodiscard]] TableInterpolation parse_table_interpolation(std::string_view name);
 
 struct TableParams {
   /// The CSV file as the scenario gives it (ehs::io resolves it and reads the samples);
@@ -48,6 +30,8 @@ struct TableParams {
   /// The 1-based line of each sample in the file it was read from, for messages; empty (or
   /// not one per sample): the messages count rows instead.
   std::vector<std::size_t> lines;
+  /// Not a key: whose samples these are, for the messages.
+  TableRole role{};
 
   /// The scenario keys, parameters.hpp. The samples are not keys: ehs::io reads them from `file`.
   template <class V>
@@ -66,7 +50,8 @@ struct TableParams {
              {"pchip", "cubic", "linear"}, &P::interpolation, parse_table_interpolation);
   }
 
-  /// Problems are reported as `reference.file = "FILE": line 7: ...` (with `file`).
+  /// Problems are reported as `reference.file = "FILE": line 7: ...` (with `file`; role.key
+  /// in place of reference.file).
   void validate(check::Problems& problems) const;
   void validate() const;
   /// A valid table must also cover the horizon [0, duration_s]: its first time ≤ 0 and its
@@ -82,14 +67,15 @@ class TableTrajectory {
   using Params = TableParams;
 
   explicit TableTrajectory(const TableParams& params);
-  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept;
+  [[nodiscard]] ReferenceSample sample(double t_s) const noexcept {
+    const CurvePoint c = curve_.sample(t_s);
+    return {c.value, c.d1, c.d2, c.d3};
+  }
   /// None: a table has no cycle of its own (0).
   [[nodiscard]] double cycle_s() const noexcept { return 0.0; }
 
  private:
-  TableParams p_;
-  std::vector<double> m_;  // cubic: the second derivatives at the samples (natural: 0 at both ends)
-  std::vector<double> d_;  // pchip: the first derivatives at the samples
+  SampledCurve curve_;
 };
 
 }  // namespace ehs

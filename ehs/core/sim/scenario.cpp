@@ -62,6 +62,7 @@ void Scenario::validate(check::Problems& problems) const {
     problems.add_text("sensor", "noise, quantisation or delay",
                       "needs simulation.mode = \"sampled\": continuous mode has no sampling instants");
   }
+  if (std::isfinite(sim.duration_s) && sim.duration_s > 0.0) load.validate_horizon(problems, sim.duration_s);
   const std::size_t before = problems.items().size();
   reference.validate(problems);
   const bool horizon_ok = std::isfinite(sim.duration_s) && sim.duration_s > 0.0;
