@@ -6,9 +6,10 @@
 enable_language(C)
 
 # Everything of the core but the scenario runner (ehs/core/sim/run.cpp: every loop for every
-# plant and controller, which the C API and the FMUs do not call).
+# plant and controller, which the C API and the FMUs do not call) and what runs scenarios
+# through it (sim/theorem_run.cpp, for `ehsctl bounds`).
 set(EHS_EMBED_CORE_SOURCES ${EHS_CORE_SOURCES})
-list(FILTER EHS_EMBED_CORE_SOURCES EXCLUDE REGEX "/ehs/core/sim/run\\.cpp$")
+list(FILTER EHS_EMBED_CORE_SOURCES EXCLUDE REGEX "/ehs/core/sim/(run|theorem_run)\\.cpp$")
 set(EHS_EMBED_SOURCES
   ${EHS_EMBED_CORE_SOURCES}
   ${CMAKE_CURRENT_SOURCE_DIR}/ehs/io/scenario_file.cpp

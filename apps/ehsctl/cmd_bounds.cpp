@@ -12,9 +12,7 @@
 
 #include "commands.hpp"
 #include "scenario_options.hpp"
-#include "ehs/core/analysis/lumped_uncertainty.hpp"
-#include "ehs/core/analysis/stability.hpp"
-#include "ehs/core/sim/run.hpp"
+#include "ehs/core/sim/theorem_run.hpp"
 #include "ehs/io/summary.hpp"
 
 namespace ehsctl {
@@ -27,32 +25,6 @@ struct BoundsOptions {
   std::string kappa_z = "5e-5";
   bool printed_w_tilde = false;
   bool no_run = false;
-};
-
-// Along a run, at every integration step: sup |e| (whole run and second half), sup |f_r|,
-// sup |f_z| and the time |f_r| > ρ_r.
-struct TermsSink {
-  const ehs::Actuator& plant;
-  const ehs::RobustNnBackstepping& ctrl;
-  double half_time_s;
-  double sup_e = 0.0, sup_e_tail = 0.0, sup_f_r = 0.0, sup_f_z = 0.0, sup_f_z_printed = 0.0;
-  double t_f_r = 0.0, t_f_z = 0.0;
-  std::size_t steps = 0, over_rho_r = 0, over_rho_z = 0;
-
-  void operator()(const ehs::Sample& s) {
-    const ehs::ErrorSystemPoint pt{s.x, s.ref, s.signals.u_m};
-    const double e = std::abs(s.ref.y_m - s.x.y_m);
-    const double f_r = std::abs(ehs::lumped_f_r(plant.params(), ctrl.config(), pt));
-    const double f_z = std::abs(ehs::lumped_f_z(plant, ctrl, pt));
-    sup_e = std::max(sup_e, e);
-    if (s.t_s >= half_time_s) sup_e_tail = std::max(sup_e_tail, e);
-    if (f_r > sup_f_r) std::tie(sup_f_r, t_f_r) = std::pair(f_r, s.t_s);
-    if (f_z > sup_f_z) std::tie(sup_f_z, t_f_z) = std::pair(f_z, s.t_s);
-    sup_f_z_printed = std::max(sup_f_z_printed, std::abs(ehs::lumped_f_z_as_printed(plant, ctrl, pt)));
-    ++steps;
-    if (f_r > ctrl.config().rho_r) ++over_rho_r;
-    if (f_z > ctrl.config().rho_z) ++over_rho_z;
-  }
 };
 
 std::string flag_names(std::string text) {
@@ -83,17 +55,7 @@ int bounds(BoundsOptions o) {
   }
   ehs::TheoremNumbers n;
   try {
-    n = ehs::theorem1_numbers(s.config<ehs::RobustNnConfig>(), s.plant, o.bounds);
-    if (kappa_max) {
-      if (!(n.kappa_z_max > 0.0)) {
-        print_bad_input("bounds", fmt::format("--kappa-z max: k_z = {} leaves no positive kappa_z "
-                                              "(k_z - k_n eps_bar^2 - k_n k_w^2 w_bar^4/16 = {:.4g})",
-                                              s.config<ehs::RobustNnConfig>().k_z, n.kappa_z_max));
-        return kBadInput;
-      }
-      o.bounds.kappa_z = n.kappa_z_max;
-      n = ehs::theorem1_numbers(s.config<ehs::RobustNnConfig>(), s.plant, o.bounds);
-    }
+    n = ehs::theorem1_numbers_for(s, o.bounds, kappa_max);
   } catch (const std::invalid_argument& e) {
     print_bad_input("bounds", flag_names(e.what()));
     return kBadInput;
@@ -129,56 +91,38 @@ int bounds(BoundsOptions o) {
                                                             : " (controller.weight_bound < w_bar)"));
   if (o.no_run) return kOk;
 
-  // The run: every integration step goes to the sink.
-  ehs::Scenario r = s;
-  r.sim.output_interval_s = r.sim.dt_s;
-  const ehs::Actuator plant(r.plant);
-  const ehs::RobustNnBackstepping ctrl(r.config<ehs::RobustNnConfig>(), r.nominal());
-  TermsSink sink{plant, ctrl, 0.5 * r.sim.duration_s};
-  const auto out = ehs::run_scenario(r, sink);
-  const double T = out.sim.t_end_s;
-  // V(0) with the worst weight error the assumptions allow, |w_tilde(0)| <= w_bar + |w_hat(0)|.
-  const auto& x0 = r.sim.initial_state;
-  // e(0) and r(0) from the scenario's own reference, whatever its kind (eqs. 11-12).
-  const ehs::ReferenceSample yd0 = ehs::Reference(r.reference).sample(0.0);
-  const double e0 = yd0.y_m - x0.y_m;
-  const double r0 = yd0.dy_m_s - x0.v_m_s + c.k_e * e0;
-  const double z0 = x0.p_L_pa - ctrl.virtual_pressure(r0);
-  const double v0 = ehs::lyapunov_value(c, r.plant, e0, r0, z0, b.w_bar + std::abs(c.w_hat_initial));
-  const double v_T = ehs::lyapunov_bound_at(n, v0, T);
-  const double e_T_bound = std::sqrt(2.0 * v_T);
-
-  fmt::print("\nthe simulated run ({}, {} mode, {} s{}):\n", r.name, ehs::to_string(r.sim.mode), T,
-             out.sim.status == ehs::SimStatus::ok ? "" : ", DIVERGED");
-  fmt::print("  sup |e| = {:.4f} mm over the run, {:.4f} mm over its second half\n", sink.sup_e * 1e3,
-             sink.sup_e_tail * 1e3);
+  // The run: every integration step is seen.
+  const ehs::TheoremRun run = ehs::run_against_theorem1(s, n, b);
+  const double T = run.sim.t_end_s;
+  fmt::print("\nthe simulated run ({}, {} mode, {} s{}):\n", s.name, ehs::to_string(s.sim.mode), T,
+             run.finished() ? "" : ", DIVERGED");
+  fmt::print("  sup |e| = {:.4f} mm over the run, {:.4f} mm over its second half\n", run.sup_abs_error_m * 1e3,
+             run.sup_abs_error_tail_m * 1e3);
   // A run that stopped early says nothing about a bound on the whole horizon.
-  const bool finished = out.sim.status == ehs::SimStatus::ok;
+  const bool finished = run.finished();
   const auto verdict = [finished](bool respects) {
     return !finished ? "stopped early, so it cannot be held against" : respects ? "respects" : "does NOT respect";
   };
   fmt::print("  ultimate bound {:.4g} m: the run {} it (sup |e| over the second half <= bound)\n",
-             n.e_ultimate_bound_m, verdict(ehs::respects_bound(sink.sup_e_tail, n.e_ultimate_bound_m)));
-  fmt::print("  (48) at t = {} s from V(0) = {:.6g}: |e| <= sqrt(2 V) = {:.4g} m; the run {} it\n", T, v0,
-             e_T_bound, verdict(ehs::respects_bound(sink.sup_e_tail, e_T_bound)));
+             n.e_ultimate_bound_m, verdict(run.respects_ultimate(n)));
+  fmt::print("  (48) at t = {} s from V(0) = {:.6g}: |e| <= sqrt(2 V) = {:.4g} m; the run {} it\n", T, run.v0,
+             run.e_bound_at_end_m, verdict(run.respects_bound_at_end()));
   if (!finished) {
-    fmt::print(stderr, "ehsctl bounds: the run stopped early: {}\n", ehs::io::describe_stop(out.sim));
+    fmt::print(stderr, "ehsctl bounds: the run stopped early: {}\n", ehs::io::describe_stop(run.sim));
   }
   fmt::print("  the bound is {:.3g} times the measured error: true, and far too loose to say anything at the mm scale\n",
-             n.e_ultimate_bound_m / std::max(sink.sup_e_tail, 1e-300));
+             n.e_ultimate_bound_m / std::max(run.sup_abs_error_tail_m, 1e-300));
   fmt::print("\nthe assumed bounds along the run (every integration step):\n");
   fmt::print("  sup |f_r| = {:.6g} Pa (at t = {:.4g} s) against rho_r = {} Pa: (15) {} ({:.1f} % of the time above, "
              "peak {:.3g} x rho_r)\n",
-             sink.sup_f_r, sink.t_f_r, c.rho_r, sink.sup_f_r <= c.rho_r ? "holds" : "FAILS",
-             100.0 * static_cast<double>(sink.over_rho_r) / static_cast<double>(std::max<std::size_t>(sink.steps, 1)),
-             sink.sup_f_r / c.rho_r);
+             run.sup_f_r_pa, run.t_sup_f_r_s, c.rho_r, run.sup_f_r_pa <= c.rho_r ? "holds" : "FAILS",
+             100.0 * run.f_r_over_rho_fraction, run.sup_f_r_pa / c.rho_r);
   fmt::print("  sup |f_z| = {:.6g} m.sqrt(Pa) (at t = {:.4g} s) against rho_z = {}: (22) {} ({:.1f} % of the time "
              "above, peak {:.3g} x rho_z)\n",
-             sink.sup_f_z, sink.t_f_z, c.rho_z, sink.sup_f_z <= c.rho_z ? "holds" : "FAILS",
-             100.0 * static_cast<double>(sink.over_rho_z) / static_cast<double>(std::max<std::size_t>(sink.steps, 1)),
-             sink.sup_f_z / c.rho_z);
-  fmt::print("  (f_z of (21) as printed, which drops the robust part of p_Ld: sup = {:.6g})\n", sink.sup_f_z_printed);
-  return out.sim.status == ehs::SimStatus::ok ? kOk : kDiverged;
+             run.sup_f_z, run.t_sup_f_z_s, c.rho_z, run.sup_f_z <= c.rho_z ? "holds" : "FAILS",
+             100.0 * run.f_z_over_rho_fraction, run.sup_f_z / c.rho_z);
+  fmt::print("  (f_z of (21) as printed, which drops the robust part of p_Ld: sup = {:.6g})\n", run.sup_f_z_as_printed);
+  return finished ? kOk : kDiverged;
 }
 
 }  // namespace
