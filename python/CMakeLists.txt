@@ -11,7 +11,7 @@ if(NOT TARGET ehs::io)
 endif()
 
 # The module is a shared object, so the static libraries linked into it must be PIC.
-set_target_properties(ehs_core ehs_io ehs_tune ehs_freq PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(ehs_core ehs_io ehs_tune ehs_freq ehs_fit ehs_fmi PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 pybind11_add_module(ehsctl_python MODULE NO_EXTRAS  # no LTO: the work is in ehs::core
   ehsctl_module.cpp
@@ -21,7 +21,11 @@ pybind11_add_module(ehsctl_python MODULE NO_EXTRAS  # no LTO: the work is in ehs
 set_target_properties(ehsctl_python PROPERTIES
   OUTPUT_NAME ehsctl
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(ehsctl_python PRIVATE ehs::tune ehs::freq ehs::io ehs::core)
+target_link_libraries(ehsctl_python PRIVATE ehs::tune ehs::freq ehs::fit ehs::fmi ehs::io ehs::core)
+# ehsctl.fmu() packs these binaries (beside the module in a wheel, lib/ehsctl/fmu in the tree).
+if(TARGET ehs_fmu_controller)
+  add_dependencies(ehsctl_python ehs_fmu_controller ehs_fmu_plant ehs_fmu_reference)
+endif()
 target_compile_definitions(ehsctl_python PRIVATE EHS_VERSION="${PROJECT_VERSION}")
 ehs_set_warnings(ehsctl_python)
 

@@ -140,11 +140,20 @@ class CMakeBuildExt(_build_ext):
     """build_ext that takes the module from CMake, and adds the stub when there is one."""
 
     def build_extension(self, ext):
-        _, module = cmake_build(_CONFIG_SETTINGS)
+        build_dir, module = cmake_build(_CONFIG_SETTINGS)
         dest = self.get_ext_fullpath(ext.name)
         os.makedirs(os.path.dirname(dest), exist_ok=True)
         shutil.copyfile(module, dest)
         shutil.copymode(module, dest)
+        # The FMU binaries, beside the module, where ehsctl.fmu() looks for them.
+        fmu_dest = os.path.join(os.path.dirname(dest), "ehsctl_fmu")
+        shutil.rmtree(fmu_dest, ignore_errors=True)
+        fmu_src = os.path.join(build_dir, "lib", "ehsctl", "fmu")
+        if os.path.isdir(fmu_src):
+            os.makedirs(fmu_dest)
+            for name in sorted(os.listdir(fmu_src)):
+                if name.endswith(".so"):
+                    shutil.copyfile(os.path.join(fmu_src, name), os.path.join(fmu_dest, name))
         if not self.inplace:
             # build_lib outlives a build: what an earlier one copied goes first.
             stubs_pkg = os.path.join(self.build_lib, "ehsctl-stubs")

@@ -29,11 +29,17 @@
 #include <pybind11/stl.h>
 
 #include "column_sink.hpp"
+#include "ehs/core/sim/theorem_run.hpp"
 #include "ehs/core/control/external_controller.hpp"
 #include "ehs/core/control/registry.hpp"
 #include "ehs/core/reference/table.hpp"
 #include "ehs/core/sim/operating_point.hpp"
 #include "ehs/core/sim/run.hpp"
+#include "ehs/fit/identify.hpp"
+#include "ehs/fit/identify_report.hpp"
+#include "ehs/fit/measured_log.hpp"
+#include "ehs/fmi/fmu_model.hpp"
+#include "ehs/fmi/fmu_package.hpp"
 #include "ehs/freq/report.hpp"
 #include "ehs/freq/state_space.hpp"
 #include "ehs/io/atomic_file.hpp"
@@ -362,37 +368,66 @@ class PythonController final : public ExternalController {
   py::object f_;
 };
 
-// reference=(t, y_d): two 1-D arrays (numpy, lists) of the same length, as samples of a
-// "csv" reference, with the scenario's reference.interpolation between them; checked as the
-// CSV file's samples are (increasing times, finite values, covering the horizon).
-Scenario with_reference_arrays(Scenario s, py::handle reference) {
-  if (!py::isinstance<py::tuple>(reference) && !py::isinstance<py::list>(reference)) {
-    raise(PyExc_TypeError, "reference must be a pair (t, y_d) of arrays, t [s] and y_d [m]");
-  }
-  const py::sequence pair = py::reinterpret_borrow<py::sequence>(reference);
-  if (py::len(pair) != 2) raise(PyExc_TypeError, "reference must be a pair (t, y_d) of arrays, t [s] and y_d [m]");
+// A pair (t, values) of 1-D arrays (numpy, lists) of the same length, for `what`: "reference"
+// (t, y_d) or "load" (t, F_L).
+TableParams table_arrays(py::handle pair_obj, const char* what, const char* value, const char* unit) {
+  const std::string usage = std::string(what) + " must be a pair (t, " + value + ") of arrays, t [s] and " + value + " [" +
+                            unit + "]";
+  if (!py::isinstance<py::tuple>(pair_obj) && !py::isinstance<py::list>(pair_obj)) raise(PyExc_TypeError, usage);
+  const py::sequence pair = py::reinterpret_borrow<py::sequence>(pair_obj);
+  if (py::len(pair) != 2) raise(PyExc_TypeError, usage);
   const py::module_ np = py::module_::import("numpy");
   const auto as_vector = [&](py::handle a, const char* name) {
     const py::array_t<double, py::array::c_style | py::array::forcecast> arr =
         np.attr("asarray")(a, "dtype"_a = "float64");
-    if (arr.ndim() != 1) raise(PyExc_ValueError, std::string("reference: ") + name + " must be one-dimensional");
+    if (arr.ndim() != 1) raise(PyExc_ValueError, std::string(what) + ": " + name + " must be one-dimensional");
     return std::vector<double>(arr.data(), arr.data() + arr.size());
   };
-  auto& table = s.reference.params_of<TableTrajectory>();
-  const TableInterpolation interpolation = table.interpolation;
-  table = TableParams{};
+  TableParams table;
   table.t_s = as_vector(pair[0], "t");
-  table.y_m = as_vector(pair[1], "y_d");
-  table.interpolation = interpolation;
-  s.reference.type = ReferenceType::of<TableTrajectory>();
+  table.y_m = as_vector(pair[1], value);
+  return table;
+}
+
+// Raises ScenarioError with the scenario's problems, each located at `where`.
+void raise_if_invalid(const Scenario& s, const char* where) {
   check::Problems problems;
   s.validate(problems);
-  if (!problems.items().empty()) {
+  if (problems.items().empty()) return;
+  std::vector<io::Diagnostic> d;
+  for (const auto& p : problems.items()) d.push_back({where, p.field, p.message()});
+  raise_scenario_error(io::ScenarioError(std::move(d)));
+  throw py::error_already_set();
+}
+
+// reference=(t, y_d): the samples of a "csv" reference, with the scenario's
+// reference.interpolation between them; checked as the CSV file's samples are (increasing
+// times, finite values, covering the horizon).
+Scenario with_reference_arrays(Scenario s, py::handle reference) {
+  TableParams samples = table_arrays(reference, "reference", "y_d", "m");
+  auto& table = s.reference.params_of<TableTrajectory>();
+  samples.interpolation = table.interpolation;
+  table = std::move(samples);
+  s.reference.type = ReferenceType::of<TableTrajectory>();
+  raise_if_invalid(s, "reference=(t, y_d)");
+  return s;
+}
+
+// load=(t, F_L): the samples ΔF(t) of a "csv" load, added to plant.load_force_n, with the
+// scenario's load.interpolation between them; checked as reference=(t, y_d) is.
+Scenario with_load_arrays(Scenario s, py::handle load) {
+  TableParams samples = table_arrays(load, "load", "F_L", "N");
+  check::Problems problems;
+  validate_samples(problems, kLoadTableRole, "", samples.t_s, samples.y_m, {});
+  if (!problems.items().empty()) {  // their order and finiteness, before the interpolant is built
     std::vector<io::Diagnostic> d;
-    for (const auto& p : problems.items()) d.push_back({"reference=(t, y_d)", p.field, p.message()});
+    for (const auto& p : problems.items()) d.push_back({"load=(t, F_L)", p.field, p.message()});
     raise_scenario_error(io::ScenarioError(std::move(d)));
     throw py::error_already_set();
   }
+  s.load.file.clear();
+  s.load.set_table(std::move(samples.t_s), std::move(samples.y_m));
+  raise_if_invalid(s, "load=(t, F_L)");  // the horizon
   return s;
 }
 
@@ -407,9 +442,10 @@ struct RunSink {
 };
 
 RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controller, py::handle reference,
-              py::handle out_dir) {
+              py::handle load, py::handle out_dir) {
   ScenarioHandle h = to_scenario(scenario_obj, overrides);
-  const Scenario s = reference.is_none() ? h.scenario() : with_reference_arrays(h.scenario(), reference);
+  Scenario s = reference.is_none() ? h.scenario() : with_reference_arrays(h.scenario(), reference);
+  if (!load.is_none()) s = with_load_arrays(std::move(s), load);
   InterruptibleSink columns(expected_rows(s.sim), io::RigColumns::of(s.plant));
   // out_dir: the files of `ehsctl run --out`, staged and moved in together once complete.
   std::optional<io::OutputDir> out;
@@ -540,7 +576,7 @@ py::dict compare(py::handle scenario_obj, py::handle overrides, py::handle contr
   for (const auto& name : names) {
     const ScenarioHandle h = base.with_overrides({io::Override("controller.type=\"" + name + "\"",
                                                                "controllers['" + name + "']")});
-    out[py::str(name)] = run(py::cast(h), py::none(), py::none(), py::none(), py::none());
+    out[py::str(name)] = run(py::cast(h), py::none(), py::none(), py::none(), py::none(), py::none());
   }
   return out;
 }
@@ -787,6 +823,356 @@ py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::str
   point["equilibrium"] = report.lin.point.equilibrium;
   point["held"] = report.lin.point.held;
   out["operating_point"] = point;
+  return out;
+}
+
+// ------------------------------------------------------------------------------ bounds
+
+py::dict bounds(py::handle scenario_obj, py::handle overrides, double w_bar, double eps_bar, double k_n,
+                py::handle kappa_z, bool printed_w_tilde, bool run) {
+  const Scenario s = to_scenario(scenario_obj, overrides).scenario();
+  TheoremBounds b;
+  b.w_bar = w_bar;
+  b.eps_bar = eps_bar;
+  b.k_n = k_n;
+  b.w_tilde_rule = printed_w_tilde ? WeightErrorBound::as_printed : WeightErrorBound::triangle;
+  bool kappa_max = false;
+  if (py::isinstance<py::str>(kappa_z)) {
+    if (kappa_z.cast<std::string>() != "max") {
+      raise(PyExc_ValueError, "kappa_z must be a number > 0 or 'max', got " + py::repr(kappa_z).cast<std::string>());
+    }
+    kappa_max = true;
+  } else {
+    try {
+      b.kappa_z = kappa_z.cast<double>();
+    } catch (const py::cast_error&) {
+      raise(PyExc_TypeError, "kappa_z must be a number > 0 or 'max', got " + py::repr(kappa_z).cast<std::string>());
+    }
+  }
+  TheoremNumbers n;
+  std::optional<TheoremRun> measured;
+  try {
+    n = theorem1_numbers_for(s, b, kappa_max);
+    if (run) {
+      const py::gil_scoped_release no_gil;
+      measured = run_against_theorem1(s, n, b);
+    }
+  } catch (const std::invalid_argument& e) {
+    std::string text(e.what());  // theorem.w_bar ... are this function's arguments
+    for (const char* key : {"theorem.w_bar", "theorem.eps_bar", "theorem.k_n", "theorem.kappa_z"}) {
+      for (std::size_t pos; (pos = text.find(key)) != std::string::npos;) text.erase(pos, 8);
+    }
+    raise(PyExc_ValueError, text);
+  }
+  py::dict out;
+  py::dict assumed;
+  assumed["w_bar"] = b.w_bar;
+  assumed["eps_bar"] = b.eps_bar;
+  assumed["k_n"] = b.k_n;
+  assumed["kappa_z"] = b.kappa_z;
+  assumed["w_tilde_rule"] = printed_w_tilde ? "as_printed" : "triangle";
+  out["assumed"] = assumed;
+  out["k_z"] = s.config<RobustNnConfig>().k_z;
+  out["k_z_required"] = n.k_z_required;
+  out["k_z_margin"] = n.k_z_margin;
+  out["condition_29_met"] = n.condition_29_met;
+  out["kappa_z_max"] = n.kappa_z_max;
+  out["projection_on"] = n.projection_on;
+  out["w_hat_bar"] = n.w_hat_bar;
+  out["w_tilde_bar"] = n.w_tilde_bar;
+  out["theorem_applies"] = n.theorem_applies;
+  out["mass_over_area_kg_m2"] = n.mass_over_area_kg_m2;
+  out["theta_z1"] = n.theta_z1;
+  out["b1"] = n.b1;
+  out["b2"] = n.b2;
+  out["b3"] = n.b3;
+  out["eps_n"] = n.eps_n;
+  out["kappa_q"] = n.kappa_q;
+  out["b4_per_s"] = n.b4_per_s;
+  out["b5"] = n.b5;
+  out["time_constant_s"] = n.time_constant_s;
+  out["v_ultimate"] = n.v_ultimate;
+  out["e_ultimate_bound_m"] = n.e_ultimate_bound_m;
+  out["e_ultimate_bound_tight_m"] = n.e_ultimate_bound_tight_m;
+  if (measured) {
+    const TheoremRun& r = *measured;
+    const auto& c = s.config<RobustNnConfig>();
+    py::dict d;
+    d["status"] = std::string(io::to_string(r.sim.status));
+    d["t_end_s"] = r.sim.t_end_s;
+    d["steps"] = r.steps;
+    d["sup_abs_error_m"] = r.sup_abs_error_m;
+    d["sup_abs_error_tail_m"] = r.sup_abs_error_tail_m;
+    d["v0"] = r.v0;
+    d["v_at_end"] = r.v_at_end;
+    d["e_bound_at_end_m"] = r.e_bound_at_end_m;
+    d["respects_ultimate_bound"] = r.finished() ? py::cast(r.respects_ultimate(n)) : py::none();
+    d["respects_bound_at_end"] = r.finished() ? py::cast(r.respects_bound_at_end()) : py::none();
+    d["sup_f_r_pa"] = r.sup_f_r_pa;
+    d["t_sup_f_r_s"] = r.t_sup_f_r_s;
+    d["rho_r"] = c.rho_r;
+    d["f_r_over_rho_fraction"] = r.f_r_over_rho_fraction;
+    d["sup_f_z"] = r.sup_f_z;
+    d["t_sup_f_z_s"] = r.t_sup_f_z_s;
+    d["rho_z"] = c.rho_z;
+    d["f_z_over_rho_fraction"] = r.f_z_over_rho_fraction;
+    d["sup_f_z_as_printed"] = r.sup_f_z_as_printed;
+    out["run"] = d;
+  } else {
+    out["run"] = py::none();
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------------------ identify
+
+// A log given as a mapping of arrays (a dict, a DataFrame) as the CSV text identify reads: the
+// signals' columns that are present, under their names, each value in its shortest
+// round-trip form, so that parse_log checks the arrays exactly as it checks a file.
+std::string log_text(py::handle mapping, const fit::LogColumns& columns) {
+  const py::module_ np = py::module_::import("numpy");
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;
+  for (const std::string& name : {columns.t, columns.u_sat, columns.y, columns.p_L, columns.y_dot}) {
+    if (!py::bool_(mapping.attr("__contains__")(name))) continue;
+    const py::array_t<double, py::array::c_style | py::array::forcecast> arr =
+        np.attr("asarray")(mapping.attr("__getitem__")(name), "dtype"_a = "float64");
+    if (arr.ndim() != 1) raise(PyExc_ValueError, "log['" + name + "'] must be one-dimensional");
+    if (!values.empty() && static_cast<std::size_t>(arr.size()) != values.front().size()) {
+      raise(PyExc_ValueError, "log['" + name + "'] has " + std::to_string(arr.size()) + " values, log['" +
+                                  names.front() + "'] " + std::to_string(values.front().size()) +
+                                  ": every signal needs one value per row");
+    }
+    names.push_back(name);
+    values.emplace_back(arr.data(), arr.data() + arr.size());
+  }
+  std::string text;
+  for (std::size_t j = 0; j < names.size(); ++j) text.append(j > 0 ? "," : "").append(names[j]);
+  text += '\n';
+  const std::size_t rows = values.empty() ? 0 : values.front().size();
+  char buf[32];
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      if (j > 0) text += ',';
+      const double v = values[j][i];
+      if (std::isfinite(v)) {
+        const auto r = std::to_chars(buf, buf + sizeof buf, v);
+        text.append(buf, r.ptr);
+      } else {
+        text.append(std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf");  // refused by parse_log, with the row
+      }
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overrides, const std::string& estimate,
+                  const std::string& columns_text, const std::string& input_hold, const std::string& derivatives,
+                  double segment_s, double max_substep_s, int max_iterations, int threads, py::handle out_dir,
+                  bool figures, py::object progress) {
+  const ScenarioHandle h = to_scenario(scenario_obj, overrides);
+  const Scenario& prior = h.scenario();
+  if (input_hold != "zoh" && input_hold != "linear") {
+    raise(PyExc_ValueError, "input_hold must be 'zoh' or 'linear', got '" + input_hold + "'");
+  }
+  if (derivatives != "automatic" && derivatives != "numeric") {
+    raise(PyExc_ValueError, "derivatives must be 'automatic' or 'numeric', got '" + derivatives + "'");
+  }
+  if (!(segment_s > 0.0) || !std::isfinite(segment_s)) raise(PyExc_ValueError, "segment_s must be > 0");
+  if (!(max_substep_s >= 0.0 && max_substep_s <= 1e-2)) {
+    raise(PyExc_ValueError, "max_substep_s must be in [0, 0.01] s (0: automatic)");
+  }
+  if (max_iterations < 1 || threads < 1) raise(PyExc_ValueError, "max_iterations and threads must be at least 1");
+  std::vector<fit::FitParameter> params;
+  fit::LogColumns columns;
+  fit::MeasuredLog log;
+  fit::IdentifyRun run;
+  try {
+    fit::require_paper_plant(prior);
+    params = fit::parse_estimate_keys(estimate, prior);
+    if (!columns_text.empty()) columns.apply(columns_text);
+    if (py::isinstance<py::str>(log_obj) || py::hasattr(log_obj, "__fspath__")) {
+      run.log_file = path_text(log_obj);
+      log = fit::read_log(run.log_file, columns, prior.plant.spool);
+    } else if (py::hasattr(log_obj, "__getitem__") && py::hasattr(log_obj, "__contains__")) {
+      run.log_file = "log (arrays)";
+      log = fit::parse_log(log_text(log_obj, columns), run.log_file, columns, prior.plant.spool);
+    } else {
+      raise(PyExc_TypeError, "log must be the path of a CSV log or a mapping of arrays {t, u_sat, y[, p_L, y_dot]}, "
+                             "got " + py::repr(log_obj).cast<std::string>());
+    }
+  } catch (const std::invalid_argument& e) {  // fit::LogError names the file, line and column
+    raise(PyExc_ValueError, e.what());
+  }
+  run.prior_file = h.source() == "built-in" ? std::string() : h.source();
+  run.options.hold = input_hold == "linear" ? fit::InputHold::linear : fit::InputHold::zero_order;
+  run.options.derivatives = derivatives == "numeric" ? fit::Derivatives::numeric : fit::Derivatives::automatic;
+  run.options.segment_s = segment_s;
+  run.options.max_substep_s = max_substep_s;
+  run.options.max_iterations = max_iterations;
+  run.options.threads = threads;
+  std::atomic<int> iteration{0};
+  run.options.progress = [&iteration](const fit::IterationReport& it) { iteration = it.iteration; };
+  Progress shown(std::move(progress), static_cast<std::size_t>(max_iterations), "iteration");
+  fit::IdentifyResult result;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    run_interruptibly(
+        [&](const std::atomic<bool>& cancel) {
+          run.options.cancel = &cancel;
+          result = fit::identify(log, prior, params, run.options);
+        },
+        [&] { shown.show(static_cast<std::size_t>(std::max(0, iteration.load()))); });
+  } catch (const std::invalid_argument& e) {
+    shown.close();
+    raise(PyExc_ValueError, e.what());
+  }
+  shown.close();
+  run.options.cancel = nullptr;
+  run.options.progress = nullptr;
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!out_dir.is_none()) {
+    write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {
+      fit::write_identify_outputs(stage, log, result, run, figures && io::gnuplot_available());
+    });
+  }
+  py::dict out;
+  out["status"] = std::string(fit::to_string(result.status));
+  out["message"] = result.message;
+  out["iterations"] = result.iterations;
+  out["passes"] = result.passes;
+  out["segments"] = result.segments;
+  out["initial_cost"] = result.initial_cost;
+  out["final_cost"] = result.final_cost;
+  out["substep_s"] = result.substep_s;
+  out["covariance_inflation"] = result.covariance_inflation;
+  py::dict estimates;
+  for (const auto& e : result.estimates) {
+    py::dict d;
+    d["prior"] = e.parameter.prior;
+    d["value"] = e.value;
+    d["std_error"] = e.std_error;
+    d["numerical_error"] = e.numerical_error;
+    d["lower95"] = e.lower95;
+    d["upper95"] = e.upper95;
+    d["identifiable"] = e.identifiable;
+    d["unit"] = e.parameter.unit;
+    d["symbol"] = e.parameter.symbol;
+    estimates[py::str(e.parameter.key)] = d;
+  }
+  out["estimates"] = estimates;
+  const std::size_t n = result.correlation.size();
+  std::vector<double> corr;
+  for (const auto& row : result.correlation) corr.insert(corr.end(), row.begin(), row.end());
+  out["correlation"] = to_numpy(std::move(corr)).reshape({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(n)});
+  py::list channels;
+  for (const auto& c : result.channels) {
+    py::dict d;
+    d["name"] = c.name;
+    d["unit"] = c.unit;
+    d["samples"] = c.samples;
+    d["noise_sigma"] = c.noise_sigma;
+    d["rms_residual"] = c.rms_residual;
+    d["lag1_autocorrelation"] = c.lag1_autocorrelation;
+    channels.append(d);
+  }
+  out["channels"] = channels;
+  out["warnings"] = result.warnings;
+  py::dict simulated;
+  simulated["t"] = to_numpy(std::vector<double>(log.t_s));
+  simulated["y"] = to_numpy(std::vector<double>(result.simulated.y_m));
+  simulated["y_dot"] = to_numpy(std::vector<double>(result.simulated.y_dot_m_s));
+  simulated["p_L"] = to_numpy(std::vector<double>(result.simulated.p_L_pa));
+  out["simulated"] = simulated;
+  out["scenario"] = ScenarioHandle::text(fit::identified_toml(result, run), "identified from " + run.log_file, {});
+  out["wall_time_s"] = run.wall_time_s;
+  return out;
+}
+
+// ------------------------------------------------------------------------------ fmu
+
+// Where the FMU binaries are: beside the module (a wheel: ehsctl_fmu/) or in the build tree it
+// was built in (build/<preset>/lib/ehsctl/fmu, the module being build/<preset>/python/).
+std::filesystem::path default_fmu_binaries() {
+  namespace fs = std::filesystem;
+  const fs::path here = fs::path(py::module_::import("ehsctl").attr("__file__").cast<std::string>()).parent_path();
+  for (const fs::path& dir : {here / "ehsctl_fmu", here.parent_path() / "lib" / "ehsctl" / "fmu"}) {
+    std::error_code ec;
+    if (fs::is_regular_file(dir / "ehs_controller.so", ec)) return dir;
+  }
+  raise(PyExc_FileNotFoundError, "the FMU binaries (ehs_controller.so, ehs_plant.so, ehs_reference.so) are neither in " +
+                                     (here / "ehsctl_fmu").string() + " nor in " +
+                                     (here.parent_path() / "lib/ehsctl/fmu").string() +
+                                     "; name their folder with binaries=DIR");
+  return {};
+}
+
+py::dict fmu(py::handle scenario_obj, py::handle overrides, py::handle out_dir, const std::string& model,
+             py::handle binaries_obj) {
+  namespace fs = std::filesystem;
+  const Scenario s = to_scenario(scenario_obj, overrides).scenario();
+  std::vector<fmi::FmuKind> kinds;
+  for (const auto kind : fmi::kAllFmuKinds) {
+    if (model == "all" || "ehs_" + model == fmi::model_identifier(kind)) kinds.push_back(kind);
+  }
+  if (kinds.empty()) {
+    raise(PyExc_ValueError, "model must be 'controller', 'plant', 'reference' or 'all', got '" + model + "'");
+  }
+  const auto variables = [&](fmi::FmuKind kind) {
+    const fmi::ModelInfo mi = fmi::model_info(kind, s);
+    py::list vars;
+    for (const auto& v : mi.variables) {
+      py::dict d;
+      d["name"] = v.name;
+      d["value_reference"] = v.vr;
+      d["causality"] = v.causality == fmi::Causality::parameter ? "parameter"
+                       : v.causality == fmi::Causality::input   ? "input"
+                                                                : "output";
+      d["type"] = v.type == fmi::VarType::real ? "Real" : v.type == fmi::VarType::integer ? "Integer" : "Boolean";
+      d["unit"] = v.unit;
+      d["start"] = v.start;
+      d["description"] = v.description;
+      vars.append(d);
+    }
+    return std::pair(mi.guid, vars);
+  };
+  py::dict out;
+  if (out_dir.is_none()) {  // the interfaces only, as `ehsctl fmu --variables`
+    for (const auto kind : kinds) {
+      auto [guid, vars] = variables(kind);
+      py::dict d;
+      d["path"] = py::none();
+      d["guid"] = guid;
+      d["variables"] = vars;
+      out[py::str(std::string(fmi::model_identifier(kind)))] = d;
+    }
+    return out;
+  }
+  const fs::path binaries = binaries_obj.is_none() ? default_fmu_binaries() : fs::path(path_text(binaries_obj));
+  for (const auto kind : kinds) {
+    const fs::path bin = binaries / (std::string(fmi::model_identifier(kind)) + ".so");
+    std::error_code ec;
+    if (!fs::is_regular_file(bin, ec)) {
+      raise(PyExc_FileNotFoundError, "binaries=" + binaries.string() + ": no " + bin.filename().string() + " there");
+    }
+  }
+  const std::string dir = path_text(out_dir);
+  write_staged(dir, [&](const fs::path& stage) {
+    for (const auto kind : kinds) {
+      const std::string id(fmi::model_identifier(kind));
+      fmi::write_fmu(kind, s, binaries / (id + ".so"), stage / (id + ".fmu"));
+    }
+  });
+  for (const auto kind : kinds) {
+    const std::string id(fmi::model_identifier(kind));
+    auto [guid, vars] = variables(kind);
+    py::dict d;
+    d["path"] = (fs::path(dir) / (id + ".fmu")).string();
+    d["guid"] = guid;
+    d["variables"] = vars;
+    out[py::str(id)] = d;
+  }
   return out;
 }
 
@@ -1082,6 +1468,10 @@ PYBIND11_MODULE(ehsctl, m) {
     }
   });
 
+  {
+  // Methods carry their signatures in CPython's form, as the module functions do below.
+  py::options class_options;
+  class_options.disable_function_signatures();
   py::class_<ScenarioHandle>(m, "Scenario",
                              "A validated scenario (docs/scenarios.md): plant, valve, controller, reference, "
                              "initial state,\nsimulation and metric windows, SI units. Made by from_file(), "
@@ -1095,6 +1485,7 @@ PYBIND11_MODULE(ehsctl, m) {
             return to_scenario(path, overrides);
           },
           py::arg("path"), py::arg("overrides") = py::none(),
+          "from_file(path, overrides=None)\n--\n\n"
           "Reads a TOML scenario file; keys left out take the paper's values. `overrides` like "
           "`ehsctl run FILE --set`:\n{'plant.mass_kg': 3.5}, {'plant': {'mass_kg': 3.5}} or "
           "['plant.mass_kg=3.5']. Raises ScenarioError (a ValueError)\nlisting every problem "
@@ -1103,6 +1494,7 @@ PYBIND11_MODULE(ehsctl, m) {
           "from_dict",
           [](py::dict d, py::object overrides) { return to_scenario(d, overrides); }, py::arg("values"),
           py::arg("overrides") = py::none(),
+          "from_dict(values, overrides=None)\n--\n\n"
           "The paper's scenario with these keys set: {'plant': {'mass_kg': 3.5}, 'simulation.mode': 'sampled', "
           "...}\n(nested by section, or dotted keys). to_dict() gives such a dict back.")
       .def_static(
@@ -1111,47 +1503,55 @@ PYBIND11_MODULE(ehsctl, m) {
             return ScenarioHandle::text(text, source, overrides_from(overrides, "overrides"));
           },
           py::arg("text"), py::arg("source") = "<string>", py::arg("overrides") = py::none(),
+          "from_toml(text, source='<string>', overrides=None)\n--\n\n"
           "Parses TOML text as a scenario file; `source` names it in messages.")
       .def_static(
           "paper", [](py::object overrides) { return to_scenario(py::none(), overrides); },
-          py::arg("overrides") = py::none(), "The paper's Section V scenario (what `ehsctl run` runs without a file).")
+          py::arg("overrides") = py::none(),
+          "paper(overrides=None)\n--\n\n"
+          "The paper's Section V scenario (what `ehsctl run` runs without a file).")
       .def(
           "with_overrides",
           [](const ScenarioHandle& h, py::object overrides) {
             return h.with_overrides(overrides_from(overrides, "overrides"));
           },
           py::arg("overrides"),
+          "with_overrides($self, overrides)\n--\n\n"
           "A new scenario: this one's source and overrides, then these, resolved together (as more --set "
           "flags;\na file is read again).")
       .def("to_toml", [](const ScenarioHandle& h) { return io::to_toml(h.scenario()); },
+           "to_toml($self)\n--\n\n"
            "The whole resolved scenario as a TOML file (what `ehsctl check` prints).")
       .def("to_dict", [](const ScenarioHandle& h) { return scenario_dict(h.scenario()); },
+           "to_dict($self)\n--\n\n"
            "Every key's value, nested by section: {'name': ..., 'plant': {'mass_kg': 3.0, ...}, ...}.")
       .def(
           "__getitem__",
           [](const ScenarioHandle& h, const std::string& key) { return to_python(field_by_full_key(key).get(h.scenario())); },
-          py::arg("key"), "The value of 'section.key' (or 'name'), e.g. s['plant.mass_kg'] → 3.0.")
+          py::arg("key"), "__getitem__($self, key, /)\n--\n\nThe value of 'section.key' (or 'name'), e.g. s['plant.mass_kg'] → 3.0.")
       .def("__contains__",
            [](const ScenarioHandle&, const std::string& key) {
              const auto dot = key.find('.');
              return (dot == std::string::npos ? io::find_field("", key)
                                               : io::find_field(key.substr(0, dot), key.substr(dot + 1))) != nullptr;
-           })
+           },
+           "__contains__($self, key, /)\n--\n\nWhether 'section.key' is a scenario key.")
       .def("keys",
            [](const ScenarioHandle&) {
              py::list keys;
              for (const auto& f : io::scenario_fields()) keys.append(f.full_key());
              return keys;
            },
-           "Every key, in file order.")
+           "keys($self)\n--\n\nEvery key, in file order.")
       .def_property_readonly("name", [](const ScenarioHandle& h) { return h.scenario().name; })
       .def_property_readonly("source", &ScenarioHandle::source,
                              "'built-in', the file's path, or the source name given to from_toml().")
       .def("__eq__",
            [](const ScenarioHandle& a, py::object b) {
              return py::isinstance<ScenarioHandle>(b) && same_scenario(a.scenario(), b.cast<const ScenarioHandle&>().scenario());
-           })
-      .def("__repr__", &scenario_repr)
+           },
+           "__eq__($self, other, /)\n--\n\nThe same value for every key.")
+      .def("__repr__", &scenario_repr, "__repr__($self, /)\n--\n\n")
       // Pickled as its resolved TOML (every key's value), so that it unpickles in another
       // process without the file it came from; the copy equals the original (==).
       .def(py::pickle(
@@ -1189,15 +1589,16 @@ PYBIND11_MODULE(ehsctl, m) {
             }
             return r.columns[key];
           },
-          py::arg("column"))
+          py::arg("column"), "__getitem__($self, column, /)\n--\n\nThe column's numpy array, e.g. r['y'].")
       .def("__len__", [](const RunResult& r) { return py::len(r.columns[py::str("t")]); },
-           "The number of samples (rows of timeseries.csv).")
-      .def("keys", [](const RunResult& r) { return r.columns.attr("keys")(); }, "The column names, as columns.")
-      .def("__contains__", [](const RunResult& r, const std::string& name) { return r.columns.contains(py::str(name)); })
-      .def("__iter__", [](const RunResult& r) { return py::iter(r.columns); }, "Iterates over the column names.")
+           "__len__($self, /)\n--\n\nThe number of samples (rows of timeseries.csv).")
+      .def("keys", [](const RunResult& r) { return r.columns.attr("keys")(); }, "keys($self)\n--\n\nThe column names, as columns.")
+      .def("__contains__", [](const RunResult& r, const std::string& name) { return r.columns.contains(py::str(name)); },
+           "__contains__($self, column, /)\n--\n\nWhether the run has this column.")
+      .def("__iter__", [](const RunResult& r) { return py::iter(r.columns); }, "__iter__($self, /)\n--\n\nIterates over the column names.")
       .def(
           "to_dict", [](const RunResult& r) { return py::dict(r.columns); },
-          "{column: numpy array}, a new dict of the same arrays (pandas.DataFrame(r.to_dict()) is "
+          "to_dict($self)\n--\n\n{column: numpy array}, a new dict of the same arrays (pandas.DataFrame(r.to_dict()) is "
           "timeseries.csv).")
       .def(
           "to_pandas",
@@ -1205,7 +1606,7 @@ PYBIND11_MODULE(ehsctl, m) {
             const py::module_ pd = import_pandas("Result.to_pandas()");
             return pd.attr("DataFrame")(r.columns);
           },
-          "The time series as a pandas.DataFrame, one column per column of timeseries.csv (the arrays are\n"
+          "to_pandas($self)\n--\n\nThe time series as a pandas.DataFrame, one column per column of timeseries.csv (the arrays are\n"
           "not copied where pandas can avoid it). Raises ImportError naming the package without pandas.")
       .def(py::pickle(
           [](const RunResult& r) {
@@ -1218,11 +1619,11 @@ PYBIND11_MODULE(ehsctl, m) {
                              t[3].cast<py::dict>(),      t[4].cast<std::string>(), t[5].cast<double>(),
                              t[6].cast<std::size_t>(),  t[7].cast<double>()};
           }))
-      .def("__repr__", [](const RunResult& r) {
+      .def("__repr__", [](const RunResult& r) -> std::string {
         const auto n = py::len(r.columns[py::str("t")]);
         return "<ehsctl.Result '" + r.scenario.scenario().name + "': " + r.status + ", " + std::to_string(n) +
                " samples to t = " + io::toml_text(io::FieldValue(r.t_end_s)) + " s>";
-      });
+      }, "__repr__($self, /)\n--\n\n");
   for (const auto name : column_names()) {
     const std::string n(name);
     result.def_property_readonly(
@@ -1244,16 +1645,19 @@ PYBIND11_MODULE(ehsctl, m) {
       .def("__repr__", [](const ReproductionResult& r) {
         return "<ehsctl.Reproduction in " + r.out_dir + ": " + r.status + ", " + std::to_string(py::len(r.figures)) +
                " figure files>";
-      });
+      }, "__repr__($self, /)\n--\n\n");
 
   {
   // Module functions carry their signatures in CPython's form (a first line, then "--"), so
   // that help() and inspect.signature() show Python defaults, not C++ types.
   py::options options;
   options.disable_function_signatures();
+  }
+
   m.def("run", &run, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
-        py::arg("controller") = py::none(), py::arg("reference") = py::none(), py::arg("out_dir") = py::none(),
-        "run(scenario=None, overrides=None, controller=None, reference=None, out_dir=None)\n--\n\n"
+        py::arg("controller") = py::none(), py::arg("reference") = py::none(), py::arg("load") = py::none(),
+        py::arg("out_dir") = py::none(),
+        "run(scenario=None, overrides=None, controller=None, reference=None, load=None, out_dir=None)\n--\n\n"
         "Runs one scenario, as `ehsctl run` does, and returns its Result. `scenario`: a Scenario, a path to\n"
         "a TOML file, a dict of keys, or None for the paper's; `overrides` as in Scenario.from_file().\n"
         "The GIL is released while it runs, so runs in threads run in parallel.\n\n"
@@ -1267,6 +1671,10 @@ PYBIND11_MODULE(ehsctl, m) {
         "samples of a \"csv\" reference, with its reference.interpolation (pchip unless set) between them;\n"
         "they must cover [0, simulation.duration_s] (ScenarioError otherwise). The Result's scenario keeps\n"
         "its own reference; its y_d column is the one that ran.\n\n"
+        "load: the load as a pair (t, F_L) of arrays [s, N], in place of the scenario's load profile: the\n"
+        "samples of a \"csv\" load, added to plant.load_force_n, with its load.interpolation (pchip unless\n"
+        "set) between them; they must cover the run as a reference's must. The Result's scenario keeps its\n"
+        "own load.\n\n"
         "out_dir: also write timeseries.csv and summary.json there, the files `ehsctl run --out` writes\n"
         "(moved in together once complete; OSError when the directory cannot be written).");
   m.def("reproduce", &reproduce, py::arg("out_dir") = "results/paper", py::arg("scenario") = py::none(),
@@ -1339,6 +1747,44 @@ PYBIND11_MODULE(ehsctl, m) {
         "bandwidth, the valid band and both responses at at_frequency_hz (0: the band's centre).\n"
         "ValueError for another reference or a request out of range; out_dir writes frf.csv,\n"
         "summary.json and the Bode figure.");
+  m.def("bounds", &bounds, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(), py::arg("w_bar") = 10.0,
+        py::arg("eps_bar") = 1.0, py::arg("k_n") = 1e-5, py::arg("kappa_z") = 5e-5, py::arg("printed_w_tilde") = false,
+        py::arg("run") = true,
+        "bounds(scenario=None, overrides=None, w_bar=10.0, eps_bar=1.0, k_n=1e-05, kappa_z=5e-05, printed_w_tilde=False, run=True)\n--\n\n"
+        "As `ehsctl bounds` (docs/design.md): Theorem 1 in numbers for the scenario's [controller] gains and\n"
+        "the assumed NN bounds w_bar >= |w|, eps_bar >= |eps|, Young's k_n and kappa_z of (29) ('max': the\n"
+        "largest the configured k_z allows): condition (29), b1 ... b5, eps_n, kappa_q, the time constant\n"
+        "and the ultimate bound on |e| (48), as a dict. run=True also simulates the scenario with the\n"
+        "proposed law and adds 'run': sup |e| (whole run, second half) beside the bounds, and the measured\n"
+        "sup |f_r|, sup |f_z| beside rho_r, rho_z (eqs. 15, 22) at every integration step. ValueError for\n"
+        "bounds out of range.");
+  m.def("identify", &identify, py::arg("log"), py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("estimate") = std::string(ehs::fit::kDefaultEstimateKeys), py::arg("columns") = "",
+        py::arg("input_hold") = "zoh", py::arg("derivatives") = "automatic", py::arg("segment_s") = 1.0,
+        py::arg("max_substep_s") = 0.0, py::arg("max_iterations") = 100, py::arg("threads") = 2,
+        py::arg("out_dir") = py::none(), py::arg("figures") = true, py::arg("progress") = py::none(),
+        ("identify(log, scenario=None, overrides=None, estimate='" + std::string(ehs::fit::kDefaultEstimateKeys) +
+         "', columns='', input_hold='zoh', derivatives='automatic', segment_s=1.0, max_substep_s=0.0, "
+         "max_iterations=100, threads=2, out_dir=None, figures=True, progress=None)\n--\n\n"
+         "As `ehsctl identify LOG` (docs/identification.md): estimates the `estimate` keys of the prior\n"
+         "`scenario`'s plant from a log measured on the rig, by multiple shooting (Ceres). log: the path of\n"
+         "a CSV log, or a mapping of arrays (a dict, a pandas DataFrame) with t [s], u_sat [m], y [m] and\n"
+         "optionally p_L [Pa], y_dot [m/s] (other names: columns='t=time,y=pos_m'), checked as the file is.\n"
+         "Returns {status ('converged' or 'not_converged'), estimates {key: {prior, value, std_error,\n"
+         "lower95, upper95, identifiable, unit}}, correlation, channels, warnings, simulated (the identified\n"
+         "plant's response to the log's input), scenario (the identified Scenario), ...}. out_dir also\n"
+         "writes identify's files. ValueError for a bad log (file, line and column named) or bad keys;\n"
+         "Ctrl-C stops it. progress: a callable progress(iteration, max_iterations), or True for tqdm.")
+            .c_str());
+  m.def("fmu", &fmu, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("out_dir") = py::none(), py::arg("model") = "all", py::arg("binaries") = py::none(),
+        "fmu(scenario=None, overrides=None, out_dir=None, model='all', binaries=None)\n--\n\n"
+        "As `ehsctl fmu` (docs/embedding.md): FMI 2.0 Co-Simulation FMUs of the scenario's controller,\n"
+        "plant and reference (model: 'controller', 'plant', 'reference' or 'all'), written to\n"
+        "out_dir/ehs_controller.fmu, ... Returns {model identifier: {path, guid, variables [{name,\n"
+        "value_reference, causality, type, unit, start, description}]}}; with out_dir=None nothing is\n"
+        "written (the interfaces only, as `ehsctl fmu --variables`). binaries: the folder of the FMU\n"
+        "binaries (default: beside the module, or the build tree's lib/ehsctl/fmu).");
   m.def("controllers", &controllers, "controllers()\n--\n\n"
         "The controllers (controller.type), each with one line on what it is.");
   m.def("scenario_keys", &scenario_keys,
@@ -1358,8 +1804,13 @@ def _as_python_function(f):
     function.__signature__ = _inspect.signature(f)
     del function.__wrapped__
     return function
-for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "frf", "controllers", "scenario_keys"):
+for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "frf", "bounds", "identify",
+              "fmu", "controllers", "scenario_keys"):
     globals()[_name] = _as_python_function(globals()[_name])
-del _name, _as_python_function, _functools, _inspect
+for _name in ("from_file", "from_dict", "from_toml", "paper"):
+    _f = _as_python_function(getattr(Scenario, _name))
+    _f.__qualname__ = "Scenario." + _name
+    setattr(Scenario, _name, staticmethod(_f))
+del _name, _f, _as_python_function, _functools, _inspect
 )", m.attr("__dict__"));
 }

@@ -190,6 +190,7 @@ class ProgressCallback final : public ceres::IterationCallback {
  public:
   ProgressCallback(const IdentifyOptions& o, int pass) : o_(o), pass_(pass) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (o_.cancel != nullptr && o_.cancel->load()) return ceres::SOLVER_ABORT;
     if (o_.progress) o_.progress({pass_, s.iteration, s.cost, s.step_norm});
     return ceres::SOLVER_CONTINUE;
   }
@@ -448,6 +449,7 @@ PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, con
   so.callbacks.push_back(&cb);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  if (o.cancel != nullptr && o.cancel->load()) throw FitCancelled();
   PassOutcome out;
   out.termination = summary.termination_type;
   out.message = summary.message;

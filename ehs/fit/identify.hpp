@@ -20,8 +20,10 @@
 ///    adds (in quadrature) the estimate's shift from the simulation's own discretisation
 ///    error, so that a noise-free log's interval is not narrower than what the fit resolves.
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -55,6 +57,15 @@ struct IdentifyOptions {
   int max_iterations = 100;                      ///< per pass
   int threads = 2;
   std::function<void(const IterationReport&)> progress;  ///< none: silent
+  /// When set and it becomes true, the solver stops at its next iteration and identify()
+  /// throws FitCancelled (Ctrl-C in Python).
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// identify() stopped because IdentifyOptions::cancel was set.
+class FitCancelled : public std::runtime_error {
+ public:
+  FitCancelled() : std::runtime_error("the fit was cancelled") {}
 };
 
 /// One estimated key at the optimum.

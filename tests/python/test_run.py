@@ -255,6 +255,40 @@ def test_a_reference_given_as_arrays_is_a_csv_reference(ehsctl, cli, tmp_path):
         ehsctl.run(reference=t)
 
 
+def test_a_load_given_as_arrays_is_a_csv_load(ehsctl, cli, tmp_path):
+    # The same samples as load.file and as arrays: the same run, bit for bit; and the load acts
+    # (the error differs from the unloaded run's).
+    t = np.linspace(0.0, 2.0, 41)
+    f = 300.0 * np.sin(2 * np.pi * 1.0 * t)
+    csv = tmp_path / "force.csv"
+    csv.write_text("t,F_L\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(t, f)))
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(f'[load]\ntype = "csv"\nfile = "{csv}"\n[simulation]\nduration_s = 2.0\n')
+    from_file = ehsctl.run(str(scenario))
+    over = {"simulation.duration_s": 2.0}
+    from_arrays = ehsctl.run(overrides=over, load=(t, f))
+    assert np.array_equal(from_arrays.y, from_file.y)
+    assert np.array_equal(from_arrays.p_L, from_file.p_L)
+    cli("run", scenario, "--out", tmp_path / "cli", "-q")
+    assert np.array_equal(np.loadtxt(tmp_path / "cli" / "timeseries.csv", delimiter=",", skiprows=1)[:, 1],
+                          from_file.y)
+    unloaded = ehsctl.run(overrides=over)
+    assert not np.array_equal(unloaded.y, from_arrays.y)
+    # A constant table is plant.load_force_n: the same run exactly (F_L = 0 + 150 against 150 + 0).
+    constant = ehsctl.run(overrides=over, load=([0.0, 2.0], [150.0, 150.0]))
+    assert np.array_equal(constant.y, ehsctl.run(overrides={**over, "plant.load_force_n": 150.0}).y)
+    # The Result's scenario keeps its own load; the samples are checked as the file's are.
+    assert from_arrays.scenario["load.type"] == "constant"
+    with pytest.raises(ehsctl.ScenarioError, match="load.file.*covers \\[0, 2\\] s but simulation.duration_s = 3"):
+        ehsctl.run(overrides={"simulation.duration_s": 3.0}, load=(t, f))
+    with pytest.raises(ehsctl.ScenarioError, match="F_L = nan must be finite"):
+        ehsctl.run(overrides=over, load=(t, np.where(t > 1.0, np.nan, f)))
+    with pytest.raises(ehsctl.ScenarioError, match="times must strictly increase"):
+        ehsctl.run(overrides=over, load=(t[::-1], f))
+    with pytest.raises(TypeError, match="pair"):
+        ehsctl.run(load=f)
+
+
 def test_run_with_out_dir_writes_what_the_program_writes(ehsctl, cli, tmp_path):
     import json
 

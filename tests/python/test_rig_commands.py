@@ -1,0 +1,118 @@
+"""bounds(), identify() and fmu(): the program's bounds, identify and fmu commands as Python
+functions, held against the program's own output on the same input."""
+import json
+import math
+import re
+import zipfile
+
+import numpy as np
+import pytest
+
+TRUTH = ["--set", "plant.mass_kg=3.9", "--set", "plant.damping_n_s_m=1540"]  # the prior: 3 kg, 2200 N·s/m
+
+
+def test_bounds_are_the_programs(ehsctl, cli):
+    b = ehsctl.bounds(run=False)
+    assert b["run"] is None
+    printed = cli("bounds", "--no-run").stdout
+    for name in ("b1", "b2", "b3", "b5"):
+        value = float(re.search(rf"^  {name} = (\S+)", printed, re.M).group(1))
+        assert b[name] == pytest.approx(value, rel=1e-5), name
+    # The proof's relations, by hand: (46) b4 = kappa_q/b2, (47) b5 = kappa_q b3/b2 + eps_n,
+    # (48) V -> b5/b4, |e| -> sqrt(2 b5/(b1 b4)).
+    assert b["b4_per_s"] == pytest.approx(b["kappa_q"] / b["b2"], rel=1e-12)
+    assert b["b5"] == pytest.approx(b["kappa_q"] * b["b3"] / b["b2"] + b["eps_n"], rel=1e-12)
+    assert b["v_ultimate"] == pytest.approx(b["b5"] / b["b4_per_s"], rel=1e-12)
+    assert b["e_ultimate_bound_m"] == pytest.approx(math.sqrt(2 * b["b5"] / (b["b1"] * b["b4_per_s"])), rel=1e-12)
+    # The paper's gains meet (29), but its ŵ has no projection, so the theorem does not apply
+    # as stated; a weight_bound of at least w_bar makes it apply (the program says the same).
+    assert b["condition_29_met"] and not b["projection_on"] and not b["theorem_applies"]
+    assert "hold: no (no projection" in printed
+    bounded = ehsctl.bounds(overrides={"controller.weight_bound": 20.0}, run=False)
+    assert bounded["projection_on"] and bounded["theorem_applies"] and bounded["w_hat_bar"] == 20.0
+    # kappa_z='max' takes all of (29)'s margin.
+    top = ehsctl.bounds(kappa_z="max", run=False)
+    assert top["assumed"]["kappa_z"] == pytest.approx(b["kappa_z_max"], rel=1e-12)
+    assert top["k_z_margin"] == pytest.approx(0.0, abs=1e-12 * top["k_z"])
+    with pytest.raises(ValueError, match="w_bar"):
+        ehsctl.bounds(w_bar=-1.0, run=False)
+    with pytest.raises(ValueError, match="kappa_z"):
+        ehsctl.bounds(kappa_z="most", run=False)
+
+
+def test_bounds_with_a_run_match_the_program(ehsctl, cli):
+    over = {"simulation.duration_s": 2.0, "metrics.windows_s": []}
+    b = ehsctl.bounds(overrides=over)
+    printed = cli("bounds", "--set", "simulation.duration_s=2.0", "--set", "metrics.windows_s=[]").stdout
+    sup, tail = map(float, re.search(r"sup \|e\| = (\S+) mm over the run, (\S+) mm", printed).groups())
+    r = b["run"]
+    assert r["status"] == "ok" and r["t_end_s"] == pytest.approx(2.0)
+    assert r["sup_abs_error_m"] * 1e3 == pytest.approx(sup, abs=6e-5)
+    assert r["sup_abs_error_tail_m"] * 1e3 == pytest.approx(tail, abs=6e-5)
+    assert r["sup_abs_error_tail_m"] <= r["sup_abs_error_m"]
+    assert r["respects_ultimate_bound"] is True
+    f_r = float(re.search(r"sup \|f_r\| = (\S+) Pa", printed).group(1))
+    assert r["sup_f_r_pa"] == pytest.approx(f_r, rel=1e-5)
+    assert 0.0 <= r["f_r_over_rho_fraction"] <= 1.0
+
+
+@pytest.fixture(scope="module")
+def rig_log(cli, tmp_path_factory):
+    d = tmp_path_factory.mktemp("rig")
+    cli("excite", "-q", "--out", d / "u.csv", "--log", d / "log.csv", "--duration", "1.0", "--f-max", "300", *TRUTH)
+    return d / "log.csv"
+
+
+def test_identify_from_a_file_and_from_arrays_is_the_programs(ehsctl, cli, rig_log, tmp_path):
+    py = ehsctl.identify(str(rig_log), estimate="plant.mass_kg,plant.damping_n_s_m", segment_s=0.5,
+                         out_dir=tmp_path / "py", figures=False)
+    cli("identify", rig_log, "--estimate", "plant.mass_kg,plant.damping_n_s_m", "--segment", "0.5", "--no-figures",
+        "-q", "--out", tmp_path / "cli")
+    assert py["status"] == "converged"
+    summary = json.load(open(tmp_path / "cli" / "summary.json"))
+    # Recovered: the log is the truth's noise-free response.
+    assert py["estimates"]["plant.mass_kg"]["value"] == pytest.approx(3.9, rel=1e-3)
+    assert py["estimates"]["plant.damping_n_s_m"]["value"] == pytest.approx(1540, rel=1e-3)
+    assert (tmp_path / "py" / "identified.toml").read_text().split("\n", 3)[3] == \
+        (tmp_path / "cli" / "identified.toml").read_text().split("\n", 3)[3]
+    for e in summary["estimates"]:  # the program's estimates and intervals, to the bit
+        mine = py["estimates"][e["key"]]
+        assert (mine["value"], mine["lower95"], mine["upper95"]) == (e["estimate"], *e["ci95"]), e["key"]
+    assert py["scenario"]["plant.mass_kg"] == py["estimates"]["plant.mass_kg"]["value"]
+    # The same log as arrays (a dict; a DataFrame works alike): the same estimates.
+    cols = np.genfromtxt(rig_log, delimiter=",", names=True)
+    arrays = {name: cols[name] for name in cols.dtype.names}
+    again = ehsctl.identify(arrays, estimate="plant.mass_kg,plant.damping_n_s_m", segment_s=0.5)
+    assert again["estimates"]["plant.mass_kg"]["value"] == py["estimates"]["plant.mass_kg"]["value"]
+    assert np.array_equal(again["simulated"]["y"], py["simulated"]["y"])
+    # Bad logs name the row; a bad key is a ValueError.
+    bad = dict(arrays)
+    bad["t"] = bad["t"].copy()
+    bad["t"][5] = bad["t"][4]
+    with pytest.raises(ValueError, match=r"log \(arrays\):7:1: t = 0.004 is not after"):
+        ehsctl.identify(bad)
+    with pytest.raises(ValueError, match="plant.mass"):
+        ehsctl.identify(arrays, estimate="plant.mass")
+    with pytest.raises(TypeError, match="log must be"):
+        ehsctl.identify(42)
+
+
+def test_fmu_writes_the_programs_fmus(ehsctl, cli, tmp_path):
+    interfaces = ehsctl.fmu()
+    assert set(interfaces) == {"ehs_controller", "ehs_plant", "ehs_reference"}
+    assert interfaces["ehs_plant"]["path"] is None
+    names = [v["name"] for v in interfaces["ehs_plant"]["variables"]]
+    assert "F_L" in names and "plant.mass_kg" in names
+    written = ehsctl.fmu(out_dir=tmp_path / "py", model="plant")
+    cli("fmu", "--model", "plant", "-q", "--out", tmp_path / "cli")
+    path = written["ehs_plant"]["path"]
+    assert path.endswith("ehs_plant.fmu")
+    with zipfile.ZipFile(path) as a, zipfile.ZipFile(tmp_path / "cli" / "ehs_plant.fmu") as b:
+        assert a.read("modelDescription.xml") == b.read("modelDescription.xml")
+        assert a.read("binaries/linux64/ehs_plant.so") == b.read("binaries/linux64/ehs_plant.so")
+    assert written["ehs_plant"]["guid"] == interfaces["ehs_plant"]["guid"]
+    with pytest.raises(ValueError, match="model must be"):
+        ehsctl.fmu(model="valve")
+    with pytest.raises(FileNotFoundError, match="no ehs_controller.so"):
+        ehsctl.fmu(out_dir=tmp_path / "x", binaries=tmp_path)
+    assert not (tmp_path / "x").exists()
