@@ -77,6 +77,20 @@ for key in ("max_abs_error_m", "rms_error_m", "iae_m_s"):
 sys.exit(1 if bad else 0)
 PY
 
+step "fmu() finds the FMU binaries the environment got beside the module"
+"$vpy" - "$tmp/fmus" <<'PY'
+import os, sys, zipfile
+import ehsctl
+out = ehsctl.fmu(out_dir=sys.argv[1], model="plant")
+path = out["ehs_plant"]["path"]
+here = os.path.dirname(os.path.realpath(ehsctl.__file__))
+assert os.path.isfile(os.path.join(here, "ehsctl_fmu", "ehs_plant.so")), os.listdir(here)
+with zipfile.ZipFile(path) as z:
+    so = z.read("binaries/linux64/ehs_plant.so")
+assert so == open(os.path.join(here, "ehsctl_fmu", "ehs_plant.so"), "rb").read()
+print(f"{path}: {len(so)} bytes of binary, from {here}/ehsctl_fmu")
+PY
+
 step "pip wheel --no-build-isolation --no-deps $src"
 timeout 600 "$vpy" -m pip wheel --no-index --no-build-isolation --no-deps "$src" -w "$tmp/dist" \
   >"$tmp/wheel.log" 2>&1 || { cat "$tmp/wheel.log"; echo "FAIL: pip wheel"; exit 1; }
@@ -89,7 +103,8 @@ wheel, module, version = sys.argv[1:]
 names = zipfile.ZipFile(wheel).namelist()
 for n in names:
     print("  " + n)
-need = [module, f"ehsctl-{version}.dist-info/METADATA", f"ehsctl-{version}.dist-info/WHEEL"]
+need = [module, f"ehsctl-{version}.dist-info/METADATA", f"ehsctl-{version}.dist-info/WHEEL",
+        "ehsctl_fmu/ehs_controller.so", "ehsctl_fmu/ehs_plant.so", "ehsctl_fmu/ehs_reference.so"]
 missing = [n for n in need if n not in names]
 meta = zipfile.ZipFile(wheel).read(f"ehsctl-{version}.dist-info/METADATA").decode()
 if "Requires-Dist: numpy" not in meta:
