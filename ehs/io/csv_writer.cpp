@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <iterator>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include <fmt/compile.h>
@@ -15,6 +19,32 @@ namespace ehs::io {
 namespace {
 constexpr std::size_t kFlushBytes = 1 << 16;
 }
+
+// The hand-off between the caller (the simulation) and the writer thread: a ring of kBlocks
+// blocks of raw values. The caller fills block `produced` (mod kBlocks) and hands it on; the
+// writer formats block `consumed`. The caller waits only when every block is queued, so the
+// two threads overlap while memory stays bounded (4 blocks of 1024 rows).
+struct TimeseriesCsvWriter::Pipeline {
+  static constexpr std::size_t kBlocks = 4;
+
+  explicit Pipeline(std::size_t values_per_block)
+      : stride(values_per_block), values(new double[kBlocks * values_per_block]) {}
+
+  [[nodiscard]] double* block(std::size_t i) const noexcept { return values.get() + (i % kBlocks) * stride; }
+
+  std::size_t stride;                 ///< Values per block: kBlockRows rows.
+  std::unique_ptr<double[]> values;   ///< kBlocks blocks, uninitialised until filled.
+  std::array<std::size_t, kBlocks> rows{};  ///< Rows in each queued block.
+  std::mutex m;
+  std::condition_variable queued;  ///< The writer waits on it for a block (or the end).
+  std::condition_variable freed;   ///< The caller waits on it for a free block.
+  std::size_t produced = 0;        ///< Blocks handed on.
+  std::size_t consumed = 0;        ///< Blocks written.
+  bool closing = false;            ///< No more blocks: write those queued, then stop.
+  bool abandon = false;            ///< Stop now: the file is discarded.
+  std::exception_ptr error;        ///< The writer's failure, rethrown to the caller.
+  std::thread thread;              ///< Started at the first hand-off.
+};
 
 std::vector<std::string_view> timeseries_columns(RigColumns rig) {
   std::vector<std::string_view> names;
@@ -77,6 +107,18 @@ TimeseriesCsvWriter::TimeseriesCsvWriter(const std::filesystem::path& target, Ri
     fmt::format_to(std::back_inserter(buf_), "{}{}", i > 0 ? "," : "", names[columns_[i]]);
   }
   buf_.push_back('\n');
+  pipe_ = std::make_unique<Pipeline>(kBlockRows * columns_.size());
+  block_ = pipe_->block(0);
+}
+
+TimeseriesCsvWriter::~TimeseriesCsvWriter() {
+  if (pipe_ == nullptr || !pipe_->thread.joinable()) return;
+  {
+    const std::lock_guard lock(pipe_->m);
+    pipe_->abandon = true;
+  }
+  pipe_->queued.notify_one();
+  pipe_->thread.join();
 }
 
 void TimeseriesCsvWriter::operator()(const Sample& s) {
@@ -99,20 +141,75 @@ void TimeseriesCsvWriter::operator()(const Sample& s) {
                                            file_.target().string(), s.t_s));
     }
   }
-  // Each value in its shortest round-trip form, into a stack line first: the format string
-  // compiled (FMT_COMPILE) and a plain char* output skip fmt's parsing and its growing
-  // back-insert buffer, which were half of the CSV's cost (perf, 40 001 rows of 15 values).
-  // A double takes at most 24 characters ("-2.2250738585072014e-308").
-  std::array<char, v.size() * 25 + 1> line;
-  char* p = line.data();
-  for (std::size_t i = 0; i < columns_.size(); ++i) {
-    if (i > 0) *p++ = ',';
-    p = fmt::format_to(p, FMT_COMPILE("{}"), v[columns_[i]]);
-  }
-  *p++ = '\n';
-  buf_.append(line.data(), p);
+  if (block_rows_ == kBlockRows) hand_off();
+  double* row = block_ + block_rows_ * columns_.size();
+  for (std::size_t i = 0; i < columns_.size(); ++i) row[i] = v[columns_[i]];
+  ++block_rows_;
   ++rows_;
-  if (buf_.size() >= kFlushBytes) flush_buffer();
+}
+
+void TimeseriesCsvWriter::hand_off() {
+  Pipeline& p = *pipe_;
+  if (!p.thread.joinable()) {
+    // The writer thread: formats and writes each queued block, in order, until closing (or
+    // abandon). Its exception is kept for the caller, who rethrows it at the next hand-off or
+    // at commit().
+    p.thread = std::thread([this, &p] {
+      try {
+        for (;;) {
+          std::size_t i = 0;
+          {
+            std::unique_lock lock(p.m);
+            p.queued.wait(lock, [&] { return p.consumed < p.produced || p.closing || p.abandon; });
+            if (p.abandon || p.consumed == p.produced) return;
+            i = p.consumed;
+          }
+          format_rows(p.block(i), p.rows[i % Pipeline::kBlocks]);
+          {
+            const std::lock_guard lock(p.m);
+            ++p.consumed;
+          }
+          p.freed.notify_one();
+        }
+      } catch (...) {
+        {
+          const std::lock_guard lock(p.m);
+          p.error = std::current_exception();
+        }
+        p.freed.notify_one();
+      }
+    });
+  }
+  std::unique_lock lock(p.m);
+  if (p.error) std::rethrow_exception(p.error);
+  p.rows[p.produced % Pipeline::kBlocks] = block_rows_;
+  ++p.produced;
+  lock.unlock();
+  p.queued.notify_one();
+  lock.lock();
+  p.freed.wait(lock, [&] { return p.produced - p.consumed < Pipeline::kBlocks || p.error; });
+  if (p.error) std::rethrow_exception(p.error);
+  block_ = p.block(p.produced);
+  block_rows_ = 0;
+}
+
+void TimeseriesCsvWriter::format_rows(const double* values, std::size_t n) {
+  const std::size_t columns = columns_.size();
+  for (std::size_t r = 0; r < n; ++r, values += columns) {
+    // Each value in its shortest round-trip form, into a stack line first: the format string
+    // compiled (FMT_COMPILE) and a plain char* output skip fmt's parsing and its growing
+    // back-insert buffer, which were half of the CSV's cost (perf, 40 001 rows of 15 values).
+    // A double takes at most 24 characters ("-2.2250738585072014e-308"); a row has at most 18.
+    std::array<char, 18 * 25 + 1> line;
+    char* p = line.data();
+    for (std::size_t i = 0; i < columns; ++i) {
+      if (i > 0) *p++ = ',';
+      p = fmt::format_to(p, FMT_COMPILE("{}"), values[i]);
+    }
+    *p++ = '\n';
+    buf_.append(line.data(), p);
+    if (buf_.size() >= kFlushBytes) flush_buffer();
+  }
 }
 
 void TimeseriesCsvWriter::flush_buffer() {
@@ -121,6 +218,24 @@ void TimeseriesCsvWriter::flush_buffer() {
 }
 
 void TimeseriesCsvWriter::commit() {
+  Pipeline& p = *pipe_;
+  if (p.thread.joinable()) {
+    {
+      const std::lock_guard lock(p.m);
+      // The block being filled has a free slot (hand_off waited for it).
+      if (!p.error && block_rows_ > 0) {
+        p.rows[p.produced % Pipeline::kBlocks] = block_rows_;
+        ++p.produced;
+      }
+      p.closing = true;
+    }
+    p.queued.notify_one();
+    p.thread.join();
+    if (p.error) std::rethrow_exception(p.error);
+  } else {
+    format_rows(block_, block_rows_);  // at most kBlockRows rows: no thread was needed
+  }
+  block_rows_ = 0;
   flush_buffer();
   file_.commit();
 }

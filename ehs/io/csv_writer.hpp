@@ -1,9 +1,12 @@
 #pragma once
 /// \file Streaming writer of timeseries.csv (docs/design.md, "Output contract"): a header row, then
-/// one row per recorded sample, SI units, shortest round-trip number text. Rows are formatted
-/// into a buffer flushed in blocks, so memory stays flat however long the run.
+/// one row per recorded sample, SI units, shortest round-trip number text. The rows' values are
+/// gathered in blocks of raw doubles, and a second thread formats and writes each full block
+/// while the simulation goes on; memory stays flat however long the run.
 
+#include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -45,22 +48,38 @@ class TimeseriesCsvWriter {
   /// whether written or not.
   explicit TimeseriesCsvWriter(const std::filesystem::path& target, RigColumns rig = {},
                                std::vector<std::size_t> columns = {});
+  /// Stops the writer thread, if any, and discards the file unless commit() succeeded.
+  ~TimeseriesCsvWriter();
+  TimeseriesCsvWriter(const TimeseriesCsvWriter&) = delete;
+  TimeseriesCsvWriter& operator=(const TimeseriesCsvWriter&) = delete;
 
   /// Appends one row. Throws std::runtime_error if a value is not finite, so that no NaN is
-  /// ever written silently.
+  /// ever written silently; also rethrows a failure of the writer thread (a write error).
   void operator()(const Sample& s);
 
-  /// Flushes and renames onto the target. Without it, the destructor discards the file.
+  /// Writes what is left and renames onto the target. Rethrows a failure of the writer thread.
+  /// Without it, the destructor discards the file.
   void commit();
 
   [[nodiscard]] std::size_t rows() const noexcept { return rows_; }
 
+  /// Rows per block handed to the writer thread. A run with fewer rows is formatted in the
+  /// calling thread at commit(), and no thread is started.
+  static constexpr std::size_t kBlockRows = 1024;
+
  private:
+  struct Pipeline;
+  void hand_off();                                        ///< Passes the filled block on.
+  void format_rows(const double* values, std::size_t n);  ///< n rows of columns_.size() values.
   void flush_buffer();
+
   AtomicFile file_;
   RigColumns rig_;
   std::vector<std::size_t> columns_;  ///< Indices into timeseries_columns(rig_), in file order.
-  fmt::memory_buffer buf_;
+  fmt::memory_buffer buf_;            ///< The writer thread's once it runs; the caller's before.
+  std::unique_ptr<Pipeline> pipe_;
+  double* block_ = nullptr;  ///< The block being filled: block_rows_ rows of columns_.size().
+  std::size_t block_rows_ = 0;
   std::size_t rows_ = 0;
 };
 

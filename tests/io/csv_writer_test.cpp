@@ -1,8 +1,13 @@
 #include "ehs/io/csv_writer.hpp"
 
+#include <sys/resource.h>
+
+#include <csignal>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -107,6 +112,75 @@ TEST(TimeseriesCsv, NonFiniteValueThrowsAndLeavesNoFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("t = 0.001"), std::string::npos) << e.what();
   }
+  EXPECT_TRUE(fs::is_empty(d));
+}
+
+// Past the first block the rows are formatted on the writer thread; the file must be the
+// same as the calling thread writes it, whatever the number of rows against the block size.
+TEST(TimeseriesCsv, RowsPastOneBlockAreTheSameAsWithinOne) {
+  const testing::TempDir tmp;
+  const fs::path& d = tmp.path();
+  const std::size_t block = TimeseriesCsvWriter::kBlockRows;
+  for (const std::size_t n : {block - 1, block, block + 1, 4 * block, 9 * block + 17}) {
+    {
+      TimeseriesCsvWriter w(d / "ts.csv", {}, {3, 0});
+      for (std::size_t i = 0; i < n; ++i) {
+        Sample s = sample_at(1e-3 * static_cast<double>(i));
+        s.signals.e_m = std::sin(0.37 * static_cast<double>(i)) * 1e-3;
+        w(s);
+      }
+      w.commit();
+      EXPECT_EQ(w.rows(), n);
+    }
+    const auto ls = lines(d / "ts.csv");
+    ASSERT_EQ(ls.size(), n + 1);
+    EXPECT_EQ(ls[0], "e,t");
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = std::sin(0.37 * static_cast<double>(i)) * 1e-3;
+      ASSERT_EQ(ls[i + 1], fmt::format("{},{}", e, 1e-3 * static_cast<double>(i))) << "row " << i << " of " << n;
+    }
+  }
+}
+
+TEST(TimeseriesCsv, NonFiniteValueWhileTheWriterThreadRunsLeavesNoFile) {
+  const testing::TempDir tmp;
+  const fs::path& d = tmp.path();
+  try {
+    TimeseriesCsvWriter w(d / "ts.csv");
+    for (std::size_t i = 0; i < 3 * TimeseriesCsvWriter::kBlockRows; ++i) w(sample_at(1e-3 * static_cast<double>(i)));
+    Sample bad = sample_at(5.0);
+    bad.signals.sigma = std::numeric_limits<double>::infinity();
+    w(bad);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite value in"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("t = 5 s; the run is not written"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_empty(d));
+}
+
+// A write that fails on the writer thread (here: the file-size limit, EFBIG) reaches the caller
+// as the same std::runtime_error, and the file is discarded.
+TEST(TimeseriesCsv, WriteFailureOnTheWriterThreadReachesTheCaller) {
+  const testing::TempDir tmp;
+  const fs::path& d = tmp.path();
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  rlimit small = old;
+  small.rlim_cur = 100 * 1024;
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string what;
+  try {
+    TimeseriesCsvWriter w(d / "ts.csv");
+    for (std::size_t i = 0; i < 20 * TimeseriesCsvWriter::kBlockRows; ++i) w(sample_at(1e-3 * static_cast<double>(i)));
+    w.commit();
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(what.find("cannot write"), std::string::npos) << what;
   EXPECT_TRUE(fs::is_empty(d));
 }
 
