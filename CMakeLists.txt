@@ -68,11 +68,23 @@ if(EHS_BUILD_APPS)
   )
   add_library(ehs::io ALIAS ehs_io)
   find_package(Threads REQUIRED)
-  # matio by pkg-config (MAT-file output, ehs/io/mat_file.hpp).
+  # matio by pkg-config (MAT-file output, ehs/io/mat_file.hpp): its header at build time, the
+  # library opened by its soname only when a MAT-file is written (mat_file.cpp says why).
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+  find_library(EHS_MATIO_LIBRARY NAMES matio HINTS ${MATIO_LIBRARY_DIRS} REQUIRED)
+  execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${EHS_MATIO_LIBRARY} OUTPUT_VARIABLE _ehs_matio_dynamic
+                  RESULT_VARIABLE _ehs_objdump_rc ERROR_QUIET)
+  string(REGEX MATCH "SONAME +([^ \n]+)" _ehs_matio_soname_line "${_ehs_matio_dynamic}")
+  if(NOT _ehs_objdump_rc EQUAL 0 OR NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "cannot read the soname of ${EHS_MATIO_LIBRARY} with '${CMAKE_OBJDUMP} -p'")
+  endif()
+  set(EHS_MATIO_SONAME ${CMAKE_MATCH_1} CACHE INTERNAL "matio's soname, which ehs::io opens")
   target_link_libraries(ehs_io PUBLIC ehs::core fmt::fmt Threads::Threads
-                        PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::MATIO)
+                        PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+  target_include_directories(ehs_io SYSTEM PRIVATE ${MATIO_INCLUDE_DIRS})
+  set_source_files_properties(ehs/io/mat_file.cpp PROPERTIES
+                              COMPILE_DEFINITIONS "EHS_MATIO_SONAME=\"${EHS_MATIO_SONAME}\"")
   target_compile_definitions(ehs_io PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehs_io)
   # MPI (Debian's OpenMPI) for batches across ranks (ehs/io/mpi_batch.hpp); without it a batch

@@ -1,6 +1,8 @@
 // MAT-file v5 from ehsctl's CSV tables, with matio.
 #include "ehs/io/mat_file.hpp"
 
+#include <dlfcn.h>
+
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -42,8 +44,50 @@ std::string identifier(const std::string& header, std::size_t index) {
   return id.substr(0, 63);  // MATLAB's namelengthmax
 }
 
+// matio is opened (dlopen) when a MAT-file is first written, not linked: through HDF5 it
+// pulls in about 30 libraries (libcurl, GnuTLS, Kerberos, LDAP, ...), whose loading and
+// relocation cost every start of ehsctl about 10 ms, 40 % of `ehsctl --version`, though few
+// commands write a MAT-file. The pointers take their types from matio.h, so a mismatch with the
+// header does not compile. EHS_MATIO_SONAME is the linked library's soname (CMakeLists.txt).
+struct Matio {
+  decltype(&::Mat_CreateVer) create_ver = nullptr;
+  decltype(&::Mat_Close) close = nullptr;
+  decltype(&::Mat_VarCreate) var_create = nullptr;
+  decltype(&::Mat_VarFree) var_free = nullptr;
+  decltype(&::Mat_VarSetCell) var_set_cell = nullptr;
+  decltype(&::Mat_VarWrite) var_write = nullptr;
+};
+
+template <typename F>
+void bind(void* lib, F& f, const char* name) {
+  void* p = ::dlsym(lib, name);
+  if (p == nullptr) throw std::runtime_error(fmt::format("MAT-file output: {} has no {}", EHS_MATIO_SONAME, name));
+  f = reinterpret_cast<F>(p);
+}
+
+// Throws std::runtime_error if matio cannot be opened; the next call tries again.
+const Matio& matio() {
+  static const Matio m = [] {
+    void* lib = ::dlopen(EHS_MATIO_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (lib == nullptr) {
+      const char* why = ::dlerror();
+      throw std::runtime_error(fmt::format("MAT-file output needs matio ({}): {}", EHS_MATIO_SONAME,
+                                           why != nullptr ? why : "not found"));
+    }
+    Matio r;
+    bind(lib, r.create_ver, "Mat_CreateVer");
+    bind(lib, r.close, "Mat_Close");
+    bind(lib, r.var_create, "Mat_VarCreate");
+    bind(lib, r.var_free, "Mat_VarFree");
+    bind(lib, r.var_set_cell, "Mat_VarSetCell");
+    bind(lib, r.var_write, "Mat_VarWrite");
+    return r;  // the library stays open for the process's life
+  }();
+  return m;
+}
+
 struct MatCloser {
-  void operator()(mat_t* m) const { Mat_Close(m); }
+  void operator()(mat_t* m) const { matio().close(m); }
 };
 
 }  // namespace
@@ -60,6 +104,7 @@ std::string table_file(std::string_view stem, TableFormat format) {
 }
 
 void write_mat_from_csv(const std::filesystem::path& csv, const std::filesystem::path& mat) {
+  const Matio& mx = matio();
   std::ifstream in(csv);
   if (!in) throw std::runtime_error(fmt::format("cannot read {}", csv.string()));
   std::string line;
@@ -72,7 +117,7 @@ void write_mat_from_csv(const std::filesystem::path& csv, const std::filesystem:
     cells.resize(headers.size());
     for (std::size_t j = 0; j < headers.size(); ++j) text[j].push_back(std::move(cells[j]));
   }
-  std::unique_ptr<mat_t, MatCloser> file(Mat_CreateVer(mat.c_str(), nullptr, MAT_FT_MAT5));
+  std::unique_ptr<mat_t, MatCloser> file(mx.create_ver(mat.c_str(), nullptr, MAT_FT_MAT5));
   if (!file) throw std::runtime_error(fmt::format("cannot create {}", mat.string()));
   const std::size_t rows = text.empty() ? 0 : text[0].size();
   for (std::size_t j = 0; j < headers.size(); ++j) {
@@ -83,20 +128,20 @@ void write_mat_from_csv(const std::filesystem::path& csv, const std::filesystem:
     std::size_t dims[2] = {rows, 1};
     matvar_t* var = nullptr;
     if (numeric) {
-      var = Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, numbers.data(), 0);
+      var = mx.var_create(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, numbers.data(), 0);
     } else {
-      var = Mat_VarCreate(name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0);
+      var = mx.var_create(name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0);
       for (std::size_t i = 0; var != nullptr && i < rows; ++i) {
         std::string& s = text[j][i];
         std::size_t cdims[2] = {1, s.size()};
         // MAT_F_DONT_COPY_DATA is not given: matio copies the characters.
-        matvar_t* cell = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, cdims, s.data(), 0);
-        Mat_VarSetCell(var, static_cast<int>(i), cell);
+        matvar_t* cell = mx.var_create(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, cdims, s.data(), 0);
+        mx.var_set_cell(var, static_cast<int>(i), cell);
       }
     }
     if (var == nullptr) throw std::runtime_error(fmt::format("{}: cannot make the variable {}", mat.string(), name));
-    const int err = Mat_VarWrite(file.get(), var, MAT_COMPRESSION_NONE);
-    Mat_VarFree(var);
+    const int err = mx.var_write(file.get(), var, MAT_COMPRESSION_NONE);
+    mx.var_free(var);
     if (err != 0) throw std::runtime_error(fmt::format("cannot write {} to {}", name, mat.string()));
   }
 }
@@ -115,31 +160,32 @@ void apply_table_format(const std::filesystem::path& dir, TableFormat format) {
 
 void write_mat_variables(const std::filesystem::path& mat, const std::vector<MatMatrix>& matrices,
                          const std::vector<MatStrings>& strings) {
-  std::unique_ptr<mat_t, MatCloser> file(Mat_CreateVer(mat.c_str(), nullptr, MAT_FT_MAT5));
+  const Matio& mx = matio();
+  std::unique_ptr<mat_t, MatCloser> file(mx.create_ver(mat.c_str(), nullptr, MAT_FT_MAT5));
   if (!file) throw std::runtime_error(fmt::format("cannot create {}", mat.string()));
   const auto write = [&](matvar_t* var, const std::string& name) {
     if (var == nullptr) throw std::runtime_error(fmt::format("{}: cannot make the variable {}", mat.string(), name));
-    const int err = Mat_VarWrite(file.get(), var, MAT_COMPRESSION_NONE);
-    Mat_VarFree(var);
+    const int err = mx.var_write(file.get(), var, MAT_COMPRESSION_NONE);
+    mx.var_free(var);
     if (err != 0) throw std::runtime_error(fmt::format("cannot write {} to {}", name, mat.string()));
   };
   for (const MatMatrix& m : matrices) {
     std::size_t dims[2] = {m.rows, m.cols};
     std::vector<double> re = m.real, im = m.imag;
     if (m.imag.empty()) {
-      write(Mat_VarCreate(m.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, re.data(), 0), m.name);
+      write(mx.var_create(m.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, re.data(), 0), m.name);
     } else {
       mat_complex_split_t z{re.data(), im.data()};
-      write(Mat_VarCreate(m.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, &z, MAT_F_COMPLEX), m.name);
+      write(mx.var_create(m.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, &z, MAT_F_COMPLEX), m.name);
     }
   }
   for (const MatStrings& s : strings) {
     std::size_t dims[2] = {s.values.size(), 1};
-    matvar_t* var = Mat_VarCreate(s.name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0);
+    matvar_t* var = mx.var_create(s.name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0);
     for (std::size_t i = 0; var != nullptr && i < s.values.size(); ++i) {
       std::string text = s.values[i];
       std::size_t cdims[2] = {1, text.size()};
-      Mat_VarSetCell(var, static_cast<int>(i), Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, cdims, text.data(), 0));
+      mx.var_set_cell(var, static_cast<int>(i), mx.var_create(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, cdims, text.data(), 0));
     }
     write(var, s.name);
   }
