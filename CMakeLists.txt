@@ -131,8 +131,12 @@ if(EHS_BUILD_APPS)
   ehs_set_warnings(ehs_tune)
   set_target_properties(ehs_tune PROPERTIES EXPORT_NAME tune)
 
-  add_executable(ehsctl
-    apps/ehsctl/main.cpp
+  # ehsctl is two programs built from the same objects (apps/ehsctl/main.cpp says why):
+  # `ehsctl` runs the commands that need only ehs::io and ehs::core, and hands every other
+  # command line, unchanged, to `ehsctl-full` beside it (exec), which has all the commands and
+  # links Ceres, NLopt, libzip and FFTW. So `ehsctl run` does not load and relocate those
+  # libraries and their 30-odd dependencies at every start.
+  add_library(ehsctl_commands OBJECT
     apps/ehsctl/scenario_options.cpp
     apps/ehsctl/interrupts.cpp
     apps/ehsctl/cmd_run.cpp
@@ -143,14 +147,31 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_montecarlo.cpp
     apps/ehsctl/cmd_compare.cpp
     apps/ehsctl/cmd_controllers.cpp
+  )
+  target_link_libraries(ehsctl_commands PUBLIC ehs::io ehs::core CLI11::CLI11 fmt::fmt)
+  ehs_set_warnings(ehsctl_commands)
+  add_library(ehsctl_full_commands OBJECT
     apps/ehsctl/cmd_fmu.cpp
     apps/ehsctl/cmd_identify.cpp
     apps/ehsctl/cmd_excite.cpp
     apps/ehsctl/cmd_tune.cpp
   )
-  target_link_libraries(ehsctl PRIVATE ehs::fit ehs::tune ehs::io ehs::core ehs::fmi CLI11::CLI11 fmt::fmt)
-  target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(ehsctl_full_commands PUBLIC ehs::fit ehs::tune ehs::io ehs::core ehs::fmi CLI11::CLI11 fmt::fmt)
+  ehs_set_warnings(ehsctl_full_commands)
+
+  add_executable(ehsctl apps/ehsctl/main.cpp)
+  target_link_libraries(ehsctl PRIVATE ehsctl_commands ehs::io ehs::core CLI11::CLI11 fmt::fmt)
+  target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}" EHS_CTL_DELEGATES)
   ehs_set_warnings(ehsctl)
+
+  add_executable(ehsctl_full apps/ehsctl/main.cpp)
+  set_target_properties(ehsctl_full PROPERTIES OUTPUT_NAME ehsctl-full)
+  target_link_libraries(ehsctl_full PRIVATE ehsctl_commands ehsctl_full_commands
+                        ehs::fit ehs::tune ehs::io ehs::core ehs::fmi CLI11::CLI11 fmt::fmt)
+  target_compile_definitions(ehsctl_full PRIVATE EHS_VERSION="${PROJECT_VERSION}")
+  ehs_set_warnings(ehsctl_full)
+  # Building ehsctl builds the program it hands commands to.
+  add_dependencies(ehsctl ehsctl_full)
 
   # ---------------------------------------------------------------- ehs::freq
   # Frequency-domain analysis (ehs/freq): the eigenvalues and Bode of `ehsctl linearize`'s models
@@ -165,8 +186,9 @@ if(EHS_BUILD_APPS)
                         PRIVATE Eigen3::Eigen PkgConfig::FFTW3 fmt::fmt nlohmann_json::nlohmann_json)
   ehs_set_warnings(ehs_freq)
   set_target_properties(ehs_freq PROPERTIES EXPORT_NAME freq)
-  target_sources(ehsctl PRIVATE apps/ehsctl/cmd_linearize.cpp apps/ehsctl/cmd_frf.cpp)
-  target_link_libraries(ehsctl PRIVATE ehs::freq)
+  target_sources(ehsctl_full_commands PRIVATE apps/ehsctl/cmd_linearize.cpp apps/ehsctl/cmd_frf.cpp)
+  target_link_libraries(ehsctl_full_commands PUBLIC ehs::freq)
+  target_link_libraries(ehsctl_full PRIVATE ehs::freq)
 
   # The C API (libehs) and the FMI 2.0 FMUs: cmake/embed.cmake, docs/embedding.md.
   option(EHS_BUILD_EMBED "Build the C API library and the FMUs" ON)

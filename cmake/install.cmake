@@ -4,7 +4,7 @@ include(CMakePackageConfigHelpers)
 
 set(_ehs_targets ehs_core)
 if(EHS_BUILD_APPS)
-  list(APPEND _ehs_targets ehs_io ehsctl)
+  list(APPEND _ehs_targets ehs_io ehsctl ehsctl_full)
 endif()
 install(TARGETS ${_ehs_targets} EXPORT ehsctlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

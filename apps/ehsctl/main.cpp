@@ -1,7 +1,23 @@
 // ehsctl: position control of electro-hydraulic actuators, from the command line.
+//
+// Built twice (CMakeLists.txt). `ehsctl-full` has every command. `ehsctl`
+// (EHS_CTL_DELEGATES) has those that need only ehs::io and ehs::core - run, check, reproduce,
+// sweep, bounds, montecarlo, compare, controllers - and execs ehsctl-full, from its own
+// directory and with the same arguments, for anything else (the other commands, --help, no
+// command). Ceres, NLopt, libzip and FFTW with their dependencies were 31 of the program's 42
+// shared libraries, and loading them cost every start about 9 ms, more than half of a
+// `ehsctl --version`; the commands that need them run for seconds, so the exec's few
+// milliseconds do not show there.
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <string>
+#include <string_view>
 #include <exception>
 
 #include <CLI/CLI.hpp>
@@ -12,6 +28,32 @@
 #include "ehs/io/mpi_batch.hpp"
 
 namespace {
+
+#ifdef EHS_CTL_DELEGATES
+// The command lines this program runs itself; any other goes to ehsctl-full.
+bool runs_here(int argc, char** argv) {
+  if (argc < 2) return false;
+  static constexpr std::array<std::string_view, 9> kHere{"run",        "check",   "reproduce",   "sweep",    "bounds",
+                                                         "montecarlo", "compare", "controllers", "--version"};
+  const std::string_view word = argv[1];
+  for (const auto w : kHere) {
+    if (w == word) return true;
+  }
+  return false;
+}
+
+// Replaces this process with ehsctl-full beside this program; returns only on failure.
+int exec_full(char** argv) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) self = argv[0];
+  const fs::path full = self.parent_path() / "ehsctl-full";
+  ::execv(full.c_str(), argv);
+  fmt::print(stderr, "ehsctl: cannot run {}, which has this command: {}\n", full.string(), std::strerror(errno));
+  return ehsctl::kFailure;
+}
+#endif
 
 int run_ehsctl(int argc, char** argv) {
   CLI::App app{
@@ -38,12 +80,14 @@ int run_ehsctl(int argc, char** argv) {
   const ehsctl::Command montecarlo = ehsctl::add_montecarlo_command(app);
   const ehsctl::Command compare = ehsctl::add_compare_command(app);
   const ehsctl::Command controllers = ehsctl::add_controllers_command(app);
+#ifndef EHS_CTL_DELEGATES
   const ehsctl::Command fmu = ehsctl::add_fmu_command(app);
   const ehsctl::Command identify = ehsctl::add_identify_command(app);
   const ehsctl::Command excite = ehsctl::add_excite_command(app);
   const ehsctl::Command tune = ehsctl::add_tune_command(app);
   const ehsctl::Command linearize = ehsctl::add_linearize_command(app);
   const ehsctl::Command frf = ehsctl::add_frf_command(app);
+#endif
 
   try {
     app.parse(argc, argv);
@@ -75,11 +119,12 @@ int run_ehsctl(int argc, char** argv) {
     return ehsctl::kBadInput;  // CLI11 would return its own code; ours is 2 for any bad input
   }
   for (const auto* sub : app.get_subcommands()) ehsctl::set_interrupted_command(sub->get_name().c_str());
-  if (ehs::io::mpi::active() && !app.got_subcommand("montecarlo") && !app.got_subcommand("sweep") &&
-      !app.got_subcommand("tune")) {
+  // By name: got_subcommand("tune") throws where tune is not registered (EHS_CTL_DELEGATES).
+  const std::string command = app.get_subcommands().front()->get_name();
+  if (ehs::io::mpi::active() && command != "montecarlo" && command != "sweep" && command != "tune") {
     fmt::print(stderr, "ehsctl {}: runs in one process; of ehsctl's commands montecarlo, sweep and tune run across "
                        "MPI ranks. Run it without mpirun\n",
-               app.get_subcommands().front()->get_name());
+               command);
     return ehsctl::kBadInput;
   }
   try {
@@ -91,12 +136,14 @@ int run_ehsctl(int argc, char** argv) {
     if (app.got_subcommand("montecarlo")) return montecarlo();
     if (app.got_subcommand("compare")) return compare();
     if (app.got_subcommand("controllers")) return controllers();
+#ifndef EHS_CTL_DELEGATES
     if (app.got_subcommand("fmu")) return fmu();
     if (app.got_subcommand("identify")) return identify();
     if (app.got_subcommand("excite")) return excite();
     if (app.got_subcommand("tune")) return tune();
     if (app.got_subcommand("linearize")) return linearize();
     if (app.got_subcommand("frf")) return frf();
+#endif
   } catch (const std::exception& e) {
     fmt::print(stderr, "ehsctl: error: {}\n", e.what());
     return ehsctl::kFailure;
@@ -107,6 +154,10 @@ int run_ehsctl(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef EHS_CTL_DELEGATES
+  // Before anything starts (the interrupt thread, MPI), so that ehsctl-full starts as if run.
+  if (!runs_here(argc, argv)) return exec_full(argv);
+#endif
   ehsctl::handle_interrupts();
   // Under mpirun every rank runs this program; rank 0 speaks for all of them.
   std::string why;
