@@ -3,6 +3,13 @@ add_executable(ehs_bench bench_closed_loop.cpp)
 target_link_libraries(ehs_bench PRIVATE ehs::core benchmark::benchmark)
 ehs_set_warnings(ehs_bench)
 
+# timeseries.csv's writer (rows/s) and the shortest double formatting it rests on.
+if(TARGET ehs::io)
+  add_executable(ehs_bench_csv bench_csv.cpp)
+  target_link_libraries(ehs_bench_csv PRIVATE ehs::io benchmark::benchmark)
+  ehs_set_warnings(ehs_bench_csv)
+endif()
+
 if(TARGET ehs_c)
   add_executable(ehs_bench_embedding bench_embedding.cpp ${PROJECT_SOURCE_DIR}/tests/fmi/importer.cpp)
   target_include_directories(ehs_bench_embedding PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
