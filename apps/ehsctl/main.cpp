@@ -4,8 +4,8 @@
 // (EHS_CTL_DELEGATES) has those that need only ehs::io and ehs::core - run, check, reproduce,
 // sweep, bounds, montecarlo, compare, controllers - and execs ehsctl-full, from its own
 // directory and with the same arguments, for anything else (the other commands, --help, no
-// command). Ceres, NLopt, libzip and FFTW with their dependencies were 31 of the program's 42
-// shared libraries, and loading them cost every start about 9 ms, more than half of a
+// command). Ceres, NLopt, libzip and FFTW with their dependencies were 25 of the program's 42
+// shared libraries, and loading them cost every start about 7.5 ms, more than half of an
 // `ehsctl --version`; the commands that need them run for seconds, so the exec's few
 // milliseconds do not show there.
 #include <unistd.h>
