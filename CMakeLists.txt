@@ -172,6 +172,17 @@ if(EHS_BUILD_APPS)
   ehs_set_warnings(ehsctl_full)
   # Building ehsctl builds the program it hands commands to.
   add_dependencies(ehsctl ehsctl_full)
+  if(EHS_MPI)
+    # ehsctl hands every launch across MPI ranks to ehsctl-full too, so it takes mpi_batch.cpp
+    # built without MPI: its objects come before libehs_io.a's, whose MPI build of the file is
+    # then never pulled in, and --as-needed drops the MPI libraries (9 of ehsctl's 17 shared
+    # libraries) that ehs::io brings to the link line.
+    add_library(ehsctl_serial_batch OBJECT ehs/io/mpi_batch.cpp)
+    target_link_libraries(ehsctl_serial_batch PRIVATE ehs::core)
+    ehs_set_warnings(ehsctl_serial_batch)
+    target_link_libraries(ehsctl PRIVATE ehsctl_serial_batch)
+    target_link_options(ehsctl PRIVATE LINKER:--as-needed)
+  endif()
 
   # ---------------------------------------------------------------- ehs::freq
   # Frequency-domain analysis (ehs/freq): the eigenvalues and Bode of `ehsctl linearize`'s models

@@ -4,7 +4,7 @@
 // (EHS_CTL_DELEGATES) has those that need only ehs::io and ehs::core - run, check, reproduce,
 // sweep, bounds, montecarlo, compare, controllers - and execs ehsctl-full, from its own
 // directory and with the same arguments, for anything else (the other commands, --help, no
-// command). Ceres, NLopt, libzip and FFTW with their dependencies were 25 of the program's 42
+// command, any launch across MPI ranks). Ceres, NLopt, libzip and FFTW with their dependencies were 25 of the program's 42
 // shared libraries, and loading them cost every start about 7.5 ms, more than half of an
 // `ehsctl --version`; the commands that need them run for seconds, so the exec's few
 // milliseconds do not show there.
@@ -30,9 +30,10 @@
 namespace {
 
 #ifdef EHS_CTL_DELEGATES
-// The command lines this program runs itself; any other goes to ehsctl-full.
+// The command lines this program runs itself; any other goes to ehsctl-full, and so does every
+// launch across MPI ranks (this program is built without MPI: CMakeLists.txt).
 bool runs_here(int argc, char** argv) {
-  if (argc < 2) return false;
+  if (argc < 2 || ehs::io::mpi::launched_across_ranks()) return false;
   static constexpr std::array<std::string_view, 9> kHere{"run",        "check",   "reproduce",   "sweep",    "bounds",
                                                          "montecarlo", "compare", "controllers", "--version"};
   const std::string_view word = argv[1];
