@@ -1,5 +1,6 @@
 #include "ehs/io/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -41,6 +42,15 @@ void AtomicFile::write(std::string_view bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), f_) != bytes.size()) {
     io_error("cannot write", temp_, errno);
   }
+}
+
+void AtomicFile::start_writeback() {
+  if (f_ == nullptr) throw std::logic_error("AtomicFile::start_writeback after commit");
+  if (std::fflush(f_) != 0) io_error("cannot write", temp_, errno);
+#ifdef __linux__
+  // Advice only: an error of the writeback it starts is reported again by commit()'s fsync.
+  (void)::sync_file_range(::fileno(f_), 0, 0, SYNC_FILE_RANGE_WRITE);
+#endif
 }
 
 void AtomicFile::commit() {

@@ -19,6 +19,10 @@ class AtomicFile {
   ~AtomicFile();
 
   void write(std::string_view bytes);
+  /// Starts writing what was written so far to the disk, without waiting for it (Linux:
+  /// sync_file_range; elsewhere a no-op), so that commit()'s fsync has less left to wait for.
+  /// Called every few MiB, it lets a long file's writeback overlap the work that produces it.
+  void start_writeback();
   /// Flushes, closes and renames onto the target; throws std::runtime_error on failure.
   void commit();
 

@@ -18,6 +18,7 @@ namespace ehs::io {
 
 namespace {
 constexpr std::size_t kFlushBytes = 1 << 16;
+constexpr std::size_t kWritebackBytes = 1 << 20;
 }
 
 // The hand-off between the caller (the simulation) and the writer thread: a ring of kBlocks
@@ -214,7 +215,14 @@ void TimeseriesCsvWriter::format_rows(const double* values, std::size_t n) {
 
 void TimeseriesCsvWriter::flush_buffer() {
   file_.write(std::string_view(buf_.data(), buf_.size()));
+  unsynced_bytes_ += buf_.size();
   buf_.clear();
+  // The paper run's 11.6 MB took commit()'s fsync 8-10 ms when all of it was left to it; started
+  // every 1 MiB, the writeback runs beside the simulation.
+  if (unsynced_bytes_ >= kWritebackBytes) {
+    file_.start_writeback();
+    unsynced_bytes_ = 0;
+  }
 }
 
 void TimeseriesCsvWriter::commit() {

@@ -77,6 +77,7 @@ class TimeseriesCsvWriter {
   RigColumns rig_;
   std::vector<std::size_t> columns_;  ///< Indices into timeseries_columns(rig_), in file order.
   fmt::memory_buffer buf_;            ///< The writer thread's once it runs; the caller's before.
+  std::size_t unsynced_bytes_ = 0;    ///< Written since the last AtomicFile::start_writeback().
   std::unique_ptr<Pipeline> pipe_;
   double* block_ = nullptr;  ///< The block being filled: block_rows_ rows of columns_.size().
   std::size_t block_rows_ = 0;
