@@ -108,6 +108,11 @@ int run(const RunOptions& o) {
   }
 
   if (o.plot) {
+    if (o.format == "npy") {
+      print_bad_input("run", "--plot draws from timeseries.csv, which --format npy does not write; give --format csv "
+                             "or both, or plot the .npy yourself; nothing was run");
+      return kBadInput;
+    }
     if (!ehs::io::gnuplot_available()) {
       print_bad_input("run", "--plot needs gnuplot on PATH (Debian: gnuplot-nox); nothing was run");
       return kBadInput;
@@ -134,8 +139,11 @@ int run(const RunOptions& o) {
   }
 
   const ehs::io::TableFormat format = ehs::io::parse_table_format(o.format);
-  ehs::io::CaseSpec spec{s.name, s, out->stage() / "timeseries.csv", ehs::io::table_file("timeseries", format), {}, {}};
+  const std::string series = ehs::io::table_file("timeseries", format);
+  ehs::io::CaseSpec spec{s.name, s, out->stage() / (format == ehs::io::TableFormat::npy ? series : "timeseries.csv"),
+                         series, {}, {}};
   spec.columns = std::move(columns);
+  if (format == ehs::io::TableFormat::npy) spec.encoding = ehs::io::TimeseriesEncoding::npy;
   if (!o.quiet && ::isatty(STDERR_FILENO) == 1) spec.progress = ProgressLine("run");
   std::vector<ehs::io::CaseRun> runs;
   runs.push_back(ehs::io::run_case(spec));
@@ -200,8 +208,9 @@ Command add_run_command(CLI::App& app) {
       ->check(CLI::Number);
   cmd->add_option("--format", opts->format,
                   "The time series as csv (default), mat (MAT-file v5 for MATLAB, one variable per column, instead of\n"
-                  "the CSV) or both")
-      ->check(CLI::IsMember({"csv", "mat", "both"}))
+                  "the CSV), both, or npy (NumPy's binary timeseries.npy, written as the run goes: the same\n"
+                  "columns and values, unformatted, for large studies)")
+      ->check(CLI::IsMember({"csv", "mat", "both", "npy"}))
       ->capture_default_str();
   cmd->add_option("--columns", opts->columns,
                   "Write only these columns of timeseries.csv, in this order (e.g. t,y,e,u_sat): a\n"

@@ -53,6 +53,20 @@ void AtomicFile::start_writeback() {
 #endif
 }
 
+void AtomicFile::overwrite_start(std::string_view bytes) {
+  if (f_ == nullptr) throw std::logic_error("AtomicFile::overwrite_start after commit");
+  if (std::fflush(f_) != 0) io_error("cannot write", temp_, errno);
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::pwrite(::fileno(f_), bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      io_error("cannot write", temp_, errno);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
 void AtomicFile::commit() {
   if (f_ == nullptr) throw std::logic_error("AtomicFile::commit twice");
   const bool ok = std::fflush(f_) == 0 && ::fsync(::fileno(f_)) == 0;

@@ -23,6 +23,9 @@ class AtomicFile {
   /// sync_file_range; elsewhere a no-op), so that commit()'s fsync has less left to wait for.
   /// Called every few MiB, it lets a long file's writeback overlap the work that produces it.
   void start_writeback();
+  /// Writes `bytes` over the file's first bytes (a header whose length was reserved, such as a
+  /// row count known only at the end); the file's end stays where it was.
+  void overwrite_start(std::string_view bytes);
   /// Flushes, closes and renames onto the target; throws std::runtime_error on failure.
   void commit();
 

@@ -1,6 +1,7 @@
 #include "ehs/io/csv_writer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <cmath>
 #include <condition_variable>
@@ -95,8 +96,8 @@ std::vector<std::size_t> select_columns(std::string_view list, RigColumns rig) {
 }
 
 TimeseriesCsvWriter::TimeseriesCsvWriter(const std::filesystem::path& target, RigColumns rig,
-                                         std::vector<std::size_t> columns)
-    : file_(target), rig_(rig), columns_(std::move(columns)) {
+                                         std::vector<std::size_t> columns, TimeseriesEncoding encoding)
+    : file_(target), rig_(rig), columns_(std::move(columns)), encoding_(encoding) {
   const std::vector<std::string_view> names = timeseries_columns(rig_);
   if (columns_.empty()) {
     columns_.resize(names.size());
@@ -105,9 +106,16 @@ TimeseriesCsvWriter::TimeseriesCsvWriter(const std::filesystem::path& target, Ri
   buf_.reserve(kFlushBytes + 1024);
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     if (columns_[i] >= names.size()) throw std::invalid_argument("timeseries.csv: no such column index");
-    fmt::format_to(std::back_inserter(buf_), "{}{}", i > 0 ? "," : "", names[columns_[i]]);
   }
-  buf_.push_back('\n');
+  if (encoding_ == TimeseriesEncoding::npy) {
+    const std::string header = npy_header(0);  // the row count is written over it at commit()
+    buf_.append(header.data(), header.data() + header.size());
+  } else {
+    for (std::size_t i = 0; i < columns_.size(); ++i) {
+      fmt::format_to(std::back_inserter(buf_), "{}{}", i > 0 ? "," : "", names[columns_[i]]);
+    }
+    buf_.push_back('\n');
+  }
   pipe_ = std::make_unique<Pipeline>(kBlockRows * columns_.size());
   block_ = pipe_->block(0);
 }
@@ -194,8 +202,36 @@ void TimeseriesCsvWriter::hand_off() {
   block_rows_ = 0;
 }
 
+std::string TimeseriesCsvWriter::npy_header(std::size_t rows) const {
+  // NumPy's format 1.0: the magic, the version, the header's length (2 bytes, little-endian),
+  // then a Python dict literal padded with spaces to a newline so that the data starts at a
+  // multiple of 64 bytes. The row count gets 20 characters, so the header's length is the same
+  // at the start (0 rows) and at commit().
+  static_assert(std::endian::native == std::endian::little, "the records are written as the CPU holds them: '<f8'");
+  const std::vector<std::string_view> names = timeseries_columns(rig_);
+  std::string dict("{'descr': [");
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    dict.append(i > 0 ? ", ('" : "('").append(names[columns_[i]]).append("', '<f8')");
+  }
+  dict.append("], 'fortran_order': False, 'shape': (");
+  const std::string count = fmt::format("{},", rows);
+  dict.append(count).append(20 - count.size(), ' ').append("), }");
+  const std::size_t total = 10 + dict.size() + 1;  // with the newline
+  dict.append((64 - total % 64) % 64, ' ').push_back('\n');
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out.push_back(static_cast<char>(dict.size() & 0xFF));
+  out.push_back(static_cast<char>(dict.size() >> 8));
+  return out.append(dict);
+}
+
 void TimeseriesCsvWriter::format_rows(const double* values, std::size_t n) {
   const std::size_t columns = columns_.size();
+  if (encoding_ == TimeseriesEncoding::npy) {  // the records as they are: the doubles themselves
+    const std::size_t bytes = n * columns * sizeof(double);
+    buf_.append(reinterpret_cast<const char*>(values), reinterpret_cast<const char*>(values) + bytes);
+    if (buf_.size() >= kFlushBytes) flush_buffer();
+    return;
+  }
   for (std::size_t r = 0; r < n; ++r, values += columns) {
     // Each value in its shortest round-trip form, into a stack line first: the format string
     // compiled (FMT_COMPILE) and a plain char* output skip fmt's parsing and its growing
@@ -245,6 +281,7 @@ void TimeseriesCsvWriter::commit() {
   }
   block_rows_ = 0;
   flush_buffer();
+  if (encoding_ == TimeseriesEncoding::npy) file_.overwrite_start(npy_header(rows_));
   file_.commit();
 }
 

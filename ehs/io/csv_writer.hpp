@@ -3,10 +3,17 @@
 /// one row per recorded sample, SI units, shortest round-trip number text. The rows' values are
 /// gathered in blocks of raw doubles, and a second thread formats and writes each full block
 /// while the simulation goes on; memory stays flat however long the run.
+///
+/// Or, for large studies, the same samples as NumPy's .npy (`ehsctl run --format npy`): format
+/// 1.0, a structured array of one record per sample with a little-endian float64 field per
+/// column, named as the CSV's header, so `numpy.load` gives the columns by name and
+/// `pandas.DataFrame(numpy.load(f))` the CSV's table; the values are the doubles themselves,
+/// equal to the CSV's (which round-trip) bit for bit, and nothing is formatted.
 
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -40,6 +47,12 @@ struct RigColumns {
 /// unknown, repeated or empty column and listing the allowed ones.
 [[nodiscard]] std::vector<std::size_t> select_columns(std::string_view list, RigColumns rig);
 
+/// How the samples are written.
+enum class TimeseriesEncoding {
+  csv,  ///< timeseries.csv, text: the output contract
+  npy,  ///< timeseries.npy, binary: NumPy's format, the same columns and values
+};
+
 class TimeseriesCsvWriter {
  public:
   /// Opens the target atomically (see AtomicFile) and writes the header, with the rig's
@@ -47,7 +60,8 @@ class TimeseriesCsvWriter {
   /// only those, in that order; empty, every column. Every value is checked for finiteness
   /// whether written or not.
   explicit TimeseriesCsvWriter(const std::filesystem::path& target, RigColumns rig = {},
-                               std::vector<std::size_t> columns = {});
+                               std::vector<std::size_t> columns = {},
+                               TimeseriesEncoding encoding = TimeseriesEncoding::csv);
   /// Stops the writer thread, if any, and discards the file unless commit() succeeded.
   ~TimeseriesCsvWriter();
   TimeseriesCsvWriter(const TimeseriesCsvWriter&) = delete;
@@ -71,11 +85,13 @@ class TimeseriesCsvWriter {
   struct Pipeline;
   void hand_off();                                        ///< Passes the filled block on.
   void format_rows(const double* values, std::size_t n);  ///< n rows of columns_.size() values.
+  [[nodiscard]] std::string npy_header(std::size_t rows) const;  ///< 64-byte aligned, rows padded.
   void flush_buffer();
 
   AtomicFile file_;
   RigColumns rig_;
   std::vector<std::size_t> columns_;  ///< Indices into timeseries_columns(rig_), in file order.
+  TimeseriesEncoding encoding_;
   fmt::memory_buffer buf_;            ///< The writer thread's once it runs; the caller's before.
   std::size_t unsynced_bytes_ = 0;    ///< Written since the last AtomicFile::start_writeback().
   std::unique_ptr<Pipeline> pipe_;

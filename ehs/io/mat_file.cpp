@@ -96,10 +96,12 @@ TableFormat parse_table_format(std::string_view text) {
   if (text == "csv") return TableFormat::csv;
   if (text == "mat") return TableFormat::mat;
   if (text == "both") return TableFormat::both;
-  throw std::invalid_argument(fmt::format("--format {}: must be csv, mat or both", text));
+  if (text == "npy") return TableFormat::npy;
+  throw std::invalid_argument(fmt::format("--format {}: must be csv, mat, both or npy", text));
 }
 
 std::string table_file(std::string_view stem, TableFormat format) {
+  if (format == TableFormat::npy && stem == "timeseries") return "timeseries.npy";
   return fmt::format("{}.{}", stem, format == TableFormat::mat ? "mat" : "csv");
 }
 
@@ -147,7 +149,7 @@ void write_mat_from_csv(const std::filesystem::path& csv, const std::filesystem:
 }
 
 void apply_table_format(const std::filesystem::path& dir, TableFormat format) {
-  if (format == TableFormat::csv) return;
+  if (format == TableFormat::csv || format == TableFormat::npy) return;  // npy: written as it ran
   std::vector<std::filesystem::path> csvs;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
     if (e.is_regular_file() && e.path().extension() == ".csv") csvs.push_back(e.path());

@@ -14,8 +14,10 @@ enum class TableFormat {
   csv,   ///< CSV only (the default; what the output contract names)
   mat,   ///< MAT-file v5 instead of the CSV (summary.json names the .mat)
   both,  ///< both, side by side
+  npy,   ///< `ehsctl run` only: the time series as timeseries.npy, written as the run goes
+         ///< (csv_writer.hpp), instead of the CSV; no conversion afterwards
 };
-/// "csv", "mat" or "both"; throws std::invalid_argument naming the allowed values.
+/// "csv", "mat", "both" or "npy"; throws std::invalid_argument naming the allowed values.
 [[nodiscard]] TableFormat parse_table_format(std::string_view text);
 /// The file name a table `stem` ("timeseries") gets in summary.json under `format`.
 [[nodiscard]] std::string table_file(std::string_view stem, TableFormat format);

@@ -17,7 +17,10 @@ CaseRun run_case(const CaseSpec& spec) {
   c.scenario = spec.scenario;
   c.timeseries = spec.timeseries_in_summary;
   const auto t0 = std::chrono::steady_clock::now();
-  if (spec.timeseries) out.csv = std::make_unique<TimeseriesCsvWriter>(*spec.timeseries, RigColumns::of(spec.scenario.plant), spec.columns);
+  if (spec.timeseries) {
+    out.csv = std::make_unique<TimeseriesCsvWriter>(*spec.timeseries, RigColumns::of(spec.scenario.plant), spec.columns,
+                                                    spec.encoding);
+  }
   const double horizon = spec.scenario.sim.duration_s;
   auto last_report = t0;
   std::size_t since_check = 0;

@@ -27,6 +27,8 @@ struct CaseSpec {
   std::function<void(double, double)> progress;
   /// The CSV's columns (select_columns), in order; empty: every column.
   std::vector<std::size_t> columns;
+  /// timeseries.csv, or the same samples as timeseries.npy (csv_writer.hpp).
+  TimeseriesEncoding encoding = TimeseriesEncoding::csv;
 };
 
 /// A finished case whose CSV (if any) is complete under its temporary name.

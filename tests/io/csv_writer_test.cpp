@@ -5,6 +5,8 @@
 #include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -182,6 +184,62 @@ TEST(TimeseriesCsv, WriteFailureOnTheWriterThreadReachesTheCaller) {
   std::signal(SIGXFSZ, old_handler);
   EXPECT_NE(what.find("cannot write"), std::string::npos) << what;
   EXPECT_TRUE(fs::is_empty(d));
+}
+
+}  // namespace
+}  // namespace ehs::io
+
+namespace ehs::io {
+namespace {
+
+// NumPy's format 1.0, read back by hand: the magic "\x93NUMPY", version 1.0, a 2-byte
+// little-endian header length, the dict, then the records, starting at a multiple of 64.
+TEST(TimeseriesNpy, WritesNumpysFormatWithTheCsvsColumnsAndValues) {
+  const testing::TempDir tmp;
+  const fs::path& d = tmp.path();
+  const std::size_t n = 3 * TimeseriesCsvWriter::kBlockRows + 7;  // through the writer thread
+  {
+    TimeseriesCsvWriter w(d / "ts.npy", {}, select_columns("t,y,e,w_hat", {}), TimeseriesEncoding::npy);
+    for (std::size_t i = 0; i < n; ++i) w(sample_at(1e-3 * static_cast<double>(i)));
+    w.commit();
+  }
+  std::string bytes(fs::file_size(d / "ts.npy"), '\0');
+  std::ifstream(d / "ts.npy", std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  ASSERT_GT(bytes.size(), 10u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
+  const std::size_t header_len =
+      static_cast<unsigned char>(bytes[8]) + 256u * static_cast<unsigned char>(bytes[9]);
+  const std::size_t data = 10 + header_len;
+  EXPECT_EQ(data % 64, 0u);
+  const std::string dict = bytes.substr(10, header_len);
+  EXPECT_EQ(dict.back(), '\n');
+  EXPECT_EQ(dict.rfind("{'descr': [('t', '<f8'), ('y', '<f8'), ('e', '<f8'), ('w_hat', '<f8')], "
+                       "'fortran_order': False, 'shape': (3079,",
+                       0),
+            0u)
+      << dict;
+  // 4 doubles a record: t, y = 0.001, e = 0.0025, w_hat = −5.25 (sample_at).
+  ASSERT_EQ(bytes.size(), data + n * 4 * sizeof(double));
+  for (std::size_t i : {std::size_t{0}, std::size_t{1500}, n - 1}) {
+    double rec[4];
+    std::memcpy(rec, bytes.data() + data + i * sizeof rec, sizeof rec);
+    EXPECT_EQ(rec[0], 1e-3 * static_cast<double>(i)) << i;
+    EXPECT_EQ(rec[1], 0.001);
+    EXPECT_EQ(rec[2], 0.0025);
+    EXPECT_EQ(rec[3], -5.25);
+  }
+}
+
+TEST(TimeseriesNpy, ANonFiniteValueWritesNothing) {
+  const testing::TempDir tmp;
+  {
+    TimeseriesCsvWriter w(tmp.path() / "ts.npy", {}, {}, TimeseriesEncoding::npy);
+    w(sample_at(0.0));
+    Sample bad = sample_at(1e-3);
+    bad.signals.w_hat = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(w(bad), std::runtime_error);
+  }
+  EXPECT_TRUE(fs::is_empty(tmp.path()));
 }
 
 }  // namespace

@@ -306,3 +306,25 @@ def test_run_with_out_dir_writes_what_the_program_writes(ehsctl, cli, tmp_path):
     assert r.metrics == py_s["cases"][0]["metrics"]
     with pytest.raises(OSError):
         ehsctl.run(overrides=over, out_dir=tmp_path / "py" / "timeseries.csv")  # a file, not a directory
+
+
+def test_run_format_npy_is_the_csv_in_numpys_binary(cli, tmp_path):
+    # The same run as timeseries.csv and as timeseries.npy: the same columns and the same
+    # doubles, bit for bit (the CSV's text round-trips); summary.json names the .npy.
+    import json
+
+    args = ["run", "--set", "simulation.duration_s=3", "-q"]
+    cli(*args, "--out", tmp_path / "csv")
+    cli(*args, "--format", "npy", "--out", tmp_path / "npy")
+    assert not (tmp_path / "npy" / "timeseries.csv").exists()
+    records = np.load(tmp_path / "npy" / "timeseries.npy")
+    header = (tmp_path / "csv" / "timeseries.csv").read_text().split("\n", 1)[0].split(",")
+    table = np.loadtxt(tmp_path / "csv" / "timeseries.csv", delimiter=",", skiprows=1)
+    assert list(records.dtype.names) == header
+    assert records.shape == (table.shape[0],)
+    for j, name in enumerate(header):
+        assert np.array_equal(records[name], table[:, j]), name
+    s = json.load(open(tmp_path / "npy" / "summary.json"))
+    assert s["cases"][0]["timeseries"] == "timeseries.npy"
+    bad = cli(*args, "--format", "npy", "--plot", "--out", tmp_path / "plot", check=False)
+    assert bad.returncode == 2 and "--format npy" in bad.stderr and not (tmp_path / "plot").exists()
