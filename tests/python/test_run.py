@@ -328,3 +328,32 @@ def test_run_format_npy_is_the_csv_in_numpys_binary(cli, tmp_path):
     assert s["cases"][0]["timeseries"] == "timeseries.npy"
     bad = cli(*args, "--format", "npy", "--plot", "--out", tmp_path / "plot", check=False)
     assert bad.returncode == 2 and "--format npy" in bad.stderr and not (tmp_path / "plot").exists()
+
+
+RUN_INTERRUPTED = """
+import sys, ehsctl
+try:  # the default integrator (ros34pw2, dense output): 20 000 s take several seconds
+    ehsctl.run(overrides={"simulation.duration_s": 20000.0, "simulation.output_interval_s": 0.01,
+                          "metrics.windows_s": []})
+except KeyboardInterrupt:
+    sys.exit(130)
+sys.exit(0)
+"""
+
+
+def test_ctrl_c_stops_a_long_run_within_two_seconds(ehsctl):
+    # Before: the interrupt was raised from the dense-output samples, inside a noexcept
+    # function of the loop, and Python died with SIGABRT (std::terminate).
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    p = subprocess.Popen([sys.executable, "-c", RUN_INTERRUPTED], env=dict(os.environ))
+    time.sleep(1.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    rc = p.wait(timeout=120)
+    assert rc == 130, rc
+    assert time.monotonic() - sent < 2.0

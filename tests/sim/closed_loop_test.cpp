@@ -92,6 +92,28 @@ TEST(ClosedLoop, EmbeddedPairsReportExactlyTheOutputTimes) {
   }
 }
 
+// A sink that throws (the CSV writer refusing a value or failing to write, Ctrl-C in Python)
+// stops the run with its exception, on every path, the dense output's interpolated samples
+// included. Before: those came from a noexcept function, and the exception was std::terminate.
+TEST(ClosedLoop, ASinkThatThrowsStopsTheRunWithItsException) {
+  struct Stop {};
+  struct ThrowingSink {
+    std::size_t left;
+    void operator()(const Sample&) {
+      if (left-- == 0) throw Stop{};
+    }
+  };
+  for (const Integrator integrator : {Integrator::ros34pw2, Integrator::dopri5, Integrator::bs3, Integrator::rk4}) {
+    SCOPED_TRACE(std::string(to_string(integrator)));
+    Scenario s = paper_for(1.0);
+    s.sim.integrator = integrator;
+    for (const std::size_t at : {std::size_t{0}, std::size_t{1}, std::size_t{517}}) {
+      ThrowingSink sink{at};
+      EXPECT_THROW((void)run_scenario(s, sink), Stop) << at;
+    }
+  }
+}
+
 // Accuracy of the fast paths against a fine fixed-step solution, over the first 6 s: the
 // transient, the first saturation (2-3 s) and the first velocity reversal (4.8-5.2 s, where
 // the robust terms slide and the steps fall to their floor dt). Target of issue #5: 2 µm.

@@ -46,10 +46,13 @@ constexpr bool dense_output() noexcept {
 /// (xn, fn): the cubic Hermite interpolant of the two ends (third order, as the methods that
 /// offer dense output), with the signals the system gives at the interpolated state. An
 /// output time at t + h itself is the step's own sample. false when a sample stops the run.
+/// Not noexcept: `report` hands the samples to the run's sink, which may throw (the CSV
+/// writer's refusal of a value or a failed write, Ctrl-C in Python, a cancelled run), and the
+/// exception must reach the caller, not std::terminate.
 template <class Sys, class Report, class X>
 bool report_inside(const Sys& sys, Report& report, const SimConfig& cfg, std::size_t n, double t, double h,
                    const X& x, const X& f, const X& xn, const X& fn, std::size_t& out_index, Sample& smp,
-                   bool lands) noexcept {
+                   bool lands) {
   const std::size_t n_out = cfg.output_count();
   const double t_new = t + h;
   // Keep the step's FSAL signals: the next step starts from them.
