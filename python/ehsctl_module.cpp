@@ -853,9 +853,8 @@ py::dict bounds(py::handle scenario_obj, py::handle overrides, double w_bar, dou
   std::optional<TheoremRun> measured;
   try {
     n = theorem1_numbers_for(s, b, kappa_max);
-    if (run) {
-      const py::gil_scoped_release no_gil;
-      measured = run_against_theorem1(s, n, b);
+    if (run) {  // Ctrl-C stops it (KeyboardInterrupt)
+      run_interruptibly([&](const std::atomic<bool>& cancel) { measured = run_against_theorem1(s, n, b, &cancel); });
     }
   } catch (const std::invalid_argument& e) {
     std::string text(e.what());  // theorem.w_bar ... are this function's arguments
@@ -1756,8 +1755,8 @@ PYBIND11_MODULE(ehsctl, m) {
         "largest the configured k_z allows): condition (29), b1 ... b5, eps_n, kappa_q, the time constant\n"
         "and the ultimate bound on |e| (48), as a dict. run=True also simulates the scenario with the\n"
         "proposed law and adds 'run': sup |e| (whole run, second half) beside the bounds, and the measured\n"
-        "sup |f_r|, sup |f_z| beside rho_r, rho_z (eqs. 15, 22) at every integration step. ValueError for\n"
-        "bounds out of range.");
+        "sup |f_r|, sup |f_z| beside rho_r, rho_z (eqs. 15, 22) at every integration step; Ctrl-C stops\n"
+        "it. ValueError for bounds out of range.");
   m.def("identify", &identify, py::arg("log"), py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("estimate") = std::string(ehs::fit::kDefaultEstimateKeys), py::arg("columns") = "",
         py::arg("input_hold") = "zoh", py::arg("derivatives") = "automatic", py::arg("segment_s") = 1.0,

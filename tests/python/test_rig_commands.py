@@ -116,3 +116,30 @@ def test_fmu_writes_the_programs_fmus(ehsctl, cli, tmp_path):
     with pytest.raises(FileNotFoundError, match="no ehs_controller.so"):
         ehsctl.fmu(out_dir=tmp_path / "x", binaries=tmp_path)
     assert not (tmp_path / "x").exists()
+
+
+BOUNDS_INTERRUPTED = """
+import sys, ehsctl
+try:
+    ehsctl.bounds(overrides={"simulation.duration_s": 4000.0})  # every step of 4000 s: about a minute
+except KeyboardInterrupt:
+    sys.exit(130)
+sys.exit(0)
+"""
+
+
+def test_ctrl_c_stops_bounds_within_two_seconds(ehsctl):
+    # Started from here, not from a shell's background job, which would ignore SIGINT.
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    p = subprocess.Popen([sys.executable, "-c", BOUNDS_INTERRUPTED], env=dict(os.environ))
+    time.sleep(1.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    rc = p.wait(timeout=120)
+    assert rc == 130, rc
+    assert time.monotonic() - sent < 2.0

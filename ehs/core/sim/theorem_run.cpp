@@ -22,9 +22,11 @@ struct TermsSink {
   const RobustNnBackstepping& ctrl;
   double half_time_s;
   TheoremRun& out;
+  const std::atomic<bool>* cancel;
   std::size_t over_rho_r = 0, over_rho_z = 0;
 
   void operator()(const Sample& s) {
+    if (cancel != nullptr && out.steps % 4096 == 0 && cancel->load()) throw TheoremRunCancelled();
     const ErrorSystemPoint pt{s.x, s.ref, s.signals.u_m};
     const double e = std::abs(s.ref.y_m - s.x.y_m);
     const double f_r = std::abs(lumped_f_r(plant.params(), ctrl.config(), pt));
@@ -69,14 +71,14 @@ bool TheoremRun::respects_ultimate(const TheoremNumbers& n) const {
 bool TheoremRun::respects_bound_at_end() const { return respects_bound(sup_abs_error_tail_m, e_bound_at_end_m); }
 
 TheoremRun run_against_theorem1(const Scenario& scenario, const TheoremNumbers& numbers,
-                                const TheoremBounds& bounds) {
+                                const TheoremBounds& bounds, const std::atomic<bool>* cancel) {
   Scenario r = scenario;
   r.sim.output_interval_s = r.sim.dt_s;
   const RobustNnConfig& c = r.config<RobustNnConfig>();
   const Actuator plant(r.plant);
   const RobustNnBackstepping ctrl(c, r.nominal());
   TheoremRun out;
-  TermsSink sink{plant, ctrl, 0.5 * r.sim.duration_s, out};
+  TermsSink sink{plant, ctrl, 0.5 * r.sim.duration_s, out, cancel};
   out.sim = run_scenario(r, sink).sim;
   // V(0) with the worst weight error the assumptions allow, |w̃(0)| ≤ w̄ + |ŵ(0)|; e(0) and
   // r(0) from the scenario's own reference, whatever its kind (eqs. 11-12).

@@ -4,7 +4,9 @@
 /// and the lumped uncertainties f_r (15) and f_z (22) measured at every integration step
 /// beside the ρ_r, ρ_z the design assumes (analysis/lumped_uncertainty.hpp).
 
+#include <atomic>
 #include <cstddef>
+#include <stdexcept>
 
 #include "ehs/core/analysis/stability.hpp"
 #include "ehs/core/sim/scenario.hpp"
@@ -44,10 +46,18 @@ struct TheoremRun {
   [[nodiscard]] bool respects_bound_at_end() const;
 };
 
+/// run_against_theorem1() stopped because its `cancel` flag was set.
+class TheoremRunCancelled : public std::runtime_error {
+ public:
+  TheoremRunCancelled() : std::runtime_error("the run was cancelled") {}
+};
+
 /// Runs the scenario with the proposed law (its [controller] gains; the output interval set
 /// to the integration step so that every step is seen) and measures what TheoremRun holds.
-/// `numbers` and `bounds` as theorem1_numbers_for() returned and left them.
+/// `numbers` and `bounds` as theorem1_numbers_for() returned and left them. When `cancel` is
+/// given and becomes true, the run stops within 4096 steps with TheoremRunCancelled.
 [[nodiscard]] TheoremRun run_against_theorem1(const Scenario& scenario, const TheoremNumbers& numbers,
-                                              const TheoremBounds& bounds);
+                                              const TheoremBounds& bounds,
+                                              const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace ehs
