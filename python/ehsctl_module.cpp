@@ -1011,9 +1011,12 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
   run.options.max_substep_s = max_substep_s;
   run.options.max_iterations = max_iterations;
   run.options.threads = threads;
-  std::atomic<int> iteration{0};
-  run.options.progress = [&iteration](const fit::IterationReport& it) { iteration = it.iteration; };
-  Progress shown(std::move(progress), static_cast<std::size_t>(max_iterations), "iteration");
+  // Iterations counted across the fit's passes (each pass counts from 0 again), so that the
+  // progress never goes back; shown up to max_iterations.
+  std::atomic<std::size_t> iterations{0};
+  run.options.progress = [&iterations](const fit::IterationReport&) { ++iterations; };
+  const auto total = static_cast<std::size_t>(max_iterations);
+  Progress shown(std::move(progress), total, "iteration");
   fit::IdentifyResult result;
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -1022,7 +1025,7 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
           run.options.cancel = &cancel;
           result = fit::identify(log, prior, params, run.options);
         },
-        [&] { shown.show(static_cast<std::size_t>(std::max(0, iteration.load()))); });
+        [&] { shown.show(std::min(iterations.load(), total)); });
   } catch (const std::invalid_argument& e) {
     shown.close();
     raise(PyExc_ValueError, e.what());

@@ -143,3 +143,16 @@ def test_ctrl_c_stops_bounds_within_two_seconds(ehsctl):
     rc = p.wait(timeout=120)
     assert rc == 130, rc
     assert time.monotonic() - sent < 2.0
+
+
+def test_identify_reports_progress_that_never_goes_back(ehsctl, rig_log):
+    # The fit runs passes, each counting its iterations from 0: the progress counts them all.
+    seen = []
+    ehsctl.identify(str(rig_log), estimate="plant.mass_kg,plant.damping_n_s_m", segment_s=0.5, max_iterations=50,
+                    progress=lambda done, total: seen.append((done, total)))
+    assert seen, "progress was never called"
+    assert all(total == 50 for _, total in seen)
+    done = [d for d, _ in seen]
+    assert done == sorted(done) and 0 < done[-1] <= 50, done
+    with pytest.raises(TypeError, match="progress"):
+        ehsctl.identify(str(rig_log), progress=3)
