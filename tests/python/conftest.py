@@ -49,3 +49,20 @@ def read_csv(path):
         header = f.readline().strip().split(",")
         rows = [line.rstrip("\n").split(",") for line in f]
     return header, {name: np.array([float(r[i]) for r in rows]) for i, name in enumerate(header)}
+
+
+def interrupted_after_one_second(code, *args):
+    """Runs `code` in a new Python (not a shell's background job, which would ignore SIGINT),
+    sends it SIGINT after one second, and returns (its exit code, seconds from SIGINT to exit)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    p = subprocess.Popen([sys.executable, "-c", code, *map(str, args)], env=dict(os.environ))
+    time.sleep(1.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    rc = p.wait(timeout=120)
+    return rc, time.monotonic() - sent

@@ -1,14 +1,11 @@
 """ehsctl.montecarlo() is `ehsctl montecarlo`: the same runs.csv for the same seed (and any
 number of threads), statistics that match the rows, and the same errors."""
 import csv
-import os
-import signal
 import statistics
-import subprocess
-import sys
-import time
 
 import pytest
+
+from conftest import interrupted_after_one_second
 
 SHORT = {
     "simulation.integrator": "dopri5",
@@ -70,13 +67,7 @@ sys.exit(0)
 def test_ctrl_c_stops_a_montecarlo_within_two_seconds(tmp_path, ehsctl):
     # 400 rk4 runs of 40 s take minutes; SIGINT after one second must end it within two, with
     # KeyboardInterrupt, its finished runs kept in the checkpoint (as a killed batch leaves it).
-    # Started from here, not from a shell's background job, which would ignore SIGINT.
-    p = subprocess.Popen([sys.executable, "-c", INTERRUPTED, str(tmp_path / "mc")], env=dict(os.environ))
-    time.sleep(1.0)
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    rc = p.wait(timeout=60)
-    stopped_after = time.monotonic() - sent
+    rc, stopped_after = interrupted_after_one_second(INTERRUPTED, tmp_path / "mc")
     assert rc == 130, rc
     assert stopped_after < 2.0, stopped_after
     assert (tmp_path / "mc" / ".ehsctl-partial" / "checkpoint.json").exists()

@@ -8,6 +8,8 @@ import zipfile
 import numpy as np
 import pytest
 
+from conftest import interrupted_after_one_second
+
 TRUTH = ["--set", "plant.mass_kg=3.9", "--set", "plant.damping_n_s_m=1540"]  # the prior: 3 kg, 2200 N·s/m
 
 
@@ -129,20 +131,9 @@ sys.exit(0)
 
 
 def test_ctrl_c_stops_bounds_within_two_seconds(ehsctl):
-    # Started from here, not from a shell's background job, which would ignore SIGINT.
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    p = subprocess.Popen([sys.executable, "-c", BOUNDS_INTERRUPTED], env=dict(os.environ))
-    time.sleep(1.0)
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    rc = p.wait(timeout=120)
+    rc, stopped_after = interrupted_after_one_second(BOUNDS_INTERRUPTED)
     assert rc == 130, rc
-    assert time.monotonic() - sent < 2.0
+    assert stopped_after < 2.0
 
 
 def test_identify_reports_progress_that_never_goes_back(ehsctl, rig_log):

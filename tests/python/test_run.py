@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import read_csv
+from conftest import interrupted_after_one_second, read_csv
 
 
 @pytest.fixture(scope="module")
@@ -344,16 +344,6 @@ sys.exit(0)
 def test_ctrl_c_stops_a_long_run_within_two_seconds(ehsctl):
     # Before: the interrupt was raised from the dense-output samples, inside a noexcept
     # function of the loop, and Python died with SIGABRT (std::terminate).
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    p = subprocess.Popen([sys.executable, "-c", RUN_INTERRUPTED], env=dict(os.environ))
-    time.sleep(1.0)
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    rc = p.wait(timeout=120)
+    rc, stopped_after = interrupted_after_one_second(RUN_INTERRUPTED)
     assert rc == 130, rc
-    assert time.monotonic() - sent < 2.0
+    assert stopped_after < 2.0
