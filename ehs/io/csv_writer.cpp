@@ -18,14 +18,24 @@
 namespace ehs::io {
 
 namespace {
-constexpr std::size_t kFlushBytes = 1 << 16;
 constexpr std::size_t kWritebackBytes = 1 << 20;
+constexpr std::size_t kChunkBytes = 1 << 16;  ///< The writer's writes of the blocks it formats.
 }
 
 // The hand-off between the caller (the simulation) and the writer thread: a ring of kBlocks
-// blocks of raw values. The caller fills block `produced` (mod kBlocks) and hands it on; the
-// writer formats block `consumed`. The caller waits only when every block is queued, so the
-// two threads overlap while memory stays bounded (4 blocks of 1024 rows).
+// blocks of raw values, each with the text it formats to. The caller fills block `produced`
+// (mod kBlocks) and queues it; the writer takes the blocks in order, formats each that nobody
+// has formatted yet and writes its text. When every block is queued, the caller does not wait
+// idle: it formats the newest queued block itself (the writer then only writes it), so the
+// digits, the larger half of a run's work, are shared by both cores while the rows stay in order
+// and memory bounded (kBlocks blocks of kBlockRows rows).
+struct TimeseriesCsvWriter::Slot {
+  enum class State { free, queued, formatting, formatted };
+  std::size_t rows = 0;
+  State state = State::free;
+  fmt::memory_buffer text;  ///< The block's rows as text, once formatted.
+};
+
 struct TimeseriesCsvWriter::Pipeline {
   static constexpr std::size_t kBlocks = 4;
 
@@ -33,15 +43,17 @@ struct TimeseriesCsvWriter::Pipeline {
       : stride(values_per_block), values(new double[kBlocks * values_per_block]) {}
 
   [[nodiscard]] double* block(std::size_t i) const noexcept { return values.get() + (i % kBlocks) * stride; }
+  [[nodiscard]] Slot& slot(std::size_t i) noexcept { return slots[i % kBlocks]; }
 
   std::size_t stride;                 ///< Values per block: kBlockRows rows.
   std::unique_ptr<double[]> values;   ///< kBlocks blocks, uninitialised until filled.
-  std::array<std::size_t, kBlocks> rows{};  ///< Rows in each queued block.
+  std::array<Slot, kBlocks> slots;
   std::mutex m;
   std::condition_variable queued;  ///< The writer waits on it for a block (or the end).
   std::condition_variable freed;   ///< The caller waits on it for a free block.
-  std::size_t produced = 0;        ///< Blocks handed on.
+  std::size_t produced = 0;        ///< Blocks queued.
   std::size_t consumed = 0;        ///< Blocks written.
+  std::size_t by_caller = 0;       ///< Blocks the caller formatted.
   bool closing = false;            ///< No more blocks: write those queued, then stop.
   bool abandon = false;            ///< Stop now: the file is discarded.
   std::exception_ptr error;        ///< The writer's failure, rethrown to the caller.
@@ -99,22 +111,20 @@ TimeseriesCsvWriter::TimeseriesCsvWriter(const std::filesystem::path& target, Ri
                                          std::vector<std::size_t> columns, TimeseriesEncoding encoding)
     : file_(target), rig_(rig), columns_(std::move(columns)), encoding_(encoding) {
   const std::vector<std::string_view> names = timeseries_columns(rig_);
+  chunk_.reserve(kChunkBytes + 18 * kMaxValueChars + 1);
   if (columns_.empty()) {
     columns_.resize(names.size());
     for (std::size_t i = 0; i < names.size(); ++i) columns_[i] = i;
   }
-  buf_.reserve(kFlushBytes + 1024);
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     if (columns_[i] >= names.size()) throw std::invalid_argument("timeseries.csv: no such column index");
   }
   if (encoding_ == TimeseriesEncoding::npy) {
-    const std::string header = npy_header(0);  // the row count is written over it at commit()
-    buf_.append(header.data(), header.data() + header.size());
+    write_bytes(npy_header(0));  // the row count is written over it at commit()
   } else {
-    for (std::size_t i = 0; i < columns_.size(); ++i) {
-      fmt::format_to(std::back_inserter(buf_), "{}{}", i > 0 ? "," : "", names[columns_[i]]);
-    }
-    buf_.push_back('\n');
+    std::string header;
+    for (std::size_t i = 0; i < columns_.size(); ++i) header.append(i > 0 ? "," : "").append(names[columns_[i]]);
+    write_bytes(header.append("\n"));
   }
   pipe_ = std::make_unique<Pipeline>(kBlockRows * columns_.size());
   block_ = pipe_->block(0);
@@ -159,47 +169,109 @@ void TimeseriesCsvWriter::operator()(const Sample& s) {
 
 void TimeseriesCsvWriter::hand_off() {
   Pipeline& p = *pipe_;
-  if (!p.thread.joinable()) {
-    // The writer thread: formats and writes each queued block, in order, until closing (or
-    // abandon). Its exception is kept for the caller, who rethrows it at the next hand-off or
-    // at commit().
-    p.thread = std::thread([this, &p] {
-      try {
-        for (;;) {
-          std::size_t i = 0;
-          {
-            std::unique_lock lock(p.m);
-            p.queued.wait(lock, [&] { return p.consumed < p.produced || p.closing || p.abandon; });
-            if (p.abandon || p.consumed == p.produced) return;
-            i = p.consumed;
-          }
-          format_rows(p.block(i), p.rows[i % Pipeline::kBlocks]);
-          {
-            const std::lock_guard lock(p.m);
-            ++p.consumed;
-          }
-          p.freed.notify_one();
-        }
-      } catch (...) {
-        {
-          const std::lock_guard lock(p.m);
-          p.error = std::current_exception();
-        }
-        p.freed.notify_one();
-      }
-    });
-  }
+  if (!p.thread.joinable()) p.thread = std::thread([this] { write_blocks(); });
   std::unique_lock lock(p.m);
   if (p.error) std::rethrow_exception(p.error);
-  p.rows[p.produced % Pipeline::kBlocks] = block_rows_;
+  Slot& s = p.slot(p.produced);
+  s.rows = block_rows_;
+  s.state = Slot::State::queued;
   ++p.produced;
   lock.unlock();
   p.queued.notify_one();
   lock.lock();
-  p.freed.wait(lock, [&] { return p.produced - p.consumed < Pipeline::kBlocks || p.error; });
+  // With every block queued, format one rather than wait for the writer.
+  while (p.produced - p.consumed == Pipeline::kBlocks && !p.error) {
+    if (!format_newest(lock)) p.freed.wait(lock);
+  }
   if (p.error) std::rethrow_exception(p.error);
   block_ = p.block(p.produced);
   block_rows_ = 0;
+}
+
+bool TimeseriesCsvWriter::format_newest(std::unique_lock<std::mutex>& lock) {
+  Pipeline& p = *pipe_;
+  if (encoding_ == TimeseriesEncoding::npy) return false;  // nothing to format
+  // The newest first: the writer, which takes them oldest first, is then the least likely to
+  // wait for it.
+  for (std::size_t i = p.produced; i > p.consumed; --i) {
+    Slot& s = p.slot(i - 1);
+    if (s.state != Slot::State::queued) continue;
+    s.state = Slot::State::formatting;
+    lock.unlock();
+    // Reserved once at a block's largest text: grown step by step it was copied and its fresh
+    // pages faulted in, each time (a page fault is dear on this kind of virtual machine).
+    s.text.reserve(kBlockRows * (columns_.size() * kMaxValueChars + 1));
+    format_rows(p.block(i - 1), s.rows, s.text, [](fmt::memory_buffer&) {});
+    lock.lock();
+    s.state = Slot::State::formatted;
+    ++p.by_caller;
+    lock.unlock();
+    p.queued.notify_one();  // the writer may be waiting for this very block
+    lock.lock();
+    return true;
+  }
+  return false;
+}
+
+void TimeseriesCsvWriter::write_blocks() {
+  // The writer thread: writes each queued block, in order, formatting it first unless the caller
+  // has, until closing (or abandon). Its exception is kept for the caller, who rethrows it at
+  // the next hand-off or at commit().
+  Pipeline& p = *pipe_;
+  try {
+    for (;;) {
+      std::size_t i = 0;
+      bool format = false;
+      {
+        std::unique_lock lock(p.m);
+        p.queued.wait(lock, [&] {
+          return p.abandon || (p.closing && p.consumed == p.produced) ||
+                 (p.consumed < p.produced && p.slot(p.consumed).state != Slot::State::formatting);
+        });
+        if (p.abandon || p.consumed == p.produced) return;
+        i = p.consumed;
+        format = p.slot(i).state == Slot::State::queued;
+        if (format) p.slot(i).state = Slot::State::formatting;
+      }
+      write_block(p.block(i), p.slot(i), format);
+      {
+        const std::lock_guard lock(p.m);
+        p.slot(i).state = Slot::State::free;
+        ++p.consumed;
+      }
+      p.freed.notify_one();
+    }
+  } catch (...) {
+    {
+      const std::lock_guard lock(p.m);
+      p.error = std::current_exception();
+    }
+    p.freed.notify_one();
+  }
+}
+
+void TimeseriesCsvWriter::write_block(const double* values, Slot& slot, bool format) {
+  if (encoding_ == TimeseriesEncoding::npy) {  // the records as they are: the doubles themselves
+    write_bytes({reinterpret_cast<const char*>(values), slot.rows * columns_.size() * sizeof(double)});
+    return;
+  }
+  if (format) {  // through one small buffer, whose pages stay warm
+    format_rows(values, slot.rows, chunk_, [this](fmt::memory_buffer& b) {
+      if (b.size() < kChunkBytes) return;
+      write_bytes({b.data(), b.size()});
+      b.clear();
+    });
+    write_bytes({chunk_.data(), chunk_.size()});
+    chunk_.clear();
+    return;
+  }
+  write_bytes({slot.text.data(), slot.text.size()});
+  slot.text.clear();
+}
+
+std::size_t TimeseriesCsvWriter::blocks_formatted_by_caller() const {
+  const std::lock_guard lock(pipe_->m);
+  return pipe_->by_caller;
 }
 
 std::string TimeseriesCsvWriter::npy_header(std::size_t rows) const {
@@ -224,35 +296,9 @@ std::string TimeseriesCsvWriter::npy_header(std::size_t rows) const {
   return out.append(dict);
 }
 
-void TimeseriesCsvWriter::format_rows(const double* values, std::size_t n) {
-  const std::size_t columns = columns_.size();
-  if (encoding_ == TimeseriesEncoding::npy) {  // the records as they are: the doubles themselves
-    const std::size_t bytes = n * columns * sizeof(double);
-    buf_.append(reinterpret_cast<const char*>(values), reinterpret_cast<const char*>(values) + bytes);
-    if (buf_.size() >= kFlushBytes) flush_buffer();
-    return;
-  }
-  for (std::size_t r = 0; r < n; ++r, values += columns) {
-    // Each value in its shortest round-trip form, into a stack line first: the format string
-    // compiled (FMT_COMPILE) and a plain char* output skip fmt's parsing and its growing
-    // back-insert buffer, which were half of the CSV's cost (perf, 40 001 rows of 15 values).
-    // A double takes at most 24 characters ("-2.2250738585072014e-308"); a row has at most 18.
-    std::array<char, 18 * 25 + 1> line;
-    char* p = line.data();
-    for (std::size_t i = 0; i < columns; ++i) {
-      if (i > 0) *p++ = ',';
-      p = fmt::format_to(p, FMT_COMPILE("{}"), values[i]);
-    }
-    *p++ = '\n';
-    buf_.append(line.data(), p);
-    if (buf_.size() >= kFlushBytes) flush_buffer();
-  }
-}
-
-void TimeseriesCsvWriter::flush_buffer() {
-  file_.write(std::string_view(buf_.data(), buf_.size()));
-  unsynced_bytes_ += buf_.size();
-  buf_.clear();
+void TimeseriesCsvWriter::write_bytes(std::string_view bytes) {
+  file_.write(bytes);
+  unsynced_bytes_ += bytes.size();
   // The paper run's 11.6 MB took commit()'s fsync 8-10 ms when all of it was left to it; started
   // every 1 MiB, the writeback runs beside the simulation.
   if (unsynced_bytes_ >= kWritebackBytes) {
@@ -264,23 +310,27 @@ void TimeseriesCsvWriter::flush_buffer() {
 void TimeseriesCsvWriter::commit() {
   Pipeline& p = *pipe_;
   if (p.thread.joinable()) {
-    {
-      const std::lock_guard lock(p.m);
-      // The block being filled has a free slot (hand_off waited for it).
-      if (!p.error && block_rows_ > 0) {
-        p.rows[p.produced % Pipeline::kBlocks] = block_rows_;
-        ++p.produced;
-      }
-      p.closing = true;
+    std::unique_lock lock(p.m);
+    // The block being filled has a free slot (hand_off waited for it).
+    if (!p.error && block_rows_ > 0) {
+      p.slot(p.produced).rows = block_rows_;
+      p.slot(p.produced).state = Slot::State::queued;
+      ++p.produced;
     }
+    p.closing = true;
+    lock.unlock();
     p.queued.notify_one();
+    lock.lock();
+    while (!p.error && format_newest(lock)) {  // the simulation is done: share what is left
+    }
+    lock.unlock();
     p.thread.join();
     if (p.error) std::rethrow_exception(p.error);
-  } else {
-    format_rows(block_, block_rows_);  // at most kBlockRows rows: no thread was needed
+  } else {  // at most kBlockRows rows: no thread was needed
+    p.slot(0).rows = block_rows_;
+    write_block(block_, p.slot(0), true);
   }
   block_rows_ = 0;
-  flush_buffer();
   if (encoding_ == TimeseriesEncoding::npy) file_.overwrite_start(npy_header(rows_));
   file_.commit();
 }

@@ -10,13 +10,16 @@
 /// `pandas.DataFrame(numpy.load(f))` the CSV's table; the values are the doubles themselves,
 /// equal to the CSV's (which round-trip) bit for bit, and nothing is formatted.
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include "ehs/core/sim/recorder.hpp"
@@ -77,22 +80,53 @@ class TimeseriesCsvWriter {
 
   [[nodiscard]] std::size_t rows() const noexcept { return rows_; }
 
+  /// Blocks whose rows the calling thread formatted itself, rather than wait for the writer
+  /// thread with every block queued (for the tests and benchmarks).
+  [[nodiscard]] std::size_t blocks_formatted_by_caller() const;
+
   /// Rows per block handed to the writer thread. A run with fewer rows is formatted in the
   /// calling thread at commit(), and no thread is started.
   static constexpr std::size_t kBlockRows = 1024;
 
  private:
   struct Pipeline;
-  void hand_off();                                        ///< Passes the filled block on.
-  void format_rows(const double* values, std::size_t n);  ///< n rows of columns_.size() values.
+  struct Slot;
+  void hand_off();  ///< Queues the filled block; formats queued ones while the ring is full.
+  /// Formats the newest block nobody has (the lock is released meanwhile); false if none.
+  bool format_newest(std::unique_lock<std::mutex>& lock);
+  void write_blocks();  ///< The writer thread's loop.
+  /// Writes one block, formatting it first if `format`; then the slot's text is empty.
+  void write_block(const double* values, Slot& slot, bool format);
+  /// n rows of columns_.size() values, appended to `out` as CSV text; `after_row(out)` is
+  /// called after each row.
+  template <class AfterRow>
+  void format_rows(const double* values, std::size_t n, fmt::memory_buffer& out, AfterRow&& after_row) const {
+    const std::size_t columns = columns_.size();
+    for (std::size_t r = 0; r < n; ++r, values += columns) {
+      // Each value in its shortest round-trip form, into a stack line first: the format string
+      // compiled (FMT_COMPILE) and a plain char* output skip fmt's parsing and its growing
+      // back-insert buffer, which were half of the CSV's cost (perf, 40 001 rows of 15 values).
+      std::array<char, 18 * kMaxValueChars + 1> line;
+      char* p = line.data();
+      for (std::size_t i = 0; i < columns; ++i) {
+        if (i > 0) *p++ = ',';
+        p = fmt::format_to(p, FMT_COMPILE("{}"), values[i]);
+      }
+      *p++ = '\n';
+      out.append(line.data(), p);
+      after_row(out);
+    }
+  }
+  /// A double's text with its comma, at most: "-2.2250738585072014e-308,". A row has at most 18.
+  static constexpr std::size_t kMaxValueChars = 25;
   [[nodiscard]] std::string npy_header(std::size_t rows) const;  ///< 64-byte aligned, rows padded.
-  void flush_buffer();
+  void write_bytes(std::string_view bytes);  ///< To the file, starting its writeback every MiB.
 
   AtomicFile file_;
   RigColumns rig_;
   std::vector<std::size_t> columns_;  ///< Indices into timeseries_columns(rig_), in file order.
   TimeseriesEncoding encoding_;
-  fmt::memory_buffer buf_;            ///< The writer thread's once it runs; the caller's before.
+  fmt::memory_buffer chunk_;          ///< The writer thread's text of the blocks it formats.
   std::size_t unsynced_bytes_ = 0;    ///< Written since the last AtomicFile::start_writeback().
   std::unique_ptr<Pipeline> pipe_;
   double* block_ = nullptr;  ///< The block being filled: block_rows_ rows of columns_.size().

@@ -144,6 +144,36 @@ TEST(TimeseriesCsv, RowsPastOneBlockAreTheSameAsWithinOne) {
   }
 }
 
+// Rows come far faster than they format, so the ring fills and the caller formats blocks too;
+// the file must still hold every row once, in order. Each row's text is fmt's own, made here.
+TEST(TimeseriesCsv, BlocksTheCallerFormatsLandInOrder) {
+  const testing::TempDir tmp;
+  const fs::path& d = tmp.path();
+  const std::size_t n = 64 * TimeseriesCsvWriter::kBlockRows + 123;
+  std::size_t by_caller = 0;
+  {
+    TimeseriesCsvWriter w(d / "ts.csv", {}, {0, 3, 10});
+    for (std::size_t i = 0; i < n; ++i) {
+      Sample s = sample_at(1e-3 * static_cast<double>(i));
+      s.signals.e_m = std::exp(-1e-4 * static_cast<double>(i)) / 3.0;  // 16-17 digits each
+      s.signals.w_hat = std::sqrt(static_cast<double>(i) + 0.5);
+      w(s);
+    }
+    w.commit();
+    by_caller = w.blocks_formatted_by_caller();
+  }
+  EXPECT_GT(by_caller, 0u) << "the caller never formatted a block: the test proves nothing of the sharing";
+  const auto ls = lines(d / "ts.csv");
+  ASSERT_EQ(ls.size(), n + 1);
+  EXPECT_EQ(ls[0], "t,e,w_hat");
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 1e-3 * static_cast<double>(i);
+    const double e = std::exp(-1e-4 * static_cast<double>(i)) / 3.0;
+    const double w_hat = std::sqrt(static_cast<double>(i) + 0.5);
+    ASSERT_EQ(ls[i + 1], fmt::format("{},{},{}", t, e, w_hat)) << "row " << i << " of " << n;
+  }
+}
+
 TEST(TimeseriesCsv, NonFiniteValueWhileTheWriterThreadRunsLeavesNoFile) {
   const testing::TempDir tmp;
   const fs::path& d = tmp.path();
