@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,26 @@ TEST(OutputTimes, EveryMultipleOfTheIntervalThenTheHorizon) {
   EXPECT_EQ(c.output_count(), 1u);
   EXPECT_EQ(floor_ratio(40.0, 0.003), 13333u);
   EXPECT_EQ(floor_ratio(0.3, 0.1), 3u);  // 0.3/0.1 = 2.9999999999999996 is taken as 3
+}
+
+// The loops' copy (ratios taken once) gives SimConfig's times, bit for bit, on the cases above
+// and on the 0.3 s / 0.1 s one whose ratio is 2.9999999999999996.
+TEST(OutputTimes, TheLoopsCopyGivesTheConfigsTimes) {
+  for (const auto& [duration, interval] : {std::pair{40.0, 0.003}, std::pair{40.0, 1e-3}, std::pair{1.0005, 1e-3},
+                                          std::pair{0.0005, 1e-3}, std::pair{0.3, 0.1}}) {
+    SimConfig c;
+    c.duration_s = duration;
+    c.output_interval_s = interval;
+    const OutputTimes times(c);
+    ASSERT_EQ(times.count(), c.output_count()) << duration << " / " << interval;
+    for (std::size_t k = 0; k <= c.output_count(); ++k) {
+      ASSERT_EQ(times.time(k), c.output_time(k)) << "k = " << k << ", " << duration << " / " << interval;
+    }
+  }
+  SimConfig c;
+  c.duration_s = 1.0005;
+  EXPECT_EQ(OutputTimes(c).time(1000), 1000 * 1e-3);
+  EXPECT_EQ(OutputTimes(c).time(1001), 1.0005);
 }
 
 // Every integrator and both modes run the whole horizon and record one row per output time,

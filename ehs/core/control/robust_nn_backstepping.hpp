@@ -312,11 +312,17 @@ inline void RobustNnBackstepping::evaluate_with_relay(const Measurement& m, cons
   const double r_dot = (ref.ddy_m_s2 - accel_m_s2) + c_.k_e * q.e_dot;
   const double th_pos = theta_z0_for(1.0, m.p_L_pa);
   const double th_neg = theta_z0_for(-1.0, m.p_L_pa);
+  // The reciprocals, as in evaluate(), are taken while σ is computed: after φ only a product
+  // is left on the chain from the state to u.
+  const double inv_th_pos = 1.0 / th_pos;
+  const double inv_th_neg = 1.0 / th_neg;
   const double phi = relay(RelayPoint{q.z, virtual_pressure_slope(q.r) * r_dot, th_pos, th_neg, q.delta_hat});
   const double v = -c_.k_z * q.z + phi + q.delta_hat;    // (25) with φ for the relay term
   const bool signed_law = valve_law_ == ValveLaw::signed_load_pressure;
-  const double th0 = v < 0.0 ? th_neg : (v > 0.0 || !signed_law ? th_pos : sqrt_p_s_);
-  record(q, w_hat, v, th0, v / th0, out);
+  const bool v_neg = v < 0.0;
+  const bool v_pos = v > 0.0 || !signed_law;  // v = 0, signed law: θ_z0 = √p_s (sgn 0 = 0)
+  const double th0 = v_neg ? th_neg : (v_pos ? th_pos : sqrt_p_s_);
+  record(q, w_hat, v, th0, v * (v_neg ? inv_th_neg : (v_pos ? inv_th_pos : inv_sqrt_p_s_)), out);  // u = v/θ_z0
 }
 
 inline RobustNnBackstepping::StateVector RobustNnBackstepping::project(

@@ -50,17 +50,17 @@ constexpr bool dense_output() noexcept {
 /// writer's refusal of a value or a failed write, Ctrl-C in Python, a cancelled run), and the
 /// exception must reach the caller, not std::terminate.
 template <class Sys, class Report, class X>
-bool report_inside(const Sys& sys, Report& report, const SimConfig& cfg, std::size_t n, double t, double h,
+bool report_inside(const Sys& sys, Report& report, const OutputTimes& outputs, std::size_t n, double t, double h,
                    const X& x, const X& f, const X& xn, const X& fn, std::size_t& out_index, Sample& smp,
                    bool lands) {
-  const std::size_t n_out = cfg.output_count();
+  const std::size_t n_out = outputs.count();
   const double t_new = t + h;
   // Keep the step's FSAL signals: the next step starts from them.
   const ControlSignals sig_end = smp.signals;
   const ReferenceSample ref_end = smp.ref;
   X xi{}, fi{};
   while (out_index < n_out) {
-    const double t_out = cfg.output_time(out_index + 1);
+    const double t_out = outputs.time(out_index + 1);
     if (t_out >= t_new || (lands && out_index + 1 == n_out)) break;
     const double s = (t_out - t) / h, s2 = s * s, s3 = s2 * s;
     const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s, h01 = 3.0 * s2 - 2.0 * s3,
@@ -96,7 +96,8 @@ SimResult simulate_continuous_embedded(const Plant& plant, const Controller& con
 
   X x = Sys::initial(plant.initial(cfg.initial_state), controller);
 
-  const std::size_t n_out = cfg.output_count();
+  const OutputTimes outputs(cfg);
+  const std::size_t n_out = outputs.count();
   const auto& lim = plant.params().spool;
   SimResult res;
   Sample smp;
@@ -130,7 +131,7 @@ SimResult simulate_continuous_embedded(const Plant& plant, const Controller& con
 
     // One accepted step from t: landing on the next output time at the latest, or, with dense
     // output, on the last one.
-    const double t_land = kDense ? cfg.output_time(n_out) : cfg.output_time(out_index + 1);
+    const double t_land = kDense ? outputs.time(n_out) : outputs.time(out_index + 1);
     for (;;) {
       bool lands = false;
       const double h_wanted = h;
@@ -153,7 +154,7 @@ SimResult simulate_continuous_embedded(const Plant& plant, const Controller& con
         method.accepted(err > 1.0);
         if constexpr (kDense) {
           // The output times inside (t, t_new), from the step's cubic Hermite interpolant.
-          if (!report_inside(sys, report, cfg, n, t, h, x, k1, xn, k_new, out_index, smp, lands)) return res;
+          if (!report_inside(sys, report, outputs, n, t, h, x, k1, xn, k_new, out_index, smp, lands)) return res;
         }
         h = std::max(h_floor, h * pi.accepted(err));
         x = xn;
@@ -165,7 +166,7 @@ SimResult simulate_continuous_embedded(const Plant& plant, const Controller& con
           // keep the step the control wanted before shortening it.
           h = std::max(h, h_wanted);
         }
-        at_output = kDense ? (lands || (out_index < n_out && t == cfg.output_time(out_index + 1))) : lands;
+        at_output = kDense ? (lands || (out_index < n_out && t == outputs.time(out_index + 1))) : lands;
         if (kDense && at_output) ++out_index;
         ++res.steps;
         break;

@@ -115,6 +115,12 @@ std::size_t SimConfig::output_count() const noexcept {
   return integer_ratio(duration_s, output_interval_s) == whole && whole > 0 ? whole : whole + 1;
 }
 
+OutputTimes::OutputTimes(const SimConfig& cfg) noexcept
+    : whole_(floor_ratio(cfg.duration_s, cfg.output_interval_s)),
+      count_(cfg.output_count()),
+      interval_s_(cfg.output_interval_s),
+      duration_s_(cfg.duration_s) {}
+
 double SimConfig::output_time(std::size_t k) const noexcept {
   const std::size_t whole = floor_ratio(duration_s, output_interval_s);
   return k <= whole ? static_cast<double>(k) * output_interval_s : duration_s;

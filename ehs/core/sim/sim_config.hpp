@@ -81,6 +81,25 @@ struct SimConfig {
   [[nodiscard]] double output_time(std::size_t k) const noexcept;
 };
 
+/// SimConfig's output times, their ratios taken once: a loop asks for them at every step and
+/// every row (SimConfig::output_time takes two ratios at each call). The same values.
+class OutputTimes {
+ public:
+  explicit OutputTimes(const SimConfig& cfg) noexcept;
+  /// SimConfig::output_count().
+  [[nodiscard]] std::size_t count() const noexcept { return count_; }
+  /// SimConfig::output_time(k).
+  [[nodiscard]] double time(std::size_t k) const noexcept {
+    return k <= whole_ ? static_cast<double>(k) * interval_s_ : duration_s_;
+  }
+
+ private:
+  std::size_t whole_ = 0;  ///< ⌊T/Δ⌋
+  std::size_t count_ = 0;
+  double interval_s_ = 0.0;
+  double duration_s_ = 0.0;
+};
+
 /// ⌊a/b⌋ for a, b > 0, with a/b within 1e-9·max(1, a/b) of an integer taken as that integer
 /// (so 0.003·13333 is not a whole interval short of 39.999). 0 for non-positive arguments.
 [[nodiscard]] std::size_t floor_ratio(double a, double b) noexcept;
