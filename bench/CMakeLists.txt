@@ -60,3 +60,8 @@ if(TARGET ehs::tune)
   target_link_libraries(ehs_bench_tune PRIVATE ehs::tune ehs::core benchmark::benchmark)
   ehs_set_warnings(ehs_bench_tune)
 endif()
+
+# Would Monte Carlo runs pay batched across SIMD lanes? Lock-step step counts (docs/performance.md).
+add_executable(ehs_lockstep_steps lockstep_steps.cpp)
+target_link_libraries(ehs_lockstep_steps PRIVATE ehs::core)
+ehs_set_warnings(ehs_lockstep_steps)
