@@ -6,6 +6,9 @@ It measures, never asserts; the table it prints is the evidence behind `integrat
 
     python3 bench/integrator_survey.py [EHSCTL] [--scenarios A.toml,B.toml] [--controllers a,b]
                                        [--integrators rk4,dopri5,bs3,ros34pw2]
+                                       [--set KEY=VALUE ...]
+
+--set goes to every run but the reference (e.g. --set simulation.rel_tol=1e-6).
 """
 import argparse
 import csv
@@ -35,7 +38,9 @@ def main():
         f"scenarios/{s}.toml" for s in ["paper", "fast_sine", "scurve_load_step", "rig_servo_valve"]))
     ap.add_argument("--controllers", default=None)
     ap.add_argument("--integrators", default=",".join(INTEGRATORS))
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     args = ap.parse_args()
+    extra = [a for kv in args.set for a in ("--set", kv)]
     if args.controllers:
         controllers = args.controllers.split(",")
     else:
@@ -51,7 +56,7 @@ def main():
                                        "--set", "simulation.integrator=rk4", "--dt", "1e-6")
                 for integ in args.integrators.split(","):
                     case, y, wall = run(args.ehsctl, scenario, c, os.path.join(d, integ),
-                                        "--set", f"simulation.integrator={integ}")
+                                        "--set", f"simulation.integrator={integ}", *extra)
                     n = min(len(y), len(ref))
                     dy = max(abs(a - b) for a, b in zip(y[:n], ref[:n]))
                     status = case["status"] if len(y) == len(ref) else f"{case['status']} ({len(y)} rows)"

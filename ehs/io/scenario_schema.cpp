@@ -299,7 +299,7 @@ std::vector<FieldSpec> make_fields() {
   f.push_back(choice("simulation", "integrator",
                      "Continuous mode: \"auto\" (the default), the fastest of the others that meets 2 µm against rk4 "
                      "at dt = 1e-6 s for this plant and controller (docs/performance.md): ros34pw2 for the paper's "
-                     "plant under the paper's laws, dopri5 otherwise; \"rk4\", fixed-step classical Runge-Kutta at dt_s "
+                     "plant, whatever the law, dopri5 for the rig's; \"rk4\", fixed-step classical Runge-Kutta at dt_s "
                      "(docs/design.md §6, the reference); \"dopri5\", Dormand-Prince 5(4) with error control (rel_tol), dt_s its smallest step; "
                      "\"bs3\", Bogacki-Shampine 3(2) in the same way; \"ros34pw2\", the Rosenbrock-W method ROS34PW2 in the "
                      "same way, L-stable, the fastest on stiff loops such as the paper's.",

@@ -18,6 +18,10 @@ double chattering(ControllerType controller, Integrator integrator) {
   s.windows.clear();
   s.controller_type = controller;
   s.sim.integrator = integrator;
+  // Solutions as close as 1e-7 makes them: at the default 1e-6, dopri5's spool on the smooth
+  // law moves the index by 1.2e-4 of itself (0.0056803 against rk4's 0.0056810, 2026-12-22),
+  // the solution's difference rather than the filter's.
+  s.sim.rel_tol = 1e-7;
   NullSink sink;
   const RunOutcome out = run_scenario(s, sink);
   EXPECT_EQ(out.sim.status, SimStatus::ok);

@@ -76,11 +76,11 @@ TEST(IntegratorChoice, AnAutoRunIsTheRunOfTheIntegratorItNames) {
 TEST(IntegratorChoice, TheReportNamesWhatRan) {
   Scenario s = paper_scenario(true);
   EXPECT_EQ(ran_integrator(s), Integrator::ros34pw2);
-  EXPECT_EQ(describe_integration(s), "continuous mode, ros34pw2 (auto), rel_tol = 1e-07");
+  EXPECT_EQ(describe_integration(s), "continuous mode, ros34pw2 (auto), rel_tol = 1e-06");
   s.sim.integrator = Integrator::rk4;
   EXPECT_EQ(describe_integration(s), "continuous mode, rk4 at dt = 1e-05 s");
   s.sim.integrator = Integrator::bs3;
-  EXPECT_EQ(describe_integration(s), "continuous mode, bs3, rel_tol = 1e-07");
+  EXPECT_EQ(describe_integration(s), "continuous mode, bs3, rel_tol = 1e-06");
   s.sim.mode = SimMode::sampled;  // the plant's fixed RK4 sub-steps, whatever is asked
   EXPECT_EQ(ran_integrator(s), Integrator::rk4);
   EXPECT_EQ(describe_integration(s), "sampled mode, T_s = 1e-04 s, rk4 sub-steps of dt = 1e-05 s");

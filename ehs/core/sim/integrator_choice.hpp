@@ -7,9 +7,10 @@
 /// - the paper's plant, whatever the law: ros34pw2, whose L-stable steps are not held to the
 ///   loop's fast poles and cross output times (dense output), with the relay of eq. (25)
 ///   integrated by its equivalent control for the paper's laws (sliding_system.hpp). Paper
-///   run: 12 979 steps, 0.011 µm, against dopri5's 624 047. On the smooth laws (pid,
-///   backstepping, aux_backstepping) it takes 1 807-12 859 steps against dopri5's
-///   21 924-104 056, within 0.084 µm, and 40 Monte Carlo runs 2.4-3.7× faster;
+///   run at the default rel_tol = 1e-6: 7 328 steps, 0.032 µm, against dopri5's 607 118. On
+///   the smooth laws (pid, backstepping, aux_backstepping) it takes 964-6 017 steps against
+///   dopri5's 21 566-86 380, within 0.025 µm (at rel_tol = 1e-7, 40 Monte Carlo runs were
+///   2.4-3.7× faster);
 /// - the rig's plant (RigActuator): dopri5, whatever the law. ros34pw2's error estimate is
 ///   not to be trusted on its C⁰/C¹ spool clamp, orifice transition and contact (10.4 µm
 ///   with F_S = F_C against dopri5's 0.025 µm, docs/fidelity.md).
@@ -35,7 +36,7 @@ namespace ehs {
 [[nodiscard]] Integrator ran_integrator(const Scenario& scenario) noexcept;
 
 /// How a scenario is integrated, in words: "continuous mode, rk4 at dt = 1e-05 s",
-/// "continuous mode, ros34pw2 (auto), rel_tol = 1e-07" or "sampled mode, T_s = 0.0001 s,
+/// "continuous mode, ros34pw2 (auto), rel_tol = 1e-06" or "sampled mode, T_s = 0.0001 s,
 /// rk4 sub-steps of dt = 1e-05 s".
 [[nodiscard]] std::string describe_integration(const Scenario& scenario);
 

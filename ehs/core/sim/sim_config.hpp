@@ -51,7 +51,7 @@ struct SimConfig {
   Integrator integrator = Integrator::automatic;  ///< Continuous mode only.
   /// dopri5, bs3 and ros34pw2: relative tolerance of the local error, > 0. The absolute tolerances are this
   /// times the typical scale of each state: 0.01 m, 0.01 m/s, 1e5 Pa, 1 (ŵ).
-  double rel_tol = 1e-7;
+  double rel_tol = 1e-6;
   double dt_s = 1e-5;               ///< Integration step [s], > 0 (docs/design.md §6).
   /// Controller period T_s in sampled mode [s], a multiple of dt. 1e-4 (10 kHz): the paper's
   /// gains put closed-loop poles near 5e3-1e4 /s, and at T_s = 1 ms the loop chatters between
