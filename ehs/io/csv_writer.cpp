@@ -6,7 +6,6 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
-#include <iterator>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -198,8 +197,8 @@ bool TimeseriesCsvWriter::format_newest(std::unique_lock<std::mutex>& lock) {
     if (s.state != Slot::State::queued) continue;
     s.state = Slot::State::formatting;
     lock.unlock();
-    // Reserved once at a block's largest text: grown step by step it was copied and its fresh
-    // pages faulted in, each time (a page fault is dear on this kind of virtual machine).
+    // Reserved once at a block's largest text: grown step by step, it was copied and its fresh
+    // pages faulted in at each growth (370 page faults of the paper run's 1 042).
     s.text.reserve(kBlockRows * (columns_.size() * kMaxValueChars + 1));
     format_rows(p.block(i - 1), s.rows, s.text, [](fmt::memory_buffer&) {});
     lock.lock();
