@@ -23,7 +23,6 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 #include <vector>
 
 #include "ehs/core/control/robust_nn_backstepping.hpp"
