@@ -18,7 +18,7 @@
 //
 //   B · (9 N_mean + R) / (9 N_lock + R),  R = the output rows.
 //
-// Usage: ehs_lockstep_steps [runs = 64]. Prints one line per B and the per-run step counts.
+// Usage: ehs_lockstep_steps [runs = 64]. Prints the mean step count, then one line per B.
 #include <algorithm>
 #include <cstddef>
 #include <cstdio>

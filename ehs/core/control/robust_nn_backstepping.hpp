@@ -155,8 +155,16 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   };
   [[nodiscard]] Errors errors(const Measurement& m, const ReferenceSample& ref, double w_hat,
                               StateVector& dxc) const noexcept;
-  /// The signals of a valid evaluation, with (25)'s v, θ_z0 and u.
-  void record(const Errors& q, double w_hat, double v, double theta, double u, ControlSignals& out) const noexcept;
+  /// θ_z0 of (25) for v > 0 and v < 0 at p_L (docs/design.md §2), and their reciprocals. They
+  /// depend on p_L alone, so they are formed off the chain from the state to u, and
+  /// u = v/θ_z0(sgn v) is one product at its end.
+  struct ValveRoots {
+    double pos, neg, inv_pos, inv_neg;
+  };
+  [[nodiscard]] ValveRoots valve_roots(double p_L_pa) const noexcept;
+  /// The signals of a valid evaluation, with (25)'s v and u = v/θ_z0(sgn v) (θ_z0 = √p_s at
+  /// v = 0 under the signed law, where sgn 0 = 0).
+  void record(const Errors& q, double w_hat, double v, const ValveRoots& th, ControlSignals& out) const noexcept;
 
   RobustNnConfig c_;
   double supply_pressure_pa_ = 0.0;
@@ -245,9 +253,18 @@ inline RobustNnBackstepping::Errors RobustNnBackstepping::errors(const Measureme
   return q;
 }
 
-inline void RobustNnBackstepping::record(const Errors& q, double w_hat, double v, double theta, double u,
+inline RobustNnBackstepping::ValveRoots RobustNnBackstepping::valve_roots(double p_L_pa) const noexcept {
+  const double pos = theta_z0_for(1.0, p_L_pa);
+  const double neg = theta_z0_for(-1.0, p_L_pa);
+  return {pos, neg, 1.0 / pos, 1.0 / neg};
+}
+
+inline void RobustNnBackstepping::record(const Errors& q, double w_hat, double v, const ValveRoots& th,
                                          ControlSignals& out) const noexcept {
-  out.u_m = u;
+  const bool v_neg = v < 0.0;
+  const bool v_pos = v > 0.0 || valve_law_ != ValveLaw::signed_load_pressure;
+  const double theta = v_neg ? th.neg : (v_pos ? th.pos : sqrt_p_s_);
+  out.u_m = v * (v_neg ? th.inv_neg : (v_pos ? th.inv_pos : inv_sqrt_p_s_));  // u = v/θ_z0
   out.e_m = q.e;
   out.r_m_s = q.r;
   out.p_Ld_pa = q.p_Ld;
@@ -273,21 +290,14 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
   const double w_hat = xc[0];
   const Errors q = errors(m, ref, w_hat, dxc);
   // (25), ordered for latency: the loop's stages depend on each other, so what counts is the
-  // chain from the state to u. θ_z0 for v > 0 and for v < 0 (docs/design.md §2) and their
-  // reciprocals depend on p_L alone, and the robust bracket on z alone: all of them are
-  // formed while σ (an exp and a division) is being computed, and after σ only a product,
-  // a sum, sgn v and a product remain. (The one-division form u = N/(D θ_z0) did fewer
-  // divisions, but with two of them after σ; the 40 s runs measured it slower.)
-  const bool signed_law = valve_law_ == ValveLaw::signed_load_pressure;
-  const double th_pos = theta_z0_for(1.0, m.p_L_pa);
-  const double th_neg = theta_z0_for(-1.0, m.p_L_pa);
-  const double inv_th_pos = 1.0 / th_pos;
-  const double inv_th_neg = 1.0 / th_neg;
+  // chain from the state to u. θ_z0 for both signs with their reciprocals (valve_roots) and
+  // the robust bracket on z alone are formed while σ (an exp and a division) is being
+  // computed, and after σ only a product, a sum, sgn v and a product remain. (The
+  // one-division form u = N/(D θ_z0) did fewer divisions, but with two of them after σ; the
+  // 40 s runs measured it slower.)
+  const ValveRoots th = valve_roots(m.p_L_pa);
   const double v = robust_term(q.z) + q.delta_hat;         // (25), the bracket
-  const bool v_neg = v < 0.0;
-  const bool v_pos = v > 0.0 || !signed_law;  // v = 0, signed law: θ_z0 = √p_s (sgn 0 = 0)
-  const double th0 = v_neg ? th_neg : (v_pos ? th_pos : sqrt_p_s_);
-  record(q, w_hat, v, th0, v * (v_neg ? inv_th_neg : (v_pos ? inv_th_pos : inv_sqrt_p_s_)), out);  // u = v/θ_z0
+  record(q, w_hat, v, th, out);
 }
 
 inline double RobustNnBackstepping::virtual_pressure_slope(double r_m_s) const noexcept {
@@ -310,19 +320,10 @@ inline void RobustNnBackstepping::evaluate_with_relay(const Measurement& m, cons
   const double w_hat = xc[0];
   const Errors q = errors(m, ref, w_hat, dxc);
   const double r_dot = (ref.ddy_m_s2 - accel_m_s2) + c_.k_e * q.e_dot;
-  const double th_pos = theta_z0_for(1.0, m.p_L_pa);
-  const double th_neg = theta_z0_for(-1.0, m.p_L_pa);
-  // The reciprocals, as in evaluate(), are taken while σ is computed: after φ only a product
-  // is left on the chain from the state to u.
-  const double inv_th_pos = 1.0 / th_pos;
-  const double inv_th_neg = 1.0 / th_neg;
-  const double phi = relay(RelayPoint{q.z, virtual_pressure_slope(q.r) * r_dot, th_pos, th_neg, q.delta_hat});
+  const ValveRoots th = valve_roots(m.p_L_pa);  // as in evaluate(): off the chain to u
+  const double phi = relay(RelayPoint{q.z, virtual_pressure_slope(q.r) * r_dot, th.pos, th.neg, q.delta_hat});
   const double v = -c_.k_z * q.z + phi + q.delta_hat;    // (25) with φ for the relay term
-  const bool signed_law = valve_law_ == ValveLaw::signed_load_pressure;
-  const bool v_neg = v < 0.0;
-  const bool v_pos = v > 0.0 || !signed_law;  // v = 0, signed law: θ_z0 = √p_s (sgn 0 = 0)
-  const double th0 = v_neg ? th_neg : (v_pos ? th_pos : sqrt_p_s_);
-  record(q, w_hat, v, th0, v * (v_neg ? inv_th_neg : (v_pos ? inv_th_pos : inv_sqrt_p_s_)), out);  // u = v/θ_z0
+  record(q, w_hat, v, th, out);
 }
 
 inline RobustNnBackstepping::StateVector RobustNnBackstepping::project(
