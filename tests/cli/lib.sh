@@ -14,9 +14,10 @@ finish() {
 kill_at_checkpoint() {
   local pid=$1 dir=$2 want=$3 sig=$4 rows=0
   for _ in $(seq 600); do
-    rows=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['rows'])" \
-           "$dir/.ehsctl-partial/checkpoint.json" 2>/dev/null || echo 0)
-    [ "$rows" -ge "$want" ] && break
+    # checkpoint.json is replaced atomically, so a read sees a whole one; sed, not a Python
+    # start-up per poll, so that the poll is quick beside a batch's checkpoints (0.5 s apart).
+    rows=$(sed -n 's/^ *"rows": *\([0-9][0-9]*\).*/\1/p' "$dir/.ehsctl-partial/checkpoint.json" 2>/dev/null)
+    [ "${rows:-0}" -ge "$want" ] && break
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.05
   done

@@ -70,9 +70,11 @@ check "a bad spread: writes nothing" test ! -e "$work/bad"
 check "--runs 0: exit 2" test "$rc" -eq 2
 # A batch killed part-way (SIGKILL, SIGINT) continues with --resume into the outputs of an
 # uninterrupted batch; a different batch is refused, saying what differs.
-# (long ends with --seed: each command names its seed next.)
+# (long ends with --seed: each command names its seed next.) The batch must last well past the
+# checkpoints' 0.5 s, or it may finish before the kill: 2000 runs, about 2.4 s on 2 threads
+# (400 runs took 0.5 s at the default tolerance of 1e-6, and one CI run ended before its kill).
 long=(--set 'uncertainty.mass_kg="uniform 20%"' --set 'uncertainty.supply_pressure_pa="uniform 20%"'
-      --set simulation.duration_s=10 --set "metrics.windows_s=[[5,6]]" --runs 400 --no-figures -q --seed)
+      --set simulation.duration_s=10 --set "metrics.windows_s=[[5,6]]" --runs 2000 --no-figures -q --seed)
 "$ehsctl" montecarlo "${long[@]}" 9 --out "$work/whole"
 # kill_partway SIGNAL DIR: the batch, killed by SIGNAL once 20 rows are checkpointed.
 kill_partway() {

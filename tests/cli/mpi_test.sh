@@ -61,9 +61,10 @@ check "run under mpirun: writes nothing" test ! -e "$work/run"
 check "no [uncertainty] under mpirun: fails (got $rc)" test "$rc" -ne 0
 check "no [uncertainty] under mpirun: said once" test "$(grep -c 'spreads no parameter' "$work/err")" -eq 1
 
-# A batch started on one process and killed part-way, resumed across ranks.
+# A batch started on one process and killed part-way, resumed across ranks. 1200 runs, about
+# 3 s on one thread: well past the checkpoints' 0.5 s, so the kill comes before the end.
 long=(--set 'uncertainty.mass_kg="uniform 20%"' --set simulation.duration_s=10 --set "metrics.windows_s=[[5,6]]"
-      --runs 300 --seed 3 --no-figures -q)
+      --runs 1200 --seed 3 --no-figures -q)
 "$ehsctl" montecarlo "${long[@]}" --out "$work/whole"
 "$ehsctl" montecarlo "${long[@]}" --threads 1 --out "$work/resumed" & pid=$!
 kill_at_checkpoint $pid "$work/resumed" 10 KILL >/dev/null
