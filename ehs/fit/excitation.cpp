@@ -1,6 +1,8 @@
 #include "ehs/fit/excitation.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -13,6 +15,46 @@ namespace ehs::fit {
 
 std::string_view to_string(ExcitationKind kind) noexcept {
   return kind == ExcitationKind::prbs ? "prbs" : "multisine";
+}
+
+const std::array<std::uint32_t, 3>& primitive_taps(int length) {
+  // x^n + x^a (+ x^b + x^c) + 1, primitive over GF(2) (the tables of maximum-length LFSRs,
+  // e.g. Xilinx XAPP052): the exponents below n, 0 where there is none. The tests run every
+  // register through its whole period.
+  static constexpr std::array<std::array<std::uint32_t, 3>, kMaxPrbsRegister + 1> kTaps{{
+      {0, 0, 0},    {0, 0, 0},    {0, 0, 0},    {2, 0, 0},    {3, 0, 0},    {3, 0, 0},    {5, 0, 0},
+      {6, 0, 0},    {6, 5, 4},    {5, 0, 0},    {7, 0, 0},    {9, 0, 0},    {6, 4, 1},    {4, 3, 1},
+      {5, 3, 1},    {14, 0, 0},   {15, 13, 4},  {14, 0, 0},   {11, 0, 0},   {6, 2, 1},    {17, 0, 0},
+      {19, 0, 0},   {21, 0, 0},   {18, 0, 0},   {23, 22, 17},
+  }};
+  if (length < kMinPrbsRegister || length > kMaxPrbsRegister) {
+    throw std::invalid_argument(fmt::format("a PRBS register has {} to {} bits, not {}", kMinPrbsRegister,
+                                            kMaxPrbsRegister, length));
+  }
+  return kTaps[static_cast<std::size_t>(length)];
+}
+
+MaximumLengthSequence::MaximumLengthSequence(int length, std::uint64_t seed) : length_(length) {
+  const auto& taps = primitive_taps(length);
+  mask_ = (std::uint32_t{1} << length) - 1u;
+  // Bit k − 1 of the state is the term x^k: the feedback XORs the bits of x^n and of each tap.
+  feedback_ = std::uint32_t{1} << (length - 1);
+  for (const std::uint32_t t : taps) {
+    if (t != 0) feedback_ |= std::uint32_t{1} << (t - 1);
+  }
+  state_ = static_cast<std::uint32_t>(seed % mask_) + 1u;  // any state but all zeros
+}
+
+bool MaximumLengthSequence::next() noexcept {
+  const auto bit = static_cast<std::uint32_t>(std::popcount(state_ & feedback_) & 1);
+  state_ = ((state_ << 1) | bit) & mask_;
+  return bit != 0u;
+}
+
+int prbs_register_length(std::uint64_t bits) noexcept {
+  int length = kMinPrbsRegister;
+  while (length < kMaxPrbsRegister && (std::uint64_t{1} << (length + 1)) - 1u <= bits) ++length;
+  return length;
 }
 
 ExcitationKind parse_excitation_kind(std::string_view name) {
@@ -81,22 +123,18 @@ Excitation make_excitation(const ExcitationSpec& spec) {
     for (const double u : e.u_m) peak = std::max(peak, std::abs(u));
     for (double& u : e.u_m) u *= peak > 0.0 ? spec.amplitude_m / peak : 0.0;
   } else {
-    // A 2^bits − 1 maximum-length sequence (Fibonacci LFSR, taps of primitive polynomials).
+    // One bit every 1/(2 f_max); the longest maximum-length register whose period fits in the
+    // signal's bits, repeated, so that the signal holds whole periods (and a last part).
     const double bit_s = 1.0 / (2.0 * spec.f_max_hz);
-    const double bits_needed = spec.duration_s / bit_s + 1.0;
-    int bits = 7;
-    while (bits < 20 && std::ldexp(1.0, bits) - 1.0 < bits_needed) ++bits;
-    static constexpr int kTap[21] = {0, 0, 0, 2, 3, 3, 5, 6, 6, 5, 7, 9, 6, 4, 5, 14, 15, 14, 11, 18, 17};
-    const std::uint32_t mask = (std::uint32_t{1} << bits) - 1u;
-    std::uint32_t reg = static_cast<std::uint32_t>(spec.seed % mask) + 1u;
-    long bit_index = -1;
-    double level = 0.0;
+    const auto bits_available = static_cast<std::uint64_t>(std::floor(spec.duration_s / bit_s + 1e-9)) + 1;
+    const int length = prbs_register_length(bits_available);
+    MaximumLengthSequence mls(length, spec.seed);
+    std::uint64_t bit_index = 0;
+    double level = mls.next() ? spec.amplitude_m : -spec.amplitude_m;
     for (std::size_t i = 0; i < n; ++i) {
-      const auto b = static_cast<long>(std::floor(e.t_s[i] / bit_s + 1e-9));
+      const auto b = static_cast<std::uint64_t>(std::floor(e.t_s[i] / bit_s + 1e-9));
       while (bit_index < b) {
-        const std::uint32_t out = ((reg >> (bits - 1)) ^ (reg >> (kTap[bits] - 1))) & 1u;
-        reg = ((reg << 1) | out) & mask;
-        level = out != 0u ? spec.amplitude_m : -spec.amplitude_m;
+        level = mls.next() ? spec.amplitude_m : -spec.amplitude_m;
         ++bit_index;
       }
       e.u_m[i] = level;

@@ -4,10 +4,13 @@
 ///  - multisine: harmonics of 1/duration from f_min to f_max, equal amplitudes, Schroeder's
 ///    phases φ_k = −π k(k−1)/K (a low crest factor), scaled to the peak amplitude;
 ///  - prbs: a maximum-length pseudo-random binary sequence of ±amplitude, one bit every
-///    1/(2 f_max), so that its power is flat to about f_max.
+///    1/(2 f_max), so that its power is flat to about f_max: the longest register (3 to 24
+///    bits) whose period 2^n − 1 fits in the signal's bits, repeated, so that the signal holds
+///    whole periods (each with one more +amplitude bit than −amplitude) and a last part.
 /// Both are zero-mean; the position drifts with them (the cylinder integrates the flow), so
 /// the amplitude and length decide the stroke they need.
 
+#include <array>
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -15,6 +18,36 @@
 #include "ehs/core/model/valve.hpp"
 
 namespace ehs::fit {
+
+/// The registers a PRBS may use: periods 7 to 16 777 215 bits.
+inline constexpr int kMinPrbsRegister = 3;
+inline constexpr int kMaxPrbsRegister = 24;
+
+/// The exponents a, b, c (0: none) of a primitive polynomial x^n + x^a + x^b + x^c + 1 of
+/// degree n = `length`. Throws std::invalid_argument outside [kMinPrbsRegister, kMaxPrbsRegister].
+[[nodiscard]] const std::array<std::uint32_t, 3>& primitive_taps(int length);
+
+/// A Fibonacci linear-feedback shift register on a primitive polynomial: a maximum-length
+/// sequence, period 2^length − 1, with 2^(length−1) ones in each period.
+class MaximumLengthSequence {
+ public:
+  /// The register starts at seed mod (2^length − 1) + 1 (never the all-zero state).
+  MaximumLengthSequence(int length, std::uint64_t seed);
+  /// The next bit.
+  bool next() noexcept;
+  [[nodiscard]] std::uint32_t state() const noexcept { return state_; }
+  [[nodiscard]] std::uint64_t period() const noexcept { return (std::uint64_t{1} << length_) - 1u; }
+
+ private:
+  int length_;
+  std::uint32_t mask_ = 0;
+  std::uint32_t feedback_ = 0;
+  std::uint32_t state_ = 1;
+};
+
+/// The register for a signal of `bits` bits: the longest whose period fits in them, at least
+/// kMinPrbsRegister, at most kMaxPrbsRegister (then the signal repeats it).
+[[nodiscard]] int prbs_register_length(std::uint64_t bits) noexcept;
 
 enum class ExcitationKind { multisine, prbs };
 

@@ -1,0 +1,97 @@
+// The experiment signals of `ehsctl excite`: the PRBS is a maximum-length sequence for every
+// register it may use, balanced, and repeated in whole periods; the multisine is zero-mean.
+#include "ehs/fit/excitation.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <set>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using ehs::fit::MaximumLengthSequence;
+
+// Every register runs through all 2^n − 1 non-zero states before it repeats (so its
+// polynomial is primitive), and a period holds 2^(n−1) ones and 2^(n−1) − 1 zeros.
+TEST(Prbs, EveryRegisterIsMaximalAndBalanced) {
+  for (int n = ehs::fit::kMinPrbsRegister; n <= ehs::fit::kMaxPrbsRegister; ++n) {
+    MaximumLengthSequence m(n, 0);
+    const std::uint32_t start = m.state();
+    const std::uint64_t period = (std::uint64_t{1} << n) - 1u;
+    std::uint64_t ones = 0;
+    std::uint64_t steps = 0;
+    do {
+      ones += m.next() ? 1u : 0u;
+      ++steps;
+    } while (m.state() != start && steps <= period);
+    EXPECT_EQ(steps, period) << "register of " << n << " bits";
+    EXPECT_EQ(ones, std::uint64_t{1} << (n - 1)) << "register of " << n << " bits";
+  }
+}
+
+// A register of 4 bits, x^4 + x^3 + 1, by hand: from state 0001 the feedback is bit 3 XOR
+// bit 2 (x^4, x^3), so the states run 0001 0010 0100 1001 0011 0110 1101 1010 0101 1011 0111
+// 1111 1110 1100 1000 and back: all 15.
+TEST(Prbs, FourBitRegisterByHand) {
+  MaximumLengthSequence m(4, 0);
+  const std::uint32_t expected[] = {0b0010, 0b0100, 0b1001, 0b0011, 0b0110, 0b1101, 0b1010, 0b0101,
+                                    0b1011, 0b0111, 0b1111, 0b1110, 0b1100, 0b1000, 0b0001};
+  for (const std::uint32_t s : expected) {
+    (void)m.next();
+    EXPECT_EQ(m.state(), s);
+  }
+}
+
+TEST(Prbs, RegisterIsTheLongestWholePeriod) {
+  EXPECT_EQ(ehs::fit::prbs_register_length(7), 3);
+  EXPECT_EQ(ehs::fit::prbs_register_length(14), 3);
+  EXPECT_EQ(ehs::fit::prbs_register_length(15), 4);
+  EXPECT_EQ(ehs::fit::prbs_register_length(4001), 11);  // 2047 ≤ 4001 < 4095
+  EXPECT_EQ(ehs::fit::prbs_register_length(4095), 12);
+  EXPECT_EQ(ehs::fit::prbs_register_length(1), 3);
+  EXPECT_EQ(ehs::fit::prbs_register_length(std::uint64_t{1} << 40), 24);
+  EXPECT_THROW((void)ehs::fit::primitive_taps(2), std::invalid_argument);
+  EXPECT_THROW((void)ehs::fit::primitive_taps(25), std::invalid_argument);
+}
+
+// At the defaults (±2 mm, one bit every 2.5 ms for 10 s: 4001 bits, the 11-bit register's
+// 2047-bit period and a part), the levels balance: each whole period has one more +2 mm bit,
+// and the part is the first 1954 bits of a period, itself near balance.
+TEST(Prbs, DefaultSignalIsBalancedAndPeriodic) {
+  ehs::fit::ExcitationSpec spec;
+  spec.kind = ehs::fit::ExcitationKind::prbs;
+  const auto e = ehs::fit::make_excitation(spec);
+  ASSERT_EQ(e.u_m.size(), 10001u);
+  std::size_t plus = 0;
+  std::size_t minus = 0;
+  for (const double u : e.u_m) {
+    ASSERT_TRUE(u == spec.amplitude_m || u == -spec.amplitude_m) << u;
+    (u > 0.0 ? plus : minus) += 1;
+  }
+  // 10001 rows, 2.5 rows a bit: the mean level is within a few per cent of zero.
+  const double mean = (static_cast<double>(plus) - static_cast<double>(minus)) / static_cast<double>(e.u_m.size());
+  EXPECT_LT(std::abs(mean), 0.05) << plus << " rows at + against " << minus << " at −";
+  // The sequence repeats after 2047 bits = 5.1175 s: rows 2.5 ms · 2047 / 1 ms apart agree.
+  // 2047 bits are 5117.5 rows, so compare bit by bit at the bits' middles instead.
+  const double bit_s = 1.0 / (2.0 * spec.f_max_hz);
+  for (std::size_t b = 0; b + 2047 < 4000; b += 7) {
+    const auto row = [&](std::size_t bit) {
+      return static_cast<std::size_t>(std::floor((static_cast<double>(bit) + 0.5) * bit_s * spec.sample_rate_hz));
+    };
+    ASSERT_EQ(e.u_m[row(b)], e.u_m[row(b + 2047)]) << "bit " << b;
+  }
+}
+
+TEST(Multisine, ZeroMeanWithinThePeak) {
+  ehs::fit::ExcitationSpec spec;
+  const auto e = ehs::fit::make_excitation(spec);
+  double peak = 0.0;
+  for (const double u : e.u_m) peak = std::max(peak, std::abs(u));
+  EXPECT_NEAR(peak, spec.amplitude_m, 1e-15);
+  const double mean = std::accumulate(e.u_m.begin(), e.u_m.end() - 1, 0.0) / static_cast<double>(e.u_m.size() - 1);
+  EXPECT_LT(std::abs(mean), 1e-6 * spec.amplitude_m);
+}
+
+}  // namespace
