@@ -784,9 +784,6 @@ py::dict poles_dict(const std::vector<freq::Pole>& poles) {
 py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::string& at_text, double f_min_hz,
                    double f_max_hz, std::size_t per_decade, py::handle out_dir, bool figures) {
   const Scenario s = to_scenario(scenario_obj, overrides).scenario();
-  if (!(f_min_hz > 0.0 && f_max_hz > f_min_hz && std::isfinite(f_max_hz)) || per_decade < 1 || per_decade > 1000) {
-    raise(PyExc_ValueError, "need 0 < f_min_hz < f_max_hz and per_decade in [1, 1000]");
-  }
   freq::LinearizationReport report;
   try {
     const LinearizeAt at = parse_linearize_at(at_text);

@@ -68,17 +68,7 @@ int compare(const CompareCliOptions& o) {
   opts.figures = !o.no_figures;
   opts.threads = o.threads;
   opts.format = ehs::io::parse_table_format(o.format);
-  try {
-    ehs::io::ensure_writable_directory(opts.out_dir);
-  } catch (const std::runtime_error& e) {
-    fmt::print(stderr, "ehsctl compare: {}\n", e.what());
-    return kBadInput;
-  }
-  if (opts.figures && !ehs::io::gnuplot_available()) {
-    fmt::print(stderr, "ehsctl compare: gnuplot is not installed (Debian: gnuplot-nox; scripts/install-deps.sh "
-                       "installs it); install it or pass --no-figures\n");
-    return kBadInput;
-  }
+  if (!check_output_dir("compare", opts.out_dir.string(), opts.figures)) return kBadInput;
   if (!o.quiet) {
     fmt::print("ehsctl compare: {}, {} controllers ({} mode, reference {}) ...\n", base.name, opts.controllers.size(),
                ehs::to_string(base.sim.mode), ehs::to_string(base.reference.type));

@@ -35,21 +35,13 @@ struct FrfCommandOptions {
 int frf(const FrfCommandOptions& o) {
   const std::string cmd = "frf";
   if (o.segments < 1) {
-    print_bad_input(cmd, fmt::format("--segments {}: allowed 1 to 10000", o.segments));
+    print_bad_input(cmd, fmt::format("--segments {}: allowed 2 to 10000", o.segments));
     return kBadInput;
   }
   const auto resolved = resolve_scenario(o.scenario, cmd);
   if (!resolved) return kBadInput;
   const ehs::Scenario& s = *resolved;
-  if (!o.out_dir.empty()) {
-    // Proven writable before the run; nothing is created until the files are.
-    std::error_code ec;
-    const std::filesystem::path d(o.out_dir);
-    if (std::filesystem::exists(d, ec) && !std::filesystem::is_directory(d, ec)) {
-      print_bad_input(cmd, fmt::format("--out {}: not a directory", o.out_dir));
-      return kBadInput;
-    }
-  }
+  if (!o.out_dir.empty() && !check_output_dir(cmd, o.out_dir, !o.no_figures)) return kBadInput;
   if (s.sim.mode != ehs::SimMode::continuous) {
     // Allowed: the sampled loop's y and u_sat are as real. Said, so that the model is not taken for it.
     fmt::print(stderr, "ehsctl {}: note: sampled mode: the estimate includes the zero-order hold\n", cmd);

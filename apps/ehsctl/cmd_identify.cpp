@@ -54,29 +54,10 @@ void print_estimates(const ehs::fit::IdentifyResult& r) {
   }
 }
 
-/// Why `dir` cannot be made or written into ("" when it can): it is not a directory, or it (or
-/// the folder it would be made in) is not writable.
-std::string unwritable(const std::filesystem::path& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path p = fs::absolute(dir, ec);
-  if (ec) return ec.message();
-  while (!p.empty() && !fs::exists(p, ec)) {
-    if (p == p.parent_path()) break;
-    p = p.parent_path();
-  }
-  if (!fs::is_directory(p, ec)) return fmt::format("{} is not a directory", p.string());
-  if (::access(p.c_str(), W_OK | X_OK) != 0) return fmt::format("{} is not writable", p.string());
-  return "";
-}
-
 int identify(const IdentifyOptions& o) {
   namespace fs = std::filesystem;
   const std::string cmd = "identify";
-  if (o.out_dir.empty()) {
-    print_bad_input(cmd, "--out must name a directory, got an empty string");
-    return kBadInput;
-  }
+  if (!check_output_dir(cmd, o.out_dir, !o.no_figures)) return kBadInput;
   if (!(o.segment_s > 0.0) || !std::isfinite(o.segment_s)) {
     print_bad_input(cmd, fmt::format("--segment {} s must be > 0", o.segment_s));
     return kBadInput;
@@ -151,12 +132,6 @@ int identify(const IdentifyOptions& o) {
                  it.iteration, it.cost, it.step_norm);
       std::fflush(stderr);
     };
-  }
-  // An output directory that cannot be written is refused now, not after the fit's seconds;
-  // nothing is created here (OutputDir does that once there is something to write).
-  if (const std::string why = unwritable(fs::path(o.out_dir)); !why.empty()) {
-    print_bad_input(cmd, fmt::format("--out {}: {}", o.out_dir, why));
-    return kBadInput;
   }
   const auto start = std::chrono::steady_clock::now();
   ehs::fit::IdentifyResult result;

@@ -1,5 +1,6 @@
 // ehsctl linearize: the plant's and the closed loop's Jacobians at an operating point, their
 // eigenvalues and Bode (ehs/core/analysis/linearize.hpp, ehs/freq/state_space.hpp).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -45,17 +46,17 @@ int linearize(const LinearizeOptions& o) {
     print_bad_input(cmd, e.what());
     return kBadInput;
   }
-  if (!(o.f_min_hz > 0.0 && o.f_max_hz > o.f_min_hz && std::isfinite(o.f_max_hz))) {
-    print_bad_input(cmd, fmt::format("--f-min {} Hz, --f-max {} Hz: need 0 < f-min < f-max", o.f_min_hz, o.f_max_hz));
-    return kBadInput;
-  }
-  if (o.per_decade < 1 || o.per_decade > 1000) {
-    print_bad_input(cmd, fmt::format("--per-decade {}: allowed 1 to 1000", o.per_decade));
+  std::vector<double> grid;
+  try {
+    grid = ehs::freq::log_grid(o.f_min_hz, o.f_max_hz, static_cast<std::size_t>(std::max(o.per_decade, 0)));
+  } catch (const std::invalid_argument& e) {
+    print_bad_input(cmd, e.what());
     return kBadInput;
   }
   const auto resolved = resolve_scenario(o.scenario, cmd);
   if (!resolved) return kBadInput;
   const ehs::Scenario& s = *resolved;
+  if (!o.out_dir.empty() && !check_output_dir(cmd, o.out_dir, !o.no_figures)) return kBadInput;
   if (at->kind == ehs::LinearizeAt::Kind::position && !(at->value >= 0.0 && at->value <= s.plant.stroke_m)) {
     print_bad_input(cmd, fmt::format("--at y={}: Y must be in [0, plant.stroke_m = {}] m", at->value, s.plant.stroke_m));
     return kBadInput;
@@ -63,7 +64,7 @@ int linearize(const LinearizeOptions& o) {
   ehs::freq::LinearizationReport report;
   try {
     const ehs::Linearization lin = ehs::linearize_scenario(s, *at);
-    report = ehs::freq::analyse(lin, o.at, ehs::freq::log_grid(o.f_min_hz, o.f_max_hz, static_cast<std::size_t>(o.per_decade)));
+    report = ehs::freq::analyse(lin, o.at, grid);
   } catch (const std::invalid_argument& e) {
     print_bad_input(cmd, e.what());
     return kBadInput;

@@ -33,25 +33,11 @@ struct ReproduceOptions {
 };
 
 int reproduce(const ReproduceOptions& o) {
-  if (o.out_dir.empty()) {
-    print_bad_input("reproduce", "--out must name a directory, got an empty string");
-    return kBadInput;
-  }
   const auto resolved = resolve_scenario(o.scenario, "reproduce");
   if (!resolved) return kBadInput;
   const ehs::Scenario& base = *resolved;
   const fs::path dir(o.out_dir);
-  try {
-    ehs::io::ensure_writable_directory(dir);
-  } catch (const std::runtime_error& e) {
-    fmt::print(stderr, "ehsctl reproduce: {}\n", e.what());
-    return kBadInput;
-  }
-  if (!o.no_figures && !ehs::io::gnuplot_available()) {
-    fmt::print(stderr, "ehsctl reproduce: gnuplot is not installed (Debian: gnuplot-nox; scripts/install-deps.sh "
-                       "installs it); install it or pass --no-figures\n");
-    return kBadInput;
-  }
+  if (!check_output_dir("reproduce", o.out_dir, !o.no_figures)) return kBadInput;
   if (!o.quiet) {
     fmt::print("ehsctl reproduce: Section V, both cases ({}) ...\n", ehs::describe_integration(base));
     std::fflush(stdout);

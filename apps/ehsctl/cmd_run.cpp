@@ -108,9 +108,10 @@ int run(const RunOptions& o) {
   }
 
   if (o.plot) {
-    if (o.format == "npy") {
-      print_bad_input("run", "--plot draws from timeseries.csv, which --format npy does not write; give --format csv "
-                             "or both, or plot the .npy yourself; nothing was run");
+    if (o.format != "csv" && o.format != "both") {
+      print_bad_input("run", fmt::format("--plot draws from timeseries.csv, which --format {} does not write; give "
+                                         "--format csv or both, or plot the {} file yourself; nothing was run",
+                                         o.format, o.format));
       return kBadInput;
     }
     if (!ehs::io::gnuplot_available()) {

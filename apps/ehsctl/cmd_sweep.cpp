@@ -115,14 +115,7 @@ int sweep(const SweepOptions& o) {
                                          "--resume DIR alone", o.out_dir, o.resume));
     return kBadInput;
   }
-  if (!out_dir.empty() && !(ehs::io::mpi::active() && ehs::io::mpi::rank() != 0)) {
-    try {
-      ehs::io::ensure_writable_directory(out_dir);
-    } catch (const std::runtime_error& e) {
-      fmt::print(stderr, "ehsctl sweep: {}\n", e.what());
-      return kBadInput;
-    }
-  }
+  if (!out_dir.empty() && !check_output_dir("sweep", out_dir, !o.no_figures)) return kBadInput;
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1 && !(ehs::io::mpi::active() && ehs::io::mpi::rank() != 0);
   if (!o.quiet) {
     std::string what;

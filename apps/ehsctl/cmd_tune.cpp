@@ -134,14 +134,7 @@ int tune(const TuneCliOptions& o) {
     return kBadInput;
   }
   to.seed = *seed;
-  if (o.out_dir.empty()) {
-    print_bad_input(cmd, "--out must name a directory, got an empty string");
-    return kBadInput;
-  }
-  if (!o.no_figures && !ehs::io::gnuplot_available()) {
-    fmt::print(stderr, "ehsctl tune: gnuplot is not installed (Debian: gnuplot-nox); install it or pass --no-figures\n");
-    return kBadInput;
-  }
+  if (!check_output_dir(cmd, o.out_dir, !o.no_figures)) return kBadInput;
   try {
     ehs::tune::check_options(to);
   } catch (const std::invalid_argument& e) {
@@ -162,13 +155,6 @@ int tune(const TuneCliOptions& o) {
       return kBadInput;
     }
     validations.emplace_back(v, *vs);
-  }
-  try {
-    if (ehs::io::mpi::rank() == 0) ehs::io::ensure_writable_directory(o.out_dir);
-  } catch (const std::runtime_error& e) {
-    fmt::print(stderr, "ehsctl tune: {}\n", e.what());
-    ehs::io::mpi::abort(kBadInput);
-    return kBadInput;
   }
 
   const bool tty = ::isatty(STDERR_FILENO) == 1 && !o.quiet;

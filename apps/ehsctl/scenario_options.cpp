@@ -8,6 +8,8 @@
 
 #include <fmt/core.h>
 
+#include "ehs/io/atomic_file.hpp"
+#include "ehs/io/gnuplot.hpp"
 #include "ehs/io/output_dir.hpp"
 #include "ehs/io/scenario_file.hpp"
 
@@ -81,6 +83,23 @@ std::optional<ehs::Scenario> resolve_scenario(const ScenarioOptions& opts, const
     }
   }
   return std::nullopt;
+}
+
+bool check_output_dir(const std::string& command, const std::string& out_dir, bool figures) {
+  if (out_dir.empty()) {
+    print_bad_input(command, "--out must name a directory, got an empty string");
+    return false;
+  }
+  if (const std::string why = ehs::io::why_unwritable_directory(out_dir); !why.empty()) {
+    print_bad_input(command, fmt::format("--out {}: {}; nothing was run", out_dir, why));
+    return false;
+  }
+  if (figures && !ehs::io::gnuplot_available()) {
+    print_bad_input(command, "the figures need gnuplot, which is not on PATH (Debian: gnuplot-nox; "
+                             "scripts/install-deps.sh installs it): install it or pass --no-figures; nothing was run");
+    return false;
+  }
+  return true;
 }
 
 bool write_staged(const std::string& command, const std::string& out_dir,

@@ -42,6 +42,13 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
 /// Prints a bad-input message "ehsctl COMMAND: invalid input: TEXT" to stderr.
 void print_bad_input(const std::string& command, const std::string& text);
 
+/// The checks every command makes of where its outputs go before it does any work: `out_dir`
+/// names a directory that exists or can be made and is writable (nothing is created), and,
+/// when `figures`, gnuplot is on PATH. false after printing the problem to stderr (the caller
+/// exits with kBadInput); so a command never does its work and then loses it, and never leaves
+/// an empty directory behind.
+[[nodiscard]] bool check_output_dir(const std::string& command, const std::string& out_dir, bool figures);
+
 /// Writes a command's files into `out_dir` as one set (ehs::io::OutputDir: staged, then moved
 /// in): write(stage) fills the stage. false, after printing "ehsctl COMMAND: why", when the
 /// directory cannot be made (the caller exits with kBadInput).

@@ -165,6 +165,13 @@ LinearizationReport analyse(const Linearization& lin, const std::string& at, con
   r.closed_loop_bandwidth_hz = bandwidth_hz(f_hz, r.closed_loop_bode);
   const auto single = frequency_response(lin.closed_loop_yd, f_hz);
   for (std::size_t i = 0; i < f_hz.size(); ++i) {
+    for (const auto* g : {&r.closed_loop_bode, &r.plant_bode}) {
+      if (!std::isfinite((*g)[i].real()) || !std::isfinite((*g)[i].imag())) {
+        throw std::invalid_argument(fmt::format("the {} response at f = {:g} Hz is not finite (jω against the model's "
+                                                "rates loses every digit there); narrow --f-min/--f-max",
+                                                g == &r.plant_bode ? "plant's" : "closed loop's", f_hz[i]));
+      }
+    }
     r.single_input_max_db_difference =
         std::max(r.single_input_max_db_difference, std::abs(20.0 * std::log10(std::abs(single[i] / r.closed_loop_bode[i]))));
   }
@@ -382,8 +389,13 @@ std::string frf_text(const Scenario& s, const FrfReport& r) {
 FrfReport run_frf(const Scenario& s, const FrfRequest& q, const std::string& source) {
   FrfOptions fo;
   fo.window = parse_window(q.window);  // throws, naming the allowed windows
-  if (q.segments < 1 || q.segments > 10000) {
-    throw std::invalid_argument(fmt::format("--segments {}: allowed 1 to 10000", q.segments));
+  if (q.segments < 2 || q.segments > 10000) {
+    // One segment has no average: its coherence |P_xy|²/(P_xx P_yy) is 1 at every bin whatever
+    // the data, so every bin would pass as valid and the estimate would carry no error measure.
+    throw std::invalid_argument(fmt::format(
+        "--segments {}: allowed 2 to 10000 (the coherence needs an average over segments: with one it is 1 at every "
+        "frequency, whatever the data)",
+        q.segments));
   }
   if (!(q.min_coherence >= 0.0 && q.min_coherence <= 1.0)) {
     throw std::invalid_argument(fmt::format("--min-coherence {}: allowed [0, 1]", q.min_coherence));
@@ -409,7 +421,7 @@ FrfReport run_frf(const Scenario& s, const FrfRequest& q, const std::string& sou
   const double segments = static_cast<double>(q.segments);
   if (2.0 * std::floor(samples / (segments + 1.0)) < 8.0) {
     throw std::invalid_argument(fmt::format("--segments {}: {} samples leave fewer than 8 per segment; allowed at most {}",
-                                            q.segments, samples, std::max(1.0, std::floor(samples / 4.0) - 1.0)));
+                                            q.segments, samples, std::max(2.0, std::floor(samples / 4.0) - 1.0)));
   }
   const FrfSignals sig = record_frf_signals(s, q.skip_s);
   if (sig.sim.status != SimStatus::ok) {

@@ -28,7 +28,16 @@ struct Pole {
                                                                    const std::vector<double>& f_hz,
                                                                    std::size_t output = 0);
 
-/// `per_decade` frequencies a decade from f_min to f_max [Hz], both included.
+/// The frequencies a Bode grid may span [Hz]: beyond them jω meets the plant's largest rates
+/// (4β_e/V_t·C ~ 1e4 1/s, boundary layers ~ 1e13 1/s) at no digit, or overflows.
+inline constexpr double kBodeMinHz = 1e-9;
+inline constexpr double kBodeMaxHz = 1e15;
+/// The most points a Bode grid holds.
+inline constexpr std::size_t kBodeMaxPoints = 100'000;
+
+/// `per_decade` frequencies a decade from f_min to f_max [Hz], both included. Throws
+/// std::invalid_argument unless kBodeMinHz ≤ f_min < f_max ≤ kBodeMaxHz, per_decade in [1,
+/// 1000] and the grid within kBodeMaxPoints.
 [[nodiscard]] std::vector<double> log_grid(double f_min_hz, double f_max_hz, std::size_t per_decade);
 
 /// The first frequency where |G| falls 3 dB below |G| at the first frequency, linearly

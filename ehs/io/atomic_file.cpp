@@ -86,6 +86,41 @@ void write_file_atomically(const fs::path& target, std::string_view bytes) {
   f.commit();
 }
 
+std::string why_unwritable_directory(const fs::path& dir) {
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  if (ec) return ec.message();
+  // The nearest folder that exists: the directory itself, or where it would be made.
+  while (!fs::exists(fs::symlink_status(p, ec)) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+  if (!fs::is_directory(p, ec)) {
+    return p == fs::absolute(dir, ec) ? p.string() + " is not a directory"
+                                      : p.string() + " is not a directory, so " + dir.string() + " cannot be made in it";
+  }
+  if (::access(p.c_str(), W_OK | X_OK) != 0) return p.string() + " is not writable";
+  return "";
+}
+
+std::string why_unwritable_file(const fs::path& file) {
+  std::error_code ec;
+  if (file.empty()) return "the file name is empty";
+  if (fs::is_directory(file, ec)) return file.string() + " is a directory, not a file";
+  const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  if (!fs::exists(folder, ec)) return "its folder " + folder.string() + " does not exist";
+  if (!fs::is_directory(folder, ec)) return folder.string() + " is not a directory";
+  if (::access(folder.c_str(), W_OK | X_OK) != 0) return "its folder " + folder.string() + " is not writable";
+  if (fs::exists(file, ec) && ::access(file.c_str(), W_OK) != 0) return file.string() + " is not writable";
+  return "";
+}
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::equivalent(a, b, ec) && !ec) return true;
+  // Not both existing yet: compare where they would be.
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec), ec);
+  const fs::path cb = fs::weakly_canonical(fs::absolute(b, ec), ec);
+  return ca == cb;
+}
+
 void ensure_writable_directory(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);

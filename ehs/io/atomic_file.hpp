@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace ehs::io {
@@ -40,6 +41,19 @@ class AtomicFile {
 
 /// Writes `bytes` to `target` atomically.
 void write_file_atomically(const std::filesystem::path& target, std::string_view bytes);
+
+/// Why `dir` cannot be written into, "" when it can: it (or the nearest folder that exists
+/// above it, where it would be made) is not a directory, or is not writable. Creates nothing,
+/// so a command can refuse before it does any work and leave nothing behind.
+[[nodiscard]] std::string why_unwritable_directory(const std::filesystem::path& dir);
+
+/// Why a file cannot be written at `file`, "" when it can: it is a directory, its folder does
+/// not exist or is not a directory, or the folder is not writable. Creates nothing.
+[[nodiscard]] std::string why_unwritable_file(const std::filesystem::path& file);
+
+/// Whether `a` and `b` name the same file (through "..", links or a relative path), whether
+/// or not it exists yet.
+[[nodiscard]] bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 
 /// Creates `dir` if needed and proves it writable by creating and removing a probe file.
 /// Throws std::runtime_error naming the directory and the reason.

@@ -29,8 +29,13 @@ std::mutex& registry_mutex() {
   static std::mutex m;
   return m;
 }
-std::set<std::pair<fs::path, fs::path>>& registry() {  // (stage, target)
-  static std::set<std::pair<fs::path, fs::path>> r;
+// A staging directory not yet committed: its target, and the topmost folder made for it.
+struct Pending {
+  fs::path stage, target, created;
+  bool operator<(const Pending& o) const { return stage < o.stage; }
+};
+std::set<Pending>& registry() {
+  static std::set<Pending> r;
   return r;
 }
 bool g_abandoned = false;  // guarded by registry_mutex()
@@ -72,6 +77,15 @@ void remove_empty_parents(fs::path dir, const fs::path& root) {
 }  // namespace
 
 OutputDir::OutputDir(fs::path dir) : target_(std::move(dir)) {
+  // The topmost folder this makes, so that a set never committed leaves no empty folder behind.
+  {
+    std::error_code ec;  // symlink_status sets it for a path that does not exist: not an error here
+    fs::path p = fs::absolute(target_, ec).lexically_normal();
+    while (!p.empty() && !fs::exists(fs::symlink_status(p, ec)) && p.has_parent_path() && p != p.parent_path()) {
+      created_ = p;
+      p = p.parent_path();
+    }
+  }
   ensure_writable_directory(target_);
   // A staging directory left by a process that was killed outright (SIGKILL, a power cut) is
   // removed by the next command into the same directory.
@@ -91,16 +105,18 @@ OutputDir::OutputDir(fs::path dir) : target_(std::move(dir)) {
   fs::create_directory(stage_, ec);
   if (ec) fail("cannot create a staging directory in", target_, ec);
   const std::lock_guard<std::mutex> lock(registry_mutex());
-  registry().emplace(stage_, target_);
+  registry().insert({stage_, target_, created_});
 }
 
 OutputDir::~OutputDir() {
   std::error_code ec;
   {
     const std::lock_guard<std::mutex> lock(registry_mutex());
-    registry().erase({stage_, target_});
+    registry().erase({stage_, {}, {}});
   }
-  if (!committed_) fs::remove_all(stage_, ec);
+  if (committed_) return;
+  fs::remove_all(stage_, ec);
+  if (!created_.empty()) remove_empty_parents(fs::absolute(target_, ec).lexically_normal(), created_.parent_path());
 }
 
 void OutputDir::commit() {
@@ -187,20 +203,21 @@ void OutputDir::commit() {
   committed_ = true;
   files_ = files;
   fs::remove_all(stage_, ec);
-  registry().erase({stage_, target_});
+  registry().erase({stage_, {}, {}});
 }
 
 std::vector<fs::path> abandon_uncommitted_outputs() {
   const std::lock_guard<std::mutex> lock(registry_mutex());
   g_abandoned = true;
   std::vector<fs::path> targets;
-  for (const auto& [stage, target] : registry()) {
+  for (const auto& [stage, target, created] : registry()) {
     std::error_code ec;
     // Workers may still be writing into it: a few passes.
     for (int pass = 0; pass < 5; ++pass) {
       fs::remove_all(stage, ec);
       if (!fs::exists(stage, ec)) break;
     }
+    if (!created.empty()) remove_empty_parents(fs::absolute(target, ec).lexically_normal(), created.parent_path());
     targets.push_back(target);
   }
   return targets;

@@ -21,11 +21,13 @@ namespace ehs::io {
 class OutputDir {
  public:
   /// Creates `dir` if needed and a staging directory inside it. Throws std::runtime_error
-  /// naming the directory when it cannot be created or written.
+  /// naming the directory when it cannot be created or written. The folders it creates are
+  /// removed again (when empty) if the set is never committed.
   explicit OutputDir(std::filesystem::path dir);
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
-  /// Removes the staging directory and what it holds unless commit() succeeded.
+  /// Removes the staging directory and what it holds unless commit() succeeded, and then the
+  /// folders the constructor made, if they are empty.
   ~OutputDir();
 
   /// Where the command writes its files, under their final relative names.
@@ -44,6 +46,7 @@ class OutputDir {
  private:
   std::filesystem::path target_;
   std::filesystem::path stage_;
+  std::filesystem::path created_;  ///< the topmost folder the constructor made ("" when none)
   std::vector<std::string> files_;
   bool committed_ = false;
 };
@@ -51,8 +54,9 @@ class OutputDir {
 /// The name of the manifest in an output directory.
 inline constexpr const char* kManifestName = ".ehsctl-manifest";
 
-/// Removes every staging directory not yet committed, waiting for a commit in progress to
-/// finish first, and returns the output directories they belonged to. For a signal handler
+/// Removes every staging directory not yet committed (and the folders made for it, when they
+/// are empty), waiting for a commit in progress to finish first, and returns the output
+/// directories they belonged to. For a signal handler
 /// thread: after it, no further commit happens in this process.
 std::vector<std::filesystem::path> abandon_uncommitted_outputs();
 

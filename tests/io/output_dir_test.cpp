@@ -82,10 +82,22 @@ TEST(OutputDir, AnUncommittedSetLeavesNothing) {
   testing::TempDir tmp;
   const fs::path dir = tmp.path() / "out";
   {
+    OutputDir o(tmp.path() / "made" / "deep" / "out");
+    put(o.stage() / "runs.csv", "half a batch");
+  }
+  EXPECT_FALSE(fs::exists(tmp.path() / "made"));  // the folders it made go with it
+  {
+    OutputDir o(dir);
+    put(o.stage() / "runs.csv", "interrupted");
+    (void)abandon_uncommitted_outputs();
+  }
+  EXPECT_FALSE(fs::exists(dir));
+  fs::create_directories(dir);
+  {
     OutputDir o(dir);
     put(o.stage() / "runs.csv", "half a batch");
   }
-  EXPECT_TRUE(fs::is_empty(dir));
+  EXPECT_TRUE(fs::is_empty(dir));  // a folder that was there stays
   {
     OutputDir o(dir);
     put(o.stage() / "runs.csv", "interrupted");
