@@ -211,6 +211,15 @@ if(TARGET ehs::freq)
   set_tests_properties(cli.analysis PROPERTIES TIMEOUT 300)
 endif()
 
+if(TARGET ehs::fit AND TARGET ehs::freq)
+  # The second round, on the commands that face a rig: excite, identify, frf, linearize,
+  # figures and output directories; each case right or refused, a refusal writing nothing.
+  add_test(NAME cli.never_silently_wrong_rig
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/never_wrong_rig_test.sh $<TARGET_FILE:ehsctl>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.never_silently_wrong_rig PROPERTIES TIMEOUT 600)
+endif()
+
 if(TARGET ehs::io)
   # Every ehsctl command that README.md and docs/*.md show, run as shown, each page in a
   # scratch directory (tests/docs/doc_commands_test.py). A sanitizer build reports it skipped

@@ -1,14 +1,18 @@
 // ehsctl excite: a spool command to identify from, and (for a dry run) the log a scenario's
 // plant would give back for it.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <fmt/core.h>
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ehs/fit/dry_run.hpp"
 #include "ehs/fit/excitation.hpp"
 #include "ehs/fit/identify_report.hpp"
 #include "ehs/fit/plant_response.hpp"
@@ -50,28 +54,51 @@ int excite(ExciteOptions o) {
     print_bad_input(cmd, e.what());
     return kBadInput;
   }
-  if (!(o.noise_y_m >= 0.0) || !(o.noise_p_pa >= 0.0)) {
-    print_bad_input(cmd, "--noise-y and --noise-p must be >= 0");
+  if (!(o.noise_y_m >= 0.0 && std::isfinite(o.noise_y_m)) || !(o.noise_p_pa >= 0.0 && std::isfinite(o.noise_p_pa))) {
+    print_bad_input(cmd, fmt::format("--noise-y {} and --noise-p {} must be finite and >= 0", o.noise_y_m,
+                                     o.noise_p_pa));
     return kBadInput;
   }
-  if (o.out.empty()) {
-    print_bad_input(cmd, "--out must name a file, got an empty string");
+  if ((o.noise_y_m > 0.0 || o.noise_p_pa > 0.0) && o.log.empty()) {
+    print_bad_input(cmd, "--noise-y and --noise-p are noise on the dry run's log: give --log FILE too");
+    return kBadInput;
+  }
+  // Where the files go, before any work: nothing is written unless both can be.
+  for (const auto& [flag, file] : {std::pair{"--out", &o.out}, std::pair{"--log", &o.log}}) {
+    if (file->empty() && std::string_view(flag) == "--log") continue;
+    if (const std::string why = ehs::io::why_unwritable_file(*file); !why.empty()) {
+      print_bad_input(cmd, fmt::format("{} {}: {}", flag, *file, why));
+      return kBadInput;
+    }
+  }
+  if (!o.log.empty() && ehs::io::same_file(o.out, o.log)) {
+    print_bad_input(cmd, fmt::format("--out {} and --log {} name the same file: the command and the log need two",
+                                     o.out, o.log));
     return kBadInput;
   }
   const ehs::fit::Excitation e = ehs::fit::make_excitation(o.spec);
   std::string u_csv = "t,u\n";
   for (std::size_t i = 0; i < e.t_s.size(); ++i) u_csv += fmt::format("{},{}\n", e.t_s[i], e.u_m[i]);
+  // The dry run, with or without --log: an experiment that needs more than the stroke is
+  // refused before the user plays it on the rig.
+  ehs::fit::DryRun dry;
+  try {
+    dry = ehs::fit::dry_run(*s, e);
+  } catch (const std::invalid_argument& err) {
+    print_bad_input(cmd, fmt::format("{}; nothing was written", err.what()));
+    return kBadInput;
+  } catch (const ehs::fit::DryRunDiverged& err) {
+    fmt::print(stderr, "ehsctl {}: {}\n", cmd, err.what());
+    return kDiverged;
+  }
+  if (!o.quiet) {
+    for (const auto& w : dry.warnings) fmt::print(stderr, "ehsctl {}: warning: {}\n", cmd, w);
+  }
   std::string log_text;
   if (!o.log.empty()) {
-    // The dry run: the scenario's plant, open loop, from its initial state, the command held
-    // from row to row as a sampled-data controller holds it.
-    std::vector<double> u_sat(e.u_m.size());
-    for (std::size_t i = 0; i < u_sat.size(); ++i) u_sat[i] = ehs::sat(e.u_m[i], s->plant.spool);
-    ehs::fit::PlantResponse r = ehs::fit::simulate_response(s->plant, s->load, s->sim.initial_state, e.t_s, u_sat,
-                                                            ehs::fit::InputHold::zero_order);
-    ehs::fit::add_white_noise(r.y_m, o.noise_y_m, *noise_seed);
-    ehs::fit::add_white_noise(r.p_L_pa, o.noise_p_pa, *noise_seed + 1);
-    log_text = ehs::fit::log_csv(e.t_s, u_sat, r);
+    ehs::fit::add_white_noise(dry.response.y_m, o.noise_y_m, *noise_seed);
+    ehs::fit::add_white_noise(dry.response.p_L_pa, o.noise_p_pa, *noise_seed + 1);
+    log_text = ehs::fit::log_csv(e.t_s, dry.u_sat_m, dry.response);
   }
   try {
     // Both files complete under temporary names before either appears.
@@ -86,7 +113,7 @@ int excite(ExciteOptions o) {
     if (log_file) log_file->commit();
   } catch (const std::runtime_error& err) {
     fmt::print(stderr, "ehsctl {}: {}\n", cmd, err.what());
-    return kFailure;
+    return kFailure;  // the checks above passed: a write that fails now is the disk's
   }
   if (!o.quiet) {
     fmt::print("ehsctl excite: {} of ±{} m, {}{} Hz, {} s at {} Hz ({} rows): wrote {}{}\n", o.signal,
@@ -94,6 +121,12 @@ int excite(ExciteOptions o) {
                o.spec.kind == ehs::fit::ExcitationKind::multisine ? fmt::format("{}-", o.spec.f_min_hz) : "up to ",
                o.spec.f_max_hz, o.spec.duration_s, o.spec.sample_rate_hz, e.t_s.size(), o.out,
                o.log.empty() ? "" : " and the simulated log " + o.log);
+    // What the rig needs for it, from the dry run of the scenario's plant.
+    fmt::print("  travel {:.4g} mm of the {:.4g} mm stroke (start the piston near y = {:.4g} mm), |p_L| up to {:.3g} "
+               "bar of p_s = {:.3g} bar\n",
+               (dry.y_max_m - dry.y_min_m) * 1e3, s->plant.stroke_m * 1e3,
+               dry.centred_start_m(s->plant.stroke_m, s->sim.initial_state.y_m) * 1e3, dry.p_L_abs_max_pa / 1e5,
+               s->plant.supply_pressure_pa / 1e5);
   }
   return kOk;
 }

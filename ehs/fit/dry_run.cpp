@@ -1,0 +1,87 @@
+#include "ehs/fit/dry_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace ehs::fit {
+
+namespace {
+
+// 1e3 for a value in metres shown in millimetres.
+constexpr double kMm = 1e3;
+
+}  // namespace
+
+double DryRun::centred_start_m(double stroke_m, double y0_m) const noexcept {
+  return y0_m + 0.5 * stroke_m - 0.5 * (y_min_m + y_max_m);
+}
+
+DryRun dry_run(const Scenario& s, const Excitation& e) {
+  DryRun out;
+  if (e.t_s.size() < 2) throw std::invalid_argument("a dry run needs at least two rows");
+  double u_max = 0.0;
+  out.u_sat_m = e.u_m;
+  for (double& u : out.u_sat_m) {
+    u = ehs::sat(u, s.plant.spool);
+    u_max = std::max(u_max, std::abs(u));
+  }
+  // The loops' own dt unless the plant is faster: RK4 at 0.1/|λ|max (plant_response.hpp).
+  out.substep_s = std::min(kDefaultMaxSubstep_s, resolving_substep(s.plant, u_max));
+  const double span_s = e.t_s.back() - e.t_s.front();
+  const double substeps = static_cast<double>(e.t_s.size() - 1) + span_s / out.substep_s;
+  if (!(substeps <= static_cast<double>(kMaxDryRunSubsteps))) {
+    throw std::invalid_argument(fmt::format(
+        "the plant's fastest mode needs RK4 sub-steps of {:.3g} s: {:.3g} of them over the {} s signal, more than "
+        "the {:.3g} a dry run may take; check plant.mass_kg, plant.bulk_modulus_pa and plant.half_volume_m3 (a "
+        "plant this stiff is not a rig's), or shorten --duration",
+        out.substep_s, substeps, span_s, static_cast<double>(kMaxDryRunSubsteps)));
+  }
+  out.response = simulate_response(s.plant, s.load, s.sim.initial_state, e.t_s, out.u_sat_m,
+                                   InputHold::zero_order, out.substep_s);
+  const PlantResponse& r = out.response;
+  for (std::size_t i = 0; i < e.t_s.size(); ++i) {
+    const char* bad = !std::isfinite(r.y_m[i]) ? "y" : !std::isfinite(r.y_dot_m_s[i]) ? "y_dot"
+                                                   : !std::isfinite(r.p_L_pa[i])    ? "p_L"
+                                                                                    : nullptr;
+    if (bad != nullptr) {
+      throw DryRunDiverged(fmt::format("the dry run diverged: {} is not finite at t = {} s (row {}); the plant "
+                                       "integrated with sub-steps of {:.3g} s did not stay finite, so no log is written",
+                                       bad, e.t_s[i], i + 1, out.substep_s));
+    }
+  }
+  const auto [y_lo, y_hi] = std::minmax_element(r.y_m.begin(), r.y_m.end());
+  out.y_min_m = *y_lo;
+  out.y_max_m = *y_hi;
+  for (const double p : r.p_L_pa) out.p_L_abs_max_pa = std::max(out.p_L_abs_max_pa, std::abs(p));
+  const double stroke = s.plant.stroke_m;
+  const double travel = out.y_max_m - out.y_min_m;
+  if (travel > stroke) {
+    throw std::invalid_argument(fmt::format(
+        "the experiment needs {:.4g} mm of travel (y from {:.4g} to {:.4g} mm in the dry run) but the stroke "
+        "plant.stroke_m is {:.4g} mm: lower --amplitude or --duration (the cylinder integrates the flow, so a slow "
+        "or long signal drifts further), or raise --f-min",
+        travel * kMm, out.y_min_m * kMm, out.y_max_m * kMm, stroke * kMm));
+  }
+  // Eqs. (1)-(2) depend on y only through the spring k·y: without one, where the piston starts
+  // changes nothing but an offset, and the rig's operator centres it (the summary says where).
+  if ((out.y_min_m < 0.0 || out.y_max_m > stroke) && s.plant.stiffness_n_m != 0.0) {
+    const double start = out.centred_start_m(stroke, s.sim.initial_state.y_m);
+    out.warnings.push_back(fmt::format(
+        "from initial_state.y_m = {:.4g} mm the dry run reaches y = [{:.4g}, {:.4g}] mm, outside the stroke [0, {:.4g}] "
+        "mm, and the spring plant.stiffness_n_m makes the force depend on where; set initial_state.y_m = {:.4g} mm "
+        "(and start the piston there on the rig)",
+        s.sim.initial_state.y_m * kMm, out.y_min_m * kMm, out.y_max_m * kMm, stroke * kMm, start * kMm));
+  }
+  const double p_s = s.plant.supply_pressure_pa;
+  if (out.p_L_abs_max_pa > 0.9 * p_s) {
+    out.warnings.push_back(fmt::format(
+        "the dry run's |p_L| reaches {:.4g} bar, {:.0f} % of the supply pressure {:.4g} bar: there the valve passes "
+        "little flow and the log tells little about the plant; lower --amplitude or raise --f-min",
+        out.p_L_abs_max_pa / 1e5, 100.0 * out.p_L_abs_max_pa / p_s, p_s / 1e5));
+  }
+  return out;
+}
+
+}  // namespace ehs::fit
