@@ -134,6 +134,19 @@ void write_staged(const std::string& out_dir, Write&& write) {
   }
 }
 
+// As the program's commands do before any work (check_output_dir): the directory can be made
+// and written (nothing is created), and gnuplot is there when figures are asked for; otherwise
+// OSError or RuntimeError, and nothing has run.
+void check_output_dir(const std::string& out_dir, bool figures) {
+  if (const std::string why = io::why_unwritable_directory(out_dir); !why.empty()) {
+    raise(PyExc_OSError, "out_dir " + out_dir + ": " + why);
+  }
+  if (figures && !io::gnuplot_available()) {
+    raise(PyExc_RuntimeError, "the figures need gnuplot, which is not on PATH (Debian: gnuplot-nox; "
+                              "scripts/install-deps.sh installs it): install it or pass figures=False");
+  }
+}
+
 // Runs `work` on a thread of its own while this (the main) thread, without the GIL, looks
 // for Ctrl-C every 20 ms: Python runs signal handlers on the main thread only, so a batch
 // whose runs are on worker threads would otherwise not see KeyboardInterrupt until it
@@ -678,11 +691,7 @@ py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, c
   std::string dir;
   if (!out_dir.is_none()) {
     dir = path_text(out_dir);
-    try {
-      io::ensure_writable_directory(dir);
-    } catch (const std::runtime_error& e) {
-      raise(PyExc_OSError, e.what());
-    }
+    check_output_dir(dir, true);  // the report draws its figures (TuneReport::figures)
   }
   tune::TuneReport report;
   report.scenario_source = h.source();
@@ -784,6 +793,7 @@ py::dict poles_dict(const std::vector<freq::Pole>& poles) {
 py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::string& at_text, double f_min_hz,
                    double f_max_hz, std::size_t per_decade, py::handle out_dir, bool figures) {
   const Scenario s = to_scenario(scenario_obj, overrides).scenario();
+  if (!out_dir.is_none()) check_output_dir(path_text(out_dir), figures);
   freq::LinearizationReport report;
   try {
     const LinearizeAt at = parse_linearize_at(at_text);
@@ -797,7 +807,7 @@ py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::str
   }
   if (!out_dir.is_none()) {
     write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {
-      freq::write_linearization_outputs(stage, s, report, figures && io::gnuplot_available());
+      freq::write_linearization_outputs(stage, s, report, figures);
     });
   }
   py::dict out;
@@ -980,6 +990,7 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
     raise(PyExc_ValueError, "max_substep_s must be in [0, 0.01] s (0: automatic)");
   }
   if (max_iterations < 1 || threads < 1) raise(PyExc_ValueError, "max_iterations and threads must be at least 1");
+  if (!out_dir.is_none()) check_output_dir(path_text(out_dir), figures);
   std::vector<fit::FitParameter> params;
   fit::LogColumns columns;
   fit::MeasuredLog log;
@@ -998,6 +1009,7 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
       raise(PyExc_TypeError, "log must be the path of a CSV log or a mapping of arrays {t, u_sat, y[, p_L, y_dot]}, "
                              "got " + py::repr(log_obj).cast<std::string>());
     }
+    fit::check_log_against_plant(log, prior.plant.stroke_m, prior.plant.supply_pressure_pa);
   } catch (const std::invalid_argument& e) {  // fit::LogError names the file, line and column
     raise(PyExc_ValueError, e.what());
   }
@@ -1033,8 +1045,16 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!out_dir.is_none()) {
     write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {
-      fit::write_identify_outputs(stage, log, result, run, figures && io::gnuplot_available());
+      fit::write_identify_outputs(stage, log, result, run, figures);
     });
+  }
+  if (result.status != fit::FitStatus::converged) {
+    // As the program exits 3: the result is returned (it holds what the fit reached), and said.
+    const std::string text = result.status == fit::FitStatus::unexplained
+                                 ? "ehsctl.identify: the model does not explain the log (status 'unexplained'): " +
+                                       result.message + "; the estimates are not to be used"
+                                 : "ehsctl.identify: the fit did not converge (status 'not_converged'): " + result.message;
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) != 0) throw py::error_already_set();
   }
   py::dict out;
   out["status"] = std::string(fit::to_string(result.status));
@@ -1072,6 +1092,7 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
     d["unit"] = c.unit;
     d["samples"] = c.samples;
     d["noise_sigma"] = c.noise_sigma;
+    d["measured_noise"] = c.measured_noise;
     d["rms_residual"] = c.rms_residual;
     d["lag1_autocorrelation"] = c.lag1_autocorrelation;
     channels.append(d);
@@ -1191,6 +1212,7 @@ py::dict frf(py::handle scenario_obj, py::handle overrides, std::size_t segments
              double at_frequency_hz, double skip_s, double min_coherence, py::handle out_dir, bool figures) {
   const ScenarioHandle h = to_scenario(scenario_obj, overrides);
   const Scenario s = h.scenario();
+  if (!out_dir.is_none()) check_output_dir(path_text(out_dir), figures);
   freq::FrfReport report;
   try {
     const py::gil_scoped_release no_gil;
@@ -1202,7 +1224,7 @@ py::dict frf(py::handle scenario_obj, py::handle overrides, std::size_t segments
   }
   if (!out_dir.is_none()) {
     write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {
-      freq::write_frf_outputs(stage, s, report, figures && io::gnuplot_available());
+      freq::write_frf_outputs(stage, s, report, figures);
     });
   }
   py::dict out;
@@ -1238,15 +1260,7 @@ ReproductionResult reproduce(const std::string& out_dir, py::handle scenario_obj
   const Scenario base = to_scenario(scenario_obj, overrides).scenario();
   const fs::path dir(out_dir);
   // As `ehsctl reproduce` does: refuse before running anything.
-  try {
-    io::ensure_writable_directory(dir);
-  } catch (const std::runtime_error& e) {
-    raise(PyExc_OSError, e.what());
-  }
-  if (figures && !io::gnuplot_available()) {
-    raise(PyExc_RuntimeError, "gnuplot is not installed (Debian: gnuplot-nox; scripts/install-deps.sh installs it); "
-                              "install it or pass figures=False");
-  }
+  check_output_dir(dir.string(), figures);
   io::Reproduction rep;
   {
     const py::gil_scoped_release no_gil;
@@ -1293,9 +1307,7 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
                                              "overrides={'uncertainty.mass_kg': 'uniform 20%'} (docs/scenarios.md)"}}));
     throw py::error_already_set();
   }
-  if (figures && !io::gnuplot_available()) {
-    raise(PyExc_RuntimeError, "gnuplot is not installed (Debian: gnuplot-nox); install it or pass figures=False");
-  }
+  check_output_dir(out_dir, figures);
   io::MonteCarloOptions o;
   o.runs = runs;
   o.threads = threads;
@@ -1769,7 +1781,7 @@ PYBIND11_MODULE(ehsctl, m) {
          "`scenario`'s plant from a log measured on the rig, by multiple shooting (Ceres). log: the path of\n"
          "a CSV log, or a mapping of arrays (a dict, a pandas DataFrame) with t [s], u_sat [m], y [m] and\n"
          "optionally p_L [Pa], y_dot [m/s] (other names: columns='t=time,y=pos_m'), checked as the file is.\n"
-         "Returns {status ('converged' or 'not_converged'), estimates {key: {prior, value, std_error,\n"
+         "Returns {status ('converged', 'not_converged' or 'unexplained'), estimates {key: {prior, value, std_error,\n"
          "lower95, upper95, identifiable, unit}}, correlation, channels, warnings, simulated (the identified\n"
          "plant's response to the log's input), scenario (the identified Scenario), ...}. out_dir also\n"
          "writes identify's files. ValueError for a bad log (file, line and column named) or bad keys;\n"

@@ -49,8 +49,10 @@ void print_estimates(const ehs::fit::IdentifyResult& r) {
                e.parameter.unit);
   }
   for (const auto& c : r.channels) {
-    fmt::print("  residual RMS in {:<4} {:.4g} {} (noise level {:.4g} {}, lag-1 autocorrelation {:.2f})\n", c.name,
-               c.rms_residual, c.unit, c.noise_sigma, c.unit, c.lag1_autocorrelation);
+    fmt::print("  residual RMS in {:<4} {:.4g} {} ({:.3g} times the noise the log shows, {:.4g} {}; lag-1 "
+               "autocorrelation {:.2f})\n",
+               c.name, c.rms_residual, c.unit, c.rms_residual / c.measured_noise, c.measured_noise, c.unit,
+               c.lag1_autocorrelation);
   }
 }
 
@@ -91,6 +93,7 @@ int identify(const IdentifyOptions& o) {
   ehs::fit::MeasuredLog log;
   try {
     log = ehs::fit::read_log(o.log, columns, prior->plant.spool);
+    ehs::fit::check_log_against_plant(log, prior->plant.stroke_m, prior->plant.supply_pressure_pa);
   } catch (const ehs::fit::LogError& e) {
     fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
     return kBadInput;
@@ -166,6 +169,12 @@ int identify(const IdentifyOptions& o) {
                o.no_figures ? "" : " and figures");
   }
   for (const auto& w : result.warnings) fmt::print(stderr, "ehsctl {}: warning: {}\n", cmd, w);
+  if (result.status == ehs::fit::FitStatus::unexplained) {
+    fmt::print(stderr, "ehsctl {}: the model does not explain the log: {}. The estimates are not to be used; the "
+                       "outputs hold what the fit reached and summary.json says \"unexplained\"\n",
+               cmd, result.message);
+    return kDiverged;
+  }
   if (result.status != ehs::fit::FitStatus::converged) {
     fmt::print(stderr, "ehsctl {}: the fit did not converge ({}); the outputs hold what it reached and "
                        "summary.json says \"not_converged\"\n",
@@ -200,8 +209,10 @@ Command add_identify_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--columns", o->columns,
-                  "Header names of the log's signals when they differ, e.g. t=time,y=pos_m\n"
-                  "(signals t, u_sat, y, p_L, y_dot)");
+                  "Header names and units of the log's signals when they differ from t, u_sat, y,\n"
+                  "p_L, y_dot in SI: SIGNAL=NAME[:UNIT], e.g. t=time:ms,y=pos:mm,p_L=dp:bar,u_sat=:%\n"
+                  "(t: s ms us; u_sat: m mm um %, a percent of the spool limit; y: m mm um;\n"
+                  "p_L: Pa kPa MPa bar psi; y_dot: m/s mm/s)");
   cmd->add_option("--input-hold", o->hold,
                   "u_sat between rows: zoh (held until the next row, as a sampled-data\n"
                   "controller applies it) or linear")

@@ -1,5 +1,6 @@
 #include "ehs/fit/fit_parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -159,10 +160,15 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
       if (found || d.key != key) continue;
       found = true;
       if (!d.quantity) {
-        throw std::invalid_argument(fmt::format(
-            "--estimate {}: the spool limits cannot be estimated from a log: its u_sat is the spool position "
-            "the valve got, after saturation, so the limits never enter the model it is fitted to",
-            key));
+        const bool spool_limit = key == "valve.spool_lower_m" || key == "valve.spool_upper_m";
+        throw std::invalid_argument(
+            spool_limit ? fmt::format("--estimate {}: the spool limits cannot be estimated from a log: its u_sat is the "
+                                      "spool position the valve got, after saturation, so the limits never enter the "
+                                      "model it is fitted to",
+                                      key)
+                        : fmt::format("--estimate {}: does not enter the model identify fits (eqs. (1)-(2)), so a log "
+                                      "cannot tell its value; the keys that can be estimated are: {}",
+                                      key, list_of_estimable()));
       }
       p.unit = d.unit;
       p.symbol = kQuantities[*d.quantity].symbol;
@@ -200,7 +206,15 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
     }
     out.push_back(std::move(p));
   }
+  require_plant_parameter(out);
   return out;
+}
+
+void require_plant_parameter(const std::vector<FitParameter>& parameters) {
+  if (std::all_of(parameters.begin(), parameters.end(), [](const FitParameter& fp) { return fp.initial_state; })) {
+    throw std::invalid_argument("--estimate: the initial_state.* keys are estimated beside the plant's: add at least "
+                                "one [plant] or [valve] key to the list (e.g. plant.mass_kg)");
+  }
 }
 
 }  // namespace ehs::fit

@@ -54,6 +54,10 @@ inline constexpr double kLogSearchFactor = 100.0;
 /// list, an unknown key, a key that is not a plant parameter, a spool limit, a key twice).
 [[nodiscard]] std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scenario& prior);
 
+/// Throws std::invalid_argument unless `parameters` holds at least one plant quantity (the
+/// initial state is estimated only beside one).
+void require_plant_parameter(const std::vector<FitParameter>& parameters);
+
 /// The keys that can be estimated, for messages and --help.
 [[nodiscard]] std::vector<std::string> estimable_keys();
 

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 #include <fmt/format.h>
 
 namespace ehs::fit {
@@ -200,6 +202,14 @@ class ProgressCallback final : public ceres::IterationCallback {
   int pass_;
 };
 
+// Ceres logs through glog: a failed evaluation dumps every residual of the block (a megabyte for
+// one bad cell) and "Logging before InitGoogleLogging" to stderr. What a fit reports, it says in
+// its result; only a fatal message (a failed CHECK, before it aborts) still reaches stderr.
+void quiet_solver_logging() {
+  static std::once_flag once;
+  std::call_once(once, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
+}
+
 // Segments of about segment_s each; a last piece shorter than half of one joins the one before.
 std::vector<Segment> make_segments(const std::vector<double>& t, double segment_s) {
   std::vector<std::size_t> starts{0};
@@ -238,6 +248,20 @@ double range_of(const std::vector<double>& x) {
 
 // The smallest noise level a channel is weighted by, so that a noise-free log's weights stay finite.
 double noise_floor(const std::vector<double>& x) { return std::max(1e-12 * range_of(x), 1e-300); }
+
+// The noise a log's channel carries, measured without the model: the high-pass estimate, at
+// least the rounding of a sensor of the values' resolution (the smallest step between two
+// rows, whose uniform error has a spread of step/√12): a quantised signal at rest has third
+// differences of zero.
+double measured_noise(const std::vector<double>& x) {
+  double step = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    const double d = std::abs(x[i] - x[i - 1]);
+    if (d > 0.0) step = std::min(step, d);
+  }
+  const double rounding = std::isfinite(step) ? step / std::sqrt(12.0) : 0.0;
+  return std::max({difference_noise(x), rounding, noise_floor(x)});
+}
 
 // The slope of y at row i by a least-squares line over ±5 rows.
 double local_slope(const std::vector<double>& t, const std::vector<double>& y, std::size_t i) {
@@ -297,12 +321,28 @@ double substep_of(const IdentifyOptions& o, const MeasuredLog& log, const Scenar
 Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& params,
                        const IdentifyOptions& o) {
   if (params.empty()) throw std::invalid_argument("identification needs at least one parameter to estimate");
+  require_plant_parameter(params);
   if (!(o.segment_s > 0.0) || !(o.max_substep_s >= 0.0)) {
     throw std::invalid_argument("the segment length must be > 0 and the sub-step >= 0");
   }
   Shooting p;
   p.sh.log = &log;
   p.substep_s = substep_of(o, log, prior);
+  {
+    // The work of one pass over the log is bounded: every evaluation of the residuals takes it.
+    double substeps = 0.0;
+    for (std::size_t i = 0; i + 1 < log.rows(); ++i) {
+      substeps += std::max(1.0, std::ceil((log.t_s[i + 1] - log.t_s[i]) / p.substep_s - 1e-9));
+    }
+    if (!(substeps <= kMaxFitSubsteps)) {
+      throw std::invalid_argument(fmt::format(
+          "a sub-step of {:.3g} s{} gives {:.3g} RK4 sub-steps over the log, more than the {:.3g} one pass of the fit may "
+          "take (each iteration takes several passes); use a larger sub-step (0: the one that resolves the prior's "
+          "fastest mode) or a shorter log{}",
+          p.substep_s, o.max_substep_s > 0.0 ? "" : " (the one that resolves the prior plant's fastest mode)", substeps,
+          kMaxFitSubsteps, time_unit_hint(log)));
+    }
+  }
   p.sh.input = LoggedInput(log.t_s, log.u_sat_m, o.hold, p.substep_s, prior.plant.spool, prior.load);
   p.sh.prior = plant_quantities(prior.plant);
   p.sh.law = prior.plant.valve_law;
@@ -319,7 +359,11 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
   }
   p.segs = make_segments(log.t_s, o.segment_s);
   for (const auto& s : p.segs) {
-    if (s.last - s.first < 2) throw std::invalid_argument("a multiple-shooting segment must span at least two rows");
+    if (s.last - s.first < 2) {
+      throw std::invalid_argument(fmt::format("a multiple-shooting segment of {} s must span at least two rows of the "
+                                              "log{}",
+                                              o.segment_s, time_unit_hint(log)));
+    }
   }
   // Initial states: the prior's at the start; elsewhere the log's y (and p_L), the slope of y
   // for ẏ (or the logged ẏ), and the prior plant's p_L where p_L is not logged.
@@ -558,7 +602,12 @@ std::string direction_text(const std::vector<ParameterEstimate>& est, const Eige
 }  // namespace
 
 std::string_view to_string(FitStatus status) noexcept {
-  return status == FitStatus::converged ? "converged" : "not_converged";
+  switch (status) {
+    case FitStatus::converged: return "converged";
+    case FitStatus::unexplained: return "unexplained";
+    case FitStatus::not_converged: break;
+  }
+  return "not_converged";
 }
 
 double resolving_substep(const ActuatorParams& p, double max_abs_spool_m) {
@@ -650,6 +699,8 @@ void require_paper_plant(const Scenario& prior) {
 IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& parameters,
                         const IdentifyOptions& o) {
   require_paper_plant(prior);
+  check_log_against_plant(log, prior.plant.stroke_m, prior.plant.supply_pressure_pa);
+  quiet_solver_logging();
   Shooting p = make_shooting(log, prior, parameters, o);
   IdentifyResult res;
   res.segments = p.segs.size();
@@ -696,8 +747,10 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   const auto rms = [](const std::vector<double>& v) {
     return v.empty() ? 0.0 : std::sqrt(std::inner_product(v.begin(), v.end(), v.begin(), 0.0) / static_cast<double>(v.size()));
   };
-  res.channels.push_back({"y", "m", cr.y.size(), p.sigma_y, rms(cr.y), cr.lag1_y});
-  if (p.sh.use_p_L) res.channels.push_back({"p_L", "Pa", cr.p.size(), p.sigma_p, rms(cr.p), cr.lag1_p});
+  res.channels.push_back({"y", "m", cr.y.size(), p.sigma_y, measured_noise(log.y_m), rms(cr.y), cr.lag1_y});
+  if (p.sh.use_p_L) {
+    res.channels.push_back({"p_L", "Pa", cr.p.size(), p.sigma_p, measured_noise(log.p_L_pa), rms(cr.p), cr.lag1_p});
+  }
   double inflation = 1.0;
   for (const auto& c : res.channels) {
     // Only a correlation beyond the spread white noise gives it (2/√n) widens the covariance.
@@ -866,20 +919,62 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
       }
     }
   }
-  for (const auto& e : res.estimates) {
-    const auto& fp = e.parameter;
-    if (fp.initial_state) continue;
-    if (e.value <= fp.lower * (1.0 + 1e-6) || e.value >= fp.upper * (1.0 - 1e-6)) {
-      res.warnings.push_back(fmt::format("{} = {:.6g} {} stopped at the bound of its search [{:.6g}, {:.6g}]", fp.key,
-                                         e.value, fp.unit, fp.lower, fp.upper));
-    }
-  }
   for (const auto& c : res.channels) {
     if (c.lag1_autocorrelation > 0.5) {
       res.warnings.push_back(fmt::format(
           "the residuals in {} are correlated from row to row (lag-1 autocorrelation {:.2f}): part of them is model "
           "error, not noise; the covariance is widened by {:.3g} for it",
           c.name, c.lag1_autocorrelation, res.covariance_inflation));
+    }
+  }
+
+  // Whether the model explains the log: judged against what the log shows without the model,
+  // since the noise levels above are the residuals' own and so always match them.
+  std::vector<std::string> unexplained;
+  for (const auto& c : res.channels) {
+    if (!(c.rms_residual <= kExplainedFactor * c.measured_noise)) {
+      unexplained.push_back(fmt::format("the residual in {} is {:.4g} {}, {:.3g} times the noise the log itself shows "
+                                        "({:.4g} {}, from its high-pass)",
+                                        c.name, c.rms_residual, c.unit, c.rms_residual / c.measured_noise,
+                                        c.measured_noise, c.unit));
+    }
+  }
+  bool any_plant_estimate = false;
+  bool any_identifiable = false;
+  for (const auto& e : res.estimates) {
+    if (e.parameter.initial_state) continue;
+    any_plant_estimate = true;
+    any_identifiable = any_identifiable || e.identifiable;
+    if (!std::isfinite(e.value)) {
+      res.status = FitStatus::not_converged;
+      res.message = fmt::format("{} ended at {}, not a number", e.parameter.key, e.value);
+    }
+    if (e.value <= e.parameter.lower * (1.0 + 1e-6) || e.value >= e.parameter.upper * (1.0 - 1e-6)) {
+      unexplained.push_back(fmt::format("{} = {:.6g} {} sits on a bound of its search [{:.6g}, {:.6g}]",
+                                        e.parameter.key, e.value, e.parameter.unit, e.parameter.lower,
+                                        e.parameter.upper));
+    }
+  }
+  if (any_plant_estimate && !any_identifiable) unexplained.push_back("no estimate is identifiable from this log");
+  if (!unexplained.empty()) {
+    // Converged on a model that does not explain the log: that is the status. Stopped short:
+    // the solver's reason stays the status, and the message says what the fit left unexplained.
+    if (res.status == FitStatus::converged) {
+      res.status = FitStatus::unexplained;
+      res.message.clear();
+    } else {
+      res.message.append("; the model does not explain the log where it stopped");
+    }
+    for (const auto& why : unexplained) res.message.append(res.message.empty() ? "" : "; ").append(why);
+    // The unit slips the parser cannot see (values that fit the plant's range in the wrong unit).
+    if (log.has_p_L() && log.columns.units[3].to_si == 1.0) {
+      double p_max = 0.0;
+      for (const double v : log.p_L_pa) p_max = std::max(p_max, std::abs(v));
+      if (p_max < 1e-4 * prior.plant.supply_pressure_pa) {
+        res.message.append(fmt::format("; {} never exceeds {:.4g} Pa, a ten-thousandth of p_s: if it is in bar, "
+                                       "--columns p_L={}:bar",
+                                       log.columns.p_L, p_max, log.columns.p_L));
+      }
     }
   }
 

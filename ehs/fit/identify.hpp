@@ -87,11 +87,29 @@ struct ChannelFit {
   std::string unit;
   std::size_t samples = 0;
   double noise_sigma = 0.0;         ///< estimated at the optimum (the weight used)
+  /// The noise level measured in the log before the fit, independent of the model: the
+  /// high-pass estimate (third differences), at least the resolution of the values (the
+  /// smallest step between two rows, /√12). The residual is judged against it.
+  double measured_noise = 0.0;
   double rms_residual = 0.0;
   double lag1_autocorrelation = 0.0;
 };
 
-enum class FitStatus { converged, not_converged };
+/// How a fit ended:
+///  - converged: the solver converged, and the model explains the log;
+///  - not_converged: the solver stopped short (iterations, a failed evaluation);
+///  - unexplained: the solver converged, but the identified model does not explain the log:
+///    a channel's residual is well above the noise measured in the log before the fit (the
+///    high-pass estimate, kExplainedFactor times), no estimate is identifiable, or an estimate
+///    sits on a bound of its search. IdentifyResult::message says which.
+enum class FitStatus { converged, not_converged, unexplained };
+
+/// A channel is explained when its residual RMS is within this factor of the noise level
+/// measured in the log before the fit (white noise: 1).
+inline constexpr double kExplainedFactor = 3.0;
+
+/// The most RK4 sub-steps one pass over the log may take (an evaluation of the residuals).
+inline constexpr double kMaxFitSubsteps = 2e7;
 
 struct IdentifyResult {
   FitStatus status = FitStatus::not_converged;
@@ -118,7 +136,9 @@ struct IdentifyResult {
 void require_paper_plant(const Scenario& prior);
 
 /// Identifies `parameters` of `prior`'s plant from `log`. Throws std::invalid_argument for
-/// settings that cannot be used (no parameter, a segment shorter than two rows, a rig prior).
+/// settings that cannot be used (no plant parameter, a segment shorter than two rows, a rig
+/// prior, more than kMaxFitSubsteps sub-steps a pass), and LogError for a log the plant
+/// cannot have made (check_log_against_plant).
 [[nodiscard]] IdentifyResult identify(const MeasuredLog& log, const Scenario& prior,
                                       const std::vector<FitParameter>& parameters,
                                       const IdentifyOptions& options = {});

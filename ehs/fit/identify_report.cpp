@@ -88,6 +88,7 @@ std::string summary_json(const IdentifyResult& r, const IdentifyRun& run) {
                         {"unit", c.unit},
                         {"samples", c.samples},
                         {"noise_sigma", c.noise_sigma},
+                        {"measured_noise", c.measured_noise},
                         {"residual_rms", c.rms_residual},
                         {"lag1_autocorrelation", c.lag1_autocorrelation}});
   }

@@ -1,5 +1,6 @@
 #include "ehs/fit/measured_log.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -60,7 +61,19 @@ std::optional<double> number(std::string_view text) {
 
 }  // namespace
 
+constexpr std::array<const char*, 5> kSignals{"t", "u_sat", "y", "p_L", "y_dot"};
+
+std::vector<LogUnit> log_units(std::string_view signal) {
+  if (signal == "t") return {{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}, {"µs", 1e-6}};
+  if (signal == "u_sat") return {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6}, {"%", 1.0}};
+  if (signal == "y") return {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6}};
+  if (signal == "p_L") return {{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"bar", 1e5}, {"psi", 6894.757293168361}};
+  if (signal == "y_dot") return {{"m/s", 1.0}, {"mm/s", 1e-3}};
+  return {};
+}
+
 void LogColumns::apply(std::string_view mapping) {
+  std::array<std::string*, 5> names{&t, &u_sat, &y, &p_L, &y_dot};
   std::size_t start = 0;
   while (start <= mapping.size()) {
     const std::size_t comma = mapping.find(',', start);
@@ -68,25 +81,46 @@ void LogColumns::apply(std::string_view mapping) {
         trimmed(mapping.substr(start, comma == std::string_view::npos ? mapping.npos : comma - start));
     const std::size_t eq = item.find('=');
     if (eq == std::string_view::npos || trimmed(item.substr(eq + 1)).empty()) {
-      throw std::invalid_argument(fmt::format("--columns item \"{}\" must be SIGNAL=NAME (e.g. t=time); the "
-                                              "signals are t, u_sat, y, p_L, y_dot",
+      throw std::invalid_argument(fmt::format("--columns item \"{}\" must be SIGNAL=NAME or SIGNAL=NAME:UNIT (e.g. "
+                                              "t=time, y=pos:mm); the signals are t, u_sat, y, p_L, y_dot",
                                               shown(item)));
     }
     const std::string_view signal = trimmed(item.substr(0, eq));
-    const std::string name(trimmed(item.substr(eq + 1)));
-    if (signal == "t") t = name;
-    else if (signal == "u_sat") u_sat = name;
-    else if (signal == "y") y = name;
-    else if (signal == "p_L") p_L = name;
-    else if (signal == "y_dot") y_dot = name;
-    else {
+    std::string_view name = trimmed(item.substr(eq + 1));
+    std::size_t s = 0;
+    while (s < kSignals.size() && signal != kSignals[s]) ++s;
+    if (s == kSignals.size()) {
       throw std::invalid_argument(fmt::format("--columns item \"{}\": \"{}\" is not a signal of a log; the "
                                               "signals are t, u_sat, y, p_L, y_dot",
                                               shown(item), shown(signal)));
     }
+    if (const std::size_t colon = name.rfind(':'); colon != std::string_view::npos) {
+      const std::string_view unit = trimmed(name.substr(colon + 1));
+      const auto allowed = log_units(signal);
+      const auto it = std::find_if(allowed.begin(), allowed.end(), [&](const LogUnit& u) { return u.name == unit; });
+      if (it == allowed.end()) {
+        std::string list;
+        for (const auto& u : allowed) list.append(list.empty() ? "" : ", ").append(u.name);
+        throw std::invalid_argument(fmt::format("--columns item \"{}\": \"{}\" is not a unit of {}; allowed: {}",
+                                                shown(item), shown(unit), signal, list));
+      }
+      units[s] = *it;
+      name = trimmed(name.substr(0, colon));
+    }
+    if (!name.empty()) *names[s] = std::string(name);
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
+}
+
+std::string LogColumns::text() const {
+  const std::array<const std::string*, 5> names{&t, &u_sat, &y, &p_L, &y_dot};
+  std::string out;
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    out.append(out.empty() ? "" : ",").append(kSignals[s]).append("=").append(*names[s]).append(":");
+    out.append(units[s].name);
+  }
+  return out;
 }
 
 LogError::LogError(std::string file, std::size_t line, std::size_t column, const std::string& text)
@@ -99,10 +133,11 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
                       const SpoolLimits& spool) {
   MeasuredLog log;
   log.file = source;
+  log.columns = columns;
   // The signals in a fixed order: t, u_sat, y (required), p_L, y_dot (optional).
   const std::array<const std::string*, 5> names{&columns.t, &columns.u_sat, &columns.y, &columns.p_L,
                                                 &columns.y_dot};
-  const std::array<const char*, 5> signal{"t", "u_sat", "y", "p_L", "y_dot"};
+  const auto& signal = kSignals;
   std::array<std::optional<std::size_t>, 5> index{};  // each signal's cell index
   std::size_t header_cells = 0;
   std::size_t header_line = 0;
@@ -110,6 +145,8 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
   std::size_t last_line = 0;
   std::array<std::vector<double>*, 5> dest{&log.t_s, &log.u_sat_m, &log.y_m, &log.p_L_pa, &log.y_dot_m_s};
 
+  // A byte-order mark before the header (spreadsheets write one) is not part of its first name.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   while (!text.empty()) {
     ++line_no;
     const std::size_t nl = text.find('\n');
@@ -178,20 +215,26 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
                        fmt::format("{} = {} (column {}) must be a finite number", *names[s], shown(cell.text),
                                    *index[s] + 1));
       }
-      if (s == 0 && !log.t_s.empty() && !(*v > log.t_s.back())) {
+      const LogUnit& unit = columns.units[s];
+      const double si = unit.percent_of_spool() ? *v / 100.0 * (*v >= 0.0 ? spool.upper_m : -spool.lower_m)
+                                                : *v * unit.to_si;
+      const std::string as_read =
+          unit.to_si == 1.0 && !unit.percent_of_spool() ? std::string() : fmt::format(" {} (= {} SI)", unit.name, si);
+      if (s == 0 && !log.t_s.empty() && !(si > log.t_s.back())) {
         throw LogError(source, line_no, cell.column,
-                       fmt::format("{} = {} is not after the previous row's {} = {} (line {}); t must strictly "
+                       fmt::format("{} = {}{} is not after the previous row's {} = {} (line {}); t must strictly "
                                    "increase",
-                                   *names[s], shown(cell.text), *names[s], log.t_s.back(), last_line));
+                                   *names[s], shown(cell.text), as_read, *names[s], log.t_s.back(), last_line));
       }
-      if (s == 1 && (*v < spool.lower_m || *v > spool.upper_m)) {
+      if (s == 1 && (si < spool.lower_m || si > spool.upper_m)) {
         throw LogError(source, line_no, cell.column,
-                       fmt::format("{} = {} m lies beyond the scenario's spool limits [{}, {}] m "
+                       fmt::format("{} = {}{} m lies beyond the scenario's spool limits [{}, {}] m "
                                    "(valve.spool_lower_m, valve.spool_upper_m); u_sat is the spool position the "
                                    "valve got, so it cannot",
-                                   *names[s], shown(cell.text), spool.lower_m, spool.upper_m));
+                                   *names[s], shown(cell.text), as_read.empty() ? "" : as_read, spool.lower_m,
+                                   spool.upper_m));
       }
-      dest[s]->push_back(*v);
+      dest[s]->push_back(si);
     }
     log.lines.push_back(line_no);
     last_line = line_no;
@@ -219,6 +262,113 @@ MeasuredLog read_log(const std::filesystem::path& file, const LogColumns& column
   std::ostringstream ss;
   ss << in.rdbuf();
   return parse_log(ss.str(), name, columns, spool);
+}
+
+namespace {
+
+double median_step(const std::vector<double>& t) {
+  std::vector<double> d;
+  d.reserve(t.size());
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  if (d.empty()) return 0.0;
+  const auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+  std::nth_element(d.begin(), mid, d.end());
+  return *mid;
+}
+
+// A unit the values may have been logged in by mistake.
+struct Slip {
+  const char* unit;   // as --columns names it
+  double to_si;
+  const char* words;  // "millimetres"
+};
+
+// "; y looks like millimetres: --columns y=NAME:mm" when every value of `x` (read as SI) would
+// lie in [lo, hi] in one of the units `slips` and still vary by `min_span` there (an offset
+// read in a smaller unit fits too, but is left with next to no motion); "" otherwise, or when
+// the column has a unit.
+std::string unit_hint(const MeasuredLog& log, std::size_t signal, const std::string& name, const std::vector<double>& x,
+                      double lo, double hi, double min_span, std::initializer_list<Slip> slips) {
+  if (log.columns.units[signal].to_si != 1.0 || log.columns.units[signal].percent_of_spool()) return "";
+  const auto [mn, mx] = std::minmax_element(x.begin(), x.end());
+  for (const Slip& slip : slips) {
+    if (*mn * slip.to_si >= lo && *mx * slip.to_si <= hi && (*mx - *mn) * slip.to_si >= min_span) {
+      return fmt::format("; {} looks like {}: --columns {}={}:{}", kSignals[signal], slip.words, kSignals[signal], name,
+                         slip.unit);
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+void check_log_against_plant(const MeasuredLog& log, double stroke_m, double supply_pressure_pa) {
+  if (log.rows() < 2) return;
+  const std::string& file = log.file;
+  const double dt = median_step(log.t_s);
+  if (dt < 1e-7) {
+    throw LogError(file, 0, 0,
+                   fmt::format("its rows are {:.3g} s apart (the median step of {}): a rig's log is sampled at 10 MHz "
+                               "at most, so t is not in seconds; give it in s, ms or us (--columns t=NAME:ms)",
+                               dt, log.columns.t));
+  }
+  const auto first_outside = [&](const std::vector<double>& x, double lo, double hi) -> std::size_t {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!(x[i] >= lo && x[i] <= hi)) return i;
+    }
+    return x.size();
+  };
+  const double y_lo = -0.1 * stroke_m;
+  const double y_hi = 1.1 * stroke_m;
+  if (const std::size_t i = first_outside(log.y_m, y_lo, y_hi); i < log.rows()) {
+    throw LogError(file, log.lines[i], 1,
+                   fmt::format("{} = {:.6g} m lies outside the stroke [0, {}] m (plant.stroke_m, give or take 10 %): "
+                               "y is the piston's position from its retracted end (remove a sensor's offset){}",
+                               log.columns.y, log.y_m[i], stroke_m,
+                               unit_hint(log, 2, log.columns.y, log.y_m, y_lo, y_hi, 1e-6,
+                                         {{"mm", 1e-3, "millimetres"}, {"um", 1e-6, "micrometres"}})));
+  }
+  const double p_max = 1.1 * supply_pressure_pa;
+  if (log.has_p_L()) {
+    if (const std::size_t i = first_outside(log.p_L_pa, -p_max, p_max); i < log.rows()) {
+      throw LogError(file, log.lines[i], 1,
+                     fmt::format("{} = {:.6g} Pa is beyond the supply pressure p_s = {} Pa (plant.supply_pressure_pa, "
+                                 "give or take 10 %): p_L = p_A − p_B lies within ±p_s; if the rig's supply is "
+                                 "higher, set it in the prior",
+                                 log.columns.p_L, log.p_L_pa[i], supply_pressure_pa));
+    }
+  }
+  if (log.has_y_dot()) {
+    if (const std::size_t i = first_outside(log.y_dot_m_s, -100.0, 100.0); i < log.rows()) {
+      throw LogError(file, log.lines[i], 1,
+                     fmt::format("{} = {:.6g} m/s: a hydraulic piston moves at 100 m/s at most{}", log.columns.y_dot,
+                                 log.y_dot_m_s[i],
+                                 unit_hint(log, 4, log.columns.y_dot, log.y_dot_m_s, -100.0, 100.0, 0.0,
+                                           {{"mm/s", 1e-3, "millimetres a second"}})));
+    }
+  }
+  const auto constant = [](const std::vector<double>& x) {
+    return std::all_of(x.begin(), x.end(), [&](double v) { return v == x.front(); });
+  };
+  if (constant(log.u_sat_m)) {
+    throw LogError(file, 0, 0,
+                   fmt::format("{} is {} m at every row: nothing excites the plant, so the log identifies nothing "
+                               "(ehsctl excite writes an experiment)",
+                               log.columns.u_sat, log.u_sat_m.front()));
+  }
+  if (constant(log.y_m)) {
+    throw LogError(file, 0, 0,
+                   fmt::format("{} is {} m at every row: the log measures no motion (is the position sensor's "
+                               "column the right one?)",
+                               log.columns.y, log.y_m.front()));
+  }
+}
+
+std::string time_unit_hint(const MeasuredLog& log) {
+  const double dt = median_step(log.t_s);
+  if (!(dt >= 0.1) || log.columns.units[0].to_si != 1.0) return "";
+  return fmt::format("; the rows are {:.4g} s apart, so {} looks like milliseconds: --columns t={}:ms", dt,
+                     log.columns.t, log.columns.t);
 }
 
 }  // namespace ehs::fit

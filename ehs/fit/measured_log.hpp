@@ -4,6 +4,7 @@
 /// optionally p_L [Pa] and y_dot [m/s], SI units. Read with every check identification needs,
 /// each failure naming the file, the line, the column, the value and what is allowed.
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <stdexcept>
@@ -18,6 +19,35 @@ namespace ehs::fit {
 /// The fewest rows a log may hold: below it, five parameters and their spread cannot be told apart.
 inline constexpr std::size_t kMinLogRows = 100;
 
+/// A unit a log's column may be in: its name and the factor to SI. u_sat's "%" is a percent
+/// of the spool limit on its side (valve.spool_upper_m above 0, −valve.spool_lower_m below).
+struct LogUnit {
+  std::string_view name;
+  double to_si = 1.0;
+  [[nodiscard]] bool percent_of_spool() const noexcept { return name == "%"; }
+};
+
+/// The header names of the log's signals and their units. `--columns t=time,y=pos_mm:mm`
+/// renames some and says their units; `y=:mm` keeps the name.
+struct LogColumns {
+  std::string t = "t";
+  std::string u_sat = "u_sat";
+  std::string y = "y";
+  std::string p_L = "p_L";
+  std::string y_dot = "y_dot";
+  /// The unit of each signal, in the order t, u_sat, y, p_L, y_dot; SI unless given.
+  std::array<LogUnit, 5> units{{{"s", 1.0}, {"m", 1.0}, {"m", 1.0}, {"Pa", 1.0}, {"m/s", 1.0}}};
+
+  /// Applies "SIGNAL=NAME[:UNIT],..." (signals t, u_sat, y, p_L, y_dot). Throws
+  /// std::invalid_argument naming the item and what is allowed (the signals, a signal's units).
+  void apply(std::string_view mapping);
+  /// The mapping as apply() takes it, for summary.json: "t=t:s,u_sat=u_sat:m,...".
+  [[nodiscard]] std::string text() const;
+};
+
+/// The units a signal's column may be in ("t", "u_sat", "y", "p_L", "y_dot").
+[[nodiscard]] std::vector<LogUnit> log_units(std::string_view signal);
+
 /// The signals of a log, one entry per row.
 struct MeasuredLog {
   std::string file;                 ///< As named in messages
@@ -27,23 +57,11 @@ struct MeasuredLog {
   std::vector<double> p_L_pa;       ///< measured load pressure [Pa]; empty when not logged
   std::vector<double> y_dot_m_s;    ///< measured velocity [m/s]; empty when not logged
   std::vector<std::size_t> lines;   ///< the 1-based line of each row in the file
+  LogColumns columns;               ///< the names and units it was read with
 
   [[nodiscard]] std::size_t rows() const noexcept { return t_s.size(); }
   [[nodiscard]] bool has_p_L() const noexcept { return !p_L_pa.empty(); }
   [[nodiscard]] bool has_y_dot() const noexcept { return !y_dot_m_s.empty(); }
-};
-
-/// The header names of the log's signals. `--columns t=time,y=pos_m` renames some.
-struct LogColumns {
-  std::string t = "t";
-  std::string u_sat = "u_sat";
-  std::string y = "y";
-  std::string p_L = "p_L";
-  std::string y_dot = "y_dot";
-
-  /// Applies "signal=NAME,signal=NAME" (signals t, u_sat, y, p_L, y_dot). Throws
-  /// std::invalid_argument naming the item and the signals allowed.
-  void apply(std::string_view mapping);
 };
 
 /// A log that cannot be used: the file, the 1-based line and column (0 when the problem is
@@ -59,8 +77,9 @@ class LogError : public std::invalid_argument {
   std::size_t column_;
 };
 
-/// Parses CSV text: comma-separated, '\n' or "\r\n" line ends, blank lines and lines starting
-/// with '#' skipped. The first other line is the header. A row must have as many cells as
+/// Parses CSV text: comma-separated, '\n' or "\r\n" line ends, a UTF-8 byte-order mark
+/// before the header ignored, blank lines and lines starting with '#' skipped. The first other
+/// line is the header. Each cell is converted to SI by its column's unit. A row must have as many cells as
 /// the header; the cells of the signals used must be finite decimal numbers; t must strictly
 /// increase; u_sat must lie within `spool`; at least kMinLogRows rows. `source` names the
 /// text in messages. Throws LogError at the first problem.
@@ -70,5 +89,19 @@ class LogError : public std::invalid_argument {
 /// Reads and parses a file (parse_log); an unreadable file is a LogError too.
 [[nodiscard]] MeasuredLog read_log(const std::filesystem::path& file, const LogColumns& columns,
                                    const SpoolLimits& spool);
+
+/// The checks of a log against the plant it is to identify, each a LogError naming the line
+/// and, where the numbers fit one, the likely unit slip ("y looks like millimetres: --columns
+/// y=NAME:mm"):
+///  - rows closer than 1e-7 s apart (a log's t is in seconds);
+///  - y outside the stroke [−10 %, 110 %] of plant.stroke_m;
+///  - |p_L| above 1.1 p_s (10 % above the supply for sensor noise and pressure peaks);
+///  - |ẏ| above 100 m/s;
+///  - u_sat or y the same at every row (nothing excites the plant, or nothing is measured).
+void check_log_against_plant(const MeasuredLog& log, double stroke_m, double supply_pressure_pa);
+
+/// "" unless t's rows are so far apart (a median step of 0.1 s or more, read in seconds) that t
+/// looks like milliseconds; then the hint, for a message.
+[[nodiscard]] std::string time_unit_hint(const MeasuredLog& log);
 
 }  // namespace ehs::fit

@@ -66,6 +66,68 @@ refused 2 "--log in a missing folder" "$ehsctl" excite --out u2.csv --log missin
 check "and it names the folder" grep -q "missing.*does not exist" err.txt
 rmdir adir
 
+# --- identify -----------------------------------------------------------------------------
+# 4-7. Logs the model cannot explain, in the wrong units, or that the plant cannot have made:
+# refused with the line and the likely slip (exit 2), or judged against the noise the log
+# itself shows (exit 3), never "converged".
+"$ehsctl" excite -q --out u_id.csv --log s.csv --duration 1.5 --f-max 300 --set plant.mass_kg=3.9 --noise-y 1e-6 \
+  --noise-p 5e3
+python3 - s.csv <<'PY'
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+cols = list(rows[0].keys())
+def write(name, f, header=None):
+    with open(name, "w") as out:
+        out.write((header or ",".join(cols)) + "\n")
+        for i, r in enumerate(rows):
+            r = dict(r)
+            f(i, r)
+            out.write(",".join(str(r[c]) for c in cols) + "\n")
+write("y_mm.csv", lambda i, r: r.update(y=float(r["y"]) * 1e3))
+write("p_bar.csv", lambda i, r: r.update(p_L=float(r["p_L"]) / 1e5))
+write("y_const.csv", lambda i, r: r.update(y=0.01))
+write("y_offset.csv", lambda i, r: r.update(y=float(r["y"]) + 5.0))
+write("u_zero.csv", lambda i, r: r.update(u_sat=0.0))
+write("t_nano.csv", lambda i, r: r.update(t=float(r["t"]) * 1e-9))
+write("t_ms.csv", lambda i, r: r.update(t=float(r["t"]) * 1e3))
+write("p_huge.csv", lambda i, r: r.update(p_L=1e300 if i == 500 else r["p_L"]))
+write("ripple.csv", lambda i, r: r.update(y=float(r["y"]) + 20e-6 * math.sin(2 * math.pi * 7 * float(r["t"]))))
+open("bom.csv", "wb").write(b"\xef\xbb\xbf" + open(sys.argv[1], "rb").read())
+PY
+id=(--segment 0.5 --no-figures --max-iterations 30)
+refused 2 "identify a log with y in mm" "$ehsctl" identify y_mm.csv "${id[@]}" --out fit
+check "it names the line and the slip" grep -q "y_mm.csv:[0-9]*:1: y = .* lies outside the stroke.*y looks like millimetres: --columns y=y:mm" err.txt
+"$ehsctl" identify y_mm.csv "${id[@]}" --columns y=:mm -q --out fit_mm; rc=$?
+check "with --columns y=:mm it converges (exit $rc)" test "$rc" -eq 0
+check "and finds the mass" python3 -c 'import json,sys; e=json.load(open("fit_mm/summary.json"))["estimates"][0]; sys.exit(abs(e["estimate"]/3.9-1) > 0.02)'
+"$ehsctl" identify p_bar.csv "${id[@]}" -q --out fit_bar 2>err.txt; rc=$?
+check "a log with p_L in bar is not converged or unexplained: exit 3 (got $rc)" test "$rc" -eq 3
+check "its summary.json does not say converged" bash -c "! grep -q '\"status\": \"converged\"' fit_bar/summary.json"
+"$ehsctl" identify ripple.csv --segment 0.5 --no-figures -q --out fit_ripple 2>err.txt; rc=$?
+check "a 20 um ripple on y against 1 um of noise is not explained: exit 3 (got $rc)" test "$rc" -eq 3
+check "summary.json does not say converged" bash -c "! grep -q '\"status\": \"converged\"' fit_ripple/summary.json"
+check "and says why: the residual against the log's own noise" grep -q "does not explain the log.*the residual in y" err.txt
+rm -rf fit_mm fit_bar fit_ripple
+refused 2 "identify a log with y constant" "$ehsctl" identify y_const.csv "${id[@]}" --out fit
+refused 2 "identify a log with y 5 m off the stroke" "$ehsctl" identify y_offset.csv "${id[@]}" --out fit
+check "it names the line" grep -q "y_offset.csv:2:1: y = 5" err.txt
+refused 2 "identify a log with u_sat = 0 while y moves" "$ehsctl" identify u_zero.csv "${id[@]}" --out fit
+refused 2 "identify a log with t scaled by 1e-9" "$ehsctl" identify t_nano.csv "${id[@]}" --out fit
+refused 2 "identify a log with t in ms" "$ehsctl" identify t_ms.csv "${id[@]}" --out fit
+check "it says t looks like milliseconds" grep -q "t looks like milliseconds: --columns t=t:ms" err.txt
+refused 2 "identify a log with p_L = 1e300 in one cell" "$ehsctl" identify p_huge.csv "${id[@]}" --out fit
+check "it names the line" grep -q "p_huge.csv:502:1: p_L = 1e+300 Pa is beyond the supply pressure" err.txt
+check "and third-party logging stays off the terminal" test "$(wc -c <err.txt)" -lt 1000
+"$ehsctl" identify bom.csv "${id[@]}" -q --out fit_bom; rc=$?
+check "a header with a UTF-8 byte-order mark is read (exit $rc)" test "$rc" -eq 0
+rm -rf fit_bom
+refused 2 "identify --estimate initial_state.y_m alone (once a Ceres CHECK, exit 134)" \
+  "$ehsctl" identify s.csv "${id[@]}" --estimate initial_state.y_m --out fit
+refused 2 "identify --substep 1e-12" "$ehsctl" identify s.csv "${id[@]}" --substep 1e-12 --out fit
+refused 2 "identify --estimate plant.stroke_m" "$ehsctl" identify s.csv "${id[@]}" --estimate plant.stroke_m --out fit
+check "it does not blame the spool limits" bash -c "! grep -q 'spool limits' err.txt"
+rm -f y_mm.csv p_bar.csv y_const.csv y_offset.csv u_zero.csv t_nano.csv t_ms.csv p_huge.csv ripple.csv bom.csv
+
 # --- analyses -----------------------------------------------------------------------------
 # 8. One Welch segment has a coherence of 1 everywhere: refused, saying why.
 refused 2 "frf --segments 1" "$ehsctl" frf "$2/scenarios/small_chirp.toml" --segments 1 --out frf1

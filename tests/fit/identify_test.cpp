@@ -232,5 +232,43 @@ TEST(Identify, SimulationIsThePlantOfTheLoops) {
   }
 }
 
+// A log the model cannot make is not "converged": the residuals are judged against the noise
+// the log shows before the fit (the re-estimated noise level always equals the residual). A
+// 20 µm, 7 Hz ripple on y (a sensor artefact, against 1 µm of noise) leaves a residual of about
+// 20/√2 ≈ 14 µm, some 14 times the log's own 1 µm; the noise alone is explained.
+TEST(Identify, ALogTheModelCannotMakeIsUnexplained) {
+  const Scenario prior = paper_scenario();
+  const Scenario truth = perturbed_plant(prior);
+  MeasuredLog log = open_loop_log(truth, 1.5, 1000.0, 1e-6, 5e3, 11);
+  const IdentifyResult ok = identify(log, prior, default_keys(prior), short_segments());
+  ASSERT_EQ(ok.status, FitStatus::converged) << ok.message;
+  EXPECT_NEAR(ok.channels[0].rms_residual / ok.channels[0].measured_noise, 1.0, 0.2);
+  for (std::size_t i = 0; i < log.rows(); ++i) log.y_m[i] += 20e-6 * std::sin(2.0 * 3.141592653589793 * 7.0 * log.t_s[i]);
+  const IdentifyResult bad = identify(log, prior, default_keys(prior), short_segments());
+  EXPECT_EQ(bad.status, FitStatus::unexplained) << bad.message;
+  EXPECT_EQ(to_string(bad.status), "unexplained");
+  EXPECT_NE(bad.message.find("the residual in y is"), std::string::npos) << bad.message;
+  EXPECT_GT(bad.channels[0].rms_residual, kExplainedFactor * bad.channels[0].measured_noise);
+}
+
+// What cannot be fitted is refused before the solver starts, never aborting the process: the
+// initial state alone (Ceres CHECKs an empty parameter block), a sub-step that would take
+// more than kMaxFitSubsteps a pass (1e-12 s over 1.5 s is 1.5e12), a log outside the stroke.
+TEST(Identify, WhatCannotBeFittedIsRefusedUpFront) {
+  const Scenario prior = paper_scenario();
+  const MeasuredLog log = open_loop_log(perturbed_plant(prior), 1.5, 1000.0, 1e-6, 5e3, 11);
+  auto keys = parse_estimate_keys("initial_state.y_m,plant.mass_kg", prior);
+  keys.pop_back();  // what parse_estimate_keys refuses, a caller could still build
+  EXPECT_THROW((void)identify(log, prior, keys, short_segments()), std::invalid_argument);
+  IdentifyOptions tiny = short_segments();
+  tiny.max_substep_s = 1e-12;
+  EXPECT_THROW((void)identify(log, prior, default_keys(prior), tiny), std::invalid_argument);
+  MeasuredLog far = log;
+  for (double& y : far.y_m) y += 5.0;
+  far.lines.resize(far.rows());
+  std::iota(far.lines.begin(), far.lines.end(), std::size_t{2});
+  EXPECT_THROW((void)identify(far, prior, default_keys(prior), short_segments()), LogError);
+}
+
 }  // namespace
 }  // namespace ehs::fit

@@ -1,6 +1,7 @@
 // The log reader: what it accepts, and every refusal naming its line and column.
 #include "ehs/fit/measured_log.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -94,6 +95,111 @@ TEST(MeasuredLog, EstimateKeysAreCheckedAgainstThePlant) {
   EXPECT_EQ(p[0].transform, Transform::linear);
   EXPECT_EQ(p[1].transform, Transform::log);
   EXPECT_TRUE(p[2].initial_state);
+  // The initial state alone once aborted the process in a Ceres CHECK (an empty block).
+  EXPECT_THROW((void)parse_estimate_keys("initial_state.y_m", prior), std::invalid_argument);
+  EXPECT_THROW((void)parse_estimate_keys("initial_state.y_m,initial_state.p_L_pa", prior), std::invalid_argument);
+  // A key outside eqs. (1)-(2) says so, not "the spool limits".
+  try {
+    (void)parse_estimate_keys("plant.stroke_m", prior);
+    ADD_FAILURE() << "plant.stroke_m accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).find("spool limits"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not enter the model"), std::string::npos) << e.what();
+  }
+}
+
+// A spreadsheet's UTF-8 byte-order mark before the header is not part of the name "t".
+TEST(MeasuredLog, ByteOrderMarkIsIgnored) {
+  const MeasuredLog log = parse_log("\xEF\xBB\xBF" + good_log(), "bom.csv", {}, {});
+  EXPECT_EQ(log.rows(), 120u);
+}
+
+// Units per column: each cell becomes SI as it is read.
+TEST(MeasuredLog, ColumnsCarryUnits) {
+  LogColumns c;
+  c.apply("t=time:ms,y=pos:mm,p_L=:bar,u_sat=spool:%");
+  EXPECT_EQ(c.p_L, "p_L");  // ":bar" alone keeps the name
+  EXPECT_EQ(c.text(), "t=time:ms,u_sat=spool:%,y=pos:mm,p_L=p_L:bar,y_dot=y_dot:m/s");
+  std::string text = "time,spool,pos,p_L\n";
+  for (int i = 0; i < 100; ++i) text += std::to_string(i) + ",-50,12.5,2.5\n";
+  text += "100,50,12.5,2.5\n";
+  SpoolLimits spool;  // ±7.9 mm
+  const MeasuredLog log = parse_log(text, "units.csv", c, spool);
+  EXPECT_DOUBLE_EQ(log.t_s[7], 7e-3);
+  EXPECT_DOUBLE_EQ(log.y_m[0], 12.5e-3);
+  EXPECT_DOUBLE_EQ(log.p_L_pa[0], 2.5e5);
+  EXPECT_DOUBLE_EQ(log.u_sat_m[0], -0.5 * 7.9e-3);  // 50 % of the lower limit's 7.9 mm
+  EXPECT_DOUBLE_EQ(log.u_sat_m[100], 0.5 * 7.9e-3);
+  // 120 % of the spool limit is beyond it.
+  LogColumns pc;
+  pc.apply("u_sat=:%");
+  std::string over = "t,u_sat,y\n";
+  for (int i = 0; i < 100; ++i) over += std::to_string(i) + (i == 50 ? ",120" : ",10") + ",0.01\n";
+  EXPECT_NE(error_of(over, pc).find("log.csv:52:"), std::string::npos) << error_of(over, pc);
+  EXPECT_THROW(c.apply("y=pos:furlong"), std::invalid_argument);
+  EXPECT_THROW(c.apply("t=time:mm"), std::invalid_argument);  // a length is not a time
+}
+
+// What a log of the plant cannot hold: each refusal names the line and, where the numbers fit
+// one, the unit slip.
+TEST(MeasuredLog, PlantChecksNameTheLineAndTheUnitSlip) {
+  const Scenario prior = paper_scenario();  // stroke 58 mm, p_s = 40 bar
+  const double stroke = prior.plant.stroke_m;
+  const double p_s = prior.plant.supply_pressure_pa;
+  // A log of 0 … 40 mm with p_L up to 30 bar (t, u_sat, y, p_L), rows 1 ms apart.
+  const auto make = [](double y_scale, double y_offset, double p_scale, double dt) {
+    MeasuredLog log;
+    log.file = "rig.csv";
+    for (int i = 0; i < 200; ++i) {
+      log.t_s.push_back(dt * i);
+      log.u_sat_m.push_back(i % 2 == 0 ? 1e-3 : -1e-3);
+      log.y_m.push_back(y_offset + y_scale * 0.040 * i / 199.0);
+      log.p_L_pa.push_back(p_scale * 30e5 * (i % 3 - 1));
+      log.lines.push_back(static_cast<std::size_t>(i) + 2);
+    }
+    return log;
+  };
+  const auto message = [&](const MeasuredLog& log) -> std::string {
+    try {
+      check_log_against_plant(log, stroke, p_s);
+    } catch (const LogError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message(make(1.0, 0.0, 1.0, 1e-3)), "");
+  // y in millimetres: row i holds 0.040e3·i/199 = 0.201 i "m", so row 1 (line 3) is the first
+  // beyond 110 % of 58 mm; read in mm every value fits.
+  const std::string mm = message(make(1e3, 0.0, 1.0, 1e-3));
+  EXPECT_NE(mm.find("rig.csv:3:1: y = 0.201005 m lies outside the stroke"), std::string::npos) << mm;
+  EXPECT_NE(mm.find("y looks like millimetres: --columns y=y:mm"), std::string::npos) << mm;
+  // An offset of 5 m is no unit slip: read in mm it would leave 0.04 µm of travel.
+  const std::string off = message(make(1e-3, 5.0, 1.0, 1e-3));
+  EXPECT_NE(off.find("rig.csv:2:1: y = 5 m lies outside"), std::string::npos) << off;
+  EXPECT_EQ(off.find("looks like"), std::string::npos) << off;
+  // p_L beyond 1.1 p_s at row 0 (line 2), where i % 3 − 1 = −1: −30 bar × 1.5 = −45 bar < −44.
+  EXPECT_NE(message(make(1.0, 0.0, 1.5, 1e-3)).find("rig.csv:2:1: p_L = -4.5e+06 Pa is beyond the supply pressure"),
+            std::string::npos)
+      << message(make(1.0, 0.0, 1.5, 1e-3));
+  EXPECT_EQ(message(make(1.0, 0.0, 1.4, 1e-3)), "");  // 42 bar: within 10 % of p_s
+  // t scaled by 1e-9: rows 1e-12 s apart.
+  EXPECT_NE(message(make(1.0, 0.0, 1.0, 1e-12)).find("rows are 1e-12 s apart"), std::string::npos);
+  // Nothing excites it, or nothing moves.
+  MeasuredLog still = make(1.0, 0.0, 1.0, 1e-3);
+  std::fill(still.u_sat_m.begin(), still.u_sat_m.end(), 0.0);
+  EXPECT_NE(message(still).find("u_sat is 0 m at every row"), std::string::npos) << message(still);
+  still = make(0.0, 0.01, 1.0, 1e-3);
+  EXPECT_NE(message(still).find("y is 0.01 m at every row"), std::string::npos) << message(still);
+  // ẏ in mm/s.
+  MeasuredLog fast = make(1.0, 0.0, 1.0, 1e-3);
+  fast.y_dot_m_s.assign(fast.rows(), 0.0);
+  fast.y_dot_m_s[10] = 250.0;
+  EXPECT_NE(message(fast).find("rig.csv:12:1: y_dot = 250 m/s"), std::string::npos) << message(fast);
+  EXPECT_NE(message(fast).find("--columns y_dot=y_dot:mm/s"), std::string::npos) << message(fast);
+  // t in ms reads as rows 1 s apart: the hint a segment's refusal carries.
+  EXPECT_NE(time_unit_hint(make(1.0, 0.0, 1.0, 1.0)).find("t looks like milliseconds: --columns t=t:ms"),
+            std::string::npos);
+  EXPECT_EQ(time_unit_hint(make(1.0, 0.0, 1.0, 1e-3)), "");
 }
 
 }  // namespace

@@ -147,3 +147,38 @@ def test_identify_reports_progress_that_never_goes_back(ehsctl, rig_log):
     assert done == sorted(done) and 0 < done[-1] <= 50, done
     with pytest.raises(TypeError, match="progress"):
         ehsctl.identify(str(rig_log), progress=3)
+
+
+def test_logs_the_plant_cannot_have_made_are_refused_and_a_bad_fit_is_said(ehsctl, rig_log, monkeypatch, tmp_path):
+    cols = np.genfromtxt(rig_log, delimiter=",", names=True)
+    arrays = {name: cols[name].copy() for name in cols.dtype.names}
+    # y logged in millimetres: refused with its row and the slip, as the program refuses it.
+    in_mm = dict(arrays, y=arrays["y"] * 1e3)
+    with pytest.raises(ValueError, match=r"y looks like millimetres: --columns y=y:mm"):
+        ehsctl.identify(in_mm)
+    assert ehsctl.identify(in_mm, columns="y=:mm", segment_s=0.5)["status"] == "converged"
+    with pytest.raises(ValueError, match="u_sat is 0 m at every row"):
+        ehsctl.identify(dict(arrays, u_sat=np.zeros_like(arrays["u_sat"])))
+    with pytest.raises(ValueError, match="initial_state"):  # once a Ceres CHECK that killed the interpreter
+        ehsctl.identify(arrays, estimate="initial_state.y_m")
+    # A fit the model does not explain returns what it reached, and warns.
+    ripple = dict(arrays, y=arrays["y"] + 20e-6 * np.sin(2 * np.pi * 7 * arrays["t"]))
+    with pytest.warns(RuntimeWarning, match="does not explain the log|did not converge"):
+        r = ehsctl.identify(ripple, estimate="plant.mass_kg,plant.damping_n_s_m", segment_s=0.5)
+    assert r["status"] in ("unexplained", "not_converged")
+    y = next(c for c in r["channels"] if c["name"] == "y")
+    assert y["rms_residual"] > 3 * y["measured_noise"]
+    # Figures without gnuplot: refused before any work, nothing written.
+    monkeypatch.setenv("PATH", str(tmp_path / "no-bin"))
+    with pytest.raises(RuntimeError, match="gnuplot"):
+        ehsctl.identify(arrays, out_dir=tmp_path / "deep" / "fit")
+    with pytest.raises(RuntimeError, match="gnuplot"):
+        ehsctl.linearize(out_dir=tmp_path / "deep" / "lin")
+    assert not (tmp_path / "deep").exists()
+
+
+def test_analyses_refuse_what_has_no_answer(ehsctl):
+    with pytest.raises(ValueError, match="segments 1: allowed 2"):
+        ehsctl.frf("scenarios/small_chirp.toml", segments=1)
+    with pytest.raises(ValueError, match="f-max"):
+        ehsctl.linearize(f_min_hz=1e-200, f_max_hz=1e200)
