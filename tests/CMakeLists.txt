@@ -20,6 +20,7 @@ add_executable(ehs_tests
   sim/embedded_pairs_order_test.cpp
   sim/sim_config_test.cpp
   sim/run_invariants_test.cpp
+  sim/floor_steps_test.cpp
   sim/closed_loop_test.cpp
   sim/sliding_system_test.cpp
   sim/integrator_choice_test.cpp

@@ -83,10 +83,7 @@ int compare(const CompareCliOptions& o) {
   }
   int rc = kOk;
   for (const auto& c : r.cases) {
-    if (c.outcome.sim.status != ehs::SimStatus::ok) {
-      print_divergence("compare", c);
-      rc = kDiverged;
-    }
+    if (!report_case("compare", c)) rc = kDiverged;
   }
   if (!r.figure_error.empty()) {
     fmt::print(stderr, "ehsctl compare: nothing is written ({} keeps what it had): the figures failed: {}\n",

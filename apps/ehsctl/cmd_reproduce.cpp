@@ -45,10 +45,7 @@ int reproduce(const ReproduceOptions& o) {
   const auto r = ehs::io::reproduce(base, {dir, !o.no_figures, o.threads, ehs::io::parse_table_format(o.format)});
   int rc = kOk;
   for (const auto& c : r.cases) {
-    if (c.outcome.sim.status != ehs::SimStatus::ok) {
-      print_divergence("reproduce", c);
-      rc = kDiverged;
-    }
+    if (!report_case("reproduce", c)) rc = kDiverged;
   }
   if (!r.figure_error.empty()) {
     fmt::print(stderr, "ehsctl reproduce: nothing is written ({} keeps what it had): the figures failed: {}\n",

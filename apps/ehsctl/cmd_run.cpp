@@ -169,19 +169,22 @@ int run(const RunOptions& o) {
     fmt::print("wrote {}{} {} ({:.2f} s)\n", (dir / ehs::io::table_file("timeseries", format)).string(),
                o.plot ? ", run.png, run.svg and" : " and", (dir / "summary.json").string(), c.wall_time_s);
   }
-  if (c.outcome.sim.status != ehs::SimStatus::ok) {
-    print_divergence("run", c);
-    return kDiverged;
-  }
-  return kOk;
+  return report_case("run", c) ? kOk : kDiverged;
 }
 
 }  // namespace
 
-void print_divergence(const std::string& command, const ehs::io::CaseSummary& c) {
+bool report_case(const std::string& command, const ehs::io::CaseSummary& c) {
   const auto& sim = c.outcome.sim;
+  if (sim.status == ehs::SimStatus::ok) {
+    if (const std::string w = ehs::io::describe_floor(sim, c.scenario.sim); !w.empty()) {
+      fmt::print(stderr, "ehsctl {}: warning: case {}: {}\n", command, c.name, w);
+    }
+    return true;
+  }
   fmt::print(stderr, "ehsctl {}: case {}: {}; its outputs stop there and summary.json says \"{}\"\n", command,
              c.name, ehs::io::describe_stop(sim), ehs::io::to_string(sim.status));
+  return false;
 }
 
 Command add_run_command(CLI::App& app) {

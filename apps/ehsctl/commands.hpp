@@ -37,7 +37,9 @@ Command add_tune_command(CLI::App& app);
 Command add_linearize_command(CLI::App& app);
 Command add_frf_command(CLI::App& app);
 
-/// Prints "ehsctl COMMAND: case NAME: the simulation diverged at t = ... (state)" to stderr.
-void print_divergence(const std::string& command, const ehs::io::CaseSummary& c);
+/// For a case that stopped early, prints "ehsctl COMMAND: case NAME: the simulation diverged at
+/// t = ... (state)" to stderr and returns false; for one that finished resolved only to its
+/// floor dt (describe_floor), prints the warning and returns true; otherwise true.
+[[nodiscard]] bool report_case(const std::string& command, const ehs::io::CaseSummary& c);
 
 }  // namespace ehsctl

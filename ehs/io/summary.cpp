@@ -17,6 +17,7 @@ std::string_view to_string(SimStatus status) noexcept {
     case SimStatus::ok: return "ok";
     case SimStatus::diverged: return "diverged";
     case SimStatus::fault: return "fault";
+    case SimStatus::unresolved: return "unresolved";
   }
   return "diverged";
 }
@@ -31,8 +32,22 @@ std::string describe_stop(const SimResult& sim) {
       return fmt::format("fault at t = {:.6g} s: {} is not finite (y = {:.6g} m, dy/dt = {:.6g} m/s, p_L = {:.6g} Pa)",
                          sim.t_end_s, sim.fault_signal != nullptr ? sim.fault_signal : "a signal", sim.final_state.y_m,
                          sim.final_state.v_m_s, sim.final_state.p_L_pa);
+    case SimStatus::unresolved:
+      return fmt::format("the integrator could not meet rel_tol at its smallest step simulation.dt_s and the run left "
+                         "its bounds at t = {:.6g} s ({} steps taken at dt_s with their error above the tolerance, "
+                         "{:.3g} m in y against the {:.3g} m allowed); lower simulation.dt_s (or run integrator = "
+                         "\"rk4\" at that dt)",
+                         sim.t_end_s, sim.floor_steps, sim.floor_error_y_m, sim.floor_error_limit_y_m);
   }
   return "";
+}
+
+std::string describe_floor(const SimResult& sim, const SimConfig& cfg) {
+  if (sim.status != SimStatus::ok || !sim.floor_limited()) return "";
+  return fmt::format("{} steps were taken at the smallest step simulation.dt_s = {:g} s with their error above "
+                     "simulation.rel_tol = {:g}; their error estimates add up to {:.3g} m in y, more than the {:.3g} m "
+                     "the tolerance allows, so the result is resolved only to dt_s: lower simulation.dt_s",
+                     sim.floor_steps, cfg.dt_s, cfg.rel_tol, sim.floor_error_y_m, sim.floor_error_limit_y_m);
 }
 
 namespace {
@@ -138,11 +153,16 @@ std::string summary_json(const std::vector<CaseSummary>& cases, const std::strin
                {"t_end_s", sim.t_end_s},
                {"integrator", std::string(to_string(ran_integrator(c.scenario)))},
                {"steps", sim.steps},
+               {"rejected_steps", sim.rejected_steps},
+               {"floor_steps", sim.floor_steps},
+               {"floor_error_y_m", sim.floor_error_y_m},
+               {"floor_limited", sim.floor_limited()},
                {"wall_time_s", c.wall_time_s},
                {"timeseries", c.timeseries},
                {"metrics", to_json(c.outcome.metrics)},
                {"scenario", to_json(c.scenario)}};
-    if (sim.status == SimStatus::diverged) jc["diverged_at_s"] = sim.t_end_s;
+    if (sim.status == SimStatus::diverged || sim.status == SimStatus::unresolved) jc["diverged_at_s"] = sim.t_end_s;
+    if (const std::string w = describe_floor(sim, c.scenario.sim); !w.empty()) jc["warnings"] = json::array({w});
     if (sim.status == SimStatus::fault) {
       jc["fault_at_s"] = sim.t_end_s;
       jc["fault_signal"] = sim.fault_signal;

@@ -26,6 +26,11 @@ struct CaseSummary {
 /// "fault at t = 0.5 s: u is not finite". Empty for an "ok" run.
 [[nodiscard]] std::string describe_stop(const SimResult& sim);
 
+/// "" unless the run reached its horizon with floor steps that cost y more than the tolerance
+/// allows (SimResult::floor_limited); then the warning that its result is resolved only to
+/// simulation.dt_s, with the numbers.
+[[nodiscard]] std::string describe_floor(const SimResult& sim, const SimConfig& cfg);
+
 /// A time for a table in s with 4 decimals ("0.1234"), or "-" for NaN (a move that never
 /// rose or settled).
 [[nodiscard]] std::string seconds_or_dash(double t_s);

@@ -108,6 +108,13 @@ SimResult simulate_continuous_embedded(const Plant& plant, const Controller& con
   double t = 0.0;
   const double h_floor = cfg.dt_s;
   double h = cfg.dt_s;
+  res.floor_error_limit_y_m = kFloorErrorFactor * atol[0];
+  // A run stopped by divergence after floor steps that cost y more than the tolerance allows:
+  // the integrator failed there, not the loop.
+  const auto stopped = [&res]() -> SimResult& {
+    if (res.status == SimStatus::diverged && res.floor_limited()) res.status = SimStatus::unresolved;
+    return res;
+  };
   std::size_t out_index = 0;  // the last output time reported is out_index·Δ
   bool at_output = true;
   sys.eval(x, k1, t, smp.signals, smp.ref);
@@ -126,7 +133,7 @@ SimResult simulate_continuous_embedded(const Plant& plant, const Controller& con
   };
   for (std::size_t n = 0;; ++n) {
     // Report the state at t (its signals were computed as k1, or as the FSAL stage).
-    if (!report(n, t, x, at_output)) return res;
+    if (!report(n, t, x, at_output)) return stopped();
     if (at_output && out_index == n_out) break;
 
     // One accepted step from t: landing on the next output time at the latest, or, with dense
@@ -152,9 +159,13 @@ SimResult simulate_continuous_embedded(const Plant& plant, const Controller& con
       // the tolerance, and the fixed-step path shows dt converged there.
       if (err <= 1.0 || h_wanted <= h_floor) {  // h_wanted: before landing shortened it
         method.accepted(err > 1.0);
+        if (err > 1.0) {
+          ++res.floor_steps;
+          res.floor_error_y_m += std::abs(err_vec[0]);
+        }
         if constexpr (kDense) {
           // The output times inside (t, t_new), from the step's cubic Hermite interpolant.
-          if (!report_inside(sys, report, outputs, n, t, h, x, k1, xn, k_new, out_index, smp, lands)) return res;
+          if (!report_inside(sys, report, outputs, n, t, h, x, k1, xn, k_new, out_index, smp, lands)) return stopped();
         }
         h = std::max(h_floor, h * pi.accepted(err));
         x = xn;

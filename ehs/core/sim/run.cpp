@@ -46,6 +46,7 @@ void check_run_invariants(const SimConfig& cfg, const SimResult& res, std::size_
       }
       [[fallthrough]];
     case SimStatus::diverged:
+    case SimStatus::unresolved:
       if (!(res.t_end_s >= 0.0 && res.t_end_s <= horizon + slack)) {
         throw InvariantError("run invariant broken: the run stopped at t = " + text(res.t_end_s) +
                              " s, outside [0, simulation.duration_s = " + text(horizon) + " s]");
