@@ -362,23 +362,44 @@ struct RunResult {
 // KeyboardInterrupt or any exception of f stops the run and is raised from run().
 class PythonController final : public ExternalController {
  public:
-  explicit PythonController(py::object f) : f_(std::move(f)) {}
+  explicit PythonController(py::object f)
+      : f_(std::move(f)), real_(py::module_::import("numbers").attr("Real")) {}
   double control(double t_s, const Measurement& m, const ReferenceSample& ref) override {
     const py::object u = f_(t_s, m.y_m, m.v_m_s, m.p_L_pa, py::make_tuple(ref.y_m, ref.dy_m_s, ref.ddy_m_s2, ref.dddy_m_s3));
-    if (!py::isinstance<py::float_>(u) && !py::isinstance<py::int_>(u)) {
-      const py::object as_float = py::module_::import("builtins").attr("float");
-      try {
-        return as_float(u).cast<double>();
-      } catch (py::error_already_set&) {
-        raise(PyExc_TypeError, "controller(t, y, y_dot, p_L, ref) must return a number, the spool command u [m]; got " +
-                                   py::repr(u).cast<std::string>());
-      }
-    }
-    return u.cast<double>();
+    if (PyFloat_CheckExact(u.ptr())) return PyFloat_AS_DOUBLE(u.ptr());
+    return spool_command(u);
   }
 
  private:
+  // u as a double: a real number (int, float, a NumPy real scalar or 0-d array), nothing else.
+  // float() alone would take " 1e-3 " and b"0.001" (text), complex arrays (with a warning) and
+  // True; an int beyond a double's range is an overflow, said as such.
+  double spool_command(const py::object& u) const {
+    const auto refuse = [&](const std::string& why) {
+      raise(PyExc_TypeError, "controller(t, y, y_dot, p_L, ref) must return a real number, the spool command u [m]; "
+                             "got " + py::repr(u).cast<std::string>().substr(0, 80) + why);
+    };
+    py::object value = u;
+    if (py::isinstance<py::array>(u)) {
+      const auto a = py::reinterpret_borrow<py::array>(u);
+      const char kind = a.dtype().kind();
+      if (a.ndim() != 0 || (kind != 'f' && kind != 'i' && kind != 'u')) refuse(" (an array; return one real number)");
+      value = u.attr("item")();
+    }
+    if (py::isinstance<py::bool_>(value) || PyObject_IsInstance(value.ptr(), real_.ptr()) != 1) {
+      PyErr_Clear();
+      refuse("");
+    }
+    const double d = PyFloat_AsDouble(value.ptr());
+    if (d == -1.0 && PyErr_Occurred() != nullptr) {
+      PyErr_Clear();
+      refuse(" (beyond the range of a double)");
+    }
+    return d;
+  }
+
   py::object f_;
+  py::object real_;  // numbers.Real
 };
 
 // A pair (t, values) of 1-D arrays (numpy, lists) of the same length, for `what`: "reference"
@@ -516,6 +537,10 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
     runs.front().csv = std::move(writer);
     io::commit_cases(runs, out->stage() / "summary.json");
     out->commit();
+  }
+  if (const std::string w = io::describe_floor(outcome.sim, s.sim); !w.empty()) {
+    // As the program warns: the run finished, but resolved only to its floor dt.
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, ("ehsctl.run: " + w).c_str(), 1) != 0) throw py::error_already_set();
   }
   RunResult r{std::move(h), controller_label, {}, metrics_dict(outcome.metrics),
               std::string(io::to_string(outcome.sim.status)), outcome.sim.t_end_s, outcome.sim.steps, wall};

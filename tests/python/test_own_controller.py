@@ -53,8 +53,19 @@ def test_refusals_and_errors(ehsctl):
     sampled = {"simulation.mode": "sampled", "simulation.duration_s": 0.01}
     with pytest.raises(TypeError, match="callable"):
         ehsctl.run(overrides=sampled, controller=3)
-    with pytest.raises(TypeError, match="must return a number"):
+    with pytest.raises(TypeError, match="must return a real number"):
         ehsctl.run(overrides=sampled, controller=lambda *a: "u")
+    # Text that float() would read, bytes, complex, True, an array, an int beyond a double: each
+    # a TypeError naming what came back (float() took the first ones as numbers).
+    import numpy as np
+    for bad in (" 1e-3 ", b"0.001", 1e-3 + 0j, np.complex128(1e-3), True, np.array([1e-3, 0.0]),
+                np.array(1e-3 + 0j), 10**400):
+        with pytest.raises(TypeError, match="must return a real number"):
+            ehsctl.run(overrides=sampled, controller=lambda *a, u=bad: u)
+    # Real numbers of every kind are taken: int, NumPy scalars, a 0-d array.
+    for good in (0, np.float32(1e-4), np.int64(0), np.array(2e-4), np.float64(-1e-4)):
+        r = ehsctl.run(overrides=sampled, controller=lambda *a, u=good: u)
+        assert r.status == "ok" and r["u"][-1] == pytest.approx(float(good)), good
 
     def boom(t, *a):
         if t > 0.005:
