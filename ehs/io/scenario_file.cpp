@@ -251,49 +251,23 @@ std::string_view trimmed(std::string_view s) {
   return s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
 
-// The text of a line for a message: at most 60 characters, valid UTF-8 kept, any other byte
-// written as \xNN (so that the message is valid UTF-8 for Python and terminals alike).
-std::string shown(std::string_view line) {
-  std::string out;
-  std::size_t chars = 0;
-  for (std::size_t i = 0; i < line.size(); ++chars) {
-    if (chars == 60) {
-      out += "...";
-      break;
-    }
-    const auto c = static_cast<unsigned char>(line[i]);
-    const std::size_t n = c < 0x80 ? 1 : (c & 0xE0) == 0xC0 ? 2 : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 ? 4 : 0;
-    bool ok = n > 0 && i + n <= line.size() && (n == 1 || c >= 0xC2) && c <= 0xF4;
-    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(line[i + k]) & 0xC0) == 0x80;
-    if (ok && n > 2) {  // no overlong forms, no surrogates, nothing above U+10FFFF
-      const auto c1 = static_cast<unsigned char>(line[i + 1]);
-      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0) && !(c == 0xF0 && c1 < 0x90) &&
-           !(c == 0xF4 && c1 >= 0x90);
-    }
-    if (ok && c >= 0x20 && c != 0x7F) {
-      out.append(line.substr(i, n));
-      i += n;
-    } else {
-      out += fmt::format("\\x{:02X}", c);
-      ++i;
-    }
-  }
-  return out;
-}
 
 // One field of a row: a decimal number ("0.25", "-1e-3", "+2", "1e-320"), with spaces or
 // tabs around it. Hexadecimal, inf and nan are refused. Returns what is wrong, or "".
+// A table file is named by a scenario, so it may be any file the user can read: its problems
+// say where and what kind, never its text (a data line, a cell).
 std::string parse_field(std::string_view field, double& out) {
   std::string_view f = trimmed(field);
   if (f.empty()) return "is empty";
-  const std::string quoted = fmt::format("\"{}\"", shown(f));
+  const std::string size = fmt::format("({} bytes)", f.size());
   if (f.size() > 1 && f[0] == '+' && f[1] != '+' && f[1] != '-') f.remove_prefix(1);  // from_chars takes no '+'
-  if (f.find_first_not_of("0123456789.eE+-") != std::string_view::npos) {
-    return quoted + " is not a decimal number";
+  if (const auto bad = f.find_first_not_of("0123456789.eE+-"); bad != std::string_view::npos) {
+    return fmt::format("{} is not a decimal number: its byte {} is not a digit, '.', 'e', '+' or '-'", size,
+                       bad + 1);
   }
   const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), out, std::chars_format::general);
-  if (ec == std::errc::result_out_of_range) return quoted + " is out of the range of a double";
-  if (ec != std::errc() || end != f.data() + f.size()) return quoted + " is not a decimal number";
+  if (ec == std::errc::result_out_of_range) return size + " is out of the range of a double";
+  if (ec != std::errc() || end != f.data() + f.size()) return size + " is not a decimal number";
   return {};
 }
 
@@ -348,7 +322,7 @@ std::string read_table(std::string_view text, TableParams& table, std::string_vi
       first = false;
       if (is_header(row)) continue;
     }
-    const std::string what = fmt::format("line {}: \"{}\"", line_no, shown(trimmed(line)));
+    const std::string what = fmt::format("line {} ({} bytes)", line_no, trimmed(line).size());
     const std::string semicolon =
         row.find(';') != std::string_view::npos
             ? fmt::format(" (it holds a ';': write t and {} with a '.' and separate them by ',')", value)
@@ -365,10 +339,10 @@ std::string read_table(std::string_view text, TableParams& table, std::string_vi
     double t = 0.0;
     double y = 0.0;
     std::string bad = parse_field(row.substr(0, comma), t);
-    if (!bad.empty()) bad = "t " + bad;
+    if (!bad.empty()) bad = "t (field 1) " + bad;
     if (bad.empty()) {
       bad = parse_field(row.substr(comma + 1), y);
-      if (!bad.empty()) bad = fmt::format("{} {}", value, bad);
+      if (!bad.empty()) bad = fmt::format("{} (field 2) {}", value, bad);
     }
     if (!bad.empty()) {
       return fmt::format("{} is not a row of two numbers t [s], {} [{}]: {}{}", what, value, unit, bad, semicolon);
@@ -625,9 +599,16 @@ class Builder {
     return false;
   }
 
-  void unknown_section(const std::string& where, const std::string& section) {
+  // A name for a message: a key or section of a megabyte is shown by its start and its length.
+  static std::string shown_name(const std::string& name) {
+    if (name.size() <= 60) return name;
+    return fmt::format("{}... ({} characters)", name.substr(0, 40), name.size());
+  }
+
+  void unknown_section(const std::string& where, const std::string& section_name) {
+    const std::string section = shown_name(section_name);
     const auto& sections = scenario_sections();
-    const std::string guess = closest_match(section, sections);
+    const std::string guess = closest_match(section_name, sections);
     std::string list;
     for (const auto s : sections) list.append(list.empty() ? "" : ", ").append(s);
     error(where, section,
@@ -636,7 +617,7 @@ class Builder {
   }
 
   void unknown_key(const std::string& where, const std::string& section, const std::string& key) {
-    const std::string full = section.empty() ? key : section + "." + key;
+    const std::string full = shown_name(section.empty() ? key : section + "." + key);
     if (section.empty()) {
       // A section name used as a key, or a key put outside its section.
       for (const auto& f : scenario_fields()) {

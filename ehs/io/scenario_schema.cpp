@@ -439,6 +439,10 @@ std::string closest_match(std::string_view word, std::span<const std::string_vie
   std::string best;
   std::size_t best_d = std::string_view::npos;
   for (const auto c : candidates) {
+    // The distance is at least the difference of the lengths, and a match must be within a
+    // third of the shorter: a word far longer than every candidate (a 1 MB key) costs nothing.
+    const std::size_t diff = word.size() > c.size() ? word.size() - c.size() : c.size() - word.size();
+    if (diff > std::max<std::size_t>(1, std::min(word.size(), c.size()) / 3) || diff >= best_d) continue;
     const std::size_t d = edit_distance(word, c);
     if (d < best_d) {
       best_d = d;

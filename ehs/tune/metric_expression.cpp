@@ -302,6 +302,8 @@ class Parser {
     std::string guess;
     std::size_t best = 4;
     for (const auto& n : metric_names()) {
+      // At least the difference of the lengths: a long word against short names costs nothing.
+      if ((word.size() > n.size() ? word.size() - n.size() : n.size() - word.size()) >= best) continue;
       const std::size_t d = distance(word, n);
       if (d < best) {
         best = d;

@@ -140,6 +140,40 @@ refused 2 "linearize --f-max 1e300" "$ehsctl" linearize --at y=0.028,v=0 --f-max
 check "linearize over the widest grid allowed exits 0 (got $rc)" test "$rc" -eq 0
 check "and every Bode value is a number" bash -c "! grep -qi 'nan\|inf' lin/bode.csv"
 
+# 10. Adaptive integrators that take steps at a coarse floor dt say so; a divergence they cause
+# is their own failure, not the loop's ("diverged" while rk4 at the same dt runs).
+"$ehsctl" run --set simulation.dt_s=5e-5 --out floor5 -q 2>err.txt; rc=$?
+check "run at dt_s = 5e-5 finishes (exit $rc)" test "$rc" -eq 0
+check "and warns that it is resolved only to dt_s" grep -q "resolved only to dt_s: lower simulation.dt_s" err.txt
+check "summary.json counts the floor steps" python3 -c '
+import json, sys; c = json.load(open("floor5/summary.json"))["cases"][0]
+sys.exit(not (c["floor_limited"] and c["floor_steps"] > 0 and c["floor_error_y_m"] > 1e-7 and c["warnings"]))'
+"$ehsctl" run --set simulation.dt_s=1e-4 --out floor10 -q 2>err.txt; rc=$?
+check "run at dt_s = 1e-4 exits 3 (got $rc)" test "$rc" -eq 3
+check "naming the integrator, not a divergence of the loop" grep -q "integrator could not meet rel_tol at its smallest step" err.txt
+check "summary.json says unresolved" grep -q '"status": "unresolved"' floor10/summary.json
+"$ehsctl" run --set simulation.dt_s=1e-5 --out floor1 -q 2>err.txt; rc=$?
+check "at the default dt_s nothing is said (exit $rc)" test "$rc" -eq 0 -a ! -s err.txt
+rm -rf floor5 floor10 floor1
+
+# 20. The "did you mean" search of an unknown key is bounded, and the key is not echoed whole.
+python3 -c "open('big_key.toml', 'w').write('[plant]\n' + 'x' * ((1 << 20) - 200) + ' = 1\n')"
+start=$(date +%s%N)
+refused 2 "check of a 1 MB unknown key" "$ehsctl" check big_key.toml
+check "it takes under 2 s (took $(( ($(date +%s%N) - start) / 1000000 )) ms)" test $(( ($(date +%s%N) - start) / 1000000 )) -lt 2000
+check "and its message is short ($(wc -c <err.txt) bytes)" test "$(wc -c <err.txt)" -lt 2000
+rm -f big_key.toml
+# 21. A file a scenario names may be any the user can read: its text is never quoted.
+printf 'root:$6$s3cr3thash:19000:0:99999:7:::\ndaemon:*:19000:0:99999:7:::\n' >secret_like
+printf 't,y_d\n0,0\n1,s3cr3tvalue\n' >secret_cell.csv
+for f in secret_like secret_cell.csv; do
+  for kind in reference load; do
+    refused 2 "$kind.file = $f" "$ehsctl" check --set $kind.type=csv --set "$kind.file=$work/$f"
+    check "$kind.file = $f: the message quotes none of the file" bash -c "! grep -q 's3cr3t\|daemon' err.txt"
+  done
+done
+rm -f secret_like secret_cell.csv
+
 # --- figures and output directories -------------------------------------------------------
 # 18. Without gnuplot every command that draws refuses up front (exit 2), before any work,
 # and leaves no directory; with --no-figures it runs.

@@ -382,14 +382,14 @@ TEST(CsvReference, AFirstRowThatFailsToParseIsRefusedNotTakenForAHeader) {
   // Before: any first row that did not parse was skipped as a header, so a typo in it, or a
   // semicolon-separated export, silently lost the first sample.
   const std::string typo = csv_problem("0.0,0.0x\n1,0.01\n3,0.01\n");
-  EXPECT_TRUE(has(typo, "line 1: \"0.0,0.0x\" is not a row of two numbers")) << typo;
-  EXPECT_TRUE(has(typo, "y_d \"0.0x\" is not a decimal number")) << typo;
+  EXPECT_TRUE(has(typo, "line 1 (8 bytes) is not a row of two numbers")) << typo;
+  EXPECT_TRUE(has(typo, "y_d (field 2) (4 bytes) is not a decimal number: its byte 4 is not a digit")) << typo;
   const std::string semicolon = csv_problem("1e-3;0.02\n1;0.02\n3;0.02\n");
-  EXPECT_TRUE(has(semicolon, "line 1: \"1e-3;0.02\"")) << semicolon;
+  EXPECT_TRUE(has(semicolon, "line 1 (9 bytes)")) << semicolon;
   EXPECT_TRUE(has(semicolon, "it holds a ';'")) << semicolon;
   // nan and inf start with a letter but are numbers to some parsers: not a header either.
-  EXPECT_TRUE(has(csv_problem("nan,0.01\n1,0.01\n3,0.01\n"), "line 1:"));
-  EXPECT_TRUE(has(csv_problem("Inf,0.01\n1,0.01\n3,0.01\n"), "line 1:"));
+  EXPECT_TRUE(has(csv_problem("nan,0.01\n1,0.01\n3,0.01\n"), "line 1 "));
+  EXPECT_TRUE(has(csv_problem("Inf,0.01\n1,0.01\n3,0.01\n"), "line 1 "));
 }
 
 TEST(CsvReference, AHeaderStartsWithALetterAndComesFirst) {
@@ -399,8 +399,8 @@ TEST(CsvReference, AHeaderStartsWithALetterAndComesFirst) {
   }
   // Only the first line that is not a comment or blank may be a header.
   const std::string second = csv_problem("0,0.01\nt,y_d\n3,0.02\n");
-  EXPECT_TRUE(has(second, "line 2: \"t,y_d\" is not a row of two numbers")) << second;
-  EXPECT_TRUE(has(csv_problem("t,y_d\nt,y_d\n0,0.01\n3,0.02\n"), "line 2:"));
+  EXPECT_TRUE(has(second, "line 2 (5 bytes) is not a row of two numbers")) << second;
+  EXPECT_TRUE(has(csv_problem("t,y_d\nt,y_d\n0,0.01\n3,0.02\n"), "line 2 "));
 }
 
 TEST(CsvReference, CommentsAndBlankLinesMayComeBeforeTheHeader) {
@@ -438,22 +438,34 @@ TEST(CsvReference, NumbersAreDecimalOnly) {
   EXPECT_EQ(s.reference.params_of<TableTrajectory>().y_m[1], 0.02);
   EXPECT_EQ(s.reference.params_of<TableTrajectory>().y_m[2], 0.02);
   // Hexadecimal (std::stod read 0x10 as 16), inf, nan, out of range, empty: refused.
-  EXPECT_TRUE(has(csv_problem("0,0.01\n0x10,0.01\n"), "line 2: \"0x10,0.01\" is not a row of two numbers t [s], "
-                                                       "y_d [m]: t \"0x10\" is not a decimal number"));
-  EXPECT_TRUE(has(csv_problem("0,0.01\n3,inf\n"), "y_d \"inf\" is not a decimal number"));
-  EXPECT_TRUE(has(csv_problem("0,0.01\n3,-nan\n"), "y_d \"-nan\" is not a decimal number"));
-  EXPECT_TRUE(has(csv_problem("0,0.01\n3,1e400\n"), "y_d \"1e400\" is out of the range of a double"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n0x10,0.01\n"), "line 2 (9 bytes) is not a row of two numbers t [s], "
+                                                       "y_d [m]: t (field 1) (4 bytes) is not a decimal number: "
+                                                       "its byte 2 is not a digit"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,inf\n"), "y_d (field 2) (3 bytes) is not a decimal number"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,-nan\n"), "y_d (field 2) (4 bytes) is not a decimal number"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,1e400\n"), "y_d (field 2) (5 bytes) is out of the range of a double"));
   EXPECT_TRUE(has(csv_problem("0,0.01\n3,1e-400\n"), "out of the range"));
-  EXPECT_TRUE(has(csv_problem("0,0.01\n3,\n"), "y_d is empty"));
-  EXPECT_TRUE(has(csv_problem("0,0.01\n3,1 2\n"), "y_d \"1 2\" is not a decimal number"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,\n"), "y_d (field 2) is empty"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,1 2\n"), "y_d (field 2) (3 bytes) is not a decimal number"));
   EXPECT_TRUE(has(csv_problem("0,0.01\n3,+-1\n"), "is not a decimal number"));
-  EXPECT_TRUE(has(csv_problem("0,0.01\n3\n"), "line 2: \"3\" is not a row of two numbers t [s], y_d [m] "
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3\n"), "line 2 (1 bytes) is not a row of two numbers t [s], y_d [m] "
                                                "separated by a comma"));
 }
 
 TEST(CsvReference, ARowHasExactlyTwoFields) {
   const std::string third = csv_problem("t,y,v\n0,0.01,0\n3,0.02,0\n");
-  EXPECT_TRUE(has(third, "line 2: \"0,0.01,0\" has 3 fields; a row is exactly two numbers")) << third;
+  EXPECT_TRUE(has(third, "line 2 (8 bytes) has 3 fields; a row is exactly two numbers")) << third;
+}
+
+// A scenario names its table file, so the file may be any the user can read (a key file, a
+// password file): a problem says where and what kind, and quotes none of the file's text.
+TEST(CsvReference, AProblemQuotesNothingOfTheFile) {
+  for (const char* text : {"root:$6$s3cr3thash:19000:0:99999:7:::\ndaemon:*:19000:0:99999:7:::\n",
+                           "t,y_d\n0,0\n1,s3cr3thash\n", "t,y_d\n0,0\ns3cr3thash\n", "0,0\n1,2,s3cr3thash\n"}) {
+    const std::string problem = csv_problem(text);
+    EXPECT_FALSE(has(problem, "s3cr3t")) << problem;
+    EXPECT_FALSE(has(problem, "daemon")) << problem;
+  }
 }
 
 TEST(CsvReference, WhatIsNotATextFileIsRefusedNamingThePath) {
@@ -480,9 +492,9 @@ TEST(CsvReference, WhatIsNotATextFileIsRefusedNamingThePath) {
   EXPECT_TRUE(has(csv_problem(std::string("0,0.01\n3,0.02\0\n", 15)), "line 2: holds a NUL byte"));
   EXPECT_TRUE(has(csv_problem("0,0.01\n# \x1b[1m\n3,0.02\n"), "line 2: holds the control byte 0x1B"));
   EXPECT_TRUE(has(csv_problem("0,0.01\r3,0.02\r"), "line 1: holds a carriage return inside the line"));
-  // Non-ASCII text in a row is shown as valid UTF-8, an invalid byte as \xNN.
-  EXPECT_TRUE(has(csv_problem("0,0.01\n3,0.02\xb5m\n"), "\"3,0.02\\xB5m\""));
-  EXPECT_TRUE(has(csv_problem("0,0.01\n3,0.02 \xc2\xb5m\n"), "\"3,0.02 \xc2\xb5m\""));
+  // Non-ASCII text in a row is not shown: the message names the line and the character.
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,0.02\xb5m\n"), "line 2 (8 bytes) is not a row of two numbers"));
+  EXPECT_TRUE(has(csv_problem("0,0.01\n3,0.02 \xc2\xb5m\n"), "its byte 5 is not a digit"));
 }
 
 TEST(CsvReference, ValidationNamesTheFileLineNotASampleIndex) {
@@ -623,7 +635,7 @@ TEST(CsvLoad, BadTablesNameLoadFileAndTheLine) {
   const std::string order = one("t,F_L\n0,1\n2,1\n1,1\n3,1\n");
   EXPECT_TRUE(has(order, "line 4: t = 1 is not after the previous row's t = 2 (line 3)")) << order;
   const std::string word = one("0,1\n3,1 N\n");
-  EXPECT_TRUE(has(word, "line 2: \"3,1 N\" is not a row of two numbers t [s], F_L [N]")) << word;
+  EXPECT_TRUE(has(word, "line 2 (5 bytes) is not a row of two numbers t [s], F_L [N]")) << word;
   const std::string short_table = one("0,1\n2,1\n");
   EXPECT_TRUE(has(short_table, "covers [0, 2] s but simulation.duration_s = 3")) << short_table;
   const std::string late = one("0.5,1\n3,1\n");
