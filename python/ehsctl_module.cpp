@@ -43,6 +43,7 @@
 #include "ehs/freq/report.hpp"
 #include "ehs/freq/state_space.hpp"
 #include "ehs/io/atomic_file.hpp"
+#include "ehs/io/checkpoint.hpp"
 #include "ehs/io/compare.hpp"
 #include "ehs/io/csv_writer.hpp"
 #include "ehs/io/gnuplot.hpp"
@@ -1351,6 +1352,8 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
       r = io::run_montecarlo(s, o);
     }, [&] { shown.show(done_runs.load()); });
     shown.close();
+  } catch (const io::OutputDirUnusable& e) {
+    raise(PyExc_OSError, e.what());  // as every other command's out_dir that cannot be written
   } catch (const std::invalid_argument& e) {
     raise(PyExc_ValueError, e.what());
   } catch (const std::runtime_error& e) {

@@ -153,6 +153,10 @@ int sweep(const SweepOptions& o) {
     print_bad_input("sweep", e.what());
     ehs::io::mpi::abort(kBadInput);
     return kBadInput;
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "ehsctl sweep: {}\n", e.what());
+    ehs::io::mpi::abort(kFailure);
+    return kFailure;
   }
   if (checkpoint && first > 0) {
     std::ifstream in(checkpoint->rows_path());

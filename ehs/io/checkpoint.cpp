@@ -27,6 +27,12 @@ double now_s() {
   throw std::runtime_error(fmt::format("{} {}: {}", what, p.string(), std::strerror(err)));
 }
 
+// Removes the directories a refused batch created (outermost first), and what it put in them.
+void remove_created(const std::vector<fs::path>& created) {
+  std::error_code ec;
+  if (!created.empty()) fs::remove_all(created.front(), ec);
+}
+
 }  // namespace
 
 std::string text_hash(std::string_view text) {
@@ -38,54 +44,113 @@ std::string text_hash(std::string_view text) {
   return fmt::format("{:016x}", h);
 }
 
+namespace {
+
+// Makes sure `out_dir` is a directory this process can write in: for a resume it must be
+// there already (nothing is created); for a fresh start it is created with the folders above
+// it, which are listed in `created`, outermost first, so that a refused batch can remove them.
+void prepare_directory(const fs::path& out_dir, bool resume, std::vector<fs::path>& created) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(out_dir, ec);
+  if (fs::exists(st) && !fs::is_directory(st)) {
+    throw OutputDirUnusable(fmt::format("{} {}: it is a file, not a directory; give a directory", resume ? "--resume" : "--out",
+                                        out_dir.string()));
+  }
+  if (resume) {
+    if (!fs::exists(st)) {
+      throw CheckpointMismatch(fmt::format("--resume {}: no such directory, so no checkpoint of an unfinished batch "
+                                           "there; start the batch with --out {}",
+                                           out_dir.string(), out_dir.string()));
+    }
+  } else if (!fs::exists(st)) {
+    fs::path prefix;
+    for (const auto& part : out_dir.lexically_normal()) {
+      prefix /= part;
+      if (part.empty() || fs::exists(fs::symlink_status(prefix, ec))) continue;
+      if (!fs::create_directory(prefix, ec) && ec) {
+        remove_created(created);
+        throw OutputDirUnusable(fmt::format("--out {}: cannot create {}: {}", out_dir.string(), prefix.string(),
+                                            ec.message()));
+      }
+      created.push_back(prefix);
+    }
+  }
+  if (::access(out_dir.c_str(), W_OK | X_OK) != 0) {
+    const int err = errno;
+    remove_created(created);
+    throw OutputDirUnusable(fmt::format("{} {}: cannot write in it: {}", resume ? "--resume" : "--out",
+                                        out_dir.string(), std::strerror(err)));
+  }
+}
+
+}  // namespace
+
 RowCheckpoint::RowCheckpoint(const fs::path& out_dir, std::string rows_name, BatchIdentity identity,
                              std::string_view header, bool resume)
     : dir_(out_dir / kPartialDirName), rows_path_(dir_ / rows_name), identity_(std::move(identity)) {
-  const fs::path json_path = dir_ / "checkpoint.json";
-  if (resume) {
-    std::ifstream in(json_path);
-    if (!in) {
-      throw CheckpointMismatch(fmt::format("--resume {}: no checkpoint of an unfinished batch there ({} is missing)",
-                                           out_dir.string(), json_path.string()));
+  std::vector<fs::path> created;
+  prepare_directory(out_dir, resume, created);
+  try {
+    if (resume) {
+      reopen(out_dir);
+    } else {
+      start(header);
     }
-    nlohmann::json j;
-    try {
-      in >> j;
-    } catch (const nlohmann::json::exception&) {
-      throw CheckpointMismatch(fmt::format("--resume {}: {} is not a checkpoint ehsctl wrote", out_dir.string(),
-                                           json_path.string()));
-    }
-    std::string differs;
-    for (const auto& [key, value] : identity_) {
-      const auto it = j["identity"].find(key);
-      const std::string was = it == j["identity"].end() || !it->is_string() ? "(none)" : it->get<std::string>();
-      if (was != value) {
-        differs += fmt::format("{}{}: the checkpoint's batch has {}, this one {}", differs.empty() ? "" : "; ", key,
-                               was, value);
-      }
-    }
-    if (!differs.empty()) {
-      throw CheckpointMismatch(fmt::format("--resume {}: not the same batch: {}. Resume with the same scenario, "
-                                           "overrides, seed and run count, or start it afresh with --out",
-                                           out_dir.string(), differs));
-    }
-    resumed_rows_ = j.value("rows", std::size_t{0});
-    bytes_written_ = j.value("bytes", std::size_t{0});
-    std::error_code ec;
-    const auto size = fs::file_size(rows_path_, ec);
-    if (ec || size < bytes_written_) {
-      throw CheckpointMismatch(fmt::format("--resume {}: {} holds fewer bytes than its checkpoint counts; start the "
-                                           "batch afresh with --out",
-                                           out_dir.string(), rows_path_.string()));
-    }
-    // Rows past the checkpoint may be cut short: they are run again.
-    fs::resize_file(rows_path_, bytes_written_, ec);
-    if (ec) io_error("cannot truncate", rows_path_, ec.value());
-    rows_written_ = resumed_rows_;
-    rows_ = std::fopen(rows_path_.c_str(), "ab");
-    if (rows_ == nullptr) io_error("cannot open", rows_path_, errno);
-    return;
+  } catch (...) {
+    if (rows_ != nullptr) std::fclose(rows_);
+    rows_ = nullptr;
+    remove_created(created);
+    throw;
   }
+}
+
+void RowCheckpoint::reopen(const fs::path& out_dir) {
+  const fs::path json_path = dir_ / "checkpoint.json";
+  std::ifstream in(json_path);
+  if (!in) {
+    throw CheckpointMismatch(fmt::format("--resume {}: no checkpoint of an unfinished batch there ({} is missing)",
+                                         out_dir.string(), json_path.string()));
+  }
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception&) {
+    throw CheckpointMismatch(fmt::format("--resume {}: {} is not a checkpoint ehsctl wrote", out_dir.string(),
+                                         json_path.string()));
+  }
+  std::string differs;
+  for (const auto& [key, value] : identity_) {
+    const auto it = j["identity"].find(key);
+    const std::string was = it == j["identity"].end() || !it->is_string() ? "(none)" : it->get<std::string>();
+    if (was != value) {
+      differs += fmt::format("{}{}: the checkpoint's batch has {}, this one {}", differs.empty() ? "" : "; ", key,
+                             was, value);
+    }
+  }
+  if (!differs.empty()) {
+    throw CheckpointMismatch(fmt::format("--resume {}: not the same batch: {}. Resume with the same scenario, "
+                                         "overrides, seed and run count, or start it afresh with --out",
+                                         out_dir.string(), differs));
+  }
+  resumed_rows_ = j.value("rows", std::size_t{0});
+  bytes_written_ = j.value("bytes", std::size_t{0});
+  std::error_code ec;
+  const auto size = fs::file_size(rows_path_, ec);
+  if (ec || size < bytes_written_) {
+    throw CheckpointMismatch(fmt::format("--resume {}: {} holds fewer bytes than its checkpoint counts; start the "
+                                         "batch afresh with --out",
+                                         out_dir.string(), rows_path_.string()));
+  }
+  // Rows past the checkpoint may be cut short: they are run again.
+  fs::resize_file(rows_path_, bytes_written_, ec);
+  if (ec) io_error("cannot truncate", rows_path_, ec.value());
+  rows_written_ = resumed_rows_;
+  rows_ = std::fopen(rows_path_.c_str(), "ab");
+  if (rows_ == nullptr) io_error("cannot open", rows_path_, errno);
+}
+
+void RowCheckpoint::start(std::string_view header) {
+  const fs::path json_path = dir_ / "checkpoint.json";
   if (std::ifstream old(json_path); old) {
     try {
       nlohmann::json j;

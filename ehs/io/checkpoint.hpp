@@ -11,6 +11,10 @@
 /// checkpoint that the rows file holds at least. A resumed batch cuts the rows file back to
 /// the checkpoint's length and goes on from there; the partial directory is removed once the
 /// batch's outputs are committed.
+///
+/// A batch refused (a resume of a directory that holds no checkpoint, an output path that is
+/// a file, ...) leaves the output directory as it was: it creates no directory and changes
+/// no file, and one it created on the way is removed again.
 
 #include <cstdio>
 #include <filesystem>
@@ -25,11 +29,25 @@ namespace ehs::io {
 /// What makes two batches the same batch: (name, value) pairs such as ("seed", "5").
 using BatchIdentity = std::vector<std::pair<std::string, std::string>>;
 
-/// A resume refused: the checkpoint's batch is not this one (what() says what differs), or
-/// there is no checkpoint to resume.
-class CheckpointMismatch : public std::invalid_argument {
+/// A batch refused before it changed anything (exit 2 on the command line): what() names the
+/// file, and what is wrong with it.
+class BatchRefused : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
+};
+
+/// A resume refused: the checkpoint's batch is not this one (what() says what differs), or
+/// there is no checkpoint to resume.
+class CheckpointMismatch : public BatchRefused {
+ public:
+  using BatchRefused::BatchRefused;
+};
+
+/// The output directory cannot hold the batch: it is a file, or it cannot be created or
+/// written.
+class OutputDirUnusable : public BatchRefused {
+ public:
+  using BatchRefused::BatchRefused;
 };
 
 /// The name of the partial directory inside an output directory.
@@ -40,10 +58,11 @@ inline constexpr const char* kPartialDirName = ".ehsctl-partial";
 
 class RowCheckpoint {
  public:
-  /// Starts the batch's rows file with `header` (replacing any earlier partial batch), or,
-  /// with `resume`, reopens the partial batch after checking its identity: throws
-  /// CheckpointMismatch when there is none or it differs, std::runtime_error when its files
-  /// cannot be read or written.
+  /// Starts the batch's rows file with `header` (replacing any earlier partial batch), creating
+  /// `out_dir` if needed, or, with `resume`, reopens the partial batch after checking its
+  /// identity: throws CheckpointMismatch when there is none (`out_dir` is not created) or it
+  /// differs, OutputDirUnusable when `out_dir` is not a directory or cannot be created or
+  /// written, std::runtime_error when its files cannot be written.
   RowCheckpoint(const std::filesystem::path& out_dir, std::string rows_name, BatchIdentity identity,
                 std::string_view header, bool resume);
   RowCheckpoint(const RowCheckpoint&) = delete;
@@ -68,6 +87,8 @@ class RowCheckpoint {
 
  private:
   void write_checkpoint();
+  void start(std::string_view header);
+  void reopen(const std::filesystem::path& out_dir);
 
   std::filesystem::path dir_;
   std::filesystem::path rows_path_;

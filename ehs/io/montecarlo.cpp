@@ -169,18 +169,19 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     r.worker_rank = true;
     return r;
   }
-  OutputDir output(o.out_dir);
-  const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
   const auto t0 = std::chrono::steady_clock::now();
 
   // runs.csv grows in DIR's partial directory with a checkpoint, so that a killed batch can
-  // be resumed; it is copied into the stage when every row is in.
+  // be resumed; it is copied into the stage when every row is in. The checkpoint comes
+  // first: a batch it refuses (a resume with nothing to resume) leaves DIR as it was.
   const BatchIdentity identity = {{"command", "montecarlo"},
                                   {"scenario", text_hash(to_toml(scenario))},
                                   {"scenario_name", scenario.name},
                                   {"seed", std::to_string(o.seed)},
                                   {"runs", std::to_string(o.runs)}};
   RowCheckpoint csv(o.out_dir, "runs.csv", identity, header(), o.resume);
+  OutputDir output(o.out_dir);
+  const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
   const std::size_t first = csv.resumed_rows();
   std::map<std::size_t, std::string> pending;  // finished rows waiting for earlier ones
   std::size_t next_to_write = first;

@@ -25,3 +25,8 @@ kill_at_checkpoint() {
   wait "$pid" 2>/dev/null
   echo $?
 }
+# tree_state DIR: every path under DIR with its type and each file's checksum, to compare a
+# directory before and after a command that must leave it as it was.
+tree_state() {
+  (cd "$1" && find . -printf '%y %p\n' | LC_ALL=C sort && find . -type f -exec sha256sum {} + | LC_ALL=C sort -k2)
+}

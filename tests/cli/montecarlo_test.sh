@@ -106,4 +106,32 @@ check "--resume after SIGINT: runs.csv byte-identical" cmp -s "$work/whole/runs.
 check "--resume without a checkpoint: exit 2 (got $rc)" bash -c "test $rc -eq 2 && grep -q 'no checkpoint' '$work/err'"
 "$ehsctl" montecarlo "${long[@]}" 9 --out "$work/a" --resume "$work/b" 2>"$work/err"; rc=$?
 check "--out and --resume apart: exit 2 (got $rc)" test "$rc" -eq 2
+
+# A refused batch leaves nothing behind: no directory created, no file changed.
+"$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/nx/deep/x" 2>"$work/err"; rc=$?
+check "--resume of a missing directory: exit 2 (got $rc)" test "$rc" -eq 2
+check "--resume of a missing directory: says so" grep -q "resume $work/nx/deep/x: no such directory" "$work/err"
+check "--resume of a missing directory: creates nothing" test ! -e "$work/nx"
+echo mine >"$work/file"
+for opt in --out --resume; do
+  "$ehsctl" montecarlo "${long[@]}" 9 $opt "$work/file" 2>"$work/err"; rc=$?
+  check "$opt a file: exit 2 (got $rc)" test "$rc" -eq 2
+  check "$opt a file: says so" grep -q -- "$opt $work/file: it is a file, not a directory" "$work/err"
+  check "$opt a file: leaves it as it was" test "$(cat "$work/file")" = mine
+done
+"$ehsctl" montecarlo "${long[@]}" 9 --out "$work/file/sub" 2>"$work/err"; rc=$?
+check "--out below a file: exit 2 naming it (got $rc)" \
+  bash -c "test $rc -eq 2 && grep -q 'cannot create $work/file/sub' '$work/err' && test -f '$work/file'"
+before=$(tree_state "$work/whole")
+"$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/whole" 2>"$work/err"; rc=$?
+check "--resume of a finished batch: exit 2 (got $rc)" test "$rc" -eq 2
+check "--resume of a finished batch: leaves its outputs as they were" test "$(tree_state "$work/whole")" = "$before"
+# A batch that cannot write its first checkpoint (no file may grow, as on a full disk): exit 1,
+# and the directories it created are removed. (The message goes through a pipe: the limit
+# would stop it reaching a file too.)
+(ulimit -f 0; trap '' XFSZ; exec "$ehsctl" montecarlo "${long[@]}" 9 --out "$work/full/deep" 2>&1) | cat >"$work/err"
+rc=${PIPESTATUS[0]}
+check "no room for the checkpoint: exit 1 (got $rc)" test "$rc" -eq 1
+check "no room for the checkpoint: says which file" grep -q "cannot write $work/full/deep/.ehsctl-partial/runs.csv" "$work/err"
+check "no room for the checkpoint: leaves no directory" test ! -e "$work/full"
 finish montecarlo

@@ -86,4 +86,16 @@ check "a point whose values clash (duration 2.5, window [2, 3]): exit 2 (got $rc
 check "and names the window" grep -q "metrics.windows_s" "$work/err"
 check "and writes nothing" test ! -e "$work/refused"
 
+# A refused sweep leaves nothing behind: a resume of a missing directory creates none, and an
+# output path that is a file is left as it was.
+"$ehsctl" sweep "${fast[@]}" --vary plant.mass_kg=3 --resume "$work/nx/deep" -q 2>"$work/err"; rc=$?
+check "--resume of a missing directory: exit 2 (got $rc)" test "$rc" -eq 2
+check "--resume of a missing directory: says so" grep -q "resume $work/nx/deep: no such directory" "$work/err"
+check "--resume of a missing directory: creates nothing" test ! -e "$work/nx"
+echo mine >"$work/file"
+"$ehsctl" sweep "${fast[@]}" --vary plant.mass_kg=3 --out "$work/file" -q 2>"$work/err"; rc=$?
+check "--out a file: exit 2 (got $rc)" test "$rc" -eq 2
+check "--out a file: says so" grep -q -- "--out $work/file: it is a file, not a directory" "$work/err"
+check "--out a file: leaves it as it was" test "$(cat "$work/file")" = mine
+
 finish sweep

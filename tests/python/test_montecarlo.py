@@ -39,6 +39,14 @@ def test_montecarlo_without_uncertainty_is_a_value_error(tmp_path, ehsctl):
                           figures=False)
 
 
+def test_an_out_dir_that_cannot_be_a_directory_is_an_os_error(tmp_path, ehsctl):
+    (tmp_path / "a_file").write_text("mine")
+    for out in (tmp_path / "a_file", tmp_path / "a_file" / "sub"):
+        with pytest.raises(OSError, match="a_file"):
+            ehsctl.montecarlo(overrides=SHORT, runs=2, out_dir=str(out), figures=False)
+    assert [p.name for p in tmp_path.iterdir()] == ["a_file"] and (tmp_path / "a_file").read_text() == "mine"
+
+
 def test_the_per_run_table_is_runs_csv(tmp_path, ehsctl):
     r = ehsctl.montecarlo(overrides=SHORT, runs=5, threads=2, seed=4, out_dir=str(tmp_path), figures=False)
     rows = list(csv.DictReader(open(tmp_path / "runs.csv")))
