@@ -1352,6 +1352,8 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
       r = io::run_montecarlo(s, o);
     }, [&] { shown.show(done_runs.load()); });
     shown.close();
+  } catch (const io::DirectoryLocked& e) {
+    raise(PyExc_BlockingIOError, e.what());  // another batch is writing out_dir
   } catch (const io::OutputDirUnusable& e) {
     raise(PyExc_OSError, e.what());  // as every other command's out_dir that cannot be written
   } catch (const std::invalid_argument& e) {

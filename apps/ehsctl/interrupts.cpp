@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "ehs/io/checkpoint.hpp"
 #include "ehs/io/output_dir.hpp"
 
 namespace ehsctl {
@@ -26,6 +27,8 @@ void wait_for_signal(sigset_t set) {
   }
   // A commit in progress finishes first; after this no commit happens.
   const auto targets = ehs::io::abandon_uncommitted_outputs();
+  // A batch's checkpoint stays, to be resumed; its directory's lock goes with this process.
+  ehs::io::abandon_batches();
   std::string where;
   for (const auto& t : targets) where.append(where.empty() ? "" : ", ").append(t.string());
   std::fprintf(stderr, "\nehsctl %s: interrupted by %s; %s\n", g_command.load(), sig == SIGINT ? "SIGINT" : "SIGTERM",

@@ -1,11 +1,17 @@
 #include "ehs/io/checkpoint.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cstring>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 
 #include <fmt/core.h>
@@ -33,7 +39,111 @@ void remove_created(const std::vector<fs::path>& created) {
   if (!created.empty()) fs::remove_all(created.front(), ec);
 }
 
+// The lock files this process holds, and the lock that every write of a batch (rows,
+// checkpoint, removal of the partial directory, of a lock file) is made under, so that
+// abandon_batches() finds no write half done and lets none happen after it.
+std::mutex& batch_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::set<fs::path>& held_locks() {  // guarded by batch_mutex()
+  static std::set<fs::path> s;
+  return s;
+}
+
+std::string host_name() {
+  char buf[HOST_NAME_MAX + 1] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "";
+  return buf;
+}
+
+// "another ehsctl (pid 123 on node7)", as far as the holder's lock file says.
+std::string holder(int fd) {
+  char buf[256] = {};
+  const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+  std::istringstream in(std::string(buf, n > 0 ? static_cast<std::size_t>(n) : 0));
+  long pid = 0;
+  std::string host;
+  if (!(in >> pid) || pid <= 0) return "another ehsctl";
+  in >> host;
+  return fmt::format("another ehsctl (pid {}{})", pid, host.empty() || host == host_name() ? "" : " on " + host);
+}
+
 }  // namespace
+
+DirectoryLock::DirectoryLock(const fs::path& dir) : path_(dir / kLockFileName) {
+  // A lock file removed by its holder between our open() and flock() is not the one at the
+  // path any more: open again.
+  for (int attempt = 0;; ++attempt) {
+    created_ = true;
+    int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0 && errno == EEXIST) {
+      created_ = false;
+      fd = ::open(path_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
+      if (fd < 0 && errno == ENOENT && attempt < 100) continue;
+    }
+    if (fd < 0) {
+      const int err = errno;
+      throw OutputDirUnusable(fmt::format("{}: cannot open the lock file {}: {}", dir.string(), path_.string(),
+                                          err == ELOOP ? "it is a symbolic link" : std::strerror(err)));
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      if (err == EWOULDBLOCK) {
+        const std::string who = holder(fd);
+        ::close(fd);
+        throw DirectoryLocked(fmt::format("{} is writing {}: one batch at a time may write a directory. Wait for it "
+                                          "to end, or stop it (its finished rows are kept for --resume)",
+                                          who, dir.string()));
+      }
+      ::close(fd);
+      throw std::runtime_error(fmt::format("cannot lock {}: {}; without a lock ehsctl cannot make sure that no other "
+                                           "batch writes {}",
+                                           path_.string(), std::strerror(err), dir.string()));
+    }
+    struct stat held {};
+    struct stat at_path {};
+    if (::fstat(fd, &held) == 0 && ::lstat(path_.c_str(), &at_path) == 0 && held.st_dev == at_path.st_dev &&
+        held.st_ino == at_path.st_ino) {
+      fd_ = fd;
+      break;
+    }
+    ::close(fd);
+    if (attempt >= 100) throw std::runtime_error(fmt::format("cannot lock {}: it keeps being replaced", path_.string()));
+  }
+  // Who holds it, for a refusal to say; a lock file without it is still a lock. What a lock
+  // file left by a killed batch said is put back if this batch is refused.
+  if (!created_) {
+    char buf[256] = {};
+    const ssize_t n = ::pread(fd_, buf, sizeof buf, 0);
+    previous_.assign(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
+  }
+  const std::string me = fmt::format("{} {}\n", ::getpid(), host_name());
+  if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, me.data(), me.size(), 0);
+  const std::lock_guard<std::mutex> lock(batch_mutex());
+  held_locks().insert(path_);
+}
+
+DirectoryLock::~DirectoryLock() { release(true); }
+
+void DirectoryLock::release(bool remove_file) noexcept {
+  if (fd_ < 0) return;
+  const std::lock_guard<std::mutex> lock(batch_mutex());
+  if (remove_file) {
+    ::unlink(path_.c_str());  // while it is still held
+  } else if (!created_ && ::ftruncate(fd_, 0) == 0) {
+    (void)!::pwrite(fd_, previous_.data(), previous_.size(), 0);
+  }
+  ::close(fd_);
+  fd_ = -1;
+  held_locks().erase(path_);
+}
+
+void abandon_batches() {
+  // Never unlocked: the process is about to exit, and no batch may write after this.
+  batch_mutex().lock();
+  for (const auto& p : held_locks()) ::unlink(p.c_str());
+}
 
 std::string text_hash(std::string_view text) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -91,6 +201,7 @@ RowCheckpoint::RowCheckpoint(const fs::path& out_dir, std::string rows_name, Bat
   std::vector<fs::path> created;
   prepare_directory(out_dir, resume, created);
   try {
+    lock_ = std::make_unique<DirectoryLock>(out_dir);
     if (resume) {
       reopen(out_dir);
     } else {
@@ -99,7 +210,9 @@ RowCheckpoint::RowCheckpoint(const fs::path& out_dir, std::string rows_name, Bat
   } catch (...) {
     if (rows_ != nullptr) std::fclose(rows_);
     rows_ = nullptr;
-    remove_created(created);
+    remove_created(created);  // the lock file with it, still held
+    // A lock file found there is left as it was; one made here goes.
+    if (lock_) lock_->release(created.empty() && lock_->created_file());
     throw;
   }
 }
@@ -172,10 +285,12 @@ void RowCheckpoint::start(std::string_view header) {
 }
 
 RowCheckpoint::~RowCheckpoint() {
+  const std::lock_guard<std::mutex> lock(batch_mutex());
   if (rows_ != nullptr) std::fclose(rows_);
 }
 
 void RowCheckpoint::append(std::string_view row) {
+  const std::lock_guard<std::mutex> lock(batch_mutex());
   if (std::fwrite(row.data(), 1, row.size(), rows_) != row.size()) io_error("cannot write", rows_path_, errno);
   bytes_written_ += row.size();
   ++rows_written_;
@@ -185,6 +300,7 @@ void RowCheckpoint::checkpoint(bool force, double min_interval_s) {
   const double t = now_s();
   if (!force && t - last_checkpoint_s_ < min_interval_s) return;
   last_checkpoint_s_ = t;
+  const std::lock_guard<std::mutex> lock(batch_mutex());
   if (std::fflush(rows_) != 0 || ::fdatasync(::fileno(rows_)) != 0) io_error("cannot write", rows_path_, errno);
   write_checkpoint();
 }
@@ -197,6 +313,7 @@ void RowCheckpoint::write_checkpoint() {
 }
 
 void RowCheckpoint::discard() {
+  const std::lock_guard<std::mutex> lock(batch_mutex());
   if (rows_ != nullptr) std::fclose(rows_);
   rows_ = nullptr;
   std::error_code ec;

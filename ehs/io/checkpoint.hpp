@@ -18,6 +18,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -36,6 +37,12 @@ class BatchRefused : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Another process holds the output directory's lock: it is writing a batch there.
+class DirectoryLocked : public BatchRefused {
+ public:
+  using BatchRefused::BatchRefused;
+};
+
 /// A resume refused: the checkpoint's batch is not this one (what() says what differs), or
 /// there is no checkpoint to resume.
 class CheckpointMismatch : public BatchRefused {
@@ -52,17 +59,60 @@ class OutputDirUnusable : public BatchRefused {
 
 /// The name of the partial directory inside an output directory.
 inline constexpr const char* kPartialDirName = ".ehsctl-partial";
+/// The name of the lock file inside an output directory (DirectoryLock).
+inline constexpr const char* kLockFileName = ".ehsctl-lock";
+
+/// One batch at a time in an output directory: an exclusive flock on DIR/.ehsctl-lock, taken
+/// without waiting and held for the batch's life. Two batches writing one directory (two
+/// resumes of it, or a fresh start into a directory a batch is writing) would interleave their
+/// rows and checkpoints and lose the finished ones; the second is refused before it touches
+/// anything. The lock file holds the holder's pid and host, for the refusal to name it.
+///
+/// The lock goes with the process (SIGKILL, a node failure): a lock file left behind is taken
+/// by the next batch. A holder removes the file while it still holds the lock, and a taker
+/// checks that the file it locked is still the one at the path, so that a removed file is
+/// never locked by one process while another locks its successor.
+class DirectoryLock {
+ public:
+  /// Takes the lock of `dir` (which must exist). Throws DirectoryLocked when another process
+  /// holds it, OutputDirUnusable when the lock file cannot be made, std::runtime_error when
+  /// the file system does not lock files.
+  explicit DirectoryLock(const std::filesystem::path& dir);
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+  /// Removes the lock file and releases the lock.
+  ~DirectoryLock();
+
+  /// Releases the lock now, removing the lock file or (`remove_file` false: a refused batch
+  /// leaves the directory as it found it) leaving it with what it held before.
+  void release(bool remove_file) noexcept;
+  /// Whether the lock file was made by this lock (none was there).
+  [[nodiscard]] bool created_file() const noexcept { return created_; }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  bool created_ = false;
+  std::string previous_;  // what a lock file found there held
+};
+
+/// For a signal handler thread, just before the process exits: waits for a checkpoint being
+/// written to be complete, stops every later write of the process's batches (they block), and
+/// removes their lock files, so that an interrupted batch leaves only its checkpoint.
+void abandon_batches();
 
 /// A 64-bit FNV-1a hash of `text`, as 16 hex digits: a scenario's identity from its TOML.
 [[nodiscard]] std::string text_hash(std::string_view text);
 
 class RowCheckpoint {
  public:
-  /// Starts the batch's rows file with `header` (replacing any earlier partial batch), creating
-  /// `out_dir` if needed, or, with `resume`, reopens the partial batch after checking its
-  /// identity: throws CheckpointMismatch when there is none (`out_dir` is not created) or it
-  /// differs, OutputDirUnusable when `out_dir` is not a directory or cannot be created or
-  /// written, std::runtime_error when its files cannot be written.
+  /// Takes `out_dir`'s DirectoryLock, held until the checkpoint is destroyed, and starts the
+  /// batch's rows file with `header` (replacing any earlier partial batch), creating `out_dir`
+  /// if needed, or, with `resume`, reopens the partial batch after checking its identity:
+  /// throws DirectoryLocked when another batch is writing `out_dir`, CheckpointMismatch when
+  /// there is no checkpoint (`out_dir` is not created) or it differs, OutputDirUnusable when
+  /// `out_dir` is not a directory or cannot be created or written, std::runtime_error when its
+  /// files cannot be written.
   RowCheckpoint(const std::filesystem::path& out_dir, std::string rows_name, BatchIdentity identity,
                 std::string_view header, bool resume);
   RowCheckpoint(const RowCheckpoint&) = delete;
@@ -83,6 +133,7 @@ class RowCheckpoint {
   /// The rows file (complete after a forced checkpoint).
   [[nodiscard]] const std::filesystem::path& rows_path() const noexcept { return rows_path_; }
   /// Closes the rows file and removes the partial directory: the batch's outputs are committed.
+  /// The directory stays locked until the checkpoint is destroyed.
   void discard();
 
  private:
@@ -90,6 +141,7 @@ class RowCheckpoint {
   void start(std::string_view header);
   void reopen(const std::filesystem::path& out_dir);
 
+  std::unique_ptr<DirectoryLock> lock_;
   std::filesystem::path dir_;
   std::filesystem::path rows_path_;
   BatchIdentity identity_;

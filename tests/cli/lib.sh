@@ -30,3 +30,12 @@ kill_at_checkpoint() {
 tree_state() {
   (cd "$1" && find . -printf '%y %p\n' | LC_ALL=C sort && find . -type f -exec sha256sum {} + | LC_ALL=C sort -k2)
 }
+# hold_lock DIR: this shell takes DIR's batch lock as a running ehsctl batch holds it (flock on
+# DIR/.ehsctl-lock, which names the holder's pid), until release_lock.
+hold_lock() {
+  mkdir -p "$1"
+  exec {lock_fd}>>"$1/.ehsctl-lock"
+  flock -n "$lock_fd" || return 1
+  echo "$$ $(hostname)" >"$1/.ehsctl-lock"
+}
+release_lock() { exec {lock_fd}>&-; }

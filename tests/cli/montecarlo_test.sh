@@ -100,8 +100,24 @@ check "--resume after SIGKILL: the checkpoint is gone" test ! -e "$work/killed/.
 rc=$(kill_partway INT "$work/interrupted")
 check "SIGINT part-way: exit 130 (got $rc)" test "$rc" -eq 130
 check "SIGINT part-way: names the resume command" grep -q -- "--resume $work/interrupted" "$work/kill_err"
+check "SIGINT part-way: its lock file goes with it" test ! -e "$work/interrupted/.ehsctl-lock"
 "$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/interrupted"
 check "--resume after SIGINT: runs.csv byte-identical" cmp -s "$work/whole/runs.csv" "$work/interrupted/runs.csv"
+# One batch at a time in a directory: while a resume runs, a second resume and a fresh start
+# into it are refused, naming the first, and it ends as an uninterrupted batch does.
+rc=$(kill_partway KILL "$work/twice")
+check "SIGKILL part-way: the lock file stays, held by nobody" test -e "$work/twice/.ehsctl-lock"
+"$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/twice" & first=$!
+for _ in $(seq 400); do grep -q "^$first " "$work/twice/.ehsctl-lock" 2>/dev/null && break; sleep 0.01; done
+for opt in --resume --out; do
+  "$ehsctl" montecarlo "${long[@]}" 9 $opt "$work/twice" 2>"$work/err"; rc=$?
+  check "$opt while a resume runs: exit 2 (got $rc)" test "$rc" -eq 2
+  check "$opt while a resume runs: names it" grep -q "another ehsctl (pid $first) is writing $work/twice" "$work/err"
+done
+wait $first; rc=$?
+check "the first resume: exit 0 (got $rc)" test "$rc" -eq 0
+check "the first resume: runs.csv byte-identical" cmp -s "$work/whole/runs.csv" "$work/twice/runs.csv"
+check "the first resume: no lock file left" test ! -e "$work/twice/.ehsctl-lock"
 "$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/nothing_here" 2>"$work/err"; rc=$?
 check "--resume without a checkpoint: exit 2 (got $rc)" bash -c "test $rc -eq 2 && grep -q 'no checkpoint' '$work/err'"
 "$ehsctl" montecarlo "${long[@]}" 9 --out "$work/a" --resume "$work/b" 2>"$work/err"; rc=$?

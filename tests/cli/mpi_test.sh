@@ -72,4 +72,13 @@ check "the batch was killed part-way" test -s "$work/resumed/.ehsctl-partial/che
 "${mpirun[@]}" -np 2 "$ehsctl" montecarlo "${long[@]}" --threads 1 --resume "$work/resumed"; rc=$?
 check "resumed across 2 ranks: exit 0 (got $rc)" test "$rc" -eq 0
 check "resumed across 2 ranks: runs.csv byte-identical" cmp -s "$work/whole/runs.csv" "$work/resumed/runs.csv"
+# Rank 0 takes the directory's lock as one process does: a directory another batch is writing
+# is refused with exit 2, said once, and left as it was.
+hold_lock "$work/busy"
+before=$(tree_state "$work/busy")
+"${mpirun[@]}" -np 2 "$ehsctl" montecarlo "${batch[@]}" --out "$work/busy" 2>"$work/err"; rc=$?
+check "a locked directory across 2 ranks: exit 2 (got $rc)" test "$rc" -eq 2
+check "a locked directory across 2 ranks: named once" test "$(grep -c "another ehsctl (pid $$) is writing $work/busy" "$work/err")" -eq 1
+check "a locked directory across 2 ranks: left as it was" test "$(tree_state "$work/busy")" = "$before"
+release_lock
 finish cli.mpi

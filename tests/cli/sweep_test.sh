@@ -98,4 +98,19 @@ check "--out a file: exit 2 (got $rc)" test "$rc" -eq 2
 check "--out a file: says so" grep -q -- "--out $work/file: it is a file, not a directory" "$work/err"
 check "--out a file: leaves it as it was" test "$(cat "$work/file")" = mine
 
+# A directory another batch is writing (it holds the lock) is refused, fresh or resumed,
+# naming that batch, and left as it was.
+hold_lock "$work/busy"
+before=$(tree_state "$work/busy")
+for opt in --out --resume; do
+  "$ehsctl" sweep "${fast[@]}" --vary plant.mass_kg=3 $opt "$work/busy" -q 2>"$work/err"; rc=$?
+  check "$opt while another batch writes it: exit 2 (got $rc)" test "$rc" -eq 2
+  check "$opt while another batch writes it: names it" grep -q "another ehsctl (pid $$) is writing $work/busy" "$work/err"
+  check "$opt while another batch writes it: leaves it as it was" test "$(tree_state "$work/busy")" = "$before"
+done
+release_lock
+"$ehsctl" sweep "${fast[@]}" --vary plant.mass_kg=3 --out "$work/busy" -q; rc=$?
+check "once it is released: exit 0 (got $rc), and no lock file is left" \
+  bash -c "test $rc -eq 0 && test -s '$work/busy/sweep.csv' && test ! -e '$work/busy/.ehsctl-lock'"
+
 finish sweep

@@ -2,6 +2,8 @@
 // a batch refused leaves its output directory as it was.
 #include "ehs/io/checkpoint.hpp"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -108,6 +110,55 @@ TEST(RowCheckpoint, AResumeWithoutACheckpointIsRefused) {
   const std::string what = refusal<CheckpointMismatch>(tmp.path() / "out", true);
   EXPECT_NE(what.find("no checkpoint"), std::string::npos) << what;
   EXPECT_TRUE(fs::is_empty(tmp.path() / "out"));
+}
+
+TEST(DirectoryLock, ASecondBatchInADirectoryBeingWrittenIsRefusedNamingTheFirst) {
+  testing::TempDir tmp;
+  const fs::path dir = tmp.path() / "out";
+  killed_batch(dir, 2);
+  {
+    RowCheckpoint first(dir, "rows.csv", kIdentity, kHeader, true);
+    const auto before = state(tmp.path());
+    const std::string who = "another ehsctl (pid " + std::to_string(::getpid()) + ") is writing " + dir.string();
+    for (const bool resume : {true, false}) {
+      const std::string what = refusal<DirectoryLocked>(dir, resume);
+      EXPECT_NE(what.find(who), std::string::npos) << what;
+      EXPECT_EQ(state(tmp.path()), before);  // the rows and the lock are the first batch's
+    }
+    first.append("2,4\n");
+    first.checkpoint(true);
+  }
+  EXPECT_FALSE(fs::exists(dir / kLockFileName));  // gone with the batch
+  RowCheckpoint again(dir, "rows.csv", kIdentity, kHeader, true);
+  EXPECT_EQ(again.resumed_rows(), 3U);
+}
+
+TEST(DirectoryLock, ALockFileLeftByAKilledBatchIsTakenAndARefusalLeavesIt) {
+  testing::TempDir tmp;
+  const fs::path dir = tmp.path() / "out";
+  killed_batch(dir, 2);
+  put(dir / kLockFileName, "999999999 elsewhere\n");  // its holder was killed: nobody holds it
+  const auto before = state(tmp.path());
+  refusal<CheckpointMismatch>(dir, true, {{"command", "test"}, {"seed", "6"}});
+  EXPECT_EQ(state(tmp.path()), before);
+  {
+    RowCheckpoint c(dir, "rows.csv", kIdentity, kHeader, true);
+    EXPECT_EQ(get(dir / kLockFileName).substr(0, std::to_string(::getpid()).size() + 1),
+              std::to_string(::getpid()) + " ");
+  }
+  EXPECT_FALSE(fs::exists(dir / kLockFileName));
+}
+
+TEST(DirectoryLock, ALockFileThatIsASymbolicLinkIsRefused) {
+  testing::TempDir tmp;
+  const fs::path dir = tmp.path() / "out";
+  fs::create_directory(dir);
+  put(tmp.path() / "elsewhere", "mine");
+  fs::create_symlink(tmp.path() / "elsewhere", dir / kLockFileName);
+  const std::string what = refusal<OutputDirUnusable>(dir, false);
+  EXPECT_NE(what.find("it is a symbolic link"), std::string::npos) << what;
+  EXPECT_EQ(get(tmp.path() / "elsewhere"), "mine");
+  EXPECT_TRUE(fs::is_symlink(dir / kLockFileName));
 }
 
 }  // namespace

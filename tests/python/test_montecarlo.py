@@ -47,6 +47,23 @@ def test_an_out_dir_that_cannot_be_a_directory_is_an_os_error(tmp_path, ehsctl):
     assert [p.name for p in tmp_path.iterdir()] == ["a_file"] and (tmp_path / "a_file").read_text() == "mine"
 
 
+def test_a_directory_another_batch_is_writing_is_refused(tmp_path, ehsctl):
+    # Another batch holds the directory's lock (ehsctl's own flock, taken here) and says who.
+    import fcntl
+    import os
+    out = tmp_path / "busy"
+    out.mkdir()
+    with open(out / ".ehsctl-lock", "a+") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        lock.write(f"{os.getpid()} {os.uname().nodename}\n")
+        lock.flush()
+        with pytest.raises(BlockingIOError, match=rf"another ehsctl \(pid {os.getpid()}\) is writing {out}"):
+            ehsctl.montecarlo(overrides=SHORT, runs=2, out_dir=str(out), figures=False)
+        assert [p.name for p in out.iterdir()] == [".ehsctl-lock"]
+    r = ehsctl.montecarlo(overrides=SHORT, runs=2, out_dir=str(out), figures=False)
+    assert r["runs"] == 2 and not (out / ".ehsctl-lock").exists()
+
+
 def test_the_per_run_table_is_runs_csv(tmp_path, ehsctl):
     r = ehsctl.montecarlo(overrides=SHORT, runs=5, threads=2, seed=4, out_dir=str(tmp_path), figures=False)
     rows = list(csv.DictReader(open(tmp_path / "runs.csv")))
