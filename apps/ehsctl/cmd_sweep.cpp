@@ -146,7 +146,8 @@ int sweep(const SweepOptions& o) {
                                                {"scenario", ehs::io::text_hash(ehs::io::to_toml(scenarios.front()))},
                                                {"vary", vary},
                                                {"cases", o.cases}};
-      checkpoint = std::make_unique<ehs::io::RowCheckpoint>(out_dir, "sweep.csv", identity, header, !o.resume.empty());
+      checkpoint = std::make_unique<ehs::io::RowCheckpoint>(out_dir, "sweep.csv", identity, header, scenarios.size(),
+                                                          !o.resume.empty());
       first = checkpoint->resumed_rows();
     }
   } catch (const std::invalid_argument& e) {

@@ -8,14 +8,19 @@
 ///
 /// checkpoint.json is replaced atomically, and only after the rows it counts are flushed to
 /// the file, so whatever kills the process (SIGKILL, a node failure, a full disk) leaves a
-/// checkpoint that the rows file holds at least. A resumed batch cuts the rows file back to
-/// the checkpoint's length and goes on from there; the partial directory is removed once the
+/// checkpoint that the rows file holds at least. It also holds a running 64-bit FNV-1a hash
+/// of those bytes (header included), and a resume reads them back and checks the hash, the
+/// header, the count of rows and the checkpoint's version and fields first: a checkpoint
+/// that does not match is refused, saying which file and field, never resumed from rows
+/// that were edited, cut short or replaced. A resumed batch cuts the rows file back to the
+/// checkpoint's length and goes on from there; the partial directory is removed once the
 /// batch's outputs are committed.
 ///
 /// A batch refused (a resume of a directory that holds no checkpoint, an output path that is
 /// a file, ...) leaves the output directory as it was: it creates no directory and changes
 /// no file, and one it created on the way is removed again.
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -101,6 +106,14 @@ class DirectoryLock {
 /// removes their lock files, so that an interrupted batch leaves only its checkpoint.
 void abandon_batches();
 
+/// A 64-bit FNV-1a hash, fed in pieces.
+struct Fnv1a {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void update(std::string_view bytes) noexcept;
+  /// As 16 hex digits.
+  [[nodiscard]] std::string hex() const;
+};
+
 /// A 64-bit FNV-1a hash of `text`, as 16 hex digits: a scenario's identity from its TOML.
 [[nodiscard]] std::string text_hash(std::string_view text);
 
@@ -108,13 +121,14 @@ class RowCheckpoint {
  public:
   /// Takes `out_dir`'s DirectoryLock, held until the checkpoint is destroyed, and starts the
   /// batch's rows file with `header` (replacing any earlier partial batch), creating `out_dir`
-  /// if needed, or, with `resume`, reopens the partial batch after checking its identity:
-  /// throws DirectoryLocked when another batch is writing `out_dir`, CheckpointMismatch when
-  /// there is no checkpoint (`out_dir` is not created) or it differs, OutputDirUnusable when
-  /// `out_dir` is not a directory or cannot be created or written, std::runtime_error when its
-  /// files cannot be written.
+  /// if needed, or, with `resume`, reopens the partial batch of at most `total_rows` rows
+  /// after checking its identity and its rows: throws DirectoryLocked when another batch is
+  /// writing `out_dir`, CheckpointMismatch when there is no checkpoint (`out_dir` is not
+  /// created), it differs or its files do not read as ehsctl wrote them, OutputDirUnusable
+  /// when `out_dir` is not a directory or cannot be created or written, std::runtime_error
+  /// when its files cannot be written.
   RowCheckpoint(const std::filesystem::path& out_dir, std::string rows_name, BatchIdentity identity,
-                std::string_view header, bool resume);
+                std::string_view header, std::size_t total_rows, bool resume);
   RowCheckpoint(const RowCheckpoint&) = delete;
   RowCheckpoint& operator=(const RowCheckpoint&) = delete;
   ~RowCheckpoint();
@@ -139,7 +153,8 @@ class RowCheckpoint {
  private:
   void write_checkpoint();
   void start(std::string_view header);
-  void reopen(const std::filesystem::path& out_dir);
+  void reopen(const std::filesystem::path& out_dir, const std::string& rows_name, std::string_view header,
+              std::size_t total_rows);
 
   std::unique_ptr<DirectoryLock> lock_;
   std::filesystem::path dir_;
@@ -148,6 +163,7 @@ class RowCheckpoint {
   std::FILE* rows_ = nullptr;
   std::size_t rows_written_ = 0;   // complete rows in the file
   std::size_t bytes_written_ = 0;  // bytes of the file, header included
+  Fnv1a hash_;                     // of those bytes
   std::size_t resumed_rows_ = 0;
   std::size_t replaced_rows_ = 0;
   double last_checkpoint_s_ = -1e300;

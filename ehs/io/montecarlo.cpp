@@ -179,7 +179,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
                                   {"scenario_name", scenario.name},
                                   {"seed", std::to_string(o.seed)},
                                   {"runs", std::to_string(o.runs)}};
-  RowCheckpoint csv(o.out_dir, "runs.csv", identity, header(), o.resume);
+  RowCheckpoint csv(o.out_dir, "runs.csv", identity, header(), o.runs, o.resume);
   OutputDir output(o.out_dir);
   const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
   const std::size_t first = csv.resumed_rows();

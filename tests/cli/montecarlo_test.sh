@@ -118,6 +118,36 @@ wait $first; rc=$?
 check "the first resume: exit 0 (got $rc)" test "$rc" -eq 0
 check "the first resume: runs.csv byte-identical" cmp -s "$work/whole/runs.csv" "$work/twice/runs.csv"
 check "the first resume: no lock file left" test ! -e "$work/twice/.ehsctl-lock"
+# A checkpoint changed after ehsctl wrote it is refused with exit 2, naming the file and the
+# field, and the directory is left as it was (its finished rows with it); the untouched copy
+# then resumes to the uninterrupted batch's runs.csv. (One kill, a copy per change.)
+rc=$(kill_partway KILL "$work/tampered")
+partial=.ehsctl-partial
+tamper() {  # tamper WHAT NEEDLE COMMAND...: COMMAND runs in a fresh copy's partial directory
+  local what=$1 needle=$2; shift 2
+  rm -rf "$work/t" && cp -a "$work/tampered" "$work/t" && (cd "$work/t/$partial" && "$@")
+  local before; before=$(tree_state "$work/t")
+  "$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/t" 2>"$work/err"; rc=$?
+  check "$what: exit 2 (got $rc)" test "$rc" -eq 2
+  check "$what: says '$needle'" grep -qF -- "$needle" "$work/err"
+  check "$what: leaves the directory as it was" test "$(tree_state "$work/t")" = "$before"
+}
+tamper "a finished row edited in place" "runs.csv: its first" \
+  sed -i '3s/,ok,/,ko,/' runs.csv
+check "a finished row edited in place: says the rows were changed" grep -q "the rows were changed after ehsctl wrote them" "$work/err"
+tamper '"version": 3' '"version" is 3; expected 2' sed -i 's/"version": 2/"version": 3/' checkpoint.json
+tamper "checkpoint.json a directory" "checkpoint.json is a directory, not the checkpoint ehsctl wrote" \
+  bash -c 'rm checkpoint.json && mkdir checkpoint.json'
+tamper "truncated checkpoint.json" "checkpoint.json is not a checkpoint ehsctl wrote: it does not read as JSON" \
+  truncate -s 40 checkpoint.json
+tamper "runs.csv shorter than it claims" "fewer than the" truncate -s 2000 runs.csv
+tamper "runs.csv a symbolic link" "runs.csv is a symbolic link, not the rows file ehsctl wrote" \
+  bash -c 'mv runs.csv ../../elsewhere.csv && ln -s ../../elsewhere.csv runs.csv'
+tamper "runs.csv a directory" "runs.csv is a directory, not the rows file ehsctl wrote" \
+  bash -c 'rm runs.csv && mkdir runs.csv'
+"$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/tampered"; rc=$?
+check "the untouched checkpoint resumes: exit 0 (got $rc)" test "$rc" -eq 0
+check "the untouched checkpoint resumes: runs.csv byte-identical" cmp -s "$work/whole/runs.csv" "$work/tampered/runs.csv"
 "$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/nothing_here" 2>"$work/err"; rc=$?
 check "--resume without a checkpoint: exit 2 (got $rc)" bash -c "test $rc -eq 2 && grep -q 'no checkpoint' '$work/err'"
 "$ehsctl" montecarlo "${long[@]}" 9 --out "$work/a" --resume "$work/b" 2>"$work/err"; rc=$?
@@ -141,6 +171,7 @@ check "--out below a file: exit 2 naming it (got $rc)" \
 before=$(tree_state "$work/whole")
 "$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/whole" 2>"$work/err"; rc=$?
 check "--resume of a finished batch: exit 2 (got $rc)" test "$rc" -eq 2
+check "--resume of a finished batch: says so" grep -q "the batch in it has finished ($work/whole/runs.csv is its output)" "$work/err"
 check "--resume of a finished batch: leaves its outputs as they were" test "$(tree_state "$work/whole")" = "$before"
 # A batch that cannot write its first checkpoint (no file may grow, as on a full disk): exit 1,
 # and the directories it created are removed. (The message goes through a pipe: the limit

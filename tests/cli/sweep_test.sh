@@ -98,6 +98,29 @@ check "--out a file: exit 2 (got $rc)" test "$rc" -eq 2
 check "--out a file: says so" grep -q -- "--out $work/file: it is a file, not a directory" "$work/err"
 check "--out a file: leaves it as it was" test "$(cat "$work/file")" = mine
 
+# A sweep killed part-way continues with --resume into the uninterrupted sweep's files, and a
+# checkpoint changed after ehsctl wrote it is refused, the directory left as it was. 600
+# points of 10 s, about 2 s on 2 threads: well past the checkpoints' 0.5 s.
+long=(--set simulation.duration_s=10 --set 'metrics.windows_s=[[5,6]]' --vary 'plant.mass_kg=linspace(2,8,600)'
+      --no-figures -q)
+"$ehsctl" sweep "${long[@]}" --out "$work/whole" >/dev/null
+rc=$("$ehsctl" sweep "${long[@]}" --out "$work/killed" >/dev/null & kill_at_checkpoint $! "$work/killed" 20 KILL)
+check "SIGKILL part-way: killed (got $rc), its checkpoint there and no sweep.csv" \
+  bash -c "test $rc -eq 137 && test -s '$work/killed/.ehsctl-partial/checkpoint.json' && test ! -e '$work/killed/sweep.csv'"
+cp -a "$work/killed" "$work/edited"
+sed -i '3s/,ok,/,ko,/' "$work/edited/.ehsctl-partial/sweep.csv"
+before=$(tree_state "$work/edited")
+"$ehsctl" sweep "${long[@]}" --resume "$work/edited" 2>"$work/err"; rc=$?
+check "a finished row edited in place: exit 2 (got $rc)" test "$rc" -eq 2
+check "a finished row edited in place: says so" grep -q "sweep.csv: its first .* the rows were changed after ehsctl wrote them" "$work/err"
+check "a finished row edited in place: leaves the directory as it was" test "$(tree_state "$work/edited")" = "$before"
+"$ehsctl" sweep "${long[@]}" --resume "$work/killed" >/dev/null; rc=$?
+check "--resume after SIGKILL: exit 0 (got $rc)" test "$rc" -eq 0
+check "--resume after SIGKILL: sweep.csv, sweep.md and summary.json byte-identical" \
+  bash -c "for f in sweep.csv sweep.md summary.json; do cmp -s '$work/whole/'\$f '$work/killed/'\$f || exit 1; done"
+check "--resume after SIGKILL: the checkpoint and the lock are gone" \
+  bash -c "test ! -e '$work/killed/.ehsctl-partial' && test ! -e '$work/killed/.ehsctl-lock'"
+
 # A directory another batch is writing (it holds the lock) is refused, fresh or resumed,
 # naming that batch, and left as it was.
 hold_lock "$work/busy"
