@@ -82,6 +82,9 @@ DirectoryLock::DirectoryLock(const fs::path& dir) : path_(dir / kLockFileName) {
     if (fd < 0 && errno == EEXIST) {
       created_ = false;
       fd = ::open(path_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
+      // One left by another user's killed batch locks as well read-only (only its text,
+      // who holds it, cannot be written).
+      if (fd < 0 && errno == EACCES) fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
       if (fd < 0 && errno == ENOENT && attempt < 100) continue;
     }
     if (fd < 0) {

@@ -145,6 +145,37 @@ tamper "runs.csv a symbolic link" "runs.csv is a symbolic link, not the rows fil
   bash -c 'mv runs.csv ../../elsewhere.csv && ln -s ../../elsewhere.csv runs.csv'
 tamper "runs.csv a directory" "runs.csv is a directory, not the rows file ehsctl wrote" \
   bash -c 'rm runs.csv && mkdir runs.csv'
+# Permissions, as a user other than root (root may write anywhere): a directory that user
+# cannot write is refused with exit 2 and left as it was, fresh or resumed; once it can, the
+# resume goes on.
+as_nobody=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+chmod a+rx "$work"
+if "${as_nobody[@]}" "$ehsctl" --version >/dev/null 2>&1; then
+  cp -a "$work/tampered" "$work/ro"
+  perm() {  # perm WHAT NEEDLE ARGS...: the batch with ARGS, as nobody, on root's $work/ro
+    local what=$1 needle=$2; shift 2
+    local before; before=$(tree_state "$work/ro")
+    "${as_nobody[@]}" "$ehsctl" montecarlo "${long[@]}" 9 "$@" 2>"$work/err"; rc=$?
+    check "$what: exit 2 (got $rc)" test "$rc" -eq 2
+    check "$what: says '$needle'" grep -qF -- "$needle" "$work/err"
+    check "$what: leaves the directory as it was" test "$(tree_state "$work/ro")" = "$before"
+  }
+  perm "--out a directory nobody may write" "--out $work/ro: cannot write in it: Permission denied" --out "$work/ro"
+  perm "--out below it" "--out $work/ro/sub: cannot create $work/ro/sub: Permission denied" --out "$work/ro/sub"
+  perm "--resume of it" "--resume $work/ro: cannot write in it: Permission denied" --resume "$work/ro"
+  chown 65534 "$work/ro"
+  perm "--resume, the partial directory not writable" "cannot write in $work/ro/$partial: Permission denied" \
+    --resume "$work/ro"
+  chown 65534 "$work/ro/$partial"
+  perm "--resume, runs.csv not writable" "cannot open $work/ro/$partial/runs.csv to go on writing it: Permission denied" \
+    --resume "$work/ro"
+  chown -R 65534 "$work/ro"
+  "${as_nobody[@]}" "$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/ro"; rc=$?
+  check "--resume once nobody may write it: exit 0 (got $rc), runs.csv byte-identical" \
+    bash -c "test $rc -eq 0 && cmp -s '$work/whole/runs.csv' '$work/ro/runs.csv'"
+else
+  echo "skip - permissions: setpriv cannot run $ehsctl as another user here"
+fi
 "$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/tampered"; rc=$?
 check "the untouched checkpoint resumes: exit 0 (got $rc)" test "$rc" -eq 0
 check "the untouched checkpoint resumes: runs.csv byte-identical" cmp -s "$work/whole/runs.csv" "$work/tampered/runs.csv"
