@@ -46,10 +46,6 @@ int montecarlo(const MonteCarloCliOptions& o) {
                                   "--set 'uncertainty.mass_kg=\"uniform 20%\"' (docs/scenarios.md)");
     return kBadInput;
   }
-  if (o.out_dir.empty()) {
-    print_bad_input("montecarlo", "--out must name a directory, got an empty string");
-    return kBadInput;
-  }
   if (!o.resume.empty() && o.out_given && o.out_dir != o.resume) {
     print_bad_input("montecarlo", fmt::format("--out {} and --resume {}: a resumed batch writes where it started; "
                                               "give --resume DIR alone",
@@ -162,11 +158,14 @@ Command add_montecarlo_command(CLI::App& app) {
                   "and its sensor noise from another, unless sensor.seed is set")
       ->capture_default_str()
       ->type_name("UINT");
-  auto* out = cmd->add_option("--out", opts->out_dir, "Output directory")->capture_default_str();
+  auto* out = cmd->add_option("--out", opts->out_dir, "Output directory")
+                   ->capture_default_str()
+                   ->check(non_empty_directory());
   cmd->add_option("--resume", opts->resume,
                   "Continue the batch that was killed part-way in DIR (its checkpoint), with the same\n"
                   "scenario, overrides, seed and --runs; the outputs equal an uninterrupted batch's")
-      ->type_name("DIR");
+      ->type_name("DIR")
+      ->check(non_empty_directory());
   cmd->parse_complete_callback([opts, out] { opts->out_given = out->count() > 0; });
   cmd->add_flag("--no-nn", opts->no_nn, "The controller without the NN term");
   cmd->add_flag("--no-figures", opts->no_figures, "No histograms (no gnuplot)");

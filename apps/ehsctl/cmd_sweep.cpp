@@ -259,10 +259,13 @@ Command add_sweep_command(CLI::App& app) {
   cmd->add_option("--cases", opts->cases, "scenario (one case per point) or paper (with and without the NN term)")
       ->capture_default_str();
   cmd->add_option("--out", opts->out_dir,
-                  "Also write DIR/sweep.csv (one row per case), sweep.md, summary.json and the figures");
+                  "Also write DIR/sweep.csv (one row per case), sweep.md, summary.json and the figures")
+      ->type_name("DIR")
+      ->check(non_empty_directory());
   cmd->add_option("--resume", opts->resume,
                   "Continue the sweep killed part-way in DIR (same scenario, overrides, --vary and --cases)")
-      ->type_name("DIR");
+      ->type_name("DIR")
+      ->check(non_empty_directory());
   cmd->add_option("--threads", opts->threads, "Threads (0: one per core)")->capture_default_str();
   cmd->add_flag("--no-figures", opts->no_figures, "Write no figures");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success (no progress bar)");

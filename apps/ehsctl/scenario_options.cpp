@@ -52,6 +52,14 @@ void print_bad_input(const std::string& command, const std::string& text) {
   fmt::print(stderr, "ehsctl {}: invalid input: {}\n", command, text);
 }
 
+CLI::Validator non_empty_directory() {
+  return CLI::Validator(
+      [](const std::string& dir) {
+        return dir.empty() ? std::string("must name a directory, got an empty string") : std::string();
+      },
+      "", "non-empty directory");
+}
+
 std::optional<ehs::Scenario> resolve_scenario(const ScenarioOptions& opts, const std::string& command,
                                               const std::vector<ehs::io::Override>& shorthand) {
   std::vector<ehs::io::Override> sets = shorthand;

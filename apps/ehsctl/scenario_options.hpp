@@ -49,6 +49,10 @@ void print_bad_input(const std::string& command, const std::string& text);
 /// an empty directory behind.
 [[nodiscard]] bool check_output_dir(const std::string& command, const std::string& out_dir, bool figures);
 
+/// For --out and --resume of the batch commands: an empty DIR is refused (exit 2), never taken
+/// for the option's absence, which would start a fresh batch elsewhere or write nothing.
+CLI::Validator non_empty_directory();
+
 /// Writes a command's files into `out_dir` as one set (ehs::io::OutputDir: staged, then moved
 /// in): write(stage) fills the stage. false, after printing "ehsctl COMMAND: why", when the
 /// directory cannot be made (the caller exits with kBadInput).

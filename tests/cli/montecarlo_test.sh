@@ -185,6 +185,14 @@ check "--resume without a checkpoint: exit 2 (got $rc)" bash -c "test $rc -eq 2 
 check "--out and --resume apart: exit 2 (got $rc)" test "$rc" -eq 2
 
 # A refused batch leaves nothing behind: no directory created, no file changed.
+# An empty --resume was taken for none: a fresh batch into results/montecarlo.
+mkdir "$work/cwd"; ehsctl_abs=$(realpath "$(command -v "$ehsctl")")
+for opt in --resume --out; do
+  (cd "$work/cwd" && "$ehsctl_abs" montecarlo "${long[@]}" 9 $opt '' 2>"$work/err"); rc=$?
+  check "$opt '': exit 2 (got $rc)" test "$rc" -eq 2
+  check "$opt '': says so" grep -q -- "$opt: must name a directory, got an empty string" "$work/err"
+  check "$opt '': writes nothing" test -z "$(ls -A "$work/cwd")"
+done
 "$ehsctl" montecarlo "${long[@]}" 9 --resume "$work/nx/deep/x" 2>"$work/err"; rc=$?
 check "--resume of a missing directory: exit 2 (got $rc)" test "$rc" -eq 2
 check "--resume of a missing directory: says so" grep -q "resume $work/nx/deep/x: no such directory" "$work/err"

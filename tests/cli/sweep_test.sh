@@ -92,6 +92,13 @@ check "and writes nothing" test ! -e "$work/refused"
 check "--resume of a missing directory: exit 2 (got $rc)" test "$rc" -eq 2
 check "--resume of a missing directory: says so" grep -q "resume $work/nx/deep: no such directory" "$work/err"
 check "--resume of a missing directory: creates nothing" test ! -e "$work/nx"
+mkdir "$work/cwd"; ehsctl_abs=$(realpath "$(command -v "$ehsctl")")
+for opt in --resume --out; do  # an empty DIR was taken for none: a sweep that writes nothing
+  (cd "$work/cwd" && "$ehsctl_abs" sweep "${fast[@]}" --vary plant.mass_kg=3 $opt '' -q 2>"$work/err"); rc=$?
+  check "$opt '': exit 2 (got $rc)" test "$rc" -eq 2
+  check "$opt '': says so" grep -q -- "$opt: must name a directory, got an empty string" "$work/err"
+  check "$opt '': writes nothing" test -z "$(ls -A "$work/cwd")"
+done
 echo mine >"$work/file"
 "$ehsctl" sweep "${fast[@]}" --vary plant.mass_kg=3 --out "$work/file" -q 2>"$work/err"; rc=$?
 check "--out a file: exit 2 (got $rc)" test "$rc" -eq 2
