@@ -1362,9 +1362,17 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
     raise(PyExc_OSError, e.what());
   }
 
+  if (r.replaced_runs > 0) {
+    // The command line's note: the finished runs of an unfinished batch are gone, never silently.
+    const std::string note = "ehsctl.montecarlo: " + out_dir + " held an unfinished batch (" +
+                             std::to_string(r.replaced_runs) + " runs done), replaced by this one; `ehsctl montecarlo "
+                             "--resume " + out_dir + "` would have continued it";
+    if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) != 0) throw py::error_already_set();
+  }
   py::dict out;
   out["runs"] = r.runs;
   out["failed_runs"] = r.failed;
+  out["replaced_runs"] = r.replaced_runs;
   out["wall_time_s"] = r.wall_time_s;
   py::dict stats;
   for (const auto& st : r.stats) {
@@ -1734,7 +1742,8 @@ PYBIND11_MODULE(ehsctl, m) {
         "(pandas.DataFrame(r['table']) is the file). The same seed gives the same runs.csv whatever\n"
         "the threads. Ctrl-C stops it within a run or so (KeyboardInterrupt), its finished runs kept\n"
         "for `ehsctl montecarlo --resume`. progress: a callable progress(done, total), called every 0.1 s\n"
-        "while it runs and at the end, or True for a tqdm bar.");
+        "while it runs and at the end, or True for a tqdm bar. BlockingIOError when another batch is\n"
+        "writing out_dir; replacing an unfinished batch there warns (UserWarning, replaced_runs).");
   m.def("compare", &compare, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("controllers") = py::none(),
         "compare(scenario=None, overrides=None, controllers=None)\n--\n\n"

@@ -64,6 +64,17 @@ def test_a_directory_another_batch_is_writing_is_refused(tmp_path, ehsctl):
     assert r["runs"] == 2 and not (out / ".ehsctl-lock").exists()
 
 
+def test_replacing_an_unfinished_batch_is_said(tmp_path, ehsctl):
+    # An unfinished batch's checkpoint (a killed batch leaves one): a fresh start replaces its
+    # finished runs, with a warning as the command line's note, never silently.
+    partial = tmp_path / ".ehsctl-partial"
+    partial.mkdir()
+    (partial / "checkpoint.json").write_text('{"version": 2, "rows": 5}')
+    with pytest.warns(UserWarning, match=r"held an unfinished batch \(5 runs done\), replaced by this one"):
+        r = ehsctl.montecarlo(overrides=SHORT, runs=2, out_dir=str(tmp_path), figures=False)
+    assert r["replaced_runs"] == 5 and not partial.exists()
+
+
 def test_the_per_run_table_is_runs_csv(tmp_path, ehsctl):
     r = ehsctl.montecarlo(overrides=SHORT, runs=5, threads=2, seed=4, out_dir=str(tmp_path), figures=False)
     rows = list(csv.DictReader(open(tmp_path / "runs.csv")))
