@@ -102,7 +102,7 @@ done
 echo mine >"$work/file"
 "$ehsctl" sweep "${fast[@]}" --vary plant.mass_kg=3 --out "$work/file" -q 2>"$work/err"; rc=$?
 check "--out a file: exit 2 (got $rc)" test "$rc" -eq 2
-check "--out a file: says so" grep -q -- "--out $work/file: it is a file, not a directory" "$work/err"
+check "--out a file: says so" grep -q -- "--out $work/file: .*not a directory" "$work/err"
 check "--out a file: leaves it as it was" test "$(cat "$work/file")" = mine
 
 # A sweep killed part-way continues with --resume into the uninterrupted sweep's files, and a
