@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Fuzzes the scenario parser, one --set override and the CSV reference reader with libFuzzer
-# (clang, ASan + UBSan).
-#   bash scripts/fuzz.sh [SECONDS] [TARGET ...]     (default 600 s each; all three targets)
-# TARGET: scenario, set, csv_reference. Each builds build/fuzz/fuzz_TARGET from ehs/core and the
+# Fuzzes the scenario parser, one --set override, the CSV reference reader and identify's
+# measured-log reader with libFuzzer (clang, ASan + UBSan).
+#   bash scripts/fuzz.sh [SECONDS] [TARGET ...]     (default 600 s each; every target)
+# TARGET: scenario, set, csv_reference, measured_log. Each builds build/fuzz/fuzz_TARGET from ehs/core and the
 # scenario reader, seeds a working corpus (build/fuzz/corpus_TARGET) from fuzz/corpus_TARGET and
 # the shipped files, and runs on one core. Crashes land in build/fuzz/artifacts/.
 set -euo pipefail
@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-600}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(scenario set csv_reference)
+[ ${#targets[@]} -eq 0 ] && targets=(scenario set csv_reference measured_log)
 bash scripts/install-deps.sh
 missing=""
 for p in clang libclang-rt-14-dev; do
@@ -30,16 +30,19 @@ sources=($(find ehs/core -name '*.cpp' | sort) ehs/io/scenario_file.cpp ehs/io/s
 flags=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
        -DTOML_HEADER_ONLY=1 -include fuzz/toml_assert.hpp -DEHS_VERSION='"fuzz"' -I.)
 for t in "${targets[@]}"; do
-  [ -f "fuzz/fuzz_$t.cpp" ] || { echo "fuzz.sh: no target '$t' (scenario, set, csv_reference)" >&2; exit 2; }
-  clang++ "${flags[@]}" "fuzz/fuzz_$t.cpp" "${sources[@]}" -lfmt -o "$out/fuzz_$t"
+  [ -f "fuzz/fuzz_$t.cpp" ] || { echo "fuzz.sh: no target '$t' (scenario, set, csv_reference, measured_log)" >&2; exit 2; }
+  extra=()
+  [ "$t" = measured_log ] && extra=(ehs/fit/measured_log.cpp)
+  clang++ "${flags[@]}" "fuzz/fuzz_$t.cpp" "${sources[@]}" "${extra[@]}" -lfmt -o "$out/fuzz_$t"
   corpus="$out/corpus_$t"
   mkdir -p "$corpus"
   case $t in
     scenario) cp -n fuzz/corpus/* scenarios/*.toml tests/data/bad_scenarios/* "$corpus/" 2>/dev/null || true ;;
     set) cp -n fuzz/corpus_set/* "$corpus/" 2>/dev/null || true ;;
     csv_reference) cp -n fuzz/corpus_csv_reference/* tests/data/reference/* "$corpus/" 2>/dev/null || true ;;
+    measured_log) cp -n fuzz/corpus_measured_log/* "$corpus/" 2>/dev/null || true ;;
   esac
-  dict=(); [ "$t" != csv_reference ] && dict=(-dict=fuzz/toml.dict)
+  dict=(); [ "$t" = scenario ] || [ "$t" = set ] && dict=(-dict=fuzz/toml.dict)
   "$out/fuzz_$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 "${dict[@]}" \
     -artifact_prefix="$out/artifacts/${t}-" -print_final_stats=1 "$corpus"
 done

@@ -4,7 +4,10 @@
 // said, and a divergence the floor caused is the integrator's failure, not the loop's.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "ehs/core/sim/run.hpp"
+#include "ehs/core/sim/step_size_control.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
 namespace ehs {
@@ -49,6 +52,12 @@ TEST(FloorSteps, ACoarseFloorIsSaidAndItsDivergenceIsTheIntegrators) {
   EXPECT_EQ(rk4.status, SimStatus::ok);
   EXPECT_EQ(rk4.floor_steps, 0u);  // fixed steps have no floor to be forced at
   EXPECT_FALSE(rk4.floor_limited());
+}
+
+// The step control's floor of log(err) is a literal (so that its constructor is constexpr
+// for clang too): it must be the double std::log gives, bit for bit, or every run would move.
+TEST(FloorSteps, TheStepControlsLogFloorIsStdLog) {
+  EXPECT_EQ(detail::PiStepControl::kLogErrFloor, std::log(1e-4));
 }
 
 }  // namespace

@@ -13,6 +13,10 @@ namespace ehs::detail {
 
 class PiStepControl {
  public:
+  /// log(1e-4), the floor of err: a literal, so that the constructor stays constexpr (std::log
+  /// is not constexpr for every compiler); a test holds it equal to std::log(1e-4).
+  static constexpr double kLogErrFloor = -9.210340371976182;
+
   /// k, the order of the error estimate's h^k, and β.
   constexpr PiStepControl(double error_order, double beta) noexcept
       : beta_(beta), alpha_(1.0 / error_order - 0.75 * beta) {}
@@ -37,7 +41,7 @@ class PiStepControl {
  private:
   double beta_;
   double alpha_;
-  double log_err_prev_ = std::log(1e-4);
+  double log_err_prev_ = kLogErrFloor;
   bool rejected_last_ = false;
 };
 
