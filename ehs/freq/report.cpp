@@ -166,10 +166,22 @@ LinearizationReport analyse(const Linearization& lin, const std::string& at, con
   const auto single = frequency_response(lin.closed_loop_yd, f_hz);
   for (std::size_t i = 0; i < f_hz.size(); ++i) {
     for (const auto* g : {&r.closed_loop_bode, &r.plant_bode}) {
+      const char* which = g == &r.plant_bode ? "plant's" : "closed loop's";
       if (!std::isfinite((*g)[i].real()) || !std::isfinite((*g)[i].imag())) {
         throw std::invalid_argument(fmt::format("the {} response at f = {:g} Hz is not finite (jω against the model's "
                                                 "rates loses every digit there); narrow --f-min/--f-max",
-                                                g == &r.plant_bode ? "plant's" : "closed loop's", f_hz[i]));
+                                                which, f_hz[i]));
+      }
+      if (std::abs((*g)[i]) == 0.0) {
+        // A magnitude of −∞ dB: the input does not reach y at all (a saturated spool's B = 0).
+        std::string why;
+        for (const auto& note : lin.notes) {
+          if (note.find("saturated") != std::string::npos) why = "; " + note;
+        }
+        throw std::invalid_argument(fmt::format("the {} response is exactly zero at f = {:g} Hz (-inf dB): u does not "
+                                                "reach y at this point{}; linearize where the spool is within its "
+                                                "limits",
+                                                which, f_hz[i], why));
       }
     }
     r.single_input_max_db_difference =

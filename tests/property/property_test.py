@@ -10,8 +10,9 @@ program and the Python module:
   exit 0: summary.json says "ok", the run reached simulation.duration_s, and timeseries.csv
           has one finite row per output time (floor(T/Δ) + 1, and T itself when T is not a
           multiple of Δ);
-  exit 3: summary.json says "diverged" or "fault", stderr says why and when, and the CSV
-          stops inside the horizon;
+  exit 3: summary.json says "diverged", "fault" or "unresolved" (an adaptive integrator
+          that could not meet its tolerance at its floor dt), stderr says why and when, and the
+          CSV stops inside the horizon;
   exit 2: stderr names the problem, and --out stays empty.
 
 Anything else (an exit 1, a crash, an "ok" with missing rows, a non-finite value) fails.
@@ -162,9 +163,9 @@ def check_cli(ehsctl, case, out_dir):
         elif float(rows[-1][0]) != T and abs(float(rows[-1][0]) - T) > 1e-12:
             problems.append(f"the last row is at t = {rows[-1][0]}, not {T}")
     else:
-        if status not in ("diverged", "fault"):
+        if status not in ("diverged", "fault", "unresolved"):
             problems.append(f"exit 3 with status {status}")
-        if "diverged" not in p.stderr and "fault" not in p.stderr:
+        if "diverged" not in p.stderr and "fault" not in p.stderr and "could not meet" not in p.stderr:
             problems.append(f"exit 3 without a reason: {p.stderr!r}")
         if not (0.0 <= t_end <= T * (1 + 1e-9)) or len(rows) > want:
             problems.append(f"exit 3 at t = {t_end} with {len(rows)} rows (horizon {T}, {want} rows)")
