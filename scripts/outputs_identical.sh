@@ -74,6 +74,8 @@ if [[ $action == check ]]; then
     rel=${f#"$dir/record/"}
     if [[ ! -f "$root/$rel" ]]; then
       echo "missing: $rel"; status=1
+    elif [[ $f == *.mat ]] && cmp -s -i 128 "$f" "$root/$rel"; then
+      :  # a MAT-file's 128-byte header holds the time it was written
     elif ! cmp -s "$f" "$root/$rel"; then
       echo "differs: $rel"; status=1
     fi
