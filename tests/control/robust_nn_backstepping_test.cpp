@@ -232,6 +232,39 @@ TEST(Update, HoldsLastValidUOnNonFiniteMeasurement) {
   EXPECT_EQ(c.fault_count(), 0u);
 }
 
+// A finite rate over an enormous period overflows ŵ: that is a fault too, with ŵ frozen, not
+// a weight of inf that every later sample carries (regression: it was taken).
+TEST(Update, HoldsWhenTheAdvancedStateOverflows) {
+  RobustNnBackstepping c(kPaper, kPlant);
+  const ReferenceSample ref{0.012, 0.002, 0, 0};
+  const double u1 = c.update({0.010, 0.001, 1e5}, ref, 1e-3);
+  const double w1 = c.w_hat();
+  // dŵ/dt ≈ −0.013 here: over 1e308 s that is −1.3e306, and over 1.7e308 s twice that.
+  EXPECT_EQ(c.update({0.010, 0.001, 1e5}, ref, std::numeric_limits<double>::max()), u1);
+  EXPECT_TRUE(c.fault());
+  EXPECT_EQ(c.w_hat(), w1);
+  EXPECT_EQ(c.fault_count(), 1u);
+}
+
+// memory() and restore() carry everything update() changes: a restored law continues as the
+// saved one did, to the last bit.
+TEST(Update, RestoredMemoryContinuesTheSameWay) {
+  RobustNnBackstepping a(kPaper, kPlant);
+  const ReferenceSample ref{0.012, 0.002, 0, 0};
+  for (int k = 0; k < 50; ++k) (void)a.update({0.010 + 1e-5 * k, 0.001, 1e5}, ref, 1e-4);
+  (void)a.update({std::nan(""), 0.0, 0.0}, ref, 1e-4);  // a held sample: fault and count too
+  const auto saved = a.memory();
+  RobustNnBackstepping b(kPaper, kPlant);
+  b.restore(saved);
+  EXPECT_EQ(b.fault(), a.fault());
+  EXPECT_EQ(b.fault_count(), a.fault_count());
+  for (int k = 0; k < 50; ++k) {
+    const Measurement m{0.011 - 1e-5 * k, 0.0, 2e5};
+    ASSERT_EQ(b.update(m, ref, 1e-4), a.update(m, ref, 1e-4)) << k;
+    ASSERT_EQ(b.w_hat(), a.w_hat()) << k;
+  }
+}
+
 TEST(Config, ValidateNamesTheField) {
   RobustNnConfig cfg;
   cfg.k_z = 0.0;

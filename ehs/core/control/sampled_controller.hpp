@@ -24,8 +24,8 @@ class SampledController {
 
   /// One control period: computes u from the measurement, then advances the law's states by
   /// explicit Euler over dt_s. A non-finite measurement, reference or dt, or a non-finite
-  /// result: the last valid u is held, the states are frozen, and fault() becomes true until
-  /// the next valid update.
+  /// result (u, the states' rates or the advanced states): the last valid u is held, the
+  /// states are frozen, and fault() becomes true until the next valid update.
   double update(const Measurement& m, const ReferenceSample& ref, double dt_s) noexcept {
     const Derived& law = derived();
     StateVector rate{};
@@ -36,15 +36,18 @@ class SampledController {
     // output is checked too, so update() never returns NaN.
     bool ok = s.measurement_ok && std::isfinite(s.u_m) && std::isfinite(dt_s) && dt_s >= 0.0;
     for (std::size_t i = 0; i < N; ++i) ok = ok && std::isfinite(rate[i]);
+    StateVector next = state_;
+    for (std::size_t i = 0; i < N; ++i) next[i] += dt_s * rate[i];
+    next = law.project(next);
+    // A finite rate over a long period can still overflow the states: they stay as they were.
+    for (std::size_t i = 0; i < N; ++i) ok = ok && std::isfinite(next[i]);
     if (!ok) {
       fault_ = true;
       ++fault_count_;
       signals_[current_].measurement_ok = false;
       return held_u_m_;
     }
-    StateVector next = state_;
-    for (std::size_t i = 0; i < N; ++i) next[i] += dt_s * rate[i];
-    state_ = law.project(next);
+    state_ = next;
     current_ = 1 - current_;
     held_u_m_ = s.u_m;
     fault_ = false;
@@ -79,6 +82,26 @@ class SampledController {
     held_u_m_ = 0.0;
     fault_ = false;
     fault_count_ = 0;
+  }
+
+  /// Everything update() changes: what a saved controller (an FMU state) holds.
+  struct Memory {
+    StateVector states{};
+    ControlSignals signals{};  ///< The last valid update's.
+    double held_u_m = 0.0;
+    bool fault = false;
+    std::size_t fault_count = 0;
+  };
+  [[nodiscard]] Memory memory() const noexcept { return {state_, signals_[current_], held_u_m_, fault_, fault_count_}; }
+  /// Back to what memory() returned; the states projected as set_states() projects them.
+  void restore(const Memory& m) noexcept {
+    state_ = derived().project(m.states);
+    signals_[0] = m.signals;
+    signals_[1] = m.signals;
+    current_ = 0;
+    held_u_m_ = m.held_u_m;
+    fault_ = m.fault;
+    fault_count_ = m.fault_count;
   }
 
   /// The law's states x_c after the last update.
