@@ -15,6 +15,7 @@ set(EHS_EMBED_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/ehs/io/scenario_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ehs/io/scenario_schema.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ehs/c/ehs_api.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ehs/c/handle_table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ehs/fmi/fmu_model.cpp)
 
 add_library(ehs_embed_objects OBJECT ${EHS_EMBED_SOURCES})

@@ -15,16 +15,29 @@
  * Errors. No function prints, aborts or lets a C++ exception out. A create function returns
  * NULL when the scenario is refused and, when `error` is not NULL, sets *error to an ehs_error
  * that lists every problem (one per key, as `ehsctl check` words it); free it with
- * ehs_error_free(). Other functions return an ehs_status.
+ * ehs_error_free(). Other functions return an ehs_status. Every call that refuses an argument
+ * or fails (a status other than EHS_OK, or NULL, NaN or 0 from a function that returns a
+ * value) leaves a message in ehs_last_error(): the function, the argument, its value and what
+ * is allowed.
+ *
+ * Handles. A handle is a value of the library's table of live objects, not an address: every
+ * function looks its handle up before it uses it, so NULL, a handle already freed (a second
+ * free included), a handle of another kind (a plant passed as a controller) and a value the
+ * library never returned are refused (EHS_INVALID_ARGUMENT, or NULL/NaN/0, and a message;
+ * a free function does nothing), and none of these reads freed memory. What stays undefined:
+ * a handle used in one thread while another thread frees it; a pointer argument other than a
+ * handle (measurement, u_m, x, ...) that is neither NULL nor valid memory of its type; and a
+ * handle reused after 2^36 (2^12 on 32-bit platforms) later creates of the same slot.
  *
  * Real time. ehs_controller_update(), ehs_controller_output(), ehs_plant_step() and
  * ehs_trajectory_sample() allocate nothing, take no lock and do no I/O; all allocation
- * happens in the create functions.
+ * happens in the create functions, which (with the free functions) take one process-wide lock
+ * to register and release handles.
  *
  * Threads. Handles are independent: different handles may be used from different threads at
  * once. One handle must not be used by two threads at the same time (no function locks);
  * functions that take a `const` handle may run concurrently with each other on it.
- * ehs_version() and ehs_version_number() may be called from any thread.
+ * ehs_version(), ehs_version_number() and ehs_last_error() may be called from any thread.
  */
 #ifndef EHS_C_EHS_H
 #define EHS_C_EHS_H
@@ -51,13 +64,22 @@ extern "C" {
 #define EHS_NOEXCEPT
 #endif
 
+/* The longest controller period ehs_controller_update() takes [s]: longer than any control
+ * period of a valve loop, short enough that explicit Euler over it cannot overflow the states
+ * of a law with sane gains. */
+#define EHS_CONTROLLER_MAX_DT_S 1.0
+/* The most RK4 sub-steps one ehs_plant_step() takes (h_s <= 1e7 * simulation.dt_s: 100 s at
+ * the paper's dt of 1e-5 s), so that a step's work is bounded. */
+#define EHS_PLANT_MAX_SUBSTEPS 10000000
+
 typedef enum ehs_status {
   EHS_OK = 0,
   /* ehs_controller_update/output: a non-finite measurement, reference or result. The last
    * valid u is returned, the controller's states are not advanced, and signals.fault is 1. */
   EHS_HELD = 1,
-  /* A NULL handle or pointer, a wrong length, a non-finite or negative step, an index out
-   * of range, or a non-finite state. Nothing was changed. */
+  /* A NULL, freed or wrong-kind handle, a NULL pointer, a wrong length, a non-finite,
+   * negative or too long step (EHS_CONTROLLER_MAX_DT_S, EHS_PLANT_MAX_SUBSTEPS), an index out
+   * of range, or a non-finite state. Nothing was changed; ehs_last_error() says which. */
   EHS_INVALID_ARGUMENT = 2,
   /* The plant's integration left the finite numbers (a diverged loop). Its state is kept as
    * it was before the step. */
@@ -111,6 +133,12 @@ EHS_API unsigned ehs_version_number(void) EHS_NOEXCEPT;
 
 /* ---------------------------------------------------------------- errors */
 
+/* The message of the last call in this thread that refused an argument or failed, e.g.
+ * "ehs_plant_step: h_s = 1e+09: takes 1e+14 RK4 sub-steps of simulation.dt_s = 1e-05 s; at
+ * most 10000000 (EHS_PLANT_MAX_SUBSTEPS)"; "" before any. A call that succeeds leaves it as it
+ * was. Never NULL; valid until this thread's next call into the library. */
+EHS_API const char* ehs_last_error(void) EHS_NOEXCEPT;
+
 /* The number of problems (at least 1). */
 EHS_API size_t ehs_error_count(const ehs_error* error) EHS_NOEXCEPT;
 /* Problem i: "where: key = value: what is allowed", e.g.
@@ -136,8 +164,9 @@ EHS_API const char* ehs_controller_type(const ehs_controller* controller) EHS_NO
 EHS_API double ehs_controller_sample_time(const ehs_controller* controller) EHS_NOEXCEPT;
 
 /* One control period: u from the measurement and the reference sample, then the controller's
- * states advanced over dt_s (explicit Euler, then the law's projection). Writes u to *u_m and,
- * when `signals` is not NULL, the sample's signals. EHS_HELD: see ehs_status. */
+ * states advanced over dt_s (explicit Euler, then the law's projection), 0 <= dt_s <=
+ * EHS_CONTROLLER_MAX_DT_S. Writes u to *u_m and, when `signals` is not NULL, the sample's
+ * signals. EHS_HELD: see ehs_status (advanced states that would not be finite hold u too). */
 EHS_API ehs_status ehs_controller_update(ehs_controller* controller, const ehs_measurement* measurement,
                                          const ehs_reference_sample* reference, double dt_s, double* u_m,
                                          ehs_signals* signals) EHS_NOEXCEPT;
@@ -172,8 +201,10 @@ EHS_API ehs_plant* ehs_plant_create_from_file(const char* path, ehs_error** erro
 EHS_API void ehs_plant_free(ehs_plant* plant) EHS_NOEXCEPT;
 
 /* Integrates the plant from its time t to t + h_s with the spool command u_m held (sat() is
- * inside the plant, eq. (5)): RK4 sub-steps of simulation.dt_s (h_s a multiple of it), or of
- * h_s / ceil(h_s / dt_s) otherwise. h_s > 0 and finite. */
+ * inside the plant, eq. (5); u_m not NaN): RK4 sub-steps of simulation.dt_s (h_s a multiple
+ * of it), or of h_s / ceil(h_s / dt_s) otherwise. h_s > 0 and finite, at most
+ * EHS_PLANT_MAX_SUBSTEPS sub-steps, and large enough that t + h_s > t. EHS_DIVERGED: the
+ * state and the time are kept as they were. */
 EHS_API ehs_status ehs_plant_step(ehs_plant* plant, double u_m, double h_s) EHS_NOEXCEPT;
 /* An external force added to the scenario's load F_L(t) from the next step on (default 0). */
 EHS_API ehs_status ehs_plant_set_external_force(ehs_plant* plant, double force_n) EHS_NOEXCEPT;
@@ -194,7 +225,7 @@ EHS_API ehs_status ehs_plant_set_state(ehs_plant* plant, const ehs_measurement* 
 EHS_API ehs_trajectory* ehs_trajectory_create(const char* scenario_toml, ehs_error** error) EHS_NOEXCEPT;
 EHS_API ehs_trajectory* ehs_trajectory_create_from_file(const char* path, ehs_error** error) EHS_NOEXCEPT;
 EHS_API void ehs_trajectory_free(ehs_trajectory* trajectory) EHS_NOEXCEPT;
-/* y_d(t) and its derivatives at t_s (finite). */
+/* y_d(t) and its derivatives at t_s (finite; EHS_INVALID_ARGUMENT where y_d is not finite). */
 EHS_API ehs_status ehs_trajectory_sample(const ehs_trajectory* trajectory, double t_s,
                                          ehs_reference_sample* sample) EHS_NOEXCEPT;
 /* The scenario's horizon simulation.duration_s [s]. */

@@ -76,7 +76,7 @@ struct Snapshot {
   std::array<double, kPorts> ports{};
   bool has_model = false;
 #if EHS_FMU_PLANT
-  decltype(ehs_plant::x) x{};  // the paper's or the rig's state
+  decltype(ehs::c::Plant::x) x{};  // the paper's or the rig's state
   double plant_time_s = 0.0;
 #elif EHS_FMU_REFERENCE
   // The reference has no state beyond the time.
@@ -102,11 +102,11 @@ struct Instance {
   bool model_stale = true;    ///< parameters changed since the model was built
   bool outputs_stale = true;  ///< inputs or states changed since the outputs were computed
 #if EHS_FMU_PLANT
-  std::unique_ptr<ehs_plant> model;
+  std::unique_ptr<ehs::c::Plant> model;
 #elif EHS_FMU_REFERENCE
-  std::unique_ptr<ehs_trajectory> model;
+  std::unique_ptr<ehs::c::Trajectory> model;
 #else
-  std::unique_ptr<ehs_controller> model;
+  std::unique_ptr<ehs::c::Controller> model;
 #endif
 };
 
@@ -197,10 +197,11 @@ bool ensure_model(Instance& in) {
     problems.throw_if_any();
     in.model = std::make_unique<std::remove_reference_t<decltype(*in.model)>>(in.scenario);
   } catch (const std::exception&) {
-    ehs_error* e = ehs::c::error_from_current_exception();
-    for (std::size_t i = 0; i < ehs_error_count(e); ++i) error(in, ehs_error_message(e, i));
+    const auto e = ehs::c::error_from_current_exception();
     if (e == nullptr) error(in, "the parameters were refused");
-    ehs_error_free(e);
+    if (e != nullptr) {
+      for (const std::string& m : e->messages) error(in, m);
+    }
     return false;
   }
 #if EHS_FMU_PLANT
@@ -215,12 +216,11 @@ bool ensure_model(Instance& in) {
 void compute_outputs(Instance& in) {
   if (!in.outputs_stale) return;
 #if EHS_FMU_PLANT
-  ehs_measurement m{};
-  ehs_plant_measure(in.model.get(), &m);
+  const ehs::Measurement m = ehs::c::plant_measurement(*in.model);
   in.ports[port::p_y] = m.y_m;
-  in.ports[port::p_y_dot] = m.y_dot_m_s;
+  in.ports[port::p_y_dot] = m.v_m_s;
   in.ports[port::p_p_L] = m.p_L_pa;
-  in.ports[port::p_u_sat] = ehs_plant_saturate(in.model.get(), in.ports[port::p_u]);
+  in.ports[port::p_u_sat] = ehs::sat(in.ports[port::p_u], in.model->scenario.plant.spool);
 #elif EHS_FMU_REFERENCE
   // On the controller's clock: a time within 0.1 % of T_s of k·T_s is taken as k·T_s exactly,
   // so that a master that adds up its steps (drifting by ~1e-10 s over 4e5 steps) samples y_d
@@ -229,7 +229,7 @@ void compute_outputs(Instance& in) {
   const double k = std::round(in.time_s / ts);
   const double t = std::abs(in.time_s - k * ts) <= 1e-3 * ts ? k * ts : in.time_s;
   ehs_reference_sample r{};
-  ehs_trajectory_sample(in.model.get(), t, &r);
+  (void)ehs::c::trajectory_sample(*in.model, t, r);
   in.ports[port::r_y_d] = r.y_d_m;
   in.ports[port::r_y_d_dot] = r.y_d_dot_m_s;
   in.ports[port::r_y_d_ddot] = r.y_d_ddot_m_s2;
@@ -240,7 +240,7 @@ void compute_outputs(Instance& in) {
   const ehs_reference_sample r{p[port::c_y_d], p[port::c_y_d_dot], p[port::c_y_d_ddot], p[port::c_y_d_dddot]};
   double u = 0.0;
   ehs_signals s{};
-  ehs_controller_output(in.model.get(), &m, &r, &u, &s);
+  (void)ehs::c::controller_output(*in.model, m, r, u, &s);
   in.ports[port::c_u] = u;
   in.ports[port::c_e] = s.e_m;
   in.ports[port::c_r] = s.r_m_s;
@@ -692,9 +692,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
                                  ehs::check::format_value(t), ehs::check::format_value(in.time_s)));
   }
 #if EHS_FMU_PLANT
-  ehs_plant_set_external_force(in.model.get(), in.ports[port::p_F_L]);
+  in.model->external_force_n = in.ports[port::p_F_L];
   in.model->t_s = t;
-  const ehs_status st = ehs_plant_step(in.model.get(), in.ports[port::p_u], h);
+  const ehs_status st = ehs::c::plant_step(*in.model, in.ports[port::p_u], h);
   if (st != EHS_OK) {
     in.phase = Phase::error;
     return error(in, fmt::format("fmi2DoStep: at t = {} the plant's state left the finite numbers over a step of {} s "
@@ -708,7 +708,12 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
   const ehs_measurement m{p[port::c_y], p[port::c_y_dot], p[port::c_p_L]};
   const ehs_reference_sample r{p[port::c_y_d], p[port::c_y_d_dot], p[port::c_y_d_ddot], p[port::c_y_d_dddot]};
   double u = 0.0;
-  if (ehs_controller_update(in.model.get(), &m, &r, h, &u, nullptr) == EHS_HELD) {
+  const ehs_status st = ehs::c::controller_update(*in.model, m, r, h, u, nullptr);
+  if (st == EHS_INVALID_ARGUMENT) {
+    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: the controller takes at most {} s a step",
+                                 ehs::check::format_value(h), ehs::check::format_value(ehs::c::kMaxControllerStepS)));
+  }
+  if (st == EHS_HELD) {
     log(in, fmi2Warning, "logStatusWarning",
         fmt::format("fmi2DoStep: at t = {} the law was not finite; u is held and the states frozen",
                     ehs::check::format_value(t)));

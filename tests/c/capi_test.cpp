@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <type_traits>
 
@@ -211,6 +212,181 @@ TEST(CApi, TrajectoryIsTheScenariosReference) {
   ehs_reference_sample x{};
   EXPECT_EQ(ehs_trajectory_sample(r, std::nan(""), &x), EHS_INVALID_ARGUMENT);
   ehs_trajectory_free(r);
+}
+
+}  // namespace
+
+namespace {
+
+bool last_error_has(const std::string& text) { return std::string(ehs_last_error()).find(text) != std::string::npos; }
+
+// Handles are values of the library's table, checked on entry: NULL, freed (a second free
+// included), another kind's and never-issued values are refused with a message, and none of
+// these reads freed memory (this test runs under AddressSanitizer too). Regressions: a second
+// ehs_controller_free or ehs_error_free aborted in glibc, ehs_controller_update on a freed
+// handle returned EHS_OK, and a plant passed as a controller crashed.
+TEST(CApiHandles, FreedForeignAndWrongKindHandlesAreRefused) {
+  const ehs_measurement m{0, 0, 0};
+  const ehs_reference_sample r{3.5e-3, 0, 0, 0};
+  double u = 0;
+  ehs_controller* c = ehs_controller_create("", nullptr);
+  ASSERT_NE(c, nullptr);
+  ASSERT_EQ(ehs_controller_update(c, &m, &r, 1e-4, &u, nullptr), EHS_OK);
+  ehs_controller_free(c);
+  EXPECT_EQ(ehs_controller_update(c, &m, &r, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_controller_update: controller = 0x")) << ehs_last_error();
+  EXPECT_TRUE(last_error_has("is not a live ehs_controller (freed already")) << ehs_last_error();
+  ehs_controller_free(c);  // a second free: refused, nothing happens
+  EXPECT_TRUE(last_error_has("ehs_controller_free: controller = 0x")) << ehs_last_error();
+  // Every function refuses it, each in its own way.
+  EXPECT_EQ(ehs_controller_type(c), nullptr);
+  EXPECT_TRUE(std::isnan(ehs_controller_sample_time(c)));
+  EXPECT_EQ(ehs_controller_state_count(c), 0U);
+  EXPECT_EQ(ehs_controller_state_name(c, 0), nullptr);
+  EXPECT_EQ(ehs_controller_fault_count(c), 0U);
+  EXPECT_EQ(ehs_controller_output(c, &m, &r, &u, nullptr), EHS_INVALID_ARGUMENT);
+  double w = 0;
+  EXPECT_EQ(ehs_controller_get_state(c, &w, 1), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_set_state(c, &w, 1), EHS_INVALID_ARGUMENT);
+  ehs_controller_reset(c);
+  EXPECT_TRUE(last_error_has("ehs_controller_reset")) << ehs_last_error();
+
+  // The slot comes back for the next create, under a new generation: the old handle stays
+  // refused while the new one works.
+  ehs_controller* again = ehs_controller_create("", nullptr);
+  ASSERT_NE(again, nullptr);
+  EXPECT_NE(again, c);
+  EXPECT_EQ(ehs_controller_update(c, &m, &r, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_update(again, &m, &r, 1e-4, &u, nullptr), EHS_OK);
+
+  // A plant passed as a controller, and a controller as a plant or a trajectory.
+  ehs_plant* p = ehs_plant_create("", nullptr);
+  ASSERT_NE(p, nullptr);
+  auto* p_as_c = reinterpret_cast<ehs_controller*>(p);
+  EXPECT_EQ(ehs_controller_update(p_as_c, &m, &r, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("is an ehs_plant, not an ehs_controller")) << ehs_last_error();
+  ehs_controller_free(p_as_c);  // refused: the plant is still there
+  EXPECT_EQ(ehs_plant_step(p, 0.0, 1e-4), EHS_OK);
+  EXPECT_EQ(ehs_plant_step(reinterpret_cast<ehs_plant*>(again), 0.0, 1e-4), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("is an ehs_controller, not an ehs_plant")) << ehs_last_error();
+  ehs_reference_sample x{};
+  EXPECT_EQ(ehs_trajectory_sample(reinterpret_cast<ehs_trajectory*>(p), 0.0, &x), EHS_INVALID_ARGUMENT);
+
+  // Values the library never returned: an address of the caller's and a small integer.
+  double local = 0;
+  auto* stack = reinterpret_cast<ehs_controller*>(&local);
+  EXPECT_EQ(ehs_controller_update(stack, &m, &r, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_EQ(ehs_controller_update(reinterpret_cast<ehs_controller*>(std::uintptr_t{0x1234}), &m, &r, 1e-4, &u, nullptr),
+            EHS_INVALID_ARGUMENT);
+  ehs_controller_free(stack);
+  EXPECT_EQ(ehs_controller_update(nullptr, &m, &r, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_controller_update: controller is NULL")) << ehs_last_error();
+
+  // An error freed twice.
+  ehs_error* e = nullptr;
+  EXPECT_EQ(ehs_controller_create("[plant]\nmass_kg = -3\n", &e), nullptr);
+  ASSERT_NE(e, nullptr);
+  EXPECT_TRUE(last_error_has("ehs_controller_create: the scenario was refused: scenario:2:1: plant.mass_kg = -3"))
+      << ehs_last_error();
+  EXPECT_EQ(ehs_error_count(e), 1U);
+  ehs_error_free(e);
+  EXPECT_EQ(ehs_error_count(e), 0U);
+  EXPECT_STREQ(ehs_error_text(e), "");
+  ehs_error_free(e);
+  EXPECT_TRUE(last_error_has("ehs_error_free: error = 0x")) << ehs_last_error();
+
+  ehs_plant_free(p);
+  ehs_controller_free(again);
+}
+
+// Finite but huge steps: the work is bounded and the state is left as it was (regressions:
+// ehs_plant_step(p, u, 1e9) ran without bound; ehs_controller_update with dt_s = 1e300
+// returned EHS_OK with ŵ = −6.4e300, and then inf).
+TEST(CApiSteps, HugeStepsAreRefusedAndChangeNothing) {
+  ehs_plant* p = ehs_plant_create("", nullptr);
+  ASSERT_NE(p, nullptr);
+  ASSERT_EQ(ehs_plant_step(p, 1e-3, 1e-3), EHS_OK);
+  ehs_measurement before{};
+  ASSERT_EQ(ehs_plant_measure(p, &before), EHS_OK);
+  for (const double h : {1e9, 1e6, 100.000001, 1e300}) {
+    EXPECT_EQ(ehs_plant_step(p, 1e-3, h), EHS_INVALID_ARGUMENT) << h;
+    EXPECT_TRUE(last_error_has("RK4 sub-steps of simulation.dt_s = 1e-05 s; at most 10000000 (EHS_PLANT_MAX_SUBSTEPS)"))
+        << ehs_last_error();
+  }
+  EXPECT_EQ(ehs_plant_time(p), 1e-3);
+  ehs_measurement after{};
+  ASSERT_EQ(ehs_plant_measure(p, &after), EHS_OK);
+  EXPECT_EQ(after.y_m, before.y_m);
+  EXPECT_EQ(after.p_L_pa, before.p_L_pa);
+  // A long step within the limit is taken (1e5 sub-steps of dt).
+  ehs_plant_reset(p);
+  ASSERT_EQ(ehs_plant_step(p, 0.0, 1.0), EHS_OK);
+  // A step that does not move the time is refused too.
+  EXPECT_EQ(ehs_plant_step(p, 0.0, 1e-300), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("does not move the plant's time")) << ehs_last_error();
+  EXPECT_EQ(ehs_plant_time(p), 1.0);
+  ehs_plant_free(p);
+
+  ehs_controller* c = ehs_controller_create("", nullptr);
+  ASSERT_NE(c, nullptr);
+  const ehs_measurement m{1e-3, 1e-3, 1e5};
+  const ehs_reference_sample r{3.5e-3, 1e-3, 0, 0};
+  double u = 0;
+  ASSERT_EQ(ehs_controller_update(c, &m, &r, 1e-4, &u, nullptr), EHS_OK);
+  double w_before = 0;
+  ASSERT_EQ(ehs_controller_get_state(c, &w_before, 1), EHS_OK);
+  const double u_before = u;
+  for (const double dt : {1e300, 1.0000001, 1e3}) {
+    EXPECT_EQ(ehs_controller_update(c, &m, &r, dt, &u, nullptr), EHS_INVALID_ARGUMENT) << dt;
+    EXPECT_TRUE(last_error_has("must be finite, >= 0 and <= 1 s (EHS_CONTROLLER_MAX_DT_S)")) << ehs_last_error();
+  }
+  EXPECT_EQ(u, u_before);
+  double w = 0;
+  ASSERT_EQ(ehs_controller_get_state(c, &w, 1), EHS_OK);
+  EXPECT_EQ(w, w_before);
+  EXPECT_EQ(ehs_controller_fault_count(c), 0U);
+  EXPECT_EQ(ehs_controller_update(c, &m, &r, 1.0, &u, nullptr), EHS_OK);  // the limit itself
+  ASSERT_EQ(ehs_controller_get_state(c, &w, 1), EHS_OK);
+  EXPECT_TRUE(std::isfinite(w));
+  ehs_controller_free(c);
+}
+
+// Every refusal says which function, which argument, its value and what is allowed.
+TEST(CApiMessages, EachRefusalNamesTheFunctionTheArgumentAndTheValue) {
+  ehs_controller* c = ehs_controller_create("", nullptr);
+  ASSERT_NE(c, nullptr);
+  const ehs_measurement m{0, 0, 0};
+  const ehs_reference_sample r{3.5e-3, 0, 0, 0};
+  double u = 0;
+  EXPECT_EQ(ehs_controller_update(c, &m, &r, -1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_controller_update: dt_s = -1e-04: must be finite, >= 0")) << ehs_last_error();
+  EXPECT_EQ(ehs_controller_update(c, nullptr, &r, 1e-4, &u, nullptr), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_controller_update: measurement is NULL")) << ehs_last_error();
+  const ehs_measurement bad{0, std::nan(""), 0};
+  EXPECT_EQ(ehs_controller_update(c, &bad, &r, 1e-4, &u, nullptr), EHS_HELD);
+  EXPECT_TRUE(last_error_has("ehs_controller_update: measurement->y_dot_m_s = nan: must be finite; u is held"))
+      << ehs_last_error();
+  const double two[2] = {0, 0};
+  EXPECT_EQ(ehs_controller_set_state(c, two, 2), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_controller_set_state: n = 2: the controller has 1 states")) << ehs_last_error();
+  const double inf = HUGE_VAL;
+  EXPECT_EQ(ehs_controller_set_state(c, &inf, 1), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_controller_set_state: x[0] = inf: must be finite")) << ehs_last_error();
+  EXPECT_EQ(ehs_controller_state_name(c, 3), nullptr);
+  EXPECT_TRUE(last_error_has("ehs_controller_state_name: i = 3")) << ehs_last_error();
+  ehs_controller_free(c);
+  ehs_plant* p = ehs_plant_create("", nullptr);
+  EXPECT_EQ(ehs_plant_step(p, std::nan(""), 1e-4), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_plant_step: u_m = nan")) << ehs_last_error();
+  EXPECT_EQ(ehs_plant_step(p, 0.0, -1.0), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_plant_step: h_s = -1: must be finite and > 0")) << ehs_last_error();
+  EXPECT_EQ(ehs_plant_set_external_force(p, -HUGE_VAL), EHS_INVALID_ARGUMENT);
+  EXPECT_TRUE(last_error_has("ehs_plant_set_external_force: force_n = -inf: must be finite")) << ehs_last_error();
+  EXPECT_TRUE(std::isnan(ehs_plant_saturate(p, std::nan(""))));
+  EXPECT_TRUE(last_error_has("ehs_plant_saturate: u_m = nan")) << ehs_last_error();
+  ehs_plant_free(p);
+  EXPECT_EQ(ehs_controller_create_from_file(nullptr, nullptr), nullptr);
+  EXPECT_TRUE(last_error_has("ehs_controller_create_from_file: path is NULL")) << ehs_last_error();
 }
 
 }  // namespace
