@@ -3,16 +3,23 @@
 //
 // The instance follows the FMI 2.0 state machine: instantiated → initialization mode →
 // step mode → terminated, with reset back to instantiated. A call out of order, a
-// non-finite input, a parameter outside its scenario range or a step that is not positive is
-// refused with fmi2Error and a message through the importer's logger; the instance is left
-// as it was. A step that fails (the plant left the finite numbers) puts it in the error
-// state, from which fmi2SetFMUstate or fmi2Reset recovers.
+// non-finite input, a parameter outside its scenario range, a step that is not positive or
+// too long, or a saved state that is not one of this FMU's is refused with fmi2Error and a
+// message through the importer's logger; the instance is left as it was. A step that fails
+// (the plant left the finite numbers) puts it in the error state, from which fmi2SetFMUstate
+// or fmi2Reset recovers. No function returns fmi2OK with a value that is not finite.
+//
+// fmi2Component and fmi2FMUstate are handles of the table of live objects
+// (ehs/c/handle_table.hpp), so a freed, foreign or twice-freed one is refused (fmi2Error; a
+// component that is not live has no logger to tell) without reading freed memory.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -21,10 +28,12 @@
 #include <fmt/core.h>
 
 #include "ehs/c/ehs.h"
+#include "ehs/c/handle_table.hpp"
 #include "ehs/c/handles.hpp"
 #include "ehs/core/validation.hpp"
 #include "ehs/fmi/fmi2/fmi2Functions.h"
 #include "ehs/fmi/fmu_model.hpp"
+#include "ehs/fmi/fmu_state.hpp"
 #include "ehs/io/scenario_file.hpp"
 
 #ifndef EHS_FMU_KIND
@@ -35,6 +44,8 @@
 
 namespace {
 
+using ehs::c::Handle;
+using ehs::c::HandleKind;
 using ehs::fmi::Causality;
 using ehs::fmi::FmuKind;
 using ehs::fmi::Variable;
@@ -44,12 +55,15 @@ namespace port = ehs::fmi::port;
 #if EHS_FMU_PLANT
 constexpr FmuKind kKind = FmuKind::plant;
 constexpr std::size_t kPorts = port::p_count;
+using Model = ehs::c::Plant;
 #elif EHS_FMU_REFERENCE
 constexpr FmuKind kKind = FmuKind::reference;
 constexpr std::size_t kPorts = port::r_count;
+using Model = ehs::c::Trajectory;
 #else
 constexpr FmuKind kKind = FmuKind::controller;
 constexpr std::size_t kPorts = port::c_count;
+using Model = ehs::c::Controller;
 #endif
 
 enum class Phase { instantiated, initialization, step, terminated, error };
@@ -65,26 +79,13 @@ constexpr const char* phase_name(Phase p) {
   return "";
 }
 
-static_assert(std::is_trivially_copyable_v<ehs::AnyController>, "the FMU state is serialized by copying its bytes");
-
-/// What fmi2GetFMUstate saves: the time, the ports and the model's dynamic state.
-struct Snapshot {
-  std::uint64_t magic = 0x6568732d666d7532ULL;  // "ehs-fmu2"
-  std::uint64_t interface_hash = 0;
-  Phase phase = Phase::instantiated;
-  double time_s = 0.0;
-  std::array<double, kPorts> ports{};
-  bool has_model = false;
-#if EHS_FMU_PLANT
-  decltype(ehs::c::Plant::x) x{};  // the paper's or the rig's state
-  double plant_time_s = 0.0;
-#elif EHS_FMU_REFERENCE
-  // The reference has no state beyond the time.
-#else
-  alignas(ehs::AnyController) unsigned char law[sizeof(ehs::AnyController)]{};  // the law's bytes
-#endif
+/// A saved state (fmi2GetFMUstate, fmi2DeSerializeFMUstate): its bytes (fmu_state.hpp), checked
+/// again whenever they are used, and the instance that made it, which frees it if the
+/// importer does not.
+struct SavedState {
+  Handle owner = 0;
+  std::vector<unsigned char> bytes;
 };
-static_assert(std::is_trivially_copyable_v<Snapshot>);
 
 struct Instance {
   std::string name;
@@ -101,14 +102,15 @@ struct Instance {
   double time_s = 0.0;
   bool model_stale = true;    ///< parameters changed since the model was built
   bool outputs_stale = true;  ///< inputs or states changed since the outputs were computed
-#if EHS_FMU_PLANT
-  std::unique_ptr<ehs::c::Plant> model;
-#elif EHS_FMU_REFERENCE
-  std::unique_ptr<ehs::c::Trajectory> model;
-#else
-  std::unique_ptr<ehs::c::Controller> model;
-#endif
+  std::unique_ptr<Model> model;
+  Handle self = 0;              ///< this instance's handle
+  std::vector<Handle> states;   ///< the saved states it made and that are not freed yet
 };
+
+/// The instance of handle `c`, or nullptr when `c` is not a live one of this binary.
+Instance* instance(fmi2Component c) noexcept {
+  return static_cast<Instance*>(ehs::c::find_handle(reinterpret_cast<Handle>(c), HandleKind::fmu_instance));
+}
 
 void log(const Instance& in, fmi2Status status, const char* category, const std::string& message) {
   if (in.logger == nullptr) return;
@@ -195,7 +197,7 @@ bool ensure_model(Instance& in) {
     ehs::check::Problems problems;
     validate(in.scenario, problems);
     problems.throw_if_any();
-    in.model = std::make_unique<std::remove_reference_t<decltype(*in.model)>>(in.scenario);
+    in.model = std::make_unique<Model>(in.scenario);
   } catch (const std::exception&) {
     const auto e = ehs::c::error_from_current_exception();
     if (e == nullptr) error(in, "the parameters were refused");
@@ -211,6 +213,8 @@ bool ensure_model(Instance& in) {
   in.outputs_stale = true;
   return true;
 }
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The outputs at the current inputs and states.
 void compute_outputs(Instance& in) {
@@ -228,7 +232,8 @@ void compute_outputs(Instance& in) {
   const double ts = in.scenario.sim.sample_time_s;
   const double k = std::round(in.time_s / ts);
   const double t = std::abs(in.time_s - k * ts) <= 1e-3 * ts ? k * ts : in.time_s;
-  ehs_reference_sample r{};
+  // Not finite (a time past the reference's domain): get_values refuses the outputs.
+  ehs_reference_sample r{kNaN, kNaN, kNaN, kNaN};
   (void)ehs::c::trajectory_sample(*in.model, t, r);
   in.ports[port::r_y_d] = r.y_d_m;
   in.ports[port::r_y_d_dot] = r.y_d_dot_m_s;
@@ -240,7 +245,7 @@ void compute_outputs(Instance& in) {
   const ehs_reference_sample r{p[port::c_y_d], p[port::c_y_d_dot], p[port::c_y_d_ddot], p[port::c_y_d_dddot]};
   double u = 0.0;
   ehs_signals s{};
-  (void)ehs::c::controller_output(*in.model, m, r, u, &s);
+  (void)ehs::c::controller_output(*in.model, m, r, u, &s);  // EHS_HELD: the held u, flagged in `fault`
   in.ports[port::c_u] = u;
   in.ports[port::c_e] = s.e_m;
   in.ports[port::c_r] = s.r_m_s;
@@ -280,11 +285,20 @@ fmi2Status set_parameter(Instance& in, const Variable& v, const ehs::io::FieldVa
   return fmi2OK;
 }
 
+/// A parameter's value as fmi2GetReal gives it: ±inf (controller.weight_bound = inf, the
+/// projection off) as ±DBL_MAX, the start value modelDescription.xml declares for it.
+double parameter_value(const Instance& in, const Variable& v) {
+  const ehs::io::FieldValue fv = v.field->get(in.scenario);
+  const double x = std::holds_alternative<bool>(fv) ? (std::get<bool>(fv) ? 1.0 : 0.0) : std::get<double>(fv);
+  return std::isinf(x) ? std::copysign(std::numeric_limits<double>::max(), x) : x;
+}
+
 template <class T>
 fmi2Status get_values(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, T value[], VarType type,
                       const char* function) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   if (nvr == 0) return fmi2OK;
   if (vr == nullptr || value == nullptr) return error(in, fmt::format("{}: NULL array", function));
   if (!allowed(in, {Phase::initialization, Phase::step, Phase::terminated, Phase::error}, function)) return fmi2Error;
@@ -296,15 +310,18 @@ fmi2Status get_values(fmi2Component c, const fmi2ValueReference vr[], size_t nvr
   }
   if (need_outputs && (!ensure_model(in))) return fmi2Error;
   if (need_outputs) compute_outputs(in);
+  // Every value is checked before any is written: a refused call writes nothing.
   for (size_t i = 0; i < nvr; ++i) {
     const Variable* v = in.info.find(vr[i], type);
-    double x = 0.0;
-    if (v->causality == Causality::parameter) {
-      const ehs::io::FieldValue fv = v->field->get(in.scenario);
-      x = std::holds_alternative<bool>(fv) ? (std::get<bool>(fv) ? 1.0 : 0.0) : std::get<double>(fv);
-    } else {
-      x = in.ports[v->vr];
+    const double x = v->causality == Causality::parameter ? parameter_value(in, *v) : in.ports[v->vr];
+    if (!std::isfinite(x)) {
+      return error(in, fmt::format("{}: {} = {} is not finite at t = {} (the model left the finite numbers)", function,
+                                   v->name, ehs::check::format_value(x), ehs::check::format_value(in.time_s)));
     }
+  }
+  for (size_t i = 0; i < nvr; ++i) {
+    const Variable* v = in.info.find(vr[i], type);
+    const double x = v->causality == Causality::parameter ? parameter_value(in, *v) : in.ports[v->vr];
     if constexpr (std::is_same_v<T, fmi2Real>) {
       value[i] = x;
     } else {
@@ -317,8 +334,9 @@ fmi2Status get_values(fmi2Component c, const fmi2ValueReference vr[], size_t nvr
 template <class T>
 fmi2Status set_values(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const T value[], VarType type,
                       const char* function) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   if (nvr == 0) return fmi2OK;
   if (vr == nullptr || value == nullptr) return error(in, fmt::format("{}: NULL array", function));
   if (!allowed(in, {Phase::instantiated, Phase::initialization, Phase::step}, function)) return fmi2Error;
@@ -363,6 +381,293 @@ fmi2Status set_values(fmi2Component c, const fmi2ValueReference vr[], size_t nvr
   return fmi2OK;
 }
 
+// ---- the saved state's fields (after fmu_state.hpp's header), in order:
+//   phase (u8: 1 initialization mode, 2 step mode, 3 terminated), has_model (u8: 0 or 1),
+//   time_s (f64), the ports (u32 count, then f64 each: the inputs, and 0 for each output),
+//   the parameters (u32 count, then f64
+//   each in modelDescription.xml's order; Boolean 0 or 1), and, with a model: the plant's
+//   (u32 count, f64 x each, f64 plant time) or the controller's (u32 law index, u32 state
+//   count, f64 states, the last valid signals as 10 f64 and a u8, f64 held u, u8 fault, u64
+//   fault count). Nothing may follow.
+
+std::uint8_t phase_code(Phase p) {
+  switch (p) {
+    case Phase::initialization: return 1;
+    case Phase::step: return 2;
+    case Phase::terminated: return 3;
+    default: return 0;  // never saved: fmi2GetFMUstate refuses the other phases
+  }
+}
+
+/// Whether port `i` (its value reference) is an output.
+bool is_output(const Instance& in, std::size_t i) {
+  return in.info.variables[i].causality == Causality::output;
+}
+
+std::vector<const Variable*> parameters(const Instance& in) {
+  std::vector<const Variable*> out;
+  for (const Variable& v : in.info.variables) {
+    if (v.causality == Causality::parameter) out.push_back(&v);
+  }
+  return out;
+}
+
+double raw_parameter(const ehs::Scenario& s, const Variable& v) {
+  const ehs::io::FieldValue fv = v.field->get(s);
+  return std::holds_alternative<bool>(fv) ? (std::get<bool>(fv) ? 1.0 : 0.0) : std::get<double>(fv);
+}
+
+#if !EHS_FMU_PLANT && !EHS_FMU_REFERENCE
+template <class Memory>
+void put_memory(ehs::fmi::state::Writer& w, const Memory& m) {
+  w.u32(static_cast<std::uint32_t>(m.states.size()));
+  for (const double x : m.states) w.f64(x);
+  const ehs::ControlSignals& g = m.signals;
+  for (const double x : {g.u_m, g.e_m, g.r_m_s, g.p_Ld_pa, g.z_pa, g.v, g.theta_z0, g.sigma, g.delta_hat, g.w_hat}) w.f64(x);
+  w.u8(g.measurement_ok ? 1 : 0);
+  w.f64(m.held_u_m);
+  w.u8(m.fault ? 1 : 0);
+  w.u64(m.fault_count);
+}
+#endif
+
+std::vector<unsigned char> encode(const Instance& in) {
+  ehs::fmi::state::Writer w;
+  const bool has_model = in.model != nullptr && !in.model_stale;
+  w.u8(phase_code(in.phase));
+  w.u8(has_model ? 1 : 0);
+  w.f64(in.time_s);
+  // The inputs; the outputs are computed again after a restore, so they are written as 0 (a
+  // restore would otherwise carry an output that is not finite into the state's check).
+  w.u32(static_cast<std::uint32_t>(kPorts));
+  for (std::size_t i = 0; i < kPorts; ++i) w.f64(is_output(in, i) ? 0.0 : in.ports[i]);
+  const auto params = parameters(in);
+  w.u32(static_cast<std::uint32_t>(params.size()));
+  for (const Variable* v : params) w.f64(raw_parameter(in.scenario, *v));
+  if (has_model) {
+#if EHS_FMU_PLANT
+    w.u32(static_cast<std::uint32_t>(in.model->x.size()));
+    for (const double x : in.model->x) w.f64(x);
+    w.f64(in.model->t_s);
+#elif EHS_FMU_REFERENCE
+#else
+    w.u32(static_cast<std::uint32_t>(in.model->law.index()));
+    std::visit([&w](const auto& law) { put_memory(w, law.memory()); }, in.model->law);
+#endif
+  }
+  return std::move(w).finish(static_cast<std::uint32_t>(kKind), in.interface_hash);
+}
+
+/// A checked state, ready to become the instance's.
+struct Decoded {
+  Phase phase = Phase::instantiated;
+  double time_s = 0.0;
+  std::array<double, kPorts> ports{};
+  ehs::Scenario scenario;
+  std::unique_ptr<Model> model;  ///< nullptr: the state was saved before the model was built
+};
+
+/// Checks every byte of a state against this instance (header, checksum, each field's range,
+/// the parameters as `ehsctl check` checks them) and builds what it describes in `out`.
+/// false: refused, with the reason logged; the instance is not touched.
+bool decode(Instance& in, const unsigned char* bytes, std::size_t size, Decoded& out, const char* function) {
+  namespace st = ehs::fmi::state;
+  const std::string header = st::check_header(bytes, size, static_cast<std::uint32_t>(kKind), in.interface_hash);
+  if (!header.empty()) {
+    error(in, fmt::format("{}: {}", function, header));
+    return false;
+  }
+  st::Reader r(bytes, size);
+  std::size_t at = r.offset();  // where the field being read starts
+  const auto bad = [&](const char* what, const std::string& why) {
+    error(in, fmt::format("{}: byte {}: {}: {}", function, at, what, why));
+    return false;
+  };
+  const auto truncated = [&](const char* what) { return bad(what, "the state ends before it"); };
+  const auto finite = [&](const char* what, double& x) {
+    at = r.offset();
+    if (!r.f64(x)) return truncated(what);
+    if (!std::isfinite(x)) return bad(what, fmt::format("{}: must be finite", ehs::check::format_value(x)));
+    return true;
+  };
+  const auto count = [&](const char* what, std::size_t expected) {
+    std::uint32_t n = 0;
+    at = r.offset();
+    if (!r.u32(n)) return truncated(what);
+    if (n != expected) return bad(what, fmt::format("{}: this FMU's is {}", n, expected));
+    return true;
+  };
+  const auto flag = [&](const char* what, bool& v) {
+    std::uint8_t b = 0;
+    at = r.offset();
+    if (!r.u8(b)) return truncated(what);
+    if (b > 1) return bad(what, fmt::format("{}: must be 0 or 1", b));
+    v = b == 1;
+    return true;
+  };
+  std::uint8_t phase = 0;
+  at = r.offset();
+  if (!r.u8(phase)) return truncated("the phase");
+  switch (phase) {
+    case 1: out.phase = Phase::initialization; break;
+    case 2: out.phase = Phase::step; break;
+    case 3: out.phase = Phase::terminated; break;
+    default: return bad("the phase", fmt::format("{}: must be 1 (initialization mode), 2 (step mode) or 3 (terminated)", phase));
+  }
+  bool has_model = false;
+  if (!flag("has_model", has_model)) return false;
+  if (!has_model && out.phase != Phase::initialization) {
+    return bad("has_model", fmt::format("0: a state in {} has its model", phase_name(out.phase)));
+  }
+  if (!finite("the time", out.time_s)) return false;
+  if (!count("the number of ports", kPorts)) return false;
+  for (std::size_t i = 0; i < kPorts; ++i) {
+    double& x = out.ports[i];
+    if (!finite(is_output(in, i) ? "an output" : "an input", x)) return false;
+    if (is_output(in, i) && x != 0.0) {
+      return bad("an output", fmt::format("{}: must be 0 (outputs are computed again after a restore, not saved)",
+                                          ehs::check::format_value(x)));
+    }
+  }
+  // The parameters: applied to the FMU's own scenario where they differ from it, then checked
+  // as fmi2SetReal checks them.
+  const auto params = parameters(in);
+  if (!count("the number of parameters", params.size())) return false;
+  ehs::Scenario s = in.base;
+  for (const Variable* v : params) {
+    double x = 0.0;
+    at = r.offset();
+    if (!r.f64(x)) return truncated(v->name.c_str());
+    if (std::isnan(x)) return bad(v->name.c_str(), "nan: must be a number");
+    if (v->type == VarType::boolean && x != 0.0 && x != 1.0) {
+      return bad(v->name.c_str(), fmt::format("{}: a Boolean must be 0 or 1", ehs::check::format_value(x)));
+    }
+    if (v->type == VarType::integer &&
+        (x != std::floor(x) || x < v->field->min_value || x > v->field->max_value)) {
+      return bad(v->name.c_str(), fmt::format("{}: must be an integer in [{}, {}]", ehs::check::format_value(x),
+                                              ehs::check::format_value(v->field->min_value),
+                                              ehs::check::format_value(v->field->max_value)));
+    }
+    const double base = raw_parameter(s, *v);
+    if (x == base || (std::isnan(x) && std::isnan(base))) continue;
+    try {
+      if (v->type == VarType::boolean) {
+        v->field->set(s, ehs::io::FieldValue(x == 1.0));
+      } else {
+        v->field->set(s, ehs::io::FieldValue(x));
+      }
+    } catch (const std::exception& e) {
+      return bad(v->name.c_str(), e.what());
+    }
+  }
+  // The rule of fmi2SetReal for the parameters the state changed; and a state with a model
+  // was saved when the whole scenario was valid (fmi2ExitInitializationMode checks it).
+  ehs::check::Problems problems;
+  validate(s, problems);
+  bool refused = false;
+  for (const ehs::Problem& p : problems.items()) {
+    const bool changed = std::any_of(params.begin(), params.end(), [&](const Variable* v) {
+      return v->name == p.field && raw_parameter(s, *v) != raw_parameter(in.base, *v);
+    });
+    if (changed || has_model) {
+      error(in, fmt::format("{}: the state's parameters: {}", function, p.message()));
+      refused = true;
+    }
+  }
+  if (refused) return false;
+  out.scenario = s;
+  if (has_model) {
+    try {
+      out.model = std::make_unique<Model>(s);
+    } catch (const std::exception& e) {
+      return bad("the parameters", e.what());
+    }
+#if EHS_FMU_PLANT
+    if (!count("the number of plant states", out.model->x.size())) return false;
+    const std::size_t used = std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kNumStates; },
+                                        out.model->actuator);
+    for (std::size_t i = 0; i < out.model->x.size(); ++i) {
+      if (!finite("a plant state", out.model->x[i])) return false;
+      if (i >= used && out.model->x[i] != 0.0) {
+        return bad("a plant state", fmt::format("{}: this plant has {} states; the others are 0",
+                                                ehs::check::format_value(out.model->x[i]), used));
+      }
+    }
+    if (!finite("the plant's time", out.model->t_s)) return false;
+#elif EHS_FMU_REFERENCE
+#else
+    std::uint32_t index = 0;
+    at = r.offset();
+    if (!r.u32(index)) return truncated("the law's index");
+    if (index != out.model->law.index()) {
+      return bad("the law's index", fmt::format("{}: this FMU's controller ({}) is law {}", index,
+                                                s.controller_type.name(), out.model->law.index()));
+    }
+    const bool ok = std::visit(
+        [&](auto& law) {
+          using Law = std::decay_t<decltype(law)>;
+          typename Law::Memory m;
+          if (!count("the number of controller states", Law::kNumStates)) return false;
+          for (double& x : m.states) {
+            if (!finite("a controller state", x)) return false;
+          }
+          ehs::ControlSignals& g = m.signals;
+          for (double* x : {&g.u_m, &g.e_m, &g.r_m_s, &g.p_Ld_pa, &g.z_pa, &g.v, &g.theta_z0, &g.sigma, &g.delta_hat,
+                            &g.w_hat}) {
+            if (!finite("a signal", *x)) return false;
+          }
+          if (!flag("measurement_ok", g.measurement_ok)) return false;
+          if (!finite("the held u", m.held_u_m)) return false;
+          if (!flag("fault", m.fault)) return false;
+          std::uint64_t faults = 0;
+          at = r.offset();
+          if (!r.u64(faults)) return truncated("the fault count");
+          m.fault_count = static_cast<std::size_t>(faults);
+          law.restore(m);
+          for (std::size_t i = 0; i < Law::kNumStates; ++i) {
+            if (law.states()[i] != m.states[i]) {
+              return bad("a controller state",
+                         fmt::format("{} = {}: outside the law's admissible set (projected to {})", Law::kStates[i].name,
+                                     ehs::check::format_value(m.states[i]), ehs::check::format_value(law.states()[i])));
+            }
+          }
+          return true;
+        },
+        out.model->law);
+    if (!ok) return false;
+#endif
+  }
+  at = r.offset();
+  if (!r.at_end()) return bad("the end", fmt::format("{} bytes follow the last field", size - r.offset()));
+  return true;
+}
+
+/// The instance becomes what `d` describes.
+void apply(Instance& in, Decoded& d) noexcept {
+  in.scenario = std::move(d.scenario);
+  in.model_stale = d.model == nullptr;
+  in.model = std::move(d.model);
+  in.phase = d.phase;
+  in.time_s = d.time_s;
+  in.ports = d.ports;
+  in.outputs_stale = true;
+}
+
+SavedState* saved_state(fmi2FMUstate s) noexcept {
+  return static_cast<SavedState*>(ehs::c::find_handle(reinterpret_cast<Handle>(s), HandleKind::fmu_state));
+}
+
+fmi2Status bad_state(Instance& in, const char* function, fmi2FMUstate s) {
+  const auto h = reinterpret_cast<Handle>(s);
+  if (h == 0) return error(in, fmt::format("{}: FMUstate is NULL", function));
+  if (const char* other = ehs::c::live_handle_type(h)) {
+    return error(in, fmt::format("{}: FMUstate = {:#x} is an {}, not an fmi2FMUstate", function, h, other));
+  }
+  return error(in, fmt::format("{}: FMUstate = {:#x} is not a live fmi2FMUstate (freed already, or never returned "
+                               "by fmi2GetFMUstate or fmi2DeSerializeFMUstate)",
+                               function, h));
+}
+
 }  // namespace
 
 extern "C" {
@@ -372,8 +677,9 @@ const char* fmi2GetVersion(void) { return fmi2Version; }
 
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[]) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   for (size_t i = 0; i < nCategories; ++i) {
     const std::string_view cat = categories != nullptr && categories[i] != nullptr ? categories[i] : "";
     if (cat != "logStatusError" && cat != "logStatusWarning" && cat != "logCalls") {
@@ -426,19 +732,36 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     }
     in->interface_hash = hash_text(in->info.guid);
     reset_ports(*in);
+    const Handle h = ehs::c::register_handle(in.get(), HandleKind::fmu_instance);
+    if (h == 0) {
+      error(*in, "fmi2Instantiate: no handle left (every slot of the handle table is live, or no memory)");
+      return nullptr;
+    }
+    in->self = h;
     log(*in, fmi2OK, "logCalls", fmt::format("fmi2Instantiate: {} from {}", id, file.string()));
-    return in.release();
+    in.release();
+    return reinterpret_cast<fmi2Component>(h);
   } catch (...) {
     return nullptr;
   }
 }
 
-void fmi2FreeInstance(fmi2Component c) { delete static_cast<Instance*>(c); }
+// A component that is not live (freed already, or never one) is left alone: nothing to free.
+void fmi2FreeInstance(fmi2Component c) {
+  auto* in = static_cast<Instance*>(ehs::c::release_handle(reinterpret_cast<Handle>(c), HandleKind::fmu_instance));
+  if (in == nullptr) return;
+  // The saved states it made and the importer did not free (FMI 2.0: all its memory goes).
+  for (const Handle s : in->states) {
+    delete static_cast<SavedState*>(ehs::c::release_handle(s, HandleKind::fmu_state));
+  }
+  delete in;
+}
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean /*toleranceDefined*/, fmi2Real /*tolerance*/,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   if (!allowed(in, {Phase::instantiated}, "fmi2SetupExperiment")) return fmi2Error;
   if (!std::isfinite(startTime)) {
     return error(in, fmt::format("fmi2SetupExperiment: startTime = {}: must be finite", startTime));
@@ -452,16 +775,18 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean /*toleranceDefined*/
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   if (!allowed(in, {Phase::instantiated}, "fmi2EnterInitializationMode")) return fmi2Error;
   in.phase = Phase::initialization;
   return fmi2OK;
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   if (!allowed(in, {Phase::initialization}, "fmi2ExitInitializationMode")) return fmi2Error;
   try {
     if (!ensure_model(in)) return fmi2Error;
@@ -473,16 +798,18 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
 }
 
 fmi2Status fmi2Terminate(fmi2Component c) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   if (!allowed(in, {Phase::step}, "fmi2Terminate")) return fmi2Error;
   in.phase = Phase::terminated;
   return fmi2OK;
 }
 
 fmi2Status fmi2Reset(fmi2Component c) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   try {
     in.scenario = in.base;
   } catch (...) {
@@ -520,9 +847,10 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
   }
 }
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference /*vr*/[], size_t nvr, fmi2String /*value*/[]) {
-  if (c == nullptr) return fmi2Error;
+  Instance* in = instance(c);
+  if (in == nullptr) return fmi2Error;
   if (nvr == 0) return fmi2OK;
-  return error(*static_cast<Instance*>(c), "fmi2GetString: this FMU has no String variables");
+  return error(*in, "fmi2GetString: this FMU has no String variables");
 }
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
   try {
@@ -546,139 +874,167 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
   }
 }
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference /*vr*/[], size_t nvr, const fmi2String /*value*/[]) {
-  if (c == nullptr) return fmi2Error;
+  Instance* in = instance(c);
+  if (in == nullptr) return fmi2Error;
   if (nvr == 0) return fmi2OK;
-  return error(*static_cast<Instance*>(c), "fmi2SetString: this FMU has no String variables");
+  return error(*in, "fmi2SetString: this FMU has no String variables");
 }
 
-// ---- FMU state: a copy of the time, the ports and the model's dynamic state
+// ---- FMU state: the bytes of fmu_state.hpp (encode/decode above), held by a handle
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* FMUstate) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   if (FMUstate == nullptr) return error(in, "fmi2GetFMUstate: FMUstate is NULL");
   if (!allowed(in, {Phase::initialization, Phase::step, Phase::terminated}, "fmi2GetFMUstate")) return fmi2Error;
-  Snapshot* s = *FMUstate != nullptr ? static_cast<Snapshot*>(*FMUstate) : new (std::nothrow) Snapshot;
-  if (s == nullptr) return error(in, "fmi2GetFMUstate: out of memory");
-  *s = Snapshot{};
-  s->interface_hash = in.interface_hash;
-  s->phase = in.phase;
-  s->time_s = in.time_s;
-  s->ports = in.ports;
-  s->has_model = in.model != nullptr && !in.model_stale;
-  if (s->has_model) {
-#if EHS_FMU_PLANT
-    s->x = in.model->x;
-    s->plant_time_s = in.model->t_s;
-#elif EHS_FMU_REFERENCE
-#else
-    std::memcpy(s->law, &in.model->law, sizeof(ehs::AnyController));
-#endif
+  SavedState* reuse = nullptr;
+  if (*FMUstate != nullptr) {
+    reuse = saved_state(*FMUstate);
+    if (reuse == nullptr) return bad_state(in, "fmi2GetFMUstate", *FMUstate);
   }
-  *FMUstate = s;
-  return fmi2OK;
+  try {
+    std::vector<unsigned char> bytes = encode(in);
+    if (reuse != nullptr) {
+      reuse->bytes = std::move(bytes);
+      return fmi2OK;
+    }
+    auto saved = std::make_unique<SavedState>();
+    saved->owner = in.self;
+    saved->bytes = std::move(bytes);
+    in.states.reserve(in.states.size() + 1);
+    const Handle h = ehs::c::register_handle(saved.get(), HandleKind::fmu_state);
+    if (h == 0) return error(in, "fmi2GetFMUstate: no handle left (every slot of the handle table is live)");
+    saved.release();
+    in.states.push_back(h);
+    *FMUstate = reinterpret_cast<fmi2FMUstate>(h);
+    return fmi2OK;
+  } catch (...) {
+    return error(in, "fmi2GetFMUstate: out of memory");
+  }
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
-  if (FMUstate == nullptr) return error(in, "fmi2SetFMUstate: FMUstate is NULL");
-  const Snapshot& s = *static_cast<const Snapshot*>(FMUstate);
-  if (s.magic != Snapshot{}.magic || s.interface_hash != in.interface_hash) {
-    return error(in, "fmi2SetFMUstate: the state is not one of this FMU's");
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
+  const SavedState* saved = saved_state(FMUstate);
+  if (saved == nullptr) return bad_state(in, "fmi2SetFMUstate", FMUstate);
+  try {
+    Decoded d;
+    if (!decode(in, saved->bytes.data(), saved->bytes.size(), d, "fmi2SetFMUstate")) return fmi2Error;
+    apply(in, d);
+    return fmi2OK;
+  } catch (...) {
+    return error(in, "fmi2SetFMUstate: out of memory");
   }
-  if (s.has_model && !ensure_model(in)) return fmi2Error;
-  if (s.has_model) {
-#if EHS_FMU_PLANT
-    in.model->x = s.x;
-    in.model->t_s = s.plant_time_s;
-#elif EHS_FMU_REFERENCE
-#else
-    // The bytes of a law of the same type: the interface hash ties the state to this scenario's
-    // controller, and the variant is trivially copyable.
-    std::memcpy(static_cast<void*>(&in.model->law), s.law, sizeof(ehs::AnyController));
-#endif
-  }
-  in.phase = s.phase;
-  in.time_s = s.time_s;
-  in.ports = s.ports;
-  in.outputs_stale = true;
-  return fmi2OK;
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate* FMUstate) {
-  if (c == nullptr) return fmi2Error;
-  if (FMUstate == nullptr) return fmi2OK;
-  delete static_cast<Snapshot*>(*FMUstate);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  if (FMUstate == nullptr || *FMUstate == nullptr) return fmi2OK;
+  auto* saved = static_cast<SavedState*>(ehs::c::release_handle(reinterpret_cast<Handle>(*FMUstate), HandleKind::fmu_state));
+  if (saved == nullptr) return bad_state(*found, "fmi2FreeFMUstate", *FMUstate);
+  if (Instance* owner = static_cast<Instance*>(ehs::c::find_handle(saved->owner, HandleKind::fmu_instance))) {
+    std::erase(owner->states, reinterpret_cast<Handle>(*FMUstate));
+  }
+  delete saved;
   *FMUstate = nullptr;
   return fmi2OK;
 }
 
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate /*FMUstate*/, size_t* size) {
-  if (c == nullptr) return fmi2Error;
-  if (size == nullptr) return error(*static_cast<Instance*>(c), "fmi2SerializedFMUstateSize: size is NULL");
-  *size = sizeof(Snapshot);
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t* size) {
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  if (size == nullptr) return error(*found, "fmi2SerializedFMUstateSize: size is NULL");
+  const SavedState* saved = saved_state(FMUstate);
+  if (saved == nullptr) return bad_state(*found, "fmi2SerializedFMUstateSize", FMUstate);
+  *size = saved->bytes.size();
   return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
-  if (FMUstate == nullptr || serializedState == nullptr) return error(in, "fmi2SerializeFMUstate: NULL argument");
-  if (size < sizeof(Snapshot)) {
-    return error(in, fmt::format("fmi2SerializeFMUstate: size = {}: must be at least {}", size, sizeof(Snapshot)));
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
+  if (serializedState == nullptr) return error(in, "fmi2SerializeFMUstate: serializedState is NULL");
+  const SavedState* saved = saved_state(FMUstate);
+  if (saved == nullptr) return bad_state(in, "fmi2SerializeFMUstate", FMUstate);
+  if (size < saved->bytes.size()) {
+    return error(in, fmt::format("fmi2SerializeFMUstate: size = {}: the state is {} bytes (fmi2SerializedFMUstateSize)",
+                                 size, saved->bytes.size()));
   }
-  std::memcpy(serializedState, FMUstate, sizeof(Snapshot));
+  std::memcpy(serializedState, saved->bytes.data(), saved->bytes.size());
   return fmi2OK;
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
                                    fmi2FMUstate* FMUstate) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
-  if (serializedState == nullptr || FMUstate == nullptr) return error(in, "fmi2DeSerializeFMUstate: NULL argument");
-  if (size != sizeof(Snapshot)) {
-    return error(in, fmt::format("fmi2DeSerializeFMUstate: size = {}: a state of this FMU is {} bytes", size,
-                                 sizeof(Snapshot)));
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
+  if (serializedState == nullptr) return error(in, "fmi2DeSerializeFMUstate: serializedState is NULL");
+  if (FMUstate == nullptr) return error(in, "fmi2DeSerializeFMUstate: FMUstate is NULL");
+  SavedState* reuse = nullptr;
+  if (*FMUstate != nullptr) {
+    reuse = saved_state(*FMUstate);
+    if (reuse == nullptr) return bad_state(in, "fmi2DeSerializeFMUstate", *FMUstate);
   }
-  Snapshot s;
-  std::memcpy(&s, serializedState, sizeof(Snapshot));
-  if (s.magic != Snapshot{}.magic || s.interface_hash != in.interface_hash) {
-    return error(in, "fmi2DeSerializeFMUstate: the bytes are not a state of this FMU");
+  try {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(serializedState);
+    Decoded d;
+    if (!decode(in, bytes, size, d, "fmi2DeSerializeFMUstate")) return fmi2Error;
+    std::vector<unsigned char> copy(bytes, bytes + size);
+    if (reuse != nullptr) {
+      reuse->bytes = std::move(copy);
+      return fmi2OK;
+    }
+    auto saved = std::make_unique<SavedState>();
+    saved->owner = in.self;
+    saved->bytes = std::move(copy);
+    in.states.reserve(in.states.size() + 1);
+    const Handle h = ehs::c::register_handle(saved.get(), HandleKind::fmu_state);
+    if (h == 0) return error(in, "fmi2DeSerializeFMUstate: no handle left (every slot of the handle table is live)");
+    saved.release();
+    in.states.push_back(h);
+    *FMUstate = reinterpret_cast<fmi2FMUstate>(h);
+    return fmi2OK;
+  } catch (...) {
+    return error(in, "fmi2DeSerializeFMUstate: out of memory");
   }
-  Snapshot* out = *FMUstate != nullptr ? static_cast<Snapshot*>(*FMUstate) : new (std::nothrow) Snapshot;
-  if (out == nullptr) return error(in, "fmi2DeSerializeFMUstate: out of memory");
-  *out = s;
-  *FMUstate = out;
-  return fmi2OK;
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference[], size_t, const fmi2ValueReference[],
                                         size_t, const fmi2Real[], fmi2Real[]) {
-  if (c == nullptr) return fmi2Error;
-  return error(*static_cast<Instance*>(c), "fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative=false)");
+  Instance* in = instance(c);
+  if (in == nullptr) return fmi2Error;
+  return error(*in, "fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative=false)");
 }
 
 // ---- Co-Simulation
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference[], size_t nvr, const fmi2Integer[],
                                        const fmi2Real[]) {
-  if (c == nullptr) return fmi2Error;
+  Instance* in = instance(c);
+  if (in == nullptr) return fmi2Error;
   if (nvr == 0) return fmi2OK;
-  return error(*static_cast<Instance*>(c), "fmi2SetRealInputDerivatives: inputs are held over a step (canInterpolateInputs=false)");
+  return error(*in, "fmi2SetRealInputDerivatives: inputs are held over a step (canInterpolateInputs=false)");
 }
 
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference[], size_t nvr, const fmi2Integer[],
                                         fmi2Real[]) {
-  if (c == nullptr) return fmi2Error;
+  Instance* in = instance(c);
+  if (in == nullptr) return fmi2Error;
   if (nvr == 0) return fmi2OK;
-  return error(*static_cast<Instance*>(c), "fmi2GetRealOutputDerivatives: not provided (maxOutputDerivativeOrder=0)");
+  return error(*in, "fmi2GetRealOutputDerivatives: not provided (maxOutputDerivativeOrder=0)");
 }
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
                       fmi2Boolean /*noSetFMUStatePriorToCurrentPoint*/) {
-  if (c == nullptr) return fmi2Error;
-  Instance& in = *static_cast<Instance*>(c);
+  Instance* found = instance(c);
+  if (found == nullptr) return fmi2Error;
+  Instance& in = *found;
   if (!allowed(in, {Phase::step}, "fmi2DoStep")) return fmi2Error;
   const double t = currentCommunicationPoint;
   const double h = communicationStepSize;
@@ -691,11 +1047,31 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
                                  "time with fmi2SetFMUstate)",
                                  ehs::check::format_value(t), ehs::check::format_value(in.time_s)));
   }
+  if (!(t + h > t) || !std::isfinite(t + h)) {
+    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: does not move the time t = {} (below its "
+                                 "resolution, or past the largest double)",
+                                 ehs::check::format_value(h), ehs::check::format_value(t)));
+  }
 #if EHS_FMU_PLANT
+  // The work of a step is bounded: at most kMaxPlantSubSteps RK4 sub-steps.
+  if (const ehs::c::SubSteps sub = ehs::c::plant_substeps(*in.model, h); !(sub.count <= ehs::c::kMaxPlantSubSteps)) {
+    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: takes {} RK4 sub-steps of simulation.dt_s = "
+                                 "{} s; a step takes at most {} (communicationStepSize <= {} s)",
+                                 ehs::check::format_value(h), ehs::check::format_value(sub.count),
+                                 ehs::check::format_value(in.model->scenario.sim.dt_s),
+                                 ehs::check::format_value(ehs::c::kMaxPlantSubSteps),
+                                 ehs::check::format_value(ehs::c::kMaxPlantSubSteps * in.model->scenario.sim.dt_s)));
+  }
+  const double t_before = in.model->t_s;
   in.model->external_force_n = in.ports[port::p_F_L];
   in.model->t_s = t;
   const ehs_status st = ehs::c::plant_step(*in.model, in.ports[port::p_u], h);
   if (st != EHS_OK) {
+    in.model->t_s = t_before;  // the state is kept as it was; so is its time
+    if (st != EHS_DIVERGED) {
+      return error(in, fmt::format("fmi2DoStep: the plant refused a step of {} s from t = {}", ehs::check::format_value(h),
+                                   ehs::check::format_value(t)));
+    }
     in.phase = Phase::error;
     return error(in, fmt::format("fmi2DoStep: at t = {} the plant's state left the finite numbers over a step of {} s "
                                  "(a diverged loop; restore a state with fmi2SetFMUstate or fmi2Reset)",
@@ -704,18 +1080,19 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
 #elif EHS_FMU_REFERENCE
   // y_d is a function of time alone: the step only moves the time.
 #else
+  if (h > ehs::c::kMaxControllerStepS) {
+    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: the controller's states advance by explicit "
+                                 "Euler over at most {} s a step",
+                                 ehs::check::format_value(h), ehs::check::format_value(ehs::c::kMaxControllerStepS)));
+  }
   const auto& p = in.ports;
   const ehs_measurement m{p[port::c_y], p[port::c_y_dot], p[port::c_p_L]};
   const ehs_reference_sample r{p[port::c_y_d], p[port::c_y_d_dot], p[port::c_y_d_ddot], p[port::c_y_d_dddot]};
   double u = 0.0;
-  const ehs_status st = ehs::c::controller_update(*in.model, m, r, h, u, nullptr);
-  if (st == EHS_INVALID_ARGUMENT) {
-    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: the controller takes at most {} s a step",
-                                 ehs::check::format_value(h), ehs::check::format_value(ehs::c::kMaxControllerStepS)));
-  }
-  if (st == EHS_HELD) {
+  if (ehs::c::controller_update(*in.model, m, r, h, u, nullptr) == EHS_HELD) {
     log(in, fmi2Warning, "logStatusWarning",
-        fmt::format("fmi2DoStep: at t = {} the law was not finite; u is held and the states frozen",
+        fmt::format("fmi2DoStep: at t = {} the law's result (u, or the states advanced over the step) was not "
+                    "finite; u is held and the states frozen",
                     ehs::check::format_value(t)));
     in.time_s = t + h;
     in.outputs_stale = true;
@@ -728,27 +1105,29 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
 }
 
 fmi2Status fmi2CancelStep(fmi2Component c) {
-  if (c == nullptr) return fmi2Error;
-  return error(*static_cast<Instance*>(c), "fmi2CancelStep: fmi2DoStep never runs asynchronously here");
+  Instance* in = instance(c);
+  if (in == nullptr) return fmi2Error;
+  return error(*in, "fmi2CancelStep: fmi2DoStep never runs asynchronously here");
 }
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind, fmi2Status*) {
-  if (c == nullptr) return fmi2Error;
+  if (instance(c) == nullptr) return fmi2Error;
   return fmi2Discard;  // no asynchronous step: there is no pending status to report
 }
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real* value) {
-  if (c == nullptr) return fmi2Error;
+  const Instance* in = instance(c);
+  if (in == nullptr) return fmi2Error;
   if (s == fmi2LastSuccessfulTime && value != nullptr) {
-    *value = static_cast<Instance*>(c)->time_s;
+    *value = in->time_s;
     return fmi2OK;
   }
   return fmi2Discard;
 }
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind, fmi2Integer*) {
-  return c == nullptr ? fmi2Error : fmi2Discard;
+  return instance(c) == nullptr ? fmi2Error : fmi2Discard;
 }
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean* value) {
-  if (c == nullptr) return fmi2Error;
+  if (instance(c) == nullptr) return fmi2Error;
   if (s == fmi2Terminated && value != nullptr) {
     *value = fmi2False;
     return fmi2OK;
@@ -756,7 +1135,7 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
   return fmi2Discard;
 }
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind, fmi2String*) {
-  return c == nullptr ? fmi2Error : fmi2Discard;
+  return instance(c) == nullptr ? fmi2Error : fmi2Discard;
 }
 
 }  // extern "C"

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +15,7 @@
 #include <unistd.h>
 
 #include "ehs/core/reference/reference.hpp"
+#include "ehs/fmi/fmu_state.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/scenario_file.hpp"
 #include "importer.hpp"
@@ -411,6 +415,256 @@ TEST(FmuErrors, ADivergedPlantIsAnErrorState) {
   EXPECT_TRUE(p.log.contains("not allowed in error")) << p.log.all();
   EXPECT_EQ(p.fmu.reset(p.c), fmi2OK);
   EXPECT_EQ(p.init(), fmi2OK);
+}
+
+
+// ---- saved states: every byte checked (regressions: a state with one byte flipped crashed
+// the importer with a segfault or an uncaught std::bad_variant_access, and the plant FMU took
+// a NaN state and then returned NaN with fmi2OK)
+
+std::vector<fmi2Byte> serialized(Loaded& l, fmi2FMUstate s) {
+  std::size_t size = 0;
+  EXPECT_EQ(l.fmu.serialized_size(l.c, s, &size), fmi2OK);
+  std::vector<fmi2Byte> bytes(size);
+  EXPECT_EQ(l.fmu.serialize(l.c, s, bytes.data(), size), fmi2OK);
+  return bytes;
+}
+
+// A state's bytes with the checksum made right again, as an attacker (or a fuzzer) would.
+std::vector<fmi2Byte> resealed(std::vector<fmi2Byte> bytes) {
+  auto* p = reinterpret_cast<unsigned char*>(bytes.data());
+  ehs::fmi::state::store_u64(p + ehs::fmi::state::kChecksumOffset, ehs::fmi::state::checksum(p, bytes.size()));
+  return bytes;
+}
+
+void put_f64(std::vector<fmi2Byte>& bytes, std::size_t at, double v) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &v, 8);
+  ehs::fmi::state::store_u64(reinterpret_cast<unsigned char*>(bytes.data()) + at, bits);
+}
+
+std::size_t parameter_count(const Fmu& f) {
+  std::size_t n = 0;
+  for (auto at = f.xml().find("causality=\"parameter\""); at != std::string::npos;
+       at = f.xml().find("causality=\"parameter\"", at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+TEST(FmuStates, EveryFlippedByteIsRefusedAndChangesNothing) {
+  for (const std::string model : {"ehs_controller", "ehs_plant", "ehs_reference"}) {
+    Loaded l(model);
+    ASSERT_NE(l.make(), nullptr);
+    ASSERT_EQ(l.init(), fmi2OK);
+    for (int k = 0; k < 10; ++k) ASSERT_EQ(l.fmu.do_step(l.c, k * 1e-4, 1e-4, fmi2True), fmi2OK);
+    fmi2FMUstate s = nullptr;
+    ASSERT_EQ(l.fmu.get_fmu_state(l.c, &s), fmi2OK);
+    const std::vector<fmi2Byte> good = serialized(l, s);
+    const fmi2ValueReference vr = 0;
+    double before = 0;
+    ASSERT_EQ(l.fmu.get_real(l.c, &vr, 1, &before), fmi2OK);
+    for (std::size_t i = 0; i < good.size(); ++i) {
+      for (const int bit : {0, 7}) {
+        std::vector<fmi2Byte> bad = good;
+        bad[i] = static_cast<fmi2Byte>(bad[i] ^ (1 << bit));
+        fmi2FMUstate out = nullptr;
+        ASSERT_EQ(l.fmu.deserialize(l.c, bad.data(), bad.size(), &out), fmi2Error) << model << " byte " << i;
+        ASSERT_EQ(out, nullptr);
+      }
+    }
+    EXPECT_TRUE(l.log.contains("fmi2DeSerializeFMUstate: the checksum does not match the bytes")) << l.log.all();
+    EXPECT_TRUE(l.log.contains("fmi2DeSerializeFMUstate: the bytes are not an ehsctl FMU state")) << l.log.all();
+    double after = 0;
+    ASSERT_EQ(l.fmu.get_real(l.c, &vr, 1, &after), fmi2OK);
+    EXPECT_EQ(after, before);
+    // Truncated, extended, empty.
+    fmi2FMUstate out = nullptr;
+    EXPECT_EQ(l.fmu.deserialize(l.c, good.data(), good.size() - 1, &out), fmi2Error);
+    std::vector<fmi2Byte> longer = good;
+    longer.push_back(0);
+    EXPECT_EQ(l.fmu.deserialize(l.c, longer.data(), longer.size(), &out), fmi2Error);
+    EXPECT_EQ(l.fmu.deserialize(l.c, good.data(), 0, &out), fmi2Error);
+    EXPECT_EQ(out, nullptr);
+    // The good bytes still restore.
+    ASSERT_EQ(l.fmu.deserialize(l.c, good.data(), good.size(), &out), fmi2OK) << l.log.all();
+    EXPECT_EQ(l.fmu.set_fmu_state(l.c, out), fmi2OK);
+    EXPECT_EQ(l.fmu.free_fmu_state(l.c, &out), fmi2OK);
+    EXPECT_EQ(l.fmu.free_fmu_state(l.c, &s), fmi2OK);
+  }
+}
+
+// Behind a valid checksum every field is checked still: finiteness, every enum and index in
+// range, the parameters as `ehsctl check` checks them.
+TEST(FmuStates, FieldsOutOfRangeAreRefusedBehindAValidChecksum) {
+  Loaded p("ehs_plant");
+  ASSERT_NE(p.make(), nullptr);
+  ASSERT_EQ(p.init(), fmi2OK);
+  ASSERT_EQ(p.fmu.do_step(p.c, 0.0, 1e-4, fmi2True), fmi2OK);
+  fmi2FMUstate s = nullptr;
+  ASSERT_EQ(p.fmu.get_fmu_state(p.c, &s), fmi2OK);
+  const std::vector<fmi2Byte> good = serialized(p, s);
+  // The layout (ehs/fmi/fmu.cpp): header 40, phase 1, has_model 1, time 8, 4 + 6 ports,
+  // 4 + parameters, 4 + 6 plant states, plant time.
+  const std::size_t params_at = 40 + 1 + 1 + 8 + 4 + 6 * 8 + 4;
+  const std::size_t x_at = params_at + 8 * parameter_count(p.fmu) + 4;
+  ASSERT_EQ(good.size(), x_at + 6 * 8 + 8);
+  const auto refused = [&](std::vector<fmi2Byte> bytes, const std::string& message) {
+    fmi2FMUstate out = nullptr;
+    bytes = resealed(std::move(bytes));
+    EXPECT_EQ(p.fmu.deserialize(p.c, bytes.data(), bytes.size(), &out), fmi2Error) << message;
+    EXPECT_TRUE(p.log.contains(message)) << p.log.all();
+    EXPECT_EQ(out, nullptr);
+  };
+  std::vector<fmi2Byte> b = good;
+  put_f64(b, x_at, std::nan(""));
+  refused(b, "fmi2DeSerializeFMUstate: byte " + std::to_string(x_at) + ": a plant state: nan: must be finite");
+  b = good;
+  put_f64(b, x_at + 8 * 5, 1.0);  // the paper's plant has 3 states
+  refused(b, "this plant has 3 states; the others are 0");
+  b = good;
+  b[40] = 9;
+  refused(b, "byte 40: the phase: 9: must be 1 (initialization mode), 2 (step mode) or 3 (terminated)");
+  b = good;
+  b[41] = 2;
+  refused(b, "byte 41: has_model: 2: must be 0 or 1");
+  b = good;
+  b[41] = 0;
+  refused(b, "a state in step mode has its model");
+  b = good;
+  put_f64(b, 42, HUGE_VAL);
+  refused(b, "byte 42: the time: inf: must be finite");
+  b = good;
+  put_f64(b, params_at, -1.0);  // plant.mass_kg, the first parameter
+  refused(b, "the state's parameters: plant.mass_kg = -1: must be finite and > 0");
+  b = good;
+  b.push_back(0);
+  ehs::fmi::state::store_u64(reinterpret_cast<unsigned char*>(b.data()) + 16, b.size());
+  refused(b, "1 bytes follow the last field");
+  // The controller: the law's index.
+  Loaded c("ehs_controller");
+  ASSERT_NE(c.make(), nullptr);
+  ASSERT_EQ(c.init(), fmi2OK);
+  fmi2FMUstate cs = nullptr;
+  ASSERT_EQ(c.fmu.get_fmu_state(c.c, &cs), fmi2OK);
+  std::vector<fmi2Byte> cb = serialized(c, cs);
+  const std::size_t law_at = 40 + 1 + 1 + 8 + 4 + 18 * 8 + 4 + 8 * parameter_count(c.fmu);
+  cb[law_at] = 7;
+  cb = resealed(cb);
+  fmi2FMUstate out = nullptr;
+  EXPECT_EQ(c.fmu.deserialize(c.c, cb.data(), cb.size(), &out), fmi2Error);
+  EXPECT_TRUE(c.log.contains("the law's index: 7: this FMU's controller (robust_nn_backstepping) is law 0")) << c.log.all();
+  // A plant's state given to the controller.
+  EXPECT_EQ(c.fmu.deserialize(c.c, good.data(), good.size(), &out), fmi2Error);
+  EXPECT_TRUE(c.log.contains("the state is of FMU kind 1, this FMU is kind 0")) << c.log.all();
+  p.fmu.free_fmu_state(p.c, &s);
+  c.fmu.free_fmu_state(c.c, &cs);
+}
+
+// The state holds the parameters: restored, they come back with the dynamic state (a state of
+// the initialization mode restored after a reset gives back the k_r set before it).
+TEST(FmuStates, AStateRestoresTheParametersToo) {
+  Loaded c("ehs_controller");
+  ASSERT_NE(c.make(), nullptr);
+  ASSERT_EQ(c.fmu.setup_experiment(c.c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
+  ASSERT_EQ(c.fmu.enter_initialization_mode(c.c), fmi2OK);
+  const double k_r = c.get("controller.k_r");
+  ASSERT_EQ(c.set("controller.k_r", 2.0 * k_r), fmi2OK);
+  fmi2FMUstate s = nullptr;
+  ASSERT_EQ(c.fmu.get_fmu_state(c.c, &s), fmi2OK);
+  ASSERT_EQ(c.fmu.reset(c.c), fmi2OK);
+  ASSERT_EQ(c.fmu.set_fmu_state(c.c, s), fmi2OK) << c.log.all();
+  EXPECT_EQ(c.get("controller.k_r"), 2.0 * k_r);
+  ASSERT_EQ(c.fmu.exit_initialization_mode(c.c), fmi2OK) << c.log.all();
+  ASSERT_EQ(c.set("y_d", 0.01), fmi2OK);
+  const double u_doubled = c.get("u");
+  EXPECT_TRUE(std::isfinite(u_doubled));
+  c.fmu.free_fmu_state(c.c, &s);
+}
+
+// fmi2Component and fmi2FMUstate are handles: freed twice, freed then used, or of the wrong
+// kind, they are refused (regression: fmi2FreeInstance twice aborted in glibc).
+TEST(FmuStates, FreedAndForeignHandlesAreRefused) {
+  Loaded p("ehs_plant");
+  ASSERT_NE(p.make(), nullptr);
+  ASSERT_EQ(p.init(), fmi2OK);
+  fmi2FMUstate s = nullptr;
+  ASSERT_EQ(p.fmu.get_fmu_state(p.c, &s), fmi2OK);
+  fmi2FMUstate copy = s;
+  ASSERT_EQ(p.fmu.free_fmu_state(p.c, &s), fmi2OK);
+  EXPECT_EQ(s, nullptr);
+  EXPECT_EQ(p.fmu.free_fmu_state(p.c, &copy), fmi2Error);
+  EXPECT_TRUE(p.log.contains("fmi2FreeFMUstate: FMUstate = 0x")) << p.log.all();
+  EXPECT_TRUE(p.log.contains("is not a live fmi2FMUstate (freed already")) << p.log.all();
+  EXPECT_EQ(p.fmu.set_fmu_state(p.c, copy), fmi2Error);
+  std::size_t size = 0;
+  EXPECT_EQ(p.fmu.serialized_size(p.c, copy, &size), fmi2Error);
+  // A component passed as a state, a state as a component.
+  EXPECT_EQ(p.fmu.set_fmu_state(p.c, reinterpret_cast<fmi2FMUstate>(p.c)), fmi2Error);
+  EXPECT_TRUE(p.log.contains("is an fmi2Component, not an fmi2FMUstate")) << p.log.all();
+  ASSERT_EQ(p.fmu.get_fmu_state(p.c, &s), fmi2OK);
+  EXPECT_EQ(p.fmu.do_step(reinterpret_cast<fmi2Component>(s), 0.0, 1e-4, fmi2True), fmi2Error);
+  // A state left unfreed goes with its instance; the instance freed twice, then used.
+  fmi2Component c = p.c;
+  p.fmu.free_instance(c);
+  p.c = nullptr;
+  p.fmu.free_instance(c);
+  EXPECT_EQ(p.fmu.do_step(c, 0.0, 1e-4, fmi2True), fmi2Error);
+  const fmi2ValueReference vr = 0;
+  double v = 0;
+  EXPECT_EQ(p.fmu.get_real(c, &vr, 1, &v), fmi2Error);
+  EXPECT_EQ(p.fmu.free_fmu_state(c, &s), fmi2Error);
+  // A pointer the FMU never returned.
+  double local = 0;
+  EXPECT_EQ(p.fmu.do_step(reinterpret_cast<fmi2Component>(&local), 0.0, 1e-4, fmi2True), fmi2Error);
+  p.fmu.free_instance(reinterpret_cast<fmi2Component>(&local));
+}
+
+// Finite but huge steps are refused at once, naming the limit (regression: the plant FMU's
+// fmi2DoStep(c, 0, 1e6) ran for hours).
+TEST(FmuErrors, HugeStepsAreRefusedAndChangeNothing) {
+  Loaded p("ehs_plant");
+  ASSERT_NE(p.make(), nullptr);
+  ASSERT_EQ(p.init(), fmi2OK);
+  ASSERT_EQ(p.set("u", 1e-3), fmi2OK);
+  ASSERT_EQ(p.fmu.do_step(p.c, 0.0, 1e-4, fmi2True), fmi2OK);
+  const double y = p.get("y");
+  for (const double h : {1e6, 1e300}) {
+    EXPECT_EQ(p.fmu.do_step(p.c, 1e-4, h, fmi2True), fmi2Error) << h;
+  }
+  EXPECT_TRUE(p.log.contains("fmi2DoStep: communicationStepSize = 1e+06: takes 1e+11 RK4 sub-steps of simulation.dt_s "
+                             "= 1e-05 s; a step takes at most 1e+07"))
+      << p.log.all();
+  EXPECT_EQ(p.get("y"), y);
+  EXPECT_EQ(p.fmu.do_step(p.c, 1e-4, 1e-4, fmi2True), fmi2OK);  // still in step mode
+  Loaded c("ehs_controller");
+  ASSERT_NE(c.make(), nullptr);
+  ASSERT_EQ(c.init(), fmi2OK);
+  EXPECT_EQ(c.fmu.do_step(c.c, 0.0, 1e300, fmi2True), fmi2Error);
+  EXPECT_TRUE(c.log.contains("fmi2DoStep: communicationStepSize = 1e+300: the controller's states advance by explicit "
+                             "Euler over at most 1 s a step"))
+      << c.log.all();
+  Loaded r("ehs_reference");
+  ASSERT_NE(r.make(), nullptr);
+  ASSERT_EQ(r.fmu.setup_experiment(r.c, fmi2False, 0, 1e308, fmi2False, 0), fmi2OK);
+  ASSERT_EQ(r.fmu.enter_initialization_mode(r.c), fmi2OK);
+  ASSERT_EQ(r.fmu.exit_initialization_mode(r.c), fmi2OK);
+  EXPECT_EQ(r.fmu.do_step(r.c, 1e308, 1e-4, fmi2True), fmi2Error);  // t + h == t
+  EXPECT_TRUE(r.log.contains("does not move the time t = 1e+308")) << r.log.all();
+  EXPECT_EQ(r.fmu.do_step(r.c, 1e308, 1e308, fmi2True), fmi2Error);  // t + h == inf
+  double t = 0;
+  ASSERT_EQ(r.fmu.get_real_status(r.c, fmi2LastSuccessfulTime, &t), fmi2OK);
+  EXPECT_EQ(t, 1e308);
+}
+
+// controller.weight_bound = inf (the paper's: no projection) reads as DBL_MAX, the start value
+// modelDescription.xml declares: fmi2GetReal gives nothing that is not finite with fmi2OK.
+TEST(FmuErrors, NoValueThatIsNotFiniteComesWithFmi2OK) {
+  Loaded c("ehs_controller");
+  ASSERT_NE(c.make(), nullptr);
+  ASSERT_EQ(c.fmu.setup_experiment(c.c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
+  ASSERT_EQ(c.fmu.enter_initialization_mode(c.c), fmi2OK);
+  EXPECT_EQ(c.get("controller.weight_bound"), std::numeric_limits<double>::max());
 }
 
 }  // namespace

@@ -100,6 +100,7 @@ Fmu::Fmu(const std::filesystem::path& fmu, const std::filesystem::path& dir) : d
   bind(handle_, set_debug_logging, "fmi2SetDebugLogging");
   bind(handle_, cancel_step, "fmi2CancelStep");
   bind(handle_, get_directional_derivative, "fmi2GetDirectionalDerivative");
+  bind(handle_, get_real_status, "fmi2GetRealStatus");
 }
 
 Fmu::~Fmu() {

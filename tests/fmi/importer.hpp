@@ -55,6 +55,7 @@ class Fmu {
   fmi2SetDebugLoggingTYPE* set_debug_logging = nullptr;
   fmi2CancelStepTYPE* cancel_step = nullptr;
   fmi2GetDirectionalDerivativeTYPE* get_directional_derivative = nullptr;
+  fmi2GetRealStatusTYPE* get_real_status = nullptr;
 
  private:
   std::filesystem::path dir_;
