@@ -76,6 +76,13 @@ int make_fmus(const FmuOptions& o) {
       fmt::print(stderr, "ehsctl fmu: --binaries {}: no {} there\n", binaries.string(), bin.filename().string());
       return kBadInput;
     }
+    // Each goes to binaries/linux64 of its FMU: every one is checked before anything is written.
+    if (const std::string what = ehs::fmi::check_fmu_binary(bin); !what.empty()) {
+      fmt::print(stderr, "ehsctl fmu: --binaries {}: {} is {}; binaries/{} takes a 64-bit ELF shared object built for "
+                 "this platform (the targets ehs_fmu_controller, ehs_fmu_plant, ehs_fmu_reference)\n",
+                 binaries.string(), bin.string(), what, ehs::fmi::kPlatformFolder);
+      return kBadInput;
+    }
   }
   std::optional<ehs::io::OutputDir> out;
   try {
