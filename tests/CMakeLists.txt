@@ -111,7 +111,7 @@ endif()
 
 if(TARGET ehs_c)
   # The C API through libehs.so (tests/c) and the FMUs through an importer of our own (tests/fmi).
-  add_executable(ehs_capi_tests c/capi_test.cpp)
+  add_executable(ehs_capi_tests c/capi_test.cpp c/capi_sequence_test.cpp)
   target_link_libraries(ehs_capi_tests PRIVATE ehs::c ehs::io ehs::core GTest::gtest_main)
   ehs_set_warnings(ehs_capi_tests)
   gtest_discover_tests(ehs_capi_tests DISCOVERY_TIMEOUT 60)
@@ -127,7 +127,7 @@ if(TARGET ehs_c)
   set_target_properties(ehs_header_c99 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(ehs_header_c99 PRIVATE -Wall -Wextra -pedantic -Werror)
 
-  add_executable(ehs_fmi_tests fmi/fmu_test.cpp fmi/importer.cpp)
+  add_executable(ehs_fmi_tests fmi/fmu_test.cpp fmi/call_sequence_test.cpp fmi/importer.cpp)
   target_link_libraries(ehs_fmi_tests PRIVATE ehs::io ehs::core PkgConfig::LIBZIP ${CMAKE_DL_LIBS} GTest::gtest_main)
   target_compile_definitions(ehs_fmi_tests PRIVATE EHS_FMU_DIR="${CMAKE_BINARY_DIR}/fmu")
   target_include_directories(ehs_fmi_tests PRIVATE ${PROJECT_SOURCE_DIR})
