@@ -89,11 +89,11 @@ if(EHS_BUILD_TESTS)
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     TIMEOUT 900)
   # The same for the commands that face a rig: excite, identify (on damaged logs), frf and
-  # linearize, each result checked or refused with nothing written.
+  # linearize, each result checked or refused with nothing written (20 cases of each).
   if(TARGET ehs::fit AND TARGET ehs::freq)
     add_test(NAME property.rig_commands
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/property/rig_commands_test.py
-                     $<TARGET_FILE:ehsctl> --cases 15 --seed 1)
+                     $<TARGET_FILE:ehsctl> --cases 20 --seed 1)
     set_tests_properties(property.rig_commands PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" TIMEOUT 900)
   endif()
 endif()

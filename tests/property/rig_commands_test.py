@@ -145,8 +145,8 @@ def damaged(rng, rows):
     header, body = rows[0], [list(r) for r in rows[1:]]
     col = {name: i for i, name in enumerate(header)}
     columns = None
-    kind = rng.choice(["none", "none", "scale", "offset", "cell", "shuffle", "truncate", "units", "constant",
-                       "header", "dup"])
+    kind = rng.choice(["none", "none", "none", "units", "units", "scale", "offset", "cell", "shuffle", "truncate",
+                       "constant", "header", "dup"])
     if kind == "scale":
         c, f = rng.choice(list(col)), rng.choice([1e3, 1e-3, 1e5, 1e-5, -1.0, 1e-9])
         for r in body:
@@ -186,13 +186,15 @@ def case_identify(ehsctl, rng, work, rows):
     kind, log, columns = damaged(rng, rows)
     with open(os.path.join(work, "log.csv"), "w", newline="") as f:
         csv.writer(f, lineterminator="\n").writerows(log)
-    estimate = rng.choice(["plant.mass_kg,plant.damping_n_s_m", "plant.mass_kg", "initial_state.y_m",
-                           "plant.mass_kg,initial_state.y_m,initial_state.v_m_s", "plant.stroke_m",
-                           "plant.mass_kg,plant.bulk_modulus_pa,plant.leakage_m3_s_pa,valve.discharge_coeff"])
+    valid = ["plant.mass_kg,plant.damping_n_s_m", "plant.mass_kg",
+             "plant.mass_kg,initial_state.y_m,initial_state.v_m_s",
+             "plant.mass_kg,plant.bulk_modulus_pa,plant.leakage_m3_s_pa,valve.discharge_coeff"]
+    estimate = rng.choice(valid) if rng.random() < 0.85 else rng.choice(["initial_state.y_m", "plant.stroke_m"])
+    segment = 0.5 if rng.random() < 0.7 else rng.choice([0.25, 1.0, around(rng, 0.5)])
+    substep = 0.0 if rng.random() < 0.7 else rng.choice([1e-5, 1e-6, around(rng, 1e-5, 2.0)])
     args = [ehsctl, "identify", "log.csv", "--no-figures", "-q", "--out", "fit", "--estimate", estimate,
             "--set", "plant.bulk_modulus_pa=7e8", "--max-iterations", str(rng.choice([5, 20, 50])),
-            "--segment", num(rng.choice([0.5, 0.25, 1.0, around(rng, 0.5)])),
-            "--substep", num(rng.choice([0.0, 0.0, 1e-5, 1e-6, around(rng, 1e-5, 2.0)]))]
+            "--segment", num(segment), "--substep", num(substep)]
     if columns:
         args += ["--columns", columns]
     p = run(args, work, problems)
