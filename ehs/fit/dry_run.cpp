@@ -32,11 +32,13 @@ DryRun dry_run(const Scenario& s, const Excitation& e) {
   const double span_s = e.t_s.back() - e.t_s.front();
   const double substeps = static_cast<double>(e.t_s.size() - 1) + span_s / out.substep_s;
   if (!(substeps <= static_cast<double>(kMaxDryRunSubsteps))) {
+    const bool stiff = out.substep_s < kDefaultMaxSubstep_s;
     throw std::invalid_argument(fmt::format(
-        "the plant's fastest mode needs RK4 sub-steps of {:.3g} s: {:.3g} of them over the {} s signal, more than "
-        "the {:.3g} a dry run may take; check plant.mass_kg, plant.bulk_modulus_pa and plant.half_volume_m3 (a "
-        "plant this stiff is not a rig's), or shorten --duration",
-        out.substep_s, substeps, span_s, static_cast<double>(kMaxDryRunSubsteps)));
+        "the dry run of the {} s signal needs {:.3g} RK4 sub-steps of {:.3g} s, more than the {:.3g} it may take; {}",
+        span_s, substeps, out.substep_s, static_cast<double>(kMaxDryRunSubsteps),
+        stiff ? "the plant's fastest mode needs that sub-step: check plant.mass_kg, plant.bulk_modulus_pa and "
+                "plant.half_volume_m3 (a plant this stiff is not a rig's), or shorten --duration"
+              : "shorten --duration, or split the experiment"));
   }
   out.response = simulate_response(s.plant, s.load, s.sim.initial_state, e.t_s, out.u_sat_m,
                                    InputHold::zero_order, out.substep_s);

@@ -21,8 +21,9 @@
 
 namespace ehs::fit {
 
-/// The most RK4 sub-steps a dry run takes (some tens of seconds of work).
-inline constexpr std::uint64_t kMaxDryRunSubsteps = 200'000'000;
+/// The most RK4 sub-steps a dry run takes (a few minutes of work: an hour's experiment at the
+/// loops' dt is 3.6e8).
+inline constexpr std::uint64_t kMaxDryRunSubsteps = 1'000'000'000;
 
 /// The dry run's plant left the finite numbers: what() names the row, the time and the signal.
 class DryRunDiverged : public std::runtime_error {
