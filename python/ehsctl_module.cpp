@@ -350,7 +350,7 @@ std::size_t expected_rows(const SimConfig& sim) {
 struct RunResult {
   ScenarioHandle scenario;
   std::string controller;
-  py::dict columns;  // name → numpy array, in kTimeseriesHeader's order
+  py::dict columns;  // name → numpy array, in timeseries.csv's order (kTimeseriesColumns)
   py::dict metrics;
   std::string status;
   double t_end_s = 0.0;
@@ -545,10 +545,7 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
   }
   RunResult r{std::move(h), controller_label, {}, metrics_dict(outcome.metrics),
               std::string(io::to_string(outcome.sim.status)), outcome.sim.t_end_s, outcome.sim.steps, wall};
-  const auto names = column_names();
-  auto& cols = columns.columns().columns();
-  for (std::size_t i = 0; i < kNumColumns; ++i) r.columns[py::str(std::string(names[i]))] = to_numpy(std::move(cols[i]));
-  for (auto& [name, col] : columns.columns().rig_columns()) r.columns[py::str(std::string(name))] = to_numpy(std::move(*col));
+  for (auto& [name, col] : columns.columns().columns()) r.columns[py::str(std::string(name))] = to_numpy(std::move(*col));
   return r;
 }
 
@@ -1451,29 +1448,12 @@ py::list scenario_keys() {
   return out;
 }
 
-// Units of the columns (ehs/core/control/controller.hpp, ehs/core/model/actuator.hpp).
-std::string column_doc(std::string_view name) {
-  static const std::array<std::pair<std::string_view, std::string_view>, kNumColumns> docs{{
-      {"t", "time [s]"},
-      {"y", "piston position y [m]"},
-      {"y_d", "reference y_d [m]"},
-      {"e", "tracking error e = y_d - y [m]"},
-      {"u", "commanded spool position u, before saturation [m]"},
-      {"u_sat", "applied spool position sat(u) [m]"},
-      {"p_L", "load pressure p_L [Pa]"},
-      {"p_Ld", "virtual control p_Ld, eq. (18) [Pa]"},
-      {"z", "backstepping error z = p_L - p_Ld [Pa]"},
-      {"r", "filtered error r = de/dt + k_e e [m/s]"},
-      {"w_hat", "NN weight estimate w_hat, eq. (27)"},
-      {"y_dot", "piston velocity dy/dt [m/s]"},
-      {"sigma", "NN activation sigma(z) [-]"},
-      {"delta_hat", "NN compensation delta_hat = w_hat sigma(z), eq. (26)"},
-      {"theta_z0", "theta_z0 used to form u [sqrt(Pa)]"},
-  }};
-  for (const auto& [n, d] : docs) {
-    if (n == name) return std::string(d) + " (numpy float64, one value per output interval)";
-  }
-  return "column " + std::string(name) + " of timeseries.csv (numpy float64)";
+// A column's docstring, from kTimeseriesColumns: what it is and its unit.
+std::string column_doc(const TimeseriesColumn& c) {
+  std::string doc(c.description);
+  if (!c.unit.empty()) doc.append(" [").append(c.unit).append("]");
+  if (c.group != ColumnGroup::every_plant) doc.append(" (a rig plant's; absent for the paper's)");
+  return doc + " (numpy float64, one value per output interval)";
 }
 
 }  // namespace
@@ -1673,10 +1653,11 @@ PYBIND11_MODULE(ehsctl, m) {
         return "<ehsctl.Result '" + r.scenario.scenario().name + "': " + r.status + ", " + std::to_string(n) +
                " samples to t = " + io::toml_text(io::FieldValue(r.t_end_s)) + " s>";
       }, "__repr__($self, /)\n--\n\n");
-  for (const auto name : column_names()) {
-    const std::string n(name);
+  for (const auto& c : ehs::kTimeseriesColumns) {
+    if (c.group != ehs::ColumnGroup::every_plant) continue;  // a rig's column by r["x_v"]
+    const std::string n(c.name);
     result.def_property_readonly(
-        n.c_str(), [n](const RunResult& r) -> py::object { return r.columns[py::str(n)]; }, column_doc(name).c_str());
+        n.c_str(), [n](const RunResult& r) -> py::object { return r.columns[py::str(n)]; }, ehs::bindings::column_doc(c).c_str());
   }
 
   py::class_<ReproductionResult>(m, "Reproduction",

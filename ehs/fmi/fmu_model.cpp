@@ -14,6 +14,7 @@
 
 #include "ehs/core/control/controller_type.hpp"
 #include "ehs/core/model/rig_actuator.hpp"
+#include "ehs/core/sim/timeseries_columns.hpp"
 
 namespace ehs::fmi {
 namespace {
@@ -27,6 +28,15 @@ struct Port {
   bool feedthrough;
 };
 
+// An output that is a column of the time series: its unit and description are the column's
+// (sim/timeseries_columns.hpp), so that the FMU and timeseries.csv name a signal alike.
+constexpr Port column_port(std::string_view name, bool feedthrough) {
+  const std::size_t i = timeseries_column_index(name);
+  if (i == kNumTimeseriesColumns) throw "an FMU output named as a column must be one";  // a compile-time error
+  return {name, Causality::output, VarType::real, kTimeseriesColumns[i].unit, kTimeseriesColumns[i].description,
+          feedthrough};
+}
+
 // Controller ports, in port::Controller order.
 constexpr std::array<Port, port::c_count> kControllerPorts{{
     {"y", Causality::input, VarType::real, "m", "Measured piston position y", false},
@@ -36,15 +46,15 @@ constexpr std::array<Port, port::c_count> kControllerPorts{{
     {"y_d_dot", Causality::input, VarType::real, "m/s", "First derivative of y_d", false},
     {"y_d_ddot", Causality::input, VarType::real, "m/s²", "Second derivative of y_d", false},
     {"y_d_dddot", Causality::input, VarType::real, "m/s³", "Third derivative of y_d", false},
-    {"u", Causality::output, VarType::real, "m", "Commanded spool position u, before saturation", true},
-    {"e", Causality::output, VarType::real, "m", "Tracking error e = y_d - y, eq. (11)", true},
-    {"r", Causality::output, VarType::real, "m/s", "Filtered error r = de/dt + k_e e, eq. (12)", true},
-    {"p_Ld", Causality::output, VarType::real, "Pa", "Virtual control p_Ld, eq. (18)", true},
-    {"z", Causality::output, VarType::real, "Pa", "Backstepping error z = p_L - p_Ld, eq. (16)", true},
-    {"w_hat", Causality::output, VarType::real, "m·√Pa", "NN weight estimate, eq. (26)", true},
-    {"delta_hat", Causality::output, VarType::real, "m·√Pa", "NN compensation, eq. (26)", true},
-    {"sigma", Causality::output, VarType::real, "", "NN activation sigma(z), eq. (23)", true},
-    {"theta_z0", Causality::output, VarType::real, "√Pa", "theta_z0 used to form u, eq. (3)", true},
+    column_port("u", true),
+    column_port("e", true),
+    column_port("r", true),
+    column_port("p_Ld", true),
+    column_port("z", true),
+    column_port("w_hat", true),
+    column_port("delta_hat", true),
+    column_port("sigma", true),
+    column_port("theta_z0", true),
     {"saturation", Causality::output, VarType::integer, "", "+1: u above the upper spool limit; -1: below the lower; 0: inside", true},
     {"fault", Causality::output, VarType::boolean, "", "true when the inputs or the law were not finite (u held)", true},
 }};
@@ -52,10 +62,10 @@ constexpr std::array<Port, port::c_count> kControllerPorts{{
 constexpr std::array<Port, port::p_count> kPlantPorts{{
     {"u", Causality::input, VarType::real, "m", "Commanded spool position u (saturated inside, eq. 5)", false},
     {"F_L", Causality::input, VarType::real, "N", "External load force, added to the scenario's load F_L(t) (eq. 1)", false},
-    {"y", Causality::output, VarType::real, "m", "Piston position y", false},
-    {"y_dot", Causality::output, VarType::real, "m/s", "Piston velocity dy/dt", false},
-    {"p_L", Causality::output, VarType::real, "Pa", "Load pressure p_L", false},
-    {"u_sat", Causality::output, VarType::real, "m", "Spool position the valve gets, sat(u), eq. (5)", true},
+    column_port("y", false),
+    column_port("y_dot", false),
+    column_port("p_L", false),
+    column_port("u_sat", true),
 }};
 
 constexpr std::array<Port, port::r_count> kReferencePorts{{

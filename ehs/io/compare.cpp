@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include <fmt/core.h>
+
+#include "ehs/core/sim/timeseries_columns.hpp"
 #include <nlohmann/json.hpp>
 
 #include "ehs/io/atomic_file.hpp"
@@ -17,7 +19,8 @@ namespace ehs::io {
 namespace {
 
 // Columns of timeseries.csv (1-based, gnuplot's numbering).
-constexpr int kT = 1, kY = 2, kYd = 3, kE = 4, kUsat = 6;
+constexpr int kT = gnuplot_column("t"), kY = gnuplot_column("y"), kYd = gnuplot_column("y_d"),
+              kE = gnuplot_column("e"), kUsat = gnuplot_column("u_sat");
 
 std::string figures_script(const std::vector<CaseSummary>& cases, const Scenario& base) {
   static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",

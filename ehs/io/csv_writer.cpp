@@ -59,20 +59,17 @@ struct TimeseriesCsvWriter::Pipeline {
   std::thread thread;              ///< Started at the first hand-off.
 };
 
+std::vector<std::size_t> timeseries_column_indices(RigColumns rig) {
+  std::vector<std::size_t> indices;
+  for (std::size_t i = 0; i < kNumTimeseriesColumns; ++i) {
+    if (rig.has(kTimeseriesColumns[i].group)) indices.push_back(i);
+  }
+  return indices;
+}
+
 std::vector<std::string_view> timeseries_columns(RigColumns rig) {
   std::vector<std::string_view> names;
-  std::string_view all = kTimeseriesHeader;
-  for (;;) {
-    const std::size_t comma = all.find(',');
-    names.push_back(all.substr(0, comma));
-    if (comma == std::string_view::npos) break;
-    all.remove_prefix(comma + 1);
-  }
-  if (rig.spool) names.emplace_back("x_v");
-  if (rig.chambers) {
-    names.emplace_back("p_A");
-    names.emplace_back("p_B");
-  }
+  for (const std::size_t i : timeseries_column_indices(rig)) names.push_back(kTimeseriesColumns[i].name);
   return names;
 }
 
@@ -108,21 +105,21 @@ std::vector<std::size_t> select_columns(std::string_view list, RigColumns rig) {
 
 TimeseriesCsvWriter::TimeseriesCsvWriter(const std::filesystem::path& target, RigColumns rig,
                                          std::vector<std::size_t> columns, TimeseriesEncoding encoding)
-    : file_(target), rig_(rig), columns_(std::move(columns)), encoding_(encoding) {
-  const std::vector<std::string_view> names = timeseries_columns(rig_);
-  chunk_.reserve(kChunkBytes + 18 * kMaxValueChars + 1);
-  if (columns_.empty()) {
-    columns_.resize(names.size());
-    for (std::size_t i = 0; i < names.size(); ++i) columns_[i] = i;
-  }
-  for (std::size_t i = 0; i < columns_.size(); ++i) {
-    if (columns_[i] >= names.size()) throw std::invalid_argument("timeseries.csv: no such column index");
+    : file_(target), rig_(rig), run_columns_(timeseries_column_indices(rig)), encoding_(encoding) {
+  chunk_.reserve(kChunkBytes + kNumTimeseriesColumns * kMaxValueChars + 1);
+  // `columns` counts among the run's columns; kept as indices into kTimeseriesColumns.
+  if (columns.empty()) columns_ = run_columns_;
+  for (const std::size_t c : columns) {
+    if (c >= run_columns_.size()) throw std::invalid_argument("timeseries.csv: no such column index");
+    columns_.push_back(run_columns_[c]);
   }
   if (encoding_ == TimeseriesEncoding::npy) {
     write_bytes(npy_header(0));  // the row count is written over it at commit()
   } else {
     std::string header;
-    for (std::size_t i = 0; i < columns_.size(); ++i) header.append(i > 0 ? "," : "").append(names[columns_[i]]);
+    for (std::size_t i = 0; i < columns_.size(); ++i) {
+      header.append(i > 0 ? "," : "").append(kTimeseriesColumns[columns_[i]].name);
+    }
     write_bytes(header.append("\n"));
   }
   pipe_ = std::make_unique<Pipeline>(kBlockRows * columns_.size());
@@ -140,20 +137,9 @@ TimeseriesCsvWriter::~TimeseriesCsvWriter() {
 }
 
 void TimeseriesCsvWriter::operator()(const Sample& s) {
-  // Every column timeseries_columns(rig_) names, in its order: the contract's and the extras,
-  // then the rig's that this plant has.
-  std::array<double, 18> v{s.t_s,           s.x.y_m,           s.ref.y_m,
-                           s.signals.e_m,   s.signals.u_m,     s.u_sat_m,
-                           s.x.p_L_pa,      s.signals.p_Ld_pa, s.signals.z_pa,
-                           s.signals.r_m_s, s.signals.w_hat,   s.x.v_m_s,
-                           s.signals.sigma, s.signals.delta_hat, s.signals.theta_z0};
-  std::size_t n = 15;
-  if (rig_.spool) v[n++] = s.rig.x_v_m;
-  if (rig_.chambers) {
-    v[n++] = s.rig.p_A_pa;
-    v[n++] = s.rig.p_B_pa;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
+  // Every column of the table; the run's are checked, written or not, and the file's kept.
+  const std::array<double, kNumTimeseriesColumns> v = timeseries_values(s);
+  for (const std::size_t i : run_columns_) {
     if (!std::isfinite(v[i])) {
       throw std::runtime_error(fmt::format("non-finite value in {} at t = {} s; the run is not written",
                                            file_.target().string(), s.t_s));
@@ -279,10 +265,9 @@ std::string TimeseriesCsvWriter::npy_header(std::size_t rows) const {
   // multiple of 64 bytes. The row count gets 20 characters, so the header's length is the same
   // at the start (0 rows) and at commit().
   static_assert(std::endian::native == std::endian::little, "the records are written as the CPU holds them: '<f8'");
-  const std::vector<std::string_view> names = timeseries_columns(rig_);
   std::string dict("{'descr': [");
   for (std::size_t i = 0; i < columns_.size(); ++i) {
-    dict.append(i > 0 ? ", ('" : "('").append(names[columns_[i]]).append("', '<f8')");
+    dict.append(i > 0 ? ", ('" : "('").append(kTimeseriesColumns[columns_[i]].name).append("', '<f8')");
   }
   dict.append("], 'fortran_order': False, 'shape': (");
   const std::string count = fmt::format("{},", rows);

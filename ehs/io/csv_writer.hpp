@@ -23,26 +23,26 @@
 #include <fmt/format.h>
 
 #include "ehs/core/sim/recorder.hpp"
+#include "ehs/core/sim/timeseries_columns.hpp"
 #include "ehs/io/atomic_file.hpp"
 
 namespace ehs::io {
 
-/// Column names, in order. The first eleven are the contract's; the rest are extras.
-inline constexpr std::string_view kTimeseriesHeader =
-    "t,y,y_d,e,u,u_sat,p_L,p_Ld,z,r,w_hat,y_dot,sigma,delta_hat,theta_z0";
-
-/// The columns a rig plant adds after kTimeseriesHeader's (the paper's plant adds none, so its
-/// file stays as it was): x_v with valve dynamics, p_A and p_B with two chambers.
-struct RigColumns {
-  bool spool = false;     ///< x_v [m]: the metering spool position
-  bool chambers = false;  ///< p_A, p_B [Pa]
-
+/// The groups of kTimeseriesColumns (sim/timeseries_columns.hpp) a plant's run writes: a rig
+/// plant adds x_v with valve dynamics, p_A and p_B with two chambers; the paper's plant adds
+/// none, so its file stays as it was.
+struct RigColumns : ColumnGroups {
   [[nodiscard]] static RigColumns of(const ActuatorParams& p) noexcept {
-    return {p.valve_dynamics != ValveDynamics::none, p.cylinder == CylinderModel::two_chamber};
+    RigColumns r;
+    r.spool = p.valve_dynamics != ValveDynamics::none;
+    r.chambers = p.cylinder == CylinderModel::two_chamber;
+    return r;
   }
 };
 
-/// Every column a run writes by default, in order: kTimeseriesHeader's, then the rig's.
+/// Every column a run writes by default, in order, as indices into kTimeseriesColumns.
+[[nodiscard]] std::vector<std::size_t> timeseries_column_indices(RigColumns rig);
+/// Their names.
 [[nodiscard]] std::vector<std::string_view> timeseries_columns(RigColumns rig);
 
 /// The columns a comma-separated list names (`ehsctl run --columns t,y,e,u_sat`), as indices
@@ -106,7 +106,7 @@ class TimeseriesCsvWriter {
       // Each value in its shortest round-trip form, into a stack line first: the format string
       // compiled (FMT_COMPILE) and a plain char* output skip fmt's parsing and its growing
       // back-insert buffer, which were half of the CSV's cost (perf, 40 001 rows of 15 values).
-      std::array<char, 18 * kMaxValueChars + 1> line;
+      std::array<char, kNumTimeseriesColumns * kMaxValueChars + 1> line;
       char* p = line.data();
       for (std::size_t i = 0; i < columns; ++i) {
         if (i > 0) *p++ = ',';
@@ -117,14 +117,16 @@ class TimeseriesCsvWriter {
       after_row(out);
     }
   }
-  /// A double's text with its comma, at most: "-2.2250738585072014e-308,". A row has at most 18.
+  /// A double's text with its comma, at most: "-2.2250738585072014e-308,". A row has at most
+  /// kNumTimeseriesColumns.
   static constexpr std::size_t kMaxValueChars = 25;
   [[nodiscard]] std::string npy_header(std::size_t rows) const;  ///< 64-byte aligned, rows padded.
   void write_bytes(std::string_view bytes);  ///< To the file, starting its writeback every MiB.
 
   AtomicFile file_;
   RigColumns rig_;
-  std::vector<std::size_t> columns_;  ///< Indices into timeseries_columns(rig_), in file order.
+  std::vector<std::size_t> run_columns_;  ///< The run's columns, as indices into kTimeseriesColumns.
+  std::vector<std::size_t> columns_;  ///< The file's, in its order, as indices into kTimeseriesColumns.
   TimeseriesEncoding encoding_;
   fmt::memory_buffer chunk_;          ///< The writer thread's text of the blocks it formats.
   std::size_t unsynced_bytes_ = 0;    ///< Written since the last AtomicFile::start_writeback().

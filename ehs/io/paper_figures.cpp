@@ -5,14 +5,18 @@
 
 #include <fmt/core.h>
 
+#include "ehs/core/sim/timeseries_columns.hpp"
+
 #include "ehs/io/gnuplot.hpp"
 
 namespace ehs::io {
 
 namespace {
 
-// Columns of timeseries.csv (1-based, gnuplot's numbering): see kTimeseriesHeader.
-constexpr int kT = 1, kY = 2, kYd = 3, kE = 4, kU = 5, kUsat = 6, kWhat = 11;
+// Columns of timeseries.csv (1-based, gnuplot's numbering).
+constexpr int kT = gnuplot_column("t"), kY = gnuplot_column("y"), kYd = gnuplot_column("y_d"),
+              kE = gnuplot_column("e"), kU = gnuplot_column("u"), kUsat = gnuplot_column("u_sat"),
+              kWhat = gnuplot_column("w_hat");
 
 struct Figure {
   const char* name;

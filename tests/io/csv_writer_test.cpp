@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "temp_dir.hpp"
@@ -45,8 +46,77 @@ Sample sample_at(double t) {
   return s;
 }
 
+// The paper's plant's header, written out: the contract's eleven first, the extras after, as
+// the output contract has them (a new column of the table must come after these).
+constexpr std::string_view kPaperHeader = "t,y,y_d,e,u,u_sat,p_L,p_Ld,z,r,w_hat,y_dot,sigma,delta_hat,theta_z0";
+
 TEST(TimeseriesCsv, HeaderHasTheContractColumnsFirst) {
-  EXPECT_TRUE(kTimeseriesHeader.starts_with("t,y,y_d,e,u,u_sat,p_L,p_Ld,z,r,w_hat,")) << kTimeseriesHeader;
+  std::string header;
+  for (const auto name : timeseries_columns({})) header.append(header.empty() ? "" : ",").append(name);
+  EXPECT_EQ(header, kPaperHeader);
+  RigColumns rig;
+  rig.spool = rig.chambers = true;
+  EXPECT_EQ(timeseries_columns(rig).size(), 18u);
+  EXPECT_EQ(timeseries_columns(rig).back(), "p_B");
+}
+
+// Every column of the table (sim/timeseries_columns.hpp) is written, by its name and its
+// getter, in CSV and npy alike; each getter reads its own field (the expected values are the
+// fields set by hand, one distinct number each).
+TEST(TimeseriesColumns, EveryColumnOfTheTableIsWrittenWithItsOwnField) {
+  Sample s;
+  s.t_s = 1.0;
+  s.x = {2.0, 12.0, 7.0};
+  s.ref.y_m = 3.0;
+  s.signals.e_m = 4.0;
+  s.signals.u_m = 5.0;
+  s.u_sat_m = 6.0;
+  s.signals.p_Ld_pa = 8.0;
+  s.signals.z_pa = 9.0;
+  s.signals.r_m_s = 10.0;
+  s.signals.w_hat = 11.0;
+  s.signals.sigma = 13.0;
+  s.signals.delta_hat = 14.0;
+  s.signals.theta_z0 = 15.0;
+  s.rig.x_v_m = 16.0;
+  s.rig.p_A_pa = 17.0;
+  s.rig.p_B_pa = 18.0;
+  const std::vector<std::pair<std::string_view, double>> expected{
+      {"t", 1},      {"y", 2},      {"y_d", 3},      {"e", 4},          {"u", 5},         {"u_sat", 6},
+      {"p_L", 7},    {"p_Ld", 8},   {"z", 9},        {"r", 10},         {"w_hat", 11},    {"y_dot", 12},
+      {"sigma", 13}, {"delta_hat", 14}, {"theta_z0", 15}, {"x_v", 16}, {"p_A", 17}, {"p_B", 18}};
+  ASSERT_EQ(kNumTimeseriesColumns, expected.size()) << "a column was added: give it a field above";
+  RigColumns rig;
+  rig.spool = rig.chambers = true;
+  const testing::TempDir tmp;
+  {
+    TimeseriesCsvWriter w(tmp.path() / "all.csv", rig);
+    w(s);
+    w.commit();
+  }
+  const auto ls = lines(tmp.path() / "all.csv");
+  ASSERT_EQ(ls.size(), 2u);
+  std::string header, row;
+  for (const auto& [name, value] : expected) {
+    header.append(header.empty() ? "" : ",").append(name);
+    row.append(row.empty() ? "" : ",").append(fmt::format("{}", value));
+  }
+  EXPECT_EQ(ls[0], header);
+  EXPECT_EQ(ls[1], row);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(select_columns(expected[i].first, rig), std::vector<std::size_t>{i}) << expected[i].first;
+    EXPECT_EQ(gnuplot_column(expected[i].first), static_cast<int>(i) + 1);
+  }
+  {
+    TimeseriesCsvWriter w(tmp.path() / "all.npy", rig, {}, TimeseriesEncoding::npy);
+    w(s);
+    w.commit();
+  }
+  std::string bytes(fs::file_size(tmp.path() / "all.npy"), '\0');
+  std::ifstream(tmp.path() / "all.npy", std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  for (const auto& [name, value] : expected) {
+    EXPECT_NE(bytes.find("('" + std::string(name) + "', '<f8')"), std::string::npos) << name;
+  }
 }
 
 TEST(TimeseriesCsv, WritesRowsThatReadBackExactly) {
@@ -60,7 +130,7 @@ TEST(TimeseriesCsv, WritesRowsThatReadBackExactly) {
   }
   const auto ls = lines(d / "ts.csv");
   ASSERT_EQ(ls.size(), 5001u);
-  EXPECT_EQ(ls[0], kTimeseriesHeader);
+  EXPECT_EQ(ls[0], kPaperHeader);
   // Shortest round-trip text: 1e-3·3 prints as 0.003 and parses back to the same double.
   EXPECT_EQ(ls[4].substr(0, ls[4].find(',')), "0.003");
   EXPECT_EQ(std::stod(ls[4].substr(0, ls[4].find(','))), 1e-3 * 3);

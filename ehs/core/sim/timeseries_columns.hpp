@@ -1,0 +1,114 @@
+#pragma once
+/// \file The columns of a run's time series, once: name, unit, what it is, which plants have it
+/// and its value in a Sample. timeseries.csv and .npy (their header and rows), `run --columns`,
+/// the MAT-file, the Python module's arrays and the FMUs' outputs of the same name read this
+/// table; a new column is one line here (tests/io/csv_writer_test.cpp fails when a
+/// reader does not see it).
+///
+/// The first eleven are the output contract's (docs/design.md), in its order; the rest are
+/// extras, and a rig plant's after them (the paper's plant has none of those, so its file stays
+/// as it was). A new column goes after the others of its group, never between.
+
+#include <array>
+#include <cstddef>
+#include <string_view>
+#include <utility>
+
+#include "ehs/core/sim/recorder.hpp"
+
+namespace ehs {
+
+/// Which plants a column belongs to.
+enum class ColumnGroup {
+  every_plant,  ///< every run
+  spool,        ///< a plant with valve dynamics (its metering spool x_v)
+  chambers,     ///< a two-chamber cylinder (p_A, p_B)
+};
+
+struct TimeseriesColumn {
+  std::string_view name;         ///< the CSV's header, the array's name, the FMU's variable
+  std::string_view unit;         ///< SI; "" for a number without one
+  std::string_view description;  ///< with the paper's equation where it has one
+  ColumnGroup group = ColumnGroup::every_plant;
+  double (*value)(const Sample&) noexcept = nullptr;
+};
+
+// clang-format off
+inline constexpr std::array kTimeseriesColumns{
+    TimeseriesColumn{"t", "s", "Time", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.t_s; }},
+    TimeseriesColumn{"y", "m", "Piston position y", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.x.y_m; }},
+    TimeseriesColumn{"y_d", "m", "Reference position y_d", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.ref.y_m; }},
+    TimeseriesColumn{"e", "m", "Tracking error e = y_d - y, eq. (11)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.e_m; }},
+    TimeseriesColumn{"u", "m", "Commanded spool position u, before saturation", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.u_m; }},
+    TimeseriesColumn{"u_sat", "m", "Spool position the valve gets, sat(u), eq. (5)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.u_sat_m; }},
+    TimeseriesColumn{"p_L", "Pa", "Load pressure p_L", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.x.p_L_pa; }},
+    TimeseriesColumn{"p_Ld", "Pa", "Virtual control p_Ld, eq. (18)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.p_Ld_pa; }},
+    TimeseriesColumn{"z", "Pa", "Backstepping error z = p_L - p_Ld, eq. (16)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.z_pa; }},
+    TimeseriesColumn{"r", "m/s", "Filtered error r = de/dt + k_e e, eq. (12)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.r_m_s; }},
+    TimeseriesColumn{"w_hat", "m·√Pa", "NN weight estimate, eq. (26)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.w_hat; }},
+    TimeseriesColumn{"y_dot", "m/s", "Piston velocity dy/dt", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.x.v_m_s; }},
+    TimeseriesColumn{"sigma", "", "NN activation sigma(z), eq. (23)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.sigma; }},
+    TimeseriesColumn{"delta_hat", "m·√Pa", "NN compensation, eq. (26)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.delta_hat; }},
+    TimeseriesColumn{"theta_z0", "√Pa", "theta_z0 used to form u, eq. (3)", ColumnGroup::every_plant,
+                     [](const Sample& s) noexcept { return s.signals.theta_z0; }},
+    TimeseriesColumn{"x_v", "m", "Metering spool position x_v (valve dynamics)", ColumnGroup::spool,
+                     [](const Sample& s) noexcept { return s.rig.x_v_m; }},
+    TimeseriesColumn{"p_A", "Pa", "Chamber A pressure (two chambers)", ColumnGroup::chambers,
+                     [](const Sample& s) noexcept { return s.rig.p_A_pa; }},
+    TimeseriesColumn{"p_B", "Pa", "Chamber B pressure (two chambers)", ColumnGroup::chambers,
+                     [](const Sample& s) noexcept { return s.rig.p_B_pa; }},
+};
+// clang-format on
+
+inline constexpr std::size_t kNumTimeseriesColumns = kTimeseriesColumns.size();
+
+/// The number of the output contract's columns, which come first.
+inline constexpr std::size_t kContractColumns = 11;
+
+/// The index of the column `name` in kTimeseriesColumns; kNumTimeseriesColumns when none.
+[[nodiscard]] constexpr std::size_t timeseries_column_index(std::string_view name) noexcept {
+  for (std::size_t i = 0; i < kNumTimeseriesColumns; ++i) {
+    if (kTimeseriesColumns[i].name == name) return i;
+  }
+  return kNumTimeseriesColumns;
+}
+
+/// gnuplot's (1-based) column of `name` in a file of every column a run writes: the columns
+/// of every plant come first, so their numbers are the same for every plant.
+[[nodiscard]] constexpr int gnuplot_column(std::string_view name) noexcept {
+  return static_cast<int>(timeseries_column_index(name)) + 1;
+}
+
+/// Which groups a plant's run writes.
+struct ColumnGroups {
+  bool spool = false;
+  bool chambers = false;
+  [[nodiscard]] constexpr bool has(ColumnGroup g) const noexcept {
+    return g == ColumnGroup::every_plant || (g == ColumnGroup::spool && spool) ||
+           (g == ColumnGroup::chambers && chambers);
+  }
+};
+
+/// Every column's value for `s`, in the table's order (a run uses those of its groups). The
+/// getters are constants, so this is as fast as writing the fields out by hand.
+[[nodiscard]] inline std::array<double, kNumTimeseriesColumns> timeseries_values(const Sample& s) noexcept {
+  return [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<double, kNumTimeseriesColumns>{kTimeseriesColumns[I].value(s)...};
+  }(std::make_index_sequence<kNumTimeseriesColumns>{});
+}
+
+}  // namespace ehs
