@@ -2,6 +2,7 @@
 // and one closed-loop RK4 step, with Boost.Odeint's runge_kutta4 against a hand-written RK4
 // on the same right-hand side (the measurement behind the choice of stepper).
 #include <array>
+#include <string>
 
 #include <benchmark/benchmark.h>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
@@ -201,25 +202,29 @@ BENCHMARK(BM_ContinuousLoopOneSecond)->Unit(benchmark::kMillisecond);
 // The whole 40 s paper run without output, on the fixed-step reference path and on the fast
 // paths (Dormand-Prince 5(4), Bogacki-Shampine 3(2) and Rosenbrock-W ROS34PW2, steps adapted;
 // docs/performance.md).
-void BM_PaperRun40s(benchmark::State& st, ehs::Integrator integrator) {
+template <class Method>
+void BM_PaperRun40s(benchmark::State& st) {
   Fixture f;
   ehs::SimConfig cfg = kPaper.sim;
-  cfg.integrator = integrator;
+  cfg.integrator = ehs::integrator_of<Method>();
   std::size_t steps = 0;
   for (auto _ : st) {
-    auto r = integrator == ehs::Integrator::rk4      ? ehs::simulate_continuous(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{})
-             : integrator == ehs::Integrator::dopri5 ? ehs::simulate_continuous_dopri5(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{})
-             : integrator == ehs::Integrator::bs3    ? ehs::simulate_continuous_bs3(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{})
-                                                     : ehs::simulate_continuous_ros34pw2(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{});
+    auto r = Method::simulate(f.plant, f.ctrl, f.ref, cfg, ehs::NullSink{});
     steps = r.steps;
     benchmark::DoNotOptimize(r);
   }
   st.counters["steps"] = static_cast<double>(steps);
 }
-BENCHMARK_CAPTURE(BM_PaperRun40s, rk4, ehs::Integrator::rk4)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_PaperRun40s, dopri5, ehs::Integrator::dopri5)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_PaperRun40s, bs3, ehs::Integrator::bs3)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_PaperRun40s, ros34pw2, ehs::Integrator::ros34pw2)->Unit(benchmark::kMillisecond)->Iterations(3);
+// One per registered integrator, named BM_PaperRun40s/<name>.
+[[maybe_unused]] const bool kPaperRunsRegistered = [] {
+  ehs::for_each_type(ehs::IntegratorRegistry{}, [](auto method) {
+    using Method = typename decltype(method)::type;
+    benchmark::RegisterBenchmark(("BM_PaperRun40s/" + std::string(Method::kName)).c_str(), BM_PaperRun40s<Method>)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
+  });
+  return true;
+}();
 
 }  // namespace
 

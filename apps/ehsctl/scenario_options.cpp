@@ -5,9 +5,12 @@
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <fmt/core.h>
 
+#include "ehs/core/sim/integrator_choice.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/output_dir.hpp"
@@ -26,14 +29,13 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
                  "validated like the file. Repeatable")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
-  cmd.add_option("--integrator", opts.integrator,
-                 "Continuous mode: rk4 (fixed dt, the reference), or an embedded pair with\n"
-                 "error control, dt its smallest step: dopri5 (Dormand-Prince 5(4)), bs3\n"
-                 "(Bogacki-Shampine 3(2)) or ros34pw2 (Rosenbrock-W 3(2), L-stable: the\n"
-                 "fastest on the paper run). All hold y to 1 um of a fine solution on the\n"
-                 "paper run (docs/performance.md).\n"
-                 "Same as --set simulation.integrator=NAME")
-      ->check(CLI::IsMember({"rk4", "dopri5", "bs3", "ros34pw2"}));
+  // The choices and their lines come from the integrator registry, as the schema's do.
+  std::string help = "Continuous mode's integrator; same as --set simulation.integrator=NAME:\n  " +
+                     std::string(ehs::kAutoIntegratorName) + ": the default, " + ehs::describe_auto_choice();
+  for (const auto& m : ehs::integrator_infos()) help.append("\n  ").append(m.name).append(": ").append(m.description);
+  const auto names = ehs::integrator_names();
+  cmd.add_option("--integrator", opts.integrator, help)
+      ->check(CLI::IsMember(std::vector<std::string>(names.begin(), names.end())));
 }
 
 std::optional<std::uint64_t> parse_seed(const std::string& text) {

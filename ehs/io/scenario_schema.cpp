@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "ehs/core/parameters.hpp"
+#include "ehs/core/sim/integrator_choice.hpp"
 
 #include "ehs/core/validation.hpp"
 
@@ -296,16 +297,18 @@ std::vector<FieldSpec> make_fields() {
                      {"continuous", "sampled"},
                      [](const Scenario& s) -> FieldValue { return std::string(to_string(s.sim.mode)); },
                      [](Scenario& s, const FieldValue& v) { s.sim.mode = parse_sim_mode(std::get<std::string>(v)); }));
-  f.push_back(choice("simulation", "integrator",
-                     "Continuous mode: \"auto\" (the default), the fastest of the others that meets 2 µm against rk4 "
-                     "at dt = 1e-6 s for this plant and controller (docs/performance.md): ros34pw2 for the paper's "
-                     "plant, whatever the law, dopri5 for the rig's; \"rk4\", fixed-step classical Runge-Kutta at dt_s "
-                     "(docs/design.md §6, the reference); \"dopri5\", Dormand-Prince 5(4) with error control (rel_tol), dt_s its smallest step; "
-                     "\"bs3\", Bogacki-Shampine 3(2) in the same way; \"ros34pw2\", the Rosenbrock-W method ROS34PW2 in the "
-                     "same way, L-stable, the fastest on stiff loops such as the paper's.",
-                     {"auto", "rk4", "dopri5", "bs3", "ros34pw2"},
-                     [](const Scenario& s) -> FieldValue { return std::string(to_string(s.sim.integrator)); },
-                     [](Scenario& s, const FieldValue& v) { s.sim.integrator = parse_integrator(std::get<std::string>(v)); }));
+  {
+    // Every name, what each is and what "auto" picks: from the integrator registry.
+    std::string doc = "Continuous mode: \"" + std::string(kAutoIntegratorName) + "\" (the default), " +
+                      std::string(kAutoIntegratorDescription) + ": " + describe_auto_choice();
+    for (const auto& m : integrator_infos()) doc.append("; \"").append(m.name).append("\", ").append(m.description);
+    doc.append(".");
+    const auto names = integrator_names();
+    f.push_back(choice("simulation", "integrator", kept(std::move(doc)),
+                       std::vector<std::string_view>(names.begin(), names.end()),
+                       [](const Scenario& s) -> FieldValue { return std::string(to_string(s.sim.integrator)); },
+                       [](Scenario& s, const FieldValue& v) { s.sim.integrator = parse_integrator(std::get<std::string>(v)); }));
+  }
   f.push_back(number("simulation", "dt_s", "s", "> 0, divides duration_s and output_interval_s",
                      "Integration step.", [](Scenario& s) -> double& { return s.sim.dt_s; }));
   f.push_back(number("simulation", "sample_time_s", "s", ">= dt_s, a multiple of dt_s (sampled mode)",
@@ -317,8 +320,9 @@ std::vector<FieldSpec> make_fields() {
                      "Interval between rows of timeseries.csv.",
                      [](Scenario& s) -> double& { return s.sim.output_interval_s; }));
   f.push_back(number("simulation", "rel_tol", "-", "> 0 and < 1",
-                     "dopri5, bs3 and ros34pw2: relative tolerance of the local error; absolute ones are rel_tol times 0.01 m, "
-                     "0.01 m/s, 1e5 Pa and 1 (ŵ).",
+                     kept(adaptive_integrator_names() +
+                          ": relative tolerance of the local error; absolute ones are rel_tol times 0.01 m, "
+                          "0.01 m/s, 1e5 Pa and 1 (ŵ)."),
                      [](Scenario& s) -> double& { return s.sim.rel_tol; }));
   f.push_back(number("simulation", "divergence_position_m", "m", "> 0",
                      "The run stops as diverged when |y| exceeds this or a state is not finite.",

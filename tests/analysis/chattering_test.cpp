@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "ehs/core/control/registry.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
@@ -29,10 +30,10 @@ double chattering(ControllerType controller, Integrator integrator) {
 }
 
 TEST(ChatteringIndex, TheSameOnEveryIntegrator) {
-  const std::vector<Integrator> all = {Integrator::rk4, Integrator::bs3, Integrator::dopri5, Integrator::ros34pw2};
+  const std::vector<Integrator> all = {integrator_of<Rk4Integrator>(), integrator_of<Bs3Integrator>(), integrator_of<Dopri5Integrator>(), integrator_of<Ros34pw2Integrator>()};
   // A smooth law: the solutions agree far below the spool's motion, so the index does to 1e-4
   // (measured on 2026-12-18: 0.005681 on all four).
-  const double ref = chattering(ControllerType::of<Backstepping>(), Integrator::rk4);
+  const double ref = chattering(ControllerType::of<Backstepping>(), integrator_of<Rk4Integrator>());
   for (const auto i : all) EXPECT_NEAR(chattering(ControllerType::of<Backstepping>(), i), ref, 1e-4 * ref);
   // The paper's law, whose relay (eq. 25) each integrator resolves its own way (rk4 steps it,
   // ros34pw2 takes its equivalent control): within 10 % of each other (0.00849 to 0.00886

@@ -1,6 +1,7 @@
 // Numerical linearisation (ehs/core/analysis/linearize.hpp) against Jacobians written out by
 // hand from eqs. (1)-(2), and the closed loop's rates against the loops' own system.
 #include "ehs/core/analysis/linearize.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 
 #include <cmath>
 #include <vector>
@@ -174,7 +175,7 @@ TEST(Linearize, PaperLoopAtRestShowsTheBoundaryLayers) {
 TEST(Linearize, OperatingPointAtTimeIsTheRunsState) {
   Scenario s = paper_scenario(true);
   s.sim.duration_s = 0.2;
-  s.sim.integrator = Integrator::rk4;
+  s.sim.integrator = integrator_of<Rk4Integrator>();
   s.windows = {{0.1, 0.2}};
   std::vector<Sample> rows;
   auto sink = [&rows](const Sample& x) { rows.push_back(x); };

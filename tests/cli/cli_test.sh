@@ -45,6 +45,28 @@ done
 check "run --no-nn -q exits 0 and prints nothing" test "$rc" -eq 0 -a ! -s "$work/stdout"
 check "run --no-nn records nn_enabled = false" grep -q '"nn_enabled": false' "$work/nonn/summary.json"
 
+# Every integrator the schema offers (the registry's, with auto) is a choice of --integrator,
+# whose refusal lists exactly those, and each runs the paper scenario briefly and is reported.
+schema_integrators=$("$ehsctl" check --keys | python3 -c '
+import re, sys
+row = next(l for l in sys.stdin if l.startswith("| `simulation.integrator`"))
+print(" ".join(re.findall(r"`\"([^\"]+)\"`", row.split("|")[4])))')
+check "the schema offers auto and the methods" test "${schema_integrators%% *}" = auto
+"$ehsctl" run --integrator nope -q --out "$work/nope" >/dev/null 2>"$work/nope.err"
+cli_integrators=$(python3 -c '
+import re, sys
+text = open(sys.argv[1]).read()
+print(" ".join(re.split(r"[, ]+", re.search(r"\{([^}]*)\}", text).group(1).strip())))' "$work/nope.err")
+check "--integrator offers the schema's integrators ($schema_integrators)" test "$cli_integrators" = "$schema_integrators"
+for i in $schema_integrators; do
+  "$ehsctl" run --integrator "$i" --set simulation.duration_s=0.05 -q --out "$work/integ_$i" >/dev/null 2>&1; rc=$?
+  check "run --integrator $i runs the paper scenario briefly" test "$rc" -eq 0
+  check "run --integrator $i says what ran" python3 -c '
+import json, sys
+c = json.load(open(sys.argv[1]))["cases"][0]
+sys.exit(not (c["scenario"]["simulation"]["integrator"] == sys.argv[2] and c["integrator"] in sys.argv[3].split()[1:]))' \
+    "$work/integ_$i/summary.json" "$i" "$schema_integrators"
+done
 "$ehsctl" run --integrator dopri5 -q --out "$work/dp" >/dev/null 2>&1; rc=$?
 check "run --integrator dopri5 exits 0" test "$rc" -eq 0
 check "run --integrator dopri5 records the integrator" grep -q '"integrator": "dopri5"' "$work/dp/summary.json"

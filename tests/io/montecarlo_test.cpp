@@ -6,6 +6,7 @@
 // kept at the scenario's plant; and it must differ from a run whose controller sees the drawn
 // plant, so that the check tells the two apart.
 #include "ehs/io/montecarlo.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -55,7 +56,7 @@ Scenario tiny_study() {
   s.name = "montecarlo_test";
   s.controller_type = ControllerType::of<Backstepping>();
   s.sim.duration_s = 0.5;
-  s.sim.integrator = Integrator::ros34pw2;
+  s.sim.integrator = integrator_of<Ros34pw2Integrator>();
   s.windows.clear();
   s.uncertainty.mass = Spread{Spread::Kind::uniform, 0.5, true};
   s.uncertainty.discharge_coeff = Spread{Spread::Kind::uniform, 0.3, true};

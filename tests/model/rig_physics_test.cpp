@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "ehs/core/model/plant.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
@@ -91,7 +92,7 @@ double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) 
 
 TEST(RigPhysics, SecondOrderValveAgreesWithAFlatSimulationOver40s) {
   ehs::Scenario s = ehs::paper_scenario(true);
-  s.sim.integrator = ehs::Integrator::rk4;  // the flat simulation's method and step
+  s.sim.integrator = ehs::integrator_of<ehs::Rk4Integrator>();  // the flat simulation's method and step
   s.plant.valve_dynamics = ehs::ValveDynamics::second_order;
   s.plant.valve_natural_frequency_hz = 100.0;
   s.plant.valve_damping_ratio = 0.7;
@@ -120,7 +121,7 @@ TEST(RigPhysics, TwoChamberCylinderReducesToEquation2) {
   // exactly (two_chamber.hpp), p_A + p_B = p_s stays (its rate is 0 there).
   // One integrator for both (rk4 at dt): "auto" would pick a different one for each plant.
   ehs::Scenario paper = ehs::paper_scenario(true);
-  paper.sim.integrator = ehs::Integrator::rk4;
+  paper.sim.integrator = ehs::integrator_of<ehs::Rk4Integrator>();
   ehs::Scenario two = paper;
   ActuatorParams& p = two.plant;
   p.cylinder = ehs::CylinderModel::two_chamber;

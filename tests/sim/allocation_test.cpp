@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "ehs/core/reference/sinusoid.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
@@ -77,19 +78,19 @@ TEST(Allocations, NoneDuringTheContinuousPaperRun) { expect_no_allocations(paper
 
 TEST(Allocations, NoneDuringTheDopri5PaperRun) {
   Scenario s = paper_scenario(true);
-  s.sim.integrator = Integrator::dopri5;
+  s.sim.integrator = integrator_of<Dopri5Integrator>();
   expect_no_allocations(s);
 }
 
 TEST(Allocations, NoneDuringTheBs3PaperRun) {
   Scenario s = paper_scenario(true);
-  s.sim.integrator = Integrator::bs3;
+  s.sim.integrator = integrator_of<Bs3Integrator>();
   expect_no_allocations(s);
 }
 
 TEST(Allocations, NoneDuringTheRos34pw2PaperRun) {
   Scenario s = paper_scenario(true);
-  s.sim.integrator = Integrator::ros34pw2;
+  s.sim.integrator = integrator_of<Ros34pw2Integrator>();
   expect_no_allocations(s);
 }
 
@@ -114,10 +115,10 @@ TEST(Allocations, NoneForEveryControllerReferenceAndSensor) {
       s.load.step_time_s = 2.0;
       s.sim.duration_s = 5.0;  // long enough for moves, the load step and saturation
       s.windows = {{1.0, 2.0}};
-      s.sim.integrator = Integrator::dopri5;
+      s.sim.integrator = integrator_of<Dopri5Integrator>();
       SCOPED_TRACE(std::string(to_string(type)) + ", " + std::string(to_string(ref)));
       expect_no_allocations(s);
-      s.sim.integrator = Integrator::ros34pw2;
+      s.sim.integrator = integrator_of<Ros34pw2Integrator>();
       expect_no_allocations(s);
       s.sim.mode = SimMode::sampled;
       s.sensor.noise_y_m = 1e-6;

@@ -1,4 +1,5 @@
 #include "ehs/core/sim/closed_loop.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 
 #include <algorithm>
 #include <iostream>
@@ -33,7 +34,7 @@ struct Trace {
 /// integrator (rk4 at its dt); a test of a fast path names it.
 Scenario paper_for(double duration_s, bool nn = true) {
   Scenario s = paper_scenario(nn);
-  s.sim.integrator = Integrator::rk4;
+  s.sim.integrator = integrator_of<Rk4Integrator>();
   s.sim.duration_s = duration_s;
   s.windows.clear();
   return s;
@@ -66,7 +67,7 @@ TEST(ClosedLoop, RecorderDecimatesToTheOutputInterval) {
 TEST(ClosedLoop, StepRefinementChangesYByLessThanOneMicrometre) {
   // docs/design.md §6: halving dt changes y(t) by well under 1 µm over the 40 s.
   Scenario coarse = paper_scenario(true);
-  coarse.sim.integrator = Integrator::rk4;
+  coarse.sim.integrator = integrator_of<Rk4Integrator>();
   Scenario fine = coarse;
   fine.sim.dt_s = 5e-6;
   const Trace a = run(coarse), b = run(fine);
@@ -77,7 +78,7 @@ TEST(ClosedLoop, StepRefinementChangesYByLessThanOneMicrometre) {
 }
 
 // The embedded pairs with error control: the fast paths.
-constexpr Integrator kEmbeddedPairs[] = {Integrator::dopri5, Integrator::bs3, Integrator::ros34pw2};
+constexpr Integrator kEmbeddedPairs[] = {integrator_of<Dopri5Integrator>(), integrator_of<Bs3Integrator>(), integrator_of<Ros34pw2Integrator>()};
 
 // A fast path lands exactly on every output time, whatever its steps, so its CSV rows are at
 // the same times as the fixed-step path's.
@@ -103,7 +104,7 @@ TEST(ClosedLoop, ASinkThatThrowsStopsTheRunWithItsException) {
       if (left-- == 0) throw Stop{};
     }
   };
-  for (const Integrator integrator : {Integrator::ros34pw2, Integrator::dopri5, Integrator::bs3, Integrator::rk4}) {
+  for (const Integrator integrator : {integrator_of<Ros34pw2Integrator>(), integrator_of<Dopri5Integrator>(), integrator_of<Bs3Integrator>(), integrator_of<Rk4Integrator>()}) {
     SCOPED_TRACE(std::string(to_string(integrator)));
     Scenario s = paper_for(1.0);
     s.sim.integrator = integrator;
@@ -167,8 +168,8 @@ TEST(ClosedLoop, EveryControllerOnEveryFastPathMatchesFineRk4) {
 // takes fewer than 300 (144 on 2026-12-18). Every path reports the 1000 output times.
 TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
   for (const auto& [integrator, fewest, most] :
-       {std::tuple{Integrator::dopri5, 1000u, 2000u}, std::tuple{Integrator::bs3, 1000u, 4000u},
-        std::tuple{Integrator::ros34pw2, 1u, 300u}}) {
+       {std::tuple{integrator_of<Dopri5Integrator>(), 1000u, 2000u}, std::tuple{integrator_of<Bs3Integrator>(), 1000u, 4000u},
+        std::tuple{integrator_of<Ros34pw2Integrator>(), 1u, 300u}}) {
     SCOPED_TRACE(std::string(to_string(integrator)));
     Scenario s = paper_for(3.0);
     s.sim.integrator = integrator;
@@ -183,8 +184,8 @@ TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
     const Actuator plant(s.plant);
     const RobustNnBackstepping ctrl(s.config<RobustNnConfig>(), s.nominal());
     const Sinusoid ref(s.reference.params_of<Sinusoid>());
-    const auto res = integrator == Integrator::dopri5 ? simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count)
-                     : integrator == Integrator::bs3  ? simulate_continuous_bs3(plant, ctrl, ref, s.sim, count)
+    const auto res = integrator == integrator_of<Dopri5Integrator>() ? simulate_continuous_dopri5(plant, ctrl, ref, s.sim, count)
+                     : integrator == integrator_of<Bs3Integrator>()  ? simulate_continuous_bs3(plant, ctrl, ref, s.sim, count)
                                                       : simulate_continuous_ros34pw2(plant, ctrl, ref, s.sim, count);
     EXPECT_EQ(res.status, SimStatus::ok);
     EXPECT_EQ(outputs, 1000u);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "ehs/core/sim/run.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 #include "ehs/core/sim/step_size_control.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
@@ -31,24 +32,24 @@ SimResult paper_run(Integrator integ, double dt_s) {
 // dt runs. The floor steps' error estimates in y add up to 1.3e-9, 1.6e-6 and 0.17 m there
 // (dopri5 at 5e-5 s: 7.7e-6 m), against a limit of 10 × rel_tol × 1 cm = 1e-7 m.
 TEST(FloorSteps, ACoarseFloorIsSaidAndItsDivergenceIsTheIntegrators) {
-  const SimResult fine = paper_run(Integrator::ros34pw2, 1e-5);
+  const SimResult fine = paper_run(integrator_of<Ros34pw2Integrator>(), 1e-5);
   EXPECT_EQ(fine.status, SimStatus::ok);
   EXPECT_GT(fine.floor_steps, 0u);  // the sliding stretches: taken at the floor by design
   EXPECT_DOUBLE_EQ(fine.floor_error_limit_y_m, 1e-7);
   EXPECT_LT(fine.floor_error_y_m, 1e-8);
   EXPECT_FALSE(fine.floor_limited());
 
-  for (const Integrator integ : {Integrator::ros34pw2, Integrator::dopri5}) {
+  for (const Integrator integ : {integrator_of<Ros34pw2Integrator>(), integrator_of<Dopri5Integrator>()}) {
     const SimResult coarse = paper_run(integ, 5e-5);
     EXPECT_EQ(coarse.status, SimStatus::ok);
     EXPECT_GT(coarse.floor_error_y_m, 1e-6);
     EXPECT_TRUE(coarse.floor_limited());
   }
 
-  const SimResult broken = paper_run(Integrator::ros34pw2, 1e-4);
+  const SimResult broken = paper_run(integrator_of<Ros34pw2Integrator>(), 1e-4);
   EXPECT_EQ(broken.status, SimStatus::unresolved);
   EXPECT_NEAR(broken.t_end_s, 29.8, 0.1);
-  const SimResult rk4 = paper_run(Integrator::rk4, 1e-4);
+  const SimResult rk4 = paper_run(integrator_of<Rk4Integrator>(), 1e-4);
   EXPECT_EQ(rk4.status, SimStatus::ok);
   EXPECT_EQ(rk4.floor_steps, 0u);  // fixed steps have no floor to be forced at
   EXPECT_FALSE(rk4.floor_limited());

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 #include "ehs/core/sim/run.hpp"
 
 namespace {
@@ -73,7 +74,7 @@ struct ErrorTrace {
 
 void compare_case(bool nn, double golden_window_m) {
   ehs::Scenario s = ehs::paper_scenario(nn);
-  s.sim.integrator = ehs::Integrator::rk4;  // the flat loop's method and step
+  s.sim.integrator = ehs::integrator_of<ehs::Rk4Integrator>();  // the flat loop's method and step
   ErrorTrace lib;
   const auto out = ehs::run_scenario(s, lib);
   const auto flat = Flat{nn}.errors(1e-5, 40.0, 100);

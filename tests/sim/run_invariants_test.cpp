@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "ehs/core/sim/run.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
 namespace ehs {
@@ -71,7 +72,7 @@ TEST(OutputTimes, TheLoopsCopyGivesTheConfigsTimes) {
 // Every integrator and both modes run the whole horizon and record one row per output time,
 // whatever the interval; before the fix dopri5, bs3 and ros34pw2 stopped at t = 0.
 TEST(RunInvariants, EveryLoopReachesAHorizonThatIsNotAMultipleOfTheOutputInterval) {
-  for (const auto integ : {Integrator::rk4, Integrator::dopri5, Integrator::bs3, Integrator::ros34pw2}) {
+  for (const auto integ : {integrator_of<Rk4Integrator>(), integrator_of<Dopri5Integrator>(), integrator_of<Bs3Integrator>(), integrator_of<Ros34pw2Integrator>()}) {
     for (const auto& [duration, interval] : std::vector<std::pair<double, double>>{{0.2, 0.003}, {0.1005, 1e-3}}) {
       Scenario s = short_paper(duration, integ);
       s.sim.output_interval_s = interval;
@@ -85,7 +86,7 @@ TEST(RunInvariants, EveryLoopReachesAHorizonThatIsNotAMultipleOfTheOutputInterva
       for (std::size_t k = 0; k + 1 < rows.t.size(); ++k) EXPECT_NEAR(rows.t[k], static_cast<double>(k) * interval, 1e-12);
     }
   }
-  Scenario s = short_paper(0.1005, Integrator::rk4, SimMode::sampled);
+  Scenario s = short_paper(0.1005, integrator_of<Rk4Integrator>(), SimMode::sampled);
   Rows rows;
   const auto out = run_scenario(s, rows);
   ASSERT_EQ(out.sim.status, SimStatus::ok);
@@ -96,7 +97,7 @@ TEST(RunInvariants, EveryLoopReachesAHorizonThatIsNotAMultipleOfTheOutputInterva
 // A reference whose derivatives overflow (ω³ = (2π·1e103)³ = inf) is a fault at t = 0 that
 // names the signal, in every loop; it used to give e = u = 0 and "ok".
 TEST(RunInvariants, ANonFiniteReferenceIsAFaultNamingTheSignal) {
-  for (const auto integ : {Integrator::rk4, Integrator::dopri5, Integrator::bs3, Integrator::ros34pw2}) {
+  for (const auto integ : {integrator_of<Rk4Integrator>(), integrator_of<Dopri5Integrator>(), integrator_of<Bs3Integrator>(), integrator_of<Ros34pw2Integrator>()}) {
     for (const auto mode : {SimMode::continuous, SimMode::sampled}) {
       Scenario s = short_paper(0.05, integ, mode);
       s.reference.params_of<Sinusoid>().frequency_hz = 1e103;
@@ -114,7 +115,7 @@ TEST(RunInvariants, ANonFiniteReferenceIsAFaultNamingTheSignal) {
 // k_r = 1e300 makes the virtual control overflow: a fault, not a saturated "ok" run.
 TEST(RunInvariants, AnOverflowingControllerIsAFault) {
   for (const auto mode : {SimMode::continuous, SimMode::sampled}) {
-    Scenario s = short_paper(0.05, Integrator::rk4, mode);
+    Scenario s = short_paper(0.05, integrator_of<Rk4Integrator>(), mode);
     s.config<RobustNnConfig>().k_r = 1e300;
     Rows rows;
     const auto out = run_scenario(s, rows);

@@ -2,6 +2,7 @@
 // against what does not share its construction: the fine fixed-step solution's own flow, the
 // law's virtual pressure differenced along the motion, and the relay law itself.
 #include "ehs/core/sim/sliding_system.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -78,7 +79,7 @@ TEST(SlidingSystem, ItsSpoolIsTheFineSolutionsChatteringAverage) {
   const Loop l;
   const double duration = 5.2;
   SimConfig fine = l.s.sim;
-  fine.integrator = Integrator::rk4;
+  fine.integrator = integrator_of<Rk4Integrator>();
   fine.dt_s = 2e-6;
   fine.duration_s = duration;
   std::vector<X> xf;

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "ehs/core/sim/closed_loop.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 #include "ehs/core/sim/scenario.hpp"
 
 namespace ehs {
@@ -56,14 +57,9 @@ WeightRange run_continuous(Integrator integrator, double bound) {
     t_prev = x.t_s;
     ++range.samples;
   };
-  SimResult res;
-  switch (integrator) {
-    case Integrator::rk4: res = simulate_continuous(plant, ctrl, ref, s.sim, observe); break;
-    case Integrator::dopri5: res = simulate_continuous_dopri5(plant, ctrl, ref, s.sim, observe); break;
-    case Integrator::bs3: res = simulate_continuous_bs3(plant, ctrl, ref, s.sim, observe); break;
-    case Integrator::ros34pw2: res = simulate_continuous_ros34pw2(plant, ctrl, ref, s.sim, observe); break;
-    case Integrator::automatic: ADD_FAILURE() << "name the integrator"; break;
-  }
+  const SimResult res = visit_integrator(integrator, [&](auto method) {
+    return decltype(method)::type::simulate(plant, ctrl, ref, s.sim, observe);
+  });
   EXPECT_EQ(res.status, SimStatus::ok);
   return range;
 }
@@ -106,12 +102,12 @@ void expect_held_at_the_bound(const WeightRange& bounded, const WeightRange& fre
 }
 
 TEST(WeightProjection, HoldsTheWeightInTheBoundWithRk4) {
-  expect_held_at_the_bound(run_continuous(Integrator::rk4, kBound),
-                           run_continuous(Integrator::rk4, std::numeric_limits<double>::infinity()));
+  expect_held_at_the_bound(run_continuous(integrator_of<Rk4Integrator>(), kBound),
+                           run_continuous(integrator_of<Rk4Integrator>(), std::numeric_limits<double>::infinity()));
 }
 
 TEST(WeightProjection, HoldsTheWeightInTheBoundWithEveryEmbeddedPair) {
-  for (const Integrator integrator : {Integrator::dopri5, Integrator::bs3, Integrator::ros34pw2}) {
+  for (const Integrator integrator : {integrator_of<Dopri5Integrator>(), integrator_of<Bs3Integrator>(), integrator_of<Ros34pw2Integrator>()}) {
     SCOPED_TRACE(std::string(to_string(integrator)));
     expect_held_at_the_bound(run_continuous(integrator, kBound),
                              run_continuous(integrator, std::numeric_limits<double>::infinity()));

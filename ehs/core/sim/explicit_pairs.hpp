@@ -8,12 +8,18 @@
 /// after each accepted step, forced when it was taken at the floor dt without meeting the
 /// tolerance; rejected() after each rejected attempt. The Rosenbrock-W step
 /// (rosenbrock_step.hpp) uses them.
+///
+/// Below the steps, their entries in the integrator registry (integrator_registry.hpp).
 
 #include <array>
 #include <cstddef>
+#include <string_view>
+#include <utility>
 
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/reference/trajectory.hpp"
+#include "ehs/core/sim/embedded_loop.hpp"
+#include "ehs/core/sim/integrator.hpp"
 
 namespace ehs::detail {
 
@@ -126,3 +132,44 @@ struct Bs3Step : StepNotices<N> {
 };
 
 }  // namespace ehs::detail
+
+namespace ehs {
+
+/// dopri5: Dormand-Prince 5(4) with error control (PI rule β = 0.04), 6 evaluations per step,
+/// its steps landing on every output time; dt is then the smallest step, taken where the
+/// tolerance cannot be met. "auto" runs it on the rig's plant, where ros34pw2's error estimate
+/// is not to be trusted (integrator_choice.hpp).
+struct Dopri5Integrator {
+  static constexpr std::string_view kName = "dopri5";
+  static constexpr std::string_view kDescription =
+      "Dormand-Prince 5(4) with error control (rel_tol), dt_s its smallest step";
+  static constexpr StepPolicy kPolicy{.adaptive = true, .dense_output = detail::dense_output<detail::Dopri5Step<1>>()};
+  static constexpr std::array<PlantKind, 1> kAutoFor{PlantKind::rig};
+
+  template <class Plant, ContinuousController Controller, Trajectory Traj, class Observer>
+  static SimResult simulate(const Plant& plant, const Controller& controller, const Traj& reference,
+                            const SimConfig& cfg, Observer&& observer) {
+    return detail::simulate_continuous_embedded<detail::Dopri5Step>(plant, controller, reference, cfg,
+                                                                    std::forward<Observer>(observer));
+  }
+};
+
+/// bs3: Bogacki-Shampine 3(2) with error control (β = 0.15), in the same loop as dopri5 with
+/// half its evaluations per step (3). Where the paper run spends its steps, near the floor and
+/// limited by the stability of the loop's fast poles rather than by accuracy
+/// (docs/performance.md), a cheaper step of about the same size is what pays.
+struct Bs3Integrator {
+  static constexpr std::string_view kName = "bs3";
+  static constexpr std::string_view kDescription = "Bogacki-Shampine 3(2) in the same way";
+  static constexpr StepPolicy kPolicy{.adaptive = true, .dense_output = detail::dense_output<detail::Bs3Step<1>>()};
+  static constexpr std::array<PlantKind, 0> kAutoFor{};
+
+  template <class Plant, ContinuousController Controller, Trajectory Traj, class Observer>
+  static SimResult simulate(const Plant& plant, const Controller& controller, const Traj& reference,
+                            const SimConfig& cfg, Observer&& observer) {
+    return detail::simulate_continuous_embedded<detail::Bs3Step>(plant, controller, reference, cfg,
+                                                                 std::forward<Observer>(observer));
+  }
+};
+
+}  // namespace ehs

@@ -4,12 +4,16 @@
 /// computed by the loop and also gives the sample reported for t_n, so recording costs no
 /// extra evaluation. After each step the controller's projection is applied to x_c.
 
+#include <array>
 #include <cstddef>
+#include <string_view>
+#include <utility>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/sim/augmented_system.hpp"
+#include "ehs/core/sim/integrator.hpp"
 #include "ehs/core/sim/loop_checks.hpp"
 
 namespace ehs {
@@ -49,5 +53,21 @@ SimResult simulate_continuous(const Plant& plant, const Controller& controller, 
   }
   return detail::end_run(res, smp);
 }
+
+/// rk4 in the integrator registry (integrator_registry.hpp): the loop above, every step dt.
+/// The reference path, which "auto" never picks.
+struct Rk4Integrator {
+  static constexpr std::string_view kName = "rk4";
+  static constexpr std::string_view kDescription =
+      "fixed-step classical Runge-Kutta at dt_s (docs/design.md §6, the reference)";
+  static constexpr StepPolicy kPolicy{.adaptive = false, .dense_output = false};
+  static constexpr std::array<PlantKind, 0> kAutoFor{};
+
+  template <class Plant, ContinuousController Controller, Trajectory Traj, class Observer>
+  static SimResult simulate(const Plant& plant, const Controller& controller, const Traj& reference,
+                            const SimConfig& cfg, Observer&& observer) {
+    return simulate_continuous(plant, controller, reference, cfg, std::forward<Observer>(observer));
+  }
+};
 
 }  // namespace ehs

@@ -15,9 +15,12 @@
 ///   not to be trusted on its C⁰/C¹ spool clamp, orifice transition and contact (10.4 µm
 ///   with F_S = F_C against dopri5's 0.025 µm, docs/fidelity.md).
 ///
-/// Sampled mode integrates the plant with fixed RK4 sub-steps whatever is asked.
+/// Each method says which plants "auto" runs it on (kAutoFor, integrator_registry.hpp); each
+/// plant kind is claimed by exactly one method. Sampled mode integrates the plant with fixed
+/// RK4 sub-steps whatever is asked.
 
 #include <string>
+#include <string_view>
 
 #include "ehs/core/control/controller_type.hpp"
 #include "ehs/core/model/actuator.hpp"
@@ -25,6 +28,22 @@
 #include "ehs/core/sim/sim_config.hpp"
 
 namespace ehs {
+
+/// What "auto" is, in the schema's words.
+inline constexpr std::string_view kAutoIntegratorDescription =
+    "the fastest of the others that meets 2 µm against rk4 at dt = 1e-6 s for this plant and controller "
+    "(docs/performance.md)";
+
+/// Which plant `plant` is for "auto": the paper's, or the rig's once any rig option is on.
+[[nodiscard]] PlantKind plant_kind(const ActuatorParams& plant) noexcept;
+
+/// The plant kind in words, as the schema's text on "auto" names it: "the paper's plant,
+/// whatever the law", "the rig's".
+[[nodiscard]] std::string_view describe(PlantKind kind) noexcept;
+
+/// What "auto" picks, in words: "ros34pw2 for the paper's plant, whatever the law, dopri5 for
+/// the rig's".
+[[nodiscard]] std::string describe_auto_choice();
 
 /// The integrator that runs for `requested` (never Integrator::automatic): `requested` itself
 /// unless it is automatic, then the choice above for this plant and controller.

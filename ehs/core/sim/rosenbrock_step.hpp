@@ -18,18 +18,26 @@
 /// differences at the start of each step (N + 1 evaluations) and kept through its rejections.
 ///
 /// The step itself is this file; the loop's fallback to bs3 at the floor step is a policy
-/// (floor_fallback.hpp), and J and ∂f/∂t come from difference_jacobian.hpp.
+/// (floor_fallback.hpp), and J and ∂f/∂t come from difference_jacobian.hpp. Below the step,
+/// its entry in the integrator registry (integrator_registry.hpp).
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <string_view>
+#include <utility>
 
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/math/small_lu.hpp"
 #include "ehs/core/reference/trajectory.hpp"
 #include "ehs/core/sim/difference_jacobian.hpp"
+#include "ehs/core/sim/embedded_loop.hpp"
+#include "ehs/core/sim/explicit_pairs.hpp"
+#include "ehs/core/sim/floor_fallback.hpp"
+#include "ehs/core/sim/integrator.hpp"
+#include "ehs/core/sim/sliding_system.hpp"
 
 namespace ehs::detail {
 
@@ -171,3 +179,46 @@ class Ros34pw2Step {
 };
 
 }  // namespace ehs::detail
+
+namespace ehs {
+
+namespace detail {
+/// ros34pw2 as the loop runs it: bs3 for the forced floor steps, a Rosenbrock probe every 21st.
+template <std::size_t N>
+using Ros34pw2Method = FloorFallback<Ros34pw2Step<N>, Bs3Step<N>, 20>;
+/// ros34pw2 on a relay law's sliding system (sliding_system.hpp): the Rosenbrock step at the
+/// floor too (bs3 there would chatter at the loop's fast poles: 202 044 steps against 45 541
+/// on the paper run), bs3 only for a singular W.
+template <std::size_t N>
+using Ros34pw2SlidingMethod = FloorFallback<Ros34pw2Step<N>, Bs3Step<N>, 0>;
+}  // namespace detail
+
+/// ros34pw2: the Rosenbrock-W method with error control (β = 0.04), the fastest path on the
+/// paper's stiff loop. Each step costs N + 1 evaluations for the Jacobian and the time
+/// derivative, 3 for the stages and 1 at the new point (9 for the paper's loop), but it is not
+/// held to the fast poles' few 1e-5 s, and it steps across output times (dense output,
+/// embedded_loop.hpp). A relay law (eq. 25) on the paper's plant has its relay integrated by
+/// its equivalent control (sliding_system.hpp); every other loop is integrated as it is.
+/// "auto" runs it on the paper's plant (integrator_choice.hpp).
+struct Ros34pw2Integrator {
+  static constexpr std::string_view kName = "ros34pw2";
+  static constexpr std::string_view kDescription =
+      "the Rosenbrock-W method ROS34PW2 in the same way, L-stable, the fastest on stiff loops such as the paper's";
+  static constexpr StepPolicy kPolicy{.adaptive = true,
+                                      .dense_output = detail::dense_output<detail::Ros34pw2Method<1>>()};
+  static constexpr std::array<PlantKind, 1> kAutoFor{PlantKind::paper};
+
+  template <class Plant, ContinuousController Controller, Trajectory Traj, class Observer>
+  static SimResult simulate(const Plant& plant, const Controller& controller, const Traj& reference,
+                            const SimConfig& cfg, Observer&& observer) {
+    if constexpr (RelayLaw<Controller> && SpoolDrivesLoadPressure<Plant>) {
+      return detail::simulate_continuous_embedded<detail::Ros34pw2SlidingMethod, detail::SlidingSystem>(
+          plant, controller, reference, cfg, std::forward<Observer>(observer));
+    } else {
+      return detail::simulate_continuous_embedded<detail::Ros34pw2Method>(plant, controller, reference, cfg,
+                                                                          std::forward<Observer>(observer));
+    }
+  }
+};
+
+}  // namespace ehs

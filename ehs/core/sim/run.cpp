@@ -8,6 +8,7 @@
 
 #include "ehs/core/sim/closed_loop.hpp"
 #include "ehs/core/sim/integrator_choice.hpp"
+#include "ehs/core/sim/integrator_registry.hpp"
 
 namespace ehs {
 
@@ -97,18 +98,12 @@ SimResult ScenarioRunner::run_to(SampleSinkRef sink) {
           return simulate_sampled(plant, controller, reference_, cfg, observe,
                                   scenario_.sensor.any() ? &sensor_ : nullptr);
         }
-        switch (resolve_integrator(cfg.integrator, scenario_.plant, scenario_.controller_type)) {
-          case Integrator::dopri5:
-            return simulate_continuous_dopri5(plant, controller, reference_, cfg, observe);
-          case Integrator::bs3:
-            return simulate_continuous_bs3(plant, controller, reference_, cfg, observe);
-          case Integrator::ros34pw2:
-            return simulate_continuous_ros34pw2(plant, controller, reference_, cfg, observe);
-          case Integrator::automatic:  // resolved above
-          case Integrator::rk4:
-            break;
-        }
-        return simulate_continuous(plant, controller, reference_, cfg, observe);
+        // The method is chosen once per run; inside the loop every call is static.
+        return visit_integrator(resolve_integrator(cfg.integrator, scenario_.plant, scenario_.controller_type),
+                                [&](auto method) {
+                                  using Method = typename decltype(method)::type;
+                                  return Method::simulate(plant, controller, reference_, cfg, observe);
+                                });
       },
       plant_, controller_);
   check_run_invariants(scenario_.sim, res, observer.rows, observer.non_finite);

@@ -37,27 +37,6 @@ std::size_t floor_ratio(double a, double b) noexcept {
   return q > 1e15 ? 0 : static_cast<std::size_t>(q);
 }
 
-std::string_view to_string(Integrator integrator) noexcept {
-  switch (integrator) {
-    case Integrator::automatic: return "auto";
-    case Integrator::rk4: return "rk4";
-    case Integrator::dopri5: return "dopri5";
-    case Integrator::bs3: return "bs3";
-    case Integrator::ros34pw2: return "ros34pw2";
-  }
-  return "rk4";
-}
-
-Integrator parse_integrator(std::string_view name) {
-  if (name == "auto") return Integrator::automatic;
-  if (name == "rk4") return Integrator::rk4;
-  if (name == "dopri5") return Integrator::dopri5;
-  if (name == "bs3") return Integrator::bs3;
-  if (name == "ros34pw2") return Integrator::ros34pw2;
-  throw std::invalid_argument("integrator '" + std::string(name) +
-                              "': must be \"auto\", \"rk4\", \"dopri5\", \"bs3\" or \"ros34pw2\"");
-}
-
 void SimConfig::validate(check::Problems& problems) const {
   const bool dt_ok = problems.positive("simulation.dt_s", dt_s);
   const bool duration_ok = problems.positive("simulation.duration_s", duration_s);

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "ehs/core/model/actuator.hpp"
+#include "ehs/core/sim/integrator.hpp"
 
 #include "ehs/core/validation.hpp"
 
@@ -19,37 +20,16 @@ enum class SimMode {
   sampled,
 };
 
-/// How continuous mode integrates (sampled mode always takes fixed RK4 sub-steps of dt).
-enum class Integrator {
-  /// "auto", the default: the fastest of the others that stays within 2 µm of rk4 at
-  /// dt = 1e-6 on every shipped scenario, chosen per plant and controller
-  /// (resolve_integrator, integrator_choice.hpp).
-  automatic,
-  /// Classical RK4 with the fixed step dt (docs/design.md §6): the reference path.
-  rk4,
-  /// Dormand-Prince 5(4) with error control and steps that land on every output time.
-  /// dt is then the smallest step, taken where the tolerance cannot be met.
-  dopri5,
-  /// Bogacki-Shampine 3(2), in the same loop as dopri5 with half its evaluations per step.
-  bs3,
-  /// Rosenbrock-W ROS34PW2, order 3(2), L-stable, in the same loop: its steps are not held to
-  /// the loop's fast poles, which makes it the fastest path on stiff loops such as the
-  /// paper's (docs/performance.md).
-  ros34pw2,
-};
-
-[[nodiscard]] std::string_view to_string(Integrator integrator) noexcept;
-/// "auto", "rk4", "dopri5", "bs3" or "ros34pw2"; throws std::invalid_argument listing them.
-[[nodiscard]] Integrator parse_integrator(std::string_view name);
-
 [[nodiscard]] std::string_view to_string(SimMode mode) noexcept;
 /// "continuous" or "sampled"; throws std::invalid_argument listing both.
 [[nodiscard]] SimMode parse_sim_mode(std::string_view name);
 
 struct SimConfig {
   SimMode mode = SimMode::continuous;
-  Integrator integrator = Integrator::automatic;  ///< Continuous mode only.
-  /// dopri5, bs3 and ros34pw2: relative tolerance of the local error, > 0. The absolute tolerances are this
+  /// Continuous mode only: "auto" or a method of integrator_registry.hpp (sampled mode always
+  /// takes fixed RK4 sub-steps of dt).
+  Integrator integrator = Integrator::automatic();
+  /// An adaptive method (StepPolicy): relative tolerance of the local error, > 0. The absolute tolerances are this
   /// times the typical scale of each state: 0.01 m, 0.01 m/s, 1e5 Pa, 1 (ŵ).
   double rel_tol = 1e-6;
   double dt_s = 1e-5;               ///< Integration step [s], > 0 (docs/design.md §6).
