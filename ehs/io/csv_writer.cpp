@@ -1,7 +1,6 @@
 #include "ehs/io/csv_writer.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <array>
 #include <cmath>
 #include <condition_variable>
@@ -137,13 +136,14 @@ TimeseriesCsvWriter::~TimeseriesCsvWriter() {
 }
 
 void TimeseriesCsvWriter::operator()(const Sample& s) {
-  // Every column of the table; the run's are checked, written or not, and the file's kept.
+  // Every column of the table, checked whether the file has it or not: those of components
+  // this plant lacks are 0 (PlantExtras), and a fixed-length loop is cheaper than choosing.
   const std::array<double, kNumTimeseriesColumns> v = timeseries_values(s);
-  for (const std::size_t i : run_columns_) {
-    if (!std::isfinite(v[i])) {
-      throw std::runtime_error(fmt::format("non-finite value in {} at t = {} s; the run is not written",
-                                           file_.target().string(), s.t_s));
-    }
+  bool finite = true;
+  for (const double x : v) finite &= std::isfinite(x);
+  if (!finite) {
+    throw std::runtime_error(fmt::format("non-finite value in {} at t = {} s; the run is not written",
+                                         file_.target().string(), s.t_s));
   }
   if (block_rows_ == kBlockRows) hand_off();
   double* row = block_ + block_rows_ * columns_.size();

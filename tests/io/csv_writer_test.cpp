@@ -119,6 +119,42 @@ TEST(TimeseriesColumns, EveryColumnOfTheTableIsWrittenWithItsOwnField) {
   }
 }
 
+// A NaN in any column is refused, the rig's among them, and nothing is written.
+TEST(TimeseriesColumns, ANonFiniteValueInAnyColumnIsRefused) {
+  const std::vector<std::pair<std::string_view, void (*)(Sample&)>> poison{
+      {"t", [](Sample& s) { s.t_s = NAN; }},
+      {"y", [](Sample& s) { s.x.y_m = NAN; }},
+      {"y_d", [](Sample& s) { s.ref.y_m = NAN; }},
+      {"e", [](Sample& s) { s.signals.e_m = NAN; }},
+      {"u", [](Sample& s) { s.signals.u_m = NAN; }},
+      {"u_sat", [](Sample& s) { s.u_sat_m = NAN; }},
+      {"p_L", [](Sample& s) { s.x.p_L_pa = NAN; }},
+      {"p_Ld", [](Sample& s) { s.signals.p_Ld_pa = NAN; }},
+      {"z", [](Sample& s) { s.signals.z_pa = NAN; }},
+      {"r", [](Sample& s) { s.signals.r_m_s = NAN; }},
+      {"w_hat", [](Sample& s) { s.signals.w_hat = NAN; }},
+      {"y_dot", [](Sample& s) { s.x.v_m_s = NAN; }},
+      {"sigma", [](Sample& s) { s.signals.sigma = NAN; }},
+      {"delta_hat", [](Sample& s) { s.signals.delta_hat = NAN; }},
+      {"theta_z0", [](Sample& s) { s.signals.theta_z0 = NAN; }},
+      {"x_v", [](Sample& s) { s.rig.x_v_m = NAN; }},
+      {"p_A", [](Sample& s) { s.rig.p_A_pa = NAN; }},
+      {"p_B", [](Sample& s) { s.rig.p_B_pa = NAN; }}};
+  ASSERT_EQ(poison.size(), kNumTimeseriesColumns);
+  RigColumns rig;
+  rig.spool = rig.chambers = true;
+  const testing::TempDir tmp;
+  for (const auto& [name, set_nan] : poison) {
+    Sample s = sample_at(0.0);
+    set_nan(s);
+    {
+      TimeseriesCsvWriter w(tmp.path() / "bad.csv", rig);
+      EXPECT_THROW(w(s), std::runtime_error) << name;
+    }
+    EXPECT_FALSE(fs::exists(tmp.path() / "bad.csv")) << name;
+  }
+}
+
 TEST(TimeseriesCsv, WritesRowsThatReadBackExactly) {
   const testing::TempDir tmp;
   const fs::path& d = tmp.path();
