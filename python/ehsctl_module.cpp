@@ -29,6 +29,7 @@
 #include <pybind11/stl.h>
 
 #include "column_sink.hpp"
+#include "ehs/core/analysis/metric_registry.hpp"
 #include "ehs/core/sim/theorem_run.hpp"
 #include "ehs/core/control/external_controller.hpp"
 #include "ehs/core/control/registry.hpp"
@@ -1456,6 +1457,17 @@ std::string column_doc(const TimeseriesColumn& c) {
   return doc + " (numpy float64, one value per output interval)";
 }
 
+// Result.metrics' docstring, from kRunMetrics: every whole-run metric, then the structured ones.
+std::string metrics_doc() {
+  std::string names;
+  for (std::size_t i = 0; i < kRunMetrics.size(); ++i) {
+    names.append(i == 0 ? "" : i % 6 == 0 ? ",\n" : ", ").append(kRunMetrics[i].name);
+  }
+  return "summary.json's metrics: " + names +
+         ", final_cycle and\nwindows = [{t0, t1, max_abs_error_m, rms_error_m, samples}] and moves,\n"
+         "accumulated at every integration step (not only at the recorded samples).";
+}
+
 }  // namespace
 
 }  // namespace ehs::bindings
@@ -1596,11 +1608,7 @@ PYBIND11_MODULE(ehsctl, m) {
                                       "('ok' or 'diverged').");
   result.def_readonly("scenario", &RunResult::scenario, "The scenario that ran.")
       .def_readonly("controller", &RunResult::controller)
-      .def_readonly("metrics", &RunResult::metrics,
-                    "summary.json's metrics: max_abs_error_m, rms_error_m, iae_m_s, itae_m_s2, saturation_time_fraction,\n"
-                    "saturation_entries, duration_s, samples, control_energy_m2_s, chattering_index, final_cycle and\n"
-                    "windows = [{t0, t1, max_abs_error_m, rms_error_m, samples}],\n"
-                    "accumulated at every integration step (not only at the recorded samples).")
+      .def_readonly("metrics", &RunResult::metrics, ehs::bindings::metrics_doc().c_str())
       .def_readonly("status", &RunResult::status, "'ok', 'diverged' or 'fault' (a non-finite reference or controller signal); the series stop at "
                     "t_end_s.")
       .def_readonly("t_end_s", &RunResult::t_end_s, "Time of the last sample [s].")

@@ -172,7 +172,7 @@ endif()
 if(TARGET ehs::tune)
   # Tuning (ehs/tune): expressions by hand, the gain space's maps and refusals, the search
   # against a brute-force grid, and its determinism across thread counts.
-  add_executable(ehs_tune_tests tune/tune_test.cpp)
+  add_executable(ehs_tune_tests tune/tune_test.cpp tune/metric_registry_test.cpp)
   target_link_libraries(ehs_tune_tests PRIVATE ehs::tune ehs::core GTest::gtest_main)
   ehs_set_warnings(ehs_tune_tests)
   gtest_discover_tests(ehs_tune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "ehs/core/analysis/metric_registry.hpp"
 #include "ehs/core/sim/integrator_choice.hpp"
 #include "ehs/io/scenario_schema.hpp"
 
@@ -107,24 +108,22 @@ json to_json(const Metrics& m) {
                      {"steady_state_error_m", v.steady_state_error_m},
                      {"samples", v.samples}});
   }
-  return {{"max_abs_error_m", m.max_abs_error_m},
-          {"rms_error_m", m.rms_error_m},
-          {"iae_m_s", m.iae_m_s},
-          {"itae_m_s2", m.itae_m_s2},
-          {"saturation_time_fraction", m.saturation_time_fraction},
-          {"saturation_entries", m.saturation_entries},
-          {"duration_s", m.duration_s},
-          {"samples", m.samples},
-          {"control_energy_m2_s", m.control_energy_m2_s},
-          {"chattering_index", m.chattering_index},
-          {"final_cycle",
-           {{"t0", m.final_cycle.t0_s},
-            {"t1", m.final_cycle.t1_s},
-            {"max_abs_error_m", m.final_cycle.max_abs_error_m},
-            {"rms_error_m", m.final_cycle.rms_error_m},
-            {"samples", m.final_cycle.samples}}},
-          {"windows", windows},
-          {"moves", moves}};
+  json out = {{"final_cycle",
+               {{"t0", m.final_cycle.t0_s},
+                {"t1", m.final_cycle.t1_s},
+                {"max_abs_error_m", m.final_cycle.max_abs_error_m},
+                {"rms_error_m", m.final_cycle.rms_error_m},
+                {"samples", m.final_cycle.samples}}},
+              {"windows", windows},
+              {"moves", moves}};
+  for (const RunMetric& r : kRunMetrics) {
+    if (r.real != nullptr) {
+      out[std::string(r.name)] = m.*r.real;
+    } else {
+      out[std::string(r.name)] = m.*r.count;  // an integer
+    }
+  }
+  return out;
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 
 #include <fmt/core.h>
 
+#include "ehs/core/analysis/metric_registry.hpp"
+
 namespace ehs::tune {
 
 namespace {
@@ -21,22 +23,21 @@ struct NamedMetric {
   Getter get;
 };
 
+// Every registered metric (analysis/metric_registry.hpp), each by its name and its alias, then
+// the final cycle's.
 const std::vector<NamedMetric>& scalar_metrics() {
-  static const std::vector<NamedMetric> list = {
-      {"rms_error_m", [](const Metrics& m) { return m.rms_error_m; }},
-      {"max_abs_error_m", [](const Metrics& m) { return m.max_abs_error_m; }},
-      {"iae_m_s", [](const Metrics& m) { return m.iae_m_s; }},
-      {"itae_m_s2", [](const Metrics& m) { return m.itae_m_s2; }},
-      {"saturation_time_fraction", [](const Metrics& m) { return m.saturation_time_fraction; }},
-      {"saturation_entries", [](const Metrics& m) { return static_cast<double>(m.saturation_entries); }},
-      {"control_energy_m2_s", [](const Metrics& m) { return m.control_energy_m2_s; }},
-      {"control_energy", [](const Metrics& m) { return m.control_energy_m2_s; }},
-      {"chattering_index", [](const Metrics& m) { return m.chattering_index; }},
-      {"chattering", [](const Metrics& m) { return m.chattering_index; }},
-      {"final_cycle.max_abs_error_m", [](const Metrics& m) { return m.final_cycle.max_abs_error_m; }},
-      {"final_cycle_error_m", [](const Metrics& m) { return m.final_cycle.max_abs_error_m; }},
-      {"final_cycle.rms_error_m", [](const Metrics& m) { return m.final_cycle.rms_error_m; }},
-  };
+  static const std::vector<NamedMetric> list = [] {
+    std::vector<NamedMetric> v;
+    for (const RunMetric& r : kRunMetrics) {
+      const Getter get = [r](const Metrics& m) { return r.value(m); };
+      v.push_back({std::string(r.name), get});
+      if (!r.alias.empty()) v.push_back({std::string(r.alias), get});
+    }
+    v.push_back({"final_cycle.max_abs_error_m", [](const Metrics& m) { return m.final_cycle.max_abs_error_m; }});
+    v.push_back({"final_cycle_error_m", [](const Metrics& m) { return m.final_cycle.max_abs_error_m; }});
+    v.push_back({"final_cycle.rms_error_m", [](const Metrics& m) { return m.final_cycle.rms_error_m; }});
+    return v;
+  }();
   return list;
 }
 

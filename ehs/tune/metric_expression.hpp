@@ -8,11 +8,10 @@
 ///   primary     := number | metric | aggregate '(' expression ')' | '(' expression ')'
 ///   constraint  := expression ('<=' | '>=' | '<' | '>') expression
 ///
-/// A metric is a summary.json name: rms_error_m, max_abs_error_m, iae_m_s, itae_m_s2,
-/// saturation_time_fraction, saturation_entries, control_energy_m2_s, chattering_index,
-/// final_cycle.max_abs_error_m, final_cycle.rms_error_m, windows[K].max_abs_error_m,
-/// windows[K].rms_error_m; and the short names chattering, control_energy and
-/// final_cycle_error_m.
+/// A metric is a summary.json name: every whole-run metric of the registry
+/// (analysis/metric_registry.hpp) by its name or its alias (chattering, control_energy),
+/// final_cycle.max_abs_error_m (alias final_cycle_error_m), final_cycle.rms_error_m,
+/// windows[K].max_abs_error_m and windows[K].rms_error_m.
 ///
 /// Aggregates reduce an expression over the plants of one candidate: mean, max (alias worst),
 /// min, std and pQ (p95, p50, ...: the Q-th percentile, linear between order statistics).

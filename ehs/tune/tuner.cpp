@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <cstring>
 #include <mutex>
 #include <stdexcept>
 
@@ -15,6 +14,7 @@
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/mpi_batch.hpp"
 #include "ehs/io/summary.hpp"
+#include "ehs/tune/evaluation_codec.hpp"
 
 namespace ehs::tune {
 
@@ -190,138 +190,14 @@ Search run_search(const SearchSetup& setup, const Context& ctx) {
   return search;
 }
 
-// A search's candidates as bytes, to travel between MPI ranks (mpi_batch.hpp): every field of
-// an Evaluation that the history, the summary and the tests read.
-class Packer {
- public:
-  void u64(std::uint64_t v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); }
-  void f64(double v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); }
-  void str(const std::string& s) {
-    u64(s.size());
-    bytes.append(s);
-  }
-  void doubles(const std::vector<double>& v) {
-    u64(v.size());
-    for (const double x : v) f64(x);
-  }
-  void window(const WindowMetrics& w) {
-    f64(w.t0_s);
-    f64(w.t1_s);
-    f64(w.max_abs_error_m);
-    f64(w.rms_error_m);
-    u64(w.samples);
-  }
-  std::string bytes;
-};
-
-class Unpacker {
- public:
-  explicit Unpacker(const std::string& b) : b_(b) {}
-  std::uint64_t u64() {
-    std::uint64_t v = 0;
-    take(&v, sizeof v);
-    return v;
-  }
-  double f64() {
-    double v = 0;
-    take(&v, sizeof v);
-    return v;
-  }
-  std::string str() {
-    const auto n = u64();
-    if (at_ + n > b_.size()) throw std::runtime_error("a search's results arrived cut short");
-    std::string s = b_.substr(at_, n);
-    at_ += n;
-    return s;
-  }
-  std::vector<double> doubles() {
-    std::vector<double> v(u64());
-    for (auto& x : v) x = f64();
-    return v;
-  }
-  WindowMetrics window() {
-    WindowMetrics w;
-    w.t0_s = f64();
-    w.t1_s = f64();
-    w.max_abs_error_m = f64();
-    w.rms_error_m = f64();
-    w.samples = u64();
-    return w;
-  }
-
- private:
-  void take(void* p, std::size_t n) {
-    if (at_ + n > b_.size()) throw std::runtime_error("a search's results arrived cut short");
-    std::memcpy(p, b_.data() + at_, n);
-    at_ += n;
-  }
-  const std::string& b_;
-  std::size_t at_ = 0;
-};
-
-std::string pack(const Search& search) {
-  Packer p;
-  p.u64(search.evaluations.size());
-  for (const auto& e : search.evaluations) {
-    p.str(e.stage);
-    p.u64(e.search);
-    p.doubles(e.gains);
-    p.u64(e.ran ? 1 : 0);
-    p.u64(e.feasible ? 1 : 0);
-    p.str(e.failure);
-    p.f64(e.objective);
-    p.doubles(e.constraints);
-    p.f64(e.merit);
-    const Metrics& m = e.nominal;
-    for (const double x : {m.max_abs_error_m, m.rms_error_m, m.iae_m_s, m.itae_m_s2, m.saturation_time_fraction,
-                           m.duration_s, m.control_energy_m2_s, m.chattering_index}) {
-      p.f64(x);
-    }
-    p.u64(m.saturation_entries);
-    p.u64(m.samples);
-    p.window(m.final_cycle);
-    p.u64(m.windows.size());
-    for (const auto& w : m.windows) p.window(w);
-  }
-  return std::move(p.bytes);
-}
-
-Search unpack(const std::string& bytes) {
-  Unpacker u(bytes);
-  Search search;
-  search.evaluations.resize(u.u64());
-  for (auto& e : search.evaluations) {
-    e.stage = u.str();
-    e.search = u.u64();
-    e.gains = u.doubles();
-    e.ran = u.u64() != 0;
-    e.feasible = u.u64() != 0;
-    e.failure = u.str();
-    e.objective = u.f64();
-    e.constraints = u.doubles();
-    e.merit = u.f64();
-    Metrics& m = e.nominal;
-    for (double* x : {&m.max_abs_error_m, &m.rms_error_m, &m.iae_m_s, &m.itae_m_s2, &m.saturation_time_fraction,
-                      &m.duration_s, &m.control_energy_m2_s, &m.chattering_index}) {
-      *x = u.f64();
-    }
-    m.saturation_entries = u.u64();
-    m.samples = u.u64();
-    m.final_cycle = u.window();
-    m.windows.resize(u.u64());
-    for (auto& w : m.windows) w = u.window();
-  }
-  return search;
-}
-
 // The searches of a stage on every rank's threads (one process: a thread pool); every rank
 // gets every search's result, so that all take the same next step.
 std::vector<Search> run_searches(const std::vector<SearchSetup>& setups, const Context& ctx, unsigned threads) {
   std::vector<Search> out(setups.size());
   io::mpi::distribute(
-      0, setups.size(), threads, [&](std::size_t k) { return pack(run_search(setups[k], ctx)); },
+      0, setups.size(), threads, [&](std::size_t k) { return pack_evaluations(run_search(setups[k], ctx).evaluations); },
       [&](std::size_t k, std::string&& bytes) {
-        out[k] = unpack(bytes);
+        out[k].evaluations = unpack_evaluations(bytes);
         // Candidates scored on another rank are counted as they arrive.
         if (io::mpi::active()) {
           for (const auto& e : out[k].evaluations) ctx.progress.count(ctx.options, e, /*scored_here=*/false);
@@ -329,14 +205,16 @@ std::vector<Search> run_searches(const std::vector<SearchSetup>& setups, const C
       });
   std::string all;
   if (io::mpi::rank() == 0) {
-    Packer p;
-    for (const auto& s : out) p.str(pack(s));
-    all = std::move(p.bytes);
+    std::vector<std::string> parts;
+    parts.reserve(out.size());
+    for (const auto& s : out) parts.push_back(pack_evaluations(s.evaluations));
+    all = pack_strings(parts);
   }
   io::mpi::broadcast(all);
   if (io::mpi::active() && io::mpi::rank() != 0) {
-    Unpacker u(all);
-    for (auto& s : out) s = unpack(u.str());
+    const auto parts = unpack_strings(all);
+    if (parts.size() != out.size()) throw std::runtime_error("a stage's searches arrived cut short");
+    for (std::size_t k = 0; k < out.size(); ++k) out[k].evaluations = unpack_evaluations(parts[k]);
   }
   return out;
 }
@@ -581,6 +459,7 @@ TuneResult tune(const Scenario& base, const TuneOptions& o) {
       if (best == nullptr || e.merit < best->merit) best = &e;
     }
   }
+  if (best == nullptr) throw std::logic_error("tune: no candidate was scored");  // the start always is
   r.best = *best;
   if (!r.best.feasible) {
     r.status = "infeasible";
