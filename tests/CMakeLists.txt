@@ -9,6 +9,7 @@ add_executable(ehs_tests
   model/valve_test.cpp
   model/actuator_test.cpp
   model/rig_physics_test.cpp
+  model/parameter_bounds_test.cpp
   control/robust_nn_backstepping_test.cpp
   control/pid_test.cpp
   control/backstepping_test.cpp

@@ -58,4 +58,25 @@ struct NullFieldVisitor {
 template <class T>
 concept DescribedParameters = requires(NullFieldVisitor<T>& v) { T::describe(v); };
 
+/// What a number's `allowed` text says of its value alone, as a type: the check every described
+/// number gets (validation.hpp: check_value_bounds) and the identification's search (a log
+/// scale for a positive one) read it, not the text.
+enum class ValueBound {
+  finite,        ///< "finite"
+  positive,      ///< "> 0", alone or before a bound on another key ("> 0, < ...")
+  non_negative,  ///< ">= 0", the same
+  negative,      ///< "< 0"
+  relational,    ///< a bound on another key only (">= coulomb_force_n"): its validate() checks it
+};
+
+/// The bound `allowed` starts with, up to its first comma.
+[[nodiscard]] constexpr ValueBound value_bound(std::string_view allowed) noexcept {
+  const std::string_view first = allowed.substr(0, allowed.find(','));
+  if (first == "finite") return ValueBound::finite;
+  if (first == "> 0") return ValueBound::positive;
+  if (first == ">= 0") return ValueBound::non_negative;
+  if (first == "< 0") return ValueBound::negative;
+  return ValueBound::relational;
+}
+
 }  // namespace ehs

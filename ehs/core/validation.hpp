@@ -6,10 +6,13 @@
 /// can map a problem to its line. Every validate() collects all problems of a struct before
 /// anything throws; ValidationError carries them all.
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "ehs/core/parameters.hpp"
 
 namespace ehs {
 
@@ -67,6 +70,52 @@ void throw_if_invalid(const T& x) {
 
 /// Throws a ValidationError with the single problem "field = value: allowed".
 [[noreturn]] void fail(std::string_view field, double value, std::string_view allowed);
+
+/// Checks every number T::describe lists against the bound its `allowed` text starts with
+/// (value_bound: finite, > 0, >= 0, < 0), naming it "section.key"; the bounds on other keys
+/// are left to T's validate(). So that a number's own bound is declared once, beside it.
+template <DescribedParameters T>
+void check_value_bounds(Problems& problems, const T& x);
+
+namespace detail {
+template <class T>
+struct ValueBoundChecker : NullFieldVisitor<T> {
+  Problems& problems;
+  const T& x;
+  std::string_view section_name;
+  ValueBoundChecker(Problems& p, const T& t) : problems(p), x(t) {}
+  void section(std::string_view name) { section_name = name; }
+  template <class M, class... Rest>
+  void number(std::string_view key, std::string_view, std::string_view allowed, std::string_view, M T::*first,
+              Rest... rest) {
+    const double v = [&] {
+      const auto& head = x.*first;
+      if constexpr (sizeof...(Rest) == 0) {
+        return static_cast<double>(head);
+      } else {
+        return static_cast<double>((head .* ... .* rest));
+      }
+    }();
+    std::string field(section_name);
+    field.append(".").append(key);
+    switch (value_bound(allowed)) {
+      case ValueBound::finite: problems.finite(field, v); break;
+      case ValueBound::positive: problems.positive(field, v); break;
+      case ValueBound::non_negative: problems.non_negative(field, v); break;
+      case ValueBound::negative:
+        if (!(std::isfinite(v) && v < 0.0)) problems.add(field, v, "must be finite and < 0");
+        break;
+      case ValueBound::relational: break;
+    }
+  }
+};
+}  // namespace detail
+
+template <DescribedParameters T>
+void check_value_bounds(Problems& problems, const T& x) {
+  detail::ValueBoundChecker<T> checker(problems, x);
+  T::describe(checker);
+}
 
 }  // namespace check
 }  // namespace ehs

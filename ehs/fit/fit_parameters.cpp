@@ -174,8 +174,9 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
       p.symbol = kQuantities[*d.quantity].symbol;
       p.index = *d.quantity;
       p.prior = plant_quantity(prior.plant, p.index);
-      const bool positive = d.allowed == "> 0";
-      const bool non_negative = d.allowed == ">= 0";
+      const ValueBound bound = value_bound(d.allowed);
+      const bool positive = bound == ValueBound::positive;
+      const bool non_negative = bound == ValueBound::non_negative;
       if ((positive || non_negative) && p.prior > 0.0) {
         p.transform = Transform::log;
         p.lower = p.prior / kLogSearchFactor;

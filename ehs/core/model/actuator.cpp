@@ -7,40 +7,13 @@
 namespace ehs {
 
 void ActuatorParams::validate(check::Problems& problems) const {
-  problems.positive("plant.mass_kg", mass_kg);
-  problems.non_negative("plant.damping_n_s_m", damping_n_s_m);
-  problems.non_negative("plant.stiffness_n_m", stiffness_n_m);
-  problems.positive("plant.piston_area_m2", piston_area_m2);
-  problems.finite("plant.load_force_n", load_force_n);
-  problems.positive("plant.bulk_modulus_pa", bulk_modulus_pa);
-  problems.positive("plant.half_volume_m3", half_volume_m3);
-  problems.non_negative("plant.leakage_m3_s_pa", leakage_m3_s_pa);
-  problems.positive("plant.oil_density_kg_m3", oil_density_kg_m3);
-  problems.positive("plant.supply_pressure_pa", supply_pressure_pa);
-  problems.positive("valve.discharge_coeff", discharge_coeff);
-  problems.positive("valve.area_gradient_m", area_gradient_m);
-  // The valve must be able to close: sgn(sat u) = sgn(u) only when u_l < 0 < u_u, which
-  // eq. (9)'s θ_z0(p_L, u) relies on.
-  if (!(std::isfinite(spool.lower_m) && spool.lower_m < 0.0)) {
-    problems.add("valve.spool_lower_m", spool.lower_m, "must be finite and < 0");
-  }
-  if (!(std::isfinite(spool.upper_m) && spool.upper_m > 0.0)) {
-    problems.add("valve.spool_upper_m", spool.upper_m, "must be finite and > 0");
-  }
-  problems.positive("plant.stroke_m", stroke_m);
-  // The rig's physics: checked whether on or off, so that a value written in a file is never
-  // silently wrong, only unused.
-  problems.positive("valve.time_constant_s", valve_time_constant_s);
-  problems.positive("valve.natural_frequency_hz", valve_natural_frequency_hz);
-  problems.positive("valve.damping_ratio", valve_damping_ratio);
-  problems.non_negative("valve.transition_pressure_pa", valve_transition_pressure_pa);
-  problems.positive("plant.area_a_m2", area_a_m2);
-  problems.positive("plant.area_b_m2", area_b_m2);
-  problems.positive("plant.dead_volume_a_m3", dead_volume_a_m3);
-  problems.positive("plant.dead_volume_b_m3", dead_volume_b_m3);
-  problems.non_negative("plant.internal_leakage_m3_s_pa", internal_leakage_m3_s_pa);
-  problems.non_negative("plant.external_leakage_m3_s_pa", external_leakage_m3_s_pa);
-  if (problems.non_negative("plant.tank_pressure_pa", tank_pressure_pa) && std::isfinite(supply_pressure_pa) &&
+  // Each number's own bound (> 0, >= 0, < 0, finite) as describe() declares it; below, only
+  // the bounds between keys. The rig's physics are checked whether on or off, so that a value
+  // written in a file is never silently wrong, only unused. valve.spool_lower_m < 0 <
+  // spool_upper_m: the valve must be able to close (sgn(sat u) = sgn(u), which eq. (9)'s
+  // θ_z0(p_L, u) relies on).
+  check::check_value_bounds(problems, *this);
+  if (std::isfinite(tank_pressure_pa) && tank_pressure_pa >= 0.0 && std::isfinite(supply_pressure_pa) &&
       !(tank_pressure_pa < supply_pressure_pa)) {
     problems.add("plant.tank_pressure_pa", tank_pressure_pa,
                  "must be < plant.supply_pressure_pa = " + check::format_value(supply_pressure_pa));
@@ -49,37 +22,33 @@ void ActuatorParams::validate(check::Problems& problems) const {
     problems.add_text("valve.law", "\"unsigned\"",
                       "must be \"signed\" with plant.model = \"two_chamber\" (its metering edges have their own drops)");
   }
-  if (problems.non_negative("friction.coulomb_force_n", coulomb_friction_n) && std::isfinite(static_friction_n) &&
-      !(static_friction_n >= coulomb_friction_n)) {
+  const bool coulomb_ok = std::isfinite(coulomb_friction_n) && coulomb_friction_n >= 0.0;
+  if (coulomb_ok && std::isfinite(static_friction_n) && !(static_friction_n >= coulomb_friction_n)) {
     problems.add("friction.static_force_n", static_friction_n,
                  "must be finite and >= friction.coulomb_force_n = " + check::format_value(coulomb_friction_n));
   } else if (!std::isfinite(static_friction_n)) {
     problems.add("friction.static_force_n", static_friction_n, "must be finite and >= friction.coulomb_force_n");
   }
-  if (problems.positive("friction.stribeck_velocity_m_s", stribeck_velocity_m_s) &&
-      problems.positive("friction.regularisation_velocity_m_s", friction_regularisation_m_s) &&
+  const auto is_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (is_positive(stribeck_velocity_m_s) && is_positive(friction_regularisation_m_s) &&
       !(friction_regularisation_m_s < stribeck_velocity_m_s)) {
     problems.add("friction.regularisation_velocity_m_s", friction_regularisation_m_s,
                  "must be < friction.stribeck_velocity_m_s = " + check::format_value(stribeck_velocity_m_s) +
                      " (the tanh must be sharper than the Stribeck dip)");
   }
-  problems.positive("end_stops.contact_stiffness_n_m", contact_stiffness_n_m);
-  problems.non_negative("end_stops.contact_damping_n_s_m", contact_damping_n_s_m);
   if (pressure_limits && cylinder != CylinderModel::two_chamber) {
     problems.add_text("pressure_limits.enabled", "true",
                       "needs plant.model = \"two_chamber\" (the limits act on the chamber pressures)");
   }
-  const bool cav_ok = problems.finite("pressure_limits.cavitation_pressure_pa", cavitation_pressure_pa);
   if (problems.finite("pressure_limits.relief_pressure_pa", relief_pressure_pa) && std::isfinite(tank_pressure_pa) &&
       !(relief_pressure_pa > tank_pressure_pa)) {
     problems.add("pressure_limits.relief_pressure_pa", relief_pressure_pa,
                  "must be > plant.tank_pressure_pa = " + check::format_value(tank_pressure_pa));
-  } else if (cav_ok && std::isfinite(relief_pressure_pa) && !(cavitation_pressure_pa < relief_pressure_pa)) {
+  } else if (std::isfinite(cavitation_pressure_pa) && std::isfinite(relief_pressure_pa) &&
+             !(cavitation_pressure_pa < relief_pressure_pa)) {
     problems.add("pressure_limits.cavitation_pressure_pa", cavitation_pressure_pa,
                  "must be < pressure_limits.relief_pressure_pa = " + check::format_value(relief_pressure_pa));
   }
-  problems.positive("pressure_limits.relief_gradient_m3_s_pa", relief_gradient_m3_s_pa);
-  problems.positive("pressure_limits.band_pa", pressure_band_pa);
 }
 
 void ActuatorParams::validate() const { check::throw_if_invalid(*this); }
