@@ -171,6 +171,34 @@ TEST(Linearize, PaperLoopAtRestShowsTheBoundaryLayers) {
   EXPECT_TRUE(lin.proper_realisation_exact);
 }
 
+// The sgn() note follows p_L as the law reads it: with two chambers that is p_A − (A_B/A_A) p_B,
+// not the third state (p_A, about half the supply at rest). The paper's loop at rest, on a
+// symmetric two-chamber cylinder with no load, holds p_L = 0 (eq. (1) at rest: A p_L = k y + F_L
+// = 0); moved 1 mm off y_d with its pressures kept, the law's bracket v is not 0 but p_L still
+// is, so the note must be there for both plants.
+TEST(Linearize, TheSignNoteReadsTheLoadPressureOfEitherCylinder) {
+  for (const bool two : {false, true}) {
+    Scenario s = paper_scenario(true);
+    if (two) {
+      s.plant.cylinder = CylinderModel::two_chamber;
+      s.plant.area_a_m2 = s.plant.piston_area_m2;
+      s.plant.area_b_m2 = s.plant.piston_area_m2;
+    }
+    const AnyPlant plant = make_plant(s.plant);
+    const AnyController ctrl = make_controller(s);
+    OperatingPoint pt = equilibrium_point(plant, ctrl, 0.028);
+    pt.x[0] += 1e-3;
+    pt.equilibrium = false;
+    if (two) {
+      ASSERT_GT(std::abs(pt.x[2]), 1e5) << "p_A at rest";
+    }
+    const Linearization lin = linearize_at(plant, ctrl, pt);
+    bool sign_note = false;
+    for (const auto& n : lin.notes) sign_note = sign_note || n.find("sgn(v) in theta_z0") != std::string::npos;
+    EXPECT_TRUE(sign_note) << (two ? "two chambers" : "paper");
+  }
+}
+
 // --at t=T: the rk4 state agrees with the scenario's own rk4 run at T.
 TEST(Linearize, OperatingPointAtTimeIsTheRunsState) {
   Scenario s = paper_scenario(true);

@@ -176,6 +176,19 @@ void rates_impl(const AnyPlant& plant, const AnyController& controller, const st
     u_m = sig.u_m;
   });
 }
+
+// p_L as the controllers read it at the point, from the plant's own measure(): with two
+// chambers it is p_A − (A_B/A_A) p_B, not the third state.
+double load_pressure_at(const AnyPlant& plant, const std::vector<double>& x) {
+  return std::visit(
+      [&](const auto& p) {
+        using P = std::decay_t<decltype(p)>;
+        typename P::StateVector xp{};
+        for (std::size_t i = 0; i < P::kNumStates; ++i) xp[i] = x[i];
+        return p.measure(xp).p_L_pa;
+      },
+      plant);
+}
 }  // namespace
 
 void closed_loop_rates(const AnyPlant& plant, const AnyController& controller, const std::vector<double>& x,
@@ -499,7 +512,7 @@ Linearization linearize_at(const AnyPlant& plant, const AnyController& controlle
                         " m/s (layer ~ " + num(r_star) + " m/s), dp_Ld/dr = " + num(slope_r) + " Pa.s/m (k_r = " +
                         num(c.k_r) + "): with p_L held at p_Ld the piston's fast pole is about -(b + A_p dp_Ld/dr)/m = " +
                         num(-(q.damping_n_s_m + q.piston_area_m2 * slope_r) / q.mass_kg) + " /s");
-    if (sig.v == 0.0 || point.x[2] == 0.0) {
+    if (sig.v == 0.0 || load_pressure_at(plant, point.x) == 0.0) {
       out.notes.push_back("sgn(v) in theta_z0 (docs/design.md par. 2) and sgn(x_v) in the valve law: at v = 0 or "
                           "p_L = 0 the central difference takes the mean of the one-sided slopes (they agree at p_L = 0)");
     }
