@@ -20,7 +20,7 @@ double chattering(ControllerType controller, Integrator integrator) {
   s.controller_type = controller;
   s.sim.integrator = integrator;
   // Solutions as close as 1e-7 makes them: at the default 1e-6, dopri5's spool on the smooth
-  // law moves the index by 1.2e-4 of itself (0.0056803 against rk4's 0.0056810, 2026-12-22),
+  // law moves the index by 1.2e-4 of itself (0.0056803 against rk4's 0.0056810),
   // the solution's difference rather than the filter's.
   s.sim.rel_tol = 1e-7;
   NullSink sink;
@@ -32,7 +32,7 @@ double chattering(ControllerType controller, Integrator integrator) {
 TEST(ChatteringIndex, TheSameOnEveryIntegrator) {
   const std::vector<Integrator> all = {integrator_of<Rk4Integrator>(), integrator_of<Bs3Integrator>(), integrator_of<Dopri5Integrator>(), integrator_of<Ros34pw2Integrator>()};
   // A smooth law: the solutions agree far below the spool's motion, so the index does to 1e-4
-  // (measured on 2026-12-18: 0.005681 on all four).
+  // (measured: 0.005681 on all four).
   const double ref = chattering(ControllerType::of<Backstepping>(), integrator_of<Rk4Integrator>());
   for (const auto i : all) EXPECT_NEAR(chattering(ControllerType::of<Backstepping>(), i), ref, 1e-4 * ref);
   // The paper's law, whose relay (eq. 25) each integrator resolves its own way (rk4 steps it,

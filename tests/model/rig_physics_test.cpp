@@ -106,8 +106,8 @@ TEST(RigPhysics, SecondOrderValveAgreesWithAFlatSimulationOver40s) {
   const double d8 = max_abs_diff(lib8, flat8);
   EXPECT_LT(d8, 1e-9) << "max |y_lib − y_flat| over [0, 8] s = " << d8 << " m";
   // Past it the loop amplifies rounding: the flat loop itself, with f_n changed by one part in
-  // 1e14, moves by 11 µm by t = 30 s, and halving its dt moves it by 7.6 µm (measured
-  // 2026-12-16, docs/fidelity.md). So over 40 s the bar is that sensitivity, not rounding.
+  // 1e14, moves by 11 µm by t = 30 s, and halving its dt moves it by 7.6 µm (measured,
+  // docs/fidelity.md). So over 40 s the bar is that sensitivity, not rounding.
   const double d = max_abs_diff(lib.y, flat);
   EXPECT_LT(d, 3e-5) << "max |y_lib − y_flat| = " << d << " m";
   // And the valve is really in the loop: the tracking differs from the paper's plant by far more.

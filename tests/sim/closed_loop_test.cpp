@@ -165,7 +165,7 @@ TEST(ClosedLoop, EveryControllerOnEveryFastPathMatchesFineRk4) {
 // saturated stretch [2, 3] s, fewer than 2000 (dopri5) or 4000 (bs3, a lower order) steps
 // where rk4 takes 1e5. dopri5 and bs3 land on every output time, so take at least one step
 // per output; ros34pw2, not held to the fast poles, steps across them (dense output) and
-// takes fewer than 300 (144 on 2026-12-18). Every path reports the 1000 output times.
+// takes fewer than 300 (144 when measured). Every path reports the 1000 output times.
 TEST(ClosedLoop, EmbeddedPairsStepsAdaptToTheSolution) {
   for (const auto& [integrator, fewest, most] :
        {std::tuple{integrator_of<Dopri5Integrator>(), 1000u, 2000u}, std::tuple{integrator_of<Bs3Integrator>(), 1000u, 4000u},

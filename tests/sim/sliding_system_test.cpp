@@ -73,7 +73,7 @@ TEST(SlidingSystem, TheVirtualPressureSlopeIsEquation18s) {
 // loop reverses), the spool that a fine rk4 solution applies on average is read off its own
 // states: over each 1 ms, Δp_L/Δt = f0 + g·x_v at the interval's mean state (eq. 2 split as
 // Actuator::spool_affine_rates), so x_v = (Δp_L/Δt − f0)/g. The sliding path's u, averaged the
-// same way, agrees with it to 0.1 % (5.3e-7 m of 4.5e-4 m at dt = 1e-6, 2026-12-18); the u that
+// same way, agrees with it to 0.1 % (5.3e-7 m of 4.5e-4 m at dt = 1e-6); the u that
 // rk4 records at its steps (stage 1 of a chattering signal) does not, by about 2e-4 m.
 TEST(SlidingSystem, ItsSpoolIsTheFineSolutionsChatteringAverage) {
   const Loop l;
