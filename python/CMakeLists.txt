@@ -89,11 +89,17 @@ if(EHS_BUILD_TESTS)
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     TIMEOUT 900)
   # The same for the commands that face a rig: excite, identify (on damaged logs), frf and
-  # linearize, each result checked or refused with nothing written (20 cases of each).
+  # linearize, each result checked or refused with nothing written: 20 cases of each, 8 under
+  # the sanitizers, where the 20 took 25 times as long (424 s against 17 s). They look for
+  # memory errors on the same paths; the release build covers the 20.
+  set(_ehs_rig_cases 20)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set(_ehs_rig_cases 8)
+  endif()
   if(TARGET ehs::fit AND TARGET ehs::freq)
     add_test(NAME property.rig_commands
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/property/rig_commands_test.py
-                     $<TARGET_FILE:ehsctl> --cases 20 --seed 1)
+                     $<TARGET_FILE:ehsctl> --cases ${_ehs_rig_cases} --seed 1)
     set_tests_properties(property.rig_commands PROPERTIES WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" TIMEOUT 900)
   endif()
 endif()

@@ -94,16 +94,21 @@ write("p_huge.csv", lambda i, r: r.update(p_L=1e300 if i == 500 else r["p_L"]))
 write("ripple.csv", lambda i, r: r.update(y=float(r["y"]) + 20e-6 * math.sin(2 * math.pi * 7 * float(r["t"]))))
 open("bom.csv", "wb").write(b"\xef\xbb\xbf" + open(sys.argv[1], "rb").read())
 PY
-id=(--segment 0.5 --no-figures --max-iterations 30)
+# 10 iterations: the clean log converges in them (and in 30), so a verdict below is the log's,
+# not the cap's; under the sanitizers a fit of 30 took over a minute.
+id=(--segment 0.5 --no-figures --max-iterations 10)
 refused 2 "identify a log with y in mm" "$ehsctl" identify y_mm.csv "${id[@]}" --out fit
 check "it names the line and the slip" grep -q "y_mm.csv:[0-9]*:1: y = .* lies outside the stroke.*y looks like millimetres: --columns y=y:mm" err.txt
+"$ehsctl" identify s.csv "${id[@]}" -q --out fit_clean; rc=$?
+check "the undamaged log converges within the same cap (exit $rc)" test "$rc" -eq 0
+rm -rf fit_clean
 "$ehsctl" identify y_mm.csv "${id[@]}" --columns y=:mm -q --out fit_mm; rc=$?
 check "with --columns y=:mm it converges (exit $rc)" test "$rc" -eq 0
 check "and finds the mass" python3 -c 'import json,sys; e=json.load(open("fit_mm/summary.json"))["estimates"][0]; sys.exit(abs(e["estimate"]/3.9-1) > 0.02)'
 "$ehsctl" identify p_bar.csv "${id[@]}" -q --out fit_bar 2>err.txt; rc=$?
 check "a log with p_L in bar is not converged or unexplained: exit 3 (got $rc)" test "$rc" -eq 3
 check "its summary.json does not say converged" bash -c "! grep -q '\"status\": \"converged\"' fit_bar/summary.json"
-"$ehsctl" identify ripple.csv --segment 0.5 --no-figures -q --out fit_ripple 2>err.txt; rc=$?
+"$ehsctl" identify ripple.csv "${id[@]}" -q --out fit_ripple 2>err.txt; rc=$?
 check "a 20 um ripple on y against 1 um of noise is not explained: exit 3 (got $rc)" test "$rc" -eq 3
 check "summary.json does not say converged" bash -c "! grep -q '\"status\": \"converged\"' fit_ripple/summary.json"
 check "and says why: the residual against the log's own noise" grep -q "does not explain the log.*the residual in y" err.txt
