@@ -668,6 +668,26 @@ fmi2Status bad_state(Instance& in, const char* function, fmi2FMUstate s) {
                                function, h));
 }
 
+// `bytes` into the state *FMUstate names (`reuse`), or into a new one whose handle *FMUstate
+// gets: what fmi2GetFMUstate and fmi2DeSerializeFMUstate both end with. May throw bad_alloc.
+fmi2Status store_state(Instance& in, std::vector<unsigned char> bytes, SavedState* reuse, fmi2FMUstate* FMUstate,
+                       const char* function) {
+  if (reuse != nullptr) {
+    reuse->bytes = std::move(bytes);
+    return fmi2OK;
+  }
+  auto saved = std::make_unique<SavedState>();
+  saved->owner = in.self;
+  saved->bytes = std::move(bytes);
+  in.states.reserve(in.states.size() + 1);
+  const Handle h = ehs::c::register_handle(saved.get(), HandleKind::fmu_state);
+  if (h == 0) return error(in, fmt::format("{}: no handle left (every slot of the handle table is live)", function));
+  saved.release();
+  in.states.push_back(h);
+  *FMUstate = reinterpret_cast<fmi2FMUstate>(h);
+  return fmi2OK;
+}
+
 }  // namespace
 
 extern "C" {
@@ -882,6 +902,7 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference /*vr*/[], siz
 
 // ---- FMU state: the bytes of fmu_state.hpp (encode/decode above), held by a handle
 
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* FMUstate) {
   Instance* found = instance(c);
   if (found == nullptr) return fmi2Error;
@@ -894,21 +915,7 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* FMUstate) {
     if (reuse == nullptr) return bad_state(in, "fmi2GetFMUstate", *FMUstate);
   }
   try {
-    std::vector<unsigned char> bytes = encode(in);
-    if (reuse != nullptr) {
-      reuse->bytes = std::move(bytes);
-      return fmi2OK;
-    }
-    auto saved = std::make_unique<SavedState>();
-    saved->owner = in.self;
-    saved->bytes = std::move(bytes);
-    in.states.reserve(in.states.size() + 1);
-    const Handle h = ehs::c::register_handle(saved.get(), HandleKind::fmu_state);
-    if (h == 0) return error(in, "fmi2GetFMUstate: no handle left (every slot of the handle table is live)");
-    saved.release();
-    in.states.push_back(h);
-    *FMUstate = reinterpret_cast<fmi2FMUstate>(h);
-    return fmi2OK;
+    return store_state(in, encode(in), reuse, FMUstate, "fmi2GetFMUstate");
   } catch (...) {
     return error(in, "fmi2GetFMUstate: out of memory");
   }
@@ -985,21 +992,8 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     const auto* bytes = reinterpret_cast<const unsigned char*>(serializedState);
     Decoded d;
     if (!decode(in, bytes, size, d, "fmi2DeSerializeFMUstate")) return fmi2Error;
-    std::vector<unsigned char> copy(bytes, bytes + size);
-    if (reuse != nullptr) {
-      reuse->bytes = std::move(copy);
-      return fmi2OK;
-    }
-    auto saved = std::make_unique<SavedState>();
-    saved->owner = in.self;
-    saved->bytes = std::move(copy);
-    in.states.reserve(in.states.size() + 1);
-    const Handle h = ehs::c::register_handle(saved.get(), HandleKind::fmu_state);
-    if (h == 0) return error(in, "fmi2DeSerializeFMUstate: no handle left (every slot of the handle table is live)");
-    saved.release();
-    in.states.push_back(h);
-    *FMUstate = reinterpret_cast<fmi2FMUstate>(h);
-    return fmi2OK;
+    return store_state(in, std::vector<unsigned char>(bytes, bytes + size), reuse, FMUstate,
+                       "fmi2DeSerializeFMUstate");
   } catch (...) {
     return error(in, "fmi2DeSerializeFMUstate: out of memory");
   }

@@ -264,6 +264,49 @@ TEST(Fmu, StateRollbackRepeatsTheTrajectory) {
   EXPECT_EQ(cs, nullptr);
 }
 
+// fmi2GetFMUstate and fmi2DeSerializeFMUstate into a state that exists already overwrite it in
+// place (FMI 2.0: the same pointer comes back): restored, it gives the later point, not the one
+// it held before.
+TEST(FmuStates, AStateTakenAgainHoldsTheNewPoint) {
+  const double ts = 1e-4;
+  CoSim sim;
+  sim.start();
+  const ehs::Reference ref(ehs::paper_scenario().reference);
+  long k = 0;
+  for (; k < 1000; ++k) sim.sample(static_cast<double>(k) * ts, ts, ref);
+  fmi2FMUstate cs = nullptr;
+  fmi2FMUstate ps = nullptr;
+  fmi2FMUstate ps_old = nullptr;
+  ASSERT_EQ(sim.ctrl.fmu.get_fmu_state(sim.ctrl.c, &cs), fmi2OK);
+  ASSERT_EQ(sim.plant.fmu.get_fmu_state(sim.plant.c, &ps), fmi2OK);
+  ASSERT_EQ(sim.plant.fmu.get_fmu_state(sim.plant.c, &ps_old), fmi2OK);
+  for (; k < 2000; ++k) sim.sample(static_cast<double>(k) * ts, ts, ref);
+  const fmi2FMUstate cs_before = cs;
+  ASSERT_EQ(sim.ctrl.fmu.get_fmu_state(sim.ctrl.c, &cs), fmi2OK);
+  ASSERT_EQ(sim.plant.fmu.get_fmu_state(sim.plant.c, &ps), fmi2OK);
+  EXPECT_EQ(cs, cs_before);
+  std::vector<double> second;
+  for (long j = k; j < k + 500; ++j) second.push_back(sim.sample(static_cast<double>(j) * ts, ts, ref));
+  // The plant's state of t = 0.2 s into the state that held t = 0.1 s, through bytes.
+  std::size_t size = 0;
+  ASSERT_EQ(sim.plant.fmu.serialized_size(sim.plant.c, ps, &size), fmi2OK);
+  std::vector<fmi2Byte> bytes(size);
+  ASSERT_EQ(sim.plant.fmu.serialize(sim.plant.c, ps, bytes.data(), size), fmi2OK);
+  const fmi2FMUstate old_before = ps_old;
+  ASSERT_EQ(sim.plant.fmu.deserialize(sim.plant.c, bytes.data(), size, &ps_old), fmi2OK);
+  EXPECT_EQ(ps_old, old_before);
+  for (const fmi2FMUstate plant_state : {ps, ps_old}) {
+    ASSERT_EQ(sim.ctrl.fmu.set_fmu_state(sim.ctrl.c, cs), fmi2OK);
+    ASSERT_EQ(sim.plant.fmu.set_fmu_state(sim.plant.c, plant_state), fmi2OK);
+    for (long j = k; j < k + 500; ++j) {
+      ASSERT_EQ(sim.sample(static_cast<double>(j) * ts, ts, ref), second[static_cast<std::size_t>(j - k)]) << j;
+    }
+  }
+  sim.ctrl.fmu.free_fmu_state(sim.ctrl.c, &cs);
+  sim.plant.fmu.free_fmu_state(sim.plant.c, &ps);
+  sim.plant.fmu.free_fmu_state(sim.plant.c, &ps_old);
+}
+
 TEST(Fmu, ResetStartsOver) {
   const double ts = 1e-4;
   const ehs::Reference ref(ehs::paper_scenario().reference);
