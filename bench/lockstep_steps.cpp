@@ -84,10 +84,9 @@ double lockstep_steps(const std::vector<const std::vector<double>*>& runs) {
 int main(int argc, char** argv) {
   const std::size_t runs = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 64;
   ehs::Scenario s = ehs::paper_scenario(true);
-  for (ehs::Spread* p : {&s.uncertainty.mass, &s.uncertainty.damping, &s.uncertainty.bulk_modulus,
-                         &s.uncertainty.leakage, &s.uncertainty.discharge_coeff, &s.uncertainty.half_volume,
-                         &s.uncertainty.supply_pressure}) {
-    *p = ehs::parse_spread("uniform 20%");
+  for (const char* key : {"mass_kg", "damping_n_s_m", "bulk_modulus_pa", "leakage_m3_s_pa", "discharge_coeff",
+                          "half_volume_m3", "supply_pressure_pa"}) {
+    s.uncertainty.at(key) = ehs::parse_spread("uniform 20%");
   }
   const double rows = static_cast<double>(s.sim.output_count() + 1);
   std::vector<std::vector<double>> ends(runs);

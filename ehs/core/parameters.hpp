@@ -5,8 +5,9 @@
 /// reference's parameters) has a static `describe(v)` that calls, in file order, a visitor's
 ///   v.section(name)                                        the section of the keys that follow
 ///   v.number(key, unit, allowed, doc, &T::member)          a double
-///   v.flag(key, doc, &T::member)                           a bool
-///   v.choice(key, doc, names, &T::member, parse)           an enum; to_string(E) by ADL
+///   v.number(key, unit, allowed, doc, tags, &T::member)    a double with its ParameterTags
+///   v.flag(key, doc, &T::member[, tags])                   a bool
+///   v.choice(key, doc, names, &T::member, parse[, tags])   an enum; to_string(E) by ADL
 ///   v.numbers(key, unit, allowed, doc, &T::member)         a std::vector<double>
 ///   v.text(key, allowed, doc, &T::member)                  a std::string
 ///   v.integer(key, min, max, doc, &T::member)              an unsigned integer in [min, max]
@@ -21,6 +22,7 @@
 /// the tuner and identification find parameters by the same keys. (Pinocchio's visitors
 /// and Boost.Describe do the same: one declaration, many readers.)
 
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <optional>
@@ -32,16 +34,36 @@ namespace ehs {
 
 struct ActuatorParams;
 
+/// What a plant parameter may be beyond its bound, declared beside it in describe(), so that
+/// every reader derives its list from the one declaration: identification's quantities
+/// (estimable, log_scale, symbol), the Monte Carlo spreads (draw, spread_doc) and the
+/// parameters only the true plant reads (rig_only: the controllers' nominal plant and their
+/// FMUs leave them out). Untagged: none of these.
+struct ParameterTags {
+  std::string_view symbol{};      ///< As the paper writes it ("m", "β_e"): messages and figures.
+  bool estimable = false;         ///< Enters the model `identify` fits: `--estimate` may name it.
+  bool log_scale = false;         ///< Searched as its logarithm (a positive value, whose size spans decades).
+  bool rig_only = false;          ///< Only the true plant reads it (the rig's physics, the stroke).
+  /// Its place among the Monte Carlo draws and runs.csv's columns (kNoDraw: never spread). A
+  /// fixed order: a new one takes the next number, never an old one, or every seed's plants change.
+  std::size_t draw = kNoDraw;
+  std::string_view spread_doc{};  ///< The doc of its [uncertainty] key.
+  static constexpr std::size_t kNoDraw = static_cast<std::size_t>(-1);
+};
+
 /// A visitor that ignores every field: the protocol above in code, for the concept below.
 template <class T>
 struct NullFieldVisitor {
   using Names = std::initializer_list<std::string_view>;
-  void section(std::string_view) noexcept {}
+  constexpr void section(std::string_view) noexcept {}
   template <class... Path>
-  void number(std::string_view, std::string_view, std::string_view, std::string_view, Path...) noexcept {}
-  void flag(std::string_view, std::string_view, bool T::*) noexcept {}
+  constexpr void number(std::string_view, std::string_view, std::string_view, std::string_view, Path...) noexcept {}
+  template <class... Path>
+  constexpr void number(std::string_view, std::string_view, std::string_view, std::string_view, ParameterTags,
+                        Path...) noexcept {}
+  constexpr void flag(std::string_view, std::string_view, bool T::*, ParameterTags = {}) noexcept {}
   template <class E, class Parse>
-  void choice(std::string_view, std::string_view, Names, E T::*, Parse) noexcept {}
+  constexpr void choice(std::string_view, std::string_view, Names, E T::*, Parse, ParameterTags = {}) noexcept {}
   void numbers(std::string_view, std::string_view, std::string_view, std::string_view,
                std::vector<double> T::*) noexcept {}
   void text(std::string_view, std::string_view, std::string_view, std::string T::*) noexcept {}
@@ -66,12 +88,14 @@ enum class ValueBound {
   positive,      ///< "> 0", alone or before a bound on another key ("> 0, < ...")
   non_negative,  ///< ">= 0", the same
   negative,      ///< "< 0"
+  positive_or_infinite,  ///< "> 0, or inf": a bound whose infinity turns a term off
   relational,    ///< a bound on another key only (">= coulomb_force_n"): its validate() checks it
 };
 
-/// The bound `allowed` starts with, up to its first comma.
+/// The bound `allowed` starts with, up to its first comma or semicolon.
 [[nodiscard]] constexpr ValueBound value_bound(std::string_view allowed) noexcept {
-  const std::string_view first = allowed.substr(0, allowed.find(','));
+  if (allowed == "> 0, or inf") return ValueBound::positive_or_infinite;
+  const std::string_view first = allowed.substr(0, allowed.find_first_of(",;"));
   if (first == "finite") return ValueBound::finite;
   if (first == "> 0") return ValueBound::positive;
   if (first == ">= 0") return ValueBound::non_negative;

@@ -7,6 +7,7 @@
 /// anything throws; ValidationError carries them all.
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -71,42 +72,60 @@ void throw_if_invalid(const T& x) {
 /// Throws a ValidationError with the single problem "field = value: allowed".
 [[noreturn]] void fail(std::string_view field, double value, std::string_view allowed);
 
-/// Checks every number T::describe lists against the bound its `allowed` text starts with
-/// (value_bound: finite, > 0, >= 0, < 0), naming it "section.key"; the bounds on other keys
-/// are left to T's validate(). So that a number's own bound is declared once, beside it.
+/// Checks every number T::describe lists (and every override of the nominal plant's, when
+/// set) against the bound its `allowed` text starts with (value_bound: finite, > 0, >= 0,
+/// < 0, > 0 or inf), naming it "section.key"; the bounds on other keys are left to T's
+/// validate(). So that a number's own bound is declared once, beside it.
 template <DescribedParameters T>
 void check_value_bounds(Problems& problems, const T& x);
 
 namespace detail {
+/// Records `field` = v unless v keeps the bound `allowed` starts with.
+inline void check_bound(Problems& problems, const std::string& field, std::string_view allowed, double v) {
+  switch (value_bound(allowed)) {
+    case ValueBound::finite: problems.finite(field, v); break;
+    case ValueBound::positive: problems.positive(field, v); break;
+    case ValueBound::non_negative: problems.non_negative(field, v); break;
+    case ValueBound::negative:
+      if (!(std::isfinite(v) && v < 0.0)) problems.add(field, v, "must be finite and < 0");
+      break;
+    case ValueBound::positive_or_infinite:
+      if (!(v > 0.0)) problems.add(field, v, "must be > 0, or inf");
+      break;
+    case ValueBound::relational: break;
+  }
+}
+
 template <class T>
 struct ValueBoundChecker : NullFieldVisitor<T> {
   Problems& problems;
   const T& x;
   std::string_view section_name;
   ValueBoundChecker(Problems& p, const T& t) : problems(p), x(t) {}
+  [[nodiscard]] std::string field(std::string_view key) const {
+    std::string f(section_name);
+    return f.append(".").append(key);
+  }
   void section(std::string_view name) { section_name = name; }
   template <class M, class... Rest>
-  void number(std::string_view key, std::string_view, std::string_view allowed, std::string_view, M T::*first,
-              Rest... rest) {
-    const double v = [&] {
-      const auto& head = x.*first;
-      if constexpr (sizeof...(Rest) == 0) {
-        return static_cast<double>(head);
-      } else {
-        return static_cast<double>((head .* ... .* rest));
-      }
-    }();
-    std::string field(section_name);
-    field.append(".").append(key);
-    switch (value_bound(allowed)) {
-      case ValueBound::finite: problems.finite(field, v); break;
-      case ValueBound::positive: problems.positive(field, v); break;
-      case ValueBound::non_negative: problems.non_negative(field, v); break;
-      case ValueBound::negative:
-        if (!(std::isfinite(v) && v < 0.0)) problems.add(field, v, "must be finite and < 0");
-        break;
-      case ValueBound::relational: break;
+  void number(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
+              M T::*first, Rest... rest) {
+    number(key, unit, allowed, doc, ParameterTags{}, first, rest...);
+  }
+  template <class M, class... Rest>
+  void number(std::string_view key, std::string_view, std::string_view allowed, std::string_view, ParameterTags,
+              M T::*first, Rest... rest) {
+    const auto& head = x.*first;
+    if constexpr (sizeof...(Rest) == 0) {
+      check_bound(problems, field(key), allowed, static_cast<double>(head));
+    } else {
+      check_bound(problems, field(key), allowed, static_cast<double>((head .* ... .* rest)));
     }
+  }
+  // An override of the nominal plant's value: its bound, when it is set.
+  void number_or_plant(std::string_view key, std::string_view, std::string_view allowed, std::string_view,
+                       std::optional<double> T::*m, double ActuatorParams::*) {
+    if (x.*m) check_bound(problems, field(key), allowed, *(x.*m));
   }
 };
 }  // namespace detail

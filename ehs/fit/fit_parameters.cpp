@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -15,34 +16,11 @@ namespace ehs::fit {
 
 namespace {
 
-using Member = double ActuatorParams::*;
-
-// The plant quantities by member, in PlantQuantity order, with the paper's symbol.
-struct Quantity {
-  Member member;
-  const char* symbol;
-};
-const std::array<Quantity, kNumPlantQuantities> kQuantities{{
-    {&ActuatorParams::mass_kg, "m"},
-    {&ActuatorParams::damping_n_s_m, "b"},
-    {&ActuatorParams::stiffness_n_m, "k"},
-    {&ActuatorParams::piston_area_m2, "A_p"},
-    {&ActuatorParams::load_force_n, "F_L"},
-    {&ActuatorParams::bulk_modulus_pa, "β_e"},
-    {&ActuatorParams::half_volume_m3, "V_t"},
-    {&ActuatorParams::leakage_m3_s_pa, "C_tl"},
-    {&ActuatorParams::oil_density_kg_m3, "ρ"},
-    {&ActuatorParams::supply_pressure_pa, "p_s"},
-    {&ActuatorParams::discharge_coeff, "C_d"},
-    {&ActuatorParams::area_gradient_m, "ω"},
-}};
-
 // A number key of ActuatorParams::describe.
 struct DescribedKey {
   std::string key;
-  std::string unit;
-  std::string allowed;
-  std::optional<std::size_t> quantity;  // none: not a plant quantity (a spool limit)
+  std::optional<std::size_t> quantity;  // in kPlantQuantities; none: not estimable
+  bool spool_limit = false;             // reached through ActuatorParams::spool
 };
 
 // Collects the number keys of ActuatorParams::describe (parameters.hpp).
@@ -51,14 +29,18 @@ struct KeyCollector : NullFieldVisitor<ActuatorParams> {
   std::string_view section_name;
   void section(std::string_view name) { section_name = name; }
   template <class... Path>
-  void number(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view,
+  void number(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
               Path... path) {
-    DescribedKey k{fmt::format("{}.{}", section_name, key), std::string(unit), std::string(allowed), std::nullopt};
-    if constexpr (sizeof...(Path) == 1) {
-      const Member m = (path, ...);
-      for (std::size_t i = 0; i < kQuantities.size(); ++i) {
-        if (kQuantities[i].member == m) k.quantity = i;
-      }
+    number(key, unit, allowed, doc, ParameterTags{}, path...);
+  }
+  template <class First, class... Path>
+  void number(std::string_view key, std::string_view, std::string_view, std::string_view, ParameterTags tags,
+              First first, Path...) {
+    DescribedKey k{fmt::format("{}.{}", section_name, key), std::nullopt, false};
+    if constexpr (std::is_same_v<First, SpoolLimits ActuatorParams::*>) {
+      k.spool_limit = first == &ActuatorParams::spool;
+    } else if constexpr (sizeof...(Path) == 0) {
+      if (tags.estimable) k.quantity = quantity_index(first);
     }
     keys.push_back(std::move(k));
   }
@@ -106,10 +88,12 @@ std::vector<std::string> estimable_keys() {
   return out;
 }
 
-double plant_quantity(const ActuatorParams& p, std::size_t index) noexcept { return p.*(kQuantities[index].member); }
+double plant_quantity(const ActuatorParams& p, std::size_t index) noexcept {
+  return p.*(kPlantQuantities[index].member);
+}
 
 void set_plant_quantity(ActuatorParams& p, std::size_t index, double value) noexcept {
-  p.*(kQuantities[index].member) = value;
+  p.*(kPlantQuantities[index].member) = value;
 }
 
 std::string_view plant_quantity_key(std::size_t index) noexcept {
@@ -160,9 +144,8 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
       if (found || d.key != key) continue;
       found = true;
       if (!d.quantity) {
-        const bool spool_limit = key == "valve.spool_lower_m" || key == "valve.spool_upper_m";
         throw std::invalid_argument(
-            spool_limit ? fmt::format("--estimate {}: the spool limits cannot be estimated from a log: its u_sat is the "
+            d.spool_limit ? fmt::format("--estimate {}: the spool limits cannot be estimated from a log: its u_sat is the "
                                       "spool position the valve got, after saturation, so the limits never enter the "
                                       "model it is fitted to",
                                       key)
@@ -170,14 +153,14 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
                                       "cannot tell its value; the keys that can be estimated are: {}",
                                       key, list_of_estimable()));
       }
-      p.unit = d.unit;
-      p.symbol = kQuantities[*d.quantity].symbol;
+      const PlantQuantityInfo& q = kPlantQuantities[*d.quantity];
+      p.unit = q.unit;
+      p.symbol = q.symbol;
       p.index = *d.quantity;
       p.prior = plant_quantity(prior.plant, p.index);
-      const ValueBound bound = value_bound(d.allowed);
-      const bool positive = bound == ValueBound::positive;
-      const bool non_negative = bound == ValueBound::non_negative;
-      if ((positive || non_negative) && p.prior > 0.0) {
+      const bool positive = q.bound == ValueBound::positive;
+      const bool non_negative = q.bound == ValueBound::non_negative;
+      if (q.log_scale && p.prior > 0.0) {
         p.transform = Transform::log;
         p.lower = p.prior / kLogSearchFactor;
         p.upper = p.prior * kLogSearchFactor;
@@ -185,7 +168,8 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
         p.transform = Transform::linear;
         p.lower = (positive || non_negative) ? 0.0 : -inf;
         p.upper = inf;
-        if (*d.quantity == static_cast<std::size_t>(PlantQuantity::load_force)) {
+        constexpr std::size_t kLoadForce = quantity_index(&ActuatorParams::load_force_n);
+        if (*d.quantity == kLoadForce) {
           // 1 % of the largest force the supply can make on the piston
           p.scale = std::max(std::abs(p.prior), 0.01 * prior.plant.piston_area_m2 * prior.plant.supply_pressure_pa);
         } else {

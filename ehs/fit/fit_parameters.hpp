@@ -1,12 +1,12 @@
 #pragma once
 /// \file What identification may estimate, by scenario key: the numbers of [plant] and [valve]
-/// (ActuatorParams::describe, so a new plant parameter is estimable without a line here) and
-/// the initial state ([initial_state]). The spool limits are not: the log gives the spool
-/// position the valve got, after saturation, so they never enter the model it is fitted to.
+/// that ActuatorParams::describe tags estimable (plant_quantities.hpp) and the initial state
+/// ([initial_state]). The spool limits are not: the log gives the spool position the valve
+/// got, after saturation, so they never enter the model it is fitted to.
 ///
-/// How each is searched: a parameter that must be > 0 (or ≥ 0, with a positive prior) as
-/// its logarithm, so that it stays positive and a factor of two is the same step at any
-/// scale; any other as itself, scaled by its size, within the bounds the schema allows.
+/// How each is searched: a parameter tagged log_scale, with a positive prior, as its
+/// logarithm, so that it stays positive and a factor of two is the same step at any scale;
+/// any other as itself, scaled by its size, within the bounds the schema allows.
 
 #include <array>
 #include <cstddef>
@@ -16,15 +16,9 @@
 
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/fit/plant_quantities.hpp"
 
 namespace ehs::fit {
-
-/// The plant's numbers in the order of ActuatorParams::describe (spool limits excluded).
-enum class PlantQuantity : std::size_t {
-  mass, damping, stiffness, piston_area, load_force, bulk_modulus, half_volume, leakage, oil_density,
-  supply_pressure, discharge_coeff, area_gradient,
-};
-inline constexpr std::size_t kNumPlantQuantities = 12;
 
 /// The default of `--estimate`: the numbers of Table I that a datasheet rarely gives.
 inline constexpr std::string_view kDefaultEstimateKeys =
@@ -38,7 +32,7 @@ struct FitParameter {
   std::string unit;        ///< "kg"
   std::string symbol;      ///< "m", as the paper writes it (for messages and figures)
   bool initial_state = false;  ///< an initial_state.* key (else a plant quantity)
-  std::size_t index = 0;   ///< PlantQuantity, or 0, 1, 2 for y, ẏ, p_L
+  std::size_t index = 0;   ///< In kPlantQuantities, or 0, 1, 2 for y, ẏ, p_L
   Transform transform = Transform::linear;
   double prior = 0.0;      ///< the prior scenario's value
   double scale = 1.0;      ///< linear: the size of a unit step of the search
@@ -61,7 +55,7 @@ void require_plant_parameter(const std::vector<FitParameter>& parameters);
 /// The keys that can be estimated, for messages and --help.
 [[nodiscard]] std::vector<std::string> estimable_keys();
 
-/// The plant quantity of a scenario's plant, by PlantQuantity index.
+/// The plant quantity of a scenario's plant, by its index in kPlantQuantities.
 [[nodiscard]] double plant_quantity(const ActuatorParams& p, std::size_t index) noexcept;
 /// Sets it.
 void set_plant_quantity(ActuatorParams& p, std::size_t index, double value) noexcept;

@@ -465,7 +465,7 @@ PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, con
     problem.SetManifold(p.state[0].data(), new ceres::SubsetManifold(3, fixed));
   }
   // |p_L| ≤ p_s: beyond it the valve's root is clamped, the flow is zero and the fit sees nothing.
-  const double p_bound = p.sh.prior[static_cast<std::size_t>(PlantQuantity::supply_pressure)] / kStateScale[2];
+  const double p_bound = quantity<&ActuatorParams::supply_pressure_pa>(p.sh.prior) / kStateScale[2];
   for (auto& s : p.state) {
     if (problem.IsParameterBlockConstant(s.data())) continue;
     problem.SetParameterLowerBound(s.data(), 2, -p_bound);

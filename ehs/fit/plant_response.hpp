@@ -17,6 +17,7 @@
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/model/actuator_rates.hpp"
 #include "ehs/core/model/load.hpp"
+#include "ehs/fit/plant_quantities.hpp"
 
 namespace ehs::fit {
 
@@ -64,10 +65,6 @@ struct LoggedInput {
   }
 };
 
-/// The plant's numbers in the scalar T, in PlantQuantity order (fit_parameters.hpp).
-template <class T>
-using PlantQuantities = std::array<T, 12>;
-
 /// The model of eqs. (1)-(2) in T: the coefficient groups and the constant load.
 template <class T>
 struct ResponseModel {
@@ -75,12 +72,18 @@ struct ResponseModel {
   T load_force_n{};
 };
 
-/// From the plant quantities (m, b, k, A_p, F_L, β_e, V_t, C_tl, ρ, p_s, C_d, ω).
+/// From the plant quantities (m, b, k, A_p, F_L, β_e, V_t, C_tl, ρ, p_s, C_d, ω), each found
+/// by its member (plant_quantities.hpp).
 template <class T>
 [[nodiscard]] ResponseModel<T> response_model(const PlantQuantities<T>& q, ValveLaw law) {
+  using P = ActuatorParams;
   ResponseModel<T> m;
-  m.c = plant_coefficients(q[0], q[1], q[2], q[3], q[5], q[6], q[7], q[10], q[11], q[8], q[9], law);
-  m.load_force_n = q[4];
+  m.c = plant_coefficients(quantity<&P::mass_kg>(q), quantity<&P::damping_n_s_m>(q), quantity<&P::stiffness_n_m>(q),
+                           quantity<&P::piston_area_m2>(q), quantity<&P::bulk_modulus_pa>(q),
+                           quantity<&P::half_volume_m3>(q), quantity<&P::leakage_m3_s_pa>(q),
+                           quantity<&P::discharge_coeff>(q), quantity<&P::area_gradient_m>(q),
+                           quantity<&P::oil_density_kg_m3>(q), quantity<&P::supply_pressure_pa>(q), law);
+  m.load_force_n = quantity<&P::load_force_n>(q);
   return m;
 }
 
@@ -119,7 +122,7 @@ void integrate_rows(const ResponseModel<T>& m, const LoggedInput& in, std::size_
   }
 }
 
-/// The plant's numbers of a scenario's plant, in PlantQuantity order.
+/// The plant's numbers of a scenario's plant, in kPlantQuantities' order.
 [[nodiscard]] PlantQuantities<double> plant_quantities(const ActuatorParams& p);
 
 /// y, ẏ, p_L at each row of (t, u_sat): the open-loop response of `plant` from `x0`.

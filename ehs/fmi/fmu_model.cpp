@@ -77,12 +77,27 @@ constexpr std::array<Port, port::r_count> kReferencePorts{{
 
 std::string unit_or_empty(std::string_view unit) { return unit == "-" ? std::string() : std::string(unit); }
 
-// The parameters' sections of each FMU.
+// The sections of ActuatorParams::describe, in its order.
+struct PlantSections : NullFieldVisitor<ActuatorParams> {
+  std::vector<std::string_view> names;
+  void section(std::string_view name) { names.push_back(name); }
+};
+
+// The parameters' sections of each FMU: the plant's own, for the plant; for a controller, the
+// sections of its nominal plant (those with a key not tagged rig_only) and its own.
 std::vector<std::string_view> parameter_sections(FmuKind kind, const Scenario& s) {
   if (kind == FmuKind::reference) return {"reference"};
-  std::vector<std::string_view> sections{"plant", "valve"};
+  PlantSections plant;
+  ActuatorParams::describe(plant);
+  std::vector<std::string_view> sections;
+  for (const std::string_view sec : plant.names) {
+    const auto& fields = io::scenario_fields();
+    const bool nominal = std::any_of(fields.begin(), fields.end(), [&](const io::FieldSpec& f) {
+      return f.section == sec && !f.tags.rig_only;
+    });
+    if (kind == FmuKind::plant || nominal) sections.push_back(sec);
+  }
   if (kind == FmuKind::plant) {
-    for (std::string_view sec : {"friction", "end_stops", "pressure_limits"}) sections.push_back(sec);
     sections.push_back("load");
     sections.push_back("initial_state");
   } else {
@@ -92,17 +107,12 @@ std::vector<std::string_view> parameter_sections(FmuKind kind, const Scenario& s
 }
 
 // Keys of the parameter sections that are not parameters of this FMU: the controller's
-// type is the FMU's interface; the controller's nominal plant reads neither the stroke nor
-// the rig's physics (rig_actuator.hpp), which only the plant FMU simulates.
+// type is the FMU's interface; the controller's nominal plant reads none of the keys tagged
+// rig_only (the rig's physics and the stroke: ActuatorParams::describe), which only the
+// plant FMU simulates.
 bool excluded(FmuKind kind, const io::FieldSpec& f) {
-  const std::string key = f.full_key();
-  if (key == "controller.type") return true;
-  if (kind == FmuKind::plant) return false;
-  if (key == "plant.stroke_m") return true;
-  for (const std::string_view rig : kRigPlantKeys) {
-    if (key == rig) return true;
-  }
-  return false;
+  if (f.full_key() == "controller.type") return true;
+  return kind != FmuKind::plant && f.tags.rig_only;
 }
 
 // Bumped when the mapping of variables to the binary's behaviour changes without the variable

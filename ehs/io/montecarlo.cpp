@@ -256,7 +256,9 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
   fs::remove(columns);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json uncertainty = nlohmann::json::object();
-  for (const auto& q : kUncertainParameters) uncertainty[std::string(q.key)] = (scenario.uncertainty.*q.spread).to_string();
+  for (std::size_t i = 0; i < kNumUncertainParameters; ++i) {
+    uncertainty[std::string(kUncertainParameters[i].key)] = scenario.uncertainty.spreads[i].to_string();
+  }
   const nlohmann::json summary = {{"ehsctl_version", EHS_VERSION},
                                   {"study", "montecarlo"},
                                   {"scenario", scenario.name},

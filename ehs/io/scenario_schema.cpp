@@ -115,24 +115,35 @@ class SchemaVisitor {
   template <class... Path>
   void number(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
               Path... path) {
+    number(key, unit, allowed, doc, ParameterTags{}, path...);
+  }
+  template <class... Path>
+  void number(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
+              ParameterTags tags, Path... path) {
     const Access access = access_;
-    add_field(fields_, io::number(section_, key, unit, allowed, doc,
-                                  [access, path...](Scenario& s) -> double& { return follow(access(s), path...); }));
+    FieldSpec f = io::number(section_, key, unit, allowed, doc,
+                             [access, path...](Scenario& s) -> double& { return follow(access(s), path...); });
+    f.tags = tags;
+    add_field(fields_, std::move(f));
   }
 
-  void flag(std::string_view key, std::string_view doc, bool T::*m) {
+  void flag(std::string_view key, std::string_view doc, bool T::*m, ParameterTags tags = {}) {
     const Access access = access_;
     FieldSpec f = field(section_, key, ValueKind::boolean, "-", "true or false", doc);
     f.get = [access, m](const Scenario& s) -> FieldValue { return access(const_cast<Scenario&>(s)).*m; };
     f.set = [access, m](Scenario& s, const FieldValue& v) { access(s).*m = std::get<bool>(v); };
+    f.tags = tags;
     add_field(fields_, std::move(f));
   }
 
   template <class E, class Parse>
-  void choice(std::string_view key, std::string_view doc, Names names, E T::*m, Parse parse) {
+  void choice(std::string_view key, std::string_view doc, Names names, E T::*m, Parse parse,
+              ParameterTags tags = {}) {
     const Access access = access_;
-    add_field(fields_, enum_choice(section_, key, doc, std::vector<std::string_view>(names),
-                                   [access, m](Scenario& s) -> E& { return access(s).*m; }, parse));
+    FieldSpec f = enum_choice(section_, key, doc, std::vector<std::string_view>(names),
+                              [access, m](Scenario& s) -> E& { return access(s).*m; }, parse);
+    f.tags = tags;
+    add_field(fields_, std::move(f));
   }
 
   void numbers(std::string_view key, std::string_view unit, std::string_view allowed, std::string_view doc,
@@ -328,12 +339,12 @@ std::vector<FieldSpec> make_fields() {
                      "The run stops as diverged when |y| exceeds this or a state is not finite.",
                      [](Scenario& s) -> double& { return s.sim.divergence_position_m; }));
   // ---- [uncertainty]: for `ehsctl montecarlo` (ehs/core/sim/uncertainty.hpp)
-  for (const auto& p : kUncertainParameters) {
+  for (std::size_t i = 0; i < kNumUncertainParameters; ++i) {
+    const UncertainParameter& p = kUncertainParameters[i];
     FieldSpec x = field("uncertainty", p.key, ValueKind::spread, p.unit,
                         "\"none\", \"uniform X%\", \"normal X%\", \"uniform X\", \"normal X\"", p.doc);
-    const auto m = p.spread;
-    x.get = [m](const Scenario& s) -> FieldValue { return (s.uncertainty.*m).to_string(); };
-    x.set = [m](Scenario& s, const FieldValue& v) { s.uncertainty.*m = parse_spread(std::get<std::string>(v)); };
+    x.get = [i](const Scenario& s) -> FieldValue { return s.uncertainty.spreads[i].to_string(); };
+    x.set = [i](Scenario& s, const FieldValue& v) { s.uncertainty.spreads[i] = parse_spread(std::get<std::string>(v)); };
     f.push_back(std::move(x));
   }
   // ---- [sensor]: sampled mode only (ehs/core/sim/sensor.hpp)

@@ -41,6 +41,7 @@ struct FieldSpec {
   std::vector<std::string_view> choices;  ///< For ValueKind::choice
   double min_value = 0.0;  ///< For ValueKind::integer (exact: at most 2^53)
   double max_value = 0.0;
+  ParameterTags tags{};    ///< What the plant's key may be beyond its bound (parameters.hpp)
   std::function<FieldValue(const Scenario&)> get;
   std::function<void(Scenario&, const FieldValue&)> set;
 

@@ -58,9 +58,9 @@ Scenario tiny_study() {
   s.sim.duration_s = 0.5;
   s.sim.integrator = integrator_of<Ros34pw2Integrator>();
   s.windows.clear();
-  s.uncertainty.mass = Spread{Spread::Kind::uniform, 0.5, true};
-  s.uncertainty.discharge_coeff = Spread{Spread::Kind::uniform, 0.3, true};
-  s.uncertainty.bulk_modulus = Spread{Spread::Kind::uniform, 0.3, true};
+  s.uncertainty.at("mass_kg") = Spread{Spread::Kind::uniform, 0.5, true};
+  s.uncertainty.at("discharge_coeff") = Spread{Spread::Kind::uniform, 0.3, true};
+  s.uncertainty.at("bulk_modulus_pa") = Spread{Spread::Kind::uniform, 0.3, true};
   return s;
 }
 

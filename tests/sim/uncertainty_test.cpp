@@ -65,9 +65,9 @@ TEST(RunStream, UniformAndNormalHaveTheirMoments) {
 TEST(DrawPlant, StaysWithinItsSpreadsAndKeepsWhatHasNone) {
   ActuatorParams nominal;
   UncertaintySpec u;
-  u.mass = parse_spread("uniform 20%");
-  u.load_force = parse_spread("uniform 50");
-  u.bulk_modulus = parse_spread("normal 90%");  // wide: must redraw rather than go ≤ 0
+  u.at("mass_kg") = parse_spread("uniform 20%");
+  u.at("load_force_n") = parse_spread("uniform 50");
+  u.at("bulk_modulus_pa") = parse_spread("normal 90%");  // wide: must redraw rather than go ≤ 0
   std::set<double> masses;
   for (std::uint64_t i = 0; i < 2000; ++i) {
     RunStream s(1, i);

@@ -294,8 +294,8 @@ TEST(Tuner, RobustPlantsAreTheMonteCarloDraws) {
   o.robust = 3;
   o.seed = 5;
   EXPECT_THROW((void)CandidateScorer(base, o), std::invalid_argument);  // no [uncertainty]
-  base.uncertainty.mass = parse_spread("uniform 20%");
-  base.uncertainty.bulk_modulus = parse_spread("uniform 20%");
+  base.uncertainty.at("mass_kg") = parse_spread("uniform 20%");
+  base.uncertainty.at("bulk_modulus_pa") = parse_spread("uniform 20%");
   const CandidateScorer scorer(base, o);
   const auto e = scorer.score(read_gains(o.gains, base), 1.0);
   ASSERT_TRUE(e.ran);

@@ -7,8 +7,7 @@
 namespace ehs {
 
 void AuxBacksteppingConfig::validate(check::Problems& problems) const {
-  problems.positive("aux_backstepping.c_lambda_per_s", c_lambda_per_s);
-  if (!(mu_pa > 0.0)) problems.add("aux_backstepping.mu_pa", mu_pa, "must be > 0 (inf turns the term off)");
+  check::check_value_bounds(problems, *this);  // c_λ > 0; μ > 0, or inf
 }
 
 void AuxBacksteppingConfig::validate() const { check::throw_if_invalid(*this); }

@@ -8,10 +8,7 @@
 namespace ehs {
 
 void BacksteppingConfig::validate(check::Problems& problems) const {
-  problems.positive("backstepping.c1_per_s", c1_per_s);
-  problems.positive("backstepping.c2_per_s", c2_per_s);
-  problems.positive("backstepping.c3_per_s", c3_per_s);
-  problems.positive("backstepping.theta_floor_pa", theta_floor_pa);
+  check::check_value_bounds(problems, *this);  // each gain's bound, as describe() declares it
 }
 
 void BacksteppingConfig::validate() const { check::throw_if_invalid(*this); }

@@ -24,12 +24,9 @@ AntiWindup parse_anti_windup(std::string_view name) {
 }
 
 void PidConfig::validate(check::Problems& problems) const {
-  problems.non_negative("pid.k_p", k_p);
-  problems.non_negative("pid.k_i", k_i);
-  problems.non_negative("pid.k_d", k_d);
-  problems.positive("pid.derivative_filter_rad_s", derivative_filter_rad_s);
-  problems.non_negative("pid.feedforward_s", feedforward_s);
-  problems.positive("pid.tracking_time_s", tracking_time_s);
+  // Each gain's own bound as describe() declares it (the filter's bound against the sample
+  // time is check_sample_time's, pid.hpp).
+  check::check_value_bounds(problems, *this);
 }
 
 void PidConfig::validate() const { check::throw_if_invalid(*this); }

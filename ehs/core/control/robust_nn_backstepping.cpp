@@ -7,29 +7,13 @@
 namespace ehs {
 
 void RobustNnConfig::validate(check::Problems& problems) const {
-  problems.positive("controller.k_e", k_e);
-  problems.positive("controller.k_r", k_r);
-  problems.positive("controller.k_z", k_z);
-  problems.positive("controller.gamma_w", gamma_w);
-  problems.positive("controller.k_w", k_w);
-  problems.positive("controller.rho_r", rho_r);
-  problems.positive("controller.rho_z", rho_z);
-  problems.positive("controller.eps_r", eps_r);
-  problems.positive("controller.eps_z", eps_z);
-  problems.positive("controller.xi", xi);
-  problems.positive("controller.sigma_input_scale_per_pa", sigma_input_scale_per_pa);
-  const bool bound_ok = !std::isnan(weight_bound) && weight_bound > 0.0;
-  if (!bound_ok) {
-    problems.add("controller.weight_bound", weight_bound, "must be > 0 (inf disables the projection)");
-  }
-  if (problems.finite("controller.w_hat_initial", w_hat_initial) && bound_ok &&
-      std::abs(w_hat_initial) > weight_bound) {
+  // Each number's own bound as describe() declares it; below, the bound between two keys.
+  check::check_value_bounds(problems, *this);
+  if (std::isfinite(w_hat_initial) && weight_bound > 0.0 && std::abs(w_hat_initial) > weight_bound) {
     problems.add("controller.w_hat_initial", w_hat_initial,
                  "must satisfy |w_hat_initial| <= controller.weight_bound = " +
                      check::format_value(weight_bound));
   }
-  problems.positive("controller.theta_floor_pa", theta_floor_pa);
-  if (supply_pressure_pa) problems.positive("controller.supply_pressure_pa", *supply_pressure_pa);
 }
 
 void RobustNnConfig::validate() const { check::throw_if_invalid(*this); }

@@ -84,9 +84,11 @@ struct ActuatorParams {
            friction == FrictionModel::none && !end_stops && !pressure_limits;
   }
 
-  /// The scenario keys ([plant] and [valve]), parameters.hpp.
+  /// The scenario keys ([plant] and [valve]) with their tags, parameters.hpp. constexpr, so
+  /// that the lists derived from the tags (the fit's quantities, the Monte Carlo draws) are
+  /// constants.
   template <class V>
-  static void describe(V& v);
+  static constexpr void describe(V& v);
 
   /// Records every problem (field, value, allowed range) in `problems`.
   void validate(check::Problems& problems) const;
@@ -242,86 +244,131 @@ inline void Actuator::derivatives_with_load(const State& x, double u_m, double l
 [[nodiscard]] double delta_bar(const ActuatorParams& p, double p_L_pa, double u_m) noexcept;
 
 template <class V>
-void ActuatorParams::describe(V& v) {
+constexpr void ActuatorParams::describe(V& v) {
   using P = ActuatorParams;
+  // Tags (parameters.hpp): fit = estimable by `identify` and searched on a log scale; rig =
+  // read by the true plant alone.
+  constexpr ParameterTags rig{.rig_only = true};
   v.section("plant");  // eqs. (1)-(2), Table I
-  v.number("mass_kg", "kg", "> 0", "Load mass m (eq. 1).", &P::mass_kg);
-  v.number("damping_n_s_m", "N·s/m", ">= 0", "Viscous damping b (eq. 1).", &P::damping_n_s_m);
-  v.number("stiffness_n_m", "N/m", ">= 0", "Load spring constant k (eq. 1).", &P::stiffness_n_m);
-  v.number("piston_area_m2", "m²", "> 0", "Piston area A_p (eqs. 1-2).", &P::piston_area_m2);
-  v.number("load_force_n", "N", "finite", "Constant external load F_L (eq. 1).", &P::load_force_n);
-  v.number("bulk_modulus_pa", "Pa", "> 0", "Effective bulk modulus β_e (eq. 2).", &P::bulk_modulus_pa);
-  v.number("half_volume_m3", "m³", "> 0", "Half-volume of the cylinder V_t (eq. 2).", &P::half_volume_m3);
-  v.number("leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Total leakage coefficient C_tl (eq. 2).", &P::leakage_m3_s_pa);
-  v.number("oil_density_kg_m3", "kg/m³", "> 0", "Oil density ρ (eq. 2).", &P::oil_density_kg_m3);
-  v.number("supply_pressure_pa", "Pa", "> 0", "Supply pressure p_s (eq. 2); 40e5 = 40 bar.", &P::supply_pressure_pa);
+  v.number("mass_kg", "kg", "> 0", "Load mass m (eq. 1).",
+           {.symbol = "m", .estimable = true, .log_scale = true, .draw = 0,
+            .spread_doc = "Spread of the true m around plant.mass_kg (X% of it, or X kg)."},
+           &P::mass_kg);
+  v.number("damping_n_s_m", "N·s/m", ">= 0", "Viscous damping b (eq. 1).",
+           {.symbol = "b", .estimable = true, .log_scale = true, .draw = 1, .spread_doc = "Spread of the true b."},
+           &P::damping_n_s_m);
+  v.number("stiffness_n_m", "N/m", ">= 0", "Load spring constant k (eq. 1).",
+           {.symbol = "k", .estimable = true, .log_scale = true}, &P::stiffness_n_m);
+  v.number("piston_area_m2", "m²", "> 0", "Piston area A_p (eqs. 1-2).",
+           {.symbol = "A_p", .estimable = true, .log_scale = true}, &P::piston_area_m2);
+  v.number("load_force_n", "N", "finite", "Constant external load F_L (eq. 1).",
+           {.symbol = "F_L", .estimable = true, .draw = 7,
+            .spread_doc = "Spread of the true F_L; the paper's is 0, so give it in N (\"uniform 50\")."},
+           &P::load_force_n);
+  v.number("bulk_modulus_pa", "Pa", "> 0", "Effective bulk modulus β_e (eq. 2).",
+           {.symbol = "β_e", .estimable = true, .log_scale = true, .draw = 2, .spread_doc = "Spread of the true β_e."},
+           &P::bulk_modulus_pa);
+  v.number("half_volume_m3", "m³", "> 0", "Half-volume of the cylinder V_t (eq. 2).",
+           {.symbol = "V_t", .estimable = true, .log_scale = true, .draw = 5, .spread_doc = "Spread of the true V_t."},
+           &P::half_volume_m3);
+  v.number("leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Total leakage coefficient C_tl (eq. 2).",
+           {.symbol = "C_tl", .estimable = true, .log_scale = true, .draw = 3, .spread_doc = "Spread of the true C_tl."},
+           &P::leakage_m3_s_pa);
+  v.number("oil_density_kg_m3", "kg/m³", "> 0", "Oil density ρ (eq. 2).",
+           {.symbol = "ρ", .estimable = true, .log_scale = true}, &P::oil_density_kg_m3);
+  v.number("supply_pressure_pa", "Pa", "> 0", "Supply pressure p_s (eq. 2); 40e5 = 40 bar.",
+           {.symbol = "p_s", .estimable = true, .log_scale = true, .draw = 6,
+            .spread_doc = "Spread of the true p_s (the controller keeps its nominal p_s)."},
+           &P::supply_pressure_pa);
   // The cylinder beyond eq. (2) (two_chamber.hpp).
   v.choice("model",
            "Cylinder: \"paper\" = one load pressure p_L, eq. (2); \"two_chamber\" = p_A and p_B with their own "
            "continuity equations, a four-way valve's metering edges, and p_L = p_A − (A_B/A_A) p_B for the controller.",
-           {"paper", "two_chamber"}, &P::cylinder, parse_cylinder_model);
+           {"paper", "two_chamber"}, &P::cylinder, parse_cylinder_model, rig);
   v.number("stroke_m", "m", "> 0",
            "Piston stroke L: y_d must stay in [0, L] over the horizon, or the scenario is refused; the end stops "
            "and the two-chamber volumes use it.",
-           &P::stroke_m);
-  v.number("area_a_m2", "m²", "> 0", "Cap-side area A_A (two_chamber); the controllers' A_p should be A_A.",
+           rig, &P::stroke_m);
+  v.number("area_a_m2", "m²", "> 0", "Cap-side area A_A (two_chamber); the controllers' A_p should be A_A.", rig,
            &P::area_a_m2);
-  v.number("area_b_m2", "m²", "> 0", "Rod-side (annulus) area A_B (two_chamber).", &P::area_b_m2);
-  v.number("dead_volume_a_m3", "m³", "> 0", "Chamber A's volume at y = 0, V_A0 (two_chamber).", &P::dead_volume_a_m3);
-  v.number("dead_volume_b_m3", "m³", "> 0", "Chamber B's volume at y = L, V_B0 (two_chamber).", &P::dead_volume_b_m3);
+  v.number("area_b_m2", "m²", "> 0", "Rod-side (annulus) area A_B (two_chamber).", rig, &P::area_b_m2);
+  v.number("dead_volume_a_m3", "m³", "> 0", "Chamber A's volume at y = 0, V_A0 (two_chamber).", rig,
+           &P::dead_volume_a_m3);
+  v.number("dead_volume_b_m3", "m³", "> 0", "Chamber B's volume at y = L, V_B0 (two_chamber).", rig,
+           &P::dead_volume_b_m3);
   v.flag("constant_volumes", "Hold V_A = V_A0 and V_B = V_B0 whatever y (two_chamber; the reduction to eq. 2).",
-         &P::constant_volumes);
+         &P::constant_volumes, rig);
   v.number("internal_leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Leakage across the piston C_i (two_chamber).",
+           {.rig_only = true, .draw = 13, .spread_doc = "Spread of the true plant.internal_leakage_m3_s_pa (two_chamber)."},
            &P::internal_leakage_m3_s_pa);
   v.number("external_leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Leakage from each chamber to drain C_e (two_chamber).",
+           {.rig_only = true, .draw = 14,
+            .spread_doc = "Spread of the true plant.external_leakage_m3_s_pa (two_chamber)."},
            &P::external_leakage_m3_s_pa);
-  v.number("tank_pressure_pa", "Pa", ">= 0, < plant.supply_pressure_pa", "Tank pressure p_T (two_chamber).",
+  v.number("tank_pressure_pa", "Pa", ">= 0, < plant.supply_pressure_pa", "Tank pressure p_T (two_chamber).", rig,
            &P::tank_pressure_pa);
   v.section("valve");  // the servo-valve and its saturation, eqs. (2), (8)
   v.choice("law",
            "Load-flow law: \"signed\" = √(p_s − sgn(x_v)·p_L), flow reverses with the spool (docs/design.md §1); "
            "\"unsigned\" = √(p_s − p_L), for the sensitivity study only.",
            {"signed", "unsigned"}, &P::valve_law, parse_valve_law);
-  v.number("discharge_coeff", "-", "> 0", "Discharge coefficient C_d (eq. 2).", &P::discharge_coeff);
-  v.number("area_gradient_m", "m", "> 0", "Area gradient of the spool ω (eq. 2).", &P::area_gradient_m);
+  v.number("discharge_coeff", "-", "> 0", "Discharge coefficient C_d (eq. 2).",
+           {.symbol = "C_d", .estimable = true, .log_scale = true, .draw = 4,
+            .spread_doc = "Spread of the true C_d, and so of the valve gain C_d·ω."},
+           &P::discharge_coeff);
+  v.number("area_gradient_m", "m", "> 0", "Area gradient of the spool ω (eq. 2).",
+           {.symbol = "ω", .estimable = true, .log_scale = true}, &P::area_gradient_m);
   v.number("spool_lower_m", "m", "< 0", "Lower spool limit u_l of sat(u) (eq. 8).", &P::spool, &SpoolLimits::lower_m);
   v.number("spool_upper_m", "m", "> 0", "Upper spool limit u_u of sat(u) (eq. 8).", &P::spool, &SpoolLimits::upper_m);
   // The rig's physics (rig_actuator.hpp, docs/fidelity.md): each off by default.
   v.choice("dynamics",
            "Spool dynamics after sat(u): \"none\" = x_v = sat(u) (the paper); \"first_order\" = τ ẋ_v = sat(u) − x_v; "
            "\"second_order\" = ẍ_v = ω_v²(sat(u) − x_v) − 2ζω_v ẋ_v. The flow reads x_v clamped to the spool limits.",
-           {"none", "first_order", "second_order"}, &P::valve_dynamics, parse_valve_dynamics);
-  v.number("time_constant_s", "s", "> 0", "Time constant τ of the first-order spool.", &P::valve_time_constant_s);
+           {"none", "first_order", "second_order"}, &P::valve_dynamics, parse_valve_dynamics, rig);
+  v.number("time_constant_s", "s", "> 0", "Time constant τ of the first-order spool.",
+           {.rig_only = true, .draw = 10, .spread_doc = "Spread of the true valve.time_constant_s (first_order)."},
+           &P::valve_time_constant_s);
   v.number("natural_frequency_hz", "Hz", "> 0", "Natural frequency f_n of the second-order spool (ω_v = 2π f_n).",
+           {.rig_only = true, .draw = 8,
+            .spread_doc = "Spread of the true valve.natural_frequency_hz (valve.dynamics = \"second_order\")."},
            &P::valve_natural_frequency_hz);
-  v.number("damping_ratio", "-", "> 0", "Damping ratio ζ of the second-order spool.", &P::valve_damping_ratio);
+  v.number("damping_ratio", "-", "> 0", "Damping ratio ζ of the second-order spool.",
+           {.rig_only = true, .draw = 9, .spread_doc = "Spread of the true valve.damping_ratio (second_order)."},
+           &P::valve_damping_ratio);
   v.number("transition_pressure_pa", "Pa", ">= 0",
            "Pressure drop below which a metering edge's root is rounded (plant.model = \"two_chamber\"); 0: exact.",
-           &P::valve_transition_pressure_pa);
-  v.section("friction");
+           rig, &P::valve_transition_pressure_pa);
+  v.section("friction");  // the rig's physics from here on
   v.choice("model",
            "\"none\" = viscous b ẏ only (the paper); \"stribeck\" = plus [F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] "
            "tanh(ẏ/v_reg).",
-           {"none", "stribeck"}, &P::friction, parse_friction_model);
-  v.number("static_force_n", "N", ">= coulomb_force_n", "Static (breakaway) friction F_S.", &P::static_friction_n);
-  v.number("coulomb_force_n", "N", ">= 0", "Coulomb friction F_C.", &P::coulomb_friction_n);
-  v.number("stribeck_velocity_m_s", "m/s", "> 0", "Stribeck velocity v_S.", &P::stribeck_velocity_m_s);
+           {"none", "stribeck"}, &P::friction, parse_friction_model, rig);
+  v.number("static_force_n", "N", ">= coulomb_force_n", "Static (breakaway) friction F_S.",
+           {.rig_only = true, .draw = 12,
+            .spread_doc = "Spread of the true friction.static_force_n; a draw below the run's F_C is raised to it."},
+           &P::static_friction_n);
+  v.number("coulomb_force_n", "N", ">= 0", "Coulomb friction F_C.",
+           {.rig_only = true, .draw = 11,
+            .spread_doc = "Spread of the true friction.coulomb_force_n (friction.model = \"stribeck\")."},
+           &P::coulomb_friction_n);
+  v.number("stribeck_velocity_m_s", "m/s", "> 0", "Stribeck velocity v_S.", rig, &P::stribeck_velocity_m_s);
   v.number("regularisation_velocity_m_s", "m/s", "> 0, < stribeck_velocity_m_s",
-           "Velocity v_reg of the tanh that replaces sgn(ẏ).", &P::friction_regularisation_m_s);
+           "Velocity v_reg of the tanh that replaces sgn(ẏ).", rig, &P::friction_regularisation_m_s);
   v.section("end_stops");
-  v.flag("enabled", "A stiff one-sided spring-damper at y = 0 and y = plant.stroke_m.", &P::end_stops);
-  v.number("contact_stiffness_n_m", "N/m", "> 0", "Stiffness k_c of the stops.", &P::contact_stiffness_n_m);
-  v.number("contact_damping_n_s_m", "N·s/m", ">= 0", "Damping c_c of the stops.", &P::contact_damping_n_s_m);
+  v.flag("enabled", "A stiff one-sided spring-damper at y = 0 and y = plant.stroke_m.", &P::end_stops, rig);
+  v.number("contact_stiffness_n_m", "N/m", "> 0", "Stiffness k_c of the stops.", rig, &P::contact_stiffness_n_m);
+  v.number("contact_damping_n_s_m", "N·s/m", ">= 0", "Damping c_c of the stops.", rig, &P::contact_damping_n_s_m);
   v.section("pressure_limits");
   v.flag("enabled", "Cavitation floor and relief valves on the chambers (plant.model = \"two_chamber\").",
-         &P::pressure_limits);
+         &P::pressure_limits, rig);
   v.number("cavitation_pressure_pa", "Pa", "finite, < relief_pressure_pa",
-           "Gauge pressure a chamber cannot fall below (oil's vapour/air-release pressure).", &P::cavitation_pressure_pa);
+           "Gauge pressure a chamber cannot fall below (oil's vapour/air-release pressure).", rig,
+           &P::cavitation_pressure_pa);
   v.number("relief_pressure_pa", "Pa", "> tank_pressure_pa", "Set (cracking) pressure of each chamber's relief valve.",
-           &P::relief_pressure_pa);
-  v.number("relief_gradient_m3_s_pa", "m³/(s·Pa)", "> 0", "Relief flow per pascal past the set pressure.",
+           rig, &P::relief_pressure_pa);
+  v.number("relief_gradient_m3_s_pa", "m³/(s·Pa)", "> 0", "Relief flow per pascal past the set pressure.", rig,
            &P::relief_gradient_m3_s_pa);
-  v.number("band_pa", "Pa", "> 0", "Band over which both limits are rounded.", &P::pressure_band_pa);
+  v.number("band_pa", "Pa", "> 0", "Band over which both limits are rounded.", rig, &P::pressure_band_pa);
 }
 
 }  // namespace ehs

@@ -25,15 +25,6 @@
 
 namespace ehs {
 
-/// The scenario keys of the rig's physics in [plant] and [valve] (the sections the
-/// controllers' nominal plant shares): only the plant reads them.
-inline constexpr std::array<std::string_view, 15> kRigPlantKeys{
-    "plant.model",           "plant.area_a_m2",          "plant.area_b_m2",
-    "plant.dead_volume_a_m3", "plant.dead_volume_b_m3",   "plant.constant_volumes",
-    "plant.internal_leakage_m3_s_pa", "plant.external_leakage_m3_s_pa", "plant.tank_pressure_pa",
-    "valve.dynamics",        "valve.time_constant_s",    "valve.natural_frequency_hz",
-    "valve.damping_ratio",   "valve.transition_pressure_pa", "plant.stroke_m"};
-
 /// What a rig plant reports beyond y, ẏ, p_L (timeseries.csv's x_v, p_A and p_B columns).
 struct PlantExtras {
   double x_v_m = 0.0;   ///< Metering spool position (clamped to the spool's travel) [m]

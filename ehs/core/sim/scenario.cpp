@@ -38,8 +38,9 @@ void Scenario::validate(check::Problems& problems) const {
   uncertainty.validate(problems);
   {
     // A relative spread of a parameter whose nominal value is 0 would draw nothing.
-    for (const auto& p : kUncertainParameters) {
-      const Spread& spread = uncertainty.*p.spread;
+    for (std::size_t i = 0; i < kNumUncertainParameters; ++i) {
+      const UncertainParameter& p = kUncertainParameters[i];
+      const Spread& spread = uncertainty.spreads[i];
       if (spread.kind != Spread::Kind::none && spread.relative && spread.amount > 0.0 && plant.*p.parameter == 0.0) {
         // Built with append(): GCC 12 raises a false -Wrestrict on operator+ here.
         std::string shown(1, '"');

@@ -10,12 +10,7 @@ bool SensorSpec::any() const noexcept {
 }
 
 void SensorSpec::validate(check::Problems& problems) const {
-  problems.non_negative("sensor.noise_y_m", noise_y_m);
-  problems.non_negative("sensor.noise_v_m_s", noise_v_m_s);
-  problems.non_negative("sensor.noise_p_L_pa", noise_p_L_pa);
-  problems.non_negative("sensor.quantum_y_m", quantum_y_m);
-  problems.non_negative("sensor.quantum_v_m_s", quantum_v_m_s);
-  problems.non_negative("sensor.quantum_p_L_pa", quantum_p_L_pa);
+  check::check_value_bounds(problems, *this);  // each σ and ADC step >= 0, as describe() declares it
   if (delay_samples > 1) {
     problems.add_text("sensor.delay_samples", std::to_string(delay_samples), "must be 0 or 1");
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace ehs {
 
@@ -70,18 +71,28 @@ Spread parse_spread(std::string_view text) {
   return s;
 }
 
+Spread& UncertaintySpec::at(std::string_view key) {
+  return const_cast<Spread&>(std::as_const(*this).at(key));
+}
+
+const Spread& UncertaintySpec::at(std::string_view key) const {
+  for (std::size_t i = 0; i < kNumUncertainParameters; ++i) {
+    if (kUncertainParameters[i].key == key) return spreads[i];
+  }
+  throw std::out_of_range("uncertainty." + std::string(key) + ": not a parameter a study may spread");
+}
+
 void UncertaintySpec::validate(check::Problems& problems) const {
-  for (const auto& p : kUncertainParameters) {
-    const Spread& s = this->*p.spread;
+  for (std::size_t i = 0; i < kNumUncertainParameters; ++i) {
+    const Spread& s = spreads[i];
     if (!(std::isfinite(s.amount) && s.amount >= 0.0)) {
-      problems.add(std::string("uncertainty.").append(p.key), s.amount, "must be finite and >= 0");
+      problems.add(std::string("uncertainty.").append(kUncertainParameters[i].key), s.amount, "must be finite and >= 0");
     }
   }
 }
 
 bool UncertaintySpec::any() const noexcept {
-  for (const auto& p : kUncertainParameters) {
-    const Spread& s = this->*p.spread;
+  for (const Spread& s : spreads) {
     if (s.kind != Spread::Kind::none && s.amount > 0.0) return true;
   }
   return false;
@@ -110,8 +121,9 @@ double RunStream::standard_normal() noexcept {
 
 ActuatorParams draw_plant(const ActuatorParams& nominal, const UncertaintySpec& u, RunStream& r) {
   ActuatorParams p = nominal;
-  for (const auto& q : kUncertainParameters) {  // in the table's fixed order
-    const double x = draw(nominal.*q.parameter, u.*q.spread, r, q.sign == UncertainParameter::Sign::positive);
+  for (std::size_t i = 0; i < kNumUncertainParameters; ++i) {  // in the draws' fixed order
+    const UncertainParameter& q = kUncertainParameters[i];
+    const double x = draw(nominal.*q.parameter, u.spreads[i], r, q.sign == UncertainParameter::Sign::positive);
     p.*q.parameter = q.sign == UncertainParameter::Sign::non_negative ? std::max(0.0, x) : x;
   }
   // Breakaway friction is never below sliding friction (ActuatorParams::validate).
