@@ -27,7 +27,7 @@ class ColumnSink {
 
   void operator()(const Sample& s) {
     const auto row = timeseries_values(s);
-    for (const std::size_t i : indices_) columns_[i].push_back(row[i]);
+    for (const std::size_t i : indices_) columns_[i].push_back(row[row_value_index(i)]);
   }
 
   /// The run's columns by name, in timeseries.csv's order.

@@ -482,7 +482,7 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
   ScenarioHandle h = to_scenario(scenario_obj, overrides);
   Scenario s = reference.is_none() ? h.scenario() : with_reference_arrays(h.scenario(), reference);
   if (!load.is_none()) s = with_load_arrays(std::move(s), load);
-  InterruptibleSink columns(expected_rows(s.sim), io::RigColumns::of(s.plant));
+  InterruptibleSink columns(expected_rows(s.sim), io::RigColumns::of(s.plant, s.controller_type));
   // out_dir: the files of `ehsctl run --out`, staged and moved in together once complete.
   std::optional<io::OutputDir> out;
   std::unique_ptr<io::TimeseriesCsvWriter> writer;
@@ -494,7 +494,7 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
     } catch (const std::runtime_error& e) {
       raise(PyExc_OSError, e.what());
     }
-    writer = std::make_unique<io::TimeseriesCsvWriter>(out->stage() / "timeseries.csv", io::RigColumns::of(s.plant));
+    writer = std::make_unique<io::TimeseriesCsvWriter>(out->stage() / "timeseries.csv", io::RigColumns::of(s.plant, s.controller_type));
   }
   RunSink sink{columns, writer.get()};
   RunOutcome outcome;
@@ -1453,7 +1453,11 @@ py::list scenario_keys() {
 std::string column_doc(const TimeseriesColumn& c) {
   std::string doc(c.description);
   if (!c.unit.empty()) doc.append(" [").append(c.unit).append("]");
-  if (c.group != ColumnGroup::every_plant) doc.append(" (a rig plant's; absent for the paper's)");
+  if (c.group == ColumnGroup::law) {
+    doc.append(" (").append(kControllerInfos[c.law].name).append("'s own signal; only its runs have it)");
+  } else if (c.group != ColumnGroup::every_plant) {
+    doc.append(" (a rig plant's; absent for the paper's)");
+  }
   return doc + " (numpy float64, one value per output interval)";
 }
 
@@ -1662,7 +1666,7 @@ PYBIND11_MODULE(ehsctl, m) {
                " samples to t = " + io::toml_text(io::FieldValue(r.t_end_s)) + " s>";
       }, "__repr__($self, /)\n--\n\n");
   for (const auto& c : ehs::kTimeseriesColumns) {
-    if (c.group != ehs::ColumnGroup::every_plant) continue;  // a rig's column by r["x_v"]
+    if (c.group != ehs::ColumnGroup::every_plant) continue;  // a rig's or a law's column by r["x_v"]
     const std::string n(c.name);
     result.def_property_readonly(
         n.c_str(), [n](const RunResult& r) -> py::object { return r.columns[py::str(n)]; }, ehs::bindings::column_doc(c).c_str());

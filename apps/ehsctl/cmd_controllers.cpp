@@ -18,7 +18,7 @@ Command add_controllers_command(CLI::App& app) {
   auto details = std::make_shared<bool>(false);
   cmd->add_flag("-d,--details", *details,
                 "Also the scenario sections of each one's gains, its continuous states (name [unit], error "
-                "scale) and whether its law uses the nominal plant");
+                "scale), whether its law uses the nominal plant, and the signals it records of its own");
   return [details] {
     for (const auto& info : ehs::kControllerInfos) {
       fmt::print("{:<24}{}\n", info.name, info.description);
@@ -31,6 +31,12 @@ Command add_controllers_command(CLI::App& app) {
       }
       fmt::print("{:<24}gains: {}; states: {}; nominal plant: {}\n", "", sections, states.empty() ? "none" : states,
                  info.uses_nominal_plant ? "yes" : "no");
+      if (info.signals.empty()) continue;
+      std::string signals;  // its own columns of timeseries.csv
+      for (const auto& sig : info.signals) {
+        signals.append(signals.empty() ? "" : ", ").append(fmt::format("{} [{}]", sig.name, sig.unit));
+      }
+      fmt::print("{:<24}own signals (timeseries columns): {}\n", "", signals);
     }
     return kOk;
   };

@@ -100,7 +100,7 @@ int run(const RunOptions& o) {
   std::vector<std::size_t> columns;
   if (!o.columns.empty()) {
     try {
-      columns = ehs::io::select_columns(o.columns, ehs::io::RigColumns::of(s.plant));
+      columns = ehs::io::select_columns(o.columns, ehs::io::RigColumns::of(s.plant, s.controller_type));
     } catch (const std::invalid_argument& e) {
       print_bad_input("run", e.what());
       return kBadInput;

@@ -190,6 +190,16 @@ EHS_API ehs_status ehs_controller_get_state(const ehs_controller* controller, do
 EHS_API ehs_status ehs_controller_set_state(ehs_controller* controller, const double* x, size_t n) EHS_NOEXCEPT;
 /* How many updates held u because of non-finite inputs or results, since create or reset. */
 EHS_API size_t ehs_controller_fault_count(const ehs_controller* controller) EHS_NOEXCEPT;
+/* The signals the law declares of its own, beyond ehs_signals' fields (pid: pid_p, pid_i,
+ * pid_d, pid_ff, the terms of its command; the paper's law and the backstepping laws: none):
+ * the columns of the same names in timeseries.csv. */
+EHS_API size_t ehs_controller_signal_count(const ehs_controller* controller) EHS_NOEXCEPT;
+/* Signal i's name ("pid_p") and unit ("m", UTF-8); NULL when i is out of range. */
+EHS_API const char* ehs_controller_signal_name(const ehs_controller* controller, size_t i) EHS_NOEXCEPT;
+EHS_API const char* ehs_controller_signal_unit(const ehs_controller* controller, size_t i) EHS_NOEXCEPT;
+/* Copies the n = ehs_controller_signal_count() signals of the last update (held with u when
+ * it faulted; 0 before the first) into x. */
+EHS_API ehs_status ehs_controller_get_signals(const ehs_controller* controller, double* x, size_t n) EHS_NOEXCEPT;
 
 /* ---------------------------------------------------------------- plant */
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <new>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -536,49 +537,90 @@ size_t ehs_controller_state_count(const ehs_controller* controller) noexcept {
 }
 
 namespace {
-template <class Field>
-const char* state_text(const ehs_controller* controller, size_t i, Field field, const char* function) noexcept {
+// A text of item i of what a law declares (its states, its own signals): `items(law)` is the
+// list, `field(item)` the text; NULL, with the message, when i is out of range.
+template <class Items, class Field>
+const char* law_text(const ehs_controller* controller, size_t i, Items items, Field field, const char* function,
+                     const char* what) noexcept {
   const Controller* c = lookup<const Controller>(controller, function, "controller");
   if (c == nullptr) return nullptr;
   return std::visit(
-      [i, field, function](const auto& law) noexcept -> const char* {
-        using Law = std::decay_t<decltype(law)>;
-        if (i >= Law::kNumStates) {
-          fail("{}: i = {}: the controller has {} states", function, i, Law::kNumStates);
+      [&](const auto& law) noexcept -> const char* {
+        const auto list = items(law);
+        if (i >= list.size()) {
+          fail("{}: i = {}: the controller has {} {}", function, i, list.size(), what);
           return nullptr;
         }
-        return field(Law::kStates[i]).data();  // string literals: NUL-terminated
+        return field(list[i]).data();  // string literals: NUL-terminated
+      },
+      c->law);
+}
+constexpr auto kStatesOf = [](const auto& law) noexcept {
+  return std::span<const ehs::StateInfo>(std::decay_t<decltype(law)>::kStates);
+};
+constexpr auto kSignalsOf = [](const auto& law) noexcept { return ehs::law_signals<std::decay_t<decltype(law)>>(); };
+}  // namespace
+
+const char* ehs_controller_state_name(const ehs_controller* controller, size_t i) noexcept {
+  return law_text(controller, i, kStatesOf, [](const ehs::StateInfo& s) { return s.name; },
+                  "ehs_controller_state_name", "states");
+}
+const char* ehs_controller_state_unit(const ehs_controller* controller, size_t i) noexcept {
+  return law_text(controller, i, kStatesOf, [](const ehs::StateInfo& s) { return s.unit; },
+                  "ehs_controller_state_unit", "states");
+}
+
+namespace {
+// Copies the n values of what a law declares (its states, its own signals) into x: `items(law)`
+// is the list, `value(law, i)` the value; refused unless n is the list's length.
+template <class Items, class Value>
+ehs_status copy_law_values(const ehs_controller* controller, double* x, size_t n, Items items, Value value,
+                           const char* function, const char* what) noexcept {
+  const Controller* c = lookup<const Controller>(controller, function, "controller");
+  if (c == nullptr) return EHS_INVALID_ARGUMENT;
+  if (x == nullptr && n > 0) {
+    fail("{}: x is NULL (n = {})", function, n);
+    return EHS_INVALID_ARGUMENT;
+  }
+  return std::visit(
+      [&](const auto& law) noexcept {
+        const size_t count = items(law).size();
+        if (n != count) {
+          fail("{}: n = {}: the controller has {} {}", function, n, count, what);
+          return EHS_INVALID_ARGUMENT;
+        }
+        for (size_t i = 0; i < n; ++i) x[i] = value(law, i);
+        return EHS_OK;
       },
       c->law);
 }
 }  // namespace
 
-const char* ehs_controller_state_name(const ehs_controller* controller, size_t i) noexcept {
-  return state_text(controller, i, [](const ehs::StateInfo& s) { return s.name; }, "ehs_controller_state_name");
-}
-const char* ehs_controller_state_unit(const ehs_controller* controller, size_t i) noexcept {
-  return state_text(controller, i, [](const ehs::StateInfo& s) { return s.unit; }, "ehs_controller_state_unit");
+ehs_status ehs_controller_get_state(const ehs_controller* controller, double* x, size_t n) noexcept {
+  return copy_law_values(
+      controller, x, n, kStatesOf, [](const auto& law, size_t i) noexcept { return law.states()[i]; },
+      "ehs_controller_get_state", "states (ehs_controller_state_count)");
 }
 
-ehs_status ehs_controller_get_state(const ehs_controller* controller, double* x, size_t n) noexcept {
-  static constexpr const char* kFunction = "ehs_controller_get_state";
-  const Controller* c = lookup<const Controller>(controller, kFunction, "controller");
-  if (c == nullptr) return EHS_INVALID_ARGUMENT;
-  if (x == nullptr && n > 0) {
-    fail("{}: x is NULL (n = {})", kFunction, n);
-    return EHS_INVALID_ARGUMENT;
-  }
-  return std::visit(
-      [x, n](const auto& law) noexcept {
-        using Law = std::decay_t<decltype(law)>;
-        if (n != Law::kNumStates) {
-          fail("{}: n = {}: the controller has {} states (ehs_controller_state_count)", kFunction, n, Law::kNumStates);
-          return EHS_INVALID_ARGUMENT;
-        }
-        for (size_t i = 0; i < n; ++i) x[i] = law.states()[i];
-        return EHS_OK;
-      },
-      c->law);
+size_t ehs_controller_signal_count(const ehs_controller* controller) noexcept {
+  const Controller* c = lookup<const Controller>(controller, "ehs_controller_signal_count", "controller");
+  if (c == nullptr) return 0;
+  return std::visit([](const auto& law) noexcept { return kSignalsOf(law).size(); }, c->law);
+}
+
+const char* ehs_controller_signal_name(const ehs_controller* controller, size_t i) noexcept {
+  return law_text(controller, i, kSignalsOf, [](const ehs::LawSignal& s) { return s.name; },
+                  "ehs_controller_signal_name", "signals of its own");
+}
+const char* ehs_controller_signal_unit(const ehs_controller* controller, size_t i) noexcept {
+  return law_text(controller, i, kSignalsOf, [](const ehs::LawSignal& s) { return s.unit; },
+                  "ehs_controller_signal_unit", "signals of its own");
+}
+
+ehs_status ehs_controller_get_signals(const ehs_controller* controller, double* x, size_t n) noexcept {
+  return copy_law_values(
+      controller, x, n, kSignalsOf, [](const auto& law, size_t i) noexcept { return law.signals().own[i]; },
+      "ehs_controller_get_signals", "signals of its own (ehs_controller_signal_count)");
 }
 
 ehs_status ehs_controller_set_state(ehs_controller* controller, const double* x, size_t n) noexcept {

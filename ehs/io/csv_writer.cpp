@@ -61,7 +61,7 @@ struct TimeseriesCsvWriter::Pipeline {
 std::vector<std::size_t> timeseries_column_indices(RigColumns rig) {
   std::vector<std::size_t> indices;
   for (std::size_t i = 0; i < kNumTimeseriesColumns; ++i) {
-    if (rig.has(kTimeseriesColumns[i].group)) indices.push_back(i);
+    if (rig.has(kTimeseriesColumns[i])) indices.push_back(i);
   }
   return indices;
 }
@@ -112,6 +112,8 @@ TimeseriesCsvWriter::TimeseriesCsvWriter(const std::filesystem::path& target, Ri
     if (c >= run_columns_.size()) throw std::invalid_argument("timeseries.csv: no such column index");
     columns_.push_back(run_columns_[c]);
   }
+  for (const std::size_t c : columns_) value_index_.push_back(row_value_index(c));
+  if (rig.law < kControllerInfos.size()) own_signals_ = kControllerInfos[rig.law].signals.size();
   if (encoding_ == TimeseriesEncoding::npy) {
     write_bytes(npy_header(0));  // the row count is written over it at commit()
   } else {
@@ -136,18 +138,20 @@ TimeseriesCsvWriter::~TimeseriesCsvWriter() {
 }
 
 void TimeseriesCsvWriter::operator()(const Sample& s) {
-  // Every column of the table, checked whether the file has it or not: those of components
-  // this plant lacks are 0 (PlantExtras), and a fixed-length loop is cheaper than choosing.
-  const std::array<double, kNumTimeseriesColumns> v = timeseries_values(s);
+  // Every fixed column of the table, checked whether the file has it or not: those of
+  // components this plant lacks are 0 (PlantExtras), and a fixed-length loop is cheaper than
+  // choosing; then the law's own signals, as many as it declares.
+  const std::array<double, kNumRowValues> v = timeseries_values(s);
   bool finite = true;
-  for (const double x : v) finite &= std::isfinite(x);
+  for (std::size_t i = 0; i < kNumFixedColumns; ++i) finite &= std::isfinite(v[i]);
+  for (std::size_t k = 0; k < own_signals_; ++k) finite &= std::isfinite(v[kNumFixedColumns + k]);
   if (!finite) {
     throw std::runtime_error(fmt::format("non-finite value in {} at t = {} s; the run is not written",
                                          file_.target().string(), s.t_s));
   }
   if (block_rows_ == kBlockRows) hand_off();
   double* row = block_ + block_rows_ * columns_.size();
-  for (std::size_t i = 0; i < columns_.size(); ++i) row[i] = v[columns_[i]];
+  for (std::size_t i = 0; i < columns_.size(); ++i) row[i] = v[value_index_[i]];
   ++block_rows_;
   ++rows_;
 }

@@ -28,14 +28,15 @@
 
 namespace ehs::io {
 
-/// The groups of kTimeseriesColumns (sim/timeseries_columns.hpp) a plant's run writes: a rig
-/// plant adds x_v with valve dynamics, p_A and p_B with two chambers; the paper's plant adds
-/// none, so its file stays as it was.
+/// The groups of kTimeseriesColumns (sim/timeseries_columns.hpp) a run writes: a rig plant
+/// adds x_v with valve dynamics, p_A and p_B with two chambers (the paper's plant adds none, so
+/// its file stays as it was); a law adds the signals it declares.
 struct RigColumns : ColumnGroups {
-  [[nodiscard]] static RigColumns of(const ActuatorParams& p) noexcept {
+  [[nodiscard]] static RigColumns of(const ActuatorParams& p, ControllerType law) noexcept {
     RigColumns r;
     r.spool = p.valve_dynamics != ValveDynamics::none;
     r.chambers = p.cylinder == CylinderModel::two_chamber;
+    r.law = law.index();
     return r;
   }
 };
@@ -127,6 +128,8 @@ class TimeseriesCsvWriter {
   RigColumns rig_;
   std::vector<std::size_t> run_columns_;  ///< The run's columns, as indices into kTimeseriesColumns.
   std::vector<std::size_t> columns_;  ///< The file's, in its order, as indices into kTimeseriesColumns.
+  std::vector<std::size_t> value_index_;  ///< Each of columns_' place in timeseries_values().
+  std::size_t own_signals_ = 0;       ///< How many signals the run's law declares of its own.
   TimeseriesEncoding encoding_;
   fmt::memory_buffer chunk_;          ///< The writer thread's text of the blocks it formats.
   std::size_t unsynced_bytes_ = 0;    ///< Written since the last AtomicFile::start_writeback().

@@ -18,7 +18,7 @@ CaseRun run_case(const CaseSpec& spec) {
   c.timeseries = spec.timeseries_in_summary;
   const auto t0 = std::chrono::steady_clock::now();
   if (spec.timeseries) {
-    out.csv = std::make_unique<TimeseriesCsvWriter>(*spec.timeseries, RigColumns::of(spec.scenario.plant), spec.columns,
+    out.csv = std::make_unique<TimeseriesCsvWriter>(*spec.timeseries, RigColumns::of(spec.scenario.plant, spec.scenario.controller_type), spec.columns,
                                                     spec.encoding);
   }
   const double horizon = spec.scenario.sim.duration_s;

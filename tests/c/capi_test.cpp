@@ -129,6 +129,34 @@ TEST(CApi, StatesCanBeReadSetAndReset) {
   EXPECT_EQ(ehs_controller_get_state(bs.p, nullptr, 0), EHS_OK);
 }
 
+// A law's own signals by index: the PID's four terms, whose sum is the u update() returned
+// (v = K_p e + x_I + D + K_ff ẏ_d, pid.hpp); the paper's law has none.
+TEST(CApi, ALawsOwnSignalsAreReadByIndexAndAddUpToItsCommand) {
+  ControllerPtr pid(ehs_controller_create("[controller]\ntype = \"pid\"\n", nullptr));
+  ASSERT_NE(pid.p, nullptr);
+  ASSERT_EQ(ehs_controller_signal_count(pid.p), 4U);
+  EXPECT_STREQ(ehs_controller_signal_name(pid.p, 0), "pid_p");
+  EXPECT_STREQ(ehs_controller_signal_name(pid.p, 3), "pid_ff");
+  EXPECT_STREQ(ehs_controller_signal_unit(pid.p, 1), "m");
+  EXPECT_EQ(ehs_controller_signal_name(pid.p, 4), nullptr);
+  // e = 20 µm: v ≈ 75·2e-5 + 0.55·0.004 = 3.7 mm, inside the spool's ±7.9 mm, so x_I integrates K_i e.
+  const ehs_measurement m{0.01198, 0.001, 2e5};
+  const ehs_reference_sample r{0.012, 0.004, 0, 0};
+  double u = 0;
+  double x[4] = {};
+  for (int k = 0; k < 3; ++k) ASSERT_EQ(ehs_controller_update(pid.p, &m, &r, 1e-3, &u, nullptr), EHS_OK);
+  ASSERT_EQ(ehs_controller_get_signals(pid.p, x, 4), EHS_OK);
+  EXPECT_NEAR(x[0] + x[1] + x[2] + x[3], u, 1e-15);
+  EXPECT_NEAR(x[0], 75.0 * 2e-5, 1e-15);  // K_p e with the default K_p = 75
+  EXPECT_DOUBLE_EQ(x[3], 0.55 * 0.004);  // K_ff ẏ_d with the default K_ff = 0.55 s
+  EXPECT_GT(x[1], 0.0);                  // x_I has integrated a positive error
+  EXPECT_LT(u, 7.9e-3);
+  EXPECT_EQ(ehs_controller_get_signals(pid.p, x, 3), EHS_INVALID_ARGUMENT);
+  ControllerPtr paper(ehs_controller_create("", nullptr));
+  EXPECT_EQ(ehs_controller_signal_count(paper.p), 0U);
+  EXPECT_EQ(ehs_controller_get_signals(paper.p, nullptr, 0), EHS_OK);
+}
+
 TEST(CApi, NonFiniteInputsHoldUAndNullsAreRefused) {
   ControllerPtr c(ehs_controller_create("", nullptr));
   const ehs_measurement m{0, 0, 0};

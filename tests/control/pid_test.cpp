@@ -38,6 +38,14 @@ TEST(Pid, LawByHand) {
   EXPECT_NEAR(dx[0], 0.05, 1e-15);
   EXPECT_NEAR(dx[1], 0.05, 1e-15);
   EXPECT_TRUE(out.measurement_ok);
+  // Its own signals (kSignals): the four terms above, by hand.
+  ASSERT_EQ(Pid::kSignals.size(), 4u);
+  EXPECT_EQ(Pid::kSignals[0].name, "pid_p");
+  EXPECT_NEAR(out.own[0], 0.01, 1e-15);    // K_p e
+  EXPECT_NEAR(out.own[1], 1e-4, 1e-18);    // x_I
+  EXPECT_NEAR(out.own[2], 1e-3, 1e-15);    // D
+  EXPECT_NEAR(out.own[3], 1e-3, 1e-15);    // K_ff ẏ_d
+  EXPECT_EQ(out.own[4], 0.0);
 }
 
 TEST(Pid, AntiWindupLawsByHand) {

@@ -81,13 +81,16 @@ TEST(TimeseriesColumns, EveryColumnOfTheTableIsWrittenWithItsOwnField) {
   s.rig.x_v_m = 16.0;
   s.rig.p_A_pa = 17.0;
   s.rig.p_B_pa = 18.0;
+  s.signals.own = {19.0, 20.0, 21.0, 22.0};  // the PID's own signals (pid.hpp's kSignals)
   const std::vector<std::pair<std::string_view, double>> expected{
       {"t", 1},      {"y", 2},      {"y_d", 3},      {"e", 4},          {"u", 5},         {"u_sat", 6},
       {"p_L", 7},    {"p_Ld", 8},   {"z", 9},        {"r", 10},         {"w_hat", 11},    {"y_dot", 12},
-      {"sigma", 13}, {"delta_hat", 14}, {"theta_z0", 15}, {"x_v", 16}, {"p_A", 17}, {"p_B", 18}};
+      {"sigma", 13}, {"delta_hat", 14}, {"theta_z0", 15}, {"x_v", 16}, {"p_A", 17}, {"p_B", 18},
+      {"pid_p", 19}, {"pid_i", 20}, {"pid_d", 21}, {"pid_ff", 22}};
   ASSERT_EQ(kNumTimeseriesColumns, expected.size()) << "a column was added: give it a field above";
   RigColumns rig;
   rig.spool = rig.chambers = true;
+  rig.law = parse_controller_type("pid").index();
   const testing::TempDir tmp;
   {
     TimeseriesCsvWriter w(tmp.path() / "all.csv", rig);
@@ -139,10 +142,15 @@ TEST(TimeseriesColumns, ANonFiniteValueInAnyColumnIsRefused) {
       {"theta_z0", [](Sample& s) { s.signals.theta_z0 = NAN; }},
       {"x_v", [](Sample& s) { s.rig.x_v_m = NAN; }},
       {"p_A", [](Sample& s) { s.rig.p_A_pa = NAN; }},
-      {"p_B", [](Sample& s) { s.rig.p_B_pa = NAN; }}};
+      {"p_B", [](Sample& s) { s.rig.p_B_pa = NAN; }},
+      {"pid_p", [](Sample& s) { s.signals.own[0] = NAN; }},
+      {"pid_i", [](Sample& s) { s.signals.own[1] = NAN; }},
+      {"pid_d", [](Sample& s) { s.signals.own[2] = NAN; }},
+      {"pid_ff", [](Sample& s) { s.signals.own[3] = NAN; }}};
   ASSERT_EQ(poison.size(), kNumTimeseriesColumns);
   RigColumns rig;
   rig.spool = rig.chambers = true;
+  rig.law = parse_controller_type("pid").index();
   const testing::TempDir tmp;
   for (const auto& [name, set_nan] : poison) {
     Sample s = sample_at(0.0);
@@ -152,6 +160,21 @@ TEST(TimeseriesColumns, ANonFiniteValueInAnyColumnIsRefused) {
       EXPECT_THROW(w(s), std::runtime_error) << name;
     }
     EXPECT_FALSE(fs::exists(tmp.path() / "bad.csv")) << name;
+  }
+}
+
+// A law's own signals are columns of its runs only, after the plant's.
+TEST(TimeseriesColumns, ALawsOwnSignalsAreColumnsOfItsRunsAlone) {
+  const auto names = [](ControllerType law) {
+    RigColumns rig;
+    rig.law = law.index();
+    std::string header;
+    for (const auto name : timeseries_columns(rig)) header.append(header.empty() ? "" : ",").append(name);
+    return header;
+  };
+  EXPECT_EQ(names(parse_controller_type("pid")), std::string(kPaperHeader) + ",pid_p,pid_i,pid_d,pid_ff");
+  for (const ControllerType law : kAllControllers) {
+    if (law.name() != "pid") EXPECT_EQ(names(law), kPaperHeader) << law.name();
   }
 }
 

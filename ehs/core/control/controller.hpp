@@ -12,6 +12,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <span>
 #include <string_view>
 
 #include "ehs/core/model/actuator.hpp"
@@ -26,9 +27,25 @@ namespace ehs {
          std::isfinite(r.dddy_m_s3);
 }
 
+/// A signal a law computes beyond the paper's fields of ControlSignals, declared by the law in
+/// its kSignals (as kStates declares its states) and written to ControlSignals::own in that
+/// order. The time series records it as a column of its name (sim/timeseries_columns.hpp), so
+/// timeseries.csv, .npy, the MAT-file and Python's arrays have it for that law's runs; the C
+/// API reads it by index (ehs_controller_signal_*). A name is unique among all laws' signals
+/// and the columns: prefix it with the law's ("pid_p").
+struct LawSignal {
+  std::string_view name;         ///< the column's name
+  std::string_view unit;         ///< SI; "" for a number without one
+  std::string_view description;  ///< what it is, with its equation where it has one
+};
+
+/// The most signals a law may declare.
+inline constexpr std::size_t kMaxLawSignals = 6;
+
 /// The signals a controller computes in one evaluation, kept for recording. The fields are
 /// the paper's; another law fills e and u, and its own analogue of r, p_Ld and z where it has
-/// one (its header says which), and leaves the rest at 0.
+/// one (its header says which), and leaves the rest at 0; what it has beyond them goes in
+/// `own`, as its kSignals declare.
 struct ControlSignals {
   double u_m = 0.0;          ///< Commanded spool position u, before saturation [m].
   double e_m = 0.0;          ///< Tracking error e = y_d − y, eq. (11) [m].
@@ -41,7 +58,19 @@ struct ControlSignals {
   double delta_hat = 0.0;    ///< NN compensation δ̂ = ŵσ, eq. (26) [√Pa·m].
   double w_hat = 0.0;        ///< NN weight ŵ the evaluation used, eq. (26) [m·√Pa].
   bool measurement_ok = true;  ///< false when the inputs were not finite (u is then held).
+  std::array<double, kMaxLawSignals> own{};  ///< The law's own signals, in its kSignals' order.
 };
+
+/// The signals a law declares beyond ControlSignals' fields: its kSignals, or none.
+template <class Law>
+[[nodiscard]] constexpr std::span<const LawSignal> law_signals() noexcept {
+  if constexpr (requires { Law::kSignals; }) {
+    static_assert(Law::kSignals.size() <= kMaxLawSignals, "a law declares at most kMaxLawSignals signals");
+    return std::span<const LawSignal>(Law::kSignals);
+  } else {
+    return {};
+  }
+}
 
 /// A controller usable by the simulation loops: a fixed-size vector of continuous states
 /// with their names, units and error scales (kStates), a pure evaluate(), and the projection

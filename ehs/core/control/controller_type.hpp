@@ -12,6 +12,7 @@
 #include <utility>
 #include <variant>
 
+#include "ehs/core/control/controller.hpp"
 #include "ehs/core/control/registry.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/state_info.hpp"
@@ -99,6 +100,7 @@ struct ControllerInfo {
   std::span<const std::string_view> sections;  ///< The scenario sections of its gains.
   std::span<const StateInfo> states;           ///< Its law's continuous states.
   bool uses_nominal_plant = false;
+  std::span<const LawSignal> signals;         ///< Its law's own signals (ControlSignals::own).
 };
 
 namespace detail {
@@ -114,7 +116,8 @@ struct EntrySections {
 template <class... Es>
 constexpr std::array<ControllerInfo, sizeof...(Es)> make_infos(TypeList<Es...> /*registry*/) noexcept {
   return {ControllerInfo{Es::kName, Es::kDescription, std::span<const std::string_view>(EntrySections<Es>::value),
-                         std::span<const StateInfo>(LawOf<Es>::kStates), Es::kUsesNominalPlant}...};
+                         std::span<const StateInfo>(LawOf<Es>::kStates), Es::kUsesNominalPlant,
+                         law_signals<LawOf<Es>>()}...};
 }
 }  // namespace detail
 

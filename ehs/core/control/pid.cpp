@@ -56,12 +56,16 @@ void Pid::evaluate(const Measurement& m, const ReferenceSample& ref, const State
   }
   const double e = ref.y_m - m.y_m;
   const double filtered_rate = c_.derivative_filter_rad_s * (e - xc[1]);  // dx_f/dt
-  const double v = c_.k_p * e + xc[0] + c_.k_d * filtered_rate + c_.feedforward_s * ref.dy_m_s;
+  const double p_term = c_.k_p * e;
+  const double d_term = c_.k_d * filtered_rate;
+  const double ff_term = c_.feedforward_s * ref.dy_m_s;
+  const double v = p_term + xc[0] + d_term + ff_term;
   dxc[0] = integrator_rate(e, v);
   dxc[1] = filtered_rate;
   out.u_m = v;
   out.e_m = e;
   out.r_m_s = ref.dy_m_s - m.v_m_s;
+  out.own = {p_term, xc[0], d_term, ff_term};  // kSignals' order
 }
 
 }  // namespace ehs

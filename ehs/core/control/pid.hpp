@@ -12,7 +12,8 @@
 ///                            i.e. (v − sat v)·e > 0; else K_i e
 ///   none:                    dx_I/dt = K_i e
 /// sat() is the valve's spool limits u_l, u_u (eq. 8), which the controller knows.
-/// Signals: e, u; r = ė (the unfiltered error rate, from ẏ_d − ẏ); the others stay 0.
+/// Signals: e, u; r = ė (the unfiltered error rate, from ẏ_d − ẏ); the others stay 0. Its
+/// own (kSignals): the four terms of v, so that a run shows which one drives the spool.
 
 #include <string_view>
 
@@ -65,6 +66,13 @@ class Pid : public SampledController<Pid, 2> {
   static constexpr bool kUsesNominalPlant = false;  ///< only the spool limits, which it must know
   /// x_I (a part of the spool command) and x_f (a filtered error), both positions: scaled as y.
   static constexpr std::array<StateInfo, 2> kStates{{{"x_I", "m", 0.01}, {"x_f", "m", 0.01}}};
+  /// The terms of v = K_p e + x_I + D + K_ff ẏ_d, in ControlSignals::own.
+  static constexpr std::array<LawSignal, 4> kSignals{{
+      {"pid_p", "m", "PID proportional term K_p e"},
+      {"pid_i", "m", "PID integral term x_I"},
+      {"pid_d", "m", "PID derivative term D = K_d N (e - x_f)"},
+      {"pid_ff", "m", "PID velocity feed-forward K_ff dy_d/dt"},
+  }};
   template <class Setup>
   static Pid make(const Setup& setup) {
     return Pid(setup.template config<PidConfig>(), setup.nominal().spool);

@@ -6,14 +6,17 @@
 /// reader does not see it).
 ///
 /// The first eleven are the output contract's (docs/design.md), in its order; the rest are
-/// extras, and a rig plant's after them (the paper's plant has none of those, so its file stays
-/// as it was). A new column goes after the others of its group, never between.
+/// extras, a rig plant's after them (the paper's plant has none of those, so its file stays
+/// as it was), and last the signals each law declares of its own (kSignals,
+/// control/controller.hpp), which only its runs have: a law's signal is a column without a
+/// line here. A new column goes after the others of its group, never between.
 
 #include <array>
 #include <cstddef>
 #include <string_view>
 #include <utility>
 
+#include "ehs/core/control/controller_type.hpp"
 #include "ehs/core/sim/recorder.hpp"
 
 namespace ehs {
@@ -23,6 +26,7 @@ enum class ColumnGroup {
   every_plant,  ///< every run
   spool,        ///< a plant with valve dynamics (its metering spool x_v)
   chambers,     ///< a two-chamber cylinder (p_A, p_B)
+  law,          ///< one controller's own signals (TimeseriesColumn::law says which)
 };
 
 struct TimeseriesColumn {
@@ -31,10 +35,13 @@ struct TimeseriesColumn {
   std::string_view description;  ///< with the paper's equation where it has one
   ColumnGroup group = ColumnGroup::every_plant;
   double (*value)(const Sample&) noexcept = nullptr;
+  std::size_t law = 0;           ///< group law: the controller's index in the registry
+  std::size_t signal = 0;        ///< group law: its index in the law's kSignals (ControlSignals::own)
 };
 
+namespace detail {
 // clang-format off
-inline constexpr std::array kTimeseriesColumns{
+inline constexpr std::array kFixedColumns{
     TimeseriesColumn{"t", "s", "Time", ColumnGroup::every_plant,
                      [](const Sample& s) noexcept { return s.t_s; }},
     TimeseriesColumn{"y", "m", "Piston position y", ColumnGroup::every_plant,
@@ -74,6 +81,44 @@ inline constexpr std::array kTimeseriesColumns{
 };
 // clang-format on
 
+template <std::size_t K>
+[[nodiscard]] double own_signal(const Sample& s) noexcept {
+  return s.signals.own[K];
+}
+inline constexpr auto kOwnSignalGetters = []<std::size_t... K>(std::index_sequence<K...>) {
+  return std::array<double (*)(const Sample&) noexcept, sizeof...(K)>{&own_signal<K>...};
+}(std::make_index_sequence<kMaxLawSignals>{});
+
+constexpr std::size_t count_law_columns() noexcept {
+  std::size_t n = 0;
+  for (const ControllerInfo& c : kControllerInfos) n += c.signals.size();
+  return n;
+}
+
+// The fixed columns, then each law's signals in registry order.
+constexpr auto all_columns() {
+  std::array<TimeseriesColumn, kFixedColumns.size() + count_law_columns()> out{};
+  std::size_t n = 0;
+  for (const TimeseriesColumn& c : kFixedColumns) out[n++] = c;
+  for (std::size_t law = 0; law < kControllerInfos.size(); ++law) {
+    const auto& signals = kControllerInfos[law].signals;
+    for (std::size_t k = 0; k < signals.size(); ++k) {
+      out[n++] = {signals[k].name, signals[k].unit, signals[k].description, ColumnGroup::law, kOwnSignalGetters[k],
+                  law, k};
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (out[i].name == out[j].name) throw "a column's name (a law's signal's too) is unique";
+    }
+  }
+  return out;
+}
+}  // namespace detail
+
+/// Every column, in the order a file has them.
+inline constexpr auto kTimeseriesColumns = detail::all_columns();
+
 inline constexpr std::size_t kNumTimeseriesColumns = kTimeseriesColumns.size();
 
 /// The number of the output contract's columns, which come first.
@@ -93,13 +138,20 @@ inline constexpr std::size_t kContractColumns = 11;
   return static_cast<int>(timeseries_column_index(name)) + 1;
 }
 
-/// Which groups a plant's run writes.
+/// Which groups a run writes: its plant's, and its law's signals.
 struct ColumnGroups {
   bool spool = false;
   bool chambers = false;
-  [[nodiscard]] constexpr bool has(ColumnGroup g) const noexcept {
-    return g == ColumnGroup::every_plant || (g == ColumnGroup::spool && spool) ||
-           (g == ColumnGroup::chambers && chambers);
+  std::size_t law = kNoLaw;  ///< the run's controller's index in the registry
+  static constexpr std::size_t kNoLaw = static_cast<std::size_t>(-1);
+  [[nodiscard]] constexpr bool has(const TimeseriesColumn& c) const noexcept {
+    switch (c.group) {
+      case ColumnGroup::every_plant: return true;
+      case ColumnGroup::spool: return spool;
+      case ColumnGroup::chambers: return chambers;
+      case ColumnGroup::law: return c.law == law;
+    }
+    return false;
   }
 };
 
@@ -113,12 +165,26 @@ template <double (*Get)(const Sample&) noexcept>
 }
 }  // namespace detail
 
-/// Every column's value for `s`, in the table's order (a run uses those of its groups), as
-/// fast as writing the fields out by hand.
-[[nodiscard]] inline std::array<double, kNumTimeseriesColumns> timeseries_values(const Sample& s) noexcept {
-  return [&]<std::size_t... I>(std::index_sequence<I...>) {
-    return std::array<double, kNumTimeseriesColumns>{detail::column_value<kTimeseriesColumns[I].value>(s)...};
-  }(std::make_index_sequence<kNumTimeseriesColumns>{});
+/// The columns that are not a law's own signals, which come first in kTimeseriesColumns.
+inline constexpr std::size_t kNumFixedColumns = detail::kFixedColumns.size();
+/// The values a row is made of: the fixed columns', then ControlSignals::own (a law's signal
+/// k, whichever the law).
+inline constexpr std::size_t kNumRowValues = kNumFixedColumns + kMaxLawSignals;
+
+/// Where the value of column i of kTimeseriesColumns sits in timeseries_values().
+[[nodiscard]] constexpr std::size_t row_value_index(std::size_t column) noexcept {
+  return kTimeseriesColumns[column].group == ColumnGroup::law ? kNumFixedColumns + kTimeseriesColumns[column].signal
+                                                               : column;
+}
+
+/// The values of a row for `s` (row_value_index says whose is where), as fast as writing the
+/// fields out by hand: the laws' signals are read once, not once per law.
+[[nodiscard]] inline std::array<double, kNumRowValues> timeseries_values(const Sample& s) noexcept {
+  std::array<double, kNumRowValues> v = [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<double, kNumRowValues>{detail::column_value<kTimeseriesColumns[I].value>(s)...};
+  }(std::make_index_sequence<kNumFixedColumns>{});
+  for (std::size_t k = 0; k < kMaxLawSignals; ++k) v[kNumFixedColumns + k] = s.signals.own[k];
+  return v;
 }
 
 }  // namespace ehs
