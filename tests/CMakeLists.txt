@@ -130,8 +130,10 @@ if(TARGET ehs_c)
   target_compile_options(ehs_header_c99 PRIVATE -Wall -Wextra -pedantic -Werror)
 
   add_executable(ehs_fmi_tests fmi/fmu_test.cpp fmi/call_sequence_test.cpp fmi/importer.cpp)
-  target_link_libraries(ehs_fmi_tests PRIVATE ehs::io ehs::core PkgConfig::LIBZIP ${CMAKE_DL_LIBS} GTest::gtest_main)
-  target_compile_definitions(ehs_fmi_tests PRIVATE EHS_FMU_DIR="${CMAKE_BINARY_DIR}/fmu")
+  target_link_libraries(ehs_fmi_tests PRIVATE ehs::fmi ehs::io ehs::core PkgConfig::LIBZIP ${CMAKE_DL_LIBS}
+                                              GTest::gtest_main)
+  target_compile_definitions(ehs_fmi_tests PRIVATE EHS_FMU_DIR="${CMAKE_BINARY_DIR}/fmu"
+                                                   EHS_FMU_CONTROLLER_BINARY="$<TARGET_FILE:ehs_fmu_controller>")
   target_include_directories(ehs_fmi_tests PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(ehs_fmi_tests ehs_fmus)
   ehs_set_warnings(ehs_fmi_tests)

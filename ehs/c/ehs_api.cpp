@@ -2,6 +2,7 @@
 // noexcept: exceptions stop here and become an ehs_error or a status. Every entry point looks
 // its handles up in the handle table (handle_table.hpp) before it touches an object, and every
 // refusal leaves a message in this thread's ehs_last_error().
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -219,7 +220,8 @@ ehs_status controller_update(Controller& c, const ehs_measurement& measurement, 
 }
 
 ehs_status controller_output(const Controller& c, const ehs_measurement& measurement,
-                             const ehs_reference_sample& reference, double& u_m, ehs_signals* signals) noexcept {
+                             const ehs_reference_sample& reference, double& u_m, ehs_signals* signals,
+                             double* own) noexcept {
   Measurement m;
   ReferenceSample r;
   to_core(measurement, reference, m, r);
@@ -229,6 +231,7 @@ ehs_status controller_output(const Controller& c, const ehs_measurement& measure
         const bool ok = law.peek(m, r, s);
         u_m = s.u_m;
         if (signals != nullptr) to_c(s, c.spool, !ok, *signals);
+        if (own != nullptr) std::copy(s.own.begin(), s.own.end(), own);
         return ok ? EHS_OK : EHS_HELD;
       },
       c.law);

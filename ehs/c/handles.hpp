@@ -83,9 +83,11 @@ struct SubSteps {
 /// dt_s not in [0, kMaxControllerStepS]; EHS_HELD as documented in ehs.h.
 [[nodiscard]] ehs_status controller_update(Controller& c, const ehs_measurement& m, const ehs_reference_sample& r,
                                            double dt_s, double& u_m, ehs_signals* signals) noexcept;
-/// u and the signals at the current states (ehs_controller_output).
+/// u and the signals at the current states (ehs_controller_output); `own`, when not NULL, gets
+/// the law's own signals (kMaxLawSignals values, those it does not declare 0).
 [[nodiscard]] ehs_status controller_output(const Controller& c, const ehs_measurement& m,
-                                           const ehs_reference_sample& r, double& u_m, ehs_signals* signals) noexcept;
+                                           const ehs_reference_sample& r, double& u_m, ehs_signals* signals,
+                                           double* own = nullptr) noexcept;
 /// y_d(t) and its derivatives: EHS_INVALID_ARGUMENT for a non-finite t_s or a non-finite result.
 [[nodiscard]] ehs_status trajectory_sample(const Trajectory& r, double t_s, ehs_reference_sample& out) noexcept;
 

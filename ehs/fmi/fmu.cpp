@@ -62,7 +62,8 @@ constexpr std::size_t kPorts = port::r_count;
 using Model = ehs::c::Trajectory;
 #else
 constexpr FmuKind kKind = FmuKind::controller;
-constexpr std::size_t kPorts = port::c_count;
+// The fixed ports, then a slot for each signal a law may declare of its own (an output).
+constexpr std::size_t kPorts = port::c_count + ehs::kMaxLawSignals;
 using Model = ehs::c::Controller;
 #endif
 
@@ -245,7 +246,8 @@ void compute_outputs(Instance& in) {
   const ehs_reference_sample r{p[port::c_y_d], p[port::c_y_d_dot], p[port::c_y_d_ddot], p[port::c_y_d_dddot]};
   double u = 0.0;
   ehs_signals s{};
-  (void)ehs::c::controller_output(*in.model, m, r, u, &s);  // EHS_HELD: the held u, flagged in `fault`
+  // EHS_HELD: the held u, flagged in `fault`; the law's own signals into their slots.
+  (void)ehs::c::controller_output(*in.model, m, r, u, &s, &in.ports[ehs::fmi::kFirstLawSignalVr]);
   in.ports[port::c_u] = u;
   in.ports[port::c_e] = s.e_m;
   in.ports[port::c_r] = s.r_m_s;
@@ -400,7 +402,10 @@ std::uint8_t phase_code(Phase p) {
 }
 
 /// Whether port `i` (its value reference) is an output.
+// Port i is an output: a fixed port of that causality, or a slot of the law's own signals
+// (the controller's ports past its fixed ones; those its law does not declare stay 0).
 bool is_output(const Instance& in, std::size_t i) {
+  if (kKind == FmuKind::controller && i >= port::c_count) return true;
   return in.info.variables[i].causality == Causality::output;
 }
 

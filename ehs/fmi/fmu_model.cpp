@@ -309,6 +309,20 @@ ModelInfo model_info(FmuKind kind, const Scenario& scenario) {
     case FmuKind::plant: add_ports(kPlantPorts); break;
     case FmuKind::reference: add_ports(kReferencePorts); break;
   }
+  if (kind == FmuKind::controller) {  // the law's own signals, as timeseries.csv's columns of its runs
+    unsigned vr = kFirstLawSignalVr;
+    for (const LawSignal& s : scenario.controller_type.info().signals) {
+      Variable v;
+      v.name = s.name;
+      v.vr = vr++;
+      v.causality = Causality::output;
+      v.type = VarType::real;
+      v.unit = s.unit;
+      v.description = s.description;
+      v.direct_feedthrough = true;
+      info.variables.push_back(std::move(v));
+    }
+  }
   const std::vector<std::string_view> sections = parameter_sections(kind, scenario);
   unsigned vr = kFirstParameterVr;
   for (const io::FieldSpec& f : io::scenario_fields()) {

@@ -41,6 +41,10 @@ enum Plant : unsigned { p_u, p_F_L, p_y, p_y_dot, p_p_L, p_u_sat, p_count };
 enum Reference : unsigned { r_y_d, r_y_d_dot, r_y_d_ddot, r_y_d_dddot, r_count };
 }  // namespace port
 
+/// The controller FMU's outputs after its fixed ports: the signals its law declares of its own
+/// (kSignals, control/controller.hpp), signal k at value reference c_count + k.
+inline constexpr unsigned kFirstLawSignalVr = port::c_count;
+
 /// Value references of parameters start here, in the schema's order.
 inline constexpr unsigned kFirstParameterVr = 100;
 

@@ -15,6 +15,8 @@
 #include <unistd.h>
 
 #include "ehs/core/reference/reference.hpp"
+#include "ehs/fmi/fmu_model.hpp"
+#include "ehs/fmi/fmu_package.hpp"
 #include "ehs/fmi/fmu_state.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/scenario_file.hpp"
@@ -33,6 +35,8 @@ fs::path work_dir(const std::string& name) {
 struct Loaded {
   explicit Loaded(const std::string& model, const std::string& tag = "")
       : fmu(fs::path(EHS_FMU_DIR) / (model + ".fmu"), work_dir(model + tag)), cb(ehs_test::callbacks(log)) {}
+  /// An FMU file of another scenario's (write_fmu).
+  Loaded(const fs::path& file, const std::string& model) : fmu(file, work_dir(model)), cb(ehs_test::callbacks(log)) {}
   ~Loaded() {
     if (c != nullptr) fmu.free_instance(c);
     std::error_code ec;
@@ -110,6 +114,47 @@ std::vector<double> sampled_run_y(double duration_s) {
   const ehs::RunOutcome out = ehs::run_scenario(s, sink);
   EXPECT_EQ(out.sim.status, ehs::SimStatus::ok);
   return y;
+}
+
+// A PID scenario's controller FMU has the law's own signals (pid.hpp's kSignals) as outputs,
+// after the fixed ports; their sum is its u, as in timeseries.csv.
+TEST(Fmu, ALawsOwnSignalsAreOutputsOfItsControllerFmu) {
+  const ehs::Scenario s = ehs::io::builtin_scenario(std::vector<ehs::io::Override>{"controller.type=\"pid\""});
+  const fs::path dir = work_dir("pid_package");
+  fs::create_directories(dir);
+  ehs::fmi::write_fmu(ehs::fmi::FmuKind::controller, s, EHS_FMU_CONTROLLER_BINARY, dir / "ehs_controller.fmu");
+  {
+    Loaded c(dir / "ehs_controller.fmu", "ehs_controller");
+    for (const char* name : {"pid_p", "pid_i", "pid_d", "pid_ff"}) {
+      EXPECT_NE(c.fmu.xml().find(std::string("name=\"") + name + "\""), std::string::npos) << name;
+    }
+    EXPECT_EQ(c.fmu.vr("pid_p"), ehs::fmi::kFirstLawSignalVr);
+    ASSERT_NE(c.make(), nullptr);
+    ASSERT_EQ(c.init(), fmi2OK);
+    // e = 20 µm, ẏ_d = 4 mm/s: inside the spool's limits (tests/c/capi_test.cpp does the same).
+    ASSERT_EQ(c.set("y", 0.01198), fmi2OK);
+    ASSERT_EQ(c.set("y_d", 0.012), fmi2OK);
+    ASSERT_EQ(c.set("y_d_dot", 0.004), fmi2OK);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(c.fmu.do_step(c.c, 1e-4 * k, 1e-4, fmi2True), fmi2OK) << c.log.all();
+    const double sum = c.get("pid_p") + c.get("pid_i") + c.get("pid_d") + c.get("pid_ff");
+    EXPECT_NEAR(sum, c.get("u"), 1e-15);
+    EXPECT_NEAR(c.get("pid_p"), 75.0 * 2e-5, 1e-15);  // K_p e, the default K_p
+    EXPECT_GT(c.get("pid_i"), 0.0);                    // x_I has integrated e > 0
+    // A state taken and restored gives the same outputs (they are computed again).
+    fmi2FMUstate st = nullptr;
+    ASSERT_EQ(c.fmu.get_fmu_state(c.c, &st), fmi2OK);
+    const double u_before = c.get("u");
+    ASSERT_EQ(c.fmu.do_step(c.c, 3e-4, 1e-4, fmi2True), fmi2OK);
+    ASSERT_EQ(c.fmu.set_fmu_state(c.c, st), fmi2OK);
+    EXPECT_EQ(c.get("u"), u_before);
+    EXPECT_NEAR(c.get("pid_p") + c.get("pid_i") + c.get("pid_d") + c.get("pid_ff"), u_before, 1e-15);
+    ASSERT_EQ(c.fmu.free_fmu_state(c.c, &st), fmi2OK);
+  }
+  // The paper's law declares none: its controller FMU has no such output.
+  Loaded paper("ehs_controller");
+  EXPECT_EQ(paper.fmu.xml().find("name=\"pid_p\""), std::string::npos);
+  std::error_code ec;
+  fs::remove_all(dir, ec);
 }
 
 TEST(Fmu, ModelDescriptionNamesParametersByScenarioKeyWithUnits) {
@@ -591,7 +636,8 @@ TEST(FmuStates, FieldsOutOfRangeAreRefusedBehindAValidChecksum) {
   fmi2FMUstate cs = nullptr;
   ASSERT_EQ(c.fmu.get_fmu_state(c.c, &cs), fmi2OK);
   std::vector<fmi2Byte> cb = serialized(c, cs);
-  const std::size_t law_at = 40 + 1 + 1 + 8 + 4 + 18 * 8 + 4 + 8 * parameter_count(c.fmu);
+  // 18 fixed ports and the kMaxLawSignals = 6 slots of a law's own signals.
+  const std::size_t law_at = 40 + 1 + 1 + 8 + 4 + (18 + 6) * 8 + 4 + 8 * parameter_count(c.fmu);
   cb[law_at] = 7;
   cb = resealed(cb);
   fmi2FMUstate out = nullptr;
