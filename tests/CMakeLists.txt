@@ -133,7 +133,8 @@ if(TARGET ehs_c)
   target_link_libraries(ehs_fmi_tests PRIVATE ehs::fmi ehs::io ehs::core PkgConfig::LIBZIP ${CMAKE_DL_LIBS}
                                               GTest::gtest_main)
   target_compile_definitions(ehs_fmi_tests PRIVATE EHS_FMU_DIR="${CMAKE_BINARY_DIR}/fmu"
-                                                   EHS_FMU_CONTROLLER_BINARY="$<TARGET_FILE:ehs_fmu_controller>")
+                                                   EHS_FMU_CONTROLLER_BINARY="$<TARGET_FILE:ehs_fmu_controller>"
+                                                   EHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(ehs_fmi_tests PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(ehs_fmi_tests ehs_fmus)
   ehs_set_warnings(ehs_fmi_tests)

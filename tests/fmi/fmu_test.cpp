@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <string>
@@ -155,6 +157,31 @@ TEST(Fmu, ALawsOwnSignalsAreOutputsOfItsControllerFmu) {
   EXPECT_EQ(paper.fmu.xml().find("name=\"pid_p\""), std::string::npos);
   std::error_code ec;
   fs::remove_all(dir, ec);
+}
+
+// The fuzz target's seeds (fuzz/corpus_fmu_state: byte 0 the FMU, byte 1 a flag, then a saved
+// state) are states each FMU accepts as they are, so that a change of the state's layout that
+// leaves them stale fails here rather than silently thinning the fuzzing.
+TEST(FmuStates, TheFuzzSeedsAreStatesTheFmusAccept) {
+  std::size_t seeds = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(EHS_SOURCE_DIR) / "fuzz" / "corpus_fmu_state")) {
+    std::ifstream f(entry.path(), std::ios::binary);
+    std::vector<fmi2Byte> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    ASSERT_GE(bytes.size(), 2u) << entry.path();
+    const std::string models[] = {"ehs_controller", "ehs_plant", "ehs_reference"};
+    Loaded l(models[static_cast<unsigned char>(bytes[0]) % 3], "seed");
+    ASSERT_NE(l.make(), nullptr);
+    ASSERT_EQ(l.init(), fmi2OK);
+    fmi2FMUstate st = nullptr;
+    EXPECT_EQ(l.fmu.deserialize(l.c, bytes.data() + 2, bytes.size() - 2, &st), fmi2OK)
+        << entry.path().filename() << "\n" << l.log.all();
+    if (st != nullptr) {
+      EXPECT_EQ(l.fmu.set_fmu_state(l.c, st), fmi2OK) << entry.path().filename();
+      EXPECT_EQ(l.fmu.free_fmu_state(l.c, &st), fmi2OK);
+    }
+    ++seeds;
+  }
+  EXPECT_EQ(seeds, 12u);
 }
 
 TEST(Fmu, ModelDescriptionNamesParametersByScenarioKeyWithUnits) {
