@@ -22,6 +22,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <vector>
 
@@ -39,8 +40,6 @@
 #ifndef EHS_FMU_KIND
 #error "EHS_FMU_KIND must be 0 (the controller FMU), 1 (the plant FMU) or 2 (the reference FMU)"
 #endif
-#define EHS_FMU_PLANT (EHS_FMU_KIND == 1)
-#define EHS_FMU_REFERENCE (EHS_FMU_KIND == 2)
 
 namespace {
 
@@ -52,20 +51,63 @@ using ehs::fmi::Variable;
 using ehs::fmi::VarType;
 namespace port = ehs::fmi::port;
 
-#if EHS_FMU_PLANT
-constexpr FmuKind kKind = FmuKind::plant;
-constexpr std::size_t kPorts = port::p_count;
-using Model = ehs::c::Plant;
-#elif EHS_FMU_REFERENCE
-constexpr FmuKind kKind = FmuKind::reference;
-constexpr std::size_t kPorts = port::r_count;
-using Model = ehs::c::Trajectory;
-#else
-constexpr FmuKind kKind = FmuKind::controller;
-// The fixed ports, then a slot for each signal a law may declare of its own (an output).
-constexpr std::size_t kPorts = port::c_count + ehs::kMaxLawSignals;
-using Model = ehs::c::Controller;
-#endif
+// What makes each FMU kind itself: its interface (ports), the model it runs, the checks of its
+// parameters, and the parts of the FMI functions that differ (their outputs, the model's part of
+// a saved state, a step), defined below where each is used. fmu.cpp is compiled once per kind,
+// EHS_FMU_KIND naming the policy; only the chosen policy's functions are instantiated.
+struct ControllerFmu {
+  static constexpr FmuKind kKind = FmuKind::controller;
+  // The fixed ports, then a slot for each signal a law may declare of its own (an output).
+  static constexpr std::size_t kPorts = port::c_count + ehs::kMaxLawSignals;
+  using Model = ehs::c::Controller;
+  // The whole scenario.
+  static void validate(const ehs::Scenario& s, ehs::check::Problems& problems) { s.validate(problems); }
+  template <class I> static void model_built(I&) noexcept {}
+  template <class I> static void compute_outputs(I& in);
+  template <class I> static void write_model(ehs::fmi::state::Writer& w, const I& in);
+  template <class F> static bool read_model(F& f, const ehs::Scenario& s, Model& model);
+  template <class I> static fmi2Status step(I& in, double t, double h);
+};
+struct PlantFmu {
+  static constexpr FmuKind kKind = FmuKind::plant;
+  static constexpr std::size_t kPorts = port::p_count;
+  using Model = ehs::c::Plant;
+  // Its parameters, load, initial state and step only.
+  static void validate(const ehs::Scenario& s, ehs::check::Problems& problems) {
+    s.plant.validate(problems);
+    s.load.validate(problems);
+    problems.positive("simulation.dt_s", s.sim.dt_s);
+    problems.finite("initial_state.y_m", s.sim.initial_state.y_m);
+    problems.finite("initial_state.v_m_s", s.sim.initial_state.v_m_s);
+    problems.finite("initial_state.p_L_pa", s.sim.initial_state.p_L_pa);
+  }
+  template <class I> static void model_built(I& in) noexcept { in.model->t_s = in.time_s; }
+  template <class I> static void compute_outputs(I& in);
+  template <class I> static void write_model(ehs::fmi::state::Writer& w, const I& in);
+  template <class F> static bool read_model(F& f, const ehs::Scenario& s, Model& model);
+  template <class I> static fmi2Status step(I& in, double t, double h);
+};
+struct ReferenceFmu {
+  static constexpr FmuKind kKind = FmuKind::reference;
+  static constexpr std::size_t kPorts = port::r_count;
+  using Model = ehs::c::Trajectory;
+  // The reference section and the sample grid.
+  static void validate(const ehs::Scenario& s, ehs::check::Problems& problems) {
+    s.reference.validate(problems);
+    problems.positive("simulation.sample_time_s", s.sim.sample_time_s);
+  }
+  template <class I> static void model_built(I&) noexcept {}
+  template <class I> static void compute_outputs(I& in);
+  // y_d is a function of time alone: no model state to save, and a step only moves the time.
+  template <class I> static void write_model(ehs::fmi::state::Writer&, const I&) noexcept {}
+  template <class F> static bool read_model(F&, const ehs::Scenario&, Model&) noexcept { return true; }
+  template <class I> static fmi2Status step(I&, double, double) noexcept { return fmi2OK; }
+};
+
+using Kind = std::tuple_element_t<EHS_FMU_KIND, std::tuple<ControllerFmu, PlantFmu, ReferenceFmu>>;
+constexpr FmuKind kKind = Kind::kKind;
+constexpr std::size_t kPorts = Kind::kPorts;
+using Model = Kind::Model;
 
 enum class Phase { instantiated, initialization, step, terminated, error };
 
@@ -175,21 +217,7 @@ bool allowed(Instance& in, std::initializer_list<Phase> phases, const char* func
 /// The plant's: its parameters, load, initial state and step only, so that a plant step longer
 /// than the scenario's controller period or output interval (which this FMU does not use) is
 /// not refused. The reference's: the reference section and the sample grid.
-void validate(const ehs::Scenario& s, ehs::check::Problems& problems) {
-#if EHS_FMU_REFERENCE
-  s.reference.validate(problems);
-  problems.positive("simulation.sample_time_s", s.sim.sample_time_s);
-#elif EHS_FMU_PLANT
-  s.plant.validate(problems);
-  s.load.validate(problems);
-  problems.positive("simulation.dt_s", s.sim.dt_s);
-  problems.finite("initial_state.y_m", s.sim.initial_state.y_m);
-  problems.finite("initial_state.v_m_s", s.sim.initial_state.v_m_s);
-  problems.finite("initial_state.p_L_pa", s.sim.initial_state.p_L_pa);
-#else
-  s.validate(problems);
-#endif
-}
+void validate(const ehs::Scenario& s, ehs::check::Problems& problems) { Kind::validate(s, problems); }
 
 /// Builds the controller or plant from the current parameters, if they changed.
 bool ensure_model(Instance& in) {
@@ -207,9 +235,7 @@ bool ensure_model(Instance& in) {
     }
     return false;
   }
-#if EHS_FMU_PLANT
-  in.model->t_s = in.time_s;
-#endif
+  Kind::model_built(in);
   in.model_stale = false;
   in.outputs_stale = true;
   return true;
@@ -217,16 +243,17 @@ bool ensure_model(Instance& in) {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// The outputs at the current inputs and states.
-void compute_outputs(Instance& in) {
-  if (!in.outputs_stale) return;
-#if EHS_FMU_PLANT
+template <class I>
+void PlantFmu::compute_outputs(I& in) {
   const ehs::Measurement m = ehs::c::plant_measurement(*in.model);
   in.ports[port::p_y] = m.y_m;
   in.ports[port::p_y_dot] = m.v_m_s;
   in.ports[port::p_p_L] = m.p_L_pa;
   in.ports[port::p_u_sat] = ehs::sat(in.ports[port::p_u], in.model->scenario.plant.spool);
-#elif EHS_FMU_REFERENCE
+}
+
+template <class I>
+void ReferenceFmu::compute_outputs(I& in) {
   // On the controller's clock: a time within 0.1 % of T_s of k·T_s is taken as k·T_s exactly,
   // so that a master that adds up its steps (drifting by ~1e-10 s over 4e5 steps) samples y_d
   // where ehsctl's sampled mode does.
@@ -240,7 +267,10 @@ void compute_outputs(Instance& in) {
   in.ports[port::r_y_d_dot] = r.y_d_dot_m_s;
   in.ports[port::r_y_d_ddot] = r.y_d_ddot_m_s2;
   in.ports[port::r_y_d_dddot] = r.y_d_dddot_m_s3;
-#else
+}
+
+template <class I>
+void ControllerFmu::compute_outputs(I& in) {
   const auto& p = in.ports;
   const ehs_measurement m{p[port::c_y], p[port::c_y_dot], p[port::c_p_L]};
   const ehs_reference_sample r{p[port::c_y_d], p[port::c_y_d_dot], p[port::c_y_d_ddot], p[port::c_y_d_dddot]};
@@ -259,7 +289,12 @@ void compute_outputs(Instance& in) {
   in.ports[port::c_theta_z0] = s.theta_z0;
   in.ports[port::c_saturation] = s.saturation;
   in.ports[port::c_fault] = s.fault;
-#endif
+}
+
+/// The outputs at the current inputs and states.
+void compute_outputs(Instance& in) {
+  if (!in.outputs_stale) return;
+  Kind::compute_outputs(in);
   in.outputs_stale = false;
 }
 
@@ -422,7 +457,6 @@ double raw_parameter(const ehs::Scenario& s, const Variable& v) {
   return std::holds_alternative<bool>(fv) ? (std::get<bool>(fv) ? 1.0 : 0.0) : std::get<double>(fv);
 }
 
-#if !EHS_FMU_PLANT && !EHS_FMU_REFERENCE
 template <class Memory>
 void put_memory(ehs::fmi::state::Writer& w, const Memory& m) {
   w.u32(static_cast<std::uint32_t>(m.states.size()));
@@ -434,7 +468,19 @@ void put_memory(ehs::fmi::state::Writer& w, const Memory& m) {
   w.u8(m.fault ? 1 : 0);
   w.u64(m.fault_count);
 }
-#endif
+
+template <class I>
+void PlantFmu::write_model(ehs::fmi::state::Writer& w, const I& in) {
+  w.u32(static_cast<std::uint32_t>(in.model->x.size()));
+  for (const double x : in.model->x) w.f64(x);
+  w.f64(in.model->t_s);
+}
+
+template <class I>
+void ControllerFmu::write_model(ehs::fmi::state::Writer& w, const I& in) {
+  w.u32(static_cast<std::uint32_t>(in.model->law.index()));
+  std::visit([&w](const auto& law) { put_memory(w, law.memory()); }, in.model->law);
+}
 
 std::vector<unsigned char> encode(const Instance& in) {
   ehs::fmi::state::Writer w;
@@ -449,17 +495,7 @@ std::vector<unsigned char> encode(const Instance& in) {
   const auto params = parameters(in);
   w.u32(static_cast<std::uint32_t>(params.size()));
   for (const Variable* v : params) w.f64(raw_parameter(in.scenario, *v));
-  if (has_model) {
-#if EHS_FMU_PLANT
-    w.u32(static_cast<std::uint32_t>(in.model->x.size()));
-    for (const double x : in.model->x) w.f64(x);
-    w.f64(in.model->t_s);
-#elif EHS_FMU_REFERENCE
-#else
-    w.u32(static_cast<std::uint32_t>(in.model->law.index()));
-    std::visit([&w](const auto& law) { put_memory(w, law.memory()); }, in.model->law);
-#endif
-  }
+  if (has_model) Kind::write_model(w, in);
   return std::move(w).finish(static_cast<std::uint32_t>(kKind), in.interface_hash);
 }
 
@@ -471,6 +507,78 @@ struct Decoded {
   ehs::Scenario scenario;
   std::unique_ptr<Model> model;  ///< nullptr: the state was saved before the model was built
 };
+
+/// What a kind's read_model() reads a saved state's fields with (decode(): each check logs
+/// what it refuses, naming the byte `at`).
+template <class Bad, class Truncated, class Finite, class Count, class Flag>
+struct StateFields {
+  ehs::fmi::state::Reader& r;
+  std::size_t& at;  ///< where the field being read starts
+  Bad& bad;
+  Truncated& truncated;
+  Finite& finite;
+  Count& count;
+  Flag& flag;
+};
+
+template <class F>
+bool PlantFmu::read_model(F& f, const ehs::Scenario&, Model& model) {
+  if (!f.count("the number of plant states", model.x.size())) return false;
+  const std::size_t used = std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kNumStates; },
+                                      model.actuator);
+  for (std::size_t i = 0; i < model.x.size(); ++i) {
+    if (!f.finite("a plant state", model.x[i])) return false;
+    if (i >= used && model.x[i] != 0.0) {
+      return f.bad("a plant state", fmt::format("{}: this plant has {} states; the others are 0",
+                                              ehs::check::format_value(model.x[i]), used));
+    }
+  }
+  if (!f.finite("the plant's time", model.t_s)) return false;
+  return true;
+}
+
+template <class F>
+bool ControllerFmu::read_model(F& f, const ehs::Scenario& s, Model& model) {
+  std::uint32_t index = 0;
+  f.at = f.r.offset();
+  if (!f.r.u32(index)) return f.truncated("the law's index");
+  if (index != model.law.index()) {
+    return f.bad("the law's index", fmt::format("{}: this FMU's controller ({}) is law {}", index,
+                                              s.controller_type.name(), model.law.index()));
+  }
+  const bool ok = std::visit(
+      [&](auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        typename Law::Memory m;
+        if (!f.count("the number of controller states", Law::kNumStates)) return false;
+        for (double& x : m.states) {
+          if (!f.finite("a controller state", x)) return false;
+        }
+        ehs::ControlSignals& g = m.signals;
+        for (double* x : {&g.u_m, &g.e_m, &g.r_m_s, &g.p_Ld_pa, &g.z_pa, &g.v, &g.theta_z0, &g.sigma, &g.delta_hat,
+                          &g.w_hat}) {
+          if (!f.finite("a signal", *x)) return false;
+        }
+        if (!f.flag("measurement_ok", g.measurement_ok)) return false;
+        if (!f.finite("the held u", m.held_u_m)) return false;
+        if (!f.flag("fault", m.fault)) return false;
+        std::uint64_t faults = 0;
+        f.at = f.r.offset();
+        if (!f.r.u64(faults)) return f.truncated("the fault count");
+        m.fault_count = static_cast<std::size_t>(faults);
+        law.restore(m);
+        for (std::size_t i = 0; i < Law::kNumStates; ++i) {
+          if (law.states()[i] != m.states[i]) {
+            return f.bad("a controller state",
+                       fmt::format("{} = {}: outside the law's admissible set (projected to {})", Law::kStates[i].name,
+                                   ehs::check::format_value(m.states[i]), ehs::check::format_value(law.states()[i])));
+          }
+        }
+        return true;
+      },
+      model.law);
+  return ok;
+}
 
 /// Checks every byte of a state against this instance (header, checksum, each field's range,
 /// the parameters as `ehsctl check` checks them) and builds what it describes in `out`.
@@ -587,60 +695,9 @@ bool decode(Instance& in, const unsigned char* bytes, std::size_t size, Decoded&
     } catch (const std::exception& e) {
       return bad("the parameters", e.what());
     }
-#if EHS_FMU_PLANT
-    if (!count("the number of plant states", out.model->x.size())) return false;
-    const std::size_t used = std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kNumStates; },
-                                        out.model->actuator);
-    for (std::size_t i = 0; i < out.model->x.size(); ++i) {
-      if (!finite("a plant state", out.model->x[i])) return false;
-      if (i >= used && out.model->x[i] != 0.0) {
-        return bad("a plant state", fmt::format("{}: this plant has {} states; the others are 0",
-                                                ehs::check::format_value(out.model->x[i]), used));
-      }
-    }
-    if (!finite("the plant's time", out.model->t_s)) return false;
-#elif EHS_FMU_REFERENCE
-#else
-    std::uint32_t index = 0;
-    at = r.offset();
-    if (!r.u32(index)) return truncated("the law's index");
-    if (index != out.model->law.index()) {
-      return bad("the law's index", fmt::format("{}: this FMU's controller ({}) is law {}", index,
-                                                s.controller_type.name(), out.model->law.index()));
-    }
-    const bool ok = std::visit(
-        [&](auto& law) {
-          using Law = std::decay_t<decltype(law)>;
-          typename Law::Memory m;
-          if (!count("the number of controller states", Law::kNumStates)) return false;
-          for (double& x : m.states) {
-            if (!finite("a controller state", x)) return false;
-          }
-          ehs::ControlSignals& g = m.signals;
-          for (double* x : {&g.u_m, &g.e_m, &g.r_m_s, &g.p_Ld_pa, &g.z_pa, &g.v, &g.theta_z0, &g.sigma, &g.delta_hat,
-                            &g.w_hat}) {
-            if (!finite("a signal", *x)) return false;
-          }
-          if (!flag("measurement_ok", g.measurement_ok)) return false;
-          if (!finite("the held u", m.held_u_m)) return false;
-          if (!flag("fault", m.fault)) return false;
-          std::uint64_t faults = 0;
-          at = r.offset();
-          if (!r.u64(faults)) return truncated("the fault count");
-          m.fault_count = static_cast<std::size_t>(faults);
-          law.restore(m);
-          for (std::size_t i = 0; i < Law::kNumStates; ++i) {
-            if (law.states()[i] != m.states[i]) {
-              return bad("a controller state",
-                         fmt::format("{} = {}: outside the law's admissible set (projected to {})", Law::kStates[i].name,
-                                     ehs::check::format_value(m.states[i]), ehs::check::format_value(law.states()[i])));
-            }
-          }
-          return true;
-        },
-        out.model->law);
-    if (!ok) return false;
-#endif
+    StateFields<decltype(bad), decltype(truncated), decltype(finite), decltype(count), decltype(flag)> fields{
+        r, at, bad, truncated, finite, count, flag};
+    if (!Kind::read_model(fields, s, *out.model)) return false;
   }
   at = r.offset();
   if (!r.at_end()) return bad("the end", fmt::format("{} bytes follow the last field", size - r.offset()));
@@ -694,6 +751,60 @@ fmi2Status store_state(Instance& in, std::vector<unsigned char> bytes, SavedStat
 }
 
 }  // namespace
+
+// A step of the plant: RK4 sub-steps of simulation.dt_s over h, with the F_L input; fmi2Error
+// (the state and its time kept) when it is refused or leaves the finite numbers.
+template <class I>
+fmi2Status PlantFmu::step(I& in, double t, double h) {
+  // The work of a step is bounded: at most kMaxPlantSubSteps RK4 sub-steps.
+  if (const ehs::c::SubSteps sub = ehs::c::plant_substeps(*in.model, h); !(sub.count <= ehs::c::kMaxPlantSubSteps)) {
+    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: takes {} RK4 sub-steps of simulation.dt_s = "
+                                 "{} s; a step takes at most {} (communicationStepSize <= {} s)",
+                                 ehs::check::format_value(h), ehs::check::format_value(sub.count),
+                                 ehs::check::format_value(in.model->scenario.sim.dt_s),
+                                 ehs::check::format_value(ehs::c::kMaxPlantSubSteps),
+                                 ehs::check::format_value(ehs::c::kMaxPlantSubSteps * in.model->scenario.sim.dt_s)));
+  }
+  const double t_before = in.model->t_s;
+  in.model->external_force_n = in.ports[port::p_F_L];
+  in.model->t_s = t;
+  const ehs_status st = ehs::c::plant_step(*in.model, in.ports[port::p_u], h);
+  if (st != EHS_OK) {
+    in.model->t_s = t_before;  // the state is kept as it was; so is its time
+    if (st != EHS_DIVERGED) {
+      return error(in, fmt::format("fmi2DoStep: the plant refused a step of {} s from t = {}", ehs::check::format_value(h),
+                                   ehs::check::format_value(t)));
+    }
+    in.phase = Phase::error;
+    return error(in, fmt::format("fmi2DoStep: at t = {} the plant's state left the finite numbers over a step of {} s "
+                                 "(a diverged loop; restore a state with fmi2SetFMUstate or fmi2Reset)",
+                                 ehs::check::format_value(t), ehs::check::format_value(h)));
+  }
+  return fmi2OK;
+}
+
+// A step of the controller: its law's states advanced over h at the inputs; fmi2Warning when
+// the result was not finite (u held, states frozen).
+template <class I>
+fmi2Status ControllerFmu::step(I& in, double t, double h) {
+  if (h > ehs::c::kMaxControllerStepS) {
+    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: the controller's states advance by explicit "
+                                 "Euler over at most {} s a step",
+                                 ehs::check::format_value(h), ehs::check::format_value(ehs::c::kMaxControllerStepS)));
+  }
+  const auto& p = in.ports;
+  const ehs_measurement m{p[port::c_y], p[port::c_y_dot], p[port::c_p_L]};
+  const ehs_reference_sample r{p[port::c_y_d], p[port::c_y_d_dot], p[port::c_y_d_ddot], p[port::c_y_d_dddot]};
+  double u = 0.0;
+  if (ehs::c::controller_update(*in.model, m, r, h, u, nullptr) == EHS_HELD) {
+    log(in, fmi2Warning, "logStatusWarning",
+        fmt::format("fmi2DoStep: at t = {} the law's result (u, or the states advanced over the step) was not "
+                    "finite; u is held and the states frozen",
+                    ehs::check::format_value(t)));
+    return fmi2Warning;
+  }
+  return fmi2OK;
+}
 
 extern "C" {
 
@@ -1051,56 +1162,11 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
                                  "resolution, or past the largest double)",
                                  ehs::check::format_value(h), ehs::check::format_value(t)));
   }
-#if EHS_FMU_PLANT
-  // The work of a step is bounded: at most kMaxPlantSubSteps RK4 sub-steps.
-  if (const ehs::c::SubSteps sub = ehs::c::plant_substeps(*in.model, h); !(sub.count <= ehs::c::kMaxPlantSubSteps)) {
-    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: takes {} RK4 sub-steps of simulation.dt_s = "
-                                 "{} s; a step takes at most {} (communicationStepSize <= {} s)",
-                                 ehs::check::format_value(h), ehs::check::format_value(sub.count),
-                                 ehs::check::format_value(in.model->scenario.sim.dt_s),
-                                 ehs::check::format_value(ehs::c::kMaxPlantSubSteps),
-                                 ehs::check::format_value(ehs::c::kMaxPlantSubSteps * in.model->scenario.sim.dt_s)));
-  }
-  const double t_before = in.model->t_s;
-  in.model->external_force_n = in.ports[port::p_F_L];
-  in.model->t_s = t;
-  const ehs_status st = ehs::c::plant_step(*in.model, in.ports[port::p_u], h);
-  if (st != EHS_OK) {
-    in.model->t_s = t_before;  // the state is kept as it was; so is its time
-    if (st != EHS_DIVERGED) {
-      return error(in, fmt::format("fmi2DoStep: the plant refused a step of {} s from t = {}", ehs::check::format_value(h),
-                                   ehs::check::format_value(t)));
-    }
-    in.phase = Phase::error;
-    return error(in, fmt::format("fmi2DoStep: at t = {} the plant's state left the finite numbers over a step of {} s "
-                                 "(a diverged loop; restore a state with fmi2SetFMUstate or fmi2Reset)",
-                                 ehs::check::format_value(t), ehs::check::format_value(h)));
-  }
-#elif EHS_FMU_REFERENCE
-  // y_d is a function of time alone: the step only moves the time.
-#else
-  if (h > ehs::c::kMaxControllerStepS) {
-    return error(in, fmt::format("fmi2DoStep: communicationStepSize = {}: the controller's states advance by explicit "
-                                 "Euler over at most {} s a step",
-                                 ehs::check::format_value(h), ehs::check::format_value(ehs::c::kMaxControllerStepS)));
-  }
-  const auto& p = in.ports;
-  const ehs_measurement m{p[port::c_y], p[port::c_y_dot], p[port::c_p_L]};
-  const ehs_reference_sample r{p[port::c_y_d], p[port::c_y_d_dot], p[port::c_y_d_ddot], p[port::c_y_d_dddot]};
-  double u = 0.0;
-  if (ehs::c::controller_update(*in.model, m, r, h, u, nullptr) == EHS_HELD) {
-    log(in, fmi2Warning, "logStatusWarning",
-        fmt::format("fmi2DoStep: at t = {} the law's result (u, or the states advanced over the step) was not "
-                    "finite; u is held and the states frozen",
-                    ehs::check::format_value(t)));
-    in.time_s = t + h;
-    in.outputs_stale = true;
-    return fmi2Warning;
-  }
-#endif
+  const fmi2Status st = Kind::step(in, t, h);
+  if (st != fmi2OK && st != fmi2Warning) return st;
   in.time_s = t + h;
   in.outputs_stale = true;
-  return fmi2OK;
+  return st;
 }
 
 fmi2Status fmi2CancelStep(fmi2Component c) {
