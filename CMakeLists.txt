@@ -115,7 +115,7 @@ if(EHS_BUILD_APPS)
   file(GLOB EHS_FIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ehs/fit/*.cpp)
   add_library(ehs_fit ${EHS_FIT_SOURCES})
   add_library(ehs::fit ALIAS ehs_fit)
-  target_link_libraries(ehs_fit PUBLIC ehs::core ehs::io PRIVATE Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json)
+  target_link_libraries(ehs_fit PUBLIC ehs::core ehs::io nlohmann_json::nlohmann_json PRIVATE Ceres::ceres fmt::fmt)
   ehs_set_warnings(ehs_fit)
   set_target_properties(ehs_fit PROPERTIES EXPORT_NAME fit)
 

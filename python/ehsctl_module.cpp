@@ -1080,49 +1080,9 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
                                  : "ehsctl.identify: the fit did not converge (status 'not_converged'): " + result.message;
     if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) != 0) throw py::error_already_set();
   }
-  py::dict out;
-  out["status"] = std::string(fit::to_string(result.status));
-  out["message"] = result.message;
-  out["iterations"] = result.iterations;
-  out["passes"] = result.passes;
-  out["segments"] = result.segments;
-  out["initial_cost"] = result.initial_cost;
-  out["final_cost"] = result.final_cost;
-  out["substep_s"] = result.substep_s;
-  out["covariance_inflation"] = result.covariance_inflation;
-  py::dict estimates;
-  for (const auto& e : result.estimates) {
-    py::dict d;
-    d["prior"] = e.parameter.prior;
-    d["value"] = e.value;
-    d["std_error"] = e.std_error;
-    d["numerical_error"] = e.numerical_error;
-    d["lower95"] = e.lower95;
-    d["upper95"] = e.upper95;
-    d["identifiable"] = e.identifiable;
-    d["unit"] = e.parameter.unit;
-    d["symbol"] = e.parameter.symbol;
-    estimates[py::str(e.parameter.key)] = d;
-  }
-  out["estimates"] = estimates;
-  const std::size_t n = result.correlation.size();
-  std::vector<double> corr;
-  for (const auto& row : result.correlation) corr.insert(corr.end(), row.begin(), row.end());
-  out["correlation"] = to_numpy(std::move(corr)).reshape({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(n)});
-  py::list channels;
-  for (const auto& c : result.channels) {
-    py::dict d;
-    d["name"] = c.name;
-    d["unit"] = c.unit;
-    d["samples"] = c.samples;
-    d["noise_sigma"] = c.noise_sigma;
-    d["measured_noise"] = c.measured_noise;
-    d["rms_residual"] = c.rms_residual;
-    d["lag1_autocorrelation"] = c.lag1_autocorrelation;
-    channels.append(d);
-  }
-  out["channels"] = channels;
-  out["warnings"] = result.warnings;
+  // summary.json's document, name for name (identify_report.hpp), with what a file cannot
+  // hold: the identified plant's response as arrays and the identified scenario.
+  py::dict out = to_python(fit::summary_document(result, run));
   py::dict simulated;
   simulated["t"] = to_numpy(std::vector<double>(log.t_s));
   simulated["y"] = to_numpy(std::vector<double>(result.simulated.y_m));
@@ -1130,7 +1090,6 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
   simulated["p_L"] = to_numpy(std::vector<double>(result.simulated.p_L_pa));
   out["simulated"] = simulated;
   out["scenario"] = ScenarioHandle::text(fit::identified_toml(result, run), "identified from " + run.log_file, {});
-  out["wall_time_s"] = run.wall_time_s;
   return out;
 }
 
@@ -1813,9 +1772,11 @@ PYBIND11_MODULE(ehsctl, m) {
          "`scenario`'s plant from a log measured on the rig, by multiple shooting (Ceres). log: the path of\n"
          "a CSV log, or a mapping of arrays (a dict, a pandas DataFrame) with t [s], u_sat [m], y [m] and\n"
          "optionally p_L [Pa], y_dot [m/s] (other names: columns='t=time,y=pos_m'), checked as the file is.\n"
-         "Returns {status ('converged', 'not_converged' or 'unexplained'), estimates {key: {prior, value, std_error,\n"
-         "lower95, upper95, identifiable, unit}}, correlation, channels, warnings, simulated (the identified\n"
-         "plant's response to the log's input), scenario (the identified Scenario), ...}. out_dir also\n"
+         "Returns summary.json's document, name for name: {status ('converged', 'not_converged' or\n"
+         "'unexplained'), estimates [{key, symbol, unit, prior, estimate, std_error, ci95 [lower, upper], ...}],\n"
+         "correlation {keys, matrix}, channels [{signal, residual_rms, measured_noise, ...}], warnings, solver\n"
+         "{iterations, final_cost, ...}, ...}, and simulated (the identified plant's response to the log's\n"
+         "input, as arrays) and scenario (the identified Scenario). out_dir also\n"
          "writes identify's files. ValueError for a bad log (file, line and column named) or bad keys;\n"
          "Ctrl-C stops it. progress: a callable progress(iteration, max_iterations), or True for tqdm.")
             .c_str());

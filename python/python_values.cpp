@@ -1,6 +1,8 @@
 #include "python_values.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <stdexcept>
 
 namespace ehs::bindings {
 
@@ -106,6 +108,29 @@ py::object to_python(const io::FieldValue& value) {
     windows.append(pair);
   }
   return windows;
+}
+
+py::object to_python(const nlohmann::json& value) {
+  switch (value.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(value.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(value.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(value.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: return py::float_(value.get<double>());
+    case nlohmann::json::value_t::string: return py::str(value.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list out;
+      for (const auto& x : value) out.append(to_python(x));
+      return out;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict out;
+      for (const auto& [k, x] : value.items()) out[py::str(k)] = to_python(x);
+      return out;
+    }
+    default: break;  // binary, discarded: never in a result document
+  }
+  throw std::logic_error("a result document holds a value JSON has no name for");
 }
 
 }  // namespace ehs::bindings

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <pybind11/pybind11.h>
 
 #include "ehs/io/scenario_file.hpp"
@@ -32,5 +33,10 @@ namespace py = pybind11;
 
 /// A scenario value in Python: float, bool, str, or a list of [t0, t1] lists.
 [[nodiscard]] py::object to_python(const io::FieldValue& value);
+
+/// A result document (what summary.json holds) in Python: objects as dicts, arrays as lists,
+/// integers as int, numbers as float, null as None; so that a result's dict is its
+/// summary.json, name for name.
+[[nodiscard]] py::object to_python(const nlohmann::json& value);
 
 }  // namespace ehs::bindings

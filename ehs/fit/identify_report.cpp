@@ -60,10 +60,11 @@ std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run) {
   return out;
 }
 
-std::string summary_json(const IdentifyResult& r, const IdentifyRun& run) {
+json summary_document(const IdentifyResult& r, const IdentifyRun& run) {
   json est = json::array();
   for (const auto& e : r.estimates) {
     est.push_back({{"key", e.parameter.key},
+                   {"symbol", e.parameter.symbol},
                    {"unit", e.parameter.unit},
                    {"prior", e.parameter.prior},
                    {"estimate", e.value},
@@ -115,7 +116,11 @@ std::string summary_json(const IdentifyResult& r, const IdentifyRun& run) {
         {"derivatives", run.options.derivatives == Derivatives::automatic ? "automatic" : "numeric"},
         {"wall_time_s", run.wall_time_s}}},
   };
-  return doc.dump(2) + "\n";
+  return doc;
+}
+
+std::string summary_json(const IdentifyResult& r, const IdentifyRun& run) {
+  return summary_document(r, run).dump(2) + "\n";
 }
 
 std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r) {

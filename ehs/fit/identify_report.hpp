@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ehs/fit/identify.hpp"
 
 namespace ehs::fit {
@@ -24,6 +26,10 @@ struct IdentifyRun {
 };
 
 [[nodiscard]] std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run);
+/// The result as summary.json holds it: the one serialiser of identify's result, which
+/// summary.json and the Python module's dict both are (same names, same values).
+[[nodiscard]] nlohmann::json summary_document(const IdentifyResult& r, const IdentifyRun& run);
+/// summary_document(), indented, with a final newline.
 [[nodiscard]] std::string summary_json(const IdentifyResult& r, const IdentifyRun& run);
 [[nodiscard]] std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r);
 

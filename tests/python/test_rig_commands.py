@@ -73,19 +73,25 @@ def test_identify_from_a_file_and_from_arrays_is_the_programs(ehsctl, cli, rig_l
     assert py["status"] == "converged"
     summary = json.load(open(tmp_path / "cli" / "summary.json"))
     # Recovered: the log is the truth's noise-free response.
-    assert py["estimates"]["plant.mass_kg"]["value"] == pytest.approx(3.9, rel=1e-3)
-    assert py["estimates"]["plant.damping_n_s_m"]["value"] == pytest.approx(1540, rel=1e-3)
+    est = {e["key"]: e for e in py["estimates"]}
+    assert est["plant.mass_kg"]["estimate"] == pytest.approx(3.9, rel=1e-3)
+    assert est["plant.damping_n_s_m"]["estimate"] == pytest.approx(1540, rel=1e-3)
+    assert est["plant.mass_kg"]["symbol"] == "m" and est["plant.mass_kg"]["unit"] == "kg"
     assert (tmp_path / "py" / "identified.toml").read_text().split("\n", 3)[3] == \
         (tmp_path / "cli" / "identified.toml").read_text().split("\n", 3)[3]
-    for e in summary["estimates"]:  # the program's estimates and intervals, to the bit
-        mine = py["estimates"][e["key"]]
-        assert (mine["value"], mine["lower95"], mine["upper95"]) == (e["estimate"], *e["ci95"]), e["key"]
-    assert py["scenario"]["plant.mass_kg"] == py["estimates"]["plant.mass_kg"]["value"]
+    # The dict is summary.json's document, name for name and to the bit, but for the run's own
+    # log path, its wall time and what a file cannot hold (the arrays, the Scenario).
+    mine = {k: v for k, v in py.items() if k not in ("simulated", "scenario", "log")}
+    theirs = {k: v for k, v in summary.items() if k != "log"}
+    mine["solver"].pop("wall_time_s")
+    theirs["solver"].pop("wall_time_s")
+    assert mine == theirs
+    assert py["scenario"]["plant.mass_kg"] == est["plant.mass_kg"]["estimate"]
     # The same log as arrays (a dict; a DataFrame works alike): the same estimates.
     cols = np.genfromtxt(rig_log, delimiter=",", names=True)
     arrays = {name: cols[name] for name in cols.dtype.names}
     again = ehsctl.identify(arrays, estimate="plant.mass_kg,plant.damping_n_s_m", segment_s=0.5)
-    assert again["estimates"]["plant.mass_kg"]["value"] == py["estimates"]["plant.mass_kg"]["value"]
+    assert again["estimates"] == py["estimates"]
     assert np.array_equal(again["simulated"]["y"], py["simulated"]["y"])
     # Bad logs name the row; a bad key is a ValueError.
     bad = dict(arrays)
@@ -166,8 +172,8 @@ def test_logs_the_plant_cannot_have_made_are_refused_and_a_bad_fit_is_said(ehsct
     with pytest.warns(RuntimeWarning, match="does not explain the log|did not converge"):
         r = ehsctl.identify(ripple, estimate="plant.mass_kg,plant.damping_n_s_m", segment_s=0.5)
     assert r["status"] in ("unexplained", "not_converged")
-    y = next(c for c in r["channels"] if c["name"] == "y")
-    assert y["rms_residual"] > 3 * y["measured_noise"]
+    y = next(c for c in r["channels"] if c["signal"] == "y")
+    assert y["residual_rms"] > 3 * y["measured_noise"]
     # Figures without gnuplot: refused before any work, nothing written.
     monkeypatch.setenv("PATH", str(tmp_path / "no-bin"))
     with pytest.raises(RuntimeError, match="gnuplot"):
