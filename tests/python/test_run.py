@@ -183,6 +183,23 @@ def test_the_rig_preset_has_the_rig_columns_as_the_csv_does(ehsctl, cli, tmp_pat
         r["x_w"]
 
 
+def test_a_laws_own_signals_are_columns_of_its_runs_as_in_the_csv(ehsctl, cli, tmp_path, py_paper):
+    # The PID declares the four terms of its command (kSignals): its runs have them, after the
+    # plant's columns, equal to the CSV's, and their sum is its u; the paper's law has none.
+    short = {"controller.type": "pid", "simulation.duration_s": 2.0, "metrics.windows_s": []}
+    r = ehsctl.run(overrides=short)
+    out = tmp_path / "pid"
+    cli("run", "--set", "controller.type=pid", "--set", "simulation.duration_s=2", "--set", "metrics.windows_s=[]",
+        "--out", out, "-q")
+    header, columns = read_csv(out / "timeseries.csv")
+    assert list(r.columns) == header
+    assert header[-4:] == ["pid_p", "pid_i", "pid_d", "pid_ff"]
+    for name in header[-4:]:
+        assert np.array_equal(r[name], np.array(columns[name])), name
+    assert np.array_equal(r["pid_p"] + r["pid_i"] + r["pid_d"] + r["pid_ff"], r["u"])
+    assert "pid_p" not in py_paper.columns
+
+
 def test_result_is_a_mapping_of_its_columns(py_paper):
     assert len(py_paper) == 40001
     assert list(py_paper.keys()) == list(py_paper.columns)
