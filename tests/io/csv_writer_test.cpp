@@ -174,7 +174,9 @@ TEST(TimeseriesColumns, ALawsOwnSignalsAreColumnsOfItsRunsAlone) {
   };
   EXPECT_EQ(names(parse_controller_type("pid")), std::string(kPaperHeader) + ",pid_p,pid_i,pid_d,pid_ff");
   for (const ControllerType law : kAllControllers) {
-    if (law.name() != "pid") EXPECT_EQ(names(law), kPaperHeader) << law.name();
+    if (law.name() != "pid") {
+      EXPECT_EQ(names(law), kPaperHeader) << law.name();
+    }
   }
 }
 
