@@ -39,8 +39,8 @@ enum RigOption { kRigValve2nd, kRigTwoChamber, kRigStribeck, kRigEndStops, kRigA
 ehs::ActuatorParams rig_params(RigOption option) {
   ehs::ActuatorParams p = kPaper.plant;
   const bool all = option == kRigAll;
-  if (all || option == kRigValve2nd) p.valve_dynamics = ehs::ValveDynamics::second_order;
-  if (all || option == kRigTwoChamber) p.cylinder = ehs::CylinderModel::two_chamber;
+  if (all || option == kRigValve2nd) p.valve_dynamics = ehs::ValveDynamics::of<ehs::SecondOrderSpool<>>();
+  if (all || option == kRigTwoChamber) p.cylinder = ehs::CylinderModel::of<ehs::TwoChamberCylinder<>>();
   if (all || option == kRigStribeck) p.friction = ehs::FrictionModel::stribeck;
   if (all || option == kRigEndStops) p.end_stops = true;
   if (all) p.pressure_limits = true;  // needs two chambers

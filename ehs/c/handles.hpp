@@ -42,7 +42,7 @@ struct Plant {
   Scenario scenario;
   AnyPlant actuator;  ///< The paper's, or the rig's when the scenario turns its physics on.
   /// The plant's state: its first Plant::kNumStates entries (3 for the paper's, 6 for the rig's).
-  std::array<double, RigActuator::kNumStates> x{};
+  std::array<double, kMaxPlantStates> x{};
   double t_s = 0.0;
   double external_force_n = 0.0;
 };

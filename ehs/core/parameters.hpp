@@ -22,6 +22,7 @@
 /// the tuner and identification find parameters by the same keys. (Pinocchio's visitors
 /// and Boost.Describe do the same: one declaration, many readers.)
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
@@ -64,6 +65,9 @@ struct NullFieldVisitor {
   constexpr void flag(std::string_view, std::string_view, bool T::*, ParameterTags = {}) noexcept {}
   template <class E, class Parse>
   constexpr void choice(std::string_view, std::string_view, Names, E T::*, Parse, ParameterTags = {}) noexcept {}
+  template <class E, class Parse, std::size_t N>
+  constexpr void choice(std::string_view, std::string_view, const std::array<std::string_view, N>&, E T::*, Parse,
+                        ParameterTags = {}) noexcept {}
   void numbers(std::string_view, std::string_view, std::string_view, std::string_view,
                std::vector<double> T::*) noexcept {}
   void text(std::string_view, std::string_view, std::string_view, std::string T::*) noexcept {}

@@ -524,13 +524,12 @@ struct StateFields {
 template <class F>
 bool PlantFmu::read_model(F& f, const ehs::Scenario&, Model& model) {
   if (!f.count("the number of plant states", model.x.size())) return false;
-  const std::size_t used = std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kNumStates; },
-                                      model.actuator);
+  const std::vector<std::size_t> used = std::visit([](const auto& p) { return p.used_states(); }, model.actuator);
   for (std::size_t i = 0; i < model.x.size(); ++i) {
     if (!f.finite("a plant state", model.x[i])) return false;
-    if (i >= used && model.x[i] != 0.0) {
+    if (std::find(used.begin(), used.end(), i) == used.end() && model.x[i] != 0.0) {
       return f.bad("a plant state", fmt::format("{}: this plant has {} states; the others are 0",
-                                              ehs::check::format_value(model.x[i]), used));
+                                              ehs::check::format_value(model.x[i]), used.size()));
     }
   }
   if (!f.finite("the plant's time", model.t_s)) return false;

@@ -34,8 +34,8 @@ namespace ehs::io {
 struct RigColumns : ColumnGroups {
   [[nodiscard]] static RigColumns of(const ActuatorParams& p, ControllerType law) noexcept {
     RigColumns r;
-    r.spool = p.valve_dynamics != ValveDynamics::none;
-    r.chambers = p.cylinder == CylinderModel::two_chamber;
+    r.spool = plant_records(p, ComponentColumns::spool);
+    r.chambers = plant_records(p, ComponentColumns::chambers);
     r.law = law.index();
     return r;
   }

@@ -1,6 +1,7 @@
 #include "ehs/io/scenario_schema.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -139,8 +140,19 @@ class SchemaVisitor {
   template <class E, class Parse>
   void choice(std::string_view key, std::string_view doc, Names names, E T::*m, Parse parse,
               ParameterTags tags = {}) {
+    choice_of(key, doc, std::vector<std::string_view>(names), m, parse, tags);
+  }
+  /// A choice among a registry's names (plant_components.hpp).
+  template <class E, class Parse, std::size_t N>
+  void choice(std::string_view key, std::string_view doc, const std::array<std::string_view, N>& names, E T::*m,
+              Parse parse, ParameterTags tags = {}) {
+    choice_of(key, doc, std::vector<std::string_view>(names.begin(), names.end()), m, parse, tags);
+  }
+  template <class E, class Parse>
+  void choice_of(std::string_view key, std::string_view doc, std::vector<std::string_view> names, E T::*m,
+                 Parse parse, ParameterTags tags) {
     const Access access = access_;
-    FieldSpec f = enum_choice(section_, key, doc, std::vector<std::string_view>(names),
+    FieldSpec f = enum_choice(section_, key, doc, std::move(names),
                               [access, m](Scenario& s) -> E& { return access(s).*m; }, parse);
     f.tags = tags;
     add_field(fields_, std::move(f));

@@ -180,7 +180,7 @@ TEST(Linearize, TheSignNoteReadsTheLoadPressureOfEitherCylinder) {
   for (const bool two : {false, true}) {
     Scenario s = paper_scenario(true);
     if (two) {
-      s.plant.cylinder = CylinderModel::two_chamber;
+      s.plant.cylinder = CylinderModel::of<TwoChamberCylinder<>>();
       s.plant.area_a_m2 = s.plant.piston_area_m2;
       s.plant.area_b_m2 = s.plant.piston_area_m2;
     }

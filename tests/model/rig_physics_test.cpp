@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -93,7 +94,7 @@ double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) 
 TEST(RigPhysics, SecondOrderValveAgreesWithAFlatSimulationOver40s) {
   ehs::Scenario s = ehs::paper_scenario(true);
   s.sim.integrator = ehs::integrator_of<ehs::Rk4Integrator>();  // the flat simulation's method and step
-  s.plant.valve_dynamics = ehs::ValveDynamics::second_order;
+  s.plant.valve_dynamics = ehs::ValveDynamics::of<ehs::SecondOrderSpool<>>();
   s.plant.valve_natural_frequency_hz = 100.0;
   s.plant.valve_damping_ratio = 0.7;
   Trace lib;
@@ -124,7 +125,7 @@ TEST(RigPhysics, TwoChamberCylinderReducesToEquation2) {
   paper.sim.integrator = ehs::integrator_of<ehs::Rk4Integrator>();
   ehs::Scenario two = paper;
   ActuatorParams& p = two.plant;
-  p.cylinder = ehs::CylinderModel::two_chamber;
+  p.cylinder = ehs::CylinderModel::of<ehs::TwoChamberCylinder<>>();
   p.area_a_m2 = p.area_b_m2 = p.piston_area_m2;
   p.constant_volumes = true;
   p.dead_volume_a_m3 = p.dead_volume_b_m3 = p.half_volume_m3 / 2.0;
@@ -145,7 +146,7 @@ TEST(RigPhysics, TwoChamberCylinderReducesToEquation2) {
 
 ActuatorParams rig() {
   ActuatorParams p;
-  p.cylinder = ehs::CylinderModel::two_chamber;
+  p.cylinder = ehs::CylinderModel::of<ehs::TwoChamberCylinder<>>();
   p.area_a_m2 = 2.0106e-4;
   p.area_b_m2 = 1.2252e-4;
   p.stroke_m = 0.08;
@@ -167,7 +168,7 @@ TEST(RigPhysics, ChambersStartAtRestForTheInitialLoadPressure) {
 
 TEST(RigPhysics, SpoolRatesAreTheFilters) {
   ActuatorParams p;
-  p.valve_dynamics = ehs::ValveDynamics::first_order;
+  p.valve_dynamics = ehs::ValveDynamics::of<ehs::FirstOrderSpool<>>();
   p.valve_time_constant_s = 2e-3;
   RigActuator first(p);
   RigActuator::StateVector x{0.01, 0.0, 0.0, 0.0, 1e-3, 0.0};
@@ -175,7 +176,7 @@ TEST(RigPhysics, SpoolRatesAreTheFilters) {
   first.derivatives(0.0, x, 0.02, dx);  // u beyond u_u: the drive limits it to 7.9 mm first
   EXPECT_NEAR(dx[4], (7.9e-3 - 1e-3) / 2e-3, 1e-9);
   EXPECT_EQ(dx[5], 0.0);
-  p.valve_dynamics = ehs::ValveDynamics::second_order;
+  p.valve_dynamics = ehs::ValveDynamics::of<ehs::SecondOrderSpool<>>();
   p.valve_natural_frequency_hz = 50.0;
   p.valve_damping_ratio = 0.5;
   RigActuator second(p);
@@ -305,6 +306,71 @@ TEST(RigPhysics, PressureLimitsCapTheChambers) {
   plant.derivatives(0.0, at_floor, 0.0, dx);
   plain.derivatives(0.0, at_floor, 0.0, dx_plain);
   EXPECT_NEAR(dx[3], 0.5 * dx_plain[3], 1e-9 * std::abs(dx_plain[3]));
+}
+
+// Every spool with every cylinder (plant_components.hpp): the plant fills the places of its
+// components, names them as they do, leaves the others at rate 0, and reads p_L through its
+// cylinder. Expected by hand from each component's equation.
+TEST(RigPhysics, EachSpoolWithEachCylinderFillsItsOwnPlaces) {
+  for (const ehs::ValveDynamics spool : ehs::ValveDynamics::all()) {
+    for (const ehs::CylinderModel cylinder : ehs::CylinderModel::all()) {
+      SCOPED_TRACE(std::string(spool.name()) + " + " + std::string(cylinder.name()));
+      ActuatorParams p;
+      p.valve_dynamics = spool;
+      p.cylinder = cylinder;
+      p.friction = ehs::FrictionModel::stribeck;  // so that even no spool and eq. (2) is a rig
+      const RigActuator plant(p);
+      const std::size_t n_cyl = cylinder.info().num_states, n_spool = spool.info().num_states;
+      std::vector<std::size_t> expect{0, 1};
+      for (std::size_t i = 0; i < n_cyl; ++i) expect.push_back(RigActuator::kCylinderAt + i);
+      for (std::size_t i = 0; i < n_spool; ++i) expect.push_back(RigActuator::kSpoolAt + i);
+      EXPECT_EQ(plant.used_states(), expect);
+      const bool chambers = cylinder.is<ehs::TwoChamberCylinder<>>();
+      EXPECT_EQ(plant.state(RigActuator::kCylinderAt).name, chambers ? "p_A" : "p_L");
+      if (n_spool > 0) {
+        EXPECT_EQ(plant.state(RigActuator::kSpoolAt).name, "x_v");
+      }
+      EXPECT_EQ(plant.records(ehs::ComponentColumns::chambers), chambers);
+      EXPECT_EQ(plant.records(ehs::ComponentColumns::spool), n_spool > 0);
+
+      // p_L = 12 bar at rest: the cylinder's states for it, read back through the cylinder.
+      RigActuator::StateVector x = plant.initial({0.02, 0.0, 12e5});
+      EXPECT_NEAR(plant.load_pressure(x), 12e5, 1e-9 * 12e5);
+      if (chambers) {
+        EXPECT_NEAR(x[2] - (p.area_b_m2 / p.area_a_m2) * x[3], 12e5, 1e-9 * 12e5);
+      }
+      x[1] = 0.01;
+      for (std::size_t i = 0; i < n_spool; ++i) x[RigActuator::kSpoolAt + i] = 1e-3;
+      RigActuator::StateVector dx{};
+      dx.fill(123.0);
+      plant.derivatives(0.0, x, 2e-3, dx);
+      for (std::size_t i = 0; i < RigActuator::kNumStates; ++i) {
+        if (std::find(expect.begin(), expect.end(), i) == expect.end()) {
+          EXPECT_EQ(dx[i], 0.0) << "unused place " << i;
+        }
+      }
+      EXPECT_EQ(dx[0], 0.01);
+      // The spool's rate from its equation (u = 2 mm, x_v = 1 mm, ẋ_v = 1 mm/s).
+      const double w = 2 * std::numbers::pi * p.valve_natural_frequency_hz;
+      if (spool.is<ehs::FirstOrderSpool<>>()) {
+        EXPECT_DOUBLE_EQ(dx[RigActuator::kSpoolAt], (2e-3 - 1e-3) / p.valve_time_constant_s);
+      } else if (spool.is<ehs::SecondOrderSpool<>>()) {
+        EXPECT_DOUBLE_EQ(dx[RigActuator::kSpoolAt], 1e-3);
+        EXPECT_DOUBLE_EQ(dx[RigActuator::kSpoolAt + 1],
+                         w * w * (2e-3 - 1e-3) - 2 * p.valve_damping_ratio * w * 1e-3);
+      }
+      // The paper's cylinder: ṗ_L of eq. (2) with the metering spool (2 mm without dynamics, 1 mm
+      // with), by hand.
+      if (!chambers) {
+        const double x_v = n_spool > 0 ? 1e-3 : 2e-3;
+        const double q = p.discharge_coeff * p.area_gradient_m * x_v *
+                         std::sqrt((p.supply_pressure_pa - x[2]) / p.oil_density_kg_m3);
+        const double dp =
+            4 * p.bulk_modulus_pa / p.half_volume_m3 * (-p.piston_area_m2 * 0.01 - p.leakage_m3_s_pa * x[2] + q);
+        EXPECT_NEAR(dx[2], dp, 1e-9 * std::abs(dp));
+      }
+    }
+  }
 }
 
 TEST(RigPhysics, TheDefaultPlantIsThePapers) {

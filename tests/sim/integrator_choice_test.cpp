@@ -39,7 +39,7 @@ TEST(IntegratorChoice, AutoPerPlantAndController) {
     EXPECT_EQ(resolve_integrator(Integrator::automatic(), paper, c), integrator_of<Ros34pw2Integrator>()) << c.name();
   }
   ActuatorParams rig = paper;
-  rig.valve_dynamics = ValveDynamics::second_order;
+  rig.valve_dynamics = ValveDynamics::of<SecondOrderSpool<>>();
   for (const ControllerType c : kAllControllers) {
     EXPECT_EQ(resolve_integrator(Integrator::automatic(), rig, c), integrator_of<Dopri5Integrator>()) << c.name();
   }

@@ -65,7 +65,7 @@ TEST(IntegratorRegistry, TheTypedNamesAreTheRegistrysPlaces) {
 TEST(IntegratorRegistry, AutoPicksTheMethodThatClaimsThePlant) {
   ActuatorParams paper{};
   ActuatorParams rig = paper;
-  rig.valve_dynamics = ValveDynamics::second_order;
+  rig.valve_dynamics = ValveDynamics::of<SecondOrderSpool<>>();
   EXPECT_EQ(plant_kind(paper), PlantKind::paper);
   EXPECT_EQ(plant_kind(rig), PlantKind::rig);
   const std::string choice = describe_auto_choice();

@@ -26,18 +26,10 @@ decltype(auto) visit_loop(const AnyPlant& plant, const AnyController& controller
   return std::visit([&f](const auto& p, const auto& c) -> decltype(auto) { return f(p, c); }, plant, controller);
 }
 
-// The indices of X whose states the plant uses: all for the paper's plant; for the rig, the
-// chambers and spool states its options switch on (rig_actuator.hpp: an unused state stays at
-// 0 with rate 0).
+// The indices of X whose states the plant uses: all for the paper's plant; for the rig, those
+// its components fill (rig_actuator.hpp: an unused place stays at 0 with rate 0).
 std::vector<std::size_t> used_plant_states(const AnyPlant& plant) {
-  if (std::holds_alternative<Actuator>(plant)) return {0, 1, 2};
-  const auto& rig = std::get<RigActuator>(plant);
-  std::vector<std::size_t> idx{0, 1, 2};
-  if (rig.two_chamber()) idx.push_back(3);
-  const ValveDynamics d = rig.params().valve_dynamics;
-  if (d != ValveDynamics::none) idx.push_back(4);
-  if (d == ValveDynamics::second_order) idx.push_back(5);
-  return idx;
+  return std::visit([](const auto& p) { return p.used_states(); }, plant);
 }
 
 std::size_t plant_states(const AnyPlant& plant) {
@@ -201,10 +193,12 @@ std::vector<SignalInfo> closed_loop_states(const AnyPlant& plant, const AnyContr
   visit_loop(plant, controller, [&](const auto& p, const auto& c) {
     using P = std::decay_t<decltype(p)>;
     using C = std::decay_t<decltype(c)>;
-    for (const auto& s : P::kStates) out.push_back({std::string(s.name), std::string(s.unit), s.scale});
+    for (std::size_t i = 0; i < P::kNumStates; ++i) {
+      const StateInfo s = p.state(i);
+      out.push_back({std::string(s.name), std::string(s.unit), s.scale});
+    }
     for (const auto& s : C::kStates) out.push_back({std::string(s.name), std::string(s.unit), s.scale});
   });
-  if (const auto* rig = std::get_if<RigActuator>(&plant); rig != nullptr && !rig->two_chamber()) out[2].name = "p_L";
   return out;
 }
 

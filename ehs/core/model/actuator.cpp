@@ -18,7 +18,7 @@ void ActuatorParams::validate(check::Problems& problems) const {
     problems.add("plant.tank_pressure_pa", tank_pressure_pa,
                  "must be < plant.supply_pressure_pa = " + check::format_value(supply_pressure_pa));
   }
-  if (cylinder == CylinderModel::two_chamber && valve_law != ValveLaw::signed_load_pressure) {
+  if (cylinder.is<TwoChamberCylinder<>>() && valve_law != ValveLaw::signed_load_pressure) {
     problems.add_text("valve.law", "\"unsigned\"",
                       "must be \"signed\" with plant.model = \"two_chamber\" (its metering edges have their own drops)");
   }
@@ -36,7 +36,7 @@ void ActuatorParams::validate(check::Problems& problems) const {
                  "must be < friction.stribeck_velocity_m_s = " + check::format_value(stribeck_velocity_m_s) +
                      " (the tanh must be sharper than the Stribeck dip)");
   }
-  if (pressure_limits && cylinder != CylinderModel::two_chamber) {
+  if (pressure_limits && !cylinder.is<TwoChamberCylinder<>>()) {
     problems.add_text("pressure_limits.enabled", "true",
                       "needs plant.model = \"two_chamber\" (the limits act on the chamber pressures)");
   }

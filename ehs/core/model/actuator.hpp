@@ -8,14 +8,14 @@
 
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "ehs/core/model/actuator_rates.hpp"
 #include "ehs/core/model/friction.hpp"
+#include "ehs/core/model/plant_components.hpp"
 #include "ehs/core/model/load.hpp"
 #include "ehs/core/model/measurement.hpp"
-#include "ehs/core/model/two_chamber.hpp"
 #include "ehs/core/model/valve.hpp"
-#include "ehs/core/model/valve_dynamics.hpp"
 #include "ehs/core/parameters.hpp"
 #include "ehs/core/state_info.hpp"
 #include "ehs/core/validation.hpp"
@@ -44,13 +44,13 @@ struct ActuatorParams {
   double stroke_m = 0.058;
 
   // ---- The rig's physics (rig_actuator.hpp). Defaults: off, with typical values for when on.
-  ValveDynamics valve_dynamics = ValveDynamics::none;  ///< [valve] dynamics
+  ValveDynamics valve_dynamics{};  ///< [valve] dynamics (plant_components.hpp)
   double valve_time_constant_s = 1.6e-3;     ///< τ of the first-order spool [s] (≈ 100 Hz at −3 dB)
   double valve_natural_frequency_hz = 100.0; ///< f_n of the second-order spool [Hz]
   double valve_damping_ratio = 0.7;          ///< ζ of the second-order spool [–]
   double valve_transition_pressure_pa = 1e4; ///< p_tr of the orifice root (two_chamber) [Pa]
 
-  CylinderModel cylinder = CylinderModel::paper;  ///< [plant] model
+  CylinderModel cylinder{};  ///< [plant] model (plant_components.hpp)
   double area_a_m2 = 2.01e-4;                ///< A_A, cap side [m²]
   double area_b_m2 = 2.01e-4;                ///< A_B, rod side [m²]
   /// V_A0, V_B0 [m³]: with these, each chamber holds V_t/2 at mid-stroke (8.7e-6 m³ − A·L/2).
@@ -80,7 +80,7 @@ struct ActuatorParams {
   /// True when every option of the rig is off: the plant is eqs. (1)-(2) (Actuator), byte for
   /// byte the paper's.
   [[nodiscard]] bool is_paper_plant() const noexcept {
-    return valve_dynamics == ValveDynamics::none && cylinder == CylinderModel::paper &&
+    return valve_dynamics == ValveDynamics{} && cylinder == CylinderModel{} &&
            friction == FrictionModel::none && !end_stops && !pressure_limits;
   }
 
@@ -95,6 +95,11 @@ struct ActuatorParams {
   /// Throws ValidationError (a std::invalid_argument) listing every problem.
   void validate() const;
 };
+
+/// Whether the plant's components add the timeseries columns `c` (plant_components.hpp).
+[[nodiscard]] constexpr bool plant_records(const ActuatorParams& p, ComponentColumns c) noexcept {
+  return p.valve_dynamics.info().columns == c || p.cylinder.info().columns == c;
+}
 
 /// Plant state x = [y, ẏ, p_L]: the plant's own (Actuator::StateVector), and the outputs the
 /// controllers read (Measurement).
@@ -119,8 +124,9 @@ struct StateDerivative {
 /// What the simulation loops ask of a plant (and what a richer plant, with valve dynamics or
 /// two chambers, provides in the same names): kNumStates, kStates (name, unit, error scale),
 /// StateVector, initial(), derivatives(t, x, u, dx/dt), measure() (y, ẏ, p_L as the
-/// controllers read them), outputs() (y, ẏ, p_L as the recorder reports them) and sat()
-/// (the spool limits the recorder reports against).
+/// controllers read them), outputs() (y, ẏ, p_L as the recorder reports them), sat()
+/// (the spool limits the recorder reports against), and used_states() and state(i) (which
+/// places of x it fills, with what) for linearize, the C API and the FMUs.
 class Actuator {
  public:
   static constexpr std::size_t kNumStates = 3;
@@ -140,6 +146,12 @@ class Actuator {
   [[nodiscard]] const ActuatorParams& params() const noexcept { return p_; }
   [[nodiscard]] const LoadProfile& load() const noexcept { return load_; }
   [[nodiscard]] const ValveModel& valve() const noexcept { return valve_; }
+
+  /// Every place of x is used.
+  [[nodiscard]] static std::vector<std::size_t> used_states() { return {0, 1, 2}; }
+  [[nodiscard]] static constexpr StateInfo state(std::size_t i) noexcept {
+    return i < kNumStates ? kStates[i] : StateInfo{};
+  }
 
   /// The state vector that starts from y, ẏ, p_L = x0.
   [[nodiscard]] static StateVector initial(const State& x0) noexcept { return {x0.y_m, x0.v_m_s, x0.p_L_pa}; }
@@ -284,7 +296,7 @@ constexpr void ActuatorParams::describe(V& v) {
   v.choice("model",
            "Cylinder: \"paper\" = one load pressure p_L, eq. (2); \"two_chamber\" = p_A and p_B with their own "
            "continuity equations, a four-way valve's metering edges, and p_L = p_A − (A_B/A_A) p_B for the controller.",
-           {"paper", "two_chamber"}, &P::cylinder, parse_cylinder_model, rig);
+           CylinderModel::kNames, &P::cylinder, parse_cylinder_model, rig);
   v.number("stroke_m", "m", "> 0",
            "Piston stroke L: y_d must stay in [0, L] over the horizon, or the scenario is refused; the end stops "
            "and the two-chamber volumes use it.",
@@ -324,7 +336,7 @@ constexpr void ActuatorParams::describe(V& v) {
   v.choice("dynamics",
            "Spool dynamics after sat(u): \"none\" = x_v = sat(u) (the paper); \"first_order\" = τ ẋ_v = sat(u) − x_v; "
            "\"second_order\" = ẍ_v = ω_v²(sat(u) − x_v) − 2ζω_v ẋ_v. The flow reads x_v clamped to the spool limits.",
-           {"none", "first_order", "second_order"}, &P::valve_dynamics, parse_valve_dynamics, rig);
+           ValveDynamics::kNames, &P::valve_dynamics, parse_valve_dynamics, rig);
   v.number("time_constant_s", "s", "> 0", "Time constant τ of the first-order spool.",
            {.rig_only = true, .draw = 10, .spread_doc = "Spread of the true valve.time_constant_s (first_order)."},
            &P::valve_time_constant_s);

@@ -51,8 +51,8 @@ template <class T>
 
 /// The valve's load flow Q for an already-saturated spool x_v [m]: ValveModel::flow in T
 /// (valve.hpp, docs/design.md §1) [m³/s].
-template <class T>
-[[nodiscard]] T valve_load_flow(const PlantCoefficients<T>& c, double x_v_m, const T& p_L_pa) {
+template <class T, class X = double>
+[[nodiscard]] T valve_load_flow(const PlantCoefficients<T>& c, const X& x_v_m, const T& p_L_pa) {
   using std::sqrt;
   const double s = c.law == ValveLaw::signed_load_pressure ? (x_v_m < 0.0 ? -1.0 : 1.0) : 1.0;
   const T arg = c.supply_pressure_pa - s * p_L_pa;  // pressure_drop (valve.hpp)

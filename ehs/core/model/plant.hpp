@@ -4,6 +4,8 @@
 /// (valve dynamics, two chambers, friction, end stops, pressure limits). A std::variant, so
 /// that each loop is instantiated for each and every call inside stays static.
 
+#include <algorithm>
+#include <cstddef>
 #include <variant>
 
 #include "ehs/core/model/actuator.hpp"
@@ -12,6 +14,10 @@
 namespace ehs {
 
 using AnyPlant = std::variant<Actuator, RigActuator>;
+
+/// The most states a plant has: what a buffer that holds any plant's state (the C API's
+/// ehs_plant, the plant FMU) reserves.
+inline constexpr std::size_t kMaxPlantStates = std::max(Actuator::kNumStates, RigActuator::kNumStates);
 
 /// Validates (std::invalid_argument) and builds the plant of `params` and `load`.
 [[nodiscard]] inline AnyPlant make_plant(const ActuatorParams& params, const LoadProfile& load = {}) {

@@ -8,20 +8,25 @@
 ///   the pressures: eq. (2) with Q(x_v, p_L), or the two chambers of two_chamber.hpp
 ///   the spool x_v: valve_dynamics.hpp
 ///
-/// State x = [y, ẏ, p_1, p_2, x_v, ẋ_v]: p_1 is p_L (paper) or p_A (two_chamber), p_2 is p_B
-/// (two_chamber only); x_v and ẋ_v are the spool's (only with valve dynamics). A state an
-/// option does not use stays at 0 with rate 0, so it costs the error control nothing (the
-/// max norm). The controllers read y, ẏ and p_L (p_L = p_A − (A_B/A_A) p_B with two chambers).
+/// The plant is composed of one component per slot (plant_components.hpp): a spool and a
+/// cylinder, each with its own states, plus the stateless force laws of friction and the end
+/// stops. Its state x = [y, ẏ, cylinder's states…, spool's states…] keeps a fixed place for
+/// each slot, as wide as the slot's widest component: x[2..3] the cylinder's (p_L, or p_A and
+/// p_B), x[4..5] the spool's (x_v, ẋ_v). A place a component does not fill stays at 0 with
+/// rate 0, so it costs the error control nothing (the max norm); used_states(), state(i) and
+/// load_pressure() say which are used, what they are, and the p_L the controllers read.
 
 #include <array>
 #include <cstddef>
 #include <string_view>
 
+#include <variant>
+#include <vector>
+
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/model/end_stops.hpp"
 #include "ehs/core/model/friction.hpp"
-#include "ehs/core/model/two_chamber.hpp"
-#include "ehs/core/model/valve_dynamics.hpp"
+#include "ehs/core/model/plant_components.hpp"
 
 namespace ehs {
 
@@ -34,36 +39,55 @@ struct PlantExtras {
 
 class RigActuator {
  public:
-  static constexpr std::size_t kNumStates = 6;
+  using Spool = RebindTypes<std::variant, SpoolRegistry>;
+  using Cylinder = RebindTypes<std::variant, CylinderRegistry>;
+  static constexpr std::size_t kCylinderAt = 2;  ///< the cylinder's first state
+  static constexpr std::size_t kSpoolAt = kCylinderAt + MostStates<CylinderRegistry>::value;
+  static constexpr std::size_t kNumStates = kSpoolAt + MostStates<SpoolRegistry>::value;
   using StateVector = std::array<double, kNumStates>;
-  /// The scales of the error control: 1 cm, 1 cm/s, 1 bar, 1 bar, 1 mm of spool, 1 m/s of
-  /// spool (ω_v·x_v at 100 Hz and the full 7.9 mm stroke is 5 m/s).
-  static constexpr std::array<StateInfo, kNumStates> kStates{{{"y", "m", 0.01},
-                                                              {"y_dot", "m/s", 0.01},
-                                                              {"p_A", "Pa", 1e5},
-                                                              {"p_B", "Pa", 1e5},
-                                                              {"x_v", "m", 1e-3},
-                                                              {"x_v_dot", "m/s", 1.0}}};
+  /// Each place's name, unit and error scale, whichever component fills it: 1 cm, 1 cm/s,
+  /// 1 bar, 1 bar, 1 mm of spool, 1 m/s of spool. state(i) names what the plant holds there.
+  static constexpr std::array<StateInfo, kNumStates> kStates = [] {
+    std::array<StateInfo, kNumStates> out{{{"y", "m", 0.01}, {"y_dot", "m/s", 0.01}}};
+    // The last registered component to fill a place names it (p_A over p_L).
+    const auto fill = [&out]<class... Cs>(std::size_t at, TypeList<Cs...>) {
+      const auto one = [&](const auto& states) {
+        for (std::size_t i = 0; i < states.size(); ++i) out[at + i] = states[i];
+      };
+      (one(Cs::kStates), ...);
+    };
+    fill(kCylinderAt, CylinderRegistry{});
+    fill(kSpoolAt, SpoolRegistry{});
+    return out;
+  }();
 
   /// Validates `params` and `load` (throws std::invalid_argument) and precomputes.
   explicit RigActuator(const ActuatorParams& params, const LoadProfile& load = {});
 
   [[nodiscard]] const ActuatorParams& params() const noexcept { return p_; }
   [[nodiscard]] const LoadProfile& load() const noexcept { return load_; }
-  [[nodiscard]] const ValveModel& valve() const noexcept { return valve_; }
-  [[nodiscard]] bool two_chamber() const noexcept { return two_chamber_; }
+  [[nodiscard]] const Spool& spool() const noexcept { return spool_; }
+  [[nodiscard]] const Cylinder& cylinder() const noexcept { return cylinder_; }
 
-  /// The state that starts from y, ẏ, p_L = x0: with two chambers, p_A and p_B at rest for
-  /// that p_L (chamber_pressures_at_rest); the spool at 0, at rest.
+  /// The places of x the components fill, in order (y and ẏ first).
+  [[nodiscard]] std::vector<std::size_t> used_states() const;
+  /// What the plant holds at x[i]: its component's state (p_L, not p_A, with the paper's
+  /// cylinder); an unused place keeps kStates' name.
+  [[nodiscard]] StateInfo state(std::size_t i) const noexcept;
+  /// The timeseries columns the components add.
+  [[nodiscard]] bool records(ComponentColumns c) const noexcept { return plant_records(p_, c); }
+
+  /// The state that starts from y, ẏ, p_L = x0: the cylinder's states at rest for that p_L
+  /// (chamber_pressures_at_rest with two chambers); the spool at 0, at rest.
   [[nodiscard]] StateVector initial(const State& x0) const noexcept;
   /// y, ẏ, p_L.
   [[nodiscard]] State outputs(const StateVector& x) const noexcept { return {x[0], x[1], load_pressure(x)}; }
   [[nodiscard]] Measurement measure(const StateVector& x) const noexcept { return {x[0], x[1], load_pressure(x)}; }
   /// x_v (for a commanded u: without valve dynamics x_v = sat u), p_A, p_B.
   [[nodiscard]] PlantExtras extras(const StateVector& x, double u_m) const noexcept;
-  /// p_L of a state [Pa].
+  /// p_L of a state [Pa]: the cylinder's.
   [[nodiscard]] double load_pressure(const StateVector& x) const noexcept {
-    return two_chamber_ ? x[2] - area_ratio_ * x[3] : x[2];
+    return visit_component(cylinder_, [&x](const auto& c) { return c.load_pressure(&x[kCylinderAt]); });
   }
 
   /// dx/dt at time t for a commanded spool u [m], with the load profile's F_L(t).
@@ -87,17 +111,13 @@ class RigActuator {
  private:
   ActuatorParams p_;
   LoadProfile load_;
-  ValveModel valve_;
-  PlantCoefficients<double> c_;  // eq. (2)'s groups (model "paper")
-  SpoolFilter spool_;
+  PlantCoefficients<double> c_;  // eq. (1)'s groups
+  Spool spool_;
+  Cylinder cylinder_;
   StribeckFriction friction_;
   EndStops stops_;
-  PressureLimits limits_;
-  bool two_chamber_ = false;
   bool friction_on_ = false;
   bool stops_on_ = false;
-  double area_ratio_ = 1.0;        // α = A_B/A_A
-  double edge_gain_ = 0.0;         // C_d ω √(2/ρ)   [m²/√(kg/m³)] per metre of spool
 };
 
 }  // namespace ehs

@@ -1,6 +1,8 @@
 #pragma once
 /// \file The two-chamber cylinder behind a critical-centre four-way valve: the rig's
-/// hydraulics where the paper's eq. (2) lumps them into one load pressure.
+/// hydraulics where the paper's eq. (2) lumps them into one load pressure. A plant component
+/// (plant_components.hpp) with the states p_A and p_B, written once on a scalar T (double to
+/// simulate, a dual number to identify).
 ///
 /// Chambers A (cap side, area A_A) and B (rod side, A_B ≤ A_A for a single-rod cylinder),
 /// each with its pressure, volume and continuity equation (Merritt, Hydraulic Control
@@ -23,43 +25,41 @@
 /// chamber to tank opens at its set pressure with a flow that grows linearly past it, rounded
 /// over the same band. Pressures are gauge pressures, tank at p_T.
 
-#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string_view>
 
+#include "ehs/core/model/component_columns.hpp"
+#include "ehs/core/state_info.hpp"
+
 namespace ehs {
-
-/// [plant] model: the paper's lumped load pressure, or two chambers.
-enum class CylinderModel {
-  paper,        ///< Eqs. (1)-(2): one load pressure p_L.
-  two_chamber,  ///< p_A and p_B, each with its continuity equation.
-};
-
-[[nodiscard]] std::string_view to_string(CylinderModel m) noexcept;
-/// Inverse of to_string(); throws std::invalid_argument listing the valid names.
-[[nodiscard]] CylinderModel parse_cylinder_model(std::string_view name);
 
 /// The orifice root sgn(Δp)·√|Δp| [√Pa], made C¹ at Δp = 0: below the transition pressure
 /// p_tr it is √p_tr·(5s − s³)/4 with s = Δp/p_tr, which meets the root and its slope at
 /// |Δp| = p_tr and is laminar-like (linear) at 0. The exact root's infinite slope at 0 would
 /// stall every error-controlled step through a reversal. p_tr = 0: the exact root.
-[[nodiscard]] inline double orifice_root(double dp_pa, double transition_pa) noexcept {
-  if (std::abs(dp_pa) >= transition_pa) return dp_pa < 0.0 ? -std::sqrt(-dp_pa) : std::sqrt(dp_pa);
-  const double s = dp_pa / transition_pa;
+template <class T>
+[[nodiscard]] T orifice_root(const T& dp_pa, double transition_pa) noexcept {
+  using std::abs;
+  using std::sqrt;
+  if (abs(dp_pa) >= transition_pa) return dp_pa < 0.0 ? T(-sqrt(-dp_pa)) : T(sqrt(dp_pa));
+  const T s = dp_pa / transition_pa;
   return std::sqrt(transition_pa) * s * (5.0 - s * s) * 0.25;
 }
 
 /// The smooth ramp ∫ step: 0 below 0, x − b/2 above b, x²/(2b) between [Pa] (b > 0).
-[[nodiscard]] constexpr double smooth_ramp(double x, double band) noexcept {
-  if (x <= 0.0) return 0.0;
+template <class T>
+[[nodiscard]] constexpr T smooth_ramp(const T& x, double band) noexcept {
+  if (x <= 0.0) return T(0.0);
   if (x >= band) return x - 0.5 * band;
   return 0.5 * x * x / band;
 }
 
 /// The smooth step from 0 at x ≤ 0 to 1 at x ≥ 1 (3x² − 2x³).
-[[nodiscard]] constexpr double smooth_step(double x) noexcept {
-  if (x <= 0.0) return 0.0;
-  if (x >= 1.0) return 1.0;
+template <class T>
+[[nodiscard]] constexpr T smooth_step(const T& x) noexcept {
+  if (x <= 0.0) return T(0.0);
+  if (x >= 1.0) return T(1.0);
   return x * x * (3.0 - 2.0 * x);
 }
 
@@ -72,14 +72,16 @@ struct PressureLimits {
   double band_pa = 1.0;        ///< The band both are rounded over [Pa], > 0
 
   /// The relief valve's flow to tank from a chamber at p [m³/s].
-  [[nodiscard]] constexpr double relief_flow(double p_pa) const noexcept {
-    return enabled ? relief_gradient_m3_s_pa * smooth_ramp(p_pa - relief_pa, band_pa) : 0.0;
+  template <class T>
+  [[nodiscard]] constexpr T relief_flow(const T& p_pa) const noexcept {
+    return enabled ? T(relief_gradient_m3_s_pa * smooth_ramp(T(p_pa - relief_pa), band_pa)) : T(0.0);
   }
   /// ṗ for a chamber at p whose unlimited rate is `rate` [Pa/s]: an emptying rate fades to 0
   /// as p falls to the cavitation pressure.
-  [[nodiscard]] constexpr double limit_rate(double p_pa, double rate) const noexcept {
+  template <class T>
+  [[nodiscard]] constexpr T limit_rate(const T& p_pa, const T& rate) const noexcept {
     if (!enabled || rate >= 0.0) return rate;
-    return rate * smooth_step((p_pa - cavitation_pa) / band_pa);
+    return rate * smooth_step(T((p_pa - cavitation_pa) / band_pa));
   }
 };
 
@@ -98,5 +100,115 @@ struct ChamberPressures {
   const double p_A = (p_L_pa + area_ratio * p_T_pa + a3 * p_s_pa) / (1.0 + a3);
   return {p_A, (p_A - p_L_pa) / area_ratio};
 }
+
+/// The two-chamber cylinder's constants, in the scalar T.
+template <class T>
+struct TwoChamberConstants {
+  T area_a_m2{};                 ///< A_A [m²]
+  T area_b_m2{};                 ///< A_B [m²]
+  T dead_volume_a_m3{};          ///< V_A0 [m³]
+  T dead_volume_b_m3{};          ///< V_B0 [m³]
+  T stroke_m{};                  ///< L [m]
+  T bulk_modulus_pa{};           ///< β_e [Pa]
+  T internal_leakage_m3_s_pa{};  ///< C_i [m³/(s·Pa)]
+  T external_leakage_m3_s_pa{};  ///< C_e [m³/(s·Pa)]
+  T edge_gain{};                 ///< k = C_d ω √(2/ρ) [m²/√(kg/m³)] per metre of spool
+  double supply_pressure_pa = 0.0;      ///< p_s [Pa]
+  double tank_pressure_pa = 0.0;        ///< p_T [Pa]
+  double transition_pressure_pa = 0.0;  ///< p_tr of orifice_root [Pa]
+  bool constant_volumes = false;        ///< V_A = V_A0, V_B = V_B0 (the reduction to eq. 2)
+  PressureLimits limits{};
+};
+
+/// Chambers A and B, their continuity equations and the valve's four metering edges.
+template <class T = double>
+class TwoChamberCylinder {
+ public:
+  static constexpr std::string_view kName = "two_chamber";
+  static constexpr std::string_view kDescription =
+      "p_A and p_B with their own continuity equations, a four-way valve's metering edges";
+  /// 1 bar each: the error control's scales.
+  static constexpr std::array<StateInfo, 2> kStates{{{"p_A", "Pa", 1e5}, {"p_B", "Pa", 1e5}}};
+  static constexpr ComponentColumns kColumns = ComponentColumns::chambers;
+
+  TwoChamberCylinder() = default;
+  explicit TwoChamberCylinder(const TwoChamberConstants<T>& k) noexcept
+      : k_(k), area_ratio_(k.area_b_m2 / k.area_a_m2), volume_floor_a_m3_(0.01 * k.dead_volume_a_m3),
+        volume_floor_b_m3_(0.01 * k.dead_volume_b_m3) {}
+  /// From the plant's parameters (ActuatorParams: the plant.*, valve.* and pressure_limits.*
+  /// keys of the two-chamber cylinder).
+  template <class Params>
+    requires requires(const Params& p) { p.dead_volume_a_m3; }
+  explicit TwoChamberCylinder(const Params& p) : TwoChamberCylinder(constants_of(p)) {}
+
+  /// The states at rest with load pressure p_L [Pa] (chamber_pressures_at_rest).
+  void initial(double p_L_pa, T* x) const noexcept {
+    const ChamberPressures pc =
+        chamber_pressures_at_rest(p_L_pa, area_ratio_, k_.supply_pressure_pa, k_.tank_pressure_pa);
+    x[0] = pc.p_A_pa;
+    x[1] = pc.p_B_pa;
+  }
+  /// p_L = p_A − (A_B/A_A) p_B [Pa]: the force balance's pressure over A_A.
+  [[nodiscard]] T load_pressure(const T* x) const noexcept { return x[0] - area_ratio_ * x[1]; }
+  /// The continuity equations: writes ṗ_A, ṗ_B [Pa/s] for the piston at y [m], ẏ [m/s] and the
+  /// metering spool x_v [m]; returns the piston force A_A p_A − A_B p_B [N].
+  template <class X>
+  T rates(const T& y_m, const T& v_m_s, const X& x_v_m, const T* x, T* dxdt) const noexcept {
+    const T& p_A = x[0];
+    const T& p_B = x[1];
+    const double p_s = k_.supply_pressure_pa;
+    const double p_T = k_.tank_pressure_pa;
+    const double p_tr = k_.transition_pressure_pa;
+    const T kx = k_.edge_gain * x_v_m;
+    const T q_A = kx * orifice_root(x_v_m >= 0.0 ? T(p_s - p_A) : T(p_A - p_T), p_tr);  // into A
+    const T q_B = kx * orifice_root(x_v_m >= 0.0 ? T(p_B - p_T) : T(p_s - p_B), p_tr);  // out of B
+    const T q_int = k_.internal_leakage_m3_s_pa * (p_A - p_B);
+    // A piston past its end (no stops) keeps 1 % of its dead volume.
+    const T V_A = k_.constant_volumes ? k_.dead_volume_a_m3 : at_least(T(k_.dead_volume_a_m3 + k_.area_a_m2 * y_m), volume_floor_a_m3_);
+    const T V_B = k_.constant_volumes ? k_.dead_volume_b_m3
+                                      : at_least(T(k_.dead_volume_b_m3 + k_.area_b_m2 * (k_.stroke_m - y_m)), volume_floor_b_m3_);
+    const T sum_A = q_A - k_.area_a_m2 * v_m_s - q_int - k_.external_leakage_m3_s_pa * p_A - k_.limits.relief_flow(p_A);
+    const T sum_B = -q_B + k_.area_b_m2 * v_m_s + q_int - k_.external_leakage_m3_s_pa * p_B - k_.limits.relief_flow(p_B);
+    dxdt[0] = k_.limits.limit_rate(p_A, T(k_.bulk_modulus_pa / V_A * sum_A));
+    dxdt[1] = k_.limits.limit_rate(p_B, T(k_.bulk_modulus_pa / V_B * sum_B));
+    return k_.area_a_m2 * p_A - k_.area_b_m2 * p_B;
+  }
+
+  [[nodiscard]] const TwoChamberConstants<T>& constants() const noexcept { return k_; }
+
+ private:
+  // std::max(a, b), in T.
+  static T at_least(const T& a, const T& b) noexcept { return a < b ? b : a; }
+
+  template <class Params>
+  static TwoChamberConstants<T> constants_of(const Params& p) {
+    using std::sqrt;
+    TwoChamberConstants<T> k;
+    k.area_a_m2 = p.area_a_m2;
+    k.area_b_m2 = p.area_b_m2;
+    k.dead_volume_a_m3 = p.dead_volume_a_m3;
+    k.dead_volume_b_m3 = p.dead_volume_b_m3;
+    k.stroke_m = p.stroke_m;
+    k.bulk_modulus_pa = p.bulk_modulus_pa;
+    k.internal_leakage_m3_s_pa = p.internal_leakage_m3_s_pa;
+    k.external_leakage_m3_s_pa = p.external_leakage_m3_s_pa;
+    k.edge_gain = p.discharge_coeff * p.area_gradient_m * sqrt(2.0 / p.oil_density_kg_m3);
+    k.supply_pressure_pa = p.supply_pressure_pa;
+    k.tank_pressure_pa = p.tank_pressure_pa;
+    k.transition_pressure_pa = p.valve_transition_pressure_pa;
+    k.constant_volumes = p.constant_volumes;
+    k.limits.enabled = p.pressure_limits;
+    k.limits.cavitation_pa = p.cavitation_pressure_pa;
+    k.limits.relief_pa = p.relief_pressure_pa;
+    k.limits.relief_gradient_m3_s_pa = p.relief_gradient_m3_s_pa;
+    k.limits.band_pa = p.pressure_band_pa;
+    return k;
+  }
+
+  TwoChamberConstants<T> k_{};
+  T area_ratio_{1.0};        // α = A_B/A_A
+  T volume_floor_a_m3_{};    // 1 % of V_A0
+  T volume_floor_b_m3_{};    // 1 % of V_B0
+};
 
 }  // namespace ehs

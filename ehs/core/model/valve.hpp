@@ -27,6 +27,12 @@ struct SpoolLimits {
   return u_m < lim.lower_m ? lim.lower_m : (u_m > lim.upper_m ? lim.upper_m : u_m);
 }
 
+/// sat(u) on any scalar T with < and > against double (a dual number, for identification).
+template <class T>
+[[nodiscard]] constexpr T sat(const T& u_m, const SpoolLimits& lim) noexcept {
+  return u_m < lim.lower_m ? T(lim.lower_m) : (u_m > lim.upper_m ? T(lim.upper_m) : u_m);
+}
+
 /// Saturation remainder δ = u − sat(u), eq. (8)   [m].
 [[nodiscard]] constexpr double saturation_excess(double u_m, const SpoolLimits& lim) noexcept {
   return u_m - sat(u_m, lim);

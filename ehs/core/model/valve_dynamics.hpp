@@ -1,69 +1,119 @@
 #pragma once
 /// \file Servo-valve spool dynamics: what a real valve does between the commanded spool u and
-/// the spool position x_v that meters the flow.
+/// the spool position x_v that meters the flow. Three plant components (plant_components.hpp),
+/// one per law, each with its own states.
 ///
 /// The paper's valve follows u at once (x_v = sat u). A servo-valve's pilot stage or linear
 /// motor has a bandwidth of 50–350 Hz, which a relay-like robust term meets head on. The drive
 /// limits the command first (its current limit), then the spool follows it:
-///   none:          x_v = sat(u)
-///   first_order:   τ ẋ_v = sat(u) − x_v
-///   second_order:  ẍ_v = ω_v² (sat(u) − x_v) − 2 ζ ω_v ẋ_v,   ω_v = 2π f_n
+///   none:          x_v = sat(u)                                   (DirectSpool, no state)
+///   first_order:   τ ẋ_v = sat(u) − x_v                           (FirstOrderSpool: x_v)
+///   second_order:  ẍ_v = ω_v² (sat(u) − x_v) − 2 ζ ω_v ẋ_v,  ω_v = 2π f_n
+///                                                    (SecondOrderSpool: x_v, ẋ_v)
 /// and the flow law reads x_v clamped to the spool's travel [u_l, u_u] (a second-order spool
 /// overshoots its command, but not its sleeve's ports).
+///
+/// Each law is written once on a scalar T: double for the simulation, an automatic-
+/// differentiation number for identification, as actuator_rates.hpp is for eqs. (1)-(2). A
+/// component is built from the plant's parameters (ActuatorParams: its valve.* keys) or, in
+/// T, from its constants.
 
+#include <array>
+#include <numbers>
 #include <string_view>
 
+#include "ehs/core/model/component_columns.hpp"
 #include "ehs/core/model/valve.hpp"
+#include "ehs/core/state_info.hpp"
 
 namespace ehs {
 
-/// How the spool follows its command ([valve] dynamics).
-enum class ValveDynamics {
-  none,          ///< x_v = sat(u): the paper's valve.
-  first_order,   ///< τ ẋ_v = sat(u) − x_v.
-  second_order,  ///< ẍ_v = ω_v² (sat(u) − x_v) − 2ζω_v ẋ_v.
+/// x_v = sat(u): the paper's valve, no state.
+template <class T = double>
+class DirectSpool {
+ public:
+  static constexpr std::string_view kName = "none";
+  static constexpr std::string_view kDescription = "x_v = sat(u) (the paper)";
+  static constexpr std::array<StateInfo, 0> kStates{};
+  static constexpr ComponentColumns kColumns = ComponentColumns::none;
+
+  constexpr DirectSpool() noexcept = default;
+  template <class Params>
+  explicit constexpr DirectSpool(const Params& /*plant*/) noexcept {}
+
+  /// The spool that meters the flow for the saturated command u_sat [m].
+  [[nodiscard]] static constexpr T metering(const T& u_sat_m, const T* /*x*/, const SpoolLimits& /*lim*/) noexcept {
+    return u_sat_m;
+  }
+  static constexpr void rates(const T& /*u_sat_m*/, const T* /*x*/, T* /*dxdt*/) noexcept {}
 };
 
-/// "none", "first_order", "second_order".
-[[nodiscard]] std::string_view to_string(ValveDynamics d) noexcept;
-/// Inverse of to_string(); throws std::invalid_argument listing the valid names.
-[[nodiscard]] ValveDynamics parse_valve_dynamics(std::string_view name);
+/// τ ẋ_v = sat(u) − x_v; state x_v [m].
+template <class T = double>
+class FirstOrderSpool {
+ public:
+  static constexpr std::string_view kName = "first_order";
+  static constexpr std::string_view kDescription = "τ ẋ_v = sat(u) − x_v";
+  /// 1 mm of spool: the error control's scale.
+  static constexpr std::array<StateInfo, 1> kStates{{{"x_v", "m", 1e-3}}};
+  static constexpr ComponentColumns kColumns = ComponentColumns::spool;
 
-/// The spool filter's constants, from τ [s], f_n [Hz] and ζ [–].
-struct SpoolFilter {
-  ValveDynamics dynamics = ValveDynamics::none;
-  double inv_time_constant_1_s = 0.0;  ///< 1/τ          [1/s]
-  double omega2_1_s2 = 0.0;            ///< ω_v²         [1/s²]
-  double two_zeta_omega_1_s = 0.0;     ///< 2 ζ ω_v      [1/s]
+  constexpr FirstOrderSpool() noexcept = default;
+  /// τ [s], > 0.
+  explicit constexpr FirstOrderSpool(const T& time_constant_s) noexcept : inv_time_constant_1_s_(1.0 / time_constant_s) {}
+  template <class Params>
+    requires requires(const Params& p) { p.valve_time_constant_s; }
+  explicit constexpr FirstOrderSpool(const Params& plant) noexcept : FirstOrderSpool(T(plant.valve_time_constant_s)) {}
 
-  /// ẋ_v and ẍ_v for the saturated command u_sat [m], the spool position x_v [m] and its
-  /// velocity [m/s]. Both are 0 for dynamics = none (the states are not used).
-  constexpr void rates(double u_sat_m, double x_v_m, double x_v_dot_m_s, double& dx_v, double& dx_v_dot) const noexcept {
-    switch (dynamics) {
-      case ValveDynamics::none:
-        dx_v = 0.0;
-        dx_v_dot = 0.0;
-        return;
-      case ValveDynamics::first_order:
-        dx_v = inv_time_constant_1_s * (u_sat_m - x_v_m);
-        dx_v_dot = 0.0;
-        return;
-      case ValveDynamics::second_order:
-        dx_v = x_v_dot_m_s;
-        dx_v_dot = omega2_1_s2 * (u_sat_m - x_v_m) - two_zeta_omega_1_s * x_v_dot_m_s;
-        return;
-    }
+  /// The state x_v clamped to the spool's travel [m].
+  [[nodiscard]] static constexpr T metering(const T& /*u_sat_m*/, const T* x, const SpoolLimits& lim) noexcept {
+    return sat(x[0], lim);
+  }
+  /// ẋ_v [m/s] for the saturated command u_sat [m].
+  constexpr void rates(const T& u_sat_m, const T* x, T* dxdt) const noexcept {
+    dxdt[0] = inv_time_constant_1_s_ * (u_sat_m - x[0]);
   }
 
-  /// The spool position that meters the flow: sat(u) without dynamics, else the state x_v
-  /// clamped to the spool's travel [m].
-  [[nodiscard]] constexpr double metering_position(double u_sat_m, double x_v_m, const SpoolLimits& lim) const noexcept {
-    return dynamics == ValveDynamics::none ? u_sat_m : sat(x_v_m, lim);
-  }
+ private:
+  T inv_time_constant_1_s_{};  // 1/τ [1/s]
 };
 
-/// The filter of τ [s], f_n [Hz] and ζ [–] for `dynamics`.
-[[nodiscard]] SpoolFilter spool_filter(ValveDynamics dynamics, double time_constant_s, double natural_frequency_hz,
-                                       double damping_ratio) noexcept;
+/// ẍ_v = ω_v² (sat(u) − x_v) − 2 ζ ω_v ẋ_v; states x_v [m], ẋ_v [m/s].
+template <class T = double>
+class SecondOrderSpool {
+ public:
+  static constexpr std::string_view kName = "second_order";
+  static constexpr std::string_view kDescription = "ẍ_v = ω_v²(sat(u) − x_v) − 2ζω_v ẋ_v";
+  /// 1 mm of spool and 1 m/s of spool velocity (ω_v·x_v at 100 Hz and the full 7.9 mm stroke
+  /// is 5 m/s): the error control's scales.
+  static constexpr std::array<StateInfo, 2> kStates{{{"x_v", "m", 1e-3}, {"x_v_dot", "m/s", 1.0}}};
+  static constexpr ComponentColumns kColumns = ComponentColumns::spool;
+
+  constexpr SecondOrderSpool() noexcept = default;
+  /// f_n [Hz] and ζ [–], both > 0.
+  constexpr SecondOrderSpool(const T& natural_frequency_hz, const T& damping_ratio) noexcept {
+    const T omega = 2.0 * std::numbers::pi * natural_frequency_hz;
+    omega2_1_s2_ = omega * omega;
+    two_zeta_omega_1_s_ = 2.0 * damping_ratio * omega;
+  }
+  template <class Params>
+    requires requires(const Params& p) { p.valve_natural_frequency_hz; }
+  explicit constexpr SecondOrderSpool(const Params& plant) noexcept
+      : SecondOrderSpool(T(plant.valve_natural_frequency_hz), T(plant.valve_damping_ratio)) {}
+
+  /// The state x_v clamped to the spool's travel [m].
+  [[nodiscard]] static constexpr T metering(const T& /*u_sat_m*/, const T* x, const SpoolLimits& lim) noexcept {
+    return sat(x[0], lim);
+  }
+  /// ẋ_v [m/s] and ẍ_v [m/s²] for the saturated command u_sat [m].
+  constexpr void rates(const T& u_sat_m, const T* x, T* dxdt) const noexcept {
+    dxdt[0] = x[1];
+    dxdt[1] = omega2_1_s2_ * (u_sat_m - x[0]) - two_zeta_omega_1_s_ * x[1];
+  }
+
+ private:
+  T omega2_1_s2_{};        // ω_v²      [1/s²]
+  T two_zeta_omega_1_s_{};  // 2 ζ ω_v  [1/s]
+};
 
 }  // namespace ehs
