@@ -229,6 +229,15 @@ EHS_API void ehs_plant_reset(ehs_plant* plant) EHS_NOEXCEPT;
 /* The state (y, y', p_L) as an ehs_measurement; set_state requires finite values. A rig plant
  * takes its chambers at rest for that p_L and its spool at 0, at rest. */
 EHS_API ehs_status ehs_plant_set_state(ehs_plant* plant, const ehs_measurement* state) EHS_NOEXCEPT;
+/* The plant's continuous states, as its components declare them: y, y_dot and p_L for the
+ * paper's plant; for a rig, y, y_dot, its cylinder's (p_L, or p_A and p_B with two chambers)
+ * and its spool's (x_v with first-order valve dynamics, x_v and x_v_dot with second-order). */
+EHS_API size_t ehs_plant_state_count(const ehs_plant* plant) EHS_NOEXCEPT;
+/* State i's name ("p_A") and unit ("Pa"); NULL when i is out of range. */
+EHS_API const char* ehs_plant_state_name(const ehs_plant* plant, size_t i) EHS_NOEXCEPT;
+EHS_API const char* ehs_plant_state_unit(const ehs_plant* plant, size_t i) EHS_NOEXCEPT;
+/* Copies the n = ehs_plant_state_count() states into x, in that order. */
+EHS_API ehs_status ehs_plant_get_state(const ehs_plant* plant, double* x, size_t n) EHS_NOEXCEPT;
 
 /* ---------------------------------------------------------------- reference */
 

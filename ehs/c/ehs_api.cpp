@@ -759,6 +759,54 @@ ehs_status ehs_plant_set_state(ehs_plant* plant, const ehs_measurement* state) n
   return EHS_OK;
 }
 
+size_t ehs_plant_state_count(const ehs_plant* plant) noexcept {
+  const Plant* p = lookup<const Plant>(plant, "ehs_plant_state_count", "plant");
+  if (p == nullptr) return 0;
+  return std::visit([](const auto& a) noexcept { return a.used_states().size(); }, p->actuator);
+}
+
+namespace {
+// A text of the plant's state i (ehs_plant_state_count's numbering); NULL when out of range.
+template <class Field>
+const char* plant_state_text(const ehs_plant* plant, size_t i, Field field, const char* function) noexcept {
+  const Plant* p = lookup<const Plant>(plant, function, "plant");
+  if (p == nullptr) return nullptr;
+  return std::visit(
+      [&](const auto& a) noexcept -> const char* {
+        const ehs::UsedStates used = a.used_states();
+        if (i >= used.size()) {
+          fail("{}: i = {}: the plant has {} states", function, i, used.size());
+          return nullptr;
+        }
+        return field(a.state(used[i])).data();  // string literals: NUL-terminated
+      },
+      p->actuator);
+}
+}  // namespace
+
+const char* ehs_plant_state_name(const ehs_plant* plant, size_t i) noexcept {
+  return plant_state_text(plant, i, [](const ehs::StateInfo& s) { return s.name; }, "ehs_plant_state_name");
+}
+const char* ehs_plant_state_unit(const ehs_plant* plant, size_t i) noexcept {
+  return plant_state_text(plant, i, [](const ehs::StateInfo& s) { return s.unit; }, "ehs_plant_state_unit");
+}
+
+ehs_status ehs_plant_get_state(const ehs_plant* plant, double* x, size_t n) noexcept {
+  const Plant* p = lookup<const Plant>(plant, "ehs_plant_get_state", "plant");
+  if (p == nullptr) return EHS_INVALID_ARGUMENT;
+  if (x == nullptr && n > 0) {
+    fail("ehs_plant_get_state: x is NULL (n = {})", n);
+    return EHS_INVALID_ARGUMENT;
+  }
+  const ehs::UsedStates used = std::visit([](const auto& a) noexcept { return a.used_states(); }, p->actuator);
+  if (n != used.size()) {
+    fail("ehs_plant_get_state: n = {}: the plant has {} states", n, used.size());
+    return EHS_INVALID_ARGUMENT;
+  }
+  for (size_t i = 0; i < n; ++i) x[i] = p->x[used[i]];
+  return EHS_OK;
+}
+
 // ------------------------------------------------------------------ reference
 
 ehs_trajectory* ehs_trajectory_create(const char* scenario_toml, ehs_error** error) noexcept {

@@ -1,6 +1,8 @@
 #pragma once
 /// \file The name, unit and error scale of one state of a plant or a controller.
 
+#include <array>
+#include <cstddef>
 #include <string_view>
 
 namespace ehs {
@@ -13,6 +15,22 @@ struct StateInfo {
   /// error to rel_tol times this (plus rel_tol times its magnitude), and the Rosenbrock
   /// step's difference increments start from it.
   double scale = 1.0;
+};
+
+/// Which places of a plant's state vector hold its states, in order (no allocation: the C API
+/// asks it in noexcept functions).
+class UsedStates {
+ public:
+  static constexpr std::size_t kCapacity = 8;
+  constexpr void push_back(std::size_t i) noexcept { index_[count_++] = i; }
+  [[nodiscard]] constexpr std::size_t size() const noexcept { return count_; }
+  [[nodiscard]] constexpr std::size_t operator[](std::size_t k) const noexcept { return index_[k]; }
+  [[nodiscard]] constexpr const std::size_t* begin() const noexcept { return index_.data(); }
+  [[nodiscard]] constexpr const std::size_t* end() const noexcept { return index_.data() + count_; }
+
+ private:
+  std::array<std::size_t, kCapacity> index_{};
+  std::size_t count_ = 0;
 };
 
 }  // namespace ehs

@@ -524,7 +524,7 @@ struct StateFields {
 template <class F>
 bool PlantFmu::read_model(F& f, const ehs::Scenario&, Model& model) {
   if (!f.count("the number of plant states", model.x.size())) return false;
-  const std::vector<std::size_t> used = std::visit([](const auto& p) { return p.used_states(); }, model.actuator);
+  const ehs::UsedStates used = std::visit([](const auto& p) { return p.used_states(); }, model.actuator);
   for (std::size_t i = 0; i < model.x.size(); ++i) {
     if (!f.finite("a plant state", model.x[i])) return false;
     if (std::find(used.begin(), used.end(), i) == used.end() && model.x[i] != 0.0) {

@@ -226,6 +226,63 @@ TEST(CApi, PlantStepIsTheSampledLoopsIntegration) {
   ehs_plant_free(p);
 }
 
+TEST(CApi, ThePlantNamesItsComponentsStates) {
+  // The paper's plant: y, y_dot, p_L, and get_state gives what set_state put.
+  ehs_plant* paper = ehs_plant_create("", nullptr);
+  ASSERT_NE(paper, nullptr);
+  ASSERT_EQ(ehs_plant_state_count(paper), 3U);
+  EXPECT_STREQ(ehs_plant_state_name(paper, 2), "p_L");
+  EXPECT_STREQ(ehs_plant_state_unit(paper, 2), "Pa");
+  EXPECT_EQ(ehs_plant_state_name(paper, 3), nullptr);
+  const ehs_measurement at{0.02, 0.01, 12e5};
+  ASSERT_EQ(ehs_plant_set_state(paper, &at), EHS_OK);
+  double x3[3] = {};
+  ASSERT_EQ(ehs_plant_get_state(paper, x3, 3), EHS_OK);
+  EXPECT_EQ(x3[0], 0.02);
+  EXPECT_EQ(x3[1], 0.01);
+  EXPECT_EQ(x3[2], 12e5);
+  EXPECT_EQ(ehs_plant_get_state(paper, x3, 2), EHS_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ehs_last_error()).find("the plant has 3 states"), std::string::npos) << ehs_last_error();
+  EXPECT_EQ(ehs_plant_get_state(paper, nullptr, 3), EHS_INVALID_ARGUMENT);
+  ehs_plant_free(paper);
+
+  // Two chambers and a second-order spool: y, y_dot, p_A, p_B, x_v, x_v_dot. At rest with
+  // p_L = 12 bar and α = A_B/A_A = 1/2, p_T = 0, p_s = 40 bar, chamber_pressures_at_rest gives
+  // by hand p_A = (p_L + α³ p_s)/(1 + α³) = (12 + 5)/(9/8) bar = 136/9 bar, p_B = (p_A − p_L)/α.
+  ehs_plant* rig = ehs_plant_create(
+      "[plant]\nmodel = \"two_chamber\"\narea_b_m2 = 1.005e-4\n[valve]\ndynamics = \"second_order\"\n", nullptr);
+  ASSERT_NE(rig, nullptr) << ehs_last_error();
+  ASSERT_EQ(ehs_plant_state_count(rig), 6U);
+  const char* names[] = {"y", "y_dot", "p_A", "p_B", "x_v", "x_v_dot"};
+  for (size_t i = 0; i < 6; ++i) EXPECT_STREQ(ehs_plant_state_name(rig, i), names[i]) << i;
+  EXPECT_STREQ(ehs_plant_state_unit(rig, 5), "m/s");
+  ASSERT_EQ(ehs_plant_set_state(rig, &at), EHS_OK);
+  double x6[6] = {};
+  ASSERT_EQ(ehs_plant_get_state(rig, x6, 6), EHS_OK);
+  const double p_A = 136e5 / 9.0;
+  EXPECT_NEAR(x6[2], p_A, 1e-9 * p_A);
+  EXPECT_NEAR(x6[3], (p_A - 12e5) / 0.5, 1e-9 * p_A);
+  EXPECT_EQ(x6[4], 0.0);
+  EXPECT_EQ(x6[5], 0.0);
+  ehs_plant_free(rig);
+
+  // The paper's cylinder with a first-order spool: y, y_dot, p_L, x_v (the unused places of
+  // the rig's state are not states).
+  ehs_plant* first = ehs_plant_create("[valve]\ndynamics = \"first_order\"\n", nullptr);
+  ASSERT_NE(first, nullptr) << ehs_last_error();
+  ASSERT_EQ(ehs_plant_state_count(first), 4U);
+  EXPECT_STREQ(ehs_plant_state_name(first, 2), "p_L");
+  EXPECT_STREQ(ehs_plant_state_name(first, 3), "x_v");
+  ASSERT_EQ(ehs_plant_step(first, 2e-3, 1e-3), EHS_OK);
+  double x4[4] = {};
+  ASSERT_EQ(ehs_plant_get_state(first, x4, 4), EHS_OK);
+  // τ ẋ_v = u − x_v from 0 with u = 2 mm held: x_v(1 ms) = 2 mm (1 − e^(−1/1.6)); RK4's error
+  // at dt = 1e-5 s is far below 1e-9 relative.
+  EXPECT_NEAR(x4[3], 2e-3 * (1.0 - std::exp(-1e-3 / 1.6e-3)), 1e-9 * 2e-3);
+  EXPECT_EQ(ehs_plant_state_count(nullptr), 0U);
+  ehs_plant_free(first);
+}
+
 TEST(CApi, TrajectoryIsTheScenariosReference) {
   ehs_trajectory* r = ehs_trajectory_create("", nullptr);
   ASSERT_NE(r, nullptr);

@@ -324,7 +324,8 @@ TEST(RigPhysics, EachSpoolWithEachCylinderFillsItsOwnPlaces) {
       std::vector<std::size_t> expect{0, 1};
       for (std::size_t i = 0; i < n_cyl; ++i) expect.push_back(RigActuator::kCylinderAt + i);
       for (std::size_t i = 0; i < n_spool; ++i) expect.push_back(RigActuator::kSpoolAt + i);
-      EXPECT_EQ(plant.used_states(), expect);
+      const ehs::UsedStates used = plant.used_states();
+      EXPECT_EQ(std::vector<std::size_t>(used.begin(), used.end()), expect);
       const bool chambers = cylinder.is<ehs::TwoChamberCylinder<>>();
       EXPECT_EQ(plant.state(RigActuator::kCylinderAt).name, chambers ? "p_A" : "p_L");
       if (n_spool > 0) {

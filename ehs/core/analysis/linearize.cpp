@@ -29,7 +29,8 @@ decltype(auto) visit_loop(const AnyPlant& plant, const AnyController& controller
 // The indices of X whose states the plant uses: all for the paper's plant; for the rig, those
 // its components fill (rig_actuator.hpp: an unused place stays at 0 with rate 0).
 std::vector<std::size_t> used_plant_states(const AnyPlant& plant) {
-  return std::visit([](const auto& p) { return p.used_states(); }, plant);
+  const UsedStates u = std::visit([](const auto& p) { return p.used_states(); }, plant);
+  return {u.begin(), u.end()};
 }
 
 std::size_t plant_states(const AnyPlant& plant) {

@@ -8,7 +8,6 @@
 
 #include <array>
 #include <cstddef>
-#include <vector>
 
 #include "ehs/core/model/actuator_rates.hpp"
 #include "ehs/core/model/friction.hpp"
@@ -148,7 +147,11 @@ class Actuator {
   [[nodiscard]] const ValveModel& valve() const noexcept { return valve_; }
 
   /// Every place of x is used.
-  [[nodiscard]] static std::vector<std::size_t> used_states() { return {0, 1, 2}; }
+  [[nodiscard]] static constexpr UsedStates used_states() noexcept {
+    UsedStates u;
+    for (std::size_t i = 0; i < kNumStates; ++i) u.push_back(i);
+    return u;
+  }
   [[nodiscard]] static constexpr StateInfo state(std::size_t i) noexcept {
     return i < kNumStates ? kStates[i] : StateInfo{};
   }

@@ -18,8 +18,10 @@ RigActuator::RigActuator(const ActuatorParams& params, const LoadProfile& load)
   stops_ = {p_.stroke_m, p_.contact_stiffness_n_m, p_.contact_damping_n_s_m};
 }
 
-std::vector<std::size_t> RigActuator::used_states() const {
-  std::vector<std::size_t> idx{0, 1};
+UsedStates RigActuator::used_states() const noexcept {
+  UsedStates idx;
+  idx.push_back(0);
+  idx.push_back(1);
   std::visit(
       [&idx](const auto& s, const auto& c) {
         for (std::size_t i = 0; i < c.kStates.size(); ++i) idx.push_back(kCylinderAt + i);

@@ -21,7 +21,6 @@
 #include <string_view>
 
 #include <variant>
-#include <vector>
 
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/model/end_stops.hpp"
@@ -44,6 +43,7 @@ class RigActuator {
   static constexpr std::size_t kCylinderAt = 2;  ///< the cylinder's first state
   static constexpr std::size_t kSpoolAt = kCylinderAt + MostStates<CylinderRegistry>::value;
   static constexpr std::size_t kNumStates = kSpoolAt + MostStates<SpoolRegistry>::value;
+  static_assert(kNumStates <= UsedStates::kCapacity);
   using StateVector = std::array<double, kNumStates>;
   /// Each place's name, unit and error scale, whichever component fills it: 1 cm, 1 cm/s,
   /// 1 bar, 1 bar, 1 mm of spool, 1 m/s of spool. state(i) names what the plant holds there.
@@ -70,7 +70,7 @@ class RigActuator {
   [[nodiscard]] const Cylinder& cylinder() const noexcept { return cylinder_; }
 
   /// The places of x the components fill, in order (y and ẏ first).
-  [[nodiscard]] std::vector<std::size_t> used_states() const;
+  [[nodiscard]] UsedStates used_states() const noexcept;
   /// What the plant holds at x[i]: its component's state (p_L, not p_A, with the paper's
   /// cylinder); an unused place keeps kStates' name.
   [[nodiscard]] StateInfo state(std::size_t i) const noexcept;
