@@ -55,6 +55,7 @@ if(EHS_BUILD_APPS)
     ehs/io/scenario_file.cpp
     ehs/io/paper_study.cpp
     ehs/io/sweep.cpp
+    ehs/io/table.cpp
     ehs/io/run_figure.cpp
     ehs/io/study.cpp
     ehs/io/gnuplot.cpp

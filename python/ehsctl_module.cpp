@@ -552,7 +552,7 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
 
 // ------------------------------------------------------------------------------ compare, sweep
 
-// A CSV table (runs.csv, sweep.csv) as {column: numpy float64 array} (a column of text, such as
+// A CSV table (runs.csv) as {column: numpy float64 array} (a column of text, such as
 // status: a list of str; an empty cell: NaN): pandas.DataFrame(table) is the file. Cells hold
 // no commas here (the keys' values that would are quoted: read as text, quotes kept).
 py::dict read_csv_table(const std::string& text) {
@@ -593,6 +593,44 @@ py::dict read_csv_table(const std::string& text) {
   return table;
 }
 
+// A result table's cells (io/table.hpp) as {column: numpy float64 array} (empty: NaN), or a
+// list of str for a column of texts; a column of texts that all read as numbers (a key's
+// values on a sweep's axis: "2", "1e-8") becomes numbers, as in pandas.read_csv.
+py::dict table_dict(const std::vector<std::string>& names, const std::vector<io::TableRow>& rows) {
+  py::dict table;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::vector<double> numbers;
+    std::vector<std::string> texts;
+    bool numeric = true;
+    for (const io::TableRow& row : rows) {
+      const io::TableCell& c = row[i];
+      double v = std::nan("");
+      std::string text;
+      if (const auto* d = std::get_if<double>(&c)) {
+        v = *d;
+      } else if (const auto* n = std::get_if<std::uint64_t>(&c)) {
+        v = static_cast<double>(*n);
+      } else if (const auto* s = std::get_if<std::string>(&c)) {
+        text = *s;
+        const char* end = s->data() + s->size();
+        const auto [p, ec] = std::from_chars(s->data(), end, v);
+        if (s->empty()) {
+          v = std::nan("");
+        } else if (ec != std::errc() || p != end) {
+          numeric = false;
+        }
+      }
+      numbers.push_back(v);
+      texts.push_back(std::move(text));
+    }
+    if (numeric) {
+      table[py::str(names[i])] = to_numpy(std::move(numbers));
+    } else {
+      table[py::str(names[i])] = py::cast(texts);
+    }
+  }
+  return table;
+}
 
 // `ehsctl compare`: the scenario with each controller, as full Results.
 py::dict compare(py::handle scenario_obj, py::handle overrides, py::handle controllers) {
@@ -657,7 +695,7 @@ py::dict sweep(py::handle scenario_obj, py::handle overrides, py::dict vary, con
     raise(PyExc_ValueError, e.what());
   }
   const auto& specs = plan.scenarios;
-  std::vector<std::string> rows(specs.size());
+  std::vector<io::TableRow> rows(specs.size());
   std::atomic<std::size_t> done{0};
   Progress shown(progress, specs.size(), "case");
   run_interruptibly(
@@ -665,15 +703,13 @@ py::dict sweep(py::handle scenario_obj, py::handle overrides, py::dict vary, con
         io::parallel_for(specs.size(), threads, [&](std::size_t i) {
           if (cancel) throw io::BatchCancelled();
           NullSink sink;
-          rows[i] = plan.row(i, run_scenario(specs[i], sink));
+          rows[i] = plan.cells(i, run_scenario(specs[i], sink));
           ++done;
         });
       },
       [&] { shown.show(done.load()); });
   shown.close();
-  std::string csv = plan.columns.header();
-  for (const auto& r : rows) csv += r;
-  return read_csv_table(csv);
+  return table_dict(plan.columns.names(), rows);
 }
 
 // ------------------------------------------------------------------------------ tune

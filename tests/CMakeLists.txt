@@ -54,7 +54,8 @@ gtest_discover_tests(ehs_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
 if(TARGET ehs::io)
   add_executable(ehs_io_tests io/atomic_file_test.cpp io/output_dir_test.cpp io/csv_writer_test.cpp io/summary_test.cpp
                               io/scenario_file_test.cpp io/montecarlo_test.cpp io/mat_file_test.cpp
-                              io/streaming_stats_test.cpp io/checkpoint_test.cpp io/registries_test.cpp)
+                              io/streaming_stats_test.cpp io/checkpoint_test.cpp io/registries_test.cpp
+                              io/table_test.cpp)
   target_compile_definitions(ehs_io_tests PRIVATE EHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(ehs_io_tests PRIVATE ehs::io ehs::core GTest::gtest_main)
   target_link_libraries(ehs_io_tests PRIVATE nlohmann_json::nlohmann_json PkgConfig::MATIO)

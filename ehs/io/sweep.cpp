@@ -1,8 +1,10 @@
 #include "ehs/io/sweep.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 
@@ -51,13 +53,6 @@ std::optional<double> number(const std::string& s) {
   return v;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::vector<std::string> csv_fields(const std::string& line) {
   std::vector<std::string> out;
   std::string cur;
@@ -86,16 +81,19 @@ std::vector<std::string> csv_fields(const std::string& line) {
   return out;
 }
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
 double parsed(const std::string& s) { return s.empty() ? std::nan("") : std::stod(s); }
 std::string mm(double v_m) { return std::isfinite(v_m) ? fmt::format("{:.4f}", v_m * 1e3) : std::string("-"); }
 
 // The whole-run metric columns after key..., case, controller, status.
-constexpr const char* kRunColumns =
-    "t_end_s,max_abs_error_m,rms_error_m,iae_m_s,final_cycle_max_abs_error_m,saturation_time_fraction,"
-    "saturation_entries,control_energy_m2_s,chattering_index";
-constexpr std::size_t kRunColumnCount = 9;
-constexpr const char* kMoveColumns = "rise_time_s,overshoot_percent,settling_time_s,abs_steady_state_error_m";
+constexpr std::array<const char*, 9> kRunColumns{
+    "t_end_s",           "max_abs_error_m",     "rms_error_m",        "iae_m_s",         "final_cycle_max_abs_error_m",
+    "saturation_time_fraction", "saturation_entries", "control_energy_m2_s", "chattering_index"};
+constexpr std::size_t kRunColumnCount = kRunColumns.size();
+constexpr std::array<const char*, 4> kMoveColumns{"rise_time_s", "overshoot_percent", "settling_time_s",
+                                                  "abs_steady_state_error_m"};
+
+// A number, or an empty cell when it is not finite.
+TableCell finite_or_empty(double v) { return std::isfinite(v) ? TableCell(v) : TableCell(); }
 
 std::string window_label(const SweepColumns& c) {
   return c.windows.empty() ? std::string("whole run")
@@ -186,36 +184,43 @@ SweepCases parse_sweep_cases(const std::string& text) {
                                           text));
 }
 
-std::string SweepColumns::header() const {
-  std::string h;
-  for (const auto& k : keys) h += csv_field(k) + ",";
-  h += "case,controller,status,";
-  h += kRunColumns;
+std::vector<std::string> SweepColumns::names() const {
+  std::vector<std::string> n(keys);
+  n.insert(n.end(), {"case", "controller", "status"});
+  n.insert(n.end(), kRunColumns.begin(), kRunColumns.end());
   for (std::size_t k = 0; k < windows.size(); ++k) {
-    h += fmt::format(",window_{0}_max_abs_error_m,window_{0}_rms_error_m", k);
+    n.push_back(fmt::format("window_{}_max_abs_error_m", k));
+    n.push_back(fmt::format("window_{}_rms_error_m", k));
   }
-  if (moves) h += std::string(",") + kMoveColumns;
-  return h + "\n";
+  if (moves) n.insert(n.end(), kMoveColumns.begin(), kMoveColumns.end());
+  return n;
 }
 
-std::string SweepColumns::row(const std::vector<std::string>& values, const CaseSummary& c) const {
+std::string SweepColumns::header() const { return csv_header(names()); }
+
+TableRow SweepColumns::cells(const std::vector<std::string>& values, const CaseSummary& c) const {
   const auto& m = c.outcome.metrics;
-  std::string r;
-  for (const auto& v : values) r += csv_field(v) + ",";
-  r += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", csv_field(c.name), c.controller,
-                   to_string(c.outcome.sim.status), c.outcome.sim.t_end_s, m.max_abs_error_m, m.rms_error_m, m.iae_m_s,
-                   m.final_cycle.samples > 0 ? num(m.final_cycle.max_abs_error_m) : std::string(),
-                   m.saturation_time_fraction, m.saturation_entries, m.control_energy_m2_s, m.chattering_index);
+  TableRow r(values.begin(), values.end());
+  r.insert(r.end(), {c.name, c.controller, std::string(to_string(c.outcome.sim.status)), c.outcome.sim.t_end_s,
+                     m.max_abs_error_m, m.rms_error_m, m.iae_m_s,
+                     m.final_cycle.samples > 0 ? finite_or_empty(m.final_cycle.max_abs_error_m) : TableCell(),
+                     m.saturation_time_fraction, std::uint64_t{m.saturation_entries}, m.control_energy_m2_s,
+                     m.chattering_index});
   for (std::size_t k = 0; k < windows.size(); ++k) {
     const bool reached = k < m.windows.size() && m.windows[k].samples > 0;
-    r += reached ? fmt::format(",{},{}", m.windows[k].max_abs_error_m, m.windows[k].rms_error_m) : std::string(",,");
+    r.push_back(reached ? TableCell(m.windows[k].max_abs_error_m) : TableCell());
+    r.push_back(reached ? TableCell(m.windows[k].rms_error_m) : TableCell());
   }
   if (moves) {
     const WorstMove w = worst_move(m.moves);
-    r += fmt::format(",{},{},{},{}", num(w.rise_time_s), num(w.overshoot_percent), num(w.settling_time_s),
-                     num(w.abs_steady_state_error_m));
+    r.insert(r.end(), {finite_or_empty(w.rise_time_s), finite_or_empty(w.overshoot_percent),
+                       finite_or_empty(w.settling_time_s), finite_or_empty(w.abs_steady_state_error_m)});
   }
-  return r + "\n";
+  return r;
+}
+
+std::string SweepColumns::row(const std::vector<std::string>& values, const CaseSummary& c) const {
+  return csv_line(cells(values, c));
 }
 
 SweepPlan plan_sweep(const std::vector<SweepAxis>& axes, SweepCases cases,
@@ -257,14 +262,16 @@ SweepPlan plan_sweep(const std::vector<SweepAxis>& axes, SweepCases cases,
   return plan;
 }
 
-std::string SweepPlan::row(std::size_t i, const RunOutcome& outcome) const {
+TableRow SweepPlan::cells(std::size_t i, const RunOutcome& outcome) const {
   CaseSummary c;
   c.name = case_names[i];
   c.controller = std::string(to_string(scenarios[i].controller_type));
   c.scenario = scenarios[i];
   c.outcome = outcome;
-  return columns.row(point_values[i / cases_per_point], c);
+  return columns.cells(point_values[i / cases_per_point], c);
 }
+
+std::string SweepPlan::row(std::size_t i, const RunOutcome& outcome) const { return csv_line(cells(i, outcome)); }
 
 double SweepRow::primary_m() const {
   if (status != "ok") return std::nan("");

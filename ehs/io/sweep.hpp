@@ -18,6 +18,7 @@
 #include "ehs/core/sim/scenario.hpp"
 #include "ehs/io/scenario_file.hpp"
 #include "ehs/io/summary.hpp"
+#include "ehs/io/table.hpp"
 
 namespace ehs::io {
 
@@ -52,9 +53,13 @@ struct SweepColumns {
   std::vector<std::string> keys;
   std::vector<TimeWindow> windows;
   bool moves = false;
+  /// The columns' names, in order.
+  [[nodiscard]] std::vector<std::string> names() const;
   [[nodiscard]] std::string header() const;  ///< With its newline.
-  /// The row of one case (with its newline): `values` as written on each axis; metrics the
-  /// run does not have (a window it did not reach, a move that never settled) are empty.
+  /// The cells of one case: `values` as written on each axis (texts); metrics the run does
+  /// not have (a window it did not reach, a move that never settled) are empty.
+  [[nodiscard]] TableRow cells(const std::vector<std::string>& values, const CaseSummary& c) const;
+  /// Those cells as sweep.csv's line (with its newline).
   [[nodiscard]] std::string row(const std::vector<std::string>& values, const CaseSummary& c) const;
 };
 
@@ -67,7 +72,9 @@ struct SweepPlan {
   std::vector<std::string> case_names;               ///< "pid", or "proposed" and "without_nn".
   std::vector<std::vector<std::string>> point_values;  ///< One per point: each key's value text.
   std::size_t cases_per_point = 1;
-  /// The sweep.csv row of case i, run to `outcome`.
+  /// The cells of case i, run to `outcome`.
+  [[nodiscard]] TableRow cells(std::size_t i, const RunOutcome& outcome) const;
+  /// Its sweep.csv line.
   [[nodiscard]] std::string row(std::size_t i, const RunOutcome& outcome) const;
 };
 

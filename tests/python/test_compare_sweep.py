@@ -34,6 +34,21 @@ def test_sweep_is_the_programs_sweep_csv(ehsctl, cli, tmp_path):
     assert pd.DataFrame(sw).shape == (12, len(rows[0]))
 
 
+def test_a_sweep_of_texts_keeps_them_as_the_csv_has_them(ehsctl, cli, tmp_path):
+    # A string's TOML text ("pid", quotes and all) and a window's, whose comma a CSV must quote:
+    # the dict has each value as csv.DictReader reads sweep.csv, not the file's escaped text.
+    vary = {"controller.type": ["pid", "backstepping"], "metrics.windows_s": [[[1.0, 2.0]], [[2.0, 3.0]]]}
+    sw = ehsctl.sweep(overrides={"simulation.duration_s": 3.0}, vary=vary, threads=2)
+    cli("sweep", "--set", "simulation.duration_s=3.0", "--vary", 'controller.type="pid","backstepping"',
+        "--vary", "metrics.windows_s=[[1.0, 2.0]],[[2.0, 3.0]]", "--out", tmp_path, "-q", "--no-figures")
+    rows = list(csv.DictReader(open(tmp_path / "sweep.csv")))
+    assert list(sw) == list(rows[0])
+    assert sw["controller.type"] == [r["controller.type"] for r in rows] == ['"pid"'] * 2 + ['"backstepping"'] * 2
+    assert [t.replace(" ", "") for t in sw["metrics.windows_s"]] == [
+        r["metrics.windows_s"].replace(" ", "") for r in rows]
+    assert list(sw["max_abs_error_m"]) == [float(r["max_abs_error_m"]) for r in rows]
+
+
 def test_sweep_refusals(ehsctl):
     with pytest.raises(ValueError, match="logspace"):
         ehsctl.sweep(vary={"controller.xi": "logspace(0,1,3)"})
