@@ -15,6 +15,18 @@ set_target_properties(ehs_core ehs_io ehs_tune ehs_freq ehs_fit ehs_fmi PROPERTI
 
 pybind11_add_module(ehsctl_python MODULE NO_EXTRAS  # no LTO: the work is in ehs::core
   ehsctl_module.cpp
+  common.cpp
+  run_command.cpp
+  sweep_command.cpp
+  tune_command.cpp
+  linearize_command.cpp
+  bounds_command.cpp
+  identify_command.cpp
+  fmu_command.cpp
+  frf_command.cpp
+  study_command.cpp
+  montecarlo_command.cpp
+  catalogue.cpp
   scenario_handle.cpp
   python_values.cpp
 )

@@ -6,8 +6,9 @@ import time
 import numpy as np
 import pytest
 
-# rk4 at dt = 1e-5: a run long enough to watch (the default integrator takes a tenth of it).
-TEN_SECONDS = {"simulation.duration_s": 10.0, "metrics.windows_s": [], "simulation.integrator": "rk4"}
+# rk4 at dt = 1e-5: a run long enough to watch (the default integrator takes a tenth of it);
+# 40 s of simulated time, since 10 s took only 0.17 s of wall time on a fast machine.
+LONG_RUN = {"simulation.duration_s": 40.0, "simulation.integrator": "rk4"}
 
 
 def test_another_thread_runs_while_run_simulates(ehsctl):
@@ -17,7 +18,7 @@ def test_another_thread_runs_while_run_simulates(ehsctl):
     def work():
         go.wait()
         t0 = time.perf_counter()
-        ehsctl.run(overrides=TEN_SECONDS)
+        ehsctl.run(overrides=LONG_RUN)
         span.extend([t0, time.perf_counter()])
         finished.set()
 
@@ -29,7 +30,7 @@ def test_another_thread_runs_while_run_simulates(ehsctl):
         ticks.append(time.perf_counter())
     worker.join()
     t0, t1 = span
-    # 10 s of simulated time take well over 0.2 s of wall time (0.4 s in a release build).
+    # 40 s of simulated time take well over 0.2 s of wall time (0.7 s to 1.6 s in a release build).
     assert t1 - t0 > 0.2
     # Were the GIL held through the simulation, this loop would make no progress between t0
     # and t1; released, it waits only for the worker's Python parts and its brief checks for
@@ -58,13 +59,13 @@ def test_runs_in_threads_give_the_same_results(ehsctl):
 
 
 def test_keyboard_interrupt_stops_a_run(ehsctl):
-    full = ehsctl.run(overrides=TEN_SECONDS).wall_time_s
+    full = ehsctl.run(overrides=LONG_RUN).wall_time_s
     timer = threading.Timer(0.1 * full, _thread.interrupt_main)  # as Ctrl-C does, in the main thread
     timer.start()
     t0 = time.perf_counter()
     try:
         with pytest.raises(KeyboardInterrupt):
-            ehsctl.run(overrides=TEN_SECONDS)
+            ehsctl.run(overrides=LONG_RUN)
     finally:
         timer.cancel()
     assert time.perf_counter() - t0 < 0.6 * full

@@ -1,0 +1,167 @@
+// ehsctl.identify(): the plant's parameters estimated from a log measured on the rig, a CSV
+// file or a mapping of arrays, as `ehsctl identify` estimates them, with summary.json's document
+// and the identified plant's response and scenario.
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.hpp"
+#include "ehs/fit/fit_parameters.hpp"
+#include "ehs/fit/identify.hpp"
+#include "ehs/fit/identify_report.hpp"
+#include "ehs/fit/measured_log.hpp"
+#include "python_values.hpp"
+#include "scenario_handle.hpp"
+
+namespace ehs::bindings {
+
+namespace {
+
+// A log given as a mapping of arrays (a dict, a DataFrame) as the CSV text identify reads: the
+// signals' columns that are present, under their names, each value in its shortest
+// round-trip form, so that parse_log checks the arrays exactly as it checks a file.
+std::string log_text(py::handle mapping, const fit::LogColumns& columns) {
+  const py::module_ np = py::module_::import("numpy");
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;
+  for (const std::string& name : {columns.t, columns.u_sat, columns.y, columns.p_L, columns.y_dot}) {
+    if (!py::bool_(mapping.attr("__contains__")(name))) continue;
+    const py::array_t<double, py::array::c_style | py::array::forcecast> arr =
+        np.attr("asarray")(mapping.attr("__getitem__")(name), "dtype"_a = "float64");
+    if (arr.ndim() != 1) raise(PyExc_ValueError, "log['" + name + "'] must be one-dimensional");
+    if (!values.empty() && static_cast<std::size_t>(arr.size()) != values.front().size()) {
+      raise(PyExc_ValueError, "log['" + name + "'] has " + std::to_string(arr.size()) + " values, log['" +
+                                  names.front() + "'] " + std::to_string(values.front().size()) +
+                                  ": every signal needs one value per row");
+    }
+    names.push_back(name);
+    values.emplace_back(arr.data(), arr.data() + arr.size());
+  }
+  std::string text;
+  for (std::size_t j = 0; j < names.size(); ++j) text.append(j > 0 ? "," : "").append(names[j]);
+  text += '\n';
+  const std::size_t rows = values.empty() ? 0 : values.front().size();
+  char buf[32];
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      if (j > 0) text += ',';
+      const double v = values[j][i];
+      if (std::isfinite(v)) {
+        const auto r = std::to_chars(buf, buf + sizeof buf, v);
+        text.append(buf, r.ptr);
+      } else {
+        text.append(std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf");  // refused by parse_log, with the row
+      }
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+}  // namespace
+
+py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overrides, const std::string& estimate,
+                  const std::string& columns_text, const std::string& input_hold, const std::string& derivatives,
+                  double segment_s, double max_substep_s, int max_iterations, int threads, py::handle out_dir,
+                  bool figures, py::object progress) {
+  const ScenarioHandle h = to_scenario(scenario_obj, overrides);
+  const Scenario& prior = h.scenario();
+  if (input_hold != "zoh" && input_hold != "linear") {
+    raise(PyExc_ValueError, "input_hold must be 'zoh' or 'linear', got '" + input_hold + "'");
+  }
+  if (derivatives != "automatic" && derivatives != "numeric") {
+    raise(PyExc_ValueError, "derivatives must be 'automatic' or 'numeric', got '" + derivatives + "'");
+  }
+  if (!(segment_s > 0.0) || !std::isfinite(segment_s)) raise(PyExc_ValueError, "segment_s must be > 0");
+  if (!(max_substep_s >= 0.0 && max_substep_s <= 1e-2)) {
+    raise(PyExc_ValueError, "max_substep_s must be in [0, 0.01] s (0: automatic)");
+  }
+  if (max_iterations < 1 || threads < 1) raise(PyExc_ValueError, "max_iterations and threads must be at least 1");
+  if (!out_dir.is_none()) check_output_dir(path_text(out_dir), figures);
+  std::vector<fit::FitParameter> params;
+  fit::LogColumns columns;
+  fit::MeasuredLog log;
+  fit::IdentifyRun run;
+  try {
+    fit::require_paper_plant(prior);
+    params = fit::parse_estimate_keys(estimate, prior);
+    if (!columns_text.empty()) columns.apply(columns_text);
+    if (py::isinstance<py::str>(log_obj) || py::hasattr(log_obj, "__fspath__")) {
+      run.log_file = path_text(log_obj);
+      log = fit::read_log(run.log_file, columns, prior.plant.spool);
+    } else if (py::hasattr(log_obj, "__getitem__") && py::hasattr(log_obj, "__contains__")) {
+      run.log_file = "log (arrays)";
+      log = fit::parse_log(log_text(log_obj, columns), run.log_file, columns, prior.plant.spool);
+    } else {
+      raise(PyExc_TypeError, "log must be the path of a CSV log or a mapping of arrays {t, u_sat, y[, p_L, y_dot]}, "
+                             "got " + py::repr(log_obj).cast<std::string>());
+    }
+    fit::check_log_against_plant(log, prior.plant.stroke_m, prior.plant.supply_pressure_pa);
+  } catch (const std::invalid_argument& e) {  // fit::LogError names the file, line and column
+    raise(PyExc_ValueError, e.what());
+  }
+  run.prior_file = h.source() == "built-in" ? std::string() : h.source();
+  run.options.hold = input_hold == "linear" ? fit::InputHold::linear : fit::InputHold::zero_order;
+  run.options.derivatives = derivatives == "numeric" ? fit::Derivatives::numeric : fit::Derivatives::automatic;
+  run.options.segment_s = segment_s;
+  run.options.max_substep_s = max_substep_s;
+  run.options.max_iterations = max_iterations;
+  run.options.threads = threads;
+  // Iterations counted across the fit's passes (each pass counts from 0 again), so that the
+  // progress never goes back; shown up to max_iterations.
+  std::atomic<std::size_t> iterations{0};
+  run.options.progress = [&iterations](const fit::IterationReport&) { ++iterations; };
+  const auto total = static_cast<std::size_t>(max_iterations);
+  Progress shown(std::move(progress), total, "iteration");
+  fit::IdentifyResult result;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    run_interruptibly(
+        [&](const std::atomic<bool>& cancel) {
+          run.options.cancel = &cancel;
+          result = fit::identify(log, prior, params, run.options);
+        },
+        [&] { shown.show(std::min(iterations.load(), total)); });
+  } catch (const std::invalid_argument& e) {
+    shown.close();
+    raise(PyExc_ValueError, e.what());
+  }
+  shown.close();
+  run.options.cancel = nullptr;
+  run.options.progress = nullptr;
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!out_dir.is_none()) {
+    write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {
+      fit::write_identify_outputs(stage, log, result, run, figures);
+    });
+  }
+  if (result.status != fit::FitStatus::converged) {
+    // As the program exits 3: the result is returned (it holds what the fit reached), and said.
+    const std::string text = result.status == fit::FitStatus::unexplained
+                                 ? "ehsctl.identify: the model does not explain the log (status 'unexplained'): " +
+                                       result.message + "; the estimates are not to be used"
+                                 : "ehsctl.identify: the fit did not converge (status 'not_converged'): " + result.message;
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) != 0) throw py::error_already_set();
+  }
+  // summary.json's document, name for name (identify_report.hpp), with what a file cannot
+  // hold: the identified plant's response as arrays and the identified scenario.
+  py::dict out = to_python(fit::summary_document(result, run));
+  py::dict simulated;
+  simulated["t"] = to_numpy(std::vector<double>(log.t_s));
+  simulated["y"] = to_numpy(std::vector<double>(result.simulated.y_m));
+  simulated["y_dot"] = to_numpy(std::vector<double>(result.simulated.y_dot_m_s));
+  simulated["p_L"] = to_numpy(std::vector<double>(result.simulated.p_L_pa));
+  out["simulated"] = simulated;
+  out["scenario"] = ScenarioHandle::text(fit::identified_toml(result, run), "identified from " + run.log_file, {});
+  return out;
+}
+
+}  // namespace ehs::bindings

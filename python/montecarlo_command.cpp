@@ -1,0 +1,106 @@
+// ehsctl.montecarlo(): runs with true plants drawn from the scenario's [uncertainty] section,
+// as `ehsctl montecarlo` writes them, returned as their statistics and runs.csv's columns.
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "bindings.hpp"
+#include "ehs/io/checkpoint.hpp"
+#include "ehs/io/montecarlo.hpp"
+#include "ehs/io/scenario_file.hpp"
+
+namespace ehs::bindings {
+
+py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t runs, unsigned threads,
+                    std::uint64_t seed, const std::string& out_dir, bool figures, py::object progress) {
+  if (out_dir.empty()) raise(PyExc_ValueError, "out_dir must name a directory, got an empty string");
+  const Scenario s = to_scenario(scenario_obj, overrides).scenario();
+  if (!s.uncertainty.any()) {
+    // A scenario problem like any other: ScenarioError, naming the section.
+    raise_scenario_error(io::ScenarioError({{"overrides", "uncertainty",
+                                             "the [uncertainty] section spreads no parameter; give e.g. "
+                                             "overrides={'uncertainty.mass_kg': 'uniform 20%'} (docs/scenarios.md)"}}));
+    throw py::error_already_set();
+  }
+  check_output_dir(out_dir, figures);
+  io::MonteCarloOptions o;
+  o.runs = runs;
+  o.threads = threads;
+  o.seed = seed;
+  o.out_dir = out_dir;
+  o.figures = figures;
+  Progress shown(progress, runs, "run");
+  io::MonteCarloResult r;
+  // Ctrl-C stops the batch within a run or so, leaving its checkpoint as a killed batch does
+  // (the CLI's --resume continues it); progress(done, total) is called on the main thread.
+  std::atomic<std::size_t> done_runs{0};
+  try {
+    run_interruptibly([&](const std::atomic<bool>& cancel) {
+      o.progress = [&](std::size_t done, std::size_t) { done_runs = done; };
+      o.cancel = &cancel;
+      r = io::run_montecarlo(s, o);
+    }, [&] { shown.show(done_runs.load()); });
+    shown.close();
+  } catch (const io::DirectoryLocked& e) {
+    raise(PyExc_BlockingIOError, e.what());  // another batch is writing out_dir
+  } catch (const io::OutputDirUnusable& e) {
+    raise(PyExc_OSError, e.what());  // as every other command's out_dir that cannot be written
+  } catch (const std::invalid_argument& e) {
+    raise(PyExc_ValueError, e.what());
+  } catch (const std::runtime_error& e) {
+    raise(PyExc_OSError, e.what());
+  }
+
+  if (r.replaced_runs > 0) {
+    // The command line's note: the finished runs of an unfinished batch are gone, never silently.
+    const std::string note = "ehsctl.montecarlo: " + out_dir + " held an unfinished batch (" +
+                             std::to_string(r.replaced_runs) + " runs done), replaced by this one; `ehsctl montecarlo "
+                             "--resume " + out_dir + "` would have continued it";
+    if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) != 0) throw py::error_already_set();
+  }
+  py::dict out;
+  out["runs"] = r.runs;
+  out["failed_runs"] = r.failed;
+  out["replaced_runs"] = r.replaced_runs;
+  out["wall_time_s"] = r.wall_time_s;
+  py::dict stats;
+  for (const auto& st : r.stats) {
+    if (st.count == 0) {  // no run finished: no statistic, as summary.json's null
+      stats[py::str(st.name)] = py::none();
+      continue;
+    }
+    py::dict d;
+    d["runs"] = st.count;
+    d["mean"] = st.mean;
+    d["std"] = st.std;
+    d["p5"] = st.p5;
+    d["p50"] = st.p50;
+    d["p95"] = st.p95;
+    d["max"] = st.max;
+    stats[py::str(st.name)] = d;
+  }
+  out["metrics"] = stats;
+  out["runs_csv"] = (std::filesystem::path(out_dir) / "runs.csv").string();
+  {
+    std::ifstream in(std::filesystem::path(out_dir) / "runs.csv");
+    std::stringstream text;
+    text << in.rdbuf();
+    out["table"] = read_csv_table(text.str());
+  }
+  py::list figs;
+  for (const auto& f : r.figures) figs.append((std::filesystem::path(out_dir) / f).string());
+  out["figures"] = figs;
+  out["figure_error"] = r.figure_error;
+  if (!r.figure_error.empty()) {
+    raise(PyExc_RuntimeError, "ehsctl.montecarlo: nothing is written (out_dir keeps what it had): the histograms "
+                              "failed: " + r.figure_error);
+  }
+  return out;
+}
+
+}  // namespace ehs::bindings
