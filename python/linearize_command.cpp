@@ -72,14 +72,10 @@ py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::str
   if (!out_dir.is_none()) check_output_dir(path_text(out_dir), figures);
   freq::LinearizationReport report;
   try {
-    const LinearizeAt at = parse_linearize_at(at_text);
-    if (at.kind == LinearizeAt::Kind::position && !(at.value >= 0.0 && at.value <= s.plant.stroke_m)) {
-      raise(PyExc_ValueError, "at y=" + io::toml_text(io::FieldValue(at.value)) + ": Y must be in [0, plant.stroke_m]");
-    }
     const py::gil_scoped_release no_gil;
-    report = freq::analyse(linearize_scenario(s, at), at_text, freq::log_grid(f_min_hz, f_max_hz, per_decade));
+    report = freq::run_linearize(s, {at_text, f_min_hz, f_max_hz, per_decade});
   } catch (const std::invalid_argument& e) {
-    raise(PyExc_ValueError, e.what());
+    raise(PyExc_ValueError, e.what());  // an ArgumentError's what() is Python's spelling: "at=y=0.5: ..."
   }
   if (!out_dir.is_none()) {
     write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {

@@ -56,7 +56,7 @@ int frf(const FrfCommandOptions& o) {
     fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
     return kDiverged;
   } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
+    print_bad_input(cmd, e);
     return kBadInput;
   }
   if (!o.quiet) fmt::print("{}", ehs::freq::frf_text(s, report));

@@ -39,34 +39,16 @@ int linearize(const LinearizeOptions& o) {
                          "equilibrium at position Y [m])");
     return kBadInput;
   }
-  std::optional<ehs::LinearizeAt> at;
-  try {
-    at = ehs::parse_linearize_at(o.at);
-  } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
-    return kBadInput;
-  }
-  std::vector<double> grid;
-  try {
-    grid = ehs::freq::log_grid(o.f_min_hz, o.f_max_hz, static_cast<std::size_t>(std::max(o.per_decade, 0)));
-  } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
-    return kBadInput;
-  }
   const auto resolved = resolve_scenario(o.scenario, cmd);
   if (!resolved) return kBadInput;
   const ehs::Scenario& s = *resolved;
   if (!o.out_dir.empty() && !check_output_dir(cmd, o.out_dir, !o.no_figures)) return kBadInput;
-  if (at->kind == ehs::LinearizeAt::Kind::position && !(at->value >= 0.0 && at->value <= s.plant.stroke_m)) {
-    print_bad_input(cmd, fmt::format("--at y={}: Y must be in [0, plant.stroke_m = {}] m", at->value, s.plant.stroke_m));
-    return kBadInput;
-  }
   ehs::freq::LinearizationReport report;
   try {
-    const ehs::Linearization lin = ehs::linearize_scenario(s, *at);
-    report = ehs::freq::analyse(lin, o.at, grid);
+    report = ehs::freq::run_linearize(
+        s, {o.at, o.f_min_hz, o.f_max_hz, static_cast<std::size_t>(std::max(o.per_decade, 0))});
   } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
+    print_bad_input(cmd, e);
     return kBadInput;
   }
   if (!o.quiet) fmt::print("{}", ehs::freq::linearization_text(s, report));

@@ -54,6 +54,11 @@ void print_bad_input(const std::string& command, const std::string& text) {
   fmt::print(stderr, "ehsctl {}: invalid input: {}\n", command, text);
 }
 
+void print_bad_input(const std::string& command, const std::exception& e) {
+  const auto* a = dynamic_cast<const ehs::ArgumentError*>(&e);
+  print_bad_input(command, a != nullptr ? a->shown(ehs::FrontEnd::command_line) : std::string(e.what()));
+}
+
 CLI::Validator non_empty_directory() {
   return CLI::Validator(
       [](const std::string& dir) {

@@ -41,6 +41,9 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
 
 /// Prints a bad-input message "ehsctl COMMAND: invalid input: TEXT" to stderr.
 void print_bad_input(const std::string& command, const std::string& text);
+/// The same for a refused request: an ehs::ArgumentError in the command line's spelling
+/// ("--at y=0.5: ..."), any other exception by its what().
+void print_bad_input(const std::string& command, const std::exception& e);
 
 /// The checks every command makes of where its outputs go before it does any work: `out_dir`
 /// names a directory that exists or can be made and is writable (nothing is created), and,

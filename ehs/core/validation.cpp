@@ -16,7 +16,27 @@ std::string join(const std::vector<Problem>& problems) {
   }
   return out;
 }
+
+// "--at y=0.5: problem" (the command line) or "at=y=0.5: problem" (Python).
+std::string argument_text(const std::vector<ArgumentError::Given>& given, const std::string& problem, FrontEnd f) {
+  std::string out;
+  for (const auto& g : given) {
+    if (!out.empty()) out += ", ";
+    if (f == FrontEnd::command_line) {
+      out.append(g.argument.option).append(" ").append(g.value);
+    } else {
+      out.append(g.argument.keyword).append("=").append(g.value);
+    }
+  }
+  return out.append(": ").append(problem);
+}
 }  // namespace
+
+ArgumentError::ArgumentError(std::vector<Given> given, std::string problem)
+    : std::invalid_argument(argument_text(given, problem, FrontEnd::python)), given_(std::move(given)),
+      problem_(std::move(problem)) {}
+
+std::string ArgumentError::shown(FrontEnd front_end) const { return argument_text(given_, problem_, front_end); }
 
 std::string Problem::message() const {
   std::string msg = field;

@@ -35,6 +35,40 @@ class ValidationError : public std::invalid_argument {
   std::vector<Problem> problems_;
 };
 
+/// A command's argument (not a scenario key), as each front-end spells it: ehs.linearize()'s
+/// keyword "at" is the command line's "--at".
+struct Argument {
+  std::string_view keyword;  ///< Python's keyword argument ("at_frequency_hz")
+  std::string_view option;   ///< the command line's option ("--at-frequency")
+};
+
+/// Which front-end shows a refused argument.
+enum class FrontEnd { command_line, python };
+
+/// A refused argument of a command's request: the arguments it is about with their values as
+/// given, and what is wrong. The library validates a request once and throws this; each
+/// front-end shows it in its own spelling (shown()):
+///   command line: "--at y=0.5: Y must be in [0, plant.stroke_m = 0.058] m"
+///   Python:       "at=y=0.5: Y must be in [0, plant.stroke_m = 0.058] m"
+/// what() is Python's.
+class ArgumentError : public std::invalid_argument {
+ public:
+  struct Given {
+    Argument argument;
+    std::string value;  ///< as the message shows it ("y=0.5", "'x=3'", "10 Hz")
+  };
+  ArgumentError(std::vector<Given> given, std::string problem);
+  ArgumentError(Argument argument, std::string value, std::string problem)
+      : ArgumentError(std::vector<Given>{{argument, std::move(value)}}, std::move(problem)) {}
+  [[nodiscard]] std::string shown(FrontEnd front_end) const;
+  [[nodiscard]] const std::vector<Given>& given() const noexcept { return given_; }
+  [[nodiscard]] const std::string& problem() const noexcept { return problem_; }
+
+ private:
+  std::vector<Given> given_;
+  std::string problem_;
+};
+
 namespace check {
 
 /// Shortest round-trip text of a double ("2.5e-11", "inf", "nan").

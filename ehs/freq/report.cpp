@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "ehs/core/sim/operating_point.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/mat_file.hpp"
@@ -398,19 +399,28 @@ std::string frf_text(const Scenario& s, const FrfReport& r) {
   return t;
 }
 
+LinearizationReport run_linearize(const Scenario& s, const LinearizeRequest& request) {
+  const LinearizeAt at = parse_linearize_at(request.at);
+  const std::vector<double> grid = log_grid(request.f_min_hz, request.f_max_hz, request.per_decade);
+  if (at.kind == LinearizeAt::Kind::position && !(at.value >= 0.0 && at.value <= s.plant.stroke_m)) {
+    throw ArgumentError(kAtArgument, "y=" + check::format_value(at.value),
+                        "Y must be in [0, plant.stroke_m = " + check::format_value(s.plant.stroke_m) + "] m");
+  }
+  return analyse(linearize_scenario(s, at), request.at, grid);
+}
+
 FrfReport run_frf(const Scenario& s, const FrfRequest& q, const std::string& source) {
   FrfOptions fo;
   fo.window = parse_window(q.window);  // throws, naming the allowed windows
   if (q.segments < 2 || q.segments > 10000) {
     // One segment has no average: its coherence |P_xy|²/(P_xx P_yy) is 1 at every bin whatever
     // the data, so every bin would pass as valid and the estimate would carry no error measure.
-    throw std::invalid_argument(fmt::format(
-        "--segments {}: allowed 2 to 10000 (the coherence needs an average over segments: with one it is 1 at every "
-        "frequency, whatever the data)",
-        q.segments));
+    throw ArgumentError(kSegmentsArgument, std::to_string(q.segments),
+                        "allowed 2 to 10000 (the coherence needs an average over segments: with one it is 1 at every "
+                        "frequency, whatever the data)");
   }
   if (!(q.min_coherence >= 0.0 && q.min_coherence <= 1.0)) {
-    throw std::invalid_argument(fmt::format("--min-coherence {}: allowed [0, 1]", q.min_coherence));
+    throw ArgumentError(kMinCoherenceArgument, fmt::format("{}", q.min_coherence), "allowed [0, 1]");
   }
   fo.segments = q.segments;
   fo.min_coherence = q.min_coherence;
@@ -420,20 +430,22 @@ FrfReport run_frf(const Scenario& s, const FrfRequest& q, const std::string& sou
                                             source, kind, kFrfReferences));
   }
   if (!(q.skip_s >= 0.0 && q.skip_s < s.sim.duration_s)) {
-    throw std::invalid_argument(
-        fmt::format("--skip {} s: allowed [0, simulation.duration_s = {}) s", q.skip_s, s.sim.duration_s));
+    throw ArgumentError(kSkipArgument, fmt::format("{} s", q.skip_s),
+                        fmt::format("allowed [0, simulation.duration_s = {}) s", s.sim.duration_s));
   }
   const double fs = 1.0 / s.sim.output_interval_s;
   if (!(q.at_frequency_hz >= 0.0 && q.at_frequency_hz < 0.5 * fs)) {
-    throw std::invalid_argument(fmt::format("--at-frequency {} Hz: allowed (0, {}) Hz (below the Nyquist frequency of "
-                                            "simulation.output_interval_s = {} s)",
-                                            q.at_frequency_hz, 0.5 * fs, s.sim.output_interval_s));
+    throw ArgumentError(kAtFrequencyArgument, fmt::format("{} Hz", q.at_frequency_hz),
+                        fmt::format("allowed (0, {}) Hz (below the Nyquist frequency of "
+                                    "simulation.output_interval_s = {} s)",
+                                    0.5 * fs, s.sim.output_interval_s));
   }
   const double samples = std::floor((s.sim.duration_s - q.skip_s) * fs + 1e-9) + 1.0;
   const double segments = static_cast<double>(q.segments);
   if (2.0 * std::floor(samples / (segments + 1.0)) < 8.0) {
-    throw std::invalid_argument(fmt::format("--segments {}: {} samples leave fewer than 8 per segment; allowed at most {}",
-                                            q.segments, samples, std::max(2.0, std::floor(samples / 4.0) - 1.0)));
+    throw ArgumentError(kSegmentsArgument, std::to_string(q.segments),
+                        fmt::format("{} samples leave fewer than 8 per segment; allowed at most {}", samples,
+                                    std::max(2.0, std::floor(samples / 4.0) - 1.0)));
   }
   const FrfSignals sig = record_frf_signals(s, q.skip_s);
   if (sig.sim.status != SimStatus::ok) {
@@ -446,15 +458,15 @@ FrfReport run_frf(const Scenario& s, const FrfRequest& q, const std::string& sou
   report.fs_hz = sig.fs_hz;
   const double lo = report.result.lowest_valid_hz, hi = report.result.highest_valid_hz;
   if (!std::isfinite(lo)) {
-    throw std::invalid_argument(fmt::format("no frequency bin reaches coherence {} (--min-coherence): the run excites "
-                                            "nothing linear enough to estimate; nothing written",
-                                            q.min_coherence));
+    throw ArgumentError(kMinCoherenceArgument, fmt::format("{}", q.min_coherence),
+                        "no frequency bin reaches that coherence: the run excites nothing linear enough to estimate; "
+                        "nothing written");
   }
   report.at_frequency_hz = q.at_frequency_hz > 0.0 ? q.at_frequency_hz : std::sqrt(lo * hi);
   if (report.at_frequency_hz < lo || report.at_frequency_hz > hi) {
-    throw std::invalid_argument(fmt::format("--at-frequency {} Hz: outside the valid band {} - {} Hz (coherence >= "
-                                            "{}); nothing written",
-                                            report.at_frequency_hz, lo, hi, q.min_coherence));
+    throw ArgumentError(kAtFrequencyArgument, fmt::format("{} Hz", report.at_frequency_hz),
+                        fmt::format("outside the valid band {} - {} Hz (coherence >= {}); nothing written", lo, hi,
+                                    q.min_coherence));
   }
   report.closed_loop_at = interpolate(report.result.closed_loop.frf, report.at_frequency_hz);
   report.plant_at = interpolate(report.result.plant.frf, report.at_frequency_hz);

@@ -18,7 +18,7 @@ namespace ehs::freq {
 /// A linearisation with what ehs::freq computes of it.
 struct LinearizationReport {
   Linearization lin;
-  std::string at;                      ///< "--at" as given
+  std::string at;                      ///< the point as given ("y=0.028,v=0")
   std::vector<Pole> closed_loop_poles, plant_poles;
   std::vector<double> f_hz;
   std::vector<std::complex<double>> closed_loop_bode, plant_bode;
@@ -27,6 +27,19 @@ struct LinearizationReport {
   /// (A, B, C, D of the MAT-file) is from the four-input form after rounding.
   double single_input_max_db_difference = 0.0;
 };
+
+/// What `ehsctl linearize` (and ehsctl.linearize()) is asked for.
+struct LinearizeRequest {
+  std::string at;  ///< "t=T", "y=Y,v=0" or "y=Y" (parse_linearize_at)
+  double f_min_hz = 0.01;
+  double f_max_hz = 1e6;
+  std::size_t per_decade = 20;
+};
+
+/// The scenario linearised as `request` asks, with its poles and Bode: what both front-ends
+/// call. Validates the request first (ArgumentError: the point, Y within [0, plant.stroke_m],
+/// the grid) and the scenario (std::invalid_argument). Nothing is written.
+[[nodiscard]] LinearizationReport run_linearize(const Scenario& s, const LinearizeRequest& request);
 
 /// Poles and the Bode on `f_hz` for a linearisation.
 [[nodiscard]] LinearizationReport analyse(const Linearization& lin, const std::string& at,
@@ -64,9 +77,15 @@ struct FrfRunStopped : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Runs the scenario and estimates both responses, as `ehsctl frf` does: std::invalid_argument
-/// (saying what is allowed) for a reference that is not a chirp or a multisine, a request out
-/// of range, too few samples per segment, no bin reaching the coherence, or a frequency outside
+/// The request's arguments, as ehsctl.frf() and `ehsctl frf` spell them.
+inline constexpr Argument kSegmentsArgument{"segments", "--segments"};
+inline constexpr Argument kMinCoherenceArgument{"min_coherence", "--min-coherence"};
+inline constexpr Argument kSkipArgument{"skip_s", "--skip"};
+inline constexpr Argument kAtFrequencyArgument{"at_frequency_hz", "--at-frequency"};
+
+/// Runs the scenario and estimates both responses, as `ehsctl frf` does: ArgumentError for a
+/// request out of range, std::invalid_argument (saying what is allowed) for a reference that
+/// is not a chirp or a multisine, too few samples per segment, no bin reaching the coherence, or a frequency outside
 /// the valid band; FrfRunStopped when the run diverges or faults. `source` names the scenario in
 /// messages. Nothing is written.
 [[nodiscard]] FrfReport run_frf(const Scenario& s, const FrfRequest& request, const std::string& source);

@@ -111,18 +111,19 @@ std::vector<std::complex<double>> frequency_response(const LinearModel& m, const
 
 std::vector<double> log_grid(double f_min_hz, double f_max_hz, std::size_t per_decade) {
   if (!(f_min_hz >= kBodeMinHz && f_max_hz > f_min_hz && f_max_hz <= kBodeMaxHz)) {
-    throw std::invalid_argument(fmt::format("--f-min {} Hz, --f-max {} Hz: need {:g} <= f-min < f-max <= {:g} Hz",
-                                            f_min_hz, f_max_hz, kBodeMinHz, kBodeMaxHz));
+    throw ArgumentError({{kFMinArgument, fmt::format("{} Hz", f_min_hz)}, {kFMaxArgument, fmt::format("{} Hz", f_max_hz)}},
+                        fmt::format("need {:g} Hz <= the lower < the upper <= {:g} Hz", kBodeMinHz, kBodeMaxHz));
   }
   if (per_decade < 1 || per_decade > 1000) {
-    throw std::invalid_argument(fmt::format("--per-decade {}: allowed 1 to 1000", per_decade));
+    throw ArgumentError(kPerDecadeArgument, std::to_string(per_decade), "allowed 1 to 1000");
   }
   const double decades = std::log10(f_max_hz / f_min_hz);
   if (decades * static_cast<double>(per_decade) + 1.0 > static_cast<double>(kBodeMaxPoints)) {
-    throw std::invalid_argument(fmt::format("--f-min {} Hz to --f-max {} Hz at --per-decade {} is {:.0f} points; allowed "
-                                            "at most {}",
-                                            f_min_hz, f_max_hz, per_decade,
-                                            std::ceil(decades * static_cast<double>(per_decade)) + 1.0, kBodeMaxPoints));
+    throw ArgumentError({{kFMinArgument, fmt::format("{} Hz", f_min_hz)},
+                         {kFMaxArgument, fmt::format("{} Hz", f_max_hz)},
+                         {kPerDecadeArgument, std::to_string(per_decade)}},
+                        fmt::format("{:.0f} points; allowed at most {}",
+                                    std::ceil(decades * static_cast<double>(per_decade)) + 1.0, kBodeMaxPoints));
   }
   const auto n = static_cast<std::size_t>(std::ceil(decades * static_cast<double>(per_decade) - 1e-9));
   std::vector<double> f;

@@ -35,9 +35,14 @@ inline constexpr double kBodeMaxHz = 1e15;
 /// The most points a Bode grid holds.
 inline constexpr std::size_t kBodeMaxPoints = 100'000;
 
+/// The grid's arguments, as ehsctl.linearize() and `ehsctl linearize` spell them.
+inline constexpr Argument kFMinArgument{"f_min_hz", "--f-min"};
+inline constexpr Argument kFMaxArgument{"f_max_hz", "--f-max"};
+inline constexpr Argument kPerDecadeArgument{"per_decade", "--per-decade"};
+
 /// `per_decade` frequencies a decade from f_min to f_max [Hz], both included. Throws
-/// std::invalid_argument unless kBodeMinHz ≤ f_min < f_max ≤ kBodeMaxHz, per_decade in [1,
-/// 1000] and the grid within kBodeMaxPoints.
+/// ArgumentError unless kBodeMinHz ≤ f_min < f_max ≤ kBodeMaxHz, per_decade in [1, 1000] and
+/// the grid within kBodeMaxPoints.
 [[nodiscard]] std::vector<double> log_grid(double f_min_hz, double f_max_hz, std::size_t per_decade);
 
 /// The first frequency where |G| falls 3 dB below |G| at the first frequency, linearly

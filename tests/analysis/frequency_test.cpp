@@ -14,6 +14,7 @@
 #include "ehs/core/sim/operating_point.hpp"
 #include "ehs/core/sim/scenario.hpp"
 #include "ehs/freq/frf.hpp"
+#include "ehs/freq/report.hpp"
 #include "ehs/freq/state_space.hpp"
 #include "ehs/freq/welch.hpp"
 
@@ -206,6 +207,40 @@ TEST(Agreement, FrfOfTheSmallChirpMatchesTheLinearModel) {
   EXPECT_GT(compared_cl, 40u);
   std::printf("agreement: %zu plant bins, %zu closed-loop bins, worst %.3f dB, %.3f deg\n", compared_plant,
               compared_cl, worst_db, worst_deg);
+}
+
+}  // namespace
+}  // namespace ehs::freq
+
+namespace ehs::freq {
+namespace {
+
+// A request the library refuses names its argument in each front-end's spelling, with one
+// problem text for both (ArgumentError).
+TEST(Requests, ARefusedArgumentIsSpelledByEachFrontEnd) {
+  const Scenario s = paper_scenario();
+  try {
+    (void)run_linearize(s, {"y=0.5", 0.01, 1e6, 20});
+    FAIL() << "y = 0.5 m is past the 58 mm stroke";
+  } catch (const ArgumentError& e) {
+    EXPECT_EQ(e.shown(FrontEnd::command_line), "--at y=0.5: Y must be in [0, plant.stroke_m = 0.058] m");
+    EXPECT_EQ(std::string(e.what()), "at=y=0.5: Y must be in [0, plant.stroke_m = 0.058] m");
+  }
+  try {
+    (void)run_linearize(s, {"y=0.028,v=0", 10.0, 1.0, 20});
+    FAIL() << "f_min above f_max";
+  } catch (const ArgumentError& e) {
+    EXPECT_EQ(e.shown(FrontEnd::command_line),
+              "--f-min 10 Hz, --f-max 1 Hz: need 1e-09 Hz <= the lower < the upper <= 1e+15 Hz");
+    EXPECT_EQ(std::string(e.what()), "f_min_hz=10 Hz, f_max_hz=1 Hz: need 1e-09 Hz <= the lower < the upper <= 1e+15 Hz");
+  }
+  EXPECT_THROW((void)run_linearize(s, {"x=3", 0.01, 1e6, 20}), ArgumentError);
+  EXPECT_THROW((void)run_linearize(s, {"t=100", 0.01, 1e6, 20}), ArgumentError);
+  // A valid request is the linearisation itself: the paper's plant at rest has the three poles
+  // of eqs. (1)-(2), whatever the front-end.
+  const LinearizationReport r = run_linearize(s, {"y=0.028,v=0", 0.1, 10.0, 5});
+  EXPECT_EQ(r.plant_poles.size(), 3U);
+  EXPECT_EQ(r.f_hz.size(), 11U);  // two decades at 5 a decade, both ends included
 }
 
 }  // namespace

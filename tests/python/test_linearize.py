@@ -30,6 +30,24 @@ def test_linearize_refusals(ehsctl):
         ehsctl.linearize(at="y=5")
 
 
+def test_a_refused_argument_is_the_programs_problem_in_pythons_spelling(ehsctl, cli):
+    # One validation in the library (freq::run_linearize, run_frf): the command line says
+    # "--at y=0.5: <problem>", Python "at=y=0.5: <problem>", with the same problem.
+    cases = [({"at": "y=0.5"}, ["linearize", "--at", "y=0.5"], "at=y=0.5: ", "--at y=0.5: "),
+             ({"at": "t=1", "per_decade": 0}, ["linearize", "--at", "t=1", "--per-decade", "0"],
+              "per_decade=0: ", "--per-decade 0: ")]
+    for kwargs, argv, py_head, cli_head in cases:
+        with pytest.raises(ValueError) as e:
+            ehsctl.linearize(**kwargs)
+        said = cli(*argv, check=False)
+        assert said.returncode == 2
+        line = [l for l in said.stderr.splitlines() if cli_head in l][0]
+        assert str(e.value).startswith(py_head), str(e.value)
+        assert str(e.value)[len(py_head):] == line.split(cli_head, 1)[1]
+    with pytest.raises(ValueError, match=r"^min_coherence=2: allowed \[0, 1\]$"):
+        ehsctl.frf("scenarios/small_chirp.toml", min_coherence=2)
+
+
 def test_frf_is_the_programs(ehsctl, cli, tmp_path):
     import csv
 

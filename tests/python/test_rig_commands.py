@@ -184,7 +184,7 @@ def test_logs_the_plant_cannot_have_made_are_refused_and_a_bad_fit_is_said(ehsct
 
 
 def test_analyses_refuse_what_has_no_answer(ehsctl):
-    with pytest.raises(ValueError, match="segments 1: allowed 2"):
+    with pytest.raises(ValueError, match="segments=1: allowed 2"):
         ehsctl.frf("scenarios/small_chirp.toml", segments=1)
-    with pytest.raises(ValueError, match="f-max"):
+    with pytest.raises(ValueError, match="f_min_hz=1e-200 Hz, f_max_hz=1e[+]200 Hz: need"):
         ehsctl.linearize(f_min_hz=1e-200, f_max_hz=1e200)

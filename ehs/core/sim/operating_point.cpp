@@ -38,24 +38,26 @@ LinearizeAt parse_linearize_at(const std::string& text) {
       y = y.substr(0, comma);
       double v = 0.0;
       if (rest.rfind("v=", 0) != 0 || !number(rest.substr(2), v)) {
-        throw std::invalid_argument("--at " + shown + ": after y=Y only ',v=0' may follow; " + allowed);
+        throw ArgumentError(kAtArgument, shown, "after y=Y only ',v=0' may follow; " + allowed);
       }
       if (v != 0.0) {
-        throw std::invalid_argument("--at " + shown + ": v = " + check::format_value(v) +
-                                    " m/s: an equilibrium has v = 0; for a point with the piston moving use --at t=T");
+        throw ArgumentError(kAtArgument, shown,
+                            "v = " + check::format_value(v) +
+                                " m/s: an equilibrium has v = 0; for a point with the piston moving use t=T");
       }
     }
     if (number(y, at.value)) return at;
   }
-  throw std::invalid_argument("--at '" + shown + "': not understood; " + allowed);
+  throw ArgumentError(kAtArgument, "'" + shown + "'", "not understood; " + allowed);
 }
 
 OperatingPoint operating_point_at_time(const Scenario& scenario, double t_s) {
   scenario.validate();
   const double dt = scenario.sim.dt_s;
   if (!(t_s >= 0.0 && t_s <= scenario.sim.duration_s)) {
-    throw std::invalid_argument("--at t=" + check::format_value(t_s) + ": T must be in [0, simulation.duration_s = " +
-                                check::format_value(scenario.sim.duration_s) + "] s");
+    throw ArgumentError(kAtArgument, "t=" + check::format_value(t_s),
+                        "T must be in [0, simulation.duration_s = " + check::format_value(scenario.sim.duration_s) +
+                            "] s");
   }
   const auto n_steps = static_cast<std::size_t>(std::llround(t_s / dt));
   const AnyPlant plant = make_plant(scenario.plant, scenario.load);
@@ -74,8 +76,9 @@ OperatingPoint operating_point_at_time(const Scenario& scenario, double t_s) {
           Sys::project(x, c);
           for (const double v : x) {
             if (!std::isfinite(v) || std::abs(x[0]) > scenario.sim.divergence_position_m) {
-              throw std::invalid_argument("--at t=" + check::format_value(t_s) + ": the closed loop diverged at t = " +
-                                          check::format_value(static_cast<double>(n + 1) * dt) + " s");
+              throw ArgumentError(kAtArgument, "t=" + check::format_value(t_s),
+                                  "the closed loop diverged at t = " +
+                                      check::format_value(static_cast<double>(n + 1) * dt) + " s");
             }
           }
         }
