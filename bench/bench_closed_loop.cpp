@@ -41,7 +41,7 @@ ehs::ActuatorParams rig_params(RigOption option) {
   const bool all = option == kRigAll;
   if (all || option == kRigValve2nd) p.valve_dynamics = ehs::ValveDynamics::of<ehs::SecondOrderSpool<>>();
   if (all || option == kRigTwoChamber) p.cylinder = ehs::CylinderModel::of<ehs::TwoChamberCylinder<>>();
-  if (all || option == kRigStribeck) p.friction = ehs::FrictionModel::stribeck;
+  if (all || option == kRigStribeck) p.friction = ehs::FrictionModel::of<ehs::StribeckFriction<>>();
   if (all || option == kRigEndStops) p.end_stops = true;
   if (all) p.pressure_limits = true;  // needs two chambers
   return p;

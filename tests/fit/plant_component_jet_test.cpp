@@ -149,3 +149,25 @@ TEST(PlantComponentJets, ThePapersCylinderIsEquationTwoInT) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PlantComponentJets, TheStribeckCurveCarriesItsPartialsInTheForces) {
+  // F = [F_C + (F_S − F_C) e^{−s²}] tanh(v/v_reg), s = v/v_S: by hand
+  // ∂F/∂F_S = e^{−s²} tanh(v/v_reg) and ∂F/∂F_C = (1 − e^{−s²}) tanh(v/v_reg).
+  const double F_S = 100.0, F_C = 60.0, v_S = 5e-3, v_reg = 1e-3, v = 4e-3;
+  const ehs::StribeckFriction<J> jet(J(F_S, 0), J(F_C, 1), J(v_S), J(v_reg));
+  const J f = jet.force_n(J(v));
+  const double e = std::exp(-(v / v_S) * (v / v_S)), th = std::tanh(v / v_reg);
+  EXPECT_NEAR(f.v[0], e * th, 1e-14);
+  EXPECT_NEAR(f.v[1], (1.0 - e) * th, 1e-14);
+  ehs::ActuatorParams p;
+  p.static_friction_n = F_S;
+  p.coulomb_friction_n = F_C;
+  p.stribeck_velocity_m_s = v_S;
+  p.friction_regularisation_m_s = v_reg;
+  EXPECT_EQ(f.a, ehs::StribeckFriction<>(p).force_n(v));
+  EXPECT_EQ(ehs::NoFriction<>::force_n(v), 0.0);
+}
+
+}  // namespace

@@ -200,7 +200,7 @@ TEST(RigPhysics, SpoolRatesAreTheFilters) {
 
 TEST(RigPhysics, StribeckFrictionByHand) {
   ActuatorParams p;
-  p.friction = ehs::FrictionModel::stribeck;
+  p.friction = ehs::FrictionModel::of<ehs::StribeckFriction<>>();
   p.static_friction_n = 100.0;
   p.coulomb_friction_n = 60.0;
   p.stribeck_velocity_m_s = 0.01;
@@ -318,7 +318,7 @@ TEST(RigPhysics, EachSpoolWithEachCylinderFillsItsOwnPlaces) {
       ActuatorParams p;
       p.valve_dynamics = spool;
       p.cylinder = cylinder;
-      p.friction = ehs::FrictionModel::stribeck;  // so that even no spool and eq. (2) is a rig
+      p.friction = ehs::FrictionModel::of<ehs::StribeckFriction<>>();  // so that even no spool and eq. (2) is a rig
       const RigActuator plant(p);
       const std::size_t n_cyl = cylinder.info().num_states, n_spool = spool.info().num_states;
       std::vector<std::size_t> expect{0, 1};

@@ -10,7 +10,6 @@
 #include <cstddef>
 
 #include "ehs/core/model/actuator_rates.hpp"
-#include "ehs/core/model/friction.hpp"
 #include "ehs/core/model/plant_components.hpp"
 #include "ehs/core/model/load.hpp"
 #include "ehs/core/model/measurement.hpp"
@@ -60,7 +59,7 @@ struct ActuatorParams {
   double external_leakage_m3_s_pa = 0.0;     ///< C_e from each chamber to drain [m³/(s·Pa)]
   double tank_pressure_pa = 0.0;             ///< p_T [Pa]
 
-  FrictionModel friction = FrictionModel::none;  ///< [friction] model
+  FrictionModel friction{};  ///< [friction] model (plant_components.hpp)
   double static_friction_n = 40.0;           ///< F_S [N]
   double coulomb_friction_n = 25.0;          ///< F_C [N]
   double stribeck_velocity_m_s = 5e-3;       ///< v_S [m/s]
@@ -80,7 +79,7 @@ struct ActuatorParams {
   /// byte the paper's.
   [[nodiscard]] bool is_paper_plant() const noexcept {
     return valve_dynamics == ValveDynamics{} && cylinder == CylinderModel{} &&
-           friction == FrictionModel::none && !end_stops && !pressure_limits;
+           friction == FrictionModel{} && !end_stops && !pressure_limits;
   }
 
   /// The scenario keys ([plant] and [valve]) with their tags, parameters.hpp. constexpr, so
@@ -357,7 +356,7 @@ constexpr void ActuatorParams::describe(V& v) {
   v.choice("model",
            "\"none\" = viscous b ẏ only (the paper); \"stribeck\" = plus [F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] "
            "tanh(ẏ/v_reg).",
-           {"none", "stribeck"}, &P::friction, parse_friction_model, rig);
+           FrictionModel::kNames, &P::friction, parse_friction_model, rig);
   v.number("static_force_n", "N", ">= coulomb_force_n", "Static (breakaway) friction F_S.",
            {.rig_only = true, .draw = 12,
             .spread_doc = "Spread of the true friction.static_force_n; a draw below the run's F_C is raised to it."},

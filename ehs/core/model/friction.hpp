@@ -1,5 +1,7 @@
 #pragma once
-/// \file Piston friction beyond the paper's viscous b ẏ: the Stribeck curve, regularised.
+/// \file Piston friction beyond the paper's viscous b ẏ: the Stribeck curve, regularised. Two
+/// stateless plant components (plant_components.hpp): none, and the curve, written once on a
+/// scalar T (double to simulate, a dual number to identify).
 ///
 ///   F_f(ẏ) = [F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] · tanh(ẏ/v_reg)
 /// with static F_S ≥ Coulomb F_C ≥ 0, Stribeck velocity v_S and regularisation velocity
@@ -13,33 +15,67 @@
 /// where the piston crosses ẏ = 0 rather than dwelling there, the difference is the creep
 /// (docs/fidelity.md measures the cost).
 
+#include <array>
 #include <cmath>
 #include <string_view>
 
+#include "ehs/core/model/component_columns.hpp"
+#include "ehs/core/state_info.hpp"
+
 namespace ehs {
 
-/// [friction] model.
-enum class FrictionModel {
-  none,      ///< Viscous b ẏ only (the paper).
-  stribeck,  ///< Plus the regularised Stribeck curve above.
+/// Viscous b ẏ only (the paper): no force beyond eq. (1)'s.
+template <class T = double>
+class NoFriction {
+ public:
+  static constexpr std::string_view kName = "none";
+  static constexpr std::string_view kDescription = "viscous b ẏ only (the paper)";
+  static constexpr std::array<StateInfo, 0> kStates{};
+  static constexpr ComponentColumns kColumns = ComponentColumns::none;
+
+  constexpr NoFriction() noexcept = default;
+  template <class Params>
+  explicit constexpr NoFriction(const Params& /*plant*/) noexcept {}
+
+  [[nodiscard]] static constexpr T force_n(const T& /*v_m_s*/) noexcept { return T(0.0); }
 };
 
-[[nodiscard]] std::string_view to_string(FrictionModel m) noexcept;
-/// Inverse of to_string(); throws std::invalid_argument listing the valid names.
-[[nodiscard]] FrictionModel parse_friction_model(std::string_view name);
+/// The regularised Stribeck curve F_f(ẏ) above.
+template <class T = double>
+class StribeckFriction {
+ public:
+  static constexpr std::string_view kName = "stribeck";
+  static constexpr std::string_view kDescription = "[F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] tanh(ẏ/v_reg)";
+  static constexpr std::array<StateInfo, 0> kStates{};
+  static constexpr ComponentColumns kColumns = ComponentColumns::none;
 
-/// The Stribeck curve's constants.
-struct StribeckFriction {
-  double coulomb_n = 0.0;               ///< F_C [N]
-  double static_minus_coulomb_n = 0.0;  ///< F_S − F_C [N]
-  double inv_stribeck_velocity = 0.0;   ///< 1/v_S [s/m]
-  double inv_regularisation_velocity = 0.0;  ///< 1/v_reg [s/m]
+  StribeckFriction() = default;
+  /// F_S ≥ F_C ≥ 0 [N], v_S > v_reg > 0 [m/s].
+  StribeckFriction(const T& static_n, const T& coulomb_n, const T& stribeck_velocity_m_s,
+                   const T& regularisation_velocity_m_s) noexcept
+      : coulomb_n_(coulomb_n), static_minus_coulomb_n_(static_n - coulomb_n),
+        inv_stribeck_velocity_(1.0 / stribeck_velocity_m_s),
+        inv_regularisation_velocity_(1.0 / regularisation_velocity_m_s) {}
+  /// From the plant's parameters (ActuatorParams: the friction.* keys).
+  template <class Params>
+    requires requires(const Params& p) { p.stribeck_velocity_m_s; }
+  explicit StribeckFriction(const Params& p)
+      : StribeckFriction(T(p.static_friction_n), T(p.coulomb_friction_n), T(p.stribeck_velocity_m_s),
+                         T(p.friction_regularisation_m_s)) {}
 
   /// F_f(ẏ) [N], opposing ẏ: subtract it from the force balance (eq. 1).
-  [[nodiscard]] double force_n(double v_m_s) const noexcept {
-    const double s = v_m_s * inv_stribeck_velocity;
-    return (coulomb_n + static_minus_coulomb_n * std::exp(-s * s)) * std::tanh(v_m_s * inv_regularisation_velocity);
+  [[nodiscard]] T force_n(const T& v_m_s) const noexcept {
+    using std::exp;
+    using std::tanh;
+    const T s = v_m_s * inv_stribeck_velocity_;
+    return (coulomb_n_ + static_minus_coulomb_n_ * exp(-s * s)) * tanh(v_m_s * inv_regularisation_velocity_);
   }
+
+ private:
+  T coulomb_n_{};                    // F_C [N]
+  T static_minus_coulomb_n_{};       // F_S − F_C [N]
+  T inv_stribeck_velocity_{};        // 1/v_S [s/m]
+  T inv_regularisation_velocity_{};  // 1/v_reg [s/m]
 };
 
 }  // namespace ehs

@@ -1,10 +1,11 @@
 #pragma once
 /// \file The plant's components, one registry per slot: the spool (how x_v follows the
-/// command) and the cylinder (which pressures carry the piston's force). Each component is one
+/// command), the cylinder (which pressures carry the piston's force) and the friction (a
+/// stateless force on the piston). Each component is one
 /// type with its own states (kStates: name, unit, error scale), its timeseries columns
 /// (kColumns), its rates on a scalar T and its constructor from the plant's parameters; the rig
-/// plant (rig_actuator.hpp) composes one of each. The scenario's valve.dynamics and
-/// plant.model name them (kName), in registry order; the first entry is the paper's.
+/// plant (rig_actuator.hpp) composes one of each. The scenario's valve.dynamics, plant.model
+/// and friction.model name them (kName), in registry order; the first entry is the paper's.
 ///
 /// A new component (a double-rod cylinder, a rotary actuator, a third-order valve) is its
 /// header and its line here; its parameters are declared with the plant's
@@ -19,6 +20,7 @@
 #include <utility>
 #include <variant>
 
+#include "ehs/core/model/friction.hpp"
 #include "ehs/core/model/lumped_cylinder.hpp"
 #include "ehs/core/model/two_chamber.hpp"
 #include "ehs/core/model/valve_dynamics.hpp"
@@ -31,6 +33,8 @@ namespace ehs {
 using SpoolRegistry = TypeList<DirectSpool<>, FirstOrderSpool<>, SecondOrderSpool<>>;
 /// [plant] model: lumped_cylinder.hpp, two_chamber.hpp.
 using CylinderRegistry = TypeList<LumpedCylinder<>, TwoChamberCylinder<>>;
+/// [friction] model: friction.hpp.
+using FrictionRegistry = TypeList<NoFriction<>, StribeckFriction<>>;
 
 /// The most states a component of each slot has: the rig plant's state reserves that many.
 template <class Registry>
@@ -90,15 +94,21 @@ class ComponentType : public RegistryIndex<ComponentType<Registry>, Registry> {
 using ValveDynamics = ComponentType<SpoolRegistry>;
 /// [plant] model.
 using CylinderModel = ComponentType<CylinderRegistry>;
+/// [friction] model.
+using FrictionModel = ComponentType<FrictionRegistry>;
 
 [[nodiscard]] constexpr std::string_view to_string(ValveDynamics d) noexcept { return d.name(); }
 [[nodiscard]] constexpr std::string_view to_string(CylinderModel m) noexcept { return m.name(); }
+[[nodiscard]] constexpr std::string_view to_string(FrictionModel m) noexcept { return m.name(); }
 /// Inverses of to_string(); throw std::invalid_argument listing the valid names.
 [[nodiscard]] inline ValveDynamics parse_valve_dynamics(std::string_view name) {
   return ValveDynamics::parse("valve dynamics", name);
 }
 [[nodiscard]] inline CylinderModel parse_cylinder_model(std::string_view name) {
   return CylinderModel::parse("plant model", name);
+}
+[[nodiscard]] inline FrictionModel parse_friction_model(std::string_view name) {
+  return FrictionModel::parse("friction model", name);
 }
 
 /// f(the component `v` holds), dispatched by a chain of index tests that the compiler inlines

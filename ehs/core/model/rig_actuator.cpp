@@ -9,11 +9,7 @@ RigActuator::RigActuator(const ActuatorParams& params, const LoadProfile& load)
   c_ = plant_coefficients(p_);
   spool_ = make_component(p_.valve_dynamics, p_);
   cylinder_ = make_component(p_.cylinder, p_);
-  friction_on_ = p_.friction == FrictionModel::stribeck;
-  friction_.coulomb_n = p_.coulomb_friction_n;
-  friction_.static_minus_coulomb_n = p_.static_friction_n - p_.coulomb_friction_n;
-  friction_.inv_stribeck_velocity = 1.0 / p_.stribeck_velocity_m_s;
-  friction_.inv_regularisation_velocity = 1.0 / p_.friction_regularisation_m_s;
+  friction_ = make_component(p_.friction, p_);
   stops_on_ = p_.end_stops;
   stops_ = {p_.stroke_m, p_.contact_stiffness_n_m, p_.contact_damping_n_s_m};
 }

@@ -9,8 +9,8 @@
 ///   the spool x_v: valve_dynamics.hpp
 ///
 /// The plant is composed of one component per slot (plant_components.hpp): a spool and a
-/// cylinder, each with its own states, plus the stateless force laws of friction and the end
-/// stops. Its state x = [y, ẏ, cylinder's states…, spool's states…] keeps a fixed place for
+/// cylinder, each with its own states, and a friction law without states; the end stops are a
+/// force law switched by end_stops.enabled. Its state x = [y, ẏ, cylinder's states…, spool's states…] keeps a fixed place for
 /// each slot, as wide as the slot's widest component: x[2..3] the cylinder's (p_L, or p_A and
 /// p_B), x[4..5] the spool's (x_v, ẋ_v). A place a component does not fill stays at 0 with
 /// rate 0, so it costs the error control nothing (the max norm); used_states(), state(i) and
@@ -24,7 +24,6 @@
 
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/model/end_stops.hpp"
-#include "ehs/core/model/friction.hpp"
 #include "ehs/core/model/plant_components.hpp"
 
 namespace ehs {
@@ -40,10 +39,12 @@ class RigActuator {
  public:
   using Spool = RebindTypes<std::variant, SpoolRegistry>;
   using Cylinder = RebindTypes<std::variant, CylinderRegistry>;
+  using Friction = RebindTypes<std::variant, FrictionRegistry>;
   static constexpr std::size_t kCylinderAt = 2;  ///< the cylinder's first state
   static constexpr std::size_t kSpoolAt = kCylinderAt + MostStates<CylinderRegistry>::value;
   static constexpr std::size_t kNumStates = kSpoolAt + MostStates<SpoolRegistry>::value;
   static_assert(kNumStates <= UsedStates::kCapacity);
+  static_assert(MostStates<FrictionRegistry>::value == 0, "friction is a force law without states");
   using StateVector = std::array<double, kNumStates>;
   /// Each place's name, unit and error scale, whichever component fills it: 1 cm, 1 cm/s,
   /// 1 bar, 1 bar, 1 mm of spool, 1 m/s of spool. state(i) names what the plant holds there.
@@ -101,7 +102,7 @@ class RigActuator {
 
   /// The friction force F_f(ẏ) opposing ẏ [N] (0 without friction).
   [[nodiscard]] double friction_force_n(double v_m_s) const noexcept {
-    return friction_on_ ? friction_.force_n(v_m_s) : 0.0;
+    return visit_component(friction_, [v_m_s](const auto& f) { return f.force_n(v_m_s); });
   }
   /// The end stops' force at y, ẏ [N] (0 without end stops).
   [[nodiscard]] double stop_force_n(double y_m, double v_m_s) const noexcept {
@@ -114,9 +115,8 @@ class RigActuator {
   PlantCoefficients<double> c_;  // eq. (1)'s groups
   Spool spool_;
   Cylinder cylinder_;
-  StribeckFriction friction_;
+  Friction friction_;
   EndStops stops_;
-  bool friction_on_ = false;
   bool stops_on_ = false;
 };
 
