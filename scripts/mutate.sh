@@ -92,7 +92,12 @@ edit ehs/io/montecarlo.cpp 'RunStream stream(o.seed, i);' 'RunStream stream(o.se
 mutation valve-sign "valve law: √(p_s + sgn(x_v) p_L) instead of √(p_s − sgn(x_v) p_L)"
 edit ehs/core/model/valve.hpp 'return p_s_pa - (law == ValveLaw::signed_load_pressure' 'return p_s_pa + (law == ValveLaw::signed_load_pressure'
 mutation leakage "pressure equation (2): the leakage term −C_tl p_L dropped"
-edit ehs/core/model/actuator.hpp 'p_.leakage_m3_s_pa * x.p_L_pa + valve_flow(u_m, x.p_L_pa)' '0.0 + valve_flow(u_m, x.p_L_pa)'
+edit ehs/core/model/actuator_rates.hpp 'c.leakage_m3_s_pa * p_L_pa + valve_load_flow(c, x_v_m, p_L_pa)' '0.0 + valve_load_flow(c, x_v_m, p_L_pa)'
+# The rig's components.
+mutation chamber-ratio "two chambers: p_L = p_A − p_B, without the area ratio A_B/A_A"
+edit ehs/core/model/two_chamber.hpp 'return x[0] - area_ratio_ * x[1];' 'return x[0] - x[1];'
+mutation spool-slot "rig plant: an unused spool place gets a rate"
+edit ehs/core/model/rig_actuator.cpp 'dxdt[kSpoolAt + i] = 0.0;' 'dxdt[kSpoolAt + i] = 1.0;'
 # The paper's controller.
 mutation eq27-kw "eq. (27): the σ-modification k_w γ_w |z| ŵ without γ_w"
 edit ehs/core/control/robust_nn_backstepping.hpp '- c_.k_w * c_.gamma_w * std::abs(z_pa) * w_hat;' '- c_.k_w * std::abs(z_pa) * w_hat;'

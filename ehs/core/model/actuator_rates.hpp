@@ -60,6 +60,15 @@ template <class T, class X = double>
   return c.flow_gain * x_v_m * root;
 }
 
+/// Eq. (2), ṗ_L = 4β_e/V_t (−A_p ẏ − C_tl p_L + Q), for an already-saturated spool x_v [m]:
+/// the paper's plant and the rig's lumped cylinder (lumped_cylinder.hpp) both take it from here
+/// [Pa/s].
+template <class T, class X = double>
+[[nodiscard]] T load_pressure_rate(const PlantCoefficients<T>& c, const T& v_m_s, const T& p_L_pa, const X& x_v_m) {
+  return c.pressure_gain_pa_m3 *
+         (-c.piston_area_m2 * v_m_s - c.leakage_m3_s_pa * p_L_pa + valve_load_flow(c, x_v_m, p_L_pa));
+}
+
 /// Eqs. (1)-(2) for the state (y, ẏ, p_L), an already-saturated spool x_v [m] and the load
 /// F_L [N]: writes ẏ [m/s], ÿ [m/s²] and ṗ_L [Pa/s].
 template <class T>
@@ -70,8 +79,7 @@ void plant_rates(const PlantCoefficients<T>& c, const T& y_m, const T& v_m_s, co
   dv_m_s2 = c.inv_mass_1_kg *
             (-c.damping_n_s_m * v_m_s - c.stiffness_n_m * y_m + c.piston_area_m2 * p_L_pa - load_force_n);
   // Eq. (2): ṗ_L = 4β_e/V_t (−A_p ẏ − C_tl p_L + Q)
-  dp_L_pa_s = c.pressure_gain_pa_m3 *
-              (-c.piston_area_m2 * v_m_s - c.leakage_m3_s_pa * p_L_pa + valve_load_flow(c, x_v_m, p_L_pa));
+  dp_L_pa_s = load_pressure_rate(c, v_m_s, p_L_pa, x_v_m);
 }
 
 }  // namespace ehs

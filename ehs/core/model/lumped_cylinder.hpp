@@ -40,7 +40,7 @@ class LumpedCylinder {
   template <class X>
   T rates(const T& /*y_m*/, const T& v_m_s, const X& x_v_m, const T* x, T* dxdt) const noexcept {
     const T& p_L = x[0];
-    dxdt[0] = c_.pressure_gain_pa_m3 * (-c_.piston_area_m2 * v_m_s - c_.leakage_m3_s_pa * p_L + valve_load_flow(c_, x_v_m, p_L));
+    dxdt[0] = load_pressure_rate(c_, v_m_s, p_L, x_v_m);
     return c_.piston_area_m2 * p_L;
   }
 
