@@ -201,11 +201,12 @@ targets=(ehs_tests ehs_alloc_tests ehs_io_tests)
 build() {
   cmake --build "$bld" -j "$jobs" --target "${targets[@]}" >"$1" 2>&1
 }
-# The C++ tests only (not the cli.* shell tests); the first failure stops the run unless
-# --all-failures.
+# The C++ tests of the targets built: not the scripted tests (cli.*, c.*, python.*, ...: lower
+# case before the dot), nor the placeholders of the test binaries not built here; the first
+# failure stops the run unless --all-failures.
 run_tests() {
   # shellcheck disable=SC2086  # $stop is one option or none
-  ctest --test-dir "$bld" -j "$jobs" -E '^cli\.' --timeout "$timeout" $stop \
+  ctest --test-dir "$bld" -j "$jobs" -E '^[a-z_]+\.|_NOT_BUILT$' --timeout "$timeout" $stop \
         --output-on-failure >"$1" 2>&1
 }
 failed_tests() {
