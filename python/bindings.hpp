@@ -41,6 +41,10 @@ extern PyObject* g_scenario_error;
 void raise_scenario_error(const io::ScenarioError& e);
 
 [[noreturn]] void raise(PyObject* type, const std::string& message);
+/// Issues a Python warning of `category` (PyExc_UserWarning, PyExc_RuntimeWarning) with the
+/// message: what the command line prints on stderr as a note or a warning. Throws
+/// py::error_already_set when a warnings filter turns it into an error.
+void warn(PyObject* category, const std::string& message);
 
 /// pandas, imported when asked for: it is optional (Debian: python3-pandas).
 py::module_ import_pandas(const char* what);

@@ -67,6 +67,10 @@ void raise_scenario_error(const io::ScenarioError& e) {
   throw py::error_already_set();
 }
 
+void warn(PyObject* category, const std::string& message) {
+  if (PyErr_WarnEx(category, message.c_str(), 1) != 0) throw py::error_already_set();
+}
+
 py::module_ import_pandas(const char* what) {
   try {
     return py::module_::import("pandas");

@@ -17,6 +17,7 @@
 #include "ehs/fit/fit_parameters.hpp"
 #include "ehs/fit/identify.hpp"
 #include "ehs/fit/identify_report.hpp"
+#include "ehs/fit/identify_request.hpp"
 #include "ehs/fit/measured_log.hpp"
 #include "python_values.hpp"
 #include "scenario_handle.hpp"
@@ -74,32 +75,27 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
                   bool figures, py::object progress) {
   const ScenarioHandle h = to_scenario(scenario_obj, overrides);
   const Scenario& prior = h.scenario();
-  if (input_hold != "zoh" && input_hold != "linear") {
-    raise(PyExc_ValueError, "input_hold must be 'zoh' or 'linear', got '" + input_hold + "'");
-  }
-  if (derivatives != "automatic" && derivatives != "numeric") {
-    raise(PyExc_ValueError, "derivatives must be 'automatic' or 'numeric', got '" + derivatives + "'");
-  }
-  if (!(segment_s > 0.0) || !std::isfinite(segment_s)) raise(PyExc_ValueError, "segment_s must be > 0");
-  if (!(max_substep_s >= 0.0 && max_substep_s <= 1e-2)) {
-    raise(PyExc_ValueError, "max_substep_s must be in [0, 0.01] s (0: automatic)");
-  }
-  if (max_iterations < 1 || threads < 1) raise(PyExc_ValueError, "max_iterations and threads must be at least 1");
   if (!out_dir.is_none()) check_output_dir(path_text(out_dir), figures);
-  std::vector<fit::FitParameter> params;
-  fit::LogColumns columns;
+  fit::IdentifyRequest request;
+  request.estimate = estimate;
+  request.columns = columns_text;
+  request.input_hold = input_hold;
+  request.derivatives = derivatives;
+  request.segment_s = segment_s;
+  request.max_substep_s = max_substep_s;
+  request.max_iterations = max_iterations;
+  request.threads = threads;
+  fit::IdentifyPlan plan;
   fit::MeasuredLog log;
   fit::IdentifyRun run;
   try {
-    fit::require_paper_plant(prior);
-    params = fit::parse_estimate_keys(estimate, prior);
-    if (!columns_text.empty()) columns.apply(columns_text);
+    plan = fit::plan_identify(prior, request);  // an ArgumentError's what() is Python's spelling
     if (py::isinstance<py::str>(log_obj) || py::hasattr(log_obj, "__fspath__")) {
       run.log_file = path_text(log_obj);
-      log = fit::read_log(run.log_file, columns, prior.plant.spool);
+      log = fit::read_log(run.log_file, plan.columns, prior.plant.spool);
     } else if (py::hasattr(log_obj, "__getitem__") && py::hasattr(log_obj, "__contains__")) {
       run.log_file = "log (arrays)";
-      log = fit::parse_log(log_text(log_obj, columns), run.log_file, columns, prior.plant.spool);
+      log = fit::parse_log(log_text(log_obj, plan.columns), run.log_file, plan.columns, prior.plant.spool);
     } else {
       raise(PyExc_TypeError, "log must be the path of a CSV log or a mapping of arrays {t, u_sat, y[, p_L, y_dot]}, "
                              "got " + py::repr(log_obj).cast<std::string>());
@@ -108,18 +104,17 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
   } catch (const std::invalid_argument& e) {  // fit::LogError names the file, line and column
     raise(PyExc_ValueError, e.what());
   }
+  for (const auto& n : fit::identify_notes(log, prior, plan)) {
+    // As the command line's "note:" (UserWarning) or "warning:" (RuntimeWarning).
+    warn(n.warning ? PyExc_RuntimeWarning : PyExc_UserWarning, "ehsctl.identify: " + n.text);
+  }
   run.prior_file = h.source() == "built-in" ? std::string() : h.source();
-  run.options.hold = input_hold == "linear" ? fit::InputHold::linear : fit::InputHold::zero_order;
-  run.options.derivatives = derivatives == "numeric" ? fit::Derivatives::numeric : fit::Derivatives::automatic;
-  run.options.segment_s = segment_s;
-  run.options.max_substep_s = max_substep_s;
-  run.options.max_iterations = max_iterations;
-  run.options.threads = threads;
+  run.options = plan.options;
   // Iterations counted across the fit's passes (each pass counts from 0 again), so that the
   // progress never goes back; shown up to max_iterations.
   std::atomic<std::size_t> iterations{0};
   run.options.progress = [&iterations](const fit::IterationReport&) { ++iterations; };
-  const auto total = static_cast<std::size_t>(max_iterations);
+  const auto total = static_cast<std::size_t>(run.options.max_iterations);
   Progress shown(std::move(progress), total, "iteration");
   fit::IdentifyResult result;
   const auto start = std::chrono::steady_clock::now();
@@ -127,7 +122,7 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
     run_interruptibly(
         [&](const std::atomic<bool>& cancel) {
           run.options.cancel = &cancel;
-          result = fit::identify(log, prior, params, run.options);
+          result = fit::identify(log, prior, plan.parameters, run.options);
         },
         [&] { shown.show(std::min(iterations.load(), total)); });
   } catch (const std::invalid_argument& e) {
@@ -143,13 +138,14 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
       fit::write_identify_outputs(stage, log, result, run, figures);
     });
   }
+  for (const auto& w : result.warnings) warn(PyExc_RuntimeWarning, "ehsctl.identify: " + w);
   if (result.status != fit::FitStatus::converged) {
     // As the program exits 3: the result is returned (it holds what the fit reached), and said.
     const std::string text = result.status == fit::FitStatus::unexplained
                                  ? "ehsctl.identify: the model does not explain the log (status 'unexplained'): " +
                                        result.message + "; the estimates are not to be used"
                                  : "ehsctl.identify: the fit did not converge (status 'not_converged'): " + result.message;
-    if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) != 0) throw py::error_already_set();
+    warn(PyExc_RuntimeWarning, text);
   }
   // summary.json's document, name for name (identify_report.hpp), with what a file cannot
   // hold: the identified plant's response as arrays and the identified scenario.

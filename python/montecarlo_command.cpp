@@ -61,7 +61,7 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
     const std::string note = "ehsctl.montecarlo: " + out_dir + " held an unfinished batch (" +
                              std::to_string(r.replaced_runs) + " runs done), replaced by this one; `ehsctl montecarlo "
                              "--resume " + out_dir + "` would have continued it";
-    if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) != 0) throw py::error_already_set();
+    warn(PyExc_UserWarning, note);
   }
   py::dict out;
   out["runs"] = r.runs;

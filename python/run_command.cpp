@@ -240,7 +240,7 @@ RunResult run(py::handle scenario_obj, py::handle overrides, py::handle controll
   }
   if (const std::string w = io::describe_floor(outcome.sim, s.sim); !w.empty()) {
     // As the program warns: the run finished, but resolved only to its floor dt.
-    if (PyErr_WarnEx(PyExc_RuntimeWarning, ("ehsctl.run: " + w).c_str(), 1) != 0) throw py::error_already_set();
+    warn(PyExc_RuntimeWarning, "ehsctl.run: " + w);
   }
   RunResult r{std::move(h), controller_label, {}, metrics_dict(outcome.metrics),
               std::string(io::to_string(outcome.sim.status)), outcome.sim.t_end_s, outcome.sim.steps, wall};

@@ -51,7 +51,7 @@ int excite(ExciteOptions o) {
     o.spec.kind = ehs::fit::parse_excitation_kind(o.signal);
     o.spec.validate(s->plant.spool);
   } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
+    print_bad_input(cmd, e);
     return kBadInput;
   }
   if (!(o.noise_y_m >= 0.0 && std::isfinite(o.noise_y_m)) || !(o.noise_p_pa >= 0.0 && std::isfinite(o.noise_p_pa))) {

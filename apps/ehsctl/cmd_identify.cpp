@@ -16,6 +16,7 @@
 #include "ehs/fit/fit_parameters.hpp"
 #include "ehs/fit/identify.hpp"
 #include "ehs/fit/identify_report.hpp"
+#include "ehs/fit/identify_request.hpp"
 #include "ehs/fit/measured_log.hpp"
 #include "ehs/io/output_dir.hpp"
 #include "scenario_options.hpp"
@@ -27,15 +28,8 @@ namespace {
 struct IdentifyOptions {
   std::string log;
   ScenarioOptions scenario;
-  std::string estimate{ehs::fit::kDefaultEstimateKeys};
+  ehs::fit::IdentifyRequest request;
   std::string out_dir = "results/identify";
-  std::string columns;
-  std::string hold = "zoh";
-  std::string derivatives = "automatic";
-  double segment_s = 1.0;
-  double max_substep_s = 0.0;
-  int max_iterations = 100;
-  int threads = 2;
   bool no_figures = false;
   bool quiet = false;
 };
@@ -60,74 +54,36 @@ int identify(const IdentifyOptions& o) {
   namespace fs = std::filesystem;
   const std::string cmd = "identify";
   if (!check_output_dir(cmd, o.out_dir, !o.no_figures)) return kBadInput;
-  if (!(o.segment_s > 0.0) || !std::isfinite(o.segment_s)) {
-    print_bad_input(cmd, fmt::format("--segment {} s must be > 0", o.segment_s));
-    return kBadInput;
-  }
-  if (!(o.max_substep_s >= 0.0 && o.max_substep_s <= 1e-2)) {
-    print_bad_input(cmd, fmt::format("--substep {} s must be in [0, 0.01] s (0: automatic)", o.max_substep_s));
-    return kBadInput;
-  }
-  if (o.max_iterations < 1 || o.threads < 1) {
-    print_bad_input(cmd, "--max-iterations and --threads must be at least 1");
-    return kBadInput;
-  }
-  // Everything is checked before anything is written: the prior, the keys, the columns, the log.
+  // Everything is checked before anything is written: the prior, the request, the log.
   const auto prior = resolve_scenario(o.scenario, cmd);
   if (!prior) return kBadInput;
-  std::vector<ehs::fit::FitParameter> params;
+  ehs::fit::IdentifyPlan plan;
   try {
-    ehs::fit::require_paper_plant(*prior);  // before the log is read, however long it is
-    params = ehs::fit::parse_estimate_keys(o.estimate, *prior);
+    plan = ehs::fit::plan_identify(*prior, o.request);  // before the log is read, however long it is
   } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
-    return kBadInput;
-  }
-  ehs::fit::LogColumns columns;
-  try {
-    if (!o.columns.empty()) columns.apply(o.columns);
-  } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
+    print_bad_input(cmd, e);
     return kBadInput;
   }
   ehs::fit::MeasuredLog log;
   try {
-    log = ehs::fit::read_log(o.log, columns, prior->plant.spool);
+    log = ehs::fit::read_log(o.log, plan.columns, prior->plant.spool);
     ehs::fit::check_log_against_plant(log, prior->plant.stroke_m, prior->plant.supply_pressure_pa);
   } catch (const ehs::fit::LogError& e) {
     fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
     return kBadInput;
   }
-  const double span_s = log.t_s.back() - log.t_s.front();
-  if (o.segment_s > span_s) {
-    // One segment: single shooting. Said, not refused: a short log needs no more.
-    if (!o.quiet) fmt::print(stderr, "ehsctl {}: note: --segment {} s covers the whole log ({} s): one segment\n", cmd,
-                             o.segment_s, span_s);
-  }
-  bool state0_estimated = false;
-  for (const auto& p : params) state0_estimated = state0_estimated || p.initial_state;
-  const ehs::State& x0 = prior->sim.initial_state;
-  if (!state0_estimated && !o.quiet) {
-    // The first segment starts from the prior's initial state: say so when the log disagrees.
-    const double dy = std::abs(log.y_m.front() - x0.y_m);
-    if (dy > 1e-4 + 1e-2 * std::abs(x0.y_m)) {
-      fmt::print(stderr,
-                 "ehsctl {}: warning: the log starts at y = {} m but the prior's initial_state.y_m = {} m; set it, "
-                 "or add initial_state.y_m,initial_state.v_m_s,initial_state.p_L_pa to --estimate\n",
-                 cmd, log.y_m.front(), x0.y_m);
+  if (!o.quiet) {
+    for (const auto& n : ehs::fit::identify_notes(log, *prior, plan)) {
+      fmt::print(stderr, "ehsctl {}: {}: {}\n", cmd, n.warning ? "warning" : "note", n.text);
     }
   }
+  const std::vector<ehs::fit::FitParameter>& params = plan.parameters;
+  const double span_s = log.t_s.back() - log.t_s.front();
 
   ehs::fit::IdentifyRun run;
   run.log_file = o.log;
   run.prior_file = o.scenario.file;
-  run.options.hold = o.hold == "linear" ? ehs::fit::InputHold::linear : ehs::fit::InputHold::zero_order;
-  run.options.derivatives =
-      o.derivatives == "numeric" ? ehs::fit::Derivatives::numeric : ehs::fit::Derivatives::automatic;
-  run.options.segment_s = o.segment_s;
-  run.options.max_substep_s = o.max_substep_s;
-  run.options.max_iterations = o.max_iterations;
-  run.options.threads = o.threads;
+  run.options = plan.options;
   const bool progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
   if (progress) {
     run.options.progress = [](const ehs::fit::IterationReport& it) {
@@ -203,32 +159,32 @@ Command add_identify_command(CLI::App& app) {
   cmd->add_option("--set", o->scenario.sets, "Override one key of the prior, e.g. --set plant.mass_kg=3.5")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
-  cmd->add_option("--estimate", o->estimate,
-                  "The scenario keys to fit, comma-separated: any number of [plant] or [valve]\n"
-                  "except the spool limits, and initial_state.y_m, .v_m_s, .p_L_pa")
+  ehs::fit::IdentifyRequest& r = o->request;
+  cmd->add_option("--estimate", r.estimate,
+                  "The scenario keys to fit, comma-separated: any of the paper plant's [plant] and\n"
+                  "[valve] parameters that enter eqs. (1)-(2) (a bad key is answered with the list),\n"
+                  "and initial_state.y_m, .v_m_s, .p_L_pa beside them")
       ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
-  cmd->add_option("--columns", o->columns,
+  cmd->add_option("--columns", r.columns,
                   "Header names and units of the log's signals when they differ from t, u_sat, y,\n"
                   "p_L, y_dot in SI: SIGNAL=NAME[:UNIT], e.g. t=time:ms,y=pos:mm,p_L=dp:bar,u_sat=:%\n"
                   "(t: s ms us; u_sat: m mm um %, a percent of the spool limit; y: m mm um;\n"
                   "p_L: Pa kPa MPa bar psi; y_dot: m/s mm/s)");
-  cmd->add_option("--input-hold", o->hold,
+  cmd->add_option("--input-hold", r.input_hold,
                   "u_sat between rows: zoh (held until the next row, as a sampled-data\n"
                   "controller applies it) or linear")
-      ->check(CLI::IsMember({"zoh", "linear"}))
       ->capture_default_str();
-  cmd->add_option("--segment", o->segment_s, "Multiple-shooting segment length [s]")->capture_default_str();
-  cmd->add_option("--substep", o->max_substep_s,
+  cmd->add_option("--segment", r.segment_s, "Multiple-shooting segment length [s]")->capture_default_str();
+  cmd->add_option("--substep", r.max_substep_s,
                   "Largest RK4 sub-step of the simulation between rows [s]; 0: a tenth of the\n"
                   "prior plant's fastest time constant (at most 1e-4 s)")
       ->capture_default_str();
-  cmd->add_option("--derivatives", o->derivatives,
+  cmd->add_option("--derivatives", r.derivatives,
                   "Jacobian: automatic (dual numbers through the plant) or numeric (central differences)")
-      ->check(CLI::IsMember({"automatic", "numeric"}))
       ->capture_default_str();
-  cmd->add_option("--max-iterations", o->max_iterations, "Solver iterations per pass")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Threads evaluating the segments")->capture_default_str();
+  cmd->add_option("--max-iterations", r.max_iterations, "Solver iterations per pass")->capture_default_str();
+  cmd->add_option("--threads", r.threads, "Threads evaluating the segments")->capture_default_str();
   cmd->add_flag("--no-figures", o->no_figures, "Write no figures (no gnuplot needed)");
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
   return [o] { return identify(*o); };

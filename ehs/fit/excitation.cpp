@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -60,42 +61,42 @@ int prbs_register_length(std::uint64_t bits) noexcept {
 ExcitationKind parse_excitation_kind(std::string_view name) {
   if (name == "multisine") return ExcitationKind::multisine;
   if (name == "prbs") return ExcitationKind::prbs;
-  throw std::invalid_argument(fmt::format("--signal \"{}\" is not a signal; use multisine or prbs", name));
+  throw ArgumentError(kSignalArgument, fmt::format("\"{}\"", name), "is not a signal; use multisine or prbs");
 }
 
 void ExcitationSpec::validate(const SpoolLimits& spool) const {
+  const auto value = [](double v, const char* unit) { return fmt::format("{} {}", v, unit); };
   const double reach = std::min(-spool.lower_m, spool.upper_m);
   if (!(amplitude_m > 0.0 && amplitude_m <= reach)) {
-    throw std::invalid_argument(fmt::format(
-        "--amplitude {} m must be > 0 and within the spool limits [{}, {}] m, so at most {} m", amplitude_m,
-        spool.lower_m, spool.upper_m, reach));
+    throw ArgumentError(kAmplitudeArgument, value(amplitude_m, "m"),
+                        fmt::format("must be > 0 and within the spool limits [{}, {}] m, so at most {} m",
+                                    spool.lower_m, spool.upper_m, reach));
   }
   if (!(duration_s > 0.0 && std::isfinite(duration_s) && duration_s <= 3600.0)) {
-    throw std::invalid_argument(fmt::format("--duration {} s must be > 0 and at most 3600 s", duration_s));
+    throw ArgumentError(kDurationArgument, value(duration_s, "s"), "must be > 0 and at most 3600 s");
   }
   if (!(sample_rate_hz > 0.0 && std::isfinite(sample_rate_hz) && sample_rate_hz <= 1e6)) {
-    throw std::invalid_argument(fmt::format("--rate {} Hz must be > 0 and at most 1e6 Hz", sample_rate_hz));
+    throw ArgumentError(kRateArgument, value(sample_rate_hz, "Hz"), "must be > 0 and at most 1e6 Hz");
   }
+  const std::vector<ArgumentError::Given> rows = {{kDurationArgument, value(duration_s, "s")},
+                                                  {kRateArgument, value(sample_rate_hz, "Hz")}};
   if (duration_s * sample_rate_hz + 1.0 < 100.0) {
-    throw std::invalid_argument(fmt::format("--duration {} s at --rate {} Hz gives fewer than the 100 rows a log "
-                                            "needs for identification",
-                                            duration_s, sample_rate_hz));
+    throw ArgumentError(rows, "give fewer than the 100 rows a log needs for identification");
   }
-  if (duration_s * sample_rate_hz > 1e8) {
-    throw std::invalid_argument("--duration times --rate exceeds 1e8 rows");
-  }
+  if (duration_s * sample_rate_hz > 1e8) throw ArgumentError(rows, "give more than 1e8 rows");
   if (!(f_max_hz > 0.0 && f_max_hz <= 0.5 * sample_rate_hz)) {
-    throw std::invalid_argument(fmt::format("--f-max {} Hz must be > 0 and at most half the rate ({} Hz)", f_max_hz,
-                                            0.5 * sample_rate_hz));
+    throw ArgumentError(kExciteFMaxArgument, value(f_max_hz, "Hz"),
+                        fmt::format("must be > 0 and at most half the rate ({} Hz)", 0.5 * sample_rate_hz));
   }
   if (kind == ExcitationKind::multisine && !(f_min_hz > 0.0 && f_min_hz < f_max_hz)) {
-    throw std::invalid_argument(
-        fmt::format("--f-min {} Hz must be > 0 and below --f-max {} Hz", f_min_hz, f_max_hz));
+    throw ArgumentError({{kExciteFMinArgument, value(f_min_hz, "Hz")}, {kExciteFMaxArgument, value(f_max_hz, "Hz")}},
+                        "the lowest frequency must be > 0 and below the highest");
   }
   if (kind == ExcitationKind::multisine && f_min_hz < 1.0 / duration_s * (1.0 - 1e-9)) {
-    throw std::invalid_argument(fmt::format("--f-min {} Hz is below 1/duration = {} Hz, the lowest frequency a "
-                                            "{} s signal can hold",
-                                            f_min_hz, 1.0 / duration_s, duration_s));
+    throw ArgumentError({{kExciteFMinArgument, value(f_min_hz, "Hz")}, {kDurationArgument, value(duration_s, "s")}},
+                        fmt::format("the lowest frequency is below 1/duration = {} Hz, the lowest a {} s signal can "
+                                    "hold",
+                                    1.0 / duration_s, duration_s));
   }
 }
 

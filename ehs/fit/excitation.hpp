@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ehs/core/model/valve.hpp"
+#include "ehs/core/validation.hpp"
 
 namespace ehs::fit {
 
@@ -52,7 +53,15 @@ class MaximumLengthSequence {
 enum class ExcitationKind { multisine, prbs };
 
 [[nodiscard]] std::string_view to_string(ExcitationKind kind) noexcept;
-/// "multisine" or "prbs"; throws std::invalid_argument naming both.
+/// excite's arguments, as each front-end spells them.
+inline constexpr Argument kSignalArgument{"signal", "--signal"};
+inline constexpr Argument kAmplitudeArgument{"amplitude_m", "--amplitude"};
+inline constexpr Argument kDurationArgument{"duration_s", "--duration"};
+inline constexpr Argument kRateArgument{"sample_rate_hz", "--rate"};
+inline constexpr Argument kExciteFMinArgument{"f_min_hz", "--f-min"};
+inline constexpr Argument kExciteFMaxArgument{"f_max_hz", "--f-max"};
+
+/// "multisine" or "prbs"; throws an ArgumentError (kSignalArgument) naming both.
 [[nodiscard]] ExcitationKind parse_excitation_kind(std::string_view name);
 
 struct ExcitationSpec {
@@ -64,8 +73,8 @@ struct ExcitationSpec {
   double sample_rate_hz = 1000.0;///< rows per second, > 0
   std::uint64_t seed = 1;        ///< prbs: the register's start
 
-  /// Throws std::invalid_argument naming the first setting that cannot be used, with what
-  /// is allowed (the amplitude against `spool`).
+  /// Throws an ArgumentError naming the first setting that cannot be used (or the pair that
+  /// cannot be used together), with what is allowed (the amplitude against `spool`).
   void validate(const SpoolLimits& spool) const;
 };
 

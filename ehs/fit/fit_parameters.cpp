@@ -108,20 +108,23 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
   const double inf = std::numeric_limits<double>::infinity();
   std::size_t start = 0;
   if (trimmed(keys).empty()) {
-    throw std::invalid_argument(
-        fmt::format("--estimate names no key; give at least one of: {}", list_of_estimable()));
+    throw ArgumentError(kEstimateArgument, fmt::format("\"{}\"", std::string(keys)),
+                        fmt::format("names no key; give at least one of: {}", list_of_estimable()));
   }
   while (start <= keys.size()) {
     const std::size_t comma = keys.find(',', start);
     const std::string key(trimmed(keys.substr(start, comma == std::string_view::npos ? keys.npos : comma - start)));
     start = comma == std::string_view::npos ? keys.size() + 1 : comma + 1;
     if (key.empty()) {
-      throw std::invalid_argument(fmt::format("--estimate \"{}\" holds an empty item; list keys separated by "
-                                              "commas, e.g. plant.mass_kg,valve.discharge_coeff",
-                                              std::string(keys)));
+      throw ArgumentError(kEstimateArgument, fmt::format("\"{}\"", std::string(keys)),
+                          "holds an empty item; list keys separated by commas, e.g. "
+                          "plant.mass_kg,valve.discharge_coeff");
     }
     for (const auto& p : out) {
-      if (p.key == key) throw std::invalid_argument(fmt::format("--estimate names {} twice", key));
+      if (p.key == key) {
+        throw ArgumentError(kEstimateArgument, fmt::format("\"{}\"", std::string(keys)),
+                            fmt::format("names {} twice", key));
+      }
     }
     FitParameter p;
     p.key = key;
@@ -144,14 +147,14 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
       if (found || d.key != key) continue;
       found = true;
       if (!d.quantity) {
-        throw std::invalid_argument(
-            d.spool_limit ? fmt::format("--estimate {}: the spool limits cannot be estimated from a log: its u_sat is the "
-                                      "spool position the valve got, after saturation, so the limits never enter the "
-                                      "model it is fitted to",
-                                      key)
-                        : fmt::format("--estimate {}: does not enter the model identify fits (eqs. (1)-(2)), so a log "
-                                      "cannot tell its value; the keys that can be estimated are: {}",
-                                      key, list_of_estimable()));
+        throw ArgumentError(
+            kEstimateArgument, key,
+            d.spool_limit ? std::string("the spool limits cannot be estimated from a log: its u_sat is the spool "
+                                        "position the valve got, after saturation, so the limits never enter the "
+                                        "model it is fitted to")
+                          : fmt::format("does not enter the model identify fits (eqs. (1)-(2)), so a log cannot tell "
+                                        "its value; the keys that can be estimated are: {}",
+                                        list_of_estimable()));
       }
       const PlantQuantityInfo& q = kPlantQuantities[*d.quantity];
       p.unit = q.unit;
@@ -183,7 +186,8 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
                                  key.rfind("reference.", 0) == 0 || key.rfind("load.", 0) == 0 ||
                                  key.rfind("sensor.", 0) == 0 || key.rfind("uncertainty.", 0) == 0 ||
                                  key.rfind("metrics.", 0) == 0 || key.rfind("pid.", 0) == 0);
-      throw std::invalid_argument(fmt::format("--estimate {}: {}; the keys that can be estimated are: {}", key,
+      throw ArgumentError(kEstimateArgument, key,
+                          fmt::format("{}; the keys that can be estimated are: {}",
                                               scenario_key ? "is not a plant parameter (identification fits the "
                                                              "plant of eqs. (1)-(2) and its initial state)"
                                                            : "is not a plant parameter of the scenario",
@@ -191,14 +195,16 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
     }
     out.push_back(std::move(p));
   }
-  require_plant_parameter(out);
+  if (std::none_of(out.begin(), out.end(), [](const FitParameter& fp) { return !fp.initial_state; })) {
+    throw ArgumentError(kEstimateArgument, fmt::format("\"{}\"", std::string(keys)),
+                        std::string(kInitialStateAloneProblem));
+  }
   return out;
 }
 
 void require_plant_parameter(const std::vector<FitParameter>& parameters) {
   if (std::all_of(parameters.begin(), parameters.end(), [](const FitParameter& fp) { return fp.initial_state; })) {
-    throw std::invalid_argument("--estimate: the initial_state.* keys are estimated beside the plant's: add at least "
-                                "one [plant] or [valve] key to the list (e.g. plant.mass_kg)");
+    throw std::invalid_argument(std::string(kInitialStateAloneProblem));
   }
 }
 

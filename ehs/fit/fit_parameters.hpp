@@ -16,6 +16,7 @@
 
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/core/validation.hpp"
 #include "ehs/fit/plant_quantities.hpp"
 
 namespace ehs::fit {
@@ -43,14 +44,21 @@ struct FitParameter {
 /// The bound of the logarithmic search: a factor of this either side of the prior.
 inline constexpr double kLogSearchFactor = 100.0;
 
-/// Parses a comma-separated list of keys against the prior scenario. Throws
-/// std::invalid_argument naming the first key that cannot be estimated and why (an empty
-/// list, an unknown key, a key that is not a plant parameter, a spool limit, a key twice).
+/// identify's list of keys to estimate, as each front-end spells it.
+inline constexpr Argument kEstimateArgument{"estimate", "--estimate"};
+
+/// Parses a comma-separated list of keys against the prior scenario. Throws an ArgumentError
+/// (kEstimateArgument) naming the first key that cannot be estimated and why (an empty list,
+/// an unknown key, a key that is not a plant parameter, a spool limit, a key twice, the
+/// initial state alone).
 [[nodiscard]] std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scenario& prior);
 
 /// Throws std::invalid_argument unless `parameters` holds at least one plant quantity (the
-/// initial state is estimated only beside one).
+/// initial state is estimated only beside one). kInitialStateAloneProblem is its problem.
 void require_plant_parameter(const std::vector<FitParameter>& parameters);
+inline constexpr std::string_view kInitialStateAloneProblem =
+    "the initial_state.* keys are estimated beside the plant's: add at least one [plant] or [valve] key to the "
+    "list (e.g. plant.mass_kg)";
 
 /// The keys that can be estimated, for messages and --help.
 [[nodiscard]] std::vector<std::string> estimable_keys();

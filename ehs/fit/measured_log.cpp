@@ -81,18 +81,18 @@ void LogColumns::apply(std::string_view mapping) {
         trimmed(mapping.substr(start, comma == std::string_view::npos ? mapping.npos : comma - start));
     const std::size_t eq = item.find('=');
     if (eq == std::string_view::npos || trimmed(item.substr(eq + 1)).empty()) {
-      throw std::invalid_argument(fmt::format("--columns item \"{}\" must be SIGNAL=NAME or SIGNAL=NAME:UNIT (e.g. "
-                                              "t=time, y=pos:mm); the signals are t, u_sat, y, p_L, y_dot",
-                                              shown(item)));
+      throw ArgumentError(kColumnsArgument, fmt::format("\"{}\"", shown(item)),
+                          "must be SIGNAL=NAME or SIGNAL=NAME:UNIT (e.g. t=time, y=pos:mm); the signals are t, "
+                          "u_sat, y, p_L, y_dot");
     }
     const std::string_view signal = trimmed(item.substr(0, eq));
     std::string_view name = trimmed(item.substr(eq + 1));
     std::size_t s = 0;
     while (s < kSignals.size() && signal != kSignals[s]) ++s;
     if (s == kSignals.size()) {
-      throw std::invalid_argument(fmt::format("--columns item \"{}\": \"{}\" is not a signal of a log; the "
-                                              "signals are t, u_sat, y, p_L, y_dot",
-                                              shown(item), shown(signal)));
+      throw ArgumentError(kColumnsArgument, fmt::format("\"{}\"", shown(item)),
+                          fmt::format("\"{}\" is not a signal of a log; the signals are t, u_sat, y, p_L, y_dot",
+                                      shown(signal)));
     }
     if (const std::size_t colon = name.rfind(':'); colon != std::string_view::npos) {
       const std::string_view unit = trimmed(name.substr(colon + 1));
@@ -101,8 +101,8 @@ void LogColumns::apply(std::string_view mapping) {
       if (it == allowed.end()) {
         std::string list;
         for (const auto& u : allowed) list.append(list.empty() ? "" : ", ").append(u.name);
-        throw std::invalid_argument(fmt::format("--columns item \"{}\": \"{}\" is not a unit of {}; allowed: {}",
-                                                shown(item), shown(unit), signal, list));
+        throw ArgumentError(kColumnsArgument, fmt::format("\"{}\"", shown(item)),
+                            fmt::format("\"{}\" is not a unit of {}; allowed: {}", shown(unit), signal, list));
       }
       units[s] = *it;
       name = trimmed(name.substr(0, colon));

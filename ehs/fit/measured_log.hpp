@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ehs/core/model/valve.hpp"
+#include "ehs/core/validation.hpp"
 
 namespace ehs::fit {
 
@@ -27,6 +28,9 @@ struct LogUnit {
   [[nodiscard]] bool percent_of_spool() const noexcept { return name == "%"; }
 };
 
+/// identify's mapping of a log's columns, as each front-end spells it.
+inline constexpr Argument kColumnsArgument{"columns", "--columns"};
+
 /// The header names of the log's signals and their units. `--columns t=time,y=pos_mm:mm`
 /// renames some and says their units; `y=:mm` keeps the name.
 struct LogColumns {
@@ -38,8 +42,9 @@ struct LogColumns {
   /// The unit of each signal, in the order t, u_sat, y, p_L, y_dot; SI unless given.
   std::array<LogUnit, 5> units{{{"s", 1.0}, {"m", 1.0}, {"m", 1.0}, {"Pa", 1.0}, {"m/s", 1.0}}};
 
-  /// Applies "SIGNAL=NAME[:UNIT],..." (signals t, u_sat, y, p_L, y_dot). Throws
-  /// std::invalid_argument naming the item and what is allowed (the signals, a signal's units).
+  /// Applies "SIGNAL=NAME[:UNIT],..." (signals t, u_sat, y, p_L, y_dot). Throws an
+  /// ArgumentError (kColumnsArgument) naming the item and what is allowed (the signals, a
+  /// signal's units).
   void apply(std::string_view mapping);
   /// The mapping as apply() takes it, for summary.json: "t=t:s,u_sat=u_sat:m,...".
   [[nodiscard]] std::string text() const;

@@ -103,11 +103,11 @@ bad_option() { # WHAT ARGS...: identify log.csv ARGS must exit 2 naming WHAT and
   check "identify $*: names '$what'" grep -qF -- "$what" bad.err
   check "identify $*: writes nothing" test ! -e bad_out
 }
-bad_option "--estimate names no key" --estimate ""
+bad_option "--estimate \"\": names no key" --estimate ""
 bad_option "controller.k_e: is not a plant parameter" --estimate controller.k_e
 bad_option "plant.mass: is not a plant parameter" --estimate plant.mass
 bad_option "the spool limits cannot be estimated" --estimate valve.spool_upper_m
-bad_option "--columns item \"q=pos\"" --columns q=pos
+bad_option "--columns \"q=pos\": \"q\" is not a signal" --columns q=pos
 bad_option "plant.mass_kg = -1" --set plant.mass_kg=-1
 
 # A PRBS holds ±amplitude and nothing else.

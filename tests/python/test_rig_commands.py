@@ -3,6 +3,7 @@ functions, held against the program's own output on the same input."""
 import json
 import math
 import re
+import warnings
 import zipfile
 
 import numpy as np
@@ -103,6 +104,51 @@ def test_identify_from_a_file_and_from_arrays_is_the_programs(ehsctl, cli, rig_l
         ehsctl.identify(arrays, estimate="plant.mass")
     with pytest.raises(TypeError, match="log must be"):
         ehsctl.identify(42)
+
+
+def test_identify_refuses_an_argument_as_the_program_does(ehsctl, cli, rig_log, tmp_path):
+    # One validation in the library (fit::plan_identify): the command line says
+    # "--segment 0 s: <problem>", Python "segment_s=0 s: <problem>", with the same problem.
+    cases = [({"segment_s": 0}, ["--segment", "0"], "segment_s=0 s: ", "--segment 0 s: "),
+             ({"max_substep_s": 0.5}, ["--substep", "0.5"], "max_substep_s=0.5 s: ", "--substep 0.5 s: "),
+             ({"max_iterations": 0}, ["--max-iterations", "0"], "max_iterations=0: ", "--max-iterations 0: "),
+             ({"threads": 0}, ["--threads", "0"], "threads=0: ", "--threads 0: "),
+             ({"input_hold": "cubic"}, ["--input-hold", "cubic"], "input_hold='cubic': ", "--input-hold 'cubic': "),
+             ({"derivatives": "guess"}, ["--derivatives", "guess"], "derivatives='guess': ",
+              "--derivatives 'guess': "),
+             ({"estimate": "plant.stroke_m"}, ["--estimate", "plant.stroke_m"], "estimate=plant.stroke_m: ",
+              "--estimate plant.stroke_m: "),
+             ({"estimate": "initial_state.y_m"}, ["--estimate", "initial_state.y_m"],
+              'estimate="initial_state.y_m": ', '--estimate "initial_state.y_m": '),
+             ({"columns": "q=pos"}, ["--columns", "q=pos"], 'columns="q=pos": ', '--columns "q=pos": ')]
+    for kwargs, argv, py_head, cli_head in cases:
+        with pytest.raises(ValueError) as e:
+            ehsctl.identify(str(rig_log), **kwargs)
+        said = cli("identify", rig_log, "--no-figures", "--out", tmp_path / "never", *argv, check=False)
+        assert said.returncode == 2, (argv, said.stderr)
+        line = [l for l in said.stderr.splitlines() if cli_head in l][0]
+        assert str(e.value).startswith(py_head), str(e.value)
+        assert str(e.value)[len(py_head):] == line.split(cli_head, 1)[1]
+    assert not (tmp_path / "never").exists()
+
+
+def test_identify_says_what_the_program_says_before_the_fit(ehsctl, cli, rig_log, tmp_path):
+    # A segment longer than the log: the command line's note is Python's UserWarning, word
+    # for word; a prior that starts elsewhere: its warning is a RuntimeWarning.
+    args = dict(estimate="plant.mass_kg,plant.damping_n_s_m", segment_s=5.0, max_iterations=3)
+    said = cli("identify", rig_log, "--estimate", args["estimate"], "--segment", "5", "--max-iterations", "3",
+               "--set", "initial_state.y_m=0.01", "--no-figures", "--out", tmp_path / "cli", check=False)
+    notes = [l.split(": note: ", 1)[1] for l in said.stderr.splitlines() if ": note: " in l]
+    warnings_said = [l.split(": warning: ", 1)[1] for l in said.stderr.splitlines() if ": warning: " in l]
+    assert any("covers the whole log" in n for n in notes), said.stderr
+    assert any("initial_state.y_m = 0.01 m" in w for w in warnings_said), said.stderr
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ehsctl.identify(str(rig_log), overrides={"initial_state.y_m": 0.01}, **args)
+    user = [str(w.message) for w in caught if w.category is UserWarning]
+    runtime = [str(w.message) for w in caught if w.category is RuntimeWarning]
+    assert ["ehsctl.identify: " + n for n in notes] == [u for u in user if "covers" in u]
+    assert all("ehsctl.identify: " + w in runtime for w in warnings_said), (runtime, warnings_said)
 
 
 def test_fmu_writes_the_programs_fmus(ehsctl, cli, tmp_path):
