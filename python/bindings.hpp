@@ -144,11 +144,6 @@ py::array_t<double> to_numpy(std::vector<double>&& v);
 /// summary.json's "metrics" (ehs/io/summary.cpp), parsed: the same keys by construction.
 py::dict metrics_dict(const Metrics& m);
 
-/// A CSV table (runs.csv) as {column: numpy float64 array} (a column of text, such as
-/// status: a list of str; an empty cell: NaN): pandas.DataFrame(table) is the file. Cells hold
-/// no commas here (the keys' values that would are quoted: read as text, quotes kept).
-py::dict read_csv_table(const std::string& text);
-
 /// A result table's cells (io/table.hpp) as {column: numpy float64 array} (empty: NaN), or a
 /// list of str for a column of texts; a column of texts that all read as numbers (a key's
 /// values on a sweep's axis: "2", "1e-8") becomes numbers, as in pandas.read_csv.

@@ -11,7 +11,6 @@
 #include <exception>
 #include <functional>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -218,44 +217,6 @@ py::array_t<double> to_numpy(std::vector<double>&& v) {
 
 py::dict metrics_dict(const Metrics& m) {
   return py::module_::import("json").attr("loads")(io::metrics_json(m)).cast<py::dict>();
-}
-
-py::dict read_csv_table(const std::string& text) {
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) raise(PyExc_OSError, "an empty table");
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
-  }
-  std::vector<std::vector<double>> numbers(names.size());
-  std::vector<std::vector<std::string>> texts(names.size());
-  std::vector<bool> numeric(names.size(), true);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      if (!std::getline(ss, cell, ',')) cell.clear();
-      texts[i].push_back(cell);
-      double v = std::nan("");
-      if (!cell.empty()) {
-        const char* end = cell.data() + cell.size();
-        const auto [p, ec] = std::from_chars(cell.data(), end, v);
-        if (ec != std::errc() || p != end) numeric[i] = false;
-      }
-      numbers[i].push_back(v);
-    }
-  }
-  py::dict table;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (numeric[i]) {
-      table[py::str(names[i])] = to_numpy(std::move(numbers[i]));
-    } else {
-      table[py::str(names[i])] = py::cast(texts[i]);
-    }
-  }
-  return table;
 }
 
 py::dict table_dict(const std::vector<std::string>& names, const std::vector<io::TableRow>& rows) {

@@ -1,18 +1,20 @@
 // ehsctl.montecarlo(): runs with true plants drawn from the scenario's [uncertainty] section,
-// as `ehsctl montecarlo` writes them, returned as their statistics and runs.csv's columns.
+// as `ehsctl montecarlo` writes them, returned as summary.json's document and runs.csv's
+// columns.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bindings.hpp"
 #include "ehs/io/checkpoint.hpp"
 #include "ehs/io/montecarlo.hpp"
 #include "ehs/io/scenario_file.hpp"
+#include "ehs/io/table.hpp"
+#include "python_values.hpp"
 
 namespace ehs::bindings {
 
@@ -36,6 +38,8 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
   o.figures = figures;
   Progress shown(progress, runs, "run");
   io::MonteCarloResult r;
+  std::vector<io::TableRow> rows;
+  o.row = [&rows](const io::TableRow& row) { rows.push_back(row); };
   // Ctrl-C stops the batch within a run or so, leaving its checkpoint as a killed batch does
   // (the CLI's --resume continues it); progress(done, total) is called on the main thread.
   std::atomic<std::size_t> done_runs{0};
@@ -63,35 +67,12 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
                              "--resume " + out_dir + "` would have continued it";
     warn(PyExc_UserWarning, note);
   }
-  py::dict out;
-  out["runs"] = r.runs;
-  out["failed_runs"] = r.failed;
+  // summary.json's document, name for name, with what the file does not hold: the rows as
+  // {column: array} (runs.csv's, as data), the files and the replaced runs.
+  py::dict out = to_python(r.summary);
   out["replaced_runs"] = r.replaced_runs;
-  out["wall_time_s"] = r.wall_time_s;
-  py::dict stats;
-  for (const auto& st : r.stats) {
-    if (st.count == 0) {  // no run finished: no statistic, as summary.json's null
-      stats[py::str(st.name)] = py::none();
-      continue;
-    }
-    py::dict d;
-    d["runs"] = st.count;
-    d["mean"] = st.mean;
-    d["std"] = st.std;
-    d["p5"] = st.p5;
-    d["p50"] = st.p50;
-    d["p95"] = st.p95;
-    d["max"] = st.max;
-    stats[py::str(st.name)] = d;
-  }
-  out["metrics"] = stats;
   out["runs_csv"] = (std::filesystem::path(out_dir) / "runs.csv").string();
-  {
-    std::ifstream in(std::filesystem::path(out_dir) / "runs.csv");
-    std::stringstream text;
-    text << in.rdbuf();
-    out["table"] = read_csv_table(text.str());
-  }
+  out["table"] = table_dict(io::montecarlo_columns(), rows);
   py::list figs;
   for (const auto& f : r.figures) figs.append((std::filesystem::path(out_dir) / f).string());
   out["figures"] = figs;

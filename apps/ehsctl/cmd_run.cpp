@@ -102,7 +102,7 @@ int run(const RunOptions& o) {
     try {
       columns = ehs::io::select_columns(o.columns, ehs::io::RigColumns::of(s.plant, s.controller_type));
     } catch (const std::invalid_argument& e) {
-      print_bad_input("run", e.what());
+      print_bad_input("run", e);
       return kBadInput;
     }
   }

@@ -79,21 +79,23 @@ std::vector<std::size_t> select_columns(std::string_view list, RigColumns rig) {
     for (const auto n : names) a += (a.empty() ? "" : ",") + std::string(n);
     return a;
   };
+  const std::string_view whole = list;
   std::vector<std::size_t> picked;
   for (;;) {
     const std::size_t comma = list.find(',');
     const std::string_view name = list.substr(0, comma);
     const auto it = std::find(names.begin(), names.end(), name);
     if (name.empty()) {
-      throw std::invalid_argument("--columns: an empty column name; allowed (comma-separated): " + allowed());
+      throw ArgumentError(kRunColumnsArgument, "'" + std::string(whole) + "'",
+                          "an empty column name; allowed (comma-separated): " + allowed());
     }
     if (it == names.end()) {
-      throw std::invalid_argument("--columns: '" + std::string(name) + "' is not a column of this run; allowed: " +
-                                  allowed());
+      throw ArgumentError(kRunColumnsArgument, "'" + std::string(whole) + "'",
+                          "'" + std::string(name) + "' is not a column of this run; allowed: " + allowed());
     }
     const auto index = static_cast<std::size_t>(it - names.begin());
     if (std::find(picked.begin(), picked.end(), index) != picked.end()) {
-      throw std::invalid_argument("--columns: '" + std::string(name) + "' is named twice");
+      throw ArgumentError(kRunColumnsArgument, "'" + std::string(whole) + "'", "'" + std::string(name) + "' is named twice");
     }
     picked.push_back(index);
     if (comma == std::string_view::npos) break;

@@ -23,6 +23,7 @@
 #include <fmt/format.h>
 
 #include "ehs/core/sim/recorder.hpp"
+#include "ehs/core/validation.hpp"
 #include "ehs/core/sim/timeseries_columns.hpp"
 #include "ehs/io/atomic_file.hpp"
 
@@ -46,9 +47,13 @@ struct RigColumns : ColumnGroups {
 /// Their names.
 [[nodiscard]] std::vector<std::string_view> timeseries_columns(RigColumns rig);
 
+/// run's choice of timeseries columns, as each front-end spells it.
+inline constexpr Argument kRunColumnsArgument{"columns", "--columns"};
+
 /// The columns a comma-separated list names (`ehsctl run --columns t,y,e,u_sat`), as indices
-/// into timeseries_columns(rig), in the list's order. Throws std::invalid_argument naming an
-/// unknown, repeated or empty column and listing the allowed ones.
+/// into timeseries_columns(rig), in the list's order. Throws an ArgumentError
+/// (kRunColumnsArgument) naming an unknown, repeated or empty column and listing the allowed
+/// ones.
 [[nodiscard]] std::vector<std::size_t> select_columns(std::string_view list, RigColumns rig);
 
 /// How the samples are written.

@@ -23,6 +23,7 @@
 #include "ehs/io/scenario_file.hpp"
 #include "ehs/io/streaming_stats.hpp"
 #include "ehs/io/study.hpp"
+#include "ehs/io/table.hpp"
 
 namespace ehs::io {
 
@@ -30,10 +31,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The metrics summarised, in runs.csv order.
+// The metrics summarised, in summary.json's order.
 constexpr const char* kMetricNames[] = {"max_abs_error_m", "rms_error_m", "iae_m_s",
                                         "saturation_time_fraction", "window_max_abs_error_m", "t_end_s"};
 constexpr std::size_t kNumMetrics = 6;
+// runs.csv's columns (montecarlo_columns()): run, the drawn parameters, status, t_end_s, four
+// metrics, saturation_entries, window_max_abs_error_m.
+constexpr std::size_t kNumColumns = 1 + kNumUncertainParameters + 8;
+constexpr std::size_t kStatusColumn = 1 + kNumUncertainParameters;
+constexpr std::size_t kEntriesColumn = kNumColumns - 2;
+constexpr std::size_t kWindowColumn = kNumColumns - 1;
+// Where each of kMetricNames is in a row.
+constexpr std::array<std::size_t, kNumMetrics> kMetricColumns = {kStatusColumn + 2, kStatusColumn + 3,
+                                                                 kStatusColumn + 4, kStatusColumn + 5,
+                                                                 kWindowColumn,     kStatusColumn + 1};
 
 struct Row {
   std::size_t index = 0;
@@ -43,21 +54,30 @@ struct Row {
   std::array<double, kNumMetrics> values{};
 };
 
-std::string row_text(const Row& r) {
-  const auto& p = r.plant;
+// A run's row of runs.csv: run, the drawn parameters, then status, t_end_s, the metrics,
+// saturation_entries and the first window's max |e| (empty without a window).
+TableRow row_cells(const Row& r) {
   const auto& m = r.metrics;
-  const double window = m.windows.empty() || m.windows.front().samples == 0 ? std::nan("") : m.windows.front().max_abs_error_m;
-  std::string row = fmt::format("{}", r.index);
-  for (const auto& q : kUncertainParameters) row.append(fmt::format(",{}", p.*q.parameter));
-  row.append(fmt::format(",{},{},{},{},{},{},{},{}\n", to_string(r.sim.status), r.sim.t_end_s, m.max_abs_error_m,
-                         m.rms_error_m, m.iae_m_s, m.saturation_time_fraction, m.saturation_entries,
-                         std::isnan(window) ? std::string() : fmt::format("{}", window)));
+  TableRow row;
+  row.reserve(kNumColumns);
+  row.emplace_back(std::uint64_t{r.index});
+  for (const auto& q : kUncertainParameters) row.emplace_back(r.plant.*q.parameter);
+  row.emplace_back(std::string(to_string(r.sim.status)));
+  for (const double v : {r.sim.t_end_s, m.max_abs_error_m, m.rms_error_m, m.iae_m_s, m.saturation_time_fraction}) {
+    row.emplace_back(v);
+  }
+  row.emplace_back(std::uint64_t{m.saturation_entries});
+  if (m.windows.empty() || m.windows.front().samples == 0 || std::isnan(m.windows.front().max_abs_error_m)) {
+    row.emplace_back(std::monostate{});
+  } else {
+    row.emplace_back(m.windows.front().max_abs_error_m);
+  }
   return row;
 }
 
-// The metric values and status of a row of runs.csv as row_text wrote it; the shortest
+// A row of runs.csv as csv_line(row_cells(...)) wrote it, as its cells again; the shortest
 // round-trip text gives back the same doubles. Throws for a row that does not read so.
-bool parse_row(const std::string& line, std::size_t index, std::array<double, kNumMetrics>& v) {
+TableRow parse_row(const std::string& line, std::size_t index) {
   std::vector<std::string_view> f;
   std::string_view rest(line);
   for (;;) {
@@ -66,41 +86,54 @@ bool parse_row(const std::string& line, std::size_t index, std::array<double, kN
     if (comma == std::string_view::npos) break;
     rest.remove_prefix(comma + 1);
   }
-  const std::size_t p = kUncertainParameters.size();
-  auto number = [&](std::size_t col) {
-    if (f[col].empty()) return std::nan("");
-    double x = 0.0;
-    const auto res = std::from_chars(f[col].data(), f[col].data() + f[col].size(), x);
-    if (res.ec != std::errc() || res.ptr != f[col].data() + f[col].size()) {
-      throw std::runtime_error(fmt::format("runs.csv of the resumed batch: row {}, column {}: '{}' is not a number",
-                                           index, col + 1, f[col]));
-    }
-    return x;
-  };
-  if (f.size() != p + 9 || f[0] != std::to_string(index)) {
+  if (f.size() != kNumColumns || f[0] != std::to_string(index)) {
     throw std::runtime_error(fmt::format("runs.csv of the resumed batch: row {} does not read as ehsctl wrote it", index));
   }
-  // run, parameters, status, t_end_s, max_abs, rms, iae, saturation fraction, entries, window
-  v = {number(p + 3), number(p + 4), number(p + 5), number(p + 6), number(p + 8), number(p + 2)};
-  return f[p + 1] == "ok";
+  const auto bad = [&](std::size_t col) {
+    return std::runtime_error(
+        fmt::format("runs.csv of the resumed batch: row {}, column {}: '{}' is not a number", index, col + 1, f[col]));
+  };
+  TableRow row(kNumColumns);
+  for (std::size_t col = 0; col < kNumColumns; ++col) {
+    const std::string_view text = f[col];
+    const char* end = text.data() + text.size();
+    if (col == kStatusColumn) {
+      row[col] = std::string(text);
+    } else if (col == 0 || col == kEntriesColumn) {
+      std::uint64_t n = 0;
+      const auto res = std::from_chars(text.data(), end, n);
+      if (res.ec != std::errc() || res.ptr != end) throw bad(col);
+      row[col] = n;
+    } else if (!text.empty() || col != kWindowColumn) {
+      double x = 0.0;
+      const auto res = std::from_chars(text.data(), end, x);
+      if (res.ec != std::errc() || res.ptr != end) throw bad(col);
+      row[col] = x;
+    }
+  }
+  return row;
 }
 
-// run, then the drawn parameters by their keys (kUncertainParameters), then the outcome.
-std::string header() {
-  std::string h("run");
-  for (const auto& q : kUncertainParameters) h.append(",").append(q.key);
-  h.append(",status,t_end_s,max_abs_error_m,rms_error_m,iae_m_s,saturation_time_fraction,saturation_entries,"
-           "window_max_abs_error_m\n");
+}  // namespace
+
+std::vector<std::string> montecarlo_columns() {
+  std::vector<std::string> h{"run"};
+  for (const auto& q : kUncertainParameters) h.emplace_back(q.key);
+  for (const char* n : {"status", "t_end_s", "max_abs_error_m", "rms_error_m", "iae_m_s", "saturation_time_fraction",
+                        "saturation_entries", "window_max_abs_error_m"}) {
+    h.emplace_back(n);
+  }
   return h;
 }
+
+namespace {
 
 // The histograms' gnuplot script. Its columns (1-based) follow runs.csv's header: run, the
 // drawn parameters, then status, t_end_s, max_abs_error_m, ..., saturation_time_fraction.
 std::string histogram_script() {
-  const std::size_t p = kUncertainParameters.size();
-  const std::size_t status = p + 2;
-  const std::size_t max_abs = p + 4;
-  const std::size_t saturation = p + 7;
+  const std::size_t status = kStatusColumn + 1;  // gnuplot counts from 1
+  const std::size_t max_abs = kMetricColumns[0] + 1;
+  const std::size_t saturation = kMetricColumns[3] + 1;
   std::string s;
   s += "# Histograms of a Monte Carlo study, drawn by ehsctl montecarlo from runs.csv.\n";
   s += fmt::format("# Columns: {} status, {} max_abs_error_m, {} saturation_time_fraction.\n", status, max_abs,
@@ -133,8 +166,8 @@ std::string histogram_script() {
 
 MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOptions& o) {
   scenario.validate();
-  if (o.runs == 0 || o.runs > 10'000'000) {
-    throw std::invalid_argument(fmt::format("--runs = {}: must be between 1 and 10000000", o.runs));
+  if (o.runs == 0 || o.runs > kMaxMonteCarloRuns) {
+    throw ArgumentError(kRunsArgument, std::to_string(o.runs), fmt::format("must be between 1 and {}", kMaxMonteCarloRuns));
   }
   const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(
       o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads, o.runs));
@@ -159,7 +192,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     const auto out = run_scenario(s, sink, i, o.seed);
     row.sim = out.sim;
     row.metrics = out.metrics;
-    return row_text(row);
+    return csv_line(row_cells(row));
   };
   if (mpi::active() && mpi::rank() != 0) {
     // Another rank computes what rank 0 hands it, and writes nothing.
@@ -179,7 +212,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
                                   {"scenario_name", scenario.name},
                                   {"seed", std::to_string(o.seed)},
                                   {"runs", std::to_string(o.runs)}};
-  RowCheckpoint csv(o.out_dir, "runs.csv", identity, header(), o.runs, o.resume);
+  RowCheckpoint csv(o.out_dir, "runs.csv", identity, csv_header(montecarlo_columns()), o.runs, o.resume);
   OutputDir output(o.out_dir);
   const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
   const std::size_t first = csv.resumed_rows();
@@ -219,11 +252,17 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     std::array<double, kNumMetrics> v{};
     for (std::size_t i = 0; i < o.runs; ++i) {
       if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{}: cut short at run {}", csv.rows_path().string(), i));
-      if (parse_row(line, i, v)) {
+      const TableRow row = parse_row(line, i);
+      if (std::get<std::string>(row[kStatusColumn]) == "ok") {
+        for (std::size_t k = 0; k < kNumMetrics; ++k) {
+          const auto* x = std::get_if<double>(&row[kMetricColumns[k]]);
+          v[k] = x != nullptr ? *x : std::nan("");
+        }
         bin.write(reinterpret_cast<const char*>(v.data()), sizeof v);
       } else {
         ++r.failed;
       }
+      if (o.row) o.row(row);
     }
     if (!bin) throw std::runtime_error(fmt::format("cannot write {}", columns.string()));
   }
@@ -259,7 +298,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
   for (std::size_t i = 0; i < kNumUncertainParameters; ++i) {
     uncertainty[std::string(kUncertainParameters[i].key)] = scenario.uncertainty.spreads[i].to_string();
   }
-  const nlohmann::json summary = {{"ehsctl_version", EHS_VERSION},
+  r.summary = {{"ehsctl_version", EHS_VERSION},
                                   {"study", "montecarlo"},
                                   {"scenario", scenario.name},
                                   {"controller", std::string(to_string(scenario.controller_type))},
@@ -273,7 +312,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
                                   {"uncertainty", uncertainty},
                                   {"metrics", stats}};
   AtomicFile js(dir / "summary.json");
-  js.write(summary.dump(2) + "\n");
+  js.write(r.summary.dump(2) + "\n");
   js.commit();
   {
     std::error_code ec;

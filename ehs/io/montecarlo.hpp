@@ -25,12 +25,20 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/core/validation.hpp"
+#include "ehs/io/table.hpp"
 
 namespace ehs::io {
 
+/// montecarlo's number of runs, as each front-end spells it.
+inline constexpr Argument kRunsArgument{"runs", "--runs"};
+inline constexpr std::size_t kMaxMonteCarloRuns = 10'000'000;
+
 struct MonteCarloOptions {
-  std::size_t runs = 100;
+  std::size_t runs = 100;          ///< in [1, kMaxMonteCarloRuns]
   unsigned threads = 0;            ///< 0: one per core.
   std::uint64_t seed = 1;
   std::filesystem::path out_dir;   ///< runs.csv, summary.json, hist_*.png/svg go here.
@@ -44,7 +52,17 @@ struct MonteCarloOptions {
   /// starts: run_montecarlo throws BatchCancelled, the finished runs kept in the checkpoint as
   /// a killed batch leaves them (the Python module's Ctrl-C).
   const std::atomic<bool>* cancel = nullptr;
+  /// When set, called once for each run with its row of runs.csv as typed cells (the columns
+  /// of montecarlo_columns()), in run order, on the calling thread, after the last run and
+  /// before the files are moved into out_dir: the rows as data, for a front-end that returns
+  /// them (Python's table), never as the file's text.
+  std::function<void(const TableRow&)> row;
 };
+
+/// The columns of runs.csv and of MonteCarloOptions::row: run, the drawn parameters by their
+/// keys, status, t_end_s, max_abs_error_m, rms_error_m, iae_m_s, saturation_time_fraction,
+/// saturation_entries, window_max_abs_error_m (empty without a metrics window).
+[[nodiscard]] std::vector<std::string> montecarlo_columns();
 
 struct BatchCancelled : std::runtime_error {
   BatchCancelled() : std::runtime_error("the batch was cancelled") {}
@@ -69,12 +87,14 @@ struct MonteCarloResult {
   bool worker_rank = false;       ///< An MPI rank other than 0: it computed runs and wrote nothing.
   std::size_t replaced_runs = 0;  ///< Finished runs of an unfinished batch that this one replaced.
   double wall_time_s = 0.0;
+  /// summary.json's document, name for name: what the command writes and Python returns.
+  nlohmann::json summary;
 };
 
 /// Runs the study and writes out_dir/runs.csv, out_dir/summary.json and the histograms of
 /// max |e| and of the saturation time (hist_max_abs_error.png/.svg,
 /// hist_saturation_time.png/.svg). Throws std::invalid_argument for an invalid scenario or
-/// options, std::runtime_error when a file cannot be written.
+/// options (an ArgumentError for kRunsArgument), std::runtime_error when a file cannot be written.
 [[nodiscard]] MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOptions& options);
 
 }  // namespace ehs::io

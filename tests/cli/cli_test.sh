@@ -39,7 +39,7 @@ for bad in "t,bogus" "t,,y" "y,y" "x_v"; do
   "$ehsctl" run -q --columns "$bad" --out "$work/badcols" >/dev/null 2>"$work/badcols.err"; rc=$?
   check "run --columns $bad exits 2" test "$rc" -eq 2
   check "run --columns $bad writes nothing" test ! -e "$work/badcols"
-  check "run --columns $bad says what is allowed" grep -q -- "--columns: .*" "$work/badcols.err"
+  check "run --columns $bad says what is allowed" grep -qF -- "--columns '$bad': " "$work/badcols.err"
 done
 "$ehsctl" run --no-nn -q --out "$work/nonn" >"$work/stdout" 2>&1; rc=$?
 check "run --no-nn -q exits 0 and prints nothing" test "$rc" -eq 0 -a ! -s "$work/stdout"

@@ -1,6 +1,8 @@
 """ehsctl.montecarlo() is `ehsctl montecarlo`: the same runs.csv for the same seed (and any
 number of threads), statistics that match the rows, and the same errors."""
 import csv
+import json
+import math
 import statistics
 
 import pytest
@@ -29,6 +31,23 @@ def test_montecarlo_matches_the_cli(tmp_path, ehsctl, cli):
     assert r["runs"] == 6 and r["failed_runs"] == 6 - len(errs)
     assert r["metrics"]["max_abs_error_m"]["max"] == max(errs)
     assert abs(r["metrics"]["max_abs_error_m"]["mean"] - statistics.fmean(errs)) < 1e-15
+    # The dict is summary.json's document, name for name, but for the threads and the wall
+    # time, with what the file does not hold.
+    summary = json.load(open(tmp_path / "cli" / "summary.json"))
+    mine = {k: v for k, v in r.items() if k not in ("replaced_runs", "runs_csv", "table", "figures", "figure_error")}
+    for d in (mine, summary):
+        d.pop("wall_time_s")
+        d.pop("threads")
+    assert mine == summary
+    # The table is runs.csv's rows as data, cell for cell: numbers to the bit, the status as
+    # text, an empty cell as NaN.
+    assert list(r["table"]) == list(rows[0])
+    for name, column in r["table"].items():
+        cells = [x[name] for x in rows]
+        if name == "status":
+            assert column == cells
+        else:
+            assert [repr(float(v)) for v in column] == [repr(float(c) if c else math.nan) for c in cells], name
 
 
 def test_montecarlo_without_uncertainty_is_a_value_error(tmp_path, ehsctl):
