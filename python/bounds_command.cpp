@@ -23,16 +23,17 @@ py::dict bounds(py::handle scenario_obj, py::handle overrides, double w_bar, dou
   b.k_n = k_n;
   b.w_tilde_rule = printed_w_tilde ? WeightErrorBound::as_printed : WeightErrorBound::triangle;
   bool kappa_max = false;
+  const auto refused_kappa_z = [&kappa_z] {
+    return ArgumentError(kKappaZArgument, py::repr(kappa_z).cast<std::string>(), std::string(kKappaZForms)).what();
+  };
   if (py::isinstance<py::str>(kappa_z)) {
-    if (kappa_z.cast<std::string>() != "max") {
-      raise(PyExc_ValueError, "kappa_z must be a number > 0 or 'max', got " + py::repr(kappa_z).cast<std::string>());
-    }
+    if (kappa_z.cast<std::string>() != "max") raise(PyExc_ValueError, refused_kappa_z());
     kappa_max = true;
   } else {
     try {
       b.kappa_z = kappa_z.cast<double>();
     } catch (const py::cast_error&) {
-      raise(PyExc_TypeError, "kappa_z must be a number > 0 or 'max', got " + py::repr(kappa_z).cast<std::string>());
+      raise(PyExc_TypeError, refused_kappa_z());
     }
   }
   TheoremNumbers n;
@@ -43,11 +44,7 @@ py::dict bounds(py::handle scenario_obj, py::handle overrides, double w_bar, dou
       run_interruptibly([&](const std::atomic<bool>& cancel) { measured = run_against_theorem1(s, n, b, &cancel); });
     }
   } catch (const std::invalid_argument& e) {
-    std::string text(e.what());  // theorem.w_bar ... are this function's arguments
-    for (const char* key : {"theorem.w_bar", "theorem.eps_bar", "theorem.k_n", "theorem.kappa_z"}) {
-      for (std::size_t pos; (pos = text.find(key)) != std::string::npos;) text.erase(pos, 8);
-    }
-    raise(PyExc_ValueError, text);
+    raise(PyExc_ValueError, e.what());  // an ArgumentError's what() is Python's spelling: "w_bar=-1: ..."
   }
   py::dict out;
   py::dict assumed;

@@ -41,14 +41,12 @@ py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, c
     to.objective = objective;
     to.constraints = std::move(constraints);
     to.robust = robust;
-    const auto plus = algorithm.find('+');
-    to.global = tune::parse_global_algorithm(algorithm.substr(0, plus));
-    if (plus != std::string::npos) to.local = tune::parse_local_algorithm(algorithm.substr(plus + 1));
+    tune::parse_algorithm(algorithm, to);
     to.max_evals = max_evals;
     to.starts = starts;
     to.threads = threads;
     to.seed = seed;
-    tune::check_options(to);
+    tune::check_options(base, to);  // an ArgumentError's what() is Python's spelling
   } catch (const std::invalid_argument& e) {
     raise(PyExc_ValueError, e.what());
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <utility>
@@ -27,16 +26,6 @@ struct BoundsOptions {
   bool no_run = false;
 };
 
-std::string flag_names(std::string text) {
-  const std::pair<const char*, const char*> names[] = {
-      {"theorem.w_bar", "--w-bar"}, {"theorem.eps_bar", "--eps-bar"}, {"theorem.k_n", "--k-n"},
-      {"theorem.kappa_z", "--kappa-z"}};
-  for (const auto& [from, to] : names) {
-    for (std::size_t pos; (pos = text.find(from)) != std::string::npos;) text.replace(pos, std::strlen(from), to);
-  }
-  return text;
-}
-
 int bounds(BoundsOptions o) {
   const auto resolved = resolve_scenario(o.scenario, "bounds");
   if (!resolved) return kBadInput;
@@ -49,7 +38,7 @@ int bounds(BoundsOptions o) {
       o.bounds.kappa_z = std::stod(o.kappa_z, &used);
       if (used != o.kappa_z.size()) throw std::invalid_argument("trailing text");
     } catch (const std::exception&) {
-      print_bad_input("bounds", fmt::format("--kappa-z {}: must be a number > 0 or \"max\"", o.kappa_z));
+      print_bad_input("bounds", ehs::ArgumentError(ehs::kKappaZArgument, o.kappa_z, std::string(ehs::kKappaZForms)));
       return kBadInput;
     }
   }
@@ -57,7 +46,7 @@ int bounds(BoundsOptions o) {
   try {
     n = ehs::theorem1_numbers_for(s, o.bounds, kappa_max);
   } catch (const std::invalid_argument& e) {
-    print_bad_input("bounds", flag_names(e.what()));
+    print_bad_input("bounds", e);
     return kBadInput;
   }
   const auto& c = s.config<ehs::RobustNnConfig>();

@@ -76,54 +76,14 @@ int tune(const TuneCliOptions& o) {
     print_bad_input(cmd, e.what());
     return kBadInput;
   }
-  for (std::size_t i = 0; i < to.gains.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (to.gains[i].key == to.gains[j].key) {
-        print_bad_input(cmd, fmt::format("{} is named twice; give each gain once", to.gains[i].key));
-        return kBadInput;
-      }
-    }
-  }
   to.objective = !o.objective.empty() ? o.objective : section.objective.value_or("rms_error_m");
   to.constraints = !o.constraints.empty() ? o.constraints : section.constraints;
-  // Each expression is parsed here, so that a bad one is named with its flag.
-  try {
-    (void)ehs::tune::MetricExpression(to.objective, s->windows.size());
-  } catch (const ehs::tune::ExpressionError& e) {
-    print_bad_input(cmd, fmt::format("--objective '{}': {}", to.objective, e.what()));
-    return kBadInput;
-  }
-  for (const auto& c : to.constraints) {
-    try {
-      (void)ehs::tune::MetricConstraint(c, s->windows.size());
-    } catch (const ehs::tune::ExpressionError& e) {
-      print_bad_input(cmd, fmt::format("--constraint '{}': {}", c, e.what()));
-      return kBadInput;
-    }
-  }
   to.robust = o.robust;
-  if (o.robust > 100'000) {
-    print_bad_input(cmd, fmt::format("--robust {}: give 0 (the nominal plant) to 100000 plants", o.robust));
+  try {
+    ehs::tune::parse_algorithm(o.algorithm, to);
+  } catch (const std::invalid_argument& e) {
+    print_bad_input(cmd, e);
     return kBadInput;
-  }
-  if (o.robust > 0 && !s->uncertainty.any()) {
-    print_bad_input(cmd, "--robust: the scenario's [uncertainty] section spreads no parameter, so there are no "
-                         "plants to draw; give e.g. --set 'uncertainty.mass_kg=\"uniform 20%\"' (docs/scenarios.md)");
-    return kBadInput;
-  }
-  {
-    const auto plus = o.algorithm.find('+');
-    const std::string global = plus == std::string::npos ? o.algorithm : o.algorithm.substr(0, plus);
-    const std::string local = plus == std::string::npos ? "bobyqa" : o.algorithm.substr(plus + 1);
-    try {
-      to.global = ehs::tune::parse_global_algorithm(global);
-      to.local = ehs::tune::parse_local_algorithm(local);
-    } catch (const std::invalid_argument& e) {
-      print_bad_input(cmd, fmt::format("--algorithm {}: {} (write GLOBAL+LOCAL, e.g. crs2+bobyqa, isres+sbplx, "
-                                       "direct+none, none+bobyqa)",
-                                       o.algorithm, e.what()));
-      return kBadInput;
-    }
   }
   to.max_evals = o.max_evals;
   to.starts = o.starts;
@@ -136,9 +96,9 @@ int tune(const TuneCliOptions& o) {
   to.seed = *seed;
   if (!check_output_dir(cmd, o.out_dir, !o.no_figures)) return kBadInput;
   try {
-    ehs::tune::check_options(to);
+    ehs::tune::check_options(*s, to);
   } catch (const std::invalid_argument& e) {
-    print_bad_input(cmd, e.what());
+    print_bad_input(cmd, e);
     return kBadInput;
   }
   // The validation scenarios: loaded, and the gains checked against them, before any run.

@@ -259,6 +259,16 @@ LocalAlgorithm parse_local_algorithm(const std::string& name) {
                   name));
 }
 
+namespace {
+
+[[noreturn]] void refuse_robust_without_spread(std::size_t robust) {
+  throw ArgumentError(kRobustArgument, std::to_string(robust),
+                      "the scenario's [uncertainty] section spreads no parameter, so there are no plants to draw; "
+                      "spread one, e.g. uncertainty.mass_kg = \"uniform 20%\" (docs/scenarios.md)");
+}
+
+}  // namespace
+
 CandidateScorer::CandidateScorer(const Scenario& base, const TuneOptions& options)
     : base_(base),
       gains_(options.gains),
@@ -268,11 +278,7 @@ CandidateScorer::CandidateScorer(const Scenario& base, const TuneOptions& option
   if (options.robust == 0) {
     plants_.push_back(base);
   } else {
-    if (!base.uncertainty.any()) {
-      throw std::invalid_argument(
-          "--robust: the scenario's [uncertainty] section spreads no parameter, so there are no plants to draw; "
-          "give e.g. --set 'uncertainty.mass_kg=\"uniform 20%\"' (docs/scenarios.md)");
-    }
+    if (!base.uncertainty.any()) refuse_robust_without_spread(options.robust);
     // Plant j is the true plant of Monte Carlo run j with the same seed.
     for (std::size_t j = 0; j < options.robust; ++j) {
       Scenario s = base;
@@ -341,21 +347,58 @@ Evaluation CandidateScorer::score(const std::vector<double>& gains, double merit
   return e;
 }
 
-void check_options(const TuneOptions& o) {
-  if (o.gains.empty()) throw std::invalid_argument("no gains to tune");
+void parse_algorithm(const std::string& text, TuneOptions& o) {
+  const auto plus = text.find('+');
+  try {
+    o.global = parse_global_algorithm(text.substr(0, plus));
+    o.local = plus == std::string::npos ? LocalAlgorithm::bobyqa : parse_local_algorithm(text.substr(plus + 1));
+  } catch (const std::invalid_argument& e) {
+    throw ArgumentError(kAlgorithmArgument, text,
+                        fmt::format("{} (write GLOBAL+LOCAL, e.g. crs2+bobyqa, isres+sbplx, direct+none, none+bobyqa)",
+                                    e.what()));
+  }
+}
+
+void check_options(const Scenario& base, const TuneOptions& o) {
+  if (o.gains.empty()) throw ArgumentError(kGainsArgument, "(none)", "no gains to tune; name at least one");
+  for (std::size_t i = 0; i < o.gains.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (o.gains[i].key == o.gains[j].key) {
+        throw ArgumentError(kGainsArgument, o.gains[i].key, "is named twice; give each gain once");
+      }
+    }
+  }
+  try {
+    (void)MetricExpression(o.objective, base.windows.size());
+  } catch (const ExpressionError& e) {
+    throw ArgumentError(kObjectiveArgument, "'" + o.objective + "'", e.what());
+  }
+  for (const auto& c : o.constraints) {
+    try {
+      (void)MetricConstraint(c, base.windows.size());
+    } catch (const ExpressionError& e) {
+      throw ArgumentError(kConstraintArgument, "'" + c + "'", e.what());
+    }
+  }
+  if (o.robust > kMaxRobustPlants) {
+    throw ArgumentError(kRobustArgument, std::to_string(o.robust),
+                        fmt::format("give 0 (the nominal plant) to {} plants", kMaxRobustPlants));
+  }
+  if (o.robust > 0 && !base.uncertainty.any()) refuse_robust_without_spread(o.robust);
   const std::size_t n = o.gains.size();
   if (o.max_evals < 2 * (n + 1) || o.max_evals > 1'000'000) {
-    throw std::invalid_argument(fmt::format("--max-evals = {}: with {} gain{} give at least {} (and at most 1000000)",
-                                            o.max_evals, n, n == 1 ? "" : "s", 2 * (n + 1)));
+    throw ArgumentError(kMaxEvalsArgument, std::to_string(o.max_evals),
+                        fmt::format("with {} gain{} give at least {} (and at most 1000000)", n, n == 1 ? "" : "s",
+                                    2 * (n + 1)));
   }
-  if (o.starts < 1 || o.starts > 64) throw std::invalid_argument(fmt::format("--starts = {}: give 1 to 64", o.starts));
+  if (o.starts < 1 || o.starts > 64) throw ArgumentError(kStartsArgument, std::to_string(o.starts), "give 1 to 64");
   if (o.global == GlobalAlgorithm::none && o.local == LocalAlgorithm::none) {
-    throw std::invalid_argument("--algorithm none+none searches nothing; name a global or a local stage");
+    throw ArgumentError(kAlgorithmArgument, "none+none", "searches nothing; name a global or a local stage");
   }
 }
 
 TuneResult tune(const Scenario& base, const TuneOptions& o) {
-  check_options(o);
+  check_options(base, o);
   const std::size_t n = o.gains.size();
   const auto t0 = std::chrono::steady_clock::now();
   const CandidateScorer scorer(base, o);

@@ -22,6 +22,7 @@
 
 #include "ehs/core/analysis/metrics.hpp"
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/core/validation.hpp"
 #include "ehs/tune/gain_space.hpp"
 #include "ehs/tune/metric_expression.hpp"
 
@@ -36,6 +37,16 @@ enum class LocalAlgorithm { bobyqa, sbplx, none };
 [[nodiscard]] GlobalAlgorithm parse_global_algorithm(const std::string& name);
 /// "bobyqa", "sbplx", "none"; throws std::invalid_argument listing them.
 [[nodiscard]] LocalAlgorithm parse_local_algorithm(const std::string& name);
+
+/// tune's arguments, as each front-end spells them.
+inline constexpr Argument kGainsArgument{"gains", "--gains"};
+inline constexpr Argument kObjectiveArgument{"objective", "--objective"};
+inline constexpr Argument kConstraintArgument{"constraints", "--constraint"};
+inline constexpr Argument kRobustArgument{"robust", "--robust"};
+inline constexpr Argument kAlgorithmArgument{"algorithm", "--algorithm"};
+inline constexpr Argument kMaxEvalsArgument{"max_evals", "--max-evals"};
+inline constexpr Argument kStartsArgument{"starts", "--starts"};
+inline constexpr std::size_t kMaxRobustPlants = 100'000;
 
 struct TuneOptions {
   std::vector<GainRange> gains;
@@ -98,9 +109,16 @@ class CandidateScorer {
   std::vector<MetricConstraint> constraints_;
 };
 
-/// Throws std::invalid_argument for no gains, max_evals < 2·(number of gains + 1), starts
-/// outside [1, 64], or no stage at all.
-void check_options(const TuneOptions& options);
+/// "GLOBAL+LOCAL" or "GLOBAL" (then the local stage is bobyqa) into options.global and
+/// options.local; throws an ArgumentError (kAlgorithmArgument) naming the stage it cannot read.
+void parse_algorithm(const std::string& text, TuneOptions& options);
+
+/// The request checked against the scenario tuned, once for both front-ends; throws an
+/// ArgumentError naming the argument: no gains, a gain named twice, an objective or a
+/// constraint that does not parse (or asks for a window `base` lacks), robust above
+/// kMaxRobustPlants or without a spread parameter to draw plants from, max_evals below
+/// 2·(number of gains + 1) or above 1e6, starts outside [1, 64], no stage at all.
+void check_options(const Scenario& base, const TuneOptions& options);
 
 /// Runs the search. Throws as check_options and CandidateScorer do.
 [[nodiscard]] TuneResult tune(const Scenario& base, const TuneOptions& options);

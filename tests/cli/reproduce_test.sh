@@ -95,7 +95,7 @@ check "bounds states condition (29) and that it is met" grep -q "configured k_z 
 "$ehsctl" bounds --w-bar 20 --no-run >"$work/out" 2>&1
 check "a larger w_bar violates (29)" grep -q "NOT met" "$work/out"
 "$ehsctl" bounds --w-bar -1 >/dev/null 2>"$work/err"; rc=$?
-check "bounds --w-bar -1: exit 2 naming --w-bar" bash -c "test $rc -eq 2 && grep -q -- '--w-bar = -1' '$work/err'"
+check "bounds --w-bar -1: exit 2 naming --w-bar" bash -c "test $rc -eq 2 && grep -q -- '--w-bar -1: must be finite and > 0' '$work/err'"
 "$ehsctl" bounds >"$work/out" 2>&1; rc=$?
 check "bounds with a run exits 0" test "$rc" -eq 0
 check "bounds shows (15) failing along the paper run" grep -q "(15) FAILS" "$work/out"

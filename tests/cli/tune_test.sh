@@ -37,7 +37,7 @@ refused "a window the scenario lacks" "has 1 metrics window" "${short[@]}" --obj
 refused "--robust without [uncertainty]" "spreads no parameter" "${short[@]}" --robust 4
 refused "an unknown algorithm" "unknown global algorithm" "${short[@]}" --algorithm nelder+bobyqa
 refused "an unknown local algorithm" "unknown local algorithm" "${short[@]}" --algorithm crs2+newton
-refused "too few evaluations" "max-evals = 3" "${short[@]}" --max-evals 3
+refused "too few evaluations" "--max-evals 3: with" "${short[@]}" --max-evals 3
 refused "an invalid scenario" "mass_kg" --set plant.mass_kg=-1
 printf '[controller]\ntype = "pid"\n[simulation]\nduration_s = 3.0\n[metrics]\nwindows_s = [[2.0, 3.0]]\n' >"$work/pid.toml"
 refused "--validate with another controller" "do not carry over" "${short[@]}" --validate "$work/pid.toml"

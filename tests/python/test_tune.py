@@ -28,3 +28,31 @@ def test_tune_refusals(ehsctl):
         ehsctl.tune(overrides=SHORT, objective="rms_eror_m", max_evals=30)
     with pytest.raises(ValueError, match="crs3"):
         ehsctl.tune(overrides=SHORT, algorithm="crs3", max_evals=30)
+
+
+def test_a_refused_tune_argument_is_the_programs_problem_in_pythons_spelling(ehsctl, cli, tmp_path):
+    # One check in the library (tune::check_options, parse_algorithm): the command line says
+    # "--robust 4: <problem>", Python "robust=4: <problem>", with the same problem; a robust
+    # count above the bound is refused by both, as it once was by the command line alone.
+    cases = [({"robust": 4}, ["--robust", "4"], "robust=4: ", "--robust 4: "),
+             ({"robust": 200000}, ["--robust", "200000"], "robust=200000: ", "--robust 200000: "),
+             ({"max_evals": 3}, ["--max-evals", "3"], "max_evals=3: ", "--max-evals 3: "),
+             ({"starts": 0}, ["--starts", "0"], "starts=0: ", "--starts 0: "),
+             ({"algorithm": "none+none"}, ["--algorithm", "none+none"], "algorithm=none+none: ",
+              "--algorithm none+none: "),
+             ({"algorithm": "crs2+newton"}, ["--algorithm", "crs2+newton"], "algorithm=crs2+newton: ",
+              "--algorithm crs2+newton: "),
+             ({"objective": "rms_error_m +"}, ["--objective", "rms_error_m +"], "objective='rms_error_m +': ",
+              "--objective 'rms_error_m +': "),
+             ({"constraints": ["chattering"]}, ["--constraint", "chattering"], "constraints='chattering': ",
+              "--constraint 'chattering': ")]
+    for kwargs, argv, py_head, cli_head in cases:
+        with pytest.raises(ValueError) as e:
+            ehsctl.tune(overrides=SHORT, **kwargs)
+        said = cli("tune", "--set", "simulation.duration_s=4.0", "--set", "metrics.windows_s=[[3.0,4.0]]", *argv,
+                   "--no-figures", "--out", tmp_path / "never", check=False)
+        assert said.returncode == 2, (argv, said.stderr)
+        line = [l for l in said.stderr.splitlines() if cli_head in l][0]
+        assert str(e.value).startswith(py_head), str(e.value)
+        assert str(e.value)[len(py_head):] == line.split(cli_head, 1)[1]
+    assert not (tmp_path / "never").exists()

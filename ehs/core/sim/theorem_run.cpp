@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "ehs/core/analysis/lumped_uncertainty.hpp"
 #include "ehs/core/control/robust_nn_backstepping.hpp"
@@ -51,14 +52,24 @@ struct TermsSink {
 }  // namespace
 
 TheoremNumbers theorem1_numbers_for(const Scenario& scenario, TheoremBounds& bounds, bool kappa_z_max) {
+  const std::pair<Argument, double> assumed[] = {{kWBarArgument, bounds.w_bar},
+                                                 {kEpsBarArgument, bounds.eps_bar},
+                                                 {kKnArgument, bounds.k_n},
+                                                 {kKappaZArgument, bounds.kappa_z}};
+  for (const auto& [argument, value] : assumed) {
+    if (kappa_z_max && argument.keyword == kKappaZArgument.keyword) continue;  // computed below
+    if (!(std::isfinite(value) && value > 0.0)) {
+      throw ArgumentError(argument, check::format_value(value), "must be finite and > 0");
+    }
+  }
   const RobustNnConfig& c = scenario.config<RobustNnConfig>();
   TheoremNumbers n = theorem1_numbers(c, scenario.plant, bounds);
   if (!kappa_z_max) return n;
   if (!(n.kappa_z_max > 0.0)) {
-    std::string text("theorem.kappa_z = max: k_z = ");
+    std::string text("k_z = ");
     text.append(check::format_value(c.k_z)).append(" leaves no positive kappa_z (k_z - k_n eps_bar^2 - ");
     text.append("k_n k_w^2 w_bar^4/16 = ").append(check::format_value(n.kappa_z_max)).append(")");
-    throw std::invalid_argument(text);
+    throw ArgumentError(kKappaZArgument, "max", text);
   }
   bounds.kappa_z = n.kappa_z_max;
   return theorem1_numbers(c, scenario.plant, bounds);

@@ -7,18 +7,28 @@
 #include <atomic>
 #include <cstddef>
 #include <stdexcept>
+#include <string_view>
 
 #include "ehs/core/analysis/stability.hpp"
 #include "ehs/core/sim/scenario.hpp"
 #include "ehs/core/sim/sim_result.hpp"
+#include "ehs/core/validation.hpp"
 
 namespace ehs {
 
+/// bounds' arguments, the theorem's assumed bounds, as each front-end spells them.
+inline constexpr Argument kWBarArgument{"w_bar", "--w-bar"};
+inline constexpr Argument kEpsBarArgument{"eps_bar", "--eps-bar"};
+inline constexpr Argument kKnArgument{"k_n", "--k-n"};
+inline constexpr Argument kKappaZArgument{"kappa_z", "--kappa-z"};
+/// What kappa_z may be, for a front-end that cannot read the value it was given.
+inline constexpr std::string_view kKappaZForms = "must be a number > 0 or \"max\"";
+
 /// The theorem's numbers for the scenario's proposed-law gains and plant. With
 /// `kappa_z_max`, bounds.kappa_z is first set to the largest κ_z that (29) allows for the
-/// configured k_z (and the numbers computed with it). Throws std::invalid_argument (naming
-/// theorem.w_bar, theorem.eps_bar, theorem.k_n or theorem.kappa_z) for invalid bounds, or,
-/// with `kappa_z_max`, when k_z leaves no positive κ_z.
+/// configured k_z (and the numbers computed with it). Throws an ArgumentError (naming w_bar,
+/// eps_bar, k_n or kappa_z) for a bound that is not finite and > 0, or, with `kappa_z_max`,
+/// when k_z leaves no positive κ_z; a ValidationError for the scenario's gains or plant.
 [[nodiscard]] TheoremNumbers theorem1_numbers_for(const Scenario& scenario, TheoremBounds& bounds,
                                                   bool kappa_z_max = false);
 
