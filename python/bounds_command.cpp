@@ -23,7 +23,7 @@ py::dict bounds(py::handle scenario_obj, py::handle overrides, double w_bar, dou
   b.k_n = k_n;
   b.w_tilde_rule = printed_w_tilde ? WeightErrorBound::as_printed : WeightErrorBound::triangle;
   bool kappa_max = false;
-  const auto refused_kappa_z = [&kappa_z] {
+  const auto refused_kappa_z = [&kappa_z]() -> std::string {
     return ArgumentError(kKappaZArgument, py::repr(kappa_z).cast<std::string>(), std::string(kKappaZForms)).what();
   };
   if (py::isinstance<py::str>(kappa_z)) {
