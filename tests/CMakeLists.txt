@@ -14,6 +14,7 @@ add_executable(ehs_tests
   control/pid_test.cpp
   control/backstepping_test.cpp
   control/registry_test.cpp
+  control/adrc_test.cpp
   reference/sinusoid_test.cpp
   reference/trajectories_test.cpp
   sim/sensor_load_test.cpp

@@ -35,6 +35,9 @@ constexpr DefaultRange kDefaults[] = {
     {"aux_backstepping", "backstepping.c2_per_s", 10.0, 5000.0},
     {"aux_backstepping", "backstepping.c3_per_s", 100.0, 50000.0},
     {"aux_backstepping", "aux_backstepping.c_lambda_per_s", 1.0, 1000.0},
+    {"adrc", "adrc.controller_bandwidth_rad_s", 5.0, 1000.0},
+    {"adrc", "adrc.observer_bandwidth_rad_s", 20.0, 5000.0},
+    {"adrc", "adrc.b0_scale", 0.1, 10.0},
 };
 
 bool is_controller_section(std::string_view section) {

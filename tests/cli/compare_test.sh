@@ -19,14 +19,16 @@ check "controllers --details: aux_backstepping's gains are two sections" \
   grep -q "gains: \[backstepping\], \[aux_backstepping\]; states: lambda \[Pa\]" "$work/details"
 check "controllers --details: the paper's law has the state w_hat and uses the nominal plant" \
   grep -q "gains: \[controller\]; states: w_hat .*nominal plant: yes" "$work/details"
-for c in robust_nn_backstepping robust_backstepping pid backstepping aux_backstepping; do
+for c in robust_nn_backstepping robust_backstepping pid backstepping aux_backstepping adrc; do
   check "controllers lists $c" grep -q "^$c " "$work/list"
 done
+# Every registered law, in the registry's order: what compare runs when it is not told.
+laws=$(awk '{print $1}' "$work/list" | paste -sd, -)
 
 "$ehsctl" compare "${short[@]}" --out "$work/all" >"$work/out" 2>"$work/err"; rc=$?
 check "compare (all controllers) exits 0 (got $rc)" test "$rc" -eq 0
 check "compare prints the table" grep -q "| pid |" "$work/out"
-for c in robust_nn_backstepping robust_backstepping pid backstepping aux_backstepping; do
+for c in ${laws//,/ }; do
   check "compare writes $c/timeseries.csv (6001 rows + header)" test "$(wc -l <"$work/all/$c/timeseries.csv" 2>/dev/null)" = 6002
 done
 for f in summary.json table.md table.csv figures.gp compare_tracking.png compare_error.png compare_control.png \
@@ -34,12 +36,12 @@ for f in summary.json table.md table.csv figures.gp compare_tracking.png compare
   check "compare writes $f" test -s "$work/all/$f"
 done
 check "compare leaves no temporary files" test -z "$(find "$work/all" -name '*.tmp*' -o -name '*.pending*')"
-python3 - "$work/all" <<'PY'
+python3 - "$work/all" "$laws" <<'PY'
 import csv, json, math, sys
 d = sys.argv[1]
 s = json.load(open(d + "/summary.json"))
 names = [c["name"] for c in s["cases"]]
-assert names == ["robust_nn_backstepping", "robust_backstepping", "pid", "backstepping", "aux_backstepping"], names
+assert names == sys.argv[2].split(","), names
 assert [c["controller"] for c in s["cases"]] == names
 for c in s["cases"]:
     m = c["metrics"]

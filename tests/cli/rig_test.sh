@@ -41,4 +41,22 @@ check "and writes nothing" test ! -e "$work/id"
   >/dev/null 2>"$work/id2.err"; rc=$?
 check "identify refuses a rig prior before reading the log: exit 2 (got $rc)" test "$rc" -eq 2
 check "and says why, not that the log is missing" grep -q "paper's plant" "$work/id2.err"
+# ADRC on the rig preset: its observer takes the friction and the chambers' force for one
+# disturbance and cancels it, so over the last cycle of the 40 s run its error is a twentieth
+# of the PID's (0.0098 against 0.209 mm, docs/comparison.md) with the spool almost never at its
+# limits. The bounds here (a fifth, 2 %) leave room for integrator changes, not for a wrong
+# sign or a dropped observer term (either makes it worse than the PID).
+for law in pid adrc; do
+  "$ehsctl" run -q "$root/scenarios/rig_servo_valve.toml" --set controller.type=$law --out "$work/law_$law"; rc=$?
+  check "the rig preset with $law runs (exit $rc)" test "$rc" -eq 0
+done
+python3 - "$work/law_pid/summary.json" "$work/law_adrc/summary.json" <<'PY'
+import json, sys
+pid, adrc = (json.load(open(f))["cases"][0]["metrics"] for f in sys.argv[1:3])
+assert adrc["final_cycle"]["max_abs_error_m"] < 0.2 * pid["final_cycle"]["max_abs_error_m"], (adrc["final_cycle"], pid["final_cycle"])
+assert adrc["saturation_time_fraction"] < 0.02, adrc["saturation_time_fraction"]
+assert adrc["chattering_index"] < 0.05, adrc["chattering_index"]
+PY
+check "adrc on the rig: a fifth of the PID's final-cycle error, spool free, no chattering" test $? -eq 0
+
 finish rig

@@ -87,7 +87,14 @@ TEST(TimeseriesColumns, EveryColumnOfTheTableIsWrittenWithItsOwnField) {
       {"p_L", 7},    {"p_Ld", 8},   {"z", 9},        {"r", 10},         {"w_hat", 11},    {"y_dot", 12},
       {"sigma", 13}, {"delta_hat", 14}, {"theta_z0", 15}, {"x_v", 16}, {"p_A", 17}, {"p_B", 18},
       {"pid_p", 19}, {"pid_i", 20}, {"pid_d", 21}, {"pid_ff", 22}};
-  ASSERT_EQ(kNumTimeseriesColumns, expected.size()) << "a column was added: give it a field above";
+  // The PID's own signals stand for every law's: each law's are read from ControlSignals::own
+  // in its kSignals' order (ALawsOwnSignalsAreReadFromItsOwnFields below).
+  std::size_t other_laws_signals = 0;
+  for (const ControllerType law : kAllControllers) {
+    if (law.name() != "pid") other_laws_signals += law.info().signals.size();
+  }
+  ASSERT_EQ(kNumTimeseriesColumns, expected.size() + other_laws_signals)
+      << "a column was added: give it a field above";
   RigColumns rig;
   rig.spool = rig.chambers = true;
   rig.law = parse_controller_type("pid").index();
@@ -147,7 +154,11 @@ TEST(TimeseriesColumns, ANonFiniteValueInAnyColumnIsRefused) {
       {"pid_i", [](Sample& s) { s.signals.own[1] = NAN; }},
       {"pid_d", [](Sample& s) { s.signals.own[2] = NAN; }},
       {"pid_ff", [](Sample& s) { s.signals.own[3] = NAN; }}};
-  ASSERT_EQ(poison.size(), kNumTimeseriesColumns);
+  std::size_t other_laws_signals = 0;
+  for (const ControllerType law : kAllControllers) {
+    if (law.name() != "pid") other_laws_signals += law.info().signals.size();
+  }
+  ASSERT_EQ(poison.size() + other_laws_signals, kNumTimeseriesColumns);
   RigColumns rig;
   rig.spool = rig.chambers = true;
   rig.law = parse_controller_type("pid").index();
@@ -173,10 +184,40 @@ TEST(TimeseriesColumns, ALawsOwnSignalsAreColumnsOfItsRunsAlone) {
     return header;
   };
   EXPECT_EQ(names(parse_controller_type("pid")), std::string(kPaperHeader) + ",pid_p,pid_i,pid_d,pid_ff");
+  EXPECT_EQ(names(parse_controller_type("adrc")),
+            std::string(kPaperHeader) + ",adrc_feedback,adrc_disturbance,adrc_observer_error");
   for (const ControllerType law : kAllControllers) {
-    if (law.name() != "pid") {
+    if (law.name() != "pid" && law.name() != "adrc") {
       EXPECT_EQ(names(law), kPaperHeader) << law.name();
     }
+  }
+}
+
+// Each law's own columns hold ControlSignals::own in its kSignals' order, whatever law comes
+// before it in the registry.
+TEST(TimeseriesColumns, ALawsOwnSignalsAreReadFromItsOwnFields) {
+  for (const ControllerType law : kAllControllers) {
+    const auto signals = law.info().signals;
+    if (signals.empty()) continue;
+    Sample s = sample_at(0.0);
+    for (std::size_t i = 0; i < signals.size(); ++i) s.signals.own[i] = 100.0 + static_cast<double>(i);
+    RigColumns rig;
+    rig.law = law.index();
+    const testing::TempDir tmp;
+    {
+      TimeseriesCsvWriter w(tmp.path() / "own.csv", rig);
+      w(s);
+      w.commit();
+    }
+    const auto ls = lines(tmp.path() / "own.csv");
+    ASSERT_EQ(ls.size(), 2u);
+    std::string tail_names, tail_values;
+    for (std::size_t i = 0; i < signals.size(); ++i) {
+      tail_names.append(",").append(signals[i].name);
+      tail_values.append(fmt::format(",{}", 100 + i));
+    }
+    EXPECT_TRUE(ls[0].ends_with(tail_names)) << law.name() << ": " << ls[0];
+    EXPECT_TRUE(ls[1].ends_with(tail_values)) << law.name() << ": " << ls[1];
   }
 }
 

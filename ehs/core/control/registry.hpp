@@ -16,6 +16,7 @@
 ///
 /// Adding a controller: its header/source pair, and one line here.
 
+#include "ehs/core/control/adrc.hpp"
 #include "ehs/core/control/aux_backstepping.hpp"
 #include "ehs/core/control/backstepping.hpp"
 #include "ehs/core/control/pid.hpp"
@@ -29,6 +30,7 @@ using ControllerRegistry = TypeList<
     RobustBackstepping,
     Pid,
     Backstepping,
-    AuxBackstepping>;
+    AuxBackstepping,
+    Adrc>;
 
 }  // namespace ehs
