@@ -38,6 +38,11 @@ constexpr DefaultRange kDefaults[] = {
     {"adrc", "adrc.controller_bandwidth_rad_s", 5.0, 1000.0},
     {"adrc", "adrc.observer_bandwidth_rad_s", 20.0, 5000.0},
     {"adrc", "adrc.b0_scale", 0.1, 10.0},
+    {"cf_backstepping", "controller.k_e", 0.1, 100.0},
+    {"cf_backstepping", "controller.k_r", 8e5, 8e9},
+    {"cf_backstepping", "controller.k_z", 1.5e-6, 1.5e-2},
+    {"cf_backstepping", "controller.gamma_w", 1e-6, 1e-2},
+    {"cf_backstepping", "command_filter.natural_frequency_rad_s", 20.0, 5000.0},
 };
 
 bool is_controller_section(std::string_view section) {

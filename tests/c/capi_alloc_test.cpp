@@ -40,7 +40,8 @@ TEST(CApiAllocation, TheLoopAllocatesNothing) {
 #endif
   // Every controller of the registry.
   for (const char* type :
-       {"robust_nn_backstepping", "robust_backstepping", "pid", "backstepping", "aux_backstepping", "adrc"}) {
+       {"robust_nn_backstepping", "robust_backstepping", "pid", "backstepping", "aux_backstepping", "adrc",
+        "cf_backstepping"}) {
     const std::string text = std::string("[controller]\ntype = \"") + type + "\"\n";
     ehs_controller* c = ehs_controller_create(text.c_str(), nullptr);
     ehs_plant* p = ehs_plant_create("", nullptr);

@@ -186,8 +186,10 @@ TEST(TimeseriesColumns, ALawsOwnSignalsAreColumnsOfItsRunsAlone) {
   EXPECT_EQ(names(parse_controller_type("pid")), std::string(kPaperHeader) + ",pid_p,pid_i,pid_d,pid_ff");
   EXPECT_EQ(names(parse_controller_type("adrc")),
             std::string(kPaperHeader) + ",adrc_feedback,adrc_disturbance,adrc_observer_error");
+  EXPECT_EQ(names(parse_controller_type("cf_backstepping")),
+            std::string(kPaperHeader) + ",cf_x_vd,cf_x_c,cf_x_v_hat,cf_xi");
   for (const ControllerType law : kAllControllers) {
-    if (law.name() != "pid" && law.name() != "adrc") {
+    if (law.info().signals.empty()) {
       EXPECT_EQ(names(law), kPaperHeader) << law.name();
     }
   }

@@ -19,6 +19,7 @@
 #include "ehs/core/control/adrc.hpp"
 #include "ehs/core/control/aux_backstepping.hpp"
 #include "ehs/core/control/backstepping.hpp"
+#include "ehs/core/control/cf_backstepping.hpp"
 #include "ehs/core/control/pid.hpp"
 #include "ehs/core/control/robust_nn_backstepping.hpp"
 #include "ehs/core/util/type_list.hpp"
@@ -31,6 +32,7 @@ using ControllerRegistry = TypeList<
     Pid,
     Backstepping,
     AuxBackstepping,
-    Adrc>;
+    Adrc,
+    CfBackstepping>;
 
 }  // namespace ehs
