@@ -10,41 +10,6 @@ namespace ehs::tune {
 
 namespace {
 
-struct DefaultRange {
-  std::string_view controller;
-  std::string_view key;
-  double lower, upper;
-};
-
-// One and a half to two decades either side of each law's shipped gains (docs/scenarios.md), rounded.
-constexpr DefaultRange kDefaults[] = {
-    {"robust_nn_backstepping", "controller.k_e", 0.1, 100.0},
-    {"robust_nn_backstepping", "controller.k_r", 8e5, 8e9},
-    {"robust_nn_backstepping", "controller.k_z", 1.5e-6, 1.5e-2},
-    {"robust_nn_backstepping", "controller.gamma_w", 1e-6, 1e-2},
-    {"robust_backstepping", "controller.k_e", 0.1, 100.0},
-    {"robust_backstepping", "controller.k_r", 8e5, 8e9},
-    {"robust_backstepping", "controller.k_z", 1.5e-6, 1.5e-2},
-    {"pid", "pid.k_p", 1.0, 5000.0},
-    {"pid", "pid.k_i", 10.0, 1e5},
-    {"pid", "pid.feedforward_s", 0.0, 2.0},
-    {"backstepping", "backstepping.c1_per_s", 1.0, 500.0},
-    {"backstepping", "backstepping.c2_per_s", 10.0, 5000.0},
-    {"backstepping", "backstepping.c3_per_s", 100.0, 50000.0},
-    {"aux_backstepping", "backstepping.c1_per_s", 1.0, 500.0},
-    {"aux_backstepping", "backstepping.c2_per_s", 10.0, 5000.0},
-    {"aux_backstepping", "backstepping.c3_per_s", 100.0, 50000.0},
-    {"aux_backstepping", "aux_backstepping.c_lambda_per_s", 1.0, 1000.0},
-    {"adrc", "adrc.controller_bandwidth_rad_s", 5.0, 1000.0},
-    {"adrc", "adrc.observer_bandwidth_rad_s", 20.0, 5000.0},
-    {"adrc", "adrc.b0_scale", 0.1, 10.0},
-    {"cf_backstepping", "controller.k_e", 0.1, 100.0},
-    {"cf_backstepping", "controller.k_r", 8e5, 8e9},
-    {"cf_backstepping", "controller.k_z", 1.5e-6, 1.5e-2},
-    {"cf_backstepping", "controller.gamma_w", 1e-6, 1e-2},
-    {"cf_backstepping", "command_filter.natural_frequency_rad_s", 20.0, 5000.0},
-};
-
 bool is_controller_section(std::string_view section) {
   for (const auto& info : kControllerInfos) {
     for (const auto s : info.sections) {
@@ -74,10 +39,8 @@ std::vector<GainRange> default_gains(ControllerType type) {
     s.controller_type = type;
     return s;
   }();
-  for (const auto& d : kDefaults) {
-    if (d.controller == type.name()) {
-      out.push_back(make_gain_range(std::string(d.key), d.lower, d.upper, base, "the default gains"));
-    }
+  for (const TuneRange& d : type.info().tune_ranges) {
+    out.push_back(make_gain_range(std::string(d.key), d.lower, d.upper, base, "the default gains"));
   }
   return out;
 }

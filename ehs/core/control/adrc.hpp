@@ -82,6 +82,13 @@ class Adrc : public SampledController<Adrc, 4> {
       "feedback, first- or third-order plant model (Gao 2003)";
   using Configs = TypeList<AdrcConfig>;
   static constexpr bool kUsesNominalPlant = true;  ///< b0 and p_s
+  /// What `ehsctl tune` searches without --gains: each gain over about two decades around
+  /// its shipped value.
+  static constexpr std::array<TuneRange, 3> kTuneRanges{{
+      {"adrc.controller_bandwidth_rad_s", 5.0, 1000.0},
+      {"adrc.observer_bandwidth_rad_s", 20.0, 5000.0},
+      {"adrc.b0_scale", 0.1, 10.0},
+  }};
   /// The observer's estimates: ŷ, then ẏ̂, ÿ̂ and f̂ (third order) or f̂ (first order).
   static constexpr std::array<StateInfo, 4> kStates{{{"z_1", "m", 0.01},
                                                      {"z_2", "m/s", 0.01},

@@ -58,6 +58,14 @@ class AuxBackstepping : public SampledController<AuxBackstepping, 1> {
   /// The stage gains are [backstepping]'s, shared with plain backstepping.
   using Configs = TypeList<BacksteppingConfig, AuxBacksteppingConfig>;
   static constexpr bool kUsesNominalPlant = true;
+  /// What `ehsctl tune` searches without --gains: each gain over about two decades around
+  /// its shipped value.
+  static constexpr std::array<TuneRange, 4> kTuneRanges{{
+      {"backstepping.c1_per_s", 1.0, 500.0},
+      {"backstepping.c2_per_s", 10.0, 5000.0},
+      {"backstepping.c3_per_s", 100.0, 50000.0},
+      {"aux_backstepping.c_lambda_per_s", 1.0, 1000.0},
+  }};
   /// λ, a pressure that reaches about 1.6e5 Pa on the paper run: scaled as p_L.
   static constexpr std::array<StateInfo, 1> kStates{{{"lambda", "Pa", 1e5}}};
   template <class Setup>

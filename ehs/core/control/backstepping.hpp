@@ -94,6 +94,13 @@ class Backstepping : public SampledController<Backstepping, 0> {
       "model-based backstepping with nominal parameters, saturation not seen (Kaddissi, Kenne & Saad 2007)";
   using Configs = TypeList<BacksteppingConfig>;
   static constexpr bool kUsesNominalPlant = true;
+  /// What `ehsctl tune` searches without --gains: each gain over about two decades around
+  /// its shipped value.
+  static constexpr std::array<TuneRange, 3> kTuneRanges{{
+      {"backstepping.c1_per_s", 1.0, 500.0},
+      {"backstepping.c2_per_s", 10.0, 5000.0},
+      {"backstepping.c3_per_s", 100.0, 50000.0},
+  }};
   static constexpr std::array<StateInfo, 0> kStates{};
   template <class Setup>
   static Backstepping make(const Setup& setup) {

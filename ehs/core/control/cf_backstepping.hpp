@@ -58,6 +58,15 @@ class CfBackstepping : public SampledController<CfBackstepping, 5> {
       "paper's NN compensator (Farrell et al. 2009)";
   using Configs = TypeList<RobustNnConfig, CommandFilterConfig>;
   static constexpr bool kUsesNominalPlant = true;  ///< p_s, g k_q and the spool's lag
+  /// What `ehsctl tune` searches without --gains: each gain over about two decades around
+  /// its shipped value.
+  static constexpr std::array<TuneRange, 5> kTuneRanges{{
+      {"controller.k_e", 0.1, 100.0},
+      {"controller.k_r", 8e5, 8e9},
+      {"controller.k_z", 1.5e-6, 1.5e-2},
+      {"controller.gamma_w", 1e-6, 1e-2},
+      {"command_filter.natural_frequency_rad_s", 20.0, 5000.0},
+  }};
   static constexpr std::array<StateInfo, 5> kStates{{{"w_hat", "m·√Pa", 1.0},
                                                      {"x_c1", "m", 1e-3},
                                                      {"x_c2", "m/s", 1.0},

@@ -39,6 +39,14 @@ struct LawSignal {
   std::string_view description;  ///< what it is, with its equation where it has one
 };
 
+/// A gain `ehsctl tune` searches by default for a law, and the interval it searches: a
+/// registry entry's kTuneRanges (ehs/tune/gain_space.hpp checks each against the schema).
+struct TuneRange {
+  std::string_view key;  ///< the scenario key, "pid.k_p"
+  double lower;
+  double upper;
+};
+
 /// The most signals a law may declare.
 inline constexpr std::size_t kMaxLawSignals = 6;
 

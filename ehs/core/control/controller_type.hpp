@@ -101,6 +101,7 @@ struct ControllerInfo {
   std::span<const StateInfo> states;           ///< Its law's continuous states.
   bool uses_nominal_plant = false;
   std::span<const LawSignal> signals;         ///< Its law's own signals (ControlSignals::own).
+  std::span<const TuneRange> tune_ranges;     ///< What `ehsctl tune` searches by default.
 };
 
 namespace detail {
@@ -117,7 +118,7 @@ template <class... Es>
 constexpr std::array<ControllerInfo, sizeof...(Es)> make_infos(TypeList<Es...> /*registry*/) noexcept {
   return {ControllerInfo{Es::kName, Es::kDescription, std::span<const std::string_view>(EntrySections<Es>::value),
                          std::span<const StateInfo>(LawOf<Es>::kStates), Es::kUsesNominalPlant,
-                         law_signals<LawOf<Es>>()}...};
+                         law_signals<LawOf<Es>>(), std::span<const TuneRange>(Es::kTuneRanges)}...};
 }
 }  // namespace detail
 

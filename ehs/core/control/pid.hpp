@@ -64,6 +64,13 @@ class Pid : public SampledController<Pid, 2> {
       "Astrom & Hagglund 2006)";
   using Configs = TypeList<PidConfig>;
   static constexpr bool kUsesNominalPlant = false;  ///< only the spool limits, which it must know
+  /// What `ehsctl tune` searches without --gains: each gain over about two decades around
+  /// its shipped value.
+  static constexpr std::array<TuneRange, 3> kTuneRanges{{
+      {"pid.k_p", 1.0, 5000.0},
+      {"pid.k_i", 10.0, 1e5},
+      {"pid.feedforward_s", 0.0, 2.0},
+  }};
   /// x_I (a part of the spool command) and x_f (a filtered error), both positions: scaled as y.
   static constexpr std::array<StateInfo, 2> kStates{{{"x_I", "m", 0.01}, {"x_f", "m", 0.01}}};
   /// The terms of v = K_p e + x_I + D + K_ff ẏ_d, in ControlSignals::own.

@@ -10,6 +10,8 @@
 ///   kUsesNominalPlant          whether its law uses the nominal plant's parameters
 ///   make(setup)                the law, from setup.config<C>() and setup.nominal()
 ///   check_sample_time(...)     optional: what sampled mode's period T_s requires of it
+///   kTuneRanges                the gains `ehsctl tune` searches without --gains, and their
+///                              intervals (TuneRange, controller.hpp)
 ///
 /// and of its law (the type make() returns): kStates (name, unit and error scale of each
 /// continuous state), evaluate(), project() and the SampledController update().

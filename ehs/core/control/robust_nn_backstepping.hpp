@@ -81,6 +81,14 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
       "eqs. (26)-(27)";
   using Configs = TypeList<RobustNnConfig>;
   static constexpr bool kUsesNominalPlant = true;  ///< p_s and the valve law, unless overridden
+  /// What `ehsctl tune` searches without --gains: each gain over about two decades around
+  /// its shipped value.
+  static constexpr std::array<TuneRange, 4> kTuneRanges{{
+      {"controller.k_e", 0.1, 100.0},
+      {"controller.k_r", 8e5, 8e9},
+      {"controller.k_z", 1.5e-6, 1.5e-2},
+      {"controller.gamma_w", 1e-6, 1e-2},
+  }};
   /// ŵ, which reaches about 8 m·√Pa on the paper run.
   static constexpr std::array<StateInfo, 1> kStates{{{"w_hat", "m·√Pa", 1.0}}};
   template <class Setup>
@@ -186,6 +194,13 @@ struct RobustBackstepping {
       "the paper's robust backstepping without the NN term (its \"without NN\" case)";
   using Configs = TypeList<RobustNnConfig>;
   static constexpr bool kUsesNominalPlant = true;
+  /// What `ehsctl tune` searches without --gains: each gain over about two decades around
+  /// its shipped value.
+  static constexpr std::array<TuneRange, 3> kTuneRanges{{
+      {"controller.k_e", 0.1, 100.0},
+      {"controller.k_r", 8e5, 8e9},
+      {"controller.k_z", 1.5e-6, 1.5e-2},
+  }};
   template <class Setup>
   static RobustNnBackstepping make(const Setup& setup) {
     RobustNnConfig c = setup.template config<RobustNnConfig>();
