@@ -295,5 +295,38 @@ TEST(RobustNnBackstepping, ActivationIsTanhToTheLastBits) {
   EXPECT_EQ(c.activation(0.0), 0.0);
 }
 
+// The friction feed-forward (off by default): p_Ld grows by F_f(ẏ_d)/A_p, nothing else in
+// (18)-(27) changes; with the plant's friction "none" it adds nothing.
+TEST(RobustNnBackstepping, FrictionCompensationAddsTheNominalFrictionToPLd) {
+  ActuatorParams plant;  // Table I, with the default Stribeck numbers: F_S = 40, F_C = 25 N,
+  plant.friction = FrictionModel::of<StribeckFriction<>>();  // v_S = 5 mm/s, v_reg = 0.1 mm/s
+  RobustNnConfig on;
+  on.friction_compensation = true;
+  const RobustNnBackstepping with(on, plant);
+  const RobustNnBackstepping without(RobustNnConfig{}, plant);
+  // At ẏ_d = v_S: F_f = (25 + 15/e) tanh(50) = 30.5181916 N; / A_p = 151 831.799 Pa.
+  const Measurement m{0.02, 0.004, 1e5};
+  const ReferenceSample ref{0.0201, 5e-3, 0.2, 0.0};
+  ControlSignals a;
+  ControlSignals b;
+  RobustNnBackstepping::StateVector da{};
+  RobustNnBackstepping::StateVector db{};
+  with.evaluate(m, ref, {1.0}, da, a);
+  without.evaluate(m, ref, {1.0}, db, b);
+  EXPECT_NEAR(a.p_Ld_pa - b.p_Ld_pa, 151831.7990923962, 1e-6);
+  EXPECT_NEAR(a.z_pa - b.z_pa, -151831.7990923962, 1e-6);
+  EXPECT_EQ(a.r_m_s, b.r_m_s);
+  // Its rate for the sliding integration: F_f'(ẏ_d) ÿ_d/A_p, by central differences.
+  const double h = 1e-9;
+  const double fd = (with.friction_pressure(5e-3 + h) - with.friction_pressure(5e-3 - h)) / (2.0 * h) * 0.2;
+  EXPECT_NEAR(with.friction_pressure_rate(5e-3, 0.2), fd, 1e-5 * std::abs(fd));
+  EXPECT_EQ(without.friction_pressure(5e-3), 0.0);
+  // The paper's plant has no friction model: on, it adds nothing.
+  const RobustNnBackstepping frictionless(on, ActuatorParams{});
+  ControlSignals c;
+  frictionless.evaluate(m, ref, {1.0}, da, c);
+  EXPECT_EQ(c.p_Ld_pa, b.p_Ld_pa);
+}
+
 }  // namespace
 }  // namespace ehs

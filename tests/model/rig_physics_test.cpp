@@ -198,6 +198,22 @@ TEST(RigPhysics, SpoolRatesAreTheFilters) {
   EXPECT_NEAR(dx[2], 4 * 7e8 / 1.74e-5 * (q - 2.5e-11 * 1e5), 1e-6 * std::abs(dx[2]));
 }
 
+// The friction law's slope (the friction feed-forward's rate, robust_nn_backstepping.hpp)
+// against central differences of the force, on both sides of the Stribeck bump and in the
+// regularisation band.
+TEST(RigPhysics, StribeckFrictionSlopeIsTheForcesDerivative) {
+  const ehs::StribeckFriction<> f(100.0, 60.0, 0.01, 1e-4);
+  for (const double v : {-0.05, -0.01, -3e-3, -2e-4, -5e-5, 0.0, 5e-5, 2e-4, 3e-3, 0.01, 0.05}) {
+    const double h = 1e-9;
+    const double fd = (f.force_n(v + h) - f.force_n(v - h)) / (2.0 * h);
+    EXPECT_NEAR(f.force_slope_n_s_m(v), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "v = " << v;
+  }
+  // At ẏ = 0 it is (F_S)/v_reg = 1e6 N·s/m; far out, where the bump and the tanh are flat, 0.
+  EXPECT_NEAR(f.force_slope_n_s_m(0.0), 100.0 / 1e-4, 1e-6);
+  EXPECT_NEAR(f.force_slope_n_s_m(1.0), 0.0, 1e-9);
+  EXPECT_EQ(ehs::NoFriction<>::force_slope_n_s_m(0.3), 0.0);
+}
+
 TEST(RigPhysics, StribeckFrictionByHand) {
   ActuatorParams p;
   p.friction = ehs::FrictionModel::of<ehs::StribeckFriction<>>();

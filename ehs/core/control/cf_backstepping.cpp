@@ -48,7 +48,7 @@ void CfBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref, 
   // The paper's stages, (11)-(18) and (16).
   const double e = ref.y_m - m.y_m;                                // (11)
   const double r = ref.dy_m_s - m.v_m_s + c.k_e * e;               // (12)
-  const double p_Ld = paper_.virtual_pressure(r);                  // (18)
+  const double p_Ld = paper_.virtual_pressure(r) + paper_.friction_pressure(ref.dy_m_s);  // (18)
   const double z = m.p_L_pa - p_Ld;                                // (16)
   const double z_bar = z - xi;                                     // Farrell (11)
   // (25)-(26) on the compensated error, the linear term on z itself: −k_z z = −k_z z̄ − k_z ξ.

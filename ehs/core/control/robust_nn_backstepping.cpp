@@ -24,6 +24,8 @@ RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config, const A
       valve_law_(config.valve_law.value_or(nominal.valve_law)) {
   c_.validate();
   nominal.validate();
+  friction_ = make_component(nominal.friction, nominal);
+  inv_piston_area_ = 1.0 / nominal.piston_area_m2;
   sqrt_xi_ = std::sqrt(c_.xi);
   rho_r2_ = c_.rho_r * c_.rho_r;
   rho_z2_ = c_.rho_z * c_.rho_z;

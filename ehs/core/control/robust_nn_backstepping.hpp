@@ -23,6 +23,7 @@
 #include <limits>
 #include <optional>
 #include <string_view>
+#include <variant>
 
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/model/actuator.hpp"
@@ -55,6 +56,9 @@ struct RobustNnConfig {
   double w_hat_initial = 0.0;  ///< ŵ(0), finite, |ŵ(0)| ≤ w̄ (docs/design.md §4: 0).
   /// Floor on θ_z0's argument p_s − sgn(v) p_L [Pa], > 0; keeps u finite (docs/design.md §2).
   double theta_floor_pa = 1.0;
+  /// Friction feed-forward (not the paper's): add the nominal plant's friction at the desired
+  /// velocity to (18), p_Ld += F_f(ẏ_d)/A_p, with F_f the [friction] model (none: nothing).
+  bool friction_compensation = false;
   /// p_s the controller assumes [Pa], > 0; unset: the nominal plant's.
   std::optional<double> supply_pressure_pa;
   /// Form of θ_z0 (valve.hpp); unset: the nominal plant's.
@@ -120,6 +124,10 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   [[nodiscard]] double weight_rate(double w_hat, double sigma, double z_pa) const noexcept;
   /// θ_z0 = √(max(p_s − sgn(v) p_L, floor)), docs/design.md §2   [√Pa].
   [[nodiscard]] double theta_z0_for(double v, double p_L_pa) const noexcept;
+  /// The friction feed-forward added to p_Ld, F_f(ẏ_d)/A_p [Pa] (0 when off), and its rate
+  /// for ÿ_d, F_f'(ẏ_d) ÿ_d/A_p [Pa/s].
+  [[nodiscard]] double friction_pressure(double dy_d_m_s) const noexcept;
+  [[nodiscard]] double friction_pressure_rate(double dy_d_m_s, double ddy_d_m_s2) const noexcept;
 
   /// Pure continuous-time law. Writes u and every intermediate signal to `out` and dŵ/dt to
   /// `dxc`. With non-finite inputs it sets out.measurement_ok = false, u = 0 and dŵ/dt = 0.
@@ -177,6 +185,8 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   RobustNnConfig c_;
   double supply_pressure_pa_ = 0.0;
   ValveLaw valve_law_ = ValveLaw::signed_load_pressure;
+  RebindTypes<std::variant, FrictionRegistry> friction_{};  // the nominal plant's friction law
+  double inv_piston_area_ = 0.0;        // 1/A_p of the nominal plant
   double sqrt_xi_ = 0.0;   // √ξ
   double rho_r2_ = 0.0;    // ρ_r²
   double rho_z2_ = 0.0;    // ρ_z²
@@ -257,6 +267,7 @@ inline RobustNnBackstepping::Errors RobustNnBackstepping::errors(const Measureme
   q.e_dot = ref.dy_m_s - m.v_m_s;
   q.r = q.e_dot + c_.k_e * q.e;                          // (12)
   q.p_Ld = virtual_pressure(q.r);                        // (18)
+  if (c_.friction_compensation) q.p_Ld += friction_pressure(ref.dy_m_s);
   q.z = m.p_L_pa - q.p_Ld;                               // (16)
   if (c_.nn_enabled) {
     q.sigma = activation(q.z);
@@ -315,6 +326,17 @@ inline void RobustNnBackstepping::evaluate(const Measurement& m, const Reference
   record(q, w_hat, v, th, out);
 }
 
+inline double RobustNnBackstepping::friction_pressure(double dy_d_m_s) const noexcept {
+  if (!c_.friction_compensation) return 0.0;
+  return visit_component(friction_, [dy_d_m_s](const auto& f) { return f.force_n(dy_d_m_s); }) * inv_piston_area_;
+}
+
+inline double RobustNnBackstepping::friction_pressure_rate(double dy_d_m_s, double ddy_d_m_s2) const noexcept {
+  if (!c_.friction_compensation) return 0.0;
+  return visit_component(friction_, [dy_d_m_s](const auto& f) { return f.force_slope_n_s_m(dy_d_m_s); }) *
+         ddy_d_m_s2 * inv_piston_area_;
+}
+
 inline double RobustNnBackstepping::virtual_pressure_slope(double r_m_s) const noexcept {
   // d/dr of (18): k_r + ρ_r² (D − r dD/dr)/D², D = ρ_r |r|_ξ + ε_r, d|r|_ξ/dr = r/√(r² + ξ).
   // |r|_ξ = r²/(√(r² + ξ) + √ξ), as in virtual_pressure: no cancellation, one root.
@@ -336,7 +358,9 @@ inline void RobustNnBackstepping::evaluate_with_relay(const Measurement& m, cons
   const Errors q = errors(m, ref, w_hat, dxc);
   const double r_dot = (ref.ddy_m_s2 - accel_m_s2) + c_.k_e * q.e_dot;
   const ValveRoots th = valve_roots(m.p_L_pa);  // as in evaluate(): off the chain to u
-  const double phi = relay(RelayPoint{q.z, virtual_pressure_slope(q.r) * r_dot, th.pos, th.neg, q.delta_hat});
+  double p_Ld_rate = virtual_pressure_slope(q.r) * r_dot;
+  if (c_.friction_compensation) p_Ld_rate += friction_pressure_rate(ref.dy_m_s, ref.ddy_m_s2);
+  const double phi = relay(RelayPoint{q.z, p_Ld_rate, th.pos, th.neg, q.delta_hat});
   const double v = -c_.k_z * q.z + phi + q.delta_hat;    // (25) with φ for the relay term
   record(q, w_hat, v, th, out);
 }
@@ -373,6 +397,10 @@ void RobustNnConfig::describe(V& v) {
            &C::w_hat_initial);
   v.number("theta_floor_pa", "Pa", "> 0",
            "Floor on θ_z0's argument p_s − sgn(v)·p_L, keeps u finite (docs/design.md §2).", &C::theta_floor_pa);
+  v.flag("friction_compensation",
+         "Add the nominal plant's [friction] force at the desired velocity to eq. (18): p_Ld += F_f(ẏ_d)/A_p "
+         "(not the paper's; off).",
+         &C::friction_compensation);
   v.number_or_plant("supply_pressure_pa", "Pa", "> 0",
                     "Supply pressure the controller assumes; unset: plant.supply_pressure_pa.",
                     &C::supply_pressure_pa, &ActuatorParams::supply_pressure_pa);

@@ -38,6 +38,8 @@ class NoFriction {
   explicit constexpr NoFriction(const Params& /*plant*/) noexcept {}
 
   [[nodiscard]] static constexpr T force_n(const T& /*v_m_s*/) noexcept { return T(0.0); }
+  /// dF_f/dẏ [N·s/m].
+  [[nodiscard]] static constexpr T force_slope_n_s_m(const T& /*v_m_s*/) noexcept { return T(0.0); }
 };
 
 /// The regularised Stribeck curve F_f(ẏ) above.
@@ -69,6 +71,17 @@ class StribeckFriction {
     using std::tanh;
     const T s = v_m_s * inv_stribeck_velocity_;
     return (coulomb_n_ + static_minus_coulomb_n_ * exp(-s * s)) * tanh(v_m_s * inv_regularisation_velocity_);
+  }
+  /// dF_f/dẏ [N·s/m]: −2 (F_S − F_C) (ẏ/v_S²) exp(−(ẏ/v_S)²) tanh(ẏ/v_reg)
+  ///                  + [F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] (1 − tanh²(ẏ/v_reg))/v_reg.
+  [[nodiscard]] T force_slope_n_s_m(const T& v_m_s) const noexcept {
+    using std::exp;
+    using std::tanh;
+    const T s = v_m_s * inv_stribeck_velocity_;
+    const T bump = static_minus_coulomb_n_ * exp(-s * s);
+    const T th = tanh(v_m_s * inv_regularisation_velocity_);
+    return -2.0 * bump * s * inv_stribeck_velocity_ * th +
+           (coulomb_n_ + bump) * (1.0 - th * th) * inv_regularisation_velocity_;
   }
 
  private:
