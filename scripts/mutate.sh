@@ -98,6 +98,15 @@ mutation chamber-ratio "two chambers: p_L = p_A − p_B, without the area ratio 
 edit ehs/core/model/two_chamber.hpp 'return x[0] - area_ratio_ * x[1];' 'return x[0] - x[1];'
 mutation spool-slot "rig plant: an unused spool place gets a rate"
 edit ehs/core/model/rig_actuator.cpp 'dxdt[kSpoolAt + i] = 0.0;' 'dxdt[kSpoolAt + i] = 1.0;'
+# The rig laws.
+mutation adrc-observer "ADRC: the observer integrates -b0 u instead of +b0 u"
+edit ehs/core/control/adrc.cpp 'dxc = {xc[1] + beta_[0] * eps + input,' 'dxc = {xc[1] + beta_[0] * eps - input,'
+mutation adrc-beta2 "ADRC: beta_2 = 2 omega_o^2 instead of omega_o^2 (first order)"
+edit ehs/core/control/adrc.cpp 'beta_ = {2.0 * wo, wo * wo, 0.0, 0.0};' 'beta_ = {2.0 * wo, 2.0 * wo * wo, 0.0, 0.0};'
+mutation cf-xi "command-filtered backstepping: xi driven by v - theta x_c1 (a flipped compensation)"
+edit ehs/core/control/cf_backstepping.cpp 'g_kq_ * (theta * x_c1 - v)' 'g_kq_ * (v - theta * x_c1)'
+mutation friction-slope "friction feed-forward: the Stribeck slope without its tanh' term"
+edit ehs/core/model/friction.hpp '(coulomb_n_ + bump) * (1.0 - th * th) * inv_regularisation_velocity_;' '(coulomb_n_ + bump) * inv_regularisation_velocity_;'
 # The paper's controller.
 mutation eq27-kw "eq. (27): the σ-modification k_w γ_w |z| ŵ without γ_w"
 edit ehs/core/control/robust_nn_backstepping.hpp '- c_.k_w * c_.gamma_w * std::abs(z_pa) * w_hat;' '- c_.k_w * std::abs(z_pa) * w_hat;'
