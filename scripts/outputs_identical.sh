@@ -60,6 +60,7 @@ printf '%s\n' "${jobs[@]}" |
   echo "exit $? from: identify" >&2
 "$bin" check --keys >"$root/check_keys.md" 2>&1
 "$bin" fmu scenarios/scurve_load_step.toml --variables >"$root/fmu_variables.txt" 2>&1
+"$bin" fmu scenarios/rig_servo_valve.toml --variables >"$root/fmu_variables_rig.txt" 2>&1
 "$bin" check scenarios/rig_servo_valve.toml >"$root/check_rig.txt" 2>&1
 
 # wall_time_s and other timing fields are the only legitimate differences (and the paths

@@ -52,6 +52,14 @@ struct ParameterTags {
   static constexpr std::size_t kNoDraw = static_cast<std::size_t>(-1);
 };
 
+/// The member `m` of a base C of P (a component's parameters inside the plant's, plant_components.hpp)
+/// as a member of P: what a component's describe<P>() hands the visitor, whose member pointers are
+/// all of P.
+template <class P, class M, class C>
+[[nodiscard]] constexpr M P::*member_of(M C::*m) noexcept {
+  return static_cast<M P::*>(m);
+}
+
 /// A visitor that ignores every field: the protocol above in code, for the concept below.
 template <class T>
 struct NullFieldVisitor {

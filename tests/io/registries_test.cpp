@@ -1,11 +1,17 @@
 // What ehs::io reads from the closed sets' registries: the integrators
-// (ehs/core/sim/integrator_registry.hpp). Each test fails when a consumer does not see a
+// (ehs/core/sim/integrator_registry.hpp) and the plant components' parameters
+// (ehs/core/model/plant_components.hpp). Each test fails when a consumer does not see a
 // registered entry.
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <typeinfo>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "ehs/core/model/actuator.hpp"
+#include "ehs/core/parameters.hpp"
 #include "ehs/core/sim/integrator.hpp"
 #include "ehs/core/sim/integrator_choice.hpp"
 #include "ehs/io/scenario_file.hpp"
@@ -48,6 +54,53 @@ TEST(Registries, RelTolIsSaidOfTheAdaptiveIntegrators) {
   for (const auto& m : integrator_infos()) {
     EXPECT_EQ(head.find(m.name) != std::string::npos, m.policy.adaptive) << m.name << " in '" << head << "'";
   }
+}
+
+// The keys a component's Parameters::describe declares, by section.
+struct ComponentKeys : NullFieldVisitor<ActuatorParams> {
+  std::string_view section;
+  std::vector<std::string> keys;
+  template <class... Path>
+  void number(std::string_view key, std::string_view, std::string_view, std::string_view, Path...) {
+    add(key);
+  }
+  template <class... Path>
+  void number(std::string_view key, std::string_view, std::string_view, std::string_view, ParameterTags, Path...) {
+    add(key);
+  }
+  void flag(std::string_view key, std::string_view, bool ActuatorParams::*, ParameterTags = {}) { add(key); }
+  void add(std::string_view key) { keys.push_back(std::string(section).append(".").append(key)); }
+};
+
+// Every registered component's parameters are fields of the plant's (a base of ActuatorParams)
+// and keys of the schema, read back at their defaults, and only the true plant reads them.
+TEST(Registries, EveryComponentsParametersAreSchemaKeys) {
+  const Scenario s = builtin_scenario({});
+  std::size_t with_keys = 0;
+  [&]<class... Ps>(TypeList<Ps...>) {
+    const auto one = [&]<class Q>(Q* /*tag*/) {
+      static_assert(std::is_base_of_v<Q, ActuatorParams>);
+      ComponentKeys v;
+      for (const std::string_view section : {"plant", "valve", "friction", "end_stops", "pressure_limits"}) {
+        v.section = section;
+        Q::template describe<ActuatorParams>(v, section);
+      }
+      // A component with fields declares them; an empty one (NoParameters) declares none.
+      EXPECT_EQ(v.keys.empty(), std::is_empty_v<Q>) << typeid(Q).name();
+      if (!v.keys.empty()) ++with_keys;
+      for (const std::string& key : v.keys) {
+        const std::size_t dot = key.find('.');
+        const FieldSpec* f = find_field(key.substr(0, dot), key.substr(dot + 1));
+        ASSERT_NE(f, nullptr) << key;
+        EXPECT_TRUE(f->tags.rig_only) << key;
+        ASSERT_TRUE(f->get) << key;
+        (void)f->get(s);
+      }
+    };
+    (one(static_cast<Ps*>(nullptr)), ...);
+  }(ComponentParameterList{});
+  // first_order, second_order, two_chamber, stribeck, the end stops, the pressure limits.
+  EXPECT_EQ(with_keys, 6U);
 }
 
 }  // namespace

@@ -13,41 +13,15 @@ void ActuatorParams::validate(check::Problems& problems) const {
   // spool_upper_m: the valve must be able to close (sgn(sat u) = sgn(u), which eq. (9)'s
   // θ_z0(p_L, u) relies on).
   check::check_value_bounds(problems, *this);
-  if (std::isfinite(tank_pressure_pa) && tank_pressure_pa >= 0.0 && std::isfinite(supply_pressure_pa) &&
-      !(tank_pressure_pa < supply_pressure_pa)) {
-    problems.add("plant.tank_pressure_pa", tank_pressure_pa,
-                 "must be < plant.supply_pressure_pa = " + check::format_value(supply_pressure_pa));
-  }
+  ComponentParameters::validate(*this, problems);
+  // The checks between slots.
   if (cylinder.is<TwoChamberCylinder<>>() && valve_law != ValveLaw::signed_load_pressure) {
     problems.add_text("valve.law", "\"unsigned\"",
                       "must be \"signed\" with plant.model = \"two_chamber\" (its metering edges have their own drops)");
   }
-  const bool coulomb_ok = std::isfinite(coulomb_friction_n) && coulomb_friction_n >= 0.0;
-  if (coulomb_ok && std::isfinite(static_friction_n) && !(static_friction_n >= coulomb_friction_n)) {
-    problems.add("friction.static_force_n", static_friction_n,
-                 "must be finite and >= friction.coulomb_force_n = " + check::format_value(coulomb_friction_n));
-  } else if (!std::isfinite(static_friction_n)) {
-    problems.add("friction.static_force_n", static_friction_n, "must be finite and >= friction.coulomb_force_n");
-  }
-  const auto is_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (is_positive(stribeck_velocity_m_s) && is_positive(friction_regularisation_m_s) &&
-      !(friction_regularisation_m_s < stribeck_velocity_m_s)) {
-    problems.add("friction.regularisation_velocity_m_s", friction_regularisation_m_s,
-                 "must be < friction.stribeck_velocity_m_s = " + check::format_value(stribeck_velocity_m_s) +
-                     " (the tanh must be sharper than the Stribeck dip)");
-  }
   if (pressure_limits && !cylinder.is<TwoChamberCylinder<>>()) {
     problems.add_text("pressure_limits.enabled", "true",
                       "needs plant.model = \"two_chamber\" (the limits act on the chamber pressures)");
-  }
-  if (problems.finite("pressure_limits.relief_pressure_pa", relief_pressure_pa) && std::isfinite(tank_pressure_pa) &&
-      !(relief_pressure_pa > tank_pressure_pa)) {
-    problems.add("pressure_limits.relief_pressure_pa", relief_pressure_pa,
-                 "must be > plant.tank_pressure_pa = " + check::format_value(tank_pressure_pa));
-  } else if (std::isfinite(cavitation_pressure_pa) && std::isfinite(relief_pressure_pa) &&
-             !(cavitation_pressure_pa < relief_pressure_pa)) {
-    problems.add("pressure_limits.cavitation_pressure_pa", cavitation_pressure_pa,
-                 "must be < pressure_limits.relief_pressure_pa = " + check::format_value(relief_pressure_pa));
   }
 }
 

@@ -21,8 +21,9 @@
 namespace ehs {
 
 /// Plant description: Table I with the values of Section V, in SI units; and the rig's
-/// physics beyond eqs. (1)-(2) (rig_actuator.hpp), each off by default.
-struct ActuatorParams {
+/// physics beyond eqs. (1)-(2) (rig_actuator.hpp), each off by default, whose parameters each
+/// component declares (the base ComponentParameters).
+struct ActuatorParams : ComponentParameters {
   double mass_kg = 3.0;                  ///< Load mass m [kg], > 0.
   double damping_n_s_m = 2200.0;         ///< Viscous damping b [N·s/m], ≥ 0.
   double stiffness_n_m = 0.0;            ///< Load spring constant k [N/m], ≥ 0.
@@ -41,39 +42,12 @@ struct ActuatorParams {
   /// volumes use it (58 mm: the paper's reference spans 3.5-52.5 mm).
   double stroke_m = 0.058;
 
-  // ---- The rig's physics (rig_actuator.hpp). Defaults: off, with typical values for when on.
+  // ---- The rig's physics (rig_actuator.hpp): which component fills each slot. Every
+  // component's own parameters are fields of the base ComponentParameters (plant_components.hpp),
+  // declared in the component's header; defaults: off, with typical values for when on.
   ValveDynamics valve_dynamics{};  ///< [valve] dynamics (plant_components.hpp)
-  double valve_time_constant_s = 1.6e-3;     ///< τ of the first-order spool [s] (≈ 100 Hz at −3 dB)
-  double valve_natural_frequency_hz = 100.0; ///< f_n of the second-order spool [Hz]
-  double valve_damping_ratio = 0.7;          ///< ζ of the second-order spool [–]
-  double valve_transition_pressure_pa = 1e4; ///< p_tr of the orifice root (two_chamber) [Pa]
-
-  CylinderModel cylinder{};  ///< [plant] model (plant_components.hpp)
-  double area_a_m2 = 2.01e-4;                ///< A_A, cap side [m²]
-  double area_b_m2 = 2.01e-4;                ///< A_B, rod side [m²]
-  /// V_A0, V_B0 [m³]: with these, each chamber holds V_t/2 at mid-stroke (8.7e-6 m³ − A·L/2).
-  double dead_volume_a_m3 = 2.871e-6;
-  double dead_volume_b_m3 = 2.871e-6;
-  bool constant_volumes = false;             ///< V_A = V_A0, V_B = V_B0 (for the reduction to eq. 2)
-  double internal_leakage_m3_s_pa = 2.5e-11; ///< C_i across the piston [m³/(s·Pa)]
-  double external_leakage_m3_s_pa = 0.0;     ///< C_e from each chamber to drain [m³/(s·Pa)]
-  double tank_pressure_pa = 0.0;             ///< p_T [Pa]
-
-  FrictionModel friction{};  ///< [friction] model (plant_components.hpp)
-  double static_friction_n = 40.0;           ///< F_S [N]
-  double coulomb_friction_n = 25.0;          ///< F_C [N]
-  double stribeck_velocity_m_s = 5e-3;       ///< v_S [m/s]
-  double friction_regularisation_m_s = 1e-4; ///< v_reg [m/s]
-
-  bool end_stops = false;                    ///< [end_stops] enabled
-  double contact_stiffness_n_m = 1e8;        ///< k_c [N/m]
-  double contact_damping_n_s_m = 2e4;        ///< c_c [N·s/m]
-
-  bool pressure_limits = false;              ///< [pressure_limits] enabled (two_chamber)
-  double cavitation_pressure_pa = -0.95e5;   ///< p_cav, gauge [Pa] (≈ 6 kPa absolute)
-  double relief_pressure_pa = 50e5;          ///< p_relief, gauge [Pa]
-  double relief_gradient_m3_s_pa = 2e-11;    ///< G [m³/(s·Pa)]
-  double pressure_band_pa = 1e4;             ///< The rounding band of both limits [Pa]
+  CylinderModel cylinder{};        ///< [plant] model (plant_components.hpp)
+  FrictionModel friction{};        ///< [friction] model (plant_components.hpp)
 
   /// True when every option of the rig is off: the plant is eqs. (1)-(2) (Actuator), byte for
   /// byte the paper's.
@@ -303,24 +277,7 @@ constexpr void ActuatorParams::describe(V& v) {
            "Piston stroke L: y_d must stay in [0, L] over the horizon, or the scenario is refused; the end stops "
            "and the two-chamber volumes use it.",
            rig, &P::stroke_m);
-  v.number("area_a_m2", "m²", "> 0", "Cap-side area A_A (two_chamber); the controllers' A_p should be A_A.", rig,
-           &P::area_a_m2);
-  v.number("area_b_m2", "m²", "> 0", "Rod-side (annulus) area A_B (two_chamber).", rig, &P::area_b_m2);
-  v.number("dead_volume_a_m3", "m³", "> 0", "Chamber A's volume at y = 0, V_A0 (two_chamber).", rig,
-           &P::dead_volume_a_m3);
-  v.number("dead_volume_b_m3", "m³", "> 0", "Chamber B's volume at y = L, V_B0 (two_chamber).", rig,
-           &P::dead_volume_b_m3);
-  v.flag("constant_volumes", "Hold V_A = V_A0 and V_B = V_B0 whatever y (two_chamber; the reduction to eq. 2).",
-         &P::constant_volumes, rig);
-  v.number("internal_leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Leakage across the piston C_i (two_chamber).",
-           {.rig_only = true, .draw = 13, .spread_doc = "Spread of the true plant.internal_leakage_m3_s_pa (two_chamber)."},
-           &P::internal_leakage_m3_s_pa);
-  v.number("external_leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Leakage from each chamber to drain C_e (two_chamber).",
-           {.rig_only = true, .draw = 14,
-            .spread_doc = "Spread of the true plant.external_leakage_m3_s_pa (two_chamber)."},
-           &P::external_leakage_m3_s_pa);
-  v.number("tank_pressure_pa", "Pa", ">= 0, < plant.supply_pressure_pa", "Tank pressure p_T (two_chamber).", rig,
-           &P::tank_pressure_pa);
+  ComponentParameters::describe<P>(v, "plant");
   v.section("valve");  // the servo-valve and its saturation, eqs. (2), (8)
   v.choice("law",
            "Load-flow law: \"signed\" = √(p_s − sgn(x_v)·p_L), flow reverses with the spool (docs/design.md §1); "
@@ -339,50 +296,17 @@ constexpr void ActuatorParams::describe(V& v) {
            "Spool dynamics after sat(u): \"none\" = x_v = sat(u) (the paper); \"first_order\" = τ ẋ_v = sat(u) − x_v; "
            "\"second_order\" = ẍ_v = ω_v²(sat(u) − x_v) − 2ζω_v ẋ_v. The flow reads x_v clamped to the spool limits.",
            ValveDynamics::kNames, &P::valve_dynamics, parse_valve_dynamics, rig);
-  v.number("time_constant_s", "s", "> 0", "Time constant τ of the first-order spool.",
-           {.rig_only = true, .draw = 10, .spread_doc = "Spread of the true valve.time_constant_s (first_order)."},
-           &P::valve_time_constant_s);
-  v.number("natural_frequency_hz", "Hz", "> 0", "Natural frequency f_n of the second-order spool (ω_v = 2π f_n).",
-           {.rig_only = true, .draw = 8,
-            .spread_doc = "Spread of the true valve.natural_frequency_hz (valve.dynamics = \"second_order\")."},
-           &P::valve_natural_frequency_hz);
-  v.number("damping_ratio", "-", "> 0", "Damping ratio ζ of the second-order spool.",
-           {.rig_only = true, .draw = 9, .spread_doc = "Spread of the true valve.damping_ratio (second_order)."},
-           &P::valve_damping_ratio);
-  v.number("transition_pressure_pa", "Pa", ">= 0",
-           "Pressure drop below which a metering edge's root is rounded (plant.model = \"two_chamber\"); 0: exact.",
-           rig, &P::valve_transition_pressure_pa);
+  ComponentParameters::describe<P>(v, "valve");
   v.section("friction");  // the rig's physics from here on
   v.choice("model",
            "\"none\" = viscous b ẏ only (the paper); \"stribeck\" = plus [F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] "
            "tanh(ẏ/v_reg).",
            FrictionModel::kNames, &P::friction, parse_friction_model, rig);
-  v.number("static_force_n", "N", ">= coulomb_force_n", "Static (breakaway) friction F_S.",
-           {.rig_only = true, .draw = 12,
-            .spread_doc = "Spread of the true friction.static_force_n; a draw below the run's F_C is raised to it."},
-           &P::static_friction_n);
-  v.number("coulomb_force_n", "N", ">= 0", "Coulomb friction F_C.",
-           {.rig_only = true, .draw = 11,
-            .spread_doc = "Spread of the true friction.coulomb_force_n (friction.model = \"stribeck\")."},
-           &P::coulomb_friction_n);
-  v.number("stribeck_velocity_m_s", "m/s", "> 0", "Stribeck velocity v_S.", rig, &P::stribeck_velocity_m_s);
-  v.number("regularisation_velocity_m_s", "m/s", "> 0, < stribeck_velocity_m_s",
-           "Velocity v_reg of the tanh that replaces sgn(ẏ).", rig, &P::friction_regularisation_m_s);
+  ComponentParameters::describe<P>(v, "friction");
   v.section("end_stops");
-  v.flag("enabled", "A stiff one-sided spring-damper at y = 0 and y = plant.stroke_m.", &P::end_stops, rig);
-  v.number("contact_stiffness_n_m", "N/m", "> 0", "Stiffness k_c of the stops.", rig, &P::contact_stiffness_n_m);
-  v.number("contact_damping_n_s_m", "N·s/m", ">= 0", "Damping c_c of the stops.", rig, &P::contact_damping_n_s_m);
+  ComponentParameters::describe<P>(v, "end_stops");
   v.section("pressure_limits");
-  v.flag("enabled", "Cavitation floor and relief valves on the chambers (plant.model = \"two_chamber\").",
-         &P::pressure_limits, rig);
-  v.number("cavitation_pressure_pa", "Pa", "finite, < relief_pressure_pa",
-           "Gauge pressure a chamber cannot fall below (oil's vapour/air-release pressure).", rig,
-           &P::cavitation_pressure_pa);
-  v.number("relief_pressure_pa", "Pa", "> tank_pressure_pa", "Set (cracking) pressure of each chamber's relief valve.",
-           rig, &P::relief_pressure_pa);
-  v.number("relief_gradient_m3_s_pa", "m³/(s·Pa)", "> 0", "Relief flow per pascal past the set pressure.", rig,
-           &P::relief_gradient_m3_s_pa);
-  v.number("band_pa", "Pa", "> 0", "Band over which both limits are rounded.", rig, &P::pressure_band_pa);
+  ComponentParameters::describe<P>(v, "pressure_limits");
 }
 
 }  // namespace ehs

@@ -8,10 +8,34 @@
 /// tracking error is what it is; not a position beyond the stroke.
 
 #include <algorithm>
+#include <string_view>
+
+#include "ehs/core/parameters.hpp"
 
 namespace ehs {
 
+/// The [end_stops] keys: a force law on the piston switched by its `enabled` flag.
+struct EndStopsParameters {
+  bool end_stops = false;                ///< [end_stops] enabled
+  double contact_stiffness_n_m = 1e8;    ///< k_c [N/m]
+  double contact_damping_n_s_m = 2e4;    ///< c_c [N·s/m]
+
+  template <class P, class V>
+  static constexpr void describe(V& v, std::string_view section) {
+    if (section != "end_stops") return;
+    using S = EndStopsParameters;
+    constexpr ParameterTags rig{.rig_only = true};
+    v.flag("enabled", "A stiff one-sided spring-damper at y = 0 and y = plant.stroke_m.", member_of<P>(&S::end_stops),
+           rig);
+    v.number("contact_stiffness_n_m", "N/m", "> 0", "Stiffness k_c of the stops.", rig,
+             member_of<P>(&S::contact_stiffness_n_m));
+    v.number("contact_damping_n_s_m", "N·s/m", ">= 0", "Damping c_c of the stops.", rig,
+             member_of<P>(&S::contact_damping_n_s_m));
+  }
+};
+
 struct EndStops {
+  using Parameters = EndStopsParameters;
   double stroke_m = 0.0;          ///< L [m]
   double stiffness_n_m = 0.0;     ///< k_c [N/m]
   double damping_n_s_m = 0.0;     ///< c_c [N·s/m]

@@ -20,7 +20,9 @@
 #include <string_view>
 
 #include "ehs/core/model/component_columns.hpp"
+#include "ehs/core/parameters.hpp"
 #include "ehs/core/state_info.hpp"
+#include "ehs/core/validation.hpp"
 
 namespace ehs {
 
@@ -42,10 +44,58 @@ class NoFriction {
   [[nodiscard]] static constexpr T force_slope_n_s_m(const T& /*v_m_s*/) noexcept { return T(0.0); }
 };
 
+/// The Stribeck curve's friction.* keys.
+struct StribeckFrictionParameters {
+  double static_friction_n = 40.0;            ///< F_S [N]
+  double coulomb_friction_n = 25.0;           ///< F_C [N]
+  double stribeck_velocity_m_s = 5e-3;        ///< v_S [m/s]
+  double friction_regularisation_m_s = 1e-4;  ///< v_reg [m/s]
+
+  template <class P, class V>
+  static constexpr void describe(V& v, std::string_view section) {
+    if (section != "friction") return;
+    using S = StribeckFrictionParameters;
+    constexpr ParameterTags rig{.rig_only = true};
+    v.number("static_force_n", "N", ">= coulomb_force_n", "Static (breakaway) friction F_S.",
+             {.rig_only = true, .draw = 12,
+              .spread_doc = "Spread of the true friction.static_force_n; a draw below the run's F_C is raised to it."},
+             member_of<P>(&S::static_friction_n));
+    v.number("coulomb_force_n", "N", ">= 0", "Coulomb friction F_C.",
+             {.rig_only = true, .draw = 11,
+              .spread_doc = "Spread of the true friction.coulomb_force_n (friction.model = \"stribeck\")."},
+             member_of<P>(&S::coulomb_friction_n));
+    v.number("stribeck_velocity_m_s", "m/s", "> 0", "Stribeck velocity v_S.", rig,
+             member_of<P>(&S::stribeck_velocity_m_s));
+    v.number("regularisation_velocity_m_s", "m/s", "> 0, < stribeck_velocity_m_s",
+             "Velocity v_reg of the tanh that replaces sgn(ẏ).", rig, member_of<P>(&S::friction_regularisation_m_s));
+  }
+
+  /// F_S ≥ F_C and v_reg < v_S (each key's own bound is describe()'s).
+  template <class P>
+  static void validate(const P& p, check::Problems& problems) {
+    const double f_s = p.static_friction_n;
+    const double f_c = p.coulomb_friction_n;
+    if (std::isfinite(f_c) && f_c >= 0.0 && std::isfinite(f_s) && !(f_s >= f_c)) {
+      problems.add("friction.static_force_n", f_s,
+                   "must be finite and >= friction.coulomb_force_n = " + check::format_value(f_c));
+    } else if (!std::isfinite(f_s)) {
+      problems.add("friction.static_force_n", f_s, "must be finite and >= friction.coulomb_force_n");
+    }
+    const auto is_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+    if (is_positive(p.stribeck_velocity_m_s) && is_positive(p.friction_regularisation_m_s) &&
+        !(p.friction_regularisation_m_s < p.stribeck_velocity_m_s)) {
+      problems.add("friction.regularisation_velocity_m_s", p.friction_regularisation_m_s,
+                   "must be < friction.stribeck_velocity_m_s = " + check::format_value(p.stribeck_velocity_m_s) +
+                       " (the tanh must be sharper than the Stribeck dip)");
+    }
+  }
+};
+
 /// The regularised Stribeck curve F_f(ẏ) above.
 template <class T = double>
 class StribeckFriction {
  public:
+  using Parameters = StribeckFrictionParameters;
   static constexpr std::string_view kName = "stribeck";
   static constexpr std::string_view kDescription = "[F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] tanh(ẏ/v_reg)";
   static constexpr std::array<StateInfo, 0> kStates{};

@@ -7,9 +7,12 @@
 /// plant (rig_actuator.hpp) composes one of each. The scenario's valve.dynamics, plant.model
 /// and friction.model name them (kName), in registry order; the first entry is the paper's.
 ///
-/// A new component (a double-rod cylinder, a rotary actuator, a third-order valve) is its
-/// header and its line here; its parameters are declared with the plant's
-/// (ActuatorParams::describe).
+/// A component's parameters are its own: a `Parameters` struct in its header, with the fields,
+/// their describe() (key, unit, bound, doc, tags) and any check between them. ComponentParameters
+/// below gathers every component's into one base of the plant's parameters (ActuatorParams), so
+/// a new component (a double-rod cylinder, a rotary actuator, a third-order valve) is its header
+/// and its line here, parameters included. The end stops and the pressure limits are parts
+/// switched by a flag (end_stops.enabled, pressure_limits.enabled) with their own parameters.
 
 #include <algorithm>
 #include <array>
@@ -20,12 +23,14 @@
 #include <utility>
 #include <variant>
 
+#include "ehs/core/model/end_stops.hpp"
 #include "ehs/core/model/friction.hpp"
 #include "ehs/core/model/lumped_cylinder.hpp"
 #include "ehs/core/model/two_chamber.hpp"
 #include "ehs/core/model/valve_dynamics.hpp"
 #include "ehs/core/util/registry_index.hpp"
 #include "ehs/core/util/type_list.hpp"
+#include "ehs/core/validation.hpp"
 
 namespace ehs {
 
@@ -35,6 +40,69 @@ using SpoolRegistry = TypeList<DirectSpool<>, FirstOrderSpool<>, SecondOrderSpoo
 using CylinderRegistry = TypeList<LumpedCylinder<>, TwoChamberCylinder<>>;
 /// [friction] model: friction.hpp.
 using FrictionRegistry = TypeList<NoFriction<>, StribeckFriction<>>;
+
+/// The parts switched by a flag: end_stops.hpp, two_chamber.hpp.
+using PlantPartRegistry = TypeList<EndStops, PressureLimits>;
+
+/// A component without parameters: an empty base of its own.
+template <class C>
+struct NoParameters {
+  template <class P, class V>
+  static constexpr void describe(V& /*v*/, std::string_view /*section*/) noexcept {}
+};
+
+namespace detail {
+template <class C>
+struct parameters_of {
+  using type = NoParameters<C>;
+};
+template <class C>
+  requires requires { typename C::Parameters; }
+struct parameters_of<C> {
+  using type = typename C::Parameters;
+};
+template <class... Ps>
+struct AllParameters : Ps... {};
+template <class... Slots>
+struct FlattenParameters;
+template <class... Cs>
+struct FlattenParameters<TypeList<Cs...>> {
+  using type = TypeList<typename parameters_of<Cs>::type...>;
+};
+template <class... As, class... Bs, class... Rest>
+struct FlattenParameters<TypeList<As...>, TypeList<Bs...>, Rest...> {
+  using type = typename FlattenParameters<TypeList<As..., Bs...>, Rest...>::type;
+};
+}  // namespace detail
+
+/// The parameters of component C: its `Parameters`, or an empty NoParameters<C>.
+template <class C>
+using ParametersOf = typename detail::parameters_of<C>::type;
+
+/// Every component's and part's parameters, slot by slot in registry order.
+using ComponentParameterList =
+    typename detail::FlattenParameters<SpoolRegistry, CylinderRegistry, FrictionRegistry, PlantPartRegistry>::type;
+
+/// The fields of every component's parameters, as one struct (each a base): the base of the
+/// plant's parameters (ActuatorParams).
+struct ComponentParameters : RebindTypes<detail::AllParameters, ComponentParameterList> {
+  /// The keys of `section` the components declare, in ComponentParameterList's order, as members
+  /// of the plant's parameters P.
+  template <class P, class V>
+  static constexpr void describe(V& v, std::string_view section) {
+    [&]<class... Ps>(TypeList<Ps...>) { (Ps::template describe<P>(v, section), ...); }(ComponentParameterList{});
+  }
+  /// Every check between keys that a component declares (validate(plant, problems)).
+  template <class P>
+  static void validate(const P& plant, check::Problems& problems) {
+    [&]<class... Ps>(TypeList<Ps...>) {
+      const auto one = [&]<class Q>(Q* /*tag*/) {
+        if constexpr (requires { Q::validate(plant, problems); }) Q::validate(plant, problems);
+      };
+      (one(static_cast<Ps*>(nullptr)), ...);
+    }(ComponentParameterList{});
+  }
+};
 
 /// The most states a component of each slot has: the rig plant's state reserves that many.
 template <class Registry>

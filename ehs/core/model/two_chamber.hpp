@@ -30,7 +30,9 @@
 #include <string_view>
 
 #include "ehs/core/model/component_columns.hpp"
+#include "ehs/core/parameters.hpp"
 #include "ehs/core/state_info.hpp"
+#include "ehs/core/validation.hpp"
 
 namespace ehs {
 
@@ -63,8 +65,51 @@ template <class T>
   return x * x * (3.0 - 2.0 * x);
 }
 
-/// Cavitation floor and relief valves of the chambers.
+/// The [pressure_limits] keys: the chambers' cavitation floor and relief valves, a force-free
+/// part of the plant switched by its `enabled` flag (it acts on the two-chamber cylinder).
+struct PressureLimitsParameters {
+  bool pressure_limits = false;              ///< [pressure_limits] enabled (two_chamber)
+  double cavitation_pressure_pa = -0.95e5;   ///< p_cav, gauge [Pa] (≈ 6 kPa absolute)
+  double relief_pressure_pa = 50e5;          ///< p_relief, gauge [Pa]
+  double relief_gradient_m3_s_pa = 2e-11;    ///< G [m³/(s·Pa)]
+  double pressure_band_pa = 1e4;             ///< The rounding band of both limits [Pa]
+
+  template <class P, class V>
+  static constexpr void describe(V& v, std::string_view section) {
+    if (section != "pressure_limits") return;
+    using S = PressureLimitsParameters;
+    constexpr ParameterTags rig{.rig_only = true};
+    v.flag("enabled", "Cavitation floor and relief valves on the chambers (plant.model = \"two_chamber\").",
+           member_of<P>(&S::pressure_limits), rig);
+    v.number("cavitation_pressure_pa", "Pa", "finite, < relief_pressure_pa",
+             "Gauge pressure a chamber cannot fall below (oil's vapour/air-release pressure).", rig,
+             member_of<P>(&S::cavitation_pressure_pa));
+    v.number("relief_pressure_pa", "Pa", "> tank_pressure_pa", "Set (cracking) pressure of each chamber's relief valve.",
+             rig, member_of<P>(&S::relief_pressure_pa));
+    v.number("relief_gradient_m3_s_pa", "m³/(s·Pa)", "> 0", "Relief flow per pascal past the set pressure.", rig,
+             member_of<P>(&S::relief_gradient_m3_s_pa));
+    v.number("band_pa", "Pa", "> 0", "Band over which both limits are rounded.", rig,
+             member_of<P>(&S::pressure_band_pa));
+  }
+
+  /// p_relief > p_T, and p_cav < p_relief.
+  template <class P>
+  static void validate(const P& p, check::Problems& problems) {
+    if (problems.finite("pressure_limits.relief_pressure_pa", p.relief_pressure_pa) &&
+        std::isfinite(p.tank_pressure_pa) && !(p.relief_pressure_pa > p.tank_pressure_pa)) {
+      problems.add("pressure_limits.relief_pressure_pa", p.relief_pressure_pa,
+                   "must be > plant.tank_pressure_pa = " + check::format_value(p.tank_pressure_pa));
+    } else if (std::isfinite(p.cavitation_pressure_pa) && std::isfinite(p.relief_pressure_pa) &&
+               !(p.cavitation_pressure_pa < p.relief_pressure_pa)) {
+      problems.add("pressure_limits.cavitation_pressure_pa", p.cavitation_pressure_pa,
+                   "must be < pressure_limits.relief_pressure_pa = " + check::format_value(p.relief_pressure_pa));
+    }
+  }
+};
+
+/// Cavitation floor and relief valves of the chambers, as the rates read them.
 struct PressureLimits {
+  using Parameters = PressureLimitsParameters;
   bool enabled = false;
   double cavitation_pa = 0.0;  ///< p_cav [Pa], gauge
   double relief_pa = 0.0;      ///< p_relief [Pa], gauge
@@ -120,10 +165,66 @@ struct TwoChamberConstants {
   PressureLimits limits{};
 };
 
+/// The two-chamber cylinder's plant.* keys and its valve.transition_pressure_pa.
+struct TwoChamberParameters {
+  double area_a_m2 = 2.01e-4;  ///< A_A, cap side [m²]
+  double area_b_m2 = 2.01e-4;  ///< A_B, rod side [m²]
+  /// V_A0, V_B0 [m³]: with these, each chamber holds V_t/2 at mid-stroke (8.7e-6 m³ − A·L/2).
+  double dead_volume_a_m3 = 2.871e-6;
+  double dead_volume_b_m3 = 2.871e-6;
+  bool constant_volumes = false;              ///< V_A = V_A0, V_B = V_B0 (for the reduction to eq. 2)
+  double internal_leakage_m3_s_pa = 2.5e-11;  ///< C_i across the piston [m³/(s·Pa)]
+  double external_leakage_m3_s_pa = 0.0;      ///< C_e from each chamber to drain [m³/(s·Pa)]
+  double tank_pressure_pa = 0.0;              ///< p_T [Pa]
+  double valve_transition_pressure_pa = 1e4;  ///< p_tr of the orifice root [Pa]
+
+  template <class P, class V>
+  static constexpr void describe(V& v, std::string_view section) {
+    using S = TwoChamberParameters;
+    constexpr ParameterTags rig{.rig_only = true};
+    if (section == "plant") {
+      v.number("area_a_m2", "m²", "> 0", "Cap-side area A_A (two_chamber); the controllers' A_p should be A_A.", rig,
+               member_of<P>(&S::area_a_m2));
+      v.number("area_b_m2", "m²", "> 0", "Rod-side (annulus) area A_B (two_chamber).", rig, member_of<P>(&S::area_b_m2));
+      v.number("dead_volume_a_m3", "m³", "> 0", "Chamber A's volume at y = 0, V_A0 (two_chamber).", rig,
+               member_of<P>(&S::dead_volume_a_m3));
+      v.number("dead_volume_b_m3", "m³", "> 0", "Chamber B's volume at y = L, V_B0 (two_chamber).", rig,
+               member_of<P>(&S::dead_volume_b_m3));
+      v.flag("constant_volumes", "Hold V_A = V_A0 and V_B = V_B0 whatever y (two_chamber; the reduction to eq. 2).",
+             member_of<P>(&S::constant_volumes), rig);
+      v.number("internal_leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Leakage across the piston C_i (two_chamber).",
+               {.rig_only = true, .draw = 13,
+                .spread_doc = "Spread of the true plant.internal_leakage_m3_s_pa (two_chamber)."},
+               member_of<P>(&S::internal_leakage_m3_s_pa));
+      v.number("external_leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Leakage from each chamber to drain C_e (two_chamber).",
+               {.rig_only = true, .draw = 14,
+                .spread_doc = "Spread of the true plant.external_leakage_m3_s_pa (two_chamber)."},
+               member_of<P>(&S::external_leakage_m3_s_pa));
+      v.number("tank_pressure_pa", "Pa", ">= 0, < plant.supply_pressure_pa", "Tank pressure p_T (two_chamber).", rig,
+               member_of<P>(&S::tank_pressure_pa));
+    } else if (section == "valve") {
+      v.number("transition_pressure_pa", "Pa", ">= 0",
+               "Pressure drop below which a metering edge's root is rounded (plant.model = \"two_chamber\"); 0: exact.",
+               rig, member_of<P>(&S::valve_transition_pressure_pa));
+    }
+  }
+
+  /// p_T < p_s.
+  template <class P>
+  static void validate(const P& p, check::Problems& problems) {
+    if (std::isfinite(p.tank_pressure_pa) && p.tank_pressure_pa >= 0.0 && std::isfinite(p.supply_pressure_pa) &&
+        !(p.tank_pressure_pa < p.supply_pressure_pa)) {
+      problems.add("plant.tank_pressure_pa", p.tank_pressure_pa,
+                   "must be < plant.supply_pressure_pa = " + check::format_value(p.supply_pressure_pa));
+    }
+  }
+};
+
 /// Chambers A and B, their continuity equations and the valve's four metering edges.
 template <class T = double>
 class TwoChamberCylinder {
  public:
+  using Parameters = TwoChamberParameters;
   static constexpr std::string_view kName = "two_chamber";
   static constexpr std::string_view kDescription =
       "p_A and p_B with their own continuity equations, a four-way valve's metering edges";

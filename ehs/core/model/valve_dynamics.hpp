@@ -16,7 +16,9 @@
 /// Each law is written once on a scalar T: double for the simulation, an automatic-
 /// differentiation number for identification, as actuator_rates.hpp is for eqs. (1)-(2). A
 /// component is built from the plant's parameters (ActuatorParams: its valve.* keys) or, in
-/// T, from its constants.
+/// T, from its constants. A component with parameters declares them (its Parameters struct:
+/// the fields, describe() and any check between them), and the plant's parameters hold them
+/// (plant_components.hpp).
 
 #include <array>
 #include <numbers>
@@ -24,6 +26,7 @@
 
 #include "ehs/core/model/component_columns.hpp"
 #include "ehs/core/model/valve.hpp"
+#include "ehs/core/parameters.hpp"
 #include "ehs/core/state_info.hpp"
 
 namespace ehs {
@@ -48,10 +51,24 @@ class DirectSpool {
   static constexpr void rates(const T& /*u_sat_m*/, const T* /*x*/, T* /*dxdt*/) noexcept {}
 };
 
+/// The first-order spool's valve.* key.
+struct FirstOrderSpoolParameters {
+  double valve_time_constant_s = 1.6e-3;  ///< τ of the first-order spool [s] (≈ 100 Hz at −3 dB)
+
+  template <class P, class V>
+  static constexpr void describe(V& v, std::string_view section) {
+    if (section != "valve") return;
+    v.number("time_constant_s", "s", "> 0", "Time constant τ of the first-order spool.",
+             {.rig_only = true, .draw = 10, .spread_doc = "Spread of the true valve.time_constant_s (first_order)."},
+             member_of<P>(&FirstOrderSpoolParameters::valve_time_constant_s));
+  }
+};
+
 /// τ ẋ_v = sat(u) − x_v; state x_v [m].
 template <class T = double>
 class FirstOrderSpool {
  public:
+  using Parameters = FirstOrderSpoolParameters;
   static constexpr std::string_view kName = "first_order";
   static constexpr std::string_view kDescription = "τ ẋ_v = sat(u) − x_v";
   /// 1 mm of spool: the error control's scale.
@@ -78,10 +95,30 @@ class FirstOrderSpool {
   T inv_time_constant_1_s_{};  // 1/τ [1/s]
 };
 
+/// The second-order spool's valve.* keys.
+struct SecondOrderSpoolParameters {
+  double valve_natural_frequency_hz = 100.0;  ///< f_n of the second-order spool [Hz]
+  double valve_damping_ratio = 0.7;           ///< ζ of the second-order spool [–]
+
+  template <class P, class V>
+  static constexpr void describe(V& v, std::string_view section) {
+    if (section != "valve") return;
+    using S = SecondOrderSpoolParameters;
+    v.number("natural_frequency_hz", "Hz", "> 0", "Natural frequency f_n of the second-order spool (ω_v = 2π f_n).",
+             {.rig_only = true, .draw = 8,
+              .spread_doc = "Spread of the true valve.natural_frequency_hz (valve.dynamics = \"second_order\")."},
+             member_of<P>(&S::valve_natural_frequency_hz));
+    v.number("damping_ratio", "-", "> 0", "Damping ratio ζ of the second-order spool.",
+             {.rig_only = true, .draw = 9, .spread_doc = "Spread of the true valve.damping_ratio (second_order)."},
+             member_of<P>(&S::valve_damping_ratio));
+  }
+};
+
 /// ẍ_v = ω_v² (sat(u) − x_v) − 2 ζ ω_v ẋ_v; states x_v [m], ẋ_v [m/s].
 template <class T = double>
 class SecondOrderSpool {
  public:
+  using Parameters = SecondOrderSpoolParameters;
   static constexpr std::string_view kName = "second_order";
   static constexpr std::string_view kDescription = "ẍ_v = ω_v²(sat(u) − x_v) − 2ζω_v ẋ_v";
   /// 1 mm of spool and 1 m/s of spool velocity (ω_v·x_v at 100 Hz and the full 7.9 mm stroke
