@@ -22,11 +22,11 @@ py::dict montecarlo(py::handle scenario_obj, py::handle overrides, std::size_t r
                     std::uint64_t seed, const std::string& out_dir, bool figures, py::object progress) {
   if (out_dir.empty()) raise(PyExc_ValueError, "out_dir must name a directory, got an empty string");
   const Scenario s = to_scenario(scenario_obj, overrides).scenario();
-  if (!s.uncertainty.any()) {
+  try {
+    io::check_montecarlo_scenario(s);
+  } catch (const SpelledError& e) {
     // A scenario problem like any other: ScenarioError, naming the section.
-    raise_scenario_error(io::ScenarioError({{"overrides", "uncertainty",
-                                             "the [uncertainty] section spreads no parameter; give e.g. "
-                                             "overrides={'uncertainty.mass_kg': 'uniform 20%'} (docs/scenarios.md)"}}));
+    raise_scenario_error(io::ScenarioError({{"overrides", "uncertainty", e.what()}}));
     throw py::error_already_set();
   }
   check_output_dir(out_dir, figures);

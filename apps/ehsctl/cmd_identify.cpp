@@ -68,7 +68,7 @@ int identify(const IdentifyOptions& o) {
     log = ehs::fit::read_log(o.log, plan.columns, prior->plant.spool);
     ehs::fit::check_log_against_plant(log, prior->plant.stroke_m, prior->plant.supply_pressure_pa);
   } catch (const ehs::fit::LogError& e) {
-    fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
+    fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.shown(ehs::FrontEnd::command_line));
     return kBadInput;
   }
   if (!o.quiet) {
@@ -97,7 +97,7 @@ int identify(const IdentifyOptions& o) {
     result = ehs::fit::identify(log, *prior, params, run.options);
   } catch (const std::invalid_argument& e) {
     if (progress) fmt::print(stderr, "\n");
-    print_bad_input(cmd, e.what());
+    print_bad_input(cmd, e);
     return kBadInput;
   }
   if (progress) fmt::print(stderr, "\n");

@@ -41,9 +41,10 @@ int montecarlo(const MonteCarloCliOptions& o) {
   if (o.no_nn) shorthand.emplace_back("controller.nn_enabled=false", "--no-nn");
   const auto s = resolve_scenario(o.scenario, "montecarlo", shorthand);
   if (!s) return kBadInput;
-  if (!s->uncertainty.any()) {
-    print_bad_input("montecarlo", "the scenario's [uncertainty] section spreads no parameter; give e.g. "
-                                  "--set 'uncertainty.mass_kg=\"uniform 20%\"' (docs/scenarios.md)");
+  try {
+    ehs::io::check_montecarlo_scenario(*s);
+  } catch (const ehs::SpelledError& e) {
+    print_bad_input("montecarlo", e);
     return kBadInput;
   }
   if (!o.resume.empty() && o.out_given && o.out_dir != o.resume) {
@@ -92,7 +93,7 @@ int montecarlo(const MonteCarloCliOptions& o) {
   try {
     r = ehs::io::run_montecarlo(*s, mo);
   } catch (const std::invalid_argument& e) {
-    print_bad_input("montecarlo", e.what());
+    print_bad_input("montecarlo", e);
     ehs::io::mpi::abort(kBadInput);  // the other ranks wait for rank 0's runs: end them too
     return kBadInput;
   } catch (const std::runtime_error& e) {

@@ -74,7 +74,7 @@ int sweep(const SweepOptions& o) {
       }
     }
   } catch (const std::invalid_argument& e) {
-    print_bad_input("sweep", e.what());
+    print_bad_input("sweep", e);
     return kBadInput;
   }
   const auto override_of = [](const ehs::io::SweepAxis& a, const std::string& v) {
@@ -102,7 +102,7 @@ int sweep(const SweepOptions& o) {
   } catch (const PointRefused&) {
     return kBadInput;
   } catch (const std::invalid_argument& e) {
-    print_bad_input("sweep", e.what());
+    print_bad_input("sweep", e);
     return kBadInput;
   }
   const std::size_t per_point = plan.cases_per_point;
@@ -151,7 +151,7 @@ int sweep(const SweepOptions& o) {
       first = checkpoint->resumed_rows();
     }
   } catch (const std::invalid_argument& e) {
-    print_bad_input("sweep", e.what());
+    print_bad_input("sweep", e);
     ehs::io::mpi::abort(kBadInput);
     return kBadInput;
   } catch (const std::runtime_error& e) {

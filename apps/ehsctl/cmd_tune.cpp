@@ -73,7 +73,7 @@ int tune(const TuneCliOptions& o) {
       to.gains = ehs::tune::default_gains(s->controller_type);
     }
   } catch (const ehs::tune::GainError& e) {
-    print_bad_input(cmd, e.what());
+    print_bad_input(cmd, e);
     return kBadInput;
   }
   to.objective = !o.objective.empty() ? o.objective : section.objective.value_or("rms_error_m");
@@ -146,7 +146,7 @@ int tune(const TuneCliOptions& o) {
     report.result = ehs::tune::tune(*s, to);
   } catch (const std::invalid_argument& e) {
     if (tty) fmt::print(stderr, "\n");
-    print_bad_input(cmd, e.what());
+    print_bad_input(cmd, e);
     return kBadInput;
   }
   if (tty) fmt::print(stderr, "\n");

@@ -55,7 +55,7 @@ void print_bad_input(const std::string& command, const std::string& text) {
 }
 
 void print_bad_input(const std::string& command, const std::exception& e) {
-  const auto* a = dynamic_cast<const ehs::ArgumentError*>(&e);
+  const auto* a = dynamic_cast<const ehs::SpelledError*>(&e);
   print_bad_input(command, a != nullptr ? a->shown(ehs::FrontEnd::command_line) : std::string(e.what()));
 }
 

@@ -18,25 +18,44 @@ std::string join(const std::vector<Problem>& problems) {
 }
 
 // "--at y=0.5: problem" (the command line) or "at=y=0.5: problem" (Python).
-std::string argument_text(const std::vector<ArgumentError::Given>& given, const std::string& problem, FrontEnd f) {
-  std::string out;
+SpelledText argument_text(const std::vector<ArgumentError::Given>& given, SpelledText problem) {
+  SpelledText out;
+  bool first = true;
   for (const auto& g : given) {
-    if (!out.empty()) out += ", ";
-    if (f == FrontEnd::command_line) {
-      out.append(g.argument.option).append(" ").append(g.value);
-    } else {
-      out.append(g.argument.keyword).append("=").append(g.value);
-    }
+    if (!first) out.append(", ");
+    first = false;
+    out.append(ArgumentValue{g.argument, g.value, g.value});
   }
   return out.append(": ").append(problem);
 }
 }  // namespace
 
-ArgumentError::ArgumentError(std::vector<Given> given, std::string problem)
-    : std::invalid_argument(argument_text(given, problem, FrontEnd::python)), given_(std::move(given)),
-      problem_(std::move(problem)) {}
+std::string ArgumentValue::shown(FrontEnd front_end) const {
+  std::string out;
+  if (front_end == FrontEnd::command_line) return out.append(argument.option).append(" ").append(option_value);
+  return out.append(argument.keyword).append("=").append(keyword_value);
+}
 
-std::string ArgumentError::shown(FrontEnd front_end) const { return argument_text(given_, problem_, front_end); }
+SpelledText& SpelledText::append(std::string text) {
+  if (!text.empty()) pieces_.push_back({std::move(text), std::nullopt});
+  return *this;
+}
+SpelledText& SpelledText::append(ArgumentValue argument) {
+  pieces_.push_back({std::string(), std::move(argument)});
+  return *this;
+}
+SpelledText& SpelledText::append(const SpelledText& more) {
+  pieces_.insert(pieces_.end(), more.pieces_.begin(), more.pieces_.end());
+  return *this;
+}
+std::string SpelledText::shown(FrontEnd front_end) const {
+  std::string out;
+  for (const Piece& p : pieces_) out.append(p.argument ? p.argument->shown(front_end) : p.text);
+  return out;
+}
+
+ArgumentError::ArgumentError(std::vector<Given> given, SpelledText problem)
+    : SpelledError(argument_text(given, std::move(problem))), given_(std::move(given)) {}
 
 std::string Problem::message() const {
   std::string msg = field;

@@ -45,28 +45,69 @@ struct Argument {
 /// Which front-end shows a refused argument.
 enum class FrontEnd { command_line, python };
 
+/// An argument with a value, as each front-end takes it: the command line's option and value
+/// ("--columns t=time:ms"), Python's keyword and value ("columns='t=time:ms'"). Both a refused
+/// argument and a message's suggestion are one.
+struct ArgumentValue {
+  Argument argument;
+  std::string option_value;   ///< the command line's ("t=time:ms")
+  std::string keyword_value;  ///< Python's ("'t=time:ms'")
+  [[nodiscard]] std::string shown(FrontEnd front_end) const;
+};
+
+/// A message for both front-ends: plain text, with the arguments it names or suggests spelled
+/// by the front-end that shows it (shown()). The library writes one; neither front-end edits it.
+class SpelledText {
+ public:
+  SpelledText() = default;
+  SpelledText(std::string text) { append(std::move(text)); }  // NOLINT: plain text converts
+  SpelledText(const char* text) : SpelledText(std::string(text)) {}  // NOLINT
+  SpelledText& append(std::string text);
+  SpelledText& append(const char* text) { return append(std::string(text)); }
+  SpelledText& append(ArgumentValue argument);
+  SpelledText& append(const SpelledText& more);
+  [[nodiscard]] std::string shown(FrontEnd front_end) const;
+  [[nodiscard]] bool empty() const noexcept { return pieces_.empty(); }
+
+ private:
+  struct Piece {
+    std::string text;
+    std::optional<ArgumentValue> argument;
+  };
+  std::vector<Piece> pieces_;
+};
+
+/// A refusal whose message names the command's arguments (SpelledText): what() is Python's
+/// spelling, shown(FrontEnd::command_line) the command line's.
+class SpelledError : public std::invalid_argument {
+ public:
+  explicit SpelledError(SpelledText text)
+      : std::invalid_argument(text.shown(FrontEnd::python)), text_(std::move(text)) {}
+  [[nodiscard]] std::string shown(FrontEnd front_end) const { return text_.shown(front_end); }
+
+ private:
+  SpelledText text_;
+};
+
 /// A refused argument of a command's request: the arguments it is about with their values as
 /// given, and what is wrong. The library validates a request once and throws this; each
 /// front-end shows it in its own spelling (shown()):
 ///   command line: "--at y=0.5: Y must be in [0, plant.stroke_m = 0.058] m"
 ///   Python:       "at=y=0.5: Y must be in [0, plant.stroke_m = 0.058] m"
 /// what() is Python's.
-class ArgumentError : public std::invalid_argument {
+class ArgumentError : public SpelledError {
  public:
   struct Given {
     Argument argument;
     std::string value;  ///< as the message shows it ("y=0.5", "'x=3'", "10 Hz")
   };
-  ArgumentError(std::vector<Given> given, std::string problem);
-  ArgumentError(Argument argument, std::string value, std::string problem)
+  ArgumentError(std::vector<Given> given, SpelledText problem);
+  ArgumentError(Argument argument, std::string value, SpelledText problem)
       : ArgumentError(std::vector<Given>{{argument, std::move(value)}}, std::move(problem)) {}
-  [[nodiscard]] std::string shown(FrontEnd front_end) const;
   [[nodiscard]] const std::vector<Given>& given() const noexcept { return given_; }
-  [[nodiscard]] const std::string& problem() const noexcept { return problem_; }
 
  private:
   std::vector<Given> given_;
-  std::string problem_;
 };
 
 namespace check {

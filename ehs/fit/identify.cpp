@@ -335,12 +335,14 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
       substeps += std::max(1.0, std::ceil((log.t_s[i + 1] - log.t_s[i]) / p.substep_s - 1e-9));
     }
     if (!(substeps <= kMaxFitSubsteps)) {
-      throw std::invalid_argument(fmt::format(
-          "a sub-step of {:.3g} s{} gives {:.3g} RK4 sub-steps over the log, more than the {:.3g} one pass of the fit may "
-          "take (each iteration takes several passes); use a larger sub-step (0: the one that resolves the prior's "
-          "fastest mode) or a shorter log{}",
-          p.substep_s, o.max_substep_s > 0.0 ? "" : " (the one that resolves the prior plant's fastest mode)", substeps,
-          kMaxFitSubsteps, time_unit_hint(log)));
+      throw SpelledError(SpelledText(fmt::format(
+                             "a sub-step of {:.3g} s{} gives {:.3g} RK4 sub-steps over the log, more than the {:.3g} "
+                             "one pass of the fit may take (each iteration takes several passes); use a larger "
+                             "sub-step (0: the one that resolves the prior's fastest mode) or a shorter log",
+                             p.substep_s,
+                             o.max_substep_s > 0.0 ? "" : " (the one that resolves the prior plant's fastest mode)",
+                             substeps, kMaxFitSubsteps))
+                             .append(time_unit_hint(log)));
     }
   }
   p.sh.input = LoggedInput(log.t_s, log.u_sat_m, o.hold, p.substep_s, prior.plant.spool, prior.load);
@@ -360,9 +362,10 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
   p.segs = make_segments(log.t_s, o.segment_s);
   for (const auto& s : p.segs) {
     if (s.last - s.first < 2) {
-      throw std::invalid_argument(fmt::format("a multiple-shooting segment of {} s must span at least two rows of the "
-                                              "log{}",
-                                              o.segment_s, time_unit_hint(log)));
+      throw SpelledError(
+          SpelledText(fmt::format("a multiple-shooting segment of {} s must span at least two rows of the log",
+                                  o.segment_s))
+              .append(time_unit_hint(log)));
     }
   }
   // Initial states: the prior's at the start; elsewhere the log's y (and p_L), the slope of y
@@ -972,7 +975,7 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
       for (const double v : log.p_L_pa) p_max = std::max(p_max, std::abs(v));
       if (p_max < 1e-4 * prior.plant.supply_pressure_pa) {
         res.message.append(fmt::format("; {} never exceeds {:.4g} Pa, a ten-thousandth of p_s: if it is in bar, "
-                                       "--columns p_L={}:bar",
+                                       "give the column its unit, p_L={}:bar",
                                        log.columns.p_L, p_max, log.columns.p_L));
       }
     }

@@ -123,11 +123,13 @@ std::string LogColumns::text() const {
   return out;
 }
 
-LogError::LogError(std::string file, std::size_t line, std::size_t column, const std::string& text)
-    : std::invalid_argument(line == 0 ? fmt::format("{}: {}", file, text)
-                                      : fmt::format("{}:{}:{}: {}", file, line, column, text)),
+LogError::LogError(std::string file, std::size_t line, std::size_t column, const SpelledText& text)
+    : SpelledError(SpelledText(line == 0 ? fmt::format("{}: ", file) : fmt::format("{}:{}:{}: ", file, line, column))
+                       .append(text)),
       line_(line),
       column_(column) {}
+
+ArgumentValue columns_value(const std::string& value) { return {kColumnsArgument, value, '"' + value + '"'}; }
 
 MeasuredLog parse_log(std::string_view text, const std::string& source, const LogColumns& columns,
                       const SpoolLimits& spool) {
@@ -188,9 +190,10 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
       for (std::size_t s = 0; s < 3; ++s) {
         if (!index[s]) {
           throw LogError(source, line_no, 1,
-                         fmt::format("the header has no column \"{}\" ({}; the header has: {}); name it with "
-                                     "--columns {}=NAME",
-                                     *names[s], signal[s], have, signal[s]));
+                         SpelledText(fmt::format("the header has no column \"{}\" ({}; the header has: {}); name it "
+                                                 "with ",
+                                                 *names[s], signal[s], have))
+                             .append(columns_value(fmt::format("{}=NAME", signal[s]))));
         }
       }
       continue;
@@ -287,17 +290,17 @@ struct Slip {
 // lie in [lo, hi] in one of the units `slips` and still vary by `min_span` there (an offset
 // read in a smaller unit fits too, but is left with next to no motion); "" otherwise, or when
 // the column has a unit.
-std::string unit_hint(const MeasuredLog& log, std::size_t signal, const std::string& name, const std::vector<double>& x,
+SpelledText unit_hint(const MeasuredLog& log, std::size_t signal, const std::string& name, const std::vector<double>& x,
                       double lo, double hi, double min_span, std::initializer_list<Slip> slips) {
-  if (log.columns.units[signal].to_si != 1.0 || log.columns.units[signal].percent_of_spool()) return "";
+  if (log.columns.units[signal].to_si != 1.0 || log.columns.units[signal].percent_of_spool()) return {};
   const auto [mn, mx] = std::minmax_element(x.begin(), x.end());
   for (const Slip& slip : slips) {
     if (*mn * slip.to_si >= lo && *mx * slip.to_si <= hi && (*mx - *mn) * slip.to_si >= min_span) {
-      return fmt::format("; {} looks like {}: --columns {}={}:{}", kSignals[signal], slip.words, kSignals[signal], name,
-                         slip.unit);
+      return SpelledText(fmt::format("; {} looks like {}: ", kSignals[signal], slip.words))
+          .append(columns_value(fmt::format("{}={}:{}", kSignals[signal], name, slip.unit)));
     }
   }
-  return "";
+  return {};
 }
 
 }  // namespace
@@ -308,9 +311,11 @@ void check_log_against_plant(const MeasuredLog& log, double stroke_m, double sup
   const double dt = median_step(log.t_s);
   if (dt < 1e-7) {
     throw LogError(file, 0, 0,
-                   fmt::format("its rows are {:.3g} s apart (the median step of {}): a rig's log is sampled at 10 MHz "
-                               "at most, so t is not in seconds; give it in s, ms or us (--columns t=NAME:ms)",
-                               dt, log.columns.t));
+                   SpelledText(fmt::format("its rows are {:.3g} s apart (the median step of {}): a rig's log is "
+                                           "sampled at 10 MHz at most, so t is not in seconds; give it in s, ms or us (",
+                                           dt, log.columns.t))
+                       .append(columns_value("t=NAME:ms"))
+                       .append(")"));
   }
   const auto first_outside = [&](const std::vector<double>& x, double lo, double hi) -> std::size_t {
     for (std::size_t i = 0; i < x.size(); ++i) {
@@ -322,10 +327,11 @@ void check_log_against_plant(const MeasuredLog& log, double stroke_m, double sup
   const double y_hi = 1.1 * stroke_m;
   if (const std::size_t i = first_outside(log.y_m, y_lo, y_hi); i < log.rows()) {
     throw LogError(file, log.lines[i], 1,
-                   fmt::format("{} = {:.6g} m lies outside the stroke [0, {}] m (plant.stroke_m, give or take 10 %): "
-                               "y is the piston's position from its retracted end (remove a sensor's offset){}",
-                               log.columns.y, log.y_m[i], stroke_m,
-                               unit_hint(log, 2, log.columns.y, log.y_m, y_lo, y_hi, 1e-6,
+                   SpelledText(fmt::format("{} = {:.6g} m lies outside the stroke [0, {}] m (plant.stroke_m, give or "
+                                           "take 10 %): y is the piston's position from its retracted end (remove a "
+                                           "sensor's offset)",
+                                           log.columns.y, log.y_m[i], stroke_m))
+                       .append(unit_hint(log, 2, log.columns.y, log.y_m, y_lo, y_hi, 1e-6,
                                          {{"mm", 1e-3, "millimetres"}, {"um", 1e-6, "micrometres"}})));
   }
   const double p_max = 1.1 * supply_pressure_pa;
@@ -341,9 +347,9 @@ void check_log_against_plant(const MeasuredLog& log, double stroke_m, double sup
   if (log.has_y_dot()) {
     if (const std::size_t i = first_outside(log.y_dot_m_s, -100.0, 100.0); i < log.rows()) {
       throw LogError(file, log.lines[i], 1,
-                     fmt::format("{} = {:.6g} m/s: a hydraulic piston moves at 100 m/s at most{}", log.columns.y_dot,
-                                 log.y_dot_m_s[i],
-                                 unit_hint(log, 4, log.columns.y_dot, log.y_dot_m_s, -100.0, 100.0, 0.0,
+                     SpelledText(fmt::format("{} = {:.6g} m/s: a hydraulic piston moves at 100 m/s at most",
+                                             log.columns.y_dot, log.y_dot_m_s[i]))
+                         .append(unit_hint(log, 4, log.columns.y_dot, log.y_dot_m_s, -100.0, 100.0, 0.0,
                                            {{"mm/s", 1e-3, "millimetres a second"}})));
     }
   }
@@ -364,11 +370,11 @@ void check_log_against_plant(const MeasuredLog& log, double stroke_m, double sup
   }
 }
 
-std::string time_unit_hint(const MeasuredLog& log) {
+SpelledText time_unit_hint(const MeasuredLog& log) {
   const double dt = median_step(log.t_s);
-  if (!(dt >= 0.1) || log.columns.units[0].to_si != 1.0) return "";
-  return fmt::format("; the rows are {:.4g} s apart, so {} looks like milliseconds: --columns t={}:ms", dt,
-                     log.columns.t, log.columns.t);
+  if (!(dt >= 0.1) || log.columns.units[0].to_si != 1.0) return {};
+  return SpelledText(fmt::format("; the rows are {:.4g} s apart, so {} looks like milliseconds: ", dt, log.columns.t))
+      .append(columns_value(fmt::format("t={}:ms", log.columns.t)));
 }
 
 }  // namespace ehs::fit

@@ -71,9 +71,11 @@ struct MeasuredLog {
 
 /// A log that cannot be used: the file, the 1-based line and column (0 when the problem is
 /// the whole file) and what is wrong.
-class LogError : public std::invalid_argument {
+class LogError : public SpelledError {
  public:
-  LogError(std::string file, std::size_t line, std::size_t column, const std::string& text);
+  /// "file:line:column: text" (or "file: text" for line 0); a hint in `text` names --columns or
+  /// columns= as the front-end that shows it spells it (SpelledError).
+  LogError(std::string file, std::size_t line, std::size_t column, const SpelledText& text);
   [[nodiscard]] std::size_t line() const noexcept { return line_; }
   [[nodiscard]] std::size_t column() const noexcept { return column_; }
 
@@ -105,8 +107,11 @@ class LogError : public std::invalid_argument {
 ///  - u_sat or y the same at every row (nothing excites the plant, or nothing is measured).
 void check_log_against_plant(const MeasuredLog& log, double stroke_m, double supply_pressure_pa);
 
-/// "" unless t's rows are so far apart (a median step of 0.1 s or more, read in seconds) that t
-/// looks like milliseconds; then the hint, for a message.
-[[nodiscard]] std::string time_unit_hint(const MeasuredLog& log);
+/// The value `columns` would take ("t=time:ms"), as a message suggests it to each front-end.
+[[nodiscard]] ArgumentValue columns_value(const std::string& value);
+
+/// Empty unless t's rows are so far apart (a median step of 0.1 s or more, read in seconds) that
+/// t looks like milliseconds; then the hint, for a message.
+[[nodiscard]] SpelledText time_unit_hint(const MeasuredLog& log);
 
 }  // namespace ehs::fit

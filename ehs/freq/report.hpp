@@ -78,7 +78,6 @@ struct FrfRunStopped : std::runtime_error {
 };
 
 /// The request's arguments, as ehsctl.frf() and `ehsctl frf` spell them.
-inline constexpr Argument kSegmentsArgument{"segments", "--segments"};
 inline constexpr Argument kMinCoherenceArgument{"min_coherence", "--min-coherence"};
 inline constexpr Argument kSkipArgument{"skip_s", "--skip"};
 inline constexpr Argument kAtFrequencyArgument{"at_frequency_hz", "--at-frequency"};

@@ -23,21 +23,21 @@ struct BufferDeleter {
 Window parse_window(std::string_view text) {
   if (text == "hann") return Window::hann;
   if (text == "rectangular") return Window::rectangular;
-  throw std::invalid_argument("--window " + std::string(text) + ": allowed are hann, rectangular");
+  throw ArgumentError(kWindowArgument, std::string(text), "allowed are hann, rectangular");
 }
 
 Spectra welch(const std::vector<double>& x, const std::vector<double>& y, double fs_hz, std::size_t segments,
               Window window) {
   if (x.size() != y.size()) throw std::invalid_argument("welch: x and y differ in length");
-  if (segments < 1) throw std::invalid_argument("--segments " + std::to_string(segments) + ": must be at least 1");
+  if (segments < 1) throw ArgumentError(kSegmentsArgument, std::to_string(segments), "must be at least 1");
   if (!(fs_hz > 0.0)) throw std::invalid_argument("welch: the sample rate must be > 0");
   // K segments of L, overlapping by L/2: (K + 1) L/2 <= N.
   const std::size_t half = x.size() / (segments + 1);
   const std::size_t len = 2 * half;
   if (len < 8) {
-    throw std::invalid_argument("--segments " + std::to_string(segments) + ": with " + std::to_string(x.size()) +
-                                " samples a segment would hold " + std::to_string(len) +
-                                " (at least 8 needed); use fewer segments or a longer run");
+    throw ArgumentError(kSegmentsArgument, std::to_string(segments),
+                        "with " + std::to_string(x.size()) + " samples a segment would hold " + std::to_string(len) +
+                            " (at least 8 needed); use fewer segments or a longer run");
   }
   std::vector<double> w(len, 1.0);
   double w2 = 0.0;

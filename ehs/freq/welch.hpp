@@ -13,7 +13,13 @@
 #include <string_view>
 #include <vector>
 
+#include "ehs/core/validation.hpp"
+
 namespace ehs::freq {
+
+/// The window and the segment count, as each front-end spells them (ArgumentError).
+inline constexpr Argument kWindowArgument{"window", "--window"};
+inline constexpr Argument kSegmentsArgument{"segments", "--segments"};
 
 enum class Window { hann, rectangular };
 /// "hann" or "rectangular"; throws std::invalid_argument naming the allowed values.

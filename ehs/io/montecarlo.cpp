@@ -164,8 +164,17 @@ std::string histogram_script() {
 
 }  // namespace
 
+void check_montecarlo_scenario(const Scenario& scenario) {
+  if (scenario.uncertainty.any()) return;
+  throw SpelledError(SpelledText("the scenario's [uncertainty] section spreads no parameter; give e.g. ")
+                         .append(ArgumentValue{kOverridesArgument, "'uncertainty.mass_kg=\"uniform 20%\"'",
+                                               "{'uncertainty.mass_kg': 'uniform 20%'}"})
+                         .append(" (docs/scenarios.md)"));
+}
+
 MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOptions& o) {
   scenario.validate();
+  check_montecarlo_scenario(scenario);
   if (o.runs == 0 || o.runs > kMaxMonteCarloRuns) {
     throw ArgumentError(kRunsArgument, std::to_string(o.runs), fmt::format("must be between 1 and {}", kMaxMonteCarloRuns));
   }

@@ -91,6 +91,10 @@ struct MonteCarloResult {
   nlohmann::json summary;
 };
 
+/// Refuses a scenario whose [uncertainty] section spreads no parameter (every run would be the
+/// same plant), with a SpelledError that suggests one as the front-end takes it.
+void check_montecarlo_scenario(const Scenario& scenario);
+
 /// Runs the study and writes out_dir/runs.csv, out_dir/summary.json and the histograms of
 /// max |e| and of the saturation time (hist_max_abs_error.png/.svg,
 /// hist_saturation_time.png/.svg). Throws std::invalid_argument for an invalid scenario or

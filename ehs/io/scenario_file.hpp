@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/core/validation.hpp"
 
 namespace ehs::io {
 
@@ -38,6 +39,10 @@ class ScenarioError : public std::invalid_argument {
  private:
   std::vector<Diagnostic> diagnostics_;
 };
+
+/// The assignments over a scenario, as each front-end takes them: --set on the command line,
+/// overrides= in Python.
+inline constexpr Argument kOverridesArgument{"overrides", "--set"};
 
 /// One `section.key=value` assignment applied over the file, and what to call it in messages
 /// (by default "--set section.key=value"; a shorthand flag such as --dt names itself).

@@ -179,9 +179,9 @@ std::vector<std::vector<std::size_t>> sweep_points(const std::vector<SweepAxis>&
 SweepCases parse_sweep_cases(const std::string& text) {
   if (text == "scenario") return SweepCases::scenario;
   if (text == "paper") return SweepCases::paper;
-  throw std::invalid_argument(fmt::format("--cases {}: must be \"scenario\" (the scenario as it is, one case per "
-                                          "point) or \"paper\" (the paper's law with and without its NN term)",
-                                          text));
+  throw ArgumentError(kCasesArgument, text,
+                      "must be \"scenario\" (the scenario as it is, one case per point) or \"paper\" (the paper's "
+                      "law with and without its NN term)");
 }
 
 std::vector<std::string> SweepColumns::names() const {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/core/validation.hpp"
 #include "ehs/io/scenario_file.hpp"
 #include "ehs/io/summary.hpp"
 #include "ehs/io/table.hpp"
@@ -41,6 +42,8 @@ struct SweepAxis {
 /// What each point runs: the scenario as it is ("scenario", one case named after its
 /// controller), or the paper's pair ("paper": the proposed law with and without its NN term).
 enum class SweepCases { scenario, paper };
+/// The cases' choice, as each front-end spells it.
+inline constexpr Argument kCasesArgument{"cases", "--cases"};
 /// "scenario" or "paper"; std::invalid_argument otherwise.
 [[nodiscard]] SweepCases parse_sweep_cases(const std::string& text);
 

@@ -159,7 +159,16 @@ TEST(MeasuredLog, PlantChecksNameTheLineAndTheUnitSlip) {
     }
     return log;
   };
+  // As the command line shows it; what() is Python's (the hints say columns="..." there).
   const auto message = [&](const MeasuredLog& log) -> std::string {
+    try {
+      check_log_against_plant(log, stroke, p_s);
+    } catch (const LogError& e) {
+      return e.shown(FrontEnd::command_line);
+    }
+    return "";
+  };
+  const auto python_message = [&](const MeasuredLog& log) -> std::string {
     try {
       check_log_against_plant(log, stroke, p_s);
     } catch (const LogError& e) {
@@ -173,6 +182,9 @@ TEST(MeasuredLog, PlantChecksNameTheLineAndTheUnitSlip) {
   const std::string mm = message(make(1e3, 0.0, 1.0, 1e-3));
   EXPECT_NE(mm.find("rig.csv:3:1: y = 0.201005 m lies outside the stroke"), std::string::npos) << mm;
   EXPECT_NE(mm.find("y looks like millimetres: --columns y=y:mm"), std::string::npos) << mm;
+  const std::string mm_python = python_message(make(1e3, 0.0, 1.0, 1e-3));
+  EXPECT_NE(mm_python.find("y looks like millimetres: columns=\"y=y:mm\""), std::string::npos) << mm_python;
+  EXPECT_EQ(mm_python.find("--columns"), std::string::npos) << mm_python;
   // An offset of 5 m is no unit slip: read in mm it would leave 0.04 µm of travel.
   const std::string off = message(make(1e-3, 5.0, 1.0, 1e-3));
   EXPECT_NE(off.find("rig.csv:2:1: y = 5 m lies outside"), std::string::npos) << off;
@@ -197,9 +209,13 @@ TEST(MeasuredLog, PlantChecksNameTheLineAndTheUnitSlip) {
   EXPECT_NE(message(fast).find("rig.csv:12:1: y_dot = 250 m/s"), std::string::npos) << message(fast);
   EXPECT_NE(message(fast).find("--columns y_dot=y_dot:mm/s"), std::string::npos) << message(fast);
   // t in ms reads as rows 1 s apart: the hint a segment's refusal carries.
-  EXPECT_NE(time_unit_hint(make(1.0, 0.0, 1.0, 1.0)).find("t looks like milliseconds: --columns t=t:ms"),
+  EXPECT_NE(time_unit_hint(make(1.0, 0.0, 1.0, 1.0))
+                .shown(FrontEnd::command_line)
+                .find("t looks like milliseconds: --columns t=t:ms"),
             std::string::npos);
-  EXPECT_EQ(time_unit_hint(make(1.0, 0.0, 1.0, 1e-3)), "");
+  EXPECT_NE(time_unit_hint(make(1.0, 0.0, 1.0, 1.0)).shown(FrontEnd::python).find("columns=\"t=t:ms\""),
+            std::string::npos);
+  EXPECT_TRUE(time_unit_hint(make(1.0, 0.0, 1.0, 1e-3)).empty());
 }
 
 }  // namespace

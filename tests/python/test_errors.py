@@ -130,3 +130,27 @@ def test_a_monte_carlo_with_no_finished_run_has_no_statistics(ehsctl, tmp_path):
                            runs=2, out_dir=str(tmp_path), figures=False)
     assert mc["failed_runs"] == 2
     assert mc["metrics"]["max_abs_error_m"] is None
+
+
+# A refusal that names or suggests an argument says it as each front-end takes it: the same
+# problem, with --cases/--window/--set on the command line and cases=/window=/overrides= here.
+@pytest.mark.parametrize("call, args, python_says, cli_says", [
+    (lambda e: e.sweep(vary={"plant.mass_kg": [2, 3]}, cases="x"),
+     ["sweep", "--vary", "plant.mass_kg=2,3", "--cases", "x", "--out", "{tmp}/s"], "cases=x: ", "--cases x: "),
+    (lambda e: e.frf("scenarios/small_chirp.toml", window="box"),
+     ["frf", "scenarios/small_chirp.toml", "--window", "box", "--out", "{tmp}/f"], "window=box: ", "--window box: "),
+    (lambda e: e.montecarlo(runs=2),
+     ["montecarlo", "--runs", "2", "--out", "{tmp}/m"],
+     "give e.g. overrides={'uncertainty.mass_kg': 'uniform 20%'}",
+     "give e.g. --set 'uncertainty.mass_kg=\"uniform 20%\"'"),
+])
+def test_a_suggested_argument_is_spelled_by_its_front_end(ehsctl, cli, tmp_path, call, args, python_says, cli_says):
+    with pytest.raises(ValueError) as info:
+        call(ehsctl)
+    said = str(info.value)
+    assert python_says in said and "--" not in said, said
+    p = cli(*[a.replace("{tmp}", str(tmp_path)) for a in args], check=False)
+    assert p.returncode == 2, p.stderr
+    assert cli_says in p.stderr, p.stderr
+    # The same problem after the argument.
+    assert said.split(python_says, 1)[1].strip() in p.stderr.split(cli_says, 1)[1], (said, p.stderr)

@@ -206,7 +206,7 @@ def test_logs_the_plant_cannot_have_made_are_refused_and_a_bad_fit_is_said(ehsct
     arrays = {name: cols[name].copy() for name in cols.dtype.names}
     # y logged in millimetres: refused with its row and the slip, as the program refuses it.
     in_mm = dict(arrays, y=arrays["y"] * 1e3)
-    with pytest.raises(ValueError, match=r"y looks like millimetres: --columns y=y:mm"):
+    with pytest.raises(ValueError, match=r'y looks like millimetres: columns="y=y:mm"'):
         ehsctl.identify(in_mm)
     assert ehsctl.identify(in_mm, columns="y=:mm", segment_s=0.5)["status"] == "converged"
     with pytest.raises(ValueError, match="u_sat is 0 m at every row"):
