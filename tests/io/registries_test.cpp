@@ -103,5 +103,27 @@ TEST(Registries, EveryComponentsParametersAreSchemaKeys) {
   EXPECT_EQ(with_keys, 6U);
 }
 
+// Each slot's choice key offers every registered component and says what each is.
+template <class Registry>
+void expect_choices_described(std::string_view section, std::string_view key) {
+  const FieldSpec* f = find_field(section, key);
+  ASSERT_NE(f, nullptr) << section << "." << key;
+  const std::string doc(f->doc);
+  ASSERT_EQ(f->choices.size(), Registry::size);
+  for (std::size_t i = 0; i < Registry::size; ++i) {
+    const auto& info = ComponentType<Registry>::kInfos[i];
+    EXPECT_EQ(f->choices[i], info.name);
+    std::string entry = "\"";
+    entry.append(info.name).append("\" = ").append(info.description);
+    EXPECT_NE(doc.find(entry), std::string::npos) << entry << " in " << doc;
+  }
+}
+
+TEST(Registries, EverySlotsKeyDescribesEveryComponent) {
+  expect_choices_described<SpoolRegistry>("valve", "dynamics");
+  expect_choices_described<CylinderRegistry>("plant", "model");
+  expect_choices_described<FrictionRegistry>("friction", "model");
+}
+
 }  // namespace
 }  // namespace ehs::io

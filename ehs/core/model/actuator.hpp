@@ -231,6 +231,15 @@ inline void Actuator::derivatives_with_load(const State& x, double u_m, double l
 /// δ̄ = θ_z0(p_L, u)·(u − sat u), eq. (10).
 [[nodiscard]] double delta_bar(const ActuatorParams& p, double p_L_pa, double u_m) noexcept;
 
+// The texts around each slot's list of components in its key's doc (kChoiceDoc).
+inline constexpr std::string_view kNoText{};
+inline constexpr std::string_view kCylinderDocHead = "Cylinder: ";
+inline constexpr std::string_view kCylinderDocTail =
+    ". With two chambers the controller reads p_L = p_A − (A_B/A_A) p_B.";
+inline constexpr std::string_view kSpoolDocHead = "Spool dynamics after sat(u): ";
+inline constexpr std::string_view kSpoolDocTail = ". The flow reads x_v clamped to the spool limits.";
+inline constexpr std::string_view kFrictionDocTail = ".";
+
 template <class V>
 constexpr void ActuatorParams::describe(V& v) {
   using P = ActuatorParams;
@@ -269,10 +278,8 @@ constexpr void ActuatorParams::describe(V& v) {
             .spread_doc = "Spread of the true p_s (the controller keeps its nominal p_s)."},
            &P::supply_pressure_pa);
   // The cylinder beyond eq. (2) (two_chamber.hpp).
-  v.choice("model",
-           "Cylinder: \"paper\" = one load pressure p_L, eq. (2); \"two_chamber\" = p_A and p_B with their own "
-           "continuity equations, a four-way valve's metering edges, and p_L = p_A − (A_B/A_A) p_B for the controller.",
-           CylinderModel::kNames, &P::cylinder, parse_cylinder_model, rig);
+  v.choice("model", kChoiceDoc<CylinderRegistry, kCylinderDocHead, kCylinderDocTail>, CylinderModel::kNames,
+           &P::cylinder, parse_cylinder_model, rig);
   v.number("stroke_m", "m", "> 0",
            "Piston stroke L: y_d must stay in [0, L] over the horizon, or the scenario is refused; the end stops "
            "and the two-chamber volumes use it.",
@@ -292,16 +299,12 @@ constexpr void ActuatorParams::describe(V& v) {
   v.number("spool_lower_m", "m", "< 0", "Lower spool limit u_l of sat(u) (eq. 8).", &P::spool, &SpoolLimits::lower_m);
   v.number("spool_upper_m", "m", "> 0", "Upper spool limit u_u of sat(u) (eq. 8).", &P::spool, &SpoolLimits::upper_m);
   // The rig's physics (rig_actuator.hpp, docs/fidelity.md): each off by default.
-  v.choice("dynamics",
-           "Spool dynamics after sat(u): \"none\" = x_v = sat(u) (the paper); \"first_order\" = τ ẋ_v = sat(u) − x_v; "
-           "\"second_order\" = ẍ_v = ω_v²(sat(u) − x_v) − 2ζω_v ẋ_v. The flow reads x_v clamped to the spool limits.",
-           ValveDynamics::kNames, &P::valve_dynamics, parse_valve_dynamics, rig);
+  v.choice("dynamics", kChoiceDoc<SpoolRegistry, kSpoolDocHead, kSpoolDocTail>, ValveDynamics::kNames,
+           &P::valve_dynamics, parse_valve_dynamics, rig);
   ComponentParameters::describe<P>(v, "valve");
   v.section("friction");  // the rig's physics from here on
-  v.choice("model",
-           "\"none\" = viscous b ẏ only (the paper); \"stribeck\" = plus [F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] "
-           "tanh(ẏ/v_reg).",
-           FrictionModel::kNames, &P::friction, parse_friction_model, rig);
+  v.choice("model", kChoiceDoc<FrictionRegistry, kNoText, kFrictionDocTail>, FrictionModel::kNames, &P::friction,
+           parse_friction_model, rig);
   ComponentParameters::describe<P>(v, "friction");
   v.section("end_stops");
   ComponentParameters::describe<P>(v, "end_stops");

@@ -97,7 +97,7 @@ class StribeckFriction {
  public:
   using Parameters = StribeckFrictionParameters;
   static constexpr std::string_view kName = "stribeck";
-  static constexpr std::string_view kDescription = "[F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] tanh(ẏ/v_reg)";
+  static constexpr std::string_view kDescription = "plus [F_C + (F_S − F_C) exp(−(ẏ/v_S)²)] tanh(ẏ/v_reg)";
   static constexpr std::array<StateInfo, 0> kStates{};
   static constexpr ComponentColumns kColumns = ComponentColumns::none;
 

@@ -158,6 +158,54 @@ class ComponentType : public RegistryIndex<ComponentType<Registry>, Registry> {
   }
 };
 
+namespace detail {
+// The characters of Parts... one after the other.
+template <const std::string_view&... Parts>
+struct JoinedChars {
+  static constexpr std::size_t size = (Parts.size() + ... + 0);
+  static constexpr std::array<char, size> chars = [] {
+    std::array<char, size> out{};
+    std::size_t at = 0;
+    ((std::copy(Parts.begin(), Parts.end(), out.begin() + static_cast<std::ptrdiff_t>(at)), at += Parts.size()), ...);
+    return out;
+  }();
+};
+// `"a" = what a is; "b" = what b is`, from a registry's names and descriptions.
+template <class Registry>
+struct ChoiceList {
+  static constexpr auto& infos = ComponentType<Registry>::kInfos;
+  static constexpr std::size_t size = [] {
+    std::size_t n = 0;
+    for (const auto& i : infos) n += i.name.size() + i.description.size() + 5;  // the quotes and " = "
+    return n + 2 * (infos.size() - 1);                                           // the "; " between
+  }();
+  static constexpr std::array<char, size> chars = [] {
+    std::array<char, size> out{};
+    std::size_t at = 0;
+    const auto put = [&](std::string_view s) {
+      for (const char c : s) out[at++] = c;
+    };
+    for (std::size_t k = 0; k < infos.size(); ++k) {
+      if (k > 0) put("; ");
+      put("\"");
+      put(infos[k].name);
+      put("\" = ");
+      put(infos[k].description);
+    }
+    return out;
+  }();
+  static constexpr std::string_view text{chars.data(), chars.size()};
+};
+}  // namespace detail
+
+/// The doc of a slot's choice key: `head`, then each registered component's name and
+/// description ("none" = x_v = sat(u) (the paper); ...), then `tail`, so that a new component
+/// is described where the scenario's key is without another line.
+template <class Registry, const std::string_view& Head, const std::string_view& Tail>
+inline constexpr std::string_view kChoiceDoc{
+    detail::JoinedChars<Head, detail::ChoiceList<Registry>::text, Tail>::chars.data(),
+    detail::JoinedChars<Head, detail::ChoiceList<Registry>::text, Tail>::size};
+
 /// [valve] dynamics.
 using ValveDynamics = ComponentType<SpoolRegistry>;
 /// [plant] model.
