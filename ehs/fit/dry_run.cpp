@@ -5,12 +5,63 @@
 
 #include <fmt/format.h>
 
+#include "ehs/core/control/external_controller.hpp"
+#include "ehs/core/sim/run.hpp"
+
 namespace ehs::fit {
 
 namespace {
 
 // 1e3 for a value in metres shown in millimetres.
 constexpr double kMm = 1e3;
+
+// The command of row k, held until row k + 1: the sampled loop's controller.
+class Replay final : public ExternalController {
+ public:
+  Replay(const std::vector<double>& u, double period_s) : u_(u), period_s_(period_s) {}
+  double control(double t_s, const Measurement& /*m*/, const ReferenceSample& /*ref*/) override {
+    const auto k = static_cast<std::size_t>(std::llround(t_s / period_s_));
+    return u_[std::min(k, u_.size() - 1)];
+  }
+
+ private:
+  const std::vector<double>& u_;
+  double period_s_;
+};
+
+// A plant beyond eqs. (1)-(2) (a spool, two chambers, friction, end stops): the scenario's own
+// plant in `ehsctl run`'s sampled loop, the command replayed at the rows' rate, its y, ẏ, p_L
+// taken at each row (the loop's RK4 at the scenario's dt, or finer to divide the period).
+PlantResponse rig_response(const Scenario& s, const Excitation& e, std::uint64_t& steps) {
+  const double period = e.t_s[1] - e.t_s[0];
+  Scenario r = s;
+  r.sim.mode = SimMode::sampled;
+  r.sim.sample_time_s = period;
+  r.sim.output_interval_s = period;
+  r.sim.dt_s = period / std::ceil(period / s.sim.dt_s - 1e-9);
+  r.sim.duration_s = e.t_s.back() - e.t_s.front();
+  r.windows.clear();
+  steps = static_cast<std::uint64_t>(std::llround(r.sim.duration_s / r.sim.dt_s));
+  if (steps > kMaxDryRunSubsteps) return {};
+  Replay replay(e.u_m, period);
+  PlantResponse out;
+  struct Collect {
+    PlantResponse& out;
+    void operator()(const Sample& x) {
+      out.y_m.push_back(x.x.y_m);
+      out.y_dot_m_s.push_back(x.x.v_m_s);
+      out.p_L_pa.push_back(x.x.p_L_pa);
+    }
+  } collect{out};
+  ScenarioRunner runner(r);
+  const SimResult res = runner.run_with(replay, collect);
+  if (res.status != SimStatus::ok || out.y_m.size() != e.t_s.size()) {
+    throw DryRunDiverged(fmt::format("the dry run of the scenario's plant stopped at t = {} s ({} of {} rows): the "
+                                     "plant did not stay finite under the command, so no log is written",
+                                     res.t_end_s, out.y_m.size(), e.t_s.size()));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -40,8 +91,20 @@ DryRun dry_run(const Scenario& s, const Excitation& e) {
                 "plant.half_volume_m3 (a plant this stiff is not a rig's), or shorten --duration"
               : "shorten --duration, or split the experiment"));
   }
-  out.response = simulate_response(s.plant, s.load, s.sim.initial_state, e.t_s, out.u_sat_m,
-                                   InputHold::zero_order, out.substep_s);
+  if (s.plant.is_paper_plant()) {
+    out.response = simulate_response(s.plant, s.load, s.sim.initial_state, e.t_s, out.u_sat_m,
+                                     InputHold::zero_order, out.substep_s);
+  } else {
+    std::uint64_t steps = 0;
+    out.substep_s = s.sim.dt_s;
+    out.response = rig_response(s, e, steps);
+    if (steps > kMaxDryRunSubsteps) {
+      throw std::invalid_argument(fmt::format("the dry run of the {} s signal through the scenario's rig plant needs "
+                                              "{} steps of the loop's dt, more than the {:.3g} it may take; shorten "
+                                              "--duration, or split the experiment",
+                                              span_s, steps, static_cast<double>(kMaxDryRunSubsteps)));
+    }
+  }
   const PlantResponse& r = out.response;
   for (std::size_t i = 0; i < e.t_s.size(); ++i) {
     const char* bad = !std::isfinite(r.y_m[i]) ? "y" : !std::isfinite(r.y_dot_m_s[i]) ? "y_dot"

@@ -127,4 +127,15 @@ check "excite writes nothing" test ! -e big.csv
 check "identify --out under a file: exit 2 (got $rc)" test "$rc" -eq 2
 check "it is refused before the fit, naming the file that is not a directory" grep -q -- "--out log.csv/fit: .*log.csv is not a directory" out.err
 
+# excite --log simulates the scenario's whole plant: a 5 ms spool lag or Stribeck friction
+# changes the log (both were once dropped, and the log was eqs. (1)-(2)'s byte for byte).
+lagged=(--set initial_state.y_m=0.029 --duration 0.5 --f-min 2 --f-max 100 -q)
+"$ehsctl" excite "${lagged[@]}" --out u0.csv --log plain.csv
+"$ehsctl" excite "${lagged[@]}" --out u1.csv --log lag.csv --set 'valve.dynamics="first_order"' \
+  --set valve.time_constant_s=0.005
+"$ehsctl" excite "${lagged[@]}" --out u2.csv --log friction.csv --set 'friction.model="stribeck"'
+check "the command does not depend on the plant" cmp -s u0.csv u1.csv
+check "a spool lag changes excite's log" bash -c '! cmp -s plain.csv lag.csv'
+check "Stribeck friction changes excite's log" bash -c '! cmp -s plain.csv friction.csv'
+
 finish identify

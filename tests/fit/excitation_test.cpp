@@ -1,7 +1,11 @@
 // The experiment signals of `ehsctl excite`: the PRBS is a maximum-length sequence for every
 // register it may use, balanced, and repeated in whole periods; the multisine is zero-mean.
 #include "ehs/fit/excitation.hpp"
+#include "ehs/core/model/rig_actuator.hpp"
+#include "ehs/fit/dry_run.hpp"
+#include "ehs/io/scenario_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -95,3 +99,61 @@ TEST(Multisine, ZeroMeanWithinThePeak) {
 }
 
 }  // namespace
+
+namespace ehs::fit {
+namespace {
+
+// excite --log on a scenario whose plant is beyond eqs. (1)-(2): its log is the scenario's own
+// plant under the command, here checked against RK4 steps of the RigActuator written out in the
+// test (the command held from row to row), and it differs from the paper's plant's log.
+TEST(DryRun, ARigPlantIsSimulatedWhole) {
+  const std::vector<io::Override> sets = {io::Override("valve.dynamics=\"first_order\"", "test"),
+                                          io::Override("valve.time_constant_s=0.005", "test"),
+                                          io::Override("friction.model=\"stribeck\"", "test"),
+                                          io::Override("initial_state.y_m=0.029", "test")};
+  const Scenario rig = io::builtin_scenario(sets);
+  const std::vector<io::Override> paper_sets = {io::Override("initial_state.y_m=0.029", "test")};
+  const Scenario paper = io::builtin_scenario(paper_sets);
+  ExcitationSpec spec;
+  spec.duration_s = 0.2;
+  spec.f_min_hz = 5.0;
+  spec.f_max_hz = 100.0;
+  const Excitation e = make_excitation(spec);
+  const DryRun d = dry_run(rig, e);
+  ASSERT_EQ(d.response.y_m.size(), e.t_s.size());
+
+  // The same plant by hand: RK4 at the scenario's dt, u held over each row.
+  const RigActuator plant(rig.plant, rig.load);
+  RigActuator::StateVector x = plant.initial(rig.sim.initial_state);
+  const double dt = rig.sim.dt_s;
+  const double period = e.t_s[1] - e.t_s[0];
+  const auto steps = static_cast<int>(std::llround(period / dt));
+  double worst = 0.0;
+  double t = 0.0;
+  for (std::size_t i = 0; i < e.t_s.size(); ++i) {
+    worst = std::max(worst, std::abs(plant.outputs(x).y_m - d.response.y_m[i]));
+    for (int j = 0; j < steps && i + 1 < e.t_s.size(); ++j) {
+      RigActuator::StateVector k1, k2, k3, k4, tmp;
+      const double u = e.u_m[i];
+      plant.derivatives(t, x, u, k1);
+      for (std::size_t c = 0; c < x.size(); ++c) tmp[c] = x[c] + 0.5 * dt * k1[c];
+      plant.derivatives(t + 0.5 * dt, tmp, u, k2);
+      for (std::size_t c = 0; c < x.size(); ++c) tmp[c] = x[c] + 0.5 * dt * k2[c];
+      plant.derivatives(t + 0.5 * dt, tmp, u, k3);
+      for (std::size_t c = 0; c < x.size(); ++c) tmp[c] = x[c] + dt * k3[c];
+      plant.derivatives(t + dt, tmp, u, k4);
+      for (std::size_t c = 0; c < x.size(); ++c) x[c] += dt / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c]);
+      t += dt;
+    }
+  }
+  EXPECT_LT(worst, 1e-12) << "the dry run is not the rig plant under the held command";
+
+  // The lag and the friction change the log: it is not eqs. (1)-(2)'s.
+  const DryRun p = dry_run(paper, e);
+  double diff = 0.0;
+  for (std::size_t i = 0; i < e.t_s.size(); ++i) diff = std::max(diff, std::abs(p.response.y_m[i] - d.response.y_m[i]));
+  EXPECT_GT(diff, 1e-6) << "a 5 ms spool lag and Stribeck friction left y within 1 µm of the paper plant's";
+}
+
+}  // namespace
+}  // namespace ehs::fit
