@@ -156,6 +156,7 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_identify.cpp
     apps/ehsctl/cmd_excite.cpp
     apps/ehsctl/cmd_tune.cpp
+    apps/ehsctl/cmd_benchmark.cpp
   )
   target_link_libraries(ehsctl_full_commands PUBLIC ehs::fit ehs::tune ehs::io ehs::core ehs::fmi CLI11::CLI11 fmt::fmt)
   ehs_set_warnings(ehsctl_full_commands)

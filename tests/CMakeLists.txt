@@ -179,7 +179,7 @@ endif()
 if(TARGET ehs::tune)
   # Tuning (ehs/tune): expressions by hand, the gain space's maps and refusals, the search
   # against a brute-force grid, and its determinism across thread counts.
-  add_executable(ehs_tune_tests tune/tune_test.cpp tune/metric_registry_test.cpp)
+  add_executable(ehs_tune_tests tune/tune_test.cpp tune/metric_registry_test.cpp tune/benchmark_test.cpp)
   target_link_libraries(ehs_tune_tests PRIVATE ehs::tune ehs::core GTest::gtest_main)
   ehs_set_warnings(ehs_tune_tests)
   gtest_discover_tests(ehs_tune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -188,6 +188,11 @@ if(TARGET ehs::tune)
   # a small tuning end to end, the same on one and two threads, its tuned.toml run.
   add_test(NAME cli.tune COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.tune PROPERTIES TIMEOUT 600)
+  # benchmark as a user runs it: refusals, a small suite read against montecarlo runs of its
+  # tuned scenarios, one and two threads, a kill and a resume.
+  add_test(NAME cli.benchmark
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/benchmark_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.benchmark PROPERTIES TIMEOUT 600)
 endif()
 
 if(TARGET ehs::fit)

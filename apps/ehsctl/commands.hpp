@@ -34,6 +34,7 @@ Command add_fmu_command(CLI::App& app);
 Command add_identify_command(CLI::App& app);
 Command add_excite_command(CLI::App& app);
 Command add_tune_command(CLI::App& app);
+Command add_benchmark_command(CLI::App& app);
 Command add_linearize_command(CLI::App& app);
 Command add_frf_command(CLI::App& app);
 

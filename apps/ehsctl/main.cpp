@@ -86,6 +86,7 @@ int run_ehsctl(int argc, char** argv) {
   const ehsctl::Command identify = ehsctl::add_identify_command(app);
   const ehsctl::Command excite = ehsctl::add_excite_command(app);
   const ehsctl::Command tune = ehsctl::add_tune_command(app);
+  const ehsctl::Command benchmark = ehsctl::add_benchmark_command(app);
   const ehsctl::Command linearize = ehsctl::add_linearize_command(app);
   const ehsctl::Command frf = ehsctl::add_frf_command(app);
 #endif
@@ -122,9 +123,10 @@ int run_ehsctl(int argc, char** argv) {
   for (const auto* sub : app.get_subcommands()) ehsctl::set_interrupted_command(sub->get_name().c_str());
   // By name: got_subcommand("tune") throws where tune is not registered (EHS_CTL_DELEGATES).
   const std::string command = app.get_subcommands().front()->get_name();
-  if (ehs::io::mpi::active() && command != "montecarlo" && command != "sweep" && command != "tune") {
-    fmt::print(stderr, "ehsctl {}: runs in one process; of ehsctl's commands montecarlo, sweep and tune run across "
-                       "MPI ranks. Run it without mpirun\n",
+  if (ehs::io::mpi::active() && command != "montecarlo" && command != "sweep" && command != "tune" &&
+      command != "benchmark") {
+    fmt::print(stderr, "ehsctl {}: runs in one process; of ehsctl's commands montecarlo, sweep, tune and benchmark run "
+                       "across MPI ranks. Run it without mpirun\n",
                command);
     return ehsctl::kBadInput;
   }
@@ -142,6 +144,7 @@ int run_ehsctl(int argc, char** argv) {
     if (app.got_subcommand("identify")) return identify();
     if (app.got_subcommand("excite")) return excite();
     if (app.got_subcommand("tune")) return tune();
+    if (app.got_subcommand("benchmark")) return benchmark();
     if (app.got_subcommand("linearize")) return linearize();
     if (app.got_subcommand("frf")) return frf();
 #endif

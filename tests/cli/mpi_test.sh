@@ -53,7 +53,7 @@ check "robust isres tune on 2 ranks: history.csv byte-identical" cmp -s "$work/r
 
 "${mpirun[@]}" -np 2 "$ehsctl" run -q --out "$work/run" 2>"$work/err"; rc=$?
 check "run under mpirun: refused (got $rc)" test "$rc" -ne 0
-check "run under mpirun: says which commands run across ranks" grep -q "montecarlo, sweep and tune run across MPI ranks" "$work/err"
+check "run under mpirun: says which commands run across ranks" grep -q "montecarlo, sweep, tune and benchmark run across MPI ranks" "$work/err"
 check "run under mpirun: writes nothing" test ! -e "$work/run"
 
 # Bad input on every rank: one message, exit 2.
