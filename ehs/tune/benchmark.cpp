@@ -53,6 +53,7 @@ TuneOptions tune_options(const BenchmarkOptions& o, ControllerType law) {
   t.max_evals = o.max_evals;
   t.threads = 1;
   t.seed = o.seed;
+  t.across_ranks = false;  // the cells are what the ranks share
   return t;
 }
 

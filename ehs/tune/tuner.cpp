@@ -13,6 +13,7 @@
 
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/mpi_batch.hpp"
+#include "ehs/io/parallel.hpp"
 #include "ehs/io/summary.hpp"
 #include "ehs/tune/evaluation_codec.hpp"
 
@@ -73,7 +74,7 @@ struct Progress {
   // A candidate as it is scored (scored_here) or as its search's results reach rank 0: on one
   // process the first, across MPI ranks the second (rank 0 does not see the others' scoring).
   void count(const TuneOptions& o, const Evaluation& e, bool scored_here = true) {
-    if (scored_here == io::mpi::active()) return;
+    if (scored_here == (o.across_ranks && io::mpi::active())) return;
     const std::lock_guard<std::mutex> lock(mutex);
     ++done;
     if (e.feasible && (std::isnan(best) || e.objective < best)) best = e.objective;
@@ -194,6 +195,10 @@ Search run_search(const SearchSetup& setup, const Context& ctx) {
 // gets every search's result, so that all take the same next step.
 std::vector<Search> run_searches(const std::vector<SearchSetup>& setups, const Context& ctx, unsigned threads) {
   std::vector<Search> out(setups.size());
+  if (!ctx.options.across_ranks) {
+    io::parallel_for(setups.size(), threads, [&](std::size_t k) { out[k] = run_search(setups[k], ctx); });
+    return out;
+  }
   io::mpi::distribute(
       0, setups.size(), threads, [&](std::size_t k) { return pack_evaluations(run_search(setups[k], ctx).evaluations); },
       [&](std::size_t k, std::string&& bytes) {

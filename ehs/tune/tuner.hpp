@@ -60,6 +60,10 @@ struct TuneOptions {
   double global_share = 0.7;     ///< Of max_evals, for the global stage (when there is a local one).
   unsigned threads = 0;          ///< 0: one per core.
   std::uint64_t seed = 1;
+  /// Run the searches across MPI ranks when launched across them; false: on this process's
+  /// threads only (a tuning that is itself one item of a batch across ranks, as a benchmark's
+  /// cell is).
+  bool across_ranks = true;
   /// After each candidate: (done, max_evals, best feasible objective so far or NaN); from one
   /// thread at a time.
   std::function<void(std::size_t, std::size_t, double)> progress;

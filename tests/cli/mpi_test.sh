@@ -46,6 +46,15 @@ for np in 2 3; do
   check "tune on $np ranks: history.csv and tuned.toml byte-identical" \
     bash -c "cmp -s '$work/tune_one/history.csv' '$work/tune_np$np/history.csv' && cmp -s '$work/tune_one/tuned.toml' '$work/tune_np$np/tuned.toml'"
 done
+# benchmark across ranks: its cells on the ranks' threads (each cell's tuning on its own
+# thread), the single process's table.
+bench=("$(cd "$(dirname "$0")/../.." && pwd)/scenarios/benchmark/rig.toml" --laws pid,adrc,cf_backstepping --set simulation.duration_s=1 --max-evals 12
+       --robust 2 --held-out 3 --no-figures -q)
+"$ehsctl" benchmark "${bench[@]}" --threads 1 --out "$work/bench_one"
+"${mpirun[@]}" -np 2 "$ehsctl" benchmark "${bench[@]}" --threads 2 --out "$work/bench_np2"; rc=$?
+check "benchmark on 2 ranks: exit 0 (got $rc)" test "$rc" -eq 0
+check "benchmark on 2 ranks: table.csv and the tuned scenarios byte-identical" \
+  bash -c "cmp -s '$work/bench_one/table.csv' '$work/bench_np2/table.csv' && diff -r -q '$work/bench_one/tuned' '$work/bench_np2/tuned' >/dev/null"
 robust=("${tune[@]}" --robust 3 --set 'uncertainty.mass_kg="uniform 20%"' --algorithm isres+sbplx)
 "$ehsctl" tune "${robust[@]}" --threads 1 --out "$work/robust_one"
 "${mpirun[@]}" -np 2 "$ehsctl" tune "${robust[@]}" --threads 1 --out "$work/robust_np2"
