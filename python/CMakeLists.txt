@@ -19,6 +19,7 @@ pybind11_add_module(ehsctl_python MODULE NO_EXTRAS  # no LTO: the work is in ehs
   run_command.cpp
   sweep_command.cpp
   tune_command.cpp
+  benchmark_command.cpp
   linearize_command.cpp
   bounds_command.cpp
   identify_command.cpp

@@ -185,6 +185,11 @@ py::dict compare(py::handle scenario_obj, py::handle overrides, py::handle contr
 py::dict sweep(py::handle scenario_obj, py::handle overrides, py::dict vary, const std::string& cases_text,
                unsigned threads, py::object progress);
 
+/// `ehsctl benchmark`: every law tuned alike on every task, scored on held-out plants
+/// (docs/benchmark.md); returns summary.json's document.
+py::dict benchmark(py::handle tasks_obj, py::handle overrides, py::handle laws, std::size_t max_evals,
+                   std::size_t robust, std::size_t held_out, unsigned threads, std::uint64_t seed,
+                   const std::string& out_dir, bool resume, bool figures, py::object progress);
 /// `ehsctl tune`: the controller's gains by NLopt (docs/tuning.md), returned as the tuned
 /// Scenario and the numbers of tune's summary.json; out_dir writes tune's files.
 py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, const std::string& objective,

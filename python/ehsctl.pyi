@@ -110,6 +110,10 @@ def tune(scenario: ScenarioLike = None, overrides: Overrides = None,
          constraints: Sequence[str] = (), robust: int = 0, algorithm: str = "crs2+bobyqa", max_evals: int = 400,
          starts: int = 2, threads: int = 0, seed: int = 1, out_dir: Optional[PathLike] = None,
          progress: Optional[Progress] = None) -> dict[str, Any]: ...
+def benchmark(tasks: Union[ScenarioLike, Sequence[ScenarioLike]] = None, overrides: Overrides = None,
+              laws: Optional[Sequence[str]] = None, max_evals: int = 120, robust: int = 4, held_out: int = 16,
+              threads: int = 0, seed: int = 1, out_dir: PathLike = "results/benchmark", resume: bool = False,
+              figures: bool = False, progress: Optional[Progress] = None) -> dict[str, Any]: ...
 def linearize(scenario: ScenarioLike = None, overrides: Overrides = None, at: str = "y=0.028,v=0",
               f_min_hz: float = 0.01, f_max_hz: float = 1e6, per_decade: int = 20,
               out_dir: Optional[PathLike] = None, figures: bool = True) -> dict[str, Any]: ...

@@ -315,6 +315,18 @@ PYBIND11_MODULE(ehsctl, m) {
         "history_objective (the start first)}; out_dir also writes tune's files (tuned.toml, summary.json, history.csv,\n"
         "figures). The same seed gives the same result on any number of threads; Ctrl-C stops it.\n"
         "progress: a callable progress(done, max_evals) every 0.1 s, or True for a tqdm bar.");
+  m.def("benchmark", &benchmark, py::arg("tasks") = py::none(), py::arg("overrides") = py::none(),
+        py::arg("laws") = py::none(), py::arg("max_evals") = 120, py::arg("robust") = 4, py::arg("held_out") = 16,
+        py::arg("threads") = 0u, py::arg("seed") = 1, py::arg("out_dir") = "results/benchmark",
+        py::arg("resume") = false, py::arg("figures") = false, py::arg("progress") = py::none(),
+        "benchmark(tasks=None, overrides=None, laws=None, max_evals=120, robust=4, held_out=16, threads=0, seed=1, out_dir='results/benchmark', resume=False, figures=False, progress=None)\n--\n\n"
+        "As `ehsctl benchmark` (docs/benchmark.md): every law (or `laws`) tuned alike on every task (a scenario\n"
+        "path, a directory of them, a Scenario, or a list; None: scenarios/benchmark), max_evals candidates on\n"
+        "`robust` drawn plants under max(chattering_index) <= 0.05 and max(saturation_time_fraction) <= 0.2,\n"
+        "then scored on `held_out` other plants. `overrides` apply to every task. Writes out_dir's table.md,\n"
+        "table.csv, summary.json and tuned/TASK/LAW.toml (and the heat map with figures=True); returns\n"
+        "summary.json's document with table_md. resume=True continues a benchmark killed part-way in out_dir.\n"
+        "Ctrl-C stops it, keeping the finished cells. progress: a callable progress(done, cells), or True for tqdm.");
   m.def("linearize", &linearize, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("at") = "y=0.028,v=0", py::arg("f_min_hz") = 0.01, py::arg("f_max_hz") = 1e6, py::arg("per_decade") = 20,
         py::arg("out_dir") = py::none(), py::arg("figures") = true,
@@ -395,7 +407,7 @@ def _as_python_function(f):
     function.__signature__ = _inspect.signature(f)
     del function.__wrapped__
     return function
-for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "frf", "bounds", "identify",
+for _name in ("run", "reproduce", "montecarlo", "compare", "sweep", "tune", "benchmark", "linearize", "frf", "bounds", "identify",
               "fmu", "controllers", "scenario_keys"):
     globals()[_name] = _as_python_function(globals()[_name])
 for _name in ("from_file", "from_dict", "from_toml", "paper"):

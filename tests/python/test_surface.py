@@ -7,7 +7,7 @@ import pathlib
 import pydoc
 
 STUB = pathlib.Path(__file__).resolve().parents[2] / "python" / "ehsctl.pyi"
-FUNCTIONS = ["run", "reproduce", "montecarlo", "compare", "sweep", "tune", "linearize", "frf", "bounds", "identify", "fmu",
+FUNCTIONS = ["run", "reproduce", "montecarlo", "compare", "sweep", "tune", "benchmark", "linearize", "frf", "bounds", "identify", "fmu",
              "controllers", "scenario_keys"]
 
 

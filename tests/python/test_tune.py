@@ -56,3 +56,22 @@ def test_a_refused_tune_argument_is_the_programs_problem_in_pythons_spelling(ehs
         assert str(e.value).startswith(py_head), str(e.value)
         assert str(e.value)[len(py_head):] == line.split(cli_head, 1)[1]
     assert not (tmp_path / "never").exists()
+
+
+def test_benchmark_is_the_programs(ehsctl, cli, tmp_path):
+    """ehsctl.benchmark() writes what `ehsctl benchmark` writes and returns its summary.json."""
+    args = dict(laws=["pid", "adrc"], overrides={"simulation.duration_s": 1}, max_evals=12, robust=2, held_out=3,
+                threads=1)
+    d = ehsctl.benchmark("scenarios/benchmark/rig.toml", out_dir=str(tmp_path / "py"), **args)
+    cli("benchmark", "scenarios/benchmark/rig.toml", "--laws", "pid,adrc", "--set", "simulation.duration_s=1",
+        "--max-evals", "12", "--robust", "2", "--held-out", "3", "--threads", "1", "--no-figures", "-q",
+        "--out", tmp_path / "cli")
+    assert (tmp_path / "py" / "table.csv").read_bytes() == (tmp_path / "cli" / "table.csv").read_bytes()
+    summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    for key in ("laws", "tasks", "max_evals", "robust", "held_out", "constraints"):
+        assert d[key] == summary[key], key
+    assert [c["held_out"]["rms_mean_m"] for c in d["cells"]] == [c["held_out"]["rms_mean_m"] for c in summary["cells"]]
+    assert d["table_md"] == (tmp_path / "cli" / "table.md").read_text()
+    with pytest.raises(ValueError, match="held_out=0: must be between 1"):
+        ehsctl.benchmark("scenarios/benchmark/rig.toml", out_dir=str(tmp_path / "bad"), **dict(args, held_out=0))
+    assert not (tmp_path / "bad").exists()
