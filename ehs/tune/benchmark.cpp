@@ -382,6 +382,13 @@ void check_benchmark(const BenchmarkOptions& o) {
   if (o.tasks.empty()) throw ArgumentError(kTasksArgument, "(none)", "give at least one task scenario");
   std::set<std::string> names;
   for (const auto& t : o.tasks) {
+    // The name is a folder of tuned/ and a column of the tables.
+    if (t.name.empty() || t.name == "." || t.name == ".." || t.name.find_first_of("/\\,|\n") != std::string::npos) {
+      throw ArgumentError(kTasksArgument, t.source,
+                          fmt::format("its name \"{}\" cannot name a folder of tuned/ and a table's column: give the "
+                                      "scenario a name without / \\ , | or a newline",
+                                      t.name));
+    }
     if (!names.insert(t.name).second) {
       throw ArgumentError(kTasksArgument, t.source, fmt::format("a second task named {}: each task's file stem names "
                                                                 "its row and its tuned/ folder, so they must differ",

@@ -89,6 +89,9 @@ TEST(Benchmark, TheRequestIsRefusedInEachFrontEndsSpelling) {
   EXPECT_EQ(refusal(twice, FrontEnd::command_line).rfind("TASK a.toml: a second task named a", 0), 0U)
       << refusal(twice, FrontEnd::command_line);
   EXPECT_EQ(refusal(twice, FrontEnd::python).rfind("tasks=a.toml: a second task named a", 0), 0U);
+  BenchmarkOptions slash = o;
+  slash.tasks[0].name = "../a";
+  EXPECT_NE(refusal(slash, FrontEnd::command_line).find("cannot name a folder of tuned/"), std::string::npos);
   BenchmarkOptions law_twice = o;
   law_twice.laws.push_back(parse_controller_type("pid"));
   EXPECT_EQ(refusal(law_twice, FrontEnd::command_line), "--laws pid: is named twice");
