@@ -105,6 +105,10 @@ mutation adrc-beta2 "ADRC: beta_2 = 2 omega_o^2 instead of omega_o^2 (first orde
 edit ehs/core/control/adrc.cpp 'beta_ = {2.0 * wo, wo * wo, 0.0, 0.0};' 'beta_ = {2.0 * wo, 2.0 * wo * wo, 0.0, 0.0};'
 mutation cf-xi "command-filtered backstepping: xi driven by v - theta x_c1 (a flipped compensation)"
 edit ehs/core/control/cf_backstepping.cpp 'g_kq_ * (theta * x_c1 - v)' 'g_kq_ * (v - theta * x_c1)'
+mutation arc-adaptation "ARC: the adaptation rate +Γ φ z_2 (a flipped gradient)"
+edit ehs/core/control/arc.cpp 'const double rate = -gamma[i] * phi[i] * z2;' 'const double rate = gamma[i] * phi[i] * z2;'
+mutation arc-chamber-volume "ARC, two chambers: V_B without the piston's travel"
+edit ehs/core/control/arc.cpp 'area_b_m2_ * (stroke_m_ - m.y_m)),' 'area_b_m2_ * stroke_m_),'
 mutation friction-slope "friction feed-forward: the Stribeck slope without its tanh' term"
 edit ehs/core/model/friction.hpp '(coulomb_n_ + bump) * (1.0 - th * th) * inv_regularisation_velocity_;' '(coulomb_n_ + bump) * inv_regularisation_velocity_;'
 # The paper's controller.

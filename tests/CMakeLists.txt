@@ -15,6 +15,7 @@ add_executable(ehs_tests
   control/backstepping_test.cpp
   control/registry_test.cpp
   control/adrc_test.cpp
+  control/arc_test.cpp
   control/cf_backstepping_test.cpp
   reference/sinusoid_test.cpp
   reference/trajectories_test.cpp

@@ -41,7 +41,7 @@ TEST(CApiAllocation, TheLoopAllocatesNothing) {
   // Every controller of the registry.
   for (const char* type :
        {"robust_nn_backstepping", "robust_backstepping", "pid", "backstepping", "aux_backstepping", "adrc",
-        "cf_backstepping"}) {
+        "cf_backstepping", "arc"}) {
     const std::string text = std::string("[controller]\ntype = \"") + type + "\"\n";
     ehs_controller* c = ehs_controller_create(text.c_str(), nullptr);
     ehs_plant* p = ehs_plant_create("", nullptr);

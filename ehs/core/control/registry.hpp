@@ -19,6 +19,7 @@
 /// Adding a controller: its header/source pair, and one line here.
 
 #include "ehs/core/control/adrc.hpp"
+#include "ehs/core/control/arc.hpp"
 #include "ehs/core/control/aux_backstepping.hpp"
 #include "ehs/core/control/backstepping.hpp"
 #include "ehs/core/control/cf_backstepping.hpp"
@@ -35,6 +36,7 @@ using ControllerRegistry = TypeList<
     Backstepping,
     AuxBackstepping,
     Adrc,
-    CfBackstepping>;
+    CfBackstepping,
+    Arc>;
 
 }  // namespace ehs
