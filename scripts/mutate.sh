@@ -109,6 +109,8 @@ mutation arc-adaptation "ARC: the adaptation rate +Γ φ z_2 (a flipped gradient
 edit ehs/core/control/arc.cpp 'const double rate = -gamma[i] * phi[i] * z2;' 'const double rate = gamma[i] * phi[i] * z2;'
 mutation arc-chamber-volume "ARC, two chambers: V_B without the piston's travel"
 edit ehs/core/control/arc.cpp 'area_b_m2_ * (stroke_m_ - m.y_m)),' 'area_b_m2_ * stroke_m_),'
+mutation arc-xi "ARC through the spool: ξ driven by x_vd − x_c1 (a flipped compensation)"
+edit ehs/core/control/arc.cpp 'gain * (th[4] - x_vd)' 'gain * (x_vd - th[4])'
 mutation friction-slope "friction feed-forward: the Stribeck slope without its tanh' term"
 edit ehs/core/model/friction.hpp '(coulomb_n_ + bump) * (1.0 - th * th) * inv_regularisation_velocity_;' '(coulomb_n_ + bump) * inv_regularisation_velocity_;'
 # The paper's controller.

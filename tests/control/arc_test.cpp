@@ -13,7 +13,19 @@
 namespace ehs {
 namespace {
 
-// Table I's plant, the default [arc] gains (k_1 = 30, k_2 = 300, k_3 = 150, Γ = 1e3, 1e6, 3e3,
+// The gains the hand computations below use (the first defaults; the shipped ones are the
+// benchmark's, which make the numbers less legible): k_1 = 30, k_2 = 300, Γ_d = 3e3, margin 1.5.
+ArcConfig hand_config() {
+  ArcConfig c;
+  c.k1_per_s = 30.0;
+  c.k2_n_s_m = 300.0;
+  c.k3_per_s = 150.0;
+  c.gamma_disturbance = 3e3;
+  c.robust_margin = 1.5;
+  return c;
+}
+
+// Table I's plant, hand_config()'s gains (k_1 = 30, k_2 = 300, k_3 = 150, Γ = 1e3, 1e6, 3e3,
 // 3e3, v_f = 1e-3), y = 20 mm, ẏ = 10 mm/s, p_L = 1 bar; y_d = 21 mm, ẏ_d = 12 mm/s,
 // ÿ_d = 0.05 m/s², y_d''' = 0.1 m/s³; θ̂ = [3.5 kg, 2000 N·s/m, 20 N, 15 N]:
 //   z_1 = −1e-3, ż_1 = −2e-3, ẋ_2eq = 0.012 + 0.03 = 0.042, z_2 = 0.010 − 0.042 = −0.032 m/s
@@ -28,7 +40,7 @@ namespace {
 //   Q_Ld = A_p ẏ + C_tl p_L + (Ḟ_Ldc − k_3s z_3 − 9000 z_2) / (4β_e/V_t · A_p) = 4.84071e-6 m³/s
 //   u = Q_Ld √ρ / (C_d ω √(p_s − p_L)) = 5.6502122 mm
 TEST(Arc, LawAndAdaptationByHand) {
-  const Arc arc(ArcConfig{}, ActuatorParams{});
+  const Arc arc(hand_config(), ActuatorParams{});
   Arc::StateVector dth{};
   ControlSignals out;
   arc.evaluate({20e-3, 10e-3, 1e5}, {21e-3, 12e-3, 0.05, 0.1}, {3.5, 2000.0, 20.0, 15.0}, dth, out);
@@ -61,7 +73,7 @@ TEST(Arc, TwoChamberSpoolByHand) {
   p.area_b_m2 = 1.2252e-4;
   p.stroke_m = 0.058;
   p.internal_leakage_m3_s_pa = 1.7e-13;
-  const Arc arc(ArcConfig{}, p);
+  const Arc arc(hand_config(), p);
   Arc::StateVector dth{};
   ControlSignals out;
   arc.evaluate({20e-3, 10e-3, 1e5}, {21e-3, 12e-3, 0.05, 0.1}, {3.5, 2000.0, 20.0, 15.0}, dth, out);
@@ -70,12 +82,51 @@ TEST(Arc, TwoChamberSpoolByHand) {
   EXPECT_NEAR(out.theta_z0, 1783.2071512354637, 1e-9);  // R_A
 }
 
+// Through a 100 Hz spool (first order, τ = 1.6 ms; [command_filter]'s ω_f = 200 rad/s, ζ_f = 1,
+// k_s = 1/τ = 625 /s), at the first test's state with ξ = 100 N and x_c1 = 1 mm,
+// x_c2 = 0.2 m/s, x̂_v = 0.5 mm: the force loop feeds back z̄_3 = z_3 − ξ, so the force rate
+// asked for rises by k_3s ξ = 83357.15 N/s and the spool asked for by that over
+//   G = A_p (4β_e/V_t) C_d ω/√ρ · √(p_s − p_L) = 27710830.256 N/(s·m):
+//   x_vd = 5.6502122 mm + 83357.15/G = 8.6583195 mm (past the 7.9 mm limit, which the filter clips)
+//   ẋ_c1 = x_c2 = 0.2,  ẋ_c2 = 200²(7.9e-3 − 1e-3) − 2·200·0.2 = 196
+//   u = x̂_v + τ(x_c2 − k_s(x̂_v − x_c1)) = 0.5e-3 + 1.6e-3(0.2 + 0.3125) = 1.32 mm
+//   dx̂_v/dt = (u − x̂_v)/τ = 0.5125,  ξ̇ = −k_3s ξ + G (x_c1 − x_vd) = −295575.5407 N/s
+TEST(Arc, ThroughTheSpoolByHand) {
+  ActuatorParams p;
+  p.valve_dynamics = ValveDynamics::of<FirstOrderSpool<>>();
+  p.valve_time_constant_s = 1.6e-3;
+  const Arc arc(hand_config(), p);
+  ASSERT_TRUE(arc.steps_through_spool());
+  Arc::StateVector dth{};
+  ControlSignals out;
+  arc.evaluate({20e-3, 10e-3, 1e5}, {21e-3, 12e-3, 0.05, 0.1}, {3.5, 2000.0, 20.0, 15.0, 1e-3, 0.2, 0.5e-3, 100.0},
+               dth, out);
+  EXPECT_NEAR(out.own[3], 0.008658319466577484, 1e-12);  // x_vd
+  EXPECT_NEAR(out.own[4], 100.0, 0.0);                   // ξ
+  EXPECT_NEAR(dth[4], 0.2, 1e-15);
+  EXPECT_NEAR(dth[5], 196.0, 1e-9);
+  EXPECT_NEAR(out.u_m, 1.32e-3, 1e-15);
+  EXPECT_NEAR(dth[6], 0.5125, 1e-12);
+  EXPECT_NEAR(dth[7], -295575.54070902325, 1e-6);
+  EXPECT_NEAR(dth[0], 3.52, 1e-11);  // the adaptation is the motion step's, as without the spool
+  // arc.spool_step = false: the spool asked for is the command, the step's states stand still.
+  ArcConfig direct = hand_config();
+  direct.spool_step = false;
+  const Arc plain(direct, p);
+  EXPECT_FALSE(plain.steps_through_spool());
+  plain.evaluate({20e-3, 10e-3, 1e5}, {21e-3, 12e-3, 0.05, 0.1}, {3.5, 2000.0, 20.0, 15.0, 1e-3, 0.2, 0.5e-3, 100.0},
+                 dth, out);
+  EXPECT_NEAR(out.u_m, 0.005650212197553926, 1e-12);
+  EXPECT_EQ(dth[4], 0.0);
+  EXPECT_EQ(dth[7], 0.0);
+}
+
 // θ̂(0) is the nominal plant's; a component at a bound whose rate points outward stops there,
 // one whose rate points back moves.
 TEST(Arc, DiscontinuousProjection) {
   ActuatorParams p;
   p.load_force_n = 50.0;
-  const Arc arc(ArcConfig{}, p);
+  const Arc arc(hand_config(), p);
   EXPECT_EQ(arc.initial_state(), (Arc::StateVector{3.0, 2200.0, 0.0, -50.0}));
   EXPECT_EQ(arc.theta_min(), (std::array<double, 4>{1.0, 0.0, 0.0, -1050.0}));
   EXPECT_EQ(arc.theta_max(), (std::array<double, 4>{9.0, 7600.0, 300.0, 950.0}));
@@ -114,7 +165,7 @@ TEST(Arc, EstimatesMoveTowardTheTruePlant) {
   ActuatorParams truth = nominal;
   truth.mass_kg = 4.5;
   truth.load_force_n = 20.0;
-  const Arc arc(ArcConfig{}, nominal);
+  const Arc arc(hand_config(), nominal);
   const Actuator plant(truth);
   Actuator::StateVector x{16e-3, 0.0, 0.0};
   Arc::StateVector th = arc.initial_state();

@@ -16,8 +16,9 @@ void ArcConfig::validate(check::Problems& problems) const {
 
 void ArcConfig::validate() const { check::throw_if_invalid(*this); }
 
-Arc::Arc(const ArcConfig& config, const ActuatorParams& nominal)
-    : c_(config), spool_(nominal.spool), law_(nominal.valve_law), area_m2_(nominal.piston_area_m2),
+Arc::Arc(const ArcConfig& config, const CommandFilterConfig& filter, const ActuatorParams& nominal)
+    : c_(config), step_(filter, nominal), through_spool_(config.spool_step && !nominal.valve_dynamics.is<DirectSpool<>>()),
+      spool_(nominal.spool), law_(nominal.valve_law), area_m2_(nominal.piston_area_m2),
       pressure_gain_(4.0 * nominal.bulk_modulus_pa / nominal.half_volume_m3), leakage_(nominal.leakage_m3_s_pa),
       flow_gain_(nominal.discharge_coeff * nominal.area_gradient_m / std::sqrt(nominal.oil_density_kg_m3)),
       supply_pressure_pa_(nominal.supply_pressure_pa) {
@@ -40,7 +41,7 @@ Arc::Arc(const ArcConfig& config, const ActuatorParams& nominal)
   }
   // θ̂(0) and its bounds: the nominal plant's m, b, Coulomb force and d = −F_L.
   const double coulomb = nominal.friction.is<StribeckFriction<>>() ? nominal.coulomb_friction_n : 0.0;
-  theta0_ = {nominal.mass_kg, nominal.damping_n_s_m, coulomb, -nominal.load_force_n};
+  theta0_ = {nominal.mass_kg, nominal.damping_n_s_m, coulomb, -nominal.load_force_n, 0.0, 0.0, 0.0, 0.0};
   lo_ = {nominal.mass_kg / c_.mass_bound_scale, 0.0, 0.0, -nominal.load_force_n - c_.disturbance_max_n};
   hi_ = {nominal.mass_kg * c_.mass_bound_scale, nominal.damping_n_s_m * c_.damping_bound_scale + 1000.0,
          c_.coulomb_max_n, -nominal.load_force_n + c_.disturbance_max_n};
@@ -99,22 +100,37 @@ void Arc::evaluate(const Measurement& m, const ReferenceSample& ref, const State
   const double dfld_dv = th[1] + th[2] * s_slope - k2 - th[0] * k1;
   const double k3 = c_.k3_per_s + c_.robust_margin * std::abs(dfld_dv) / th[0];
   const double kappa = k1 * k2;
+  // Through the spool (spool_step.hpp): the force step sees the filtered x_c1 where it asked for
+  // x_vd, G (x_c1 − x_vd) more force rate, which ξ integrates as the loop would (Farrell 11) and
+  // the loop's feedback leaves out: z̄_3 = z_3 − ξ.
+  const bool compensate = through_spool_ && step_.config().compensation;
+  const double xi = compensate ? th[7] : 0.0;
   double root = 0.0;
-  out.u_m = spool_for_force_rate(m, f_ld_dot - k3 * z3 - kappa * z2, root);
+  double gain = 0.0;
+  const double x_vd = spool_for_force_rate(m, f_ld_dot - k3 * (z3 - xi) - kappa * z2, root, gain);
+  if (through_spool_) {
+    out.u_m = step_.command(x_vd, &th[4], &dth[4]);
+    dth[7] = compensate ? -k3 * th[7] + gain * (th[4] - x_vd) : 0.0;
+  } else {
+    out.u_m = x_vd;
+    for (std::size_t i = 4; i < 8; ++i) dth[i] = 0.0;
+  }
   out.e_m = ref.y_m - m.y_m;
   out.r_m_s = ref.dy_m_s - v;
   out.p_Ld_pa = f_ld / area_m2_;
   out.z_pa = z3 / area_m2_;
   out.theta_z0 = root;
-  out.own = {f_a, f_s, z3};  // kSignals' order
+  out.own = {f_a, f_s, z3, x_vd, xi};  // kSignals' order
 }
 
-double Arc::spool_for_force_rate(const Measurement& m, double force_rate_n_s, double& root) const noexcept {
+double Arc::spool_for_force_rate(const Measurement& m, double force_rate_n_s, double& root,
+                                 double& gain) const noexcept {
   if (!two_chamber_) {
     // Eq. (2): A_p ṗ_L = Ḟ_d for the flow Q_Ld = A_p ẏ + C_tl p_L + Ḟ_d/(4β_e/V_t · A_p) (Yao 22
     // on the lumped chamber), through the valve at the measured p_L.
     const double q_ld = area_m2_ * m.v_m_s + leakage_ * m.p_L_pa + force_rate_n_s / (pressure_gain_ * area_m2_);
     root = floored_pressure_drop_root(supply_pressure_pa_, m.p_L_pa, sgn(q_ld), law_, c_.theta_floor_pa);
+    gain = area_m2_ * pressure_gain_ * flow_gain_ * root;
     return q_ld / (flow_gain_ * root);
   }
   // The two chambers (two_chamber.hpp; Yao 17-22 with their own P_1, P_2):
@@ -138,7 +154,8 @@ double Arc::spool_for_force_rate(const Measurement& m, double force_rate_n_s, do
   const double r_a = std::sqrt(std::max(extend ? supply_pressure_pa_ - pc.p_A_pa : pc.p_A_pa - tank_pressure_pa_, floor));
   const double r_b = std::sqrt(std::max(extend ? pc.p_B_pa - tank_pressure_pa_ : supply_pressure_pa_ - pc.p_B_pa, floor));
   root = r_a;
-  return need / (bulk_modulus_pa_ * edge_gain_ * (area_a_m2_ * r_a / v_a + area_b_m2_ * r_b / v_b));
+  gain = bulk_modulus_pa_ * edge_gain_ * (area_a_m2_ * r_a / v_a + area_b_m2_ * r_b / v_b);
+  return need / gain;
 }
 
 }  // namespace ehs

@@ -36,13 +36,17 @@
 ///     and the chamber pressures p_L splits into at rest (chamber_pressures_at_rest): the law
 ///     reads y, ẏ and p_L as every law here does, so this split is its one approximation.
 ///
-/// The design has no spool step: the force rate it asks for passes through the valve's lag
-/// unmodelled, so its force loop must run beneath the spool's bandwidth. Where that holds (the
-/// paper's plant, a 100 Hz valve) it adapts and tracks; behind the rig's 44 Hz spool it does
-/// not (docs/benchmark.md, "ARC").
+/// Through the spool (arc.spool_step, on by default, where the nominal plant has valve dynamics):
+/// the force rate asked for passes through the valve's lag, which a force loop faster than the
+/// spool cannot ignore. The spool x_vd that gives Ḟ_d = Ḟ_Ldc − k_3s z̄_3 − κ z_2 goes through
+/// [command_filter]'s filter and spool step (spool_step.hpp), and the force it then gets,
+/// G x_c1 where it asked for G x_vd (Ḟ = Ḟ_free + G x_v), is taken out of the force error by
+/// Farrell's compensating signal (eq. 11):
+///   ξ̇ = −k_3s ξ + G (x_c1 − x_vd),   z̄_3 = z_3 − ξ.
 ///
-/// States x_c = [θ̂_m, θ̂_b, θ̂_f, θ̂_d], started at the nominal plant's m, b, its Coulomb force
-/// (0 without friction) and −F_L. Own signals: F_a, F_s and z_3 [N].
+/// States x_c = [θ̂_m, θ̂_b, θ̂_f, θ̂_d, x_c1, x_c2, x̂_v, ξ], θ̂ started at the nominal plant's m,
+/// b, its Coulomb force (0 without friction) and −F_L. Own signals: F_a, F_s, z_3 [N], x_vd [m]
+/// and ξ [N].
 
 #include <array>
 #include <cstddef>
@@ -50,28 +54,31 @@
 
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/control/sampled_controller.hpp"
+#include "ehs/core/control/spool_step.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/util/type_list.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
 
-/// Defaults chosen on the rig preset (scenarios/rig_servo_valve.toml): the force loop k_3 under
-/// its 44 Hz spool (274 rad/s), the motion loop k_2/m beneath it.
+/// Defaults: the gains `ehsctl benchmark` tuned on its rig task (scenarios/benchmark/rig.toml,
+/// the rig preset's plant started on its reference), rounded; docs/benchmark.md. k_2 = 1e4 N·s/m
+/// is a stiff motion loop (k_2/m ≈ 3300 rad/s) that the spool step lets the force loop serve.
 struct ArcConfig {
   static constexpr std::string_view kSection = "arc";
-  double k1_per_s = 30.0;                 ///< k_1 [1/s], > 0
-  double k2_n_s_m = 300.0;                ///< k_2 [N·s/m], > 0
+  double k1_per_s = 60.0;                 ///< k_1 [1/s], > 0
+  double k2_n_s_m = 1e4;                  ///< k_2 [N·s/m], > 0
   double k3_per_s = 150.0;                ///< k_3 [1/s], > 0
   // The adaptation rates, in SI (θ̂ per φ·z_2 per second), ≥ 0. Each adaptation is an
   // integral action on z_2 whose loop, at about √(Γ_i φ_i²/m), must stay under the force
-  // loop's k_3: Γ_d and Γ_f (φ of order 1) at 3e3 put it near 30 rad/s on a 3 kg load, and
+  // loop's k_3: Γ_f (φ of order 1) at 3e3 puts it near 30 rad/s on a 3 kg load, Γ_d at 30 (the
+  // benchmark's) near 3 rad/s, and
   // Γ_m at 1e3 with ẍ_2eq of order 1 m/s² in a transient near 18 rad/s (at 1e5, 180 rad/s
   // outran k_3 = 150 /s and drove θ̂_m to its bound within milliseconds, measured).
   double gamma_mass = 1e3;                ///< Γ_m (φ_m = ẍ_2eq)
   double gamma_damping = 1e6;             ///< Γ_b (φ_b = ẏ)
   double gamma_coulomb = 3e3;             ///< Γ_f (φ_f = S_f(ẏ))
-  double gamma_disturbance = 3e3;         ///< Γ_d (φ_d = −1)
+  double gamma_disturbance = 30.0;        ///< Γ_d (φ_d = −1)
   double mass_bound_scale = 3.0;          ///< θ_m within [m/s, m·s] of the nominal m, > 1
   double damping_bound_scale = 3.0;       ///< θ_b within [0, b·s + 1000 N·s/m], > 0
   double coulomb_max_n = 300.0;           ///< θ_f within [0, this] [N], > 0
@@ -80,7 +87,11 @@ struct ArcConfig {
   double theta_floor_pa = 1.0;            ///< floor on θ's argument [Pa], > 0
   /// The force loop's robust gain: k_3 + margin·|∂F_Ld/∂ẏ|/θ̂_m, ≥ 0 (below 1 the estimates'
   /// errors can outrun the loop through the acceleration estimate).
-  double robust_margin = 1.5;
+  double robust_margin = 1.1;
+  /// Carry the design through the nominal plant's spool (valve.dynamics) by [command_filter]'s
+  /// filter and spool step (spool_step.hpp), with the compensated force error z̄_3 = z_3 − ξ
+  /// (Farrell eq. 11) in the force loop. Without valve dynamics there is no step.
+  bool spool_step = true;
 
   template <class V>
   static void describe(V& v);
@@ -88,45 +99,67 @@ struct ArcConfig {
   void validate() const;
 };
 
-class Arc : public SampledController<Arc, 4> {
+class Arc : public SampledController<Arc, 8> {
  public:
   // ---- the registry's entry (registry.hpp)
   static constexpr std::string_view kName = "arc";
   static constexpr std::string_view kDescription =
       "adaptive robust control: backstepping with discontinuous-projection adaptation of m, b, F_c and a lumped "
       "disturbance (Yao, Bu, Reedy, Chiu 2000)";
-  using Configs = TypeList<ArcConfig>;
+  using Configs = TypeList<ArcConfig, CommandFilterConfig>;
   static constexpr bool kUsesNominalPlant = true;
-  static constexpr std::array<TuneRange, 4> kTuneRanges{{
+  static constexpr std::array<TuneRange, 6> kTuneRanges{{
       {"arc.k1_per_s", 3.0, 300.0},
       {"arc.k2_n_s_m", 10.0, 10000.0},
-      {"arc.k3_per_s", 10.0, 1500.0},
+      {"arc.k3_per_s", 3.0, 1500.0},
       {"arc.gamma_disturbance", 30.0, 3e5},
+      {"arc.robust_margin", 0.0, 3.0},
+      {"command_filter.natural_frequency_rad_s", 20.0, 5000.0},
   }};
-  /// θ̂: 1 kg, 100 N·s/m, 10 N, 10 N as the error control's scales.
-  static constexpr std::array<StateInfo, 4> kStates{{{"theta_m", "kg", 1.0},
+  /// θ̂: 1 kg, 100 N·s/m, 10 N, 10 N as the error control's scales; then the spool step's
+  /// x_c1, x_c2, x̂_v (spool_step.hpp) and the compensating signal ξ.
+  static constexpr std::array<StateInfo, 8> kStates{{{"theta_m", "kg", 1.0},
                                                      {"theta_b", "N·s/m", 100.0},
                                                      {"theta_f", "N", 10.0},
-                                                     {"theta_d", "N", 10.0}}};
-  static constexpr std::array<LawSignal, 3> kSignals{{
+                                                     {"theta_d", "N", 10.0},
+                                                     {"x_c1", "m", 1e-3},
+                                                     {"x_c2", "m/s", 1.0},
+                                                     {"x_v_hat", "m", 1e-3},
+                                                     {"xi", "N", 10.0}}};
+  static constexpr std::array<LawSignal, 5> kSignals{{
       {"arc_model_force", "N", "ARC model compensation F_a (Yao 14)"},
       {"arc_robust_force", "N", "ARC robust feedback F_s = -k_2 z_2 (Yao 14)"},
       {"arc_force_error", "N", "ARC force error z_3 = A_p p_L - F_Ld (Yao 17)"},
+      {"arc_x_vd", "m", "ARC: the spool the force step asks for"},
+      {"arc_xi", "N", "ARC: the compensating signal xi of the spool step (Farrell 11)"},
   }};
   template <class Setup>
   static Arc make(const Setup& setup) {
-    return Arc(setup.template config<ArcConfig>(), setup.nominal());
+    return Arc(setup.template config<ArcConfig>(), setup.template config<CommandFilterConfig>(), setup.nominal());
+  }
+  /// In sampled mode the spool step's filter is advanced by explicit Euler.
+  template <class Setup>
+  static void check_sample_time(const Setup& setup, double sample_time_s, check::Problems& problems) {
+    if (setup.template config<ArcConfig>().spool_step) {
+      setup.template config<CommandFilterConfig>().check_sample_time(sample_time_s, problems);
+    }
   }
 
-  /// Validates `config` and `nominal` (throws std::invalid_argument).
-  Arc(const ArcConfig& config, const ActuatorParams& nominal);
+  /// Validates the configurations and `nominal` (throws std::invalid_argument).
+  Arc(const ArcConfig& config, const CommandFilterConfig& filter, const ActuatorParams& nominal);
+  /// With [command_filter]'s defaults.
+  Arc(const ArcConfig& config, const ActuatorParams& nominal) : Arc(config, CommandFilterConfig{}, nominal) {}
 
   [[nodiscard]] const ArcConfig& config() const noexcept { return c_; }
   /// The bounds of θ̂ [m, b, F_c, d].
   [[nodiscard]] const std::array<double, 4>& theta_min() const noexcept { return lo_; }
   [[nodiscard]] const std::array<double, 4>& theta_max() const noexcept { return hi_; }
 
-  /// θ̂(0): the nominal plant's m, b, F_c (0 without friction) and −F_L.
+  /// Whether the law is carried through the nominal plant's spool (arc.spool_step and a
+  /// nominal valve.dynamics).
+  [[nodiscard]] bool steps_through_spool() const noexcept { return through_spool_; }
+
+  /// θ̂(0): the nominal plant's m, b, F_c (0 without friction) and −F_L; the rest 0.
   [[nodiscard]] StateVector initial_state() const noexcept { return theta0_; }
 
   void evaluate(const Measurement& m, const ReferenceSample& ref, const StateVector& xc, StateVector& dxc,
@@ -137,11 +170,14 @@ class Arc : public SampledController<Arc, 4> {
  private:
   /// The spool that gives the force rate Ḟ_d through the valve: on eq. (2) (lumped), or on
   /// the two chambers' continuity equations (two_chamber.hpp) at the measured y and the chamber
-  /// pressures p_L splits into at rest. Writes the valve root the division used.
-  [[nodiscard]] double spool_for_force_rate(const Measurement& m, double force_rate_n_s,
-                                            double& root) const noexcept;
+  /// pressures p_L splits into at rest. Writes the valve root the division used and the force
+  /// rate per metre of spool G (Ḟ = Ḟ_free + G x_v) [N/(s·m)].
+  [[nodiscard]] double spool_for_force_rate(const Measurement& m, double force_rate_n_s, double& root,
+                                            double& gain) const noexcept;
 
   ArcConfig c_;
+  SpoolStep step_;
+  bool through_spool_ = false;
   SpoolLimits spool_;
   ValveLaw law_ = ValveLaw::signed_load_pressure;
   double area_m2_ = 0.0;            // A_p
@@ -191,6 +227,10 @@ void ArcConfig::describe(V& v) {
            "The force loop runs at k_3 + margin·|∂F_Ld/∂ẏ|/θ̂_m: the acceleration estimate carries the estimates' "
            "errors into the loop with that gain.",
            &C::robust_margin);
+  v.flag("spool_step",
+         "Carry the design through the nominal plant's spool (valve.dynamics) by [command_filter]'s filter and spool "
+         "step, with the compensated force error z̄_3 = z_3 − ξ (Farrell eq. 11).",
+         &C::spool_step);
 }
 
 }  // namespace ehs

@@ -6,21 +6,9 @@
 
 namespace ehs {
 
-void CommandFilterConfig::validate(check::Problems& problems) const { check::check_value_bounds(problems, *this); }
-
-void CommandFilterConfig::validate() const { check::throw_if_invalid(*this); }
-
 CfBackstepping::CfBackstepping(const RobustNnConfig& paper, const CommandFilterConfig& filter,
                                const ActuatorParams& nominal)
-    : paper_(paper, nominal), f_(filter), spool_(nominal.spool) {
-  f_.validate();
-  if (nominal.valve_dynamics.is<FirstOrderSpool<>>()) {
-    tau_s_ = nominal.valve_time_constant_s;
-  } else if (nominal.valve_dynamics.is<SecondOrderSpool<>>()) {
-    // 1/ω_n² s² + 2ζ/ω_n s + 1 ≈ 2ζ/ω_n s + 1 below ω_n: the lag the step inverts.
-    tau_s_ = 2.0 * nominal.valve_damping_ratio / (2.0 * std::numbers::pi * nominal.valve_natural_frequency_hz);
-  }
-  k_s_ = f_.spool_gain_per_s > 0.0 ? f_.spool_gain_per_s : (tau_s_ > 0.0 ? 1.0 / tau_s_ : 0.0);
+    : paper_(paper, nominal), step_(filter, nominal) {
   // ṗ_L = (4β_e/V_t)(… + C_d ω/√ρ · θ x_v), eq. (2).
   g_kq_ = 4.0 * nominal.bulk_modulus_pa / nominal.half_volume_m3 * nominal.discharge_coeff * nominal.area_gradient_m /
           std::sqrt(nominal.oil_density_kg_m3);
@@ -42,9 +30,8 @@ void CfBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref, 
   const RobustNnConfig& c = paper_.config();
   const double w_hat = xc[0];
   const double x_c1 = xc[1];
-  const double x_c2 = xc[2];
   const double x_v_hat = xc[3];
-  const double xi = f_.compensation ? xc[4] : 0.0;
+  const double xi = step_.config().compensation ? xc[4] : 0.0;
   // The paper's stages, (11)-(18) and (16).
   const double e = ref.y_m - m.y_m;                                // (11)
   const double r = ref.dy_m_s - m.v_m_s + c.k_e * e;               // (12)
@@ -64,21 +51,11 @@ void CfBackstepping::evaluate(const Measurement& m, const ReferenceSample& ref, 
   const double v = paper_.robust_term(z_bar) - c.k_z * xi + delta_hat;
   const double theta = paper_.theta_z0_for(v, m.p_L_pa);
   const double x_vd = v / theta;
-  // The command filter (Farrell 6), limited to the spool's travel.
-  dxc[1] = x_c2;
-  dxc[2] = f_.natural_frequency_rad_s * f_.natural_frequency_rad_s * (sat(x_vd, spool_) - x_c1) -
-           2.0 * f_.damping_ratio * f_.natural_frequency_rad_s * x_c2;
-  // The spool step: u makes the spool model follow x_c1.
-  double u = x_c1;
-  if (tau_s_ > 0.0) {
-    u = x_v_hat + tau_s_ * (x_c2 - k_s_ * (x_v_hat - x_c1));
-    dxc[3] = (sat(u, spool_) - x_v_hat) / tau_s_;
-  } else {
-    dxc[3] = x_c2;  // x̂_v = x_c1: the spool is where it is told to be
-  }
+  // The command filter (Farrell 6) and the spool step (spool_step.hpp).
+  const double u = step_.command(x_vd, &xc[1], &dxc[1]);
   // The compensating signal (Farrell 11): what the filter's x_c1 gives the pressure stage
   // beyond what it asked for.
-  dxc[4] = f_.compensation ? -k_xi_ * xc[4] + g_kq_ * (theta * x_c1 - v) : 0.0;
+  dxc[4] = step_.config().compensation ? -k_xi_ * xc[4] + g_kq_ * (theta * x_c1 - v) : 0.0;
   out.u_m = u;
   out.e_m = e;
   out.r_m_s = r;

@@ -5,12 +5,8 @@
 /// pressure stage asks for, x_vd = v/θ_z0; one more step makes the real spool follow it.
 ///
 ///   x_vd = v/θ_z0,  v = −k_z z − ρ_z² z̄/(ρ_z |z̄| + ε_z) + ŵ σ(z̄)      paper (25)-(26), z̄ below
-///   command filter (Farrell 6), magnitude-limited to the spool's travel:
-///     ẋ_c1 = x_c2,  ẋ_c2 = ω_f² (sat(x_vd) − x_c1) − 2 ζ_f ω_f x_c2
-///   the spool step, with the nominal plant's spool lag τ (first-order τ; second-order 2ζ/ω_n,
-///   its first-order equivalent) and the law's own model of the spool x̂_v (no spool sensor):
-///     u = x̂_v + τ (x_c2 − k_s (x̂_v − x_c1)),   τ dx̂_v/dt = sat(u) − x̂_v
-///   so that x̂_v − x_c1 decays at k_s; with a direct spool (τ = 0) u = x_c1.
+///   the command filter (Farrell 6) turns x_vd into x_c1 and its rate x_c2, and the spool step
+///   makes the law's model of the spool x̂_v follow x_c1 (spool_step.hpp, SpoolStep)
 ///   compensated error (Farrell 11-13): the pressure stage gets g k_q θ_z0 x_c1 where it asked
 ///   for g k_q v (ṗ_L of eq. 2, g = 4β_e/V_t, k_q = C_d ω/√ρ), so
 ///     dξ/dt = −k_ξ ξ + g k_q (θ_z0 x_c1 − v),   k_ξ = g k_q k_z,   z̄ = z − ξ,
@@ -27,27 +23,12 @@
 #include "ehs/core/control/controller.hpp"
 #include "ehs/core/control/robust_nn_backstepping.hpp"
 #include "ehs/core/control/sampled_controller.hpp"
+#include "ehs/core/control/spool_step.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/util/type_list.hpp"
 #include "ehs/core/validation.hpp"
 
 namespace ehs {
-
-struct CommandFilterConfig {
-  static constexpr std::string_view kSection = "command_filter";
-  /// ω_f [rad/s], > 0. 200 rad/s, under the rig preset's 274 rad/s spool: the filter smooths the
-  /// relay of (25) that the spool cannot follow (docs/comparison.md, section 7).
-  double natural_frequency_rad_s = 200.0;
-  double damping_ratio = 1.0;               ///< ζ_f [–], > 0
-  /// k_s [1/s], > 0: how fast the spool model follows the filtered command; unset: 1/τ.
-  double spool_gain_per_s = 0.0;
-  bool compensation = true;                 ///< the compensated error z̄ = z − ξ (off: z̄ = z)
-
-  template <class V>
-  static void describe(V& v);
-  void validate(check::Problems& problems) const;
-  void validate() const;
-};
 
 class CfBackstepping : public SampledController<CfBackstepping, 5> {
  public:
@@ -86,21 +67,16 @@ class CfBackstepping : public SampledController<CfBackstepping, 5> {
   /// In sampled mode the filter is advanced by explicit Euler: it needs ω_f T_s ≤ 0.5.
   template <class Setup>
   static void check_sample_time(const Setup& setup, double sample_time_s, check::Problems& problems) {
-    const CommandFilterConfig& c = setup.template config<CommandFilterConfig>();
-    if (c.natural_frequency_rad_s * sample_time_s > 0.5) {
-      problems.add("command_filter.natural_frequency_rad_s", c.natural_frequency_rad_s,
-                   "must be <= 0.5/simulation.sample_time_s = " + check::format_value(0.5 / sample_time_s) +
-                       " in sampled mode (the filter is advanced by explicit Euler)");
-    }
+    setup.template config<CommandFilterConfig>().check_sample_time(sample_time_s, problems);
   }
 
   /// Validates the configurations and `nominal` (throws std::invalid_argument).
   CfBackstepping(const RobustNnConfig& paper, const CommandFilterConfig& filter, const ActuatorParams& nominal);
 
   [[nodiscard]] const RobustNnBackstepping& paper_law() const noexcept { return paper_; }
-  [[nodiscard]] const CommandFilterConfig& filter_config() const noexcept { return f_; }
+  [[nodiscard]] const CommandFilterConfig& filter_config() const noexcept { return step_.config(); }
   /// τ of the spool the law inverts [s] (0: a direct spool).
-  [[nodiscard]] double spool_time_constant_s() const noexcept { return tau_s_; }
+  [[nodiscard]] double spool_time_constant_s() const noexcept { return step_.spool_time_constant_s(); }
   /// g k_q = (4β_e/V_t) C_d ω/√ρ [Pa/(s·m·√Pa)].
   [[nodiscard]] double pressure_flow_gain() const noexcept { return g_kq_; }
   /// k_ξ = g k_q k_z [1/s].
@@ -115,27 +91,11 @@ class CfBackstepping : public SampledController<CfBackstepping, 5> {
 
  private:
   RobustNnBackstepping paper_;
-  CommandFilterConfig f_;
-  SpoolLimits spool_;
-  double tau_s_ = 0.0;
-  double k_s_ = 0.0;
+  SpoolStep step_;
   double g_kq_ = 0.0;
   double k_xi_ = 0.0;
 };
 
 static_assert(ContinuousController<CfBackstepping>);
-
-template <class V>
-void CommandFilterConfig::describe(V& v) {
-  using C = CommandFilterConfig;
-  v.section(kSection);
-  v.number("natural_frequency_rad_s", "rad/s", "> 0; <= 0.5/sample_time_s in sampled mode",
-           "Natural frequency ω_f of the command filter (Farrell et al. 2009, eq. 6).", &C::natural_frequency_rad_s);
-  v.number("damping_ratio", "-", "> 0", "Damping ratio ζ_f of the command filter.", &C::damping_ratio);
-  v.number("spool_gain_per_s", "1/s", ">= 0", "Rate k_s at which the spool model follows the filtered command; 0: 1/τ.",
-           &C::spool_gain_per_s);
-  v.flag("compensation", "The compensated error z̄ = z − ξ in the robust term, σ and the adaptation (Farrell eq. 11).",
-         &C::compensation);
-}
 
 }  // namespace ehs
