@@ -107,8 +107,8 @@ mutation cf-xi "command-filtered backstepping: xi driven by v - theta x_c1 (a fl
 edit ehs/core/control/cf_backstepping.cpp 'g_kq_ * (theta * x_c1 - v)' 'g_kq_ * (v - theta * x_c1)'
 mutation arc-adaptation "ARC: the adaptation rate +Γ φ z_2 (a flipped gradient)"
 edit ehs/core/control/arc.cpp 'const double rate = -gamma[i] * phi[i] * z2;' 'const double rate = gamma[i] * phi[i] * z2;'
-mutation arc-chamber-volume "ARC, two chambers: V_B without the piston's travel"
-edit ehs/core/control/arc.cpp 'area_b_m2_ * (stroke_m_ - m.y_m)),' 'area_b_m2_ * stroke_m_),'
+mutation arc-chamber-edge "ARC, two chambers: chamber B's metering edge on the wrong side of the spool"
+edit ehs/core/control/arc.cpp 'extend ? pc.p_B_pa - p_t : p_s - pc.p_B_pa' 'extend ? p_s - pc.p_B_pa : pc.p_B_pa - p_t'
 mutation arc-xi "ARC through the spool: ξ driven by x_vd − x_c1 (a flipped compensation)"
 edit ehs/core/control/arc.cpp 'gain * (th[4] - x_vd)' 'gain * (x_vd - th[4])'
 mutation friction-slope "friction feed-forward: the Stribeck slope without its tanh' term"

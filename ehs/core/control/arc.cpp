@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ehs/core/model/two_chamber.hpp"
 
 namespace ehs {
 
@@ -26,18 +25,7 @@ Arc::Arc(const ArcConfig& config, const CommandFilterConfig& filter, const Actua
   nominal.validate();
   if (nominal.cylinder.is<TwoChamberCylinder<>>()) {
     two_chamber_ = true;
-    area_a_m2_ = nominal.area_a_m2;
-    area_b_m2_ = nominal.area_b_m2;
-    area_ratio_ = nominal.area_b_m2 / nominal.area_a_m2;
-    dead_volume_a_m3_ = nominal.dead_volume_a_m3;
-    dead_volume_b_m3_ = nominal.dead_volume_b_m3;
-    stroke_m_ = nominal.stroke_m;
-    bulk_modulus_pa_ = nominal.bulk_modulus_pa;
-    internal_leakage_ = nominal.internal_leakage_m3_s_pa;
-    external_leakage_ = nominal.external_leakage_m3_s_pa;
-    edge_gain_ = nominal.discharge_coeff * nominal.area_gradient_m * std::sqrt(2.0 / nominal.oil_density_kg_m3);
-    tank_pressure_pa_ = nominal.tank_pressure_pa;
-    constant_volumes_ = nominal.constant_volumes;
+    cylinder_ = TwoChamberCylinder<>(nominal);
   }
   // θ̂(0) and its bounds: the nominal plant's m, b, Coulomb force and d = −F_L.
   const double coulomb = nominal.friction.is<StribeckFriction<>>() ? nominal.coulomb_friction_n : 0.0;
@@ -138,23 +126,24 @@ double Arc::spool_for_force_rate(const Measurement& m, double force_rate_n_s, do
   // with V_A = V_A0 + A_A y, V_B = V_B0 + A_B(L − y) at the measured y, R the metering edges'
   // roots for the sign of x_v, and p_A, p_B the pressures p_L splits into at rest
   // (chamber_pressures_at_rest): the law reads p_L as the paper's laws do.
-  const ChamberPressures pc =
-      chamber_pressures_at_rest(m.p_L_pa, area_ratio_, supply_pressure_pa_, tank_pressure_pa_);
-  const double v_a = std::max(dead_volume_a_m3_ + (constant_volumes_ ? 0.0 : area_a_m2_ * m.y_m),
-                              0.01 * dead_volume_a_m3_);
-  const double v_b = std::max(dead_volume_b_m3_ + (constant_volumes_ ? 0.0 : area_b_m2_ * (stroke_m_ - m.y_m)),
-                              0.01 * dead_volume_b_m3_);
-  const double q_int = internal_leakage_ * (pc.p_A_pa - pc.p_B_pa);
+  const TwoChamberConstants<double>& k = cylinder_.constants();
+  const double p_s = k.supply_pressure_pa;
+  const double p_t = k.tank_pressure_pa;
+  const ChamberPressures pc = chamber_pressures_at_rest(m.p_L_pa, cylinder_.area_ratio(), p_s, p_t);
+  const TwoChamberCylinder<>::Volumes vol = cylinder_.volumes(m.y_m);
+  const double v_a = vol.a_m3;
+  const double v_b = vol.b_m3;
+  const double q_int = k.internal_leakage_m3_s_pa * (pc.p_A_pa - pc.p_B_pa);
   const double free_rate =
-      bulk_modulus_pa_ * (area_a_m2_ / v_a * (-area_a_m2_ * m.v_m_s - q_int - external_leakage_ * pc.p_A_pa) -
-                          area_b_m2_ / v_b * (area_b_m2_ * m.v_m_s + q_int - external_leakage_ * pc.p_B_pa));
+      k.bulk_modulus_pa * (k.area_a_m2 / v_a * (-k.area_a_m2 * m.v_m_s - q_int - k.external_leakage_m3_s_pa * pc.p_A_pa) -
+                           k.area_b_m2 / v_b * (k.area_b_m2 * m.v_m_s + q_int - k.external_leakage_m3_s_pa * pc.p_B_pa));
   const double need = force_rate_n_s - free_rate;
   const double floor = c_.theta_floor_pa;
   const bool extend = need >= 0.0;
-  const double r_a = std::sqrt(std::max(extend ? supply_pressure_pa_ - pc.p_A_pa : pc.p_A_pa - tank_pressure_pa_, floor));
-  const double r_b = std::sqrt(std::max(extend ? pc.p_B_pa - tank_pressure_pa_ : supply_pressure_pa_ - pc.p_B_pa, floor));
+  const double r_a = std::sqrt(std::max(extend ? p_s - pc.p_A_pa : pc.p_A_pa - p_t, floor));
+  const double r_b = std::sqrt(std::max(extend ? pc.p_B_pa - p_t : p_s - pc.p_B_pa, floor));
   root = r_a;
-  gain = bulk_modulus_pa_ * edge_gain_ * (area_a_m2_ * r_a / v_a + area_b_m2_ * r_b / v_b);
+  gain = k.bulk_modulus_pa * k.edge_gain * (k.area_a_m2 * r_a / v_a + k.area_b_m2 * r_b / v_b);
   return need / gain;
 }
 

@@ -56,6 +56,7 @@
 #include "ehs/core/control/sampled_controller.hpp"
 #include "ehs/core/control/spool_step.hpp"
 #include "ehs/core/model/actuator.hpp"
+#include "ehs/core/model/two_chamber.hpp"
 #include "ehs/core/util/type_list.hpp"
 #include "ehs/core/validation.hpp"
 
@@ -185,14 +186,9 @@ class Arc : public SampledController<Arc, 8> {
   double leakage_ = 0.0;            // C_tl
   double flow_gain_ = 0.0;          // C_d ω / √ρ
   double supply_pressure_pa_ = 0.0;
-  // The two-chamber cylinder's constants, when the nominal plant has one (two_chamber.hpp).
+  // The nominal plant's two-chamber cylinder, when it has one: its constants and volumes.
   bool two_chamber_ = false;
-  double area_a_m2_ = 0.0, area_b_m2_ = 0.0, area_ratio_ = 1.0;
-  double dead_volume_a_m3_ = 0.0, dead_volume_b_m3_ = 0.0, stroke_m_ = 0.0;
-  double bulk_modulus_pa_ = 0.0, internal_leakage_ = 0.0, external_leakage_ = 0.0;
-  double edge_gain_ = 0.0;  // k = C_d ω √(2/ρ)
-  double tank_pressure_pa_ = 0.0;
-  bool constant_volumes_ = false;
+  TwoChamberCylinder<> cylinder_;
   StateVector theta0_{};
   std::array<double, 4> lo_{};
   std::array<double, 4> hi_{};

@@ -249,6 +249,21 @@ class TwoChamberCylinder {
     x[0] = pc.p_A_pa;
     x[1] = pc.p_B_pa;
   }
+  /// α = A_B/A_A.
+  [[nodiscard]] const T& area_ratio() const noexcept { return area_ratio_; }
+
+  /// The chambers' volumes V_A(y) = V_A0 + A_A y and V_B(y) = V_B0 + A_B (L − y) [m³] (V_A0 and
+  /// V_B0 with constant_volumes); a piston past its end (no stops) keeps 1 % of its dead volume.
+  struct Volumes {
+    T a_m3{};
+    T b_m3{};
+  };
+  [[nodiscard]] Volumes volumes(const T& y_m) const noexcept {
+    if (k_.constant_volumes) return {T(k_.dead_volume_a_m3), T(k_.dead_volume_b_m3)};
+    return {at_least(T(k_.dead_volume_a_m3 + k_.area_a_m2 * y_m), volume_floor_a_m3_),
+            at_least(T(k_.dead_volume_b_m3 + k_.area_b_m2 * (k_.stroke_m - y_m)), volume_floor_b_m3_)};
+  }
+
   /// p_L = p_A − (A_B/A_A) p_B [Pa]: the force balance's pressure over A_A.
   [[nodiscard]] T load_pressure(const T* x) const noexcept { return x[0] - area_ratio_ * x[1]; }
   /// The continuity equations: writes ṗ_A, ṗ_B [Pa/s] for the piston at y [m], ẏ [m/s] and the
@@ -264,10 +279,9 @@ class TwoChamberCylinder {
     const T q_A = kx * orifice_root(x_v_m >= 0.0 ? T(p_s - p_A) : T(p_A - p_T), p_tr);  // into A
     const T q_B = kx * orifice_root(x_v_m >= 0.0 ? T(p_B - p_T) : T(p_s - p_B), p_tr);  // out of B
     const T q_int = k_.internal_leakage_m3_s_pa * (p_A - p_B);
-    // A piston past its end (no stops) keeps 1 % of its dead volume.
-    const T V_A = k_.constant_volumes ? k_.dead_volume_a_m3 : at_least(T(k_.dead_volume_a_m3 + k_.area_a_m2 * y_m), volume_floor_a_m3_);
-    const T V_B = k_.constant_volumes ? k_.dead_volume_b_m3
-                                      : at_least(T(k_.dead_volume_b_m3 + k_.area_b_m2 * (k_.stroke_m - y_m)), volume_floor_b_m3_);
+    const Volumes vol = volumes(y_m);
+    const T& V_A = vol.a_m3;
+    const T& V_B = vol.b_m3;
     const T sum_A = q_A - k_.area_a_m2 * v_m_s - q_int - k_.external_leakage_m3_s_pa * p_A - k_.limits.relief_flow(p_A);
     const T sum_B = -q_B + k_.area_b_m2 * v_m_s + q_int - k_.external_leakage_m3_s_pa * p_B - k_.limits.relief_flow(p_B);
     dxdt[0] = k_.limits.limit_rate(p_A, T(k_.bulk_modulus_pa / V_A * sum_A));
