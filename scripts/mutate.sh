@@ -111,6 +111,10 @@ mutation arc-chamber-edge "ARC, two chambers: chamber B's metering edge on the w
 edit ehs/core/control/arc.cpp 'extend ? pc.p_B_pa - p_t : p_s - pc.p_B_pa' 'extend ? p_s - pc.p_B_pa : pc.p_B_pa - p_t'
 mutation arc-xi "ARC through the spool: ξ driven by x_vd − x_c1 (a flipped compensation)"
 edit ehs/core/control/arc.cpp 'gain * (th[4] - x_vd)' 'gain * (x_vd - th[4])'
+mutation dob-rate "disturbance observer: dq/dt = −L (g − f̂), the estimate fed back with the wrong sign"
+edit ehs/core/control/disturbance_observer.hpp 'enabled_ ? -l_ * (g + f_hat) : 0.0' 'enabled_ ? -l_ * (g - f_hat) : 0.0'
+mutation dob-pressure-spool "cf_backstepping: the observer of f_z without the spool's flow θ_z0 x̂_v in g"
+edit ehs/core/control/cf_backstepping.cpp 'r + paper_.theta_z0_for(x_v_hat, m.p_L_pa) * x_v_hat' 'r'
 mutation friction-slope "friction feed-forward: the Stribeck slope without its tanh' term"
 edit ehs/core/model/friction.hpp '(coulomb_n_ + bump) * (1.0 - th * th) * inv_regularisation_velocity_;' '(coulomb_n_ + bump) * inv_regularisation_velocity_;'
 # The paper's controller.

@@ -75,7 +75,7 @@ check "one thread gives the same table.csv" cmp -s "$work/b1/table.csv" "$work/b
 check "one thread gives the same tuned scenarios" cmp -s "$work/b1/tuned/rig/adrc.toml" "$work/b2/tuned/rig/adrc.toml"
 
 # Killed after its first cells, resumed: the same table as an uninterrupted benchmark.
-four=(--laws pid,adrc,robust_nn_backstepping,cf_backstepping --set simulation.duration_s=2 --max-evals 12 --robust 2
+four=(--laws pid,adrc,robust_nn_backstepping,cf_backstepping --set simulation.duration_s=2 --max-evals 16 --robust 2
       --held-out 3 --no-figures -q --threads 1)
 "$ehsctl" benchmark "$task" "${four[@]}" --out "$work/full" 2>"$work/err"
 rc=$("$ehsctl" benchmark "$task" "${four[@]}" --out "$work/killed" 2>"$work/err" &

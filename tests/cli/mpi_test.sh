@@ -48,7 +48,7 @@ for np in 2 3; do
 done
 # benchmark across ranks: its cells on the ranks' threads (each cell's tuning on its own
 # thread), the single process's table.
-bench=("$(cd "$(dirname "$0")/../.." && pwd)/scenarios/benchmark/rig.toml" --laws pid,adrc,cf_backstepping --set simulation.duration_s=1 --max-evals 12
+bench=("$(cd "$(dirname "$0")/../.." && pwd)/scenarios/benchmark/rig.toml" --laws pid,adrc,cf_backstepping --set simulation.duration_s=1 --max-evals 16
        --robust 2 --held-out 3 --no-figures -q)
 "$ehsctl" benchmark "${bench[@]}" --threads 1 --out "$work/bench_one"
 "${mpirun[@]}" -np 2 "$ehsctl" benchmark "${bench[@]}" --threads 2 --out "$work/bench_np2"; rc=$?

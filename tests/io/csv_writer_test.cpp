@@ -187,7 +187,7 @@ TEST(TimeseriesColumns, ALawsOwnSignalsAreColumnsOfItsRunsAlone) {
   EXPECT_EQ(names(parse_controller_type("adrc")),
             std::string(kPaperHeader) + ",adrc_feedback,adrc_disturbance,adrc_observer_error");
   EXPECT_EQ(names(parse_controller_type("cf_backstepping")),
-            std::string(kPaperHeader) + ",cf_x_vd,cf_x_c,cf_x_v_hat,cf_xi");
+            std::string(kPaperHeader) + ",cf_x_vd,cf_x_c,cf_x_v_hat,cf_xi,cf_f_r_hat,cf_f_z_hat");
   for (const ControllerType law : kAllControllers) {
     if (law.info().signals.empty()) {
       EXPECT_EQ(names(law), kPaperHeader) << law.name();
