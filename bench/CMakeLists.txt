@@ -54,6 +54,12 @@ else()
                  "bench/ehs_integrator_libraries is not built (Debian: apt-get install libsundials-dev)")
 endif()
 
+# The paper's window errors under Simulink's ode45 defaults (docs/reproduction.md): a study.
+add_executable(ehs_simulink_ode45 simulink_ode45.cpp)
+target_include_directories(ehs_simulink_ode45 PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(ehs_simulink_ode45 PRIVATE ehs::core)
+ehs_set_warnings(ehs_simulink_ode45)
+
 # ehsctl tune's cost: 400 candidates of the paper scenario (docs/tuning.md).
 if(TARGET ehs::tune)
   add_executable(ehs_bench_tune bench_tune.cpp)

@@ -115,6 +115,8 @@ mutation dob-rate "disturbance observer: dq/dt = −L (g − f̂), the estimate 
 edit ehs/core/control/disturbance_observer.hpp 'enabled_ ? -l_ * (g + f_hat) : 0.0' 'enabled_ ? -l_ * (g - f_hat) : 0.0'
 mutation dob-pressure-spool "cf_backstepping: the observer of f_z without the spool's flow θ_z0 x̂_v in g"
 edit ehs/core/control/cf_backstepping.cpp 'r + paper_.theta_z0_for(x_v_hat, m.p_L_pa) * x_v_hat' 'r'
+mutation simulink-saturation-mode "Simulink study: the Saturation clamps u within a step instead of holding its region"
+edit bench/simulink_ode45.hpp 'us = md.sat > 0 ? hi : (md.sat < 0 ? lo : u);' 'us = std::clamp(u, lo, hi);'
 mutation friction-slope "friction feed-forward: the Stribeck slope without its tanh' term"
 edit ehs/core/model/friction.hpp '(coulomb_n_ + bump) * (1.0 - th * th) * inv_regularisation_velocity_;' '(coulomb_n_ + bump) * inv_regularisation_velocity_;'
 # The paper's controller.

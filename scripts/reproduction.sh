@@ -18,4 +18,8 @@ $ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary valve.law=sig
 $ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary controller.valve_law=signed,unsigned --out $out/controller_valve_law
 $ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary controller.sigma_input_scale_per_pa=1e-6,1e-5,1e-4,1e-3 --out $out/sigma_scale
 $ehsctl sweep --cases paper --set simulation.integrator=rk4 --vary controller.xi=1e-10,1e-8,1e-6,1e-4 --vary controller.sigma_input_scale_per_pa=1e-6,1e-5,1e-4,1e-3 --out $out/xi_sigma_scale
-echo "docs/figures/ and results/sensitivity/*/sweep.md are up to date; docs/reproduction.md quotes them."
+# The paper's window errors under Simulink's ode45 defaults (about 1 min).
+if [ -x ./build/release/bench/ehs_simulink_ode45 ]; then
+  ./build/release/bench/ehs_simulink_ode45 | tee $out/simulink_ode45.md
+fi
+echo "docs/figures/, results/sensitivity/*/sweep.md and results/sensitivity/simulink_ode45.md are up to date; docs/reproduction.md quotes them."

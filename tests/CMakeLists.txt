@@ -20,6 +20,7 @@ add_executable(ehs_tests
   reference/sinusoid_test.cpp
   reference/trajectories_test.cpp
   sim/sensor_load_test.cpp
+  sim/simulink_ode45_test.cpp
   sim/rk4_order_test.cpp
   sim/embedded_pairs_order_test.cpp
   sim/sim_config_test.cpp
