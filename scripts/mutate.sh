@@ -117,6 +117,8 @@ mutation dob-pressure-spool "cf_backstepping: the observer of f_z without the sp
 edit ehs/core/control/cf_backstepping.cpp 'r + paper_.theta_z0_for(x_v_hat, m.p_L_pa) * x_v_hat' 'r'
 mutation simulink-saturation-mode "Simulink study: the Saturation clamps u within a step instead of holding its region"
 edit bench/simulink_ode45.hpp 'us = md.sat > 0 ? hi : (md.sat < 0 ? lo : u);' 'us = std::clamp(u, lo, hi);'
+mutation spool-stop "the sleeve's contact pushing a second-order spool outward past u_u instead of back"
+edit ehs/core/model/valve_dynamics.hpp 'dxdt[1] - stop_stiffness_1_s2_ * (x[0] - sleeve_.upper_m)' 'dxdt[1] + stop_stiffness_1_s2_ * (x[0] - sleeve_.upper_m)'
 mutation friction-slope "friction feed-forward: the Stribeck slope without its tanh' term"
 edit ehs/core/model/friction.hpp '(coulomb_n_ + bump) * (1.0 - th * th) * inv_regularisation_velocity_;' '(coulomb_n_ + bump) * inv_regularisation_velocity_;'
 # The paper's controller.

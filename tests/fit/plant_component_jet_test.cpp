@@ -98,7 +98,7 @@ TEST(PlantComponentJets, TheSpoolsCarryTheirPartialsInTheirConstants) {
   // Second order: ẍ_v = ω²(u − x_v) − 2ζω ẋ_v with ω = 2π f_n, so by hand
   // ∂ẍ_v/∂f_n = 2π(2ω(u − x_v) − 2ζ ẋ_v) and ∂ẍ_v/∂ζ = −2ω ẋ_v.
   const double f_n = 120.0, zeta = 0.6, u = 3e-3, x_v = 1e-3, x_v_dot = 0.4;
-  const ehs::SecondOrderSpool<J> jet(J(f_n, 0), J(zeta, 1));
+  const ehs::SecondOrderSpool<J> jet(J(f_n, 0), J(zeta, 1), ehs::SpoolLimits{});
   const J x[2] = {J(x_v), J(x_v_dot)};
   J dx[2];
   jet.rates(J(u), x, dx);
@@ -114,6 +114,25 @@ TEST(PlantComponentJets, TheSpoolsCarryTheirPartialsInTheirConstants) {
   plain.rates(u, xd, dxd);
   EXPECT_EQ(dx[1].a, dxd[1]);
   EXPECT_EQ(dx[0].a, x_v_dot);
+  // Past the sleeve (x_v = 8 mm > 7.9 mm) the stop's contact, −ω_c²(x_v − u_u) − 2ω_c ẋ_v with
+  // ω_c = 20ω, carries f_n too: the Jet's partial against a central difference of the double law.
+  const J past[2] = {J(8e-3), J(x_v_dot)};
+  jet.rates(J(u), past, dx);
+  const auto rate_at = [&](double f) {
+    ehs::ActuatorParams q = p;
+    q.valve_natural_frequency_hz = f;
+    const double xs[2] = {8e-3, x_v_dot};
+    double d[2] = {};
+    ehs::SecondOrderSpool<>(q).rates(u, xs, d);
+    return d[1];
+  };
+  const double h = 1e-4 * f_n;
+  const double central = (rate_at(f_n + h) - rate_at(f_n - h)) / (2 * h);
+  EXPECT_NEAR(dx[1].v[0], central, 1e-7 * std::abs(central));
+  const double wc = 20 * w;
+  EXPECT_NEAR(dx[1].v[0],
+              2 * std::numbers::pi * (2 * w * (u - 8e-3) - 2 * zeta * x_v_dot - 2 * 20 * wc * (8e-3 - 7.9e-3) - 40 * x_v_dot),
+              1e-9 * std::abs(central));
 
   // First order: ẋ_v = (u − x_v)/τ, ∂/∂τ = −(u − x_v)/τ².
   const double tau = 2e-3;

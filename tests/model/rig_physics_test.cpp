@@ -45,12 +45,16 @@ struct FlatWithSpool {
     const double sx = xv > 0 ? 1.0 : (xv < 0 ? -1.0 : 0.0);
     const double Q = Cd * om * xv * std::sqrt(std::fmax(ps - sx * x[2], 0.0) / rho);
     const double wv = 2 * std::numbers::pi * fn;
+    // The sleeve: a critically damped contact at 20 ω_v past either limit.
+    const double wc = 20 * wv;
+    const double over = x[4] > umax ? x[4] - umax : (x[4] < -umax ? x[4] + umax : 0.0);
+    const double stop = over != 0.0 ? -wc * wc * over - 2 * wc * x[5] : 0.0;
     return {x[1],
             (-b * x[1] + A * x[2]) / m,
             4 * be / Vt * (-A * x[1] - Ctl * x[2] + Q),
             -gw * sig * z - kw * gw * std::fabs(z) * x[3],
             x[5],
-            wv * wv * (us - x[4]) - 2 * zeta * wv * x[5]};
+            wv * wv * (us - x[4]) - 2 * zeta * wv * x[5] + stop};
   }
 
   // y at every `stride`-th step of RK4 at dt over [0, T].
@@ -102,10 +106,19 @@ TEST(RigPhysics, SecondOrderValveAgreesWithAFlatSimulationOver40s) {
   const auto flat = FlatWithSpool{}.positions(1e-5, 40.0, 100);
   ASSERT_EQ(lib.y.size(), flat.size());
   // Until the robust term starts to chatter against the valve's lag (t ≈ 8 s), the two agree
-  // to rounding.
+  // to rounding as the loop amplifies it: the spool meets its sleeve from the first
+  // milliseconds, and the stop's damping, which engages at the edge, turns a rounding error in
+  // which stage is past it into a step in ẍ_v. The bar is the flat loop's own spread when f_n
+  // moves by one part in 1e14 (plus 1e-9 m).
+  FlatWithSpool nudged;
+  nudged.fn *= 1.0 + 1e-14;
+  const auto flat_nudged = nudged.positions(1e-5, 8.0, 100);
   const std::vector<double> lib8(lib.y.begin(), lib.y.begin() + 8001), flat8(flat.begin(), flat.begin() + 8001);
+  const double spread8 = max_abs_diff(flat8, flat_nudged);
   const double d8 = max_abs_diff(lib8, flat8);
-  EXPECT_LT(d8, 1e-9) << "max |y_lib − y_flat| over [0, 8] s = " << d8 << " m";
+  EXPECT_LT(d8, 1e-9 + 10.0 * spread8) << "max |y_lib − y_flat| over [0, 8] s = " << d8 << " m, the flat loop's own "
+                                       << "spread " << spread8 << " m";
+  EXPECT_LT(d8, 1e-6);
   // Past it the loop amplifies rounding: the flat loop itself, with f_n changed by one part in
   // 1e14, moves by 11 µm by t = 30 s, and halving its dt moves it by 7.6 µm (measured,
   // docs/fidelity.md). So over 40 s the bar is that sensitivity, not rounding.
@@ -115,6 +128,62 @@ TEST(RigPhysics, SecondOrderValveAgreesWithAFlatSimulationOver40s) {
   Trace paper;
   ASSERT_EQ(ehs::run_scenario(ehs::paper_scenario(true), paper).sim.status, ehs::SimStatus::ok);
   EXPECT_GT(max_abs_diff(paper.y, lib.y), 1e-4);
+}
+
+// The sleeve stops a second-order spool (valve_dynamics.hpp). Stepped to u_u, a free spool at
+// ζ = 0.7 overshoots by exp(−ζπ/√(1 − ζ²)) = 4.60 % of the step: 4.6 % of u_u from x_v = 0,
+// 9.2 % from u_l. With the stop it enters the sleeve by 0.18 % and 0.36 % of u_u (measured with
+// this loop) and rests at u_u, where the contact's force is zero; and at a state past the limit
+// the rate carries the contact's −ω_c²(x_v − u_u) − 2ω_c ẋ_v, ω_c = 20 ω_v, by hand.
+TEST(RigPhysics, TheSleeveStopsASecondOrderSpool) {
+  ActuatorParams p;
+  p.valve_natural_frequency_hz = 43.6;
+  p.valve_damping_ratio = 0.7;
+  const ehs::SecondOrderSpool<> spool(p);
+  const double u_u = p.spool.upper_m;
+  // RK4 at 1 µs over 0.1 s (the spool's period is 23 ms): {max x_v, final x_v, final ẋ_v}.
+  const auto step = [&](double x0, double u) {
+    double x[2] = {x0, 0.0}, k[4][2], t[2];
+    double peak = x0, trough = x0;
+    const double dt = 1e-6;
+    for (int n = 0; n < 100000; ++n) {
+      spool.rates(u, x, k[0]);
+      for (int i = 0; i < 2; ++i) t[i] = x[i] + 0.5 * dt * k[0][i];
+      spool.rates(u, t, k[1]);
+      for (int i = 0; i < 2; ++i) t[i] = x[i] + 0.5 * dt * k[1][i];
+      spool.rates(u, t, k[2]);
+      for (int i = 0; i < 2; ++i) t[i] = x[i] + dt * k[2][i];
+      spool.rates(u, t, k[3]);
+      for (int i = 0; i < 2; ++i) x[i] += dt / 6 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] + k[3][i]);
+      peak = std::max(peak, x[0]);
+      trough = std::min(trough, x[0]);
+    }
+    return std::array<double, 4>{peak, trough, x[0], x[1]};
+  };
+  const double free_overshoot = std::exp(-0.7 * std::numbers::pi / std::sqrt(1 - 0.49));
+  EXPECT_NEAR(free_overshoot, 0.0460, 1e-4);
+  const auto from_zero = step(0.0, u_u);
+  EXPECT_GT(from_zero[0], u_u);                        // it does reach the sleeve,
+  EXPECT_LT(from_zero[0], u_u * (1 + 0.0025));         // and stops there (0.18 %), not at 4.6 %
+  EXPECT_NEAR(from_zero[2], u_u, 1e-12);
+  EXPECT_NEAR(from_zero[3], 0.0, 1e-9);
+  const auto whole = step(p.spool.lower_m, u_u);
+  EXPECT_LT(whole[0], u_u * (1 + 0.005));              // 0.36 %, not 9.2 %
+  const auto down = step(0.0, p.spool.lower_m);        // and the lower stop alike
+  EXPECT_GT(down[1], p.spool.lower_m * (1 + 0.0025));
+  EXPECT_LT(down[1], p.spool.lower_m);
+  // The rate past u_u, by hand: x_v = 8 mm, ẋ_v = 0.1 m/s, u = u_u.
+  const double w = 2 * std::numbers::pi * 43.6, wc = 20 * w;
+  const double x[2] = {8e-3, 0.1};
+  double dx[2];
+  spool.rates(u_u, x, dx);
+  EXPECT_EQ(dx[0], 0.1);
+  const double by_hand = w * w * (u_u - 8e-3) - 2 * 0.7 * w * 0.1 - wc * wc * (8e-3 - u_u) - 2 * wc * 0.1;
+  EXPECT_NEAR(dx[1] / by_hand, 1.0, 1e-12);
+  // Inside the travel the contact is absent.
+  const double inside[2] = {7.8e-3, 0.1};
+  spool.rates(u_u, inside, dx);
+  EXPECT_NEAR(dx[1], w * w * (u_u - 7.8e-3) - 2 * 0.7 * w * 0.1, 1e-9);
 }
 
 TEST(RigPhysics, TwoChamberCylinderReducesToEquation2) {

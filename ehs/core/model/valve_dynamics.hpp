@@ -10,8 +10,9 @@
 ///   first_order:   τ ẋ_v = sat(u) − x_v                           (FirstOrderSpool: x_v)
 ///   second_order:  ẍ_v = ω_v² (sat(u) − x_v) − 2 ζ ω_v ẋ_v,  ω_v = 2π f_n
 ///                                                    (SecondOrderSpool: x_v, ẋ_v)
-/// and the flow law reads x_v clamped to the spool's travel [u_l, u_u] (a second-order spool
-/// overshoots its command, but not its sleeve's ports).
+/// and the flow law reads x_v clamped to the spool's travel [u_l, u_u]. A first-order spool never
+/// leaves it (it lags a command within it). A second-order one would overshoot a command at a
+/// limit (by 4.6 % at ζ = 0.7), where the sleeve stops it: SecondOrderSpool's stop.
 ///
 /// Each law is written once on a scalar T: double for the simulation, an automatic-
 /// differentiation number for identification, as actuator_rates.hpp is for eqs. (1)-(2). A
@@ -115,6 +116,16 @@ struct SecondOrderSpoolParameters {
 };
 
 /// ẍ_v = ω_v² (sat(u) − x_v) − 2 ζ ω_v ẋ_v; states x_v [m], ẋ_v [m/s].
+///
+/// The sleeve is a stop for both states: past a limit u_u (or u_l) the spool meets a stiff,
+/// critically damped contact, ẍ_v += −ω_c² (x_v − u_u) − 2 ω_c ẋ_v with ω_c = 20 ω_v, so that it
+/// does not integrate past its travel. A step of the command to u_u at ζ = 0.7 takes the spool
+/// 0.18 % of u_u into the stop from x_v = 0, and 0.36 % from u_l (the whole travel), against 4.6 %
+/// and 9.2 % without it (tests/model/rig_physics_test.cpp); it then rests at u_u, where the
+/// contact's force is zero. Its spring grows from zero at the edge; its damping, which absorbs
+/// the impact, engages there at once, as an inelastic stop does (a damping ramped in over a
+/// thin layer would be stiffer than any step here can follow). 20 ω_v keeps the contact within
+/// a step of every integrator here (ω_c dt = 0.13 at 100 Hz and dt = 1e-5 s).
 template <class T = double>
 class SecondOrderSpool {
  public:
@@ -126,31 +137,46 @@ class SecondOrderSpool {
   static constexpr std::array<StateInfo, 2> kStates{{{"x_v", "m", 1e-3}, {"x_v_dot", "m/s", 1.0}}};
   static constexpr ComponentColumns kColumns = ComponentColumns::spool;
 
+  /// ω_c/ω_v of the sleeve's contact.
+  static constexpr double kStopFrequencyRatio = 20.0;
+
   constexpr SecondOrderSpool() noexcept = default;
-  /// f_n [Hz] and ζ [–], both > 0.
-  constexpr SecondOrderSpool(const T& natural_frequency_hz, const T& damping_ratio) noexcept {
+  /// f_n [Hz] and ζ [–], both > 0, and the sleeve's limits.
+  constexpr SecondOrderSpool(const T& natural_frequency_hz, const T& damping_ratio, const SpoolLimits& sleeve) noexcept
+      : sleeve_(sleeve) {
     const T omega = 2.0 * std::numbers::pi * natural_frequency_hz;
     omega2_1_s2_ = omega * omega;
     two_zeta_omega_1_s_ = 2.0 * damping_ratio * omega;
+    stop_stiffness_1_s2_ = kStopFrequencyRatio * kStopFrequencyRatio * omega2_1_s2_;
+    stop_damping_1_s_ = 2.0 * kStopFrequencyRatio * omega;
   }
   template <class Params>
     requires requires(const Params& p) { p.valve_natural_frequency_hz; }
   explicit constexpr SecondOrderSpool(const Params& plant) noexcept
-      : SecondOrderSpool(T(plant.valve_natural_frequency_hz), T(plant.valve_damping_ratio)) {}
+      : SecondOrderSpool(T(plant.valve_natural_frequency_hz), T(plant.valve_damping_ratio), plant.spool) {}
 
   /// The state x_v clamped to the spool's travel [m].
   [[nodiscard]] static constexpr T metering(const T& /*u_sat_m*/, const T* x, const SpoolLimits& lim) noexcept {
     return sat(x[0], lim);
   }
-  /// ẋ_v [m/s] and ẍ_v [m/s²] for the saturated command u_sat [m].
+  /// ẋ_v [m/s] and ẍ_v [m/s²] for the saturated command u_sat [m], with the sleeve's contact
+  /// past a limit.
   constexpr void rates(const T& u_sat_m, const T* x, T* dxdt) const noexcept {
     dxdt[0] = x[1];
     dxdt[1] = omega2_1_s2_ * (u_sat_m - x[0]) - two_zeta_omega_1_s_ * x[1];
+    if (x[0] > sleeve_.upper_m) {
+      dxdt[1] = dxdt[1] - stop_stiffness_1_s2_ * (x[0] - sleeve_.upper_m) - stop_damping_1_s_ * x[1];
+    } else if (x[0] < sleeve_.lower_m) {
+      dxdt[1] = dxdt[1] - stop_stiffness_1_s2_ * (x[0] - sleeve_.lower_m) - stop_damping_1_s_ * x[1];
+    }
   }
 
  private:
-  T omega2_1_s2_{};        // ω_v²      [1/s²]
-  T two_zeta_omega_1_s_{};  // 2 ζ ω_v  [1/s]
+  T omega2_1_s2_{};         // ω_v²      [1/s²]
+  T two_zeta_omega_1_s_{};  // 2 ζ ω_v   [1/s]
+  T stop_stiffness_1_s2_{};  // ω_c²     [1/s²]
+  T stop_damping_1_s_{};     // 2 ω_c    [1/s]
+  SpoolLimits sleeve_{};
 };
 
 }  // namespace ehs
