@@ -35,6 +35,7 @@
 #include "ehs/core/control/robust_nn_backstepping.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/reference/reference.hpp"
+#include "ehs/core/sim/explicit_pairs.hpp"
 
 namespace ehs::study {
 
@@ -156,18 +157,15 @@ inline SimulinkResult simulate_like_simulink(const PaperLoop& loop) {
   using Modes = PaperLoop::Modes;
   using Signals = PaperLoop::Signals;
   const SimulinkSettings& s = loop.settings();
-  // Dormand-Prince 5(4): the nodes, the 5th-order weights (the FSAL stage's row) and the
-  // error weights b − b̂.
-  static constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
-  static constexpr double a21 = 1.0 / 5;
-  static constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
-  static constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
-  static constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
-  static constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
-                          a65 = -5103.0 / 18656;
-  static constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
-  static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
-                          e6 = 22.0 / 525, e7 = -1.0 / 40;
+  // Dormand-Prince 5(4): the library's tableau (explicit_pairs.hpp), its nodes, 5th-order
+  // weights (the FSAL stage's row) and error weights b − b̂.
+  using DP = detail::Dopri5Step<4>;
+  constexpr double c2 = DP::c2, c3 = DP::c3, c4 = DP::c4, c5 = DP::c5;
+  constexpr double a21 = DP::a21, a31 = DP::a31, a32 = DP::a32, a41 = DP::a41, a42 = DP::a42, a43 = DP::a43;
+  constexpr double a51 = DP::a51, a52 = DP::a52, a53 = DP::a53, a54 = DP::a54;
+  constexpr double a61 = DP::a61, a62 = DP::a62, a63 = DP::a63, a64 = DP::a64, a65 = DP::a65;
+  constexpr double b1 = DP::b1, b3 = DP::b3, b4 = DP::b4, b5 = DP::b5, b6 = DP::b6;
+  constexpr double e1 = DP::e1, e3 = DP::e3, e4 = DP::e4, e5 = DP::e5, e6 = DP::e6, e7 = DP::e7;
 
   SimulinkResult res;
   X x{};
