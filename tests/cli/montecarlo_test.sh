@@ -73,8 +73,12 @@ check "--runs 0: exit 2" test "$rc" -eq 2
 # (long ends with --seed: each command names its seed next.) The batch must last well past the
 # checkpoints' 0.5 s, or it may finish before the kill: 2000 runs, about 2.4 s on 2 threads
 # (400 runs took 0.5 s at the default tolerance of 1e-6, and one CI run ended before its kill).
+# Under the sanitizers this test took 140 s with 2000 runs (30 s in release), and 600 runs
+# there last longer than 2000 in release.
+runs=2000
+if ldd "$ehsctl" 2>/dev/null | grep -q libasan; then runs=600; fi
 long=(--set 'uncertainty.mass_kg="uniform 20%"' --set 'uncertainty.supply_pressure_pa="uniform 20%"'
-      --set simulation.duration_s=10 --set "metrics.windows_s=[[5,6]]" --runs 2000 --no-figures -q --seed)
+      --set simulation.duration_s=10 --set "metrics.windows_s=[[5,6]]" --runs $runs --no-figures -q --seed)
 "$ehsctl" montecarlo "${long[@]}" 9 --out "$work/whole"
 # kill_partway SIGNAL DIR: the batch, killed by SIGNAL once 20 rows are checkpointed.
 kill_partway() {

@@ -39,14 +39,15 @@ refused 2 "an experiment that needs more travel than the stroke" \
   "$ehsctl" excite --signal prbs --amplitude 7e-3 --f-max 0.05 --duration 200 --rate 10 --out big.csv
 check "and it says the travel against the stroke" grep -q "travel.*stroke" err.txt
 # 2. A dry run that leaves the finite numbers writes nothing, exit 3; a plant too stiff to be
-# integrated in bounded time is refused; non-finite noise is refused.
+# integrated in bounded time is refused; non-finite noise is refused. One second of each stiff
+# plant shows it (ten took most of this test's time under the sanitizers).
 for set in plant.mass_kg=0.005 plant.half_volume_m3=2e-7 plant.bulk_modulus_pa=1e11; do
-  "$ehsctl" excite --set $set --out "u_$set.csv" --log "l_$set.csv" -q; rc=$?
+  "$ehsctl" excite --set $set --duration 1 --out "u_$set.csv" --log "l_$set.csv" -q; rc=$?
   check "excite --set $set: exit 0 (got $rc)" test "$rc" -eq 0
   check "excite --set $set: every logged value is finite" python3 - "l_$set.csv" <<'PY'
 import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-assert len(rows) == 10001
+assert len(rows) == 1001
 assert all(math.isfinite(float(v)) for r in rows for v in r.values())
 PY
 done
