@@ -484,12 +484,23 @@ PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, con
     ++j;
   }
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  // Each segment's residuals touch θ, its own state and the next one's: J is sparse, and the
+  // normal equations of a 20 s log (65 unknowns) cost a thirtieth of its dense QR.
+  so.linear_solver_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
+                              ? ceres::SPARSE_NORMAL_CHOLESKY
+                              : ceres::DENSE_QR;
   so.num_threads = std::max(1, o.threads);
   so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = 1e-12;
+  // Passes 1 and 2 tie the segments loosely only to bring the parameters near the optimum that
+  // the last weights define: there is nothing to gain from polishing theirs.
+  const bool loose = pass < 3;
+  so.function_tolerance = loose ? 1e-8 : 1e-12;
   so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
+  so.parameter_tolerance = loose ? 1e-6 : 1e-12;
+  // A step the trust region rejects is retried with a smaller radius, not searched along: on a
+  // bounded problem Ceres' projected line search costs a Jacobian per trial, and it was half
+  // the fit's time on a 20 s log for the same steps.
+  so.max_num_line_search_step_size_iterations = 0;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   ProgressCallback cb(o, pass);
