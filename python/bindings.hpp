@@ -207,7 +207,7 @@ py::dict bounds(py::handle scenario_obj, py::handle overrides, double w_bar, dou
 py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overrides, const std::string& estimate,
                   const std::string& columns_text, const std::string& input_hold, const std::string& derivatives,
                   double segment_s, double max_substep_s, int max_iterations, int threads, py::handle out_dir,
-                  bool figures, py::object progress);
+                  bool figures, py::object progress, py::handle validate);
 
 py::dict fmu(py::handle scenario_obj, py::handle overrides, py::handle out_dir, const std::string& model,
              py::handle binaries_obj);

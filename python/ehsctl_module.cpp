@@ -364,9 +364,10 @@ PYBIND11_MODULE(ehsctl, m) {
         py::arg("input_hold") = "zoh", py::arg("derivatives") = "automatic", py::arg("segment_s") = 1.0,
         py::arg("max_substep_s") = 0.0, py::arg("max_iterations") = 100, py::arg("threads") = 2,
         py::arg("out_dir") = py::none(), py::arg("figures") = true, py::arg("progress") = py::none(),
+        py::arg("validate") = py::none(),
         ("identify(log, scenario=None, overrides=None, estimate='" + std::string(ehs::fit::kDefaultEstimateKeys) +
          "', columns='', input_hold='zoh', derivatives='automatic', segment_s=1.0, max_substep_s=0.0, "
-         "max_iterations=100, threads=2, out_dir=None, figures=True, progress=None)\n--\n\n"
+         "max_iterations=100, threads=2, out_dir=None, figures=True, progress=None, validate=None)\n--\n\n"
          "As `ehsctl identify LOG` (docs/identification.md): estimates the `estimate` keys of the prior\n"
          "`scenario`'s plant from a log measured on the rig, by multiple shooting (Ceres). log: the path of\n"
          "a CSV log, or a mapping of arrays (a dict, a pandas DataFrame) with t [s], u_sat [m], y [m] and\n"
@@ -375,7 +376,9 @@ PYBIND11_MODULE(ehsctl, m) {
          "'unexplained'), estimates [{key, symbol, unit, prior, estimate, std_error, ci95 [lower, upper], ...}],\n"
          "correlation {keys, matrix}, channels [{signal, residual_rms, measured_noise, ...}], warnings, solver\n"
          "{iterations, final_cost, ...}, ...}, and simulated (the identified plant's response to the log's\n"
-         "input, as arrays) and scenario (the identified Scenario). out_dir also\n"
+         "input, as arrays) and scenario (the identified Scenario). validate: a held-out log (a path or\n"
+         "arrays, as log) the identified plant is simulated on, its fit per channel in 'validation'\n"
+         "(MATLAB compare's NRMSE, %), as --validate. out_dir also\n"
          "writes identify's files. ValueError for a bad log (file, line and column named) or bad keys;\n"
          "Ctrl-C stops it. progress: a callable progress(iteration, max_iterations), or True for tqdm.")
             .c_str());

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -19,6 +20,7 @@
 #include "ehs/fit/identify_report.hpp"
 #include "ehs/fit/identify_request.hpp"
 #include "ehs/fit/measured_log.hpp"
+#include "ehs/fit/validation.hpp"
 #include "python_values.hpp"
 #include "scenario_handle.hpp"
 
@@ -72,7 +74,7 @@ std::string log_text(py::handle mapping, const fit::LogColumns& columns) {
 py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overrides, const std::string& estimate,
                   const std::string& columns_text, const std::string& input_hold, const std::string& derivatives,
                   double segment_s, double max_substep_s, int max_iterations, int threads, py::handle out_dir,
-                  bool figures, py::object progress) {
+                  bool figures, py::object progress, py::handle validate_obj) {
   const ScenarioHandle h = to_scenario(scenario_obj, overrides);
   const Scenario& prior = h.scenario();
   if (!out_dir.is_none()) check_output_dir(path_text(out_dir), figures);
@@ -88,19 +90,26 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
   fit::IdentifyPlan plan;
   fit::MeasuredLog log;
   fit::IdentifyRun run;
+  std::optional<fit::MeasuredLog> held_out;
   try {
     plan = fit::plan_identify(prior, request);  // an ArgumentError's what() is Python's spelling
-    if (py::isinstance<py::str>(log_obj) || py::hasattr(log_obj, "__fspath__")) {
-      run.log_file = path_text(log_obj);
-      log = fit::read_log(run.log_file, plan.columns, prior.plant.spool);
-    } else if (py::hasattr(log_obj, "__getitem__") && py::hasattr(log_obj, "__contains__")) {
-      run.log_file = "log (arrays)";
-      log = fit::parse_log(log_text(log_obj, plan.columns), run.log_file, plan.columns, prior.plant.spool);
-    } else {
-      raise(PyExc_TypeError, "log must be the path of a CSV log or a mapping of arrays {t, u_sat, y[, p_L, y_dot]}, "
-                             "got " + py::repr(log_obj).cast<std::string>());
-    }
-    fit::check_log_against_plant(log, prior.plant.stroke_m, prior.plant.supply_pressure_pa);
+    // A path or a mapping of arrays, read and checked as the command reads a file.
+    const auto read_any = [&](py::handle obj, const std::string& what) {
+      fit::MeasuredLog l;
+      if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
+        l = fit::read_log(path_text(obj), plan.columns, prior.plant.spool);
+      } else if (py::hasattr(obj, "__getitem__") && py::hasattr(obj, "__contains__")) {
+        l = fit::parse_log(log_text(obj, plan.columns), what + " (arrays)", plan.columns, prior.plant.spool);
+      } else {
+        raise(PyExc_TypeError, what + " must be the path of a CSV log or a mapping of arrays {t, u_sat, y[, p_L, "
+                                      "y_dot]}, got " + py::repr(obj).cast<std::string>());
+      }
+      fit::check_log_against_plant(l, prior.plant.stroke_m, prior.plant.supply_pressure_pa);
+      return l;
+    };
+    log = read_any(log_obj, "log");
+    run.log_file = log.file;
+    if (!validate_obj.is_none()) held_out = read_any(validate_obj, "validate");
   } catch (const std::invalid_argument& e) {  // fit::LogError names the file, line and column
     raise(PyExc_ValueError, e.what());
   }
@@ -133,9 +142,12 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
   run.options.cancel = nullptr;
   run.options.progress = nullptr;
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::optional<fit::Validation> validation;
+  if (held_out) validation = fit::validate(*held_out, result.identified, run.options.hold, result.substep_s);
+  const fit::Validation* v = validation ? &*validation : nullptr;
   if (!out_dir.is_none()) {
     write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {
-      fit::write_identify_outputs(stage, log, result, run, figures);
+      fit::write_identify_outputs(stage, log, result, run, figures, held_out ? &*held_out : nullptr, v);
     });
   }
   for (const auto& w : result.warnings) warn(PyExc_RuntimeWarning, "ehsctl.identify: " + w);
@@ -149,7 +161,7 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
   }
   // summary.json's document, name for name (identify_report.hpp), with what a file cannot
   // hold: the identified plant's response as arrays and the identified scenario.
-  py::dict out = to_python(fit::summary_document(result, run));
+  py::dict out = to_python(fit::summary_document(result, run, v));
   py::dict simulated;
   simulated["t"] = to_numpy(std::vector<double>(log.t_s));
   simulated["y"] = to_numpy(std::vector<double>(result.simulated.y_m));

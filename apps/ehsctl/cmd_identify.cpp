@@ -17,6 +17,7 @@
 #include "ehs/fit/identify_report.hpp"
 #include "ehs/fit/identify_request.hpp"
 #include "ehs/fit/measured_log.hpp"
+#include "ehs/fit/validation.hpp"
 #include "ehs/io/output_dir.hpp"
 #include "scenario_options.hpp"
 
@@ -26,6 +27,7 @@ namespace {
 
 struct IdentifyOptions {
   std::string log;
+  std::string validate_log;  ///< a held-out log (--validate), or ""
   ScenarioOptions scenario;
   ehs::fit::IdentifyRequest request;
   std::string out_dir = "results/identify";
@@ -49,6 +51,15 @@ void print_estimates(const ehs::fit::IdentifyResult& r) {
   }
 }
 
+void print_validation(const ehs::fit::Validation& v) {
+  std::string scores;
+  for (const auto& c : v.channels) {
+    scores += fmt::format("{}{} {:.2f} %", scores.empty() ? "" : ", ", c.name, c.fit_percent);
+  }
+  fmt::print("  held-out fit on {} ({} rows, {:.4g} s, open loop from an estimated initial state): {}\n", v.log_file, v.rows,
+             v.duration_s, scores);
+}
+
 int identify(const IdentifyOptions& o) {
   namespace fs = std::filesystem;
   const std::string cmd = "identify";
@@ -64,9 +75,14 @@ int identify(const IdentifyOptions& o) {
     return kBadInput;
   }
   ehs::fit::MeasuredLog log;
+  std::optional<ehs::fit::MeasuredLog> held_out;
   try {
     log = ehs::fit::read_log(o.log, plan.columns, prior->plant.spool);
     ehs::fit::check_log_against_plant(log, prior->plant.stroke_m, prior->plant.supply_pressure_pa);
+    if (!o.validate_log.empty()) {
+      held_out = ehs::fit::read_log(o.validate_log, plan.columns, prior->plant.spool);
+      ehs::fit::check_log_against_plant(*held_out, prior->plant.stroke_m, prior->plant.supply_pressure_pa);
+    }
   } catch (const ehs::fit::LogError& e) {
     fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.shown(ehs::FrontEnd::command_line));
     return kBadInput;
@@ -111,7 +127,10 @@ int identify(const IdentifyOptions& o) {
     fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
     return kBadInput;
   }
-  ehs::fit::write_identify_outputs(out->stage(), log, result, run, !o.no_figures);
+  std::optional<ehs::fit::Validation> validation;
+  if (held_out) validation = ehs::fit::validate(*held_out, result.identified, run.options.hold, result.substep_s);
+  ehs::fit::write_identify_outputs(out->stage(), log, result, run, !o.no_figures, held_out ? &*held_out : nullptr,
+                                   validation ? &*validation : nullptr);
   out->commit();
 
   if (!o.quiet) {
@@ -120,10 +139,21 @@ int identify(const IdentifyOptions& o) {
                o.log, log.rows(), span_s, log.has_p_L() ? ", y and p_L" : ", y only", params.size(), result.segments,
                ehs::fit::to_string(result.status), result.iterations, run.wall_time_s);
     print_estimates(result);
-    fmt::print("wrote {}/identified.toml, summary.json, fit.csv{}\n", dir.string(),
-               o.no_figures ? "" : " and figures");
+    if (validation) print_validation(*validation);
+    fmt::print("wrote {}/identified.toml, summary.json, fit.csv{}{}\n", dir.string(),
+               validation ? ", validation.csv" : "", o.no_figures ? "" : " and figures");
   }
   for (const auto& w : result.warnings) fmt::print(stderr, "ehsctl {}: warning: {}\n", cmd, w);
+  if (validation) {
+    for (const auto& c : validation->channels) {
+      if (c.name == "y" && !(c.fit_percent >= ehs::fit::kPoorValidationPercent)) {
+        fmt::print(stderr, "ehsctl {}: warning: the identified plant predicts y of the held-out log {} to {:.1f} % "
+                           "only (below {:.0f} %): it does not generalise; see {}/{}\n",
+                   cmd, validation->log_file, c.fit_percent, ehs::fit::kPoorValidationPercent, o.out_dir,
+                   o.no_figures ? "validation.csv" : "validation_y.png");
+      }
+    }
+  }
   if (result.status == ehs::fit::FitStatus::unexplained) {
     fmt::print(stderr, "ehsctl {}: the model does not explain the log: {}. The estimates are not to be used; the "
                        "outputs hold what the fit reached and summary.json says \"unexplained\"\n",
@@ -164,6 +194,13 @@ Command add_identify_command(CLI::App& app) {
                   "[valve] parameters that enter eqs. (1)-(2) (a bad key is answered with the list),\n"
                   "and initial_state.y_m, .v_m_s, .p_L_pa beside them")
       ->capture_default_str();
+  cmd->add_option("--validate", o->validate_log,
+                  "A held-out log (same columns) that the fit does not see: the identified plant is\n"
+                  "simulated on its u_sat from an initial state estimated on its first tenth, and\n"
+                  "each channel scored as MATLAB's\n"
+                  "compare does, 100 (1 - |x - x_sim| / |x - mean x|) %; validation.csv, figures and\n"
+                  "summary.json's \"validation\"")
+      ->type_name("LOG.csv");
   cmd->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--columns", r.columns,
                   "Header names and units of the log's signals when they differ from t, u_sat, y,\n"

@@ -263,26 +263,6 @@ double measured_noise(const std::vector<double>& x) {
   return std::max({difference_noise(x), rounding, noise_floor(x)});
 }
 
-// The slope of y at row i by a least-squares line over ±5 rows.
-double local_slope(const std::vector<double>& t, const std::vector<double>& y, std::size_t i) {
-  const std::size_t a = i >= 5 ? i - 5 : 0;
-  const std::size_t b = std::min(t.size() - 1, i + 5);
-  double tm = 0.0, ym = 0.0;
-  for (std::size_t k = a; k <= b; ++k) {
-    tm += t[k];
-    ym += y[k];
-  }
-  const double n = static_cast<double>(b - a + 1);
-  tm /= n;
-  ym /= n;
-  double num = 0.0, den = 0.0;
-  for (std::size_t k = a; k <= b; ++k) {
-    num += (t[k] - tm) * (y[k] - ym);
-    den += (t[k] - tm) * (t[k] - tm);
-  }
-  return den > 0.0 ? num / den : 0.0;
-}
-
 // The shooting problem: the shared data, the segments and the search point.
 struct Shooting {
   Shared sh;
@@ -376,7 +356,7 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
     const std::size_t i = p.segs[k].first;
     std::array<double, 3> s{};
-    const double v = log.has_y_dot() ? log.y_dot_m_s[i] : local_slope(log.t_s, log.y_m, i);
+    const double v = y_slope_at(log, i);
     const double pl = log.has_p_L() ? log.p_L_pa[i] : prior_run.p_L_pa[i];
     s = {log.y_m[i], std::isfinite(v) ? v : 0.0, std::isfinite(pl) ? pl : 0.0};
     if (k == 0) {

@@ -60,7 +60,26 @@ std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run) {
   return out;
 }
 
-json summary_document(const IdentifyResult& r, const IdentifyRun& run) {
+json validation_document(const Validation* v) {
+  if (v == nullptr) return nullptr;
+  json channels = json::array();
+  for (const auto& c : v->channels) {
+    channels.push_back({{"signal", c.name},
+                        {"unit", c.unit},
+                        {"samples", c.samples},
+                        {"fit_percent", number_or_null(c.fit_percent)},
+                        {"rms_error", c.rms_error},
+                        {"max_abs_error", c.max_abs_error}});
+  }
+  return {{"log", v->log_file},
+          {"rows", v->rows},
+          {"duration_s", v->duration_s},
+          {"initial_state",
+           {{"y_m", v->initial_state.y_m}, {"v_m_s", v->initial_state.v_m_s}, {"p_L_pa", v->initial_state.p_L_pa}}},
+          {"channels", channels}};
+}
+
+json summary_document(const IdentifyResult& r, const IdentifyRun& run, const Validation* validation) {
   json est = json::array();
   for (const auto& e : r.estimates) {
     est.push_back({{"key", e.parameter.key},
@@ -104,6 +123,7 @@ json summary_document(const IdentifyResult& r, const IdentifyRun& run) {
       {"warnings", r.warnings},
       {"channels", channels},
       {"covariance_inflation", r.covariance_inflation},
+      {"validation", validation_document(validation)},
       {"solver",
        {{"iterations", r.iterations},
         {"passes", r.passes},
@@ -119,8 +139,8 @@ json summary_document(const IdentifyResult& r, const IdentifyRun& run) {
   return doc;
 }
 
-std::string summary_json(const IdentifyResult& r, const IdentifyRun& run) {
-  return summary_document(r, run).dump(2) + "\n";
+std::string summary_json(const IdentifyResult& r, const IdentifyRun& run, const Validation* validation) {
+  return summary_document(r, run, validation).dump(2) + "\n";
 }
 
 std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r) {
@@ -162,15 +182,19 @@ std::string correlation_csv(const IdentifyResult& r) {
   return out;
 }
 
+// The settings of identify's time-series figures: CSV, a grid, SI columns plotted in mm and bar.
+constexpr const char* kTimeSeriesPreamble =
+    "set datafile separator ','\nset grid lw 0.5 lc rgb '#d0d0d0'\nset key box opaque samplen 2.5\n"
+    "set terminal pngcairo size 1200,700 enhanced font 'DejaVu Sans,12'\nset xlabel 't [s]'\n"
+    "mm(x) = 1e3*x\nbar(x) = 1e-5*x\n";
+
 std::string figures_script(const MeasuredLog& log, const IdentifyResult& r) {
   using io::gnuplot_quote;
   using io::pending_name;
   std::string s;
   s += "# Figures of ehsctl identify, drawn from fit.csv and correlation.csv (SI units; plotted in s, mm\n";
   s += "# and bar). Run again with: gnuplot figures.gp\n";
-  s += "set datafile separator ','\nset grid lw 0.5 lc rgb '#d0d0d0'\nset key box opaque samplen 2.5\n";
-  s += "set terminal pngcairo size 1200,700 enhanced font 'DejaVu Sans,12'\nset xlabel 't [s]'\n";
-  s += "mm(x) = 1e3*x\nbar(x) = 1e-5*x\n";
+  s += kTimeSeriesPreamble;
   const std::string csv = gnuplot_quote("fit.csv");
   s += fmt::format("set output {}\nset title 'Position: measured and simulated (identified plant)'\n"
                    "set ylabel 'y [mm]'\nplot {} u 1:(mm($3)) w l lw 2 lc rgb '#7f7f7f' t 'measured', "
@@ -212,19 +236,59 @@ std::string figures_script(const MeasuredLog& log, const IdentifyResult& r) {
   return s;
 }
 
+// The held-out log's figures, from validation.csv: y, and p_L where logged.
+std::string validation_script(const MeasuredLog& log, const Validation& v) {
+  using io::gnuplot_quote;
+  using io::pending_name;
+  std::string s;
+  s += "# The held-out validation of ehsctl identify, drawn from validation.csv. Run again with:\n";
+  s += "# gnuplot validation.gp\n";
+  s += kTimeSeriesPreamble;
+  const std::string csv = gnuplot_quote("validation.csv");
+  const auto fit_of = [&](const std::string& name) {
+    for (const auto& c : v.channels) {
+      if (c.name == name) return fmt::format("{:.1f} %", c.fit_percent);
+    }
+    return std::string("-");
+  };
+  s += fmt::format("set output {}\nset title {}\nset ylabel 'y [mm]'\n"
+                   "plot {} u 1:(mm($3)) w l lw 2 lc rgb '#7f7f7f' t 'measured (held out)', "
+                   "'' u 1:(mm($4)) w l lw 1.2 lc rgb '#d62728' t 'simulated'\nset output\n",
+                   gnuplot_quote(pending_name("validation_y.png")),
+                   gnuplot_quote("Held-out position: measured and predicted (fit " + fit_of("y") + ")"), csv);
+  if (log.has_p_L()) {
+    s += fmt::format("set output {}\nset title {}\nset ylabel 'p_L [bar]'\n"
+                     "plot {} u 1:(bar($5)) w l lw 2 lc rgb '#7f7f7f' t 'measured (held out)', "
+                     "'' u 1:(bar($6)) w l lw 1.2 lc rgb '#d62728' t 'simulated'\nset output\n",
+                     gnuplot_quote(pending_name("validation_p_L.png")),
+                     gnuplot_quote("Held-out load pressure: measured and predicted (fit " + fit_of("p_L") + ")"),
+                     csv);
+  }
+  return s;
+}
+
 }  // namespace
 
 std::vector<std::string> write_identify_outputs(const std::filesystem::path& dir, const MeasuredLog& log,
-                                                const IdentifyResult& r, const IdentifyRun& run, bool figures) {
+                                                const IdentifyResult& r, const IdentifyRun& run, bool figures,
+                                                const MeasuredLog* validation_log, const Validation* validation) {
+  const bool validated = validation_log != nullptr && validation != nullptr;
   io::write_file_atomically(dir / "identified.toml", identified_toml(r, run));
-  io::write_file_atomically(dir / "summary.json", summary_json(r, run));
+  io::write_file_atomically(dir / "summary.json", summary_json(r, run, validated ? validation : nullptr));
   io::write_file_atomically(dir / "fit.csv", fit_csv(log, r));
   io::write_file_atomically(dir / "correlation.csv", correlation_csv(r));
+  if (validated) io::write_file_atomically(dir / "validation.csv", validation_csv(*validation_log, *validation));
   std::vector<std::string> files;
   if (!figures) return files;
   files = {"fit_y.png", "residuals.png", "correlation.png"};
   if (log.has_p_L()) files.insert(files.begin() + 1, "fit_p_L.png");
   io::run_gnuplot(dir, "figures.gp", figures_script(log, r), files);
+  if (validated) {
+    std::vector<std::string> held_out{"validation_y.png"};
+    if (validation_log->has_p_L()) held_out.push_back("validation_p_L.png");
+    io::run_gnuplot(dir, "validation.gp", validation_script(*validation_log, *validation), held_out);
+    files.insert(files.end(), held_out.begin(), held_out.end());
+  }
   return files;
 }
 

@@ -5,7 +5,9 @@
 ///  - summary.json: estimates, standard errors, intervals, correlations, the noise levels and
 ///    residual RMS, iterations, cost and status;
 ///  - fit.csv: t, measured and simulated y (and p_L, y_dot where logged), residuals;
-///  - figures: measured against simulated y and p_L, the residuals, the correlation heat map.
+///  - figures: measured against simulated y and p_L, the residuals, the correlation heat map;
+///  - with a held-out log (validation.hpp): validation.csv and its figures, and summary.json's
+///    "validation" (null without one).
 
 #include <filesystem>
 #include <string>
@@ -14,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ehs/fit/identify.hpp"
+#include "ehs/fit/validation.hpp"
 
 namespace ehs::fit {
 
@@ -28,15 +31,19 @@ struct IdentifyRun {
 [[nodiscard]] std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run);
 /// The result as summary.json holds it: the one serialiser of identify's result, which
 /// summary.json and the Python module's dict both are (same names, same values).
-[[nodiscard]] nlohmann::json summary_document(const IdentifyResult& r, const IdentifyRun& run);
+[[nodiscard]] nlohmann::json summary_document(const IdentifyResult& r, const IdentifyRun& run,
+                                              const Validation* validation = nullptr);
 /// summary_document(), indented, with a final newline.
-[[nodiscard]] std::string summary_json(const IdentifyResult& r, const IdentifyRun& run);
+[[nodiscard]] std::string summary_json(const IdentifyResult& r, const IdentifyRun& run,
+                                       const Validation* validation = nullptr);
 [[nodiscard]] std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r);
 
 /// Writes the files (and, with `figures`, the figures through gnuplot) into `dir`, a
-/// command's staging directory. Returns the figures' names.
+/// command's staging directory; `validation` (or null) with its log. Returns the figures' names.
 std::vector<std::string> write_identify_outputs(const std::filesystem::path& dir, const MeasuredLog& log,
-                                                const IdentifyResult& r, const IdentifyRun& run, bool figures);
+                                                const IdentifyResult& r, const IdentifyRun& run, bool figures,
+                                                const MeasuredLog* validation_log = nullptr,
+                                                const Validation* validation = nullptr);
 
 /// A log as identify reads it: t,u_sat,y,p_L,y_dot, shortest round-trip numbers.
 [[nodiscard]] std::string log_csv(const std::vector<double>& t_s, const std::vector<double>& u_sat_m,

@@ -377,4 +377,26 @@ SpelledText time_unit_hint(const MeasuredLog& log) {
       .append(columns_value(fmt::format("t={}:ms", log.columns.t)));
 }
 
+double y_slope_at(const MeasuredLog& log, std::size_t i) {
+  if (log.has_y_dot()) return log.y_dot_m_s[i];
+  const auto& t = log.t_s;
+  const auto& y = log.y_m;
+  const std::size_t a = i >= 5 ? i - 5 : 0;
+  const std::size_t b = std::min(t.size() - 1, i + 5);
+  double tm = 0.0, ym = 0.0;
+  for (std::size_t k = a; k <= b; ++k) {
+    tm += t[k];
+    ym += y[k];
+  }
+  const double n = static_cast<double>(b - a + 1);
+  tm /= n;
+  ym /= n;
+  double num = 0.0, den = 0.0;
+  for (std::size_t k = a; k <= b; ++k) {
+    num += (t[k] - tm) * (y[k] - ym);
+    den += (t[k] - tm) * (t[k] - tm);
+  }
+  return den > 0.0 ? num / den : 0.0;
+}
+
 }  // namespace ehs::fit

@@ -107,6 +107,9 @@ class LogError : public SpelledError {
 ///  - u_sat or y the same at every row (nothing excites the plant, or nothing is measured).
 void check_log_against_plant(const MeasuredLog& log, double stroke_m, double supply_pressure_pa);
 
+/// ẏ at row i: the logged y_dot, or else the slope of y by a least-squares line over ±5 rows.
+[[nodiscard]] double y_slope_at(const MeasuredLog& log, std::size_t i);
+
 /// The value `columns` would take ("t=time:ms"), as a message suggests it to each front-end.
 [[nodiscard]] ArgumentValue columns_value(const std::string& value);
 

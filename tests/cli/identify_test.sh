@@ -55,6 +55,37 @@ python3 -c 'import json, sys; e = json.load(open(sys.argv[1]))["estimates"][0]; 
   clfit/summary.json; rc=$?
 check "the closed-loop fit finds the mass within 0.5 %" test "$rc" -eq 0
 
+# Held-out validation: the plant fitted to the open-loop log predicts the closed-loop run it
+# never saw (MATLAB compare's NRMSE fit); a held-out log that cannot be read is refused with
+# its name before the fit, nothing written.
+"$ehsctl" identify log.csv --segment 0.5 --validate cl/timeseries.csv --out vfit >v.out 2>v.err; rc=$?
+check "identify --validate exits 0 (got $rc)" test "$rc" -eq 0
+for f in validation.csv validation_y.png validation_p_L.png; do check "--validate wrote $f" test -s "vfit/$f"; done
+check "--validate prints the held-out fit" grep -q "held-out fit on cl/timeseries.csv (1001 rows" v.out
+check "validation.csv: measured and simulated" \
+  test "$(head -1 vfit/validation.csv)" = "t,u_sat,y,y_sim,p_L,p_L_sim,y_dot,y_dot_sim"
+python3 - vfit/summary.json <<'EOF'; rc=$?
+import json, sys
+v = json.load(open(sys.argv[1]))["validation"]
+fits = {c["signal"]: c["fit_percent"] for c in v["channels"]}
+sys.exit(0 if v["rows"] == 1001 and fits["y"] > 99.0 and fits["p_L"] > 95.0 else 1)
+EOF
+check "summary.json: the held-out fit of y above 99 %, of p_L above 95 %" test "$rc" -eq 0
+python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["validation"] is not None)' fit/summary.json
+check "summary.json without --validate: validation is null" test $? -eq 0
+"$ehsctl" identify log.csv --validate missing.csv --out vmiss 2>v.err; rc=$?
+check "--validate missing.csv: exit 2 naming it (got $rc)" bash -c "test $rc -eq 2 && grep -q missing.csv v.err"
+check "--validate missing.csv: nothing written" test ! -e vmiss
+python3 - <<'EOF'
+rows = open("log.csv").read().splitlines()
+i = rows[0].split(",").index("y")
+out = [rows[0]] + [",".join(str(float(c) * 1e3) if k == i else c for k, c in enumerate(r.split(","))) for r in rows[1:]]
+open("log_mm.csv", "w").write("\n".join(out) + "\n")
+EOF
+"$ehsctl" identify log.csv --validate log_mm.csv --out vmm 2>v.err; rc=$?
+check "--validate a log in mm: exit 2 naming it (got $rc)" bash -c "test $rc -eq 2 && grep -q 'log_mm.csv' v.err"
+check "--validate a log in mm: nothing written" test ! -e vmm
+
 # Not converged: exit 3, the outputs hold what it reached.
 "$ehsctl" identify log.csv --segment 0.5 --max-iterations 1 --no-figures -q --out short 2>short.err; rc=$?
 check "a fit stopped short exits 3 (got $rc)" test "$rc" -eq 3

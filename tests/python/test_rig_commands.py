@@ -106,6 +106,30 @@ def test_identify_from_a_file_and_from_arrays_is_the_programs(ehsctl, cli, rig_l
         ehsctl.identify(42)
 
 
+def test_identify_validates_on_a_held_out_log_as_the_program_does(ehsctl, cli, rig_log, tmp_path):
+    # Held out: the same plant driven by a PRBS it was not fitted to, as a file and as arrays.
+    held = tmp_path / "held.csv"
+    cli("excite", "-q", "--signal", "prbs", "--amplitude", "1e-3", "--out", tmp_path / "u2.csv", "--log", held,
+        "--duration", "1.0", *TRUTH)
+    args = dict(estimate="plant.mass_kg,plant.damping_n_s_m", segment_s=0.5)
+    py = ehsctl.identify(str(rig_log), validate=str(held), **args)
+    cli("identify", rig_log, "--estimate", args["estimate"], "--segment", "0.5", "--validate", held, "--no-figures",
+        "-q", "--out", tmp_path / "cli")
+    summary = json.load(open(tmp_path / "cli" / "summary.json"))
+    assert py["validation"] == summary["validation"]
+    fits = {c["signal"]: c["fit_percent"] for c in py["validation"]["channels"]}
+    assert fits["y"] > 99.9 and fits["p_L"] > 99.0, fits
+    cols = np.genfromtxt(held, delimiter=",", names=True)
+    arrays = {name: cols[name] for name in cols.dtype.names}
+    again = ehsctl.identify(str(rig_log), validate=arrays, **args)["validation"]
+    assert again["log"] == "validate (arrays)" and again["channels"] == py["validation"]["channels"]
+    assert ehsctl.identify(str(rig_log), **args)["validation"] is None
+    with pytest.raises(TypeError, match="validate must be"):
+        ehsctl.identify(str(rig_log), validate=42, **args)
+    with pytest.raises(ValueError, match="missing.csv"):
+        ehsctl.identify(str(rig_log), validate=str(tmp_path / "missing.csv"), **args)
+
+
 def test_identify_refuses_an_argument_as_the_program_does(ehsctl, cli, rig_log, tmp_path):
     # One validation in the library (fit::plan_identify): the command line says
     # "--segment 0 s: <problem>", Python "segment_s=0 s: <problem>", with the same problem.

@@ -1,0 +1,69 @@
+// Held-out validation: the score is MATLAB compare's NRMSE fit, checked by hand; the plant that
+// made a log (simulated by the closed loop's own integrator, not by the fit's RK4) predicts it
+// to 100 % from an estimated initial state, in motion or at rest, a plant 20-40 % off it does
+// not; sensor noise costs the fit what its share of the signal is.
+#include "ehs/fit/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "synthetic_log.hpp"
+
+namespace ehs::fit {
+namespace {
+
+using testing::closed_loop_log;
+using testing::perturbed_plant;
+
+TEST(Validation, FitPercentIsCompareNrmseByHand) {
+  // measured 0, 1, 2, 3: mean 1.5, ‖x − x̄‖² = 2.25 + 0.25 + 0.25 + 2.25 = 5; the prediction
+  // misses the last row by 1: ‖x − x̂‖² = 1, fit = 100 (1 − √(1/5)) = 55.278640 %.
+  EXPECT_NEAR(fit_percent({0, 1, 2, 3}, {0, 1, 2, 4}), 100.0 * (1.0 - std::sqrt(0.2)), 1e-12);
+  EXPECT_NEAR(fit_percent({0, 1, 2, 3}, {0, 1, 2, 4}), 55.27864045, 1e-8);
+  EXPECT_DOUBLE_EQ(fit_percent({0, 1, 2, 3}, {0, 1, 2, 3}), 100.0);    // exact
+  EXPECT_DOUBLE_EQ(fit_percent({0, 1, 2, 3}, {1.5, 1.5, 1.5, 1.5}), 0.0);  // the mean itself
+  EXPECT_DOUBLE_EQ(fit_percent({0, 1, 2, 3}, {3, 2, 1, 0}), 100.0 * (1.0 - std::sqrt(20.0 / 5.0)));  // −100 %
+  EXPECT_DOUBLE_EQ(fit_percent({2, 2, 2}, {2, 2, 2}), 100.0);
+  EXPECT_EQ(fit_percent({2, 2, 2}, {2, 2, 2.5}), -std::numeric_limits<double>::infinity());
+}
+
+TEST(Validation, ThePlantThatMadeTheLogPredictsItAndAnotherDoesNot) {
+  const Scenario prior = paper_scenario();
+  const Scenario truth = perturbed_plant(prior);
+  MeasuredLog log = closed_loop_log(truth, 1.0, 0.0, 0.0, 3);
+  // Rows 200 on: the held-out log starts in motion, from its own first row.
+  for (auto* v : {&log.t_s, &log.u_sat_m, &log.y_m, &log.p_L_pa}) v->erase(v->begin(), v->begin() + 200);
+  const Validation good = validate(log, truth, InputHold::zero_order, 1e-5);
+  ASSERT_EQ(good.channels.size(), 2u);
+  EXPECT_EQ(good.channels[0].name, "y");
+  EXPECT_EQ(good.channels[1].name, "p_L");
+  EXPECT_EQ(good.rows, log.rows());
+  // The estimated initial state is the log's own (noise-free: its first y and p_L are exact).
+  EXPECT_NEAR(good.initial_state.y_m, log.y_m.front(), 1e-9);
+  EXPECT_NEAR(good.initial_state.p_L_pa, log.p_L_pa.front(), 1.0);
+  // The closed loop's integrator and the fit's RK4 differ by their discretisation only.
+  for (const auto& c : good.channels) EXPECT_GT(c.fit_percent, 99.99) << c.name;
+  const Validation bad = validate(log, prior, InputHold::zero_order, 1e-5);
+  EXPECT_LT(bad.channels[0].fit_percent, good.channels[0].fit_percent - 1.0);
+  EXPECT_GT(bad.channels[0].rms_error, 10.0 * good.channels[0].rms_error);
+  // White noise of σ on a signal of spread s: the best prediction scores about 100 (1 − σ/s).
+  MeasuredLog noisy = log;
+  add_white_noise(noisy.y_m, 1e-6, 5);
+  const Validation with_noise = validate(noisy, truth, InputHold::zero_order, 1e-5);
+  double mean = 0.0, spread = 0.0;
+  for (const double y : log.y_m) mean += y / static_cast<double>(log.rows());
+  for (const double y : log.y_m) spread += (y - mean) * (y - mean) / static_cast<double>(log.rows());
+  EXPECT_NEAR(with_noise.channels[0].fit_percent, 100.0 * (1.0 - 1e-6 / std::sqrt(spread)), 0.5);
+  EXPECT_NEAR(with_noise.channels[0].rms_error, 1e-6, 0.1e-6);
+  // validation.csv holds both, row for row.
+  const std::string csv = validation_csv(log, good);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,u_sat,y,y_sim,p_L,p_L_sim");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), log.rows() + 1);
+}
+
+}  // namespace
+}  // namespace ehs::fit
