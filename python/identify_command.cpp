@@ -35,7 +35,8 @@ std::string log_text(py::handle mapping, const fit::LogColumns& columns) {
   const py::module_ np = py::module_::import("numpy");
   std::vector<std::string> names;
   std::vector<std::vector<double>> values;
-  for (const std::string& name : {columns.t, columns.u_sat, columns.y, columns.p_L, columns.y_dot}) {
+  for (const std::string* signal_name : columns.names()) {
+    const std::string& name = *signal_name;
     if (!py::bool_(mapping.attr("__contains__")(name))) continue;
     const py::array_t<double, py::array::c_style | py::array::forcecast> arr =
         np.attr("asarray")(mapping.attr("__getitem__")(name), "dtype"_a = "float64");

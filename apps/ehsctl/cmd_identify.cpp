@@ -176,8 +176,9 @@ Command add_identify_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "identify",
       "Estimate the plant of a scenario from a log measured on the rig (docs/identification.md).\n"
-      "LOG.csv: a header, then rows of t [s], u_sat [m] (the spool position the valve got), y [m],\n"
-      "and optionally p_L [Pa] and y_dot [m/s]; ehsctl run's timeseries.csv is one.\n"
+      "LOG.csv: a header, then rows of t [s], u_sat [m] (the spool position the valve got; or x_v,\n"
+      "a measured spool, or u, the command), y [m], and optionally p_L [Pa] (or p_A and p_B) and\n"
+      "y_dot [m/s]; ehsctl run's timeseries.csv is one.\n"
       "Writes DIR/identified.toml (the prior with the fitted values and their 95 % intervals),\n"
       "summary.json, fit.csv, correlation.csv and figures. Exit 2 for a bad log (its line and column\n"
       "named, nothing written), 3 when the fit does not converge (the outputs say what it reached).");
@@ -204,9 +205,11 @@ Command add_identify_command(CLI::App& app) {
   cmd->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--columns", r.columns,
                   "Header names and units of the log's signals when they differ from t, u_sat, y,\n"
-                  "p_L, y_dot in SI: SIGNAL=NAME[:UNIT], e.g. t=time:ms,y=pos:mm,p_L=dp:bar,u_sat=:%\n"
-                  "(t: s ms us; u_sat: m mm um %, a percent of the spool limit; y: m mm um;\n"
-                  "p_L: Pa kPa MPa bar psi; y_dot: m/s mm/s)");
+                  "p_L, y_dot, u, p_A, p_B, x_v in SI: SIGNAL=NAME[:UNIT], e.g.\n"
+                  "t=time:ms,y=pos:mm,p_L=dp:bar,u_sat=:% or u=cmd:%,p_A=pA:bar,p_B=pB:bar\n"
+                  "(t: s ms us; u_sat, x_v, u: m mm um %, a percent of the spool limit; y: m mm um;\n"
+                  "p_L, p_A, p_B: Pa kPa MPa bar psi; y_dot: m/s mm/s). The spool is x_v (measured),\n"
+                  "else u_sat, else sat(u); p_L, else p_A - p_B");
   cmd->add_option("--input-hold", r.input_hold,
                   "u_sat between rows: zoh (held until the next row, as a sampled-data\n"
                   "controller applies it) or linear")

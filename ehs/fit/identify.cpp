@@ -961,13 +961,18 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     }
     for (const auto& why : unexplained) res.message.append(res.message.empty() ? "" : "; ").append(why);
     // The unit slips the parser cannot see (values that fit the plant's range in the wrong unit).
-    if (log.has_p_L() && log.columns.units[3].to_si == 1.0) {
+    const LogSignal pressure = log.p_L_from_chambers ? kPA : kPL;
+    if (log.has_p_L() && log.columns.units[pressure].to_si == 1.0) {
       double p_max = 0.0;
       for (const double v : log.p_L_pa) p_max = std::max(p_max, std::abs(v));
       if (p_max < 1e-4 * prior.plant.supply_pressure_pa) {
+        const std::string& name = *log.columns.names()[pressure];
+        const std::string unit_hint =
+            log.p_L_from_chambers ? fmt::format("p_A={}:bar,p_B={}:bar", name, log.columns.p_B)
+                                  : fmt::format("p_L={}:bar", name);
         res.message.append(fmt::format("; {} never exceeds {:.4g} Pa, a ten-thousandth of p_s: if it is in bar, "
-                                       "give the column its unit, p_L={}:bar",
-                                       log.columns.p_L, p_max, log.columns.p_L));
+                                       "give the column its unit, {}",
+                                       log.p_L_from_chambers ? "p_A − p_B" : name, p_max, unit_hint));
       }
     }
   }

@@ -64,6 +64,21 @@ std::vector<IdentifyNote> identify_notes(const MeasuredLog& log, const Scenario&
     notes.push_back({false, fmt::format("the segment of {} s covers the whole log ({} s): one segment", plan.options.segment_s,
                                 span_s)});
   }
+  // Where the fit's input and pressure come from, when not from u_sat and p_L themselves.
+  if (log.spool_from == kXv) {
+    notes.push_back({false, fmt::format("the spool is the log's measured position {} (x_v), clamped to the spool "
+                                        "limits: the fit's input u_sat",
+                                        log.spool_column())});
+  } else if (log.spool_from == kU) {
+    notes.push_back({false, fmt::format("the spool is the log's command {} (u) saturated at the spool limits, "
+                                        "sat(u) of eq. (2): the paper's plant has no valve dynamics, so the spool "
+                                        "follows it at once",
+                                        log.spool_column())});
+  }
+  if (log.p_L_from_chambers) {
+    notes.push_back({false, fmt::format("p_L is {} − {} (p_A − p_B, the paper's symmetric cylinder)",
+                                        log.columns.p_A, log.columns.p_B)});
+  }
   bool state0_estimated = false;
   for (const auto& p : plan.parameters) state0_estimated = state0_estimated || p.initial_state;
   const State& x0 = prior.sim.initial_state;

@@ -61,19 +61,30 @@ std::optional<double> number(std::string_view text) {
 
 }  // namespace
 
-constexpr std::array<const char*, 5> kSignals{"t", "u_sat", "y", "p_L", "y_dot"};
+constexpr const auto& kSignals = kLogSignals;
+
+// "t, u_sat, y, p_L, y_dot, u, p_A, p_B, x_v", for messages.
+std::string signal_list() {
+  std::string out;
+  for (const char* s : kSignals) out.append(out.empty() ? "" : ", ").append(s);
+  return out;
+}
 
 std::vector<LogUnit> log_units(std::string_view signal) {
   if (signal == "t") return {{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}, {"µs", 1e-6}};
-  if (signal == "u_sat") return {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6}, {"%", 1.0}};
+  if (signal == "u_sat" || signal == "u" || signal == "x_v") {
+    return {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6}, {"%", 1.0}};
+  }
   if (signal == "y") return {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6}};
-  if (signal == "p_L") return {{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"bar", 1e5}, {"psi", 6894.757293168361}};
+  if (signal == "p_L" || signal == "p_A" || signal == "p_B") {
+    return {{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"bar", 1e5}, {"psi", 6894.757293168361}};
+  }
   if (signal == "y_dot") return {{"m/s", 1.0}, {"mm/s", 1e-3}};
   return {};
 }
 
 void LogColumns::apply(std::string_view mapping) {
-  std::array<std::string*, 5> names{&t, &u_sat, &y, &p_L, &y_dot};
+  std::array<std::string*, 9> names{&t, &u_sat, &y, &p_L, &y_dot, &u, &p_A, &p_B, &x_v};
   std::size_t start = 0;
   while (start <= mapping.size()) {
     const std::size_t comma = mapping.find(',', start);
@@ -82,8 +93,8 @@ void LogColumns::apply(std::string_view mapping) {
     const std::size_t eq = item.find('=');
     if (eq == std::string_view::npos || trimmed(item.substr(eq + 1)).empty()) {
       throw ArgumentError(kColumnsArgument, fmt::format("\"{}\"", shown(item)),
-                          "must be SIGNAL=NAME or SIGNAL=NAME:UNIT (e.g. t=time, y=pos:mm); the signals are t, "
-                          "u_sat, y, p_L, y_dot");
+                          "must be SIGNAL=NAME or SIGNAL=NAME:UNIT (e.g. t=time, y=pos:mm); the signals are " +
+                              signal_list());
     }
     const std::string_view signal = trimmed(item.substr(0, eq));
     std::string_view name = trimmed(item.substr(eq + 1));
@@ -91,16 +102,16 @@ void LogColumns::apply(std::string_view mapping) {
     while (s < kSignals.size() && signal != kSignals[s]) ++s;
     if (s == kSignals.size()) {
       throw ArgumentError(kColumnsArgument, fmt::format("\"{}\"", shown(item)),
-                          fmt::format("\"{}\" is not a signal of a log; the signals are t, u_sat, y, p_L, y_dot",
-                                      shown(signal)));
+                          fmt::format("\"{}\" is not a signal of a log; the signals are {}", shown(signal),
+                                      signal_list()));
     }
     if (const std::size_t colon = name.rfind(':'); colon != std::string_view::npos) {
       const std::string_view unit = trimmed(name.substr(colon + 1));
       const auto allowed = log_units(signal);
-      const auto it = std::find_if(allowed.begin(), allowed.end(), [&](const LogUnit& u) { return u.name == unit; });
+      const auto it = std::find_if(allowed.begin(), allowed.end(), [&](const LogUnit& lu) { return lu.name == unit; });
       if (it == allowed.end()) {
         std::string list;
-        for (const auto& u : allowed) list.append(list.empty() ? "" : ", ").append(u.name);
+        for (const auto& lu : allowed) list.append(list.empty() ? "" : ", ").append(lu.name);
         throw ArgumentError(kColumnsArgument, fmt::format("\"{}\"", shown(item)),
                             fmt::format("\"{}\" is not a unit of {}; allowed: {}", shown(unit), signal, list));
       }
@@ -114,7 +125,7 @@ void LogColumns::apply(std::string_view mapping) {
 }
 
 std::string LogColumns::text() const {
-  const std::array<const std::string*, 5> names{&t, &u_sat, &y, &p_L, &y_dot};
+  const auto names = this->names();
   std::string out;
   for (std::size_t s = 0; s < names.size(); ++s) {
     out.append(out.empty() ? "" : ",").append(kSignals[s]).append("=").append(*names[s]).append(":");
@@ -136,16 +147,17 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
   MeasuredLog log;
   log.file = source;
   log.columns = columns;
-  // The signals in a fixed order: t, u_sat, y (required), p_L, y_dot (optional).
-  const std::array<const std::string*, 5> names{&columns.t, &columns.u_sat, &columns.y, &columns.p_L,
-                                                &columns.y_dot};
+  // The signals in kLogSignals' order: t, y and a spool signal required, the others optional.
+  const auto names = columns.names();
   const auto& signal = kSignals;
-  std::array<std::optional<std::size_t>, 5> index{};  // each signal's cell index
+  std::array<std::optional<std::size_t>, kSignals.size()> index{};  // each signal's cell index
   std::size_t header_cells = 0;
   std::size_t header_line = 0;
   std::size_t line_no = 0;
   std::size_t last_line = 0;
-  std::array<std::vector<double>*, 5> dest{&log.t_s, &log.u_sat_m, &log.y_m, &log.p_L_pa, &log.y_dot_m_s};
+  std::array<std::vector<double>*, kSignals.size()> dest{&log.t_s,  &log.u_sat_m, &log.y_m,    &log.p_L_pa, &log.y_dot_m_s,
+                                                         &log.u_m,  &log.p_A_pa,   &log.p_B_pa, &log.x_v_m};
+  const double spool_slack = kSpoolSensorTolerance * (spool.upper_m - spool.lower_m);
 
   // A byte-order mark before the header (spreadsheets write one) is not part of its first name.
   if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
@@ -187,7 +199,16 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
       }
       std::string have;
       for (const auto& cell : cells) have.append(have.empty() ? "" : ", ").append(shown(cell.text));
-      for (std::size_t s = 0; s < 3; ++s) {
+      if (!index[kUSat] && !index[kXv] && !index[kU]) {
+        throw LogError(source, line_no, 1,
+                       SpelledText(fmt::format("the header has no spool signal: no column \"{}\" (u_sat, the spool "
+                                               "position the valve got), \"{}\" (x_v, a measured spool position) or "
+                                               "\"{}\" (u, the command); the header has: {}; name one with ",
+                                               columns.u_sat, columns.x_v, columns.u, have))
+                           .append(columns_value("u_sat=NAME")));
+      }
+      log.spool_from = index[kXv] ? kXv : (index[kUSat] ? kUSat : kU);
+      for (const std::size_t s : {kT, kY}) {
         if (!index[s]) {
           throw LogError(source, line_no, 1,
                          SpelledText(fmt::format("the header has no column \"{}\" ({}; the header has: {}); name it "
@@ -229,7 +250,15 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
                                    "increase",
                                    *names[s], shown(cell.text), as_read, *names[s], log.t_s.back(), last_line));
       }
-      if (s == 1 && (si < spool.lower_m || si > spool.upper_m)) {
+      if (s == kXv && (si < spool.lower_m - spool_slack || si > spool.upper_m + spool_slack)) {
+        throw LogError(source, line_no, cell.column,
+                       fmt::format("{} = {}{} m lies beyond the scenario's spool limits [{}, {}] m "
+                                   "(valve.spool_lower_m, valve.spool_upper_m) by more than {:.0f} % of their span; "
+                                   "x_v is the spool's measured position, and the sleeve stops it there",
+                                   *names[s], shown(cell.text), as_read, spool.lower_m, spool.upper_m,
+                                   100.0 * kSpoolSensorTolerance));
+      }
+      if (s == kUSat && (si < spool.lower_m || si > spool.upper_m)) {
         throw LogError(source, line_no, cell.column,
                        fmt::format("{} = {}{} m lies beyond the scenario's spool limits [{}, {}] m "
                                    "(valve.spool_lower_m, valve.spool_upper_m); u_sat is the spool position the "
@@ -248,6 +277,17 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
   if (log.rows() < kMinLogRows) {
     throw LogError(source, last_line == 0 ? header_line : last_line, 1,
                    fmt::format("holds {} rows of data; identification needs at least {}", log.rows(), kMinLogRows));
+  }
+  // The spool the plant got: a measured x_v within the sleeve, or the command saturated (eq. 2).
+  if (log.spool_from != kUSat) {
+    const std::vector<double>& from = log.spool_from == kXv ? log.x_v_m : log.u_m;
+    log.u_sat_m.resize(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) log.u_sat_m[i] = ehs::sat(from[i], spool);
+  }
+  if (!log.has_p_L() && !log.p_A_pa.empty() && !log.p_B_pa.empty()) {
+    log.p_L_from_chambers = true;
+    log.p_L_pa.resize(log.rows());
+    for (std::size_t i = 0; i < log.rows(); ++i) log.p_L_pa[i] = log.p_A_pa[i] - log.p_B_pa[i];
   }
   return log;
 }
@@ -341,7 +381,19 @@ void check_log_against_plant(const MeasuredLog& log, double stroke_m, double sup
                      fmt::format("{} = {:.6g} Pa is beyond the supply pressure p_s = {} Pa (plant.supply_pressure_pa, "
                                  "give or take 10 %): p_L = p_A − p_B lies within ±p_s; if the rig's supply is "
                                  "higher, set it in the prior",
-                                 log.columns.p_L, log.p_L_pa[i], supply_pressure_pa));
+                                 log.p_L_from_chambers ? log.columns.p_A + " − " + log.columns.p_B : log.columns.p_L,
+                                 log.p_L_pa[i], supply_pressure_pa));
+    }
+  }
+  for (const std::size_t s : {kPA, kPB}) {
+    const std::vector<double>& p = s == kPA ? log.p_A_pa : log.p_B_pa;
+    if (const std::size_t i = first_outside(p, -1e5, p_max); i < p.size()) {
+      throw LogError(file, log.lines[i], 1,
+                     fmt::format("{} = {:.6g} Pa lies outside [−1 bar, p_s + 10 %] = [-1e5, {:.6g}] Pa "
+                                 "(plant.supply_pressure_pa = {} Pa): {} is a chamber's gauge pressure, which the "
+                                 "supply bounds above and a vacuum below; if the rig's supply is higher, set it in "
+                                 "the prior",
+                                 *log.columns.names()[s], p[i], p_max, supply_pressure_pa, kSignals[s]));
     }
   }
   if (log.has_y_dot()) {
@@ -360,7 +412,7 @@ void check_log_against_plant(const MeasuredLog& log, double stroke_m, double sup
     throw LogError(file, 0, 0,
                    fmt::format("{} is {} m at every row: nothing excites the plant, so the log identifies nothing "
                                "(ehsctl excite writes an experiment)",
-                               log.columns.u_sat, log.u_sat_m.front()));
+                               log.spool_column(), log.u_sat_m.front()));
   }
   if (constant(log.y_m)) {
     throw LogError(file, 0, 0,

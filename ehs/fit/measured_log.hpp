@@ -31,6 +31,18 @@ struct LogUnit {
 /// identify's mapping of a log's columns, as each front-end spells it.
 inline constexpr Argument kColumnsArgument{"columns", "--columns"};
 
+/// The signals a log may hold, in LogColumns' order:
+///  - t [s], y [m]: required;
+///  - the spool, one of: x_v [m] (a measured spool position, as a servo-valve's
+///    spool-position output gives it), u_sat [m] (the spool position the valve got) or u [m]
+///    (the command, saturated at the spool limits); the first present, in that order, is the
+///    fit's input: a measured spool is what the flow sees, past any valve dynamics;
+///  - p_L [Pa], or p_A and p_B [Pa] (the chamber pressures; p_L = p_A − p_B where p_L is not
+///    logged), y_dot [m/s]: optional.
+inline constexpr std::array<const char*, 9> kLogSignals{"t", "u_sat", "y", "p_L", "y_dot", "u", "p_A", "p_B", "x_v"};
+/// Each signal's index in kLogSignals and LogColumns::units.
+enum LogSignal : std::size_t { kT, kUSat, kY, kPL, kYDot, kU, kPA, kPB, kXv };
+
 /// The header names of the log's signals and their units. `--columns t=time,y=pos_mm:mm`
 /// renames some and says their units; `y=:mm` keeps the name.
 struct LogColumns {
@@ -39,34 +51,57 @@ struct LogColumns {
   std::string y = "y";
   std::string p_L = "p_L";
   std::string y_dot = "y_dot";
-  /// The unit of each signal, in the order t, u_sat, y, p_L, y_dot; SI unless given.
-  std::array<LogUnit, 5> units{{{"s", 1.0}, {"m", 1.0}, {"m", 1.0}, {"Pa", 1.0}, {"m/s", 1.0}}};
+  std::string u = "u";
+  std::string p_A = "p_A";
+  std::string p_B = "p_B";
+  std::string x_v = "x_v";
+  /// The unit of each signal, in kLogSignals' order; SI unless given.
+  std::array<LogUnit, 9> units{{{"s", 1.0}, {"m", 1.0}, {"m", 1.0}, {"Pa", 1.0}, {"m/s", 1.0}, {"m", 1.0},
+                                {"Pa", 1.0}, {"Pa", 1.0}, {"m", 1.0}}};
 
-  /// Applies "SIGNAL=NAME[:UNIT],..." (signals t, u_sat, y, p_L, y_dot). Throws an
-  /// ArgumentError (kColumnsArgument) naming the item and what is allowed (the signals, a
-  /// signal's units).
+  /// The header name of each signal, in kLogSignals' order.
+  [[nodiscard]] std::array<const std::string*, 9> names() const noexcept {
+    return {&t, &u_sat, &y, &p_L, &y_dot, &u, &p_A, &p_B, &x_v};
+  }
+  /// Applies "SIGNAL=NAME[:UNIT],..." (the signals of kLogSignals). Throws an ArgumentError
+  /// (kColumnsArgument) naming the item and what is allowed (the signals, a signal's units).
   void apply(std::string_view mapping);
   /// The mapping as apply() takes it, for summary.json: "t=t:s,u_sat=u_sat:m,...".
   [[nodiscard]] std::string text() const;
 };
 
-/// The units a signal's column may be in ("t", "u_sat", "y", "p_L", "y_dot").
+/// The units a signal's column may be in (a name of kLogSignals): t in s, ms, us; u_sat, u and
+/// x_v in m, mm, um or % (a percent of the spool limit on its side); y in m, mm, um; p_L, p_A,
+/// p_B in Pa, kPa, MPa, bar, psi; y_dot in m/s, mm/s.
 [[nodiscard]] std::vector<LogUnit> log_units(std::string_view signal);
+
+/// How far a measured spool position x_v may lie beyond the spool limits before the log is
+/// refused, as a fraction of the limits' span (sensor noise and offset); within it, x_v is
+/// clamped to the limits to give u_sat.
+inline constexpr double kSpoolSensorTolerance = 0.05;
 
 /// The signals of a log, one entry per row.
 struct MeasuredLog {
   std::string file;                 ///< As named in messages
   std::vector<double> t_s;          ///< strictly increasing [s]
-  std::vector<double> u_sat_m;      ///< the spool position the valve got [m]
+  std::vector<double> u_sat_m;      ///< the spool position the valve got [m] (logged, or from x_v or u)
   std::vector<double> y_m;          ///< measured position [m]
-  std::vector<double> p_L_pa;       ///< measured load pressure [Pa]; empty when not logged
+  std::vector<double> p_L_pa;       ///< measured load pressure [Pa] (logged, or p_A − p_B); empty when neither
   std::vector<double> y_dot_m_s;    ///< measured velocity [m/s]; empty when not logged
+  std::vector<double> u_m;          ///< the command [m]; empty when not logged
+  std::vector<double> p_A_pa;       ///< chamber pressures [Pa]; each empty when not logged
+  std::vector<double> p_B_pa;
+  std::vector<double> x_v_m;        ///< measured spool position [m]; empty when not logged
   std::vector<std::size_t> lines;   ///< the 1-based line of each row in the file
   LogColumns columns;               ///< the names and units it was read with
+  LogSignal spool_from = kUSat;     ///< the signal u_sat is: kXv, kUSat or kU (saturated)
+  bool p_L_from_chambers = false;   ///< p_L is p_A − p_B
 
   [[nodiscard]] std::size_t rows() const noexcept { return t_s.size(); }
   [[nodiscard]] bool has_p_L() const noexcept { return !p_L_pa.empty(); }
   [[nodiscard]] bool has_y_dot() const noexcept { return !y_dot_m_s.empty(); }
+  /// The header name of the column u_sat was read from.
+  [[nodiscard]] const std::string& spool_column() const noexcept { return *columns.names()[spool_from]; }
 };
 
 /// A log that cannot be used: the file, the 1-based line and column (0 when the problem is
@@ -88,8 +123,10 @@ class LogError : public SpelledError {
 /// before the header ignored, blank lines and lines starting with '#' skipped. The first other
 /// line is the header. Each cell is converted to SI by its column's unit. A row must have as many cells as
 /// the header; the cells of the signals used must be finite decimal numbers; t must strictly
-/// increase; u_sat must lie within `spool`; at least kMinLogRows rows. `source` names the
-/// text in messages. Throws LogError at the first problem.
+/// increase; u_sat must lie within `spool`, x_v within it give or take kSpoolSensorTolerance;
+/// at least kMinLogRows rows. u_sat is then the first of x_v (clamped to `spool`), u_sat and
+/// u (saturated) that the header names, and p_L is p_A − p_B where only the chambers are
+/// logged. `source` names the text in messages. Throws LogError at the first problem.
 [[nodiscard]] MeasuredLog parse_log(std::string_view text, const std::string& source, const LogColumns& columns,
                                     const SpoolLimits& spool);
 
@@ -102,7 +139,9 @@ class LogError : public SpelledError {
 /// y=NAME:mm"):
 ///  - rows closer than 1e-7 s apart (a log's t is in seconds);
 ///  - y outside the stroke [−10 %, 110 %] of plant.stroke_m;
-///  - |p_L| above 1.1 p_s (10 % above the supply for sensor noise and pressure peaks);
+///  - |p_L| above 1.1 p_s (10 % above the supply for sensor noise and pressure peaks), and
+///    p_A or p_B outside [−1 bar, 1.1 p_s] (a chamber holds no more than the supply, and no
+///    less than a vacuum: gauge pressures);
 ///  - |ẏ| above 100 m/s;
 ///  - u_sat or y the same at every row (nothing excites the plant, or nothing is measured).
 void check_log_against_plant(const MeasuredLog& log, double stroke_m, double supply_pressure_pa);

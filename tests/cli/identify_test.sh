@@ -46,6 +46,30 @@ check "ehsctl check accepts identified.toml (exit $rc)" test "$rc" -eq 0
 check "ehsctl run runs identified.toml (exit $rc)" test "$rc" -eq 0
 check "fit.csv has the measured and simulated signals" test "$(head -1 fit/fit.csv)" = "t,u_sat,y,y_sim,y_residual,p_L,p_L_sim,p_L_residual,y_dot,y_dot_sim"
 
+# The channels a rig logs, in its units: the command in % of the spool limit, y in mm, the two
+# chamber pressures in bar and no p_L. The same plant comes out as from the SI log above.
+python3 - <<'EOF'
+import csv
+rows = list(csv.DictReader(open("log.csv")))
+with open("rig_units.csv", "w") as f:
+    f.write("time,cmd,pos,pA,pB\n")
+    for r in rows:
+        u = float(r["u_sat"]) / 7.9e-3 * 100.0   # the prior's spool limits are ±7.9 mm
+        p_L = float(r["p_L"])
+        f.write(f"{r['t']},{u!r},{float(r['y']) * 1e3!r},{(20e5 + p_L / 2) / 1e5!r},{(20e5 - p_L / 2) / 1e5!r}\n")
+EOF
+"$ehsctl" identify rig_units.csv --segment 0.5 --no-figures \
+  --columns t=time,u=cmd:%,y=pos:mm,p_A=pA:bar,p_B=pB:bar --out rigfit >rig.out 2>rig.err; rc=$?
+check "identify a log of u in %, y in mm, p_A and p_B in bar (exit $rc)" test "$rc" -eq 0
+check "it says the spool is the saturated command" grep -q "the spool is the log's command cmd (u) saturated" rig.err
+check "it says p_L is p_A - p_B" grep -q "p_L is pA − pB" rig.err
+python3 - fit/summary.json rigfit/summary.json <<'EOF'; rc=$?
+import json, sys
+a, b = (json.load(open(f))["estimates"] for f in sys.argv[1:])
+sys.exit(0 if all(abs(x["estimate"] / y["estimate"] - 1) < 1e-6 for x, y in zip(a, b)) else 1)
+EOF
+check "the rig's channels give the SI log's estimates (to 1e-6)" test "$rc" -eq 0
+
 # A closed-loop run of the perturbed plant (sampled, T_s = 1 ms) is a log as it stands.
 "$ehsctl" run -q --mode sampled --sample-time 1e-3 --set simulation.duration_s=1 --set 'metrics.windows_s=[[0.5, 1.0]]' \
   "${truth[@]}" --out cl >/dev/null 2>&1
@@ -116,7 +140,7 @@ expect() { # FILE WHAT: the text stderr must hold
   check "$f: prints nothing on stdout" test ! -s bad.out
 }
 expect no_header.csv "no_header.csv:1:1: the first line is data"
-expect missing_column.csv "missing_column.csv:1:1: the header has no column \"u_sat\""
+expect missing_column.csv "missing_column.csv:1:1: the header has no spool signal: no column \"u_sat\""
 expect not_a_number.csv "not_a_number.csv:7:13: y = \"abc\" (column 3) is not a number"
 expect nan_cell.csv "nan_cell.csv:7:13: y = nan (column 3) must be a finite number"
 expect t_not_increasing.csv "t_not_increasing.csv:7:1: t = 0.001 is not after the previous row's t = 0.004 (line 6)"

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "ehs/fit/fit_parameters.hpp"
@@ -58,7 +59,10 @@ TEST(MeasuredLog, ColumnsAreRenamed) {
 TEST(MeasuredLog, EveryRefusalNamesTheLineAndColumn) {
   EXPECT_EQ(error_of(""), "log.csv: holds no header and no rows; a log is a header row, then rows of t, u_sat, y");
   EXPECT_NE(error_of("0,0.001,0\n" + good_log()).find("log.csv:1:1: the first line is data"), std::string::npos);
-  EXPECT_NE(error_of(good_log(120, "t,u,y")).find("log.csv:1:1: the header has no column \"u_sat\""),
+  EXPECT_NE(error_of(good_log(120, "t,cmd,y")).find("log.csv:1:1: the header has no spool signal: no column "
+                                                    "\"u_sat\" (u_sat, the spool position the valve got), \"x_v\""),
+            std::string::npos);
+  EXPECT_NE(error_of(good_log(120, "t,u_sat,pos")).find("log.csv:1:1: the header has no column \"y\""),
             std::string::npos);
   std::string text = good_log();
   // Line 6 is the fifth row: "0.004000,0.001,0.000004,1000".
@@ -108,6 +112,73 @@ TEST(MeasuredLog, EstimateKeysAreCheckedAgainstThePlant) {
   }
 }
 
+// The channels a rig logs: the command u (in % of the spool limit) saturated to give u_sat,
+// a measured spool x_v clamped within the sensor's tolerance, the two chamber pressures whose
+// difference is p_L; a measured spool, where logged, is the input whatever else is.
+TEST(MeasuredLog, ARigsChannelsGiveTheSpoolAndTheLoadPressure) {
+  const SpoolLimits spool;  // ±7.9 mm
+  LogColumns c;
+  c.apply("u=cmd:%,p_A=pA:bar,p_B=pB:bar");
+  std::string text = "t,cmd,y,pA,pB\n";
+  for (int i = 0; i < 100; ++i) text += std::to_string(1e-3 * i) + (i % 2 ? ",150," : ",-50,") + "0.01,30,10\n";
+  const MeasuredLog log = parse_log(text, "rig.csv", c, spool);
+  EXPECT_EQ(log.spool_from, kU);
+  EXPECT_EQ(log.spool_column(), "cmd");
+  EXPECT_DOUBLE_EQ(log.u_m[1], 1.5 * 7.9e-3);      // the command as logged: 150 % of u_u
+  EXPECT_DOUBLE_EQ(log.u_sat_m[1], 7.9e-3);        // sat(u) of eq. (2)
+  EXPECT_DOUBLE_EQ(log.u_sat_m[0], -0.5 * 7.9e-3);
+  EXPECT_TRUE(log.p_L_from_chambers);
+  EXPECT_DOUBLE_EQ(log.p_A_pa[0], 30e5);
+  EXPECT_DOUBLE_EQ(log.p_L_pa[0], 20e5);           // 30 bar − 10 bar
+  // A measured spool: 2 % of the span past u_u is a sensor's offset (clamped); 10 % is refused.
+  const double span = 2 * 7.9e-3;
+  const auto x_v_log = [&](double last) {
+    std::string t = "t,x_v,y\n";
+    for (int i = 0; i < 100; ++i) t += fmt::format("{},{},0.01\n", 1e-3 * i, i == 99 ? last : 1e-3);
+    return t;
+  };
+  const MeasuredLog xv = parse_log(x_v_log(7.9e-3 + 0.02 * span), "xv.csv", {}, spool);
+  EXPECT_EQ(xv.spool_from, kXv);
+  EXPECT_DOUBLE_EQ(xv.x_v_m[99], 7.9e-3 + 0.02 * span);
+  EXPECT_DOUBLE_EQ(xv.u_sat_m[99], 7.9e-3);
+  EXPECT_NE(error_of(x_v_log(7.9e-3 + 0.1 * span)).find("log.csv:101:"), std::string::npos);
+  EXPECT_NE(error_of(x_v_log(7.9e-3 + 0.1 * span)).find("by more than 5 % of their span"), std::string::npos);
+  // A measured spool first, then u_sat, then the command.
+  std::string all = "t,u_sat,x_v,u,y\n";
+  for (int i = 0; i < 100; ++i) all += fmt::format("{},0.001,0.002,0.02,0.01\n", 1e-3 * i);
+  const MeasuredLog first = parse_log(all, "all.csv", {}, spool);
+  EXPECT_EQ(first.spool_from, kXv);
+  EXPECT_DOUBLE_EQ(first.u_sat_m[0], 0.002);
+  LogColumns no_x_v;
+  no_x_v.apply("x_v=absent");
+  const MeasuredLog second = parse_log(all, "all.csv", no_x_v, spool);
+  EXPECT_EQ(second.spool_from, kUSat);
+  EXPECT_DOUBLE_EQ(second.u_sat_m[0], 0.001);
+  // p_L logged beside the chambers is the one used.
+  std::string both = "t,u_sat,y,p_L,p_A,p_B\n";
+  for (int i = 0; i < 100; ++i) both += fmt::format("{},{},0.01,1e5,3e6,1e6\n", 1e-3 * i, i % 2 ? 1e-3 : -1e-3);
+  const MeasuredLog pl = parse_log(both, "both.csv", {}, spool);
+  EXPECT_FALSE(pl.p_L_from_chambers);
+  EXPECT_DOUBLE_EQ(pl.p_L_pa[0], 1e5);
+}
+
+// A chamber's pressure beyond the supply, or below a vacuum, is refused with its line.
+TEST(MeasuredLog, AChamberPressureBeyondTheSupplyIsRefused) {
+  std::string text = "t,u_sat,y,p_A,p_B\n";
+  for (int i = 0; i < 100; ++i) {
+    text += fmt::format("{},{},{},{},1e6\n", 1e-3 * i, i % 2 ? 1e-3 : -1e-3, 0.01 + 1e-6 * i, i == 50 ? 4.5e6 : 2e6);
+  }
+  const MeasuredLog log = parse_log(text, "chambers.csv", {}, SpoolLimits{});
+  try {
+    check_log_against_plant(log, 0.058, 4e6);
+    ADD_FAILURE() << "p_A = 45 bar on a 40 bar supply was accepted";
+  } catch (const LogError& e) {
+    EXPECT_EQ(e.line(), 52u);
+    EXPECT_NE(std::string(e.what()).find("p_A = 4.5e+06 Pa lies outside [−1 bar, p_s + 10 %]"), std::string::npos)
+        << e.what();
+  }
+}
+
 // A spreadsheet's UTF-8 byte-order mark before the header is not part of the name "t".
 TEST(MeasuredLog, ByteOrderMarkIsIgnored) {
   const MeasuredLog log = parse_log("\xEF\xBB\xBF" + good_log(), "bom.csv", {}, {});
@@ -119,7 +190,8 @@ TEST(MeasuredLog, ColumnsCarryUnits) {
   LogColumns c;
   c.apply("t=time:ms,y=pos:mm,p_L=:bar,u_sat=spool:%");
   EXPECT_EQ(c.p_L, "p_L");  // ":bar" alone keeps the name
-  EXPECT_EQ(c.text(), "t=time:ms,u_sat=spool:%,y=pos:mm,p_L=p_L:bar,y_dot=y_dot:m/s");
+  EXPECT_EQ(c.text(), "t=time:ms,u_sat=spool:%,y=pos:mm,p_L=p_L:bar,y_dot=y_dot:m/s,u=u:m,p_A=p_A:Pa,p_B=p_B:Pa,"
+                      "x_v=x_v:m");
   std::string text = "time,spool,pos,p_L\n";
   for (int i = 0; i < 100; ++i) text += std::to_string(i) + ",-50,12.5,2.5\n";
   text += "100,50,12.5,2.5\n";
