@@ -246,24 +246,25 @@ TEST(CApi, ThePlantNamesItsComponentsStates) {
   EXPECT_EQ(ehs_plant_get_state(paper, nullptr, 3), EHS_INVALID_ARGUMENT);
   ehs_plant_free(paper);
 
-  // Two chambers and a second-order spool: y, y_dot, p_A, p_B, x_v, x_v_dot. At rest with
+  // Two chambers and a second-order spool: y, y_dot, p_A, p_B, void_A, void_B, x_v, x_v_dot
+  // (a chamber's void: the oil it lost at the cavitation floor, 0 at rest). At rest with
   // p_L = 12 bar and α = A_B/A_A = 1/2, p_T = 0, p_s = 40 bar, chamber_pressures_at_rest gives
   // by hand p_A = (p_L + α³ p_s)/(1 + α³) = (12 + 5)/(9/8) bar = 136/9 bar, p_B = (p_A − p_L)/α.
   ehs_plant* rig = ehs_plant_create(
       "[plant]\nmodel = \"two_chamber\"\narea_b_m2 = 1.005e-4\n[valve]\ndynamics = \"second_order\"\n", nullptr);
   ASSERT_NE(rig, nullptr) << ehs_last_error();
-  ASSERT_EQ(ehs_plant_state_count(rig), 6U);
-  const char* names[] = {"y", "y_dot", "p_A", "p_B", "x_v", "x_v_dot"};
-  for (size_t i = 0; i < 6; ++i) EXPECT_STREQ(ehs_plant_state_name(rig, i), names[i]) << i;
-  EXPECT_STREQ(ehs_plant_state_unit(rig, 5), "m/s");
+  ASSERT_EQ(ehs_plant_state_count(rig), 8U);
+  const char* names[] = {"y", "y_dot", "p_A", "p_B", "void_A", "void_B", "x_v", "x_v_dot"};
+  for (size_t i = 0; i < 8; ++i) EXPECT_STREQ(ehs_plant_state_name(rig, i), names[i]) << i;
+  EXPECT_STREQ(ehs_plant_state_unit(rig, 4), "m³");
+  EXPECT_STREQ(ehs_plant_state_unit(rig, 7), "m/s");
   ASSERT_EQ(ehs_plant_set_state(rig, &at), EHS_OK);
-  double x6[6] = {};
-  ASSERT_EQ(ehs_plant_get_state(rig, x6, 6), EHS_OK);
+  double x8[8] = {};
+  ASSERT_EQ(ehs_plant_get_state(rig, x8, 8), EHS_OK);
   const double p_A = 136e5 / 9.0;
-  EXPECT_NEAR(x6[2], p_A, 1e-9 * p_A);
-  EXPECT_NEAR(x6[3], (p_A - 12e5) / 0.5, 1e-9 * p_A);
-  EXPECT_EQ(x6[4], 0.0);
-  EXPECT_EQ(x6[5], 0.0);
+  EXPECT_NEAR(x8[2], p_A, 1e-9 * p_A);
+  EXPECT_NEAR(x8[3], (p_A - 12e5) / 0.5, 1e-9 * p_A);
+  for (size_t i = 4; i < 8; ++i) EXPECT_EQ(x8[i], 0.0) << i;
   ehs_plant_free(rig);
 
   // The paper's cylinder with a first-order spool: y, y_dot, p_L, x_v (the unused places of

@@ -63,7 +63,7 @@ PY
 check "linearize --at t=2: the pressure loop's pair near -8.3e3 /s" grep -q -- '"re": -83[0-9][0-9]\.' "$work/lin_t/linearization.json"
 check "--no-figures writes no figure" test ! -e "$work/lin_t/bode.png"
 "$ehsctl" linearize "$src/scenarios/rig_servo_valve.toml" --at y=0.028,v=0 >"$work/rig.txt" 2>&1
-check "linearize takes the rig's plant (6 plant states)" grep -q "plant (u -> y), 6 states" "$work/rig.txt"
+check "linearize takes the rig's plant (8 plant states: the voids too)" grep -q "plant (u -> y), 8 states" "$work/rig.txt"
 
 # frf on the small chirp, and its agreement with linearize.
 "$ehsctl" frf "$chirp" --out "$work/frf" >/dev/null 2>"$work/err"

@@ -33,8 +33,8 @@ struct ChamberRates {
 };
 ChamberRates chamber_rates(const ehs::ActuatorParams& p) {
   const ehs::TwoChamberCylinder<> c(p);
-  const double x[2] = {25e5, 12e5};
-  double dx[2] = {};
+  const double x[4] = {25e5, 12e5, 0.0, 0.0};  // p_A, p_B, no voids
+  double dx[4] = {};
   ChamberRates r;
   r.force = c.rates(0.02, 0.03, 2e-3, x, dx);
   r.dp_A = dx[0];
@@ -62,8 +62,8 @@ TEST(PlantComponentJets, TheTwoChamberCylinderCarriesItsPartialsInBulkModulusAnd
   k.constant_volumes = d.constant_volumes;
   k.limits = d.limits;
   const ehs::TwoChamberCylinder<J> jet(k);
-  const J x[2] = {J(25e5), J(12e5)};
-  J dx[2];
+  const J x[4] = {J(25e5), J(12e5), J(0.0), J(0.0)};
+  J dx[4];
   const J force = jet.rates(J(0.02), J(0.03), 2e-3, x, dx);
 
   const ChamberRates at = chamber_rates(p);

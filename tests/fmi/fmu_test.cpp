@@ -620,10 +620,11 @@ TEST(FmuStates, FieldsOutOfRangeAreRefusedBehindAValidChecksum) {
   ASSERT_EQ(p.fmu.get_fmu_state(p.c, &s), fmi2OK);
   const std::vector<fmi2Byte> good = serialized(p, s);
   // The layout (ehs/fmi/fmu.cpp): header 40, phase 1, has_model 1, time 8, 4 + 6 ports,
-  // 4 + parameters, 4 + 6 plant states, plant time.
+  // 4 + parameters, 4 + 8 plant states (the rig's places: y, ẏ, four of the cylinder's, two of
+  // the spool's), plant time.
   const std::size_t params_at = 40 + 1 + 1 + 8 + 4 + 6 * 8 + 4;
   const std::size_t x_at = params_at + 8 * parameter_count(p.fmu) + 4;
-  ASSERT_EQ(good.size(), x_at + 6 * 8 + 8);
+  ASSERT_EQ(good.size(), x_at + 8 * 8 + 8);
   const auto refused = [&](std::vector<fmi2Byte> bytes, const std::string& message) {
     fmi2FMUstate out = nullptr;
     bytes = resealed(std::move(bytes));

@@ -240,25 +240,31 @@ TEST(RigPhysics, SpoolRatesAreTheFilters) {
   p.valve_dynamics = ehs::ValveDynamics::of<ehs::FirstOrderSpool<>>();
   p.valve_time_constant_s = 2e-3;
   RigActuator first(p);
-  RigActuator::StateVector x{0.01, 0.0, 0.0, 0.0, 1e-3, 0.0};
+  constexpr std::size_t xv = RigActuator::kSpoolAt;  // x_v, then ẋ_v
+  RigActuator::StateVector x{};
+  x[0] = 0.01;
+  x[xv] = 1e-3;
   RigActuator::StateVector dx{};
   first.derivatives(0.0, x, 0.02, dx);  // u beyond u_u: the drive limits it to 7.9 mm first
-  EXPECT_NEAR(dx[4], (7.9e-3 - 1e-3) / 2e-3, 1e-9);
-  EXPECT_EQ(dx[5], 0.0);
+  EXPECT_NEAR(dx[xv], (7.9e-3 - 1e-3) / 2e-3, 1e-9);
+  EXPECT_EQ(dx[xv + 1], 0.0);
   p.valve_dynamics = ehs::ValveDynamics::of<ehs::SecondOrderSpool<>>();
   p.valve_natural_frequency_hz = 50.0;
   p.valve_damping_ratio = 0.5;
   RigActuator second(p);
-  x[5] = 0.3;
+  x[xv + 1] = 0.3;
   second.derivatives(0.0, x, 4e-3, dx);
   const double w = 2 * std::numbers::pi * 50.0;
-  EXPECT_NEAR(dx[4], 0.3, 1e-12);
-  EXPECT_NEAR(dx[5], w * w * (4e-3 - 1e-3) - 2 * 0.5 * w * 0.3, 1e-6);
+  EXPECT_NEAR(dx[xv], 0.3, 1e-12);
+  EXPECT_NEAR(dx[xv + 1], w * w * (4e-3 - 1e-3) - 2 * 0.5 * w * 0.3, 1e-6);
   // The flow reads the spool clamped to its travel: a spool state past u_u meters as u_u.
-  x = {0.01, 0.0, 1e5, 0.0, 9e-3, 0.0};
+  x = {};
+  x[0] = 0.01;
+  x[2] = 1e5;
+  x[xv] = 9e-3;
   second.derivatives(0.0, x, 0.0, dx);
   RigActuator::StateVector at_limit = x;
-  at_limit[4] = 7.9e-3;
+  at_limit[xv] = 7.9e-3;
   RigActuator::StateVector dx_limit{};
   second.derivatives(0.0, at_limit, 0.0, dx_limit);
   EXPECT_EQ(dx[2], dx_limit[2]);
@@ -380,6 +386,12 @@ TEST(RigPhysics, PressureLimitsCapTheChambers) {
   RigActuator::StateVector dx{};
   plant.derivatives(0.0, at_floor, 0.0, dx);
   EXPECT_EQ(dx[3], 0.0);
+  // What still flows out opens B's void: by hand, valve closed and no leakage, V̇_vB = −Q_B =
+  // A_B |ẏ| = 1.2252e-4 · 0.05 m³/s; A's void stays shut.
+  constexpr std::size_t void_A = RigActuator::kCylinderAt + 2;
+  constexpr std::size_t void_B = RigActuator::kCylinderAt + 3;
+  EXPECT_NEAR(dx[void_B], 1.2252e-4 * 0.05, 1e-12 * 1.2252e-4 * 0.05);
+  EXPECT_EQ(dx[void_A], 0.0);
   ActuatorParams unlimited = p;
   unlimited.pressure_limits = false;
   const RigActuator plain(unlimited);
@@ -391,6 +403,61 @@ TEST(RigPhysics, PressureLimitsCapTheChambers) {
   plant.derivatives(0.0, at_floor, 0.0, dx);
   plain.derivatives(0.0, at_floor, 0.0, dx_plain);
   EXPECT_NEAR(dx[3], 0.5 * dx_plain[3], 1e-9 * std::abs(dx_plain[3]));
+  EXPECT_EQ(dx_plain[void_B], 0.0);  // without limits a void never opens
+}
+
+// A chamber that cavitated keeps the memory of its void: its pressure rises only once the
+// inflow has refilled the oil it lost. Chamber B at the floor with a void of 4.9 cm³, the
+// valve closed and the piston held, refilled by the leakage across the piston from chamber A,
+// whose dead volume is made so large (1 m³) that p_A stays at 20 bar: the inflow is then
+// Q = C_i (p_A − p_cav) and, by hand, the void closes at t* = V_v0 / Q = 4.9e-6 / (1e-11 ·
+// 20.95e5) = 0.2339 s. Until then p_B holds at the floor; a floor without memory (the void
+// forgotten) lets it rise at once, in about a millisecond to a bar.
+TEST(RigPhysics, ACavitatedChamberRecoversOnlyOnceItsVoidIsRefilled) {
+  ActuatorParams p = rig();
+  p.pressure_limits = true;
+  p.dead_volume_a_m3 = 1.0;
+  p.internal_leakage_m3_s_pa = 1e-11;
+  p.external_leakage_m3_s_pa = 0.0;
+  const RigActuator plant(p);
+  RigActuator::StateVector x = plant.initial({0.04, 0.0, 0.0});
+  constexpr std::size_t p_A = RigActuator::kCylinderAt, p_B = p_A + 1, void_B = p_A + 3;
+  x[p_A] = 20e5;
+  x[p_B] = p.cavitation_pressure_pa;
+  x[void_B] = 4.9e-6;
+  const double q = 1e-11 * (20e5 - p.cavitation_pressure_pa);
+  const double t_star = 4.9e-6 / q;
+  EXPECT_NEAR(t_star, 0.2339, 1e-4);
+  // The piston held (as the end stop of a pushed piston would): ẏ = 0 and no force balance.
+  const auto held = [&](RigActuator::StateVector s, double T) {
+    const double dt = 1e-5;
+    for (long i = 0; i < std::lround(T / dt); ++i) {
+      RigActuator::StateVector k1, k2, k3, k4, tmp;
+      const auto rates = [&](const RigActuator::StateVector& a, RigActuator::StateVector& d) {
+        plant.derivatives(0.0, a, 0.0, d);
+        d[0] = d[1] = 0.0;
+      };
+      rates(s, k1);
+      for (std::size_t j = 0; j < s.size(); ++j) tmp[j] = s[j] + 0.5 * dt * k1[j];
+      rates(tmp, k2);
+      for (std::size_t j = 0; j < s.size(); ++j) tmp[j] = s[j] + 0.5 * dt * k2[j];
+      rates(tmp, k3);
+      for (std::size_t j = 0; j < s.size(); ++j) tmp[j] = s[j] + dt * k3[j];
+      rates(tmp, k4);
+      for (std::size_t j = 0; j < s.size(); ++j) s[j] += dt / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+    }
+    return s;
+  };
+  const auto before = held(x, 0.9 * t_star);
+  EXPECT_LT(before[p_B], p.cavitation_pressure_pa + p.pressure_band_pa);  // still at the floor
+  EXPECT_NEAR(before[void_B], 0.1 * 4.9e-6, 0.01 * 4.9e-6);              // a tenth of it left
+  const auto after = held(before, 0.2 * t_star);
+  EXPECT_GT(after[p_B], 1e5);                                            // refilled: it rises
+  EXPECT_LT(after[void_B], 1e-3 * 4.9e-6);
+  // Without the void's memory, the same start leaves the floor at once.
+  RigActuator::StateVector forgotten = x;
+  forgotten[void_B] = 0.0;
+  EXPECT_GT(held(forgotten, 0.01)[p_B], 1e5);
 }
 
 // Every spool with every cylinder (plant_components.hpp): the plant fills the places of its

@@ -21,7 +21,8 @@
 /// p_A + p_B = p_s, p_L obeys eq. (2) exactly (docs/fidelity.md derives it).
 ///
 /// Pressure limits (optional, smooth): a chamber cannot fall below the oil's cavitation
-/// pressure (its emptying rate fades to 0 over a band above it), and a relief valve from each
+/// pressure (its emptying rate fades to 0 over a band above it, and what still flows out opens
+/// a void that the inflow must refill before the pressure rises again), and a relief valve from each
 /// chamber to tank opens at its set pressure with a flow that grows linearly past it, rounded
 /// over the same band. Pressures are gauge pressures, tank at p_T.
 
@@ -121,13 +122,34 @@ struct PressureLimits {
   [[nodiscard]] constexpr T relief_flow(const T& p_pa) const noexcept {
     return enabled ? T(relief_gradient_m3_s_pa * smooth_ramp(T(p_pa - relief_pa), band_pa)) : T(0.0);
   }
-  /// ṗ for a chamber at p whose unlimited rate is `rate` [Pa/s]: an emptying rate fades to 0
-  /// as p falls to the cavitation pressure.
+  /// A chamber's ṗ [Pa/s] and the rate of its void V_v [m³/s], from its pressure p, its void
+  /// and its net oil inflow Q [m³/s] (whose unlimited ṗ is β_e Q / V):
+  ///  - emptying (Q < 0): the fraction f = smooth_step((p − p_cav)/band) of the outflow lowers
+  ///    p, the rest opens the void: ṗ = f β_e Q/V, V̇_v = −(1 − f) Q. At the floor (f = 0) the
+  ///    pressure holds and the void grows by what flows out;
+  ///  - filling (Q ≥ 0): the void closes first, with g = smooth_step(V_v / kVoidBand_m3):
+  ///    V̇_v = −g Q, ṗ = (1 − g) β_e Q/V. The pressure rises only once the void is refilled,
+  ///    so a chamber that cavitated recovers in the time its inflow takes to refill it.
+  /// Without limits: ṗ = β_e Q/V and the void stays 0.
   template <class T>
-  [[nodiscard]] constexpr T limit_rate(const T& p_pa, const T& rate) const noexcept {
-    if (!enabled || rate >= 0.0) return rate;
-    return rate * smooth_step(T((p_pa - cavitation_pa) / band_pa));
+  constexpr void chamber_rates(const T& p_pa, const T& void_m3, const T& inflow_m3_s, const T& bulk_over_volume,
+                               T& dp_dt, T& dvoid_dt) const noexcept {
+    const T free_rate = bulk_over_volume * inflow_m3_s;
+    if (!enabled) {
+      dp_dt = free_rate;
+      dvoid_dt = T(0.0);
+    } else if (inflow_m3_s < 0.0) {
+      const T f = smooth_step(T((p_pa - cavitation_pa) / band_pa));
+      dp_dt = f * free_rate;
+      dvoid_dt = -(1.0 - f) * inflow_m3_s;
+    } else {
+      const T g = smooth_step(T(void_m3 / kVoidBand_m3));
+      dp_dt = (1.0 - g) * free_rate;
+      dvoid_dt = -g * inflow_m3_s;
+    }
   }
+  /// The void below which the chamber counts as full [m³]: 1 mm³, a thousandth of a cm³ void.
+  static constexpr double kVoidBand_m3 = 1e-9;
 };
 
 /// The chamber pressures (p_A, p_B) of a cylinder at rest with load pressure p_L: the ones a
@@ -228,8 +250,11 @@ class TwoChamberCylinder {
   static constexpr std::string_view kName = "two_chamber";
   static constexpr std::string_view kDescription =
       "p_A and p_B with their own continuity equations, a four-way valve's metering edges";
-  /// 1 bar each: the error control's scales.
-  static constexpr std::array<StateInfo, 2> kStates{{{"p_A", "Pa", 1e5}, {"p_B", "Pa", 1e5}}};
+  /// The chambers' pressures (1 bar each: the error control's scales) and the volumes of
+  /// their voids, where a chamber at the cavitation floor lost its oil (1 cm³ each; zero
+  /// unless pressure_limits are on).
+  static constexpr std::array<StateInfo, 4> kStates{
+      {{"p_A", "Pa", 1e5}, {"p_B", "Pa", 1e5}, {"void_A", "m³", 1e-6}, {"void_B", "m³", 1e-6}}};
   static constexpr ComponentColumns kColumns = ComponentColumns::chambers;
 
   TwoChamberCylinder() = default;
@@ -248,6 +273,8 @@ class TwoChamberCylinder {
         chamber_pressures_at_rest(p_L_pa, area_ratio_, k_.supply_pressure_pa, k_.tank_pressure_pa);
     x[0] = pc.p_A_pa;
     x[1] = pc.p_B_pa;
+    x[2] = 0.0;
+    x[3] = 0.0;
   }
   /// α = A_B/A_A.
   [[nodiscard]] const T& area_ratio() const noexcept { return area_ratio_; }
@@ -266,8 +293,9 @@ class TwoChamberCylinder {
 
   /// p_L = p_A − (A_B/A_A) p_B [Pa]: the force balance's pressure over A_A.
   [[nodiscard]] T load_pressure(const T* x) const noexcept { return x[0] - area_ratio_ * x[1]; }
-  /// The continuity equations: writes ṗ_A, ṗ_B [Pa/s] for the piston at y [m], ẏ [m/s] and the
-  /// metering spool x_v [m]; returns the piston force A_A p_A − A_B p_B [N].
+  /// The continuity equations: writes ṗ_A, ṗ_B [Pa/s] and the voids' rates [m³/s]
+  /// (PressureLimits::chamber_rates) for the piston at y [m], ẏ [m/s] and the metering spool
+  /// x_v [m]; returns the piston force A_A p_A − A_B p_B [N].
   template <class X>
   T rates(const T& y_m, const T& v_m_s, const X& x_v_m, const T* x, T* dxdt) const noexcept {
     const T& p_A = x[0];
@@ -284,8 +312,8 @@ class TwoChamberCylinder {
     const T& V_B = vol.b_m3;
     const T sum_A = q_A - k_.area_a_m2 * v_m_s - q_int - k_.external_leakage_m3_s_pa * p_A - k_.limits.relief_flow(p_A);
     const T sum_B = -q_B + k_.area_b_m2 * v_m_s + q_int - k_.external_leakage_m3_s_pa * p_B - k_.limits.relief_flow(p_B);
-    dxdt[0] = k_.limits.limit_rate(p_A, T(k_.bulk_modulus_pa / V_A * sum_A));
-    dxdt[1] = k_.limits.limit_rate(p_B, T(k_.bulk_modulus_pa / V_B * sum_B));
+    k_.limits.chamber_rates(p_A, x[2], sum_A, T(k_.bulk_modulus_pa / V_A), dxdt[0], dxdt[2]);
+    k_.limits.chamber_rates(p_B, x[3], sum_B, T(k_.bulk_modulus_pa / V_B), dxdt[1], dxdt[3]);
     return k_.area_a_m2 * p_A - k_.area_b_m2 * p_B;
   }
 
