@@ -116,10 +116,16 @@ int excite(ExciteOptions o) {
     return kFailure;  // the checks above passed: a write that fails now is the disk's
   }
   if (!o.quiet) {
-    fmt::print("ehsctl excite: {} of ±{} m, {}{} Hz, {} s at {} Hz ({} rows): wrote {}{}\n", o.signal,
-               o.spec.amplitude_m,
-               o.spec.kind == ehs::fit::ExcitationKind::multisine ? fmt::format("{}-", o.spec.f_min_hz) : "up to ",
-               o.spec.f_max_hz, o.spec.duration_s, o.spec.sample_rate_hz, e.t_s.size(), o.out,
+    using K = ehs::fit::ExcitationKind;
+    const std::string band =
+        o.spec.kind == K::multisine  ? fmt::format("{}-{} Hz", o.spec.f_min_hz, o.spec.f_max_hz)
+        : o.spec.kind == K::prbs     ? fmt::format("up to {} Hz", o.spec.f_max_hz)
+        : o.spec.kind == K::steps    ? fmt::format("a step every {:.4g} s", 0.5 / o.spec.f_max_hz)
+                                     : fmt::format("{} openings from {:.3g} m, each {:.4g} s both ways",
+                                                   ehs::fit::kFrictionLevels, o.spec.amplitude_m / 100.0,
+                                                   o.spec.duration_s / (2.0 * ehs::fit::kFrictionLevels));
+    fmt::print("ehsctl excite: {} of ±{} m, {}, {} s at {} Hz ({} rows): wrote {}{}\n", o.signal, o.spec.amplitude_m,
+               band, o.spec.duration_s, o.spec.sample_rate_hz, e.t_s.size(), o.out,
                o.log.empty() ? "" : " and the simulated log " + o.log);
     // What the rig needs for it, from the dry run of the scenario's plant.
     fmt::print("  travel {:.4g} mm of the {:.4g} mm stroke (start the piston near y = {:.4g} mm), |p_L| up to {:.3g} "
@@ -137,12 +143,17 @@ Command add_excite_command(CLI::App& app) {
   auto o = std::make_shared<ExciteOptions>();
   CLI::App* cmd = app.add_subcommand(
       "excite",
-      "Write a spool command to identify from (a multisine or a PRBS within the spool limits) as\n"
+      "Write a spool command to identify from (a multisine, a PRBS, a valve's steps or a\n"
+      "friction staircase, within the spool limits) as\n"
       "t [s], u [m] rows, for the user to play on the rig; feed the log that comes back to\n"
       "ehsctl identify. --log also writes the log the scenario's plant gives for it (a dry run).");
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--signal", o->signal, "multisine (Schroeder phases) or prbs")
-      ->check(CLI::IsMember({"multisine", "prbs"}))
+  cmd->add_option("--signal", o->signal,
+                  "multisine (Schroeder phases), prbs, steps (a square wave of +-amplitude, a step\n"
+                  "every 1/(2 f_max): the valve's step response) or friction (8 spool openings from\n"
+                  "amplitude/100 to amplitude, each held both ways: steady motion through the\n"
+                  "Stribeck bump)")
+      ->check(CLI::IsMember({"multisine", "prbs", "steps", "friction"}))
       ->capture_default_str();
   cmd->add_option("--amplitude", o->spec.amplitude_m, "Peak spool position [m]")->capture_default_str();
   cmd->add_option("--f-min", o->spec.f_min_hz, "Lowest frequency [Hz] (multisine)")->capture_default_str();

@@ -15,7 +15,13 @@
 namespace ehs::fit {
 
 std::string_view to_string(ExcitationKind kind) noexcept {
-  return kind == ExcitationKind::prbs ? "prbs" : "multisine";
+  switch (kind) {
+    case ExcitationKind::prbs: return "prbs";
+    case ExcitationKind::steps: return "steps";
+    case ExcitationKind::friction: return "friction";
+    case ExcitationKind::multisine: break;
+  }
+  return "multisine";
 }
 
 const std::array<std::uint32_t, 3>& primitive_taps(int length) {
@@ -61,7 +67,10 @@ int prbs_register_length(std::uint64_t bits) noexcept {
 ExcitationKind parse_excitation_kind(std::string_view name) {
   if (name == "multisine") return ExcitationKind::multisine;
   if (name == "prbs") return ExcitationKind::prbs;
-  throw ArgumentError(kSignalArgument, fmt::format("\"{}\"", name), "is not a signal; use multisine or prbs");
+  if (name == "steps") return ExcitationKind::steps;
+  if (name == "friction") return ExcitationKind::friction;
+  throw ArgumentError(kSignalArgument, fmt::format("\"{}\"", name),
+                      "is not a signal; use multisine, prbs, steps or friction");
 }
 
 void ExcitationSpec::validate(const SpoolLimits& spool) const {
@@ -84,6 +93,15 @@ void ExcitationSpec::validate(const SpoolLimits& spool) const {
     throw ArgumentError(rows, "give fewer than the 100 rows a log needs for identification");
   }
   if (duration_s * sample_rate_hz > 1e8) throw ArgumentError(rows, "give more than 1e8 rows");
+  if (kind == ExcitationKind::friction) {
+    const double hold_rows = duration_s * sample_rate_hz / (2.0 * kFrictionLevels);
+    if (hold_rows < kMinHoldRows) {
+      throw ArgumentError(rows, fmt::format("give each of the friction experiment's {} holds {:.3g} rows; it needs at "
+                                            "least {} (a longer --duration or a higher --rate)",
+                                            2 * kFrictionLevels, hold_rows, kMinHoldRows));
+    }
+    return;  // f_min and f_max do not enter it
+  }
   if (!(f_max_hz > 0.0 && f_max_hz <= 0.5 * sample_rate_hz)) {
     throw ArgumentError(kExciteFMaxArgument, value(f_max_hz, "Hz"),
                         fmt::format("must be > 0 and at most half the rate ({} Hz)", 0.5 * sample_rate_hz));
@@ -123,6 +141,24 @@ Excitation make_excitation(const ExcitationSpec& spec) {
     double peak = 0.0;
     for (const double u : e.u_m) peak = std::max(peak, std::abs(u));
     for (double& u : e.u_m) u *= peak > 0.0 ? spec.amplitude_m / peak : 0.0;
+  } else if (spec.kind == ExcitationKind::steps) {
+    // A square wave: +amplitude for 1/(2 f_max), then −amplitude as long, and so on.
+    const double step_s = 1.0 / (2.0 * spec.f_max_hz);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::uint64_t>(std::floor(e.t_s[i] / step_s + 1e-9));
+      e.u_m[i] = k % 2 == 0 ? spec.amplitude_m : -spec.amplitude_m;
+    }
+  } else if (spec.kind == ExcitationKind::friction) {
+    // Hold h (of 2 N, each duration/(2 N) long) opens the spool to level h/2 of N, geometric
+    // from amplitude/100 to amplitude, + on even holds and − on odd ones; the last row belongs
+    // to the last hold.
+    constexpr int levels = kFrictionLevels;
+    const double hold_s = spec.duration_s / (2.0 * levels);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int h = std::min(2 * levels - 1, static_cast<int>(std::floor(e.t_s[i] / hold_s + 1e-9)));
+      const double level = spec.amplitude_m * std::pow(100.0, static_cast<double>(h / 2 - (levels - 1)) / (levels - 1));
+      e.u_m[i] = h % 2 == 0 ? level : -level;
+    }
   } else {
     // One bit every 1/(2 f_max); the longest maximum-length register whose period fits in the
     // signal's bits, repeated, so that the signal holds whole periods (and a last part).

@@ -7,7 +7,14 @@
 ///    1/(2 f_max), so that its power is flat to about f_max: the longest register (3 to 24
 ///    bits) whose period 2^n − 1 fits in the signal's bits, repeated, so that the signal holds
 ///    whole periods (each with one more +amplitude bit than −amplitude) and a last part.
-/// Both are zero-mean; the position drifts with them (the cylinder integrates the flow), so
+///  - steps (a valve experiment): a square wave of ±amplitude, one step every 1/(2 f_max): the
+///    spool's step response again and again while the piston barely moves; a small amplitude
+///    and an f_max below the valve's bandwidth let each step settle;
+///  - friction (a friction experiment): kFrictionLevels spool openings from amplitude/100 to
+///    amplitude, geometrically spaced, each held for duration/(2 kFrictionLevels) one way and as
+///    long the other: slow steady motion both ways at velocities two decades apart, through the
+///    Stribeck bump to the viscous slope, and back where it started.
+/// All are zero-mean; the position drifts with them (the cylinder integrates the flow), so
 /// the amplitude and length decide the stroke they need.
 
 #include <array>
@@ -50,7 +57,12 @@ class MaximumLengthSequence {
 /// kMinPrbsRegister, at most kMaxPrbsRegister (then the signal repeats it).
 [[nodiscard]] int prbs_register_length(std::uint64_t bits) noexcept;
 
-enum class ExcitationKind { multisine, prbs };
+enum class ExcitationKind { multisine, prbs, steps, friction };
+
+/// The friction experiment's number of spool openings (each held both ways).
+inline constexpr int kFrictionLevels = 8;
+/// The fewest rows a friction experiment's hold may have.
+inline constexpr double kMinHoldRows = 10.0;
 
 [[nodiscard]] std::string_view to_string(ExcitationKind kind) noexcept;
 /// excite's arguments, as each front-end spells them.
@@ -61,14 +73,15 @@ inline constexpr Argument kRateArgument{"sample_rate_hz", "--rate"};
 inline constexpr Argument kExciteFMinArgument{"f_min_hz", "--f-min"};
 inline constexpr Argument kExciteFMaxArgument{"f_max_hz", "--f-max"};
 
-/// "multisine" or "prbs"; throws an ArgumentError (kSignalArgument) naming both.
+/// "multisine", "prbs", "steps" or "friction"; throws an ArgumentError (kSignalArgument)
+/// naming them.
 [[nodiscard]] ExcitationKind parse_excitation_kind(std::string_view name);
 
 struct ExcitationSpec {
   ExcitationKind kind = ExcitationKind::multisine;
   double amplitude_m = 2e-3;     ///< peak spool position [m], > 0, within the spool limits
   double f_min_hz = 1.0;         ///< lowest frequency [Hz], > 0 (multisine)
-  double f_max_hz = 200.0;       ///< highest frequency [Hz], > f_min, ≤ half the sample rate
+  double f_max_hz = 200.0;       ///< highest frequency [Hz], > f_min, ≤ half the sample rate (steps: the square wave's steps every 1/(2 f_max); friction: unused)
   double duration_s = 10.0;      ///< length [s], > 0
   double sample_rate_hz = 1000.0;///< rows per second, > 0
   std::uint64_t seed = 1;        ///< prbs: the register's start

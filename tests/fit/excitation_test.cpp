@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <numeric>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -86,6 +87,61 @@ TEST(Prbs, DefaultSignalIsBalancedAndPeriodic) {
     };
     ASSERT_EQ(e.u_m[row(b)], e.u_m[row(b + 2047)]) << "bit " << b;
   }
+}
+
+// The valve experiment: ±amplitude, switching every 1/(2 f_max) = 25 ms at f_max = 20 Hz (25
+// rows at 1 kHz), the first step up; every whole period sums to zero.
+TEST(Steps, ASquareWaveOfTheAmplitude) {
+  ehs::fit::ExcitationSpec spec;
+  spec.kind = ehs::fit::ExcitationKind::steps;
+  spec.amplitude_m = 5e-4;
+  spec.f_max_hz = 20.0;
+  spec.duration_s = 1.0;
+  spec.validate({});
+  const auto e = ehs::fit::make_excitation(spec);
+  ASSERT_EQ(e.u_m.size(), 1001u);
+  for (std::size_t i = 0; i < e.u_m.size(); ++i) {
+    const double want = (i / 25) % 2 == 0 ? 5e-4 : -5e-4;
+    ASSERT_EQ(e.u_m[i], want) << "row " << i;
+  }
+  EXPECT_NEAR(std::accumulate(e.u_m.begin(), e.u_m.begin() + 1000, 0.0), 0.0, 1e-15);
+}
+
+// The friction experiment: 8 openings 100^(1/7) apart from a/100 to a, each held 1/16 of the
+// run one way, then as long the other: rows 0-62 at +a/100, 63-124 at −a/100 (16 holds of
+// 62.5 rows at 1 kHz for 1 s), ..., the last hold at −a; each pair sums to (nearly) zero.
+TEST(Friction, OpeningsTwoDecadesApartHeldBothWays) {
+  ehs::fit::ExcitationSpec spec;
+  spec.kind = ehs::fit::ExcitationKind::friction;
+  spec.amplitude_m = 4e-3;
+  spec.duration_s = 1.0;
+  spec.validate({});
+  const auto e = ehs::fit::make_excitation(spec);
+  ASSERT_EQ(e.u_m.size(), 1001u);
+  EXPECT_DOUBLE_EQ(e.u_m[0], 4e-5);
+  EXPECT_DOUBLE_EQ(e.u_m[62], 4e-5);
+  EXPECT_DOUBLE_EQ(e.u_m[63], -4e-5);
+  EXPECT_DOUBLE_EQ(e.u_m[125], 4e-5 * std::pow(100.0, 1.0 / 7.0));
+  EXPECT_DOUBLE_EQ(e.u_m[1000], -4e-3);
+  double biggest = 0.0, net = 0.0;
+  for (const double u : e.u_m) {
+    biggest = std::max(biggest, std::abs(u));
+    net += u;
+  }
+  EXPECT_DOUBLE_EQ(biggest, 4e-3);
+  // The holds have 62 or 63 rows, so the net is at most one row of each level.
+  EXPECT_LT(std::abs(net), 2.0 * 4e-3);
+  // Too short for 16 holds of 10 rows: refused, naming both settings.
+  spec.duration_s = 0.1;
+  spec.sample_rate_hz = 1000.0;
+  try {
+    spec.validate({});
+    ADD_FAILURE() << "a friction experiment of 6 rows a hold was accepted";
+  } catch (const ehs::ArgumentError& err) {
+    EXPECT_NE(std::string(err.what()).find("16 holds"), std::string::npos) << err.what();
+  }
+  EXPECT_EQ(ehs::fit::parse_excitation_kind("friction"), ehs::fit::ExcitationKind::friction);
+  EXPECT_THROW((void)ehs::fit::parse_excitation_kind("ramp"), ehs::ArgumentError);
 }
 
 TEST(Multisine, ZeroMeanWithinThePeak) {
