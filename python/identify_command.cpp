@@ -102,8 +102,9 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
       } else if (py::hasattr(obj, "__getitem__") && py::hasattr(obj, "__contains__")) {
         l = fit::parse_log(log_text(obj, plan.columns), what + " (arrays)", plan.columns, prior.plant.spool);
       } else {
-        raise(PyExc_TypeError, what + " must be the path of a CSV log or a mapping of arrays {t, u_sat, y[, p_L, "
-                                      "y_dot]}, got " + py::repr(obj).cast<std::string>());
+        raise(PyExc_TypeError, what + " must be the path of a CSV log or a mapping of arrays {t, u_sat (or x_v "
+                                      "or u), y[, p_L (or p_A, p_B), y_dot]}, got " +
+                                      py::repr(obj).cast<std::string>());
       }
       fit::check_log_against_plant(l, prior.plant.stroke_m, prior.plant.supply_pressure_pa);
       return l;

@@ -126,7 +126,7 @@ DryRun dry_run(const Scenario& s, const Excitation& e) {
     throw std::invalid_argument(fmt::format(
         "the experiment needs {:.4g} mm of travel (y from {:.4g} to {:.4g} mm in the dry run) but the stroke "
         "plant.stroke_m is {:.4g} mm: lower --amplitude or --duration (the cylinder integrates the flow, so a slow "
-        "or long signal drifts further), or raise --f-min",
+        "or long signal drifts further), or raise a multisine's --f-min",
         travel * kMm, out.y_min_m * kMm, out.y_max_m * kMm, stroke * kMm));
   }
   // Eqs. (1)-(2) depend on y only through the spring k·y: without one, where the piston starts

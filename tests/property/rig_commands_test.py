@@ -93,7 +93,7 @@ def run(args, work, problems, allowed=(0, 2, 3), timeout=300):
 
 def case_excite(ehsctl, rng, work):
     problems = []
-    signal = rng.choice(["multisine", "prbs"])
+    signal = rng.choice(["multisine", "prbs", "steps", "friction"])
     amplitude = rng.choice([2e-3, 5e-4, 7.9e-3, around(rng, 2e-3, 1.5)])
     duration = rng.choice([0.2, 1.0, 5.0, around(rng, 1.0, 1.0)])
     rate = rng.choice([1000.0, 500.0, 2000.0, around(rng, 1000.0, 0.7)])
