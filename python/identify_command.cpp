@@ -153,6 +153,10 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
     });
   }
   for (const auto& w : result.warnings) warn(PyExc_RuntimeWarning, "ehsctl.identify: " + w);
+  if (validation && validation->diverged()) {
+    // As the program exits 3: the result is returned, its "validation" names the line.
+    warn(PyExc_RuntimeWarning, "ehsctl.identify: " + validation->diverged_text() + "; the estimates are not to be used");
+  }
   if (result.status != fit::FitStatus::converged) {
     // As the program exits 3: the result is returned (it holds what the fit reached), and said.
     const std::string text = result.status == fit::FitStatus::unexplained

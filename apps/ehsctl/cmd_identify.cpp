@@ -139,9 +139,9 @@ int identify(const IdentifyOptions& o) {
                o.log, log.rows(), span_s, log.has_p_L() ? ", y and p_L" : ", y only", params.size(), result.segments,
                ehs::fit::to_string(result.status), result.iterations, run.wall_time_s);
     print_estimates(result);
-    if (validation) print_validation(*validation);
+    if (validation && !validation->diverged()) print_validation(*validation);
     fmt::print("wrote {}/identified.toml, summary.json, fit.csv{}{}\n", dir.string(),
-               validation ? ", validation.csv" : "", o.no_figures ? "" : " and figures");
+               validation && !validation->diverged() ? ", validation.csv" : "", o.no_figures ? "" : " and figures");
   }
   for (const auto& w : result.warnings) fmt::print(stderr, "ehsctl {}: warning: {}\n", cmd, w);
   if (validation) {
@@ -153,6 +153,11 @@ int identify(const IdentifyOptions& o) {
                    o.no_figures ? "validation.csv" : "validation_y.png");
       }
     }
+  }
+  if (validation && validation->diverged()) {
+    fmt::print(stderr, "ehsctl {}: {}. The estimates are not to be used; summary.json's \"validation\" says where\n",
+               cmd, validation->diverged_text());
+    return kDiverged;
   }
   if (result.status == ehs::fit::FitStatus::unexplained) {
     fmt::print(stderr, "ehsctl {}: the model does not explain the log: {}. The estimates are not to be used; the "

@@ -73,6 +73,7 @@ json validation_document(const Validation* v) {
   }
   return {{"log", v->log_file},
           {"rows", v->rows},
+          {"diverged_at_line", v->diverged() ? json(v->diverged_line) : json(nullptr)},
           {"duration_s", v->duration_s},
           {"initial_state",
            {{"y_m", v->initial_state.y_m}, {"v_m_s", v->initial_state.v_m_s}, {"p_L_pa", v->initial_state.p_L_pa}}},
@@ -272,9 +273,10 @@ std::string validation_script(const MeasuredLog& log, const Validation& v) {
 std::vector<std::string> write_identify_outputs(const std::filesystem::path& dir, const MeasuredLog& log,
                                                 const IdentifyResult& r, const IdentifyRun& run, bool figures,
                                                 const MeasuredLog* validation_log, const Validation* validation) {
-  const bool validated = validation_log != nullptr && validation != nullptr;
+  // A held-out simulation that diverged is said in summary.json; nothing of it is drawn or written.
+  const bool validated = validation_log != nullptr && validation != nullptr && !validation->diverged();
   io::write_file_atomically(dir / "identified.toml", identified_toml(r, run));
-  io::write_file_atomically(dir / "summary.json", summary_json(r, run, validated ? validation : nullptr));
+  io::write_file_atomically(dir / "summary.json", summary_json(r, run, validation_log != nullptr ? validation : nullptr));
   io::write_file_atomically(dir / "fit.csv", fit_csv(log, r));
   io::write_file_atomically(dir / "correlation.csv", correlation_csv(r));
   if (validated) io::write_file_atomically(dir / "validation.csv", validation_csv(*validation_log, *validation));

@@ -107,10 +107,28 @@ Validation validate(const MeasuredLog& log, const Scenario& identified, InputHol
   v.initial_state = estimate_initial_state(log, identified, hold, max_substep_s);
   v.simulated = simulate_response(identified.plant, identified.load, v.initial_state, log.t_s, log.u_sat_m, hold,
                                   max_substep_s);
+  for (std::size_t i = 0; i < log.rows(); ++i) {
+    if (!std::isfinite(v.simulated.y_m[i]) || !std::isfinite(v.simulated.y_dot_m_s[i]) ||
+        !std::isfinite(v.simulated.p_L_pa[i])) {
+      v.diverged_row = i;
+      v.diverged_line = i < log.lines.size() ? log.lines[i] : 0;
+      v.diverged_at_s = log.t_s[i];
+      return v;
+    }
+  }
   v.channels.push_back(score("y", "m", log.y_m, v.simulated.y_m));
   if (log.has_p_L()) v.channels.push_back(score("p_L", "Pa", log.p_L_pa, v.simulated.p_L_pa));
   if (log.has_y_dot()) v.channels.push_back(score("y_dot", "m/s", log.y_dot_m_s, v.simulated.y_dot_m_s));
   return v;
+}
+
+std::string Validation::diverged_text() const {
+  if (!diverged_row) return {};
+  const std::size_t i = *diverged_row;
+  return fmt::format("the identified plant's simulation of the held-out log {} is not finite from line {} on (row "
+                     "{}, t = {:.6g} s): the identified plant is unstable on that input, or the fit's sub-step does "
+                     "not resolve it there; nothing was scored",
+                     log_file, diverged_line, i + 1, diverged_at_s);
 }
 
 std::string validation_csv(const MeasuredLog& log, const Validation& v) {

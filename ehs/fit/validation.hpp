@@ -8,6 +8,7 @@
 /// estimated from the log's start, as compare does by default.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,18 @@ struct Validation {
   std::size_t rows = 0;
   double duration_s = 0.0;
   State initial_state{};        ///< estimated (estimate_initial_state)
-  std::vector<ChannelValidation> channels;
+  std::vector<ChannelValidation> channels;  ///< empty when the simulation diverged
   PlantResponse simulated;      ///< the plant's response, row for row
+  /// The first row where the simulation is not finite (the identified plant is unstable on
+  /// this log, or the sub-step does not resolve it): nothing is scored, validation.csv is not
+  /// written and both front-ends refuse the result (exit 3). Empty when it is finite throughout.
+  std::optional<std::size_t> diverged_row;
+  std::size_t diverged_line = 0;  ///< its line in the file
+  double diverged_at_s = 0.0;     ///< its time [s]
+
+  [[nodiscard]] bool diverged() const noexcept { return diverged_row.has_value(); }
+  /// "the identified plant's simulation of the held-out log F is not finite from row N (t = … s) on"
+  [[nodiscard]] std::string diverged_text() const;
 };
 
 /// 100 (1 − ‖measured − simulated‖ / ‖measured − mean(measured)‖). A measured channel that is
@@ -57,7 +68,8 @@ struct Validation {
                                            double max_substep_s);
 
 /// The plant of `identified` simulated on `log`'s u_sat from estimate_initial_state() (InputHold
-/// and the sub-step bound as the fit used), each logged channel scored.
+/// and the sub-step bound as the fit used), each logged channel scored; or, when the simulation
+/// is not finite, the row where it stops being so (Validation::diverged_row) and no scores.
 [[nodiscard]] Validation validate(const MeasuredLog& log, const Scenario& identified, InputHold hold,
                                   double max_substep_s);
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "synthetic_log.hpp"
@@ -63,6 +64,28 @@ TEST(Validation, ThePlantThatMadeTheLogPredictsItAndAnotherDoesNot) {
   const std::string csv = validation_csv(log, good);
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,u_sat,y,y_sim,p_L,p_L_sim");
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), log.rows() + 1);
+}
+
+TEST(Validation, ASimulationThatDivergesIsNotScored) {
+  const Scenario prior = paper_scenario();
+  MeasuredLog log = closed_loop_log(prior, 0.5, 0.0, 0.0, 3);
+  // A plant 100 times stiffer in p_L (β_e × 100) has a mode near −3e5 1/s: RK4 on the log's own
+  // rows (a sub-step of dt = 1 ms, |hλ| ≈ 300 > 2.8) runs away, and that is what a wildly wrong
+  // identified plant does to the held-out log.
+  Scenario stiff = prior;
+  stiff.plant.bulk_modulus_pa *= 100.0;
+  const Validation v = validate(log, stiff, InputHold::zero_order, 1.0);
+  ASSERT_TRUE(v.diverged());
+  EXPECT_TRUE(v.channels.empty());
+  EXPECT_LT(*v.diverged_row, log.rows());
+  EXPECT_DOUBLE_EQ(v.diverged_at_s, log.t_s[*v.diverged_row]);
+  EXPECT_NE(v.diverged_text().find(fmt::format("row {}", *v.diverged_row + 1)), std::string::npos) << v.diverged_text();
+  // Every row before it is finite, and the one at it is not.
+  for (std::size_t i = 0; i < *v.diverged_row; ++i) ASSERT_TRUE(std::isfinite(v.simulated.y_m[i])) << i;
+  // The same plant resolved (a sub-step of 1e-6 s) stays finite and is scored.
+  const Validation resolved = validate(log, stiff, InputHold::zero_order, 1e-6);
+  EXPECT_FALSE(resolved.diverged());
+  EXPECT_EQ(resolved.channels.size(), 2u);
 }
 
 }  // namespace
