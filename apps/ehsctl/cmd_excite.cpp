@@ -164,7 +164,7 @@ Command add_excite_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "The command file (CSV: t,u)")->capture_default_str();
   cmd->add_option("--log", o->log,
                   "Also write the scenario's plant's response, open loop from its initial state,\n"
-                  "as a log for identify (t,u_sat,y,p_L,y_dot)");
+                  "as a log for identify (t,u_sat,y,p_L,y_dot, and p_A,p_B and x_v where the plant has them)");
   cmd->add_option("--noise-y", o->noise_y_m, "--log: white noise on y, standard deviation [m]")->capture_default_str();
   cmd->add_option("--noise-p", o->noise_p_pa, "--log: white noise on p_L, standard deviation [Pa]")
       ->capture_default_str();

@@ -134,9 +134,14 @@ int identify(const IdentifyOptions& o) {
   out->commit();
 
   if (!o.quiet) {
-    fmt::print("ehsctl identify: {} ({} rows, {:.4g} s{}), {} parameters, {} segments: {} after {} iterations "
+    std::string fitted;  // the channels the fit compared, "y, p_A, p_B and x_v"
+    for (std::size_t c = 0; c < result.channels.size(); ++c) {
+      fitted += (c == 0 ? "" : (c + 1 == result.channels.size() ? " and " : ", ")) + result.channels[c].name;
+    }
+    if (result.channels.size() == 1) fitted += " only";
+    fmt::print("ehsctl identify: {} ({} rows, {:.4g} s, {}), {} parameters, {} segments: {} after {} iterations "
                "({:.2f} s)\n",
-               o.log, log.rows(), span_s, log.has_p_L() ? ", y and p_L" : ", y only", params.size(), result.segments,
+               o.log, log.rows(), span_s, fitted, params.size(), result.segments,
                ehs::fit::to_string(result.status), result.iterations, run.wall_time_s);
     print_estimates(result);
     if (validation && !validation->diverged()) print_validation(*validation);
@@ -196,9 +201,10 @@ Command add_identify_command(CLI::App& app) {
       ->allow_extra_args(false);
   ehs::fit::IdentifyRequest& r = o->request;
   cmd->add_option("--estimate", r.estimate,
-                  "The scenario keys to fit, comma-separated: any of the paper plant's [plant] and\n"
-                  "[valve] parameters that enter eqs. (1)-(2) (a bad key is answered with the list),\n"
-                  "and initial_state.y_m, .v_m_s, .p_L_pa beside them")
+                  "The scenario keys to fit, comma-separated: the [plant], [valve] and [friction]\n"
+                  "numbers the prior's plant reads (its components' too: valve.natural_frequency_hz,\n"
+                  "friction.coulomb_force_n, plant.area_b_m2, ...; a bad key is answered with the\n"
+                  "list), and initial_state.y_m, .v_m_s, .p_L_pa beside them")
       ->capture_default_str();
   cmd->add_option("--validate", o->validate_log,
                   "A held-out log (same columns) that the fit does not see: the identified plant is\n"

@@ -60,6 +60,19 @@ template <class P, class M, class C>
   return static_cast<M P::*>(m);
 }
 
+/// A number of the plant's parameters in the scalar T: `source.*member`, or, where the source
+/// carries numbers of its own (identification's estimates as dual numbers: a
+/// `number<T>(double ActuatorParams::*)` member), the source's. Every component reads its
+/// constants through this, so the one constructor builds it for simulation and for the fit.
+template <class T, class Source, class C>
+[[nodiscard]] constexpr T read_number(const Source& source, double C::*member) {
+  if constexpr (requires { source.template number<T>(member); }) {
+    return source.template number<T>(member);
+  } else {
+    return T(source.*member);
+  }
+}
+
 /// A visitor that ignores every field: the protocol above in code, for the concept below.
 template <class T>
 struct NullFieldVisitor {

@@ -51,8 +51,16 @@ PlantResponse rig_response(const Scenario& s, const Excitation& e, std::uint64_t
       out.y_m.push_back(x.x.y_m);
       out.y_dot_m_s.push_back(x.x.v_m_s);
       out.p_L_pa.push_back(x.x.p_L_pa);
+      if (chambers) {
+        out.p_A_pa.push_back(x.rig.p_A_pa);
+        out.p_B_pa.push_back(x.rig.p_B_pa);
+      }
+      if (spool) out.x_v_m.push_back(x.rig.x_v_m);
     }
-  } collect{out};
+    bool chambers;
+    bool spool;
+  } collect{out, s.plant.cylinder.info().columns == ComponentColumns::chambers,
+            s.plant.valve_dynamics.info().num_states > 0};
   ScenarioRunner runner(r);
   const SimResult res = runner.run_with(replay, collect);
   if (res.status != SimStatus::ok || out.y_m.size() != e.t_s.size()) {

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "ehs/core/model/rig_model.hpp"
 #include "ehs/core/parameters.hpp"
 
 namespace ehs::fit {
@@ -53,6 +54,86 @@ const std::vector<DescribedKey>& described_keys() {
     return c.keys;
   }();
   return keys;
+}
+
+// The component whose parameters declare a key: its slot's key, its name, and whether the
+// prior's plant has it.
+struct KeyOwner {
+  std::string slot;       // "valve.dynamics"
+  std::string component;  // "first_order"
+  bool in_plant = false;
+};
+
+// Collects the full keys a component's Parameters declare.
+struct ComponentKeyCollector : NullFieldVisitor<ActuatorParams> {
+  std::vector<std::string> keys;
+  std::string_view section_name;
+  template <class... Path>
+  void number(std::string_view key, std::string_view, std::string_view, std::string_view, Path...) {
+    keys.push_back(fmt::format("{}.{}", section_name, key));
+  }
+  template <class... Path>
+  void number(std::string_view key, std::string_view, std::string_view, std::string_view, ParameterTags, Path...) {
+    keys.push_back(fmt::format("{}.{}", section_name, key));
+  }
+};
+
+// Which component of the slots declares `key` (none: the paper's plant or a part's).
+std::optional<KeyOwner> owner_of(std::string_view key, const ActuatorParams& plant) {
+  std::optional<KeyOwner> out;
+  const auto slot = [&]<class... Cs, class Registry>(std::string_view slot_key, TypeList<Cs...>, Registry current) {
+    const auto one = [&]<class C>(C* /*tag*/, std::size_t index) {
+      ComponentKeyCollector c;
+      for (const std::string_view section : {"plant", "valve", "friction"}) {
+        c.section_name = section;
+        ParametersOf<C>::template describe<ActuatorParams>(c, section);
+      }
+      if (std::find(c.keys.begin(), c.keys.end(), key) != c.keys.end()) {
+        out = KeyOwner{std::string(slot_key), std::string(C::kName), current.index() == index};
+      }
+    };
+    std::size_t i = 0;
+    (one(static_cast<Cs*>(nullptr), i++), ...);
+  };
+  slot("valve.dynamics", SpoolRegistry{}, plant.valve_dynamics);
+  slot("plant.model", CylinderRegistry{}, plant.cylinder);
+  slot("friction.model", FrictionRegistry{}, plant.friction);
+  return out;
+}
+
+// dx/dt of the prior's plant (rig_model.hpp) at a few states where every term is live: the
+// piston mid-stroke moving both ways, fast and as slow as the Stribeck dip; the spool open
+// both ways and moving; the chambers loaded.
+std::vector<double> plant_rates_sample(const ActuatorParams& plant) {
+  const RigModel<double> m(plant);
+  std::vector<double> out;
+  for (const double u : {0.6 * plant.spool.upper_m, 0.6 * plant.spool.lower_m}) {
+    for (const double v : {0.03, -0.02, 0.003, -0.001}) {
+      std::array<double, RigPlaces::kNumStates> x{}, d{};
+      x[0] = 0.4 * plant.stroke_m;
+      x[1] = v;
+      visit_component(m.cylinder, [&](const auto& c) { c.initial(0.2 * plant.supply_pressure_pa, &x[RigPlaces::kCylinderAt]); });
+      x[RigPlaces::kSpoolAt] = 0.5 * u;
+      x[RigPlaces::kSpoolAt + 1] = 0.05;
+      m.rates(x.data(), u, plant.load_force_n + 10.0, d.data());
+      out.insert(out.end(), d.begin(), d.end());
+    }
+  }
+  return out;
+}
+
+// Whether the plant's number `index` enters its equations (the paper's cylinder reads A_p,
+// V_t and C_tl; two chambers read A_A, A_B, V_A0, V_B0, C_i and C_e instead).
+bool enters_plant(const ActuatorParams& plant, std::size_t index) {
+  const double v = plant_quantity(plant, index);
+  const std::vector<double> base = plant_rates_sample(plant);
+  // 10 % more, or, from 0, values of a leakage's, a force's and a spring's size.
+  for (const double moved_value : v == 0.0 ? std::vector<double>{1e-12, 1.0, 1e3} : std::vector<double>{1.1 * v}) {
+    ActuatorParams moved = plant;
+    set_plant_quantity(moved, index, moved_value);
+    if (plant_rates_sample(moved) != base) return true;
+  }
+  return false;
 }
 
 struct StateKey {
@@ -152,9 +233,31 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
             d.spool_limit ? std::string("the spool limits cannot be estimated from a log: its u_sat is the spool "
                                         "position the valve got, after saturation, so the limits never enter the "
                                         "model it is fitted to")
-                          : fmt::format("does not enter the model identify fits (eqs. (1)-(2)), so a log cannot tell "
+                          : fmt::format("does not enter the model identify fits, so a log cannot tell "
                                         "its value; the keys that can be estimated are: {}",
                                         list_of_estimable()));
+      }
+      if (const auto owner = owner_of(key, prior.plant); owner && !owner->in_plant) {
+        // A number of a component the prior's plant does not have: the fit could not see it.
+        throw ArgumentError(kEstimateArgument, key,
+                            fmt::format("belongs to {} = \"{}\", and the prior's {} is \"{}\": its plant has no such "
+                                        "number; set {} = \"{}\" in the prior (--set {}={}) or drop the key",
+                                        owner->slot, owner->component, owner->slot, [&] {
+                                          if (owner->slot == "valve.dynamics") return prior.plant.valve_dynamics.name();
+                                          if (owner->slot == "plant.model") return prior.plant.cylinder.name();
+                                          return prior.plant.friction.name();
+                                        }(),
+                                        owner->slot, owner->component, owner->slot, owner->component));
+      }
+      if (!enters_plant(prior.plant, *d.quantity)) {
+        const bool chambers = prior.plant.cylinder.info().columns == ComponentColumns::chambers;
+        throw ArgumentError(
+            kEstimateArgument, key,
+            fmt::format("does not enter the prior's plant{}, so a log cannot tell its value{}", chambers ? " (plant.model = \"two_chamber\")" : "",
+                        chambers ? "; two chambers read plant.area_a_m2, plant.area_b_m2, plant.dead_volume_a_m3, "
+                                   "plant.dead_volume_b_m3, plant.internal_leakage_m3_s_pa and "
+                                   "plant.external_leakage_m3_s_pa in place of A_p, V_t and C_tl"
+                                 : ""));
       }
       const PlantQuantityInfo& q = kPlantQuantities[*d.quantity];
       p.unit = q.unit;
@@ -189,7 +292,7 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
       throw ArgumentError(kEstimateArgument, key,
                           fmt::format("{}; the keys that can be estimated are: {}",
                                               scenario_key ? "is not a plant parameter (identification fits the "
-                                                             "plant of eqs. (1)-(2) and its initial state)"
+                                                             "prior's plant and its initial state)"
                                                            : "is not a plant parameter of the scenario",
                                               list_of_estimable()));
     }

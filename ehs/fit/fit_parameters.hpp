@@ -21,7 +21,8 @@
 
 namespace ehs::fit {
 
-/// The default of `--estimate`: the numbers of Table I that a datasheet rarely gives.
+/// The default of `--estimate`: the numbers of Table I that a datasheet rarely gives (with two
+/// chambers, plant.internal_leakage_m3_s_pa in place of plant.leakage_m3_s_pa: plan_identify).
 inline constexpr std::string_view kDefaultEstimateKeys =
     "plant.mass_kg,plant.damping_n_s_m,plant.bulk_modulus_pa,plant.leakage_m3_s_pa,valve.discharge_coeff";
 

@@ -18,9 +18,6 @@ namespace ehs::fit {
 
 namespace {
 
-// The segments' states are searched scaled by the loops' error scales: 1 cm, 1 cm/s, 1 bar.
-constexpr std::array<double, 3> kStateScale{Actuator::kStates[0].scale, Actuator::kStates[1].scale,
-                                            Actuator::kStates[2].scale};
 // Continuity residuals weigh this much more than a data residual of one noise level, in the
 // last pass. The first passes tie the segments loosely (1, then 30), so that the search is not
 // held to the narrow valley of near-exact continuity while the parameters are still far off.
@@ -38,18 +35,36 @@ struct ThetaMap {
   double scale = 1.0;
 };
 
+// What a logged channel is of the plant's state.
+enum class Observable {
+  place,          // a place of the rig's state (y, p_A, p_B)
+  load_pressure,  // the cylinder's p_L
+  metering,       // the spool's x_v, clamped to its travel
+};
+
+// One logged channel the fit compares with the plant.
+struct Channel {
+  std::string name;  // "y", "p_L", "p_A", "p_B", "x_v"
+  std::string unit;
+  const std::vector<double>* data = nullptr;
+  Observable what = Observable::place;
+  std::size_t place = 0;  // for Observable::place
+  double sigma = 1.0;     // the noise level it is weighed by
+};
+
 // Everything the segments share; the weights change between passes.
 struct Shared {
   const MeasuredLog* log = nullptr;
   LoggedInput input;
+  ActuatorParams prior_plant;
   PlantQuantities<double> prior{};
-  ValveLaw law = ValveLaw::signed_load_pressure;
   std::vector<ThetaMap> theta;
-  bool use_p_L = false;
+  std::vector<std::size_t> places;  // the rig's places each segment's initial state holds
+  std::vector<double> state_scale;  // each one's scale (RigActuator::kStates)
+  std::vector<Channel> channels;
   Derivatives derivatives = Derivatives::automatic;
-  double inv_sigma_y = 1.0;
-  double inv_sigma_p = 1.0;
-  std::array<double, 3> inv_continuity{1.0, 1.0, 1.0};
+  std::vector<double> inv_continuity;  // per place of `places`
+  [[nodiscard]] std::size_t ns() const noexcept { return places.size(); }
 };
 
 struct Segment {
@@ -65,7 +80,18 @@ T physical(const ThetaMap& m, const T& z) {
   return m.transform == Transform::log ? T(exp(z)) : T(z * m.scale);
 }
 
-// The residuals of one segment: (simulated − measured)/σ for y (and p_L) at its data rows,
+template <class M, class S>
+auto observed(const M& m, const Channel& c, const S& s) {
+  using T = typename S::value_type;
+  switch (c.what) {
+    case Observable::load_pressure: return T(m.plant.load_pressure(s.data()));
+    case Observable::metering: return T(m.plant.metering(0.0, s.data()));
+    case Observable::place: break;
+  }
+  return s[c.place];
+}
+
+// The residuals of one segment: (simulated − measured)/σ for each channel at its data rows,
 // then the continuity residuals (end state − next segment's state)/c.
 template <class T>
 void segment_residuals(const Shared& sh, const Segment& seg, const T* z_theta, const T* z_state,
@@ -73,29 +99,32 @@ void segment_residuals(const Shared& sh, const Segment& seg, const T* z_theta, c
   PlantQuantities<T> q;
   for (std::size_t i = 0; i < q.size(); ++i) q[i] = T(sh.prior[i]);
   for (std::size_t j = 0; j < sh.theta.size(); ++j) q[sh.theta[j].quantity] = physical(sh.theta[j], z_theta[j]);
-  const ResponseModel<T> m = response_model(q, sh.law);
-  std::array<T, 3> x{z_state[0] * kStateScale[0], z_state[1] * kStateScale[1], z_state[2] * kStateScale[2]};
-  const auto& y = sh.log->y_m;
-  const auto& p = sh.log->p_L_pa;
-  std::size_t k = 0;
-  integrate_rows(m, sh.input, seg.first, seg.last, x, [&](std::size_t i, const std::array<T, 3>& s) {
-    if (seg.has_next && i == seg.last) return;
-    r[k++] = (s[0] - y[i]) * sh.inv_sigma_y;
-    if (sh.use_p_L) r[k++] = (s[2] - p[i]) * sh.inv_sigma_p;
+  with_response_model(sh.prior_plant, q, [&](const auto& m) {
+    using S = typename std::decay_t<decltype(m)>::StateVector;
+    S x;
+    for (auto& c : x) c = T(0.0);
+    for (std::size_t b = 0; b < sh.ns(); ++b) x[sh.places[b]] = z_state[b] * sh.state_scale[b];
+    std::size_t k = 0;
+    integrate_rows(m, sh.input, seg.first, seg.last, x, [&](std::size_t i, const S& s) {
+      if (seg.has_next && i == seg.last) return;
+      for (const Channel& c : sh.channels) r[k++] = (observed(m, c, s) - (*c.data)[i]) * (1.0 / c.sigma);
+    });
+    if (seg.has_next) {
+      for (std::size_t b = 0; b < sh.ns(); ++b) {
+        r[k++] = (x[sh.places[b]] - z_next[b] * sh.state_scale[b]) * sh.inv_continuity[b];
+      }
+    }
   });
-  if (seg.has_next) {
-    for (std::size_t c = 0; c < 3; ++c) r[k++] = (x[c] - z_next[c] * kStateScale[c]) * sh.inv_continuity[c];
-  }
 }
 
 class SegmentCost final : public ceres::CostFunction {
  public:
   SegmentCost(const Shared* shared, Segment seg) : sh_(shared), seg_(seg) {
-    const std::size_t channels = shared->use_p_L ? 2 : 1;
-    set_num_residuals(static_cast<int>(seg.data_rows() * channels + (seg.has_next ? 3 : 0)));
+    const std::size_t ns = shared->ns();
+    set_num_residuals(static_cast<int>(seg.data_rows() * shared->channels.size() + (seg.has_next ? ns : 0)));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(shared->theta.size()));
-    mutable_parameter_block_sizes()->push_back(3);
-    if (seg.has_next) mutable_parameter_block_sizes()->push_back(3);
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(ns));
+    if (seg.has_next) mutable_parameter_block_sizes()->push_back(static_cast<int>(ns));
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
@@ -104,7 +133,8 @@ class SegmentCost final : public ceres::CostFunction {
       segment_residuals<double>(*sh_, seg_, parameters[0], parameters[1], z_next, residuals);
       return all_finite(residuals);
     }
-    const std::size_t n = sh_->theta.size() + 3;
+    const std::size_t ns = sh_->ns();
+    const std::size_t n = sh_->theta.size() + ns;
     if (sh_->derivatives == Derivatives::numeric) {
       numeric(parameters, residuals, jacobians);
     } else if (n <= 4) {
@@ -113,15 +143,20 @@ class SegmentCost final : public ceres::CostFunction {
       automatic<8>(parameters, residuals, jacobians);
     } else if (n <= 12) {
       automatic<12>(parameters, residuals, jacobians);
-    } else {
+    } else if (n <= 16) {
       automatic<16>(parameters, residuals, jacobians);
+    } else if (n <= 24) {
+      automatic<24>(parameters, residuals, jacobians);
+    } else if (n <= kMaxFitUnknowns) {
+      automatic<kMaxFitUnknowns>(parameters, residuals, jacobians);
+    } else {
+      numeric(parameters, residuals, jacobians);
     }
     if (seg_.has_next && jacobians[2] != nullptr) {
-      const int rows = num_residuals();
-      std::fill(jacobians[2], jacobians[2] + rows * 3, 0.0);
-      for (int c = 0; c < 3; ++c) {
-        jacobians[2][(rows - 3 + c) * 3 + c] = -kStateScale[static_cast<std::size_t>(c)] *
-                                               sh_->inv_continuity[static_cast<std::size_t>(c)];
+      const auto rows = static_cast<std::size_t>(num_residuals());
+      std::fill(jacobians[2], jacobians[2] + rows * ns, 0.0);
+      for (std::size_t c = 0; c < ns; ++c) {
+        jacobians[2][(rows - ns + c) * ns + c] = -sh_->state_scale[c] * sh_->inv_continuity[c];
       }
     }
     return all_finite(residuals);
@@ -140,10 +175,11 @@ class SegmentCost final : public ceres::CostFunction {
   void automatic(double const* const* parameters, double* residuals, double** jacobians) const {
     using J = ceres::Jet<double, N>;
     const std::size_t nt = sh_->theta.size();
+    const std::size_t ns = sh_->ns();
     std::vector<J> zt(nt);
     for (std::size_t j = 0; j < nt; ++j) zt[j] = J(parameters[0][j], static_cast<int>(j));
-    std::array<J, 3> zs;
-    for (std::size_t c = 0; c < 3; ++c) zs[c] = J(parameters[1][c], static_cast<int>(nt + c));
+    std::vector<J> zs(ns);
+    for (std::size_t c = 0; c < ns; ++c) zs[c] = J(parameters[1][c], static_cast<int>(nt + c));
     std::vector<J> r(static_cast<std::size_t>(num_residuals()));
     segment_residuals<J>(*sh_, seg_, zt.data(), zs.data(), seg_.has_next ? parameters[2] : nullptr, r.data());
     for (std::size_t i = 0; i < r.size(); ++i) {
@@ -152,7 +188,7 @@ class SegmentCost final : public ceres::CostFunction {
         for (std::size_t j = 0; j < nt; ++j) jacobians[0][i * nt + j] = r[i].v[static_cast<int>(j)];
       }
       if (jacobians[1] != nullptr) {
-        for (std::size_t c = 0; c < 3; ++c) jacobians[1][i * 3 + c] = r[i].v[static_cast<int>(nt + c)];
+        for (std::size_t c = 0; c < ns; ++c) jacobians[1][i * ns + c] = r[i].v[static_cast<int>(nt + c)];
       }
     }
   }
@@ -160,10 +196,11 @@ class SegmentCost final : public ceres::CostFunction {
   // Central differences of the double integration, a step of 1e-6 (relative above 1).
   void numeric(double const* const* parameters, double* residuals, double** jacobians) const {
     const std::size_t nt = sh_->theta.size();
+    const std::size_t ns = sh_->ns();
     const auto rows = static_cast<std::size_t>(num_residuals());
     const double* z_next = seg_.has_next ? parameters[2] : nullptr;
     std::vector<double> zt(parameters[0], parameters[0] + nt);
-    std::array<double, 3> zs{parameters[1][0], parameters[1][1], parameters[1][2]};
+    std::vector<double> zs(parameters[1], parameters[1] + ns);
     segment_residuals<double>(*sh_, seg_, zt.data(), zs.data(), z_next, residuals);
     std::vector<double> plus(rows), minus(rows);
     auto column = [&](double& z, double* jac, std::size_t stride, std::size_t col) {
@@ -180,7 +217,7 @@ class SegmentCost final : public ceres::CostFunction {
       for (std::size_t j = 0; j < nt; ++j) column(zt[j], jacobians[0], nt, j);
     }
     if (jacobians[1] != nullptr) {
-      for (std::size_t c = 0; c < 3; ++c) column(zs[c], jacobians[1], 3, c);
+      for (std::size_t c = 0; c < ns; ++c) column(zs[c], jacobians[1], ns, c);
     }
   }
 
@@ -267,35 +304,90 @@ double measured_noise(const std::vector<double>& x) {
 struct Shooting {
   Shared sh;
   std::vector<Segment> segs;
-  std::vector<double> theta;                // search coordinates of the plant parameters
-  std::vector<std::array<double, 3>> state; // scaled initial state of each segment
-  std::array<bool, 3> state0_free{false, false, false};
-  std::vector<std::size_t> state0_param;    // parameter index (in `parameters`) of each free s_0 component
-  double sigma_y = 1.0;
-  double sigma_p = 1.0;
+  std::vector<double> theta;               // search coordinates of the plant parameters
+  std::vector<std::vector<double>> state;  // scaled initial state of each segment (sh.places)
+  std::vector<bool> state0_free;           // which places of the first segment's state are searched
   double continuity_weight = kContinuityWeights.front();
   double substep_s = 0.0;  // the sub-step bound in force
+  double mean_dt = 0.0;
 
-  void set_noise(double sy, double sp, double mean_dt) {
-    const double kContinuityWeight = continuity_weight;
-    sigma_y = sy;
-    sigma_p = sp;
-    sh.inv_sigma_y = 1.0 / sy;
-    sh.inv_sigma_p = 1.0 / sp;
-    // Continuity: a thousandth of the noise in y, of its rate over a row, and of p_L's noise
-    // (or a millionth of a bar when p_L is not logged).
-    sh.inv_continuity = {kContinuityWeight / sy, kContinuityWeight * mean_dt / sy,
-                         sh.use_p_L ? kContinuityWeight / sp : 1e6 / kStateScale[2]};
+  // The channel that observes place `place` of the state, or the one whose rate it is: its
+  // noise level (per row, for a rate), or 0 when no channel sees it.
+  [[nodiscard]] double observing_sigma(std::size_t place) const {
+    const auto at = [&](Observable what, std::size_t pl) {
+      for (const auto& c : sh.channels) {
+        if (c.what == what && (what != Observable::place || c.place == pl)) return c.sigma;
+      }
+      return 0.0;
+    };
+    if (place == 0) return at(Observable::place, 0);
+    if (place == 1) return at(Observable::place, 0) / mean_dt;
+    if (place < RigPlaces::kSpoolAt) {
+      const double own = at(Observable::place, place);
+      return own > 0.0 ? own : at(Observable::load_pressure, 0);
+    }
+    if (place == RigPlaces::kSpoolAt) return at(Observable::metering, 0);
+    return at(Observable::metering, 0) / mean_dt;
   }
-  [[nodiscard]] std::size_t rows_of(const Segment& s) const { return s.data_rows() * (sh.use_p_L ? 2 : 1); }
+  void set_noise(const std::vector<double>& sigmas) {
+    for (std::size_t c = 0; c < sh.channels.size(); ++c) sh.channels[c].sigma = sigmas[c];
+    // Continuity: a thousandth of the noise of the channel that sees a place (of its rate over a
+    // row, for ẏ and ẋ_v), or a millionth of its scale when no channel does.
+    sh.inv_continuity.resize(sh.ns());
+    for (std::size_t b = 0; b < sh.ns(); ++b) {
+      const double sigma = observing_sigma(sh.places[b]);
+      sh.inv_continuity[b] = sigma > 0.0 ? continuity_weight / sigma : 1e6 / sh.state_scale[b];
+    }
+  }
+  [[nodiscard]] std::vector<double> sigmas() const {
+    std::vector<double> out;
+    for (const auto& c : sh.channels) out.push_back(c.sigma);
+    return out;
+  }
+  [[nodiscard]] std::size_t rows_of(const Segment& s) const { return s.data_rows() * sh.channels.size(); }
+  [[nodiscard]] std::size_t residuals_of(const Segment& s) const { return rows_of(s) + (s.has_next ? sh.ns() : 0); }
 };
 
 // The sub-step bound: the options', or (0) the one that resolves the prior's fastest mode.
-double substep_of(const IdentifyOptions& o, const MeasuredLog& log, const Scenario& prior) {
+double substep_of(const IdentifyOptions& o, const std::vector<double>& input, const Scenario& prior) {
   if (o.max_substep_s > 0.0) return o.max_substep_s;
   double u_max = 0.0;
-  for (const double u : log.u_sat_m) u_max = std::max(u_max, std::abs(u));
+  for (const double u : input) u_max = std::max(u_max, std::abs(u));
   return resolving_substep(prior.plant, u_max);
+}
+
+// The searched states of each slot's component in the prior plant.
+struct PlantStates {
+  std::size_t cylinder = 0;  // searched places from kCylinderAt
+  std::size_t spool = 0;     // from kSpoolAt
+  bool two_chambers = false;
+};
+PlantStates plant_states(const ActuatorParams& plant) {
+  const RigModel<double> m(plant);
+  PlantStates out;
+  out.cylinder = visit_component(m.cylinder, []<class C>(const C&) { return kSearchedStatesOf<C>; });
+  out.spool = visit_component(m.spool, []<class S>(const S&) { return kSearchedStatesOf<S>; });
+  out.two_chambers = plant.cylinder.info().columns == ComponentColumns::chambers;
+  return out;
+}
+
+// The prior plant's whole state at every row of the log, from its initial state.
+std::vector<RigState<double>> prior_states(const ActuatorParams& plant, const LoadProfile& load, const State& x0,
+                                           const LoggedInput& in, std::size_t rows) {
+  const RigState<double> start = RigActuator(plant, load).initial(x0);
+  std::vector<RigState<double>> out;
+  out.reserve(rows);
+  with_response_model(plant, plant_quantities(plant), [&](const auto& m) {
+    using S = typename std::decay_t<decltype(m)>::StateVector;
+    S x;
+    std::copy_n(start.begin(), x.size(), x.begin());
+    integrate_rows(m, in, 0, rows - 1, x, [&out](std::size_t /*i*/, const S& s) {
+      RigState<double> whole{};
+      std::copy(s.begin(), s.end(), whole.begin());
+      out.push_back(whole);
+    });
+  });
+  return out;
 }
 
 Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& params,
@@ -305,9 +397,20 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
   if (!(o.segment_s > 0.0) || !(o.max_substep_s >= 0.0)) {
     throw std::invalid_argument("the segment length must be > 0 and the sub-step >= 0");
   }
+  const PlantStates ps = plant_states(prior.plant);
+  // A spool with dynamics is driven by the command, and its state is what a logged x_v shows.
+  const bool spool_states = ps.spool > 0;
+  if (spool_states && log.command_m.empty()) {
+    throw std::invalid_argument(fmt::format(
+        "the prior's valve.dynamics = \"{}\" models how the spool follows the command, so the fit drives it with "
+        "the command: the log has x_v (\"{}\") but neither u_sat nor u; log the command too, or set "
+        "valve.dynamics = \"none\" to drive the cylinder with the measured x_v",
+        prior.plant.valve_dynamics.name(), log.columns.x_v));
+  }
+  const std::vector<double>& input = spool_states ? log.command_m : log.u_sat_m;
   Shooting p;
   p.sh.log = &log;
-  p.substep_s = substep_of(o, log, prior);
+  p.substep_s = substep_of(o, input, prior);
   {
     // The work of one pass over the log is bounded: every evaluation of the residuals takes it.
     double substeps = 0.0;
@@ -325,19 +428,54 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
                              .append(time_unit_hint(log)));
     }
   }
-  p.sh.input = LoggedInput(log.t_s, log.u_sat_m, o.hold, p.substep_s, prior.plant.spool, prior.load);
+  p.sh.input = LoggedInput(log.t_s, input, o.hold, p.substep_s, prior.plant.spool, prior.load);
+  p.sh.prior_plant = prior.plant;
   p.sh.prior = plant_quantities(prior.plant);
-  p.sh.law = prior.plant.valve_law;
-  p.sh.use_p_L = log.has_p_L();
   p.sh.derivatives = o.derivatives;
+  // The places searched: y, ẏ, the cylinder's pressures, the spool's states.
+  p.sh.places = {0, 1};
+  for (std::size_t c = 0; c < ps.cylinder; ++c) p.sh.places.push_back(RigPlaces::kCylinderAt + c);
+  for (std::size_t c = 0; c < ps.spool; ++c) p.sh.places.push_back(RigPlaces::kSpoolAt + c);
+  for (const std::size_t place : p.sh.places) p.sh.state_scale.push_back(RigActuator::kStates[place].scale);
+  // The channels: y; p_A and p_B where the plant has both chambers and the log both, else p_L;
+  // x_v where the spool has a state.
+  p.sh.channels.push_back({"y", "m", &log.y_m, Observable::place, 0});
+  if (ps.two_chambers && log.has_chambers()) {
+    p.sh.channels.push_back({"p_A", "Pa", &log.p_A_pa, Observable::place, RigPlaces::kCylinderAt});
+    p.sh.channels.push_back({"p_B", "Pa", &log.p_B_pa, Observable::place, RigPlaces::kCylinderAt + 1});
+  } else if (log.has_p_L()) {
+    p.sh.channels.push_back({"p_L", "Pa", &log.p_L_pa, Observable::load_pressure, 0});
+  }
+  if (spool_states && log.has_x_v()) p.sh.channels.push_back({"x_v", "m", &log.x_v_m, Observable::metering, 0});
+  const std::size_t ns = p.sh.ns();
+  // The first segment starts where the prior says, except for the initial_state.* keys
+  // estimated and, for a rig's states beyond eq. (2)'s, those a channel observes.
+  p.state0_free.assign(ns, false);
   for (std::size_t k = 0; k < params.size(); ++k) {
     const auto& fp = params[k];
     if (fp.initial_state) {
+      if (fp.index == 2 && ps.two_chambers) {
+        throw std::invalid_argument(
+            "initial_state.p_L_pa cannot be estimated with plant.model = \"two_chamber\": the fit starts the "
+            "chambers from the logged p_A and p_B (searched), or from the prior's chambers at rest; drop the key");
+      }
       p.state0_free[fp.index] = true;
       continue;
     }
     p.sh.theta.push_back({fp.index, fp.transform, fp.scale});
     p.theta.push_back(fp.transform == Transform::log ? std::log(fp.prior) : fp.prior / fp.scale);
+  }
+  p.mean_dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1);
+  const auto observed_place = [&](std::size_t place) {
+    Shooting probe;
+    probe.sh.channels = p.sh.channels;
+    probe.mean_dt = p.mean_dt;
+    return probe.observing_sigma(place) > 0.0;
+  };
+  for (std::size_t b = 0; b < ns; ++b) {
+    const std::size_t place = p.sh.places[b];
+    const bool beyond_eq2 = ps.two_chambers ? place >= RigPlaces::kCylinderAt : place >= RigPlaces::kSpoolAt;
+    if (beyond_eq2 && observed_place(place)) p.state0_free[b] = true;
   }
   p.segs = make_segments(log.t_s, o.segment_s);
   for (const auto& s : p.segs) {
@@ -348,31 +486,41 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
               .append(time_unit_hint(log)));
     }
   }
-  // Initial states: the prior's at the start; elsewhere the log's y (and p_L), the slope of y
-  // for ẏ (or the logged ẏ), and the prior plant's p_L where p_L is not logged.
+  // Initial states: the prior's at the start; elsewhere the log's y, the slope of y for ẏ (or
+  // the logged ẏ), each logged pressure and x_v, and the prior plant's response for the rest.
   const State& x0 = prior.sim.initial_state;
-  const PlantResponse prior_run = simulate_response(prior.plant, prior.load, x0, log.t_s, log.u_sat_m, o.hold,
-                                                    p.substep_s);
+  const std::vector<RigState<double>> prior_run = prior_states(prior.plant, prior.load, x0, p.sh.input, log.rows());
+  const RigState<double> prior_x0 = RigActuator(prior.plant, prior.load).initial(x0);
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
     const std::size_t i = p.segs[k].first;
-    std::array<double, 3> s{};
+    RigState<double> x = prior_run[i];
     const double v = y_slope_at(log, i);
-    const double pl = log.has_p_L() ? log.p_L_pa[i] : prior_run.p_L_pa[i];
-    s = {log.y_m[i], std::isfinite(v) ? v : 0.0, std::isfinite(pl) ? pl : 0.0};
-    if (k == 0) {
-      // The prior's, except where estimated: there the log's own first row is the better start.
-      const std::array<double, 3> prior_x0{x0.y_m, x0.v_m_s, x0.p_L_pa};
-      for (std::size_t c = 0; c < 3; ++c) {
-        if (!p.state0_free[c] || (c == 2 && !log.has_p_L())) s[c] = prior_x0[c];
-      }
+    x[0] = log.y_m[i];
+    x[1] = std::isfinite(v) ? v : 0.0;
+    for (const auto& c : p.sh.channels) {
+      if (c.what == Observable::place) x[c.place] = (*c.data)[i];
+      // A logged x_v at the sleeve's limit says only that the spool is there or past it (the
+      // metering clamp, where the residual's slope in x_v jumps from 1 to 0): the prior's
+      // response says which.
+      const double lim = (*c.data)[i] >= 0.0 ? prior.plant.spool.upper_m : -prior.plant.spool.lower_m;
+      if (c.what == Observable::metering && std::abs((*c.data)[i]) < lim) x[RigPlaces::kSpoolAt] = (*c.data)[i];
+      if (c.what == Observable::load_pressure && !ps.two_chambers) x[RigPlaces::kCylinderAt] = (*c.data)[i];
     }
-    for (std::size_t c = 0; c < 3; ++c) s[c] /= kStateScale[c];
-    p.state.push_back(s);
+    std::vector<double> s(ns);
+    for (std::size_t b = 0; b < ns; ++b) {
+      const std::size_t place = p.sh.places[b];
+      // The prior's, except where searched: there the log's own first row is the better start.
+      double value = k == 0 && !p.state0_free[b] ? prior_x0[place] : x[place];
+      if (k == 0 && p.state0_free[b] && place == RigPlaces::kCylinderAt && !ps.two_chambers && !log.has_p_L()) {
+        value = prior_x0[place];
+      }
+      s[b] = (std::isfinite(value) ? value : 0.0) / p.sh.state_scale[b];
+    }
+    p.state.push_back(std::move(s));
   }
-  const double mean_dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1);
-  const double sy = std::max(difference_noise(log.y_m), noise_floor(log.y_m));
-  const double sp = log.has_p_L() ? std::max(difference_noise(log.p_L_pa), noise_floor(log.p_L_pa)) : 1.0;
-  p.set_noise(sy, sp, mean_dt);
+  std::vector<double> sigmas;
+  for (const auto& c : p.sh.channels) sigmas.push_back(std::max(difference_noise(*c.data), noise_floor(*c.data)));
+  p.set_noise(sigmas);
   return p;
 }
 
@@ -380,7 +528,7 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
 std::vector<double> all_residuals(const Shooting& p) {
   std::vector<double> r;
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
-    std::vector<double> rk(p.rows_of(p.segs[k]) + (p.segs[k].has_next ? 3 : 0));
+    std::vector<double> rk(p.residuals_of(p.segs[k]));
     segment_residuals<double>(p.sh, p.segs[k], p.theta.data(), p.state[k].data(),
                               p.segs[k].has_next ? p.state[k + 1].data() : nullptr, rk.data());
     r.insert(r.end(), rk.begin(), rk.end());
@@ -388,34 +536,32 @@ std::vector<double> all_residuals(const Shooting& p) {
   return r;
 }
 
-// The data residuals of each channel, in physical units, and their lag-1 autocorrelation.
+// The data residuals of each channel, in its physical unit, and their lag-1 autocorrelation.
 struct ChannelResiduals {
-  std::vector<double> y, p;
-  double lag1_y = 0.0, lag1_p = 0.0;
+  std::vector<std::vector<double>> r;  // per channel
+  std::vector<double> lag1;
 };
 ChannelResiduals channel_residuals(const Shooting& p) {
+  const std::size_t nc = p.sh.channels.size();
   ChannelResiduals out;
-  double num_y = 0.0, num_p = 0.0;
+  out.r.resize(nc);
+  out.lag1.assign(nc, 0.0);
+  std::vector<double> num(nc, 0.0);
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
     const auto& seg = p.segs[k];
-    std::vector<double> rk(p.rows_of(seg) + (seg.has_next ? 3 : 0));
+    std::vector<double> rk(p.residuals_of(seg));
     segment_residuals<double>(p.sh, seg, p.theta.data(), p.state[k].data(),
                               seg.has_next ? p.state[k + 1].data() : nullptr, rk.data());
-    const std::size_t stride = p.sh.use_p_L ? 2 : 1;
     for (std::size_t i = 0; i < seg.data_rows(); ++i) {
-      const double ry = rk[i * stride] * p.sigma_y;
-      if (i > 0) num_y += ry * out.y.back();
-      out.y.push_back(ry);
-      if (p.sh.use_p_L) {
-        const double rp = rk[i * stride + 1] * p.sigma_p;
-        if (i > 0) num_p += rp * out.p.back();
-        out.p.push_back(rp);
+      for (std::size_t c = 0; c < nc; ++c) {
+        const double rc = rk[i * nc + c] * p.sh.channels[c].sigma;
+        if (i > 0) num[c] += rc * out.r[c].back();
+        out.r[c].push_back(rc);
       }
     }
   }
   const auto ss = [](const std::vector<double>& v) { return std::inner_product(v.begin(), v.end(), v.begin(), 0.0); };
-  out.lag1_y = ss(out.y) > 0.0 ? num_y / ss(out.y) : 0.0;
-  out.lag1_p = ss(out.p) > 0.0 ? num_p / ss(out.p) : 0.0;
+  for (std::size_t c = 0; c < nc; ++c) out.lag1[c] = ss(out.r[c]) > 0.0 ? num[c] / ss(out.r[c]) : 0.0;
   return out;
 }
 
@@ -431,7 +577,8 @@ PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, con
   ceres::Problem problem;
   double* theta = p.theta.data();
   problem.AddParameterBlock(theta, static_cast<int>(p.theta.size()));
-  for (auto& s : p.state) problem.AddParameterBlock(s.data(), 3);
+  const int ns = static_cast<int>(p.sh.ns());
+  for (auto& s : p.state) problem.AddParameterBlock(s.data(), ns);
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
     std::vector<double*> blocks{theta, p.state[k].data()};
     if (p.segs[k].has_next) blocks.push_back(p.state[k + 1].data());
@@ -439,20 +586,27 @@ PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, con
   }
   // The first segment starts where the prior says, except for the components estimated.
   std::vector<int> fixed;
-  for (int c = 0; c < 3; ++c) {
+  for (int c = 0; c < ns; ++c) {
     if (!p.state0_free[static_cast<std::size_t>(c)]) fixed.push_back(c);
   }
-  if (fixed.size() == 3) {
+  if (static_cast<int>(fixed.size()) == ns) {
     problem.SetParameterBlockConstant(p.state[0].data());
   } else if (!fixed.empty()) {
-    problem.SetManifold(p.state[0].data(), new ceres::SubsetManifold(3, fixed));
+    problem.SetManifold(p.state[0].data(), new ceres::SubsetManifold(ns, fixed));
   }
-  // |p_L| ≤ p_s: beyond it the valve's root is clamped, the flow is zero and the fit sees nothing.
-  const double p_bound = quantity<&ActuatorParams::supply_pressure_pa>(p.sh.prior) / kStateScale[2];
+  // |p_L| ≤ p_s: beyond it the valve's root is clamped, the flow is zero and the fit sees
+  // nothing. A chamber's pressure: within [−1 bar, 1.1 p_s], as a log's is checked.
+  const double p_s = quantity<&ActuatorParams::supply_pressure_pa>(p.sh.prior);
+  const bool chambers = p.sh.prior_plant.cylinder.info().columns == ComponentColumns::chambers;
   for (auto& s : p.state) {
     if (problem.IsParameterBlockConstant(s.data())) continue;
-    problem.SetParameterLowerBound(s.data(), 2, -p_bound);
-    problem.SetParameterUpperBound(s.data(), 2, p_bound);
+    for (int b = 0; b < ns; ++b) {
+      const std::size_t place = p.sh.places[static_cast<std::size_t>(b)];
+      if (place < RigPlaces::kCylinderAt || place >= RigPlaces::kSpoolAt) continue;
+      const double scale = p.sh.state_scale[static_cast<std::size_t>(b)];
+      problem.SetParameterLowerBound(s.data(), b, (chambers ? -kChamberPressureSlack_pa : -p_s) / scale);
+      problem.SetParameterUpperBound(s.data(), b, (chambers ? 1.1 * p_s : p_s) / scale);
+    }
   }
   std::size_t j = 0;
   for (const auto& fp : params) {
@@ -498,7 +652,7 @@ PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, con
 }
 
 // Segment k's residuals and their Jacobian blocks (row-major) with respect to θ (rows × nθ), its
-// own initial state (rows × 3) and, when it has a next segment, that one's (rows × 3).
+// own initial state (rows × ns) and, when it has a next segment, that one's (rows × ns).
 struct SegmentJacobian {
   std::vector<double> r, theta, own_state, next_state;
 };
@@ -506,21 +660,23 @@ SegmentJacobian segment_jacobian(const Shooting& p, std::size_t k) {
   const auto& seg = p.segs[k];
   SegmentCost cost(&p.sh, seg);
   const auto rows = static_cast<std::size_t>(cost.num_residuals());
+  const std::size_t ns = p.sh.ns();
   SegmentJacobian out{std::vector<double>(rows), std::vector<double>(rows * p.theta.size()),
-                      std::vector<double>(rows * 3), std::vector<double>(rows * 3)};
+                      std::vector<double>(rows * ns), std::vector<double>(rows * ns)};
   const double* params[3] = {p.theta.data(), p.state[k].data(), seg.has_next ? p.state[k + 1].data() : nullptr};
   double* jacs[3] = {out.theta.data(), out.own_state.data(), seg.has_next ? out.next_state.data() : nullptr};
   cost.Evaluate(params, out.r.data(), jacs);
   return out;
 }
 
-// The Gauss-Newton information JᵀJ over every coordinate (θ, then 3 per segment), and with
+// The Gauss-Newton information JᵀJ over every coordinate (θ, then ns per segment), and with
 // `delta` (a change of every residual, segment after segment) Jᵀ·delta in `g`.
 Eigen::MatrixXd information(const Shooting& p, const std::vector<double>* delta = nullptr,
                             Eigen::VectorXd* g = nullptr) {
   std::size_t offset = 0;
   const std::size_t nt = p.theta.size();
-  const std::size_t n = nt + 3 * p.segs.size();
+  const std::size_t ns = p.sh.ns();
+  const std::size_t n = nt + ns * p.segs.size();
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
     const auto& seg = p.segs[k];
@@ -530,20 +686,20 @@ Eigen::MatrixXd information(const Shooting& p, const std::vector<double>* delta 
     const std::vector<double>& j1 = sj.own_state;
     const std::vector<double>& j2 = sj.next_state;
     // The columns this segment touches, and where they sit.
-    const std::size_t width = nt + (seg.has_next ? 6 : 3);
+    const std::size_t width = nt + (seg.has_next ? 2 * ns : ns);
     Eigen::MatrixXd jl(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(width));
     std::vector<std::size_t> where(width);
     for (std::size_t c = 0; c < nt; ++c) where[c] = c;
-    for (std::size_t c = 0; c < 3; ++c) where[nt + c] = nt + 3 * k + c;
+    for (std::size_t c = 0; c < ns; ++c) where[nt + c] = nt + ns * k + c;
     if (seg.has_next) {
-      for (std::size_t c = 0; c < 3; ++c) where[nt + 3 + c] = nt + 3 * (k + 1) + c;
+      for (std::size_t c = 0; c < ns; ++c) where[nt + ns + c] = nt + ns * (k + 1) + c;
     }
     for (std::size_t i = 0; i < rows; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);
       for (std::size_t c = 0; c < nt; ++c) jl(ii, static_cast<Eigen::Index>(c)) = j0[i * nt + c];
-      for (std::size_t c = 0; c < 3; ++c) jl(ii, static_cast<Eigen::Index>(nt + c)) = j1[i * 3 + c];
+      for (std::size_t c = 0; c < ns; ++c) jl(ii, static_cast<Eigen::Index>(nt + c)) = j1[i * ns + c];
       if (seg.has_next) {
-        for (std::size_t c = 0; c < 3; ++c) jl(ii, static_cast<Eigen::Index>(nt + 3 + c)) = j2[i * 3 + c];
+        for (std::size_t c = 0; c < ns; ++c) jl(ii, static_cast<Eigen::Index>(nt + ns + c)) = j2[i * ns + c];
       }
     }
     if (delta != nullptr && g != nullptr) {
@@ -605,6 +761,32 @@ std::string_view to_string(FitStatus status) noexcept {
 }
 
 double resolving_substep(const ActuatorParams& p, double max_abs_spool_m) {
+  if (!p.is_paper_plant()) {
+    // The rig's Jacobian by central differences at rest mid-stroke, the chambers at rest for
+    // p_L = 0, the spool's state (if any) open to 99 % of the command (short of the sleeve's
+    // contact, which only a spool driven past its travel meets).
+    const RigModel<double> m(p);
+    RigState<double> x = RigActuator(p).initial(State{0.5 * p.stroke_m, 0.0, 0.0});
+    const double u = std::min(max_abs_spool_m, p.spool.upper_m);
+    if (p.valve_dynamics.info().num_states > 0) x[RigPlaces::kSpoolAt] = 0.99 * u;
+    constexpr std::size_t n = RigPlaces::kNumStates;
+    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t c = 0; c < n; ++c) {
+      const double h = 1e-6 * RigActuator::kStates[c].scale;
+      RigState<double> plus = x, minus = x, dp{}, dm{};
+      plus[c] += h;
+      minus[c] -= h;
+      m.rates(plus.data(), u, p.load_force_n, dp.data());
+      m.rates(minus.data(), u, p.load_force_n, dm.data());
+      for (std::size_t r = 0; r < n; ++r) {
+        jac(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = (dp[r] - dm[r]) / (2.0 * h);
+      }
+    }
+    const Eigen::VectorXcd eig = jac.eigenvalues();
+    double lambda = 1e-300;
+    for (Eigen::Index i = 0; i < eig.size(); ++i) lambda = std::max(lambda, std::abs(eig(i)));
+    return std::min(1e-4, 0.1 / lambda);
+  }
   // The (ẏ, p_L) block of the Jacobian: [[−b/m, A_p/m], [−K A_p, −K c]], K = 4β_e/V_t and
   // c = C_tl + |∂Q/∂p_L| = C_tl + C_d ω |u|/(2√(ρ p_s)) at p_L = 0.
   const double k = 4.0 * p.bulk_modulus_pa / p.half_volume_m3;
@@ -625,20 +807,49 @@ PlantQuantities<double> plant_quantities(const ActuatorParams& p) {
 }
 
 PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load, const State& x0,
-                                const std::vector<double>& t_s, const std::vector<double>& u_sat_m, InputHold hold,
+                                const std::vector<double>& t_s, const std::vector<double>& u_m, InputHold hold,
                                 double max_substep_s) {
-  const LoggedInput in(t_s, u_sat_m, hold, max_substep_s, plant.spool, load);
-  const ResponseModel<double> m = response_model(plant_quantities(plant), plant.valve_law);
+  const RigModel<double> m(plant);
+  RigState<double> x{};
+  x[0] = x0.y_m;
+  x[1] = x0.v_m_s;
+  visit_component(m.cylinder, [&](const auto& c) { c.initial(x0.p_L_pa, &x[RigPlaces::kCylinderAt]); });
+  return simulate_response(plant, load, x, t_s, u_m, hold, max_substep_s);
+}
+
+PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load, const RigState<double>& x0,
+                                const std::vector<double>& t_s, const std::vector<double>& u_m, InputHold hold,
+                                double max_substep_s) {
+  const LoggedInput in(t_s, u_m, hold, max_substep_s, plant.spool, load);
   PlantResponse out;
   if (t_s.empty()) return out;
-  out.y_m.assign(t_s.size(), 0.0);
-  out.y_dot_m_s.assign(t_s.size(), 0.0);
-  out.p_L_pa.assign(t_s.size(), 0.0);
-  std::array<double, 3> x{x0.y_m, x0.v_m_s, x0.p_L_pa};
-  integrate_rows(m, in, 0, t_s.size() - 1, x, [&](std::size_t i, const std::array<double, 3>& s) {
-    out.y_m[i] = s[0];
-    out.y_dot_m_s[i] = s[1];
-    out.p_L_pa[i] = s[2];
+  const std::size_t n = t_s.size();
+  const bool chambers = plant.cylinder.info().columns == ComponentColumns::chambers;
+  const bool spool = plant.valve_dynamics.info().num_states > 0;
+  out.y_m.assign(n, 0.0);
+  out.y_dot_m_s.assign(n, 0.0);
+  out.p_L_pa.assign(n, 0.0);
+  if (chambers) {
+    out.p_A_pa.assign(n, 0.0);
+    out.p_B_pa.assign(n, 0.0);
+  }
+  if (spool) out.x_v_m.assign(n, 0.0);
+  with_response_model(plant, plant_quantities(plant), [&](const auto& m) {
+    using S = typename std::decay_t<decltype(m)>::StateVector;
+    S x;
+    std::copy_n(x0.begin(), x.size(), x.begin());
+    integrate_rows(m, in, 0, n - 1, x, [&](std::size_t i, const S& s) {
+      out.y_m[i] = s[0];
+      out.y_dot_m_s[i] = s[1];
+      out.p_L_pa[i] = m.plant.load_pressure(s.data());
+      if constexpr (std::tuple_size_v<S> == RigPlaces::kNumStates) {  // the rig's
+        if (chambers) {
+          out.p_A_pa[i] = s[RigPlaces::kCylinderAt];
+          out.p_B_pa[i] = s[RigPlaces::kCylinderAt + 1];
+        }
+        if (spool) out.x_v_m[i] = m.plant.metering(0.0, s.data());
+      }
+    });
   });
   return out;
 }
@@ -648,10 +859,11 @@ ShootingJacobian shooting_jacobian(const MeasuredLog& log, const Scenario& prior
                                    const std::vector<double>* point) {
   Shooting p = make_shooting(log, prior, parameters, options);
   const std::size_t nt = p.theta.size();
+  const std::size_t ns = p.sh.ns();
   if (point != nullptr) {
     for (std::size_t j = 0; j < nt; ++j) p.theta[j] = (*point)[j];
     for (std::size_t k = 0; k < p.segs.size(); ++k) {
-      for (std::size_t c = 0; c < 3; ++c) p.state[k][c] = (*point)[nt + 3 * k + c];
+      for (std::size_t c = 0; c < ns; ++c) p.state[k][c] = (*point)[nt + ns * k + c];
     }
   }
   ShootingJacobian out;
@@ -669,9 +881,9 @@ ShootingJacobian shooting_jacobian(const MeasuredLog& log, const Scenario& prior
     for (std::size_t i = 0; i < rows; ++i) {
       std::vector<double> row(n, 0.0);
       for (std::size_t c = 0; c < nt; ++c) row[c] = j0[i * nt + c];
-      for (std::size_t c = 0; c < 3; ++c) row[nt + 3 * k + c] = j1[i * 3 + c];
+      for (std::size_t c = 0; c < ns; ++c) row[nt + ns * k + c] = j1[i * ns + c];
       if (seg.has_next) {
-        for (std::size_t c = 0; c < 3; ++c) row[nt + 3 * (k + 1) + c] = j2[i * 3 + c];
+        for (std::size_t c = 0; c < ns; ++c) row[nt + ns * (k + 1) + c] = j2[i * ns + c];
       }
       out.residuals.push_back(r[i]);
       out.jacobian.push_back(std::move(row));
@@ -680,19 +892,8 @@ ShootingJacobian shooting_jacobian(const MeasuredLog& log, const Scenario& prior
   return out;
 }
 
-void require_paper_plant(const Scenario& prior) {
-  if (!prior.plant.is_paper_plant()) {
-    // The fit differentiates eqs. (1)-(2) (actuator_rates.hpp); fitting them to a prior that
-    // says the plant is something else would report numbers of the wrong model.
-    throw std::invalid_argument(
-        "identify fits the paper's plant, eqs. (1)-(2): the prior turns on the rig's physics (valve.dynamics, "
-        "plant.model, friction.model, end_stops.enabled or pressure_limits.enabled); set them off in the prior");
-  }
-}
-
 IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& parameters,
                         const IdentifyOptions& o) {
-  require_paper_plant(prior);
   check_log_against_plant(log, prior.plant.stroke_m, prior.plant.supply_pressure_pa);
   quiet_solver_logging();
   Shooting p = make_shooting(log, prior, parameters, o);
@@ -701,12 +902,13 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   for (std::size_t i = 0; i < p.sh.input.substeps.size(); ++i) {
     res.substep_s = std::max(res.substep_s, (log.t_s[i + 1] - log.t_s[i]) / p.sh.input.substeps[i]);
   }
-  const double mean_dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1);
   const std::size_t nt = p.theta.size();
+  const std::size_t ns = p.sh.ns();
+  const std::size_t nc = p.sh.channels.size();
   std::size_t free_count = nt;
   for (const bool f : p.state0_free) free_count += f ? 1 : 0;
-  free_count += 3 * (p.segs.size() - 1);
-  const std::size_t data_count = log.rows() * (p.sh.use_p_L ? 2 : 1);
+  free_count += ns * (p.segs.size() - 1);
+  const std::size_t data_count = log.rows() * nc;
   const double dof_factor = std::max(1.0 - static_cast<double>(free_count) / static_cast<double>(data_count), 0.5);
 
   // Pass 1 with the difference estimate of the noise; then with the residuals', until the
@@ -716,7 +918,7 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   constexpr int kMaxPasses = 6;
   for (int k = 1; k <= kMaxPasses; ++k) {
     p.continuity_weight = kContinuityWeights[static_cast<std::size_t>(std::min(k, 3) - 1)];
-    p.set_noise(p.sigma_y, p.sigma_p, mean_dt);
+    p.set_noise(p.sigmas());
     pass = solve_pass(p, parameters, o, k);
     res.iterations += pass.iterations;
     res.passes = k;
@@ -725,10 +927,13 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     const auto rms = [](const std::vector<double>& v) {
       return v.empty() ? 0.0 : std::sqrt(std::inner_product(v.begin(), v.end(), v.begin(), 0.0) / static_cast<double>(v.size()));
     };
-    const double sy = std::max(rms(cr.y) / std::sqrt(dof_factor), noise_floor(log.y_m));
-    const double sp = p.sh.use_p_L ? std::max(rms(cr.p) / std::sqrt(dof_factor), noise_floor(log.p_L_pa)) : 1.0;
-    const bool settled = std::abs(sy / p.sigma_y - 1.0) < 0.1 && std::abs(sp / p.sigma_p - 1.0) < 0.1;
-    p.set_noise(sy, sp, mean_dt);
+    std::vector<double> sigmas(nc);
+    bool settled = true;
+    for (std::size_t c = 0; c < nc; ++c) {
+      sigmas[c] = std::max(rms(cr.r[c]) / std::sqrt(dof_factor), noise_floor(*p.sh.channels[c].data));
+      settled = settled && std::abs(sigmas[c] / p.sh.channels[c].sigma - 1.0) < 0.1;
+    }
+    p.set_noise(sigmas);
     if (pass.termination != ceres::CONVERGENCE && k >= 3) break;
     if (settled && k >= 3) break;
   }
@@ -741,9 +946,10 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   const auto rms = [](const std::vector<double>& v) {
     return v.empty() ? 0.0 : std::sqrt(std::inner_product(v.begin(), v.end(), v.begin(), 0.0) / static_cast<double>(v.size()));
   };
-  res.channels.push_back({"y", "m", cr.y.size(), p.sigma_y, measured_noise(log.y_m), rms(cr.y), cr.lag1_y});
-  if (p.sh.use_p_L) {
-    res.channels.push_back({"p_L", "Pa", cr.p.size(), p.sigma_p, measured_noise(log.p_L_pa), rms(cr.p), cr.lag1_p});
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Channel& ch = p.sh.channels[c];
+    res.channels.push_back({ch.name, ch.unit, cr.r[c].size(), ch.sigma, measured_noise(*ch.data), rms(cr.r[c]),
+                            cr.lag1[c]});
   }
   double inflation = 1.0;
   for (const auto& c : res.channels) {
@@ -761,7 +967,7 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   std::vector<double> delta;
   {
     Shooting half = p;
-    half.sh.input = LoggedInput(log.t_s, log.u_sat_m, o.hold, 0.5 * p.substep_s, prior.plant.spool, prior.load);
+    half.sh.input = LoggedInput(log.t_s, *p.sh.input.u_sat_m, o.hold, 0.5 * p.substep_s, prior.plant.spool, prior.load);
     const std::vector<double> r_h = all_residuals(p);
     const std::vector<double> r_half = all_residuals(half);
     delta.resize(r_h.size());
@@ -775,7 +981,7 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     std::size_t jt = 0;
     for (const auto& fp : parameters) reported.push_back(fp.initial_state ? nt + fp.index : jt++);
     for (std::size_t k = 1; k < p.segs.size(); ++k) {
-      for (std::size_t c = 0; c < 3; ++c) nuisance.push_back(nt + 3 * k + c);
+      for (std::size_t c = 0; c < ns; ++c) nuisance.push_back(nt + ns * k + c);
     }
   }
   const auto nr = static_cast<Eigen::Index>(reported.size());
@@ -851,11 +1057,12 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     const double se_noise = std::sqrt(std::max(cov(i, i), 0.0));
     const double se = std::hypot(se_noise, numerical(i));
     e.identifiable = identifiable[static_cast<std::size_t>(i)];
-    const double unit_scale = fp.initial_state ? kStateScale[fp.index] : (fp.transform == Transform::log ? std::exp(z) : fp.scale);
+    const double state_scale = fp.initial_state ? p.sh.state_scale[fp.index] : 1.0;
+    const double unit_scale = fp.initial_state ? state_scale : (fp.transform == Transform::log ? std::exp(z) : fp.scale);
     e.numerical_error = numerical(i) * unit_scale;
     if (fp.initial_state) {
-      e.value = z * kStateScale[fp.index];
-      e.std_error = se * kStateScale[fp.index];
+      e.value = z * state_scale;
+      e.std_error = se * state_scale;
       e.lower95 = e.value - kZ95 * e.std_error;
       e.upper95 = e.value + kZ95 * e.std_error;
     } else if (fp.transform == Transform::log) {
@@ -987,8 +1194,11 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
       set_plant_quantity(res.identified.plant, e.parameter.index, e.value);
     }
   }
-  res.simulated = simulate_response(res.identified.plant, res.identified.load, res.identified.sim.initial_state,
-                                    log.t_s, log.u_sat_m, o.hold, p.substep_s);
+  // From the first segment's state, as fitted (the chambers and the spool included).
+  RigState<double> x0{};
+  for (std::size_t b = 0; b < ns; ++b) x0[p.sh.places[b]] = p.state[0][b] * p.sh.state_scale[b];
+  res.simulated = simulate_response(res.identified.plant, res.identified.load, x0, log.t_s, *p.sh.input.u_sat_m,
+                                    o.hold, p.substep_s);
   return res;
 }
 

@@ -111,6 +111,11 @@ inline constexpr double kExplainedFactor = 3.0;
 /// The most RK4 sub-steps one pass over the log may take (an evaluation of the residuals).
 inline constexpr double kMaxFitSubsteps = 2e7;
 
+/// The most unknowns one segment's residuals depend on (the estimated plant numbers and the
+/// segment's initial state) for which the derivatives are carried as dual numbers; beyond it
+/// they are central differences.
+inline constexpr int kMaxFitUnknowns = 32;
+
 struct IdentifyResult {
   FitStatus status = FitStatus::not_converged;
   std::string message;              ///< the solver's termination
@@ -131,21 +136,23 @@ struct IdentifyResult {
   PlantResponse simulated;          ///< the identified plant's response to the log, from its initial state
 };
 
-/// Throws std::invalid_argument, saying which keys, unless `prior`'s plant is the paper's
-/// (eqs. (1)-(2), the only plant the fit differentiates).
-void require_paper_plant(const Scenario& prior);
-
 /// Identifies `parameters` of `prior`'s plant from `log`. Throws std::invalid_argument for
-/// settings that cannot be used (no plant parameter, a segment shorter than two rows, a rig
-/// prior, more than kMaxFitSubsteps sub-steps a pass), and LogError for a log the plant
-/// cannot have made (check_log_against_plant).
+/// settings that cannot be used (no plant parameter, a segment shorter than two rows, a spool
+/// with dynamics and no command logged, more than kMaxFitSubsteps sub-steps a pass), and
+/// LogError for a log the plant cannot have made (check_log_against_plant).
+///
+/// The model is the prior's whole plant (rig_model.hpp): its spool, cylinder, friction and end
+/// stops, the paper's eqs. (1)-(2) when each is the paper's. A spool with dynamics is driven by
+/// the logged command (u_sat, or sat(u)) and a logged x_v is compared with its state; with two
+/// chambers, logged p_A and p_B are compared with theirs (else a logged p_L with p_A − α p_B).
 [[nodiscard]] IdentifyResult identify(const MeasuredLog& log, const Scenario& prior,
                                       const std::vector<FitParameter>& parameters,
                                       const IdentifyOptions& options = {});
 
 /// The residuals of the multiple-shooting problem and their Jacobian at a point of the
 /// search coordinates, for tests: the plant parameters, then each segment's initial state
-/// (scaled by Actuator::kStates), all three components of every segment.
+/// (scaled by RigActuator::kStates): y, ẏ and the states the plant's components have (the
+/// lumped cylinder's p_L; p_A and p_B; x_v, ẋ_v), the same places in every segment.
 struct ShootingJacobian {
   std::vector<double> point;        ///< the search coordinates evaluated at
   std::vector<double> residuals;

@@ -161,10 +161,18 @@ std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r) {
 }
 
 std::string log_csv(const std::vector<double>& t_s, const std::vector<double>& u_sat_m, const PlantResponse& response) {
-  std::string out = "t,u_sat,y,p_L,y_dot\n";
+  const bool chambers = !response.p_A_pa.empty();
+  const bool spool = !response.x_v_m.empty();
+  std::string out = "t,u_sat,y,p_L,y_dot";
+  if (chambers) out += ",p_A,p_B";
+  if (spool) out += ",x_v";
+  out += "\n";
   for (std::size_t i = 0; i < t_s.size(); ++i) {
-    out += fmt::format("{},{},{},{},{}\n", t_s[i], u_sat_m[i], response.y_m[i], response.p_L_pa[i],
+    out += fmt::format("{},{},{},{},{}", t_s[i], u_sat_m[i], response.y_m[i], response.p_L_pa[i],
                        response.y_dot_m_s[i]);
+    if (chambers) out += fmt::format(",{},{}", response.p_A_pa[i], response.p_B_pa[i]);
+    if (spool) out += fmt::format(",{}", response.x_v_m[i]);
+    out += "\n";
   }
   return out;
 }

@@ -50,8 +50,13 @@ IdentifyPlan plan_identify(const Scenario& prior, const IdentifyRequest& r) {
   o.max_substep_s = r.max_substep_s;
   o.max_iterations = r.max_iterations;
   o.threads = r.threads;
-  require_paper_plant(prior);  // before the keys: they are the paper plant's
-  plan.parameters = parse_estimate_keys(r.estimate, prior);
+  // The default names eq. (2)'s C_tl; two chambers have C_i across the piston in its place.
+  std::string keys = r.estimate;
+  if (keys == kDefaultEstimateKeys && prior.plant.cylinder.info().columns == ComponentColumns::chambers) {
+    keys.replace(keys.find("plant.leakage_m3_s_pa"), std::string_view("plant.leakage_m3_s_pa").size(),
+                 "plant.internal_leakage_m3_s_pa");
+  }
+  plan.parameters = parse_estimate_keys(keys, prior);
   if (!r.columns.empty()) plan.columns.apply(r.columns);
   return plan;
 }
@@ -65,7 +70,16 @@ std::vector<IdentifyNote> identify_notes(const MeasuredLog& log, const Scenario&
                                 span_s)});
   }
   // Where the fit's input and pressure come from, when not from u_sat and p_L themselves.
-  if (log.spool_from == kXv) {
+  const bool spool_states = prior.plant.valve_dynamics.info().num_states > 0;
+  const bool chambers = prior.plant.cylinder.info().columns == ComponentColumns::chambers;
+  if (spool_states) {
+    const std::string command = *log.columns.names()[log.command_from];
+    if (!log.command_m.empty()) notes.push_back({false, fmt::format("the prior's valve.dynamics = \"{}\": the fit drives the spool with the "
+                                        "command ({}, saturated){}",
+                                        prior.plant.valve_dynamics.name(), command,
+                                        log.x_v_m.empty() ? "" : fmt::format(" and compares its state with the "
+                                                                             "logged x_v ({})", log.columns.x_v))});
+  } else if (log.spool_from == kXv) {
     notes.push_back({false, fmt::format("the spool is the log's measured position {} (x_v), clamped to the spool "
                                         "limits: the fit's input u_sat",
                                         log.spool_column())});
@@ -75,7 +89,11 @@ std::vector<IdentifyNote> identify_notes(const MeasuredLog& log, const Scenario&
                                         "follows it at once",
                                         log.spool_column())});
   }
-  if (log.p_L_from_chambers) {
+  if (chambers && log.has_chambers()) {
+    notes.push_back({false, fmt::format("the prior's plant.model = \"two_chamber\": the fit compares p_A ({}) and "
+                                        "p_B ({}) with the chambers'",
+                                        log.columns.p_A, log.columns.p_B)});
+  } else if (log.p_L_from_chambers) {
     notes.push_back({false, fmt::format("p_L is {} − {} (p_A − p_B, the paper's symmetric cylinder)",
                                         log.columns.p_A, log.columns.p_B)});
   }

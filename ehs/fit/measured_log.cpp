@@ -278,6 +278,14 @@ MeasuredLog parse_log(std::string_view text, const std::string& source, const Lo
     throw LogError(source, last_line == 0 ? header_line : last_line, 1,
                    fmt::format("holds {} rows of data; identification needs at least {}", log.rows(), kMinLogRows));
   }
+  // The command, saturated (eq. 2): the logged u_sat, or sat(u).
+  if (!log.u_sat_m.empty()) {
+    log.command_m = log.u_sat_m;
+  } else if (!log.u_m.empty()) {
+    log.command_from = kU;
+    log.command_m.resize(log.u_m.size());
+    for (std::size_t i = 0; i < log.u_m.size(); ++i) log.command_m[i] = ehs::sat(log.u_m[i], spool);
+  }
   // The spool the plant got: a measured x_v within the sleeve, or the command saturated (eq. 2).
   if (log.spool_from != kUSat) {
     const std::vector<double>& from = log.spool_from == kXv ? log.x_v_m : log.u_m;
@@ -387,7 +395,7 @@ void check_log_against_plant(const MeasuredLog& log, double stroke_m, double sup
   }
   for (const std::size_t s : {kPA, kPB}) {
     const std::vector<double>& p = s == kPA ? log.p_A_pa : log.p_B_pa;
-    if (const std::size_t i = first_outside(p, -1e5, p_max); i < p.size()) {
+    if (const std::size_t i = first_outside(p, -kChamberPressureSlack_pa, p_max); i < p.size()) {
       throw LogError(file, log.lines[i], 1,
                      fmt::format("{} = {:.6g} Pa lies outside [−1 bar, p_s + 10 %] = [-1e5, {:.6g}] Pa "
                                  "(plant.supply_pressure_pa = {} Pa): {} is a chamber's gauge pressure, which the "

@@ -80,6 +80,9 @@ struct LogColumns {
 /// clamped to the limits to give u_sat.
 inline constexpr double kSpoolSensorTolerance = 0.05;
 
+/// How far below 0 (gauge: a vacuum) a chamber pressure may be logged [Pa]: 1 bar.
+inline constexpr double kChamberPressureSlack_pa = 1e5;
+
 /// The signals of a log, one entry per row.
 struct MeasuredLog {
   std::string file;                 ///< As named in messages
@@ -92,6 +95,10 @@ struct MeasuredLog {
   std::vector<double> p_A_pa;       ///< chamber pressures [Pa]; each empty when not logged
   std::vector<double> p_B_pa;
   std::vector<double> x_v_m;        ///< measured spool position [m]; empty when not logged
+  /// The command the drive gives the spool, saturated: the logged u_sat, or sat(u) [m]; empty
+  /// when only x_v is logged. A spool with dynamics is driven by it (x_v is then its output).
+  std::vector<double> command_m;
+  LogSignal command_from = kUSat;   ///< the signal command_m is: kUSat or kU (saturated)
   std::vector<std::size_t> lines;   ///< the 1-based line of each row in the file
   LogColumns columns;               ///< the names and units it was read with
   LogSignal spool_from = kUSat;     ///< the signal u_sat is: kXv, kUSat or kU (saturated)
@@ -100,6 +107,8 @@ struct MeasuredLog {
   [[nodiscard]] std::size_t rows() const noexcept { return t_s.size(); }
   [[nodiscard]] bool has_p_L() const noexcept { return !p_L_pa.empty(); }
   [[nodiscard]] bool has_y_dot() const noexcept { return !y_dot_m_s.empty(); }
+  [[nodiscard]] bool has_chambers() const noexcept { return !p_A_pa.empty() && !p_B_pa.empty(); }
+  [[nodiscard]] bool has_x_v() const noexcept { return !x_v_m.empty(); }
   /// The header name of the column u_sat was read from.
   [[nodiscard]] const std::string& spool_column() const noexcept { return *columns.names()[spool_from]; }
 };

@@ -1,7 +1,8 @@
 #pragma once
-/// \file The plant's response to a logged spool signal: eqs. (1)-(2) (actuator_rates.hpp, the
-/// law `ehsctl run` simulates) integrated from one log row to the next by classical RK4 with
-/// sub-steps of at most a given length, the spool held (or interpolated) between rows.
+/// \file The plant's response to a logged spool signal: the rig's equations (rig_model.hpp, the
+/// law `ehsctl run` simulates; eqs. (1)-(2) with the paper's components) integrated from one
+/// log row to the next by classical RK4 with sub-steps of at most a given length, the spool
+/// input held (or interpolated) between rows.
 /// Templated on the scalar, so that identification can carry derivatives through it.
 ///
 /// The sub-step matters: the plant is stiff in p_L (the hydraulic capacitance V_t/4β_e
@@ -17,6 +18,8 @@
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/model/actuator_rates.hpp"
 #include "ehs/core/model/load.hpp"
+#include "ehs/core/model/rig_actuator.hpp"
+#include "ehs/core/model/rig_model.hpp"
 #include "ehs/fit/plant_quantities.hpp"
 
 namespace ehs::fit {
@@ -32,8 +35,10 @@ inline constexpr double kDefaultMaxSubstep_s = 1e-5;
 
 /// The sub-step for which RK4 resolves the plant's fastest mode: 0.1/|λ|max, with λ the
 /// eigenvalues of eqs. (1)-(2) linearised at rest, p_L = 0, for a spool of up to
-/// `max_abs_spool_m` (the valve's flow-pressure slope adds to the leakage). RK4's error in a
-/// mode of hλ = 0.1 is some 1e-6 of it, far below what a fit can see; at most 1e-4 s.
+/// `max_abs_spool_m` (the valve's flow-pressure slope adds to the leakage); for a rig's plant,
+/// of its equations' Jacobian (by differences) at rest mid-stroke, the chambers at rest for
+/// p_L = 0 and the spool open to `max_abs_spool_m`. RK4's error in a mode of hλ = 0.1 is some
+/// 1e-6 of it, far below what a fit can see; at most 1e-4 s.
 [[nodiscard]] double resolving_substep(const ActuatorParams& plant, double max_abs_spool_m);
 
 /// The logged input, with the sub-steps of each interval.
@@ -65,40 +70,87 @@ struct LoggedInput {
   }
 };
 
-/// The model of eqs. (1)-(2) in T: the coefficient groups and the constant load.
+/// The prior's parameters with the estimated numbers in T: what the rig's components are built
+/// from in the fit (read_number reads each number here; everything else is the prior's).
 template <class T>
+struct EstimatedPlant : ActuatorParams {
+  PlantQuantities<T> q{};  ///< every estimable number, in kPlantQuantities' order
+
+  EstimatedPlant(const ActuatorParams& prior, const PlantQuantities<T>& numbers) : ActuatorParams(prior), q(numbers) {}
+  /// The number of `member` in T: its estimate, or the prior's value for a number that is not estimable.
+  template <class U>
+  [[nodiscard]] U number(double ActuatorParams::*member) const {
+    for (std::size_t i = 0; i < kNumPlantQuantities; ++i) {
+      if (kPlantQuantities[i].member == member) return q[i];
+    }
+    return U(this->*member);
+  }
+};
+
+/// The paper's plant in T: eqs. (1)-(2) (actuator_rates.hpp, the law Actuator simulates), on
+/// the state (y, ẏ, p_L): the places the rig's state gives them (RigPlaces).
+template <class T>
+struct PaperModel {
+  static constexpr std::size_t kNumStates = 3;
+  PlantCoefficients<T> c{};
+
+  template <class Params>
+  explicit PaperModel(const Params& p) : c(plant_coefficients_in<T>(p)) {}
+  template <class U>
+  void rates(const T* x, const U& u_sat_m, const T& load_force_n, T* dxdt) const noexcept {
+    plant_rates(c, x[0], x[1], x[2], u_sat_m, load_force_n, dxdt[0], dxdt[1], dxdt[2]);
+  }
+  [[nodiscard]] T load_pressure(const T* x) const noexcept { return x[2]; }
+  template <class U>
+  [[nodiscard]] T metering(const U& u_sat_m, const T* /*x*/) const noexcept {
+    return T(u_sat_m);
+  }
+};
+
+/// The fit's plant in T and its constant load: `Model` is PaperModel for the paper's plant
+/// (every component the paper's) and RigModel (rig_model.hpp) for any other. Both are the law
+/// `ehsctl run` simulates for that plant; the paper's has three states to the rig's eight.
+template <class T, template <class> class Model>
 struct ResponseModel {
-  PlantCoefficients<T> c;
+  static constexpr std::size_t kNumStates = Model<T>::kNumStates;
+  using StateVector = std::array<T, kNumStates>;
+  Model<T> plant;
   T load_force_n{};
 };
 
-/// From the plant quantities (m, b, k, A_p, F_L, β_e, V_t, C_tl, ρ, p_s, C_d, ω), each found
-/// by its member (plant_quantities.hpp).
-template <class T>
-[[nodiscard]] ResponseModel<T> response_model(const PlantQuantities<T>& q, ValveLaw law) {
-  using P = ActuatorParams;
-  ResponseModel<T> m;
-  m.c = plant_coefficients(quantity<&P::mass_kg>(q), quantity<&P::damping_n_s_m>(q), quantity<&P::stiffness_n_m>(q),
-                           quantity<&P::piston_area_m2>(q), quantity<&P::bulk_modulus_pa>(q),
-                           quantity<&P::half_volume_m3>(q), quantity<&P::leakage_m3_s_pa>(q),
-                           quantity<&P::discharge_coeff>(q), quantity<&P::area_gradient_m>(q),
-                           quantity<&P::oil_density_kg_m3>(q), quantity<&P::supply_pressure_pa>(q), law);
-  m.load_force_n = quantity<&P::load_force_n>(q);
-  return m;
+/// f(the model of the prior plant with the numbers q, kPlantQuantities' order): a
+/// ResponseModel<T, PaperModel> or a ResponseModel<T, RigModel>.
+template <class T, class F>
+decltype(auto) with_response_model(const ActuatorParams& prior, const PlantQuantities<T>& q, F&& f) {
+  const EstimatedPlant<T> plant(prior, q);
+  const T load = quantity<&ActuatorParams::load_force_n>(q);
+  if (prior.is_paper_plant()) return f(ResponseModel<T, PaperModel>{PaperModel<T>(plant), load});
+  return f(ResponseModel<T, RigModel>{RigModel<T>(plant), load});
 }
 
-/// Integrates the state x = (y, ẏ, p_L) from row `first` to row `last` of the input,
-/// calling at_row(i, x) with the state at each row i = first … last.
-template <class T, class AtRow>
-void integrate_rows(const ResponseModel<T>& m, const LoggedInput& in, std::size_t first, std::size_t last,
-                    std::array<T, 3>& x, AtRow&& at_row) {
+/// The rig's state: RigPlaces' places, an unused one at 0.
+template <class T>
+using RigState = std::array<T, RigPlaces::kNumStates>;
+
+/// Integrates the model's state x from row `first` to row `last` of the input, calling
+/// at_row(i, x) with the state at each row i = first … last.
+///
+/// Flattened (every call inside inlined): left to itself, GCC 12 calls the dual numbers'
+/// Eigen arithmetic out of line here once the model is a template argument, and the fit's
+/// Jacobians took 1.7 times as long (perf: 47 % of the time in Eigen's assignment loops).
+template <class M, class AtRow>
+[[gnu::flatten]] void integrate_rows(const M& m, const LoggedInput& in, std::size_t first, std::size_t last,
+                    typename M::StateVector& x, AtRow&& at_row) {
+  using S = typename M::StateVector;
+  using T = typename S::value_type;
+  constexpr std::size_t n_x = M::kNumStates;
   const auto& t = *in.t_s;
-  const auto rates = [&](double tau_s, double x_v_m, const std::array<T, 3>& s, std::array<T, 3>& d) {
+  const auto rates = [&](double tau_s, double u_sat_m, const S& s, S& d) {
     const T load = m.load_force_n + in.load.force_n(tau_s, 0.0);
-    plant_rates(m.c, s[0], s[1], s[2], x_v_m, load, d[0], d[1], d[2]);
+    m.plant.rates(s.data(), u_sat_m, load, d.data());
   };
-  at_row(first, static_cast<const std::array<T, 3>&>(x));
-  std::array<T, 3> k1, k2, k3, k4, tmp;
+  at_row(first, static_cast<const S&>(x));
+  S k1, k2, k3, k4, tmp;
   for (std::size_t i = first; i < last; ++i) {
     const int n = in.substeps[i];
     const double h = (t[i + 1] - t[i]) / n;
@@ -110,29 +162,41 @@ void integrate_rows(const ResponseModel<T>& m, const LoggedInput& in, std::size_
       const double um = held ? u_held : in.spool_at(i, t0 + 0.5 * h);
       const double u1 = held ? u_held : in.spool_at(i, t0 + h);
       rates(t0, u0, x, k1);
-      for (std::size_t c = 0; c < 3; ++c) tmp[c] = x[c] + (0.5 * h) * k1[c];
+      for (std::size_t c = 0; c < n_x; ++c) tmp[c] = x[c] + (0.5 * h) * k1[c];
       rates(t0 + 0.5 * h, um, tmp, k2);
-      for (std::size_t c = 0; c < 3; ++c) tmp[c] = x[c] + (0.5 * h) * k2[c];
+      for (std::size_t c = 0; c < n_x; ++c) tmp[c] = x[c] + (0.5 * h) * k2[c];
       rates(t0 + 0.5 * h, um, tmp, k3);
-      for (std::size_t c = 0; c < 3; ++c) tmp[c] = x[c] + h * k3[c];
+      for (std::size_t c = 0; c < n_x; ++c) tmp[c] = x[c] + h * k3[c];
       rates(t0 + h, u1, tmp, k4);
-      for (std::size_t c = 0; c < 3; ++c) x[c] = x[c] + (h / 6.0) * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c]);
+      for (std::size_t c = 0; c < n_x; ++c) x[c] = x[c] + (h / 6.0) * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c]);
     }
-    at_row(i + 1, static_cast<const std::array<T, 3>&>(x));
+    at_row(i + 1, static_cast<const S&>(x));
   }
 }
 
 /// The plant's numbers of a scenario's plant, in kPlantQuantities' order.
 [[nodiscard]] PlantQuantities<double> plant_quantities(const ActuatorParams& p);
 
-/// y, ẏ, p_L at each row of (t, u_sat): the open-loop response of `plant` from `x0`.
+/// y, ẏ, p_L at each row of (t, u): the open-loop response of `plant`, and the rig's p_A,
+/// p_B (two chambers) and metering x_v (a spool with dynamics), each empty when the plant has
+/// no such state.
 struct PlantResponse {
   std::vector<double> y_m;
   std::vector<double> y_dot_m_s;
   std::vector<double> p_L_pa;
+  std::vector<double> p_A_pa;
+  std::vector<double> p_B_pa;
+  std::vector<double> x_v_m;
 };
+/// From y, ẏ, p_L = x0 (the cylinder's states at rest for that p_L, the spool at rest at 0:
+/// RigActuator::initial), for the spool input `u_m` (sat(u) is applied: u_sat for the paper's
+/// valve, the command for a spool with dynamics).
 [[nodiscard]] PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load, const State& x0,
-                                              const std::vector<double>& t_s, const std::vector<double>& u_sat_m,
+                                              const std::vector<double>& t_s, const std::vector<double>& u_m,
                                               InputHold hold, double max_substep_s = kDefaultMaxSubstep_s);
+/// The same from a whole state of the rig.
+[[nodiscard]] PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load,
+                                              const RigState<double>& x0, const std::vector<double>& t_s,
+                                              const std::vector<double>& u_m, InputHold hold, double max_substep_s);
 
 }  // namespace ehs::fit

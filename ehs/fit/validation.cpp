@@ -44,6 +44,13 @@ ChannelValidation score(std::string name, std::string unit, const std::vector<do
   return c;
 }
 
+// The input that drives the identified plant: the command for a spool with dynamics, else the
+// spool the valve got (as the fit).
+const std::vector<double>& plant_input(const MeasuredLog& log, const Scenario& identified) {
+  const bool spool_states = identified.plant.valve_dynamics.info().num_states > 0;
+  return spool_states && !log.command_m.empty() ? log.command_m : log.u_sat_m;
+}
+
 }  // namespace
 
 State estimate_initial_state(const MeasuredLog& log, const Scenario& identified, InputHold hold,
@@ -55,7 +62,8 @@ State estimate_initial_state(const MeasuredLog& log, const Scenario& identified,
   if (log.has_p_L()) x0.p_L_pa = log.p_L_pa.front();
   const std::size_t n = std::min(log.rows(), std::max<std::size_t>(kInitialStateRows, log.rows() / 10));
   const std::vector<double> t(log.t_s.begin(), log.t_s.begin() + static_cast<std::ptrdiff_t>(n));
-  const std::vector<double> u(log.u_sat_m.begin(), log.u_sat_m.begin() + static_cast<std::ptrdiff_t>(n));
+  const std::vector<double>& input = plant_input(log, identified);
+  const std::vector<double> u(input.begin(), input.begin() + static_cast<std::ptrdiff_t>(n));
   // Each channel's residual in its spread over the window, so that y and p_L weigh alike.
   const auto spread = [n](const std::vector<double>& x) {
     const auto [lo, hi] = std::minmax_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
@@ -105,10 +113,12 @@ Validation validate(const MeasuredLog& log, const Scenario& identified, InputHol
   v.rows = log.rows();
   v.duration_s = log.t_s.back() - log.t_s.front();
   v.initial_state = estimate_initial_state(log, identified, hold, max_substep_s);
-  v.simulated = simulate_response(identified.plant, identified.load, v.initial_state, log.t_s, log.u_sat_m, hold,
-                                  max_substep_s);
+  v.simulated = simulate_response(identified.plant, identified.load, v.initial_state, log.t_s,
+                                  plant_input(log, identified), hold, max_substep_s);
   for (std::size_t i = 0; i < log.rows(); ++i) {
-    if (!std::isfinite(v.simulated.y_m[i]) || !std::isfinite(v.simulated.y_dot_m_s[i]) ||
+    const auto finite_at = [i](const std::vector<double>& x) { return x.empty() || std::isfinite(x[i]); };
+    if (!finite_at(v.simulated.p_A_pa) || !finite_at(v.simulated.p_B_pa) || !finite_at(v.simulated.x_v_m) ||
+        !std::isfinite(v.simulated.y_m[i]) || !std::isfinite(v.simulated.y_dot_m_s[i]) ||
         !std::isfinite(v.simulated.p_L_pa[i])) {
       v.diverged_row = i;
       v.diverged_line = i < log.lines.size() ? log.lines[i] : 0;
@@ -119,6 +129,12 @@ Validation validate(const MeasuredLog& log, const Scenario& identified, InputHol
   v.channels.push_back(score("y", "m", log.y_m, v.simulated.y_m));
   if (log.has_p_L()) v.channels.push_back(score("p_L", "Pa", log.p_L_pa, v.simulated.p_L_pa));
   if (log.has_y_dot()) v.channels.push_back(score("y_dot", "m/s", log.y_dot_m_s, v.simulated.y_dot_m_s));
+  // A rig's own channels, where both the plant and the log have them.
+  if (log.has_chambers() && !v.simulated.p_A_pa.empty()) {
+    v.channels.push_back(score("p_A", "Pa", log.p_A_pa, v.simulated.p_A_pa));
+    v.channels.push_back(score("p_B", "Pa", log.p_B_pa, v.simulated.p_B_pa));
+  }
+  if (log.has_x_v() && !v.simulated.x_v_m.empty()) v.channels.push_back(score("x_v", "m", log.x_v_m, v.simulated.x_v_m));
   return v;
 }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The rig's physics from the command line: the preset runs, timeseries.csv gains the rig's
 # columns only when the plant has them (the paper's file is unchanged), Monte Carlo spreads
-# the new parameters, and identify refuses a prior it cannot fit.
+# the new parameters, and identify fits the rig's physics and refuses what its prior cannot see.
 set -u
 ehsctl=$1
 root=$2
@@ -31,16 +31,47 @@ check "runs.csv has natural_frequency_hz" test -n "$col"
 [ -n "$col" ] && check "f_n is drawn within 43.6 ± 30 %, not all equal" awk -F, -v c="$col" \
   'NR > 1 { v[NR] = $c; if ($c < 30.52 || $c > 56.68) bad = 1 } END { if (v[2] == v[3] && v[3] == v[4]) bad = 1; exit bad }' "$work/mc/runs.csv"
 
-awk 'BEGIN { print "t,u_sat,y"; for (i = 0; i < 200; ++i) printf "%g,0,0\n", i * 1e-3 }' >"$work/log.csv"
-"$ehsctl" identify "$work/log.csv" --scenario "$root/scenarios/rig_servo_valve.toml" --out "$work/id" >"$work/id.out" 2>"$work/id.err"; rc=$?
-check "identify refuses a rig prior: exit 2 (got $rc)" test "$rc" -eq 2
-check "and says why" grep -q "paper's plant" "$work/id.err"
-check "and writes nothing" test ! -e "$work/id"
-# The prior is refused before the log is read: a log that does not exist gets the same answer.
-"$ehsctl" identify "$work/no_such_log.csv" --scenario "$root/scenarios/rig_servo_valve.toml" --out "$work/id" \
+# identify fits the rig's own physics: excite's log of the preset (its sampled loop's RK4,
+# the piston mid-stroke) carries p_A, p_B and x_v, and the spool's f_n and ζ, the friction's
+# F_C and the mass come back from a prior 20-30 % off.
+rig=(--set initial_state.y_m=0.04 --set pressure_limits.enabled=false)
+"$ehsctl" excite "$root/scenarios/rig_servo_valve.toml" "${rig[@]}" --duration 1 --f-max 30 --amplitude 5e-3 --out "$work/u.csv" --log "$work/rig_log.csv" \
+  >/dev/null 2>&1; rc=$?
+check "excite writes the rig's log (exit $rc)" test "$rc" -eq 0
+check "with its chambers and spool" grep -q '^t,u_sat,y,p_L,y_dot,p_A,p_B,x_v$' "$work/rig_log.csv"
+"$ehsctl" identify "$work/rig_log.csv" --scenario "$root/scenarios/rig_servo_valve.toml" "${rig[@]}" --set plant.mass_kg=3.6 --set valve.natural_frequency_hz=34.9 \
+  --set valve.damping_ratio=0.875 --set friction.coulomb_force_n=51 --substep 1e-5 --segment 0.5 --no-figures \
+  --estimate plant.mass_kg,valve.natural_frequency_hz,valve.damping_ratio,friction.coulomb_force_n \
+  --out "$work/id" >"$work/id.out" 2>"$work/id.err"; rc=$?
+check "identify fits the rig (exit $rc)" test "$rc" -eq 0
+python3 - "$work/id/summary.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+truth = {"plant.mass_kg": 3.0, "valve.natural_frequency_hz": 43.6, "valve.damping_ratio": 0.7, "friction.coulomb_force_n": 60.0}
+est = {e["key"]: e for e in d["estimates"]}
+for k, v in truth.items():
+    assert abs(est[k]["estimate"] / v - 1) < 1e-3, (k, est[k]["estimate"], v)
+assert [c["signal"] for c in d["channels"]] == ["y", "p_A", "p_B", "x_v"], d["channels"]
+PY
+check "the rig's numbers to 0.1 %, from y, p_A, p_B and x_v" test $? -eq 0
+check "it says it drives the spool with the command" grep -q 'drives the spool with the command (u_sat' "$work/id.err"
+check "identified.toml holds f_n" grep -q '^natural_frequency_hz = 43.6' "$work/id/identified.toml"
+# What the prior's plant cannot see is refused before the log is read (exit 2, nothing written).
+"$ehsctl" identify "$work/no_such_log.csv" --estimate plant.mass_kg,valve.time_constant_s --out "$work/id2" \
   >/dev/null 2>"$work/id2.err"; rc=$?
-check "identify refuses a rig prior before reading the log: exit 2 (got $rc)" test "$rc" -eq 2
-check "and says why, not that the log is missing" grep -q "paper's plant" "$work/id2.err"
+check "a number of a component the prior lacks: exit 2 (got $rc)" test "$rc" -eq 2
+check "names the component and the --set that adds it" grep -q 'valve.dynamics = "first_order".*--set valve.dynamics=first_order' "$work/id2.err"
+check "and writes nothing" test ! -e "$work/id2"
+"$ehsctl" identify "$work/no_such_log.csv" --scenario "$root/scenarios/rig_servo_valve.toml" --estimate plant.mass_kg,plant.half_volume_m3 --out "$work/id2" \
+  >/dev/null 2>"$work/id2.err"; rc=$?
+check "V_t with two chambers: exit 2 (got $rc)" test "$rc" -eq 2
+check "says two chambers read the dead volumes" grep -q 'does not enter the prior.s plant.*dead_volume_a_m3' "$work/id2.err"
+cut -d, -f1-3,8 "$work/rig_log.csv" | sed 's/^t,u_sat,y,x_v$/t,x_v_only,y,x_v/' >"$work/xv_log.csv"
+"$ehsctl" identify "$work/xv_log.csv" --scenario "$root/scenarios/rig_servo_valve.toml" "${rig[@]}" --estimate valve.natural_frequency_hz --out "$work/id3" \
+  >/dev/null 2>"$work/id3.err"; rc=$?
+check "a spool with dynamics and only x_v logged: exit 2 (got $rc)" test "$rc" -eq 2
+check "says to log the command" grep -q 'log the command too' "$work/id3.err"
+check "and writes nothing" test ! -e "$work/id3"
 # ADRC on the rig preset: its observer takes the friction and the chambers' force for one
 # disturbance and cancels it, so over the last cycle of the 40 s run its error is a twentieth
 # of the PID's (0.0098 against 0.209 mm, docs/comparison.md) with the spool almost never at its

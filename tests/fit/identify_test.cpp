@@ -211,7 +211,7 @@ TEST(Identify, SimulationIsThePlantOfTheLoops) {
   const Actuator plant(prior.plant, prior.load);
   const std::vector<double> t{0.0, 1e-3, 2e-3, 3e-3};
   const std::vector<double> u{2e-3, -3e-3, 9e-3, 1e-3};  // the third beyond the limit: sat applies
-  const PlantResponse r = simulate_response(prior.plant, prior.load, {}, t, u, InputHold::zero_order, 1e-4);
+  const PlantResponse r = simulate_response(prior.plant, prior.load, State{}, t, u, InputHold::zero_order, 1e-4);
   Actuator::StateVector x{0.0, 0.0, 0.0};
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
     for (int j = 0; j < 10; ++j) {

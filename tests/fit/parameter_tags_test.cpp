@@ -77,9 +77,10 @@ TEST(ParameterTags, EverySpreadKeyReachesItsOwnSpread) {
   EXPECT_THROW((void)u.at("stiffness_n_m"), std::out_of_range);
 }
 
-TEST(ParameterTags, TheFitQuantitiesAreTheNumbersOfEquationsOneAndTwo) {
-  // The order of the response model's positional array before it was derived.
-  const std::array<std::pair<std::string_view, std::string_view>, 12> expected{{
+TEST(ParameterTags, TheFitQuantitiesAreTheNumbersOfThePlantsEquations) {
+  // Eqs. (1)-(2)'s in the order of the response model's positional array before it was
+  // derived, then the rig components' numbers, in describe()'s order.
+  const std::array<std::pair<std::string_view, std::string_view>, 24> expected{{
       {"plant.mass_kg", "m"},
       {"plant.damping_n_s_m", "b"},
       {"plant.stiffness_n_m", "k"},
@@ -90,8 +91,20 @@ TEST(ParameterTags, TheFitQuantitiesAreTheNumbersOfEquationsOneAndTwo) {
       {"plant.leakage_m3_s_pa", "C_tl"},
       {"plant.oil_density_kg_m3", "ρ"},
       {"plant.supply_pressure_pa", "p_s"},
+      {"plant.area_a_m2", "A_A"},
+      {"plant.area_b_m2", "A_B"},
+      {"plant.dead_volume_a_m3", "V_A0"},
+      {"plant.dead_volume_b_m3", "V_B0"},
+      {"plant.internal_leakage_m3_s_pa", "C_i"},
+      {"plant.external_leakage_m3_s_pa", "C_e"},
       {"valve.discharge_coeff", "C_d"},
       {"valve.area_gradient_m", "ω"},
+      {"valve.time_constant_s", "τ_v"},
+      {"valve.natural_frequency_hz", "f_n"},
+      {"valve.damping_ratio", "ζ"},
+      {"friction.static_force_n", "F_S"},
+      {"friction.coulomb_force_n", "F_C"},
+      {"friction.stribeck_velocity_m_s", "v_S"},
   }};
   ASSERT_EQ(fit::kNumPlantQuantities, expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
@@ -99,8 +112,11 @@ TEST(ParameterTags, TheFitQuantitiesAreTheNumbersOfEquationsOneAndTwo) {
     EXPECT_EQ(std::string(q.section) + "." + std::string(q.key), expected[i].first);
     EXPECT_EQ(q.symbol, expected[i].second);
     EXPECT_EQ(fit::quantity_index(q.member), i);
-    // A log search for a value that must be > 0 or >= 0; F_L (any sign) is searched linearly.
-    EXPECT_EQ(q.log_scale, q.bound == ValueBound::positive || q.bound == ValueBound::non_negative) << q.key;
+    // A log search for a value that must be > 0 or >= 0 (F_S: >= F_C >= 0); F_L (any sign) is
+    // searched linearly.
+    const bool non_negative = q.bound == ValueBound::positive || q.bound == ValueBound::non_negative ||
+                              q.member == &P::static_friction_n;
+    EXPECT_EQ(q.log_scale, non_negative) << q.key;
   }
 }
 
@@ -154,20 +170,32 @@ TEST(ParameterTags, RigOnlyNumbersAreExactlyThoseTheModelOfThePaperDoesNotRead) 
 }
 
 TEST(ParameterTags, EachFitQuantityMovesTheResponseTheFitCompares) {
-  Scenario s;
+  // The paper's plant, and two rigs that between them turn on every component with numbers.
+  Scenario paper;
+  Scenario first_order = paper;
+  first_order.plant.valve_dynamics = parse_valve_dynamics("first_order");
+  Scenario rig = paper;
+  rig.plant.valve_dynamics = parse_valve_dynamics("second_order");
+  rig.plant.cylinder = parse_cylinder_model("two_chamber");
+  rig.plant.friction = parse_friction_model("stribeck");
+  rig.plant.area_b_m2 = 0.6 * rig.plant.area_a_m2;
   std::vector<double> t, u;
   for (int i = 0; i <= 200; ++i) {
     t.push_back(i * 1e-3);
     u.push_back(2e-3 * std::sin(2.0 * M_PI * 15.0 * t.back()));
   }
-  const auto base = fit::simulate_response(s.plant, s.load, State{0.02, 0.0, 0.0}, t, u, fit::InputHold::zero_order);
   for (std::size_t i = 0; i < fit::kNumPlantQuantities; ++i) {
-    ActuatorParams p = s.plant;
-    double& v = p.*fit::kPlantQuantities[i].member;
-    constexpr std::size_t kLoadForce = fit::quantity_index(&P::load_force_n);
-    v = v == 0.0 ? (i == kLoadForce ? 100.0 : 1e5) : 1.2 * v;
-    const auto moved = fit::simulate_response(p, s.load, State{0.02, 0.0, 0.0}, t, u, fit::InputHold::zero_order);
-    EXPECT_NE(moved.y_m, base.y_m) << fit::kPlantQuantities[i].key;
+    bool moves = false;
+    for (const Scenario* s : {&paper, &first_order, &rig}) {
+      const auto base = fit::simulate_response(s->plant, s->load, State{0.02, 0.0, 0.0}, t, u, fit::InputHold::zero_order);
+      ActuatorParams p = s->plant;
+      double& v = p.*fit::kPlantQuantities[i].member;
+      constexpr std::size_t kLoadForce = fit::quantity_index(&P::load_force_n);
+      v = v == 0.0 ? (i == kLoadForce ? 100.0 : 1e-12) : 1.2 * v;
+      const auto moved = fit::simulate_response(p, s->load, State{0.02, 0.0, 0.0}, t, u, fit::InputHold::zero_order);
+      moves = moves || moved.y_m != base.y_m;
+    }
+    EXPECT_TRUE(moves) << fit::kPlantQuantities[i].key;
   }
 }
 

@@ -195,6 +195,16 @@ class Actuator {
                             p.oil_density_kg_m3, p.supply_pressure_pa, p.valve_law);
 }
 
+template <class T, class Params>
+PlantCoefficients<T> plant_coefficients_in(const Params& p) {
+  using P = ActuatorParams;
+  const auto read = [&p](double P::*member) { return read_number<T>(p, member); };
+  return plant_coefficients(read(&P::mass_kg), read(&P::damping_n_s_m), read(&P::stiffness_n_m),
+                            read(&P::piston_area_m2), read(&P::bulk_modulus_pa), read(&P::half_volume_m3),
+                            read(&P::leakage_m3_s_pa), read(&P::discharge_coeff), read(&P::area_gradient_m),
+                            read(&P::oil_density_kg_m3), read(&P::supply_pressure_pa), p.valve_law);
+}
+
 /// The valve law of the plant's parameters (the true plant's, or the nominal one a
 /// controller assumes).
 [[nodiscard]] inline ValveModel valve_model(const ActuatorParams& p) noexcept {

@@ -42,10 +42,18 @@ struct EndStops {
 
   /// The stops' force on the piston at y [m], ẏ [m/s]: > 0 at the lower stop, < 0 at the
   /// upper one, 0 between [N].
-  [[nodiscard]] constexpr double force_n(double y_m, double v_m_s) const noexcept {
-    if (y_m < 0.0) return std::max(0.0, -stiffness_n_m * y_m - damping_n_s_m * v_m_s);
-    if (y_m > stroke_m) return -std::max(0.0, stiffness_n_m * (y_m - stroke_m) + damping_n_s_m * v_m_s);
-    return 0.0;
+  /// On any scalar T with < and > against double (a dual number, for identification).
+  template <class T>
+  [[nodiscard]] constexpr T force_n(const T& y_m, const T& v_m_s) const noexcept {
+    if (y_m < 0.0) {
+      const T push = -stiffness_n_m * y_m - damping_n_s_m * v_m_s;
+      return push > 0.0 ? push : T(0.0);
+    }
+    if (y_m > stroke_m) {
+      const T push = stiffness_n_m * (y_m - stroke_m) + damping_n_s_m * v_m_s;
+      return push > 0.0 ? T(-push) : T(0.0);
+    }
+    return T(0.0);
   }
 };
 

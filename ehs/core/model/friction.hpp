@@ -57,14 +57,15 @@ struct StribeckFrictionParameters {
     using S = StribeckFrictionParameters;
     constexpr ParameterTags rig{.rig_only = true};
     v.number("static_force_n", "N", ">= coulomb_force_n", "Static (breakaway) friction F_S.",
-             {.rig_only = true, .draw = 12,
+             {.symbol = "F_S", .estimable = true, .log_scale = true, .rig_only = true, .draw = 12,
               .spread_doc = "Spread of the true friction.static_force_n; a draw below the run's F_C is raised to it."},
              member_of<P>(&S::static_friction_n));
     v.number("coulomb_force_n", "N", ">= 0", "Coulomb friction F_C.",
-             {.rig_only = true, .draw = 11,
+             {.symbol = "F_C", .estimable = true, .log_scale = true, .rig_only = true, .draw = 11,
               .spread_doc = "Spread of the true friction.coulomb_force_n (friction.model = \"stribeck\")."},
              member_of<P>(&S::coulomb_friction_n));
-    v.number("stribeck_velocity_m_s", "m/s", "> 0", "Stribeck velocity v_S.", rig,
+    v.number("stribeck_velocity_m_s", "m/s", "> 0", "Stribeck velocity v_S.",
+             {.symbol = "v_S", .estimable = true, .log_scale = true, .rig_only = true},
              member_of<P>(&S::stribeck_velocity_m_s));
     v.number("regularisation_velocity_m_s", "m/s", "> 0, < stribeck_velocity_m_s",
              "Velocity v_reg of the tanh that replaces sgn(ẏ).", rig, member_of<P>(&S::friction_regularisation_m_s));
@@ -112,8 +113,10 @@ class StribeckFriction {
   template <class Params>
     requires requires(const Params& p) { p.stribeck_velocity_m_s; }
   explicit StribeckFriction(const Params& p)
-      : StribeckFriction(T(p.static_friction_n), T(p.coulomb_friction_n), T(p.stribeck_velocity_m_s),
-                         T(p.friction_regularisation_m_s)) {}
+      : StribeckFriction(read_number<T>(p, &Parameters::static_friction_n),
+                         read_number<T>(p, &Parameters::coulomb_friction_n),
+                         read_number<T>(p, &Parameters::stribeck_velocity_m_s),
+                         read_number<T>(p, &Parameters::friction_regularisation_m_s)) {}
 
   /// F_f(ẏ) [N], opposing ẏ: subtract it from the force balance (eq. 1).
   [[nodiscard]] T force_n(const T& v_m_s) const noexcept {

@@ -14,6 +14,11 @@
 
 namespace ehs {
 
+/// Eq. (2)'s groups of a plant's parameters in T, each number read by read_number
+/// (actuator.hpp defines it, beside the double overload both plants use).
+template <class T, class Params>
+[[nodiscard]] PlantCoefficients<T> plant_coefficients_in(const Params& plant);
+
 template <class T = double>
 class LumpedCylinder {
  public:
@@ -29,7 +34,7 @@ class LumpedCylinder {
   /// From the plant's parameters (ActuatorParams).
   template <class Params>
     requires requires(const Params& p) { p.half_volume_m3; }
-  explicit LumpedCylinder(const Params& plant) : LumpedCylinder(plant_coefficients(plant)) {}
+  explicit LumpedCylinder(const Params& plant) : LumpedCylinder(plant_coefficients_in<T>(plant)) {}
 
   /// The states at rest with load pressure p_L [Pa].
   void initial(double p_L_pa, T* x) const noexcept { x[0] = p_L_pa; }

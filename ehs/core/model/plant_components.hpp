@@ -112,6 +112,17 @@ struct MostStates<TypeList<Cs...>> {
   static constexpr std::size_t value = std::max({Cs::kStates.size()...});
 };
 
+/// The states of component C that identification searches at the start of each stretch of a
+/// log (C::kSearchedStates where declared; else all of them); the rest start at 0.
+template <class C>
+inline constexpr std::size_t kSearchedStatesOf = [] {
+  if constexpr (requires { C::kSearchedStates; }) {
+    return C::kSearchedStates;
+  } else {
+    return C::kStates.size();
+  }
+}();
+
 /// One component of a slot's registry, by name.
 template <class Registry>
 struct ComponentInfo {
@@ -244,10 +255,32 @@ template <class F, class... Cs>
   }(std::index_sequence_for<Cs...>{});
 }
 
-/// The component `type` names, built from the plant's parameters, as the slot's variant.
-template <class Registry, class Params>
-[[nodiscard]] RebindTypes<std::variant, Registry> make_component(ComponentType<Registry> type, const Params& plant) {
-  using V = RebindTypes<std::variant, Registry>;
+namespace detail {
+// C<double> → C<T>: a registry's components in another scalar.
+template <class Component, class T>
+struct WithScalar;
+template <template <class> class C, class T>
+struct WithScalar<C<double>, T> {
+  using type = C<T>;
+};
+template <class Registry, class T>
+struct RegistryWithScalar;
+template <class... Cs, class T>
+struct RegistryWithScalar<TypeList<Cs...>, T> {
+  using type = std::variant<typename WithScalar<Cs, T>::type...>;
+};
+}  // namespace detail
+
+/// The variant of a slot's components in the scalar T (double: the simulation's; a dual
+/// number: identification's).
+template <class Registry, class T = double>
+using ComponentIn = typename detail::RegistryWithScalar<Registry, T>::type;
+
+/// The component `type` names, built from the plant's parameters (or a source whose numbers
+/// are T: read_number), as the slot's variant in T.
+template <class Registry, class T = double, class Params>
+[[nodiscard]] ComponentIn<Registry, T> make_component(ComponentType<Registry> type, const Params& plant) {
+  using V = ComponentIn<Registry, T>;
   constexpr auto makers = []<std::size_t... I>(std::index_sequence<I...>) {
     return std::array<V (*)(const Params&), sizeof...(I)>{
         +[](const Params& p) { return V(std::in_place_index<I>, p); }...};

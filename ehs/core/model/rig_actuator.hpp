@@ -25,6 +25,7 @@
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/model/end_stops.hpp"
 #include "ehs/core/model/plant_components.hpp"
+#include "ehs/core/model/rig_model.hpp"
 
 namespace ehs {
 
@@ -37,12 +38,12 @@ struct PlantExtras {
 
 class RigActuator {
  public:
-  using Spool = RebindTypes<std::variant, SpoolRegistry>;
-  using Cylinder = RebindTypes<std::variant, CylinderRegistry>;
-  using Friction = RebindTypes<std::variant, FrictionRegistry>;
-  static constexpr std::size_t kCylinderAt = 2;  ///< the cylinder's first state
-  static constexpr std::size_t kSpoolAt = kCylinderAt + MostStates<CylinderRegistry>::value;
-  static constexpr std::size_t kNumStates = kSpoolAt + MostStates<SpoolRegistry>::value;
+  using Spool = RigModel<double>::Spool;
+  using Cylinder = RigModel<double>::Cylinder;
+  using Friction = RigModel<double>::Friction;
+  static constexpr std::size_t kCylinderAt = RigPlaces::kCylinderAt;  ///< the cylinder's first state
+  static constexpr std::size_t kSpoolAt = RigPlaces::kSpoolAt;
+  static constexpr std::size_t kNumStates = RigPlaces::kNumStates;
   static_assert(kNumStates <= UsedStates::kCapacity);
   static_assert(MostStates<FrictionRegistry>::value == 0, "friction is a force law without states");
   using StateVector = std::array<double, kNumStates>;
@@ -67,8 +68,10 @@ class RigActuator {
 
   [[nodiscard]] const ActuatorParams& params() const noexcept { return p_; }
   [[nodiscard]] const LoadProfile& load() const noexcept { return load_; }
-  [[nodiscard]] const Spool& spool() const noexcept { return spool_; }
-  [[nodiscard]] const Cylinder& cylinder() const noexcept { return cylinder_; }
+  [[nodiscard]] const Spool& spool() const noexcept { return model_.spool; }
+  [[nodiscard]] const Cylinder& cylinder() const noexcept { return model_.cylinder; }
+  /// Its equations (rig_model.hpp), the ones identification differentiates.
+  [[nodiscard]] const RigModel<double>& model() const noexcept { return model_; }
 
   /// The places of x the components fill, in order (y and ẏ first).
   [[nodiscard]] UsedStates used_states() const noexcept;
@@ -87,9 +90,7 @@ class RigActuator {
   /// x_v (for a commanded u: without valve dynamics x_v = sat u), p_A, p_B.
   [[nodiscard]] PlantExtras extras(const StateVector& x, double u_m) const noexcept;
   /// p_L of a state [Pa]: the cylinder's.
-  [[nodiscard]] double load_pressure(const StateVector& x) const noexcept {
-    return visit_component(cylinder_, [&x](const auto& c) { return c.load_pressure(&x[kCylinderAt]); });
-  }
+  [[nodiscard]] double load_pressure(const StateVector& x) const noexcept { return model_.load_pressure(x.data()); }
 
   /// dx/dt at time t for a commanded spool u [m], with the load profile's F_L(t).
   void derivatives(double t_s, const StateVector& x, double u_m, StateVector& dxdt) const noexcept {
@@ -101,23 +102,16 @@ class RigActuator {
   [[nodiscard]] double sat(double u_m) const noexcept { return ehs::sat(u_m, p_.spool); }
 
   /// The friction force F_f(ẏ) opposing ẏ [N] (0 without friction).
-  [[nodiscard]] double friction_force_n(double v_m_s) const noexcept {
-    return visit_component(friction_, [v_m_s](const auto& f) { return f.force_n(v_m_s); });
-  }
+  [[nodiscard]] double friction_force_n(double v_m_s) const noexcept { return model_.friction_force_n(v_m_s); }
   /// The end stops' force at y, ẏ [N] (0 without end stops).
   [[nodiscard]] double stop_force_n(double y_m, double v_m_s) const noexcept {
-    return stops_on_ ? stops_.force_n(y_m, v_m_s) : 0.0;
+    return model_.stops_on ? model_.stops.force_n(y_m, v_m_s) : 0.0;
   }
 
  private:
   ActuatorParams p_;
   LoadProfile load_;
-  PlantCoefficients<double> c_;  // eq. (1)'s groups
-  Spool spool_;
-  Cylinder cylinder_;
-  Friction friction_;
-  EndStops stops_;
-  bool stops_on_ = false;
+  RigModel<double> model_;
 };
 
 }  // namespace ehs

@@ -205,21 +205,28 @@ struct TwoChamberParameters {
     using S = TwoChamberParameters;
     constexpr ParameterTags rig{.rig_only = true};
     if (section == "plant") {
-      v.number("area_a_m2", "m²", "> 0", "Cap-side area A_A (two_chamber); the controllers' A_p should be A_A.", rig,
+      constexpr ParameterTags fit_rig{.estimable = true, .log_scale = true, .rig_only = true};
+      const auto tagged = [&](std::string_view symbol) {
+        ParameterTags t = fit_rig;
+        t.symbol = symbol;
+        return t;
+      };
+      v.number("area_a_m2", "m²", "> 0", "Cap-side area A_A (two_chamber); the controllers' A_p should be A_A.",
+               tagged("A_A"),
                member_of<P>(&S::area_a_m2));
-      v.number("area_b_m2", "m²", "> 0", "Rod-side (annulus) area A_B (two_chamber).", rig, member_of<P>(&S::area_b_m2));
-      v.number("dead_volume_a_m3", "m³", "> 0", "Chamber A's volume at y = 0, V_A0 (two_chamber).", rig,
+      v.number("area_b_m2", "m²", "> 0", "Rod-side (annulus) area A_B (two_chamber).", tagged("A_B"), member_of<P>(&S::area_b_m2));
+      v.number("dead_volume_a_m3", "m³", "> 0", "Chamber A's volume at y = 0, V_A0 (two_chamber).", tagged("V_A0"),
                member_of<P>(&S::dead_volume_a_m3));
-      v.number("dead_volume_b_m3", "m³", "> 0", "Chamber B's volume at y = L, V_B0 (two_chamber).", rig,
+      v.number("dead_volume_b_m3", "m³", "> 0", "Chamber B's volume at y = L, V_B0 (two_chamber).", tagged("V_B0"),
                member_of<P>(&S::dead_volume_b_m3));
       v.flag("constant_volumes", "Hold V_A = V_A0 and V_B = V_B0 whatever y (two_chamber; the reduction to eq. 2).",
              member_of<P>(&S::constant_volumes), rig);
       v.number("internal_leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Leakage across the piston C_i (two_chamber).",
-               {.rig_only = true, .draw = 13,
+               {.symbol = "C_i", .estimable = true, .log_scale = true, .rig_only = true, .draw = 13,
                 .spread_doc = "Spread of the true plant.internal_leakage_m3_s_pa (two_chamber)."},
                member_of<P>(&S::internal_leakage_m3_s_pa));
       v.number("external_leakage_m3_s_pa", "m³/(s·Pa)", ">= 0", "Leakage from each chamber to drain C_e (two_chamber).",
-               {.rig_only = true, .draw = 14,
+               {.symbol = "C_e", .estimable = true, .log_scale = true, .rig_only = true, .draw = 14,
                 .spread_doc = "Spread of the true plant.external_leakage_m3_s_pa (two_chamber)."},
                member_of<P>(&S::external_leakage_m3_s_pa));
       v.number("tank_pressure_pa", "Pa", ">= 0, < plant.supply_pressure_pa", "Tank pressure p_T (two_chamber).", rig,
@@ -256,6 +263,9 @@ class TwoChamberCylinder {
   static constexpr std::array<StateInfo, 4> kStates{
       {{"p_A", "Pa", 1e5}, {"p_B", "Pa", 1e5}, {"void_A", "m³", 1e-6}, {"void_B", "m³", 1e-6}}};
   static constexpr ComponentColumns kColumns = ComponentColumns::chambers;
+  /// The states identification searches at the start of each stretch of a log: the pressures.
+  /// The voids start empty (a chamber full of oil), the state a rig's log starts from.
+  static constexpr std::size_t kSearchedStates = 2;
 
   TwoChamberCylinder() = default;
   explicit TwoChamberCylinder(const TwoChamberConstants<T>& k) noexcept
@@ -327,15 +337,18 @@ class TwoChamberCylinder {
   static TwoChamberConstants<T> constants_of(const Params& p) {
     using std::sqrt;
     TwoChamberConstants<T> k;
-    k.area_a_m2 = p.area_a_m2;
-    k.area_b_m2 = p.area_b_m2;
-    k.dead_volume_a_m3 = p.dead_volume_a_m3;
-    k.dead_volume_b_m3 = p.dead_volume_b_m3;
-    k.stroke_m = p.stroke_m;
-    k.bulk_modulus_pa = p.bulk_modulus_pa;
-    k.internal_leakage_m3_s_pa = p.internal_leakage_m3_s_pa;
-    k.external_leakage_m3_s_pa = p.external_leakage_m3_s_pa;
-    k.edge_gain = p.discharge_coeff * p.area_gradient_m * sqrt(2.0 / p.oil_density_kg_m3);
+    using S = TwoChamberParameters;
+    const auto read = [&p](auto member) { return read_number<T>(p, member); };
+    k.area_a_m2 = read(&S::area_a_m2);
+    k.area_b_m2 = read(&S::area_b_m2);
+    k.dead_volume_a_m3 = read(&S::dead_volume_a_m3);
+    k.dead_volume_b_m3 = read(&S::dead_volume_b_m3);
+    k.stroke_m = T(p.stroke_m);
+    k.bulk_modulus_pa = read(&Params::bulk_modulus_pa);
+    k.internal_leakage_m3_s_pa = read(&S::internal_leakage_m3_s_pa);
+    k.external_leakage_m3_s_pa = read(&S::external_leakage_m3_s_pa);
+    k.edge_gain = read(&Params::discharge_coeff) * read(&Params::area_gradient_m) *
+                  sqrt(2.0 / read(&Params::oil_density_kg_m3));
     k.supply_pressure_pa = p.supply_pressure_pa;
     k.tank_pressure_pa = p.tank_pressure_pa;
     k.transition_pressure_pa = p.valve_transition_pressure_pa;

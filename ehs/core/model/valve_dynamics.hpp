@@ -60,7 +60,8 @@ struct FirstOrderSpoolParameters {
   static constexpr void describe(V& v, std::string_view section) {
     if (section != "valve") return;
     v.number("time_constant_s", "s", "> 0", "Time constant τ of the first-order spool.",
-             {.rig_only = true, .draw = 10, .spread_doc = "Spread of the true valve.time_constant_s (first_order)."},
+             {.symbol = "τ_v", .estimable = true, .log_scale = true, .rig_only = true, .draw = 10,
+              .spread_doc = "Spread of the true valve.time_constant_s (first_order)."},
              member_of<P>(&FirstOrderSpoolParameters::valve_time_constant_s));
   }
 };
@@ -81,7 +82,7 @@ class FirstOrderSpool {
   explicit constexpr FirstOrderSpool(const T& time_constant_s) noexcept : inv_time_constant_1_s_(1.0 / time_constant_s) {}
   template <class Params>
     requires requires(const Params& p) { p.valve_time_constant_s; }
-  explicit constexpr FirstOrderSpool(const Params& plant) noexcept : FirstOrderSpool(T(plant.valve_time_constant_s)) {}
+  explicit constexpr FirstOrderSpool(const Params& plant) noexcept : FirstOrderSpool(read_number<T>(plant, &Parameters::valve_time_constant_s)) {}
 
   /// The state x_v clamped to the spool's travel [m].
   [[nodiscard]] static constexpr T metering(const T& /*u_sat_m*/, const T* x, const SpoolLimits& lim) noexcept {
@@ -106,11 +107,12 @@ struct SecondOrderSpoolParameters {
     if (section != "valve") return;
     using S = SecondOrderSpoolParameters;
     v.number("natural_frequency_hz", "Hz", "> 0", "Natural frequency f_n of the second-order spool (ω_v = 2π f_n).",
-             {.rig_only = true, .draw = 8,
+             {.symbol = "f_n", .estimable = true, .log_scale = true, .rig_only = true, .draw = 8,
               .spread_doc = "Spread of the true valve.natural_frequency_hz (valve.dynamics = \"second_order\")."},
              member_of<P>(&S::valve_natural_frequency_hz));
     v.number("damping_ratio", "-", "> 0", "Damping ratio ζ of the second-order spool.",
-             {.rig_only = true, .draw = 9, .spread_doc = "Spread of the true valve.damping_ratio (second_order)."},
+             {.symbol = "ζ", .estimable = true, .log_scale = true, .rig_only = true, .draw = 9,
+              .spread_doc = "Spread of the true valve.damping_ratio (second_order)."},
              member_of<P>(&S::valve_damping_ratio));
   }
 };
@@ -153,7 +155,8 @@ class SecondOrderSpool {
   template <class Params>
     requires requires(const Params& p) { p.valve_natural_frequency_hz; }
   explicit constexpr SecondOrderSpool(const Params& plant) noexcept
-      : SecondOrderSpool(T(plant.valve_natural_frequency_hz), T(plant.valve_damping_ratio), plant.spool) {}
+      : SecondOrderSpool(read_number<T>(plant, &Parameters::valve_natural_frequency_hz),
+                         read_number<T>(plant, &Parameters::valve_damping_ratio), plant.spool) {}
 
   /// The state x_v clamped to the spool's travel [m].
   [[nodiscard]] static constexpr T metering(const T& /*u_sat_m*/, const T* x, const SpoolLimits& lim) noexcept {
