@@ -14,6 +14,8 @@
 #include <glog/logging.h>
 #include <fmt/format.h>
 
+#include "ehs/core/analysis/linearize.hpp"
+
 namespace ehs::fit {
 
 namespace {
@@ -145,8 +147,6 @@ class SegmentCost final : public ceres::CostFunction {
       automatic<12>(parameters, residuals, jacobians);
     } else if (n <= 16) {
       automatic<16>(parameters, residuals, jacobians);
-    } else if (n <= 24) {
-      automatic<24>(parameters, residuals, jacobians);
     } else if (n <= kMaxFitUnknowns) {
       automatic<kMaxFitUnknowns>(parameters, residuals, jacobians);
     } else {
@@ -466,16 +466,10 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
     p.theta.push_back(fp.transform == Transform::log ? std::log(fp.prior) : fp.prior / fp.scale);
   }
   p.mean_dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1);
-  const auto observed_place = [&](std::size_t place) {
-    Shooting probe;
-    probe.sh.channels = p.sh.channels;
-    probe.mean_dt = p.mean_dt;
-    return probe.observing_sigma(place) > 0.0;
-  };
   for (std::size_t b = 0; b < ns; ++b) {
     const std::size_t place = p.sh.places[b];
     const bool beyond_eq2 = ps.two_chambers ? place >= RigPlaces::kCylinderAt : place >= RigPlaces::kSpoolAt;
-    if (beyond_eq2 && observed_place(place)) p.state0_free[b] = true;
+    if (beyond_eq2 && p.observing_sigma(place) > 0.0) p.state0_free[b] = true;
   }
   p.segs = make_segments(log.t_s, o.segment_s);
   for (const auto& s : p.segs) {
@@ -762,25 +756,25 @@ std::string_view to_string(FitStatus status) noexcept {
 
 double resolving_substep(const ActuatorParams& p, double max_abs_spool_m) {
   if (!p.is_paper_plant()) {
-    // The rig's Jacobian by central differences at rest mid-stroke, the chambers at rest for
-    // p_L = 0, the spool's state (if any) open to 99 % of the command (short of the sleeve's
-    // contact, which only a spool driven past its travel meets).
+    // The rig's Jacobian (linearize's differences, linearize.hpp) at rest mid-stroke, the
+    // chambers at rest for p_L = 0, the spool's state (if any) open to 99 % of the command
+    // (short of the sleeve's contact, which only a spool driven past its travel meets).
     const RigModel<double> m(p);
-    RigState<double> x = RigActuator(p).initial(State{0.5 * p.stroke_m, 0.0, 0.0});
+    const RigState<double> rest = RigActuator(p).initial(State{0.5 * p.stroke_m, 0.0, 0.0});
     const double u = std::min(max_abs_spool_m, p.spool.upper_m);
-    if (p.valve_dynamics.info().num_states > 0) x[RigPlaces::kSpoolAt] = 0.99 * u;
     constexpr std::size_t n = RigPlaces::kNumStates;
-    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, n);
-    for (std::size_t c = 0; c < n; ++c) {
-      const double h = 1e-6 * RigActuator::kStates[c].scale;
-      RigState<double> plus = x, minus = x, dp{}, dm{};
-      plus[c] += h;
-      minus[c] -= h;
-      m.rates(plus.data(), u, p.load_force_n, dp.data());
-      m.rates(minus.data(), u, p.load_force_n, dm.data());
-      for (std::size_t r = 0; r < n; ++r) {
-        jac(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = (dp[r] - dm[r]) / (2.0 * h);
-      }
+    std::vector<double> x(rest.begin(), rest.end()), scales;
+    if (p.valve_dynamics.info().num_states > 0) x[RigPlaces::kSpoolAt] = 0.99 * u;
+    for (const auto& s : RigActuator::kStates) scales.push_back(s.scale);
+    const ehs::DifferenceJacobian d = ehs::difference_jacobian(
+        [&](const std::vector<double>& at, std::vector<double>& fx) {
+          fx.assign(n, 0.0);
+          m.rates(at.data(), u, p.load_force_n, fx.data());
+        },
+        x, scales, scales, n);
+    Eigen::MatrixXd jac(n, n);
+    for (std::size_t r = 0; r < n; ++r) {
+      for (std::size_t c = 0; c < n; ++c) jac(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = d(r, c);
     }
     const Eigen::VectorXcd eig = jac.eigenvalues();
     double lambda = 1e-300;

@@ -112,9 +112,10 @@ inline constexpr double kExplainedFactor = 3.0;
 inline constexpr double kMaxFitSubsteps = 2e7;
 
 /// The most unknowns one segment's residuals depend on (the estimated plant numbers and the
-/// segment's initial state) for which the derivatives are carried as dual numbers; beyond it
-/// they are central differences.
-inline constexpr int kMaxFitUnknowns = 32;
+/// segment's initial state) for which the derivatives are carried as dual numbers: 12 rig
+/// numbers and 6 states, with room; beyond it they are central differences. (Each width is
+/// the integration compiled once more for both models.)
+inline constexpr int kMaxFitUnknowns = 24;
 
 struct IdentifyResult {
   FitStatus status = FitStatus::not_converged;

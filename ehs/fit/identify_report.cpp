@@ -145,9 +145,18 @@ std::string summary_json(const IdentifyResult& r, const IdentifyRun& run, const 
 }
 
 std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r) {
+  // A rig's own channels last, where both the log and the identified plant have them.
+  const bool chambers = log.has_chambers() && !r.simulated.p_A_pa.empty();
+  const bool spool = log.has_x_v() && !r.simulated.x_v_m.empty();
   std::string out = "t,u_sat,y,y_sim,y_residual";
   if (log.has_p_L()) out += ",p_L,p_L_sim,p_L_residual";
-  out += log.has_y_dot() ? ",y_dot,y_dot_sim\n" : ",y_dot_sim\n";
+  out += log.has_y_dot() ? ",y_dot,y_dot_sim" : ",y_dot_sim";
+  if (chambers) out += ",p_A,p_A_sim,p_A_residual,p_B,p_B_sim,p_B_residual";
+  if (spool) out += ",x_v,x_v_sim,x_v_residual";
+  out += "\n";
+  const auto triple = [](double measured, double simulated) {
+    return fmt::format(",{},{},{}", measured, simulated, measured - simulated);
+  };
   for (std::size_t i = 0; i < log.rows(); ++i) {
     out += fmt::format("{},{},{},{},{}", log.t_s[i], log.u_sat_m[i], log.y_m[i], r.simulated.y_m[i],
                        log.y_m[i] - r.simulated.y_m[i]);
@@ -155,7 +164,10 @@ std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r) {
       out += fmt::format(",{},{},{}", log.p_L_pa[i], r.simulated.p_L_pa[i], log.p_L_pa[i] - r.simulated.p_L_pa[i]);
     }
     if (log.has_y_dot()) out += fmt::format(",{}", log.y_dot_m_s[i]);
-    out += fmt::format(",{}\n", r.simulated.y_dot_m_s[i]);
+    out += fmt::format(",{}", r.simulated.y_dot_m_s[i]);
+    if (chambers) out += triple(log.p_A_pa[i], r.simulated.p_A_pa[i]) + triple(log.p_B_pa[i], r.simulated.p_B_pa[i]);
+    if (spool) out += triple(log.x_v_m[i], r.simulated.x_v_m[i]);
+    out += "\n";
   }
   return out;
 }

@@ -138,8 +138,15 @@ using RigState = std::array<T, RigPlaces::kNumStates>;
 /// Flattened (every call inside inlined): left to itself, GCC 12 calls the dual numbers'
 /// Eigen arithmetic out of line here once the model is a template argument, and the fit's
 /// Jacobians took 1.7 times as long (perf: 47 % of the time in Eigen's assignment loops).
+/// Not under the sanitizers: there the inlined instrumentation of every dual-number width
+/// and model took one translation unit past 15 minutes and 5 GB to compile.
+#if defined(__SANITIZE_ADDRESS__)
+#define EHS_FIT_FLATTEN
+#else
+#define EHS_FIT_FLATTEN [[gnu::flatten]]
+#endif
 template <class M, class AtRow>
-[[gnu::flatten]] void integrate_rows(const M& m, const LoggedInput& in, std::size_t first, std::size_t last,
+EHS_FIT_FLATTEN void integrate_rows(const M& m, const LoggedInput& in, std::size_t first, std::size_t last,
                     typename M::StateVector& x, AtRow&& at_row) {
   using S = typename M::StateVector;
   using T = typename S::value_type;

@@ -56,6 +56,8 @@ PY
 check "the rig's numbers to 0.1 %, from y, p_A, p_B and x_v" test $? -eq 0
 check "it says it drives the spool with the command" grep -q 'drives the spool with the command (u_sat' "$work/id.err"
 check "identified.toml holds f_n" grep -q '^natural_frequency_hz = 43.6' "$work/id/identified.toml"
+check "fit.csv ends in the chambers' and the spool's columns" \
+  grep -q ',y_dot,y_dot_sim,p_A,p_A_sim,p_A_residual,p_B,p_B_sim,p_B_residual,x_v,x_v_sim,x_v_residual$' "$work/id/fit.csv"
 # What the prior's plant cannot see is refused before the log is read (exit 2, nothing written).
 "$ehsctl" identify "$work/no_such_log.csv" --estimate plant.mass_kg,valve.time_constant_s --out "$work/id2" \
   >/dev/null 2>"$work/id2.err"; rc=$?

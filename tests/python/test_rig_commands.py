@@ -130,6 +130,35 @@ def test_identify_validates_on_a_held_out_log_as_the_program_does(ehsctl, cli, r
         ehsctl.identify(str(rig_log), validate=str(tmp_path / "missing.csv"), **args)
 
 
+def test_identify_fits_a_rigs_physics_as_the_program_does(ehsctl, cli, tmp_path):
+    # The rig preset's own log (second-order spool, two chambers, Stribeck friction), and the
+    # spool's f_n and the friction's F_C back from a prior 20 % off, as the program finds them.
+    rig = "scenarios/rig_servo_valve.toml"
+    sets = {"initial_state.y_m": 0.04, "pressure_limits.enabled": False}
+    flags = [a for k, v in sets.items() for a in ("--set", f"{k}={str(v).lower()}")]
+    log = tmp_path / "rig.csv"
+    cli("excite", "-q", rig, *flags, "--duration", "0.5", "--f-min", "2", "--f-max", "30", "--amplitude", "5e-3",
+        "--out", tmp_path / "u.csv", "--log", log)
+    prior = dict(sets, **{"valve.natural_frequency_hz": 34.9, "friction.coulomb_force_n": 51.0})
+    args = dict(estimate="valve.natural_frequency_hz,friction.coulomb_force_n", segment_s=0.5, max_substep_s=1e-5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the notes and the noise-free log's correlated round-off
+        py = ehsctl.identify(str(log), scenario=str(rig), overrides=prior, **args)
+    assert py["status"] == "converged", py["message"]
+    est = {e["key"]: e["estimate"] for e in py["estimates"]}
+    assert est["valve.natural_frequency_hz"] == pytest.approx(43.6, rel=1e-3)
+    assert est["friction.coulomb_force_n"] == pytest.approx(60.0, rel=1e-3)
+    assert [c["signal"] for c in py["channels"]] == ["y", "p_A", "p_B", "x_v"]
+    cli("identify", log, "--scenario", rig, *[a for k, v in prior.items() for a in ("--set", f"{k}={str(v).lower()}")],
+        "--estimate", args["estimate"], "--segment", "0.5", "--substep", "1e-5", "--no-figures", "-q",
+        "--out", tmp_path / "cli")
+    summary = json.load(open(tmp_path / "cli" / "summary.json"))
+    assert [e["estimate"] for e in summary["estimates"]] == [e["estimate"] for e in py["estimates"]]
+    # A number of a component the prior lacks is a ValueError naming the --set's key.
+    with pytest.raises(ValueError, match='valve.dynamics = "first_order"'):
+        ehsctl.identify(str(log), scenario=str(rig), overrides=prior, estimate="valve.time_constant_s")
+
+
 def test_identify_refuses_an_argument_as_the_program_does(ehsctl, cli, rig_log, tmp_path):
     # One validation in the library (fit::plan_identify): the command line says
     # "--segment 0 s: <problem>", Python "segment_s=0 s: <problem>", with the same problem.
