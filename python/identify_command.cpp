@@ -145,7 +145,8 @@ py::dict identify(py::handle log_obj, py::handle scenario_obj, py::handle overri
   run.options.progress = nullptr;
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::optional<fit::Validation> validation;
-  if (held_out) validation = fit::validate(*held_out, result.identified, run.options.hold, result.substep_s);
+  if (held_out) validation = fit::validate(*held_out, result.identified, run.options.hold, result.substep_s,
+                                           result.log_effects);
   const fit::Validation* v = validation ? &*validation : nullptr;
   if (!out_dir.is_none()) {
     write_staged(path_text(out_dir), [&](const std::filesystem::path& stage) {

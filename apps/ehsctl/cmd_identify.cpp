@@ -43,6 +43,13 @@ void print_estimates(const ehs::fit::IdentifyResult& r) {
     fmt::print("  {:<26}{:>14.6g}{:>14.6g}   {:<32}{}\n", e.parameter.key, e.parameter.prior, e.value, interval,
                e.parameter.unit);
   }
+  for (const auto& e : r.estimates) {
+    if (!e.parameter.log_effect || e.parameter.index != ehs::fit::kInputDelay) continue;
+    // In the log's own unit of time: a whole number of samples is a controller's or a drive's.
+    fmt::print("  the input reaches the plant {:.4g} ms late: {:.3f} samples of the log ({:.3f} to {:.3f})\n",
+               1e3 * e.value, e.value / e.parameter.scale, e.lower95 / e.parameter.scale,
+               e.upper95 / e.parameter.scale);
+  }
   for (const auto& c : r.channels) {
     fmt::print("  residual RMS in {:<4} {:.4g} {} ({:.3g} times the noise the log shows, {:.4g} {}; lag-1 "
                "autocorrelation {:.2f})\n",
@@ -128,7 +135,8 @@ int identify(const IdentifyOptions& o) {
     return kBadInput;
   }
   std::optional<ehs::fit::Validation> validation;
-  if (held_out) validation = ehs::fit::validate(*held_out, result.identified, run.options.hold, result.substep_s);
+  if (held_out) validation = ehs::fit::validate(*held_out, result.identified, run.options.hold, result.substep_s,
+                                                result.log_effects);
   ehs::fit::write_identify_outputs(out->stage(), log, result, run, !o.no_figures, held_out ? &*held_out : nullptr,
                                    validation ? &*validation : nullptr);
   out->commit();
@@ -204,7 +212,10 @@ Command add_identify_command(CLI::App& app) {
                   "The scenario keys to fit, comma-separated: the [plant], [valve] and [friction]\n"
                   "numbers the prior's plant reads (its components' too: valve.natural_frequency_hz,\n"
                   "friction.coulomb_force_n, plant.area_b_m2, ...; a bad key is answered with the\n"
-                  "list), and initial_state.y_m, .v_m_s, .p_L_pa beside them")
+                  "list), and initial_state.y_m, .v_m_s, .p_L_pa beside them; the log's own:\n"
+                  "log.input_delay_s (the input reaches the valve that late; searched over -1 to 20\n"
+                  "samples), log.y_offset_m, log.p_L_offset_pa, log.p_A_offset_pa, log.p_B_offset_pa,\n"
+                  "log.x_v_offset_m (a sensor's zero: the log holds the plant's value plus it)")
       ->capture_default_str();
   cmd->add_option("--validate", o->validate_log,
                   "A held-out log (same columns) that the fit does not see: the identified plant is\n"

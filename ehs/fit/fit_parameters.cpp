@@ -166,7 +166,18 @@ std::vector<std::string> estimable_keys() {
     if (k.quantity) out.push_back(k.key);
   }
   for (const auto& s : kStateKeys) out.emplace_back(s.key);
+  for (const auto& q : kLogQuantities) out.emplace_back(q.key);
   return out;
+}
+
+std::vector<FitParameter> for_log_rows(std::vector<FitParameter> parameters, double mean_dt_s) {
+  for (auto& p : parameters) {
+    if (!p.log_effect || p.index != kInputDelay) continue;
+    p.scale = mean_dt_s;
+    p.lower = kMinDelaySamples * mean_dt_s;
+    p.upper = kMaxDelaySamples * mean_dt_s;
+  }
+  return parameters;
 }
 
 double plant_quantity(const ActuatorParams& p, std::size_t index) noexcept {
@@ -223,6 +234,27 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
       p.scale = kStateKeys[i].scale;
       p.lower = -inf;
       p.upper = inf;
+    }
+    for (std::size_t i = 0; i < kLogQuantities.size(); ++i) {
+      const LogQuantityInfo& q = kLogQuantities[i];
+      if (key != q.key) continue;
+      found = true;
+      p.unit = q.unit;
+      p.symbol = q.symbol;
+      p.log_effect = true;
+      p.index = i;
+      p.prior = 0.0;
+      p.transform = Transform::linear;
+      // The delay's search is set from the log's rows (for_log_rows); an offset's spans half
+      // the signal's range: the stroke, the supply, the spool's travel.
+      const ActuatorParams& a = prior.plant;
+      const double range = q.channel == "y"     ? a.stroke_m
+                           : q.channel == "x_v" ? a.spool.upper_m + a.spool.lower_m
+                           : q.channel.empty()  ? 1.0
+                                                : a.supply_pressure_pa;
+      p.scale = q.channel.empty() ? 1e-3 : (q.channel == "y" ? 1e-3 : (q.channel == "x_v" ? 1e-4 : 1e5));
+      p.lower = q.channel.empty() ? kMinDelaySamples * 1e-3 : -0.5 * range;
+      p.upper = q.channel.empty() ? kMaxDelaySamples * 1e-3 : 0.5 * range;
     }
     for (const auto& d : described_keys()) {
       if (found || d.key != key) continue;
@@ -298,7 +330,7 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
     }
     out.push_back(std::move(p));
   }
-  if (std::none_of(out.begin(), out.end(), [](const FitParameter& fp) { return !fp.initial_state; })) {
+  if (std::none_of(out.begin(), out.end(), [](const FitParameter& fp) { return !fp.initial_state && !fp.log_effect; })) {
     throw ArgumentError(kEstimateArgument, fmt::format("\"{}\"", std::string(keys)),
                         std::string(kInitialStateAloneProblem));
   }
@@ -306,7 +338,8 @@ std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scena
 }
 
 void require_plant_parameter(const std::vector<FitParameter>& parameters) {
-  if (std::all_of(parameters.begin(), parameters.end(), [](const FitParameter& fp) { return fp.initial_state; })) {
+  if (std::all_of(parameters.begin(), parameters.end(),
+                  [](const FitParameter& fp) { return fp.initial_state || fp.log_effect; })) {
     throw std::invalid_argument(std::string(kInitialStateAloneProblem));
   }
 }

@@ -17,6 +17,7 @@
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/sim/scenario.hpp"
 #include "ehs/core/validation.hpp"
+#include "ehs/fit/log_effects.hpp"
 #include "ehs/fit/plant_quantities.hpp"
 
 namespace ehs::fit {
@@ -33,8 +34,9 @@ struct FitParameter {
   std::string key;         ///< "plant.mass_kg"
   std::string unit;        ///< "kg"
   std::string symbol;      ///< "m", as the paper writes it (for messages and figures)
-  bool initial_state = false;  ///< an initial_state.* key (else a plant quantity)
-  std::size_t index = 0;   ///< In kPlantQuantities, or 0, 1, 2 for y, ẏ, p_L
+  bool initial_state = false;  ///< an initial_state.* key
+  bool log_effect = false;     ///< a log.* key (log_effects.hpp); neither: a plant quantity
+  std::size_t index = 0;   ///< In kPlantQuantities, 0, 1, 2 for y, ẏ, p_L, or in kLogQuantities
   Transform transform = Transform::linear;
   double prior = 0.0;      ///< the prior scenario's value
   double scale = 1.0;      ///< linear: the size of a unit step of the search
@@ -54,11 +56,15 @@ inline constexpr Argument kEstimateArgument{"estimate", "--estimate"};
 /// initial state alone).
 [[nodiscard]] std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scenario& prior);
 
+/// The parameters with the input delay's search set for a log whose rows are `mean_dt_s` apart:
+/// from kMinDelaySamples to kMaxDelaySamples samples, a sample its unit step.
+[[nodiscard]] std::vector<FitParameter> for_log_rows(std::vector<FitParameter> parameters, double mean_dt_s);
+
 /// Throws std::invalid_argument unless `parameters` holds at least one plant quantity (the
 /// initial state is estimated only beside one). kInitialStateAloneProblem is its problem.
 void require_plant_parameter(const std::vector<FitParameter>& parameters);
 inline constexpr std::string_view kInitialStateAloneProblem =
-    "the initial_state.* keys are estimated beside the plant's: add at least one [plant] or [valve] key to the "
+    "the initial_state.* and log.* keys are estimated beside the plant's: add at least one [plant] or [valve] key to the "
     "list (e.g. plant.mass_kg)";
 
 /// The keys that can be estimated, for messages and --help.

@@ -32,7 +32,8 @@ constexpr double kZ95 = 1.959963984540054;  // the 97.5 % quantile of the normal
 
 // One estimated plant quantity in the search.
 struct ThetaMap {
-  std::size_t quantity = 0;
+  std::size_t quantity = 0;  // in kPlantQuantities; for a log effect, in kLogQuantities
+  bool log_effect = false;
   Transform transform = Transform::linear;
   double scale = 1.0;
 };
@@ -52,6 +53,7 @@ struct Channel {
   Observable what = Observable::place;
   std::size_t place = 0;  // for Observable::place
   double sigma = 1.0;     // the noise level it is weighed by
+  int offset = -1;        // the θ of its sensor's offset (log.*_offset_*), or none
 };
 
 // Everything the segments share; the weights change between passes.
@@ -66,6 +68,8 @@ struct Shared {
   std::vector<Channel> channels;
   Derivatives derivatives = Derivatives::automatic;
   std::vector<double> inv_continuity;  // per place of `places`
+  int delay = -1;             // the θ of log.input_delay_s, or none
+  double delay_step_z = 0.0;  // its difference step in the search coordinate: half a sub-step
   [[nodiscard]] std::size_t ns() const noexcept { return places.size(); }
 };
 
@@ -80,6 +84,12 @@ template <class T>
 T physical(const ThetaMap& m, const T& z) {
   using std::exp;
   return m.transform == Transform::log ? T(exp(z)) : T(z * m.scale);
+}
+
+inline double value_of(double x) { return x; }
+template <int N>
+double value_of(const ceres::Jet<double, N>& x) {
+  return x.a;
 }
 
 template <class M, class S>
@@ -100,7 +110,17 @@ void segment_residuals(const Shared& sh, const Segment& seg, const T* z_theta, c
                        const double* z_next, T* r) {
   PlantQuantities<T> q;
   for (std::size_t i = 0; i < q.size(); ++i) q[i] = T(sh.prior[i]);
-  for (std::size_t j = 0; j < sh.theta.size(); ++j) q[sh.theta[j].quantity] = physical(sh.theta[j], z_theta[j]);
+  for (std::size_t j = 0; j < sh.theta.size(); ++j) {
+    if (!sh.theta[j].log_effect) q[sh.theta[j].quantity] = physical(sh.theta[j], z_theta[j]);
+  }
+  // The delay moves the input in time, a double: its column is a difference (SegmentCost).
+  const double delay_s =
+      sh.delay >= 0 ? value_of(physical(sh.theta[static_cast<std::size_t>(sh.delay)], z_theta[sh.delay])) : 0.0;
+  std::vector<T> offset(sh.channels.size(), T(0.0));
+  for (std::size_t c = 0; c < sh.channels.size(); ++c) {
+    const int j = sh.channels[c].offset;
+    if (j >= 0) offset[c] = physical(sh.theta[static_cast<std::size_t>(j)], z_theta[j]);
+  }
   with_response_model(sh.prior_plant, q, [&](const auto& m) {
     using S = typename std::decay_t<decltype(m)>::StateVector;
     S x;
@@ -109,8 +129,11 @@ void segment_residuals(const Shared& sh, const Segment& seg, const T* z_theta, c
     std::size_t k = 0;
     integrate_rows(m, sh.input, seg.first, seg.last, x, [&](std::size_t i, const S& s) {
       if (seg.has_next && i == seg.last) return;
-      for (const Channel& c : sh.channels) r[k++] = (observed(m, c, s) - (*c.data)[i]) * (1.0 / c.sigma);
-    });
+      for (std::size_t c = 0; c < sh.channels.size(); ++c) {
+        const Channel& ch = sh.channels[c];
+        r[k++] = (observed(m, ch, s) + offset[c] - (*ch.data)[i]) * (1.0 / ch.sigma);
+      }
+    }, delay_s);
     if (seg.has_next) {
       for (std::size_t b = 0; b < sh.ns(); ++b) {
         r[k++] = (x[sh.places[b]] - z_next[b] * sh.state_scale[b]) * sh.inv_continuity[b];
@@ -152,6 +175,7 @@ class SegmentCost final : public ceres::CostFunction {
     } else {
       numeric(parameters, residuals, jacobians);
     }
+    if (sh_->delay >= 0 && jacobians[0] != nullptr) delay_column(parameters, jacobians[0]);
     if (seg_.has_next && jacobians[2] != nullptr) {
       const auto rows = static_cast<std::size_t>(num_residuals());
       std::fill(jacobians[2], jacobians[2] + rows * ns, 0.0);
@@ -191,6 +215,24 @@ class SegmentCost final : public ceres::CostFunction {
         for (std::size_t c = 0; c < ns; ++c) jacobians[1][i * ns + c] = r[i].v[static_cast<int>(nt + c)];
       }
     }
+  }
+
+  // The delay's column: central differences over one sub-step (±half of one). The response is
+  // piecewise linear in the delay between sub-step boundaries (delayed_spool), so the difference
+  // is the slope across the sub-step the delay sits in, whatever the step within it.
+  void delay_column(double const* const* parameters, double* jac) const {
+    const std::size_t nt = sh_->theta.size();
+    const auto j = static_cast<std::size_t>(sh_->delay);
+    const auto rows = static_cast<std::size_t>(num_residuals());
+    const double* z_next = seg_.has_next ? parameters[2] : nullptr;
+    std::vector<double> zt(parameters[0], parameters[0] + nt);
+    std::vector<double> plus(rows), minus(rows);
+    const double h = sh_->delay_step_z;
+    zt[j] = parameters[0][j] + h;
+    segment_residuals<double>(*sh_, seg_, zt.data(), parameters[1], z_next, plus.data());
+    zt[j] = parameters[0][j] - h;
+    segment_residuals<double>(*sh_, seg_, zt.data(), parameters[1], z_next, minus.data());
+    for (std::size_t i = 0; i < rows; ++i) jac[i * nt + j] = (plus[i] - minus[i]) / (2.0 * h);
   }
 
   // Central differences of the double integration, a step of 1e-6 (relative above 1).
@@ -462,10 +504,30 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
       p.state0_free[fp.index] = true;
       continue;
     }
-    p.sh.theta.push_back({fp.index, fp.transform, fp.scale});
+    const int j = static_cast<int>(p.sh.theta.size());
+    p.sh.theta.push_back({fp.index, fp.log_effect, fp.transform, fp.scale});
     p.theta.push_back(fp.transform == Transform::log ? std::log(fp.prior) : fp.prior / fp.scale);
+    if (!fp.log_effect) continue;
+    const LogQuantityInfo& info = kLogQuantities[fp.index];
+    if (fp.index == kInputDelay) {
+      p.sh.delay = j;
+      continue;
+    }
+    const auto ch = std::find_if(p.sh.channels.begin(), p.sh.channels.end(),
+                                 [&](const Channel& c) { return c.name == info.channel; });
+    if (ch == p.sh.channels.end()) {
+      std::string compared;
+      for (const auto& c : p.sh.channels) compared.append(compared.empty() ? "" : ", ").append(c.name);
+      throw std::invalid_argument(fmt::format(
+          "{} is the offset of the {} sensor, and the fit compares no {} with this log and prior (it compares {}{}); "
+          "drop the key",
+          info.key, info.channel, info.channel, compared,
+          info.channel == "p_L" && ps.two_chambers ? ": with two chambers it compares p_A and p_B, log.p_A_offset_pa and log.p_B_offset_pa" : ""));
+    }
+    ch->offset = j;
   }
   p.mean_dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1);
+  if (p.sh.delay >= 0) p.sh.delay_step_z = 0.5 * p.substep_s / p.sh.theta[static_cast<std::size_t>(p.sh.delay)].scale;
   for (std::size_t b = 0; b < ns; ++b) {
     const std::size_t place = p.sh.places[b];
     const bool beyond_eq2 = ps.two_chambers ? place >= RigPlaces::kCylinderAt : place >= RigPlaces::kSpoolAt;
@@ -743,6 +805,40 @@ std::string direction_text(const std::vector<ParameterEstimate>& est, const Eige
   return text;
 }
 
+// The mean step between the log's rows [s].
+double mean_row_step(const MeasuredLog& log) {
+  return log.rows() > 1 ? (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1) : 1.0;
+}
+
+// The delay's start: the whole number of samples, from kMinDelaySamples to kMaxDelaySamples,
+// at which the prior fits the log's first rows best. The fit's cost has a valley per sample
+// of delay where the input is rich (a multisine to the Nyquist frequency), and the solver
+// finds the one it starts in.
+void start_delay(Shooting& p) {
+  constexpr std::size_t kScanRows = 2000;
+  const auto j = static_cast<std::size_t>(p.sh.delay);
+  double best_cost = std::numeric_limits<double>::infinity();
+  double best = p.theta[j];
+  for (int m = kMinDelaySamples; m <= kMaxDelaySamples; ++m) {
+    p.theta[j] = m;  // the search coordinate is in samples
+    double cost = 0.0;
+    std::size_t rows = 0;
+    for (std::size_t k = 0; k < p.segs.size() && rows < kScanRows; ++k) {
+      std::vector<double> r(p.residuals_of(p.segs[k]));
+      segment_residuals<double>(p.sh, p.segs[k], p.theta.data(), p.state[k].data(),
+                                p.segs[k].has_next ? p.state[k + 1].data() : nullptr, r.data());
+      // The data's residuals only: the continuity of a prior far off says nothing of the delay.
+      for (std::size_t i = 0; i < p.rows_of(p.segs[k]); ++i) cost += r[i] * r[i];
+      rows += p.segs[k].data_rows();
+    }
+    if (std::isfinite(cost) && cost < best_cost) {
+      best_cost = cost;
+      best = m;
+    }
+  }
+  p.theta[j] = best;
+}
+
 }  // namespace
 
 std::string_view to_string(FitStatus status) noexcept {
@@ -802,18 +898,18 @@ PlantQuantities<double> plant_quantities(const ActuatorParams& p) {
 
 PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load, const State& x0,
                                 const std::vector<double>& t_s, const std::vector<double>& u_m, InputHold hold,
-                                double max_substep_s) {
+                                double max_substep_s, const LogEffects& effects) {
   const RigModel<double> m(plant);
   RigState<double> x{};
   x[0] = x0.y_m;
   x[1] = x0.v_m_s;
   visit_component(m.cylinder, [&](const auto& c) { c.initial(x0.p_L_pa, &x[RigPlaces::kCylinderAt]); });
-  return simulate_response(plant, load, x, t_s, u_m, hold, max_substep_s);
+  return simulate_response(plant, load, x, t_s, u_m, hold, max_substep_s, effects);
 }
 
 PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load, const RigState<double>& x0,
                                 const std::vector<double>& t_s, const std::vector<double>& u_m, InputHold hold,
-                                double max_substep_s) {
+                                double max_substep_s, const LogEffects& effects) {
   const LoggedInput in(t_s, u_m, hold, max_substep_s, plant.spool, load);
   PlantResponse out;
   if (t_s.empty()) return out;
@@ -843,15 +939,23 @@ PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& 
         }
         if (spool) out.x_v_m[i] = m.plant.metering(0.0, s.data());
       }
-    });
+    }, effects.input_delay_s);
   });
+  const auto shift = [](std::vector<double>& x, double by) {
+    for (double& v : x) v += by;
+  };
+  shift(out.y_m, effects.y_offset_m);
+  shift(out.p_L_pa, effects.p_L_offset_pa);
+  shift(out.p_A_pa, effects.p_A_offset_pa);
+  shift(out.p_B_pa, effects.p_B_offset_pa);
+  shift(out.x_v_m, effects.x_v_offset_m);
   return out;
 }
 
 ShootingJacobian shooting_jacobian(const MeasuredLog& log, const Scenario& prior,
                                    const std::vector<FitParameter>& parameters, const IdentifyOptions& options,
                                    const std::vector<double>* point) {
-  Shooting p = make_shooting(log, prior, parameters, options);
+  Shooting p = make_shooting(log, prior, for_log_rows(parameters, mean_row_step(log)), options);
   const std::size_t nt = p.theta.size();
   const std::size_t ns = p.sh.ns();
   if (point != nullptr) {
@@ -886,11 +990,13 @@ ShootingJacobian shooting_jacobian(const MeasuredLog& log, const Scenario& prior
   return out;
 }
 
-IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& parameters,
+IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std::vector<FitParameter>& requested,
                         const IdentifyOptions& o) {
   check_log_against_plant(log, prior.plant.stroke_m, prior.plant.supply_pressure_pa);
   quiet_solver_logging();
+  const std::vector<FitParameter> parameters = for_log_rows(requested, mean_row_step(log));
   Shooting p = make_shooting(log, prior, parameters, o);
+  if (p.sh.delay >= 0) start_delay(p);
   IdentifyResult res;
   res.segments = p.segs.size();
   for (std::size_t i = 0; i < p.sh.input.substeps.size(); ++i) {
@@ -1049,11 +1155,17 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     const std::size_t c = reported[static_cast<std::size_t>(i)];
     const double z = c < nt ? p.theta[c] : p.state[0][c - nt];
     const double se_noise = std::sqrt(std::max(cov(i, i), 0.0));
-    const double se = std::hypot(se_noise, numerical(i));
+    // The delay is resolved to half a sub-step: its column is the slope across the sub-step it
+    // sits in, and where the switches of a held input meet the rows (a whole number of samples),
+    // the response has a kink in the delay that the fit's optimum lies within that of.
+    const bool delay = static_cast<int>(c) == p.sh.delay;
+    const double resolution = delay ? p.sh.delay_step_z : 0.0;
+    const double numerical_z = std::hypot(numerical(i), resolution);
+    const double se = std::hypot(se_noise, numerical_z);
     e.identifiable = identifiable[static_cast<std::size_t>(i)];
     const double state_scale = fp.initial_state ? p.sh.state_scale[fp.index] : 1.0;
     const double unit_scale = fp.initial_state ? state_scale : (fp.transform == Transform::log ? std::exp(z) : fp.scale);
-    e.numerical_error = numerical(i) * unit_scale;
+    e.numerical_error = numerical_z * unit_scale;
     if (fp.initial_state) {
       e.value = z * state_scale;
       e.std_error = se * state_scale;
@@ -1138,13 +1250,15 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   bool any_identifiable = false;
   for (const auto& e : res.estimates) {
     if (e.parameter.initial_state) continue;
-    any_plant_estimate = true;
+    any_plant_estimate = any_plant_estimate || !e.parameter.log_effect;
     any_identifiable = any_identifiable || e.identifiable;
     if (!std::isfinite(e.value)) {
       res.status = FitStatus::not_converged;
       res.message = fmt::format("{} ended at {}, not a number", e.parameter.key, e.value);
     }
-    if (e.value <= e.parameter.lower * (1.0 + 1e-6) || e.value >= e.parameter.upper * (1.0 - 1e-6)) {
+    const double lo = e.parameter.lower;
+    const double hi = e.parameter.upper;
+    if (e.value <= lo + 1e-6 * std::abs(lo) || e.value >= hi - 1e-6 * std::abs(hi)) {
       unexplained.push_back(fmt::format("{} = {:.6g} {} sits on a bound of its search [{:.6g}, {:.6g}]",
                                         e.parameter.key, e.value, e.parameter.unit, e.parameter.lower,
                                         e.parameter.upper));
@@ -1184,6 +1298,8 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     if (e.parameter.initial_state) {
       State& x0 = res.identified.sim.initial_state;
       (e.parameter.index == 0 ? x0.y_m : (e.parameter.index == 1 ? x0.v_m_s : x0.p_L_pa)) = e.value;
+    } else if (e.parameter.log_effect) {
+      res.log_effects.*(kLogQuantities[e.parameter.index].member) = e.value;
     } else {
       set_plant_quantity(res.identified.plant, e.parameter.index, e.value);
     }
@@ -1192,7 +1308,7 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   RigState<double> x0{};
   for (std::size_t b = 0; b < ns; ++b) x0[p.sh.places[b]] = p.state[0][b] * p.sh.state_scale[b];
   res.simulated = simulate_response(res.identified.plant, res.identified.load, x0, log.t_s, *p.sh.input.u_sat_m,
-                                    o.hold, p.substep_s);
+                                    o.hold, p.substep_s, res.log_effects);
   return res;
 }
 

@@ -134,7 +134,10 @@ struct IdentifyResult {
   std::size_t segments = 0;
   double substep_s = 0.0;           ///< the largest sub-step used
   Scenario identified;              ///< the prior with the estimates
-  PlantResponse simulated;          ///< the identified plant's response to the log, from its initial state
+  LogEffects log_effects;           ///< the log.* estimates (the rest 0): not the plant's
+  /// the identified plant's response to the log, from its initial state, as the log sees it
+  /// (log_effects applied)
+  PlantResponse simulated;
 };
 
 /// Identifies `parameters` of `prior`'s plant from `log`. Throws std::invalid_argument for

@@ -44,6 +44,15 @@ std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run) {
       "# Every other key is the prior's. The estimated keys carry their 95 % interval.\n",
       run.prior_file.empty() ? std::string("the built-in scenario") : run.prior_file, run.log_file,
       "", to_string(r.status));
+  // The log's effects are the rig's drive and sensors, not its plant: no scenario key holds them.
+  for (const auto& e : r.estimates) {
+    if (!e.parameter.log_effect) continue;
+    out.append(fmt::format("# {} = {:.6g} {}{}: not a plant key; {}\n", e.parameter.key, e.value, e.parameter.unit,
+                           e.parameter.index == kInputDelay
+                               ? fmt::format(" ({:.3f} samples of the log)", e.value / e.parameter.scale)
+                               : std::string(),
+                           interval_comment(e)));
+  }
   std::string_view section = "\x01";
   for (const auto& f : io::scenario_fields()) {
     if (f.section != section) {
@@ -82,6 +91,12 @@ json validation_document(const Validation* v) {
 
 json summary_document(const IdentifyResult& r, const IdentifyRun& run, const Validation* validation) {
   json est = json::array();
+  json effects = json::object();
+  for (const auto& e : r.estimates) {
+    if (!e.parameter.log_effect) continue;
+    effects[std::string(e.parameter.key.substr(4))] = e.value;
+    if (e.parameter.index == kInputDelay) effects["input_delay_samples"] = e.value / e.parameter.scale;
+  }
   for (const auto& e : r.estimates) {
     est.push_back({{"key", e.parameter.key},
                    {"symbol", e.parameter.symbol},
@@ -120,6 +135,7 @@ json summary_document(const IdentifyResult& r, const IdentifyRun& run, const Val
       {"log", run.log_file},
       {"prior", run.prior_file.empty() ? json(nullptr) : json(run.prior_file)},
       {"estimates", est},
+      {"log_effects", effects},
       {"correlation", {{"keys", keys}, {"matrix", corr}}},
       {"warnings", r.warnings},
       {"channels", channels},

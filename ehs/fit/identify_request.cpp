@@ -98,7 +98,12 @@ std::vector<IdentifyNote> identify_notes(const MeasuredLog& log, const Scenario&
                                         log.columns.p_A, log.columns.p_B)});
   }
   bool state0_estimated = false;
-  for (const auto& p : plan.parameters) state0_estimated = state0_estimated || p.initial_state;
+  for (const auto& p : plan.parameters) {
+    // A sensor's offset estimated: the log's y is the plant's plus an unknown, so it cannot
+    // disagree with the prior's start.
+    const bool y_offset = p.log_effect && kLogQuantities[p.index].channel == "y";
+    state0_estimated = state0_estimated || p.initial_state || y_offset;
+  }
   const State& x0 = prior.sim.initial_state;
   if (!state0_estimated && std::abs(log.y_m.front() - x0.y_m) > 1e-4 + 1e-2 * std::abs(x0.y_m)) {
     // The first segment starts from the prior's initial state: the log disagrees with it.

@@ -10,6 +10,7 @@
 /// simulation coarser than the one that made the log biases what is fitted to it. The
 /// default bound, 1e-5 s, is the loops' own dt (docs/design.md §6).
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -20,6 +21,7 @@
 #include "ehs/core/model/load.hpp"
 #include "ehs/core/model/rig_actuator.hpp"
 #include "ehs/core/model/rig_model.hpp"
+#include "ehs/fit/log_effects.hpp"
 #include "ehs/fit/plant_quantities.hpp"
 
 namespace ehs::fit {
@@ -61,6 +63,52 @@ struct LoggedInput {
   }
   /// The spool at time τ inside interval i.
   [[nodiscard]] double spool_at(std::size_t i, double tau_s) const noexcept {
+    return spool_in(i, tau_s);
+  }
+  /// The spool the valve gets over the sub-step [a, a + h] of the log's time when it gets the
+  /// logged input `delay_s` late (at t what the log holds for t − delay_s; before the log's
+  /// first row, that row's): u0, um, u1 at the sub-step's start, middle and end, as RK4 takes
+  /// them. For a held input, all three are its mean over the window: each row's sat(u) weighed
+  /// by its overlap, so that the response is continuous (piecewise linear) in the delay, and
+  /// exact in the input's integral; for straight lines, the delayed lines' values.
+  void delayed_spool(double a_s, double h_s, double delay_s, double& u0, double& um, double& u1) const noexcept {
+    const auto& t = *t_s;
+    const double s0 = a_s - delay_s;
+    if (hold == InputHold::linear) {
+      u0 = line_at(s0);
+      um = line_at(s0 + 0.5 * h_s);
+      u1 = line_at(s0 + h_s);
+      return;
+    }
+    const double s1 = s0 + h_s;
+    std::size_t k = row_at(s0);
+    double sum = 0.0;
+    double at = s0;
+    while (at < s1) {
+      const double end = k + 1 < t.size() ? std::min(s1, std::max(at, t[k + 1])) : s1;
+      sum += spool_in(k, t[k]) * (end - at);
+      at = end;
+      if (k + 1 >= t.size()) break;
+      ++k;
+    }
+    u0 = um = u1 = sum / h_s;
+  }
+
+ private:
+  // The last row at or before s (row 0 before the log).
+  [[nodiscard]] std::size_t row_at(double s) const noexcept {
+    const auto& t = *t_s;
+    const auto it = std::upper_bound(t.begin(), t.end(), s);
+    return it == t.begin() ? 0 : static_cast<std::size_t>(it - t.begin() - 1);
+  }
+  // The straight lines' spool at s, held at the first and last rows' beyond the log.
+  [[nodiscard]] double line_at(double s) const noexcept {
+    const auto& t = *t_s;
+    if (s <= t.front()) return ehs::sat((*u_sat_m).front(), spool);
+    if (s >= t.back()) return ehs::sat((*u_sat_m).back(), spool);
+    return spool_in(row_at(s), s);
+  }
+  [[nodiscard]] double spool_in(std::size_t i, double tau_s) const noexcept {
     const auto& t = *t_s;
     const auto& u = *u_sat_m;
     const double x = hold == InputHold::zero_order || i + 1 >= t.size()
@@ -145,9 +193,10 @@ using RigState = std::array<T, RigPlaces::kNumStates>;
 #else
 #define EHS_FIT_FLATTEN [[gnu::flatten]]
 #endif
+/// With `delay_s` ≠ 0 the input reaches the plant that late (LoggedInput::delayed_spool).
 template <class M, class AtRow>
 EHS_FIT_FLATTEN void integrate_rows(const M& m, const LoggedInput& in, std::size_t first, std::size_t last,
-                    typename M::StateVector& x, AtRow&& at_row) {
+                    typename M::StateVector& x, AtRow&& at_row, double delay_s = 0.0) {
   using S = typename M::StateVector;
   using T = typename S::value_type;
   constexpr std::size_t n_x = M::kNumStates;
@@ -165,9 +214,16 @@ EHS_FIT_FLATTEN void integrate_rows(const M& m, const LoggedInput& in, std::size
     const double u_held = in.spool_at(i, t[i]);
     for (int j = 0; j < n; ++j) {
       const double t0 = t[i] + j * h;
-      const double u0 = held ? u_held : in.spool_at(i, t0);
-      const double um = held ? u_held : in.spool_at(i, t0 + 0.5 * h);
-      const double u1 = held ? u_held : in.spool_at(i, t0 + h);
+      double u0 = u_held;
+      double um = u_held;
+      double u1 = u_held;
+      if (delay_s != 0.0) {
+        in.delayed_spool(t0, h, delay_s, u0, um, u1);
+      } else if (!held) {
+        u0 = in.spool_at(i, t0);
+        um = in.spool_at(i, t0 + 0.5 * h);
+        u1 = in.spool_at(i, t0 + h);
+      }
       rates(t0, u0, x, k1);
       for (std::size_t c = 0; c < n_x; ++c) tmp[c] = x[c] + (0.5 * h) * k1[c];
       rates(t0 + 0.5 * h, um, tmp, k2);
@@ -186,7 +242,8 @@ EHS_FIT_FLATTEN void integrate_rows(const M& m, const LoggedInput& in, std::size
 
 /// y, ẏ, p_L at each row of (t, u): the open-loop response of `plant`, and the rig's p_A,
 /// p_B (two chambers) and metering x_v (a spool with dynamics), each empty when the plant has
-/// no such state.
+/// no such state. With LogEffects, as the log's instruments see it: the input delayed, each
+/// sensor's offset added.
 struct PlantResponse {
   std::vector<double> y_m;
   std::vector<double> y_dot_m_s;
@@ -200,10 +257,12 @@ struct PlantResponse {
 /// valve, the command for a spool with dynamics).
 [[nodiscard]] PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load, const State& x0,
                                               const std::vector<double>& t_s, const std::vector<double>& u_m,
-                                              InputHold hold, double max_substep_s = kDefaultMaxSubstep_s);
+                                              InputHold hold, double max_substep_s = kDefaultMaxSubstep_s,
+                                              const LogEffects& effects = {});
 /// The same from a whole state of the rig.
 [[nodiscard]] PlantResponse simulate_response(const ActuatorParams& plant, const LoadProfile& load,
                                               const RigState<double>& x0, const std::vector<double>& t_s,
-                                              const std::vector<double>& u_m, InputHold hold, double max_substep_s);
+                                              const std::vector<double>& u_m, InputHold hold, double max_substep_s,
+                                              const LogEffects& effects = {});
 
 }  // namespace ehs::fit

@@ -54,12 +54,12 @@ const std::vector<double>& plant_input(const MeasuredLog& log, const Scenario& i
 }  // namespace
 
 State estimate_initial_state(const MeasuredLog& log, const Scenario& identified, InputHold hold,
-                             double max_substep_s) {
+                             double max_substep_s, const LogEffects& effects) {
   // The start: the log's first row, its ẏ or the slope of y, its p_L or the scenario's.
   State x0 = identified.sim.initial_state;
-  x0.y_m = log.y_m.front();
+  x0.y_m = log.y_m.front() - effects.y_offset_m;
   x0.v_m_s = y_slope_at(log, 0);
-  if (log.has_p_L()) x0.p_L_pa = log.p_L_pa.front();
+  if (log.has_p_L()) x0.p_L_pa = log.p_L_pa.front() - effects.p_L_offset_pa;
   const std::size_t n = std::min(log.rows(), std::max<std::size_t>(kInitialStateRows, log.rows() / 10));
   const std::vector<double> t(log.t_s.begin(), log.t_s.begin() + static_cast<std::ptrdiff_t>(n));
   const std::vector<double>& input = plant_input(log, identified);
@@ -72,7 +72,7 @@ State estimate_initial_state(const MeasuredLog& log, const Scenario& identified,
   const double sy = spread(log.y_m);
   const double sp = log.has_p_L() ? spread(log.p_L_pa) : 1.0;
   const auto residuals = [&](const State& x) {
-    const PlantResponse r = simulate_response(identified.plant, identified.load, x, t, u, hold, max_substep_s);
+    const PlantResponse r = simulate_response(identified.plant, identified.load, x, t, u, hold, max_substep_s, effects);
     Eigen::VectorXd e(static_cast<Eigen::Index>(log.has_p_L() ? 2 * n : n));
     for (std::size_t i = 0; i < n; ++i) {
       e(static_cast<Eigen::Index>(i)) = (r.y_m[i] - log.y_m[i]) / sy;
@@ -107,14 +107,15 @@ State estimate_initial_state(const MeasuredLog& log, const Scenario& identified,
   return x0;
 }
 
-Validation validate(const MeasuredLog& log, const Scenario& identified, InputHold hold, double max_substep_s) {
+Validation validate(const MeasuredLog& log, const Scenario& identified, InputHold hold, double max_substep_s,
+                    const LogEffects& effects) {
   Validation v;
   v.log_file = log.file;
   v.rows = log.rows();
   v.duration_s = log.t_s.back() - log.t_s.front();
-  v.initial_state = estimate_initial_state(log, identified, hold, max_substep_s);
+  v.initial_state = estimate_initial_state(log, identified, hold, max_substep_s, effects);
   v.simulated = simulate_response(identified.plant, identified.load, v.initial_state, log.t_s,
-                                  plant_input(log, identified), hold, max_substep_s);
+                                  plant_input(log, identified), hold, max_substep_s, effects);
   for (std::size_t i = 0; i < log.rows(); ++i) {
     const auto finite_at = [i](const std::vector<double>& x) { return x.empty() || std::isfinite(x[i]); };
     if (!finite_at(v.simulated.p_A_pa) || !finite_at(v.simulated.p_B_pa) || !finite_at(v.simulated.x_v_m) ||

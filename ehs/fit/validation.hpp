@@ -65,13 +65,15 @@ struct Validation {
 /// from the first row alone misses ẏ (the slope of a few rows sees the acceleration), and the
 /// integrating cylinder carries that error as an offset through the whole log.
 [[nodiscard]] State estimate_initial_state(const MeasuredLog& log, const Scenario& identified, InputHold hold,
-                                           double max_substep_s);
+                                           double max_substep_s, const LogEffects& effects = {});
 
 /// The plant of `identified` simulated on `log`'s u_sat from estimate_initial_state() (InputHold
 /// and the sub-step bound as the fit used), each logged channel scored; or, when the simulation
 /// is not finite, the row where it stops being so (Validation::diverged_row) and no scores.
+/// `effects` (the fit's log.* estimates) apply to the held-out log as to the fitted one: the same
+/// rig's drive and sensors.
 [[nodiscard]] Validation validate(const MeasuredLog& log, const Scenario& identified, InputHold hold,
-                                  double max_substep_s);
+                                  double max_substep_s, const LogEffects& effects = {});
 
 /// t, u_sat, then each logged channel measured and simulated: validation.csv.
 [[nodiscard]] std::string validation_csv(const MeasuredLog& log, const Validation& v);
