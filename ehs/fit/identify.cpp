@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -77,7 +78,8 @@ struct Segment {
   std::size_t first = 0;  // its first row
   std::size_t last = 0;   // its last row: the next segment's first, or the log's last
   bool has_next = false;
-  [[nodiscard]] std::size_t data_rows() const noexcept { return has_next ? last - first : last - first + 1; }
+  std::size_t compared_from = 0;  // its first row compared with the log (its first, but in the first segment)
+  [[nodiscard]] std::size_t data_rows() const noexcept { return (has_next ? last : last + 1) - compared_from; }
 };
 
 template <class T>
@@ -128,7 +130,7 @@ void segment_residuals(const Shared& sh, const Segment& seg, const T* z_theta, c
     for (std::size_t b = 0; b < sh.ns(); ++b) x[sh.places[b]] = z_state[b] * sh.state_scale[b];
     std::size_t k = 0;
     integrate_rows(m, sh.input, seg.first, seg.last, x, [&](std::size_t i, const S& s) {
-      if (seg.has_next && i == seg.last) return;
+      if ((seg.has_next && i == seg.last) || i < seg.compared_from) return;
       for (std::size_t c = 0; c < sh.channels.size(); ++c) {
         const Channel& ch = sh.channels[c];
         r[k++] = (observed(m, ch, s) + offset[c] - (*ch.data)[i]) * (1.0 / ch.sigma);
@@ -299,7 +301,7 @@ std::vector<Segment> make_segments(const std::vector<double>& t, double segment_
   std::vector<Segment> segs;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const bool has_next = k + 1 < starts.size();
-    segs.push_back({starts[k], has_next ? starts[k + 1] : t.size() - 1, has_next});
+    segs.push_back({starts[k], has_next ? starts[k + 1] : t.size() - 1, has_next, starts[k]});
   }
   return segs;
 }
@@ -528,6 +530,13 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
   }
   p.mean_dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1);
   if (p.sh.delay >= 0) p.sh.delay_step_z = 0.5 * p.substep_s / p.sh.theta[static_cast<std::size_t>(p.sh.delay)].scale;
+  // A delayed input reaches the plant before the log's first row with what the log does not
+  // hold (the fit takes row 0's): the first segment's states that such a kick moves (ẏ, the
+  // pressures, the spool's) are searched to take it up; y, its double integral, is not (a free
+  // y(0) would leave a y sensor's offset undetermined).
+  if (p.sh.delay >= 0) {
+    for (std::size_t b = 0; b < ns; ++b) p.state0_free[b] = p.state0_free[b] || p.sh.places[b] != 0;
+  }
   for (std::size_t b = 0; b < ns; ++b) {
     const std::size_t place = p.sh.places[b];
     const bool beyond_eq2 = ps.two_chambers ? place >= RigPlaces::kCylinderAt : place >= RigPlaces::kSpoolAt;
@@ -541,6 +550,13 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
                                   o.segment_s))
               .append(time_unit_hint(log)));
     }
+  }
+  // The log's first rows not compared, where the options say so.
+  {
+    const std::size_t skip = o.skip_first_rows;
+    Segment& first = p.segs.front();
+    const std::size_t end = first.has_next ? first.last : first.last + 1;
+    first.compared_from = first.first + std::min(skip, end - first.first - 2);
   }
   // Initial states: the prior's at the start; elsewhere the log's y, the slope of y for ẏ (or
   // the logged ẏ), each logged pressure and x_v, and the prior plant's response for the rest.
@@ -629,10 +645,20 @@ struct PassOutcome {
   double final_cost = 0.0;
 };
 
-PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, const IdentifyOptions& o, int pass) {
+// One pass of the solver at the current weights; with `delay_held`, the input delay stays where
+// it is (a whole sample of start_delay()'s profile).
+PassOutcome solve_pass(Shooting& p, const std::vector<FitParameter>& params, const IdentifyOptions& o, int pass,
+                       bool delay_held = false) {
   ceres::Problem problem;
   double* theta = p.theta.data();
   problem.AddParameterBlock(theta, static_cast<int>(p.theta.size()));
+  if (delay_held && p.sh.delay >= 0) {
+    if (p.theta.size() == 1) {
+      problem.SetParameterBlockConstant(theta);
+    } else {
+      problem.SetManifold(theta, new ceres::SubsetManifold(static_cast<int>(p.theta.size()), {p.sh.delay}));
+    }
+  }
   const int ns = static_cast<int>(p.sh.ns());
   for (auto& s : p.state) problem.AddParameterBlock(s.data(), ns);
   for (std::size_t k = 0; k < p.segs.size(); ++k) {
@@ -810,33 +836,56 @@ double mean_row_step(const MeasuredLog& log) {
   return log.rows() > 1 ? (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.rows() - 1) : 1.0;
 }
 
-// The delay's start: the whole number of samples, from kMinDelaySamples to kMaxDelaySamples,
-// at which the prior fits the log's first rows best. The fit's cost has a valley per sample
-// of delay where the input is rich (a multisine to the Nyquist frequency), and the solver
-// finds the one it starts in.
-void start_delay(Shooting& p) {
-  constexpr std::size_t kScanRows = 2000;
+// The delay's start, a whole number of samples: the profile of the fit's cost in it on the
+// log's first segments (some kProfileRows rows), the plant fitted (a first pass) with the delay
+// held at each of kMinDelaySamples, kMinDelaySamples + 1, ... until three in a row cost more
+// than the best. The cost has a valley per sample of delay where the input is rich, and the
+// solver stays in the one it starts in; a prior 30 % off ranks the samples at random (its β_e
+// and C_d shift the response's phase as a delay does), and a plant fitted at one delay has
+// taken up part of it, so only a refit at each tells them apart (kProfileIterations each). The
+// plant and the states of the best refit are the passes' start. Returns the iterations spent.
+int start_delay(Shooting& p, const std::vector<FitParameter>& params, const IdentifyOptions& o) {
+  constexpr std::size_t kProfileRows = 2000;
+  constexpr int kProfileIterations = 20;
   const auto j = static_cast<std::size_t>(p.sh.delay);
+  Shooting head = p;
+  std::size_t rows = 0;
+  std::size_t kept = 0;
+  while (kept < head.segs.size() && rows < kProfileRows) rows += head.segs[kept++].data_rows();
+  head.segs.resize(kept);
+  head.state.resize(kept);
+  head.state0_free = p.state0_free;
+  head.segs.back().has_next = false;
+  head.continuity_weight = kContinuityWeights.front();
+  head.set_noise(head.sigmas());
+  // A refit's first iterations rank the delays (the wrong ones stay far above the right one's);
+  // the passes that follow polish the best.
+  IdentifyOptions brief = o;
+  brief.max_iterations = std::min(o.max_iterations, kProfileIterations);
+  int iterations = 0;
   double best_cost = std::numeric_limits<double>::infinity();
-  double best = p.theta[j];
-  for (int m = kMinDelaySamples; m <= kMaxDelaySamples; ++m) {
-    p.theta[j] = m;  // the search coordinate is in samples
-    double cost = 0.0;
-    std::size_t rows = 0;
-    for (std::size_t k = 0; k < p.segs.size() && rows < kScanRows; ++k) {
-      std::vector<double> r(p.residuals_of(p.segs[k]));
-      segment_residuals<double>(p.sh, p.segs[k], p.theta.data(), p.state[k].data(),
-                                p.segs[k].has_next ? p.state[k + 1].data() : nullptr, r.data());
-      // The data's residuals only: the continuity of a prior far off says nothing of the delay.
-      for (std::size_t i = 0; i < p.rows_of(p.segs[k]); ++i) cost += r[i] * r[i];
-      rows += p.segs[k].data_rows();
-    }
-    if (std::isfinite(cost) && cost < best_cost) {
-      best_cost = cost;
-      best = m;
+  std::optional<Shooting> best;
+  int worse = 0;
+  for (int m = kMinDelaySamples; m <= kMaxDelaySamples && worse < 3; ++m) {
+    Shooting trial = head;
+    trial.theta[j] = m;  // the search coordinate is in samples
+    const PassOutcome held = solve_pass(trial, params, brief, 1, true);
+    iterations += held.iterations;
+    if (std::isfinite(held.final_cost) && held.final_cost < best_cost) {
+      best_cost = held.final_cost;
+      best = std::move(trial);
+      worse = 0;
+    } else {
+      ++worse;
     }
   }
-  p.theta[j] = best;
+  if (best) {
+    p.theta = best->theta;
+    for (std::size_t k = 0; k < kept; ++k) p.state[k] = best->state[k];
+  } else {
+    p.theta[j] = 0.0;
+  }
+  return iterations;
 }
 
 }  // namespace
@@ -996,7 +1045,6 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   quiet_solver_logging();
   const std::vector<FitParameter> parameters = for_log_rows(requested, mean_row_step(log));
   Shooting p = make_shooting(log, prior, parameters, o);
-  if (p.sh.delay >= 0) start_delay(p);
   IdentifyResult res;
   res.segments = p.segs.size();
   for (std::size_t i = 0; i < p.sh.input.substeps.size(); ++i) {
@@ -1008,6 +1056,7 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   std::size_t free_count = nt;
   for (const bool f : p.state0_free) free_count += f ? 1 : 0;
   free_count += ns * (p.segs.size() - 1);
+  res.unknowns = free_count;
   const std::size_t data_count = log.rows() * nc;
   const double dof_factor = std::max(1.0 - static_cast<double>(free_count) / static_cast<double>(data_count), 0.5);
 
@@ -1015,6 +1064,16 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
   // weights settle (10 %).
   PassOutcome pass;
   ChannelResiduals cr;
+  if (p.sh.delay >= 0) {
+    res.iterations += start_delay(p, parameters, o);
+    // Until the delayed input is the log's own (its whole samples and one more) the plant got
+    // what the log does not hold: those rows are not compared (the first segment's ẏ and
+    // pressures, searched, take up what it left).
+    const auto whole = static_cast<std::size_t>(std::max(0.0, std::ceil(p.theta[static_cast<std::size_t>(p.sh.delay)])));
+    Segment& first = p.segs.front();
+    const std::size_t end = first.has_next ? first.last : first.last + 1;
+    first.compared_from = std::max(first.compared_from, first.first + std::min(whole + 1, end - first.first - 2));
+  }
   constexpr int kMaxPasses = 6;
   for (int k = 1; k <= kMaxPasses; ++k) {
     p.continuity_weight = kContinuityWeights[static_cast<std::size_t>(std::min(k, 3) - 1)];
@@ -1036,6 +1095,28 @@ IdentifyResult identify(const MeasuredLog& log, const Scenario& prior, const std
     p.set_noise(sigmas);
     if (pass.termination != ceres::CONVERGENCE && k >= 3) break;
     if (settled && k >= 3) break;
+  }
+  if (p.sh.delay >= 0) {
+    // Within a sub-step of a whole sample the optimum is the kink there (the pressures' slope
+    // in the delay jumps at the rows): the solver dithers across it. The plant fitted with the
+    // delay held at the whole sample is that optimum when it costs no more.
+    const auto j = static_cast<std::size_t>(p.sh.delay);
+    const double whole = std::round(p.theta[j]) + 0.0;  // + 0.0: no −0
+    if (std::abs(p.theta[j] - whole) <= 2.0 * p.sh.delay_step_z && p.theta[j] != whole) {
+      const auto cost_of = [](const Shooting& s) {
+        double c = 0.0;
+        for (const double r : all_residuals(s)) c += 0.5 * r * r;
+        return c;
+      };
+      Shooting snapped = p;
+      snapped.theta[j] = whole;
+      const PassOutcome held = solve_pass(snapped, parameters, o, 3, true);
+      res.iterations += held.iterations;
+      if (held.termination == ceres::CONVERGENCE && cost_of(snapped) <= cost_of(p)) {
+        p = std::move(snapped);
+        pass = held;
+      }
+    }
   }
   cr = channel_residuals(p);
   res.final_cost = 0.0;

@@ -55,6 +55,8 @@ struct IdentifyOptions {
   /// RK4 sub-step bound [s]; 0: resolving_substep() of the prior (plant_response.hpp).
   double max_substep_s = 0.0;
   int max_iterations = 100;                      ///< per pass
+  /// The log's first rows not compared with the plant (a start the model cannot follow).
+  std::size_t skip_first_rows = 0;
   int threads = 2;
   std::function<void(const IterationReport&)> progress;  ///< none: silent
   /// When set and it becomes true, the solver stops at its next iteration and identify()
@@ -132,6 +134,9 @@ struct IdentifyResult {
   double initial_cost = 0.0;
   double final_cost = 0.0;
   std::size_t segments = 0;
+  /// The fit's free unknowns: the estimates and every searched state of the segments (what
+  /// model selection counts, model_selection.hpp).
+  std::size_t unknowns = 0;
   double substep_s = 0.0;           ///< the largest sub-step used
   Scenario identified;              ///< the prior with the estimates
   LogEffects log_effects;           ///< the log.* estimates (the rest 0): not the plant's
