@@ -203,7 +203,7 @@ if(TARGET ehs::fit)
   add_executable(ehs_fit_tests fit/identify_test.cpp fit/measured_log_test.cpp fit/excitation_test.cpp
                               fit/parameter_tags_test.cpp fit/plant_component_jet_test.cpp
                               fit/identify_request_test.cpp fit/validation_test.cpp fit/rig_identify_test.cpp
-                              fit/log_effects_test.cpp)
+                              fit/log_effects_test.cpp fit/model_selection_test.cpp)
   target_link_libraries(ehs_fit_tests PRIVATE ehs::fit ehs::core Ceres::ceres GTest::gtest_main)
   ehs_set_warnings(ehs_fit_tests)
   # The Monte Carlo of fits takes some 3 s in release and two minutes under ASan + UBSan.

@@ -17,7 +17,9 @@
 #include "ehs/fit/identify_report.hpp"
 #include "ehs/fit/identify_request.hpp"
 #include "ehs/fit/measured_log.hpp"
+#include "ehs/fit/model_selection.hpp"
 #include "ehs/fit/validation.hpp"
+#include "ehs/io/atomic_file.hpp"
 #include "ehs/io/output_dir.hpp"
 #include "scenario_options.hpp"
 
@@ -28,6 +30,7 @@ namespace {
 struct IdentifyOptions {
   std::string log;
   std::string validate_log;  ///< a held-out log (--validate), or ""
+  std::string models;        ///< structures to compare (--models), or ""
   ScenarioOptions scenario;
   ehs::fit::IdentifyRequest request;
   std::string out_dir = "results/identify";
@@ -58,6 +61,44 @@ void print_estimates(const ehs::fit::IdentifyResult& r) {
   }
 }
 
+void print_selection(const ehs::fit::ModelSelection& m) {
+  std::string compared;
+  for (const auto& c : m.compared) compared.append(compared.empty() ? "" : ", ").append(c);
+  fmt::print("ehsctl identify: {} structures, compared on {} by BIC (k: the fit's unknowns, the segments' states "
+             "included)\n",
+             m.fits.size(), compared);
+  const bool held_out = m.fits.front().validation.has_value();
+  fmt::print("    {:<22}{:<14}{:>6}{:>15}{:>15}{:>12}{}\n", "structure", "status", "k", "AIC", "BIC", "ΔBIC",
+             held_out ? "   held-out y" : "");
+  for (std::size_t i = 0; i < m.fits.size(); ++i) {
+    const auto& f = m.fits[i];
+    std::string y_fit;
+    if (f.validation && f.validation->diverged()) y_fit = "   diverged";
+    if (f.validation && !f.validation->diverged()) {
+      for (const auto& c : f.validation->channels) {
+        if (c.name == "y") y_fit = fmt::format("{:>11.2f} %", c.fit_percent);
+      }
+    }
+    const double delta = m.chosen ? f.bic - m.fits[*m.chosen].bic : 0.0;
+    fmt::print("  {} {:<22}{:<14}{:>6}{:>15.6g}{:>15.6g}{:>12.4g}{}\n", m.chosen == i ? '*' : ' ', f.structure.name,
+               ehs::fit::to_string(f.result.status), f.result.unknowns, f.aic, f.bic, delta, y_fit);
+  }
+  std::string supported, not_supported, undecided;
+  for (const auto& e : m.effects) {
+    using ehs::fit::EffectVerdict;
+    const EffectVerdict v = e.verdict();
+    std::string& to = v == EffectVerdict::supported ? supported : (v == EffectVerdict::not_supported ? not_supported : undecided);
+    to.append(to.empty() ? "" : ", ")
+        .append(v == EffectVerdict::undecided ? e.effect : fmt::format("{} (ΔBIC {:+.4g})", e.effect, e.delta_bic));
+  }
+  if (!supported.empty()) fmt::print("  the log supports: {}\n", supported);
+  if (!not_supported.empty()) fmt::print("  the log does not support: {}\n", not_supported);
+  if (!undecided.empty()) {
+    fmt::print("  undecided (no fit with it, or none without it, converged): {}\n", undecided);
+  }
+  if (m.chosen) fmt::print("  chosen: {} (the least BIC of the fits that converged); its fit:\n", m.fits[*m.chosen].structure.name);
+}
+
 void print_validation(const ehs::fit::Validation& v) {
   std::string scores;
   for (const auto& c : v.channels) {
@@ -75,8 +116,10 @@ int identify(const IdentifyOptions& o) {
   const auto prior = resolve_scenario(o.scenario, cmd);
   if (!prior) return kBadInput;
   ehs::fit::IdentifyPlan plan;
+  std::optional<std::vector<ehs::fit::ModelStructure>> structures;
   try {
     plan = ehs::fit::plan_identify(*prior, o.request);  // before the log is read, however long it is
+    if (!o.models.empty()) structures = ehs::fit::parse_models(o.models, *prior);
   } catch (const std::invalid_argument& e) {
     print_bad_input(cmd, e);
     return kBadInput;
@@ -99,7 +142,7 @@ int identify(const IdentifyOptions& o) {
       fmt::print(stderr, "ehsctl {}: {}: {}\n", cmd, n.warning ? "warning" : "note", n.text);
     }
   }
-  const std::vector<ehs::fit::FitParameter>& params = plan.parameters;
+  std::vector<ehs::fit::FitParameter> params = plan.parameters;
   const double span_s = log.t_s.back() - log.t_s.front();
 
   ehs::fit::IdentifyRun run;
@@ -116,8 +159,32 @@ int identify(const IdentifyOptions& o) {
   }
   const auto start = std::chrono::steady_clock::now();
   ehs::fit::IdentifyResult result;
+  std::optional<ehs::fit::ModelSelection> selection;
+  std::optional<ehs::fit::Validation> validation;
   try {
-    result = ehs::fit::identify(log, *prior, params, run.options);
+    if (structures) {
+      const auto announce = [&](const ehs::fit::ModelStructure& s, std::size_t i) {
+        if (o.quiet) return;
+        if (progress) fmt::print(stderr, "\n");
+        fmt::print(stderr, "ehsctl {}: fitting {} ({} of {})\n", cmd, s.name, i + 1, structures->size());
+      };
+      selection = ehs::fit::select_model(log, *prior, *structures, o.request, run.options,
+                                         held_out ? &*held_out : nullptr, announce);
+      // The chosen structure's fit is the result; with none eligible, the least BIC's, refused below.
+      std::size_t shown = selection->chosen.value_or(0);
+      if (!selection->chosen) {
+        for (std::size_t i = 0; i < selection->fits.size(); ++i) {
+          if (selection->fits[i].bic < selection->fits[shown].bic) shown = i;
+        }
+      }
+      const auto& f = selection->fits[shown];
+      result = f.result;
+      params = f.parameters;
+      validation = f.validation;
+      run.model_selection = ehs::fit::model_selection_document(*selection);
+    } else {
+      result = ehs::fit::identify(log, *prior, params, run.options);
+    }
   } catch (const std::invalid_argument& e) {
     if (progress) fmt::print(stderr, "\n");
     print_bad_input(cmd, e);
@@ -134,13 +201,23 @@ int identify(const IdentifyOptions& o) {
     fmt::print(stderr, "ehsctl {}: {}\n", cmd, e.what());
     return kBadInput;
   }
-  std::optional<ehs::fit::Validation> validation;
-  if (held_out) validation = ehs::fit::validate(*held_out, result.identified, run.options.hold, result.substep_s,
-                                                result.log_effects);
+  if (held_out && !selection) {
+    validation = ehs::fit::validate(*held_out, result.identified, run.options.hold, result.substep_s, result.log_effects);
+  }
   ehs::fit::write_identify_outputs(out->stage(), log, result, run, !o.no_figures, held_out ? &*held_out : nullptr,
                                    validation ? &*validation : nullptr);
+  if (selection) {
+    // Each structure's identified scenario beside the chosen one's identified.toml.
+    fs::create_directories(out->stage() / "models");
+    for (const auto& f : selection->fits) {
+      ehs::fit::IdentifyRun each = run;
+      ehs::io::write_file_atomically(out->stage() / "models" / (f.structure.name + ".toml"),
+                                     ehs::fit::identified_toml(f.result, each));
+    }
+  }
   out->commit();
 
+  if (!o.quiet && selection) print_selection(*selection);
   if (!o.quiet) {
     std::string fitted;  // the channels the fit compared, "y, p_A, p_B and x_v"
     for (std::size_t c = 0; c < result.channels.size(); ++c) {
@@ -166,6 +243,13 @@ int identify(const IdentifyOptions& o) {
                    o.no_figures ? "validation.csv" : "validation_y.png");
       }
     }
+  }
+  if (selection && !selection->chosen) {
+    fmt::print(stderr, "ehsctl {}: no structure's fit converged (or its held-out simulation diverged), so none is "
+                       "chosen; the outputs hold the least BIC's fit and summary.json's \"model_selection\" every "
+                       "one's\n",
+               cmd);
+    return kDiverged;
   }
   if (validation && validation->diverged()) {
     fmt::print(stderr, "ehsctl {}: {}. The estimates are not to be used; summary.json's \"validation\" says where\n",
@@ -224,6 +308,14 @@ Command add_identify_command(CLI::App& app) {
                   "compare does, 100 (1 - |x - x_sim| / |x - mean x|) %; validation.csv, figures and\n"
                   "summary.json's \"validation\"")
       ->type_name("LOG.csv");
+  cmd->add_option("--models", o->models,
+                  "Compare structures and keep the best (docs/identification.md): paper, rig (every\n"
+                  "component of the prior), or effects joined by '+': valve, friction, chambers, delay,\n"
+                  "e.g. paper,valve,friction,rig,rig+delay. Each is fitted (--estimate's keys its plant\n"
+                  "reads, and its components' numbers), scored by AIC and BIC on the channels all\n"
+                  "compare (and --validate's log); the least BIC is identified.toml, every one in\n"
+                  "DIR/models/, the table in summary.json's \"model_selection\"")
+      ->type_name("LIST");
   cmd->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--columns", r.columns,
                   "Header names and units of the log's signals when they differ from t, u_sat, y,\n"

@@ -170,6 +170,16 @@ std::vector<std::string> estimable_keys() {
   return out;
 }
 
+std::vector<std::string> component_estimable_keys(std::string_view slot, const ActuatorParams& plant) {
+  std::vector<std::string> out;
+  for (const auto& d : described_keys()) {
+    if (!d.quantity) continue;
+    const auto owner = owner_of(d.key, plant);
+    if (owner && owner->slot == slot && owner->in_plant) out.push_back(d.key);
+  }
+  return out;
+}
+
 std::vector<FitParameter> for_log_rows(std::vector<FitParameter> parameters, double mean_dt_s) {
   for (auto& p : parameters) {
     if (!p.log_effect || p.index != kInputDelay) continue;

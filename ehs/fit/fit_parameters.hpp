@@ -56,6 +56,10 @@ inline constexpr Argument kEstimateArgument{"estimate", "--estimate"};
 /// initial state alone).
 [[nodiscard]] std::vector<FitParameter> parse_estimate_keys(std::string_view keys, const Scenario& prior);
 
+/// The estimable keys of the component `plant` has in `slot` ("valve.dynamics",
+/// "friction.model", "plant.model"), in their declared order: empty for the paper's.
+[[nodiscard]] std::vector<std::string> component_estimable_keys(std::string_view slot, const ActuatorParams& plant);
+
 /// The parameters with the input delay's search set for a log whose rows are `mean_dt_s` apart:
 /// from kMinDelaySamples to kMaxDelaySamples samples, a sample its unit step.
 [[nodiscard]] std::vector<FitParameter> for_log_rows(std::vector<FitParameter> parameters, double mean_dt_s);

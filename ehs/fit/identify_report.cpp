@@ -141,6 +141,7 @@ json summary_document(const IdentifyResult& r, const IdentifyRun& run, const Val
       {"channels", channels},
       {"covariance_inflation", r.covariance_inflation},
       {"validation", validation_document(validation)},
+      {"model_selection", run.model_selection},
       {"solver",
        {{"iterations", r.iterations},
         {"passes", r.passes},

@@ -26,6 +26,9 @@ struct IdentifyRun {
   std::string prior_file;  ///< "" for the built-in scenario
   IdentifyOptions options;
   double wall_time_s = 0.0;
+  /// With --models: model_selection_document() (model_selection.hpp), summary.json's
+  /// "model_selection"; null for a single fit.
+  nlohmann::json model_selection;
 };
 
 [[nodiscard]] std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run);

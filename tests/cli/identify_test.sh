@@ -193,4 +193,38 @@ check "the command does not depend on the plant" cmp -s u0.csv u1.csv
 check "a spool lag changes excite's log" bash -c '! cmp -s plain.csv lag.csv'
 check "Stribeck friction changes excite's log" bash -c '! cmp -s plain.csv friction.csv'
 
+# ---- --models: the log of the plant above, its u_sat moved a row early by awk (the plant got
+# each command a sample late). paper+delay is chosen on it, paper on the log as it is; the
+# table, each structure's scenario and summary.json's model_selection say so.
+awk -F, -v OFS=, 'NR == 1 { print; next } { row[NR] = $0 } END {
+  for (i = 2; i <= NR; ++i) { split(row[i < NR ? i + 1 : i], b, ","); $0 = row[i]; $2 = b[2]; print } }' \
+  log.csv >late.csv
+for case in late log; do
+  "$ehsctl" identify $case.csv --segment 0.5 --no-figures --models paper,paper+delay --out models_$case \
+    >models_$case.out 2>models_$case.err; rc=$?
+  check "identify --models on $case.csv exits 0 (got $rc)" test "$rc" -eq 0
+  check "it wrote each structure's scenario" test -s models_$case/models/paper.toml -a -s "models_$case/models/paper+delay.toml"
+done
+check "the delayed log: paper+delay chosen" grep -q '^  \* paper+delay ' models_late.out
+check "the delay supported" grep -q 'the log supports: delay' models_late.out
+check "the log as it is: paper chosen" grep -q '^  \* paper ' models_log.out
+python3 - models_late/summary.json models_log/summary.json <<'EOF'; rc=$?
+import json, sys
+late, prompt = (json.load(open(f)) for f in sys.argv[1:3])
+assert late["model_selection"]["chosen"] == "paper+delay", late["model_selection"]["chosen"]
+assert abs(late["log_effects"]["input_delay_samples"] - 1) < 0.05, late["log_effects"]
+assert [e["verdict"] for e in late["model_selection"]["effects"]] == ["supported"]
+assert prompt["model_selection"]["chosen"] == "paper" and prompt["log_effects"] == {}, prompt["model_selection"]
+assert [e["verdict"] for e in prompt["model_selection"]["effects"]] == ["not_supported"]
+m = prompt["model_selection"]["models"]
+# the delay, and the first segment's ẏ and p_L (searched to take up what the delayed input
+# carries from before the log)
+assert m[1]["unknowns"] == m[0]["unknowns"] + 3 and m[1]["bic"] > m[0]["bic"], m
+EOF
+check "summary.json: the structure chosen, the delay's verdict, k three more with the delay" test "$rc" -eq 0
+"$ehsctl" identify log.csv --models paper,valve --out models_bad >/dev/null 2>models_bad.err; rc=$?
+check "--models valve on the paper's prior: exit 2 (got $rc)" test "$rc" -eq 2
+check "names the --set that gives it a spool law" grep -q -- '--set valve.dynamics=second_order' models_bad.err
+check "and writes nothing" test ! -e models_bad
+
 finish identify

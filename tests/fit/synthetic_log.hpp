@@ -8,6 +8,7 @@
 
 #include "ehs/core/sim/run.hpp"
 #include "ehs/core/sim/scenario.hpp"
+#include "ehs/core/validation.hpp"
 #include "ehs/fit/excitation.hpp"
 #include "ehs/fit/fit_parameters.hpp"
 #include "ehs/fit/measured_log.hpp"
@@ -82,6 +83,67 @@ inline MeasuredLog closed_loop_log(const Scenario& truth, double duration_s, dou
   add_white_noise(log.y_m, noise_y_m, seed);
   add_white_noise(log.p_L_pa, noise_p_pa, seed + 7);
   return log;
+}
+
+// The rig of scenarios/rig_servo_valve.toml in its essentials: a 43.6 Hz spool, a single-rod
+// cylinder (α = 0.61), 100/60 N of Stribeck friction, the end stops on.
+inline Scenario rig_truth() {
+  Scenario s;
+  ActuatorParams& p = s.plant;
+  p.valve_dynamics = parse_valve_dynamics("second_order");
+  p.valve_natural_frequency_hz = 43.6;
+  p.valve_damping_ratio = 0.7;
+  p.cylinder = parse_cylinder_model("two_chamber");
+  p.mass_kg = 3.0;
+  p.damping_n_s_m = 700.0;
+  p.area_a_m2 = 2.0106e-4;
+  p.piston_area_m2 = p.area_a_m2;
+  p.area_b_m2 = 1.2252e-4;
+  p.stroke_m = 0.08;
+  p.dead_volume_a_m3 = 6.6e-7;
+  p.dead_volume_b_m3 = 6.6e-7;
+  p.bulk_modulus_pa = 7e8;
+  p.internal_leakage_m3_s_pa = 1.7e-13;
+  p.friction = parse_friction_model("stribeck");
+  p.static_friction_n = 100.0;
+  p.coulomb_friction_n = 60.0;
+  p.stribeck_velocity_m_s = 5e-3;
+  p.friction_regularisation_m_s = 1e-3;
+  p.end_stops = true;
+  s.sim.initial_state = State{0.04, 0.0, 0.0};
+  return s;
+}
+
+// The rig's log for the command `e`: what a rig with a spool-position output and both chamber
+// sensors records, simulated by RK4 at `substep_s`.
+inline MeasuredLog rig_log(const Scenario& truth, const Excitation& e, double substep_s) {
+  std::vector<double> command = e.u_m;
+  for (double& u : command) u = sat(u, truth.plant.spool);
+  const PlantResponse r = simulate_response(truth.plant, truth.load, truth.sim.initial_state, e.t_s, command,
+                                            InputHold::zero_order, substep_s);
+  MeasuredLog log;
+  log.file = "rig.csv";
+  log.t_s = e.t_s;
+  log.command_m = command;
+  log.u_sat_m = r.x_v_m;  // the precedence of a logged x_v (measured_log.hpp)
+  log.spool_from = kXv;
+  log.x_v_m = r.x_v_m;
+  log.y_m = r.y_m;
+  log.p_A_pa = r.p_A_pa;
+  log.p_B_pa = r.p_B_pa;
+  log.p_L_pa = r.p_L_pa;
+  for (std::size_t i = 0; i < log.rows(); ++i) log.lines.push_back(i + 2);
+  return log;
+}
+
+inline Excitation multisine(double duration_s, double amplitude_m, double f_max_hz) {
+  ExcitationSpec spec;
+  spec.amplitude_m = amplitude_m;
+  spec.f_min_hz = 1.0 / duration_s;
+  spec.f_max_hz = f_max_hz;
+  spec.duration_s = duration_s;
+  spec.sample_rate_hz = 1000.0;
+  return make_excitation(spec);
 }
 
 }  // namespace ehs::fit::testing
