@@ -481,16 +481,16 @@ Shooting make_shooting(const MeasuredLog& log, const Scenario& prior, const std:
   for (std::size_t c = 0; c < ps.cylinder; ++c) p.sh.places.push_back(RigPlaces::kCylinderAt + c);
   for (std::size_t c = 0; c < ps.spool; ++c) p.sh.places.push_back(RigPlaces::kSpoolAt + c);
   for (const std::size_t place : p.sh.places) p.sh.state_scale.push_back(RigActuator::kStates[place].scale);
-  // The channels: y; p_A and p_B where the plant has both chambers and the log both, else p_L;
-  // x_v where the spool has a state.
-  p.sh.channels.push_back({"y", "m", &log.y_m, Observable::place, 0});
-  if (ps.two_chambers && log.has_chambers()) {
-    p.sh.channels.push_back({"p_A", "Pa", &log.p_A_pa, Observable::place, RigPlaces::kCylinderAt});
-    p.sh.channels.push_back({"p_B", "Pa", &log.p_B_pa, Observable::place, RigPlaces::kCylinderAt + 1});
-  } else if (log.has_p_L()) {
-    p.sh.channels.push_back({"p_L", "Pa", &log.p_L_pa, Observable::load_pressure, 0});
+  // The channels compared_channels() names, each with what it observes of the state.
+  for (const std::string& name : compared_channels(prior.plant, log)) {
+    if (name == "y") p.sh.channels.push_back({"y", "m", &log.y_m, Observable::place, 0});
+    if (name == "p_A") p.sh.channels.push_back({"p_A", "Pa", &log.p_A_pa, Observable::place, RigPlaces::kCylinderAt});
+    if (name == "p_B") {
+      p.sh.channels.push_back({"p_B", "Pa", &log.p_B_pa, Observable::place, RigPlaces::kCylinderAt + 1});
+    }
+    if (name == "p_L") p.sh.channels.push_back({"p_L", "Pa", &log.p_L_pa, Observable::load_pressure, 0});
+    if (name == "x_v") p.sh.channels.push_back({"x_v", "m", &log.x_v_m, Observable::metering, 0});
   }
-  if (spool_states && log.has_x_v()) p.sh.channels.push_back({"x_v", "m", &log.x_v_m, Observable::metering, 0});
   const std::size_t ns = p.sh.ns();
   // The first segment starts where the prior says, except for the initial_state.* keys
   // estimated and, for a rig's states beyond eq. (2)'s, those a channel observes.
@@ -889,6 +889,19 @@ int start_delay(Shooting& p, const std::vector<FitParameter>& params, const Iden
 }
 
 }  // namespace
+
+std::vector<std::string> compared_channels(const ActuatorParams& plant, const MeasuredLog& log) {
+  const PlantStates ps = plant_states(plant);
+  std::vector<std::string> out{"y"};
+  if (ps.two_chambers && log.has_chambers()) {
+    out.emplace_back("p_A");
+    out.emplace_back("p_B");
+  } else if (log.has_p_L()) {
+    out.emplace_back("p_L");
+  }
+  if (ps.spool > 0 && log.has_x_v()) out.emplace_back("x_v");
+  return out;
+}
 
 std::string_view to_string(FitStatus status) noexcept {
   switch (status) {

@@ -172,6 +172,11 @@ struct ShootingJacobian {
                                                  const IdentifyOptions& options,
                                                  const std::vector<double>* point = nullptr);
 
+/// The logged channels identify compares with `plant`'s response, in its order: y; p_A and p_B
+/// where the plant has two chambers and the log both, else p_L where the log has it; x_v where
+/// the spool has dynamics and the log has x_v.
+[[nodiscard]] std::vector<std::string> compared_channels(const ActuatorParams& plant, const MeasuredLog& log);
+
 [[nodiscard]] std::string_view to_string(FitStatus status) noexcept;
 
 }  // namespace ehs::fit

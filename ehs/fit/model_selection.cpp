@@ -45,17 +45,6 @@ bool contains(const std::vector<std::string>& v, std::string_view s) { return st
 double number_or_nan(double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); }
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// Whether the structure's fit compares the channel an offset shifts (identify.cpp's channels).
-bool compares(const ModelStructure& s, const Scenario& structure, const MeasuredLog& log, std::string_view channel) {
-  const bool chambers = structure.plant.cylinder.info().columns == ComponentColumns::chambers;
-  const bool spool_states = structure.plant.valve_dynamics.info().num_states > 0;
-  if (channel == "y") return true;
-  if (channel == "p_A" || channel == "p_B") return chambers && log.has_chambers();
-  if (channel == "p_L") return log.has_p_L() && !(chambers && log.has_chambers());
-  if (channel == "x_v") return s.valve && spool_states && log.has_x_v();
-  return true;  // the delay
-}
-
 }  // namespace
 
 std::vector<ModelStructure> parse_models(std::string_view list, const Scenario& prior) {
@@ -168,7 +157,7 @@ std::vector<FitParameter> structure_parameters(const Scenario& structure, const 
     if (k.rfind("log.", 0) == 0) {
       const auto q = std::find_if(kLogQuantities.begin(), kLogQuantities.end(),
                                   [&](const LogQuantityInfo& i) { return i.key == k; });
-      reads = q != kLogQuantities.end() && compares(s, structure, log, q->channel);
+      reads = q != kLogQuantities.end() && (q->channel.empty() || contains(compared_channels(structure.plant, log), q->channel));
     } else {
       try {
         (void)parse_estimate_keys(beside ? "plant.mass_kg," + k : k, structure);

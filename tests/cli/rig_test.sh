@@ -58,37 +58,33 @@ check "it says it drives the spool with the command" grep -q 'drives the spool w
 check "identified.toml holds f_n" grep -q '^natural_frequency_hz = 43.6' "$work/id/identified.toml"
 check "fit.csv ends in the chambers' and the spool's columns" \
   grep -q ',y_dot,y_dot_sim,p_A,p_A_sim,p_A_residual,p_B,p_B_sim,p_B_residual,x_v,x_v_sim,x_v_residual$' "$work/id/fit.csv"
-# The log's own effects: the same log with its u_sat column a row early (the plant got each
-# command a sample late), y read 0.5 mm high and p_A 1 bar high, by awk here, not by ehsctl.
-# The delay (1 sample), the offsets and the mass come back, and --validate on a second log
-# with the same effects scores the identified plant with them applied.
-shift_effects() {
-  awk -F, -v OFS=, 'NR == 1 { print; next } { row[NR] = $0 } END {
-      for (i = 2; i <= NR; ++i) { split(row[i], a, ","); split(row[i < NR ? i + 1 : i], b, ",")
-        a[2] = b[2]; a[3] = sprintf("%.17g", a[3] + 5e-4); a[6] = sprintf("%.17g", a[6] + 1e5)
-        line = a[1]; for (c = 2; c <= 8; ++c) line = line OFS a[c]; print line } }' "$1"
+# The log's own sensors: the same log with y read 0.5 mm high and p_A 1 bar high, by awk here,
+# not by ehsctl. The offsets and the mass come back, and --validate on a second log with the
+# same offsets scores the identified plant with them applied. (The delay is fitted on the
+# paper's plant in identify_test.sh: its profile of refits costs a minute of the rig under the
+# sanitizers.)
+offset_effects() {
+  awk -F, -v OFS=, 'NR == 1 { print; next } { $3 = sprintf("%.17g", $3 + 5e-4); $6 = sprintf("%.17g", $6 + 1e5); print }' "$1"
 }
-shift_effects "$work/rig_log.csv" >"$work/late_log.csv"
+offset_effects "$work/rig_log.csv" >"$work/offset_log.csv"
 "$ehsctl" excite "$root/scenarios/rig_servo_valve.toml" "${rig[@]}" --duration 1 --f-max 30 --amplitude 5e-3 --seed 9 --out "$work/u2.csv" \
   --log "$work/rig_log2.csv" >/dev/null 2>&1
-shift_effects "$work/rig_log2.csv" >"$work/late_log2.csv"
-"$ehsctl" identify "$work/late_log.csv" --scenario "$root/scenarios/rig_servo_valve.toml" "${rig[@]}" --set plant.mass_kg=3.6 \
-  --substep 1e-5 --segment 0.5 --no-figures --estimate plant.mass_kg,log.input_delay_s,log.y_offset_m,log.p_A_offset_pa \
-  --validate "$work/late_log2.csv" --out "$work/id_late" >"$work/id_late.out" 2>"$work/id_late.err"; rc=$?
-check "identify fits the delay and the offsets (exit $rc)" test "$rc" -eq 0
-python3 - "$work/id_late/summary.json" <<'PY'
+offset_effects "$work/rig_log2.csv" >"$work/offset_log2.csv"
+"$ehsctl" identify "$work/offset_log.csv" --scenario "$root/scenarios/rig_servo_valve.toml" "${rig[@]}" --set plant.mass_kg=3.6 \
+  --substep 1e-5 --segment 0.5 --no-figures --estimate plant.mass_kg,log.y_offset_m,log.p_A_offset_pa \
+  --validate "$work/offset_log2.csv" --out "$work/id_offset" >"$work/id_offset.out" 2>"$work/id_offset.err"; rc=$?
+check "identify fits the offsets (exit $rc)" test "$rc" -eq 0
+python3 - "$work/id_offset/summary.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 e = d["log_effects"]
-assert abs(e["input_delay_samples"] - 1) < 0.02, e
 assert abs(e["y_offset_m"] - 5e-4) < 1e-7 and abs(e["p_A_offset_pa"] - 1e5) < 100, e
 m = [x for x in d["estimates"] if x["key"] == "plant.mass_kg"][0]
 assert abs(m["estimate"] / 3 - 1) < 1e-3, m
 assert [c["fit_percent"] > 99 for c in d["validation"]["channels"] if c["signal"] == "y"] == [True], d["validation"]
 PY
-check "one sample of delay, 0.5 mm and 1 bar of offset, the mass; held out with them: y > 99 %" test $? -eq 0
-check "it says the delay in samples" grep -q 'reaches the plant 1 ms late: 1.000 samples' "$work/id_late.out"
-check "identified.toml names the delay in a comment" grep -q '^# log.input_delay_s = 0.001 s (1.000 samples' "$work/id_late/identified.toml"
+check "0.5 mm and 1 bar of offset, the mass; held out with them: y > 99 %" test $? -eq 0
+check "identified.toml names the offsets in comments" grep -q '^# log.y_offset_m = 0.0005 m: not a plant key' "$work/id_offset/identified.toml"
 # What the prior's plant cannot see is refused before the log is read (exit 2, nothing written).
 "$ehsctl" identify "$work/no_such_log.csv" --estimate plant.mass_kg,valve.time_constant_s --out "$work/id2" \
   >/dev/null 2>"$work/id2.err"; rc=$?

@@ -35,9 +35,20 @@ std::vector<std::string> keys_of(const std::vector<FitParameter>& p) {
 
 TEST(ModelSelection, TheLogsOwnStructureIsChosen) {
   const Scenario truth = rig_truth();
+#if defined(__SANITIZE_ADDRESS__)
+  // Under the sanitizers (the asan-ubsan preset) the test's job is the memory and UB checks of
+  // the same path; its three rig fits take 20 s in release and would take half an hour there:
+  // a 0.3 s log, 5 iterations a pass, and the checks of what the selection computes, not of
+  // what it chooses.
+  constexpr bool kWhole = false;
+  constexpr double kDuration = 0.3;
+#else
+  constexpr bool kWhole = true;
+  constexpr double kDuration = 1.0;
+#endif
   // 1 s of a 1-30 Hz multisine, the command, y, p_A and p_B logged (no x_v), with a 1 µm
   // position sensor and 0.05 bar pressure transducers.
-  MeasuredLog log = rig_log(truth, multisine(1.0, 5e-3, 30.0), 2e-6);
+  MeasuredLog log = rig_log(truth, multisine(kDuration, 5e-3, 30.0), 2e-6);
   log.u_sat_m = log.command_m;
   log.spool_from = kUSat;
   log.x_v_m.clear();
@@ -55,6 +66,7 @@ TEST(ModelSelection, TheLogsOwnStructureIsChosen) {
   IdentifyOptions o;
   o.segment_s = 0.5;
   o.max_substep_s = 1e-5;
+  if (!kWhole) o.max_iterations = 5;
   const auto structures = parse_models("chambers,valve+chambers,rig", prior);
   const ModelSelection m = select_model(log, prior, structures, request, o);
   ASSERT_EQ(m.fits.size(), 3u);
@@ -65,6 +77,14 @@ TEST(ModelSelection, TheLogsOwnStructureIsChosen) {
   EXPECT_EQ(keys_of(m.fits[0].parameters), (std::vector<std::string>{"plant.mass_kg", "plant.internal_leakage_m3_s_pa"}));
   EXPECT_EQ(m.fits[1].parameters.size(), 4u);
   EXPECT_EQ(m.fits[2].parameters.size(), 7u);
+  // The criteria are the fits' own: BIC − AIC = k (ln N − 2), N the compared samples.
+  for (const auto& f : m.fits) {
+    EXPECT_EQ(f.samples, 3 * log.rows());
+    EXPECT_NEAR(f.bic - f.aic,
+                static_cast<double>(f.result.unknowns) * (std::log(3.0 * static_cast<double>(log.rows())) - 2.0), 1e-6);
+  }
+  ASSERT_EQ(m.effects.size(), 2u);  // chambers are in every structure
+  if (!kWhole) return;
   ASSERT_TRUE(m.chosen.has_value());
   EXPECT_EQ(m.fits[*m.chosen].structure.name, "rig")
       << "BIC: " << m.fits[0].bic << ", " << m.fits[1].bic << ", " << m.fits[2].bic;
@@ -79,13 +99,6 @@ TEST(ModelSelection, TheLogsOwnStructureIsChosen) {
   // Without the friction or the spool's lag, the residuals are far above the noise.
   EXPECT_EQ(m.fits[0].result.status, FitStatus::unexplained);
   EXPECT_EQ(m.fits[1].result.status, FitStatus::unexplained);
-  // The criteria are the fits' own: BIC − AIC = k (ln N − 2), N the compared samples.
-  for (const auto& f : m.fits) {
-    EXPECT_EQ(f.samples, 3 * log.rows());
-    EXPECT_NEAR(f.bic - f.aic,
-                static_cast<double>(f.result.unknowns) * (std::log(3.0 * static_cast<double>(log.rows())) - 2.0), 1e-6);
-  }
-  ASSERT_EQ(m.effects.size(), 2u);  // chambers are in every structure
   EXPECT_EQ(m.effects[0].effect, "valve");
   EXPECT_EQ(m.effects[0].verdict(), EffectVerdict::supported) << m.effects[0].delta_bic;
   EXPECT_EQ(m.effects[1].effect, "friction");
