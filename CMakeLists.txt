@@ -66,6 +66,8 @@ if(EHS_BUILD_APPS)
     ehs/io/streaming_stats.cpp
     ehs/io/compare.cpp
     ehs/io/mat_file.cpp
+    ehs/io/export_c.cpp
+    ehs/io/replay.cpp
   )
   add_library(ehs::io ALIAS ehs_io)
   find_package(Threads REQUIRED)
@@ -148,6 +150,8 @@ if(EHS_BUILD_APPS)
     apps/ehsctl/cmd_montecarlo.cpp
     apps/ehsctl/cmd_compare.cpp
     apps/ehsctl/cmd_controllers.cpp
+    apps/ehsctl/cmd_export_c.cpp
+    apps/ehsctl/cmd_replay.cpp
   )
   target_link_libraries(ehsctl_commands PUBLIC ehs::io ehs::core CLI11::CLI11 fmt::fmt)
   ehs_set_warnings(ehsctl_commands)

@@ -27,6 +27,8 @@ packages=(
   python3-venv python3-pip python3-setuptools python3-wheel   # pip install . (pyproject.toml), offline
   python3-pandas python3-tqdm jupyter-nbconvert python3-ipykernel python3-nbformat   # the notebook
   unzip                     # tests/fmi: looking inside the FMUs
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev   # embedded/: the laws cross-built for Cortex-M
+  qemu-system-arm           # embedded/: the emulated M7 and M4F the tests run them on
 )
 
 missing=()

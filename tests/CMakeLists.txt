@@ -107,6 +107,15 @@ if(TARGET ehs::io)
   add_test(NAME cli.rig_physics
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/rig_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.rig_physics PROPERTIES TIMEOUT 300)
+  # export-c and replay: what they write, and what they refuse.
+  add_test(NAME cli.export_c COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_c_test.sh $<TARGET_FILE:ehsctl>)
+  # Every law cross-built for the Cortex-M7 and M4F and run under QEMU against the host's
+  # (embedded/); once, in the build without sanitizers: the chip's code is not instrumented.
+  if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+    add_test(NAME embedded.chips
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/embedded/chip_test.sh $<TARGET_FILE:ehsctl> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(embedded.chips PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  endif()
   add_test(NAME cli.never_silently_wrong
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/never_wrong_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.never_silently_wrong PROPERTIES TIMEOUT 600)

@@ -37,6 +37,8 @@ Command add_tune_command(CLI::App& app);
 Command add_benchmark_command(CLI::App& app);
 Command add_linearize_command(CLI::App& app);
 Command add_frf_command(CLI::App& app);
+Command add_export_c_command(CLI::App& app);
+Command add_replay_command(CLI::App& app);
 
 /// For a case that stopped early, prints "ehsctl COMMAND: case NAME: the simulation diverged at
 /// t = ... (state)" to stderr and returns false; for one that finished resolved only to its

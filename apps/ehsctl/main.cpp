@@ -34,8 +34,8 @@ namespace {
 // launch across MPI ranks (this program is built without MPI: CMakeLists.txt).
 bool runs_here(int argc, char** argv) {
   if (argc < 2 || ehs::io::mpi::launched_across_ranks()) return false;
-  static constexpr std::array<std::string_view, 9> kHere{"run",        "check",   "reproduce",   "sweep",    "bounds",
-                                                         "montecarlo", "compare", "controllers", "--version"};
+  static constexpr std::array<std::string_view, 11> kHere{
+      "run", "check", "reproduce", "sweep", "bounds", "montecarlo", "compare", "controllers", "export-c", "replay", "--version"};
   const std::string_view word = argv[1];
   for (const auto w : kHere) {
     if (w == word) return true;
@@ -81,6 +81,8 @@ int run_ehsctl(int argc, char** argv) {
   const ehsctl::Command montecarlo = ehsctl::add_montecarlo_command(app);
   const ehsctl::Command compare = ehsctl::add_compare_command(app);
   const ehsctl::Command controllers = ehsctl::add_controllers_command(app);
+  const ehsctl::Command export_c = ehsctl::add_export_c_command(app);
+  const ehsctl::Command replay = ehsctl::add_replay_command(app);
 #ifndef EHS_CTL_DELEGATES
   const ehsctl::Command fmu = ehsctl::add_fmu_command(app);
   const ehsctl::Command identify = ehsctl::add_identify_command(app);
@@ -139,6 +141,8 @@ int run_ehsctl(int argc, char** argv) {
     if (app.got_subcommand("montecarlo")) return montecarlo();
     if (app.got_subcommand("compare")) return compare();
     if (app.got_subcommand("controllers")) return controllers();
+    if (app.got_subcommand("export-c")) return export_c();
+    if (app.got_subcommand("replay")) return replay();
 #ifndef EHS_CTL_DELEGATES
     if (app.got_subcommand("fmu")) return fmu();
     if (app.got_subcommand("identify")) return identify();

@@ -15,17 +15,10 @@
 #include <fmt/core.h>
 #include <matio.h>
 
+#include "ehs/io/table.hpp"
+
 namespace ehs::io {
 namespace {
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
 
 bool parse_number(const std::string& s, double& out) {
   if (s.empty()) return false;
@@ -111,11 +104,11 @@ void write_mat_from_csv(const std::filesystem::path& csv, const std::filesystem:
   if (!in) throw std::runtime_error(fmt::format("cannot read {}", csv.string()));
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{} is empty", csv.string()));
-  const std::vector<std::string> headers = split(line);
+  const std::vector<std::string> headers = split_csv_line(line);
   std::vector<std::vector<std::string>> text(headers.size());
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    std::vector<std::string> cells = split(line);
+    std::vector<std::string> cells = split_csv_line(line);
     cells.resize(headers.size());
     for (std::size_t j = 0; j < headers.size(); ++j) text[j].push_back(std::move(cells[j]));
   }

@@ -1,5 +1,7 @@
 #include "ehs/io/table.hpp"
 
+#include <sstream>
+
 #include <fmt/format.h>
 
 namespace ehs::io {
@@ -34,6 +36,15 @@ std::string csv_header(const std::vector<std::string>& names) {
     line += csv_field(names[i]);
   }
   return line + "\n";
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
 }
 
 }  // namespace ehs::io

@@ -24,6 +24,10 @@ using TableRow = std::vector<TableCell>;
 /// for NaN), a count in decimal, a text by csv_field, an empty cell as nothing.
 [[nodiscard]] std::string csv_line(const TableRow& row);
 
+/// The cells of one line of a CSV file without quoted fields, split at each comma (a trailing
+/// comma gives a last empty cell).
+[[nodiscard]] std::vector<std::string> split_csv_line(const std::string& line);
+
 /// The header line of `names`, with its newline.
 [[nodiscard]] std::string csv_header(const std::vector<std::string>& names);
 

@@ -1,29 +1,10 @@
 #include "ehs/core/control/adrc.hpp"
 
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 namespace ehs {
 
-std::string_view to_string(AdrcModel m) noexcept {
-  switch (m) {
-    case AdrcModel::first_order: return "first_order";
-    case AdrcModel::third_order: return "third_order";
-  }
-  return "third_order";
-}
 
-AdrcModel parse_adrc_model(std::string_view name) {
-  for (const auto m : {AdrcModel::first_order, AdrcModel::third_order}) {
-    if (to_string(m) == name) return m;
-  }
-  throw std::invalid_argument("ADRC model \"" + std::string(name) + "\": must be \"first_order\" or \"third_order\"");
-}
-
-void AdrcConfig::validate(check::Problems& problems) const { check::check_value_bounds(problems, *this); }
-
-void AdrcConfig::validate() const { check::throw_if_invalid(*this); }
 
 double Adrc::nominal_b0(AdrcModel model, const ActuatorParams& p) noexcept {
   // The valve's flow per metre of spool at p_L = 0: C_d ω √(p_s/ρ) [m²/s].
@@ -33,10 +14,8 @@ double Adrc::nominal_b0(AdrcModel model, const ActuatorParams& p) noexcept {
   return p.piston_area_m2 / p.mass_kg * (4.0 * p.bulk_modulus_pa / p.half_volume_m3) * flow_per_spool;
 }
 
-Adrc::Adrc(const AdrcConfig& config, const ActuatorParams& nominal)
+Adrc::Adrc(const AdrcConfig& config, const ActuatorParams& nominal, Prevalidated) noexcept
     : c_(config), spool_(nominal.spool), law_(nominal.valve_law), supply_pressure_pa_(nominal.supply_pressure_pa) {
-  c_.validate();
-  nominal.validate();
   n_ = c_.model == AdrcModel::first_order ? 1 : 3;
   b0_ = c_.b0_scale * nominal_b0(c_.model, nominal);
   sqrt_p_s_ = std::sqrt(supply_pressure_pa_);

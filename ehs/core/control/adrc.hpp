@@ -68,7 +68,7 @@ struct AdrcConfig {
   double theta_floor_pa = 1.0;               ///< floor on θ's argument [Pa], > 0
 
   template <class V>
-  static void describe(V& v);
+  static constexpr void describe(V& v);
   void validate(check::Problems& problems) const;
   void validate() const;
 };
@@ -101,7 +101,7 @@ class Adrc : public SampledController<Adrc, 4> {
   }};
   template <class Setup>
   static Adrc make(const Setup& setup) {
-    return Adrc(setup.template config<AdrcConfig>(), setup.nominal());
+    return setup.template build<Adrc>(setup.template config<AdrcConfig>(), setup.nominal());
   }
   /// In sampled mode the observer is advanced by explicit Euler over each period T_s: it
   /// needs ω_o·T_s ≤ 1 (its poles then stay in [0, 1)).
@@ -117,6 +117,9 @@ class Adrc : public SampledController<Adrc, 4> {
 
   /// Validates `config` and `nominal` (throws std::invalid_argument).
   Adrc(const AdrcConfig& config, const ActuatorParams& nominal);
+  /// The same law from a configuration and plant validated where they were made: no check, no
+  /// throw (controller.hpp: Prevalidated).
+  Adrc(const AdrcConfig& config, const ActuatorParams& nominal, Prevalidated) noexcept;
 
   [[nodiscard]] const AdrcConfig& config() const noexcept { return c_; }
   /// The plant's order n.
@@ -155,7 +158,7 @@ class Adrc : public SampledController<Adrc, 4> {
 static_assert(ContinuousController<Adrc>);
 
 template <class V>
-void AdrcConfig::describe(V& v) {
+constexpr void AdrcConfig::describe(V& v) {
   using C = AdrcConfig;
   v.section(kSection);
   v.choice("model",

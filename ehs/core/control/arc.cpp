@@ -6,23 +6,14 @@
 
 namespace ehs {
 
-void ArcConfig::validate(check::Problems& problems) const {
-  check::check_value_bounds(problems, *this);
-  if (!(std::isfinite(mass_bound_scale) && mass_bound_scale > 1.0)) {
-    problems.add("arc.mass_bound_scale", mass_bound_scale, "must be finite and > 1");
-  }
-}
 
-void ArcConfig::validate() const { check::throw_if_invalid(*this); }
-
-Arc::Arc(const ArcConfig& config, const CommandFilterConfig& filter, const ActuatorParams& nominal)
-    : c_(config), step_(filter, nominal), through_spool_(config.spool_step && !nominal.valve_dynamics.is<DirectSpool<>>()),
+Arc::Arc(const ArcConfig& config, const CommandFilterConfig& filter, const ActuatorParams& nominal,
+         Prevalidated) noexcept
+    : c_(config), step_(filter, nominal, kPrevalidated), through_spool_(config.spool_step && !nominal.valve_dynamics.is<DirectSpool<>>()),
       spool_(nominal.spool), law_(nominal.valve_law), area_m2_(nominal.piston_area_m2),
       pressure_gain_(4.0 * nominal.bulk_modulus_pa / nominal.half_volume_m3), leakage_(nominal.leakage_m3_s_pa),
       flow_gain_(nominal.discharge_coeff * nominal.area_gradient_m / std::sqrt(nominal.oil_density_kg_m3)),
       supply_pressure_pa_(nominal.supply_pressure_pa) {
-  c_.validate();
-  nominal.validate();
   if (nominal.cylinder.is<TwoChamberCylinder<>>()) {
     two_chamber_ = true;
     cylinder_ = TwoChamberCylinder<>(nominal);

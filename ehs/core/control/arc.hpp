@@ -95,7 +95,7 @@ struct ArcConfig {
   bool spool_step = true;
 
   template <class V>
-  static void describe(V& v);
+  static constexpr void describe(V& v);
   void validate(check::Problems& problems) const;
   void validate() const;
 };
@@ -136,7 +136,8 @@ class Arc : public SampledController<Arc, 8> {
   }};
   template <class Setup>
   static Arc make(const Setup& setup) {
-    return Arc(setup.template config<ArcConfig>(), setup.template config<CommandFilterConfig>(), setup.nominal());
+    return setup.template build<Arc>(setup.template config<ArcConfig>(), setup.template config<CommandFilterConfig>(),
+                                     setup.nominal());
   }
   /// In sampled mode the spool step's filter is advanced by explicit Euler.
   template <class Setup>
@@ -148,6 +149,9 @@ class Arc : public SampledController<Arc, 8> {
 
   /// Validates the configurations and `nominal` (throws std::invalid_argument).
   Arc(const ArcConfig& config, const CommandFilterConfig& filter, const ActuatorParams& nominal);
+  /// The same law from a configuration and plant validated where they were made: no check, no
+  /// throw (controller.hpp: Prevalidated).
+  Arc(const ArcConfig& config, const CommandFilterConfig& filter, const ActuatorParams& nominal, Prevalidated) noexcept;
   /// With [command_filter]'s defaults.
   Arc(const ArcConfig& config, const ActuatorParams& nominal) : Arc(config, CommandFilterConfig{}, nominal) {}
 
@@ -197,7 +201,7 @@ class Arc : public SampledController<Arc, 8> {
 static_assert(ContinuousController<Arc>);
 
 template <class V>
-void ArcConfig::describe(V& v) {
+constexpr void ArcConfig::describe(V& v) {
   using C = ArcConfig;
   v.section(kSection);
   v.number("k1_per_s", "1/s", "> 0", "k_1 of the switching function z_2 = ż_1 + k_1 z_1 (Yao 11).", &C::k1_per_s);

@@ -6,16 +6,10 @@
 
 namespace ehs {
 
-void AuxBacksteppingConfig::validate(check::Problems& problems) const {
-  check::check_value_bounds(problems, *this);  // c_λ > 0; μ > 0, or inf
-}
-
-void AuxBacksteppingConfig::validate() const { check::throw_if_invalid(*this); }
 
 AuxBackstepping::AuxBackstepping(const BacksteppingConfig& stages, const AuxBacksteppingConfig& aux,
-                                 const ActuatorParams& nominal)
-    : model_(stages, nominal), c_(aux) {
-  c_.validate();
+                                 const ActuatorParams& nominal, Prevalidated) noexcept
+    : model_(stages, nominal, kPrevalidated), c_(aux) {
   reset();
 }
 

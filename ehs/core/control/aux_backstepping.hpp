@@ -38,7 +38,7 @@ struct AuxBacksteppingConfig {
 
   /// The scenario keys, parameters.hpp.
   template <class V>
-  static void describe(V& v) {
+  static constexpr void describe(V& v) {
     using C = AuxBacksteppingConfig;
     v.section(kSection);
     v.number("c_lambda_per_s", "1/s", "> 0", "Decay rate c_λ of the auxiliary state λ.", &C::c_lambda_per_s);
@@ -70,14 +70,18 @@ class AuxBackstepping : public SampledController<AuxBackstepping, 1> {
   static constexpr std::array<StateInfo, 1> kStates{{{"lambda", "Pa", 1e5}}};
   template <class Setup>
   static AuxBackstepping make(const Setup& setup) {
-    return AuxBackstepping(setup.template config<BacksteppingConfig>(), setup.template config<AuxBacksteppingConfig>(),
-                           setup.nominal());
+    return setup.template build<AuxBackstepping>(setup.template config<BacksteppingConfig>(),
+                                                 setup.template config<AuxBacksteppingConfig>(), setup.nominal());
   }
 
   /// The stage gains c₁…c₃ are `stages`' (shared with plain backstepping, so the two differ
   /// only by the auxiliary system); `spool` is the valve's limits.
   AuxBackstepping(const BacksteppingConfig& stages, const AuxBacksteppingConfig& aux,
                   const ActuatorParams& nominal);
+  /// The same law from a configuration and plant validated where they were made: no check, no
+  /// throw (controller.hpp: Prevalidated).
+  AuxBackstepping(const BacksteppingConfig& stages, const AuxBacksteppingConfig& aux, const ActuatorParams& nominal,
+                  Prevalidated) noexcept;
 
   [[nodiscard]] const BacksteppingModel& model() const noexcept { return model_; }
   [[nodiscard]] const AuxBacksteppingConfig& config() const noexcept { return c_; }

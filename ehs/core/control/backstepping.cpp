@@ -7,16 +7,10 @@
 
 namespace ehs {
 
-void BacksteppingConfig::validate(check::Problems& problems) const {
-  check::check_value_bounds(problems, *this);  // each gain's bound, as describe() declares it
-}
 
-void BacksteppingConfig::validate() const { check::throw_if_invalid(*this); }
-
-BacksteppingModel::BacksteppingModel(const BacksteppingConfig& config, const ActuatorParams& nominal)
+BacksteppingModel::BacksteppingModel(const BacksteppingConfig& config, const ActuatorParams& nominal,
+                                     Prevalidated) noexcept
     : c_(config), p_(nominal) {
-  c_.validate();
-  p_.validate();
   valve_ = valve_model(p_);
   k_h_ = 4.0 * p_.bulk_modulus_pa / p_.half_volume_m3;
 }
@@ -58,8 +52,8 @@ double BacksteppingModel::spool_for_flow(double q_m3_s, double p_L_pa, double& r
   return q_m3_s / g;
 }
 
-Backstepping::Backstepping(const BacksteppingConfig& config, const ActuatorParams& nominal)
-    : model_(config, nominal) {
+Backstepping::Backstepping(const BacksteppingConfig& config, const ActuatorParams& nominal, Prevalidated) noexcept
+    : model_(config, nominal, kPrevalidated) {
   reset();
 }
 

@@ -40,7 +40,7 @@ struct BacksteppingConfig {
 
   /// The scenario keys, parameters.hpp.
   template <class V>
-  static void describe(V& v);
+  static constexpr void describe(V& v);
   void validate(check::Problems& problems) const;
   void validate() const;
 };
@@ -60,6 +60,8 @@ class BacksteppingModel {
  public:
   /// Validates `config` and `nominal` (throws std::invalid_argument).
   BacksteppingModel(const BacksteppingConfig& config, const ActuatorParams& nominal);
+  /// Without the checks (controller.hpp: Prevalidated).
+  BacksteppingModel(const BacksteppingConfig& config, const ActuatorParams& nominal, Prevalidated) noexcept;
 
   [[nodiscard]] const BacksteppingConfig& config() const noexcept { return c_; }
   [[nodiscard]] const ActuatorParams& nominal() const noexcept { return p_; }
@@ -104,10 +106,14 @@ class Backstepping : public SampledController<Backstepping, 0> {
   static constexpr std::array<StateInfo, 0> kStates{};
   template <class Setup>
   static Backstepping make(const Setup& setup) {
-    return Backstepping(setup.template config<BacksteppingConfig>(), setup.nominal());
+    return setup.template build<Backstepping>(setup.template config<BacksteppingConfig>(), setup.nominal());
   }
 
+  /// Validates `config` and `nominal` (throws std::invalid_argument).
   Backstepping(const BacksteppingConfig& config, const ActuatorParams& nominal);
+  /// The same law from a configuration and plant validated where they were made: no check, no
+  /// throw (controller.hpp: Prevalidated).
+  Backstepping(const BacksteppingConfig& config, const ActuatorParams& nominal, Prevalidated) noexcept;
 
   [[nodiscard]] const BacksteppingModel& model() const noexcept { return model_; }
   [[nodiscard]] StateVector initial_state() const noexcept { return {}; }
@@ -122,7 +128,7 @@ class Backstepping : public SampledController<Backstepping, 0> {
 static_assert(ContinuousController<Backstepping>);
 
 template <class V>
-void BacksteppingConfig::describe(V& v) {
+constexpr void BacksteppingConfig::describe(V& v) {
   using C = BacksteppingConfig;
   v.section(kSection);  // also aux_backstepping's stages
   v.number("c1_per_s", "1/s", "> 0", "Position-stage gain c1.", &C::c1_per_s);

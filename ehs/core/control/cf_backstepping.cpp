@@ -7,8 +7,10 @@
 namespace ehs {
 
 CfBackstepping::CfBackstepping(const RobustNnConfig& paper, const CommandFilterConfig& filter,
-                               const DisturbanceObserverConfig& observer, const ActuatorParams& nominal)
-    : paper_(paper, nominal), step_(filter, nominal), dob_(observer, nominal) {
+                               const DisturbanceObserverConfig& observer, const ActuatorParams& nominal,
+                               Prevalidated) noexcept
+    : paper_(paper, nominal, kPrevalidated), step_(filter, nominal, kPrevalidated),
+      dob_(observer, nominal, kPrevalidated) {
   // ṗ_L = (4β_e/V_t)(… + C_d ω/√ρ · θ x_v), eq. (2).
   g_kq_ = 4.0 * nominal.bulk_modulus_pa / nominal.half_volume_m3 * nominal.discharge_coeff * nominal.area_gradient_m /
           std::sqrt(nominal.oil_density_kg_m3);

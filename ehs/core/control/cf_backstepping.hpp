@@ -72,8 +72,9 @@ class CfBackstepping : public SampledController<CfBackstepping, 7> {
   }};
   template <class Setup>
   static CfBackstepping make(const Setup& setup) {
-    return CfBackstepping(setup.template config<RobustNnConfig>(), setup.template config<CommandFilterConfig>(),
-                          setup.template config<DisturbanceObserverConfig>(), setup.nominal());
+    return setup.template build<CfBackstepping>(setup.template config<RobustNnConfig>(),
+                                                setup.template config<CommandFilterConfig>(),
+                                                setup.template config<DisturbanceObserverConfig>(), setup.nominal());
   }
   /// In sampled mode the filter and the observer are advanced by explicit Euler: they need
   /// ω_f T_s ≤ 0.5 and L T_s ≤ 0.5.
@@ -86,6 +87,10 @@ class CfBackstepping : public SampledController<CfBackstepping, 7> {
   /// Validates the configurations and `nominal` (throws std::invalid_argument).
   CfBackstepping(const RobustNnConfig& paper, const CommandFilterConfig& filter,
                  const DisturbanceObserverConfig& observer, const ActuatorParams& nominal);
+  /// The same law from a configuration and plant validated where they were made: no check, no
+  /// throw (controller.hpp: Prevalidated).
+  CfBackstepping(const RobustNnConfig& paper, const CommandFilterConfig& filter,
+                 const DisturbanceObserverConfig& observer, const ActuatorParams& nominal, Prevalidated) noexcept;
 
   [[nodiscard]] const RobustNnBackstepping& paper_law() const noexcept { return paper_; }
   [[nodiscard]] const CommandFilterConfig& filter_config() const noexcept { return step_.config(); }

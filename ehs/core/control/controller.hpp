@@ -47,6 +47,16 @@ struct TuneRange {
   double upper;
 };
 
+/// The tag of a law's constructor that trusts its configuration and plant: they were validated
+/// where they were made (the validating constructor, or `ehsctl export-c` on the host), so it
+/// neither checks nor throws. The laws' own sources (each law's .cpp, not its _config.cpp)
+/// hold only such code, so that the embedded build (embedded/) compiles them with no
+/// exceptions, no RTTI and no heap.
+struct Prevalidated {
+  explicit constexpr Prevalidated() = default;
+};
+inline constexpr Prevalidated kPrevalidated{};
+
 /// The most signals a law may declare.
 inline constexpr std::size_t kMaxLawSignals = 6;
 

@@ -74,6 +74,11 @@ struct ControllerSetup {
     return configs.get<C>();
   }
   [[nodiscard]] const ActuatorParams& nominal() const noexcept { return nominal_plant; }
+  /// The law from its constructor's arguments, validated: throws std::invalid_argument.
+  template <class Law, class... Args>
+  [[nodiscard]] Law build(const Args&... args) const {
+    return Law(args...);
+  }
 };
 
 /// The law a registry entry makes.

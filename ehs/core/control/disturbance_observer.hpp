@@ -25,6 +25,7 @@
 #include <string_view>
 #include <utility>
 
+#include "ehs/core/control/controller.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/validation.hpp"
 
@@ -39,7 +40,7 @@ struct DisturbanceObserverConfig {
   double pressure_bandwidth_rad_s = 30.0;
 
   template <class V>
-  static void describe(V& v);
+  static constexpr void describe(V& v);
   void validate(check::Problems& problems) const { check::check_value_bounds(problems, *this); }
   void validate() const { check::throw_if_invalid(*this); }
 
@@ -86,18 +87,19 @@ struct PaperErrorObservers {
   PaperErrorObservers() = default;
   /// Validates `config` (throws std::invalid_argument).
   PaperErrorObservers(const DisturbanceObserverConfig& config, const ActuatorParams& nominal)
+      : PaperErrorObservers((config.validate(), config), nominal, kPrevalidated) {}
+  /// Without the check (controller.hpp: Prevalidated).
+  PaperErrorObservers(const DisturbanceObserverConfig& config, const ActuatorParams& nominal, Prevalidated) noexcept
       : motion(config.enabled, config.motion_bandwidth_rad_s, nominal.mass_kg / nominal.piston_area_m2),
         pressure(config.enabled, config.pressure_bandwidth_rad_s,
                  nominal.half_volume_m3 * std::sqrt(nominal.oil_density_kg_m3) /
-                     (4.0 * nominal.bulk_modulus_pa * nominal.discharge_coeff * nominal.area_gradient_m)) {
-    config.validate();
-  }
+                     (4.0 * nominal.bulk_modulus_pa * nominal.discharge_coeff * nominal.area_gradient_m)) {}
   LumpedTermObserver motion;    ///< f_r of eq. (13), [Pa]
   LumpedTermObserver pressure;  ///< f_z of eq. (20), [m·√Pa]
 };
 
 template <class V>
-void DisturbanceObserverConfig::describe(V& v) {
+constexpr void DisturbanceObserverConfig::describe(V& v) {
   using C = DisturbanceObserverConfig;
   v.section(kSection);
   v.flag("enabled",

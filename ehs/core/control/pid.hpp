@@ -50,7 +50,7 @@ struct PidConfig {
 
   /// The scenario keys, parameters.hpp.
   template <class V>
-  static void describe(V& v);
+  static constexpr void describe(V& v);
   void validate(check::Problems& problems) const;
   void validate() const;
 };
@@ -82,7 +82,7 @@ class Pid : public SampledController<Pid, 2> {
   }};
   template <class Setup>
   static Pid make(const Setup& setup) {
-    return Pid(setup.template config<PidConfig>(), setup.nominal().spool);
+    return setup.template build<Pid>(setup.template config<PidConfig>(), setup.nominal().spool);
   }
   /// In sampled mode the filter is advanced by explicit Euler over each period T_s: it needs
   /// N·T_s ≤ 1.
@@ -98,6 +98,9 @@ class Pid : public SampledController<Pid, 2> {
 
   /// Validates `config` (throws std::invalid_argument); `spool` are the valve's limits.
   Pid(const PidConfig& config, const SpoolLimits& spool);
+  /// The same law from a configuration and plant validated where they were made: no check, no
+  /// throw (controller.hpp: Prevalidated).
+  Pid(const PidConfig& config, const SpoolLimits& spool, Prevalidated) noexcept;
 
   [[nodiscard]] const PidConfig& config() const noexcept { return c_; }
   /// x_c = [x_I, x_f] = 0.
@@ -118,7 +121,7 @@ class Pid : public SampledController<Pid, 2> {
 static_assert(ContinuousController<Pid>);
 
 template <class V>
-void PidConfig::describe(V& v) {
+constexpr void PidConfig::describe(V& v) {
   using C = PidConfig;
   v.section(kSection);
   v.number("k_p", "m/m", ">= 0", "Proportional gain K_p.", &C::k_p);

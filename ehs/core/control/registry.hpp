@@ -8,7 +8,9 @@
 ///   Configs                    TypeList of the configuration structs it reads; each has
 ///                              kSection, describe() (parameters.hpp) and validate()
 ///   kUsesNominalPlant          whether its law uses the nominal plant's parameters
-///   make(setup)                the law, from setup.config<C>() and setup.nominal()
+///   make(setup)                the law, from setup.config<C>() and setup.nominal(), built by
+///                              setup.build<Law>(args...) (which checks them on the host, and
+///                              trusts export-c's on the chip: embedded/)
 ///   check_sample_time(...)     optional: what sampled mode's period T_s requires of it
 ///   kTuneRanges                the gains `ehsctl tune` searches without --gains, and their
 ///                              intervals (TuneRange, controller.hpp)

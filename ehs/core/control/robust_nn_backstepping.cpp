@@ -2,28 +2,14 @@
 
 #include <cmath>
 
-#include "ehs/core/validation.hpp"
-
 namespace ehs {
 
-void RobustNnConfig::validate(check::Problems& problems) const {
-  // Each number's own bound as describe() declares it; below, the bound between two keys.
-  check::check_value_bounds(problems, *this);
-  if (std::isfinite(w_hat_initial) && weight_bound > 0.0 && std::abs(w_hat_initial) > weight_bound) {
-    problems.add("controller.w_hat_initial", w_hat_initial,
-                 "must satisfy |w_hat_initial| <= controller.weight_bound = " +
-                     check::format_value(weight_bound));
-  }
-}
 
-void RobustNnConfig::validate() const { check::throw_if_invalid(*this); }
-
-RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config, const ActuatorParams& nominal)
+RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config, const ActuatorParams& nominal,
+                                           Prevalidated) noexcept
     : c_(config),
       supply_pressure_pa_(config.supply_pressure_pa.value_or(nominal.supply_pressure_pa)),
       valve_law_(config.valve_law.value_or(nominal.valve_law)) {
-  c_.validate();
-  nominal.validate();
   friction_ = make_component(nominal.friction, nominal);
   inv_piston_area_ = 1.0 / nominal.piston_area_m2;
   sqrt_xi_ = std::sqrt(c_.xi);

@@ -66,7 +66,7 @@ struct RobustNnConfig {
 
   /// The scenario keys, parameters.hpp.
   template <class V>
-  static void describe(V& v);
+  static constexpr void describe(V& v);
 
   /// Records every problem (field, value, allowed range) in `problems`.
   void validate(check::Problems& problems) const;
@@ -97,12 +97,15 @@ class RobustNnBackstepping : public SampledController<RobustNnBackstepping, 1> {
   static constexpr std::array<StateInfo, 1> kStates{{{"w_hat", "m·√Pa", 1.0}}};
   template <class Setup>
   static RobustNnBackstepping make(const Setup& setup) {
-    return RobustNnBackstepping(setup.template config<RobustNnConfig>(), setup.nominal());
+    return setup.template build<RobustNnBackstepping>(setup.template config<RobustNnConfig>(), setup.nominal());
   }
 
   /// Validates `config` and `nominal` (throws std::invalid_argument). The law takes p_s and
   /// the valve law from `nominal` where `config` does not override them.
   RobustNnBackstepping(const RobustNnConfig& config, const ActuatorParams& nominal);
+  /// The same law from a configuration and plant validated where they were made: no check, no
+  /// throw (controller.hpp: Prevalidated).
+  RobustNnBackstepping(const RobustNnConfig& config, const ActuatorParams& nominal, Prevalidated) noexcept;
 
   [[nodiscard]] const RobustNnConfig& config() const noexcept { return c_; }
   /// The p_s [Pa] and valve law in force (the override, or the nominal plant's).
@@ -215,7 +218,7 @@ struct RobustBackstepping {
   static RobustNnBackstepping make(const Setup& setup) {
     RobustNnConfig c = setup.template config<RobustNnConfig>();
     c.nn_enabled = false;
-    return RobustNnBackstepping(c, setup.nominal());
+    return setup.template build<RobustNnBackstepping>(c, setup.nominal());
   }
 };
 
@@ -372,7 +375,7 @@ inline RobustNnBackstepping::StateVector RobustNnBackstepping::project(
 
 
 template <class V>
-void RobustNnConfig::describe(V& v) {
+constexpr void RobustNnConfig::describe(V& v) {
   using C = RobustNnConfig;
   v.section(kSection);  // eqs. (11)-(27)
   v.flag("nn_enabled",

@@ -17,6 +17,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "ehs/core/control/controller.hpp"
 #include "ehs/core/model/actuator.hpp"
 #include "ehs/core/validation.hpp"
 
@@ -33,7 +34,7 @@ struct CommandFilterConfig {
   bool compensation = true;                 ///< the compensated error (off: the uncompensated one)
 
   template <class V>
-  static void describe(V& v);
+  static constexpr void describe(V& v);
   void validate(check::Problems& problems) const { check::check_value_bounds(problems, *this); }
   void validate() const { check::throw_if_invalid(*this); }
 
@@ -52,8 +53,11 @@ class SpoolStep {
  public:
   SpoolStep() = default;
   /// Validates `config` (throws std::invalid_argument).
-  SpoolStep(const CommandFilterConfig& config, const ActuatorParams& nominal) : f_(config), spool_(nominal.spool) {
-    f_.validate();
+  SpoolStep(const CommandFilterConfig& config, const ActuatorParams& nominal)
+      : SpoolStep((config.validate(), config), nominal, kPrevalidated) {}
+  /// Without the check (controller.hpp: Prevalidated).
+  SpoolStep(const CommandFilterConfig& config, const ActuatorParams& nominal, Prevalidated) noexcept
+      : f_(config), spool_(nominal.spool) {
     if (nominal.valve_dynamics.is<FirstOrderSpool<>>()) {
       tau_s_ = nominal.valve_time_constant_s;
     } else if (nominal.valve_dynamics.is<SecondOrderSpool<>>()) {
@@ -90,7 +94,7 @@ class SpoolStep {
 };
 
 template <class V>
-void CommandFilterConfig::describe(V& v) {
+constexpr void CommandFilterConfig::describe(V& v) {
   using C = CommandFilterConfig;
   v.section(kSection);
   v.number("natural_frequency_rad_s", "rad/s", "> 0; <= 0.5/sample_time_s in sampled mode",

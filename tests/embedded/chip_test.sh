@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Every law on both emulated chips against the host's (embedded/, docs/embedded.md): a sampled
+# run of the paper's scenario gives a sensor trajectory; each law is exported (ehsctl export-c),
+# replayed on the host (ehsctl replay), cross-built for the Cortex-M7 (double-precision FPU)
+# and the Cortex-M4F (single-precision FPU, doubles in software), and run under QEMU.
+#   M7:  u equals the host's to the bit on every row (no fused multiply-adds on either side,
+#        IEEE operations round alike, newlib's exp/tanh agree with glibc's there).
+#   M4F: u within 1e-12 of the host's, relative (newlib's software double libm may differ in the
+#        last bit), and the same faults.
+# Usage: chip_test.sh EHSCTL SOURCE_DIR
+set -euo pipefail
+ehsctl="$1"
+src="$2"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+for tool in arm-none-eabi-gcc qemu-system-arm; do
+  if ! command -v "$tool" >/dev/null 2>&1; then
+    echo "chip_test: $tool is not installed (bash scripts/install-deps.sh installs it): skipped"
+    exit 77
+  fi
+done
+"$ehsctl" run --set simulation.mode=sampled --set simulation.duration_s=0.3 --set simulation.output_interval_s=1e-4 \
+  --out "$tmp/run" -q
+laws=$("$ehsctl" controllers | awk '$1 ~ /^[a-z_]+$/ {print $1}')
+[ -n "$laws" ] || { echo "chip_test: no laws listed by ehsctl controllers"; exit 1; }
+dirs=()
+mkdir -p "$tmp/host"
+for law in $laws; do
+  "$ehsctl" export-c --set controller.type="$law" --out "$tmp/params/$law" -q
+  "$ehsctl" replay --set controller.type="$law" --sensors "$tmp/run/timeseries.csv" \
+    --out "$tmp/host/$law.csv" --inputs "$tmp/host/$law.bin" -q
+  dirs+=("$tmp/params/$law")
+done
+joined=$(IFS=';'; echo "${dirs[*]}")
+status=0
+for chip in m7 m4f; do
+  machine=$([ "$chip" = m7 ] && echo mps2-an500 || echo mps2-an386)
+  cmake -S "$src/embedded" -B "$tmp/build-$chip" --toolchain "$src/embedded/arm-none-eabi.cmake" \
+    -DEHS_CHIP="$chip" "-DEHS_PARAMS_DIRS=$joined" >"$tmp/cfg-$chip.log" 2>&1 || { cat "$tmp/cfg-$chip.log"; exit 1; }
+  cmake --build "$tmp/build-$chip" -j "$(nproc)" >"$tmp/build-$chip.log" 2>&1 || { tail -40 "$tmp/build-$chip.log"; exit 1; }
+  for law in $laws; do
+    d="$tmp/$chip/$law"
+    mkdir -p "$d"
+    cp "$tmp/host/$law.csv" "$d/host.csv"
+    cp "$tmp/host/$law.bin" "$d/inputs.bin"
+    (cd "$d" && timeout 300 qemu-system-arm -machine "$machine" -nographic -monitor none -serial none \
+      -semihosting-config enable=on,target=native -icount shift=0,align=off,sleep=off \
+      -kernel "$tmp/build-$chip/ehs_replay_$law.elf") >"$d/qemu.log" 2>&1 || { echo "$chip $law: QEMU failed:"; cat "$d/qemu.log"; status=1; continue; }
+    python3 "$src/embedded/report.py" --chip "$chip" --dir "$d" --elf "$tmp/build-$chip/ehs_replay_$law.elf" \
+      --map "$tmp/build-$chip/ehs_replay_$law.map" | sed "s/^/$law /"
+    python3 - "$d/report.json" "$chip" "$law" <<'PY' || status=1
+import json, sys
+r = json.load(open(sys.argv[1])); chip, law = sys.argv[2], sys.argv[3]
+bad = []
+if r["rows"] < 3000: bad.append(f"only {r['rows']} rows")
+if not r["faults_equal"]: bad.append("the faults differ from the host's")
+if chip == "m7" and r["u_bit_equal_rows"] != r["rows"]:
+    bad.append(f"u equals the host's to the bit on {r['u_bit_equal_rows']} of {r['rows']} rows")
+if r["u_max_rel_diff"] > 1e-12: bad.append(f"u differs from the host's by {r['u_max_rel_diff']:.3g} relative")
+if not (0 < r["instructions_per_update_mean"] < 1e6): bad.append("no instruction count")
+if not (0 < r["stack_update_bytes"] < 16384): bad.append("no stack measured")
+for b in bad: print(f"FAIL {chip} {law}: {b}")
+sys.exit(1 if bad else 0)
+PY
+  done
+done
+exit $status
