@@ -11,6 +11,7 @@ add_executable(ehs_tests
   model/rig_physics_test.cpp
   model/parameter_bounds_test.cpp
   control/robust_nn_backstepping_test.cpp
+  control/single_precision_test.cpp
   control/pid_test.cpp
   control/backstepping_test.cpp
   control/registry_test.cpp

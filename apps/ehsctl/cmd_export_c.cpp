@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "scenario_options.hpp"
+#include "ehs/core/control/single_precision.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/export_c.hpp"
 
@@ -17,6 +18,7 @@ namespace {
 struct ExportOptions {
   ScenarioOptions scenario;
   std::string out_dir;
+  std::string precision = "double";
   bool quiet = false;
 };
 
@@ -25,15 +27,22 @@ int export_c(const ExportOptions& o) {
   const auto resolved = resolve_scenario(o.scenario, "export-c");
   if (!resolved) return kBadInput;
   const std::string source = o.scenario.file.empty() ? std::string("(the built-in paper scenario)") : o.scenario.file;
-  const ehs::io::ExportedC out = ehs::io::export_c(*resolved, source);
+  const bool single = o.precision == "single";
+  if (single && !ehs::has_single_precision(resolved->controller_type)) {
+    print_bad_input("export-c", fmt::format("--precision single: controller.type = \"{}\" has no single-precision "
+                                            "law; these have: {}; nothing was written",
+                                            resolved->controller_type.name(), ehs::single_precision_names()));
+    return kBadInput;
+  }
+  const ehs::io::ExportedC out = ehs::io::export_c(*resolved, source, single);
   const bool ok = write_staged("export-c", o.out_dir, [&](const std::filesystem::path& stage) {
     ehs::io::write_file_atomically(stage / "ehs_params.h", out.params_h);
     ehs::io::write_file_atomically(stage / "ehs_params.c", out.params_c);
   });
   if (!ok) return kBadInput;
   if (!o.quiet) {
-    fmt::print("ehsctl export-c: {} ({}), {} parameters, T_s = {:g} s\n", resolved->name, out.law, out.count,
-               resolved->sim.sample_time_s);
+    fmt::print("ehsctl export-c: {} ({}, in {} precision), {} parameters, T_s = {:g} s\n", resolved->name, out.law,
+               single ? "single" : "double", out.count, resolved->sim.sample_time_s);
     fmt::print("  {}/ehs_params.h, {}/ehs_params.c (layout 0x{:08x}, storage {} bytes)\n", o.out_dir, o.out_dir,
                out.layout, out.controller_bytes);
     if (resolved->sim.mode != ehs::SimMode::sampled) {
@@ -56,6 +65,11 @@ Command add_export_c_command(CLI::App& app) {
       "scenario's values), for ehs/embedded/ehs_mcu.h (docs/embedded.md).");
   add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--out", opts->out_dir, "Output directory")->required();
+  cmd->add_option("--precision", opts->precision,
+                  "The law's arithmetic on the chip: double (default), or single (float, for a\n"
+                  "single-precision FPU such as a Cortex-M4F's; the paper's law)")
+      ->check(CLI::IsMember({"double", "single"}))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   return [opts] { return export_c(*opts); };
 }

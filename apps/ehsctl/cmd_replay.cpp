@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "scenario_options.hpp"
+#include "ehs/core/control/single_precision.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/replay.hpp"
 
@@ -21,6 +22,7 @@ struct ReplayOptions {
   std::string sensors;
   std::string out_file;
   std::string inputs_file;
+  std::string precision = "double";
   bool quiet = false;
 };
 
@@ -46,7 +48,14 @@ int replay(const ReplayOptions& o) {
     print_bad_input("replay", e.what());
     return kBadInput;
   }
-  const ehs::io::ReplayResult r = ehs::io::replay(*resolved, rows);
+  const bool single = o.precision == "single";
+  if (single && !ehs::has_single_precision(resolved->controller_type)) {
+    print_bad_input("replay", fmt::format("--precision single: controller.type = \"{}\" has no single-precision law; "
+                                          "these have: {}", resolved->controller_type.name(),
+                                          ehs::single_precision_names()));
+    return kBadInput;
+  }
+  const ehs::io::ReplayResult r = ehs::io::replay(*resolved, rows, single);
   for (const double u : r.u_m) {
     if (!std::isfinite(u)) {  // update() holds the last valid u: never expected
       fmt::print(stderr, "ehsctl replay: the law returned a non-finite u; nothing written\n");
@@ -58,8 +67,9 @@ int replay(const ReplayOptions& o) {
   ehs::io::write_file_atomically(o.out_file, ehs::io::replay_csv(rows, r));
   if (!o.inputs_file.empty()) ehs::io::write_file_atomically(o.inputs_file, ehs::io::replay_inputs_binary(rows));
   if (!o.quiet) {
-    fmt::print("ehsctl replay: {} ({}), {} rows at T_s = {:g} s -> {}\n", resolved->name,
-               resolved->controller_type.name(), rows.size(), resolved->sim.sample_time_s, o.out_file);
+    fmt::print("ehsctl replay: {} ({}{}), {} rows at T_s = {:g} s -> {}\n", resolved->name,
+               resolved->controller_type.name(), single ? ", in single precision" : "", rows.size(),
+               resolved->sim.sample_time_s, o.out_file);
     if (faults > 0) fmt::print("  {} updates held u (a non-finite input or result): column fault\n", faults);
   }
   return kOk;
@@ -80,6 +90,11 @@ Command add_replay_command(CLI::App& app) {
   cmd->add_option("--out", opts->out_file, "The CSV to write")->required();
   cmd->add_option("--inputs", opts->inputs_file,
                   "Also write the rows as the chip's test program reads them (7 little-endian doubles a row)");
+  cmd->add_option("--precision", opts->precision,
+                  "The law's arithmetic: double (default), or single (in float, as on a chip with a\n"
+                  "single-precision FPU; the paper's law)")
+      ->check(CLI::IsMember({"double", "single"}))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   return [opts] { return replay(*opts); };
 }

@@ -26,6 +26,7 @@
 #include "progress.hpp"
 #include "ehs/io/csv_writer.hpp"
 #include "ehs/io/study.hpp"
+#include "ehs/core/control/single_precision.hpp"
 #include "ehs/io/summary.hpp"
 
 namespace ehsctl {
@@ -43,16 +44,17 @@ struct RunOptions {
   std::string format = "csv";
   std::string columns;
   bool plot = false;
+  std::string precision = "double";
 };
 
-void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c) {
+void print_table(const ehs::Scenario& s, const ehs::io::CaseSummary& c, bool single) {
   const auto& m = c.outcome.metrics;
   const std::optional<double> paper = ehs::io::paper_window_error_m(s);
-  fmt::print("ehsctl run: {} ({}{}), {}\n", c.name, c.controller,
+  fmt::print("ehsctl run: {} ({}{}{}), {}\n", c.name, c.controller,
              s.controller_type.is<ehs::RobustNnBackstepping>() && !s.config<ehs::RobustNnConfig>().nn_enabled
                  ? ", without NN"
                  : "",
-             ehs::describe_integration(s));
+             single ? ", in single precision" : "", ehs::describe_integration(s));
   fmt::print("  {:<26}{:>10.4f} mm\n", "max |e|", m.max_abs_error_m * 1e3);
   for (const auto& w : m.windows) {
     const std::string label = fmt::format("max |e| over [{}, {}] s", w.t0_s, w.t1_s);
@@ -96,6 +98,18 @@ int run(const RunOptions& o) {
   const auto resolved = resolve_scenario(o.scenario, "run", shorthand);
   if (!resolved) return kBadInput;
   const ehs::Scenario& s = *resolved;
+  const bool single = o.precision == "single";
+  if (single && s.sim.mode != ehs::SimMode::sampled) {
+    print_bad_input("run", "--precision single runs the law in float as a chip does, every simulation.sample_time_s; "
+                           "give --mode sampled; nothing was run");
+    return kBadInput;
+  }
+  if (single && !ehs::has_single_precision(s.controller_type)) {
+    print_bad_input("run", fmt::format("--precision single: controller.type = \"{}\" has no single-precision law; "
+                                       "these have: {}; nothing was run",
+                                       s.controller_type.name(), ehs::single_precision_names()));
+    return kBadInput;
+  }
 
   std::vector<std::size_t> columns;
   if (!o.columns.empty()) {
@@ -144,6 +158,7 @@ int run(const RunOptions& o) {
   ehs::io::CaseSpec spec{s.name, s, out->stage() / (format == ehs::io::TableFormat::npy ? series : "timeseries.csv"),
                          series, {}, {}};
   spec.columns = std::move(columns);
+  spec.single_precision = single;
   if (format == ehs::io::TableFormat::npy) spec.encoding = ehs::io::TimeseriesEncoding::npy;
   if (!o.quiet && ::isatty(STDERR_FILENO) == 1) spec.progress = ProgressLine("run");
   std::vector<ehs::io::CaseRun> runs;
@@ -165,7 +180,7 @@ int run(const RunOptions& o) {
   const ehs::io::CaseSummary& c = runs.front().summary;
 
   if (!o.quiet) {
-    print_table(s, c);
+    print_table(s, c, single);
     fmt::print("wrote {}{} {} ({:.2f} s)\n", (dir / ehs::io::table_file("timeseries", format)).string(),
                o.plot ? ", run.png, run.svg and" : " and", (dir / "summary.json").string(), c.wall_time_s);
   }
@@ -219,6 +234,11 @@ Command add_run_command(CLI::App& app) {
   cmd->add_option("--columns", opts->columns,
                   "Write only these columns of timeseries.csv, in this order (e.g. t,y,e,u_sat): a\n"
                   "smaller, faster file for large studies. Default: every column (the output contract)");
+  cmd->add_option("--precision", opts->precision,
+                  "The law's arithmetic: double (default), or single: in float, as on a chip whose FPU has\n"
+                  "single precision only (sampled mode; the paper's law; docs/embedded.md)")
+      ->check(CLI::IsMember({"double", "single"}))
+      ->capture_default_str();
   cmd->add_flag("--plot", opts->plot,
                 "Also draw run.png and run.svg: y and y_d, e, sat(u) with its limits, p_L (needs gnuplot)");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");

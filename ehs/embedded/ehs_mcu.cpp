@@ -14,6 +14,7 @@
 #include <new>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "ehs/core/control/controller_type.hpp"
 #include "ehs/embedded/param_layout.hpp"
@@ -21,11 +22,12 @@
 namespace {
 
 using Entry = std::tuple_element_t<EHS_PARAMS_LAW, ehs::RebindTypes<std::tuple, ehs::ControllerRegistry>>;
-using Law = ehs::LawOf<Entry>;
 
 /// What make() is given on the chip: the configurations export-c validated, so each law is
 /// built by its constructor that trusts them.
 struct ChipSetup {
+  /// The law's arithmetic: float where ehs_params.h asks for it (export-c --precision single).
+  using Scalar = std::conditional_t<EHS_PARAMS_SINGLE != 0, float, double>;
   const ehs::mcu::ControllerInputs<Entry>& in;
   template <class C>
   [[nodiscard]] const C& config() const noexcept {
@@ -37,6 +39,10 @@ struct ChipSetup {
     return L(args..., ehs::kPrevalidated);
   }
 };
+
+using Law = decltype(Entry::make(std::declval<const ChipSetup&>()));
+static_assert(std::is_same_v<typename Law::StateVector::value_type, ChipSetup::Scalar>,
+              "this law has no single-precision version: export it in double");
 
 /// The storage's contents: the law and its period.
 struct Controller {

@@ -13,6 +13,9 @@
  *   ehs_mcu_reference r = {y_d_m, dy_d_m_s, ddy_d_m_s2, dddy_d_m_s3};
  *   double u_m = ehs_mcu_update(&ctl, &s, &r);         // the spool command [m]
  *
+ * With `export-c --precision single` (EHS_PARAMS_SINGLE 1) the law computes in float, for a
+ * single-precision FPU; the interface stays in double.
+ *
  * SI units throughout. ehs_mcu_update() never returns NaN: with a non-finite input or result
  * it holds the last valid u and counts a fault (as ehsctl's sampled loop and its C API do). */
 #ifndef EHS_MCU_H_
@@ -74,7 +77,8 @@ void ehs_mcu_reset(ehs_mcu_controller* c);
 int ehs_mcu_fault(const ehs_mcu_controller* c);
 size_t ehs_mcu_fault_count(const ehs_mcu_controller* c);
 
-/* The law's continuous states (names and units in ehs_params.h: EHS_STATE_NAMES). */
+/* The law's continuous states (names and units in ehs_params.h: EHS_STATE_NAMES), as doubles
+ * (a single-precision law's floats widened). */
 size_t ehs_mcu_state_count(void);
 void ehs_mcu_get_states(const ehs_mcu_controller* c, double* x);
 

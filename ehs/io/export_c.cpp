@@ -1,12 +1,14 @@
 #include "ehs/io/export_c.hpp"
 
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <vector>
 
 #include <fmt/core.h>
 
+#include "ehs/core/control/single_precision.hpp"
 #include "ehs/embedded/param_layout.hpp"
 
 namespace ehs::io {
@@ -77,7 +79,7 @@ struct Writer {
 };
 
 template <class Entry>
-ExportedC export_entry(const Scenario& scenario, std::string_view source) {
+ExportedC export_entry(const Scenario& scenario, std::string_view source, bool single) {
   using Law = LawOf<Entry>;
   mcu::ControllerInputs<Entry> in;
   in.sample_time_s = scenario.sim.sample_time_s;
@@ -97,7 +99,15 @@ ExportedC export_entry(const Scenario& scenario, std::string_view source) {
   out.layout = layout.hash;
   // The law's size on this host bounds its size on a 32-bit chip (doubles are 8-aligned on both,
   // pointers and size_t shrink); ehs_mcu.cpp checks it where it is compiled.
-  out.controller_bytes = (sizeof(Law) + sizeof(double) + 7) / 8 * 8;
+  std::size_t law_bytes = sizeof(Law);
+  if constexpr (kHasSinglePrecision<Entry>) {
+    if (single) law_bytes = sizeof(decltype(Entry::make(std::declval<const SinglePrecisionSetup&>())));
+  } else if (single) {
+    throw std::invalid_argument(fmt::format("controller.type = \"{}\" has no single-precision law; these have: {}",
+                                            Entry::kName, single_precision_names()));
+  }
+  out.single_precision = single;
+  out.controller_bytes = (law_bytes + sizeof(double) + 7) / 8 * 8;
   const std::size_t law_index = [] {
     std::size_t i = 0;
     for (const ControllerType t : kAllControllers) {
@@ -120,6 +130,7 @@ ExportedC export_entry(const Scenario& scenario, std::string_view source) {
       "#ifndef EHS_PARAMS_H_\n#define EHS_PARAMS_H_\n\n"
       "#define EHS_PARAMS_LAW {idx}  /* {law}: its place in ehsctl's registry */\n"
       "#define EHS_PARAMS_LAW_NAME \"{law}\"\n"
+      "#define EHS_PARAMS_SINGLE {single}  /* 1: the law computes in float (a single-precision FPU) */\n"
       "#define EHS_PARAMS_COUNT {n}  /* doubles in ehs_params */\n"
       "#define EHS_PARAMS_LAYOUT 0x{lay:08x}u  /* the keys' fingerprint: ehs_mcu_init() refuses another */\n"
       "#define EHS_CONTROLLER_BYTES {bytes}  /* the law's storage (ehs_mcu_controller) */\n"
@@ -129,7 +140,7 @@ ExportedC export_entry(const Scenario& scenario, std::string_view source) {
       "typedef struct ehs_params {{\n",
       fmt::arg("law", out.law), fmt::arg("src", comment_text(source)), fmt::arg("idx", law_index),
       fmt::arg("n", out.count), fmt::arg("lay", out.layout), fmt::arg("bytes", out.controller_bytes),
-      fmt::arg("ns", Law::kStates.size()), fmt::arg("st", states), fmt::arg("su", state_units));
+      fmt::arg("ns", Law::kStates.size()), fmt::arg("single", single ? 1 : 0), fmt::arg("st", states), fmt::arg("su", state_units));
   for (const Row& r : w.rows) h += fmt::format("  double {}; /* {}: {} */\n", r.field, r.key, r.what);
   h += "} ehs_params;\n\n/* The scenario's values (ehs_params.c). */\nextern const ehs_params ehs_scenario_params;\n\n"
        "#endif /* EHS_PARAMS_H_ */\n";
@@ -153,10 +164,13 @@ std::string c_field_name(std::string_view section, std::string_view key) {
   return out;
 }
 
-ExportedC export_c(const Scenario& scenario, std::string_view source) {
+ExportedC export_c(const Scenario& scenario, std::string_view source, bool single_precision) {
   std::optional<ExportedC> out;
   [&]<class... Es>(TypeList<Es...>) {
-    ((scenario.controller_type.name() == Es::kName ? (void)(out = export_entry<Es>(scenario, source)) : void()), ...);
+    ((scenario.controller_type.name() == Es::kName
+          ? (void)(out = export_entry<Es>(scenario, source, single_precision))
+          : void()),
+     ...);
   }(ControllerRegistry{});
   if (!out) throw std::logic_error("export-c: the scenario's controller is not in the registry");
   return *out;

@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include "ehs/core/control/controller_type.hpp"
+#include "ehs/core/control/single_precision.hpp"
 #include "ehs/core/reference/reference.hpp"
 #include "ehs/io/table.hpp"
 
@@ -94,21 +95,24 @@ std::vector<ReplayRow> read_sensor_trajectory(const std::filesystem::path& file,
   return rows;
 }
 
-ReplayResult replay(const Scenario& scenario, const std::vector<ReplayRow>& rows) {
-  AnyController law = make_controller(scenario.controller_type, scenario.controllers, scenario.nominal());
+ReplayResult replay(const Scenario& scenario, const std::vector<ReplayRow>& rows, bool single_precision) {
   ReplayResult out;
   for (const StateInfo& s : scenario.controller_type.info().states) out.state_names.emplace_back(s.name);
   const double dt = scenario.sim.sample_time_s;
-  std::visit(
-      [&](auto& c) {
-        for (const ReplayRow& r : rows) {
-          out.u_m.push_back(c.update(r.m, r.ref, dt));
-          out.fault.push_back(c.fault() ? 1 : 0);
-          const auto& x = c.states();
-          out.states.emplace_back(x.begin(), x.end());
-        }
-      },
-      law);
+  const auto run = [&](auto& c) {
+    for (const ReplayRow& r : rows) {
+      out.u_m.push_back(c.update(r.m, r.ref, dt));
+      out.fault.push_back(c.fault() ? 1 : 0);
+      const auto& x = c.states();
+      out.states.emplace_back(x.begin(), x.end());
+    }
+  };
+  if (single_precision) {
+    with_single_precision_law(scenario.controller_type, scenario.controllers, scenario.nominal(), run);
+  } else {
+    AnyController law = make_controller(scenario.controller_type, scenario.controllers, scenario.nominal());
+    std::visit(run, law);
+  }
   return out;
 }
 

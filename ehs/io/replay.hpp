@@ -37,8 +37,10 @@ struct ReplayResult {
 };
 
 /// The scenario's controller (its nominal plant, its configuration) updated once per row with
-/// dt = simulation.sample_time_s, from its initial states.
-[[nodiscard]] ReplayResult replay(const Scenario& scenario, const std::vector<ReplayRow>& rows);
+/// dt = simulation.sample_time_s, from its initial states; with `single_precision`, its law in
+/// float (single_precision.hpp: std::invalid_argument for a law without one).
+[[nodiscard]] ReplayResult replay(const Scenario& scenario, const std::vector<ReplayRow>& rows,
+                                  bool single_precision = false);
 
 /// The rows and the result as CSV: t, u, fault, then the states; every number exact (%.17g).
 [[nodiscard]] std::string replay_csv(const std::vector<ReplayRow>& rows, const ReplayResult& r);

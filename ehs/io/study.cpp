@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "ehs/core/control/single_precision.hpp"
 #include "ehs/core/sim/run.hpp"
 #include "ehs/io/paper_study.hpp"
 #include "ehs/io/parallel.hpp"
@@ -37,7 +38,18 @@ CaseRun run_case(const CaseSpec& spec) {
       }
     }
   };
-  c.outcome = run_scenario(spec.scenario, sink);
+  if (spec.single_precision) {
+    // The law in float as the loop's own controller, with the same plant, sensor and metrics.
+    ScenarioRunner runner(spec.scenario);
+    with_single_precision_law(spec.scenario.controller_type, spec.scenario.controllers, spec.scenario.nominal(),
+                              [&](auto& law) {
+                                LawAsExternalController external(law, spec.scenario.sim.sample_time_s);
+                                c.outcome.sim = runner.run_with(external, sink);
+                              });
+    c.outcome.metrics = runner.metrics();
+  } else {
+    c.outcome = run_scenario(spec.scenario, sink);
+  }
   if (spec.progress) spec.progress(c.outcome.sim.t_end_s, horizon);
   c.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

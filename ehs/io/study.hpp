@@ -29,6 +29,8 @@ struct CaseSpec {
   std::vector<std::size_t> columns;
   /// timeseries.csv, or the same samples as timeseries.npy (csv_writer.hpp).
   TimeseriesEncoding encoding = TimeseriesEncoding::csv;
+  /// The law in float (single_precision.hpp), in the sampled loop; false: in double.
+  bool single_precision = false;
 };
 
 /// A finished case whose CSV (if any) is complete under its temporary name.

@@ -39,6 +39,15 @@ check "an invalid gain exits 2 (got $rc)" '[ $rc -eq 2 ]'
 check "it names the key" 'grep -q "controller.k_e" "$tmp/e"'
 check "and writes nothing" '[ ! -e "$tmp/bad" ]'
 
+# In single precision: the header says so; a law without a float version is refused.
+"$ehsctl" export-c --precision single --out "$tmp/ps" -q
+check "--precision single sets EHS_PARAMS_SINGLE 1" 'grep -q "#define EHS_PARAMS_SINGLE 1 " "$tmp/ps/ehs_params.h"'
+check "double sets it 0" 'grep -q "#define EHS_PARAMS_SINGLE 0 " "$tmp/p/ehs_params.h"'
+"$ehsctl" export-c --set controller.type=pid --precision single --out "$tmp/pid" >"$tmp/o" 2>"$tmp/e"; rc=$?
+check "pid in single precision exits 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "no single-precision law" "$tmp/e" && [ ! -e "$tmp/pid" ]'
+"$ehsctl" run --precision single --out "$tmp/rs" >"$tmp/o" 2>"$tmp/e"; rc=$?
+check "run --precision single in continuous mode exits 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "mode sampled" "$tmp/e" && [ ! -e "$tmp/rs" ]'
+
 # replay: the host's law on a sampled run's own trajectory gives that run's u.
 "$ehsctl" run --set simulation.mode=sampled --set simulation.duration_s=0.05 --set simulation.output_interval_s=1e-4 \
   --out "$tmp/run" -q

@@ -7,6 +7,8 @@
 #        IEEE operations round alike, newlib's exp/tanh agree with glibc's there).
 #   M4F: u within 1e-12 of the host's, relative (newlib's software double libm may differ in the
 #        last bit), and the same faults.
+# The paper's law in single precision (export-c --precision single) against the host's law in
+# float (replay --precision single): to the bit on the M7, within 1e-6 relative on the M4F.
 # Usage: chip_test.sh EHSCTL SOURCE_DIR
 set -euo pipefail
 ehsctl="$1"
@@ -23,13 +25,21 @@ done
   --out "$tmp/run" -q
 laws=$("$ehsctl" controllers | awk '$1 ~ /^[a-z_]+$/ {print $1}')
 [ -n "$laws" ] || { echo "chip_test: no laws listed by ehsctl controllers"; exit 1; }
+# Each law in double; the laws that have one, in single precision too (NAME_single), against
+# the host's law in float.
+singles="robust_nn_backstepping robust_backstepping"
+builds=()
 dirs=()
 mkdir -p "$tmp/host"
-for law in $laws; do
-  "$ehsctl" export-c --set controller.type="$law" --out "$tmp/params/$law" -q
-  "$ehsctl" replay --set controller.type="$law" --sensors "$tmp/run/timeseries.csv" \
-    --out "$tmp/host/$law.csv" --inputs "$tmp/host/$law.bin" -q
-  dirs+=("$tmp/params/$law")
+for law in $laws; do builds+=("$law:double"); done
+for law in $singles; do builds+=("$law:single"); done
+for b in "${builds[@]}"; do
+  law="${b%%:*}" precision="${b##*:}"
+  name=$([ "$precision" = single ] && echo "${law}_single" || echo "$law")
+  "$ehsctl" export-c --set controller.type="$law" --precision "$precision" --out "$tmp/params/$name" -q
+  "$ehsctl" replay --set controller.type="$law" --precision "$precision" --sensors "$tmp/run/timeseries.csv" \
+    --out "$tmp/host/$name.csv" --inputs "$tmp/host/$name.bin" -q
+  dirs+=("$tmp/params/$name")
 done
 joined=$(IFS=';'; echo "${dirs[*]}")
 status=0
@@ -38,17 +48,19 @@ for chip in m7 m4f; do
   cmake -S "$src/embedded" -B "$tmp/build-$chip" --toolchain "$src/embedded/arm-none-eabi.cmake" \
     -DEHS_CHIP="$chip" "-DEHS_PARAMS_DIRS=$joined" >"$tmp/cfg-$chip.log" 2>&1 || { cat "$tmp/cfg-$chip.log"; exit 1; }
   cmake --build "$tmp/build-$chip" -j "$(nproc)" >"$tmp/build-$chip.log" 2>&1 || { tail -40 "$tmp/build-$chip.log"; exit 1; }
-  for law in $laws; do
-    d="$tmp/$chip/$law"
+  for b in "${builds[@]}"; do
+    law="${b%%:*}" precision="${b##*:}"
+    name=$([ "$precision" = single ] && echo "${law}_single" || echo "$law")
+    d="$tmp/$chip/$name"
     mkdir -p "$d"
-    cp "$tmp/host/$law.csv" "$d/host.csv"
-    cp "$tmp/host/$law.bin" "$d/inputs.bin"
+    cp "$tmp/host/$name.csv" "$d/host.csv"
+    cp "$tmp/host/$name.bin" "$d/inputs.bin"
     (cd "$d" && timeout 300 qemu-system-arm -machine "$machine" -nographic -monitor none -serial none \
       -semihosting-config enable=on,target=native -icount shift=0,align=off,sleep=off \
-      -kernel "$tmp/build-$chip/ehs_replay_$law.elf") >"$d/qemu.log" 2>&1 || { echo "$chip $law: QEMU failed:"; cat "$d/qemu.log"; status=1; continue; }
-    python3 "$src/embedded/report.py" --chip "$chip" --dir "$d" --elf "$tmp/build-$chip/ehs_replay_$law.elf" \
-      --map "$tmp/build-$chip/ehs_replay_$law.map" | sed "s/^/$law /"
-    python3 - "$d/report.json" "$chip" "$law" <<'PY' || status=1
+      -kernel "$tmp/build-$chip/ehs_replay_$name.elf") >"$d/qemu.log" 2>&1 || { echo "$chip $name: QEMU failed:"; cat "$d/qemu.log"; status=1; continue; }
+    python3 "$src/embedded/report.py" --chip "$chip" --dir "$d" --elf "$tmp/build-$chip/ehs_replay_$name.elf" \
+      --map "$tmp/build-$chip/ehs_replay_$name.map" | sed "s/^/$name /"
+    python3 - "$d/report.json" "$chip" "$name" <<'PY' || status=1
 import json, sys
 r = json.load(open(sys.argv[1])); chip, law = sys.argv[2], sys.argv[3]
 bad = []
@@ -56,7 +68,9 @@ if r["rows"] < 3000: bad.append(f"only {r['rows']} rows")
 if not r["faults_equal"]: bad.append("the faults differ from the host's")
 if chip == "m7" and r["u_bit_equal_rows"] != r["rows"]:
     bad.append(f"u equals the host's to the bit on {r['u_bit_equal_rows']} of {r['rows']} rows")
-if r["u_max_rel_diff"] > 1e-12: bad.append(f"u differs from the host's by {r['u_max_rel_diff']:.3g} relative")
+# In double within 1e-12; in float within 1e-6 (a few ulps of float: newlib's expf on the M4F).
+tol = 1e-6 if law.endswith("_single") else 1e-12
+if r["u_max_rel_diff"] > tol: bad.append(f"u differs from the host's by {r['u_max_rel_diff']:.3g} relative")
 if not (0 < r["instructions_per_update_mean"] < 1e6): bad.append("no instruction count")
 if not (0 < r["stack_update_bytes"] < 16384): bad.append("no stack measured")
 for b in bad: print(f"FAIL {chip} {law}: {b}")

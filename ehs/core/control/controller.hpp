@@ -57,6 +57,21 @@ struct Prevalidated {
 };
 inline constexpr Prevalidated kPrevalidated{};
 
+/// The arithmetic a registry entry's make() builds its law in: Setup::Scalar where the setup
+/// names one (the chip's single-precision build, ehs/embedded/ehs_mcu.cpp), else double. A law
+/// that has no other arithmetic ignores it.
+template <class Setup>
+struct SetupScalarOf {
+  using type = double;
+};
+template <class Setup>
+  requires requires { typename Setup::Scalar; }
+struct SetupScalarOf<Setup> {
+  using type = typename Setup::Scalar;
+};
+template <class Setup>
+using SetupScalar = typename SetupScalarOf<Setup>::type;
+
 /// The most signals a law may declare.
 inline constexpr std::size_t kMaxLawSignals = 6;
 

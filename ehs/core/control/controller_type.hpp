@@ -64,8 +64,11 @@ class ControllerConfigs {
   typename detail::ConfigTuple<ControllerConfigList>::type configs_{};
 };
 
-/// What make() is given: the configurations and the plant the law may assume.
-struct ControllerSetup {
+/// What make() is given: the configurations and the plant the law may assume, and the
+/// arithmetic to build the law in where it has a choice (SetupScalar: single_precision.hpp).
+template <class S>
+struct BasicControllerSetup {
+  using Scalar = S;
   const ControllerConfigs& configs;
   const ActuatorParams& nominal_plant;
 
@@ -80,6 +83,8 @@ struct ControllerSetup {
     return Law(args...);
   }
 };
+/// The setup of every loop: the laws in double.
+using ControllerSetup = BasicControllerSetup<double>;
 
 /// The law a registry entry makes.
 template <class Entry>

@@ -22,6 +22,9 @@ class ExternalController {
   virtual double control(double t_s, const Measurement& m, const ReferenceSample& ref) = 0;
   /// Called once before the run.
   virtual void start() {}
+  /// The signals of the last control() (z, p_Ld, ŵ, ...), for a controller that computes them;
+  /// true when it wrote them to `out`. The default computes none: a run records u and e.
+  [[nodiscard]] virtual bool signals(ControlSignals& /*out*/) const { return false; }
 };
 
 /// The sampled loop's view of an ExternalController (update, reset, signals, fault).
@@ -34,6 +37,7 @@ class ExternalControllerAdapter {
     const double u = c_.control(t, m, ref);
     fault_ = !std::isfinite(u);
     signals_ = ControlSignals{};
+    if (!c_.signals(signals_)) signals_ = ControlSignals{};
     signals_.u_m = u;
     signals_.e_m = ref.y_m - m.y_m;
     signals_.measurement_ok = !fault_;

@@ -22,7 +22,11 @@ void RobustNnConfig::validate(check::Problems& problems) const {
 
 void RobustNnConfig::validate() const { check::throw_if_invalid(*this); }
 
-RobustNnBackstepping::RobustNnBackstepping(const RobustNnConfig& config, const ActuatorParams& nominal)
-    : RobustNnBackstepping((config.validate(), nominal.validate(), config), nominal, kPrevalidated) {}
+template <std::floating_point T>
+BasicRobustNnBackstepping<T>::BasicRobustNnBackstepping(const RobustNnConfig& config, const ActuatorParams& nominal)
+    : BasicRobustNnBackstepping((config.validate(), nominal.validate(), config), nominal, kPrevalidated) {}
+
+template BasicRobustNnBackstepping<double>::BasicRobustNnBackstepping(const RobustNnConfig&, const ActuatorParams&);
+template BasicRobustNnBackstepping<float>::BasicRobustNnBackstepping(const RobustNnConfig&, const ActuatorParams&);
 
 }  // namespace ehs

@@ -16,11 +16,13 @@
 
 namespace ehs {
 
-template <class Derived, std::size_t N>
+/// Scalar is the law's arithmetic, and its states' (double; float for a single-precision law on
+/// a chip, docs/embedded.md); update() takes and returns doubles either way.
+template <class Derived, std::size_t N, class Scalar = double>
 class SampledController {
  public:
   static constexpr std::size_t kNumStates = N;
-  using StateVector = std::array<double, N>;
+  using StateVector = std::array<Scalar, N>;
 
   /// One control period: computes u from the measurement, then advances the law's states by
   /// explicit Euler over dt_s. A non-finite measurement, reference or dt, or a non-finite
@@ -37,7 +39,7 @@ class SampledController {
     bool ok = s.measurement_ok && std::isfinite(s.u_m) && std::isfinite(dt_s) && dt_s >= 0.0;
     for (std::size_t i = 0; i < N; ++i) ok = ok && std::isfinite(rate[i]);
     StateVector next = state_;
-    for (std::size_t i = 0; i < N; ++i) next[i] += dt_s * rate[i];
+    for (std::size_t i = 0; i < N; ++i) next[i] += static_cast<Scalar>(dt_s) * rate[i];
     next = law.project(next);
     // A finite rate over a long period can still overflow the states: they stay as they were.
     for (std::size_t i = 0; i < N; ++i) ok = ok && std::isfinite(next[i]);

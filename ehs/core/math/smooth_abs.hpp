@@ -2,12 +2,14 @@
 /// \file Scalar helpers shared by the model and the controllers.
 
 #include <cmath>
+#include <concepts>
 
 namespace ehs {
 
 /// Signum: −1, 0 or +1. sgn(0) = 0, which closes the valve law at u = 0.
-[[nodiscard]] constexpr double sgn(double x) noexcept {
-  return static_cast<double>((0.0 < x) - (x < 0.0));
+template <std::floating_point T>
+[[nodiscard]] constexpr T sgn(T x) noexcept {
+  return static_cast<T>((T(0) < x) - (x < T(0)));
 }
 
 /// Differentiable absolute value of the paper, used in eq. (18):

@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <string_view>
+#include <type_traits>
 
 #include "ehs/core/math/smooth_abs.hpp"
 
@@ -56,8 +58,11 @@ enum class ValveLaw {
 /// spool of sign s, p_s − s·p_L, with s = sgn(x_v) under the signed law and 1 under the
 /// unsigned one (docs/design.md §1-§2) [Pa]. The plant and every model-based controller take
 /// it from here; they differ only in what they do where it is ≤ 0 (the two roots below).
-[[nodiscard]] constexpr double pressure_drop(double p_s_pa, double p_L_pa, double spool_sign, ValveLaw law) noexcept {
-  return p_s_pa - (law == ValveLaw::signed_load_pressure ? spool_sign : 1.0) * p_L_pa;
+/// In the arithmetic of p_s (double; float for a single-precision law, robust_nn_backstepping.hpp).
+template <std::floating_point T>
+[[nodiscard]] constexpr T pressure_drop(T p_s_pa, std::type_identity_t<T> p_L_pa, std::type_identity_t<T> spool_sign,
+                                        ValveLaw law) noexcept {
+  return p_s_pa - (law == ValveLaw::signed_load_pressure ? spool_sign : T(1)) * p_L_pa;
 }
 
 /// The plant's root √(max(p_s − s·p_L, 0)) [√Pa]: θ_z0 of eq. (3) with the sign inside the
@@ -69,8 +74,10 @@ enum class ValveLaw {
 
 /// A controller's root √(max(p_s − s·p_L, floor)), floor > 0 [√Pa]: it divides by it, and
 /// the floor keeps its u finite.
-[[nodiscard]] inline double floored_pressure_drop_root(double p_s_pa, double p_L_pa, double spool_sign, ValveLaw law,
-                                                       double floor_pa) noexcept {
+template <std::floating_point T>
+[[nodiscard]] inline T floored_pressure_drop_root(T p_s_pa, std::type_identity_t<T> p_L_pa,
+                                                  std::type_identity_t<T> spool_sign, ValveLaw law,
+                                                  std::type_identity_t<T> floor_pa) noexcept {
   return std::sqrt(std::max(pressure_drop(p_s_pa, p_L_pa, spool_sign, law), floor_pa));
 }
 
