@@ -6,6 +6,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 bash scripts/build.sh
+if ! command -v arm-none-eabi-gcc >/dev/null 2>&1 || ! command -v qemu-system-arm >/dev/null 2>&1; then
+  echo "ehsctl: no Cortex-M toolchain or QEMU here (scripts/install-deps.sh installs gcc-arm-none-eabi," \
+       "libnewlib-arm-none-eabi and qemu-system-arm): the chip test embedded.chips is skipped"
+fi
 ctest --preset release -j "$jobs"
 
 echo "ehsctl: the same suite under AddressSanitizer + UndefinedBehaviorSanitizer"

@@ -1,6 +1,8 @@
 #include "ehs/io/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -92,6 +94,22 @@ std::vector<ReplayRow> read_sensor_trajectory(const std::filesystem::path& file,
     rows.push_back(r);
   }
   if (rows.empty()) throw std::invalid_argument(fmt::format("{}: no rows after the header", file.string()));
+  // One update a row advances the law's states by T_s: rows at another rate would give the law
+  // another period than the log's, and u that no controller on that rig computed.
+  if (rows.size() >= 2) {
+    std::vector<double> gaps;
+    for (std::size_t i = 1; i < rows.size(); ++i) gaps.push_back(rows[i].t_s - rows[i - 1].t_s);
+    std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2), gaps.end());
+    const double gap = gaps[gaps.size() / 2];
+    const double ts = scenario.sim.sample_time_s;
+    if (std::abs(gap / ts - 1.0) > 0.01) {
+      throw std::invalid_argument(fmt::format(
+          "{}: the rows are {:g} s apart (the median), but simulation.sample_time_s = {:g} s: the law updates once a "
+          "row with dt = T_s. Give --set simulation.sample_time_s={:g} to replay at the log's rate, or record the "
+          "log every T_s",
+          file.string(), gap, ts, gap));
+    }
+  }
   return rows;
 }
 

@@ -24,7 +24,8 @@ struct ReplayRow {
 /// columns of `ehsctl run`'s timeseries.csv), and optionally y_d, dy_d, ddy_d and dddy_d; where
 /// those are absent, the scenario's reference at t gives them. Throws std::invalid_argument
 /// naming the file, the line and the column for a missing column, a cell that is not a finite
-/// number, t not increasing, or no rows.
+/// number, t not increasing, or no rows; and for rows whose median spacing is not
+/// simulation.sample_time_s (within 1 %), since the law updates once a row with dt = T_s.
 [[nodiscard]] std::vector<ReplayRow> read_sensor_trajectory(const std::filesystem::path& file,
                                                             const Scenario& scenario);
 

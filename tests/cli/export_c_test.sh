@@ -74,5 +74,12 @@ printf 't,y,y_dot,p_L\n0,0,0,0\n0,0,0,0\n' >"$tmp/t.csv"
 check "t that does not increase exits 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "does not increase" "$tmp/e"'
 "$ehsctl" replay --sensors "$tmp/t.csv" --out "$tmp/no/such/u.csv" 2>"$tmp/e"; rc=$?
 check "an --out in a missing folder exits 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "does not exist" "$tmp/e"'
+# Rows at another rate than T_s: the law would integrate over the wrong period. Refused.
+"$ehsctl" run --set simulation.mode=sampled --set simulation.duration_s=0.05 --out "$tmp/run1ms" -q
+"$ehsctl" replay --sensors "$tmp/run1ms/timeseries.csv" --out "$tmp/x.csv" 2>"$tmp/e"; rc=$?
+check "rows 1 ms apart at T_s = 0.1 ms exit 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "0.001 s apart" "$tmp/e" && grep -q "sample_time_s=0.001" "$tmp/e"'
+"$ehsctl" replay --set simulation.sample_time_s=1e-3 --set simulation.dt_s=1e-5 --sensors "$tmp/run1ms/timeseries.csv" \
+  --out "$tmp/x.csv" -q; rc=$?
+check "and replayed at the log's rate when told (got $rc)" '[ $rc -eq 0 ] && [ -f "$tmp/x.csv" ]'
 [ $fails -eq 0 ] && echo "export-c and replay: all checks passed"
 exit $((fails > 0))

@@ -21,8 +21,9 @@ for tool in arm-none-eabi-gcc qemu-system-arm; do
     exit 77
   fi
 done
-"$ehsctl" run --set simulation.mode=sampled --set simulation.duration_s=0.3 --set simulation.output_interval_s=1e-4 \
-  --out "$tmp/run" -q
+# CHIP_SECONDS: the trajectory's length (bench/chip_costs.sh runs a longer one).
+"$ehsctl" run --set simulation.mode=sampled --set simulation.duration_s="${CHIP_SECONDS:-0.3}" \
+  --set simulation.output_interval_s=1e-4 --out "$tmp/run" -q
 laws=$("$ehsctl" controllers | awk '$1 ~ /^[a-z_]+$/ {print $1}')
 [ -n "$laws" ] || { echo "chip_test: no laws listed by ehsctl controllers"; exit 1; }
 # Each law in double; the laws that have one, in single precision too (NAME_single), against
