@@ -3,10 +3,12 @@
 
 Reads DIR/host.csv (ehsctl replay), DIR/outputs.bin (the chip's: per row u, fault, states),
 DIR/qemu.log (the program's line of costs) and the image's link map; writes DIR/chip.csv and
-DIR/report.json, and prints a summary. Exit 1 when the chip's output is missing or short."""
+DIR/report.json, and prints a summary. Exit 1 when the chip's output is missing or short, when
+u differs from the host's by more than the tolerance (relative), or the faults differ."""
 import argparse
 import json
 import math
+import os
 import re
 import struct
 import sys
@@ -68,6 +70,8 @@ def sizes(map_path):
         if size == 0 or out_section is None:
             continue
         kind = {".text": "text", ".vectors": "text", ".ARM.exidx": "text", ".data": "data", ".bss": "bss"}.get(out_section)
+        if kind is None and out_section == "COMMON":
+            kind = "bss"
         if kind is None:
             continue
         who = "harness" if obj.endswith(HARNESS) else "controller"
@@ -81,7 +85,15 @@ def main():
     ap.add_argument("--dir", required=True)
     ap.add_argument("--elf", required=True)
     ap.add_argument("--map", required=True)
+    ap.add_argument("--tolerance", type=float, default=None,
+                    help="the largest relative difference of u accepted (default: 1e-12 for a law in double, "
+                         "1e-6 in float, as ehs_params.h says)")
     a = ap.parse_args()
+    tol = a.tolerance
+    if tol is None:
+        header = os.path.join(a.dir, "params", "ehs_params.h")
+        single = os.path.exists(header) and "#define EHS_PARAMS_SINGLE 1 " in open(header).read()
+        tol = 1e-6 if single else 1e-12
     header, host = read_host(f"{a.dir}/host.csv")
     ncols = len(header) - 1  # u, fault, states (t is the host's)
     with open(f"{a.dir}/outputs.bin", "rb") as f:
@@ -143,6 +155,10 @@ def main():
           f"+-{ipkt / 1000.0:.0f}), ~{per_update / mhz:.2f} us at {mhz:.0f} MHz; .text {report['text_bytes']} B, "
           f"RAM {report['ram_bytes']} B (storage {storage}), stack {report['stack_update_bytes']} B "
           f"(init {report['stack_init_bytes']} B)")
+    if max_rel > tol or not faults_equal:
+        print(f"embedded/report.py: the chip's u is not the host's: max rel {max_rel:.3g} > {tol:g}"
+              if max_rel > tol else "embedded/report.py: the chip's faults are not the host's", file=sys.stderr)
+        return 1
     return 0
 
 

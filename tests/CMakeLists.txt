@@ -12,6 +12,7 @@ add_executable(ehs_tests
   model/parameter_bounds_test.cpp
   control/robust_nn_backstepping_test.cpp
   control/single_precision_test.cpp
+  embedded/param_layout_test.cpp
   control/pid_test.cpp
   control/backstepping_test.cpp
   control/registry_test.cpp

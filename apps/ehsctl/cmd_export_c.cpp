@@ -2,6 +2,7 @@
 // (ehs/embedded/ehs_mcu.h, docs/embedded.md).
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <fmt/core.h>
@@ -25,7 +26,7 @@ struct ExportOptions {
 int export_c(const ExportOptions& o) {
   if (!check_output_dir("export-c", o.out_dir, false)) return kBadInput;
   const auto resolved = resolve_scenario(o.scenario, "export-c");
-  if (!resolved) return kBadInput;
+  if (!resolved || !check_sampled_law(*resolved, "export-c")) return kBadInput;
   const std::string source = o.scenario.file.empty() ? std::string("(the built-in paper scenario)") : o.scenario.file;
   const bool single = o.precision == "single";
   if (single && !ehs::has_single_precision(resolved->controller_type)) {
@@ -33,6 +34,14 @@ int export_c(const ExportOptions& o) {
                                             "law; these have: {}; nothing was written",
                                             resolved->controller_type.name(), ehs::single_precision_names()));
     return kBadInput;
+  }
+  if (single) {
+    try {
+      ehs::validate_single_precision(resolved->controller_type, resolved->controllers, resolved->nominal());
+    } catch (const std::invalid_argument& e) {
+      print_bad_input("export-c", std::string("--precision single: ") + e.what() + "; nothing was written");
+      return kBadInput;
+    }
   }
   const ehs::io::ExportedC out = ehs::io::export_c(*resolved, source, single);
   const bool ok = write_staged("export-c", o.out_dir, [&](const std::filesystem::path& stage) {

@@ -40,7 +40,7 @@ int replay(const ReplayOptions& o) {
     return kBadInput;
   }
   const auto resolved = resolve_scenario(o.scenario, "replay");
-  if (!resolved) return kBadInput;
+  if (!resolved || !check_sampled_law(*resolved, "replay")) return kBadInput;
   std::vector<ehs::io::ReplayRow> rows;
   try {
     rows = ehs::io::read_sensor_trajectory(o.sensors, *resolved);
@@ -54,6 +54,14 @@ int replay(const ReplayOptions& o) {
                                           "these have: {}", resolved->controller_type.name(),
                                           ehs::single_precision_names()));
     return kBadInput;
+  }
+  if (single) {
+    try {
+      ehs::validate_single_precision(resolved->controller_type, resolved->controllers, resolved->nominal());
+    } catch (const std::invalid_argument& e) {
+      print_bad_input("replay", std::string("--precision single: ") + e.what());
+      return kBadInput;
+    }
   }
   const ehs::io::ReplayResult r = ehs::io::replay(*resolved, rows, single);
   for (const double u : r.u_m) {

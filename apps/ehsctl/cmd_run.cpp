@@ -110,6 +110,14 @@ int run(const RunOptions& o) {
                                        s.controller_type.name(), ehs::single_precision_names()));
     return kBadInput;
   }
+  if (single) {
+    try {
+      ehs::validate_single_precision(s.controller_type, s.controllers, s.nominal());
+    } catch (const std::invalid_argument& e) {
+      print_bad_input("run", std::string("--precision single: ") + e.what() + "; nothing was run");
+      return kBadInput;
+    }
+  }
 
   std::vector<std::size_t> columns;
   if (!o.columns.empty()) {

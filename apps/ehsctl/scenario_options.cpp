@@ -10,6 +10,7 @@
 
 #include <fmt/core.h>
 
+#include "ehs/core/control/controller_type.hpp"
 #include "ehs/core/sim/integrator_choice.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
@@ -129,6 +130,16 @@ bool write_staged(const std::string& command, const std::string& out_dir,
   write(out->stage());
   out->commit();
   return true;
+}
+
+bool check_sampled_law(const ehs::Scenario& s, const std::string& command) {
+  ehs::check::Problems problems;
+  ehs::validate_controller(s.controller_type, s.controllers, s.nominal(), s.sim.sample_time_s, problems);
+  for (const auto& p : problems.items()) {
+    print_bad_input(command, p.message() + " (the law runs sampled, every simulation.sample_time_s = " +
+                                 fmt::format("{:g}", s.sim.sample_time_s) + " s)");
+  }
+  return problems.empty();
 }
 
 }  // namespace ehsctl

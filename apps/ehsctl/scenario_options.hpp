@@ -32,6 +32,12 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
                                                            const std::string& command,
                                                            const std::vector<ehs::io::Override>& shorthand = {});
 
+/// For the commands that run the scenario's law sampled whatever simulation.mode says (export-c,
+/// replay): what its period T_s requires of its gains (an observer's bandwidth against 0.5/T_s,
+/// ...), which the scenario's own check makes only in sampled mode. false after printing every
+/// problem as "ehsctl COMMAND: ..." lines (the caller exits with kBadInput).
+[[nodiscard]] bool check_sampled_law(const ehs::Scenario& s, const std::string& command);
+
 /// A seed as the user typed it: decimal digits only, in [0, 2^64 − 1]; std::nullopt for a
 /// sign, another base, a fraction or a value out of range (which CLI11 would wrap).
 [[nodiscard]] std::optional<std::uint64_t> parse_seed(const std::string& text);

@@ -69,11 +69,13 @@ ehs_mcu_status ehs_mcu_init(ehs_mcu_controller* c, const ehs_params* params);
 size_t ehs_mcu_bad_param(void);
 
 /* One control period: u [m] from the sensors and the reference; then the law's states advance
- * by T_s. */
+ * by T_s. On storage init has not built (or a failed init), 0 and nothing else; a null s or r is
+ * a fault (u held). */
 double ehs_mcu_update(ehs_mcu_controller* c, const ehs_mcu_sensors* s, const ehs_mcu_reference* r);
 /* Back to the initial states, u = 0, no fault. */
 void ehs_mcu_reset(ehs_mcu_controller* c);
-/* 1 when the last update held u (non-finite input or result); the count of such updates. */
+/* 1 when the last update held u (non-finite input or result), or no law is built; the count of
+ * such updates. */
 int ehs_mcu_fault(const ehs_mcu_controller* c);
 size_t ehs_mcu_fault_count(const ehs_mcu_controller* c);
 

@@ -185,15 +185,26 @@ struct LayoutSummary {
   constexpr void slot(const SlotInfo& s) noexcept {
     mix(s.section);
     mix(s.key);
+    hash = (hash ^ static_cast<std::uint32_t>(s.kind)) * 16777619u;
     ++count;
+  }
+  /// A choice's codes mean its names in their order: a reordered list is another layout.
+  constexpr void names(NameList n) noexcept {
+    for (const std::string_view name : n) mix(name);
   }
   constexpr void number(const SlotInfo& s, double&) noexcept { slot(s); }
   constexpr void flag(const SlotInfo& s, bool&) noexcept { slot(s); }
   template <class E>
-  constexpr void choice(const SlotInfo& s, E&, NameList) noexcept { slot(s); }
+  constexpr void choice(const SlotInfo& s, E&, NameList n) noexcept {
+    slot(s);
+    names(n);
+  }
   constexpr void optional_number(const SlotInfo& s, std::optional<double>&) noexcept { slot(s); }
   template <class E>
-  constexpr void optional_choice(const SlotInfo& s, std::optional<E>&, NameList) noexcept { slot(s); }
+  constexpr void optional_choice(const SlotInfo& s, std::optional<E>&, NameList n) noexcept {
+    slot(s);
+    names(n);
+  }
 };
 }  // namespace detail
 
@@ -255,14 +266,50 @@ struct SlotReader {
 };
 }  // namespace detail
 
+namespace detail {
+/// Writes one double a slot: write_slots().
+struct SlotWriter {
+  double* v;
+  std::size_t n;
+  std::size_t i = 0;
+  constexpr void put(double x) noexcept {
+    if (i < n) v[i] = x;
+    ++i;
+  }
+  constexpr void number(const SlotInfo&, double& x) noexcept { put(x); }
+  constexpr void flag(const SlotInfo&, bool& x) noexcept { put(x ? 1.0 : 0.0); }
+  template <class E>
+  constexpr void choice(const SlotInfo&, E& x, NameList) noexcept {
+    put(choice_code(x));
+  }
+  constexpr void optional_number(const SlotInfo&, std::optional<double>& x) noexcept {
+    put(x ? *x : std::numeric_limits<double>::quiet_NaN());
+  }
+  template <class E>
+  constexpr void optional_choice(const SlotInfo&, std::optional<E>& x, NameList) noexcept {
+    put(x ? choice_code(*x) : -1.0);
+  }
+};
+}  // namespace detail
+
+/// Writes `in` as the layout's values into `values` (room for `count`); the number of slots.
+template <class Entry>
+constexpr std::size_t write_slots(ControllerInputs<Entry>& in, double* values, std::size_t count) noexcept {
+  detail::SlotWriter writer{values, count};
+  for_each_slot<Entry>(in, writer);
+  return writer.i;
+}
+
 /// Reads a layout's values (`count` doubles, in order, from `values`, which need not be aligned)
-/// into `in`; the slot's index where a code is not a flag's or a choice's (then `in` is partly
-/// read), or `count` when every one was read.
+/// into `in`; `count` when every one was read and the layout has `count` slots, else the index of
+/// a slot at fault (a code that is not a flag's or a choice's, or where the counts part; then
+/// `in` is partly read).
 template <class Entry>
 [[nodiscard]] std::size_t read_slots(const void* values, std::size_t count, ControllerInputs<Entry>& in) noexcept {
   detail::SlotReader reader{static_cast<const unsigned char*>(values), count};
   for_each_slot<Entry>(in, reader);
-  if (reader.i != count) return reader.i < count ? reader.i : count;
+  if (reader.i < count) return reader.i;          // values beyond the layout's: the first of them
+  if (reader.i > count) return count == 0 ? static_cast<std::size_t>(-1) : count - 1;  // too few values
   return reader.bad == static_cast<std::size_t>(-1) ? count : reader.bad;
 }
 

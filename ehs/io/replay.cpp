@@ -109,6 +109,17 @@ std::vector<ReplayRow> read_sensor_trajectory(const std::filesystem::path& file,
           "log every T_s",
           file.string(), gap, ts, gap));
     }
+    // A dropped sample (or a doubled one) would hide a period from the law, or add one.
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const double d = rows[i].t_s - rows[i - 1].t_s;
+      if (std::abs(d / ts - 1.0) > 0.5) {
+        throw std::invalid_argument(fmt::format(
+            "{}: row {} (t = {:g} s) is {:g} s after the row before, where the rows are every {:g} s: a dropped or "
+            "doubled sample, which the law, updated once a row with dt = T_s, would not see; cut the log there, or "
+            "fill the gap",
+            file.string(), i + 1, rows[i].t_s, d, ts));
+      }
+    }
   }
   return rows;
 }

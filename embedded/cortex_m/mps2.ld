@@ -16,8 +16,11 @@ SECTIONS
   .vectors : { KEEP(*(.vectors)) } > CODE
   .text : { *(.text .text.*) *(.rodata .rodata.*) . = ALIGN(8); } > CODE
   .ARM.exidx : { *(.ARM.exidx*) } > CODE
-  _sidata = .;
-  .data : AT(_sidata) { . = ALIGN(8); _sdata = .; *(.data .data.*) . = ALIGN(8); _edata = .; } > DATA
+  /* Static constructors would need running: the controller has none, and startup.c runs none. */
+  .init_array : { KEEP(*(.init_array*)) KEEP(*(.preinit_array*)) } > CODE
+  ASSERT(SIZEOF(.init_array) == 0, "a static constructor: startup.c does not run them")
+  .data : { . = ALIGN(8); _sdata = .; *(.data .data.*) . = ALIGN(8); _edata = .; } > DATA AT > CODE
+  _sidata = LOADADDR(.data);
   .bss (NOLOAD) : { . = ALIGN(8); _sbss = .; *(.bss .bss.* COMMON) . = ALIGN(8); _ebss = .; } > DATA
   .stack (NOLOAD) : { . = ALIGN(8); _sstack = .; . = . + STACK_BYTES; _estack = .; } > DATA
   end = .;

@@ -108,6 +108,10 @@ int main(void) {
   for (;;) {
     const uint32_t want = (uint32_t)sizeof(in_rows);
     const int32_t left = sh_read(fin, in_rows, want);
+    if (left < 0 || (uint32_t)left > want) {
+      sh_puts("ehs_mcu: reading inputs.bin failed\n");
+      return 4;
+    }
     const uint32_t got = (want - (uint32_t)left) / (uint32_t)(IN_COLS * sizeof(double));
     if (got == 0u) break;
     paint_stack();

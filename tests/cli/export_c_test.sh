@@ -81,5 +81,17 @@ check "rows 1 ms apart at T_s = 0.1 ms exit 2 (got $rc)" '[ $rc -eq 2 ] && grep 
 "$ehsctl" replay --set simulation.sample_time_s=1e-3 --set simulation.dt_s=1e-5 --sensors "$tmp/run1ms/timeseries.csv" \
   --out "$tmp/x.csv" -q; rc=$?
 check "and replayed at the log's rate when told (got $rc)" '[ $rc -eq 0 ] && [ -f "$tmp/x.csv" ]'
+# What the period asks of the gains, in continuous mode too: the chip runs the law sampled.
+"$ehsctl" export-c --set controller.type=adrc --set adrc.observer_bandwidth_rad_s=2e4 --out "$tmp/adrc" 2>"$tmp/e"; rc=$?
+check "an observer too fast for T_s exits 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "observer_bandwidth_rad_s" "$tmp/e" && [ ! -e "$tmp/adrc" ]'
+# A gain valid in double but not in float.
+"$ehsctl" export-c --precision single --set controller.eps_z=1e-50 --out "$tmp/tiny" 2>"$tmp/e"; rc=$?
+check "eps_z = 1e-50 in float exits 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "controller.eps_z" "$tmp/e" && grep -q "range of float" "$tmp/e"'
+"$ehsctl" export-c --set controller.eps_z=1e-50 --out "$tmp/tiny" -q; rc=$?
+check "and is accepted in double (got $rc)" '[ $rc -eq 0 ]'
+# A dropped row.
+printf 't,y,y_dot,p_L\n0,0,0,0\n1e-4,0,0,0\n3e-4,0,0,0\n4e-4,0,0,0\n5e-4,0,0,0\n' >"$tmp/drop.csv"
+"$ehsctl" replay --sensors "$tmp/drop.csv" --out "$tmp/x2.csv" 2>"$tmp/e"; rc=$?
+check "a dropped row exits 2 with its row (got $rc)" '[ $rc -eq 2 ] && grep -q "row 3 " "$tmp/e" && [ ! -e "$tmp/x2.csv" ]'
 [ $fails -eq 0 ] && echo "export-c and replay: all checks passed"
 exit $((fails > 0))

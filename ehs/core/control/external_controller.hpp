@@ -25,6 +25,9 @@ class ExternalController {
   /// The signals of the last control() (z, p_Ld, ŵ, ...), for a controller that computes them;
   /// true when it wrote them to `out`. The default computes none: a run records u and e.
   [[nodiscard]] virtual bool signals(ControlSignals& /*out*/) const { return false; }
+  /// Whether the last control() held its output (a law's fault: a non-finite input or result);
+  /// a non-finite u is one too.
+  [[nodiscard]] virtual bool fault() const { return false; }
 };
 
 /// The sampled loop's view of an ExternalController (update, reset, signals, fault).
@@ -35,7 +38,7 @@ class ExternalControllerAdapter {
   double update(const Measurement& m, const ReferenceSample& ref, double ts) {
     const double t = static_cast<double>(k_++) * ts;  // the loop's clock: t_k = k·T_s
     const double u = c_.control(t, m, ref);
-    fault_ = !std::isfinite(u);
+    fault_ = !std::isfinite(u) || c_.fault();
     signals_ = ControlSignals{};
     if (!c_.signals(signals_)) signals_ = ControlSignals{};
     signals_.u_m = u;

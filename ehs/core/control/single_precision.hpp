@@ -66,6 +66,13 @@ void with_single_precision_law(ControllerType type, const ControllerConfigs& con
   }
 }
 
+/// Builds `type`'s law in float to check it (the configuration's bounds, and each gain within
+/// float's range); throws std::invalid_argument as with_single_precision_law() does.
+inline void validate_single_precision(ControllerType type, const ControllerConfigs& configs,
+                                      const ActuatorParams& nominal) {
+  with_single_precision_law(type, configs, nominal, [](auto& /*law*/) {});
+}
+
 /// A sampled law as the sampled loop's ExternalController (ScenarioRunner::run_with): its
 /// update() every T_s and its signals, so that a run records them as for a registered law.
 template <class Law>
@@ -77,9 +84,10 @@ class LawAsExternalController final : public ExternalController {
   }
   void start() override { law_.reset(); }
   [[nodiscard]] bool signals(ControlSignals& out) const override {
-    out = law_.signals();
-    return !law_.fault();
+    out = law_.signals();  // the last valid update's, when this one held u
+    return true;
   }
+  [[nodiscard]] bool fault() const override { return law_.fault(); }
 
  private:
   Law& law_;
