@@ -48,33 +48,29 @@ std::string choice_comment(mcu::NameList names) {
 struct Row {
   std::string field;
   std::string key;
-  std::string value;
-  std::string what;  ///< unit or kind, and the doc
+  std::string value;  ///< write_slots()'s value, as C
+  std::string what;   ///< unit or kind, and the doc
 };
 
-/// The host's side of the layout: each slot's value, as export-c writes it.
-struct Writer {
+/// Each slot's field, key and comment; the values are write_slots()'s (the one encoding).
+struct Describer {
   std::vector<Row> rows;
-  void add(const mcu::SlotInfo& s, double code, std::string what) {
-    rows.push_back({c_field_name(s.section, s.key), fmt::format("{}.{}", s.section, s.key), c_number(code),
-                    std::move(what)});
+  void add(const mcu::SlotInfo& s, std::string what) {
+    rows.push_back({c_field_name(s.section, s.key), fmt::format("{}.{}", s.section, s.key), {}, std::move(what)});
   }
-  void number(const mcu::SlotInfo& s, double& x) {
-    add(s, x, fmt::format("[{}] {}", s.unit.empty() ? "-" : s.unit, comment_text(s.doc)));
-  }
-  void flag(const mcu::SlotInfo& s, bool& x) { add(s, x ? 1.0 : 0.0, "flag, 0 or 1: " + comment_text(s.doc)); }
+  static std::string unit(const mcu::SlotInfo& s) { return s.unit.empty() ? "-" : std::string(s.unit); }
+  void number(const mcu::SlotInfo& s, double&) { add(s, fmt::format("[{}] {}", unit(s), comment_text(s.doc))); }
+  void flag(const mcu::SlotInfo& s, bool&) { add(s, "flag, 0 or 1: " + comment_text(s.doc)); }
   template <class E>
-  void choice(const mcu::SlotInfo& s, E& x, mcu::NameList names) {
-    add(s, mcu::choice_code(x), fmt::format("choice ({}): {}", choice_comment(names), comment_text(s.doc)));
+  void choice(const mcu::SlotInfo& s, E&, mcu::NameList names) {
+    add(s, fmt::format("choice ({}): {}", choice_comment(names), comment_text(s.doc)));
   }
-  void optional_number(const mcu::SlotInfo& s, std::optional<double>& x) {
-    add(s, x ? *x : std::nan(""),
-        fmt::format("[{}], NAN: the plant's: {}", s.unit.empty() ? "-" : s.unit, comment_text(s.doc)));
+  void optional_number(const mcu::SlotInfo& s, std::optional<double>&) {
+    add(s, fmt::format("[{}], NAN: the plant's: {}", unit(s), comment_text(s.doc)));
   }
   template <class E>
-  void optional_choice(const mcu::SlotInfo& s, std::optional<E>& x, mcu::NameList names) {
-    add(s, x ? mcu::choice_code(*x) : -1.0,
-        fmt::format("choice ({}), -1: the plant's: {}", choice_comment(names), comment_text(s.doc)));
+  void optional_choice(const mcu::SlotInfo& s, std::optional<E>&, mcu::NameList names) {
+    add(s, fmt::format("choice ({}), -1: the plant's: {}", choice_comment(names), comment_text(s.doc)));
   }
 };
 
@@ -86,8 +82,13 @@ ExportedC export_entry(const Scenario& scenario, std::string_view source, bool s
   [&]<class... Cs>(TypeList<Cs...>) { ((in.template config<Cs>() = scenario.template config<Cs>()), ...); }(
       typename Entry::Configs{});
   in.nominal = scenario.nominal();
-  Writer w;
+  Describer w;
   mcu::for_each_slot<Entry>(in, w);
+  std::vector<double> values(w.rows.size());
+  if (mcu::write_slots<Entry>(in, values.data(), values.size()) != values.size()) {
+    throw std::logic_error("export-c: the layout's slots and its values part");
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) w.rows[i].value = c_number(values[i]);
   std::set<std::string> seen;
   for (const Row& r : w.rows) {
     if (!seen.insert(r.field).second) throw std::logic_error("export-c: two keys make the C field " + r.field);

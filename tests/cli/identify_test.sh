@@ -195,7 +195,13 @@ check "Stribeck friction changes excite's log" bash -c '! cmp -s plain.csv frict
 
 # ---- --models: the log of the plant above, its u_sat moved a row early by awk (the plant got
 # each command a sample late). paper+delay is chosen on it, paper on the log as it is; the
-# table, each structure's scenario and summary.json's model_selection say so.
+# table, each structure's scenario and summary.json's model_selection say so. Under the
+# sanitizers these fits (the delay's profile above all) took most of this test's 400 s; the
+# release build runs them, and ModelSelection.* runs the selection's code under the sanitizers.
+full="$(dirname "$ehsctl")/ehsctl-full"
+if grep -qa __asan_init "$ehsctl" || { [ -x "$full" ] && grep -qa __asan_init "$full"; }; then
+  echo "identify --models: skipped in the sanitizer build (run in the release build)"
+else
 awk -F, -v OFS=, 'NR == 1 { print; next } { row[NR] = $0 } END {
   for (i = 2; i <= NR; ++i) { split(row[i < NR ? i + 1 : i], b, ","); $0 = row[i]; $2 = b[2]; print } }' \
   log.csv >late.csv
@@ -222,6 +228,7 @@ m = prompt["model_selection"]["models"]
 assert m[1]["unknowns"] == m[0]["unknowns"] + 3 and m[1]["bic"] > m[0]["bic"], m
 EOF
 check "summary.json: the structure chosen, the delay's verdict, k three more with the delay" test "$rc" -eq 0
+fi
 "$ehsctl" identify log.csv --models paper,valve --out models_bad >/dev/null 2>models_bad.err; rc=$?
 check "--models valve on the paper's prior: exit 2 (got $rc)" test "$rc" -eq 2
 check "names the --set that gives it a spool law" grep -q -- '--set valve.dynamics=second_order' models_bad.err
