@@ -9,7 +9,6 @@
 
 #include "commands.hpp"
 #include "scenario_options.hpp"
-#include "ehs/core/control/single_precision.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/export_c.hpp"
 
@@ -29,20 +28,7 @@ int export_c(const ExportOptions& o) {
   if (!resolved || !check_sampled_law(*resolved, "export-c")) return kBadInput;
   const std::string source = o.scenario.file.empty() ? std::string("(the built-in paper scenario)") : o.scenario.file;
   const bool single = o.precision == "single";
-  if (single && !ehs::has_single_precision(resolved->controller_type)) {
-    print_bad_input("export-c", fmt::format("--precision single: controller.type = \"{}\" has no single-precision "
-                                            "law; these have: {}; nothing was written",
-                                            resolved->controller_type.name(), ehs::single_precision_names()));
-    return kBadInput;
-  }
-  if (single) {
-    try {
-      ehs::validate_single_precision(resolved->controller_type, resolved->controllers, resolved->nominal());
-    } catch (const std::invalid_argument& e) {
-      print_bad_input("export-c", std::string("--precision single: ") + e.what() + "; nothing was written");
-      return kBadInput;
-    }
-  }
+  if (single && !check_single_precision(*resolved, "export-c", "; nothing was written")) return kBadInput;
   const ehs::io::ExportedC out = ehs::io::export_c(*resolved, source, single);
   const bool ok = write_staged("export-c", o.out_dir, [&](const std::filesystem::path& stage) {
     ehs::io::write_file_atomically(stage / "ehs_params.h", out.params_h);

@@ -10,7 +10,6 @@
 
 #include "commands.hpp"
 #include "scenario_options.hpp"
-#include "ehs/core/control/single_precision.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/replay.hpp"
 
@@ -49,20 +48,7 @@ int replay(const ReplayOptions& o) {
     return kBadInput;
   }
   const bool single = o.precision == "single";
-  if (single && !ehs::has_single_precision(resolved->controller_type)) {
-    print_bad_input("replay", fmt::format("--precision single: controller.type = \"{}\" has no single-precision law; "
-                                          "these have: {}", resolved->controller_type.name(),
-                                          ehs::single_precision_names()));
-    return kBadInput;
-  }
-  if (single) {
-    try {
-      ehs::validate_single_precision(resolved->controller_type, resolved->controllers, resolved->nominal());
-    } catch (const std::invalid_argument& e) {
-      print_bad_input("replay", std::string("--precision single: ") + e.what());
-      return kBadInput;
-    }
-  }
+  if (single && !check_single_precision(*resolved, "replay")) return kBadInput;
   const ehs::io::ReplayResult r = ehs::io::replay(*resolved, rows, single);
   for (const double u : r.u_m) {
     if (!std::isfinite(u)) {  // update() holds the last valid u: never expected

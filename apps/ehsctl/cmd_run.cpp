@@ -26,7 +26,6 @@
 #include "progress.hpp"
 #include "ehs/io/csv_writer.hpp"
 #include "ehs/io/study.hpp"
-#include "ehs/core/control/single_precision.hpp"
 #include "ehs/io/summary.hpp"
 
 namespace ehsctl {
@@ -104,20 +103,7 @@ int run(const RunOptions& o) {
                            "give --mode sampled; nothing was run");
     return kBadInput;
   }
-  if (single && !ehs::has_single_precision(s.controller_type)) {
-    print_bad_input("run", fmt::format("--precision single: controller.type = \"{}\" has no single-precision law; "
-                                       "these have: {}; nothing was run",
-                                       s.controller_type.name(), ehs::single_precision_names()));
-    return kBadInput;
-  }
-  if (single) {
-    try {
-      ehs::validate_single_precision(s.controller_type, s.controllers, s.nominal());
-    } catch (const std::invalid_argument& e) {
-      print_bad_input("run", std::string("--precision single: ") + e.what() + "; nothing was run");
-      return kBadInput;
-    }
-  }
+  if (single && !check_single_precision(s, "run", "; nothing was run")) return kBadInput;
 
   std::vector<std::size_t> columns;
   if (!o.columns.empty()) {

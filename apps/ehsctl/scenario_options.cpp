@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include "ehs/core/control/controller_type.hpp"
+#include "ehs/core/control/single_precision.hpp"
 #include "ehs/core/sim/integrator_choice.hpp"
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/gnuplot.hpp"
@@ -140,6 +141,16 @@ bool check_sampled_law(const ehs::Scenario& s, const std::string& command) {
                                  fmt::format("{:g}", s.sim.sample_time_s) + " s)");
   }
   return problems.empty();
+}
+
+bool check_single_precision(const ehs::Scenario& s, const std::string& command, const std::string& tail) {
+  try {
+    ehs::validate_single_precision(s.controller_type, s.controllers, s.nominal());
+  } catch (const std::invalid_argument& e) {
+    print_bad_input(command, std::string("--precision single: ") + e.what() + tail);
+    return false;
+  }
+  return true;
 }
 
 }  // namespace ehsctl

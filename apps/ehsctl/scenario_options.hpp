@@ -38,6 +38,12 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
 /// problem as "ehsctl COMMAND: ..." lines (the caller exits with kBadInput).
 [[nodiscard]] bool check_sampled_law(const ehs::Scenario& s, const std::string& command);
 
+/// For --precision single: that the scenario's law has a float version and its gains are within
+/// float's range (single_precision.hpp). false after printing "ehsctl COMMAND: --precision
+/// single: why" and `tail` (the caller exits with kBadInput).
+[[nodiscard]] bool check_single_precision(const ehs::Scenario& s, const std::string& command,
+                                          const std::string& tail = "");
+
 /// A seed as the user typed it: decimal digits only, in [0, 2^64 − 1]; std::nullopt for a
 /// sign, another base, a fraction or a value out of range (which CLI11 would wrap).
 [[nodiscard]] std::optional<std::uint64_t> parse_seed(const std::string& text);
