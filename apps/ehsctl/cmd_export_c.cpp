@@ -60,11 +60,9 @@ Command add_export_c_command(CLI::App& app) {
       "scenario's values), for ehs/embedded/ehs_mcu.h (docs/embedded.md).");
   add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--out", opts->out_dir, "Output directory")->required();
-  cmd->add_option("--precision", opts->precision,
-                  "The law's arithmetic on the chip: double (default), or single (float, for a\n"
-                  "single-precision FPU such as a Cortex-M4F's; the paper's law)")
-      ->check(CLI::IsMember({"double", "single"}))
-      ->capture_default_str();
+  add_precision_option(*cmd, opts->precision,
+                       "The law's arithmetic on the chip: double (default), or single (float, for a\n"
+                       "single-precision FPU such as a Cortex-M4F's; the paper's law)");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   return [opts] { return export_c(*opts); };
 }

@@ -84,11 +84,9 @@ Command add_replay_command(CLI::App& app) {
   cmd->add_option("--out", opts->out_file, "The CSV to write")->required();
   cmd->add_option("--inputs", opts->inputs_file,
                   "Also write the rows as the chip's test program reads them (7 little-endian doubles a row)");
-  cmd->add_option("--precision", opts->precision,
-                  "The law's arithmetic: double (default), or single (in float, as on a chip with a\n"
-                  "single-precision FPU; the paper's law)")
-      ->check(CLI::IsMember({"double", "single"}))
-      ->capture_default_str();
+  add_precision_option(*cmd, opts->precision,
+                       "The law's arithmetic: double (default), or single (in float, as on a chip with a\n"
+                       "single-precision FPU; the paper's law)");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
   return [opts] { return replay(*opts); };
 }

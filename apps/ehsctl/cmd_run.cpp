@@ -228,11 +228,9 @@ Command add_run_command(CLI::App& app) {
   cmd->add_option("--columns", opts->columns,
                   "Write only these columns of timeseries.csv, in this order (e.g. t,y,e,u_sat): a\n"
                   "smaller, faster file for large studies. Default: every column (the output contract)");
-  cmd->add_option("--precision", opts->precision,
-                  "The law's arithmetic: double (default), or single: in float, as on a chip whose FPU has\n"
-                  "single precision only (sampled mode; the paper's law; docs/embedded.md)")
-      ->check(CLI::IsMember({"double", "single"}))
-      ->capture_default_str();
+  add_precision_option(*cmd, opts->precision,
+                       "The law's arithmetic: double (default), or single: in float, as on a chip whose FPU has\n"
+                       "single precision only (sampled mode; the paper's law; docs/embedded.md)");
   cmd->add_flag("--plot", opts->plot,
                 "Also draw run.png and run.svg: y and y_d, e, sat(u) with its limits, p_L (needs gnuplot)");
   cmd->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");

@@ -153,4 +153,8 @@ bool check_single_precision(const ehs::Scenario& s, const std::string& command, 
   return true;
 }
 
+void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help) {
+  cmd.add_option("--precision", precision, help)->check(CLI::IsMember({"double", "single"}))->capture_default_str();
+}
+
 }  // namespace ehsctl

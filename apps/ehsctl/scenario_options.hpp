@@ -38,6 +38,10 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
 /// problem as "ehsctl COMMAND: ..." lines (the caller exits with kBadInput).
 [[nodiscard]] bool check_sampled_law(const ehs::Scenario& s, const std::string& command);
 
+/// Adds --precision double|single (the law's arithmetic; default double) to `cmd`: run, replay
+/// and export-c. `help` says what it means for the command.
+void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help);
+
 /// For --precision single: that the scenario's law has a float version and its gains are within
 /// float's range (single_precision.hpp). false after printing "ehsctl COMMAND: --precision
 /// single: why" and `tail` (the caller exits with kBadInput).
