@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -77,6 +78,21 @@ double DryRun::centred_start_m(double stroke_m, double y0_m) const noexcept {
   return y0_m + 0.5 * stroke_m - 0.5 * (y_min_m + y_max_m);
 }
 
+std::string near_supply_warning(std::string_view who, double p_L_abs_max_pa, double supply_pa,
+                                std::string_view remedy) {
+  if (!(p_L_abs_max_pa > 0.9 * supply_pa)) return {};
+  return fmt::format("{} |p_L| reaches {:.4g} bar, {:.0f} % of the supply pressure {:.4g} bar: there the valve passes "
+                     "little flow and the log tells little about the plant; {}",
+                     who, p_L_abs_max_pa / 1e5, 100.0 * p_L_abs_max_pa / supply_pa, supply_pa / 1e5, remedy);
+}
+
+void add_log_noise(PlantResponse& r, double sigma_y_m, double sigma_p_pa, std::uint64_t seed) {
+  add_white_noise(r.y_m, sigma_y_m, seed);
+  add_white_noise(r.p_L_pa, sigma_p_pa, seed + 1);
+  add_white_noise(r.p_A_pa, sigma_p_pa, seed + 2);
+  add_white_noise(r.p_B_pa, sigma_p_pa, seed + 3);
+}
+
 DryRun dry_run(const Scenario& s, const Excitation& e) {
   DryRun out;
   if (e.t_s.size() < 2) throw std::invalid_argument("a dry run needs at least two rows");
@@ -147,12 +163,10 @@ DryRun dry_run(const Scenario& s, const Excitation& e) {
         "(and start the piston there on the rig)",
         s.sim.initial_state.y_m * kMm, out.y_min_m * kMm, out.y_max_m * kMm, stroke * kMm, start * kMm));
   }
-  const double p_s = s.plant.supply_pressure_pa;
-  if (out.p_L_abs_max_pa > 0.9 * p_s) {
-    out.warnings.push_back(fmt::format(
-        "the dry run's |p_L| reaches {:.4g} bar, {:.0f} % of the supply pressure {:.4g} bar: there the valve passes "
-        "little flow and the log tells little about the plant; lower --amplitude or raise --f-min",
-        out.p_L_abs_max_pa / 1e5, 100.0 * out.p_L_abs_max_pa / p_s, p_s / 1e5));
+  if (std::string w = near_supply_warning("the dry run's", out.p_L_abs_max_pa, s.plant.supply_pressure_pa,
+                                          "lower --amplitude or raise --f-min");
+      !w.empty()) {
+    out.warnings.push_back(std::move(w));
   }
   return out;
 }

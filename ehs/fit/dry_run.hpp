@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ehs/core/sim/scenario.hpp"
@@ -43,6 +44,16 @@ struct DryRun {
   /// The initial position that centres the run's travel in the stroke, for a run from `y0_m`.
   [[nodiscard]] double centred_start_m(double stroke_m, double y0_m) const noexcept;
 };
+
+/// The warning for an experiment whose |p_L| reached `p_L_abs_max_pa` above 90 % of the supply
+/// pressure (where the valve passes little flow), `who` naming the run ("the dry run's"); ""
+/// below it.
+[[nodiscard]] std::string near_supply_warning(std::string_view who, double p_L_abs_max_pa, double supply_pa,
+                                              std::string_view remedy);
+
+/// A sensor's white noise on a simulated log: σ_y on y, σ_p on each logged pressure (p_L, and
+/// p_A and p_B where the plant has them), each channel its own draw from `seed` on.
+void add_log_noise(PlantResponse& r, double sigma_y_m, double sigma_p_pa, std::uint64_t seed);
 
 /// Runs `e` through `s`'s plant. Throws std::invalid_argument when the experiment needs more
 /// travel than the stroke or more sub-steps than kMaxDryRunSubsteps (what() says which and

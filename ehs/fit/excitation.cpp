@@ -81,6 +81,26 @@ void ExcitationSpec::validate(const SpoolLimits& spool) const {
                         fmt::format("must be > 0 and within the spool limits [{}, {}] m, so at most {} m",
                                     spool.lower_m, spool.upper_m, reach));
   }
+  validate_timing();
+}
+
+void ExcitationSpec::validate_closed_loop(double stroke_m) const {
+  if (kind != ExcitationKind::multisine) {
+    throw ArgumentError(kSignalArgument, fmt::format("\"{}\"", to_string(kind)),
+                        "cannot excite the loop: a closed-loop experiment's reference is a multisine, whose "
+                        "derivatives the laws take (a prbs, steps or friction command is played open loop)");
+  }
+  if (!(amplitude_m > 0.0 && amplitude_m <= 0.5 * stroke_m)) {
+    throw ArgumentError(kAmplitudeArgument, fmt::format("{} m", amplitude_m),
+                        fmt::format("is the reference's peak excursion in closed loop: it must be > 0 and at most half "
+                                    "the stroke plant.stroke_m = {} m, so at most {} m",
+                                    stroke_m, 0.5 * stroke_m));
+  }
+  validate_timing();
+}
+
+void ExcitationSpec::validate_timing() const {
+  const auto value = [](double v, const char* unit) { return fmt::format("{} {}", v, unit); };
   if (!(duration_s > 0.0 && std::isfinite(duration_s) && duration_s <= 3600.0)) {
     throw ArgumentError(kDurationArgument, value(duration_s, "s"), "must be > 0 and at most 3600 s");
   }

@@ -89,6 +89,13 @@ struct ExcitationSpec {
   /// Throws an ArgumentError naming the first setting that cannot be used (or the pair that
   /// cannot be used together), with what is allowed (the amplitude against `spool`).
   void validate(const SpoolLimits& spool) const;
+  /// The same for a closed-loop experiment (closed_loop_experiment.hpp), where the signal is
+  /// the reference's excursion: a multisine whose amplitude_m is at most half of `stroke_m`.
+  void validate_closed_loop(double stroke_m) const;
+
+ private:
+  /// Everything but the amplitude: the length, the rate and the band.
+  void validate_timing() const;
 };
 
 /// The sample times 0, 1/rate, ..., duration and the spool command at each.

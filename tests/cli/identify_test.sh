@@ -193,6 +193,39 @@ check "the command does not depend on the plant" cmp -s u0.csv u1.csv
 check "a spool lag changes excite's log" bash -c '! cmp -s plain.csv lag.csv'
 check "Stribeck friction changes excite's log" bash -c '! cmp -s plain.csv friction.csv'
 
+# excite --closed-loop: the scenario's law tracks a multisine reference; the log of the loop
+# identifies the plant (m and b 30 % off the prior, the rest on it), --out is the reference for
+# the rig.
+"$ehsctl" excite -q --closed-loop --duration 1 --f-min 1 --f-max 5 --rate 10000 --amplitude 1e-3 \
+  --set initial_state.y_m=0.029 --set plant.mass_kg=3.9 --set plant.damping_n_s_m=1540 \
+  --out cl_ref.csv --log cl_log.csv 2>cl.err; rc=$?
+check "excite --closed-loop exits 0 (got $rc)" test "$rc" -eq 0
+check "its --out is the reference with its derivatives" test "$(head -1 cl_ref.csv)" = "t,y_d,dy_d,ddy_d,dddy_d"
+check "its --out and --log have a row a period" test "$(wc -l <cl_ref.csv)" -eq 10002 -a "$(wc -l <cl_log.csv)" -eq 10002
+# (the log's own sub-step: noise-free, the automatic one's 0.02 Pa in p_L would be "unexplained")
+"$ehsctl" identify cl_log.csv --segment 0.25 --substep 1e-5 --set initial_state.y_m=0.029 --out cl_fit >/dev/null 2>&1; rc=$?
+check "identify fits the closed-loop log (exit $rc)" test "$rc" -eq 0
+python3 - cl_fit/summary.json <<'EOF'; rc=$?
+import json, sys
+d = json.load(open(sys.argv[1]))
+truth = {"plant.mass_kg": 3.9, "plant.damping_n_s_m": 1540, "plant.bulk_modulus_pa": 7e8,
+         "plant.leakage_m3_s_pa": 2.5e-11, "valve.discharge_coeff": 0.62}
+ok = d["status"] == "converged" and len(d["estimates"]) == 5
+for e in d["estimates"]:
+    ok &= abs(e["estimate"] / truth[e["key"]] - 1) < 1e-4
+    if not ok:
+        print("bad estimate", e)
+sys.exit(0 if ok else 1)
+EOF
+check "the closed-loop log gives the five to 0.01 %" test "$rc" -eq 0
+"$ehsctl" excite --closed-loop --signal prbs --out cl_prbs.csv --log cl_prbs_log.csv >/dev/null 2>cl.err; rc=$?
+check "excite --closed-loop --signal prbs: exit 2 (got $rc)" test "$rc" -eq 2
+check "it says why a PRBS cannot excite the loop" grep -q "cannot excite the loop" cl.err
+check "and writes nothing" test ! -e cl_prbs.csv -a ! -e cl_prbs_log.csv
+"$ehsctl" excite --closed-loop --amplitude 0.03 --out cl_big.csv >/dev/null 2>cl.err; rc=$?
+check "excite --closed-loop beyond half the stroke: exit 2 (got $rc)" test "$rc" -eq 2
+check "it names the stroke" grep -q "half the stroke plant.stroke_m" cl.err
+
 # ---- --models: the log of the plant above, its u_sat moved a row early by awk (the plant got
 # each command a sample late). paper+delay is chosen on it, paper on the log as it is; the
 # table, each structure's scenario and summary.json's model_selection say so. Under the

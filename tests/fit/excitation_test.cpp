@@ -2,6 +2,7 @@
 // register it may use, balanced, and repeated in whole periods; the multisine is zero-mean.
 #include "ehs/fit/excitation.hpp"
 #include "ehs/core/model/rig_actuator.hpp"
+#include "ehs/fit/closed_loop_experiment.hpp"
 #include "ehs/fit/dry_run.hpp"
 #include "ehs/io/scenario_file.hpp"
 
@@ -209,6 +210,115 @@ TEST(DryRun, ARigPlantIsSimulatedWhole) {
   double diff = 0.0;
   for (std::size_t i = 0; i < e.t_s.size(); ++i) diff = std::max(diff, std::abs(p.response.y_m[i] - d.response.y_m[i]));
   EXPECT_GT(diff, 1e-6) << "a 5 ms spool lag and Stribeck friction left y within 1 µm of the paper plant's";
+}
+
+// The reference of excite --closed-loop: harmonics of 1/duration inside the band (all of
+// them when few, 16 log-spaced when many), its peak excursion the asked amplitude, found
+// here on a grid of 1e-5 s (400 points a period of the highest harmonic: a grid's extreme
+// is within (π/400)²/2 ≈ 3e-5 of the true one), y_d(0) at the piston where it fits.
+double excursion_peak(const MultiSineParams& p, double duration_s, double& lo, double& hi) {
+  const MultiSine ref(p);
+  lo = 1e300;
+  hi = -1e300;
+  for (int i = 0; i <= static_cast<int>(std::llround(duration_s / 1e-5)); ++i) {
+    const double y = ref.sample(i * 1e-5).y_m;
+    lo = std::min(lo, y);
+    hi = std::max(hi, y);
+  }
+  return std::max(p.offset_m - lo, hi - p.offset_m);
+}
+
+TEST(ClosedLoopExperiment, TheReferenceHoldsHarmonicsOfTheBandAtTheAskedPeak) {
+  ExcitationSpec spec;
+  spec.duration_s = 4.0;
+  spec.f_min_hz = 0.5;
+  spec.f_max_hz = 10.0;
+  spec.amplitude_m = 2e-3;
+  const MultiSineParams p = closed_loop_reference(spec, 0.029, 0.058);
+  ASSERT_EQ(p.frequencies_hz.size(), kMaxClosedLoopHarmonics);  // 39 harmonics in the band: 16 of them
+  for (std::size_t j = 0; j < p.frequencies_hz.size(); ++j) {
+    const double k = p.frequencies_hz[j] * spec.duration_s;
+    EXPECT_NEAR(k, std::round(k), 1e-9) << "component " << j << " is not a harmonic of 1/duration";
+    EXPECT_GE(p.frequencies_hz[j], spec.f_min_hz - 1e-12);
+    EXPECT_LE(p.frequencies_hz[j], spec.f_max_hz + 1e-12);
+    if (j > 0) {
+      EXPECT_GT(p.frequencies_hz[j], p.frequencies_hz[j - 1]);
+    }
+    EXPECT_EQ(p.amplitudes_m[j], p.amplitudes_m[0]);
+  }
+  EXPECT_DOUBLE_EQ(p.frequencies_hz.front(), 0.5);
+  EXPECT_DOUBLE_EQ(p.frequencies_hz.back(), 10.0);
+  double lo = 0.0;
+  double hi = 0.0;
+  const double peak = excursion_peak(p, spec.duration_s, lo, hi);
+  EXPECT_LE(peak, spec.amplitude_m * (1.0 + 1e-12));
+  EXPECT_GE(peak, spec.amplitude_m * (1.0 - 1e-4));
+  EXPECT_NEAR(MultiSine(p).sample(0.0).y_m, 0.029, 1e-15) << "y_d(0) is not where the piston starts";
+
+  // From y = 0 the excursion cannot start there: it is moved up until it touches 0.
+  const MultiSineParams low = closed_loop_reference(spec, 0.0, 0.058);
+  (void)excursion_peak(low, spec.duration_s, lo, hi);
+  EXPECT_GE(lo, -1e-15);
+  EXPECT_LT(lo, 1e-4 * spec.amplitude_m);
+
+  // Five harmonics in the band: all five, at 1/duration apart.
+  spec.duration_s = 2.0;
+  spec.f_min_hz = 1.0;
+  spec.f_max_hz = 3.0;
+  const MultiSineParams few = closed_loop_reference(spec, 0.029, 0.058);
+  ASSERT_EQ(few.frequencies_hz.size(), 5u);
+  for (std::size_t j = 0; j < 5; ++j) EXPECT_DOUBLE_EQ(few.frequencies_hz[j], 1.0 + 0.5 * static_cast<double>(j));
+}
+
+// The log of a closed-loop experiment is the plant under its logged command: the fit's own
+// RK4 (simulate_response, not the loop's code) driven open loop by the logged u_sat, held
+// from row to row, gives the logged y and p_L back. And the loop tracked its reference.
+TEST(ClosedLoopExperiment, TheLogIsThePlantUnderTheLoggedCommand) {
+  const std::vector<io::Override> sets = {io::Override("initial_state.y_m=0.029", "test"),
+                                          io::Override("plant.mass_kg=3.9", "test")};
+  const Scenario s = io::builtin_scenario(sets);
+  ExcitationSpec spec;
+  spec.duration_s = 1.0;
+  spec.sample_rate_hz = 1e4;
+  spec.f_min_hz = 1.0;
+  spec.f_max_hz = 5.0;  // the paper's law follows ±1 mm to 5 Hz within 0.31 mm (measured)
+  spec.amplitude_m = 1e-3;
+  const ClosedLoopExperiment e = closed_loop_experiment(s, spec);
+  ASSERT_EQ(e.t_s.size(), 10001u);
+  ASSERT_EQ(e.u_sat_m.size(), e.t_s.size());
+  const MultiSine ref(closed_loop_reference(spec, 0.029, s.plant.stroke_m));
+  double u_span = 0.0;
+  for (std::size_t i = 0; i < e.t_s.size(); ++i) {
+    EXPECT_NEAR(e.t_s[i], 1e-4 * static_cast<double>(i), 1e-12);
+    EXPECT_NEAR(e.reference[i].y_m, ref.sample(e.t_s[i]).y_m, 1e-15);
+    u_span = std::max(u_span, std::abs(e.u_sat_m[i]));
+  }
+  EXPECT_GT(u_span, 1e-5) << "the controller did not move the spool";
+  EXPECT_LT(e.max_abs_error_m, 0.5 * spec.amplitude_m) << "the loop did not follow its reference";
+
+  const PlantResponse open = simulate_response(s.plant, s.load, s.sim.initial_state, e.t_s, e.u_sat_m,
+                                               InputHold::zero_order, s.sim.dt_s);
+  double worst_y = 0.0;
+  double worst_p = 0.0;
+  for (std::size_t i = 0; i < e.t_s.size(); ++i) {
+    worst_y = std::max(worst_y, std::abs(open.y_m[i] - e.response.y_m[i]));
+    worst_p = std::max(worst_p, std::abs(open.p_L_pa[i] - e.response.p_L_pa[i]));
+  }
+  EXPECT_LT(worst_y, 1e-12) << "the log's y is not the plant's under its u_sat";
+  EXPECT_LT(worst_p, 1e-3) << "the log's p_L is not the plant's under its u_sat";
+}
+
+TEST(ClosedLoopExperiment, WhatCannotExciteTheLoopIsRefused) {
+  const Scenario s = io::builtin_scenario({});
+  ExcitationSpec spec;
+  spec.kind = ExcitationKind::prbs;
+  EXPECT_THROW(spec.validate_closed_loop(s.plant.stroke_m), ArgumentError);  // no derivatives for the law
+  spec.kind = ExcitationKind::multisine;
+  spec.amplitude_m = 0.03;  // more than half of the 58 mm stroke
+  EXPECT_THROW(spec.validate_closed_loop(s.plant.stroke_m), ArgumentError);
+  spec.amplitude_m = 0.01;  // beyond the spool's 7.9 mm, but a position here
+  EXPECT_NO_THROW(spec.validate_closed_loop(s.plant.stroke_m));
+  EXPECT_THROW(spec.validate(s.plant.spool), ArgumentError);
 }
 
 }  // namespace
