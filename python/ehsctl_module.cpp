@@ -336,8 +336,10 @@ PYBIND11_MODULE(ehsctl, m) {
         "reaches at T) or 'y=Y,v=0' (an equilibrium), each {A, B, C, D, states, state_units, inputs,\n"
         "outputs} as numpy arrays (scipy.signal.StateSpace(A, B, C, D) takes them); their poles\n"
         "{eigenvalues, natural_frequency_rad_s, damping_ratio}; the Bode on f_hz (complex); the closed\n"
-        "loop's -3 dB bandwidth; how non-smooth terms were treated (notes). out_dir also writes\n"
-        "linearization.json, linearization.mat and the Bode figure.");
+        "loop's -3 dB bandwidth; how non-smooth terms were treated (notes); the loop broken at the spool\n"
+        "command (loop_u, L = -C(sI - A)^-1 B; loop_bode: L on f_hz) and its margins {gain_margin_db,\n"
+        "phase_margin_deg, disk_margin_alpha, peak_sensitivity, ..., closed_loop_stable, notes}. out_dir\n"
+        "also writes linearization.json, linearization.mat, loop.csv and the Bode, loop and Nyquist figures.");
   m.def("frf", &frf, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(), py::arg("segments") = 8,
         py::arg("window") = "hann", py::arg("at_frequency_hz") = 0.0, py::arg("skip_s") = 0.0,
         py::arg("min_coherence") = 0.99, py::arg("out_dir") = py::none(), py::arg("figures") = true,

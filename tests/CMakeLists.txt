@@ -230,7 +230,7 @@ endif()
 if(TARGET ehs::freq)
   # ehs::freq (Eigen, FFTW): poles and Bode of known models, Welch on an exact filter, and frf's
   # estimate of the small chirp against linearize's model.
-  add_executable(ehs_freq_tests analysis/frequency_test.cpp)
+  add_executable(ehs_freq_tests analysis/frequency_test.cpp analysis/margins_test.cpp)
   target_link_libraries(ehs_freq_tests PRIVATE ehs::freq ehs::core GTest::gtest_main)
   ehs_set_warnings(ehs_freq_tests)
   gtest_discover_tests(ehs_freq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

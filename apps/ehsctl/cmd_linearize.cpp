@@ -1,5 +1,6 @@
 // ehsctl linearize: the plant's and the closed loop's Jacobians at an operating point, their
-// eigenvalues and Bode (ehs/core/analysis/linearize.hpp, ehs/freq/state_space.hpp).
+// eigenvalues and Bode, and the loop's margins (ehs/core/analysis/linearize.hpp,
+// ehs/freq/state_space.hpp, ehs/freq/margins.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -58,8 +59,10 @@ int linearize(const LinearizeOptions& o) {
       })) {
     return kBadInput;
   }
-  if (!o.quiet) fmt::print("wrote {}/linearization.json, linearization.mat, bode.csv{}\n", o.out_dir,
-             o.no_figures ? "" : " and bode.png/.svg");
+  if (!o.quiet) {
+    fmt::print("wrote {}/linearization.json, linearization.mat, bode.csv, loop.csv{}\n", o.out_dir,
+               o.no_figures ? "" : " and bode, loop_bode, nyquist .png/.svg");
+  }
   return kOk;
 }
 
@@ -73,8 +76,9 @@ Command add_linearize_command(CLI::App& app) {
       "A = df/dx, B = df/du by central differences refined by Richardson extrapolation; the\n"
       "eigenvalues with damping ratio and natural frequency; the Bode of y_d -> y and u -> y.\n"
       "--at t=T: the state the scenario's closed loop reaches at T; --at y=Y,v=0: the equilibrium\n"
-      "at position Y. With --out: linearization.json, linearization.mat (ss(A,B,C,D)), bode.csv\n"
-      "and the Bode figure.");
+      "at position Y. The loop broken at the spool command, L = C P: gain, phase and disk margins,\n"
+      "the peaks of S and T, and whether the closed loop is stable. With --out: linearization.json,\n"
+      "linearization.mat (ss(A,B,C,D)), bode.csv, loop.csv, and the Bode, loop and Nyquist figures.");
   add_scenario_options(*cmd, o->scenario);
   // Checked by the command, not by CLI11's required(): main reads a RequiredError as a missing
   // subcommand.

@@ -154,7 +154,8 @@ std::vector<double> unwrapped_phase_deg(const std::vector<std::complex<double>>&
   return out;
 }
 
-LinearizationReport analyse(const Linearization& lin, const std::string& at, const std::vector<double>& f_hz) {
+LinearizationReport analyse(const Linearization& lin, const std::string& at, const std::vector<double>& f_hz,
+                            double sample_time_s) {
   LinearizationReport r;
   r.lin = lin;
   r.at = at;
@@ -164,6 +165,10 @@ LinearizationReport analyse(const Linearization& lin, const std::string& at, con
   r.closed_loop_bode = frequency_response(lin.closed_loop, f_hz);
   r.plant_bode = frequency_response(lin.plant, f_hz);
   r.closed_loop_bandwidth_hz = bandwidth_hz(f_hz, r.closed_loop_bode);
+  r.loop_bode = loop_response(lin.loop_u, f_hz);
+  double fastest = 0.0;
+  for (const Pole& p : r.plant_poles) fastest = std::max(fastest, std::abs(p.value));
+  r.margins = loop_margins(lin.loop_u, f_hz.front(), f_hz.back(), fastest, sample_time_s);
   const auto single = frequency_response(lin.closed_loop_yd, f_hz);
   for (std::size_t i = 0; i < f_hz.size(); ++i) {
     for (const auto* g : {&r.closed_loop_bode, &r.plant_bode}) {
@@ -189,6 +194,113 @@ LinearizationReport analyse(const Linearization& lin, const std::string& at, con
         std::max(r.single_input_max_db_difference, std::abs(20.0 * std::log10(std::abs(single[i] / r.closed_loop_bode[i]))));
   }
   return r;
+}
+
+namespace {
+
+// nyquist.png/.svg (L(jw) near -1, the unit circle and the disk margin's critical point) and
+// loop_bode.png/.svg (|L|, arg L, |S| and |T| with the crossovers marked), from loop.csv.
+std::vector<std::string> loop_figures(const std::filesystem::path& dir, const LinearizationReport& r) {
+  using io::gnuplot_quote;
+  const LoopMargins& m = r.margins;
+  std::string marks;
+  if (std::isfinite(m.phase_margin_f_hz)) {
+    marks += fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lc rgb '#2ca02c'\n"
+                         "set label 'PM {1:.3g} deg' at {0},graph 0.92 offset 0.5,0 tc rgb '#2ca02c'\n",
+                         m.phase_margin_f_hz, m.phase_margin_deg);
+  }
+  if (std::isfinite(m.gain_margin_f_hz)) {
+    marks += fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lc rgb '#9467bd'\n"
+                         "set label 'GM {1:.3g} dB' at {0},graph 0.8 offset 0.5,0 tc rgb '#9467bd'\n",
+                         m.gain_margin_f_hz, m.gain_margin_db);
+  }
+  const std::string csv = gnuplot_quote("loop.csv");
+  const std::string bode = fmt::format(
+      "set multiplot layout 2,1 title 'Loop broken at the spool command, at {0}: L = C P'\n{1}"
+      "set ylabel 'magnitude [dB]'\nset xlabel ''\n"
+      "plot {2} u 1:4 w l lw 2 lc rgb '#1f77b4' t '|L|', '' u 1:6 w l lw 1.5 lc rgb '#d62728' t '|S|', '' u 1:7 w l "
+      "lw 1.5 lc rgb '#ff7f0e' t '|T|', 0 w l lc rgb '#808080' notitle\n"
+      "set ylabel 'phase of L [deg]'\nset xlabel 'f [Hz]'\nunset label\n"
+      "plot {2} u 1:5 w l lw 2 lc rgb '#1f77b4' t 'arg L'\n"
+      "unset multiplot\nunset arrow\nunset label\n",
+      r.at, marks, csv);
+  const std::string nyquist = fmt::format(
+      "unset logscale x\nset size ratio -1\nset xrange [-3:1]\nset yrange [-2:2]\n"
+      "set xlabel 'Re L'\nset ylabel 'Im L'\n"
+      "set title 'Nyquist of L at {0}: disk margin alpha = {1:.3g}, peak |S| = {2:.3g}'\n"
+      "set label 1 '-1' at -1,0 point pt 2 ps 2 lc rgb '#d62728' offset -1.5,-1\n"
+      "set parametric\nset trange [0:2*pi]\n"
+      "plot {3} u 2:3 w l lw 2 lc rgb '#1f77b4' t 'L(jw), w > 0', '' u 2:(-$3) w l lw 1 dt 2 lc rgb '#1f77b4' t "
+      "'w < 0', cos(t),sin(t) w l lc rgb '#808080' t '|L| = 1', -1+cos(t)/{2},sin(t)/{2} w l lc rgb '#d62728' t "
+      "'|1 + L| = 1/peak |S|'\nunset parametric\nunset label 1\n",
+      r.at, m.disk_alpha, m.peak_sensitivity, csv);
+  std::string g = "# The loop's figures of ehsctl linearize, from loop.csv. Run again with: gnuplot loop.gp\n"
+                  "set datafile separator ','\nset grid lw 0.5 lc rgb '#d0d0d0'\nset key box opaque samplen 2.5\n";
+  std::vector<std::string> files;
+  for (const auto& [ext, term] : kTerminals) {
+    const std::string b = std::string("loop_bode.") + ext;
+    const std::string n = std::string("nyquist.") + ext;
+    g += fmt::format("\n{}\nset logscale x\nunset size\nunset xrange\nunset yrange\nset autoscale\nunset title\n"
+                     "set output {}\n{}set output\n",
+                     term, gnuplot_quote(io::pending_name(b)), bode);
+    g += fmt::format("set output {}\n{}set output\nunset size\nset autoscale\n", gnuplot_quote(io::pending_name(n)),
+                     nyquist);
+    files.push_back(b);
+    files.push_back(n);
+  }
+  io::run_gnuplot(dir, "loop.gp", g, files);
+  return files;
+}
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json margins_json(const LoopMargins& m) {
+  return {{"break_point", "the spool command u (the plant's input); L = C P with negative feedback"},
+          {"gain_margin_db", finite_or_null(m.gain_margin_db)},
+          {"gain_margin_f_hz", finite_or_null(m.gain_margin_f_hz)},
+          {"phase_margin_deg", finite_or_null(m.phase_margin_deg)},
+          {"gain_crossover_f_hz", finite_or_null(m.phase_margin_f_hz)},
+          {"disk_margin_alpha", finite_or_null(m.disk_alpha)},
+          {"disk_gain_margin_db", {finite_or_null(m.disk_gain_low_db), finite_or_null(m.disk_gain_high_db)}},
+          {"disk_phase_margin_deg", finite_or_null(m.disk_phase_deg)},
+          {"disk_margin_f_hz", finite_or_null(m.disk_f_hz)},
+          {"peak_sensitivity", finite_or_null(m.peak_sensitivity)},
+          {"peak_sensitivity_db", finite_or_null(20.0 * std::log10(m.peak_sensitivity))},
+          {"peak_sensitivity_f_hz", finite_or_null(m.peak_sensitivity_f_hz)},
+          {"peak_complementary_sensitivity", finite_or_null(m.peak_complementary)},
+          {"peak_complementary_sensitivity_f_hz", finite_or_null(m.peak_complementary_f_hz)},
+          {"gain_crossovers_hz", m.gain_crossovers_hz},
+          {"phase_crossovers_hz", m.phase_crossovers_hz},
+          {"open_loop_unstable_poles", m.open_loop_unstable_poles},
+          {"closed_loop_unstable_poles", m.closed_loop_unstable_poles},
+          {"closed_loop_stable", m.closed_loop_stable},
+          {"notes", m.notes}};
+}
+
+// "12.3 dB at 45.6 Hz", or what there is instead.
+std::string at_text(double value, const char* unit, double f_hz, const char* none) {
+  if (!std::isfinite(value)) return none;
+  return fmt::format("{:.4g} {} at {:.4g} Hz", value, unit, f_hz);
+}
+
+}  // namespace
+
+std::string margins_text(const LoopMargins& m) {
+  std::string t = "loop broken at the spool command (L = C P):\n";
+  t += fmt::format("  gain margin {}, phase margin {}\n",
+                   at_text(m.gain_margin_db, "dB", m.gain_margin_f_hz, "inf (no phase crossover in the band)"),
+                   at_text(m.phase_margin_deg, "deg", m.phase_margin_f_hz, "inf (no gain crossover in the band)"));
+  t += fmt::format("  disk margin alpha = {:.4g}: gain in [{:.3g}, {:.3g}] dB and phase +-{:.3g} deg together, at "
+                   "{:.4g} Hz\n",
+                   m.disk_alpha, m.disk_gain_low_db, m.disk_gain_high_db, m.disk_phase_deg, m.disk_f_hz);
+  t += fmt::format("  peak |S| {:.4g} ({:.3g} dB) at {:.4g} Hz, peak |T| {:.4g} ({:.3g} dB) at {:.4g} Hz\n",
+                   m.peak_sensitivity, 20.0 * std::log10(m.peak_sensitivity), m.peak_sensitivity_f_hz,
+                   m.peak_complementary, 20.0 * std::log10(m.peak_complementary), m.peak_complementary_f_hz);
+  t += fmt::format("  closed loop {} ({} unstable eigenvalue(s) of A + BC; the open loop has {})\n",
+                   m.closed_loop_stable ? "stable" : "UNSTABLE", m.closed_loop_unstable_poles,
+                   m.open_loop_unstable_poles);
+  for (const auto& n : m.notes) t += "  note: " + n + "\n";
+  return t;
 }
 
 std::vector<std::string> write_linearization_outputs(const std::filesystem::path& dir, const Scenario& s,
@@ -223,6 +335,8 @@ std::vector<std::string> write_linearization_outputs(const std::filesystem::path
       {"closed_loop_eigenvalues", poles_json(r.closed_loop_poles)},
       {"plant_eigenvalues", poles_json(r.plant_poles)},
       {"closed_loop_bandwidth_hz", r.closed_loop_bandwidth_hz},
+      {"loop_u", model_json(l.loop_u)},
+      {"margins", margins_json(r.margins)},
       {"bode", {{"f_hz", r.f_hz},
                 {"closed_loop_magnitude_db", cl_mag},
                 {"closed_loop_phase_deg", cl_ph},
@@ -231,7 +345,8 @@ std::vector<std::string> write_linearization_outputs(const std::filesystem::path
   };
   io::write_file_atomically(dir / "linearization.json", doc.dump(2) + "\n");
   // MAT: A, B, C, D are the closed loop with y_d alone as input (ss(A,B,C,D) in MATLAB);
-  // B_ref the four reference inputs; *_plant the plant u -> y.
+  // B_ref the four reference inputs; *_plant the plant u -> y; *_loop the loop broken at u
+  // (L = -ss(A_loop, B_loop, C_loop, D_loop): margin(L) in MATLAB).
   const LinearModel& cy = l.closed_loop_yd;
   const LinearModel& cl = l.closed_loop;
   const LinearModel& pl = l.plant;
@@ -240,6 +355,8 @@ std::vector<std::string> write_linearization_outputs(const std::filesystem::path
       mat("D", cy.d, 1, 1),                 mat("B_ref", cl.b, cl.n(), cl.m()),  mat("D_ref", cl.d, 1, cl.m()),
       mat("A_plant", pl.a, pl.n(), pl.n()), mat("B_plant", pl.b, pl.n(), 1),     mat("C_plant", pl.c, 1, pl.n()),
       mat("D_plant", pl.d, 1, 1),           mat("x0", pt.x, pt.x.size(), 1),
+      mat("A_loop", l.loop_u.a, l.loop_u.n(), l.loop_u.n()), mat("B_loop", l.loop_u.b, l.loop_u.n(), 1),
+      mat("C_loop", l.loop_u.c, 1, l.loop_u.n()),             mat("D_loop", l.loop_u.d, 1, 1),
       complex_column("eigenvalues", pole_values(r.closed_loop_poles)),
       complex_column("plant_eigenvalues", pole_values(r.plant_poles)),
       mat("bode_f_hz", r.f_hz, r.f_hz.size(), 1),
@@ -256,6 +373,14 @@ std::vector<std::string> write_linearization_outputs(const std::filesystem::path
     csv += fmt::format("{},{},{},{},{}\n", r.f_hz[i], cl_mag[i], cl_ph[i], p_mag[i], p_ph[i]);
   }
   io::write_file_atomically(dir / "bode.csv", csv);
+  std::string loop_csv = "f_hz,loop_re,loop_im,loop_magnitude_db,loop_phase_deg,sensitivity_db,complementary_db\n";
+  const auto l_ph = unwrapped_phase_deg(r.loop_bode);
+  for (std::size_t i = 0; i < r.f_hz.size(); ++i) {
+    const std::complex<double> v = r.loop_bode[i];
+    loop_csv += fmt::format("{},{},{},{},{},{},{}\n", r.f_hz[i], v.real(), v.imag(), 20.0 * std::log10(std::abs(v)),
+                            l_ph[i], -20.0 * std::log10(std::abs(1.0 + v)), 20.0 * std::log10(std::abs(v / (1.0 + v))));
+  }
+  io::write_file_atomically(dir / "loop.csv", loop_csv);
   if (!figures) return {};
   using io::gnuplot_quote;
   std::string g = "# Bode of ehsctl linearize's models, from bode.csv. Run again with: gnuplot bode.gp\n"
@@ -277,6 +402,7 @@ std::vector<std::string> write_linearization_outputs(const std::filesystem::path
     files.push_back(name);
   }
   io::run_gnuplot(dir, "bode.gp", g, files);
+  for (const std::string& f : loop_figures(dir, r)) files.push_back(f);
   return files;
 }
 
@@ -300,6 +426,7 @@ std::string linearization_text(const Scenario& s, const LinearizationReport& r) 
     t += fmt::format(" (above {} Hz, the grid's end)", num(r.f_hz.back()));
   }
   t += "\n";
+  t += margins_text(r.margins);
   return t;
 }
 
@@ -406,7 +533,8 @@ LinearizationReport run_linearize(const Scenario& s, const LinearizeRequest& req
     throw ArgumentError(kAtArgument, "y=" + check::format_value(at.value),
                         "Y must be in [0, plant.stroke_m = " + check::format_value(s.plant.stroke_m) + "] m");
   }
-  return analyse(linearize_scenario(s, at), request.at, grid);
+  return analyse(linearize_scenario(s, at), request.at, grid,
+                 s.sim.mode == SimMode::sampled ? s.sim.sample_time_s : 0.0);
 }
 
 FrfReport run_frf(const Scenario& s, const FrfRequest& q, const std::string& source) {

@@ -11,6 +11,7 @@
 #include "ehs/core/analysis/linearize.hpp"
 #include "ehs/core/sim/scenario.hpp"
 #include "ehs/freq/frf.hpp"
+#include "ehs/freq/margins.hpp"
 #include "ehs/freq/state_space.hpp"
 
 namespace ehs::freq {
@@ -26,6 +27,9 @@ struct LinearizationReport {
   /// max over the grid of |20 log10 |G_yd / G_ref|| [dB]: how far the single-input realisation
   /// (A, B, C, D of the MAT-file) is from the four-input form after rounding.
   double single_input_max_db_difference = 0.0;
+  /// The loop broken at the spool command: L(jω) on f_hz, and its margins.
+  std::vector<std::complex<double>> loop_bode;
+  LoopMargins margins;
 };
 
 /// What `ehsctl linearize` (and ehsctl.linearize()) is asked for.
@@ -41,16 +45,20 @@ struct LinearizeRequest {
 /// the grid) and the scenario (std::invalid_argument). Nothing is written.
 [[nodiscard]] LinearizationReport run_linearize(const Scenario& s, const LinearizeRequest& request);
 
-/// Poles and the Bode on `f_hz` for a linearisation.
+/// Poles, the Bode on `f_hz` and the loop's margins for a linearisation; `sample_time_s` > 0
+/// (a sampled scenario's T_s) adds what the hold's delay takes of the phase margin.
 [[nodiscard]] LinearizationReport analyse(const Linearization& lin, const std::string& at,
-                                          const std::vector<double>& f_hz);
+                                          const std::vector<double>& f_hz, double sample_time_s = 0.0);
 
-/// linearization.json, linearization.mat, bode.csv and (figures) bode.png/.svg; returns the
-/// figure files.
+/// linearization.json (with the loop's model and margins), linearization.mat, bode.csv,
+/// loop.csv and (figures) bode, loop_bode and nyquist .png/.svg; returns the figure files.
 std::vector<std::string> write_linearization_outputs(const std::filesystem::path& dir, const Scenario& s,
                                                      const LinearizationReport& r, bool figures);
 
-/// The readable summary: the point, the notes, both eigenvalue tables.
+/// The loop's margins as the summary prints them.
+[[nodiscard]] std::string margins_text(const LoopMargins& m);
+
+/// The readable summary: the point, the notes, both eigenvalue tables, the loop's margins.
 [[nodiscard]] std::string linearization_text(const Scenario& s, const LinearizationReport& r);
 
 /// What `ehsctl frf` reports at the chosen frequency.

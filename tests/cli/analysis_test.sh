@@ -46,7 +46,8 @@ check "linearize says how the relay is treated" grep -q "boundary-layer form" "$
 # With --out: the files, a MAT-file matio can read, JSON with A, B, C, D.
 "$ehsctl" linearize "$chirp" --at y=0.028,v=0 --out "$work/lin" >/dev/null 2>"$work/err"
 check "linearize --out exit 0" test $? -eq 0
-for f in linearization.json linearization.mat bode.csv bode.png bode.svg; do
+for f in linearization.json linearization.mat bode.csv bode.png bode.svg loop.csv loop_bode.png loop_bode.svg \
+  nyquist.png nyquist.svg; do
   check "linearize wrote $f" test -s "$work/lin/$f"
 done
 check "linearization.json holds A, B, C, D and the eigenvalues" python3 - "$work/lin/linearization.json" <<'PY'
@@ -64,6 +65,15 @@ check "linearize --at t=2: the pressure loop's pair near -8.3e3 /s" grep -q -- '
 check "--no-figures writes no figure" test ! -e "$work/lin_t/bode.png"
 "$ehsctl" linearize "$src/scenarios/rig_servo_valve.toml" --at y=0.028,v=0 >"$work/rig.txt" 2>&1
 check "linearize takes the rig's plant (8 plant states: the voids too)" grep -q "plant (u -> y), 8 states" "$work/rig.txt"
+check "and calls its loop at rest unstable, with a disk margin of 0" grep -q "closed loop UNSTABLE" "$work/rig.txt"
+check "the unstable loop's disk margin is 0" grep -q "disk margin alpha = 0:" "$work/rig.txt"
+
+# The loop's margins: the PID at rest (LoopMargins.* checks them against a hand-written L).
+"$ehsctl" linearize --at y=0.028,v=0 --set 'controller.type="pid"' >"$work/pid.txt" 2>&1
+check "linearize prints the PID's gain and phase margins" \
+  grep -q "gain margin 30.48 dB at 353.3 Hz, phase margin 66.71 deg at 22.57 Hz" "$work/pid.txt"
+check "and its closed loop stable" grep -q "closed loop stable" "$work/pid.txt"
+check "the paper's law at rest: no crossover, and why" grep -q "stays above 1 over the whole band" "$work/lin.txt"
 
 # frf on the small chirp, and its agreement with linearize.
 "$ehsctl" frf "$chirp" --out "$work/frf" >/dev/null 2>"$work/err"

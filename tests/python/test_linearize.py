@@ -63,3 +63,31 @@ def test_frf_is_the_programs(ehsctl, cli, tmp_path):
         ehsctl.frf()  # the paper's sinusoid
     with pytest.raises(ValueError, match="allowed are hann, rectangular"):
         ehsctl.frf("scenarios/small_chirp.toml", window="hamming")
+
+
+def test_margins_are_the_programs_and_numpys(ehsctl, cli, tmp_path):
+    # The loop broken at the spool command, for the PID at rest: Python's margins are the
+    # program's, and numpy's own solve of the returned loop model gives the same crossover and
+    # phase margin (bisection on |L| = 1 of -C (jwI - A)^-1 B).
+    over = {"controller.type": "pid"}
+    lin = ehsctl.linearize(overrides=over, at="y=0.028,v=0")
+    cli("linearize", "--at", "y=0.028,v=0", "--set", 'controller.type="pid"', "--out", tmp_path / "cli",
+        "--no-figures", "-q")
+    d = json.load(open(tmp_path / "cli" / "linearization.json"))["margins"]
+    m = lin["margins"]
+    assert m["phase_margin_deg"] == d["phase_margin_deg"] and m["gain_margin_db"] == d["gain_margin_db"]
+    assert m["closed_loop_stable"] and d["closed_loop_stable"]
+    lm = lin["loop_u"]
+    n = len(lm["A"])
+
+    def loop(f):
+        w = 2 * np.pi * f
+        return -(lm["C"] @ np.linalg.solve(1j * w * np.eye(n) - lm["A"], lm["B"]))[0, 0]
+
+    lo, hi = 1.0, 1000.0
+    assert abs(loop(lo)) > 1 > abs(loop(hi))
+    for _ in range(100):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (mid, hi) if abs(loop(mid)) > 1 else (lo, mid)
+    assert abs(lo / m["gain_crossover_f_hz"] - 1) < 1e-9
+    assert abs(180 + np.degrees(np.angle(loop(lo))) - m["phase_margin_deg"]) < 1e-6

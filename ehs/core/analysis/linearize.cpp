@@ -147,8 +147,11 @@ DifferenceJacobian difference_jacobian(const VectorFunction& f, const std::vecto
 namespace {
 // The closed loop's rates, with the position the controller reads given apart (y_ctrl, when
 // not NaN) and the reference as the controller reads it: see linearize_at.
+// `u_plant`, when not NaN, is what the plant gets in place of the law's u (the loop broken at
+// the spool command); u_m is the law's u either way.
 void rates_impl(const AnyPlant& plant, const AnyController& controller, const std::vector<double>& x, double y_ctrl,
-                const ReferenceSample& ref, double t_s, std::vector<double>& dxdt, double& u_m) {
+                const ReferenceSample& ref, double t_s, std::vector<double>& dxdt, double& u_m,
+                double u_plant = std::numeric_limits<double>::quiet_NaN()) {
   visit_loop(plant, controller, [&](const auto& p, const auto& c) {
     using P = std::decay_t<decltype(p)>;
     using C = std::decay_t<decltype(c)>;
@@ -162,7 +165,7 @@ void rates_impl(const AnyPlant& plant, const AnyController& controller, const st
     if (!std::isnan(y_ctrl)) meas.y_m = y_ctrl;
     c.evaluate(meas, ref, xc, dxc, sig);
     typename P::StateVector dxp{};
-    p.derivatives(t_s, xp, sig.u_m, dxp);
+    p.derivatives(t_s, xp, std::isnan(u_plant) ? sig.u_m : u_plant, dxp);
     dxdt.assign(P::kNumStates + C::kNumStates, 0.0);
     for (std::size_t i = 0; i < P::kNumStates; ++i) dxdt[i] = dxp[i];
     for (std::size_t i = 0; i < C::kNumStates; ++i) dxdt[P::kNumStates + i] = dxc[i];
@@ -386,6 +389,55 @@ Linearization linearize_at(const AnyPlant& plant, const AnyController& controlle
     m.c.assign(used.size(), 0.0);
     m.c[0] = 1.0;  // y is X's first component for both plants
     m.d.assign(4, 0.0);
+
+    // ---- the loop broken at the spool command: the plant driven by u_in (the point's u plus
+    // a deviation), the law reading the plant as before, its u the output. Closing it with
+    // u_in = u_out gives the closed loop's A back (A + B C); L(s) = −C (sI − A)⁻¹ B.
+    LinearModel& l = out.loop_u;
+    l.states = m.states;
+    const auto broken = [&](const std::vector<double>& dx, double du, std::vector<double>& fx, double& u_out) {
+      std::vector<double> full = point.x, rates;
+      for (std::size_t k = 0; k < used.size(); ++k) full[used[k]] = point.x[used[k]] + dx[k];
+      const double y_ctrl = (point.x[0] - shift) + dx[0];
+      const ReferenceSample r{point.ref.y_m - shift, point.ref.dy_m_s, point.ref.ddy_m_s2, point.ref.dddy_m_s3};
+      rates_impl(plant, controller, full, y_ctrl, r, point.t_s, rates, u_out, point.u_m + du);
+      fx.resize(used.size());
+      for (std::size_t k = 0; k < used.size(); ++k) fx[k] = rates[used[k]];
+    };
+    double u_point = 0.0;
+    {
+      std::vector<double> unused;
+      broken(zero_x, 0.0, unused, u_point);
+    }
+    const DifferenceJacobian la = difference_jacobian(
+        [&](const std::vector<double>& dx, std::vector<double>& fx) {
+          double u = 0.0;
+          broken(dx, 0.0, fx, u);
+        },
+        zero_x, xs, xs, used.size());
+    const DifferenceJacobian lb = difference_jacobian(
+        [&](const std::vector<double>& du, std::vector<double>& fx) {
+          double u = 0.0;
+          broken(zero_x, du[0], fx, u);
+        },
+        {0.0}, {1e-3}, xs, used.size());
+    const DifferenceJacobian lc = difference_jacobian(
+        [&](const std::vector<double>& dx, std::vector<double>& fx) {
+          std::vector<double> rates;
+          double u = 0.0;
+          broken(dx, 0.0, rates, u);
+          fx.assign(1, u - u_point);
+        },
+        zero_x, xs, {1e-3}, 1);
+    l.a = la.j;
+    l.a_steps = la.columns;
+    l.inputs = {{"u_in", "m", 1e-3}};
+    l.input_derivative_order = {0};
+    l.b = lb.j;
+    l.b_steps = lb.columns;
+    l.outputs = {{"u", "m", 1e-3}};
+    l.c = lc.j;
+    l.d = {0.0};  // the law does not read the spool it commands
   }
 
   // ---- the plant: its used states and the commanded spool u.

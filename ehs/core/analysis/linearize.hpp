@@ -104,6 +104,11 @@ struct Linearization {
   /// B = Σ_k A^k B_k, D = Σ_{k≥1} C A^{k−1} B_k of Σ_k s^k C(sI − A)⁻¹ B_k (exact when
   /// C A^i B_k = 0 for i ≤ k − 2, which proper_realisation_exact says), for ss(A,B,C,D).
   LinearModel closed_loop_yd;
+  /// The loop broken at the spool command (the plant's input): states X, input u_in (the
+  /// spool the plant gets, a deviation from the point's u), output the law's u; the loop
+  /// transfer L(s) = −C (sI − A)⁻¹ B (negative feedback: the loop closes with u_in = u), and
+  /// closing it gives the closed loop's A, A + B C.
+  LinearModel loop_u;
   bool proper_realisation_exact = true;
   std::vector<std::string> notes;  ///< How non-smooth pieces were treated at this point.
 };
