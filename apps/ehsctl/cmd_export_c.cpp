@@ -40,11 +40,9 @@ int export_c(const ExportOptions& o) {
                single ? "single" : "double", out.count, resolved->sim.sample_time_s);
     fmt::print("  {}/ehs_params.h, {}/ehs_params.c (layout 0x{:08x}, storage {} bytes)\n", o.out_dir, o.out_dir,
                out.layout, out.controller_bytes);
-    if (resolved->sim.mode != ehs::SimMode::sampled) {
-      fmt::print("  note: the scenario runs in {} mode; the chip runs the sampled law every {:g} s, which "
-                 "`ehsctl run --set simulation.mode=sampled` simulates\n",
-                 ehs::to_string(resolved->sim.mode), resolved->sim.sample_time_s);
-    }
+  }
+  if (const std::string w = ehs::continuous_gains_warning(*resolved, "the chip"); !w.empty() && !o.quiet) {
+    fmt::print(stderr, "ehsctl export-c: warning: {}\n", w);
   }
   return kOk;
 }

@@ -1,5 +1,6 @@
 // ehsctl fmu: FMI 2.0 Co-Simulation FMUs of a scenario's controller and plant, with the
 // scenario's values as the parameters' start values (docs/embedding.md).
+#include <algorithm>
 #include <climits>
 #include <cstdio>
 #include <filesystem>
@@ -98,6 +99,10 @@ int make_fmus(const FmuOptions& o) {
     written.push_back((fs::path(o.out_dir) / (id + ".fmu")).string());
   }
   out->commit();
+  const bool controller = std::find(kinds.begin(), kinds.end(), ehs::fmi::FmuKind::controller) != kinds.end();
+  if (const std::string w = ehs::continuous_gains_warning(*resolved, "the controller FMU"); controller && !w.empty()) {
+    fmt::print(stderr, "ehsctl fmu: warning: {}\n", w);
+  }
   if (!o.quiet) {
     fmt::print("ehsctl fmu: {} ({} controller), FMI 2.0 Co-Simulation\n", resolved->name,
                resolved->controller_type.name());

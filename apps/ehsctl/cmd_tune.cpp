@@ -194,6 +194,38 @@ int tune(const TuneCliOptions& o) {
     for (std::size_t k = 1; k < r.history.size(); ++k) feasible += r.history[k].feasible ? 1U : 0U;
     fmt::print("{}: {} evaluations ({} feasible) in {:.1f} s\n", r.status, r.history.size() - 1, feasible, r.wall_time_s);
     if (!r.before.ran) fmt::print("the scenario's own gains: {}\n", r.before.failure);
+    if (r.status == "made_feasible") {
+      std::string broken;
+      for (std::size_t c = 0; c < to.constraints.size(); ++c) {
+        if (!r.before.ran || !(r.before.constraints[c] <= 0.0)) broken += (broken.empty() ? "" : ", ") + to.constraints[c];
+      }
+      const bool worse = r.before.ran && r.best.objective > r.before.objective;
+      fmt::print("made feasible: the scenario's own gains break {}; the tuned ones keep every constraint, and the "
+                 "objective {} {} {} to {}{}\n",
+                 broken.empty() ? "a constraint" : broken, to.objective, worse ? "rose from" : "went from",
+                 format_value(r.before.objective), format_value(r.best.objective),
+                 worse ? " (the price of the constraints, not an improvement)" : "");
+    }
+  }
+  if (!o.quiet && report.result.status != "infeasible") {
+    for (const auto& b : ehs::tune::gains_on_bounds(to.gains, report.result.best.gains)) {
+      const auto& g = to.gains[b.index];
+      const double lo = b.upper ? g.lower : (g.log_scale ? g.lower / 10.0 : g.lower - (g.upper - g.lower));
+      const double hi = b.upper ? (g.log_scale ? g.upper * 10.0 : g.upper + (g.upper - g.lower)) : g.upper;
+      fmt::print(stderr,
+                 "ehsctl tune: warning: {} = {} ends on its {} bound {}: the best gains may lie beyond it; widen "
+                 "the interval, e.g. --gains '{}=[{},{}]'\n",
+                 g.key, format_value(report.result.best.gains[b.index]), b.upper ? "upper" : "lower",
+                 format_value(b.upper ? g.upper : g.lower), g.key, format_value(lo), format_value(hi));
+    }
+    if (s->sim.mode != ehs::SimMode::sampled) {
+      fmt::print(stderr,
+                 "ehsctl tune: note: tuned in continuous mode; the FMUs, the C API and export-c run the law sampled, "
+                 "where these gains were not scored: to tune for them, add --set simulation.mode=\"sampled\" (and "
+                 "simulation.sample_time_s, the controller's period)\n");
+    }
+  }
+  if (!o.quiet) {
     fmt::print("wrote {}/tuned.toml, summary.json, history.csv{}\n", o.out_dir,
                report.figures ? ", convergence.png, overlay.png" : "");
   }

@@ -162,6 +162,10 @@ EHS_API void ehs_controller_free(ehs_controller* controller) EHS_NOEXCEPT;
 EHS_API const char* ehs_controller_type(const ehs_controller* controller) EHS_NOEXCEPT;
 /* The scenario's controller period simulation.sample_time_s [s]. */
 EHS_API double ehs_controller_sample_time(const ehs_controller* controller) EHS_NOEXCEPT;
+/* "" when the scenario is in simulation.mode = "sampled", the mode this controller runs in;
+ * else a warning that its gains were set (or tuned) for the continuous law, which can saturate
+ * nearly all the time when sampled. NULL for an invalid handle. */
+EHS_API const char* ehs_controller_warning(const ehs_controller* controller) EHS_NOEXCEPT;
 
 /* One control period: u from the measurement and the reference sample, then the controller's
  * states advanced over dt_s (explicit Euler, then the law's projection), 0 <= dt_s <=

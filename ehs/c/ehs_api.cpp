@@ -33,7 +33,10 @@
 namespace ehs::c {
 
 Controller::Controller(const Scenario& s)
-    : scenario(s), law(make_controller(s.controller_type, s.controllers, s.nominal())), spool(s.nominal().spool) {}
+    : scenario(s),
+      law(make_controller(s.controller_type, s.controllers, s.nominal())),
+      spool(s.nominal().spool),
+      warning(continuous_gains_warning(s, "the C API's controller")) {}
 
 Plant::Plant(const Scenario& s) : scenario(s), actuator(make_plant(s.plant, s.load)) {
   set_plant_state(*this, s.sim.initial_state);
@@ -483,6 +486,10 @@ const char* ehs_controller_type(const ehs_controller* controller) noexcept {
   const Controller* c = lookup<const Controller>(controller, "ehs_controller_type", "controller");
   // The registry's names are string literals: NUL-terminated.
   return c != nullptr ? c->scenario.controller_type.name().data() : nullptr;
+}
+const char* ehs_controller_warning(const ehs_controller* controller) noexcept {
+  const Controller* c = lookup<const Controller>(controller, "ehs_controller_warning", "controller");
+  return c != nullptr ? c->warning.c_str() : nullptr;
 }
 double ehs_controller_sample_time(const ehs_controller* controller) noexcept {
   const Controller* c = lookup<const Controller>(controller, "ehs_controller_sample_time", "controller");

@@ -35,6 +35,7 @@ struct Controller {
   Scenario scenario;
   AnyController law;
   SpoolLimits spool;  ///< The nominal plant's, for the saturation flag.
+  std::string warning;  ///< continuous_gains_warning(): "" when the scenario is in sampled mode
 };
 
 struct Plant {

@@ -79,7 +79,7 @@ struct HeldOutScore {
 struct BenchmarkCell {
   std::string task;
   std::string law;
-  std::string tune_status;          ///< tune's: "improved", "no_improvement" or "infeasible".
+  std::string tune_status;          ///< tune's: "improved", "made_feasible", "no_improvement" or "infeasible".
   bool feasible = false;            ///< The tuned gains keep the constraints on the tuning's plants.
   double tuned_objective = 0.0;     ///< On the tuning's plants.
   std::vector<std::string> gain_keys;

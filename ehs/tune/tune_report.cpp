@@ -121,14 +121,20 @@ std::string tune_summary_json(const TuneReport& r) {
   const auto& o = r.options;
   const auto& res = r.result;
   json gains = json::array();
+  const std::vector<GainOnBound> on_bounds = gains_on_bounds(o.gains, res.best.gains);
   for (std::size_t i = 0; i < o.gains.size(); ++i) {
     const auto& g = o.gains[i];
+    json on = nullptr;
+    for (const auto& b : on_bounds) {
+      if (b.index == i) on = b.upper ? "upper" : "lower";
+    }
     gains.push_back({{"key", g.key},
                      {"before", res.before.gains[i]},
                      {"after", res.best.gains[i]},
                      {"lower", g.lower},
                      {"upper", g.upper},
-                     {"scale", g.log_scale ? "log" : "linear"}});
+                     {"scale", g.log_scale ? "log" : "linear"},
+                     {"on_bound", on}});
   }
   std::size_t feasible = 0;
   std::size_t ran = 0;
@@ -149,6 +155,7 @@ std::string tune_summary_json(const TuneReport& r) {
                     {"scenario_name", r.base.name},
                     {"controller", std::string(to_string(r.base.controller_type))},
                     {"integrator", std::string(to_string(ran_integrator(r.base)))},
+                    {"mode", std::string(to_string(r.base.sim.mode))},
                     {"status", res.status},
                     {"objective", o.objective},
                     {"constraints", o.constraints},
@@ -179,6 +186,12 @@ std::string tuned_toml(const TuneReport& r) {
   std::string head = fmt::format("# Tuned by ehsctl tune from {} ({}).\n# Objective: {}", r.scenario_source,
                                  r.result.status, r.options.objective);
   for (const auto& c : r.options.constraints) head += fmt::format("; subject to {}", c);
+  head += fmt::format("\n# Tuned in simulation.mode = \"{}\"{}", to_string(r.base.sim.mode),
+                      r.base.sim.mode == SimMode::sampled
+                          ? fmt::format(" at T_s = {} s, as the FMUs, the C API and export-c run the law",
+                                        r.base.sim.sample_time_s)
+                          : std::string(": the FMUs, the C API and export-c run the law sampled, and these gains were "
+                                        "not scored so (tune with --set simulation.mode=\"sampled\")"));
   head += fmt::format("\n# Tuned keys:");
   for (std::size_t i = 0; i < r.options.gains.size(); ++i) {
     head += fmt::format(" {} = {} (was {});", r.options.gains[i].key, r.result.best.gains[i], r.result.before.gains[i]);

@@ -511,13 +511,29 @@ TuneResult tune(const Scenario& base, const TuneOptions& o) {
   r.best = *best;
   if (!r.best.feasible) {
     r.status = "infeasible";
-  } else if (!r.before.feasible || r.best.objective < r.before.objective) {
+  } else if (!r.before.feasible) {
+    r.status = "made_feasible";  // better in the constraints: the objective may have risen
+  } else if (r.best.objective < r.before.objective) {
     r.status = "improved";
   } else {
     r.status = "no_improvement";
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+std::vector<GainOnBound> gains_on_bounds(const std::vector<GainRange>& gains, const std::vector<double>& values) {
+  std::vector<GainOnBound> out;
+  for (std::size_t i = 0; i < gains.size() && i < values.size(); ++i) {
+    const GainRange& g = gains[i];
+    const auto on = [&](double bound) {
+      if (g.log_scale) return std::abs(std::log10(values[i] / bound)) <= 1e-3 * std::log10(g.upper / g.lower);
+      return std::abs(values[i] - bound) <= 1e-3 * (g.upper - g.lower);
+    };
+    if (on(g.lower)) out.push_back({i, false});
+    else if (on(g.upper)) out.push_back({i, true});
+  }
+  return out;
 }
 
 }  // namespace ehs::tune

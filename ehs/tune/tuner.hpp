@@ -87,9 +87,21 @@ struct TuneResult {
   std::vector<Evaluation> history;  ///< Every candidate: the start, then each search in order.
   Evaluation before;                ///< The scenario's own gains.
   Evaluation best;                  ///< The best feasible candidate (or the least infeasible).
-  std::string status;               ///< "improved", "no_improvement" or "infeasible".
+  /// "improved" (feasible before and a lower objective now), "made_feasible" (the scenario's
+  /// own gains broke a constraint and these keep them all, whatever the objective did),
+  /// "no_improvement" or "infeasible".
+  std::string status;
   double wall_time_s = 0.0;
 };
+
+/// The gains of `gains` that `values` leaves on (within 1e-3 of the interval, on its search
+/// scale) a bound of their interval: where the search stopped because it could go no further.
+struct GainOnBound {
+  std::size_t index = 0;
+  bool upper = false;  ///< on the upper bound, else the lower
+};
+[[nodiscard]] std::vector<GainOnBound> gains_on_bounds(const std::vector<GainRange>& gains,
+                                                       const std::vector<double>& values);
 
 /// A reusable scorer: one scenario, one list of gains, objective and constraints. Thread-safe.
 class CandidateScorer {

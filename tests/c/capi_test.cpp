@@ -62,6 +62,20 @@ TEST(CApi, ARefusedScenarioReturnsEveryProblem) {
   EXPECT_EQ(ehs_controller_create_from_file(nullptr, nullptr), nullptr);
 }
 
+// A controller made from a scenario in continuous mode warns that it runs its law sampled
+// (gains tuned continuously can saturate nearly all the time so); a sampled scenario does not.
+TEST(CApi, AContinuousScenarioWarnsThatTheControllerIsSampled) {
+  ControllerPtr continuous(ehs_controller_create("", nullptr));  // the paper's: continuous
+  ASSERT_NE(continuous.p, nullptr);
+  const std::string w = ehs_controller_warning(continuous.p);
+  EXPECT_NE(w.find("simulation.mode = \"continuous\""), std::string::npos) << w;
+  EXPECT_NE(w.find("sample_time_s = 0.0001 s"), std::string::npos) << w;
+  ControllerPtr sampled(ehs_controller_create("[simulation]\nmode = \"sampled\"\n", nullptr));
+  ASSERT_NE(sampled.p, nullptr);
+  EXPECT_STREQ(ehs_controller_warning(sampled.p), "");
+  EXPECT_EQ(ehs_controller_warning(nullptr), nullptr);
+}
+
 // update() is the law's own SampledController::update: the same u, signals and states.
 TEST(CApi, UpdateIsTheLawsUpdate) {
   ControllerPtr c(ehs_controller_create("", nullptr));

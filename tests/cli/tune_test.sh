@@ -147,4 +147,22 @@ check "robust summary" test $? -eq 0
 check "no feasible gains: exit 3 (got $rc)" test "$rc" -eq 3
 check "no feasible gains: status infeasible" grep -q '"status": "infeasible"' "$work/infeasible/summary.json"
 
+# What got better, said plainly: the paper's gains break 'saturation_time_fraction <= 0.2' over
+# 4 s (0.32), so the tuned ones are "made_feasible", and the RMS error they pay for it is
+# called a price, not an improvement. A gain that ends on its interval's bound is named, with
+# a wider interval to try; a continuous tuning says how to tune for the sampled targets.
+four=(--set simulation.duration_s=4 --set "metrics.windows_s=[[3,4]]")
+"$ehsctl" tune "${four[@]}" --constraint 'saturation_time_fraction <= 0.2' --max-evals 30 --no-figures \
+  --out "$work/feasible" >"$work/feasible.txt" 2>&1
+check "a start that breaks a constraint is made_feasible, not improved" grep -q "^made_feasible:" "$work/feasible.txt"
+check "the rise of the objective is called the constraints' price" grep -q "rose from .* (the price of the constraints" "$work/feasible.txt"
+check "summary.json says made_feasible" grep -q '"status": "made_feasible"' "$work/feasible/summary.json"
+check "tuned.toml records the mode it was tuned in" grep -q '^# Tuned in simulation.mode = "continuous"' "$work/feasible/tuned.toml"
+check "tune says how to tune for the sampled targets" grep -q 'add --set simulation.mode="sampled"' "$work/feasible.txt"
+"$ehsctl" tune "${four[@]}" --gains 'controller.k_e=[1.5,2]' --max-evals 20 --no-figures --out "$work/bound" \
+  >"$work/bound.txt" 2>&1
+check "a gain on its bound is warned of, with a wider interval" \
+  grep -q "controller.k_e = 2 ends on its upper bound 2: .* --gains 'controller.k_e=\[1.5,20\]'" "$work/bound.txt"
+check "summary.json marks it" grep -q '"on_bound": "upper"' "$work/bound/summary.json"
+
 finish cli.tune

@@ -123,4 +123,17 @@ Scenario paper_scenario(bool nn_enabled) {
   return s;
 }
 
+std::string continuous_gains_warning(const Scenario& s, std::string_view target) {
+  if (s.sim.mode == SimMode::sampled) return {};
+  char ts[32];
+  const auto r = std::to_chars(ts, ts + sizeof ts, s.sim.sample_time_s, std::chars_format::general, 6);
+  std::string w(target);
+  w.append(" runs the law sampled at simulation.sample_time_s = ")
+      .append(ts, r.ptr)
+      .append(" s, but the scenario is in simulation.mode = \"continuous\": its gains were set (and by ehsctl tune "
+              "scored) for the continuous law, and a law tuned so can saturate nearly all the time when sampled; check "
+              "with ehsctl run --mode sampled, or tune with --set simulation.mode=\"sampled\"");
+  return w;
+}
+
 }  // namespace ehs

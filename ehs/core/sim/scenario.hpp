@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ehs/core/analysis/metrics.hpp"
@@ -64,5 +65,11 @@ struct Scenario {
 
 /// The paper's study (Section V); `nn_enabled` picks "proposed" (true) or "without NN".
 [[nodiscard]] Scenario paper_scenario(bool nn_enabled = true);
+
+/// "" for a scenario in sampled mode; else the warning for `target` ("the FMU", "the C API's
+/// controller", "the generated parameters"), which runs the law sampled at T_s: the
+/// scenario's gains were set, and by `ehsctl tune` scored, in continuous mode, and a law
+/// tuned so can saturate nearly all the time when sampled. It names the check to run.
+[[nodiscard]] std::string continuous_gains_warning(const Scenario& s, std::string_view target);
 
 }  // namespace ehs
