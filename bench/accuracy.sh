@@ -31,7 +31,7 @@ def y(name): return [float(r["y"]) for r in csv.DictReader(open(os.path.join(d, 
 ref = y("ref")
 print("| integrator | steps | max abs(y - y_ref) [um] | max abs(e) over [22, 23] s [mm] | wall [s] |")
 print("|---|---|---|---|---|")
-for name, label in [("rk4", "rk4, dt = 1e-5 s (the reference)"), ("rk4_2e-5", "rk4, dt = 2e-5 s"), ("dopri5", "dopri5, rel_tol = 1e-7"), ("bs3", "bs3, rel_tol = 1e-7"), ("ros34pw2", "ros34pw2, rel_tol = 1e-7")]:
+for name, label in [("rk4", "rk4, dt = 1e-5 s (the reference)"), ("rk4_2e-5", "rk4, dt = 2e-5 s"), ("dopri5", "dopri5, rel_tol = 1e-6 (the default)"), ("bs3", "bs3, rel_tol = 1e-6"), ("ros34pw2", "ros34pw2, rel_tol = 1e-6")]:
     s = json.load(open(os.path.join(d, name, "summary.json")))["cases"][0]
     dy = max(abs(a - b) for a, b in zip(y(name), ref))
     wall = int(open(os.path.join(d, name + ".wall")).read()) / 1000

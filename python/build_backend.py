@@ -11,7 +11,11 @@ project's build dependencies), so with `--no-build-isolation` nothing is downloa
 Which CMake build directory:
   - EHS_BUILD_DIR=DIR (or `--config-settings build-dir=DIR`): that tree. An already configured
     tree (build/release, say) is only built, incrementally; a new one is configured first.
+  - otherwise build/release when scripts/build.sh configured it (a Release tree of this source,
+    the module on, no sanitizer): pip then rebuilds nothing that tree has;
   - otherwise build/wheel under the source tree (Release, without tests and benchmarks).
+A missing wheel or an old setuptools in the interpreter is named before anything is built
+(setuptools' own message would be "invalid command 'bdist_wheel'").
 CMAKE_BUILD_PARALLEL_LEVEL sets the number of jobs (default: the CPUs). setuptools' own
 intermediate files go to DIR/setuptools, not into the source tree.
 
@@ -70,12 +74,48 @@ def _read_cache(build_dir):
     return cache
 
 
+def _reusable(build_dir):
+    """build_dir is a configured Release tree of this source with the module on and no
+    sanitizer: what scripts/build.sh leaves, which pip then builds only incrementally."""
+    cache = _read_cache(build_dir)
+    if not cache or cache.get("CMAKE_BUILD_TYPE") != "Release" or cache.get("EHS_PYTHON") not in (None, "ON"):
+        return False
+    home = cache.get("CMAKE_HOME_DIRECTORY") or cache.get("ehsctl_SOURCE_DIR")
+    if home and os.path.realpath(home) != os.path.realpath(SOURCE_DIR):
+        return False
+    flags = " ".join(v for k, v in cache.items() if k.startswith("CMAKE_CXX_FLAGS") or k.endswith("_LINKER_FLAGS"))
+    return "-fsanitize=" not in flags
+
+
 def _build_dir(config_settings):
     settings = config_settings or {}
     given = settings.get("build-dir") or os.environ.get("EHS_BUILD_DIR")
     if given:
         return os.path.abspath(os.path.expanduser(given)), True
+    # The tree scripts/build.sh built, when there is one: pip then rebuilds nothing it has.
+    release = os.path.join(SOURCE_DIR, "build", "release")
+    if _reusable(release):
+        return release, True
     return os.path.join(SOURCE_DIR, "build", "wheel"), False
+
+
+def _check_interpreter():
+    """setuptools' build_meta needs setuptools >= 61 and wheel in the interpreter pip runs:
+    without wheel it fails with "invalid command 'bdist_wheel'", which names neither."""
+    missing = []
+    try:
+        import wheel  # noqa: F401  (bdist_wheel)
+    except ImportError:
+        missing.append("wheel")
+    version = tuple(int(x) for x in re.findall(r"\d+", setuptools.__version__)[:1] or [0])
+    if version < (61,):
+        missing.append(f"setuptools >= 61 (it has {setuptools.__version__})")
+    if missing:
+        raise RuntimeError(
+            f"the interpreter building the wheel, {sys.executable}, lacks {' and '.join(missing)}: "
+            "on Debian install python3-wheel and python3-setuptools and use /usr/bin/python3 (or a venv made "
+            "from it with --system-site-packages), else pip install wheel setuptools into this interpreter; "
+            "then pip install --no-build-isolation .")
 
 
 def _interpreter():
@@ -204,6 +244,10 @@ class _Backend(_build_meta._BuildMetaBackend):
                                    config_settings=config_settings)
 
     def build_wheel(self, wheel_directory, config_settings=None, metadata_directory=None):
+        _check_interpreter()
+        build_dir, _ = _build_dir(config_settings)
+        _say(f"building the module in {build_dir} (incremental when it is built already); pip shows "
+             "the build's own lines with -v")
         return self._with_settings(super().build_wheel, wheel_directory,
                                    config_settings=config_settings,
                                    metadata_directory=metadata_directory)

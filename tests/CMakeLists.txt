@@ -36,6 +36,7 @@ add_executable(ehs_tests
   sim/uncertainty_test.cpp
   sim/weight_projection_test.cpp
   sim/sampled_period_test.cpp
+  sim/plausibility_test.cpp
   sim/tableau_conditions_test.cpp
   analysis/metrics_test.cpp
   analysis/step_metrics_test.cpp

@@ -27,6 +27,7 @@ Command add_check_command(CLI::App& app) {
     }
     const auto s = resolve_scenario(*opts, "check");
     if (!s) return static_cast<int>(kBadInput);
+    print_plausibility_warnings(*s, "check");
     fmt::print("# ehsctl check: {} is valid; the resolved scenario (SI units):\n\n{}",
                opts->file.empty() ? std::string("the built-in scenario") : opts->file,
                ehs::io::to_toml(*s));

@@ -93,7 +93,7 @@ int compare(const CompareCliOptions& o) {
   if (!o.quiet) {
     fmt::print("\n{}\n", r.table_markdown);
     fmt::print("wrote {}/<controller>/{}, summary.json, table.md, {}{}\n", o.out_dir,
-               ehs::io::table_file("timeseries", opts.format), ehs::io::table_file("table", opts.format),
+               ehs::io::table_files_text("timeseries", opts.format), ehs::io::table_files_text("table", opts.format),
                r.figures.empty() ? "" : ", compare_{tracking,error,control} (.png, .svg) and figures.gp");
   }
   return rc;

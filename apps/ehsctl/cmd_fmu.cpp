@@ -100,7 +100,8 @@ int make_fmus(const FmuOptions& o) {
   }
   out->commit();
   const bool controller = std::find(kinds.begin(), kinds.end(), ehs::fmi::FmuKind::controller) != kinds.end();
-  if (const std::string w = ehs::continuous_gains_warning(*resolved, "the controller FMU"); controller && !w.empty()) {
+  if (const std::string w = ehs::continuous_gains_warning(*resolved, "the controller FMU");
+      controller && !w.empty() && !o.quiet) {
     fmt::print(stderr, "ehsctl fmu: warning: {}\n", w);
   }
   if (!o.quiet) {

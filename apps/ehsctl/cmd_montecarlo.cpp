@@ -127,7 +127,9 @@ int montecarlo(const MonteCarloCliOptions& o) {
       const double k = pct ? 100.0 : 1e3;
       // A statistic over no runs is "-", never a number.
       const auto cell = [&st, k](double v) { return st.count == 0 ? std::string("-") : fmt::format("{:.4f}", k * v); };
-      fmt::print("| {} [{}] | {} | {} | {} | {} | {} | {} | {} |\n", st.name, pct ? "%" : "mm (s)", st.count,
+      // The errors in metres are shown in mm, the IAE (m·s) in mm·s, the saturated fraction in %.
+      const char* unit = pct ? "%" : st.name == "iae_m_s" ? "mm·s" : "mm";
+      fmt::print("| {} [{}] | {} | {} | {} | {} | {} | {} | {} |\n", st.name, unit, st.count,
                  cell(st.mean), cell(st.std), cell(st.p5), cell(st.p50), cell(st.p95), cell(st.max));
     }
     fmt::print("wrote {}/runs.csv, summary.json{}\n", mo.out_dir.string(), r.figures.empty() ? "" : " and the histograms");

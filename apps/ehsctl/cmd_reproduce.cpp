@@ -55,7 +55,7 @@ int reproduce(const ReproduceOptions& o) {
   if (!o.quiet) {
     fmt::print("\n{}\n", r.table_markdown);
     fmt::print("wrote {}/{{proposed,without_nn}}/{}, summary.json, table.md", dir.string(),
-               ehs::io::table_file("timeseries", ehs::io::parse_table_format(o.format)));
+               ehs::io::table_files_text("timeseries", ehs::io::parse_table_format(o.format)));
     if (!r.figures.empty()) fmt::print(", fig1-fig7 (.png, .svg) and figures.gp");
     fmt::print(" ({:.2f} s and {:.2f} s of simulation)\n", r.cases[0].wall_time_s, r.cases[1].wall_time_s);
   }

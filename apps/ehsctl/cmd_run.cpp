@@ -97,6 +97,7 @@ int run(const RunOptions& o) {
   const auto resolved = resolve_scenario(o.scenario, "run", shorthand);
   if (!resolved) return kBadInput;
   const ehs::Scenario& s = *resolved;
+  if (!o.quiet) print_plausibility_warnings(s, "run");
   const bool single = o.precision == "single";
   if (single && s.sim.mode != ehs::SimMode::sampled) {
     print_bad_input("run", "--precision single runs the law in float as a chip does, every simulation.sample_time_s; "
@@ -175,7 +176,7 @@ int run(const RunOptions& o) {
 
   if (!o.quiet) {
     print_table(s, c, single);
-    fmt::print("wrote {}{} {} ({:.2f} s)\n", (dir / ehs::io::table_file("timeseries", format)).string(),
+    fmt::print("wrote {}{} {} ({:.2f} s)\n", (dir / ehs::io::table_files_text("timeseries", format)).string(),
                o.plot ? ", run.png, run.svg and" : " and", (dir / "summary.json").string(), c.wall_time_s);
   }
   return report_case("run", c) ? kOk : kDiverged;

@@ -1,5 +1,7 @@
 #include "scenario_options.hpp"
 
+#include "ehs/core/sim/plausibility.hpp"
+
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -155,6 +157,10 @@ bool check_single_precision(const ehs::Scenario& s, const std::string& command, 
 
 void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help) {
   cmd.add_option("--precision", precision, help)->check(CLI::IsMember({"double", "single"}))->capture_default_str();
+}
+
+void print_plausibility_warnings(const ehs::Scenario& s, const std::string& command) {
+  for (const auto& w : ehs::plausibility_warnings(s)) fmt::print(stderr, "ehsctl {}: warning: {}\n", command, w);
 }
 
 }  // namespace ehsctl

@@ -32,6 +32,10 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& opts, bool file_requir
                                                            const std::string& command,
                                                            const std::vector<ehs::io::Override>& shorthand = {});
 
+/// Prints plausibility_warnings(s) (ehs/core/sim/plausibility.hpp) to stderr, each as
+/// "ehsctl COMMAND: warning: ...".
+void print_plausibility_warnings(const ehs::Scenario& s, const std::string& command);
+
 /// For the commands that run the scenario's law sampled whatever simulation.mode says (export-c,
 /// replay): what its period T_s requires of its gains (an observer's bandwidth against 0.5/T_s,
 /// ...), which the scenario's own check makes only in sampled mode. false after printing every

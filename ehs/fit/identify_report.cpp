@@ -1,5 +1,6 @@
 #include "ehs/fit/identify_report.hpp"
 
+#include <filesystem>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -38,6 +39,16 @@ std::string interval_comment(const ParameterEstimate& e) {
 
 }  // namespace
 
+std::string identified_name(const std::string& log_file) {
+  std::string stem = std::filesystem::path(log_file).stem().string();
+  for (char& c : stem) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '-' || c == '.';
+    if (!ok) c = '_';
+  }
+  return stem.empty() ? std::string("identified") : stem + "_identified";
+}
+
 std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run) {
   std::string out = fmt::format(
       "# ehsctl identify: {} fitted to {}{}; status {}.\n"
@@ -53,13 +64,17 @@ std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run) {
                                : std::string(),
                            interval_comment(e)));
   }
+  // Named after the log, not the prior: a plant fitted to a rig's log is no longer "paper",
+  // and every title of a run of it says whose plant it is.
+  Scenario identified = r.identified;
+  identified.name = identified_name(run.log_file);
   std::string_view section = "\x01";
   for (const auto& f : io::scenario_fields()) {
     if (f.section != section) {
       section = f.section;
       if (!section.empty()) out.append("\n[").append(section).append("]\n");
     }
-    std::string line = fmt::format("{} = {}", f.key, io::toml_text(f.get(r.identified)));
+    std::string line = fmt::format("{} = {}", f.key, io::toml_text(f.get(identified)));
     std::string comment = f.unit == "-" ? std::string() : fmt::format("[{}]", f.unit);
     if (!f.allowed.empty()) comment.append(comment.empty() ? "" : " ").append(f.allowed);
     if (const ParameterEstimate* e = estimate_of(r, f.full_key())) comment = interval_comment(*e);

@@ -31,6 +31,9 @@ struct IdentifyRun {
   nlohmann::json model_selection;
 };
 
+/// The identified scenario's name: the log file's stem (every character a scenario name does
+/// not allow made '_') and "_identified"; "identified" for a log without a name.
+[[nodiscard]] std::string identified_name(const std::string& log_file);
 [[nodiscard]] std::string identified_toml(const IdentifyResult& r, const IdentifyRun& run);
 /// The result as summary.json holds it: the one serialiser of identify's result, which
 /// summary.json and the Python module's dict both are (same names, same values).

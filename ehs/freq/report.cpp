@@ -118,13 +118,25 @@ const std::array<std::pair<const char*, const char*>, 2> kTerminals = {{
     {"svg", "set terminal svg size 1100,900 enhanced font 'DejaVu Sans,12' linewidth 1 background '#ffffff'"},
 }};
 
-std::string poles_table(const std::vector<Pole>& poles, const std::vector<SignalInfo>& states) {
+// A closed-loop pole this many times faster than the plant's fastest is a boundary layer's.
+constexpr double kLayerFactor = 100.0;
+
+// The eigenvalue table; `plant_fastest_rad_s` > 0 marks each pole "unstable" (Re λ > 0) or
+// "layer" (|λ| above kLayerFactor times it: a relay's linearised gain, not the hydraulics).
+std::string poles_table(const std::vector<Pole>& poles, const std::vector<SignalInfo>& states,
+                        double plant_fastest_rad_s = 0.0) {
   std::string s = fmt::format("  {:>16} {:>16} {:>14} {:>14} {:>10}\n", "Re [1/s]", "Im [1/s]", "w_n [rad/s]",
                               "f_n [Hz]", "zeta");
+  double scale = 0.0;
+  for (const auto& p : poles) scale = std::max(scale, std::abs(p.value));
   for (const auto& p : poles) {
-    s += fmt::format("  {:>16.6g} {:>16.6g} {:>14.6g} {:>14.6g} {:>10}\n", p.value.real(), p.value.imag(),
+    const char* what = p.value.real() > 1e-9 * scale                                      ? "  unstable"
+                       : plant_fastest_rad_s > 0.0 && std::abs(p.value) > kLayerFactor * plant_fastest_rad_s ? "  layer"
+                                                                                                             : "";
+    s += fmt::format("  {:>16.6g} {:>16.6g} {:>14.6g} {:>14.6g} {:>10}{}\n", p.value.real(), p.value.imag(),
                      p.natural_frequency_rad_s, p.natural_frequency_rad_s / (2.0 * std::numbers::pi),
-                     std::isfinite(p.damping_ratio) ? fmt::format("{:.4f}", p.damping_ratio) : std::string("-"));
+                     std::isfinite(p.damping_ratio) ? fmt::format("{:.4f}", p.damping_ratio) : std::string("-"),
+                     plant_fastest_rad_s > 0.0 ? what : "");
   }
   std::string names;
   for (const auto& x : states) names += (names.empty() ? "" : ", ") + x.name + " [" + x.unit + "]";
@@ -418,12 +430,33 @@ std::string linearization_text(const Scenario& s, const LinearizationReport& r) 
   t += fmt::format("; y_d = {:.6g} m, u = {:.6g} m\n", l.point.ref.y_m, l.point.u_m);
   for (const auto& n : l.notes) t += "  note: " + n + "\n";
   t += fmt::format("closed loop (y_d -> y), {} states, eigenvalues:\n", l.closed_loop.n());
-  t += poles_table(r.closed_loop_poles, l.closed_loop.states);
+  double fastest = 0.0;
+  for (const Pole& p : r.plant_poles) fastest = std::max(fastest, std::abs(p.value));
+  t += poles_table(r.closed_loop_poles, l.closed_loop.states, fastest);
+  std::size_t unstable = 0, layers = 0;
+  double largest = 0.0;
+  for (const Pole& p : r.closed_loop_poles) largest = std::max(largest, std::abs(p.value));
+  for (const Pole& p : r.closed_loop_poles) {
+    unstable += p.value.real() > 1e-9 * largest ? 1U : 0U;  // as the table marks them
+    layers += std::abs(p.value) > kLayerFactor * fastest ? 1U : 0U;
+  }
+  if (unstable > 0) {
+    t += fmt::format("  unstable: {} eigenvalue(s) in the right half-plane: the loop diverges from this point in the "
+                     "linear sense (its margins below say by how much)\n",
+                     unstable);
+  }
+  if (layers > 0) {
+    t += fmt::format("  layer: faster than {} times the plant's fastest mode ({} /s): a boundary layer's linearised "
+                     "gain (a relay inside its layer), not a mode of the hydraulics\n",
+                     kLayerFactor, num(fastest));
+  }
   t += fmt::format("plant (u -> y), {} states, eigenvalues:\n", l.plant.n());
   t += poles_table(r.plant_poles, l.plant.states);
   t += fmt::format("closed-loop bandwidth (-3 dB): {} Hz", num(r.closed_loop_bandwidth_hz));
   if (!std::isfinite(r.closed_loop_bandwidth_hz) && !r.f_hz.empty()) {
     t += fmt::format(" (above {} Hz, the grid's end)", num(r.f_hz.back()));
+  } else if (2.0 * std::numbers::pi * r.closed_loop_bandwidth_hz > kLayerFactor * fastest) {
+    t += " (a boundary layer's pole sets it, not the loop's physics: see \"layer\" above)";
   }
   t += "\n";
   t += margins_text(r.margins);
@@ -586,9 +619,26 @@ FrfReport run_frf(const Scenario& s, const FrfRequest& q, const std::string& sou
   report.fs_hz = sig.fs_hz;
   const double lo = report.result.lowest_valid_hz, hi = report.result.highest_valid_hz;
   if (!std::isfinite(lo)) {
+    // Why, in the numbers the user can change: how often the spool sat at its limits (a
+    // saturated loop is not linear) and the reference's amplitude.
+    const SpoolLimits& spool = s.nominal().spool;
+    std::size_t at_limit = 0;
+    for (const double u : sig.u_sat_m) at_limit += (u >= spool.upper_m || u <= spool.lower_m) ? 1U : 0U;
+    const double fraction = sig.u_sat_m.empty() ? 0.0 : static_cast<double>(at_limit) / static_cast<double>(sig.u_sat_m.size());
+    const double amplitude = kind == "chirp" ? s.reference.params_of<Chirp>().amplitude_m : 0.0;
+    std::string hint;
+    if (fraction > 0.01) {
+      hint = fmt::format("; the spool sat at its limits in {:.1f} % of the samples, where the loop is not linear: "
+                         "lower the reference's amplitude{} (scenarios/small_chirp.toml excites with 1e-5 m about "
+                         "mid-stroke)",
+                         100.0 * fraction,
+                         amplitude > 0.0 ? fmt::format(" (reference.amplitude_m = {} m)", amplitude) : std::string());
+    } else {
+      hint = "; a smaller amplitude, more --segments or a lower --min-coherence may find a band";
+    }
     throw ArgumentError(kMinCoherenceArgument, fmt::format("{}", q.min_coherence),
-                        "no frequency bin reaches that coherence: the run excites nothing linear enough to estimate; "
-                        "nothing written");
+                        "no frequency bin reaches that coherence: the run excites nothing linear enough to estimate" +
+                            hint + "; nothing written");
   }
   report.at_frequency_hz = q.at_frequency_hz > 0.0 ? q.at_frequency_hz : std::sqrt(lo * hi);
   if (report.at_frequency_hz < lo || report.at_frequency_hz > hi) {

@@ -98,6 +98,11 @@ std::string table_file(std::string_view stem, TableFormat format) {
   return fmt::format("{}.{}", stem, format == TableFormat::mat ? "mat" : "csv");
 }
 
+std::string table_files_text(std::string_view stem, TableFormat format) {
+  if (format == TableFormat::both) return fmt::format("{0}.csv, {0}.mat", stem);
+  return table_file(stem, format);
+}
+
 void write_mat_from_csv(const std::filesystem::path& csv, const std::filesystem::path& mat) {
   const Matio& mx = matio();
   std::ifstream in(csv);

@@ -21,6 +21,9 @@ enum class TableFormat {
 [[nodiscard]] TableFormat parse_table_format(std::string_view text);
 /// The file name a table `stem` ("timeseries") gets in summary.json under `format`.
 [[nodiscard]] std::string table_file(std::string_view stem, TableFormat format);
+/// The files of `stem` that `format` writes, as a message names them: "timeseries.csv", or
+/// "timeseries.csv, timeseries.mat" for both.
+[[nodiscard]] std::string table_files_text(std::string_view stem, TableFormat format);
 
 /// Writes the columns of `csv` (a header row, then rows) to `mat`: a column whose every cell
 /// is a number becomes a double column vector, any other a cell array of strings; each is

@@ -35,6 +35,9 @@ refused "frf with too many segments" "fewer than 8 per segment" frf "$chirp" --s
 refused "frf at a frequency above Nyquist" "below the Nyquist" frf "$chirp" --at-frequency 900
 refused "frf at a frequency outside the sweep" "outside the valid band" frf "$chirp" --at-frequency 200
 refused "frf with a bad coherence" "min-coherence" frf "$chirp" --min-coherence 2
+refused "frf of the default chirp: no coherent bin, and why" "spool sat at its limits in .* lower the reference's amplitude" \
+  frf --set 'reference.type="chirp"'
+
 
 # linearize at the paper's operating point: the printed eigenvalues.
 "$ehsctl" linearize --at y=0.028,v=0 >"$work/lin.txt" 2>&1
@@ -42,6 +45,9 @@ check "linearize prints the slow pole -0.99932 /s" grep -q -- "-0.99932 " "$work
 check "linearize prints the r layer's pole -1.078e6 /s" grep -q -- "-1.07809e+06" "$work/lin.txt"
 check "linearize prints the relay layer's pole ~ -7e13 /s" grep -q -- "-6.981.*e+13" "$work/lin.txt"
 check "linearize says how the relay is treated" grep -q "boundary-layer form" "$work/lin.txt"
+check "and quotes the scenario's own eps_z" grep -q "rho_z^2/eps_z = 1e+06 per Pa (eps_z = 1e-06)" "$work/lin.txt"
+check "it marks the layers' poles as the layers'" grep -q -- "-6.981.*e+13 .* layer$" "$work/lin.txt"
+check "and says the bandwidth is a layer's" grep -q "170684 Hz (a boundary layer's pole sets it" "$work/lin.txt"
 
 # With --out: the files, a MAT-file matio can read, JSON with A, B, C, D.
 "$ehsctl" linearize "$chirp" --at y=0.028,v=0 --out "$work/lin" >/dev/null 2>"$work/err"
@@ -66,6 +72,7 @@ check "--no-figures writes no figure" test ! -e "$work/lin_t/bode.png"
 "$ehsctl" linearize "$src/scenarios/rig_servo_valve.toml" --at y=0.028,v=0 >"$work/rig.txt" 2>&1
 check "linearize takes the rig's plant (8 plant states: the voids too)" grep -q "plant (u -> y), 8 states" "$work/rig.txt"
 check "and calls its loop at rest unstable, with a disk margin of 0" grep -q "closed loop UNSTABLE" "$work/rig.txt"
+check "its eigenvalue table marks the unstable pair" grep -q "unstable: 2 eigenvalue(s) in the right half-plane" "$work/rig.txt"
 check "the unstable loop's disk margin is 0" grep -q "disk margin alpha = 0:" "$work/rig.txt"
 
 # The loop's margins: the PID at rest (LoopMargins.* checks them against a hand-written L).

@@ -143,4 +143,16 @@ PY
   check "reproduce over 6 s: exit 0 (got $rc) and Figure 6" bash -c "test $rc -eq 0 && test -s '$work/short_reproduce/fig6.png'"
 fi
 
+# A valid scenario a rig cannot have is still named: a spool limit given in mm as metres (exit 0,
+# a warning with the key and the plausible range), and a reference faster than the valve gives
+# (the paper's own: 15.39 mm/s asked, 14.16 mm/s steadily given; Plausibility.* checks it).
+"$ehsctl" check --set valve.spool_upper_m=7.9 >/dev/null 2>"$work/plaus.err"; rc=$?
+check "check of a 7.9 m spool limit still exits 0 (got $rc)" test "$rc" -eq 0
+check "and warns of it, naming the key and the range" grep -q "warning: valve.spool_upper_m = 7.9 m is outside \[1e-05, 0.02\] m" "$work/plaus.err"
+"$ehsctl" run --set simulation.duration_s=3 --set 'metrics.windows_s=[[2,3]]' --out "$work/plaus_run" >/dev/null 2>"$work/plaus_run.err"
+check "run says the paper's reference asks for more speed than its valve gives" \
+  grep -q "warning: the reference asks for more speed than the valve gives.*0.01416 m/s" "$work/plaus_run.err"
+"$ehsctl" run -q --set simulation.duration_s=3 --set 'metrics.windows_s=[[2,3]]' --out "$work/plaus_q" 2>"$work/plaus_q.err"
+check "run -q prints no warning" test ! -s "$work/plaus_q.err"
+
 finish cli

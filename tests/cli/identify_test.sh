@@ -24,6 +24,7 @@ for f in identified.toml summary.json fit.csv correlation.csv fit_y.png fit_p_L.
   check "identify wrote $f" test -s "fit/$f"
 done
 check "identify's table names the mass" grep -q "plant.mass_kg" id.out
+check "the identified scenario is named after its log, not the prior" grep -q '^name = "log_identified"' fit/identified.toml
 python3 - fit/summary.json <<'EOF'; rc=$?
 import json, sys
 d = json.load(open(sys.argv[1]))

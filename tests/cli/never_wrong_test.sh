@@ -27,7 +27,7 @@ check "summary.json says fault" grep -q '"status": "fault"' "$work/f1/summary.js
   --no-figures --out "$work/mc_fault" >"$work/out" 2>"$work/err"; rc=$?
 # 8. A batch in which no run finished exits 3 and prints no statistic.
 check "montecarlo with every run faulted exits 3 (got $rc)" test "$rc" -eq 3
-check "its statistics are '-', not 0.0000" grep -q "| max_abs_error_m \[mm (s)\] | 0 | - | - |" "$work/out"
+check "its statistics are '-', not 0.0000" grep -q "| max_abs_error_m \[mm\] | 0 | - | - |" "$work/out"
 check "runs.csv marks each run fault" test "$(grep -c ',fault,' "$work/mc_fault/runs.csv")" -eq 3
 
 # 3. Figures cut short by a full disk (gnuplot exits 0): exit 1, and the previous set stays.

@@ -549,8 +549,9 @@ Linearization linearize_at(const AnyPlant& plant, const AnyController& controlle
                         "form: z = " + num(sig.z_pa) + " Pa (layer eps_z/rho_z = " + num(layer_z) +
                         " Pa), d(-bracket)/dz = " + num(slope_z) +
                         (std::abs(sig.z_pa) < 10.0 * layer_z
-                             ? " per Pa: inside the layer the relay is a linear gain rho_z^2/eps_z, and with the "
-                               "paper's eps_z = 1e-6 it gives a pole of the layer far beyond -1e6 /s, not of the physics"
+                             ? " per Pa: inside the layer the relay is a linear gain rho_z^2/eps_z = " +
+                                   num(c.rho_z * c.rho_z / c.eps_z) + " per Pa (eps_z = " + num(c.eps_z) +
+                                   "), which gives a pole of the layer, not of the physics"
                              : " per Pa: outside the layer the relay's slope is ~0 and k_z sets the pressure loop"));
     const double r_star = std::sqrt(2.0 * std::sqrt(c.xi) * c.eps_r / c.rho_r);
     const double slope_r = law->virtual_pressure_slope(sig.r_m_s);
