@@ -1,6 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian packages ehsctl needs, when any is missing. Safe to run repeatedly.
+#   bash scripts/install-deps.sh          everything: the build, the tests, the benchmarks, the chip
+#   bash scripts/install-deps.sh --main   what the main command (scripts/run.sh) needs: the
+#                                         program's build and its figures
 set -euo pipefail
+
+# The main job's: configuring the release tree and building the program ehsctl.
+main_packages=(
+  cmake g++ make pkg-config libboost-dev libfmt-dev nlohmann-json3-dev libcli11-dev libtomlplusplus-dev
+  libzip-dev libmatio-dev gnuplot-nox libgtest-dev libceres-dev libnlopt-cxx-dev libfftw3-dev libeigen3-dev
+  python3
+)
 
 packages=(
   cmake g++ make pkg-config # toolchain
@@ -30,6 +40,12 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev   # embedded/: the laws cross-built for Cortex-M
   qemu-system-arm           # embedded/: the emulated M7 and M4F the tests run them on
 )
+
+case "${1:-}" in
+  --main) packages=("${main_packages[@]}") ;;
+  "") ;;
+  *) echo "usage: bash scripts/install-deps.sh [--main]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

@@ -51,7 +51,14 @@ int exec_full(char** argv) {
   if (ec) self = argv[0];
   const fs::path full = self.parent_path() / "ehsctl-full";
   ::execv(full.c_str(), argv);
-  fmt::print(stderr, "ehsctl: cannot run {}, which has this command: {}\n", full.string(), std::strerror(errno));
+  if (errno == ENOENT) {
+    fmt::print(stderr,
+               "ehsctl: this command is in {}, which is not built: bash scripts/build.sh builds every program "
+               "(the main command, scripts/run.sh, builds only what the paper's study needs)\n",
+               full.string());
+  } else {
+    fmt::print(stderr, "ehsctl: cannot run {}, which has this command: {}\n", full.string(), std::strerror(errno));
+  }
   return ehsctl::kFailure;
 }
 #endif
