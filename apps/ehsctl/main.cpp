@@ -53,8 +53,7 @@ int exec_full(char** argv) {
   ::execv(full.c_str(), argv);
   if (errno == ENOENT) {
     fmt::print(stderr,
-               "ehsctl: this command is in {}, which is not built: bash scripts/build.sh builds every program "
-               "(the main command, scripts/run.sh, builds only what the paper's study needs)\n",
+               "ehsctl: this command is in {}, which is not built: bash scripts/build.sh builds it\n",
                full.string());
   } else {
     fmt::print(stderr, "ehsctl: cannot run {}, which has this command: {}\n", full.string(), std::strerror(errno));
