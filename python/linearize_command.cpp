@@ -115,6 +115,7 @@ py::dict linearize(py::handle scenario_obj, py::handle overrides, const std::str
   margins["gain_crossovers_hz"] = m.gain_crossovers_hz;
   margins["phase_crossovers_hz"] = m.phase_crossovers_hz;
   margins["open_loop_unstable_poles"] = m.open_loop_unstable_poles;
+  margins["closed_loop_unstable_poles"] = m.closed_loop_unstable_poles;
   margins["closed_loop_stable"] = m.closed_loop_stable;
   margins["notes"] = m.notes;
   out["margins"] = margins;

@@ -194,12 +194,16 @@ int tune(const TuneCliOptions& o) {
     for (std::size_t k = 1; k < r.history.size(); ++k) feasible += r.history[k].feasible ? 1U : 0U;
     fmt::print("{}: {} evaluations ({} feasible) in {:.1f} s\n", r.status, r.history.size() - 1, feasible, r.wall_time_s);
     if (!r.before.ran) fmt::print("the scenario's own gains: {}\n", r.before.failure);
-    if (r.status == "made_feasible") {
+    if (r.status == "made_feasible" && !r.before.ran) {
+      fmt::print("made feasible: the scenario's own gains did not run ({}); the tuned ones do and keep every "
+                 "constraint, objective {} = {}\n",
+                 r.before.failure, to.objective, format_value(r.best.objective));
+    } else if (r.status == "made_feasible") {
       std::string broken;
       for (std::size_t c = 0; c < to.constraints.size(); ++c) {
-        if (!r.before.ran || !(r.before.constraints[c] <= 0.0)) broken += (broken.empty() ? "" : ", ") + to.constraints[c];
+        if (!(r.before.constraints[c] <= 0.0)) broken += (broken.empty() ? "" : ", ") + to.constraints[c];
       }
-      const bool worse = r.before.ran && r.best.objective > r.before.objective;
+      const bool worse = r.best.objective > r.before.objective;
       fmt::print("made feasible: the scenario's own gains break {}; the tuned ones keep every constraint, and the "
                  "objective {} {} {} to {}{}\n",
                  broken.empty() ? "a constraint" : broken, to.objective, worse ? "rose from" : "went from",
@@ -210,6 +214,11 @@ int tune(const TuneCliOptions& o) {
   if (!o.quiet && report.result.status != "infeasible") {
     for (const auto& b : ehs::tune::gains_on_bounds(to.gains, report.result.best.gains)) {
       const auto& g = to.gains[b.index];
+      if (!b.upper && !g.log_scale && g.lower == 0.0) {  // the least a gain of [0, ...] may be
+        fmt::print(stderr, "ehsctl tune: note: {} ends on its lower bound 0: the search found none of it best\n",
+                   g.key);
+        continue;
+      }
       const double lo = b.upper ? g.lower : (g.log_scale ? g.lower / 10.0 : g.lower - (g.upper - g.lower));
       const double hi = b.upper ? (g.log_scale ? g.upper * 10.0 : g.upper + (g.upper - g.lower)) : g.upper;
       fmt::print(stderr,

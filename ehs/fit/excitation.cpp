@@ -97,6 +97,15 @@ void ExcitationSpec::validate_closed_loop(double stroke_m) const {
                                     stroke_m, 0.5 * stroke_m));
   }
   validate_timing();
+  // The reference's harmonics are k/duration inside the band: there must be one.
+  if (std::floor(f_max_hz * duration_s + 1e-9) < std::ceil(f_min_hz * duration_s - 1e-9)) {
+    throw ArgumentError({{kExciteFMinArgument, fmt::format("{} Hz", f_min_hz)},
+                         {kExciteFMaxArgument, fmt::format("{} Hz", f_max_hz)},
+                         {kDurationArgument, fmt::format("{} s", duration_s)}},
+                        fmt::format("hold no harmonic of 1/duration = {} Hz, of which the closed-loop reference is made; "
+                                    "widen the band or lengthen --duration",
+                                    1.0 / duration_s));
+  }
 }
 
 void ExcitationSpec::validate_timing() const {

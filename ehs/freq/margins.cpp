@@ -78,14 +78,6 @@ double refined_peak(const std::function<double(double)>& h, const std::vector<do
   return *it;
 }
 
-std::size_t unstable(const std::vector<Pole>& ps) {
-  double scale = 0.0;
-  for (const auto& p : ps) scale = std::max(scale, std::abs(p.value));
-  std::size_t n = 0;
-  for (const auto& p : ps) n += p.value.real() > 1e-9 * scale ? 1U : 0U;
-  return n;
-}
-
 // (−180°, 180°]
 double wrap_deg(double d) {
   d = std::fmod(d + 180.0, 360.0);
@@ -107,14 +99,31 @@ LoopMargins loop_margins(const LinearModel& loop, double f_min_hz, double f_max_
   const std::vector<double> f = log_grid(f_min_hz, f_max_hz, 100);
   const std::vector<std::complex<double>> l = loop_response(loop, f);
 
+  // A loop that passes nothing (the plant's B is 0: a saturated spool, dsat/du = 0) has no
+  // margin at all, not an infinite one.
+  double largest_l = 0.0;
+  for (const auto& v : l) largest_l = std::max(largest_l, std::abs(v));
+  if (largest_l == 0.0) {
+    m.gain_margin_db = m.gain_margin_f_hz = m.phase_margin_deg = m.phase_margin_f_hz = kNan;
+    m.disk_alpha = m.disk_gain_low_db = m.disk_gain_high_db = m.disk_phase_deg = m.disk_f_hz = kNan;
+    m.peak_sensitivity = m.peak_complementary = 1.0;
+    m.peak_sensitivity_f_hz = m.peak_complementary_f_hz = kNan;
+    m.open_loop_unstable_poles = unstable_count(poles(loop));
+    m.closed_loop_unstable_poles = m.open_loop_unstable_poles;
+    m.closed_loop_stable = m.closed_loop_unstable_poles == 0;
+    m.notes.push_back("L(jw) is 0 at every frequency: the plant gets nothing of the law's u at this point (a spool "
+                      "at its limit has dsat/du = 0), so the loop is open and no margin is defined");
+    return m;
+  }
+
   // Stability, from the eigenvalues of the open loop and of A + B C.
-  m.open_loop_unstable_poles = unstable(poles(loop));
+  m.open_loop_unstable_poles = unstable_count(poles(loop));
   LinearModel closed = loop;
   const std::size_t n = loop.n();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = 0; k < n; ++k) closed.a[i * n + k] += loop.b[i] * loop.c[k];
   }
-  m.closed_loop_unstable_poles = unstable(poles(closed));
+  m.closed_loop_unstable_poles = unstable_count(poles(closed));
   m.closed_loop_stable = m.closed_loop_unstable_poles == 0;
 
   // Gain crossovers: log|L| changes sign.
@@ -212,10 +221,11 @@ LoopMargins loop_margins(const LinearModel& loop, double f_min_hz, double f_max_
     m.notes.push_back(
         high > 1.0
             ? fmt::format("|L| stays above 1 over the whole band [{}, {}] Hz (|L| = {:.3g} at its top): no gain "
-                          "crossover, so the classical margins are infinite; a law whose relays are linearised "
-                          "inside their boundary layers has this loop gain, and the loop's robustness is then the "
-                          "relay's, which a linear margin does not measure",
-                          f_min_hz, f_max_hz, high)
+                          "crossover, so no phase margin{}; a law whose relays are linearised inside their boundary "
+                          "layers has this loop gain, and the loop's robustness is then the relay's, which a linear "
+                          "margin does not measure",
+                          f_min_hz, f_max_hz, high,
+                          std::isfinite(m.gain_margin_db) ? "" : " and no gain margin either")
             : fmt::format("|L| stays below 1 over the whole band [{}, {}] Hz: no gain crossover", f_min_hz, f_max_hz));
   }
   const auto at_edge = [&](double f_at) { return f_at <= f[0] * 1.0001 || f_at >= f.back() * 0.9999; };

@@ -130,7 +130,7 @@ std::string poles_table(const std::vector<Pole>& poles, const std::vector<Signal
   double scale = 0.0;
   for (const auto& p : poles) scale = std::max(scale, std::abs(p.value));
   for (const auto& p : poles) {
-    const char* what = p.value.real() > 1e-9 * scale                                      ? "  unstable"
+    const char* what = is_unstable(p, scale)                                               ? "  unstable"
                        : plant_fastest_rad_s > 0.0 && std::abs(p.value) > kLayerFactor * plant_fastest_rad_s ? "  layer"
                                                                                                              : "";
     s += fmt::format("  {:>16.6g} {:>16.6g} {:>14.6g} {:>14.6g} {:>10}{}\n", p.value.real(), p.value.imag(),
@@ -433,13 +433,9 @@ std::string linearization_text(const Scenario& s, const LinearizationReport& r) 
   double fastest = 0.0;
   for (const Pole& p : r.plant_poles) fastest = std::max(fastest, std::abs(p.value));
   t += poles_table(r.closed_loop_poles, l.closed_loop.states, fastest);
-  std::size_t unstable = 0, layers = 0;
-  double largest = 0.0;
-  for (const Pole& p : r.closed_loop_poles) largest = std::max(largest, std::abs(p.value));
-  for (const Pole& p : r.closed_loop_poles) {
-    unstable += p.value.real() > 1e-9 * largest ? 1U : 0U;  // as the table marks them
-    layers += std::abs(p.value) > kLayerFactor * fastest ? 1U : 0U;
-  }
+  const std::size_t unstable = unstable_count(r.closed_loop_poles);  // as the table marks them
+  std::size_t layers = 0;
+  for (const Pole& p : r.closed_loop_poles) layers += std::abs(p.value) > kLayerFactor * fastest ? 1U : 0U;
   if (unstable > 0) {
     t += fmt::format("  unstable: {} eigenvalue(s) in the right half-plane: the loop diverges from this point in the "
                      "linear sense (its margins below say by how much)\n",

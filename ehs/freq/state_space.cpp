@@ -167,4 +167,16 @@ std::vector<double> phase_deg(const std::vector<std::complex<double>>& g) {
   return out;
 }
 
+bool is_unstable(const Pole& p, double largest_abs) noexcept {
+  return p.value.real() > std::max(1e-9 * std::abs(p.value), 100.0 * std::numeric_limits<double>::epsilon() * largest_abs);
+}
+
+std::size_t unstable_count(const std::vector<Pole>& ps) noexcept {
+  double largest = 0.0;
+  for (const auto& p : ps) largest = std::max(largest, std::abs(p.value));
+  std::size_t n = 0;
+  for (const auto& p : ps) n += is_unstable(p, largest) ? 1U : 0U;
+  return n;
+}
+
 }  // namespace ehs::freq

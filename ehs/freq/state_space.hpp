@@ -22,6 +22,14 @@ struct Pole {
 /// not change), since the paper's loop spans ~20 decades in its entries.
 [[nodiscard]] std::vector<Pole> poles(const LinearModel& m);
 
+/// λ lies in the right half-plane beyond rounding: Re λ > max(1e-9 |λ|, 100 ε max|λ|), with
+/// `largest_abs` = max|λ| of its matrix (the eigenvalues' rounding is relative to the largest,
+/// and a loop's boundary layers put that at 1e13 /s: against 1e-9 of it a physical +1e4 /s
+/// pole would pass for stable).
+[[nodiscard]] bool is_unstable(const Pole& p, double largest_abs) noexcept;
+/// How many of `ps` are unstable (is_unstable against their own largest |λ|).
+[[nodiscard]] std::size_t unstable_count(const std::vector<Pole>& ps) noexcept;
+
 /// G(jω) = Σ_j (jω)^{order_j} [C (jωI − A)⁻¹ B_j + D_j] of output `output` for each
 /// frequency [Hz], each by an LU solve of the balanced (jωI − A), never an inverse.
 [[nodiscard]] std::vector<std::complex<double>> frequency_response(const LinearModel& m,

@@ -149,6 +149,17 @@ TEST(LoopMargins, ClosingTheBrokenLoopGivesTheClosedLoop) {
   }
 }
 
+// An unstable pole is found beside a boundary layer's: +1e4 /s next to −7e13 /s (the paper's
+// relay layer) is unstable, whatever the layer does to the matrix's scale.
+TEST(LoopMargins, AnUnstablePoleBesideALayersIsUnstable) {
+  LinearModel m;
+  m.states = {{"a", "-", 1.0}, {"b", "-", 1.0}, {"c", "-", 1.0}};
+  m.a = {-7e13, 0.0, 0.0, 0.0, 1e4, 0.0, 0.0, 0.0, -1.0};
+  EXPECT_EQ(unstable_count(poles(m)), 1u);
+  m.a[4] = -1e4;
+  EXPECT_EQ(unstable_count(poles(m)), 0u);
+}
+
 // A loop the law cannot stabilise says so: the PID's gain raised 100 times on the paper's plant.
 TEST(LoopMargins, AnUnstableLoopIsCalledUnstable) {
   Scenario s = pid_scenario();

@@ -319,6 +319,12 @@ TEST(ClosedLoopExperiment, WhatCannotExciteTheLoopIsRefused) {
   spec.amplitude_m = 0.01;  // beyond the spool's 7.9 mm, but a position here
   EXPECT_NO_THROW(spec.validate_closed_loop(s.plant.stroke_m));
   EXPECT_THROW(spec.validate(s.plant.spool), ArgumentError);
+  spec.duration_s = 10.0;  // harmonics every 0.1 Hz: none in [0.15, 0.18] Hz
+  spec.f_min_hz = 0.15;
+  spec.f_max_hz = 0.18;
+  EXPECT_THROW(spec.validate_closed_loop(s.plant.stroke_m), ArgumentError);
+  spec.f_max_hz = 0.2;
+  EXPECT_NO_THROW(spec.validate_closed_loop(s.plant.stroke_m));
 }
 
 }  // namespace

@@ -36,7 +36,8 @@ double steady_speed_m_s(const ActuatorParams& p, double x_m) noexcept {
   const auto g = [&](double speed) {
     const double v = sign * speed;
     const double p_l = (p.damping_n_s_m * v + p.load_force_n) / p.piston_area_m2;
-    const double drop = std::max(p.supply_pressure_pa - sign * p_l, 0.0);
+    const double drop_sign = p.valve_law == ValveLaw::signed_load_pressure ? sign : 1.0;
+    const double drop = std::max(p.supply_pressure_pa - drop_sign * p_l, 0.0);
     return p.piston_area_m2 * speed + sign * p.leakage_m3_s_pa * p_l - kq * std::sqrt(drop);
   };
   double lo = 0.0;

@@ -7,10 +7,13 @@
 /// The reference's speed is held against the fastest steady speed the valve gives, eqs. (1)-(3)
 /// at rest in acceleration with the spool fully open: ṗ_L = 0 and ÿ = 0 give
 ///   A_p v + C_tl p_L = C_d ω x √((p_s − sgn(x) p_L)/ρ),   p_L = (b v + F_L)/A_p,
-/// solved for v by bisection, for each direction with its spool limit (u_u out, u_l in). A y_d
-/// whose |ẏ_d| passes it cannot be tracked: the law saturates. The spring and the inertia only
-/// lower the bound, so the check is a floor of the trouble, not its measure. (On the paper's
-/// plant the leakage through p_L = b v/A_p halves the no-load 34 mm/s to 14.4 mm/s.)
+/// solved for v by bisection, for each direction with its spool limit (u_u out, u_l in; sgn(x)
+/// as the scenario's valve law takes it). A y_d whose |ẏ_d| passes it cannot be tracked at
+/// steady speed: the law saturates. The spring k y is left out (it lowers the bound one way and
+/// raises it the other, with where the piston is), and so are the inertia and a rig's
+/// two chambers (A_p for both edges): the check names a likely infeasibility, it does not
+/// measure one. (On the paper's plant the leakage through p_L = b v/A_p takes the no-load
+/// 34 mm/s to 14.2 mm/s.)
 
 #include <string>
 #include <vector>
