@@ -194,7 +194,7 @@ if(TARGET ehs::tune)
   # Tuning (ehs/tune): expressions by hand, the gain space's maps and refusals, the search
   # against a brute-force grid, and its determinism across thread counts.
   add_executable(ehs_tune_tests tune/tune_test.cpp tune/metric_registry_test.cpp tune/benchmark_test.cpp)
-  target_link_libraries(ehs_tune_tests PRIVATE ehs::tune ehs::core GTest::gtest_main)
+  target_link_libraries(ehs_tune_tests PRIVATE ehs::tune ehs::freq ehs::core GTest::gtest_main)
   ehs_set_warnings(ehs_tune_tests)
   gtest_discover_tests(ehs_tune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -232,7 +232,8 @@ if(TARGET ehs::freq)
   # ehs::freq (Eigen, FFTW): poles and Bode of known models, Welch on an exact filter, and frf's
   # estimate of the small chirp against linearize's model.
   add_executable(ehs_freq_tests analysis/frequency_test.cpp analysis/margins_test.cpp)
-  target_link_libraries(ehs_freq_tests PRIVATE ehs::freq ehs::core GTest::gtest_main)
+  target_link_libraries(ehs_freq_tests PRIVATE ehs::freq ehs::io ehs::core GTest::gtest_main)
+  target_compile_definitions(ehs_freq_tests PRIVATE EHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   ehs_set_warnings(ehs_freq_tests)
   gtest_discover_tests(ehs_freq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

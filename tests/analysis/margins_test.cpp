@@ -13,10 +13,12 @@
 #include <gtest/gtest.h>
 
 #include "ehs/core/sim/operating_point.hpp"
+#include "ehs/core/sim/run.hpp"
 #include "ehs/core/sim/scenario.hpp"
 #include "ehs/freq/margins.hpp"
 #include "ehs/freq/report.hpp"
 #include "ehs/freq/state_space.hpp"
+#include "ehs/io/scenario_file.hpp"
 
 namespace ehs::freq {
 namespace {
@@ -169,6 +171,32 @@ TEST(LoopMargins, AnUnstableLoopIsCalledUnstable) {
   EXPECT_LT(r.margins.gain_margin_db, 0.0) << "the gain margin of a loop 100 times too fast is not negative";
   ASSERT_FALSE(r.margins.notes.empty());
   EXPECT_NE(r.margins.notes.front().find("unstable"), std::string::npos);
+}
+
+// Every law has an equilibrium at every position of the stroke, on the paper's plant and on
+// the rig (two chambers, spool dynamics, friction): found from the static balance, from where
+// the loop settles, or carried along the stroke. Each is checked as what it claims: y and v as
+// held, and every rate of the closed loop ~0 on its scale.
+TEST(Equilibria, EveryLawAtEveryPositionOfTheStroke) {
+  for (const char* file : {"paper.toml", "rig_servo_valve.toml"}) {
+    const Scenario base = io::load_scenario(std::filesystem::path(EHS_SOURCE_DIR) / "scenarios" / file);
+    for (const ControllerType law : ControllerType::all()) {
+      Scenario s = base;
+      s.controller_type = law;
+      for (const double f : {0.06, 0.35, 0.55, 0.7, 0.95}) {
+        const double y = f * s.plant.stroke_m;
+        SCOPED_TRACE(std::string(file) + " " + std::string(to_string(s.controller_type)) + " y = " + std::to_string(y));
+        Linearization lin;
+        ASSERT_NO_THROW(lin = linearize_scenario(s, LinearizeAt{LinearizeAt::Kind::position, y}));
+        EXPECT_EQ(lin.point.x[0], y);
+        EXPECT_EQ(lin.point.x[1], 0.0);
+        const auto names = closed_loop_states(ehs::make_plant(s.plant, s.load), ehs::make_controller(s));
+        for (std::size_t i = 1; i < lin.point.rates.size(); ++i) {
+          EXPECT_LE(std::abs(lin.point.rates[i]) / names[i].scale, 1e-6) << names[i].name;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

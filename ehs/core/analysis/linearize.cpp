@@ -206,7 +206,8 @@ std::vector<SignalInfo> closed_loop_states(const AnyPlant& plant, const AnyContr
   return out;
 }
 
-OperatingPoint equilibrium_point(const AnyPlant& plant, const AnyController& controller, double y_m, double t_s) {
+OperatingPoint equilibrium_point(const AnyPlant& plant, const AnyController& controller, double y_m, double t_s,
+                                 const std::vector<double>* start) {
   const std::vector<SignalInfo> names = closed_loop_states(plant, controller);
   const std::size_t np = plant_states(plant);
   const std::size_t nx = names.size();
@@ -227,14 +228,28 @@ OperatingPoint equilibrium_point(const AnyPlant& plant, const AnyController& con
   for (std::size_t i = np; i < nx; ++i) used.push_back(i);
   std::vector<std::size_t> unknown(used.begin() + 2, used.end());
   std::vector<std::size_t> rows(used.begin() + 1, used.end());
+  // A chamber's void (two_chamber.hpp) is refilled at rest: held at 0, with its row (0 there).
+  // As an unknown, Newton would step onto the kink where the refill switches on (void > 0).
+  const auto is_void = [&](std::size_t i) { return names[i].name.rfind("void_", 0) == 0; };
+  std::erase_if(unknown, is_void);
+  std::erase_if(rows, is_void);
+  for (std::size_t i = 0; i < nx; ++i) {
+    if (is_void(i)) x0[i] = 0.0;
+  }
   const std::size_t nu = unknown.size() + 1;
   std::vector<double> xs, fs;
   for (const std::size_t i : unknown) xs.push_back(names[i].scale);
   xs.push_back(0.01);  // y_d [m]
   for (const std::size_t i : rows) fs.push_back(names[i].scale);
+  double y_d0 = y_m;
+  if (start != nullptr) {
+    if (start->size() != nx + 1) throw std::invalid_argument("equilibrium_point: a start of the wrong size");
+    for (std::size_t i = 2; i < nx; ++i) x0[i] = is_void(i) ? 0.0 : (*start)[i];
+    y_d0 = (*start)[nx];
+  }
   std::vector<double> z(nu);
   for (std::size_t k = 0; k < unknown.size(); ++k) z[k] = x0[unknown[k]];
-  z[nu - 1] = y_m;
+  z[nu - 1] = y_d0;
   const auto full = [&](const std::vector<double>& zz) {
     std::vector<double> x = x0;
     for (std::size_t k = 0; k < unknown.size(); ++k) x[unknown[k]] = zz[k];
@@ -304,6 +319,11 @@ OperatingPoint equilibrium_point(const AnyPlant& plant, const AnyController& con
   }
   if (!converged) {
     residual(z, r);
+    // Newton's steps stayed above rounding (a direction that barely moves the residual, as
+    // an adaptation state at e = 0 does) while the residual sits within the stalled tolerance.
+    converged = scaled_norm(r) <= kStalledTol;
+  }
+  if (!converged) {
     throw std::invalid_argument("no equilibrium found at y = " + num(y_m) +
                                 " m, v = 0: Newton ended with the scaled residual " + num(scaled_norm(r)) +
                                 " (the load may need more than the valve can give)");

@@ -127,9 +127,12 @@ void closed_loop_rates(const AnyPlant& plant, const AnyController& controller, c
 /// plant and the controller, and on y_d, so that Ẋ = 0 (the pressures balance the load in
 /// eq. 1, the spool the leakage in eq. 2). Directions with no effect at the point (ŵ at z = 0;
 /// a rig state an option does not use) are held at their initial value. Throws
-/// std::invalid_argument when Newton does not converge (naming the residual).
+/// std::invalid_argument when Newton does not converge (naming the residual). `start`, when
+/// given, is where Newton starts (a state of the closed loop near the point, y_d its last
+/// entry past the states: e.g. where a simulation holding y_d settled) instead of the static
+/// balance of eq. (1) and the controller's initial states.
 [[nodiscard]] OperatingPoint equilibrium_point(const AnyPlant& plant, const AnyController& controller, double y_m,
-                                               double t_s = 0.0);
+                                               double t_s = 0.0, const std::vector<double>* start = nullptr);
 
 /// The plant's and the closed loop's models at `point`.
 [[nodiscard]] Linearization linearize_at(const AnyPlant& plant, const AnyController& controller,
