@@ -129,7 +129,7 @@ if(EHS_BUILD_APPS)
   add_library(ehs_tune ${EHS_TUNE_SOURCES})
   add_library(ehs::tune ALIAS ehs_tune)
   target_link_libraries(ehs_tune PUBLIC ehs::core ehs::io
-                        PRIVATE NLopt::nlopt fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+                        PRIVATE ehs_freq NLopt::nlopt fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
   target_compile_definitions(ehs_tune PRIVATE EHS_VERSION="${PROJECT_VERSION}")
   ehs_set_warnings(ehs_tune)
   set_target_properties(ehs_tune PROPERTIES EXPORT_NAME tune)

@@ -193,7 +193,7 @@ py::dict benchmark(py::handle tasks_obj, py::handle overrides, py::handle laws, 
 /// `ehsctl tune`: the controller's gains by NLopt (docs/tuning.md), returned as the tuned
 /// Scenario and the numbers of tune's summary.json; out_dir writes tune's files.
 py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, const std::string& objective,
-              std::vector<std::string> constraints, std::size_t robust, const std::string& algorithm,
+              std::vector<std::string> constraints, const std::string& loop_at, std::size_t robust, const std::string& algorithm,
               std::size_t max_evals, std::size_t starts, unsigned threads, std::uint64_t seed, py::handle out_dir,
               py::object progress);
 

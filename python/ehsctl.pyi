@@ -107,7 +107,8 @@ def sweep(scenario: ScenarioLike = None, overrides: Overrides = None,
           progress: Optional[Progress] = None) -> dict[str, Union[Array, list[str]]]: ...
 def tune(scenario: ScenarioLike = None, overrides: Overrides = None,
          gains: Optional[Mapping[str, Tuple[float, float]]] = None, objective: str = "rms_error_m",
-         constraints: Sequence[str] = (), robust: int = 0, algorithm: str = "crs2+bobyqa", max_evals: int = 400,
+         constraints: Sequence[str] = (), loop_at: str = "", robust: int = 0, algorithm: str = "crs2+bobyqa",
+         max_evals: int = 400,
          starts: int = 2, threads: int = 0, seed: int = 1, out_dir: Optional[PathLike] = None,
          progress: Optional[Progress] = None) -> dict[str, Any]: ...
 def benchmark(tasks: Union[ScenarioLike, Sequence[ScenarioLike]] = None, overrides: Overrides = None,

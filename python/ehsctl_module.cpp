@@ -303,12 +303,13 @@ PYBIND11_MODULE(ehsctl, m) {
         "0.1 s while it runs and at the end, or True for a tqdm bar.");
   m.def("tune", &tune, py::arg("scenario") = py::none(), py::arg("overrides") = py::none(),
         py::arg("gains") = py::none(), py::arg("objective") = "rms_error_m",
-        py::arg("constraints") = std::vector<std::string>{}, py::arg("robust") = 0, py::arg("algorithm") = "crs2+bobyqa",
-        py::arg("max_evals") = 400, py::arg("starts") = 2, py::arg("threads") = 0u, py::arg("seed") = 1,
-        py::arg("out_dir") = py::none(), py::arg("progress") = py::none(),
-        "tune(scenario=None, overrides=None, gains=None, objective='rms_error_m', constraints=[], robust=0, algorithm='crs2+bobyqa', max_evals=400, starts=2, threads=0, seed=1, out_dir=None, progress=None)\n--\n\n"
+        py::arg("constraints") = std::vector<std::string>{}, py::arg("loop_at") = "", py::arg("robust") = 0,
+        py::arg("algorithm") = "crs2+bobyqa", py::arg("max_evals") = 400, py::arg("starts") = 2,
+        py::arg("threads") = 0u, py::arg("seed") = 1, py::arg("out_dir") = py::none(), py::arg("progress") = py::none(),
+        "tune(scenario=None, overrides=None, gains=None, objective='rms_error_m', constraints=[], loop_at='', robust=0, algorithm='crs2+bobyqa', max_evals=400, starts=2, threads=0, seed=1, out_dir=None, progress=None)\n--\n\n"
         "As `ehsctl tune` (docs/tuning.md): the gains of the scenario's controller that minimise `objective`\n"
-        "subject to `constraints` (expressions over the metrics, e.g. 'chattering <= 0.05'), searched by\n"
+        "subject to `constraints` (expressions over the metrics, e.g. 'chattering <= 0.05', 'overshoot_percent <= 5',\n"
+        "'phase_margin_deg >= 45'; the loop metrics linearise at `loop_at`, '' for y = y_d(0)), searched by\n"
         "NLopt over `gains` = {key: (lower, upper)} (None: the law's default intervals); robust=N scores each\n"
         "candidate over N plants drawn from [uncertainty]. Returns {status, scenario (the tuned Scenario),\n"
         "gains, gains_before, objective, objective_before, feasible, evaluations (the start apart), wall_time_s,\n"

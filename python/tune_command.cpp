@@ -21,7 +21,7 @@
 namespace ehs::bindings {
 
 py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, const std::string& objective,
-              std::vector<std::string> constraints, std::size_t robust, const std::string& algorithm,
+              std::vector<std::string> constraints, const std::string& loop_at, std::size_t robust, const std::string& algorithm,
               std::size_t max_evals, std::size_t starts, unsigned threads, std::uint64_t seed, py::handle out_dir,
               py::object progress) {
   const ScenarioHandle h = to_scenario(scenario_obj, overrides);
@@ -40,6 +40,7 @@ py::dict tune(py::handle scenario_obj, py::handle overrides, py::handle gains, c
     }
     to.objective = objective;
     to.constraints = std::move(constraints);
+    to.loop_at = loop_at;
     to.robust = robust;
     tune::parse_algorithm(algorithm, to);
     to.max_evals = max_evals;

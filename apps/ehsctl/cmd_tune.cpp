@@ -32,6 +32,7 @@ struct TuneCliOptions {
   std::vector<std::string> gains;
   std::string objective;
   std::vector<std::string> constraints;
+  std::string loop_at;
   std::size_t robust = 0;
   std::string algorithm = "crs2+bobyqa";
   std::size_t max_evals = 400;
@@ -78,6 +79,7 @@ int tune(const TuneCliOptions& o) {
   }
   to.objective = !o.objective.empty() ? o.objective : section.objective.value_or("rms_error_m");
   to.constraints = !o.constraints.empty() ? o.constraints : section.constraints;
+  to.loop_at = !o.loop_at.empty() ? o.loop_at : section.loop_at.value_or("");
   to.robust = o.robust;
   try {
     ehs::tune::parse_algorithm(o.algorithm, to);
@@ -261,10 +263,19 @@ Command add_tune_command(CLI::App& app) {
       ->type_name("KEY=[A,B]");
   cmd->add_option("--objective", opts->objective,
                   "What to minimise, over summary.json's metrics, e.g. rms_error_m, p95(rms_error_m),\n"
-                  "max(windows[0].max_abs_error_m) (default: [tune] objective, else rms_error_m)");
+                  "max(windows[0].max_abs_error_m), settling_time_s, -phase_margin_deg\n"
+                  "(default: [tune] objective, else rms_error_m)");
   cmd->add_option("--constraint", opts->constraints,
-                  "A constraint, e.g. 'chattering <= 0.05', 'saturation_time_fraction <= 0.2'. Repeatable")
+                  "A constraint, e.g. 'chattering <= 0.05', 'overshoot_percent <= 5',\n"
+                  "'phase_margin_deg >= 45', 'gain_margin_db >= 6'. Repeatable. The step metrics\n"
+                  "(rise_time_s, settling_time_s, overshoot_percent, steady_state_error_m) need a step or\n"
+                  "scurve reference; the loop metrics (gain_margin_db, phase_margin_deg, disk_margin,\n"
+                  "peak_sensitivity, peak_complementary, bandwidth_hz) linearise at --loop-at")
       ->type_name("EXPR");
+  cmd->add_option("--loop-at", opts->loop_at,
+                  "Where the loop metrics linearise each candidate: y=Y,v=0 or t=T, as linearize --at\n"
+                  "(default: [tune] loop_at, else y = y_d(0) at rest)")
+      ->type_name("POINT");
   cmd->add_option("--robust", opts->robust,
                   "Score each candidate over N plants drawn from [uncertainty] (the same N for every\n"
                   "candidate: plant j is Monte Carlo run j of the same seed); 0: the nominal plant")

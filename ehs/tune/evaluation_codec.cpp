@@ -148,6 +148,12 @@ std::string pack_evaluations(const std::vector<Evaluation>& evaluations) {
     p.doubles(e.constraints);
     p.f64(e.merit);
     p.metrics(e.nominal);
+    p.u64(e.nominal_loop ? 1 : 0);
+    if (e.nominal_loop) {
+      const LoopFigures& f = *e.nominal_loop;
+      p.doubles({f.gain_margin_db, f.phase_margin_deg, f.disk_margin, f.peak_sensitivity, f.peak_complementary,
+                 f.bandwidth_hz});
+    }
   }
   return std::move(p.bytes);
 }
@@ -166,6 +172,11 @@ std::vector<Evaluation> unpack_evaluations(const std::string& bytes) {
     e.constraints = u.doubles();
     e.merit = u.f64();
     e.nominal = u.metrics();
+    if (u.u64() != 0) {
+      const std::vector<double> f = u.doubles();
+      if (f.size() != 6) throw std::runtime_error("a candidate's loop figures arrived with the wrong count");
+      e.nominal_loop = LoopFigures{f[0], f[1], f[2], f[3], f[4], f[5]};
+    }
   }
   if (!u.done()) throw std::runtime_error("a search's results arrived with bytes to spare");
   return out;

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <utility>
 
@@ -16,12 +17,60 @@ namespace ehs::tune {
 
 namespace {
 
-using Getter = std::function<double(const Metrics&)>;
+using Getter = std::function<double(const PlantFigures&)>;
 
 struct NamedMetric {
   std::string name;
   Getter get;
 };
+
+// The worst of one step metric over the moves; `length` counts a move that lacks the time.
+template <class Field>
+double worst_over_moves(const Metrics& m, Field field) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const MoveMetrics& mv : m.moves) worst = std::max(worst, field(mv));
+  return m.moves.empty() ? std::nan("") : worst;
+}
+double or_length(double t, const MoveMetrics& mv) { return std::isnan(t) ? mv.t_end_s - mv.t_start_s : t; }
+
+// The step metrics (a reference of moves).
+const std::vector<NamedMetric>& step_metrics() {
+  static const std::vector<NamedMetric> list = {
+      {"rise_time_s",
+       [](const PlantFigures& p) {
+         return worst_over_moves(*p.run, [](const MoveMetrics& mv) { return or_length(mv.rise_time_s, mv); });
+       }},
+      {"settling_time_s",
+       [](const PlantFigures& p) {
+         return worst_over_moves(*p.run, [](const MoveMetrics& mv) { return or_length(mv.settling_time_s, mv); });
+       }},
+      {"overshoot_percent",
+       [](const PlantFigures& p) {
+         return worst_over_moves(*p.run, [](const MoveMetrics& mv) { return mv.overshoot_percent; });
+       }},
+      {"steady_state_error_m",
+       [](const PlantFigures& p) {
+         return worst_over_moves(*p.run, [](const MoveMetrics& mv) { return std::abs(mv.steady_state_error_m); });
+       }},
+  };
+  return list;
+}
+
+// The loop metrics (a linearisation at the tuning's operating point).
+const std::vector<NamedMetric>& loop_metrics() {
+  static const auto get = [](double LoopFigures::*f) {
+    return [f](const PlantFigures& p) { return p.loop != nullptr ? p.loop->*f : std::nan(""); };
+  };
+  static const std::vector<NamedMetric> list = {
+      {"gain_margin_db", get(&LoopFigures::gain_margin_db)},
+      {"phase_margin_deg", get(&LoopFigures::phase_margin_deg)},
+      {"disk_margin", get(&LoopFigures::disk_margin)},
+      {"peak_sensitivity", get(&LoopFigures::peak_sensitivity)},
+      {"peak_complementary", get(&LoopFigures::peak_complementary)},
+      {"bandwidth_hz", get(&LoopFigures::bandwidth_hz)},
+  };
+  return list;
+}
 
 // Every registered metric (analysis/metric_registry.hpp), each by its name and its alias, then
 // the final cycle's.
@@ -29,13 +78,13 @@ const std::vector<NamedMetric>& scalar_metrics() {
   static const std::vector<NamedMetric> list = [] {
     std::vector<NamedMetric> v;
     for (const RunMetric& r : kRunMetrics) {
-      const Getter get = [r](const Metrics& m) { return r.value(m); };
+      const Getter get = [r](const PlantFigures& p) { return r.value(*p.run); };
       v.push_back({std::string(r.name), get});
       if (!r.alias.empty()) v.push_back({std::string(r.alias), get});
     }
-    v.push_back({"final_cycle.max_abs_error_m", [](const Metrics& m) { return m.final_cycle.max_abs_error_m; }});
-    v.push_back({"final_cycle_error_m", [](const Metrics& m) { return m.final_cycle.max_abs_error_m; }});
-    v.push_back({"final_cycle.rms_error_m", [](const Metrics& m) { return m.final_cycle.rms_error_m; }});
+    v.push_back({"final_cycle.max_abs_error_m", [](const PlantFigures& p) { return p.run->final_cycle.max_abs_error_m; }});
+    v.push_back({"final_cycle_error_m", [](const PlantFigures& p) { return p.run->final_cycle.max_abs_error_m; }});
+    v.push_back({"final_cycle.rms_error_m", [](const PlantFigures& p) { return p.run->final_cycle.rms_error_m; }});
     return v;
   }();
   return list;
@@ -82,7 +131,7 @@ struct MetricExpression::Node {
   }
 
   // On one plant's metrics (inside an aggregate).
-  [[nodiscard]] double on(const Metrics& m) const {
+  [[nodiscard]] double on(const PlantFigures& m) const {
     switch (kind) {
       case Kind::number: return number;
       case Kind::metric: return metric(m);
@@ -97,7 +146,7 @@ struct MetricExpression::Node {
   }
 
   // Over every plant (outside any aggregate).
-  [[nodiscard]] double over(std::span<const Metrics> plants) const {
+  [[nodiscard]] double over(std::span<const PlantFigures> plants) const {
     switch (kind) {
       case Kind::number: return number;
       case Kind::metric: {
@@ -139,8 +188,10 @@ using Node = MetricExpression::Node;
 
 class Parser {
  public:
-  Parser(const std::string& text, std::size_t windows, std::size_t column_offset)
-      : s_(text), windows_(windows), offset_(column_offset) {}
+  Parser(const std::string& text, const MetricScope& scope, std::size_t column_offset)
+      : s_(text), windows_(scope.windows), moves_(scope.moves), offset_(column_offset) {}
+
+  [[nodiscard]] bool needs_loop() const noexcept { return needs_loop_; }
 
   std::unique_ptr<Node> parse() {
     skip();
@@ -280,6 +331,21 @@ class Parser {
     for (const auto& m : scalar_metrics()) {
       if (m.name == word) return m.get;
     }
+    for (const auto& m : step_metrics()) {
+      if (m.name != word) continue;
+      if (!moves_) {
+        fail(fmt::format("'{}': a step metric needs a reference of moves (reference.type = \"step\" or \"scurve\"); "
+                         "this scenario's reference has none",
+                         word),
+             start);
+      }
+      return m.get;
+    }
+    for (const auto& m : loop_metrics()) {
+      if (m.name != word) continue;
+      needs_loop_ = true;
+      return m.get;
+    }
     // windows[K].max_abs_error_m / windows[K].rms_error_m
     if (word.rfind("windows[", 0) == 0) {
       const auto close = word.find(']');
@@ -296,9 +362,9 @@ class Parser {
              start);
       }
       if (field == ".max_abs_error_m") {
-        return [k](const Metrics& m) { return m.windows[k].max_abs_error_m; };
+        return [k](const PlantFigures& p) { return p.run->windows[k].max_abs_error_m; };
       }
-      return [k](const Metrics& m) { return m.windows[k].rms_error_m; };
+      return [k](const PlantFigures& p) { return p.run->windows[k].rms_error_m; };
     }
     std::string guess;
     std::size_t best = 4;
@@ -320,8 +386,10 @@ class Parser {
 
   const std::string& s_;
   std::size_t windows_;
+  bool moves_;
   std::size_t offset_;
   std::size_t pos_ = 0;
+  bool needs_loop_ = false;
 };
 
 }  // namespace
@@ -330,6 +398,8 @@ const std::vector<std::string>& metric_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
     for (const auto& m : scalar_metrics()) v.push_back(m.name);
+    for (const auto& m : step_metrics()) v.push_back(m.name);
+    for (const auto& m : loop_metrics()) v.push_back(m.name);
     v.emplace_back("windows[K].max_abs_error_m");
     v.emplace_back("windows[K].rms_error_m");
     return v;
@@ -337,30 +407,40 @@ const std::vector<std::string>& metric_names() {
   return names;
 }
 
-namespace {
-std::unique_ptr<Node> parse_at(const std::string& text, std::size_t windows, std::size_t offset) {
-  return Parser(text, windows, offset).parse();
+MetricExpression::MetricExpression(const std::string& text, const MetricScope& scope) : text_(text) {
+  Parser parser(text, scope, 0);
+  root_ = parser.parse();
+  needs_loop_ = parser.needs_loop();
 }
-}  // namespace
-
-MetricExpression::MetricExpression(const std::string& text, std::size_t windows)
-    : text_(text), root_(parse_at(text, windows, 0)) {}
 MetricExpression::MetricExpression(MetricExpression&&) noexcept = default;
 MetricExpression& MetricExpression::operator=(MetricExpression&&) noexcept = default;
-MetricExpression::MetricExpression(const MetricExpression& o) : text_(o.text_), root_(o.root_->clone()) {}
+MetricExpression::MetricExpression(const MetricExpression& o)
+    : text_(o.text_), root_(o.root_->clone()), needs_loop_(o.needs_loop_) {}
 MetricExpression& MetricExpression::operator=(const MetricExpression& o) {
   if (this != &o) {
     text_ = o.text_;
     root_ = o.root_->clone();
+    needs_loop_ = o.needs_loop_;
   }
   return *this;
 }
 MetricExpression::~MetricExpression() = default;
 
-double MetricExpression::evaluate(std::span<const Metrics> plants) const {
+double MetricExpression::evaluate(std::span<const PlantFigures> plants) const {
   if (plants.empty()) return std::nan("");
   return root_->over(plants);
 }
+
+namespace {
+std::vector<PlantFigures> without_loop(std::span<const Metrics> plants) {
+  std::vector<PlantFigures> v;
+  v.reserve(plants.size());
+  for (const Metrics& m : plants) v.push_back({&m, nullptr});
+  return v;
+}
+}  // namespace
+
+double MetricExpression::evaluate(std::span<const Metrics> plants) const { return evaluate(without_loop(plants)); }
 
 namespace {
 
@@ -402,16 +482,16 @@ Split split_comparison(const std::string& text) {
 
 }  // namespace
 
-MetricConstraint::MetricConstraint(const std::string& text, std::size_t windows)
+MetricConstraint::MetricConstraint(const std::string& text, const MetricScope& scope)
     : text_(text),
       lhs_([&] {
         const auto s = split_comparison(text);
-        return MetricExpression(s.lhs, windows);
+        return MetricExpression(s.lhs, scope);
       }()),
       rhs_([&] {
         const auto s = split_comparison(text);
         try {
-          return MetricExpression(s.rhs, windows);
+          return MetricExpression(s.rhs, scope);
         } catch (const ExpressionError& e) {
           // Columns of the right-hand side, counted in the whole text.
           const std::string what = e.what();
@@ -423,15 +503,17 @@ MetricConstraint::MetricConstraint(const std::string& text, std::size_t windows)
       }()),
       less_(split_comparison(text).less) {}
 
-double MetricConstraint::violation(std::span<const Metrics> plants) const {
+double MetricConstraint::violation(std::span<const PlantFigures> plants) const {
   const double l = lhs_.evaluate(plants);
   const double r = rhs_.evaluate(plants);
   return less_ ? l - r : r - l;
 }
+double MetricConstraint::violation(std::span<const Metrics> plants) const { return violation(without_loop(plants)); }
 
-double MetricConstraint::scale(std::span<const Metrics> plants) const {
+double MetricConstraint::scale(std::span<const PlantFigures> plants) const {
   const double r = std::abs(rhs_.evaluate(plants));
   return r > 0.0 && std::isfinite(r) ? r : 1.0;
 }
+double MetricConstraint::scale(std::span<const Metrics> plants) const { return scale(without_loop(plants)); }
 
 }  // namespace ehs::tune

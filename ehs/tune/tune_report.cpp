@@ -21,7 +21,7 @@ using nlohmann::json;
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json evaluation_json(const Evaluation& e, const TuneOptions& o) {
+json evaluation_json(const Evaluation& e, const TuneOptions& o, const std::string& loop_at) {
   json c = json::array();
   for (std::size_t i = 0; i < o.constraints.size(); ++i) {
     c.push_back({{"expression", o.constraints[i]},
@@ -30,6 +30,16 @@ json evaluation_json(const Evaluation& e, const TuneOptions& o) {
   }
   json out = {{"ran", e.ran}, {"feasible", e.feasible}, {"objective", number(e.objective)}, {"constraints", c}};
   if (!e.failure.empty()) out["failure"] = e.failure;
+  if (e.nominal_loop) {
+    const LoopFigures& f = *e.nominal_loop;
+    out["loop"] = {{"at", loop_at},
+                   {"gain_margin_db", number(f.gain_margin_db)},
+                   {"phase_margin_deg", number(f.phase_margin_deg)},
+                   {"disk_margin", number(f.disk_margin)},
+                   {"peak_sensitivity", number(f.peak_sensitivity)},
+                   {"peak_complementary", number(f.peak_complementary)},
+                   {"bandwidth_hz", number(f.bandwidth_hz)}};
+  }
   return out;
 }
 
@@ -146,8 +156,8 @@ std::string tune_summary_json(const TuneReport& r) {
   for (const auto& v : r.validations) {
     validations.push_back({{"scenario", v.scenario},
                            {"plants", v.plants},
-                           {"before", evaluation_json(v.before, o)},
-                           {"after", evaluation_json(v.after, o)}});
+                           {"before", evaluation_json(v.before, o, res.loop_at)},
+                           {"after", evaluation_json(v.after, o, res.loop_at)}});
   }
   const json out = {{"ehsctl_version", EHS_VERSION},
                     {"study", "tune"},
@@ -159,9 +169,10 @@ std::string tune_summary_json(const TuneReport& r) {
                     {"status", res.status},
                     {"objective", o.objective},
                     {"constraints", o.constraints},
+                    {"loop_at", res.loop_at.empty() ? json(nullptr) : json(res.loop_at)},
                     {"gains", gains},
-                    {"before", evaluation_json(res.before, o)},
-                    {"after", evaluation_json(res.best, o)},
+                    {"before", evaluation_json(res.before, o, res.loop_at)},
+                    {"after", evaluation_json(res.best, o, res.loop_at)},
                     {"algorithm",
                      {{"global", std::string(to_string(o.global))},
                       {"local", std::string(to_string(o.local))},
@@ -186,6 +197,7 @@ std::string tuned_toml(const TuneReport& r) {
   std::string head = fmt::format("# Tuned by ehsctl tune from {} ({}).\n# Objective: {}", r.scenario_source,
                                  r.result.status, r.options.objective);
   for (const auto& c : r.options.constraints) head += fmt::format("; subject to {}", c);
+  if (!r.result.loop_at.empty()) head += fmt::format(" (the loop metrics at {})", r.result.loop_at);
   head += fmt::format("\n# Tuned in simulation.mode = \"{}\"{}", to_string(r.base.sim.mode),
                       r.base.sim.mode == SimMode::sampled
                           ? fmt::format(" at T_s = {} s, as the FMUs, the C API and export-c run the law",

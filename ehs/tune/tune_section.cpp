@@ -46,6 +46,12 @@ TuneSection read_tune_section(const std::filesystem::path& path) {
       } else {
         fail(n, full, "tune.objective must be a non-empty string, e.g. objective = \"rms_error_m\"");
       }
+    } else if (key == "loop_at") {
+      if (const auto* s = n.as_string(); s != nullptr && !s->get().empty()) {
+        out.loop_at = s->get();
+      } else {
+        fail(n, full, "tune.loop_at must be a non-empty string, e.g. loop_at = \"y=0.03,v=0\"");
+      }
     } else if (key == "constraints") {
       const auto* arr = n.as_array();
       if (arr == nullptr) {
@@ -86,7 +92,7 @@ TuneSection read_tune_section(const std::filesystem::path& path) {
       }
     } else {
       problems.push_back({where(file, k.source()), full,
-                          fmt::format("tune.{}: unknown key; [tune] holds objective, constraints and [tune.gains]", key)});
+                          fmt::format("tune.{}: unknown key; [tune] holds objective, constraints, loop_at and [tune.gains]", key)});
     }
   }
   if (!problems.empty()) throw io::ScenarioError(std::move(problems));

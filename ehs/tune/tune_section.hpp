@@ -5,6 +5,7 @@
 ///   [tune]
 ///   objective = "rms_error_m"
 ///   constraints = ["chattering <= 0.05", "saturation_time_fraction <= 0.2"]
+///   loop_at = "y=0.03,v=0"             # where the loop metrics linearise (default: y_d(0))
 ///   [tune.gains]
 ///   "controller.k_e" = [0.1, 100.0]     # or: controller.k_e = [0.1, 100.0]
 ///   "controller.k_z" = [1e-6, 1e-2]
@@ -29,6 +30,7 @@ struct TuneSection {
   std::vector<GainRequest> gains;
   std::optional<std::string> objective;
   std::vector<std::string> constraints;
+  std::optional<std::string> loop_at;
 };
 
 /// The file's [tune] section (empty when it has none). Throws io::ScenarioError, with

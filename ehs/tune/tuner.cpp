@@ -11,7 +11,9 @@
 #include <fmt/core.h>
 #include <nlopt.hpp>
 
+#include "ehs/core/sim/operating_point.hpp"
 #include "ehs/core/sim/run.hpp"
+#include "ehs/freq/report.hpp"
 #include "ehs/io/mpi_batch.hpp"
 #include "ehs/io/parallel.hpp"
 #include "ehs/io/summary.hpp"
@@ -274,12 +276,43 @@ namespace {
 
 }  // namespace
 
+MetricScope metric_scope(const Scenario& base) {
+  return {base.windows.size(), !Reference(base.reference).moves().empty()};
+}
+
+std::string loop_point(const Scenario& base, const std::string& loop_at) {
+  if (!loop_at.empty()) return loop_at;
+  return fmt::format("y={:.9g},v=0", Reference(base.reference).sample(0.0).y_m);
+}
+
+LoopFigures loop_figures(const Scenario& s, const std::string& at) {
+  freq::LinearizeRequest request;
+  request.at = at;
+  const freq::LinearizationReport r = freq::run_linearize(s, request);
+  const freq::LoopMargins& m = r.margins;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  LoopFigures f;
+  if (!m.closed_loop_stable) {
+    f = {-inf, -inf, -inf, inf, inf, 0.0};
+  } else {
+    f = {m.gain_margin_db, m.phase_margin_deg, m.disk_alpha, m.peak_sensitivity, m.peak_complementary, 0.0};
+  }
+  f.bandwidth_hz = std::isnan(r.closed_loop_bandwidth_hz) ? request.f_max_hz : r.closed_loop_bandwidth_hz;
+  return f;
+}
+
 CandidateScorer::CandidateScorer(const Scenario& base, const TuneOptions& options)
     : base_(base),
       gains_(options.gains),
       seed_(options.seed),
-      objective_(options.objective, base.windows.size()) {
-  for (const auto& c : options.constraints) constraints_.emplace_back(c, base.windows.size());
+      objective_(options.objective, metric_scope(base)) {
+  const MetricScope scope = metric_scope(base);
+  bool loop = objective_.needs_loop();
+  for (const auto& c : options.constraints) {
+    constraints_.emplace_back(c, scope);
+    loop = loop || constraints_.back().needs_loop();
+  }
+  if (loop) loop_at_ = loop_point(base, options.loop_at);
   if (options.robust == 0) {
     plants_.push_back(base);
   } else {
@@ -308,6 +341,7 @@ Evaluation CandidateScorer::score(const std::vector<double>& gains, double merit
   e.constraints.assign(constraints_.size(), kNaN);
   e.merit = kFailedMerit * merit_scale;
   std::vector<Metrics> metrics;
+  std::vector<LoopFigures> loops;
   metrics.reserve(plants_.size());
   for (std::size_t j = 0; j < plants_.size(); ++j) {
     Scenario s = plants_[j];
@@ -327,10 +361,23 @@ Evaluation CandidateScorer::score(const std::vector<double>& gains, double merit
       return e;
     }
     metrics.push_back(out.metrics);
+    if (!loop_at_.empty()) {
+      try {
+        loops.push_back(loop_figures(s, loop_at_));
+      } catch (const std::invalid_argument& ex) {
+        const std::string what = ex.what();
+        e.failure = "no loop figures at " + loop_at_ + ": " + what.substr(0, what.find('\n'));
+        if (j == 0) e.nominal = out.metrics;
+        return e;
+      }
+    }
   }
   if (metrics.empty()) return e;  // no plants: cannot happen, the constructor draws at least one
   e.nominal = metrics[0];
-  e.objective = objective_.evaluate(metrics);
+  if (!loops.empty()) e.nominal_loop = loops[0];
+  std::vector<PlantFigures> figures(metrics.size());
+  for (std::size_t j = 0; j < metrics.size(); ++j) figures[j] = {&metrics[j], loops.empty() ? nullptr : &loops[j]};
+  e.objective = objective_.evaluate(figures);
   if (!std::isfinite(e.objective)) {
     e.failure = "the objective is not finite";
     e.objective = kNaN;
@@ -340,11 +387,11 @@ Evaluation CandidateScorer::score(const std::vector<double>& gains, double merit
   double penalty = 0.0;
   bool holds = true;
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    const double g = constraints_[c].violation(metrics);
+    const double g = constraints_[c].violation(figures);
     e.constraints[c] = g;
     if (!(g <= 0.0)) {
       holds = false;
-      penalty += std::isfinite(g) ? g / constraints_[c].scale(metrics) : kFailedMerit;
+      penalty += std::isfinite(g) ? g / constraints_[c].scale(figures) : kFailedMerit;
     }
   }
   e.feasible = holds;
@@ -373,16 +420,39 @@ void check_options(const Scenario& base, const TuneOptions& o) {
       }
     }
   }
+  const MetricScope scope = metric_scope(base);
+  bool loop = false;
   try {
-    (void)MetricExpression(o.objective, base.windows.size());
+    loop = MetricExpression(o.objective, scope).needs_loop();
   } catch (const ExpressionError& e) {
     throw ArgumentError(kObjectiveArgument, "'" + o.objective + "'", e.what());
   }
   for (const auto& c : o.constraints) {
     try {
-      (void)MetricConstraint(c, base.windows.size());
+      loop = MetricConstraint(c, scope).needs_loop() || loop;
     } catch (const ExpressionError& e) {
       throw ArgumentError(kConstraintArgument, "'" + c + "'", e.what());
+    }
+  }
+  if (!o.loop_at.empty() || loop) {
+    const std::string at = loop_point(base, o.loop_at);
+    try {
+      (void)parse_linearize_at(at);
+    } catch (const ArgumentError&) {
+      throw ArgumentError(kLoopAtArgument, "'" + at + "'",
+                          "is not an operating point; write y=Y,v=0 (an equilibrium at position Y [m]) or t=T "
+                          "(the state the run reaches at T [s])");
+    }
+    if (loop) {
+      // The scenario's own gains must linearise there: a point without an equilibrium would
+      // fail every candidate.
+      try {
+        (void)loop_figures(base, at);
+      } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        throw ArgumentError(kLoopAtArgument, "'" + at + "'",
+                            "the loop metrics cannot linearise the scenario there: " + what.substr(0, what.find('\n')));
+      }
     }
   }
   if (o.robust > kMaxRobustPlants) {
@@ -408,6 +478,7 @@ TuneResult tune(const Scenario& base, const TuneOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const CandidateScorer scorer(base, o);
   TuneResult r;
+  r.loop_at = scorer.loop_at();
 
   // The scenario's own gains: the start of every search, and the scale of the penalty.
   const std::vector<double> start_gains = read_gains(o.gains, base);

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,7 @@ enum class LocalAlgorithm { bobyqa, sbplx, none };
 inline constexpr Argument kGainsArgument{"gains", "--gains"};
 inline constexpr Argument kObjectiveArgument{"objective", "--objective"};
 inline constexpr Argument kConstraintArgument{"constraints", "--constraint"};
+inline constexpr Argument kLoopAtArgument{"loop_at", "--loop-at"};
 inline constexpr Argument kRobustArgument{"robust", "--robust"};
 inline constexpr Argument kAlgorithmArgument{"algorithm", "--algorithm"};
 inline constexpr Argument kMaxEvalsArgument{"max_evals", "--max-evals"};
@@ -52,6 +54,9 @@ struct TuneOptions {
   std::vector<GainRange> gains;
   std::string objective = "rms_error_m";
   std::vector<std::string> constraints;
+  /// Where the loop metrics (gain_margin_db, ...) linearise each candidate, as `ehsctl
+  /// linearize --at` takes it; "": at the reference's start, y = y_d(0), at rest.
+  std::string loop_at;
   std::size_t robust = 0;  ///< Plants per candidate drawn from [uncertainty]; 0: the nominal plant.
   GlobalAlgorithm global = GlobalAlgorithm::crs2;
   LocalAlgorithm local = LocalAlgorithm::bobyqa;
@@ -81,6 +86,8 @@ struct Evaluation {
   std::vector<double> constraints;  ///< g of each constraint (≤ 0 holds); NaN when not ran.
   double merit = 0.0;         ///< What the penalty searches minimise.
   Metrics nominal;            ///< Metrics of the first plant (the nominal one when not robust).
+  /// The first plant's loop figures, when the objective or a constraint reads them.
+  std::optional<LoopFigures> nominal_loop;
 };
 
 struct TuneResult {
@@ -92,6 +99,7 @@ struct TuneResult {
   /// "no_improvement" or "infeasible".
   std::string status;
   double wall_time_s = 0.0;
+  std::string loop_at;  ///< Where the loop metrics linearised; "" when no expression reads them.
 };
 
 /// The gains of `gains` that `values` leaves on (within 1e-3 of the interval, on its search
@@ -115,12 +123,15 @@ class CandidateScorer {
   [[nodiscard]] Scenario with_gains(const std::vector<double>& gains) const;
   [[nodiscard]] std::size_t constraint_count() const noexcept { return constraints_.size(); }
   [[nodiscard]] const std::vector<GainRange>& gains() const noexcept { return gains_; }
+  /// Where the loop metrics linearise; "" when no expression reads them.
+  [[nodiscard]] const std::string& loop_at() const noexcept { return loop_at_; }
 
  private:
   Scenario base_;
   std::vector<GainRange> gains_;
   std::uint64_t seed_ = 1;        // of the plants' runs (sensor noise), as montecarlo's
   std::vector<Scenario> plants_;  // the candidate's scenarios, gains not yet set
+  std::string loop_at_;           // "" when no expression reads the loop
   MetricExpression objective_;
   std::vector<MetricConstraint> constraints_;
 };
@@ -131,10 +142,21 @@ void parse_algorithm(const std::string& text, TuneOptions& options);
 
 /// The request checked against the scenario tuned, once for both front-ends; throws an
 /// ArgumentError naming the argument: no gains, a gain named twice, an objective or a
-/// constraint that does not parse (or asks for a window `base` lacks), robust above
+/// constraint that does not parse (or asks for a window `base` lacks, or a step metric of a
+/// reference without moves), a loop_at that does not parse or has no equilibrium, robust above
 /// kMaxRobustPlants or without a spread parameter to draw plants from, max_evals below
 /// 2·(number of gains + 1) or above 1e6, starts outside [1, 64], no stage at all.
 void check_options(const Scenario& base, const TuneOptions& options);
+
+/// What a tuning of `base` may name in its expressions.
+[[nodiscard]] MetricScope metric_scope(const Scenario& base);
+
+/// The point the loop metrics linearise at: `loop_at`, or y = y_d(0) at rest when it is "".
+[[nodiscard]] std::string loop_point(const Scenario& base, const std::string& loop_at);
+
+/// The loop's figures of `s` at `at` (LoopFigures' conventions). Throws std::invalid_argument
+/// (ArgumentError for the point) when it cannot be linearised there.
+[[nodiscard]] LoopFigures loop_figures(const Scenario& s, const std::string& at);
 
 /// Runs the search. Throws as check_options and CandidateScorer do.
 [[nodiscard]] TuneResult tune(const Scenario& base, const TuneOptions& options);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "ehs/tune/gain_space.hpp"
 #include "ehs/tune/metric_expression.hpp"
 #include "ehs/tune/tuner.hpp"
+#include "ehs/freq/report.hpp"
 
 namespace ehs::tune {
 namespace {
@@ -103,6 +105,56 @@ TEST(MetricExpression, RefusalsSayWhere) {
   EXPECT_EQ(error_column("p101(rms_error_m)"), 1u);
   EXPECT_EQ(error_column(""), 1u);
   EXPECT_EQ(error_column("rms_error_m"), 0u);
+}
+
+TEST(MetricExpression, StepMetricsAreTheWorstMove) {
+  // Two moves by hand: the first rises in 0.05 s, overshoots 2 % and settles in 0.3 s with
+  // 1 mm left; the second (1 s to 3 s) never reaches 90 % nor settles, 4 mm short. A move
+  // that never rose or settled counts its whole length, 2 s, worse than the first's.
+  Metrics m;
+  MoveMetrics a;
+  a.t_start_s = 0.0;
+  a.t_end_s = 1.0;
+  a.rise_time_s = 0.05;
+  a.overshoot_percent = 2.0;
+  a.settling_time_s = 0.3;
+  a.steady_state_error_m = 0.001;
+  MoveMetrics b;
+  b.t_start_s = 1.0;
+  b.t_end_s = 3.0;
+  b.steady_state_error_m = -0.004;
+  m.moves = {a, b};
+  const std::vector<Metrics> one{m};
+  const MetricScope moves(0, true);
+  EXPECT_DOUBLE_EQ(MetricExpression("rise_time_s", moves).evaluate(one), 2.0);
+  EXPECT_DOUBLE_EQ(MetricExpression("settling_time_s", moves).evaluate(one), 2.0);
+  EXPECT_DOUBLE_EQ(MetricExpression("overshoot_percent", moves).evaluate(one), 2.0);
+  EXPECT_DOUBLE_EQ(MetricExpression("steady_state_error_m", moves).evaluate(one), 0.004);
+  m.moves = {a};
+  EXPECT_DOUBLE_EQ(MetricExpression("settling_time_s + rise_time_s", moves).evaluate(std::vector<Metrics>{m}), 0.35);
+  // Without moves the names are refused, saying why.
+  EXPECT_NE(error_text("overshoot_percent <= 5").find("reference of moves"), std::string::npos)
+      << error_text("overshoot_percent <= 5");
+  EXPECT_EQ(error_column("1 + settling_time_s"), 5u);
+  EXPECT_FALSE(MetricExpression("settling_time_s", moves).needs_loop());
+}
+
+TEST(MetricExpression, LoopMetricsReadTheLoopFigures) {
+  const Metrics m = with(0.01);
+  const LoopFigures f{6.5, 47.0, 0.8, 1.6, 1.2, 30.0};
+  const std::vector<PlantFigures> one{{&m, &f}};
+  const MetricExpression pm("phase_margin_deg - 45", 0);
+  EXPECT_TRUE(pm.needs_loop());
+  EXPECT_DOUBLE_EQ(pm.evaluate(one), 2.0);
+  EXPECT_DOUBLE_EQ(MetricExpression("gain_margin_db", 0).evaluate(one), 6.5);
+  EXPECT_DOUBLE_EQ(MetricExpression("disk_margin", 0).evaluate(one), 0.8);
+  EXPECT_DOUBLE_EQ(MetricExpression("peak_sensitivity * peak_complementary", 0).evaluate(one), 1.6 * 1.2);
+  EXPECT_DOUBLE_EQ(MetricExpression("bandwidth_hz + rms_error_m", 0).evaluate(one), 30.01);
+  EXPECT_TRUE(MetricConstraint("rms_error_m <= 0.01 * gain_margin_db", 0).needs_loop());
+  EXPECT_FALSE(MetricConstraint("rms_error_m <= 0.01", 0).needs_loop());
+  // Without figures a loop metric is NaN, never a number that could pass a constraint.
+  EXPECT_TRUE(std::isnan(pm.evaluate(std::vector<Metrics>{m})));
+  EXPECT_FALSE(MetricConstraint("phase_margin_deg >= 45", 0).violation(std::vector<Metrics>{m}) <= 0.0);
 }
 
 TEST(MetricConstraint, SignAndSplit) {
@@ -268,6 +320,106 @@ TEST(Tuner, ConstraintHolds) {
     const auto e = scorer.score({kp}, 1.0);
     if (e.feasible) {
       EXPECT_LE(r.best.objective, e.objective * (1.0 + 1e-3)) << "grid k_p = " << kp;
+    }
+  }
+}
+
+// Proportional control alone: L(s) = k_p P(s), so the gain margin falls 20 log10(2) dB for each
+// doubling of k_p, and past the margin the loop is unstable.
+Scenario proportional_only() {
+  Scenario s = short_pid();
+  auto& p = s.config<PidConfig>();
+  p.k_i = 0.0;
+  p.k_d = 0.0;
+  return s;
+}
+
+TEST(Tuner, LoopFiguresScaleWithTheLoopGain) {
+  Scenario s = proportional_only();
+  const std::string at = "y=0.02,v=0";
+  s.config<PidConfig>().k_p = 50.0;
+  const LoopFigures a = loop_figures(s, at);
+  ASSERT_TRUE(std::isfinite(a.gain_margin_db)) << a.gain_margin_db;
+  ASSERT_GT(a.gain_margin_db, 6.03);
+  s.config<PidConfig>().k_p = 100.0;
+  const LoopFigures b = loop_figures(s, at);
+  EXPECT_NEAR(a.gain_margin_db - b.gain_margin_db, 20.0 * std::log10(2.0), 1e-6);
+  // 1 % beyond the margin: unstable, no margins at all.
+  s.config<PidConfig>().k_p = 50.0 * std::pow(10.0, a.gain_margin_db / 20.0) * 1.01;
+  const LoopFigures c = loop_figures(s, at);
+  EXPECT_EQ(c.gain_margin_db, -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(c.peak_sensitivity, std::numeric_limits<double>::infinity());
+  // The figures are linearize's own.
+  s.config<PidConfig>().k_p = 50.0;
+  freq::LinearizeRequest request;
+  request.at = at;
+  const auto r = freq::run_linearize(s, request);
+  EXPECT_EQ(a.phase_margin_deg, r.margins.phase_margin_deg);
+  EXPECT_EQ(a.disk_margin, r.margins.disk_alpha);
+  EXPECT_EQ(a.bandwidth_hz, r.closed_loop_bandwidth_hz);
+}
+
+TEST(Tuner, GainMarginConstraintHolds) {
+  // The most aggressive loop (the least phase margin) with at least 12 dB of gain margin: the
+  // phase margin falls as k_p rises, and the gain margin falls 20 dB per decade of k_p, so the
+  // best is where the margin is 12 dB, k_p* = k₀ 10^((GM(k₀) − 12)/20).
+  const Scenario base = proportional_only();
+  TuneOptions o;
+  o.gains = {make_gain_range("pid.k_p", 1.0, 5000.0, base, "test")};
+  o.objective = "phase_margin_deg";
+  o.constraints = {"gain_margin_db >= 12"};
+  o.loop_at = "y=0.02,v=0";
+  o.max_evals = 80;
+  o.global = GlobalAlgorithm::isres;
+  const auto r = tune(base, o);
+  ASSERT_TRUE(r.best.feasible) << r.best.failure;
+  ASSERT_TRUE(r.best.nominal_loop.has_value());
+  EXPECT_EQ(r.loop_at, "y=0.02,v=0");
+  EXPECT_GE(r.best.nominal_loop->gain_margin_db, 12.0);
+  EXPECT_EQ(r.best.objective, r.best.nominal_loop->phase_margin_deg);
+  Scenario s = base;
+  s.config<PidConfig>().k_p = 10.0;
+  const double expected = 10.0 * std::pow(10.0, (loop_figures(s, o.loop_at).gain_margin_db - 12.0) / 20.0);
+  EXPECT_NEAR(r.best.gains[0] / expected, 1.0, 0.02) << r.best.gains[0] << " against " << expected;
+  const CandidateScorer scorer(base, o);
+  EXPECT_LT(scorer.score({expected * 1.05}, 1.0).objective, scorer.score({expected}, 1.0).objective);
+  EXPECT_FALSE(scorer.score({expected * 1.05}, 1.0).feasible);
+}
+
+TEST(Tuner, StepRequirements) {
+  // Settling as fast as it can with at most 3 % overshoot, on steps 10 → 15 → 12.5 mm, from
+  // k_p = 5 (settling 0.93 s). Below k_p ≈ 30 the overshoot passes 3 %.
+  Scenario base = short_pid();
+  base.reference.type = ReferenceType::of<PrefilteredStep>();
+  auto& step = base.reference.params_of<PrefilteredStep>();
+  step.waypoints_m = {0.01, 0.015, 0.0125};
+  step.dwell_s = 1.0;
+  step.prefilter_bandwidth_rad_s = 200.0;
+  base.sim.initial_state.y_m = 0.01;
+  base.config<PidConfig>().k_p = 5.0;
+  TuneOptions o;
+  o.gains = {make_gain_range("pid.k_p", 1.0, 5000.0, base, "test")};
+  o.objective = "settling_time_s";
+  o.constraints = {"overshoot_percent <= 3"};
+  o.max_evals = 80;
+  o.global = GlobalAlgorithm::isres;
+  const auto r = tune(base, o);
+  ASSERT_TRUE(r.best.feasible) << r.best.failure;
+  ASSERT_EQ(r.best.nominal.moves.size(), 2u);
+  double worst_settling = 0.0;
+  for (const auto& mv : r.best.nominal.moves) {
+    EXPECT_LE(mv.overshoot_percent, 3.0);
+    ASSERT_FALSE(std::isnan(mv.settling_time_s));
+    worst_settling = std::max(worst_settling, mv.settling_time_s);
+  }
+  EXPECT_EQ(r.best.objective, worst_settling);
+  EXPECT_EQ(r.status, "made_feasible");  // k_p = 5 overshoots 9 %
+  const CandidateScorer scorer(base, o);
+  for (int k = 0; k <= 30; ++k) {
+    const double kp = std::pow(10.0, std::log10(5000.0) * k / 30.0);
+    const auto e = scorer.score({kp}, 1.0);
+    if (e.feasible) {
+      EXPECT_LE(r.best.objective, e.objective * 1.02) << "grid k_p = " << kp;
     }
   }
 }
