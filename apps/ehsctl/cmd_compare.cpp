@@ -4,6 +4,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fmt/core.h>
 
@@ -20,6 +21,7 @@ namespace {
 
 struct CompareCliOptions {
   ScenarioOptions scenario;
+  std::vector<std::string> more_files;  ///< scenario files after the first: a comparison of files
   std::string controllers;
   bool controllers_given = false;
   std::string out_dir = "results/compare";
@@ -53,14 +55,26 @@ int compare(const CompareCliOptions& o) {
   const auto resolved = resolve_scenario(o.scenario, "compare");
   if (!resolved) return kBadInput;
   const ehs::Scenario& base = *resolved;
-  // Every controller must accept the scenario (its gains and mode) before anything runs.
-  for (const auto t : opts.controllers) {
-    ehs::Scenario s = base;
-    s.controller_type = t;
-    try {
-      s.validate();
-    } catch (const std::invalid_argument& e) {
-      print_bad_input("compare", fmt::format("controller {}: {}", ehs::to_string(t), e.what()));
+  if (!o.more_files.empty()) {
+    // Scenario files side by side, each with its own law and gains.
+    if (o.controllers_given) {
+      print_bad_input("compare", "--controllers: with several scenario files each runs its own law "
+                                 "(controller.type of the file); give one file to compare laws on it");
+      return kBadInput;
+    }
+    std::vector<std::filesystem::path> files{o.scenario.file};
+    for (const auto& f : o.more_files) files.emplace_back(f);
+    const auto labels = ehs::io::scenario_labels(files);
+    opts.scenarios.push_back({labels[0], base});
+    for (std::size_t i = 1; i < files.size(); ++i) {
+      ScenarioOptions one = o.scenario;
+      one.file = files[i].string();
+      const auto s = resolve_scenario(one, "compare");
+      if (!s) return kBadInput;
+      opts.scenarios.push_back({labels[i], *s});
+    }
+    if (opts.scenarios.size() > 8) {
+      print_bad_input("compare", fmt::format("{} scenario files: compare at most 8 side by side", opts.scenarios.size()));
       return kBadInput;
     }
   }
@@ -70,9 +84,40 @@ int compare(const CompareCliOptions& o) {
   opts.format = ehs::io::parse_table_format(o.format);
   if (!check_output_dir("compare", opts.out_dir.string(), opts.figures)) return kBadInput;
   if (!o.quiet) {
-    fmt::print("ehsctl compare: {}, {} controllers ({} mode, reference {}) ...\n", base.name, opts.controllers.size(),
-               ehs::to_string(base.sim.mode), ehs::to_string(base.reference.type));
+    if (opts.scenarios.empty()) {
+      fmt::print("ehsctl compare: {}, {} controllers ({} mode, reference {}) ...\n", base.name,
+                 opts.controllers.size(), ehs::to_string(base.sim.mode), ehs::to_string(base.reference.type));
+    } else {
+      std::string list;
+      for (const auto& c : opts.scenarios) {
+        list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", c.label, ehs::to_string(c.scenario.controller_type));
+      }
+      fmt::print("ehsctl compare: {} scenario files side by side: {} ...\n", opts.scenarios.size(), list);
+    }
     std::fflush(stdout);
+  }
+  if (!o.quiet) {
+    for (std::size_t i = 1; i < opts.scenarios.size(); ++i) {
+      const auto differ = ehs::io::experiment_differences(opts.scenarios[0].scenario, opts.scenarios[i].scenario);
+      if (differ.empty()) continue;
+      std::string list;
+      for (const auto& d : differ) list += (list.empty() ? "[" : ", [") + d + "]";
+      fmt::print(stderr,
+                 "ehsctl compare: warning: {} and {} differ in {}, not only in their laws: the table compares "
+                 "different experiments\n",
+                 opts.scenarios[0].label, opts.scenarios[i].label, list);
+    }
+  }
+  // Every controller must accept the scenario (its gains and mode) before anything runs.
+  for (const auto t : o.more_files.empty() ? opts.controllers : std::vector<ehs::ControllerType>{}) {
+    ehs::Scenario s = base;
+    s.controller_type = t;
+    try {
+      s.validate();
+    } catch (const std::invalid_argument& e) {
+      print_bad_input("compare", fmt::format("controller {}: {}", ehs::to_string(t), e.what()));
+      return kBadInput;
+    }
   }
   ehs::io::Comparison r;
   try {
@@ -92,7 +137,8 @@ int compare(const CompareCliOptions& o) {
   }
   if (!o.quiet) {
     fmt::print("\n{}\n", r.table_markdown);
-    fmt::print("wrote {}/<controller>/{}, summary.json, table.md, {}{}\n", o.out_dir,
+    fmt::print("wrote {}/<{}>/{}, summary.json, table.md, {}{}\n", o.out_dir,
+               opts.scenarios.empty() ? "controller" : "case",
                ehs::io::table_files_text("timeseries", opts.format), ehs::io::table_files_text("table", opts.format),
                r.figures.empty() ? "" : ", compare_{tracking,error,control} (.png, .svg) and figures.gp");
   }
@@ -106,11 +152,16 @@ Command add_compare_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "compare",
       "Run several controllers on the same scenario (same plant, reference, load, sensor and\n"
-      "simulation; each with its own gains from the scenario) and write each time series,\n"
+      "simulation; each with its own gains from the scenario), or several scenario files side by\n"
+      "side (each its own law and gains: the tuned.toml of several tunings), and write each time series,\n"
       "summary.json (one case per controller), table.md and table.csv (max |e|, RMS e, IAE,\n"
       "e_F over the final cycle, control energy, saturation time, chattering index) and overlay\n"
       "figures of y_d and y, of e and of u.");
   add_scenario_options(*cmd, opts->scenario);
+  cmd->add_option("more", opts->more_files,
+                  "More scenario files: compare the files side by side, each running its own law and gains\n"
+                  "(--set applies to every one)")
+      ->type_name("SCENARIO ...");
   cmd->add_option_function<std::string>(
       "--controllers",
       [o = opts.get()](const std::string& v) {
@@ -131,6 +182,7 @@ Command add_compare_command(CLI::App& app) {
       "Examples:\n"
       "  ehsctl compare --controllers robust_nn_backstepping,pid,backstepping\n"
       "  ehsctl compare scenarios/fast_sine.toml --out results/fast_sine\n"
+      "  ehsctl compare results/tune_pid/tuned.toml results/tune_paper/tuned.toml --out results/tuned\n"
       "docs/comparison.md gives the results on the paper scenario and two harder ones.");
   return [opts] { return compare(*opts); };
 }

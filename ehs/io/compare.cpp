@@ -11,6 +11,7 @@
 
 #include "ehs/io/atomic_file.hpp"
 #include "ehs/io/output_dir.hpp"
+#include "ehs/io/scenario_file.hpp"
 #include "ehs/io/gnuplot.hpp"
 #include "ehs/io/study.hpp"
 
@@ -101,6 +102,59 @@ Row row_of(const CaseSummary& c) {
 
 }  // namespace
 
+std::vector<std::string> scenario_labels(const std::vector<std::filesystem::path>& files) {
+  std::vector<std::string> labels;
+  for (const auto& f : files) labels.push_back(f.stem().string());
+  const auto count = [&](const std::string& l) { return std::count(labels.begin(), labels.end(), l); };
+  std::vector<std::string> out = labels;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (count(labels[i]) > 1) {
+      const std::string parent = std::filesystem::absolute(files[i]).parent_path().filename().string();
+      out[i] = parent.empty() ? labels[i] : parent + "_" + labels[i];
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    std::size_t same = 0;
+    for (std::size_t j = 0; j < i; ++j) same += out[j] == out[i] ? 1U : 0U;
+    if (same > 0) out[i] += "_" + std::to_string(i + 1);
+  }
+  return out;
+}
+
+std::vector<std::string> experiment_differences(const Scenario& a, const Scenario& b) {
+  // Each as its file without the laws' sections and the spreads, split at its [section]s.
+  const auto sections = [](Scenario s) {
+    s.name.clear();
+    s.controller_type = {};
+    s.controllers = {};
+    s.uncertainty = {};
+    std::vector<std::pair<std::string, std::string>> out;
+    const std::string text = to_toml(s);
+    std::size_t at = 0;
+    while (at < text.size()) {
+      std::size_t end = text.find("\n[", at);
+      end = end == std::string::npos ? text.size() : end + 1;
+      const std::string part = text.substr(at, end - at);
+      const std::string head = part.rfind('[', 0) == 0 ? part.substr(1, part.find(']') - 1) : std::string();
+      out.emplace_back(head, part);
+      at = end;
+    }
+    return out;
+  };
+  const auto sa = sections(a);
+  const auto sb = sections(b);
+  std::vector<std::string> differ;
+  for (const auto& [head, text] : sa) {
+    const auto it = std::find_if(sb.begin(), sb.end(), [&](const auto& p) { return p.first == head; });
+    if (it == sb.end() || it->second != text) differ.push_back(head.empty() ? "(top level)" : head);
+  }
+  for (const auto& [head, text] : sb) {
+    const auto it = std::find_if(sa.begin(), sa.end(), [&](const auto& p) { return p.first == head; });
+    if (it == sa.end()) differ.push_back(head.empty() ? "(top level)" : head);
+  }
+  return differ;
+}
+
 std::vector<ControllerType> parse_controller_list(const std::string& list) {
   std::vector<ControllerType> out;
   std::size_t start = 0;
@@ -123,9 +177,13 @@ std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
   std::string t =
       "| controller | max \\|e\\| [mm] | RMS e [mm] | IAE [mm·s] | e_F [mm] | ∫u² dt [mm²·s] | saturated [%] | "
       "chattering L2[Δū]/L2[ū] | status |\n|---|---|---|---|---|---|---|---|---|\n";
+  // A case of a scenario file is named by its label, and its law follows.
+  const auto shown = [](const CaseSummary& c) {
+    return c.name == c.controller ? c.name : fmt::format("{} ({})", c.name, c.controller);
+  };
   for (const auto& c : cases) {
     const Row r = row_of(c);
-    t += fmt::format("| {} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4g} | {:.2f} | {:.4f} | {} |\n", r.name,
+    t += fmt::format("| {} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4g} | {:.2f} | {:.4f} | {} |\n", shown(c),
                      r.max_e * 1e3, r.rms_e * 1e3, r.iae * 1e3, r.e_f * 1e3, r.energy * 1e6, r.sat * 100.0,
                      r.chatter, r.status);
   }
@@ -136,7 +194,7 @@ std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
                      cases.front().outcome.metrics.moves.size(), cases.front().scenario.settling_band * 100.0);
     for (const auto& c : cases) {
       const Row r = row_of(c);
-      t += fmt::format("| {} | {} | {} | {} | {} |\n", r.name, seconds_or_dash(r.moves.rise_time_s),
+      t += fmt::format("| {} | {} | {} | {} | {} |\n", shown(c), seconds_or_dash(r.moves.rise_time_s),
                        std::isfinite(r.moves.overshoot_percent) ? fmt::format("{:.2f}", r.moves.overshoot_percent) : "-",
                        seconds_or_dash(r.moves.settling_time_s),
                        std::isfinite(r.moves.abs_steady_state_error_m)
@@ -173,18 +231,30 @@ Comparison compare(const Scenario& base, const CompareOptions& o) {
   OutputDir output(o.out_dir);
   const fs::path& dir = output.stage();  // everything is written here, then moved in as one set
   std::vector<CaseSpec> specs;
-  for (const auto type : o.controllers) {
-    Scenario s = base;
-    s.controller_type = type;
-    const std::string name(to_string(type));
+  const auto add = [&](const std::string& name, const Scenario& s) {
     ensure_writable_directory(dir / name);
     specs.push_back({name, s, dir / name / "timeseries.csv", name + "/" + table_file("timeseries", o.format), {}, {}});
+  };
+  if (!o.scenarios.empty()) {
+    for (const auto& c : o.scenarios) add(c.label, c.scenario);
+  } else {
+    for (const auto type : o.controllers) {
+      Scenario s = base;
+      s.controller_type = type;
+      add(std::string(to_string(type)), s);
+    }
   }
   auto runs = run_cases(specs, o.threads);
   Comparison out;
   for (const auto& r : runs) out.cases.push_back(r.summary);
   out.table_markdown = comparison_markdown(out.cases);
-  const std::string extra = nlohmann::json{{"study", "compare"}, {"scenario", base.name}}.dump();
+  nlohmann::json study{{"study", "compare"}, {"scenario", base.name}};
+  if (!o.scenarios.empty()) {
+    study["scenario"] = nullptr;
+    study["scenarios"] = nlohmann::json::array();
+    for (const auto& c : o.scenarios) study["scenarios"].push_back({{"label", c.label}, {"name", c.scenario.name}});
+  }
+  const std::string extra = study.dump();
   commit_cases(runs, dir / "summary.json", extra);
   write_file_atomically(dir / "table.md", out.table_markdown);
   write_file_atomically(dir / "table.csv", comparison_csv(out.cases));
@@ -195,7 +265,8 @@ Comparison compare(const Scenario& base, const CompareOptions& o) {
       files.push_back(fmt::format("{}.svg", f));
     }
     try {
-      run_gnuplot(dir, "figures.gp", figures_script(out.cases, base), files);
+      run_gnuplot(dir, "figures.gp", figures_script(out.cases, o.scenarios.empty() ? base : o.scenarios.front().scenario),
+                  files);
       out.figures = files;
     } catch (const std::runtime_error& e) {
       out.figure_error = e.what();  // all or nothing: the directory keeps what it had

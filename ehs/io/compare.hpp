@@ -16,9 +16,19 @@
 
 namespace ehs::io {
 
+/// One case of a comparison of scenario files: its label and its scenario (its own law, gains
+/// and everything else).
+struct NamedScenario {
+  std::string label;
+  Scenario scenario;
+};
+
 struct CompareOptions {
   std::filesystem::path out_dir = "results/compare";
   std::vector<ControllerType> controllers{kAllControllers.begin(), kAllControllers.end()};
+  /// When not empty, the cases are these scenarios side by side (each with its own law and
+  /// gains, e.g. the tuned.toml of several tunings), and `controllers` is not used.
+  std::vector<NamedScenario> scenarios;
   bool figures = true;
   unsigned threads = 2;
   TableFormat format = TableFormat::csv;  ///< CSV and/or MAT-file tables (mat_file.hpp).
@@ -36,6 +46,15 @@ struct Comparison {
 /// Parses "a,b,c" into controller types; throws std::invalid_argument naming a bad or
 /// repeated name and listing the valid ones.
 [[nodiscard]] std::vector<ControllerType> parse_controller_list(const std::string& list);
+
+/// Labels for scenario files, one each: the file's stem, and where two stems agree the name of
+/// the directory above it too ("tune_pid/tuned"), then a number.
+[[nodiscard]] std::vector<std::string> scenario_labels(const std::vector<std::filesystem::path>& files);
+
+/// The sections of the scenario file (plant, reference, simulation, ...) in which `a` and `b`
+/// differ, their controllers' and [uncertainty] apart: where two cases of a comparison of
+/// scenario files are not the same experiment. Empty when they are.
+[[nodiscard]] std::vector<std::string> experiment_differences(const Scenario& a, const Scenario& b);
 
 /// Runs the comparison and writes its files (data atomically, together). Throws
 /// std::runtime_error when a file cannot be written.

@@ -73,6 +73,45 @@ for f in fast_sine scurve_load_step; do
   check "compare scenarios/$f.toml exits 0 (got $rc)" test "$rc" -eq 0
 done
 
+# Scenario files side by side, each its own law and gains: a PID file and a paper's-law file
+# in two directories under one stem, labelled by their directories. Each case is what `run`
+# of its file gives, byte for byte; a file with another duration is warned about.
+mkdir -p "$work/tune_pid" "$work/tune_paper"
+printf 'name = "pid_tuned"\n[controller]\ntype = "pid"\n[pid]\nk_p = 120.0\n' >"$work/tune_pid/tuned.toml"
+printf 'name = "paper_tuned"\n[controller]\nk_e = 40.0\n' >"$work/tune_paper/tuned.toml"
+"$ehsctl" compare "$work/tune_pid/tuned.toml" "$work/tune_paper/tuned.toml" "${short[@]}" --no-figures \
+  --out "$work/files" >"$work/f.out" 2>"$work/f.err"; rc=$?
+check "compare FILE FILE exits 0 (got $rc)" test "$rc" -eq 0
+check "compare FILE FILE labels the cases by their directories" \
+  test -d "$work/files/tune_pid_tuned" -a -d "$work/files/tune_paper_tuned"
+check "compare FILE FILE's table names each case and its law" grep -q "| tune_pid_tuned (pid) |" "$work/f.out"
+check "compare FILE FILE: the same experiment, no warning" test ! -s "$work/f.err"
+"$ehsctl" run "$work/tune_pid/tuned.toml" "${short[@]}" -q --out "$work/pid_file_run"
+check "compare's case of a file equals ehsctl run of that file" \
+  cmp -s "$work/pid_file_run/timeseries.csv" "$work/files/tune_pid_tuned/timeseries.csv"
+"$ehsctl" run "$work/tune_paper/tuned.toml" "${short[@]}" -q --out "$work/paper_file_run"
+check "compare's other case equals ehsctl run of its file (k_e = 40)" \
+  cmp -s "$work/paper_file_run/timeseries.csv" "$work/files/tune_paper_tuned/timeseries.csv"
+python3 - "$work/files/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert [c["label"] for c in s["scenarios"]] == ["tune_pid_tuned", "tune_paper_tuned"], s["scenarios"]
+assert [c["controller"] for c in s["cases"]] == ["pid", "robust_nn_backstepping"], [c["controller"] for c in s["cases"]]
+PY
+check "compare FILE FILE's summary.json lists the files' labels and laws" test $? -eq 0
+printf '[simulation]\nduration_s = 5.0\n[controller]\ntype = "adrc"\n' >"$work/other.toml"
+"$ehsctl" compare "$work/tune_pid/tuned.toml" "$work/other.toml" --set simulation.integrator=dopri5 --no-figures \
+  --out "$work/files2" >/dev/null 2>"$work/f2.err"; rc=$?
+check "compare of files that differ in more than their laws exits 0 (got $rc)" test "$rc" -eq 0
+check "compare warns that the files are different experiments, naming the section" \
+  grep -q "differ in \[simulation\]" "$work/f2.err"
+"$ehsctl" compare "$work/tune_pid/tuned.toml" "$work/other.toml" --controllers pid --out "$work/bad" 2>"$work/b.err"; rc=$?
+check "compare FILE FILE --controllers: exit 2 (got $rc)" test "$rc" -eq 2
+check "compare FILE FILE --controllers: says why" grep -q "each runs its own law" "$work/b.err"
+"$ehsctl" compare "$work/tune_pid/tuned.toml" "$work/missing.toml" --out "$work/bad" 2>"$work/b.err"; rc=$?
+check "compare FILE MISSING: exit 2 (got $rc)" test "$rc" -eq 2
+check "compare FILE MISSING: nothing written" test ! -e "$work/bad"
+
 "$ehsctl" compare --controllers pid,lqr --out "$work/bad" >"$work/b.out" 2>"$work/b.err"; rc=$?
 check "unknown controller: exit 2 (got $rc)" test "$rc" -eq 2
 check "unknown controller: named, with the list" grep -q 'lqr.*must be one of' "$work/b.err"
