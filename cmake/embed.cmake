@@ -85,3 +85,12 @@ target_link_libraries(ehs_closed_loop_c PRIVATE ehs::c m)
 set_target_properties(ehs_closed_loop_c PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
                       OUTPUT_NAME closed_loop RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
 target_compile_options(ehs_closed_loop_c PRIVATE -Wall -Wextra -pedantic -Werror)
+
+# ---- examples/fmu/cosimulate.cpp: a co-simulation master of the three FMUs, through the FMI
+# calls alone (the tests' importer: unzip, modelDescription.xml, dlopen), for docs/workflow.md.
+add_executable(ehs_cosimulate ${CMAKE_CURRENT_SOURCE_DIR}/examples/fmu/cosimulate.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/tests/fmi/importer.cpp)
+target_include_directories(ehs_cosimulate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/fmi ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ehs_cosimulate PRIVATE PkgConfig::LIBZIP ${CMAKE_DL_LIBS})
+set_target_properties(ehs_cosimulate PROPERTIES OUTPUT_NAME cosimulate RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
+ehs_set_warnings(ehs_cosimulate)

@@ -23,7 +23,8 @@ comment after the command:
 A command with `...` among its words is elided (not runnable as written): not run, listed. A
 command that reads the output of a command not run (its --out, --resume or --log path) is not
 run either, and listed. Launchers (mpirun, srun) and other programs are not run; the
-`python3 -c` one-liners are, when the Python module is built beside the program.
+`python3 -c` one-liners are, when the Python module is built beside the program, and so are
+the example programs built beside it (build/release/examples/cosimulate).
 
   doc_commands_test.py EHSCTL REPO [--only PAGE]... [--list]
 
@@ -48,6 +49,10 @@ PAGES_SKIPPED = {}
 CODE_LANGUAGES = {"python", "py", "pycon", "c", "cpp", "c++", "cmake", "toml", "json", "yaml",
                   "ini", "csv", "matlab", "diff", "make"}
 EHSCTL_WORDS = {"ehsctl", "./build/release/ehsctl", "build/release/ehsctl"}
+# The example programs built beside ehsctl that a page may run (build/release/examples/NAME):
+# run as ehsctl is, when built.
+EXAMPLE_PROGRAMS = {"cosimulate"}
+EXAMPLE_WORDS = {f"build/release/examples/{x}" for x in EXAMPLE_PROGRAMS}
 LAUNCHERS = {"mpirun", "mpiexec", "srun", "time", "env", "nice"}
 COMMAND_TIMEOUT_S = 300
 
@@ -136,7 +141,7 @@ def starts_statement(line):
     if not words:
         return False
     w = words[0]
-    if w in EHSCTL_WORDS:
+    if w in EHSCTL_WORDS or w in EXAMPLE_WORDS:
         return not (len(words) > 1 and words[1].endswith(":"))  # "ehsctl run: ..." is output
     if re.match(r"^[A-Za-z_][A-Za-z0-9_]*\+?=", w) or w in ("for", "export"):
         return True
@@ -208,7 +213,7 @@ def classify(text):
     if not words:
         return "other", command, comment
     w = words[0]
-    if w in EHSCTL_WORDS:
+    if w in EHSCTL_WORDS or w in EXAMPLE_WORDS:
         return "ehsctl", command, comment
     if re.match(r"^[A-Za-z_][A-Za-z0-9_]*\+?=", w) or w in ("for", "export"):
         return ("setup" if "ehsctl" not in command else "other"), command, comment
@@ -257,6 +262,11 @@ def make_workdir(repo, binary):
     os.symlink(binary, os.path.join(work, "build", "release", "ehsctl"))
     os.makedirs(os.path.join(work, ".bin"))
     os.symlink(binary, os.path.join(work, ".bin", "ehsctl"))
+    os.makedirs(os.path.join(work, "build", "release", "examples"))
+    for x in EXAMPLE_PROGRAMS:
+        built = os.path.join(os.path.dirname(binary), "examples", x)
+        if os.access(built, os.X_OK):
+            os.symlink(built, os.path.join(work, "build", "release", "examples", x))
     return work
 
 
