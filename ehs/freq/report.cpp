@@ -516,6 +516,21 @@ std::vector<std::string> write_frf_outputs(const std::filesystem::path& dir, con
                   "set datafile separator ','\nset datafile missing 'NaN'\nset grid lw 0.5 lc rgb '#d0d0d0'\n"
                   "set logscale x\nset key box opaque samplen 2.5\n";
   const std::string f = gnuplot_quote("frf.csv");
+  // One frequency axis for the three panels: the valid bins of either estimate, and up to twice
+  // beyond them, so that the coherence shows where it falls without stretching the others.
+  double f_lo = std::numeric_limits<double>::infinity(), f_hi = 0.0;
+  for (std::size_t b = 1; b < cl.frf.f_hz.size(); ++b) {
+    if (!cl.valid[b] && !pl.valid[b]) continue;
+    f_lo = std::min(f_lo, cl.frf.f_hz[b]);
+    f_hi = std::max(f_hi, cl.frf.f_hz[b]);
+  }
+  if (cl.frf.f_hz.size() > 1) {
+    if (!(f_hi > 0.0)) {
+      f_lo = cl.frf.f_hz[1];
+      f_hi = cl.frf.f_hz.back();
+    }
+    g += fmt::format("set xrange [{}:{}]\n", num(f_lo / 1.5), num(std::min(2.0 * f_hi, cl.frf.f_hz.back())));
+  }
   const std::string body = fmt::format(
       "set multiplot layout 3,1 title 'Estimated frequency responses ({1} segments, {2} Hz resolution)'\n"
       "set ylabel 'magnitude [dB]'\nset xlabel ''\n"

@@ -130,14 +130,20 @@ namespace {
 
 // The histograms' gnuplot script. Its columns (1-based) follow runs.csv's header: run, the
 // drawn parameters, then status, t_end_s, max_abs_error_m, ..., saturation_time_fraction.
-std::string histogram_script() {
+// max |e| is the first metrics window's when the scenario has one: over the whole run it is
+// the start's error (3.5 mm on the paper's task, y(0) = 0 against y_d(0)) in every run.
+std::string histogram_script(const std::vector<TimeWindow>& windows) {
   const std::size_t status = kStatusColumn + 1;  // gnuplot counts from 1
-  const std::size_t max_abs = kMetricColumns[0] + 1;
+  const bool window = !windows.empty();
+  const std::size_t max_abs = (window ? kMetricColumns[4] : kMetricColumns[0]) + 1;
+  const std::string what =
+      window ? fmt::format("max |e| in the metrics window [{}, {}] s", windows.front().t0_s, windows.front().t1_s)
+             : std::string("max |e| over the run, its start included");
   const std::size_t saturation = kMetricColumns[3] + 1;
   std::string s;
   s += "# Histograms of a Monte Carlo study, drawn by ehsctl montecarlo from runs.csv.\n";
-  s += fmt::format("# Columns: {} status, {} max_abs_error_m, {} saturation_time_fraction.\n", status, max_abs,
-                   saturation);
+  s += fmt::format("# Columns: {} status, {} {}, {} saturation_time_fraction.\n", status, max_abs,
+                   window ? "window_max_abs_error_m" : "max_abs_error_m", saturation);
   s += "set datafile separator ','\nset key off\nset grid lw 0.5 lc rgb '#d0d0d0'\n";
   s += "set style fill solid 0.8 border lc rgb '#1f3f6f'\nset ylabel 'runs'\n";
   s += fmt::format("stats 'runs.csv' skip 1 u {} nooutput\nbw1 = (STATS_max - STATS_min) / 30.0; if (bw1 <= 0) bw1 = 1e-6\n",
@@ -149,7 +155,8 @@ std::string histogram_script() {
                              {"svg", "set terminal svg size 1000,600 enhanced font 'DejaVu Sans,12' background '#ffffff'"}};
   for (const auto& t : terms) {
     s += fmt::format("{}\nset output {}\n", t[1], gnuplot_quote(pending_name(fmt::format("hist_max_abs_error.{}", t[0]))));
-    s += "set title 'Monte Carlo: max |e| over the run (runs that finished)'\nset xlabel 'max |e| [mm]'\n";
+    s += fmt::format("set title {} noenhanced\nset xlabel 'max |e| [mm]'\n",
+                     gnuplot_quote("Monte Carlo: " + what + " (runs that finished)"));
     s += fmt::format("plot 'runs.csv' skip 1 u (bin(1e3*${}, 1e3*bw1)):(strcol({}) eq 'ok' ? 1 : 0) smooth freq w boxes\n"
                      "set output\n",
                      max_abs, status);
@@ -333,7 +340,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     const std::vector<std::string> files = {"hist_max_abs_error.png", "hist_saturation_time.png",
                                             "hist_max_abs_error.svg", "hist_saturation_time.svg"};
     try {
-      run_gnuplot(dir, "histograms.gp", histogram_script(), files);
+      run_gnuplot(dir, "histograms.gp", histogram_script(scenario.windows), files);
       r.figures = files;
     } catch (const std::runtime_error& e) {
       r.figure_error = e.what();  // all or nothing: the directory keeps what it had

@@ -1,5 +1,7 @@
 #include "ehs/tune/tune_report.hpp"
 
+#include "ehs/core/analysis/metric_registry.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -45,6 +47,25 @@ json evaluation_json(const Evaluation& e, const TuneOptions& o, const std::strin
 
 // Shortest round-trip text, empty for NaN (as runs.csv leaves a value that does not exist).
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
+
+// The convergence figure's axis: the objective with its unit when it is one metric (the
+// registry's, or the SI suffix of a step, loop or window metric's name).
+std::string objective_axis_label(const std::string& objective) {
+  const std::size_t i = run_metric_index(objective);
+  if (i < kNumRunMetrics) {
+    const std::string_view unit = kRunMetrics[i].unit;
+    return unit.empty() ? objective : fmt::format("{} [{}]", objective, unit);
+  }
+  static constexpr std::pair<std::string_view, std::string_view> kSuffixes[] = {
+      {"_m_s", "m·s"}, {"_m", "m"}, {"_s", "s"}, {"_db", "dB"}, {"_deg", "deg"}, {"_hz", "Hz"}, {"_percent", "%"}};
+  const bool one_name = objective.find_first_of(" +-*/()") == std::string::npos;
+  if (one_name) {
+    for (const auto& [suffix, unit] : kSuffixes) {
+      if (objective.size() > suffix.size() && objective.ends_with(suffix)) return fmt::format("{} [{}]", objective, unit);
+    }
+  }
+  return "objective: " + objective;
+}
 
 std::string history_csv(const TuneReport& r) {
   const auto& o = r.options;
@@ -92,8 +113,9 @@ std::string figures_script(const TuneReport& r) {
   for (const auto& t : terms) {
     s += fmt::format("{}\nset output {}\n", t[1], io::gnuplot_quote(io::pending_name(fmt::format("convergence.{}", t[0]))));
     s += fmt::format("set title {} noenhanced\n", io::gnuplot_quote("ehsctl tune: objective " + objective));
-    s += "set xlabel 'evaluation (the starting gains, each global search in turn, then the local polish)'\n"
-         "set ylabel 'objective'\nset logscale y\nset key top right\n";
+    s += fmt::format("set xlabel 'evaluation (the starting gains, each global search in turn, then the local polish)'\n"
+                     "set ylabel {} noenhanced\nset logscale y\nset key top right\n",
+                     io::gnuplot_quote(objective_axis_label(objective)));
     if (any_feasible) {
       s += fmt::format(
           "plot 'history.csv' skip 1 u 1:(${} == 1 ? ${} : NaN) w p pt 7 ps 0.5 lc rgb '#8fa8c8' t 'feasible candidate', "

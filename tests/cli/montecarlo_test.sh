@@ -37,8 +37,10 @@ assert all(float(r["damping_n_s_m"]) == 2200.0 for r in rows)
 PY
 check "statistics match the rows, parameters within their spreads" test $? -eq 0
 
-# The histograms plot the columns they name: max |e|, the saturation time and the status, by
-# runs.csv's own header (a parameter added to runs.csv once shifted them onto other columns).
+# The histograms plot the columns they name: max |e| (the metrics window's: the scenario has
+# one, and over the whole run max |e| is the start's error in every run), the saturation time
+# and the status, by runs.csv's own header (a parameter added to runs.csv once shifted them
+# onto other columns).
 python3 - "$work/k1" <<'PY'
 import re, sys
 d = sys.argv[1]
@@ -47,12 +49,13 @@ gp = open(d + "/histograms.gp").read()
 plots = re.findall(r"plot 'runs.csv' skip 1 u \(bin\((1e3|100)\*\$(\d+), [^)]*\)\):\(strcol\((\d+)\)", gp)
 assert len(plots) == 4, plots
 for scale, col, status in plots:
-    want = "max_abs_error_m" if scale == "1e3" else "saturation_time_fraction"
+    want = "window_max_abs_error_m" if scale == "1e3" else "saturation_time_fraction"
     assert header[int(col) - 1] == want, (col, header[int(col) - 1], want)
     assert header[int(status) - 1] == "status", status
 for col in re.findall(r"stats 'runs.csv' skip 1 u (\d+)", gp):
-    assert header[int(col) - 1] in ("max_abs_error_m", "saturation_time_fraction"), col
-print("ok   - the histograms plot max_abs_error_m, saturation_time_fraction and status")
+    assert header[int(col) - 1] in ("window_max_abs_error_m", "saturation_time_fraction"), col
+assert "max |e| in the metrics window [" in gp
+print("ok   - the histograms plot window_max_abs_error_m, saturation_time_fraction and status")
 PY
 check "the histograms plot the columns they name" test $? -eq 0
 
