@@ -173,6 +173,44 @@ TEST(LoopMargins, AnUnstableLoopIsCalledUnstable) {
   EXPECT_NE(r.margins.notes.front().find("unstable"), std::string::npos);
 }
 
+// The rig's plant without losses (no friction, b = 0, no leakage): eq. (1') and the chambers'
+// continuity give A[ẏ, p_A] = A_A/m, A[ẏ, p_B] = −A_B/m, and a lossless oscillation of the
+// piston on its two oil springs at ω = √(β_e/m · (A_A²/V_A + A_B²/V_B)), V_A = V_A0 + A_A y,
+// V_B = V_B0 + A_B (L − y) (Merritt 1967, §6.2, for the asymmetric cylinder). The p_B column
+// is linear in p_B: at the finest steps it was rounding (−4.069e-5 for −4.084e-5, 1412.8 rad/s
+// for 1413.45 at 40 mm), and the coarsest step at which it agrees with itself is taken now.
+TEST(Equilibria, TheLosslessRigOscillatesOnItsTwoOilSprings) {
+  const std::vector<io::Override> lossless{"friction.model=\"none\"", "plant.damping_n_s_m=0",
+                                           "plant.internal_leakage_m3_s_pa=0", "plant.external_leakage_m3_s_pa=0"};
+  const Scenario s =
+      io::load_scenario(std::filesystem::path(EHS_SOURCE_DIR) / "scenarios" / "rig_servo_valve.toml", lossless);
+  const ActuatorParams& q = s.plant;
+  for (const double y : {0.01, 0.03, 0.04, 0.07}) {
+    SCOPED_TRACE("y = " + std::to_string(y));
+    const Linearization lin = linearize_scenario(s, LinearizeAt{LinearizeAt::Kind::position, y});
+    const LinearModel& p = lin.plant;
+    const auto at = [&](const char* name) {
+      for (std::size_t i = 0; i < p.n(); ++i) {
+        if (p.states[i].name == name) return i;
+      }
+      ADD_FAILURE() << "no state " << name;
+      return std::size_t{0};
+    };
+    const double m = q.mass_kg;
+    EXPECT_NEAR(p.A(at("y_dot"), at("p_A")) / (q.area_a_m2 / m), 1.0, 1e-12);
+    EXPECT_NEAR(p.A(at("y_dot"), at("p_B")) / (-q.area_b_m2 / m), 1.0, 1e-12);
+    const double v_a = q.dead_volume_a_m3 + q.area_a_m2 * y;
+    const double v_b = q.dead_volume_b_m3 + q.area_b_m2 * (q.stroke_m - y);
+    const double omega = std::sqrt(q.bulk_modulus_pa / m *
+                                   (q.area_a_m2 * q.area_a_m2 / v_a + q.area_b_m2 * q.area_b_m2 / v_b));
+    double found = 0.0;
+    for (const Pole& pole : poles(p)) {
+      if (std::abs(pole.value.real()) < 1e-6 * omega && pole.value.imag() > 0.0) found = pole.value.imag();
+    }
+    EXPECT_NEAR(found / omega, 1.0, 1e-9) << found << " rad/s against " << omega;
+  }
+}
+
 // Every law has an equilibrium at every position of the stroke, on the paper's plant and on
 // the rig (two chambers, spool dynamics, friction): found from the static balance, from where
 // the loop settles, or carried along the stroke. Each is checked as what it claims: y and v as

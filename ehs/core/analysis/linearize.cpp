@@ -20,6 +20,7 @@ std::string num(double v) { return check::format_value(v); }
 // Per-column Richardson refinement over decades of steps (the file comment of linearize.hpp).
 constexpr int kFirstLevel = 3;   // h = 1e-3 · max(|x_j|, s_j)
 constexpr int kLastLevel = 20;   // h = 1e-20 · max(|x_j|, s_j)
+constexpr double kRoundingLevel = 1e-12;  // a level's relative error this small is rounding
 
 template <class F>
 decltype(auto) visit_loop(const AnyPlant& plant, const AnyController& controller, F&& f) {
@@ -105,6 +106,16 @@ DifferenceJacobian difference_jacobian(const VectorFunction& f, const std::vecto
     double best_err = std::numeric_limits<double>::infinity();
     double best_h = 0.0;
     bool zero_seen = false;
+    // Every level's estimate, coarse to fine: the least error is taken, and where several
+    // levels agree to rounding (kRoundingLevel) the coarsest of them. A column that is linear in
+    // its variable (the force's A_B p_B in eq. 1') agrees with itself at every step to rounding,
+    // and the finest of those is where rounding is largest, however well D(h) and D(h/2) agree
+    // there (the rounding estimate sees |f|, not the terms that cancel in it).
+    struct Level {
+      double h, rel;
+      std::vector<double> d;
+    };
+    std::vector<Level> levels;
     for (int level = kFirstLevel; level <= kLastLevel; ++level) {
       const double h = base * std::pow(10.0, -level);
       const double h1 = central(k, h, d1);
@@ -127,10 +138,20 @@ DifferenceJacobian difference_jacobian(const VectorFunction& f, const std::vecto
         continue;
       }
       const double rel = diff / size;
-      if (rel < best_err) {
-        best_err = rel;
-        best_h = h1;
-        for (std::size_t i = 0; i < rows; ++i) best[i] = (4.0 * d2[i] - d1[i]) / 3.0;  // Richardson
+      Level l{h1, rel, std::vector<double>(rows)};
+      for (std::size_t i = 0; i < rows; ++i) l.d[i] = (4.0 * d2[i] - d1[i]) / 3.0;  // Richardson
+      best_err = std::min(best_err, rel);
+      levels.push_back(std::move(l));
+    }
+    if (std::isfinite(best_err)) {
+      const double accept = std::max(best_err, kRoundingLevel);
+      for (const Level& l : levels) {
+        if (l.rel <= accept) {
+          best_err = l.rel;
+          best_h = l.h;
+          best = l.d;
+          break;
+        }
       }
     }
     if (!std::isfinite(best_err)) {
