@@ -1,7 +1,10 @@
 #include "ehs/fit/identify_report.hpp"
 
 #include <filesystem>
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <numbers>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -221,6 +224,53 @@ std::string log_csv(const std::vector<double>& t_s, const std::vector<double>& u
   return out;
 }
 
+AmplitudeSpectrum amplitude_spectrum(const std::vector<double>& t_s, const std::vector<double>& x,
+                                     std::size_t segment) {
+  AmplitudeSpectrum out;
+  const std::size_t n = std::min(t_s.size(), x.size());
+  if (n < 8 || segment < 8) return out;
+  std::size_t l = 8;
+  while (2 * l <= std::min(n, segment)) l *= 2;
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < n; ++i) dt.push_back(t_s[i] - t_s[i - 1]);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const double fs = 1.0 / dt[dt.size() / 2];
+  // Hann window (periodic) and the twiddles e^{-2πi m/L}.
+  std::vector<double> w(l), c(l), sn(l);
+  double wsum = 0.0;
+  for (std::size_t m = 0; m < l; ++m) {
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(m) / static_cast<double>(l);
+    w[m] = 0.5 - 0.5 * std::cos(a);
+    c[m] = std::cos(a);
+    sn[m] = std::sin(a);
+    wsum += w[m];
+  }
+  const std::size_t bins = l / 2;
+  std::vector<double> power(bins + 1, 0.0);
+  std::size_t segments = 0;
+  std::vector<double> seg(l);
+  for (std::size_t start = 0; start + l <= n; start += l / 2, ++segments) {
+    double mean = 0.0;
+    for (std::size_t m = 0; m < l; ++m) mean += x[start + m] / static_cast<double>(l);
+    for (std::size_t m = 0; m < l; ++m) seg[m] = (x[start + m] - mean) * w[m];
+    for (std::size_t k = 1; k <= bins; ++k) {
+      double re = 0.0, im = 0.0;
+      std::size_t idx = 0;
+      for (std::size_t m = 0; m < l; ++m, idx = (idx + k) % l) {
+        re += seg[m] * c[idx];
+        im -= seg[m] * sn[idx];
+      }
+      const double a = (k == bins ? 1.0 : 2.0) * std::sqrt(re * re + im * im) / wsum;
+      power[k] += a * a;
+    }
+  }
+  for (std::size_t k = 1; k <= bins; ++k) {
+    out.f_hz.push_back(fs * static_cast<double>(k) / static_cast<double>(l));
+    out.amplitude.push_back(std::sqrt(power[k] / static_cast<double>(segments)));
+  }
+  return out;
+}
+
 namespace {
 
 std::string correlation_csv(const IdentifyResult& r) {
@@ -233,6 +283,27 @@ std::string correlation_csv(const IdentifyResult& r) {
     out += "\n";
   }
   return out;
+}
+
+// residual_spectrum.csv: the amplitude spectra of the residuals of y and p_L (measured −
+// simulated), Welch's average over segments of 1024 rows.
+std::string residual_spectrum_csv(const MeasuredLog& log, const IdentifyResult& r) {
+  const std::size_t n = log.rows();
+  const bool p_L = log.has_p_L() && r.simulated.p_L_pa.size() == n;
+  std::vector<double> ry(n), rp(p_L ? n : 0);
+  for (std::size_t i = 0; i < n && i < r.simulated.y_m.size(); ++i) {
+    ry[i] = log.y_m[i] - r.simulated.y_m[i];
+    if (p_L) rp[i] = log.p_L_pa[i] - r.simulated.p_L_pa[i];
+  }
+  constexpr std::size_t kSegment = 1024;
+  const AmplitudeSpectrum sy = amplitude_spectrum(log.t_s, ry, kSegment);
+  const AmplitudeSpectrum sp = p_L ? amplitude_spectrum(log.t_s, rp, kSegment) : AmplitudeSpectrum{};
+  std::string csv = p_L ? "f_hz,y_amplitude_m,p_L_amplitude_pa\n" : "f_hz,y_amplitude_m\n";
+  for (std::size_t k = 0; k < sy.f_hz.size(); ++k) {
+    csv += p_L ? fmt::format("{},{},{}\n", sy.f_hz[k], sy.amplitude[k], sp.amplitude[k])
+               : fmt::format("{},{}\n", sy.f_hz[k], sy.amplitude[k]);
+  }
+  return csv;
 }
 
 // The settings of identify's time-series figures: CSV, a grid, SI columns plotted in mm and bar.
@@ -249,10 +320,27 @@ std::string figures_script(const MeasuredLog& log, const IdentifyResult& r) {
   s += "# and bar). Run again with: gnuplot figures.gp\n";
   s += kTimeSeriesPreamble;
   const std::string csv = gnuplot_quote("fit.csv");
-  s += fmt::format("set output {}\nset title 'Position: measured and simulated (identified plant)'\n"
-                   "set ylabel 'y [mm]'\nplot {} u 1:(mm($3)) w l lw 2 lc rgb '#7f7f7f' t 'measured', "
-                   "'' u 1:(mm($4)) w l lw 1.2 lc rgb '#d62728' t 'simulated'\nset output\n",
-                   gnuplot_quote(pending_name("fit_y.png")), csv);
+  // The whole log, and beneath it two windows of a twentieth of it (its start, its middle):
+  // over a long log of a fast multisine the whole is one band, and the fit is read in the zooms.
+  const double t0 = log.t_s.front(), t1 = log.t_s.back();
+  const double zoom = (t1 - t0) / 20.0;
+  const double mid = t0 + 0.5 * (t1 - t0);
+  s += "set terminal pngcairo size 1200,900 enhanced font 'DejaVu Sans,12'\n";
+  s += fmt::format("set output {0}\nset multiplot title 'Position: measured and simulated (identified plant)'\n"
+                   "set origin 0,0.45\nset size 1,0.5\nset title 'the whole log'\nset ylabel 'y [mm]'\n"
+                   "plot {1} u 1:(mm($3)) w l lw 2 lc rgb '#7f7f7f' t 'measured', "
+                   "'' u 1:(mm($4)) w l lw 1.2 lc rgb '#d62728' t 'simulated'\n"
+                   "set size 0.5,0.45\nset origin 0,0\nset title {2} noenhanced\nset xrange [{3}:{4}]\n"
+                   "plot {1} u 1:(mm($3)) w lp pt 7 ps 0.3 lw 2 lc rgb '#7f7f7f' t 'measured', "
+                   "'' u 1:(mm($4)) w l lw 1.2 lc rgb '#d62728' t 'simulated'\n"
+                   "set origin 0.5,0\nset title {5} noenhanced\nset xrange [{6}:{7}]\nset ylabel ''\n"
+                   "plot {1} u 1:(mm($3)) w lp pt 7 ps 0.3 lw 2 lc rgb '#7f7f7f' t 'measured', "
+                   "'' u 1:(mm($4)) w l lw 1.2 lc rgb '#d62728' t 'simulated'\n"
+                   "unset multiplot\nset output\nset xrange [*:*]\nset size 1,1\nset origin 0,0\n"
+                   "set terminal pngcairo size 1200,700 enhanced font 'DejaVu Sans,12'\n",
+                   gnuplot_quote(pending_name("fit_y.png")), csv,
+                   gnuplot_quote(fmt::format("its start, {:.4g}-{:.4g} s", t0, t0 + zoom)), t0, t0 + zoom,
+                   gnuplot_quote(fmt::format("its middle, {:.4g}-{:.4g} s", mid, mid + zoom)), mid, mid + zoom);
   if (log.has_p_L()) {
     s += fmt::format("set output {}\nset title 'Load pressure: measured and simulated (identified plant)'\n"
                      "set ylabel 'p_L [bar]'\nplot {} u 1:(bar($6)) w l lw 2 lc rgb '#7f7f7f' t 'measured', "
@@ -270,6 +358,18 @@ std::string figures_script(const MeasuredLog& log, const IdentifyResult& r) {
                      "plot {} u 1:(mm($5)) w l lw 1 lc rgb '#1f77b4' t 'y'\nset output\n",
                      csv);
   }
+  s += fmt::format("set output {}\nset title 'Residual amplitude spectra (Welch, Hann): flat is noise, a peak is "
+                   "what the model misses'\nset logscale xy\nset xlabel 'f [Hz]'\nset format y '%g'\n",
+                   gnuplot_quote(pending_name("residual_spectrum.png")));
+  if (log.has_p_L()) {
+    s += fmt::format("set ylabel 'y [mm], p_L [bar]'\nplot {0} u 1:(mm($2)) w l lw 1.5 lc rgb '#1f77b4' t 'y [mm]', "
+                     "'' u 1:(bar($3)) w l lw 1.5 lc rgb '#2ca02c' t 'p_L [bar]'\n",
+                     gnuplot_quote("residual_spectrum.csv"));
+  } else {
+    s += fmt::format("set ylabel 'y [mm]'\nplot {} u 1:(mm($2)) w l lw 1.5 lc rgb '#1f77b4' t 'y'\n",
+                     gnuplot_quote("residual_spectrum.csv"));
+  }
+  s += "set output\nunset logscale xy\nset format y '% h'\nset xlabel 't [s]'\n";
   const std::size_t n = r.estimates.size();
   const double edge = static_cast<double>(n) - 0.5;
   s += fmt::format("set terminal pngcairo size 900,800 enhanced font 'DejaVu Sans,11'\nset output {}\n",
@@ -331,10 +431,11 @@ std::vector<std::string> write_identify_outputs(const std::filesystem::path& dir
   io::write_file_atomically(dir / "summary.json", summary_json(r, run, validation_log != nullptr ? validation : nullptr));
   io::write_file_atomically(dir / "fit.csv", fit_csv(log, r));
   io::write_file_atomically(dir / "correlation.csv", correlation_csv(r));
+  io::write_file_atomically(dir / "residual_spectrum.csv", residual_spectrum_csv(log, r));
   if (validated) io::write_file_atomically(dir / "validation.csv", validation_csv(*validation_log, *validation));
   std::vector<std::string> files;
   if (!figures) return files;
-  files = {"fit_y.png", "residuals.png", "correlation.png"};
+  files = {"fit_y.png", "residuals.png", "residual_spectrum.png", "correlation.png"};
   if (log.has_p_L()) files.insert(files.begin() + 1, "fit_p_L.png");
   io::run_gnuplot(dir, "figures.gp", figures_script(log, r), files);
   if (validated) {

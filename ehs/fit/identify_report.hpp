@@ -44,6 +44,19 @@ struct IdentifyRun {
                                        const Validation* validation = nullptr);
 [[nodiscard]] std::string fit_csv(const MeasuredLog& log, const IdentifyResult& r);
 
+/// The amplitude spectrum of x sampled at t_s (uniformly, at the median step): Welch's
+/// average of Hann-windowed segments of L samples (the largest power of 2 up to `segment` and
+/// the length of x), half overlapping, each with its mean removed, at the bins k fs/L,
+/// k = 1 … L/2, scaled so that a sinusoid of amplitude a on a bin reads a (between bins, no
+/// less than the window's scalloping, −1.42 dB) and the segments' powers averaged. identify
+/// draws its residuals' (residual_spectrum.csv/.png): noise reads flat, what the model misses
+/// stands out as peaks. Empty below 8 samples.
+struct AmplitudeSpectrum {
+  std::vector<double> f_hz, amplitude;
+};
+[[nodiscard]] AmplitudeSpectrum amplitude_spectrum(const std::vector<double>& t_s, const std::vector<double>& x,
+                                                   std::size_t segment = 1024);
+
 /// Writes the files (and, with `figures`, the figures through gnuplot) into `dir`, a
 /// command's staging directory; `validation` (or null) with its log. Returns the figures' names.
 std::vector<std::string> write_identify_outputs(const std::filesystem::path& dir, const MeasuredLog& log,

@@ -3,9 +3,12 @@
 // to 100 % from an estimated initial state, in motion or at rest, a plant 20-40 % off it does
 // not; sensor noise costs the fit what its share of the signal is.
 #include "ehs/fit/validation.hpp"
+#include "ehs/fit/identify_report.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <random>
 #include <limits>
 #include <vector>
 
@@ -19,6 +22,37 @@ namespace {
 
 using testing::closed_loop_log;
 using testing::perturbed_plant;
+
+// identify's residual spectrum (identify_report.hpp): a sinusoid of amplitude a on a bin
+// (k fs/L, here L = 1024 at 1 kHz) reads a; halfway between two bins, no less than the Hann
+// window's scalloping allows (−1.42 dB: 0.849 a); white noise of σ reads flat at
+// 2σ √(Σw²)/Σw = 2σ √(3/(2L)) (Σw = L/2, Σw² = 3L/8), far below the sinusoid.
+TEST(ResidualSpectrum, ReadsASinusoidsAmplitudeAndNoiseFlat) {
+  const std::size_t n = 8001;
+  const double fs = 1000.0;
+  std::vector<double> t(n), x(n), noise(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) / fs;
+  const double bin = fs / 1024.0;
+  for (std::size_t i = 0; i < n; ++i) x[i] = 3e-6 * std::sin(2.0 * std::numbers::pi * 60.0 * bin * t[i] + 0.3);
+  const ehs::fit::AmplitudeSpectrum on = ehs::fit::amplitude_spectrum(t, x);
+  ASSERT_EQ(on.f_hz.size(), 512u);
+  EXPECT_NEAR(on.f_hz[59], 60.0 * bin, 1e-9);
+  EXPECT_NEAR(on.amplitude[59], 3e-6, 3e-6 * 1e-9);
+  // Halfway between bins 60 and 61: the two nearest read within the scalloping.
+  for (std::size_t i = 0; i < n; ++i) x[i] = 3e-6 * std::sin(2.0 * std::numbers::pi * 60.5 * bin * t[i]);
+  const auto off = ehs::fit::amplitude_spectrum(t, x);
+  EXPECT_NEAR(off.amplitude[59], 0.8488 * 3e-6, 0.01 * 3e-6);
+  EXPECT_NEAR(off.amplitude[60], 0.8488 * 3e-6, 0.01 * 3e-6);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1e-6);
+  for (double& v : noise) v = g(rng);
+  const auto flat = ehs::fit::amplitude_spectrum(t, noise);
+  double mean_power = 0.0;
+  for (std::size_t k = 10; k < 500; ++k) mean_power += flat.amplitude[k] * flat.amplitude[k] / 490.0;
+  const double expected = 2.0 * 1e-6 * std::sqrt(3.0 / (2.0 * 1024.0));
+  EXPECT_NEAR(std::sqrt(mean_power) / expected, 1.0, 0.05);
+  EXPECT_TRUE(ehs::fit::amplitude_spectrum({0.0, 1.0}, {1.0, 2.0}).f_hz.empty());
+}
 
 TEST(Validation, FitPercentIsCompareNrmseByHand) {
   // measured 0, 1, 2, 3: mean 1.5, ‖x − x̄‖² = 2.25 + 0.25 + 0.25 + 2.25 = 5; the prediction
