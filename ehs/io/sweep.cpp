@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -386,6 +387,9 @@ std::string sweep_summary_json(const SweepColumns& columns, const std::vector<Sw
   return out.dump(2) + "\n";
 }
 
+// A heat map whose metric spreads less than this fraction of itself over the grid is flat.
+constexpr double kFlatSpread = 0.01;
+
 std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, const SweepColumns& columns,
                                              const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
   static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
@@ -452,6 +456,24 @@ std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, c
     s += "set palette defined (0 '#fff5eb', 0.5 '#fd8d3c', 1 '#7f2704')\nunset key\n";
     const bool labels = ax.values.size() * ay.values.size() <= 150;
     for (std::size_t c = 0; c < case_names.size(); ++c) {
+      // A metric that barely varies over the grid (60 nm of noise on 2 mm, say) would fill the
+      // whole colour range: then the range is ±5 % around it and the title says so.
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& r : rows) {
+        if (r.case_name != case_names[c] || !std::isfinite(r.primary_m())) continue;
+        lo = std::min(lo, r.primary_m() * 1e3);
+        hi = std::max(hi, r.primary_m() * 1e3);
+      }
+      const bool flat = hi >= lo && hi - lo <= kFlatSpread * std::max(std::abs(hi), std::abs(lo));
+      std::string note;
+      if (flat) {
+        const double mid = 0.5 * (lo + hi);
+        s += fmt::format("set cbrange [{}:{}]\n", mid - 0.05 * std::abs(mid) - 1e-12, mid + 0.05 * std::abs(mid) + 1e-12);
+        note = fmt::format(" (flat: {:.4g} to {:.4g} mm over the grid, {:.2g} % of it; the colours span +-5 %)",
+                           lo, hi, 100.0 * (hi - lo) / std::max(std::abs(hi), 1e-300));
+      } else {
+        s += "set cbrange [*:*]\n";
+      }
       s += fmt::format("$case{} << EOD\n", c);
       for (const auto& r : rows) {
         if (r.case_name != case_names[c]) continue;
@@ -464,7 +486,8 @@ std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, c
       for (const auto& t : terms) {
         const std::string f = fmt::format("sweep_heatmap_{}.{}", case_names[c], t[0]);
         s += fmt::format("{}\nset output {}\nset title {}\nplot $case{} u 1:2:3 w image{}\nset output\n", t[1],
-                         gnuplot_quote(pending_name(f)), gnuplot_quote(fmt::format("ehsctl sweep, {}: {}", case_names[c], ylabel)),
+                         gnuplot_quote(pending_name(f)),
+                         gnuplot_quote(fmt::format("ehsctl sweep, {}: {}{}", case_names[c], ylabel, note)),
                          c, labels ? fmt::format(", $case{} u 1:2:4 w labels font ',9'", c) : "");
         figures.push_back(f);
       }

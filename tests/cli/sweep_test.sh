@@ -36,6 +36,24 @@ assert s["best"]["pid"]["primary_m"] == float(best["window_0_max_abs_error_m"])
 PY
 check "2-D sweep: a heat map (PNG and SVG)" bash -c "test -s '$work/grid/sweep_heatmap_pid.png' && test -s '$work/grid/sweep_heatmap_pid.svg'"
 
+# A metric that does not vary over the grid (plant.stroke_m moves no end stop here, and
+# controller.gamma_w is not read without the NN): its heat map says so, and its colours span
+# ±5 % of it instead of the noise.
+"$ehsctl" sweep "${fast[@]}" --cases paper --vary controller.gamma_w=1e-4,2e-4 --vary plant.stroke_m=0.058,0.06 \
+  --out "$work/flat" -q; rc=$?
+check "2-D sweep of a flat metric exits 0 (got $rc)" test "$rc" -eq 0
+check "the without-NN heat map says its metric is flat" \
+  bash -c "grep -q \"without_nn: .*(flat: .* 0 % of it; the colours span +-5 %)\" '$work/flat/figures.gp'"
+# The PID grid above is flat too (the spool saturates through the window: 1.0183541 to
+# 1.0183553 mm, 0.00011 %), which is the case this is for.
+check "the saturated PID grid's heat map says its metric is flat" \
+  bash -c "grep -q 'pid: .*(flat: 1.018 to 1.018 mm' '$work/grid/figures.gp'"
+"$ehsctl" sweep "${fast[@]}" --cases paper --vary controller.xi=1e-8,1e-4 --vary plant.mass_kg=2,4 \
+  --out "$work/varies" -q
+check "a heat map of a metric that varies keeps its own colour range" \
+  bash -c "grep -q 'proposed: max' '$work/varies/figures.gp' && ! grep -q '(flat' '$work/varies/figures.gp'"
+check "the flat heat maps are drawn" test -s "$work/flat/sweep_heatmap_without_nn.png"
+
 # logspace: the end values exactly, evenly spaced in log10; one axis draws sweep.png.
 "$ehsctl" sweep "${fast[@]}" --cases paper --vary 'controller.xi=logspace(1e-8,1e-4,3)' --out "$work/log" -q; rc=$?
 check "logspace sweep with --cases paper exits 0 (got $rc)" test "$rc" -eq 0
