@@ -116,6 +116,20 @@ int tune(const TuneCliOptions& o) {
                                        v, ehs::to_string(vs->controller_type), ehs::to_string(s->controller_type)));
       return kBadInput;
     }
+    // The objective and the constraints must read there too (a step metric needs moves), and
+    // the loop metrics linearise at the tuning's own point.
+    ehs::tune::TuneOptions vt = to;
+    if (!vs->uncertainty.any()) vt.robust = 0;
+    vt.loop_at = ehs::tune::loop_point(*s, to.loop_at);
+    try {
+      ehs::tune::check_options(*vs, vt);
+    } catch (const ehs::SpelledError& e) {
+      print_bad_input(cmd, fmt::format("--validate {}: {}", v, e.shown(ehs::FrontEnd::command_line)));
+      return kBadInput;
+    } catch (const std::invalid_argument& e) {
+      print_bad_input(cmd, fmt::format("--validate {}: {}", v, e.what()));
+      return kBadInput;
+    }
     validations.emplace_back(v, *vs);
   }
 
@@ -160,6 +174,7 @@ int tune(const TuneCliOptions& o) {
     ehs::tune::TuneOptions vo = to;
     vo.progress = nullptr;
     if (!vs.uncertainty.any()) vo.robust = 0;
+    vo.loop_at = ehs::tune::loop_point(*s, to.loop_at);  // the tuning's point, not vs's y_d(0)
     const ehs::tune::CandidateScorer scorer(vs, vo);
     ehs::tune::Validation v;
     v.scenario = name;
@@ -263,7 +278,7 @@ Command add_tune_command(CLI::App& app) {
       ->type_name("KEY=[A,B]");
   cmd->add_option("--objective", opts->objective,
                   "What to minimise, over summary.json's metrics, e.g. rms_error_m, p95(rms_error_m),\n"
-                  "max(windows[0].max_abs_error_m), settling_time_s, -phase_margin_deg\n"
+                  "max(windows[0].max_abs_error_m), settling_time_s, peak_sensitivity\n"
                   "(default: [tune] objective, else rms_error_m)");
   cmd->add_option("--constraint", opts->constraints,
                   "A constraint, e.g. 'chattering <= 0.05', 'overshoot_percent <= 5',\n"

@@ -285,11 +285,16 @@ std::string correlation_csv(const IdentifyResult& r) {
   return out;
 }
 
+// Whether residual_spectrum.csv has p_L's column: the log's p_L and its simulation, row for row.
+bool spectrum_has_p_L(const MeasuredLog& log, const IdentifyResult& r) {
+  return log.has_p_L() && r.simulated.p_L_pa.size() == log.rows();
+}
+
 // residual_spectrum.csv: the amplitude spectra of the residuals of y and p_L (measured −
 // simulated), Welch's average over segments of 1024 rows.
 std::string residual_spectrum_csv(const MeasuredLog& log, const IdentifyResult& r) {
   const std::size_t n = log.rows();
-  const bool p_L = log.has_p_L() && r.simulated.p_L_pa.size() == n;
+  const bool p_L = spectrum_has_p_L(log, r);
   std::vector<double> ry(n), rp(p_L ? n : 0);
   for (std::size_t i = 0; i < n && i < r.simulated.y_m.size(); ++i) {
     ry[i] = log.y_m[i] - r.simulated.y_m[i];
@@ -361,7 +366,7 @@ std::string figures_script(const MeasuredLog& log, const IdentifyResult& r) {
   s += fmt::format("set output {}\nset title 'Residual amplitude spectra (Welch, Hann): flat is noise, a peak is "
                    "what the model misses'\nset logscale xy\nset xlabel 'f [Hz]'\nset format y '%g'\n",
                    gnuplot_quote(pending_name("residual_spectrum.png")));
-  if (log.has_p_L()) {
+  if (spectrum_has_p_L(log, r)) {
     s += fmt::format("set ylabel 'y [mm], p_L [bar]'\nplot {0} u 1:(mm($2)) w l lw 1.5 lc rgb '#1f77b4' t 'y [mm]', "
                      "'' u 1:(bar($3)) w l lw 1.5 lc rgb '#2ca02c' t 'p_L [bar]'\n",
                      gnuplot_quote("residual_spectrum.csv"));

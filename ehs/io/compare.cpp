@@ -36,10 +36,10 @@ std::string figures_script(const std::vector<CaseSummary>& cases, const Scenario
     for (std::size_t i = 0; i < cases.size(); ++i) {
       // Laws that track alike draw on top of each other: each its own colour and dash, the
       // first widest, so that every one stays visible where they coincide.
-      plot += fmt::format("{}{} u {}:(mm(${})) w l lw {} dt {} lc rgb '{}' t '{}{}' noenhanced", i == 0 ? "" : ", ",
+      plot += fmt::format("{}{} u {}:(mm(${})) w l lw {} dt {} lc rgb '{}' t {} noenhanced", i == 0 ? "" : ", ",
                           gnuplot_quote(cases[i].timeseries), kT, column,
-                          std::max(1.0, 2.6 - 0.4 * static_cast<double>(i)), i % 5 + 1, kColours[i % 8], what,
-                          cases[i].name);
+                          std::max(1.0, 2.6 - 0.4 * static_cast<double>(i)), i % 5 + 1, kColours[i % 8],
+                          gnuplot_quote(what + cases[i].name));
     }
     return plot;
   };

@@ -64,7 +64,9 @@ struct MetricScope {
 /// The loop's figures at an operating point, as the loop metrics read them. An unstable
 /// closed loop has no margin: its margins are −inf and its peaks +inf, so that every
 /// requirement on them fails. No gain (phase) crossover in the band: the phase (gain) margin
-/// is +inf. A closed loop that stays within 3 dB over the band has bandwidth_hz = its top.
+/// is +inf (so an objective that maximises a margin, −phase_margin_deg, has no finite value
+/// there and the candidate is not scored: require margins as constraints). An unstable loop's
+/// bandwidth_hz is NaN; a closed loop that stays within 3 dB over the band has its top.
 struct LoopFigures {
   double gain_margin_db = 0.0;
   double phase_margin_deg = 0.0;

@@ -110,12 +110,18 @@ std::string figures_script(const TuneReport& r) {
   const std::size_t best_col = objective_col + r.options.constraints.size() + 2;
   const bool any_feasible =
       std::any_of(r.result.history.begin(), r.result.history.end(), [](const Evaluation& e) { return e.feasible; });
+  // A log axis only for an objective that is positive wherever it was scored (a phase margin
+  // to minimise may be negative; log of it would leave gnuplot nothing to draw).
+  const bool positive = std::all_of(r.result.history.begin(), r.result.history.end(), [](const Evaluation& e) {
+    return !e.ran || !(e.objective <= 0.0);
+  });
+  const std::string log_y = positive ? "set logscale y\n" : "unset logscale y\n";
   for (const auto& t : terms) {
     s += fmt::format("{}\nset output {}\n", t[1], io::gnuplot_quote(io::pending_name(fmt::format("convergence.{}", t[0]))));
     s += fmt::format("set title {} noenhanced\n", io::gnuplot_quote("ehsctl tune: objective " + objective));
     s += fmt::format("set xlabel 'evaluation (the starting gains, each global search in turn, then the local polish)'\n"
-                     "set ylabel {} noenhanced\nset logscale y\nset key top right\n",
-                     io::gnuplot_quote(objective_axis_label(objective)));
+                     "set ylabel {} noenhanced\n{}set key top right\n",
+                     io::gnuplot_quote(objective_axis_label(objective)), log_y);
     if (any_feasible) {
       s += fmt::format(
           "plot 'history.csv' skip 1 u 1:(${} == 1 ? ${} : NaN) w p pt 7 ps 0.5 lc rgb '#8fa8c8' t 'feasible candidate', "

@@ -173,7 +173,8 @@ Search run_search(const SearchSetup& setup, const Context& ctx) {
           [](unsigned size, const double* x, double* /*grad*/, void* p) -> double {
             auto& k = *static_cast<ConstraintData*>(p);
             const Evaluation& e = evaluate_at(x, size, *k.data);
-            return e.ran ? e.constraints[k.c] : kFailedMerit;
+            // NLopt's penalty skips a NaN: a constraint that cannot be evaluated is violated.
+            return e.ran && !std::isnan(e.constraints[k.c]) ? e.constraints[k.c] : kFailedMerit;
           },
           &constraint_data.back(), 0.0);
     }
@@ -293,10 +294,10 @@ LoopFigures loop_figures(const Scenario& s, const std::string& at) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   LoopFigures f;
   if (!m.closed_loop_stable) {
-    f = {-inf, -inf, -inf, inf, inf, 0.0};
-  } else {
-    f = {m.gain_margin_db, m.phase_margin_deg, m.disk_alpha, m.peak_sensitivity, m.peak_complementary, 0.0};
+    // No margins, and no bandwidth either: NaN fails a requirement on it either way.
+    return {-inf, -inf, -inf, inf, inf, std::numeric_limits<double>::quiet_NaN()};
   }
+  f = {m.gain_margin_db, m.phase_margin_deg, m.disk_alpha, m.peak_sensitivity, m.peak_complementary, 0.0};
   f.bandwidth_hz = std::isnan(r.closed_loop_bandwidth_hz) ? request.f_max_hz : r.closed_loop_bandwidth_hz;
   return f;
 }

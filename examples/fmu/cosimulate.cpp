@@ -46,9 +46,10 @@ bool number(const char* text, double& v) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(v) && v > 0.0;
 }
 
-// Stops with the FMU's log when a call is refused.
+// Stops with the FMU's log when a call is refused (a warning, e.g. the controller holding its
+// last u, goes on).
 void need(fmi2Status s, const Instance& i, const char* what) {
-  if (s == fmi2OK) return;
+  if (s == fmi2OK || s == fmi2Warning) return;
   throw std::runtime_error(std::string(what) + " refused by " + i.fmu.model_identifier() + ":\n" + i.log.all());
 }
 

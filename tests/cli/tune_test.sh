@@ -42,6 +42,15 @@ refused "an invalid scenario" "mass_kg" --set plant.mass_kg=-1
 printf '[controller]\ntype = "pid"\n[simulation]\nduration_s = 3.0\n[metrics]\nwindows_s = [[2.0, 3.0]]\n' >"$work/pid.toml"
 refused "--validate with another controller" "do not carry over" "${short[@]}" --validate "$work/pid.toml"
 refused "--validate with a missing file" "nowhere.toml" "${short[@]}" --validate "$work/nowhere.toml"
+refused "a step metric without moves" "needs a reference of moves" "${short[@]}" --objective settling_time_s
+refused "a loop point that is not one" "--loop-at 'y=abc,v=0': is not an operating point" "${short[@]}" \
+  --constraint 'phase_margin_deg >= 45' --loop-at 'y=abc,v=0'
+# A step objective on a step scenario, validated on one without moves: refused before the
+# search, naming the file, not after it.
+printf '[reference]\ntype = "step"\nwaypoints_m = [0.01, 0.02]\ndwell_s = 1.0\n[initial_state]\ny_m = 0.01\n[simulation]\nduration_s = 2.0\n[metrics]\nwindows_s = [[1.0, 2.0]]\n' >"$work/step.toml"
+printf '[simulation]\nduration_s = 3.0\n[metrics]\nwindows_s = [[2.0, 3.0]]\n' >"$work/sine.toml"
+refused "--validate on a scenario without the objective's moves" "--validate $work/sine.toml: .*needs a reference of moves" \
+  "$work/step.toml" --objective settling_time_s --validate "$work/sine.toml"
 
 # The file's [tune] section: used when the command line says nothing, refused when malformed.
 cat >"$work/tuned_request.toml" <<'EOF'

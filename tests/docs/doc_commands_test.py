@@ -336,6 +336,13 @@ def main(argv):
                         continue
                     if kind not in ("ehsctl", "python"):
                         continue
+                    words0 = command.split()[0]
+                    if words0 in EXAMPLE_WORDS and not os.access(
+                            os.path.join(os.path.dirname(binary), "examples", os.path.basename(words0)), os.X_OK):
+                        not_run.append(("the example program is not built", where, shown))
+                        for p in paths_written(command):
+                            unmade[p] = where
+                        continue
                     m = re.search(r"\bexits (\d+)\b", comment)
                     expected = int(m.group(1)) if m else 0
                     reason = None

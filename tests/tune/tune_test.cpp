@@ -349,6 +349,8 @@ TEST(Tuner, LoopFiguresScaleWithTheLoopGain) {
   const LoopFigures c = loop_figures(s, at);
   EXPECT_EQ(c.gain_margin_db, -std::numeric_limits<double>::infinity());
   EXPECT_EQ(c.peak_sensitivity, std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(c.bandwidth_hz));  // so neither bandwidth_hz >= X nor <= X holds
+  EXPECT_FALSE(MetricConstraint("bandwidth_hz >= 1", 0).violation(std::vector<PlantFigures>{{nullptr, &c}}) <= 0.0);
   // The figures are linearize's own.
   s.config<PidConfig>().k_p = 50.0;
   freq::LinearizeRequest request;

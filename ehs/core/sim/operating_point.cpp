@@ -2,7 +2,7 @@
 
 #include <cmath>
 #include <limits>
-#include <optional>
+#include <exception>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -172,13 +172,14 @@ Linearization linearize_scenario(const Scenario& scenario, const LinearizeAt& at
       return pt;
     }
   };
-  std::optional<std::invalid_argument> first;
+  if (!std::isfinite(y)) throw std::invalid_argument("linearize_scenario: the position Y is not finite");
+  std::exception_ptr first;
   try {
     OperatingPoint pt = solve(y);
     pt.held += how;
     return linearize_at(plant, controller, pt);
-  } catch (const std::invalid_argument& e) {
-    first = e;
+  } catch (const std::invalid_argument&) {
+    first = std::current_exception();
   }
   {
     // Continuation in Y: an equilibrium found elsewhere on the stroke, carried to Y in
@@ -194,7 +195,7 @@ Linearization linearize_scenario(const Scenario& scenario, const LinearizeAt& at
       } catch (const std::invalid_argument&) {
       }
     }
-    if (!anchored) throw *first;
+    if (!anchored) std::rethrow_exception(first);
     const double anchor = last.x[0];
     double step = (y - anchor) / 8.0;
     const double min_step = std::abs(y - anchor) / 4096.0;
@@ -211,7 +212,7 @@ Linearization linearize_scenario(const Scenario& scenario, const LinearizeAt& at
         step *= 1.5;
       } catch (const std::invalid_argument&) {
         step *= 0.5;
-        if (std::abs(step) < min_step) throw *first;
+        if (std::abs(step) < min_step) std::rethrow_exception(first);
       }
     }
     last.held += "; Newton carried from the equilibrium at y = " + check::format_value(anchor) +
