@@ -115,6 +115,7 @@ Evaluation evaluation() {
   e.constraints = {-1.0, std::nan("")};
   e.merit = 0.75;
   e.nominal = hand_set();
+  e.nominal_loop = LoopFigures{6.5, 47.0, 0.8, 1.6, 1.2, std::nan("")};
   return e;
 }
 
@@ -147,6 +148,15 @@ TEST(EvaluationCodec, EveryMetricAndEveryMoveTravels) {
   EXPECT_TRUE(std::isnan(got[0].constraints[1]));
   EXPECT_EQ(got[0].merit, 0.75);
   EXPECT_TRUE(got[1].nominal.moves.empty());
+  // The loop figures of a tuning with loop metrics travel too, and their absence.
+  ASSERT_TRUE(got[0].nominal_loop.has_value());
+  EXPECT_EQ(got[0].nominal_loop->gain_margin_db, 6.5);
+  EXPECT_EQ(got[0].nominal_loop->phase_margin_deg, 47.0);
+  EXPECT_EQ(got[0].nominal_loop->disk_margin, 0.8);
+  EXPECT_EQ(got[0].nominal_loop->peak_sensitivity, 1.6);
+  EXPECT_EQ(got[0].nominal_loop->peak_complementary, 1.2);
+  EXPECT_TRUE(std::isnan(got[0].nominal_loop->bandwidth_hz));
+  EXPECT_FALSE(got[1].nominal_loop.has_value());
 }
 
 TEST(EvaluationCodec, BytesCutShortOrToSpareAreRefused) {
