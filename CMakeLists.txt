@@ -10,6 +10,11 @@ endif()
 option(EHS_BUILD_TESTS "Build the GoogleTest suite" ${EHS_TOP_LEVEL})
 option(EHS_BUILD_BENCH "Build the Google Benchmark programs" ${EHS_TOP_LEVEL})
 option(EHS_BUILD_APPS "Build the ehsctl program and the io library" ON)
+# OFF: the program ehsctl with its own commands only (run, check, reproduce, sweep, bounds,
+# montecarlo, compare, controllers, export-c, replay), without Ceres, NLopt, FFTW, Eigen or
+# libzip: what the main command (scripts/run.sh) builds. ehsctl-full, the C API and FMUs, the
+# tests, the benchmarks and the Python module need it ON.
+option(EHS_BUILD_FULL "Build ehsctl-full: identify, excite, tune, benchmark, linearize, frf, fmu" ON)
 option(EHS_INSTALL "Generate install rules" ${EHS_TOP_LEVEL})
 option(EHS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
@@ -102,6 +107,46 @@ if(EHS_BUILD_APPS)
   endif()
   set_target_properties(ehs_io PROPERTIES EXPORT_NAME io)
 
+  # ehsctl is two programs built from the same objects (apps/ehsctl/main.cpp says why):
+  # `ehsctl` runs the commands that need only ehs::io and ehs::core, and hands every other
+  # command line, unchanged, to `ehsctl-full` beside it (exec), which has all the commands and
+  # links Ceres, NLopt, libzip and FFTW. So `ehsctl run` does not load and relocate those
+  # libraries and their 30-odd dependencies at every start.
+  add_library(ehsctl_commands OBJECT
+    apps/ehsctl/scenario_options.cpp
+    apps/ehsctl/interrupts.cpp
+    apps/ehsctl/cmd_run.cpp
+    apps/ehsctl/cmd_check.cpp
+    apps/ehsctl/cmd_reproduce.cpp
+    apps/ehsctl/cmd_sweep.cpp
+    apps/ehsctl/cmd_bounds.cpp
+    apps/ehsctl/cmd_montecarlo.cpp
+    apps/ehsctl/cmd_compare.cpp
+    apps/ehsctl/cmd_controllers.cpp
+    apps/ehsctl/cmd_export_c.cpp
+    apps/ehsctl/cmd_replay.cpp
+  )
+  target_link_libraries(ehsctl_commands PUBLIC ehs::io ehs::core CLI11::CLI11 fmt::fmt)
+  ehs_set_warnings(ehsctl_commands)
+  add_executable(ehsctl apps/ehsctl/main.cpp)
+  target_link_libraries(ehsctl PRIVATE ehsctl_commands ehs::io ehs::core CLI11::CLI11 fmt::fmt)
+  target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}" EHS_CTL_DELEGATES)
+  ehs_set_warnings(ehsctl)
+
+  if(EHS_MPI)
+    # ehsctl hands every launch across MPI ranks to ehsctl-full too, so it takes mpi_batch.cpp
+    # built without MPI: its objects come before libehs_io.a's, whose MPI build of the file is
+    # then never pulled in, and --as-needed drops the MPI libraries (9 of ehsctl's 17 shared
+    # libraries) that ehs::io brings to the link line.
+    add_library(ehsctl_serial_batch OBJECT ehs/io/mpi_batch.cpp)
+    target_link_libraries(ehsctl_serial_batch PRIVATE ehs::core)
+    ehs_set_warnings(ehsctl_serial_batch)
+    target_link_libraries(ehsctl PRIVATE ehsctl_serial_batch)
+    target_link_options(ehsctl PRIVATE LINKER:--as-needed)
+  endif()
+endif()
+
+if(EHS_BUILD_APPS AND EHS_BUILD_FULL)
   # The FMUs' interfaces (from the scenario schema) and their packaging, for `ehsctl fmu`.
   # libzip by pkg-config: Debian's CMake package of it also demands its command-line tools.
   pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
@@ -134,27 +179,6 @@ if(EHS_BUILD_APPS)
   ehs_set_warnings(ehs_tune)
   set_target_properties(ehs_tune PROPERTIES EXPORT_NAME tune)
 
-  # ehsctl is two programs built from the same objects (apps/ehsctl/main.cpp says why):
-  # `ehsctl` runs the commands that need only ehs::io and ehs::core, and hands every other
-  # command line, unchanged, to `ehsctl-full` beside it (exec), which has all the commands and
-  # links Ceres, NLopt, libzip and FFTW. So `ehsctl run` does not load and relocate those
-  # libraries and their 30-odd dependencies at every start.
-  add_library(ehsctl_commands OBJECT
-    apps/ehsctl/scenario_options.cpp
-    apps/ehsctl/interrupts.cpp
-    apps/ehsctl/cmd_run.cpp
-    apps/ehsctl/cmd_check.cpp
-    apps/ehsctl/cmd_reproduce.cpp
-    apps/ehsctl/cmd_sweep.cpp
-    apps/ehsctl/cmd_bounds.cpp
-    apps/ehsctl/cmd_montecarlo.cpp
-    apps/ehsctl/cmd_compare.cpp
-    apps/ehsctl/cmd_controllers.cpp
-    apps/ehsctl/cmd_export_c.cpp
-    apps/ehsctl/cmd_replay.cpp
-  )
-  target_link_libraries(ehsctl_commands PUBLIC ehs::io ehs::core CLI11::CLI11 fmt::fmt)
-  ehs_set_warnings(ehsctl_commands)
   add_library(ehsctl_full_commands OBJECT
     apps/ehsctl/cmd_fmu.cpp
     apps/ehsctl/cmd_identify.cpp
@@ -165,11 +189,6 @@ if(EHS_BUILD_APPS)
   target_link_libraries(ehsctl_full_commands PUBLIC ehs::fit ehs::tune ehs::io ehs::core ehs::fmi CLI11::CLI11 fmt::fmt)
   ehs_set_warnings(ehsctl_full_commands)
 
-  add_executable(ehsctl apps/ehsctl/main.cpp)
-  target_link_libraries(ehsctl PRIVATE ehsctl_commands ehs::io ehs::core CLI11::CLI11 fmt::fmt)
-  target_compile_definitions(ehsctl PRIVATE EHS_VERSION="${PROJECT_VERSION}" EHS_CTL_DELEGATES)
-  ehs_set_warnings(ehsctl)
-
   add_executable(ehsctl_full apps/ehsctl/main.cpp)
   set_target_properties(ehsctl_full PROPERTIES OUTPUT_NAME ehsctl-full)
   target_link_libraries(ehsctl_full PRIVATE ehsctl_commands ehsctl_full_commands
@@ -178,17 +197,6 @@ if(EHS_BUILD_APPS)
   ehs_set_warnings(ehsctl_full)
   # Building ehsctl builds the program it hands commands to.
   add_dependencies(ehsctl ehsctl_full)
-  if(EHS_MPI)
-    # ehsctl hands every launch across MPI ranks to ehsctl-full too, so it takes mpi_batch.cpp
-    # built without MPI: its objects come before libehs_io.a's, whose MPI build of the file is
-    # then never pulled in, and --as-needed drops the MPI libraries (9 of ehsctl's 17 shared
-    # libraries) that ehs::io brings to the link line.
-    add_library(ehsctl_serial_batch OBJECT ehs/io/mpi_batch.cpp)
-    target_link_libraries(ehsctl_serial_batch PRIVATE ehs::core)
-    ehs_set_warnings(ehsctl_serial_batch)
-    target_link_libraries(ehsctl PRIVATE ehsctl_serial_batch)
-    target_link_options(ehsctl PRIVATE LINKER:--as-needed)
-  endif()
 
   # ---------------------------------------------------------------- ehs::freq
   # Frequency-domain analysis (ehs/freq): the eigenvalues and Bode of `ehsctl linearize`'s models
@@ -214,7 +222,12 @@ if(EHS_BUILD_APPS)
   endif()
 endif()
 
-if(EHS_BUILD_TESTS)
+if(NOT EHS_BUILD_FULL)
+  message(STATUS "EHS_BUILD_FULL=OFF: ehsctl and its own commands only; no ehsctl-full, C API, "
+                 "FMUs, tests, benchmarks or Python module")
+endif()
+
+if(EHS_BUILD_TESTS AND EHS_BUILD_FULL)
   enable_testing()
   add_subdirectory(tests)
 endif()
@@ -222,15 +235,17 @@ endif()
 # ---------------------------------------------------------------- the Python module
 # `import ehsctl` over ehs::core and ehs::io (python/, docs/python.md). On by default when a
 # python3 with numpy, its headers and pybind11 are found (python/find_deps.cmake says what not).
-if(EHS_BUILD_APPS AND NOT (DEFINED CACHE{EHS_PYTHON} AND NOT EHS_PYTHON))
-  include(python/find_deps.cmake)
-endif()
-option(EHS_PYTHON "Build the Python module ehsctl (pybind11)" ${EHS_PYTHON_FOUND})
-if(EHS_PYTHON)
-  add_subdirectory(python)
+if(EHS_BUILD_APPS AND EHS_BUILD_FULL)
+  if(NOT (DEFINED CACHE{EHS_PYTHON} AND NOT EHS_PYTHON))
+    include(python/find_deps.cmake)
+  endif()
+  option(EHS_PYTHON "Build the Python module ehsctl (pybind11)" ${EHS_PYTHON_FOUND})
+  if(EHS_PYTHON)
+    add_subdirectory(python)
+  endif()
 endif()
 
-if(EHS_BUILD_BENCH)
+if(EHS_BUILD_BENCH AND EHS_BUILD_FULL)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_subdirectory(bench)

@@ -4,7 +4,10 @@ include(CMakePackageConfigHelpers)
 
 set(_ehs_targets ehs_core)
 if(EHS_BUILD_APPS)
-  list(APPEND _ehs_targets ehs_io ehsctl ehsctl_full)
+  list(APPEND _ehs_targets ehs_io ehsctl)
+  if(TARGET ehsctl_full)
+    list(APPEND _ehs_targets ehsctl_full)
+  endif()
 endif()
 install(TARGETS ${_ehs_targets} EXPORT ehsctlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

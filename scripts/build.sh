@@ -14,9 +14,10 @@ bash scripts/install-deps.sh
 # newer compiler with new warnings still builds the release.
 werror=OFF
 if [ "${CI:-}" = true ]; then werror=ON; fi
-# -U: options whose default is what the first configure found (the Python module, MPI): a tree
-# the main command configured before the rest was installed decides them again.
-cmake --preset release -U EHS_PYTHON -U EHS_MPI -DEHS_WARNINGS_AS_ERRORS="$werror" >/dev/null
+# EHS_BUILD_FULL=ON, and -U on the options whose default is what the first configure found (the
+# Python module, MPI): a tree the main command configured lean, before the rest was installed,
+# becomes the full one.
+cmake --preset release -DEHS_BUILD_FULL=ON -U EHS_PYTHON -U EHS_MPI -DEHS_WARNINGS_AS_ERRORS="$werror" >/dev/null
 cmake --build --preset release -j "$(nproc)"
 # `import ehsctl`: ehsctl.pth into the active virtual environment, if any; elsewhere only when
 # asked (--pth=user or EHS_PTH=user, ...: python/install_pth.sh); otherwise it prints how to

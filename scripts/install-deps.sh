@@ -5,11 +5,12 @@
 #                                         program's build and its figures
 set -euo pipefail
 
-# The main job's: configuring the release tree and building the program ehsctl.
+# The main job's: configuring the release tree with EHS_BUILD_FULL=OFF, building the program
+# ehsctl and drawing the paper's figures. (Ceres, NLopt, FFTW, Eigen, libzip and GoogleTest are
+# for ehsctl-full and the tests.)
 main_packages=(
   cmake g++ make pkg-config libboost-dev libfmt-dev nlohmann-json3-dev libcli11-dev libtomlplusplus-dev
-  libzip-dev libmatio-dev gnuplot-nox libgtest-dev libceres-dev libnlopt-cxx-dev libfftw3-dev libeigen3-dev
-  python3
+  libmatio-dev gnuplot-nox
 )
 
 packages=(
