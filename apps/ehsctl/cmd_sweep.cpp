@@ -39,6 +39,7 @@ struct SweepOptions {
   ScenarioOptions scenario;
   std::vector<std::string> vary;  // KEY=LIST, one axis each
   std::string cases = "scenario";
+  std::string metric;  // a sweep.csv column; empty: the first window's max |e|
   std::string out_dir;
   std::string resume;
   unsigned threads = 0;
@@ -101,6 +102,14 @@ int sweep(const SweepOptions& o) {
                                "--vary");
   } catch (const PointRefused&) {
     return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    print_bad_input("sweep", e);
+    return kBadInput;
+  }
+  // The metric names a column of this plan's sweep.csv (its windows, its moves).
+  ehs::io::SweepMetric metric;
+  try {
+    metric = ehs::io::sweep_metric(plan.columns, o.metric);
   } catch (const std::invalid_argument& e) {
     print_bad_input("sweep", e);
     return kBadInput;
@@ -204,17 +213,17 @@ int sweep(const SweepOptions& o) {
     parsed.push_back(ehs::io::parse_sweep_row(columns, r));
     csv += r;
   }
-  const std::string md = ehs::io::sweep_markdown(columns, parsed, cases);
+  const std::string md = ehs::io::sweep_markdown(columns, metric, parsed, cases);
   std::vector<std::string> figures;
   std::string figure_error;
   if (!out_dir.empty()) {
     ehs::io::OutputDir out(out_dir);
     ehs::io::write_file_atomically(out.stage() / "sweep.csv", csv);
     ehs::io::write_file_atomically(out.stage() / "sweep.md", md);
-    ehs::io::write_file_atomically(out.stage() / "summary.json", ehs::io::sweep_summary_json(columns, axes, parsed, cases));
+    ehs::io::write_file_atomically(out.stage() / "summary.json", ehs::io::sweep_summary_json(columns, metric, axes, parsed, cases));
     if (!o.no_figures && ehs::io::gnuplot_available()) {
       try {
-        figures = ehs::io::write_sweep_figures(out.stage(), columns, axes, parsed);
+        figures = ehs::io::write_sweep_figures(out.stage(), metric, axes, parsed);
       } catch (const std::runtime_error& e) {
         figure_error = e.what();  // the tables stand without them
       }
@@ -225,6 +234,12 @@ int sweep(const SweepOptions& o) {
   if (!figure_error.empty()) fmt::print(stderr, "ehsctl sweep: no figures: {}\n", figure_error);
   if (!o.quiet) {
     fmt::print("{}", md);
+    for (const auto* best : ehs::io::best_rows(metric, parsed)) {
+      std::string at;
+      for (std::size_t k = 0; k < columns.keys.size(); ++k) at += fmt::format("{}{}={}", k ? ", " : "", columns.keys[k], best->values[k]);
+      fmt::print("best {}: {} ({} {}{}{})\n", best->case_name, at, metric.label, metric.shown(best->value(metric)),
+                 metric.unit.empty() ? "" : " ", metric.unit);
+    }
     if (cases == ehs::io::SweepCases::paper && ehs::io::paper_window_error_m(scenarios.front())) {
       fmt::print("paper: {:.2f} mm with NN, {:.2f} mm without, improvement {:.2f} %\n",
                  ehs::io::kPaperWindowErrorProposedM * 1e3, ehs::io::kPaperWindowErrorWithoutNnM * 1e3,
@@ -248,8 +263,9 @@ Command add_sweep_command(CLI::App& app) {
       "Run the scenario over a grid of values of any of its keys (each --vary is one axis; the\n"
       "points are every combination), in parallel, and print the metrics of each case: max |e|\n"
       "over the scenario's first metrics window (the whole run without one), RMS e, the time\n"
-      "saturated and, for step and S-curve references, the step response. --cases paper runs the\n"
-      "paper's law with and without its NN term at each point, with the improvement.\n"
+      "saturated and, for step and S-curve references, the step response, and the best point of\n"
+      "each case (--metric chooses the column it minimises). --cases paper runs the paper's law\n"
+      "with and without its NN term at each point, with the improvement.\n"
       "A run that diverges is reported as such; the sweep goes on.");
   add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--vary", opts->vary,
@@ -258,6 +274,11 @@ Command add_sweep_command(CLI::App& app) {
       ->type_name("KEY=LIST");
   cmd->add_option("--cases", opts->cases, "scenario (one case per point) or paper (with and without the NN term)")
       ->capture_default_str();
+  cmd->add_option("--metric", opts->metric,
+                  "The sweep.csv column that the table leads with, the figures show and the best point\n"
+                  "minimises: max_abs_error_m, rms_error_m, window_K_rms_error_m, settling_time_s, ...\n"
+                  "(default: window_0_max_abs_error_m, or max_abs_error_m without a metrics window)")
+      ->type_name("COLUMN");
   cmd->add_option("--out", opts->out_dir,
                   "Also write DIR/sweep.csv (one row per case), sweep.md, summary.json and the figures")
       ->type_name("DIR")
@@ -274,6 +295,7 @@ Command add_sweep_command(CLI::App& app) {
       "  ehsctl sweep --cases paper --vary controller.xi=1e-10,1e-8,1e-6,1e-4,1e-3\n"
       "  ehsctl sweep --cases paper --vary 'controller.sigma_input_scale_per_pa=logspace(1e-6,1e-3,4)'\n"
       "  ehsctl sweep --set controller.type=pid --vary pid.k_p=25,50,75,100 --vary pid.k_i=1000,2000,3000 --out results/pid\n"
+      "  ehsctl sweep --set controller.type=pid --vary pid.k_p=25,50,100 --metric rms_error_m\n"
       "  ehsctl sweep scenarios/scurve_load_step.toml --vary 'plant.mass_kg=linspace(2,8,4)' --out results/mass\n"
       "  ehsctl sweep --vary valve.law=signed,unsigned");
   return [opts] { return sweep(*opts); };

@@ -96,15 +96,43 @@ constexpr std::array<const char*, 4> kMoveColumns{"rise_time_s", "overshoot_perc
 // A number, or an empty cell when it is not finite.
 TableCell finite_or_empty(double v) { return std::isfinite(v) ? TableCell(v) : TableCell(); }
 
-std::string window_label(const SweepColumns& c) {
-  return c.windows.empty() ? std::string("whole run")
-                           : fmt::format("[{}, {}] s", c.windows.front().t0_s, c.windows.front().t1_s);
+std::string shown(const SweepRow& r, const SweepMetric& metric) {
+  if (r.status != "ok") return fmt::format("{} at {:.4g} s", r.status, r.t_end_s);
+  return metric.shown(r.value(metric));
 }
 
-std::string shown(const SweepRow& r) {
-  if (r.status != "ok") return fmt::format("{} at {:.4g} s", r.status, r.t_end_s);
-  return mm(r.primary_m());
+// A label in a Markdown table cell.
+std::string md_escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
 }
+
+// How each whole-run and step-response metric column reads (the windows' are made from their
+// times), the unit it is shown in and the factor from SI to that unit.
+struct MetricWords {
+  const char* column;
+  const char* label;
+  const char* unit;
+  double scale;
+};
+constexpr std::array<MetricWords, 12> kMetricWords{{
+    {"max_abs_error_m", "max |e|", "mm", 1e3},
+    {"rms_error_m", "RMS e", "mm", 1e3},
+    {"iae_m_s", "IAE, the integral of |e|", "mm s", 1e3},
+    {"final_cycle_max_abs_error_m", "max |e| over the final cycle", "mm", 1e3},
+    {"saturation_time_fraction", "time saturated", "%", 100.0},
+    {"saturation_entries", "entries into saturation", "", 1.0},
+    {"control_energy_m2_s", "control energy, the integral of sat(u)^2", "m^2 s", 1.0},
+    {"chattering_index", "chattering index", "", 1.0},
+    {"rise_time_s", "rise time, worst move", "s", 1.0},
+    {"overshoot_percent", "overshoot, worst move", "%", 1.0},
+    {"settling_time_s", "settling time, worst move", "s", 1.0},
+    {"abs_steady_state_error_m", "|steady-state error|, worst move", "mm", 1e3},
+}};
 
 }  // namespace
 
@@ -197,7 +225,60 @@ std::vector<std::string> SweepColumns::names() const {
   return n;
 }
 
+std::vector<std::string> SweepColumns::field_names() const {
+  const auto n = names();
+  return {n.begin() + static_cast<std::ptrdiff_t>(keys.size() + 3), n.end()};
+}
+
 std::string SweepColumns::header() const { return csv_header(names()); }
+
+std::string SweepMetric::axis_label() const { return unit.empty() ? label : label + " [" + unit + "]"; }
+
+std::string SweepMetric::shown(double si) const {
+  if (!std::isfinite(si)) return "-";
+  return unit == "mm" ? fmt::format("{:.4f}", si * scale) : fmt::format("{:.4g}", si * scale);
+}
+
+SweepMetric sweep_metric(const SweepColumns& columns, const std::string& column) {
+  const std::string name =
+      !column.empty() ? column : columns.windows.empty() ? "max_abs_error_m" : "window_0_max_abs_error_m";
+  const auto fields = columns.field_names();
+  // Field 0 is t_end_s, how long the run lasted: not a metric.
+  const auto it = std::find(fields.begin() + 1, fields.end(), name);
+  if (it == fields.end()) {
+    std::string list;
+    for (auto f = fields.begin() + 1; f != fields.end(); ++f) list += (list.empty() ? "" : ", ") + *f;
+    std::string why = "is not a metric column of this sweep's sweep.csv; it has " + list;
+    if (name.rfind("window_", 0) == 0) {
+      why += fmt::format(" (the scenario has {} metrics window{}: metrics.windows_s)", columns.windows.size(),
+                         columns.windows.size() == 1 ? "" : "s");
+    } else if (!columns.moves && std::any_of(kMetricWords.begin() + 8, kMetricWords.end(),
+                                             [&](const MetricWords& w) { return name == w.column; })) {
+      why += " (the step-response columns come with a reference made of moves: step or S-curve)";
+    }
+    throw ArgumentError(kMetricArgument, name, why);
+  }
+  SweepMetric m;
+  m.column = name;
+  m.field = static_cast<std::size_t>(it - fields.begin());
+  for (const auto& w : kMetricWords) {
+    if (name == w.column) {
+      m.label = w.label;
+      m.unit = w.unit;
+      m.scale = w.scale;
+    }
+  }
+  for (std::size_t k = 0; m.label.empty() && k < columns.windows.size(); ++k) {
+    const auto over = fmt::format(" over [{}, {}] s", columns.windows[k].t0_s, columns.windows[k].t1_s);
+    if (name == fmt::format("window_{}_max_abs_error_m", k)) m.label = "max |e|" + over;
+    if (name == fmt::format("window_{}_rms_error_m", k)) m.label = "RMS e" + over;
+    if (m.label.empty()) continue;
+    m.unit = "mm";
+    m.scale = 1e3;
+    break;
+  }
+  return m;
+}
 
 TableRow SweepColumns::cells(const std::vector<std::string>& values, const CaseSummary& c) const {
   const auto& m = c.outcome.metrics;
@@ -274,9 +355,9 @@ TableRow SweepPlan::cells(std::size_t i, const RunOutcome& outcome) const {
 
 std::string SweepPlan::row(std::size_t i, const RunOutcome& outcome) const { return csv_line(cells(i, outcome)); }
 
-double SweepRow::primary_m() const {
-  if (status != "ok") return std::nan("");
-  return window_max_abs_error_m.empty() ? max_abs_error_m : window_max_abs_error_m.front();
+double SweepRow::value(const SweepMetric& metric) const {
+  if (status != "ok" || metric.field >= fields.size()) return std::nan("");
+  return fields[metric.field];
 }
 
 SweepRow parse_sweep_row(const SweepColumns& columns, const std::string& line) {
@@ -291,12 +372,13 @@ SweepRow parse_sweep_row(const SweepColumns& columns, const std::string& line) {
   r.case_name = f[nk];
   r.controller = f[nk + 1];
   r.status = f[nk + 2];
+  for (std::size_t i = nk + 3; i < f.size(); ++i) r.fields.push_back(parsed(f[i]));
   r.t_end_s = parsed(f[nk + 3]);
   r.max_abs_error_m = parsed(f[nk + 4]);
   r.rms_error_m = parsed(f[nk + 5]);
   r.saturation_time_fraction = parsed(f[nk + 8]);
   std::size_t i = nk + 3 + kRunColumnCount;
-  for (std::size_t k = 0; k < columns.windows.size(); ++k, i += 2) r.window_max_abs_error_m.push_back(parsed(f[i]));
+  i += 2 * columns.windows.size();
   if (columns.moves) {
     r.moves.rise_time_s = parsed(f[i]);
     r.moves.overshoot_percent = parsed(f[i + 1]);
@@ -306,7 +388,8 @@ SweepRow parse_sweep_row(const SweepColumns& columns, const std::string& line) {
   return r;
 }
 
-std::string sweep_markdown(const SweepColumns& columns, const std::vector<SweepRow>& rows, SweepCases cases) {
+std::string sweep_markdown(const SweepColumns& columns, const SweepMetric& metric, const std::vector<SweepRow>& rows,
+                           SweepCases cases) {
   std::string head;
   std::string rule;
   for (const auto& k : columns.keys) {
@@ -315,23 +398,23 @@ std::string sweep_markdown(const SweepColumns& columns, const std::vector<SweepR
   }
   std::string md;
   if (cases == SweepCases::paper) {
-    md = head + fmt::format("| max \\|e\\| {}, with NN [mm] | without NN [mm] | improvement | time saturated, with NN "
-                            "| without NN |\n",
-                            window_label(columns)) +
+    md = head + fmt::format("| {}, with NN | without NN | improvement | time saturated, with NN | without NN |\n",
+                            md_escaped(metric.axis_label())) +
          rule + "|---|---|---|---|---|\n";
     for (std::size_t i = 0; i + 1 < rows.size(); i += 2) {
       const SweepRow& with = rows[i];
       const SweepRow& without = rows[i + 1];
-      const double a = with.primary_m();
-      const double b = without.primary_m();
+      const double a = with.value(metric);
+      const double b = without.value(metric);
       for (const auto& v : with.values) md += "| " + v + " ";
-      md += fmt::format("| {} | {} | {} | {:.2f} % | {:.2f} % |\n", shown(with), shown(without),
-                        std::isfinite(a) && std::isfinite(b) ? fmt::format("{:.2f} %", (b - a) / b * 100.0) : "-",
+      md += fmt::format("| {} | {} | {} | {:.2f} % | {:.2f} % |\n", shown(with, metric), shown(without, metric),
+                        std::isfinite(a) && std::isfinite(b) && b != 0.0 ? fmt::format("{:.2f} %", (b - a) / b * 100.0)
+                                                                          : "-",
                         with.saturation_time_fraction * 100.0, without.saturation_time_fraction * 100.0);
     }
     return md;
   }
-  md = head + fmt::format("| case | max \\|e\\| {} [mm] | max \\|e\\| [mm] | RMS e [mm] | saturated [%]", window_label(columns));
+  md = head + fmt::format("| case | {} | max \\|e\\| [mm] | RMS e [mm] | saturated [%]", md_escaped(metric.axis_label()));
   std::string r2 = rule + "|---|---|---|---|---";
   if (columns.moves) {
     md += " | rise [s] | overshoot [%] | settling [s]";
@@ -340,7 +423,7 @@ std::string sweep_markdown(const SweepColumns& columns, const std::vector<SweepR
   md += " |\n" + r2 + "|\n";
   for (const auto& r : rows) {
     for (const auto& v : r.values) md += "| " + v + " ";
-    md += fmt::format("| {} | {} | {} | {} | {:.2f}", r.case_name, shown(r), mm(r.max_abs_error_m), mm(r.rms_error_m),
+    md += fmt::format("| {} | {} | {} | {} | {:.2f}", r.case_name, shown(r, metric), mm(r.max_abs_error_m), mm(r.rms_error_m),
                       r.saturation_time_fraction * 100.0);
     if (columns.moves) {
       md += fmt::format(" | {} | {} | {}", seconds_or_dash(r.moves.rise_time_s),
@@ -352,8 +435,24 @@ std::string sweep_markdown(const SweepColumns& columns, const std::vector<SweepR
   return md;
 }
 
-std::string sweep_summary_json(const SweepColumns& columns, const std::vector<SweepAxis>& axes,
-                               const std::vector<SweepRow>& rows, SweepCases cases) {
+std::vector<const SweepRow*> best_rows(const SweepMetric& metric, const std::vector<SweepRow>& rows) {
+  std::vector<const SweepRow*> best;
+  for (const auto& r : rows) {
+    const double v = r.value(metric);
+    if (!std::isfinite(v)) continue;
+    const auto b = std::find_if(best.begin(), best.end(), [&](const SweepRow* x) { return x->case_name == r.case_name; });
+    if (b == best.end()) {
+      best.push_back(&r);
+    } else if (v < (*b)->value(metric)) {  // the first of equal ones: grid order
+      *b = &r;
+    }
+  }
+  return best;
+}
+
+std::string sweep_summary_json(const SweepColumns& columns, const SweepMetric& metric,
+                               const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows,
+                               SweepCases cases) {
   using nlohmann::json;
   json out;
   out["ehsctl_version"] = EHS_VERSION;
@@ -365,23 +464,18 @@ std::string sweep_summary_json(const SweepColumns& columns, const std::vector<Sw
   json w = json::array();
   for (const auto& x : columns.windows) w.push_back({x.t0_s, x.t1_s});
   out["windows"] = w;
-  out["primary_metric"] = columns.windows.empty() ? "max_abs_error_m" : "windows[0].max_abs_error_m";
+  out["metric"] = metric.column;
+  out["metric_label"] = metric.label;
   out["rows"] = rows.size();
   std::map<std::string, std::size_t> by_status;
   for (const auto& r : rows) ++by_status[r.status];
   out["status"] = by_status;
+  // Each case's smallest value of the metric, in the metric column's own (SI) unit.
   json best = json::object();
-  std::map<std::string, const SweepRow*> chosen;
-  for (const auto& r : rows) {
-    const double v = r.primary_m();
-    if (!std::isfinite(v)) continue;
-    const SweepRow*& b = chosen[r.case_name];
-    if (b == nullptr || v < b->primary_m()) b = &r;  // the first of equal ones: grid order
-  }
-  for (const auto& [name, r] : chosen) {
+  for (const SweepRow* r : best_rows(metric, rows)) {
     json values = json::object();
     for (std::size_t k = 0; k < columns.keys.size(); ++k) values[columns.keys[k]] = r->values[k];
-    best[name] = {{"values", values}, {"primary_m", r->primary_m()}};
+    best[r->case_name] = {{"values", values}, {"value", r->value(metric)}};
   }
   out["best"] = best;
   return out.dump(2) + "\n";
@@ -390,11 +484,12 @@ std::string sweep_summary_json(const SweepColumns& columns, const std::vector<Sw
 // A heat map whose metric spreads less than this fraction of itself over the grid is flat.
 constexpr double kFlatSpread = 0.01;
 
-std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, const SweepColumns& columns,
+std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, const SweepMetric& metric,
                                              const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
   static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
   if (axes.empty() || axes.size() > 2 || rows.empty()) return {};
-  const std::string ylabel = fmt::format("max |e| over {} [mm]", window_label(columns));
+  const std::string ylabel = metric.axis_label();
+  const auto shown_value = [&](const SweepRow& r) { return r.value(metric) * metric.scale; };
   std::vector<std::string> case_names;
   for (const auto& r : rows) {
     if (std::find(case_names.begin(), case_names.end(), r.case_name) == case_names.end()) case_names.push_back(r.case_name);
@@ -413,7 +508,7 @@ std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, c
   const auto index_of = [](const SweepAxis& a, const std::string& v) {
     return static_cast<std::size_t>(std::find(a.values.begin(), a.values.end(), v) - a.values.begin());
   };
-  std::string s = "# Figures of ehsctl sweep (plotted in mm). Run again with: gnuplot figures.gp\n";
+  std::string s = "# Figures of ehsctl sweep: " + ylabel + ". Run again with: gnuplot figures.gp\n";
   s += "set grid lw 0.5 lc rgb '#d0d0d0'\nset key box opaque\n";
   std::vector<std::string> figures;
   const char* terms[2][2] = {{"png", "set terminal pngcairo size 1000,650 noenhanced font 'DejaVu Sans,12'"},
@@ -425,9 +520,9 @@ std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, c
       s += fmt::format("$case{} << EOD\n", c);
       for (const auto& r : rows) {
         if (r.case_name != case_names[c]) continue;
-        const double y = r.primary_m();
+        const double y = shown_value(r);
         s += fmt::format("{} {}\n", num_x ? r.values[0] : std::to_string(index_of(a, r.values[0])),
-                         std::isfinite(y) ? fmt::format("{}", y * 1e3) : "NaN");
+                         std::isfinite(y) ? fmt::format("{}", y) : "NaN");
       }
       s += "EOD\n";
     }
@@ -460,27 +555,28 @@ std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, c
       // whole colour range: then the range is ±5 % around it and the title says so.
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       for (const auto& r : rows) {
-        if (r.case_name != case_names[c] || !std::isfinite(r.primary_m())) continue;
-        lo = std::min(lo, r.primary_m() * 1e3);
-        hi = std::max(hi, r.primary_m() * 1e3);
+        if (r.case_name != case_names[c] || !std::isfinite(shown_value(r))) continue;
+        lo = std::min(lo, shown_value(r));
+        hi = std::max(hi, shown_value(r));
       }
       const bool flat = hi >= lo && hi - lo <= kFlatSpread * std::max(std::abs(hi), std::abs(lo));
       std::string note;
       if (flat) {
         const double mid = 0.5 * (lo + hi);
         s += fmt::format("set cbrange [{}:{}]\n", mid - 0.05 * std::abs(mid) - 1e-12, mid + 0.05 * std::abs(mid) + 1e-12);
-        note = fmt::format(" (flat: {:.4g} to {:.4g} mm over the grid, {:.2g} % of it; the colours span +-5 %)",
-                           lo, hi, 100.0 * (hi - lo) / std::max(std::abs(hi), 1e-300));
+        note = fmt::format(" (flat: {:.4g} to {:.4g}{}{} over the grid, {:.2g} % of it; the colours span +-5 %)", lo,
+                           hi, metric.unit.empty() ? "" : " ", metric.unit,
+                           100.0 * (hi - lo) / std::max(std::abs(hi), 1e-300));
       } else {
         s += "set cbrange [*:*]\n";
       }
       s += fmt::format("$case{} << EOD\n", c);
       for (const auto& r : rows) {
         if (r.case_name != case_names[c]) continue;
-        const double y = r.primary_m();
+        const double y = shown_value(r);
         s += fmt::format("{} {} {} {}\n", index_of(ax, r.values[0]), index_of(ay, r.values[1]),
-                         std::isfinite(y) ? fmt::format("{}", y * 1e3) : "NaN",
-                         std::isfinite(y) ? fmt::format("{:.4g}", y * 1e3) : r.status);
+                         std::isfinite(y) ? fmt::format("{}", y) : "NaN",
+                         std::isfinite(y) ? fmt::format("{:.4g}", y) : r.status == "ok" ? "-" : r.status);
       }
       s += "EOD\n";
       for (const auto& t : terms) {

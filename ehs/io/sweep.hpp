@@ -58,6 +58,8 @@ struct SweepColumns {
   bool moves = false;
   /// The columns' names, in order.
   [[nodiscard]] std::vector<std::string> names() const;
+  /// The numeric columns after status (t_end_s and the metrics), in order: SweepRow::fields.
+  [[nodiscard]] std::vector<std::string> field_names() const;
   [[nodiscard]] std::string header() const;  ///< With its newline.
   /// The cells of one case: `values` as written on each axis (texts); metrics the run does
   /// not have (a window it did not reach, a move that never settled) are empty.
@@ -91,6 +93,27 @@ struct SweepPlan {
                                    const std::function<Scenario(const std::vector<Override>&)>& resolve,
                                    const std::string& origin);
 
+/// The metric's choice, as each front-end spells it.
+inline constexpr Argument kMetricArgument{"metric", "--metric"};
+/// The column a sweep is judged by (`--metric`): the table's first metric, the figures, and
+/// summary.json's "best", the smallest (every metric column is an error, a time, a fraction or
+/// a count that a better law makes smaller).
+struct SweepMetric {
+  std::string column;     ///< Its sweep.csv column, e.g. "window_0_max_abs_error_m".
+  std::size_t field = 0;  ///< Its index in SweepColumns::field_names() (SweepRow::fields).
+  std::string label;      ///< In words, e.g. "max |e| over [22, 23] s".
+  std::string unit;       ///< Of the shown value, e.g. "mm"; empty for a pure number.
+  double scale = 1.0;     ///< Shown value = SI value * scale.
+  /// The label with its unit: "max |e| over [22, 23] s [mm]".
+  [[nodiscard]] std::string axis_label() const;
+  /// An SI value as shown (in `unit`), "-" when it is not finite.
+  [[nodiscard]] std::string shown(double si) const;
+};
+/// The metric named `column` among `columns`' metric columns (every column after status but
+/// t_end_s); empty: max |e| over the first metrics window, or over the whole run without one.
+/// std::invalid_argument naming the columns this sweep has.
+[[nodiscard]] SweepMetric sweep_metric(const SweepColumns& columns, const std::string& column = "");
+
 /// A sweep.csv row read back (rows travel between MPI ranks and through checkpoints as text).
 struct SweepRow {
   std::vector<std::string> values;  ///< One per key.
@@ -101,30 +124,34 @@ struct SweepRow {
   double max_abs_error_m = 0.0;
   double rms_error_m = 0.0;
   double saturation_time_fraction = 0.0;
-  std::vector<double> window_max_abs_error_m;  ///< NaN: not reached.
   WorstMove moves;
-  /// The metric the table, the figures and "best" use: max |e| over the first window, or over
-  /// the whole run when the scenario has no window; NaN for a run that did not finish.
-  [[nodiscard]] double primary_m() const;
+  std::vector<double> fields;  ///< Every numeric column after status, as field_names(); NaN: empty.
+  /// The metric's value (SI); NaN for a run that did not finish or a cell that is empty.
+  [[nodiscard]] double value(const SweepMetric& metric) const;
 };
 [[nodiscard]] SweepRow parse_sweep_row(const SweepColumns& columns, const std::string& line);
 
-/// sweep.md (the table ehsctl prints): for "scenario", a row per case with its metrics; for
-/// "paper", a row per point with the window error with and without the NN term and the
-/// improvement.
-[[nodiscard]] std::string sweep_markdown(const SweepColumns& columns, const std::vector<SweepRow>& rows,
-                                         SweepCases cases);
+/// sweep.md (the table ehsctl prints): for "scenario", a row per case with the metric, then
+/// max |e|, RMS e, the time saturated (and the step response); for "paper", a row per point with
+/// the metric with and without the NN term and the improvement (its relative decrease).
+[[nodiscard]] std::string sweep_markdown(const SweepColumns& columns, const SweepMetric& metric,
+                                         const std::vector<SweepRow>& rows, SweepCases cases);
 
-/// summary.json: the axes, cases, windows, the number of rows by status, and the best point of
-/// each case by primary_m().
-[[nodiscard]] std::string sweep_summary_json(const SweepColumns& columns, const std::vector<SweepAxis>& axes,
-                                             const std::vector<SweepRow>& rows, SweepCases cases);
+/// The row of each case with the smallest finite value of the metric, the first of equal ones
+/// in grid order, in the order the cases first appear; a case with none is left out.
+[[nodiscard]] std::vector<const SweepRow*> best_rows(const SweepMetric& metric, const std::vector<SweepRow>& rows);
 
-/// The figures into `dir`: for one axis, the primary metric against its values (sweep.png,
-/// .svg; one curve per case; log x when the axis is log-spaced); for two axes, a heat map of it
-/// per case (sweep_heatmap_CASE.png, .svg). None for three or more. Returns their names;
+/// summary.json: the axes, cases, windows, the metric, the number of rows by status, and the
+/// best point of each case by the metric.
+[[nodiscard]] std::string sweep_summary_json(const SweepColumns& columns, const SweepMetric& metric,
+                                             const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows,
+                                             SweepCases cases);
+
+/// The figures of the metric into `dir`: for one axis, against its values (sweep.png, .svg; one
+/// curve per case; log x when the axis is log-spaced); for two axes, a heat map per case
+/// (sweep_heatmap_CASE.png, .svg). None for three or more. Returns their names;
 /// std::runtime_error when gnuplot fails.
-std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, const SweepColumns& columns,
+std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, const SweepMetric& metric,
                                              const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows);
 
 }  // namespace ehs::io

@@ -132,6 +132,6 @@ PY
 "$ehsctl" sweep --integrator ros34pw2 --set simulation.duration_s=2 --set 'metrics.windows_s=[[1, 2]]' \
   --vary plant.mass_kg=3 >"$work/out" 2>&1; rc=$?
 check "sweep over the scenario's window exits 0 (got $rc)" test "$rc" -eq 0
-check "its table is over [1, 2] s" grep -q "max \\\\|e\\\\| \\[1, 2\\] s" "$work/out"
+check "its table is over [1, 2] s" grep -qF 'max \|e\| over [1, 2] s [mm]' "$work/out"
 
 finish never_wrong

@@ -32,8 +32,57 @@ s = json.load(open(sys.argv[1] + "/summary.json"))
 assert s["rows"] == 6 and s["status"] == {"ok": 6}, s
 assert [a["key"] for a in s["axes"]] == ["pid.k_p", "plant.mass_kg"]
 best = min(rows, key=lambda r: float(r["window_0_max_abs_error_m"]))
-assert s["best"]["pid"]["primary_m"] == float(best["window_0_max_abs_error_m"])
+assert s["metric"] == "window_0_max_abs_error_m", s["metric"]
+assert s["best"]["pid"]["value"] == float(best["window_0_max_abs_error_m"])
+assert s["best"]["pid"]["values"] == {"pid.k_p": best["pid.k_p"], "plant.mass_kg": best["plant.mass_kg"]}
 PY
+
+# --metric: the same grid judged by another column. The best point is the row of the smallest
+# RMS e (found here from sweep.csv, not from ehsctl), the table leads with it, the heat map and
+# its colour bar show it in mm, and stdout names the best point.
+"$ehsctl" sweep "${fast[@]}" --set controller.type=pid --vary 'pid.k_p=linspace(25,75,3)' --vary plant.mass_kg=4,6 \
+  --metric rms_error_m --out "$work/rms" >"$work/rms.out"; rc=$?
+check "--metric rms_error_m exits 0 (got $rc)" test "$rc" -eq 0
+check "--metric rms_error_m: best is the smallest RMS e, everywhere it is reported" python3 - "$work/rms" "$work/rms.out" <<'PY'
+import csv, json, re, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))
+best = min(rows, key=lambda r: float(r["rms_error_m"]))
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["metric"] == "rms_error_m" and s["metric_label"] == "RMS e", s
+assert s["best"]["pid"]["value"] == float(best["rms_error_m"]), (s["best"], best)
+assert s["best"]["pid"]["values"] == {"pid.k_p": best["pid.k_p"], "plant.mass_kg": best["plant.mass_kg"]}
+md = open(sys.argv[1] + "/sweep.md").read().splitlines()
+assert md[0].startswith("| pid.k_p | plant.mass_kg | case | RMS e [mm] | max \\|e\\| [mm] |"), md[0]
+# Each row's first metric cell is its RMS e in mm, to the 4 decimals shown.
+for line, r in zip(md[2:], rows):
+    assert line.split("|")[4].strip() == f"{float(r['rms_error_m']) * 1e3:.4f}", (line, r)
+out = open(sys.argv[2]).read()
+want = f"best pid: pid.k_p={best['pid.k_p']}, plant.mass_kg={best['plant.mass_kg']} (RMS e {float(best['rms_error_m']) * 1e3:.4f} mm)"
+assert want in out, (want, out)
+gp = open(sys.argv[1] + "/figures.gp").read()
+assert "set cblabel 'RMS e [mm]'" in gp, gp[:400]
+PY
+check "--metric rms_error_m: a heat map" test -s "$work/rms/sweep_heatmap_pid.png"
+# A metric that is not in mm: the time saturated, shown in % and plotted as such.
+"$ehsctl" sweep "${fast[@]}" --cases paper --vary 'controller.xi=logspace(1e-8,1e-4,3)' \
+  --metric saturation_time_fraction --out "$work/sat" -q; rc=$?
+check "--metric saturation_time_fraction, paper cases: exit 0 (got $rc)" test "$rc" -eq 0
+check "--metric saturation_time_fraction: the table, the improvement and the curve in %" python3 - "$work/sat" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))
+md = open(sys.argv[1] + "/sweep.md").read().splitlines()
+assert md[0].startswith("| controller.xi | time saturated [%], with NN | without NN | improvement |"), md[0]
+for line, (a, b) in zip(md[2:], zip(rows[0::2], rows[1::2])):
+    cells = [c.strip() for c in line.split("|")[1:-1]]
+    fa, fb = float(a["saturation_time_fraction"]), float(b["saturation_time_fraction"])
+    assert cells[1] == f"{fa * 100:.4g}" and cells[2] == f"{fb * 100:.4g}", (cells, fa, fb)
+    assert cells[3] == f"{(fb - fa) / fb * 100:.2f} %", cells
+gp = open(sys.argv[1] + "/figures.gp").read()
+assert "set ylabel 'time saturated [%]'" in gp
+data = gp.split("$case0 << EOD\n")[1].split("EOD")[0].split()
+assert [float(v) for v in data[1::2]] == [float(r["saturation_time_fraction"]) * 100 for r in rows[0::2]], data
+PY
+
 check "2-D sweep: a heat map (PNG and SVG)" bash -c "test -s '$work/grid/sweep_heatmap_pid.png' && test -s '$work/grid/sweep_heatmap_pid.svg'"
 
 # A metric that does not vary over the grid (plant.stroke_m moves no end stop here, and
@@ -98,6 +147,13 @@ refuse "an empty value" "a value is empty" --vary plant.mass_kg=3,,4
 refuse "a bad value" "--vary plant.mass_kg=-1" --vary plant.mass_kg=3,-1
 refuse "unknown --cases" "--cases both" --cases both --vary plant.mass_kg=3
 refuse "a key both set and varied" "both varied and set" --vary simulation.duration_s=1,3
+refuse "--metric of no column" "--metric rms: is not a metric column of this sweep's sweep.csv; it has max_abs_error_m, rms_error_m" \
+  --vary plant.mass_kg=3 --metric rms
+refuse "--metric t_end_s (how long, not how well)" "--metric t_end_s: is not a metric column" --vary plant.mass_kg=3 --metric t_end_s
+refuse "--metric of a window the scenario lacks" "(the scenario has 1 metrics window: metrics.windows_s)" \
+  --vary plant.mass_kg=3 --metric window_1_rms_error_m
+refuse "--metric of a step response without moves" "come with a reference made of moves" \
+  --vary plant.mass_kg=3 --metric settling_time_s
 "$ehsctl" sweep --integrator ros34pw2 --vary simulation.duration_s=2.5,3 --vary 'metrics.windows_s=[[1,2]],[[2,3]]' \
   --out "$work/refused" -q 2>"$work/err"; rc=$?
 check "a point whose values clash (duration 2.5, window [2, 3]): exit 2 (got $rc)" test "$rc" -eq 2
