@@ -165,6 +165,7 @@ if(EHS_BUILD_APPS AND EHS_BUILD_FULL)
   add_library(ehs::fit ALIAS ehs_fit)
   target_link_libraries(ehs_fit PUBLIC ehs::core ehs::io nlohmann_json::nlohmann_json PRIVATE Ceres::ceres fmt::fmt)
   ehs_set_warnings(ehs_fit)
+  ehs_jet_sanitizer_options(ehs_fit)
   set_target_properties(ehs_fit PROPERTIES EXPORT_NAME fit)
 
   # ---------------------------------------------------------------- ehs::tune

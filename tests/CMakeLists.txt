@@ -218,6 +218,7 @@ if(TARGET ehs::fit)
                               fit/log_effects_test.cpp fit/model_selection_test.cpp)
   target_link_libraries(ehs_fit_tests PRIVATE ehs::fit ehs::core Ceres::ceres GTest::gtest_main)
   ehs_set_warnings(ehs_fit_tests)
+  ehs_jet_sanitizer_options(ehs_fit_tests)
   # The Monte Carlo of fits takes some 3 s in release and two minutes under ASan + UBSan.
   gtest_discover_tests(ehs_fit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
