@@ -15,6 +15,9 @@ struct StateInfo {
   /// error to rel_tol times this (plus rel_tol times its magnitude), and the Rosenbrock
   /// step's difference increments start from it.
   double scale = 1.0;
+  /// 0 at every equilibrium, and not a free unknown of one: a chamber's void, which the oil
+  /// refills whenever the chamber is at rest (two_chamber.hpp). Equilibria hold it at 0.
+  bool zero_at_rest = false;
 };
 
 /// Which places of a plant's state vector hold its states, in order (no allocation: the C API

@@ -227,9 +227,26 @@ std::vector<SignalInfo> closed_loop_states(const AnyPlant& plant, const AnyContr
   return out;
 }
 
+namespace {
+
+// Which of the closed loop's states are 0 at every equilibrium (StateInfo::zero_at_rest).
+std::vector<bool> zero_at_rest_states(const AnyPlant& plant, const AnyController& controller) {
+  std::vector<bool> out;
+  visit_loop(plant, controller, [&](const auto& p, const auto& c) {
+    using P = std::decay_t<decltype(p)>;
+    using C = std::decay_t<decltype(c)>;
+    for (std::size_t i = 0; i < P::kNumStates; ++i) out.push_back(p.state(i).zero_at_rest);
+    for (const auto& s : C::kStates) out.push_back(s.zero_at_rest);
+  });
+  return out;
+}
+
+}  // namespace
+
 OperatingPoint equilibrium_point(const AnyPlant& plant, const AnyController& controller, double y_m, double t_s,
                                  const std::vector<double>* start) {
   const std::vector<SignalInfo> names = closed_loop_states(plant, controller);
+  const std::vector<bool> zero_at_rest = zero_at_rest_states(plant, controller);
   const std::size_t np = plant_states(plant);
   const std::size_t nx = names.size();
   // The start: p_L from the static balance of eq. (1), A_p p_L = k Y + F_L(t), the controller's
@@ -249,9 +266,10 @@ OperatingPoint equilibrium_point(const AnyPlant& plant, const AnyController& con
   for (std::size_t i = np; i < nx; ++i) used.push_back(i);
   std::vector<std::size_t> unknown(used.begin() + 2, used.end());
   std::vector<std::size_t> rows(used.begin() + 1, used.end());
-  // A chamber's void (two_chamber.hpp) is refilled at rest: held at 0, with its row (0 there).
-  // As an unknown, Newton would step onto the kink where the refill switches on (void > 0).
-  const auto is_void = [&](std::size_t i) { return names[i].name.rfind("void_", 0) == 0; };
+  // A state zero at rest (a chamber's void, two_chamber.hpp, refilled at rest) is held at 0,
+  // with its row (0 there). As an unknown, Newton would step onto the kink where the refill
+  // switches on (void > 0).
+  const auto is_void = [&](std::size_t i) { return zero_at_rest[i]; };
   std::erase_if(unknown, is_void);
   std::erase_if(rows, is_void);
   for (std::size_t i = 0; i < nx; ++i) {

@@ -259,9 +259,11 @@ class TwoChamberCylinder {
       "p_A and p_B with their own continuity equations, a four-way valve's metering edges";
   /// The chambers' pressures (1 bar each: the error control's scales) and the volumes of
   /// their voids, where a chamber at the cavitation floor lost its oil (1 cm³ each; zero
-  /// unless pressure_limits are on).
-  static constexpr std::array<StateInfo, 4> kStates{
-      {{"p_A", "Pa", 1e5}, {"p_B", "Pa", 1e5}, {"void_A", "m³", 1e-6}, {"void_B", "m³", 1e-6}}};
+  /// unless pressure_limits are on, and zero at rest).
+  static constexpr std::array<StateInfo, 4> kStates{{{"p_A", "Pa", 1e5},
+                                                     {"p_B", "Pa", 1e5},
+                                                     {"void_A", "m³", 1e-6, true},
+                                                     {"void_B", "m³", 1e-6, true}}};
   static constexpr ComponentColumns kColumns = ComponentColumns::chambers;
   /// The states identification searches at the start of each stretch of a log: the pressures.
   /// The voids start empty (a chamber full of oil), the state a rig's log starts from.
