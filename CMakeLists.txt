@@ -144,6 +144,15 @@ if(EHS_BUILD_APPS)
     target_link_libraries(ehsctl PRIVATE ehsctl_serial_batch)
     target_link_options(ehsctl PRIVATE LINKER:--as-needed)
   endif()
+  # ehs::core, ehs::io and ehsctl's commands as unity builds (a few sources per compilation,
+  # their headers parsed once): the main command's lean build in 1 min 19 s instead of about
+  # 2 min 40 s on 2 cores. mpi_batch.cpp stays an object of its own: ehsctl links its serial
+  # build in place of libehs_io.a's (above), which works only file by file.
+  option(EHS_UNITY_BUILD "Build ehs::core, ehs::io and ehsctl's commands as unity builds" ON)
+  if(EHS_UNITY_BUILD)
+    set_target_properties(ehs_core ehs_io ehsctl_commands PROPERTIES UNITY_BUILD ON)
+    set_source_files_properties(ehs/io/mpi_batch.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
 endif()
 
 if(EHS_BUILD_APPS AND EHS_BUILD_FULL)

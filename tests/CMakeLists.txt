@@ -85,6 +85,14 @@ if(TARGET ehs::io)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproduce_test.sh $<TARGET_FILE:ehsctl>)
   set_tests_properties(cli.reproduce PROPERTIES TIMEOUT 900)
 
+  # The main command's lean build, beside this one (release only: it builds with the release
+  # flags, and the sanitizers' phase would only build it again).
+  if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+    add_test(NAME cli.lean_build
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/lean_build_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ehsctl>)
+    set_tests_properties(cli.lean_build PROPERTIES TIMEOUT 900)
+  endif()
+
   # montecarlo: deterministic whatever the threads, rows and statistics, bad input.
   add_test(NAME cli.montecarlo
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/montecarlo_test.sh $<TARGET_FILE:ehsctl>)

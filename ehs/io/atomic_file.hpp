@@ -39,6 +39,9 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+/// Throws std::runtime_error "WHAT PATH: the reason of errno `err`" (a failed file operation).
+[[noreturn]] void throw_io_error(const std::string& what, const std::filesystem::path& p, int err);
+
 /// Writes `bytes` to `target` atomically.
 void write_file_atomically(const std::filesystem::path& target, std::string_view bytes);
 

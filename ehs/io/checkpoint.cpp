@@ -31,10 +31,6 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-[[noreturn]] void io_error(const std::string& what, const fs::path& p, int err) {
-  throw std::runtime_error(fmt::format("{} {}: {}", what, p.string(), std::strerror(err)));
-}
-
 // Removes the directories a refused batch created (outermost first), and what it put in them.
 void remove_created(const std::vector<fs::path>& created) {
   std::error_code ec;
@@ -170,7 +166,7 @@ namespace {
 constexpr int kCheckpointVersion = 2;
 
 // A JSON value or a line of text as a message quotes it: at most 60 characters.
-std::string quoted(const std::string& text) {
+std::string clipped(const std::string& text) {
   return text.size() <= 60 ? text : text.substr(0, 57) + "...";
 }
 
@@ -311,7 +307,7 @@ void RowCheckpoint::reopen(const fs::path& out_dir, const std::string& rows_name
   }
   if (!j.is_object()) {
     throw CheckpointMismatch(fmt::format("{}: {} is not a checkpoint ehsctl wrote: it is {}, not a JSON object", where,
-                                         json_path.string(), quoted(j.dump())));
+                                         json_path.string(), clipped(j.dump())));
   }
   // A field's value, or the refusal naming the file, the field, its value and what it must be.
   const auto field = [&](const char* name, const std::string& expected,
@@ -323,7 +319,7 @@ void RowCheckpoint::reopen(const fs::path& out_dir, const std::string& rows_name
     }
     if (!valid(*it)) {
       throw CheckpointMismatch(fmt::format("{}: {}: \"{}\" is {}; expected {}", where, json_path.string(), name,
-                                           quoted(it->dump()), expected));
+                                           clipped(it->dump()), expected));
     }
     return *it;
   };
@@ -382,7 +378,7 @@ void RowCheckpoint::reopen(const fs::path& out_dir, const std::string& rows_name
   }
   try {
     struct stat st {};
-    if (::fstat(fd, &st) != 0) io_error("cannot read", rows_path_, errno);
+    if (::fstat(fd, &st) != 0) throw_io_error("cannot read", rows_path_, errno);
     if (static_cast<std::uint64_t>(st.st_size) < bytes) {
       throw CheckpointMismatch(fmt::format("{}: {} holds {} bytes, fewer than the {} of finished rows that {} counts "
                                            "(\"bytes\"): the finished rows were cut short",
@@ -397,7 +393,7 @@ void RowCheckpoint::reopen(const fs::path& out_dir, const std::string& rows_name
     for (std::size_t at = 0; at < bytes;) {
       const ssize_t n = ::pread(fd, buf.data(), std::min(buf.size(), bytes - at), static_cast<off_t>(at));
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0) io_error("cannot read", rows_path_, errno);
+      if (n < 0) throw_io_error("cannot read", rows_path_, errno);
       if (n == 0) {
         throw CheckpointMismatch(fmt::format("{}: {} ends after {} bytes, before the {} that {} counts", where,
                                              rows_path_.string(), at, bytes, json_path.string()));
@@ -415,8 +411,8 @@ void RowCheckpoint::reopen(const fs::path& out_dir, const std::string& rows_name
     }
     if (first_line != header) {
       throw CheckpointMismatch(fmt::format("{}: {} begins with the header '{}', and this batch writes '{}'", where,
-                                           rows_path_.string(), quoted(first_line.substr(0, first_line.find('\n'))),
-                                           quoted(std::string(header.substr(0, header.find('\n'))))));
+                                           rows_path_.string(), clipped(first_line.substr(0, first_line.find('\n'))),
+                                           clipped(std::string(header.substr(0, header.find('\n'))))));
     }
     if (hash.hex() != want_hash) {
       throw CheckpointMismatch(fmt::format("{}: {}: its first {} bytes, the finished rows, hash to {}, and {} has "
@@ -430,9 +426,9 @@ void RowCheckpoint::reopen(const fs::path& out_dir, const std::string& rows_name
                                            last == '\n' ? "" : " and the start of another", json_path.string(), rows));
     }
     // Rows past the checkpoint may be cut short: they are run again.
-    if (::ftruncate(fd, static_cast<off_t>(bytes)) != 0) io_error("cannot truncate", rows_path_, errno);
+    if (::ftruncate(fd, static_cast<off_t>(bytes)) != 0) throw_io_error("cannot truncate", rows_path_, errno);
     rows_ = ::fdopen(fd, "ab");
-    if (rows_ == nullptr) io_error("cannot open", rows_path_, errno);
+    if (rows_ == nullptr) throw_io_error("cannot open", rows_path_, errno);
     hash_ = hash;
   } catch (...) {
     if (rows_ == nullptr) ::close(fd);
@@ -457,9 +453,9 @@ void RowCheckpoint::start(std::string_view header) {
   }
   fs::remove_all(dir_, ec);
   fs::create_directories(dir_, ec);
-  if (ec) io_error("cannot create", dir_, ec.value());
+  if (ec) throw_io_error("cannot create", dir_, ec.value());
   rows_ = std::fopen(rows_path_.c_str(), "wbe");
-  if (rows_ == nullptr) io_error("cannot create", rows_path_, errno);
+  if (rows_ == nullptr) throw_io_error("cannot create", rows_path_, errno);
   append(header);
   rows_written_ = 0;  // the header is not a row
   checkpoint(true);
@@ -472,7 +468,7 @@ RowCheckpoint::~RowCheckpoint() {
 
 void RowCheckpoint::append(std::string_view row) {
   const std::lock_guard<std::mutex> lock(batch_mutex());
-  if (std::fwrite(row.data(), 1, row.size(), rows_) != row.size()) io_error("cannot write", rows_path_, errno);
+  if (std::fwrite(row.data(), 1, row.size(), rows_) != row.size()) throw_io_error("cannot write", rows_path_, errno);
   hash_.update(row);
   bytes_written_ += row.size();
   ++rows_written_;
@@ -483,7 +479,7 @@ void RowCheckpoint::checkpoint(bool force, double min_interval_s) {
   if (!force && t - last_checkpoint_s_ < min_interval_s) return;
   last_checkpoint_s_ = t;
   const std::lock_guard<std::mutex> lock(batch_mutex());
-  if (std::fflush(rows_) != 0 || ::fdatasync(::fileno(rows_)) != 0) io_error("cannot write", rows_path_, errno);
+  if (std::fflush(rows_) != 0 || ::fdatasync(::fileno(rows_)) != 0) throw_io_error("cannot write", rows_path_, errno);
   write_checkpoint();
 }
 

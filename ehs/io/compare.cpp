@@ -73,7 +73,7 @@ std::string figures_script(const std::vector<CaseSummary>& cases, const Scenario
   return s;
 }
 
-struct Row {
+struct CaseRow {
   std::string name;
   std::string status;
   double max_e, rms_e, iae, e_f, energy, sat, chatter;
@@ -86,7 +86,7 @@ bool any_moves(const std::vector<CaseSummary>& cases) {
 
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
 
-Row row_of(const CaseSummary& c) {
+CaseRow row_of(const CaseSummary& c) {
   const auto& m = c.outcome.metrics;
   return {c.name,
           std::string(to_string(c.outcome.sim.status)),
@@ -182,7 +182,7 @@ std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
     return c.name == c.controller ? c.name : fmt::format("{} ({})", c.name, c.controller);
   };
   for (const auto& c : cases) {
-    const Row r = row_of(c);
+    const CaseRow r = row_of(c);
     t += fmt::format("| {} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4g} | {:.2f} | {:.4f} | {} |\n", shown(c),
                      r.max_e * 1e3, r.rms_e * 1e3, r.iae * 1e3, r.e_f * 1e3, r.energy * 1e6, r.sat * 100.0,
                      r.chatter, r.status);
@@ -193,7 +193,7 @@ std::string comparison_markdown(const std::vector<CaseSummary>& cases) {
                      "\\|e_ss\\| [mm] |\n|---|---|---|---|---|\n",
                      cases.front().outcome.metrics.moves.size(), cases.front().scenario.settling_band * 100.0);
     for (const auto& c : cases) {
-      const Row r = row_of(c);
+      const CaseRow r = row_of(c);
       t += fmt::format("| {} | {} | {} | {} | {} |\n", shown(c), seconds_or_dash(r.moves.rise_time_s),
                        std::isfinite(r.moves.overshoot_percent) ? fmt::format("{:.2f}", r.moves.overshoot_percent) : "-",
                        seconds_or_dash(r.moves.settling_time_s),
@@ -218,7 +218,7 @@ std::string comparison_csv(const std::vector<CaseSummary>& cases) {
       "saturation_time_fraction,chattering_index,status,rise_time_s,overshoot_percent,settling_time_s,"
       "abs_steady_state_error_m\n";
   for (const auto& c : cases) {
-    const Row r = row_of(c);
+    const CaseRow r = row_of(c);
     t += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.name, r.max_e, r.rms_e, r.iae, r.e_f, r.energy,
                      r.sat, r.chatter, r.status, csv_number(r.moves.rise_time_s), csv_number(r.moves.overshoot_percent),
                      csv_number(r.moves.settling_time_s), csv_number(r.moves.abs_steady_state_error_m));

@@ -45,7 +45,7 @@ std::string choice_comment(mcu::NameList names) {
   return out;
 }
 
-struct Row {
+struct ParameterField {
   std::string field;
   std::string key;
   std::string value;  ///< write_slots()'s value, as C
@@ -54,7 +54,7 @@ struct Row {
 
 /// Each slot's field, key and comment; the values are write_slots()'s (the one encoding).
 struct Describer {
-  std::vector<Row> rows;
+  std::vector<ParameterField> rows;
   void add(const mcu::SlotInfo& s, std::string what) {
     rows.push_back({c_field_name(s.section, s.key), fmt::format("{}.{}", s.section, s.key), {}, std::move(what)});
   }
@@ -90,7 +90,7 @@ ExportedC export_entry(const Scenario& scenario, std::string_view source, bool s
   }
   for (std::size_t i = 0; i < values.size(); ++i) w.rows[i].value = c_number(values[i]);
   std::set<std::string> seen;
-  for (const Row& r : w.rows) {
+  for (const ParameterField& r : w.rows) {
     if (!seen.insert(r.field).second) throw std::logic_error("export-c: two keys make the C field " + r.field);
   }
   const auto layout = mcu::layout_summary<Entry>();
@@ -144,14 +144,14 @@ ExportedC export_entry(const Scenario& scenario, std::string_view source, bool s
       fmt::arg("law", out.law), fmt::arg("src", comment_text(source)), fmt::arg("idx", law_index),
       fmt::arg("n", out.count), fmt::arg("lay", out.layout), fmt::arg("bytes", out.controller_bytes),
       fmt::arg("ns", Law::kStates.size()), fmt::arg("single", single ? 1 : 0), fmt::arg("st", states), fmt::arg("su", state_units));
-  for (const Row& r : w.rows) h += fmt::format("  double {}; /* {}: {} */\n", r.field, r.key, r.what);
+  for (const ParameterField& r : w.rows) h += fmt::format("  double {}; /* {}: {} */\n", r.field, r.key, r.what);
   h += "} ehs_params;\n\n/* The scenario's values (ehs_params.c). */\nextern const ehs_params ehs_scenario_params;\n\n"
        "#endif /* EHS_PARAMS_H_ */\n";
   std::string& c = out.params_c;
   c += fmt::format("/* ehs_params.c: the values of {} from `ehsctl export-c {}`. Do not edit: export again. */\n"
                    "#include <math.h>\n\n#include \"ehs_params.h\"\n\nconst ehs_params ehs_scenario_params = {{\n",
                    out.law, comment_text(source));
-  for (const Row& r : w.rows) c += fmt::format("    {}, /* {} */\n", r.value, r.key);
+  for (const ParameterField& r : w.rows) c += fmt::format("    {}, /* {} */\n", r.value, r.key);
   c += "};\n";
   return out;
 }

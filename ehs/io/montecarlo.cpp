@@ -46,7 +46,7 @@ constexpr std::array<std::size_t, kNumMetrics> kMetricColumns = {kStatusColumn +
                                                                  kStatusColumn + 4, kStatusColumn + 5,
                                                                  kWindowColumn,     kStatusColumn + 1};
 
-struct Row {
+struct RunRow {
   std::size_t index = 0;
   ActuatorParams plant;
   Metrics metrics;
@@ -56,7 +56,7 @@ struct Row {
 
 // A run's row of runs.csv: run, the drawn parameters, then status, t_end_s, the metrics,
 // saturation_entries and the first window's max |e| (empty without a window).
-TableRow row_cells(const Row& r) {
+TableRow row_cells(const RunRow& r) {
   const auto& m = r.metrics;
   TableRow row;
   row.reserve(kNumColumns);
@@ -193,7 +193,7 @@ MonteCarloResult run_montecarlo(const Scenario& scenario, const MonteCarloOption
     RunStream stream(o.seed, i);
     s.nominal_plant = scenario.nominal();  // the model-based controllers keep the nominal plant
     s.plant = draw_plant(scenario.plant, scenario.uncertainty, stream);
-    Row row;
+    RunRow row;
     row.index = i;
     row.plant = s.plant;
     // Discards the samples; with a cancel flag, looks at it every 256 of them.

@@ -15,7 +15,7 @@ namespace ehs::io {
 
 namespace {
 
-std::string mm(std::optional<double> v) { return v ? fmt::format("{:.4f} mm", *v * 1e3) : "not reached"; }
+std::string mm_or_not_reached(std::optional<double> v) { return v ? fmt::format("{:.4f} mm", *v * 1e3) : "not reached"; }
 
 // The error table, as Markdown (printed, and written to table.md).
 std::string error_table(const std::vector<CaseRun>& runs, const ehs::Scenario& base) {
@@ -29,14 +29,14 @@ std::string error_table(const std::vector<CaseRun>& runs, const ehs::Scenario& b
   t += "| case | max \\|e\\| over [22, 23] s, ehsctl | paper | ehsctl vs paper |\n";
   t += "|---|---|---|---|\n";
   if (paper) {
-    t += fmt::format("| proposed (with the NN term) | {} | {:.2f} mm | {} |\n", mm(ours_with),
+    t += fmt::format("| proposed (with the NN term) | {} | {:.2f} mm | {} |\n", mm_or_not_reached(ours_with),
                      kPaperWindowErrorProposedM * 1e3, rel(ours_with, kPaperWindowErrorProposedM));
-    t += fmt::format("| without the NN term | {} | {:.2f} mm | {} |\n", mm(ours_without),
+    t += fmt::format("| without the NN term | {} | {:.2f} mm | {} |\n", mm_or_not_reached(ours_without),
                      kPaperWindowErrorWithoutNnM * 1e3,
                      rel(ours_without, kPaperWindowErrorWithoutNnM));
   } else {
-    t += fmt::format("| proposed (with the NN term) | {} | n/a | - |\n", mm(ours_with));
-    t += fmt::format("| without the NN term | {} | n/a | - |\n", mm(ours_without));
+    t += fmt::format("| proposed (with the NN term) | {} | n/a | - |\n", mm_or_not_reached(ours_with));
+    t += fmt::format("| without the NN term | {} | n/a | - |\n", mm_or_not_reached(ours_without));
   }
   const std::string ours_imp =
       ours_with && ours_without ? fmt::format("{:.2f} %", improvement(*ours_with, *ours_without) * 100.0)

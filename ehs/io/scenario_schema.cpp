@@ -418,7 +418,7 @@ std::string number_text(double v) {
   return t;
 }
 
-std::string quoted(std::string_view s) {
+std::string toml_quoted(std::string_view s) {
   std::string out(1, '"');
   for (const char c : s) {
     if (c == '"' || c == '\\') out += '\\';
@@ -494,7 +494,7 @@ bool same_values(const Scenario& a, const Scenario& b, std::span<const std::stri
 std::string toml_text(const FieldValue& value) {
   if (const auto* d = std::get_if<double>(&value)) return number_text(*d);
   if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
-  if (const auto* s = std::get_if<std::string>(&value)) return quoted(*s);  // also spreads
+  if (const auto* s = std::get_if<std::string>(&value)) return toml_quoted(*s);  // also spreads
   if (const auto* v = std::get_if<std::vector<double>>(&value)) {
     std::string out(1, '[');
     for (std::size_t i = 0; i < v->size(); ++i) out.append(i == 0 ? "" : ", ").append(number_text((*v)[i]));

@@ -46,7 +46,7 @@ std::vector<std::string> split_top_level(const std::string& s) {
   return out;
 }
 
-std::optional<double> number(const std::string& s) {
+std::optional<double> parsed_number(const std::string& s) {
   double v = 0.0;
   const char* end = s.data() + s.size();
   const auto [p, ec] = std::from_chars(s.data(), end, v);
@@ -83,7 +83,7 @@ std::vector<std::string> csv_fields(const std::string& line) {
 }
 
 double parsed(const std::string& s) { return s.empty() ? std::nan("") : std::stod(s); }
-std::string mm(double v_m) { return std::isfinite(v_m) ? fmt::format("{:.4f}", v_m * 1e3) : std::string("-"); }
+std::string mm_cell(double v_m) { return std::isfinite(v_m) ? fmt::format("{:.4f}", v_m * 1e3) : std::string("-"); }
 
 // The whole-run metric columns after key..., case, controller, status.
 constexpr std::array<const char*, 9> kRunColumns{
@@ -152,9 +152,9 @@ SweepAxis parse_sweep_axis(const std::string& text) {
     if (rest.back() != ')') fail(fn + "(A,B,N) must end with ')'");
     const auto args = split_top_level(rest.substr(fn.size() + 1, rest.size() - fn.size() - 2));
     if (args.size() != 3) fail(fmt::format("{}(A,B,N) takes 3 arguments, got {}", fn, args.size()));
-    const auto a = number(args[0]);
-    const auto b = number(args[1]);
-    const auto n = number(args[2]);
+    const auto a = parsed_number(args[0]);
+    const auto b = parsed_number(args[1]);
+    const auto n = parsed_number(args[2]);
     if (!a || !b) fail(fmt::format("{}: A and B must be finite numbers, got {} and {}", fn, args[0], args[1]));
     if (!n || *n != std::floor(*n) || *n < 1 || *n > 1000) {
       fail(fmt::format("{}: N must be a whole number from 1 to 1000, got {}", fn, args[2]));
@@ -423,7 +423,7 @@ std::string sweep_markdown(const SweepColumns& columns, const SweepMetric& metri
   md += " |\n" + r2 + "|\n";
   for (const auto& r : rows) {
     for (const auto& v : r.values) md += "| " + v + " ";
-    md += fmt::format("| {} | {} | {} | {} | {:.2f}", r.case_name, shown(r, metric), mm(r.max_abs_error_m), mm(r.rms_error_m),
+    md += fmt::format("| {} | {} | {} | {} | {:.2f}", r.case_name, shown(r, metric), mm_cell(r.max_abs_error_m), mm_cell(r.rms_error_m),
                       r.saturation_time_fraction * 100.0);
     if (columns.moves) {
       md += fmt::format(" | {} | {} | {}", seconds_or_dash(r.moves.rise_time_s),
@@ -496,7 +496,7 @@ std::vector<std::string> write_sweep_figures(const std::filesystem::path& dir, c
   }
   // Each axis as numbers when every value is one, else as its index with the values as tics.
   const auto numeric = [](const SweepAxis& a) {
-    return std::all_of(a.values.begin(), a.values.end(), [](const std::string& v) { return number(v).has_value(); });
+    return std::all_of(a.values.begin(), a.values.end(), [](const std::string& v) { return parsed_number(v).has_value(); });
   };
   const auto tics = [](const SweepAxis& a, const char* axis) {
     std::string t = fmt::format("set {}tics (", axis);

@@ -17,7 +17,7 @@ ControllerType parse_controller_type(std::string_view name) {
 namespace {
 
 template <class... Es>
-AnyController make_by_index(std::size_t index, const ControllerSetup& setup, TypeList<Es...> /*registry*/) {
+AnyController make_controller_by_index(std::size_t index, const ControllerSetup& setup, TypeList<Es...> /*registry*/) {
   using Maker = AnyController (*)(const ControllerSetup&);
   static constexpr Maker kMakers[] = {
       [](const ControllerSetup& s) { return AnyController(std::in_place_type<LawOf<Es>>, Es::make(s)); }...};
@@ -42,7 +42,7 @@ void check_sample_time_by_index(std::size_t index, const ControllerSetup& setup,
 }  // namespace
 
 AnyController make_controller(ControllerType type, const ControllerConfigs& configs, const ActuatorParams& nominal) {
-  return make_by_index(type.index(), ControllerSetup{configs, nominal}, ControllerRegistry{});
+  return make_controller_by_index(type.index(), ControllerSetup{configs, nominal}, ControllerRegistry{});
 }
 
 void validate_controller(ControllerType type, const ControllerConfigs& configs, const ActuatorParams& nominal,

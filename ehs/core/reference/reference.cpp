@@ -28,7 +28,7 @@ using Variant = typename detail::ReferenceParts<ReferenceRegistry>::Variant;
 
 // The i-th kind's action, as a table of functions built from the registry.
 template <class... Ks>
-Variant make_by_index(const ReferenceSpec& s, TypeList<Ks...> /*registry*/) {
+Variant make_reference_by_index(const ReferenceSpec& s, TypeList<Ks...> /*registry*/) {
   using Make = Variant (*)(const ReferenceSpec&);
   static constexpr Make kMakers[] = {
       [](const ReferenceSpec& spec) { return Variant(std::in_place_type<Ks>, spec.params_of<Ks>()); }...};
@@ -74,7 +74,7 @@ void ReferenceSpec::validate_horizon(check::Problems& problems, double duration_
   validate_by_index(*this, problems, duration_s, ReferenceRegistry{});
 }
 
-Reference::Reference(const ReferenceSpec& spec) : type_(spec.type), v_(make_by_index(spec, ReferenceRegistry{})) {}
+Reference::Reference(const ReferenceSpec& spec) : type_(spec.type), v_(make_reference_by_index(spec, ReferenceRegistry{})) {}
 
 std::optional<StrokeExit> leaves_stroke(const Reference& ref, double duration_s, double step_s, double lower_m,
                                         double upper_m) noexcept {
